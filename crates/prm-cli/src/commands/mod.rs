@@ -1,0 +1,1 @@
+//! One module per subcommand. Each owns its clap arguments and a `run` function.

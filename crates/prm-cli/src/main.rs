@@ -1,0 +1,51 @@
+//! `prm`: plan, build, query, time and draw robot motions.
+//!
+//! `main` is tiny: parse the low-level arguments, run the command, map the result to an exit
+//! code (0 success, 1 no path / infeasible, 2 bad input).
+
+mod commands;
+mod error;
+mod output;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+use crate::error::{CliError, EXIT_BAD_INPUT};
+
+/// Probabilistic roadmaps and joint-space trajectories for robot motion planning.
+#[derive(Debug, Parser)]
+#[command(name = "prm", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {}
+
+fn run(cli: Cli) -> Result<(), CliError> {
+    match cli.command {}
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            let code = match e.kind() {
+                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => 0,
+                _ => EXIT_BAD_INPUT,
+            };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("prm: {e}");
+            e.exit_code()
+        }
+    }
+}

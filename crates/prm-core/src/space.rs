@@ -1,0 +1,252 @@
+//! The configuration space: joint limits, the straight-line interpolation and the collision
+//! checking resolution.
+
+use crate::error::{ConfigError, SpaceError};
+
+/// The closed interval `[min, max]` a coordinate may take.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct JointLimits {
+    /// Smallest allowed value.
+    pub min: f64,
+    /// Largest allowed value.
+    pub max: f64,
+}
+
+impl JointLimits {
+    /// The width `max - min` of the interval.
+    pub fn span(&self) -> f64 {
+        self.max - self.min
+    }
+
+    /// Whether `value` lies in `[min, max]`.
+    pub fn contains(&self, value: f64) -> bool {
+        value >= self.min && value <= self.max
+    }
+}
+
+/// A box-shaped configuration space `Q` with a collision-checking resolution
+/// (OMPL: `StateSpace` with `longestValidSegmentFraction`).
+///
+/// `resolution` is the largest step, in the configuration-space 2-norm, between two
+/// consecutive collision checks of a sampled straight-line motion.
+///
+/// # Examples
+/// ```
+/// use prm_core::ConfigSpace;
+/// let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 5.0]], 0.01).unwrap();
+/// assert_eq!(space.dof(), 2);
+/// assert!(space.check(&[1.0, 1.0]).is_ok());
+/// assert!(space.check(&[1.0, 6.0]).is_err());
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ConfigSpace {
+    limits: Vec<JointLimits>,
+    resolution: f64,
+}
+
+impl ConfigSpace {
+    /// Creates a space from `[min, max]` bounds per coordinate and a checking resolution.
+    ///
+    /// # Errors
+    /// [`SpaceError`] when there are no coordinates, a bound is not finite, a lower bound is not
+    /// below its upper bound, or the resolution is not a positive finite number.
+    pub fn new(bounds: Vec<[f64; 2]>, resolution: f64) -> Result<Self, SpaceError> {
+        if bounds.is_empty() {
+            return Err(SpaceError::NoCoordinates);
+        }
+        let mut limits = Vec::with_capacity(bounds.len());
+        for (coordinate, [min, max]) in bounds.into_iter().enumerate() {
+            if !min.is_finite() || !max.is_finite() {
+                return Err(SpaceError::NonFiniteBound {
+                    coordinate,
+                    min,
+                    max,
+                });
+            }
+            if min >= max {
+                return Err(SpaceError::InvertedBound {
+                    coordinate,
+                    min,
+                    max,
+                });
+            }
+            limits.push(JointLimits { min, max });
+        }
+        if !(resolution.is_finite() && resolution > 0.0) {
+            return Err(SpaceError::BadResolution(resolution));
+        }
+        Ok(Self { limits, resolution })
+    }
+
+    /// Number of coordinates (degrees of freedom).
+    pub fn dof(&self) -> usize {
+        self.limits.len()
+    }
+
+    /// The limits of every coordinate.
+    pub fn limits(&self) -> &[JointLimits] {
+        &self.limits
+    }
+
+    /// The collision-checking resolution (largest 2-norm step between checks).
+    pub fn resolution(&self) -> f64 {
+        self.resolution
+    }
+
+    /// A copy of this space with another resolution.
+    ///
+    /// # Errors
+    /// [`SpaceError::BadResolution`] when `resolution` is not a positive finite number.
+    pub fn with_resolution(&self, resolution: f64) -> Result<Self, SpaceError> {
+        if !(resolution.is_finite() && resolution > 0.0) {
+            return Err(SpaceError::BadResolution(resolution));
+        }
+        Ok(Self {
+            limits: self.limits.clone(),
+            resolution,
+        })
+    }
+
+    /// Length of the diagonal of the bounding box (the largest possible 2-norm distance).
+    pub fn extent(&self) -> f64 {
+        self.limits
+            .iter()
+            .map(|l| l.span() * l.span())
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    /// Checks that `q` has the right dimension, finite values and lies within the limits.
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming the first coordinate at fault.
+    pub fn check(&self, q: &[f64]) -> Result<(), ConfigError> {
+        self.check_dimension(q)?;
+        for (coordinate, (&value, limits)) in q.iter().zip(&self.limits).enumerate() {
+            if !value.is_finite() {
+                return Err(ConfigError::NonFinite { coordinate, value });
+            }
+            if !limits.contains(value) {
+                return Err(ConfigError::OutOfBounds {
+                    coordinate,
+                    value,
+                    min: limits.min,
+                    max: limits.max,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks only that `q` has [`dof`](Self::dof) coordinates.
+    ///
+    /// # Errors
+    /// [`ConfigError::DimensionMismatch`].
+    pub fn check_dimension(&self, q: &[f64]) -> Result<(), ConfigError> {
+        if q.len() != self.dof() {
+            return Err(ConfigError::DimensionMismatch {
+                expected: self.dof(),
+                found: q.len(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Whether `q` lies within the limits (no dimension check beyond the zip).
+    pub fn contains(&self, q: &[f64]) -> bool {
+        q.len() == self.dof() && q.iter().zip(&self.limits).all(|(&v, l)| l.contains(v))
+    }
+
+    /// Clamps every coordinate of `q` into its limits.
+    pub fn clamp(&self, q: &mut [f64]) {
+        for (v, l) in q.iter_mut().zip(&self.limits) {
+            *v = v.clamp(l.min, l.max);
+        }
+    }
+
+    /// The 2-norm distance between `a` and `b` in configuration space.
+    pub fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y) * (x - y))
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    /// Writes the point `a + t (b - a)` of the straight line from `a` to `b` into `out`.
+    pub fn interpolate_into(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
+        for ((o, x), y) in out.iter_mut().zip(a).zip(b) {
+            *o = x + t * (y - x);
+        }
+    }
+
+    /// The point `a + t (b - a)` of the straight line from `a` to `b`.
+    pub fn interpolate(&self, a: &[f64], b: &[f64], t: f64) -> Vec<f64> {
+        let mut out = vec![0.0; a.len()];
+        self.interpolate_into(a, b, t, &mut out);
+        out
+    }
+
+    /// Number of equal steps, each at most [`resolution`](Self::resolution) long, that the
+    /// straight line from `a` to `b` is split into for sampled checking (at least 1).
+    pub fn steps(&self, a: &[f64], b: &[f64]) -> usize {
+        let d = self.distance(a, b);
+        ((d / self.resolution).ceil() as usize).max(1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rejects_bad_bounds() {
+        assert!(matches!(
+            ConfigSpace::new(vec![], 0.1),
+            Err(SpaceError::NoCoordinates)
+        ));
+        assert!(matches!(
+            ConfigSpace::new(vec![[1.0, 0.0]], 0.1),
+            Err(SpaceError::InvertedBound { coordinate: 0, .. })
+        ));
+        assert!(matches!(
+            ConfigSpace::new(vec![[0.0, 1.0], [0.0, f64::NAN]], 0.1),
+            Err(SpaceError::NonFiniteBound { coordinate: 1, .. })
+        ));
+        assert!(matches!(
+            ConfigSpace::new(vec![[0.0, 1.0]], 0.0),
+            Err(SpaceError::BadResolution(_))
+        ));
+    }
+
+    #[test]
+    fn checks_configs() {
+        let s = ConfigSpace::new(vec![[0.0, 1.0], [-1.0, 1.0]], 0.1).unwrap();
+        assert!(s.check(&[0.5, 0.0]).is_ok());
+        assert_eq!(
+            s.check(&[0.5]),
+            Err(ConfigError::DimensionMismatch {
+                expected: 2,
+                found: 1
+            })
+        );
+        assert!(matches!(
+            s.check(&[0.5, 2.0]),
+            Err(ConfigError::OutOfBounds { coordinate: 1, .. })
+        ));
+        assert!(matches!(
+            s.check(&[f64::INFINITY, 0.0]),
+            Err(ConfigError::NonFinite { coordinate: 0, .. })
+        ));
+    }
+
+    #[test]
+    fn interpolates_and_counts_steps() {
+        let s = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.5).unwrap();
+        assert_eq!(s.interpolate(&[0.0, 0.0], &[2.0, 4.0], 0.25), vec![0.5, 1.0]);
+        assert_eq!(s.steps(&[0.0, 0.0], &[3.0, 4.0]), 10);
+        assert_eq!(s.steps(&[1.0, 1.0], &[1.0, 1.0]), 1);
+    }
+}

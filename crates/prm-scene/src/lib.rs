@@ -1,0 +1,2 @@
+//! Robots, obstacles and collision checking for prm.
+#![warn(missing_docs)]

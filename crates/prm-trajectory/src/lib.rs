@@ -1,0 +1,2 @@
+//! Joint-space trajectories (textbook §5.6).
+#![warn(missing_docs)]
