@@ -22,10 +22,15 @@ struct Cli {
 }
 
 #[derive(Debug, Subcommand)]
-enum Command {}
+enum Command {
+    /// Joint-space trajectories: cubic, quintic, LSPB, minimum time, via points.
+    Traj(commands::traj::TrajArgs),
+}
 
 fn run(cli: Cli) -> Result<(), CliError> {
-    match cli.command {}
+    match cli.command {
+        Command::Traj(args) => commands::traj::run(args),
+    }
 }
 
 fn main() -> ExitCode {

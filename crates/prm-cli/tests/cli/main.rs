@@ -1,0 +1,4 @@
+//! Integration tests that run the real `prm` binary.
+
+mod common;
+mod traj;
