@@ -6,6 +6,8 @@
 mod commands;
 mod error;
 mod output;
+#[allow(dead_code)]
+mod render;
 
 use std::process::ExitCode;
 
