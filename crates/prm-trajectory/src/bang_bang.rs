@@ -1,0 +1,358 @@
+//! Minimum-time trajectories (textbook §5.6.1.4) and their generalisation: the time-optimal
+//! double integrator under `|q̇| <= vmax`, `|q̈| <= amax` with arbitrary start and end
+//! velocities.
+
+use crate::error::{TrajectoryError, finite, positive};
+use crate::piecewise::Piecewise;
+use crate::profile::{Extrema, JointState, Limits, Profile};
+
+/// One phase of constant acceleration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Phase {
+    /// Duration of the phase (`>= 0`).
+    pub duration: f64,
+    /// Constant acceleration during the phase (`±amax` or `0`).
+    pub acceleration: f64,
+}
+
+/// A minimum-time (bang-bang or trapezoidal) profile: full acceleration, an optional cruise
+/// at `±vmax`, full deceleration.
+///
+/// From rest to rest with an acceleration limit only this is the textbook's bang-bang
+/// trajectory, switching at `ts = sqrt(|qf - q0| / amax)` with `tf = 2 ts` (eq. 5.79); with a
+/// velocity limit it becomes a trapezoid when the triangle's peak `amax ts` would exceed
+/// `vmax`. [`BangBang::with_velocities`] handles non-zero start and end velocities, including
+/// moves that must brake or reverse first.
+///
+/// **Start velocity above `vmax`:** the profile first brakes at full deceleration until
+/// `|q̇| = vmax` and continues time-optimally from there (a robot that is already moving too
+/// fast is slowed down as quickly as possible rather than refused). A *final* velocity above
+/// `vmax` cannot be respected and is an error.
+///
+/// # Examples
+/// 0 → 40 with acceleration 160 switches at 0.5 s and arrives at 1 s:
+/// ```
+/// use prm_trajectory::{BangBang, Limits, Profile};
+/// let b = BangBang::new(0.0, 40.0, 0.0, &Limits::acceleration(160.0))?;
+/// assert_eq!(b.switch_times(), vec![0.5]);
+/// assert_eq!(b.duration(), 1.0);
+/// assert_eq!(b.peak_velocity(), 80.0);
+/// // With vmax = 60 the peak is cut: a trapezoid.
+/// let t = BangBang::new(0.0, 40.0, 0.0, &Limits::new(60.0, 160.0))?;
+/// assert!(t.duration() > 1.0 && t.extrema().velocity.max <= 60.0);
+/// # Ok::<(), prm_trajectory::TrajectoryError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct BangBang {
+    t0: f64,
+    phases: Vec<Phase>,
+    peak_velocity: f64,
+    law: Piecewise,
+}
+
+fn check_limits(limits: &Limits) -> Result<(), TrajectoryError> {
+    limits.validate()
+}
+
+/// Phases of the time-optimal profile for a displacement `h` from `v0` to `vf`.
+pub(crate) fn min_time_phases(h: f64, v0: f64, vf: f64, a: f64, vmax: f64) -> (Vec<Phase>, f64) {
+    let mut phases = Vec::with_capacity(4);
+    let (mut h, mut v0) = (h, v0);
+    if v0.abs() > vmax {
+        // Brake to the limit as fast as possible.
+        let v1 = vmax.copysign(v0);
+        let tb = (v0.abs() - vmax) / a;
+        phases.push(Phase {
+            duration: tb,
+            acceleration: -a.copysign(v0),
+        });
+        h -= 0.5 * (v0 + v1) * tb;
+        v0 = v1;
+    }
+    // Displacement of braking/accelerating directly from v0 to vf.
+    let direct = 0.5 * (v0 + vf) * (vf - v0).abs() / a;
+    let s = if h >= direct { 1.0 } else { -1.0 };
+    let (hs, v0s, vfs) = (s * h, s * v0, s * vf);
+    let mut vp = (0.5 * (2.0 * a * hs + v0s * v0s + vfs * vfs)).max(0.0).sqrt();
+    vp = vp.max(v0s).max(vfs);
+    let mut tc = 0.0;
+    if vp > vmax {
+        vp = vmax;
+        tc = ((hs - (2.0 * vmax * vmax - v0s * v0s - vfs * vfs) / (2.0 * a)) / vmax).max(0.0);
+    }
+    let t1 = ((vp - v0s) / a).max(0.0);
+    let t3 = ((vp - vfs) / a).max(0.0);
+    phases.push(Phase {
+        duration: t1,
+        acceleration: s * a,
+    });
+    phases.push(Phase {
+        duration: tc,
+        acceleration: 0.0,
+    });
+    phases.push(Phase {
+        duration: t3,
+        acceleration: -s * a,
+    });
+    (phases, s * vp)
+}
+
+/// Phases of a profile of exactly `duration` from `v0` to `vf` over `h`, with full
+/// acceleration `a` in the ramps and a cruise at some `|vp| <= vmax` in between; `None` when
+/// no such profile exists.
+pub(crate) fn fixed_time_phases(
+    h: f64,
+    v0: f64,
+    vf: f64,
+    a: f64,
+    vmax: f64,
+    duration: f64,
+) -> Option<(Vec<Phase>, f64)> {
+    let t = duration;
+    let lo = (-vmax).max(0.5 * (v0 + vf - a * t));
+    let hi = vmax.min(0.5 * (v0 + vf + a * t));
+    if !(lo <= hi) || a * t < (v0 - vf).abs() * (1.0 - 1e-12) {
+        return None;
+    }
+    let f = |vp: f64| {
+        let t1 = (vp - v0).abs() / a;
+        let t3 = (vf - vp).abs() / a;
+        let tc = (t - t1 - t3).max(0.0);
+        0.5 * (v0 + vp) * t1 + vp * tc + 0.5 * (vp + vf) * t3
+    };
+    let (flo, fhi) = (f(lo), f(hi));
+    let tol = 1e-12 * (h.abs() + (v0.abs() + vf.abs() + vmax.min(a * t)) * t + 1e-300);
+    if h < flo - tol || h > fhi + tol {
+        return None;
+    }
+    let (mut l, mut r) = (lo, hi);
+    for _ in 0..200 {
+        let m = 0.5 * (l + r);
+        if m <= l || m >= r {
+            break;
+        }
+        if f(m) < h { l = m } else { r = m }
+    }
+    let vp = if (f(l) - h).abs() <= (f(r) - h).abs() { l } else { r };
+    let t1 = (vp - v0).abs() / a;
+    let t3 = (vf - vp).abs() / a;
+    let tc = (t - t1 - t3).max(0.0);
+    Some((
+        vec![
+            Phase {
+                duration: t1,
+                acceleration: a.copysign(vp - v0),
+            },
+            Phase {
+                duration: tc,
+                acceleration: 0.0,
+            },
+            Phase {
+                duration: t3,
+                acceleration: a.copysign(vf - vp),
+            },
+        ],
+        vp,
+    ))
+}
+
+impl BangBang {
+    /// The minimum-time profile from rest at `q0` to rest at `qf`, starting at `t0`.
+    ///
+    /// # Errors
+    /// [`TrajectoryError::NonFinite`] for a non-finite position or time, and the errors of
+    /// [`Limits::validate`].
+    ///
+    /// # Complexity
+    /// Closed form, O(1).
+    pub fn new(q0: f64, qf: f64, t0: f64, limits: &Limits) -> Result<Self, TrajectoryError> {
+        BangBang::with_velocities(q0, 0.0, qf, 0.0, t0, limits)
+    }
+
+    /// The time-optimal profile from `(q0, v0)` to `(qf, vf)` under `limits`, starting at `t0`.
+    ///
+    /// The optimal profile accelerates with `+amax` or `-amax` (whichever is needed: a move that
+    /// would overshoot when braking at once brakes first and comes back), cruises at `±vmax`
+    /// if the peak would exceed it, and ends with the opposite acceleration.
+    ///
+    /// # Errors
+    /// [`TrajectoryError::NonFinite`], the errors of [`Limits::validate`], and
+    /// [`TrajectoryError::VelocityAboveLimit`] when `|vf| > vmax`.
+    pub fn with_velocities(
+        q0: f64,
+        v0: f64,
+        qf: f64,
+        vf: f64,
+        t0: f64,
+        limits: &Limits,
+    ) -> Result<Self, TrajectoryError> {
+        finite("q0", q0)?;
+        finite("v0", v0)?;
+        finite("qf", qf)?;
+        finite("vf", vf)?;
+        finite("t0", t0)?;
+        check_limits(limits)?;
+        if vf.abs() > limits.vmax {
+            return Err(TrajectoryError::VelocityAboveLimit {
+                field: "vf",
+                value: vf,
+                limit: limits.vmax,
+            });
+        }
+        let (phases, vp) = min_time_phases(qf - q0, v0, vf, limits.amax, limits.vmax);
+        Ok(BangBang::from_phases(t0, q0, v0, phases, vp))
+    }
+
+    /// A profile of exactly `duration` (at least the minimum time) from `(q0, v0)` to
+    /// `(qf, vf)` that keeps the full acceleration `amax` in its ramps and lowers the cruise
+    /// velocity instead (used by [`Synchronization::Time`](crate::Synchronization::Time)).
+    ///
+    /// # Errors
+    /// As [`BangBang::with_velocities`], plus [`TrajectoryError::NotPositive`] for a
+    /// non-positive duration and [`TrajectoryError::DurationUnreachable`] when the goal cannot
+    /// be reached in exactly `duration`.
+    pub fn with_duration(
+        q0: f64,
+        v0: f64,
+        qf: f64,
+        vf: f64,
+        t0: f64,
+        duration: f64,
+        limits: &Limits,
+    ) -> Result<Self, TrajectoryError> {
+        let fastest = BangBang::with_velocities(q0, v0, qf, vf, t0, limits)?;
+        positive("duration", duration)?;
+        if duration <= fastest.duration() {
+            if duration >= fastest.duration() * (1.0 - 1e-12) {
+                return Ok(fastest);
+            }
+            return Err(TrajectoryError::DurationUnreachable { duration });
+        }
+        let (phases, vp) = fixed_time_phases(qf - q0, v0, vf, limits.amax, limits.vmax, duration)
+            .ok_or(TrajectoryError::DurationUnreachable { duration })?;
+        Ok(BangBang::from_phases(t0, q0, v0, phases, vp))
+    }
+
+    pub(crate) fn from_phases(t0: f64, q0: f64, v0: f64, phases: Vec<Phase>, vp: f64) -> Self {
+        let raw: Vec<(f64, f64)> = phases.iter().map(|p| (p.duration, p.acceleration)).collect();
+        BangBang {
+            t0,
+            law: Piecewise::from_phases(t0, q0, v0, &raw),
+            phases,
+            peak_velocity: vp,
+        }
+    }
+
+    /// The absolute times where the acceleration changes (e.g. `[ts]` for a bang-bang
+    /// profile, `[t0 + ta, tf - ta]` for a trapezoid).
+    pub fn switch_times(&self) -> Vec<f64> {
+        let mut out = Vec::new();
+        let mut t = self.t0;
+        let live: Vec<&Phase> = self.phases.iter().filter(|p| p.duration > 0.0).collect();
+        for w in live.windows(2) {
+            t += w[0].duration;
+            if w[0].acceleration != w[1].acceleration {
+                out.push(t);
+            }
+        }
+        out
+    }
+
+    /// The constant-acceleration phases, in order (zero-length phases included).
+    pub fn phases(&self) -> &[Phase] {
+        &self.phases
+    }
+
+    /// The signed peak (or cruise) velocity reached between the ramps.
+    pub fn peak_velocity(&self) -> f64 {
+        self.peak_velocity
+    }
+}
+
+impl Profile for BangBang {
+    fn start_time(&self) -> f64 {
+        self.t0
+    }
+    fn duration(&self) -> f64 {
+        self.law.duration()
+    }
+    fn sample(&self, t: f64) -> JointState<f64> {
+        self.law.sample(t)
+    }
+    fn extrema(&self) -> Extrema {
+        self.law.extrema()
+    }
+}
+
+impl From<BangBang> for Piecewise {
+    fn from(b: BangBang) -> Self {
+        b.law
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn end(b: &BangBang) -> JointState<f64> {
+        b.sample(b.end_time())
+    }
+
+    #[test]
+    fn textbook_bang_bang() {
+        let b = BangBang::new(0.0, 40.0, 0.0, &Limits::acceleration(160.0)).unwrap();
+        assert_eq!(b.switch_times(), vec![0.5]);
+        assert_eq!(b.duration(), 1.0);
+        assert_eq!(end(&b).position, 40.0);
+    }
+
+    #[test]
+    fn trapezoid_when_peak_exceeds_vmax() {
+        let b = BangBang::new(0.0, 40.0, 0.0, &Limits::new(60.0, 160.0)).unwrap();
+        // ta = 60/160 = 0.375, cruise = (40 - 60*0.375)/60
+        let ta = 0.375;
+        let tc = (40.0 - 60.0 * ta) / 60.0;
+        assert!((b.duration() - (2.0 * ta + tc)).abs() < 1e-12);
+        assert!((end(&b).position - 40.0).abs() < 1e-12);
+        assert_eq!(b.switch_times().len(), 2);
+    }
+
+    #[test]
+    fn must_reverse() {
+        // Moving fast towards the goal, too close to stop: overshoot and come back.
+        let l = Limits::new(10.0, 1.0);
+        let b = BangBang::with_velocities(0.0, 2.0, 1.0, 0.0, 0.0, &l).unwrap();
+        let e = end(&b);
+        assert!((e.position - 1.0).abs() < 1e-12 && e.velocity.abs() < 1e-12);
+        assert!(b.extrema().position.max > 1.0);
+    }
+
+    #[test]
+    fn brakes_from_above_vmax() {
+        let l = Limits::new(1.0, 1.0);
+        let b = BangBang::with_velocities(0.0, 3.0, 10.0, 0.0, 0.0, &l).unwrap();
+        let e = end(&b);
+        assert!((e.position - 10.0).abs() < 1e-12 && e.velocity.abs() < 1e-12);
+        assert_eq!(b.sample(0.0).acceleration, -1.0);
+        assert!(BangBang::with_velocities(0.0, 0.0, 10.0, 3.0, 0.0, &l).is_err());
+    }
+
+    #[test]
+    fn fixed_duration() {
+        let l = Limits::new(10.0, 2.0);
+        let b = BangBang::with_duration(0.0, 0.5, 3.0, -0.5, 1.0, 7.0, &l).unwrap();
+        assert!((b.duration() - 7.0).abs() < 1e-12);
+        let e = end(&b);
+        assert!((e.position - 3.0).abs() < 1e-9 && (e.velocity + 0.5).abs() < 1e-12);
+        assert!(BangBang::with_duration(0.0, 0.0, 3.0, 0.0, 0.0, 0.1, &l).is_err());
+    }
+
+    #[test]
+    fn zero_move() {
+        let b = BangBang::new(2.0, 2.0, 0.0, &Limits::new(1.0, 1.0)).unwrap();
+        assert_eq!(b.duration(), 0.0);
+        assert_eq!(b.sample(5.0).position, 2.0);
+    }
+}

@@ -1,0 +1,138 @@
+//! Cubic polynomial trajectories (textbook §5.6.1.1, eq. 5.37–5.45).
+
+use crate::error::{TrajectoryError, finite, interval};
+use crate::piecewise::Piecewise;
+use crate::profile::{Extrema, JointState, Profile};
+
+/// A cubic `q(t) = a0 + a1 τ + a2 τ² + a3 τ³` with `τ = t - t0`, from `(q0, v0)` at `t0` to
+/// `(qf, vf)` at `tf`.
+///
+/// The coefficients are solved in `τ = t - t0` rather than in `t` (textbook eq. 5.43), so a
+/// large `t0` does not ruin conditioning; the system always has a unique solution when
+/// `tf > t0` (its determinant is `(tf - t0)^4`).
+///
+/// # Examples
+/// Textbook example 5.7: 10 → 20 in one second at rest is `q = 10 + 30 t² - 20 t³`.
+/// ```
+/// use prm_trajectory::{Cubic, Profile};
+/// let c = Cubic::new(10.0, 0.0, 20.0, 0.0, 0.0, 1.0)?;
+/// assert_eq!(c.coefficients(), [10.0, 0.0, 30.0, -20.0]);
+/// assert_eq!(c.sample(0.5).position, 15.0);
+/// # Ok::<(), prm_trajectory::TrajectoryError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Cubic {
+    t0: f64,
+    tf: f64,
+    coefficients: [f64; 4],
+    law: Piecewise,
+}
+
+/// Coefficients (in local time) of the cubic Hermite segment `(q0, v0) → (qf, vf)` over `d`.
+pub(crate) fn cubic_coefficients(q0: f64, v0: f64, qf: f64, vf: f64, d: f64) -> [f64; 4] {
+    let h = qf - q0;
+    [
+        q0,
+        v0,
+        (3.0 * h - (2.0 * v0 + vf) * d) / (d * d),
+        (-2.0 * h + (v0 + vf) * d) / (d * d * d),
+    ]
+}
+
+impl Cubic {
+    /// The cubic from `(q0, v0)` at `t0` to `(qf, vf)` at `tf` (argument order of the
+    /// textbook's `cubic.m`).
+    ///
+    /// # Errors
+    /// [`TrajectoryError::NonFinite`] for a non-finite argument,
+    /// [`TrajectoryError::InvalidTimeInterval`] unless `tf > t0`.
+    pub fn new(q0: f64, v0: f64, qf: f64, vf: f64, t0: f64, tf: f64) -> Result<Self, TrajectoryError> {
+        finite("q0", q0)?;
+        finite("v0", v0)?;
+        finite("qf", qf)?;
+        finite("vf", vf)?;
+        let d = interval(t0, tf)?;
+        let coefficients = cubic_coefficients(q0, v0, qf, vf, d);
+        if coefficients.iter().any(|c| !c.is_finite()) {
+            return Err(TrajectoryError::NonFinite {
+                field: "coefficient",
+                value: f64::INFINITY,
+            });
+        }
+        Ok(Cubic {
+            t0,
+            tf,
+            coefficients,
+            law: Piecewise::from_pieces(t0, vec![(d, coefficients.to_vec())]),
+        })
+    }
+
+    /// Rest-to-rest cubic (`v0 = vf = 0`, eq. 5.54 when `t0 = 0`, `tf = 1`).
+    ///
+    /// # Errors
+    /// As [`Cubic::new`].
+    pub fn rest_to_rest(q0: f64, qf: f64, t0: f64, tf: f64) -> Result<Self, TrajectoryError> {
+        Cubic::new(q0, 0.0, qf, 0.0, t0, tf)
+    }
+
+    /// `[a0, a1, a2, a3]` in local time `τ = t - t0`.
+    pub fn coefficients(&self) -> [f64; 4] {
+        self.coefficients
+    }
+}
+
+impl Profile for Cubic {
+    fn start_time(&self) -> f64 {
+        self.t0
+    }
+    fn duration(&self) -> f64 {
+        self.tf - self.t0
+    }
+    fn end_time(&self) -> f64 {
+        self.tf
+    }
+    fn sample(&self, t: f64) -> JointState<f64> {
+        self.law.sample(t)
+    }
+    fn extrema(&self) -> Extrema {
+        self.law.extrema()
+    }
+}
+
+impl From<Cubic> for Piecewise {
+    fn from(c: Cubic) -> Self {
+        c.law
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn textbook_example() {
+        let c = Cubic::rest_to_rest(10.0, 20.0, 0.0, 1.0).unwrap();
+        assert_eq!(c.coefficients(), [10.0, 0.0, 30.0, -20.0]);
+        let s = c.sample(1.0);
+        assert_eq!((s.position, s.velocity), (20.0, 0.0));
+        assert_eq!(c.extrema().velocity.max, 15.0);
+    }
+
+    #[test]
+    fn large_t0_is_well_conditioned() {
+        let c = Cubic::new(1.0, 0.5, 2.0, -0.5, 1e9, 1e9 + 2.0).unwrap();
+        let s = c.sample(1e9 + 2.0);
+        assert!((s.position - 2.0).abs() < 1e-12);
+        assert!((s.velocity + 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_input() {
+        assert!(matches!(
+            Cubic::new(0.0, 0.0, 1.0, 0.0, 1.0, 1.0),
+            Err(TrajectoryError::InvalidTimeInterval { .. })
+        ));
+        assert!(Cubic::new(f64::NAN, 0.0, 1.0, 0.0, 0.0, 1.0).is_err());
+    }
+}

@@ -1,0 +1,449 @@
+//! [`JointTrajectory`]: one profile per joint, all starting and finishing together.
+
+use crate::bang_bang::BangBang;
+use crate::error::{TrajectoryError, finite, positive};
+use crate::piecewise::Piecewise;
+use crate::profile::{Extrema, JointState, Limits, Profile};
+
+/// How the joints of a multi-joint minimum-time motion are made to finish together.
+///
+/// The duration is always set by the slowest joint under its own limits; the choice is how
+/// the faster joints are slowed down. No joint ever exceeds its limits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum Synchronization {
+    /// Every joint uses the same blend-time fractions (one normalised profile scaled per
+    /// joint), so the motion is a straight line in joint space and the robot stays on the
+    /// collision-checked segment. The duration is the minimum time of that straight-line
+    /// motion: the slowest joint's own minimum time whenever its fractions are feasible for
+    /// all joints (the usual case), longer only when another joint would otherwise exceed a
+    /// limit. Needs start and goal velocities parallel to the motion (e.g. zero); otherwise
+    /// falls back to [`Synchronization::Time`].
+    #[default]
+    Phase,
+    /// Each joint keeps its own full acceleration in the ramps and lowers its cruise
+    /// velocity so that all finish together; the path in joint space is generally curved.
+    Time,
+    /// No synchronisation: every joint moves in its own minimum time and then holds.
+    None,
+}
+
+/// One [`Piecewise`] profile per joint over a common time interval.
+///
+/// # Examples
+/// A synchronised 2-joint minimum-time motion:
+/// ```
+/// use prm_trajectory::{JointTrajectory, Limits, Synchronization};
+/// let limits = [Limits::new(1.0, 2.0), Limits::new(1.0, 2.0)];
+/// let traj = JointTrajectory::minimum_time(&[0.0, 0.0], &[1.0, 0.25], &limits, Synchronization::Phase)?;
+/// let s = traj.sample(0.5 * traj.duration());
+/// assert!((s.position[0] - 0.5).abs() < 1e-12 && (s.position[1] - 0.125).abs() < 1e-12);
+/// assert_eq!(traj.sample_evenly(11).len(), 11);
+/// # Ok::<(), prm_trajectory::TrajectoryError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct JointTrajectory {
+    joints: Vec<Piecewise>,
+    t0: f64,
+    tf: f64,
+}
+
+/// `limits` broadcast to `dof` joints (one value for all, or one per joint), validated.
+pub(crate) fn per_joint_limits(limits: &[Limits], dof: usize) -> Result<Vec<Limits>, TrajectoryError> {
+    let out = match limits.len() {
+        1 => vec![limits[0]; dof],
+        n if n == dof => limits.to_vec(),
+        n => {
+            return Err(TrajectoryError::DimensionMismatch {
+                field: "limits",
+                expected: dof,
+                found: n,
+            });
+        }
+    };
+    for (j, l) in out.iter().enumerate() {
+        l.validate().map_err(|e| e.for_joint(j))?;
+    }
+    Ok(out)
+}
+
+fn same_len(field: &'static str, v: &[f64], dof: usize) -> Result<(), TrajectoryError> {
+    if v.len() == dof {
+        Ok(())
+    } else {
+        Err(TrajectoryError::DimensionMismatch {
+            field,
+            expected: dof,
+            found: v.len(),
+        })
+    }
+}
+
+impl JointTrajectory {
+    /// Bundles one profile per joint. The trajectory starts at the earliest start and ends at
+    /// the latest end; joints that finish earlier hold their final state.
+    ///
+    /// # Errors
+    /// [`TrajectoryError::TooFewPoints`] when `joints` is empty.
+    pub fn new(joints: Vec<Piecewise>) -> Result<Self, TrajectoryError> {
+        if joints.is_empty() {
+            return Err(TrajectoryError::TooFewPoints {
+                found: 0,
+                needed: 1,
+            });
+        }
+        let t0 = joints.iter().map(|p| p.start_time()).fold(f64::INFINITY, f64::min);
+        let tf = joints.iter().map(|p| p.end_time()).fold(f64::NEG_INFINITY, f64::max);
+        let joints = joints.into_iter().map(|p| p.extended_to(tf)).collect();
+        Ok(JointTrajectory { joints, t0, tf })
+    }
+
+    /// Bundles profiles of any kind ([`Cubic`](crate::Cubic), [`Lspb`](crate::Lspb), …).
+    ///
+    /// # Errors
+    /// As [`JointTrajectory::new`].
+    pub fn from_profiles<P: Into<Piecewise>>(
+        profiles: impl IntoIterator<Item = P>,
+    ) -> Result<Self, TrajectoryError> {
+        JointTrajectory::new(profiles.into_iter().map(Into::into).collect())
+    }
+
+    /// The synchronised minimum-time motion from rest at `start` to rest at `goal`, from
+    /// `t = 0`.
+    ///
+    /// `limits` holds one entry per joint, or one entry for all joints.
+    ///
+    /// # Errors
+    /// [`TrajectoryError::DimensionMismatch`] for lists of different lengths,
+    /// [`TrajectoryError::NonFinite`] and limit errors wrapped in [`TrajectoryError::Joint`].
+    pub fn minimum_time(
+        start: &[f64],
+        goal: &[f64],
+        limits: &[Limits],
+        sync: Synchronization,
+    ) -> Result<Self, TrajectoryError> {
+        let zeros = vec![0.0; start.len()];
+        JointTrajectory::minimum_time_between(start, &zeros, goal, &zeros, limits, sync, 0.0)
+    }
+
+    /// The synchronised minimum-time motion from `(start, start_velocity)` to
+    /// `(goal, goal_velocity)`, beginning at `t0`.
+    ///
+    /// Each joint's minimum time is computed under its own limits
+    /// ([`BangBang::with_velocities`]); the slowest sets the duration and the others are
+    /// re-timed according to `sync`.
+    ///
+    /// # Errors
+    /// As [`JointTrajectory::minimum_time`], plus [`TrajectoryError::VelocityAboveLimit`] (for
+    /// a goal velocity above a joint's `vmax`) and [`TrajectoryError::DurationUnreachable`]
+    /// when a joint cannot be stretched to the common duration (time synchronisation with
+    /// non-zero velocities only).
+    ///
+    /// # Complexity
+    /// O(dof) closed forms, plus a 200-step bisection per joint for time synchronisation.
+    pub fn minimum_time_between(
+        start: &[f64],
+        start_velocity: &[f64],
+        goal: &[f64],
+        goal_velocity: &[f64],
+        limits: &[Limits],
+        sync: Synchronization,
+        t0: f64,
+    ) -> Result<Self, TrajectoryError> {
+        let dof = start.len();
+        if dof == 0 {
+            return Err(TrajectoryError::TooFewPoints {
+                found: 0,
+                needed: 1,
+            });
+        }
+        same_len("goal", goal, dof)?;
+        same_len("start velocity", start_velocity, dof)?;
+        same_len("goal velocity", goal_velocity, dof)?;
+        finite("t0", t0)?;
+        let limits = per_joint_limits(limits, dof)?;
+        let mut fastest = Vec::with_capacity(dof);
+        for j in 0..dof {
+            let b = BangBang::with_velocities(
+                start[j],
+                start_velocity[j],
+                goal[j],
+                goal_velocity[j],
+                t0,
+                &limits[j],
+            )
+            .map_err(|e| e.for_joint(j))?;
+            fastest.push(b);
+        }
+        let duration = fastest.iter().map(|b| b.duration()).fold(0.0, f64::max);
+        match sync {
+            Synchronization::None => {
+                JointTrajectory::new(fastest.into_iter().map(Piecewise::from).collect())
+            }
+            Synchronization::Phase => {
+                match phase_synchronised(start, start_velocity, goal, goal_velocity, &limits, t0) {
+                    Some(t) => Ok(t),
+                    None => time_synchronised(
+                        start,
+                        start_velocity,
+                        goal,
+                        goal_velocity,
+                        &limits,
+                        t0,
+                        fastest,
+                        duration,
+                    ),
+                }
+            }
+            Synchronization::Time => time_synchronised(
+                start,
+                start_velocity,
+                goal,
+                goal_velocity,
+                &limits,
+                t0,
+                fastest,
+                duration,
+            ),
+        }
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Start time.
+    pub fn start_time(&self) -> f64 {
+        self.t0
+    }
+
+    /// End time.
+    pub fn end_time(&self) -> f64 {
+        self.tf
+    }
+
+    /// Duration `tf - t0`.
+    pub fn duration(&self) -> f64 {
+        self.tf - self.t0
+    }
+
+    /// The profile of every joint.
+    pub fn joints(&self) -> &[Piecewise] {
+        &self.joints
+    }
+
+    /// The profile of joint `j`, if it exists.
+    pub fn joint(&self, j: usize) -> Option<&Piecewise> {
+        self.joints.get(j)
+    }
+
+    /// The state of all joints at `t` (held outside `[t0, tf]`).
+    pub fn sample(&self, t: f64) -> JointState {
+        let n = self.joints.len();
+        let mut s = JointState {
+            position: Vec::with_capacity(n),
+            velocity: Vec::with_capacity(n),
+            acceleration: Vec::with_capacity(n),
+            jerk: Vec::with_capacity(n),
+        };
+        for p in &self.joints {
+            let x = p.sample(t);
+            s.position.push(x.position);
+            s.velocity.push(x.velocity);
+            s.acceleration.push(x.acceleration);
+            s.jerk.push(x.jerk);
+        }
+        s
+    }
+
+    /// The `n` times evenly spaced from `t0` to `tf`, both included (one time when the
+    /// duration is zero or `n == 1`, none when `n == 0`).
+    pub fn times_evenly(&self, n: usize) -> Vec<f64> {
+        if n == 0 {
+            return Vec::new();
+        }
+        let d = self.duration();
+        if n == 1 || d <= 0.0 {
+            return vec![self.t0];
+        }
+        (0..n)
+            .map(|i| {
+                if i + 1 == n {
+                    self.tf
+                } else {
+                    self.t0 + d * i as f64 / (n - 1) as f64
+                }
+            })
+            .collect()
+    }
+
+    /// `(t, state)` at `n` times evenly spaced from `t0` to `tf`, both included
+    /// (see [`JointTrajectory::times_evenly`]).
+    pub fn sample_evenly(&self, n: usize) -> Vec<(f64, JointState)> {
+        self.times_evenly(n)
+            .into_iter()
+            .map(|t| (t, self.sample(t)))
+            .collect()
+    }
+
+    /// `(t, state)` every `dt` seconds from `t0`, with `tf` as the last row.
+    ///
+    /// # Errors
+    /// [`TrajectoryError::NotPositive`] unless `dt` is positive and finite.
+    pub fn sample_every(&self, dt: f64) -> Result<Vec<(f64, JointState)>, TrajectoryError> {
+        positive("dt", dt)?;
+        let mut out = Vec::new();
+        let mut k = 0u64;
+        loop {
+            let t = self.t0 + dt * k as f64;
+            if t >= self.tf - 1e-9 * dt {
+                break;
+            }
+            out.push((t, self.sample(t)));
+            k += 1;
+        }
+        out.push((self.tf, self.sample(self.tf)));
+        Ok(out)
+    }
+
+    /// The range of position, velocity and acceleration of every joint.
+    pub fn extrema(&self) -> Vec<Extrema> {
+        self.joints.iter().map(|p| p.extrema()).collect()
+    }
+}
+
+/// Straight-line (phase) synchronisation; `None` when the boundary velocities are not
+/// parallel to the motion.
+fn phase_synchronised(
+    start: &[f64],
+    v0: &[f64],
+    goal: &[f64],
+    vf: &[f64],
+    limits: &[Limits],
+    t0: f64,
+) -> Option<JointTrajectory> {
+    let dof = start.len();
+    let h: Vec<f64> = (0..dof).map(|j| goal[j] - start[j]).collect();
+    let r = (0..dof).max_by(|&a, &b| h[a].abs().total_cmp(&h[b].abs()))?;
+    if h[r] == 0.0 {
+        // No displacement: only a motion at rest is a straight line (a point).
+        if v0.iter().chain(vf).all(|v| *v == 0.0) {
+            return JointTrajectory::new(
+                start.iter().map(|&q| Piecewise::constant(q, t0)).collect(),
+            )
+            .ok();
+        }
+        return None;
+    }
+    let (c0, cf) = (v0[r] / h[r], vf[r] / h[r]);
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (a.abs() + b.abs()) + 1e-300;
+    for j in 0..dof {
+        if !close(v0[j], c0 * h[j]) || !close(vf[j], cf * h[j]) {
+            return None;
+        }
+    }
+    let mut norm = Limits::new(f64::INFINITY, f64::INFINITY);
+    for j in 0..dof {
+        if h[j] != 0.0 {
+            norm.vmax = norm.vmax.min(limits[j].vmax / h[j].abs());
+            norm.amax = norm.amax.min(limits[j].amax / h[j].abs());
+        }
+    }
+    if !(norm.amax.is_finite() && norm.amax > 0.0) {
+        return None;
+    }
+    // |cf| <= norm.vmax holds since every joint's |vf_j| <= vmax_j was checked.
+    let cf = cf.clamp(-norm.vmax, norm.vmax);
+    let s = BangBang::with_velocities(0.0, c0, 1.0, cf, t0, &norm).ok()?;
+    let s = Piecewise::from(s);
+    let joints = (0..dof).map(|j| s.affine(start[j], h[j])).collect();
+    JointTrajectory::new(joints).ok()
+}
+
+#[allow(clippy::too_many_arguments)]
+fn time_synchronised(
+    start: &[f64],
+    v0: &[f64],
+    goal: &[f64],
+    vf: &[f64],
+    limits: &[Limits],
+    t0: f64,
+    fastest: Vec<BangBang>,
+    duration: f64,
+) -> Result<JointTrajectory, TrajectoryError> {
+    let mut joints = Vec::with_capacity(start.len());
+    for (j, b) in fastest.into_iter().enumerate() {
+        if duration <= 0.0 || b.duration() >= duration * (1.0 - 1e-12) {
+            joints.push(Piecewise::from(b));
+        } else if start[j] == goal[j] && v0[j] == 0.0 && vf[j] == 0.0 {
+            joints.push(Piecewise::from_pieces(t0, vec![(duration, vec![start[j]])]));
+        } else {
+            let s =
+                BangBang::with_duration(start[j], v0[j], goal[j], vf[j], t0, duration, &limits[j])
+                    .map_err(|e| e.for_joint(j))?;
+            joints.push(Piecewise::from(s));
+        }
+    }
+    JointTrajectory::new(joints)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lim() -> Vec<Limits> {
+        vec![Limits::new(1.0, 2.0), Limits::new(0.5, 4.0), Limits::new(3.0, 1.0)]
+    }
+
+    #[test]
+    fn phase_is_straight_line_and_within_limits() {
+        let (a, b) = ([0.0, 1.0, 2.0], [2.0, -1.0, 2.5]);
+        let t = JointTrajectory::minimum_time(&a, &b, &lim(), Synchronization::Phase).unwrap();
+        for k in 0..=100 {
+            let s = t.sample(t.duration() * k as f64 / 100.0);
+            let f = (s.position[0] - a[0]) / (b[0] - a[0]);
+            for j in 0..3 {
+                assert!((s.position[j] - (a[j] + f * (b[j] - a[j]))).abs() < 1e-12);
+            }
+        }
+        for (e, l) in t.extrema().iter().zip(lim()) {
+            assert!(e.velocity.abs_max() <= l.vmax * (1.0 + 1e-12));
+            assert!(e.acceleration.abs_max() <= l.amax * (1.0 + 1e-12));
+        }
+    }
+
+    #[test]
+    fn time_sync_finishes_together() {
+        let (a, b) = ([0.0, 1.0, 2.0], [2.0, -1.0, 2.5]);
+        let t = JointTrajectory::minimum_time(&a, &b, &lim(), Synchronization::Time).unwrap();
+        let p = JointTrajectory::minimum_time(&a, &b, &lim(), Synchronization::Phase).unwrap();
+        assert!(t.duration() <= p.duration() * (1.0 + 1e-12));
+        let e = t.sample(t.end_time());
+        for j in 0..3 {
+            assert!((e.position[j] - b[j]).abs() < 1e-9);
+            assert!(e.velocity[j].abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn mismatched_lengths() {
+        let e = JointTrajectory::minimum_time(&[0.0, 1.0], &[1.0], &lim(), Synchronization::Phase)
+            .unwrap_err();
+        assert_eq!(e.to_string(), "goal has 1 values but 2 were expected");
+    }
+
+    #[test]
+    fn evenly_and_every() {
+        let t = JointTrajectory::minimum_time(&[0.0], &[1.0], &[Limits::new(1.0, 1.0)], Synchronization::Phase)
+            .unwrap();
+        let s = t.sample_evenly(5);
+        assert_eq!(s.first().unwrap().0, 0.0);
+        assert_eq!(s.last().unwrap().0, t.duration());
+        let e = t.sample_every(0.3).unwrap();
+        assert_eq!(e.last().unwrap().0, t.duration());
+        assert!(t.sample_every(0.0).is_err());
+    }
+}

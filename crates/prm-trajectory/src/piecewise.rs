@@ -1,0 +1,318 @@
+//! [`Piecewise`]: a piecewise polynomial time law, the common representation of every profile.
+
+use crate::profile::{Bounds, Extrema, JointState, Profile};
+
+/// One polynomial piece, `q(t) = Σ c_k (t - start)^k` for `t` in `[start, start + duration]`.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Piece {
+    /// Absolute start time of the piece.
+    pub start: f64,
+    /// Duration of the piece (`>= 0`).
+    pub duration: f64,
+    /// Coefficients in local time `τ = t - start`, lowest degree first.
+    pub coefficients: Vec<f64>,
+}
+
+/// A piecewise polynomial in time: contiguous [`Piece`]s, each evaluated in its own local time
+/// so that a large start time does not ruin conditioning.
+///
+/// Every profile of this crate converts into a `Piecewise` (`From`), and a
+/// [`JointTrajectory`](crate::JointTrajectory) holds one per joint.
+///
+/// # Examples
+/// ```
+/// use prm_trajectory::{Piecewise, Profile};
+/// let p = Piecewise::constant(2.0, 5.0);
+/// assert_eq!(p.duration(), 0.0);
+/// assert_eq!(p.sample(7.0).position, 2.0);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Piecewise {
+    pieces: Vec<Piece>,
+}
+
+/// Evaluates value and the first three derivatives of `c` at `x` (Horner).
+pub(crate) fn eval(c: &[f64], x: f64) -> [f64; 4] {
+    let mut out = [0.0; 4];
+    for (k, slot) in out.iter_mut().enumerate() {
+        // k-th derivative: Σ_{i>=k} c_i i!/(i-k)! x^(i-k)
+        let mut acc = 0.0;
+        for i in (k..c.len()).rev() {
+            let mut f = 1.0;
+            for m in 0..k {
+                f *= (i - m) as f64;
+            }
+            acc = acc * x + c[i] * f;
+        }
+        *slot = acc;
+    }
+    out
+}
+
+/// Coefficients of the derivative.
+pub(crate) fn derivative(c: &[f64]) -> Vec<f64> {
+    c.iter()
+        .enumerate()
+        .skip(1)
+        .map(|(i, v)| v * i as f64)
+        .collect()
+}
+
+fn value(c: &[f64], x: f64) -> f64 {
+    c.iter().rev().fold(0.0, |acc, v| acc * x + v)
+}
+
+/// Real roots of the polynomial `c` strictly inside `(lo, hi)`, ascending.
+///
+/// Recursive: the roots of `c` are separated by the roots of its derivative, and on each
+/// monotone interval a sign change is bisected to full precision.
+pub(crate) fn roots_in(c: &[f64], lo: f64, hi: f64) -> Vec<f64> {
+    let mut n = c.len();
+    while n > 0 && c[n - 1] == 0.0 {
+        n -= 1;
+    }
+    let c = &c[..n];
+    match n {
+        0 | 1 => Vec::new(),
+        2 => {
+            let r = -c[0] / c[1];
+            if r > lo && r < hi { vec![r] } else { Vec::new() }
+        }
+        _ => {
+            let crit = roots_in(&derivative(c), lo, hi);
+            let mut pts = Vec::with_capacity(crit.len() + 2);
+            pts.push(lo);
+            pts.extend(crit);
+            pts.push(hi);
+            let mut roots = Vec::new();
+            for w in pts.windows(2) {
+                let (mut a, mut b) = (w[0], w[1]);
+                let (mut fa, fb) = (value(c, a), value(c, b));
+                if fa == 0.0 || fb == 0.0 || (fa < 0.0) == (fb < 0.0) {
+                    continue;
+                }
+                for _ in 0..200 {
+                    let m = 0.5 * (a + b);
+                    if m <= a || m >= b {
+                        break;
+                    }
+                    let fm = value(c, m);
+                    if (fm < 0.0) == (fa < 0.0) {
+                        a = m;
+                        fa = fm;
+                    } else {
+                        b = m;
+                    }
+                }
+                roots.push(0.5 * (a + b));
+            }
+            roots
+        }
+    }
+}
+
+impl Piecewise {
+    /// A profile that stays at `position` (zero duration, starting at `t0`).
+    pub fn constant(position: f64, t0: f64) -> Self {
+        Piecewise {
+            pieces: vec![Piece {
+                start: t0,
+                duration: 0.0,
+                coefficients: vec![position],
+            }],
+        }
+    }
+
+    /// Builds from `(duration, coefficients)` pairs placed end to end from `t0`.
+    ///
+    /// Pieces of zero duration are dropped (unless all are, then the first is kept).
+    pub(crate) fn from_pieces(t0: f64, pieces: Vec<(f64, Vec<f64>)>) -> Self {
+        let mut out = Vec::with_capacity(pieces.len());
+        let mut first = None;
+        let mut t = t0;
+        for (d, c) in pieces {
+            if d > 0.0 {
+                out.push(Piece {
+                    start: t,
+                    duration: d,
+                    coefficients: c,
+                });
+                t += d;
+            } else if first.is_none() {
+                first = Some(c);
+            }
+        }
+        if out.is_empty() {
+            out.push(Piece {
+                start: t0,
+                duration: 0.0,
+                coefficients: first.unwrap_or_else(|| vec![0.0]),
+            });
+        }
+        Piecewise { pieces: out }
+    }
+
+    /// Builds a piecewise parabola from a start state and `(duration, acceleration)` phases.
+    pub(crate) fn from_phases(t0: f64, q0: f64, v0: f64, phases: &[(f64, f64)]) -> Self {
+        let (mut q, mut v) = (q0, v0);
+        let mut pieces = Vec::with_capacity(phases.len());
+        for &(d, a) in phases {
+            pieces.push((d, vec![q, v, 0.5 * a]));
+            if d > 0.0 {
+                q += v * d + 0.5 * a * d * d;
+                v += a * d;
+            }
+        }
+        if pieces.iter().all(|p| p.0 <= 0.0) {
+            return Piecewise::from_pieces(t0, vec![(0.0, vec![q0, v0])]);
+        }
+        Piecewise::from_pieces(t0, pieces)
+    }
+
+    /// The pieces, in time order.
+    pub fn pieces(&self) -> &[Piece] {
+        &self.pieces
+    }
+
+    /// The absolute times where one piece ends and the next begins.
+    pub fn breaks(&self) -> Vec<f64> {
+        self.pieces.iter().skip(1).map(|p| p.start).collect()
+    }
+
+    /// The same law shifted by `dt` in time.
+    pub fn shifted(mut self, dt: f64) -> Self {
+        for p in &mut self.pieces {
+            p.start += dt;
+        }
+        self
+    }
+
+    /// `offset + scale * self` (positions scaled and offset, derivatives scaled).
+    pub(crate) fn affine(&self, offset: f64, scale: f64) -> Self {
+        let mut out = self.clone();
+        for p in &mut out.pieces {
+            for c in &mut p.coefficients {
+                *c *= scale;
+            }
+            if let Some(c0) = p.coefficients.first_mut() {
+                *c0 += offset;
+            }
+        }
+        out
+    }
+
+    /// The same law held constant (at its final state) until `end`, if `end` is later.
+    pub(crate) fn extended_to(mut self, end: f64) -> Self {
+        let tf = self.end_time();
+        if end > tf {
+            let s = self.sample(tf);
+            self.pieces.push(Piece {
+                start: tf,
+                duration: end - tf,
+                coefficients: vec![s.position],
+            });
+            if self.pieces[0].duration == 0.0 && self.pieces.len() > 1 {
+                self.pieces.remove(0);
+            }
+        }
+        self
+    }
+}
+
+impl Profile for Piecewise {
+    fn start_time(&self) -> f64 {
+        self.pieces[0].start
+    }
+
+    fn duration(&self) -> f64 {
+        self.end_time() - self.start_time()
+    }
+
+    fn end_time(&self) -> f64 {
+        let last = &self.pieces[self.pieces.len() - 1];
+        last.start + last.duration
+    }
+
+    fn sample(&self, t: f64) -> JointState<f64> {
+        let (piece, tau) = if t.is_nan() || t <= self.start_time() {
+            (&self.pieces[0], 0.0)
+        } else if t >= self.end_time() {
+            let p = &self.pieces[self.pieces.len() - 1];
+            (p, p.duration)
+        } else {
+            let i = self.pieces.partition_point(|p| p.start <= t).saturating_sub(1);
+            let p = &self.pieces[i];
+            (p, (t - p.start).clamp(0.0, p.duration))
+        };
+        let [position, velocity, acceleration, jerk] = eval(&piece.coefficients, tau);
+        JointState {
+            position,
+            velocity,
+            acceleration,
+            jerk,
+        }
+    }
+
+    fn extrema(&self) -> Extrema {
+        let mut bounds = [Bounds::EMPTY; 3];
+        for p in &self.pieces {
+            let mut c = p.coefficients.clone();
+            for b in &mut bounds {
+                let d = derivative(&c);
+                b.include(value(&c, 0.0));
+                b.include(value(&c, p.duration));
+                for r in roots_in(&d, 0.0, p.duration) {
+                    b.include(value(&c, r));
+                }
+                c = d;
+            }
+        }
+        Extrema {
+            position: bounds[0],
+            velocity: bounds[1],
+            acceleration: bounds[2],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eval_derivatives() {
+        // 1 + 2x + 3x^2 + 4x^3 at x = 2
+        let [p, v, a, j] = eval(&[1.0, 2.0, 3.0, 4.0], 2.0);
+        assert_eq!(p, 1.0 + 4.0 + 12.0 + 32.0);
+        assert_eq!(v, 2.0 + 12.0 + 48.0);
+        assert_eq!(a, 6.0 + 48.0);
+        assert_eq!(j, 24.0);
+    }
+
+    #[test]
+    fn roots() {
+        // (x-1)(x-2)(x-3)
+        let r = roots_in(&[-6.0, 11.0, -6.0, 1.0], 0.0, 4.0);
+        assert_eq!(r.len(), 3);
+        for (r, e) in r.iter().zip([1.0, 2.0, 3.0]) {
+            assert!((r - e).abs() < 1e-12);
+        }
+        assert!(roots_in(&[1.0, 0.0, 1.0], -5.0, 5.0).is_empty());
+    }
+
+    #[test]
+    fn phases_and_clamping() {
+        let p = Piecewise::from_phases(1.0, 0.0, 0.0, &[(1.0, 2.0), (1.0, -2.0)]);
+        assert_eq!(p.duration(), 2.0);
+        assert_eq!(p.sample(3.0).position, 2.0);
+        assert_eq!(p.sample(10.0).position, 2.0);
+        assert_eq!(p.sample(-10.0).position, 0.0);
+        assert_eq!(p.sample(2.0).velocity, 2.0);
+        let e = p.extrema();
+        assert_eq!(e.velocity.max, 2.0);
+        assert_eq!(e.acceleration.min, -2.0);
+        assert_eq!(p.breaks(), vec![2.0]);
+    }
+}

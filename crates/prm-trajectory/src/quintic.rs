@@ -1,0 +1,167 @@
+//! Quintic polynomial trajectories (textbook §5.6.1.2, eq. 5.55).
+
+use crate::error::{TrajectoryError, finite, interval};
+use crate::piecewise::Piecewise;
+use crate::profile::{Extrema, JointState, Profile};
+
+/// Position, velocity and acceleration of one joint at an end of a motion.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Endpoint {
+    /// Position.
+    pub position: f64,
+    /// Velocity.
+    pub velocity: f64,
+    /// Acceleration.
+    pub acceleration: f64,
+}
+
+impl Endpoint {
+    /// The endpoint `(position, velocity, acceleration)`.
+    pub const fn new(position: f64, velocity: f64, acceleration: f64) -> Self {
+        Endpoint {
+            position,
+            velocity,
+            acceleration,
+        }
+    }
+
+    /// At rest at `position`.
+    pub const fn rest(position: f64) -> Self {
+        Endpoint::new(position, 0.0, 0.0)
+    }
+
+    fn check(&self, which: [&'static str; 3]) -> Result<(), TrajectoryError> {
+        finite(which[0], self.position)?;
+        finite(which[1], self.velocity)?;
+        finite(which[2], self.acceleration)?;
+        Ok(())
+    }
+}
+
+/// Coefficients (in local time) of the quintic segment between two endpoints over `d`.
+pub(crate) fn quintic_coefficients(s: &Endpoint, e: &Endpoint, d: f64) -> [f64; 6] {
+    let h = e.position - s.position;
+    let (v0, vf, a0, af) = (s.velocity, e.velocity, s.acceleration, e.acceleration);
+    let d2 = d * d;
+    let d3 = d2 * d;
+    [
+        s.position,
+        v0,
+        0.5 * a0,
+        (20.0 * h - (8.0 * vf + 12.0 * v0) * d - (3.0 * a0 - af) * d2) / (2.0 * d3),
+        (-30.0 * h + (14.0 * vf + 16.0 * v0) * d + (3.0 * a0 - 2.0 * af) * d2) / (2.0 * d3 * d),
+        (12.0 * h - 6.0 * (vf + v0) * d + (af - a0) * d2) / (2.0 * d3 * d2),
+    ]
+}
+
+/// A quintic `q(t) = a0 + … + a5 τ⁵` with `τ = t - t0`, matching position, velocity and
+/// acceleration at both ends (no impulsive jerk at the ends).
+///
+/// # Examples
+/// Textbook example 5.8: 0 → 40 in 2 s with zero end velocities and accelerations.
+/// ```
+/// use prm_trajectory::{Endpoint, Profile, Quintic};
+/// let q = Quintic::new(Endpoint::rest(0.0), Endpoint::rest(40.0), 0.0, 2.0)?;
+/// assert_eq!(q.coefficients(), [0.0, 0.0, 0.0, 50.0, -37.5, 7.5]);
+/// assert_eq!(q.sample(1.0).position, 20.0);
+/// # Ok::<(), prm_trajectory::TrajectoryError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Quintic {
+    t0: f64,
+    tf: f64,
+    coefficients: [f64; 6],
+    law: Piecewise,
+}
+
+impl Quintic {
+    /// The quintic from `start` at `t0` to `end` at `tf`.
+    ///
+    /// # Errors
+    /// [`TrajectoryError::NonFinite`] for a non-finite value,
+    /// [`TrajectoryError::InvalidTimeInterval`] unless `tf > t0`.
+    pub fn new(start: Endpoint, end: Endpoint, t0: f64, tf: f64) -> Result<Self, TrajectoryError> {
+        start.check(["q0", "v0", "a0"])?;
+        end.check(["qf", "vf", "af"])?;
+        let d = interval(t0, tf)?;
+        let coefficients = quintic_coefficients(&start, &end, d);
+        if coefficients.iter().any(|c| !c.is_finite()) {
+            return Err(TrajectoryError::NonFinite {
+                field: "coefficient",
+                value: f64::INFINITY,
+            });
+        }
+        Ok(Quintic {
+            t0,
+            tf,
+            coefficients,
+            law: Piecewise::from_pieces(t0, vec![(d, coefficients.to_vec())]),
+        })
+    }
+
+    /// `[a0, …, a5]` in local time `τ = t - t0`.
+    pub fn coefficients(&self) -> [f64; 6] {
+        self.coefficients
+    }
+}
+
+impl Profile for Quintic {
+    fn start_time(&self) -> f64 {
+        self.t0
+    }
+    fn duration(&self) -> f64 {
+        self.tf - self.t0
+    }
+    fn end_time(&self) -> f64 {
+        self.tf
+    }
+    fn sample(&self, t: f64) -> JointState<f64> {
+        self.law.sample(t)
+    }
+    fn extrema(&self) -> Extrema {
+        self.law.extrema()
+    }
+}
+
+impl From<Quintic> for Piecewise {
+    fn from(q: Quintic) -> Self {
+        q.law
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn textbook_example() {
+        let q = Quintic::new(Endpoint::rest(0.0), Endpoint::rest(40.0), 0.0, 2.0).unwrap();
+        assert_eq!(q.coefficients(), [0.0, 0.0, 0.0, 50.0, -37.5, 7.5]);
+        let s = q.sample(2.0);
+        assert!((s.position - 40.0).abs() < 1e-12);
+        assert!(s.velocity.abs() < 1e-12 && s.acceleration.abs() < 1e-12);
+        // peak velocity 15/8 * 40 / 2 = 37.5 at mid time
+        assert!((q.extrema().velocity.max - 37.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn general_boundary() {
+        let s = Endpoint::new(1.0, 2.0, -3.0);
+        let e = Endpoint::new(-4.0, 0.5, 6.0);
+        let q = Quintic::new(s, e, 100.0, 101.5).unwrap();
+        let a = q.sample(100.0);
+        let b = q.sample(101.5);
+        for (x, y) in [
+            (a.position, 1.0),
+            (a.velocity, 2.0),
+            (a.acceleration, -3.0),
+            (b.position, -4.0),
+            (b.velocity, 0.5),
+            (b.acceleration, 6.0),
+        ] {
+            assert!((x - y).abs() < 1e-9, "{x} vs {y}");
+        }
+    }
+}
