@@ -1,2 +1,46 @@
-//! Robots, obstacles and collision checking for prm.
+//! # prm-scene
+//!
+//! Robots, obstacles, forward kinematics and collision checking (parry2d / parry3d) behind
+//! prm-core's validity traits, plus the scene file format.
+//!
+//! Entry points:
+//! - [`Scene`]: load with [`Scene::from_path`] (`.toml` or `.json`), [`Scene::from_toml_str`]
+//!   or [`Scene::from_json_str`]; errors are [`LoadSceneError`]. Read [`Scene::robot`],
+//!   [`Scene::obstacles`], [`Scene::bounds`], [`Scene::query`], [`Scene::planner`] (the
+//!   optional `[planner]` settings, [`PlannerSection`]); save with [`Scene::to_toml_string`].
+//!   Validate a command-line query with [`Scene::check_query`] ([`InvalidQueryError`]).
+//! - [`SceneCheckers`] from [`Scene::checkers`]: owns the [`ConfigSpace`](prm_core::ConfigSpace)
+//!   and the [`SceneChecker`]; [`SceneCheckers::context`] is the
+//!   [`PlanningContext`](prm_core::PlanningContext) for the planner.
+//! - [`SceneChecker`]: [`ValidityChecker`](prm_core::ValidityChecker) (with `clearance`),
+//!   [`LocalPlanner`](prm_core::LocalPlanner) (exact swept-volume checks for point, disc and
+//!   ball robots; sampled at the resolution for arms), [`SceneChecker::first_collision`]
+//!   naming the culprit ([`Collision`]), and [`SceneChecker::checks`] counting checks
+//!   ([`CheckCounts`]).
+//! - [`robot`]: [`Robot`] ([`PointRobot`], [`PlanarArm`]), forward kinematics, the
+//!   [`Workspace`](prm_core::Workspace) reference points, [`RobotGeometry`] for drawing, and
+//!   inverse kinematics in [`robot::ik`].
+//! - [`Obstacle`] / [`Shape`]: the obstacles as given in the file, for drawing.
+//! - [`dense::DenseMotionChecker`]: an independent, slow test oracle.
+//! - [`format`]: the file schema.
 #![warn(missing_docs)]
+
+pub mod checker;
+pub mod dense;
+pub mod error;
+pub mod format;
+mod geometry;
+pub mod obstacle;
+mod planar;
+pub mod robot;
+pub mod scene;
+mod spatial;
+
+pub use checker::{CheckCounts, SceneChecker, SceneCheckers};
+pub use error::{InvalidQueryError, LoadSceneError, PolygonProblem};
+pub use obstacle::{Collision, Obstacle, Shape};
+pub use robot::{PlanarArm, PointRobot, Robot, RobotGeometry, SelfCollision};
+pub use scene::{ConnectKind, PlannerSection, Query, SamplerKind, Scene};
+
+/// The planner core this crate implements against.
+pub use prm_core;

@@ -1,0 +1,437 @@
+//! The scene's collision checker: [`SceneChecker`] implements prm-core's
+//! [`ValidityChecker`] and [`LocalPlanner`] and counts the checks it performs;
+//! [`SceneCheckers`] bundles it with the configuration space into a [`PlanningContext`].
+
+use crate::obstacle::{Collision, Obstacle};
+use crate::planar::{self, World2};
+use crate::robot::{MAX_LINKS, PlanarArm, Robot, SelfCollision};
+use crate::spatial::World3;
+use prm_core::{ConfigSpace, LocalPlanner, MotionCheck, PlanningContext, ValidityChecker};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Number of bisection steps used to locate the last valid fraction of an exactly checked
+/// motion in [`LocalPlanner::check_motion_prefix`] (the fraction is then known to 2⁻⁴⁸).
+const PREFIX_BISECTIONS: u32 = 48;
+
+#[derive(Clone, Debug)]
+enum World {
+    Planar(World2),
+    Spatial(World3),
+}
+
+/// How many checks a [`SceneChecker`] has performed since it was built or last reset.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CheckCounts {
+    /// Single-configuration collision tests: every [`ValidityChecker::is_valid`] call plus
+    /// every configuration sampled inside a motion check (arms).
+    pub configurations: u64,
+    /// Motion checks: every [`LocalPlanner::check_motion`] or `check_motion_prefix` call
+    /// (an exact swept-volume test of a point robot counts as one motion and no
+    /// configuration).
+    pub motions: u64,
+}
+
+/// Collision checker for a robot among obstacles, for every robot kind.
+///
+/// - configurations: robot geometry against every obstacle (AABB pre-test, then analytic
+///   tests for boxes, circles and spheres, parry for polygons and ball-vs-box capsules), and
+///   non-adjacent links against each other when the arm asks for self-collision;
+/// - motions of point, disc and ball robots are checked exactly: the swept volume (a
+///   capsule) is tested against each obstacle, so no collision hides between samples;
+/// - motions of arms are sampled at the resolution (largest configuration-space 2-norm
+///   step), endpoint first and then in bisection order, like prm-core's `StraightLine`.
+///
+/// Bounds are not checked here (keeping configurations inside them is the planner's job).
+/// No check allocates. Counting uses relaxed atomics, so one checker serves many threads.
+///
+/// # Examples
+/// ```
+/// use prm_scene::{Scene, prm_core::{LocalPlanner, ValidityChecker}};
+/// let scene = Scene::from_toml_str(r#"
+/// [robot]
+/// kind = "point"
+/// bounds = [[0.0, 10.0], [0.0, 10.0]]
+/// [[obstacles]]
+/// shape = "box"
+/// name = "wall"
+/// min = [4.0, 0.0]
+/// max = [6.0, 8.0]
+/// "#, "example.toml").unwrap();
+/// let checkers = scene.checkers();
+/// let checker = checkers.checker();
+/// assert!(checker.is_valid(&[1.0, 1.0]));
+/// assert_eq!(checker.first_collision(&[5.0, 1.0]).unwrap().to_string(), "obstacle 0 'wall' (box)");
+/// assert!(!checker.check_motion(&[1.0, 1.0], &[9.0, 1.0]).is_valid());
+/// assert!(checker.check_motion(&[1.0, 9.0], &[9.0, 9.0]).is_valid());
+/// assert_eq!(checker.checks().configurations, 1);
+/// ```
+#[derive(Debug)]
+pub struct SceneChecker {
+    robot: Robot,
+    obstacles: Vec<Obstacle>,
+    world: World,
+    resolution: f64,
+    configurations: AtomicU64,
+    motions: AtomicU64,
+}
+
+/// What a configuration hits, without allocating.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Hit {
+    Obstacle(usize),
+    Links(usize, usize),
+}
+
+impl SceneChecker {
+    /// A checker for `robot` among `obstacles`, sampling arm motions at `resolution`.
+    ///
+    /// The obstacles should have the robot's workspace dimension (a [`Scene`](crate::Scene)
+    /// guarantees it); others are never hit.
+    pub fn new(robot: Robot, obstacles: &[Obstacle], resolution: f64) -> Self {
+        let world = match robot.workspace_dim() {
+            3 => World::Spatial(World3::new(obstacles)),
+            _ => World::Planar(World2::new(obstacles)),
+        };
+        Self {
+            robot,
+            obstacles: obstacles.to_vec(),
+            world,
+            resolution,
+            configurations: AtomicU64::new(0),
+            motions: AtomicU64::new(0),
+        }
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The obstacles, in scene order.
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// The resolution at which arm motions are sampled.
+    pub fn resolution(&self) -> f64 {
+        self.resolution
+    }
+
+    /// The checks counted so far.
+    pub fn checks(&self) -> CheckCounts {
+        CheckCounts {
+            configurations: self.configurations.load(Ordering::Relaxed),
+            motions: self.motions.load(Ordering::Relaxed),
+        }
+    }
+
+    /// Sets the counters back to zero.
+    pub fn reset_checks(&self) {
+        self.configurations.store(0, Ordering::Relaxed);
+        self.motions.store(0, Ordering::Relaxed);
+    }
+
+    /// What the robot at `q` collides with first (obstacles in scene order, then
+    /// self-collision), or `None` when `q` is collision-free. Not counted as a check.
+    ///
+    /// A configuration of the wrong dimension or with a non-finite coordinate is reported as
+    /// colliding with nothing in particular: check it with the space first.
+    pub fn first_collision(&self, q: &[f64]) -> Option<Collision> {
+        match self.hit(q)? {
+            Hit::Obstacle(index) => {
+                let o = self.obstacles.get(index);
+                Some(Collision::Obstacle {
+                    index,
+                    name: o.and_then(|o| o.name.clone()),
+                    shape: o.map_or("obstacle", |o| o.shape.kind_name()),
+                })
+            }
+            Hit::Links(link_a, link_b) => Some(Collision::SelfCollision { link_a, link_b }),
+        }
+    }
+
+    /// Whether `q` has the robot's dimension and only finite coordinates.
+    fn well_formed(&self, q: &[f64]) -> bool {
+        q.len() == self.robot.dof() && q.iter().all(|v| v.is_finite())
+    }
+
+    /// The first thing `q` hits. Ill-formed configurations hit obstacle `usize::MAX`.
+    fn hit(&self, q: &[f64]) -> Option<Hit> {
+        const BAD: Option<Hit> = Some(Hit::Obstacle(usize::MAX));
+        if !self.well_formed(q) {
+            return BAD;
+        }
+        match (&self.robot, &self.world) {
+            (Robot::Point(p), World::Planar(w)) => {
+                let c = [q[0], q[1]];
+                w.capsule_hit(&c, &c, p.radius()).map(Hit::Obstacle)
+            }
+            (Robot::Point(p), World::Spatial(w)) => {
+                let c = [q[0], q[1], q[2]];
+                w.capsule_hit(&c, &c, p.radius()).map(Hit::Obstacle)
+            }
+            (Robot::PlanarArm(arm), World::Planar(w)) => arm_hit(arm, w, q),
+            _ => BAD,
+        }
+    }
+
+    /// Exact swept-volume test of a point robot moving from `a` to `b` (`None` for arms).
+    fn point_motion_free(&self, a: &[f64], b: &[f64]) -> Option<bool> {
+        let Robot::Point(p) = &self.robot else {
+            return None;
+        };
+        if !self.well_formed(a) || !self.well_formed(b) {
+            return Some(false);
+        }
+        let r = p.radius();
+        Some(match &self.world {
+            World::Planar(w) => w.capsule_hit(&[a[0], a[1]], &[b[0], b[1]], r).is_none(),
+            World::Spatial(w) => w
+                .capsule_hit(&[a[0], a[1], a[2]], &[b[0], b[1], b[2]], r)
+                .is_none(),
+        })
+    }
+
+    /// Number of equal steps of at most `resolution` along `[a, b]`.
+    fn steps(&self, a: &[f64], b: &[f64]) -> usize {
+        let d = a
+            .iter()
+            .zip(b)
+            .map(|(x, y)| (x - y) * (x - y))
+            .sum::<f64>()
+            .sqrt();
+        let n = (d / self.resolution).ceil();
+        if n.is_finite() && n >= 1.0 {
+            n as usize
+        } else {
+            1
+        }
+    }
+
+    /// Sampled motion check of an arm, bisection order, no allocation.
+    fn sampled_motion(&self, a: &[f64], b: &[f64]) -> MotionCheck {
+        let invalid = MotionCheck::Invalid { last_valid: 0.0 };
+        let dof = a.len();
+        if dof != b.len() || dof > MAX_LINKS {
+            return invalid;
+        }
+        let mut evaluated = 1u64;
+        let result = (|| {
+            if self.hit(b).is_some() {
+                return invalid;
+            }
+            let n = self.steps(a, b);
+            if n <= 1 {
+                return MotionCheck::Valid;
+            }
+            let mut buf = [0.0; MAX_LINKS];
+            let q = &mut buf[..dof];
+            // every interior index 1..n exactly once: odd multiples of s, for s = 2^k down to 1
+            let mut s = 1usize;
+            while s.saturating_mul(2) < n {
+                s *= 2;
+            }
+            while s >= 1 {
+                let mut i = s;
+                while i < n {
+                    let t = i as f64 / n as f64;
+                    for ((o, x), y) in q.iter_mut().zip(a).zip(b) {
+                        *o = x + t * (y - x);
+                    }
+                    evaluated += 1;
+                    if self.hit(q).is_some() {
+                        return invalid;
+                    }
+                    i = match i.checked_add(2 * s) {
+                        Some(i) => i,
+                        None => break,
+                    };
+                }
+                s /= 2;
+            }
+            MotionCheck::Valid
+        })();
+        self.configurations.fetch_add(evaluated, Ordering::Relaxed);
+        result
+    }
+
+    /// Sampled forward scan of an arm motion, reporting the last valid sample.
+    fn sampled_prefix(&self, a: &[f64], b: &[f64]) -> MotionCheck {
+        let dof = a.len();
+        if dof != b.len() || dof > MAX_LINKS {
+            return MotionCheck::Invalid { last_valid: 0.0 };
+        }
+        let n = self.steps(a, b);
+        let mut buf = [0.0; MAX_LINKS];
+        let q = &mut buf[..dof];
+        let mut evaluated = 0u64;
+        let mut result = MotionCheck::Valid;
+        for i in 1..=n {
+            let t = i as f64 / n as f64;
+            for ((o, x), y) in q.iter_mut().zip(a).zip(b) {
+                *o = x + t * (y - x);
+            }
+            evaluated += 1;
+            if self.hit(q).is_some() {
+                result = MotionCheck::Invalid {
+                    last_valid: (i - 1) as f64 / n as f64,
+                };
+                break;
+            }
+        }
+        self.configurations.fetch_add(evaluated, Ordering::Relaxed);
+        result
+    }
+}
+
+/// The first obstacle or link pair an arm at `q` hits.
+fn arm_hit(arm: &PlanarArm, w: &World2, q: &[f64]) -> Option<Hit> {
+    let mut joints = [[0.0; 2]; MAX_LINKS + 1];
+    let n = arm.link_count();
+    arm.for_each_joint(q, |i, p| {
+        if let Some(slot) = joints.get_mut(i) {
+            *slot = p;
+        }
+    });
+    let r = arm.link_radius();
+    // outer links sweep the most space, so test from the tip inwards
+    for i in (0..n).rev() {
+        if let Some(o) = w.capsule_hit(&joints[i], &joints[i + 1], r) {
+            return Some(Hit::Obstacle(o));
+        }
+    }
+    if arm.self_collision() == SelfCollision::Check
+        && let Some((i, j)) = planar::self_collision(&joints[..=n], r)
+    {
+        return Some(Hit::Links(i, j));
+    }
+    None
+}
+
+impl ValidityChecker for SceneChecker {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        self.configurations.fetch_add(1, Ordering::Relaxed);
+        self.hit(q).is_none()
+    }
+
+    /// The workspace distance from the robot's surface to the nearest obstacle (negative or 0
+    /// in collision; infinity without obstacles). Self-collision is not part of it.
+    fn clearance(&self, q: &[f64]) -> Option<f64> {
+        if !self.well_formed(q) {
+            return None;
+        }
+        match (&self.robot, &self.world) {
+            (Robot::Point(p), World::Planar(w)) => {
+                let c = [q[0], q[1]];
+                Some(w.capsule_distance(&c, &c, p.radius()))
+            }
+            (Robot::Point(p), World::Spatial(w)) => {
+                let c = [q[0], q[1], q[2]];
+                Some(w.capsule_distance(&c, &c, p.radius()))
+            }
+            (Robot::PlanarArm(arm), World::Planar(w)) => {
+                let mut joints = [[0.0; 2]; MAX_LINKS + 1];
+                arm.for_each_joint(q, |i, p| {
+                    if let Some(slot) = joints.get_mut(i) {
+                        *slot = p;
+                    }
+                });
+                let r = arm.link_radius();
+                let n = arm.link_count();
+                Some(
+                    (0..n)
+                        .map(|i| w.capsule_distance(&joints[i], &joints[i + 1], r))
+                        .fold(f64::INFINITY, f64::min),
+                )
+            }
+            _ => None,
+        }
+    }
+}
+
+impl LocalPlanner for SceneChecker {
+    /// Point robots: exact swept-volume test (`last_valid` is 0 on failure). Arms: endpoint
+    /// `b`, then samples in bisection order at the resolution.
+    fn check_motion(&self, a: &[f64], b: &[f64]) -> MotionCheck {
+        self.motions.fetch_add(1, Ordering::Relaxed);
+        match self.point_motion_free(a, b) {
+            Some(true) => MotionCheck::Valid,
+            Some(false) => MotionCheck::Invalid { last_valid: 0.0 },
+            None => self.sampled_motion(a, b),
+        }
+    }
+
+    /// Point robots: exact test, then bisection on the exact test of the prefix `[a, a + t (b -
+    /// a)]`, so `last_valid` is the largest valid fraction to within 2⁻⁴⁸ (rounded down).
+    /// Arms: forward scan at the resolution.
+    fn check_motion_prefix(&self, a: &[f64], b: &[f64]) -> MotionCheck {
+        self.motions.fetch_add(1, Ordering::Relaxed);
+        match self.point_motion_free(a, b) {
+            Some(true) => MotionCheck::Valid,
+            Some(false) => {
+                let dof = a.len().min(b.len()).min(3);
+                let mut end = [0.0; 3];
+                let (mut lo, mut hi) = (0.0f64, 1.0f64);
+                for _ in 0..PREFIX_BISECTIONS {
+                    let mid = 0.5 * (lo + hi);
+                    for i in 0..dof {
+                        end[i] = a[i] + mid * (b[i] - a[i]);
+                    }
+                    if self.point_motion_free(a, &end[..dof]) == Some(true) {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                MotionCheck::Invalid { last_valid: lo }
+            }
+            None => self.sampled_prefix(a, b),
+        }
+    }
+}
+
+/// Everything a planner call needs for one scene, owned in one place: the configuration
+/// space and the [`SceneChecker`] (which is validity checker, local planner and, through its
+/// robot, the workspace map).
+///
+/// # Examples
+/// ```
+/// use prm_scene::Scene;
+/// let scene = Scene::from_path("../../scenes/narrow-passage.toml".as_ref()).unwrap();
+/// let checkers = scene.checkers();
+/// let ctx = checkers.context();
+/// assert_eq!(ctx.space.dof(), 2);
+/// assert!(ctx.checker.is_valid(&[1.0, 1.0]));
+/// ```
+#[derive(Debug)]
+pub struct SceneCheckers {
+    space: ConfigSpace,
+    checker: SceneChecker,
+}
+
+impl SceneCheckers {
+    /// Bundles a space and a checker.
+    pub fn new(space: ConfigSpace, checker: SceneChecker) -> Self {
+        Self { space, checker }
+    }
+
+    /// The configuration space.
+    pub fn space(&self) -> &ConfigSpace {
+        &self.space
+    }
+
+    /// The checker.
+    pub fn checker(&self) -> &SceneChecker {
+        &self.checker
+    }
+
+    /// The planning context borrowing everything in this bundle.
+    pub fn context(&self) -> PlanningContext<'_> {
+        PlanningContext {
+            space: &self.space,
+            checker: &self.checker,
+            local_planner: &self.checker,
+            workspace: Some(self.checker.robot()),
+        }
+    }
+}

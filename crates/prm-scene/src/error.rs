@@ -1,0 +1,336 @@
+//! Errors of scene loading and query validation. Messages are lowercase single sentences
+//! without a trailing period, naming the file (or origin), the field and the value.
+
+use crate::obstacle::Collision;
+use thiserror::Error;
+
+/// Formats a configuration as `(1, 2.5)`.
+pub(crate) fn fmt_config(q: &[f64]) -> String {
+    let parts: Vec<String> = q.iter().map(|v| v.to_string()).collect();
+    format!("({})", parts.join(", "))
+}
+
+/// Why a polygon obstacle was rejected.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Error)]
+#[non_exhaustive]
+pub enum PolygonProblem {
+    /// Fewer than three vertices.
+    #[error("has {0} points, but a polygon needs at least 3")]
+    TooFewPoints(usize),
+    /// The vertices do not form a convex polygon (in either orientation).
+    #[error("is not convex (its vertices must go around a convex polygon once, in order)")]
+    NotConvex,
+    /// The polygon has (almost) no area or repeats a vertex.
+    #[error("is degenerate (repeated points or no area)")]
+    Degenerate,
+}
+
+/// A start or goal configuration that cannot be used with a scene.
+#[derive(Clone, Debug, PartialEq, Error)]
+#[non_exhaustive]
+pub enum InvalidQueryError {
+    /// Wrong number of coordinates.
+    #[error("{which} has {found} coordinates, but the robot has {expected} degrees of freedom")]
+    Dimension {
+        /// `start` or `goal`.
+        which: &'static str,
+        /// The robot's degrees of freedom.
+        expected: usize,
+        /// Coordinates given.
+        found: usize,
+    },
+    /// A coordinate is NaN or infinite.
+    #[error("{which} coordinate {coordinate} is {value}, which is not a finite number")]
+    NonFinite {
+        /// `start` or `goal`.
+        which: &'static str,
+        /// Index of the coordinate.
+        coordinate: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A coordinate lies outside the bounds.
+    #[error("{which} coordinate {coordinate} is {value}, outside its bounds [{min}, {max}]")]
+    OutOfBounds {
+        /// `start` or `goal`.
+        which: &'static str,
+        /// Index of the coordinate.
+        coordinate: usize,
+        /// The value.
+        value: f64,
+        /// Lower bound.
+        min: f64,
+        /// Upper bound.
+        max: f64,
+    },
+    /// The robot at this configuration collides.
+    #[error("{which} {} collides with {collision}", fmt_config(config))]
+    InCollision {
+        /// `start` or `goal`.
+        which: &'static str,
+        /// The configuration.
+        config: Vec<f64>,
+        /// What it collides with.
+        collision: Collision,
+    },
+}
+
+/// A scene that cannot be loaded: the file is missing, malformed or describes an invalid
+/// scene. Every variant names the origin (the file path or the name given to
+/// [`Scene::from_toml_str`](crate::Scene::from_toml_str)) and, where there is one, the field
+/// (`obstacles[2].radius`) and the value at fault.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum LoadSceneError {
+    /// The file cannot be read.
+    #[error("cannot read {origin}: {source}")]
+    Read {
+        /// The path.
+        origin: String,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The file name does not end in `.toml` or `.json`.
+    #[error("{origin}: unknown scene file extension '{extension}', expected .toml or .json")]
+    Extension {
+        /// The path.
+        origin: String,
+        /// The extension found (empty when there is none).
+        extension: String,
+    },
+    /// TOML or JSON syntax error, or a value of the wrong type.
+    #[error("{origin}:{line}:{column}: {message}")]
+    Syntax {
+        /// The origin.
+        origin: String,
+        /// Line (1-based).
+        line: usize,
+        /// Column (1-based, in characters).
+        column: usize,
+        /// The parser's message.
+        message: String,
+    },
+    /// A key the schema does not know (a typo must not be silently ignored).
+    #[error("{origin}:{line}:{column}: unknown key '{key}'{expected}")]
+    UnknownKey {
+        /// The origin.
+        origin: String,
+        /// Line (1-based).
+        line: usize,
+        /// Column (1-based).
+        column: usize,
+        /// The unknown key.
+        key: String,
+        /// `, expected one of …` or empty.
+        expected: String,
+    },
+    /// An unknown robot kind, obstacle shape, metric, sampler or connection strategy.
+    #[error("{origin}:{line}:{column}: unknown value '{value}'{expected}")]
+    UnknownVariant {
+        /// The origin.
+        origin: String,
+        /// Line (1-based).
+        line: usize,
+        /// Column (1-based).
+        column: usize,
+        /// The unknown value.
+        value: String,
+        /// `, expected one of …` or empty.
+        expected: String,
+    },
+    /// A required key is missing.
+    #[error("{origin}:{line}:{column}: missing key '{key}'")]
+    MissingKey {
+        /// The origin.
+        origin: String,
+        /// Line (1-based) of the table that lacks it.
+        line: usize,
+        /// Column (1-based).
+        column: usize,
+        /// The missing key.
+        key: String,
+    },
+    /// A point, corner or bound has the wrong number of coordinates.
+    #[error("{origin}: {field} has {found} values, but it needs {expected}")]
+    Dimension {
+        /// The origin.
+        origin: String,
+        /// The field, e.g. `obstacles[1].min`.
+        field: String,
+        /// Number of values expected.
+        expected: usize,
+        /// Number found.
+        found: usize,
+    },
+    /// An obstacle shape that does not exist in the scene's dimension.
+    #[error(
+        "{origin}: {field} is a {shape}, which is {shape_dim}-d, but the scene is {scene_dim}-d"
+    )]
+    ShapeDimension {
+        /// The origin.
+        origin: String,
+        /// The field, e.g. `obstacles[1]`.
+        field: String,
+        /// Shape kind.
+        shape: &'static str,
+        /// Dimension of that shape.
+        shape_dim: usize,
+        /// Dimension of the scene's workspace.
+        scene_dim: usize,
+    },
+    /// A point robot has neither 2 nor 3 bounds.
+    #[error(
+        "{origin}: robot.bounds has {found} entries, but a point robot needs 2 (planar) or 3 (spatial)"
+    )]
+    RobotDimension {
+        /// The origin.
+        origin: String,
+        /// Number of bounds given.
+        found: usize,
+    },
+    /// A NaN or infinite number.
+    #[error("{origin}: {field} is {value}, but it must be a finite number")]
+    NonFinite {
+        /// The origin.
+        origin: String,
+        /// The field.
+        field: String,
+        /// The value.
+        value: f64,
+    },
+    /// A negative radius or length.
+    #[error("{origin}: {field} is {value}, but a {what} must be >= 0")]
+    Negative {
+        /// The origin.
+        origin: String,
+        /// The field, e.g. `obstacles[2].radius`.
+        field: String,
+        /// The value.
+        value: f64,
+        /// `radius`, `link length` or `link radius`.
+        what: &'static str,
+    },
+    /// A bound whose lower value is not below its upper one.
+    #[error("{origin}: {field} is [{min}, {max}], but the lower bound must be below the upper")]
+    InvertedBound {
+        /// The origin.
+        origin: String,
+        /// The field, e.g. `robot.bounds[1]`.
+        field: String,
+        /// Lower value.
+        min: f64,
+        /// Upper value.
+        max: f64,
+    },
+    /// A box whose `min` corner is not below its `max` corner.
+    #[error(
+        "{origin}: {field}.min[{coordinate}] is {min}, but it must be below max[{coordinate}] = {max}"
+    )]
+    InvertedBox {
+        /// The origin.
+        origin: String,
+        /// The field, e.g. `obstacles[0]`.
+        field: String,
+        /// The coordinate at fault.
+        coordinate: usize,
+        /// `min` value.
+        min: f64,
+        /// `max` value.
+        max: f64,
+    },
+    /// A planar arm without links.
+    #[error("{origin}: robot.links is empty, but an arm needs at least one link")]
+    NoLinks {
+        /// The origin.
+        origin: String,
+    },
+    /// A planar arm with more links than supported.
+    #[error("{origin}: robot.links has {found} links, but an arm may have at most {max}")]
+    TooManyLinks {
+        /// The origin.
+        origin: String,
+        /// Links given.
+        found: usize,
+        /// The limit ([`MAX_LINKS`](crate::robot::MAX_LINKS)).
+        max: usize,
+    },
+    /// An arm whose bounds count differs from its link count.
+    #[error(
+        "{origin}: robot.bounds has {bounds} entries, but the arm has {links} links (one bound per joint)"
+    )]
+    LinkCount {
+        /// The origin.
+        origin: String,
+        /// Bounds given.
+        bounds: usize,
+        /// Links given.
+        links: usize,
+    },
+    /// A count that must be at least 1 is 0 (`planner.k`, `planner.samples`, …).
+    #[error("{origin}: {field} is 0, but it must be at least 1")]
+    Zero {
+        /// The origin.
+        origin: String,
+        /// The field.
+        field: String,
+    },
+    /// A value that must be positive is not (`planner.resolution`, `planner.timeout`).
+    #[error("{origin}: {field} is {value}, but it must be a positive number")]
+    NotPositive {
+        /// The origin.
+        origin: String,
+        /// The field.
+        field: String,
+        /// The value.
+        value: f64,
+    },
+    /// A polygon obstacle that is not a proper convex polygon.
+    #[error("{origin}: {field} {problem}")]
+    Polygon {
+        /// The origin.
+        origin: String,
+        /// The field, e.g. `obstacles[3].points`.
+        field: String,
+        /// What is wrong.
+        problem: PolygonProblem,
+    },
+    /// The `[query]` start or goal is unusable.
+    #[error("{origin}: query.{source}")]
+    Query {
+        /// The origin.
+        origin: String,
+        /// What is wrong with it.
+        #[source]
+        source: InvalidQueryError,
+    },
+}
+
+impl LoadSceneError {
+    /// The file or origin name the error is about.
+    pub fn origin(&self) -> &str {
+        use LoadSceneError::*;
+        match self {
+            Read { origin, .. }
+            | Extension { origin, .. }
+            | Syntax { origin, .. }
+            | UnknownKey { origin, .. }
+            | UnknownVariant { origin, .. }
+            | MissingKey { origin, .. }
+            | Dimension { origin, .. }
+            | ShapeDimension { origin, .. }
+            | RobotDimension { origin, .. }
+            | NonFinite { origin, .. }
+            | Negative { origin, .. }
+            | InvertedBound { origin, .. }
+            | InvertedBox { origin, .. }
+            | NoLinks { origin }
+            | TooManyLinks { origin, .. }
+            | LinkCount { origin, .. }
+            | Zero { origin, .. }
+            | NotPositive { origin, .. }
+            | Polygon { origin, .. }
+            | Query { origin, .. } => origin,
+        }
+    }
+}

@@ -1,0 +1,236 @@
+//! The scene file schema (TOML, or JSON with the same keys) and its raw serde structs.
+//!
+//! ```toml
+//! name = "narrow-passage"              # optional
+//! [robot]
+//! kind = "point"                       # "point" | "planar-arm"
+//! bounds = [[0.0, 10.0], [0.0, 10.0]]  # [lo, hi] per configuration coordinate
+//! radius = 0.0                         # point only, default 0
+//! # planar-arm: base = [0.0, 0.0] (default), links = [1.0, 1.0], link_radius = 0.0,
+//! # self_collision = false; bounds has one entry per link (joint angle limits)
+//! [[obstacles]]                        # any number, in order (indices are 0-based)
+//! shape = "box"                        # "box" | "circle" (2-D) | "sphere" (3-D) | "polygon" (2-D)
+//! name = "wall"                        # optional, used in messages
+//! min = [4.9, 0.0]
+//! max = [5.1, 4.85]
+//! # circle/sphere: center = [..], radius = ..; polygon: points = [[x, y], ...] (convex)
+//! [query]                              # optional; both keys required when present
+//! start = [1.0, 1.0]
+//! goal = [9.0, 9.0]
+//! [planner]                            # every key optional; command-line flags override
+//! samples = 1000
+//! k = 10
+//! seed = 0
+//! resolution = 0.01
+//! metric = "euclidean"   # "euclidean" | "max" | "workspace-euclidean" | "workspace-max"
+//! sampler = "uniform"    # "uniform" | "gaussian" | "bridge"
+//! max_samples = 100000
+//! timeout = 10.0         # seconds
+//! connect = "graph"      # "graph" | "forest"
+//! ```
+//!
+//! Unknown keys are errors in every table.
+
+use crate::error::LoadSceneError;
+use crate::scene::PlannerSection;
+use serde::{Deserialize, Serialize};
+
+/// The whole file.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawScene {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    pub robot: RawRobot,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub obstacles: Vec<RawObstacle>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub query: Option<RawQuery>,
+    #[serde(default, skip_serializing_if = "PlannerSection::is_empty")]
+    pub planner: PlannerSection,
+}
+
+/// `[robot]`.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub(crate) enum RawRobot {
+    Point {
+        bounds: Vec<Vec<f64>>,
+        #[serde(default)]
+        radius: f64,
+    },
+    PlanarArm {
+        bounds: Vec<Vec<f64>>,
+        #[serde(default)]
+        base: Option<Vec<f64>>,
+        links: Vec<f64>,
+        #[serde(default)]
+        link_radius: f64,
+        #[serde(default)]
+        self_collision: bool,
+    },
+}
+
+/// `[[obstacles]]`.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(tag = "shape", rename_all = "kebab-case", deny_unknown_fields)]
+pub(crate) enum RawObstacle {
+    Box {
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        min: Vec<f64>,
+        max: Vec<f64>,
+    },
+    Circle {
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        center: Vec<f64>,
+        radius: f64,
+    },
+    Sphere {
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        center: Vec<f64>,
+        radius: f64,
+    },
+    Polygon {
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        name: Option<String>,
+        points: Vec<Vec<f64>>,
+    },
+}
+
+/// `[query]`.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawQuery {
+    pub start: Vec<f64>,
+    pub goal: Vec<f64>,
+}
+
+/// 1-based line and column (in characters) of byte offset `at` in `text`.
+pub(crate) fn line_column(text: &str, at: usize) -> (usize, usize) {
+    let mut at = at.min(text.len());
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    let before = &text[..at];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = before[line_start..].chars().count() + 1;
+    (line, column)
+}
+
+/// The first `` `quoted` `` word of a serde message.
+fn quoted(message: &str) -> Option<(String, String)> {
+    let start = message.find('`')? + 1;
+    let len = message[start..].find('`')?;
+    let word = message[start..start + len].to_string();
+    let rest = message[start + len + 1..].trim_end_matches('.').to_string();
+    Some((word, rest))
+}
+
+/// Sorts a serde message into the error variants for unknown keys, unknown values, missing
+/// keys, and everything else (syntax or type errors).
+pub(crate) fn classify(origin: &str, line: usize, column: usize, message: &str) -> LoadSceneError {
+    let message = message.trim().trim_end_matches('.');
+    let origin = origin.to_string();
+    if message.starts_with("unknown field")
+        && let Some((key, expected)) = quoted(message)
+    {
+        return LoadSceneError::UnknownKey {
+            origin,
+            line,
+            column,
+            key,
+            expected,
+        };
+    }
+    if message.starts_with("unknown variant")
+        && let Some((value, expected)) = quoted(message)
+    {
+        return LoadSceneError::UnknownVariant {
+            origin,
+            line,
+            column,
+            value,
+            expected,
+        };
+    }
+    if message.starts_with("missing field")
+        && let Some((key, _)) = quoted(message)
+    {
+        return LoadSceneError::MissingKey {
+            origin,
+            line,
+            column,
+            key,
+        };
+    }
+    let mut message = message.to_string();
+    if let Some(first) = message.get(..1) {
+        let lower = first.to_lowercase();
+        message.replace_range(..1, &lower);
+    }
+    LoadSceneError::Syntax {
+        origin,
+        line,
+        column,
+        message,
+    }
+}
+
+/// Parses TOML text into the raw structs.
+pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<RawScene, LoadSceneError> {
+    toml::from_str::<RawScene>(text).map_err(|e| {
+        let (line, column) = e.span().map_or((1, 1), |s| line_column(text, s.start));
+        classify(origin, line, column, e.message())
+    })
+}
+
+/// Parses JSON text into the raw structs.
+pub(crate) fn parse_json(text: &str, origin: &str) -> Result<RawScene, LoadSceneError> {
+    serde_json::from_str::<RawScene>(text).map_err(|e| {
+        let full = e.to_string();
+        // serde_json appends " at line L column C"
+        let message = match full.rfind(" at line ") {
+            Some(i) => &full[..i],
+            None => &full[..],
+        };
+        classify(origin, e.line().max(1), e.column().max(1), message)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_and_column() {
+        let text = "a = 1\nbé = 2\n";
+        assert_eq!(line_column(text, 0), (1, 1));
+        assert_eq!(line_column(text, 6), (2, 1));
+        assert_eq!(line_column(text, 9), (2, 3)); // after the two-byte é
+        assert_eq!(line_column(text, 8), (2, 2)); // inside é: moved back to its start
+        assert_eq!(line_column(text, 1000), (3, 1));
+    }
+
+    #[test]
+    fn classifies_messages() {
+        let e = classify("f", 1, 2, "unknown field `radiu`, expected one of `a`, `b`");
+        assert!(
+            matches!(e, LoadSceneError::UnknownKey { ref key, .. } if key == "radiu"),
+            "{e}"
+        );
+        assert_eq!(
+            e.to_string(),
+            "f:1:2: unknown key 'radiu', expected one of `a`, `b`"
+        );
+        let e = classify("f", 1, 2, "unknown variant `boxx`, expected `box`");
+        assert!(matches!(e, LoadSceneError::UnknownVariant { ref value, .. } if value == "boxx"));
+        let e = classify("f", 1, 2, "missing field `kind`");
+        assert!(matches!(e, LoadSceneError::MissingKey { ref key, .. } if key == "kind"));
+        let e = classify("f", 3, 4, "Invalid type");
+        assert_eq!(e.to_string(), "f:3:4: invalid type");
+    }
+}

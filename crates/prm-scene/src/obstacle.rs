@@ -1,0 +1,125 @@
+//! Obstacles as they appear in a scene file, and the [`Collision`] that names one.
+
+use std::fmt;
+
+/// The geometry of one obstacle, in workspace coordinates.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum Shape {
+    /// An axis-aligned box (2-D rectangle or 3-D cuboid) from `min` to `max` (2 or 3
+    /// coordinates each, `min < max` componentwise).
+    Box {
+        /// Lowest corner.
+        min: Vec<f64>,
+        /// Highest corner.
+        max: Vec<f64>,
+    },
+    /// A 2-D disc.
+    Circle {
+        /// Centre.
+        center: [f64; 2],
+        /// Radius (`>= 0`).
+        radius: f64,
+    },
+    /// A 3-D ball.
+    Sphere {
+        /// Centre.
+        center: [f64; 3],
+        /// Radius (`>= 0`).
+        radius: f64,
+    },
+    /// A convex 2-D polygon, vertices in order (either orientation), as given in the file.
+    Polygon {
+        /// Vertices (at least 3, strictly convex, no repeated points).
+        points: Vec<[f64; 2]>,
+    },
+}
+
+impl Shape {
+    /// The shape's name in scene files (`box`, `circle`, `sphere`, `polygon`).
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Shape::Box { .. } => "box",
+            Shape::Circle { .. } => "circle",
+            Shape::Sphere { .. } => "sphere",
+            Shape::Polygon { .. } => "polygon",
+        }
+    }
+
+    /// The workspace dimension the shape lives in (2 or 3; a box has as many as its corners).
+    pub fn dim(&self) -> usize {
+        match self {
+            Shape::Box { min, .. } => min.len(),
+            Shape::Circle { .. } | Shape::Polygon { .. } => 2,
+            Shape::Sphere { .. } => 3,
+        }
+    }
+}
+
+/// An obstacle: a shape and an optional name used in messages.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Obstacle {
+    /// Name given in the scene file, if any.
+    pub name: Option<String>,
+    /// The geometry.
+    pub shape: Shape,
+}
+
+impl Obstacle {
+    /// An unnamed obstacle.
+    pub fn new(shape: Shape) -> Self {
+        Self { name: None, shape }
+    }
+
+    /// The same obstacle with a name.
+    pub fn with_name(mut self, name: impl Into<String>) -> Self {
+        self.name = Some(name.into());
+        self
+    }
+}
+
+/// What a configuration collides with, as reported by
+/// [`SceneChecker::first_collision`](crate::SceneChecker::first_collision).
+///
+/// Displays as `obstacle 2 'wall' (box)`, `obstacle 0 (circle)` or
+/// `links 0 and 3 of the arm (self-collision)`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Collision {
+    /// The robot meets an obstacle.
+    Obstacle {
+        /// Index of the obstacle in the scene (0-based, file order).
+        index: usize,
+        /// Its name, if the file gave one.
+        name: Option<String>,
+        /// Its shape kind (`box`, `circle`, `sphere`, `polygon`).
+        shape: &'static str,
+    },
+    /// Two non-adjacent links of an arm meet.
+    SelfCollision {
+        /// The lower link index.
+        link_a: usize,
+        /// The higher link index.
+        link_b: usize,
+    },
+}
+
+impl fmt::Display for Collision {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Collision::Obstacle {
+                index,
+                name: Some(name),
+                shape,
+            } => write!(f, "obstacle {index} '{name}' ({shape})"),
+            Collision::Obstacle {
+                index,
+                name: None,
+                shape,
+            } => write!(f, "obstacle {index} ({shape})"),
+            Collision::SelfCollision { link_a, link_b } => {
+                write!(f, "links {link_a} and {link_b} of the arm (self-collision)")
+            }
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! Inverse kinematics of the planar arm (to come).

@@ -1,0 +1,787 @@
+//! [`Scene`]: a robot, its configuration bounds, obstacles, an optional query and planner
+//! settings, loaded from a TOML or JSON file (see [`crate::format`]) and validated.
+
+use crate::checker::{SceneChecker, SceneCheckers};
+use crate::error::{InvalidQueryError, LoadSceneError, PolygonProblem};
+use crate::format::{self, RawObstacle, RawQuery, RawRobot, RawScene};
+use crate::obstacle::{Collision, Obstacle, Shape};
+use crate::planar;
+use crate::robot::{MAX_LINKS, PlanarArm, PointRobot, Robot, SelfCollision};
+use prm_core::{ConfigSpace, Metric, SpaceError};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Default resolution for arms, in radians of configuration-space 2-norm.
+pub const DEFAULT_ARM_RESOLUTION: f64 = 0.01;
+
+/// Default resolution for point robots, as a fraction of the bounds' diagonal (their motions
+/// are checked exactly; the resolution only serves samplers and smoothing).
+pub const DEFAULT_POINT_RESOLUTION_FRACTION: f64 = 1e-3;
+
+/// Which sampler the planner should use (`[planner].sampler`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SamplerKind {
+    /// Uniform sampling of the bounds.
+    Uniform,
+    /// Gaussian sampling (pairs straddling obstacle boundaries).
+    Gaussian,
+    /// Bridge-test sampling (midpoints of pairs in collision, for narrow passages).
+    Bridge,
+}
+
+/// How the roadmap connects nodes (`[planner].connect`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ConnectKind {
+    /// Try every k-nearest pair (a graph with cycles).
+    Graph,
+    /// Skip pairs already in the same component (a forest).
+    Forest,
+}
+
+/// The `[planner]` section: every setting optional, so the CLI can merge command-line flags
+/// over these over its defaults. Validated on load (counts >= 1, positive durations and
+/// resolution).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlannerSection {
+    /// Number of roadmap samples.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples: Option<usize>,
+    /// Neighbours tried per node.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub k: Option<usize>,
+    /// The one random seed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    /// Collision-checking resolution (largest configuration-space step between checks).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resolution: Option<f64>,
+    /// Distance function.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub metric: Option<Metric>,
+    /// Sampler.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sampler: Option<SamplerKind>,
+    /// Sample budget for building plus enhancement.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_samples: Option<u64>,
+    /// Time budget in seconds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub timeout: Option<f64>,
+    /// Connection strategy.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub connect: Option<ConnectKind>,
+}
+
+impl PlannerSection {
+    /// Whether no setting is given.
+    pub fn is_empty(&self) -> bool {
+        *self == Self::default()
+    }
+
+    fn validate(&self, origin: &str) -> Result<(), LoadSceneError> {
+        let zero = |field: &str| LoadSceneError::Zero {
+            origin: origin.to_string(),
+            field: format!("planner.{field}"),
+        };
+        if self.samples == Some(0) {
+            return Err(zero("samples"));
+        }
+        if self.k == Some(0) {
+            return Err(zero("k"));
+        }
+        if self.max_samples == Some(0) {
+            return Err(zero("max_samples"));
+        }
+        for (field, value) in [("resolution", self.resolution), ("timeout", self.timeout)] {
+            if let Some(value) = value
+                && !(value.is_finite() && value > 0.0)
+            {
+                return Err(LoadSceneError::NotPositive {
+                    origin: origin.to_string(),
+                    field: format!("planner.{field}"),
+                    value,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A start and goal configuration.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Query {
+    /// Start configuration.
+    pub start: Vec<f64>,
+    /// Goal configuration.
+    pub goal: Vec<f64>,
+}
+
+/// A validated scene: robot, configuration bounds, obstacles, optional query, planner
+/// settings.
+///
+/// # Examples
+/// ```
+/// use prm_scene::Scene;
+/// let scene = Scene::from_toml_str(r#"
+/// name = "tiny"
+/// [robot]
+/// kind = "point"
+/// bounds = [[0.0, 10.0], [0.0, 10.0]]
+/// radius = 0.1
+/// [[obstacles]]
+/// shape = "circle"
+/// center = [5.0, 5.0]
+/// radius = 1.0
+/// [query]
+/// start = [1.0, 1.0]
+/// goal = [9.0, 9.0]
+/// "#, "tiny.toml").unwrap();
+/// assert_eq!(scene.robot().dof(), 2);
+/// assert_eq!(scene.obstacles().len(), 1);
+/// let again = Scene::from_toml_str(&scene.to_toml_string().unwrap(), "again").unwrap();
+/// assert_eq!(again, scene);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    name: Option<String>,
+    robot: Robot,
+    obstacles: Vec<Obstacle>,
+    query: Option<Query>,
+    planner: PlannerSection,
+    space: ConfigSpace,
+}
+
+impl Scene {
+    /// Loads a scene file, TOML or JSON by its extension (`.toml`, `.json`).
+    ///
+    /// # Errors
+    /// [`LoadSceneError`] when the file cannot be read, has another extension, does not parse,
+    /// or describes an invalid scene; the error names the path.
+    pub fn from_path(path: &Path) -> Result<Self, LoadSceneError> {
+        let origin = path.display().to_string();
+        let extension = path
+            .extension()
+            .map(|e| e.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let json = match extension.to_ascii_lowercase().as_str() {
+            "toml" => false,
+            "json" => true,
+            _ => return Err(LoadSceneError::Extension { origin, extension }),
+        };
+        let text = std::fs::read_to_string(path).map_err(|source| LoadSceneError::Read {
+            origin: origin.clone(),
+            source,
+        })?;
+        if json {
+            Self::from_json_str(&text, &origin)
+        } else {
+            Self::from_toml_str(&text, &origin)
+        }
+    }
+
+    /// Parses and validates a TOML scene; `origin` names it in errors (a path, or e.g.
+    /// `<stdin>`).
+    ///
+    /// # Errors
+    /// [`LoadSceneError`] with the line and column of syntax errors and unknown keys, or the
+    /// field and value of invalid settings.
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Self, LoadSceneError> {
+        Self::from_raw(format::parse_toml(text, origin)?, origin)
+    }
+
+    /// Parses and validates a JSON scene with the same keys as the TOML form.
+    ///
+    /// # Errors
+    /// As [`from_toml_str`](Self::from_toml_str).
+    pub fn from_json_str(text: &str, origin: &str) -> Result<Self, LoadSceneError> {
+        Self::from_raw(format::parse_json(text, origin)?, origin)
+    }
+
+    /// Builds a scene from its parts, validating them as the loader does (`origin` names the
+    /// scene in errors).
+    ///
+    /// # Errors
+    /// [`LoadSceneError`] for invalid bounds, obstacles, query or planner settings.
+    pub fn new(
+        robot: Robot,
+        bounds: Vec<[f64; 2]>,
+        obstacles: Vec<Obstacle>,
+        query: Option<Query>,
+        planner: PlannerSection,
+        origin: &str,
+    ) -> Result<Self, LoadSceneError> {
+        let raw = RawScene {
+            name: None,
+            robot: raw_robot(&robot, &bounds),
+            obstacles: obstacles.iter().map(raw_obstacle).collect(),
+            query: query.map(|q| RawQuery {
+                start: q.start,
+                goal: q.goal,
+            }),
+            planner,
+        };
+        Self::from_raw(raw, origin)
+    }
+
+    /// The same scene with another name.
+    pub fn with_name(mut self, name: Option<String>) -> Self {
+        self.name = name;
+        self
+    }
+
+    fn from_raw(raw: RawScene, origin: &str) -> Result<Self, LoadSceneError> {
+        let o = || origin.to_string();
+        let (robot, bounds_raw) = match raw.robot {
+            RawRobot::Point { bounds, radius } => {
+                let dim = bounds.len();
+                if !(dim == 2 || dim == 3) {
+                    return Err(LoadSceneError::RobotDimension {
+                        origin: o(),
+                        found: dim,
+                    });
+                }
+                check_nonneg(origin, "robot.radius", radius, "radius")?;
+                let robot =
+                    PointRobot::new(dim, radius).ok_or_else(|| LoadSceneError::NonFinite {
+                        origin: o(),
+                        field: "robot.radius".into(),
+                        value: radius,
+                    })?;
+                (Robot::Point(robot), bounds)
+            }
+            RawRobot::PlanarArm {
+                bounds,
+                base,
+                links,
+                link_radius,
+                self_collision,
+            } => {
+                if links.is_empty() {
+                    return Err(LoadSceneError::NoLinks { origin: o() });
+                }
+                if links.len() > MAX_LINKS {
+                    return Err(LoadSceneError::TooManyLinks {
+                        origin: o(),
+                        found: links.len(),
+                        max: MAX_LINKS,
+                    });
+                }
+                for (i, &l) in links.iter().enumerate() {
+                    check_nonneg(origin, &format!("robot.links[{i}]"), l, "link length")?;
+                }
+                check_nonneg(origin, "robot.link_radius", link_radius, "link radius")?;
+                let base = match base {
+                    None => [0.0, 0.0],
+                    Some(b) => point2(origin, "robot.base", &b)?,
+                };
+                if bounds.len() != links.len() {
+                    return Err(LoadSceneError::LinkCount {
+                        origin: o(),
+                        bounds: bounds.len(),
+                        links: links.len(),
+                    });
+                }
+                let sc = if self_collision {
+                    SelfCollision::Check
+                } else {
+                    SelfCollision::Ignore
+                };
+                let arm = PlanarArm::new(base, links, link_radius, sc)
+                    .ok_or_else(|| LoadSceneError::NoLinks { origin: o() })?;
+                (Robot::PlanarArm(arm), bounds)
+            }
+        };
+        // bounds
+        let mut bounds = Vec::with_capacity(bounds_raw.len());
+        for (i, b) in bounds_raw.iter().enumerate() {
+            let field = format!("robot.bounds[{i}]");
+            if b.len() != 2 {
+                return Err(LoadSceneError::Dimension {
+                    origin: o(),
+                    field,
+                    expected: 2,
+                    found: b.len(),
+                });
+            }
+            for &v in b {
+                check_finite(origin, &field, v)?;
+            }
+            if b[0] >= b[1] {
+                return Err(LoadSceneError::InvertedBound {
+                    origin: o(),
+                    field,
+                    min: b[0],
+                    max: b[1],
+                });
+            }
+            bounds.push([b[0], b[1]]);
+        }
+        // obstacles
+        let dim = robot.workspace_dim();
+        let mut obstacles = Vec::with_capacity(raw.obstacles.len());
+        for (i, ob) in raw.obstacles.into_iter().enumerate() {
+            obstacles.push(obstacle(origin, i, dim, ob)?);
+        }
+        // planner and space
+        raw.planner.validate(origin)?;
+        let resolution = raw
+            .planner
+            .resolution
+            .unwrap_or_else(|| default_resolution(&robot, &bounds));
+        let space = ConfigSpace::new(bounds, resolution).map_err(|e| space_error(origin, e))?;
+        let mut scene = Scene {
+            name: raw.name,
+            robot,
+            obstacles,
+            query: None,
+            planner: raw.planner,
+            space,
+        };
+        if let Some(q) = raw.query {
+            scene
+                .check_query(&q.start, &q.goal)
+                .map_err(|source| LoadSceneError::Query {
+                    origin: o(),
+                    source,
+                })?;
+            scene.query = Some(Query {
+                start: q.start,
+                goal: q.goal,
+            });
+        }
+        Ok(scene)
+    }
+
+    /// The scene's name, if the file gave one.
+    pub fn name(&self) -> Option<&str> {
+        self.name.as_deref()
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The obstacles, in file order (their indices are the ones collisions report).
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// The `[query]`, if any.
+    pub fn query(&self) -> Option<&Query> {
+        self.query.as_ref()
+    }
+
+    /// The `[planner]` settings (all optional).
+    pub fn planner(&self) -> &PlannerSection {
+        &self.planner
+    }
+
+    /// The configuration bounds `[lo, hi]` per coordinate.
+    pub fn bounds(&self) -> Vec<[f64; 2]> {
+        self.space.limits().iter().map(|l| [l.min, l.max]).collect()
+    }
+
+    /// The configuration space: the bounds and the resolution of `[planner].resolution`, or
+    /// the default ([`DEFAULT_ARM_RESOLUTION`] for arms, [`DEFAULT_POINT_RESOLUTION_FRACTION`]
+    /// of the bounds' diagonal for point robots).
+    pub fn space(&self) -> &ConfigSpace {
+        &self.space
+    }
+
+    /// A collision checker for this scene at the space's resolution.
+    pub fn checker(&self) -> SceneChecker {
+        SceneChecker::new(self.robot.clone(), &self.obstacles, self.space.resolution())
+    }
+
+    /// The space and checker bundled, ready for [`SceneCheckers::context`].
+    pub fn checkers(&self) -> SceneCheckers {
+        SceneCheckers::new(self.space.clone(), self.checker())
+    }
+
+    /// As [`checkers`](Self::checkers) with another resolution (a command-line override).
+    ///
+    /// # Errors
+    /// [`SpaceError::BadResolution`] when `resolution` is not a positive finite number.
+    pub fn checkers_with_resolution(&self, resolution: f64) -> Result<SceneCheckers, SpaceError> {
+        let space = self.space.with_resolution(resolution)?;
+        let checker = SceneChecker::new(self.robot.clone(), &self.obstacles, resolution);
+        Ok(SceneCheckers::new(space, checker))
+    }
+
+    /// What the robot at `q` collides with, if anything (see
+    /// [`SceneChecker::first_collision`]).
+    pub fn first_collision(&self, q: &[f64]) -> Option<Collision> {
+        self.checker().first_collision(q)
+    }
+
+    /// Checks a start and goal: dimension, finite values, inside the bounds, collision-free.
+    ///
+    /// # Errors
+    /// [`InvalidQueryError`] naming `start` or `goal`, the coordinate, and for collisions the
+    /// obstacle: `goal (9, 9) collides with obstacle 2 'wall' (box)`.
+    pub fn check_query(&self, start: &[f64], goal: &[f64]) -> Result<(), InvalidQueryError> {
+        let checker = self.checker();
+        for (which, q) in [("start", start), ("goal", goal)] {
+            let dof = self.robot.dof();
+            if q.len() != dof {
+                return Err(InvalidQueryError::Dimension {
+                    which,
+                    expected: dof,
+                    found: q.len(),
+                });
+            }
+            for (coordinate, (&value, l)) in q.iter().zip(self.space.limits()).enumerate() {
+                if !value.is_finite() {
+                    return Err(InvalidQueryError::NonFinite {
+                        which,
+                        coordinate,
+                        value,
+                    });
+                }
+                if !l.contains(value) {
+                    return Err(InvalidQueryError::OutOfBounds {
+                        which,
+                        coordinate,
+                        value,
+                        min: l.min,
+                        max: l.max,
+                    });
+                }
+            }
+            if let Some(collision) = checker.first_collision(q) {
+                return Err(InvalidQueryError::InCollision {
+                    which,
+                    config: q.to_vec(),
+                    collision,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn to_raw(&self) -> RawScene {
+        RawScene {
+            name: self.name.clone(),
+            robot: raw_robot(&self.robot, &self.bounds()),
+            obstacles: self.obstacles.iter().map(raw_obstacle).collect(),
+            query: self.query.as_ref().map(|q| RawQuery {
+                start: q.start.clone(),
+                goal: q.goal.clone(),
+            }),
+            planner: self.planner.clone(),
+        }
+    }
+
+    /// The scene in the TOML file format; loading it gives back an equal scene.
+    ///
+    /// # Errors
+    /// Only when a value has no TOML form (a seed above `i64::MAX`).
+    pub fn to_toml_string(&self) -> Result<String, toml::ser::Error> {
+        toml::to_string(&self.to_raw())
+    }
+
+    /// The scene in the JSON file format (pretty-printed).
+    ///
+    /// # Errors
+    /// Never in practice (serde_json's error type is kept for form).
+    pub fn to_json_string(&self) -> Result<String, serde_json::Error> {
+        serde_json::to_string_pretty(&self.to_raw())
+    }
+}
+
+fn default_resolution(robot: &Robot, bounds: &[[f64; 2]]) -> f64 {
+    match robot {
+        Robot::PlanarArm(_) => DEFAULT_ARM_RESOLUTION,
+        _ => {
+            let extent = bounds
+                .iter()
+                .map(|b| (b[1] - b[0]) * (b[1] - b[0]))
+                .sum::<f64>()
+                .sqrt();
+            let r = extent * DEFAULT_POINT_RESOLUTION_FRACTION;
+            if r.is_finite() && r > 0.0 {
+                r
+            } else {
+                DEFAULT_ARM_RESOLUTION
+            }
+        }
+    }
+}
+
+fn space_error(origin: &str, e: SpaceError) -> LoadSceneError {
+    let origin = origin.to_string();
+    match e {
+        SpaceError::NonFiniteBound {
+            coordinate, min, ..
+        } => LoadSceneError::NonFinite {
+            origin,
+            field: format!("robot.bounds[{coordinate}]"),
+            value: min,
+        },
+        SpaceError::InvertedBound {
+            coordinate,
+            min,
+            max,
+        } => LoadSceneError::InvertedBound {
+            origin,
+            field: format!("robot.bounds[{coordinate}]"),
+            min,
+            max,
+        },
+        SpaceError::BadResolution(value) => LoadSceneError::NotPositive {
+            origin,
+            field: "planner.resolution".into(),
+            value,
+        },
+        // NoCoordinates, and anything prm-core adds later
+        _ => LoadSceneError::RobotDimension { origin, found: 0 },
+    }
+}
+
+fn check_finite(origin: &str, field: &str, value: f64) -> Result<(), LoadSceneError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(LoadSceneError::NonFinite {
+            origin: origin.to_string(),
+            field: field.to_string(),
+            value,
+        })
+    }
+}
+
+fn check_nonneg(
+    origin: &str,
+    field: &str,
+    value: f64,
+    what: &'static str,
+) -> Result<(), LoadSceneError> {
+    check_finite(origin, field, value)?;
+    if value < 0.0 {
+        return Err(LoadSceneError::Negative {
+            origin: origin.to_string(),
+            field: field.to_string(),
+            value,
+            what,
+        });
+    }
+    Ok(())
+}
+
+fn point_n(origin: &str, field: &str, p: &[f64], n: usize) -> Result<(), LoadSceneError> {
+    if p.len() != n {
+        return Err(LoadSceneError::Dimension {
+            origin: origin.to_string(),
+            field: field.to_string(),
+            expected: n,
+            found: p.len(),
+        });
+    }
+    for (i, &v) in p.iter().enumerate() {
+        check_finite(origin, &format!("{field}[{i}]"), v)?;
+    }
+    Ok(())
+}
+
+fn point2(origin: &str, field: &str, p: &[f64]) -> Result<[f64; 2], LoadSceneError> {
+    point_n(origin, field, p, 2)?;
+    Ok([p[0], p[1]])
+}
+
+fn point3(origin: &str, field: &str, p: &[f64]) -> Result<[f64; 3], LoadSceneError> {
+    point_n(origin, field, p, 3)?;
+    Ok([p[0], p[1], p[2]])
+}
+
+fn obstacle(
+    origin: &str,
+    i: usize,
+    dim: usize,
+    raw: RawObstacle,
+) -> Result<Obstacle, LoadSceneError> {
+    let field = format!("obstacles[{i}]");
+    let wrong_dim = |shape: &'static str, shape_dim: usize| LoadSceneError::ShapeDimension {
+        origin: origin.to_string(),
+        field: field.clone(),
+        shape,
+        shape_dim,
+        scene_dim: dim,
+    };
+    let (name, shape) = match raw {
+        RawObstacle::Box { name, min, max } => {
+            point_n(origin, &format!("{field}.min"), &min, dim)?;
+            point_n(origin, &format!("{field}.max"), &max, dim)?;
+            for c in 0..dim {
+                if min[c] >= max[c] {
+                    return Err(LoadSceneError::InvertedBox {
+                        origin: origin.to_string(),
+                        field,
+                        coordinate: c,
+                        min: min[c],
+                        max: max[c],
+                    });
+                }
+            }
+            (name, Shape::Box { min, max })
+        }
+        RawObstacle::Circle {
+            name,
+            center,
+            radius,
+        } => {
+            if dim != 2 {
+                return Err(wrong_dim("circle", 2));
+            }
+            let center = point2(origin, &format!("{field}.center"), &center)?;
+            check_nonneg(origin, &format!("{field}.radius"), radius, "radius")?;
+            (name, Shape::Circle { center, radius })
+        }
+        RawObstacle::Sphere {
+            name,
+            center,
+            radius,
+        } => {
+            if dim != 3 {
+                return Err(wrong_dim("sphere", 3));
+            }
+            let center = point3(origin, &format!("{field}.center"), &center)?;
+            check_nonneg(origin, &format!("{field}.radius"), radius, "radius")?;
+            (name, Shape::Sphere { center, radius })
+        }
+        RawObstacle::Polygon { name, points } => {
+            if dim != 2 {
+                return Err(wrong_dim("polygon", 2));
+            }
+            let pfield = format!("{field}.points");
+            let mut pts = Vec::with_capacity(points.len());
+            for (j, p) in points.iter().enumerate() {
+                pts.push(point2(origin, &format!("{pfield}[{j}]"), p)?);
+            }
+            check_convex(&pts).map_err(|problem| LoadSceneError::Polygon {
+                origin: origin.to_string(),
+                field: pfield,
+                problem,
+            })?;
+            (name, Shape::Polygon { points: pts })
+        }
+    };
+    Ok(Obstacle { name, shape })
+}
+
+/// Checks that `points` go once around a strictly convex polygon with positive area
+/// (collinear intermediate vertices are allowed).
+pub(crate) fn check_convex(points: &[[f64; 2]]) -> Result<(), PolygonProblem> {
+    let n = points.len();
+    if n < 3 {
+        return Err(PolygonProblem::TooFewPoints(n));
+    }
+    let scale = points
+        .iter()
+        .flat_map(|p| p.iter())
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(1.0);
+    let eps = 1e-12 * scale * scale;
+    let area = planar::signed_area(points);
+    if area.abs() <= eps {
+        return Err(PolygonProblem::Degenerate);
+    }
+    let sign = area.signum();
+    let mut turning = 0.0;
+    for i in 0..n {
+        let (a, b, c) = (points[i], points[(i + 1) % n], points[(i + 2) % n]);
+        let e1 = [b[0] - a[0], b[1] - a[1]];
+        let e2 = [c[0] - b[0], c[1] - b[1]];
+        if e1 == [0.0, 0.0] {
+            return Err(PolygonProblem::Degenerate);
+        }
+        let cross = e1[0] * e2[1] - e1[1] * e2[0];
+        let dot = e1[0] * e2[0] + e1[1] * e2[1];
+        if cross * sign < -eps {
+            return Err(PolygonProblem::NotConvex);
+        }
+        turning += cross.atan2(dot);
+    }
+    // a convex polygon turns exactly once; a star polygon turns twice or more
+    if (turning.abs() - std::f64::consts::TAU).abs() > 1e-6 {
+        return Err(PolygonProblem::NotConvex);
+    }
+    if planar::convex_polygon(points).is_none() {
+        return Err(PolygonProblem::Degenerate);
+    }
+    Ok(())
+}
+
+fn raw_robot(robot: &Robot, bounds: &[[f64; 2]]) -> RawRobot {
+    let bounds = bounds.iter().map(|b| b.to_vec()).collect();
+    match robot {
+        Robot::Point(p) => RawRobot::Point {
+            bounds,
+            radius: p.radius(),
+        },
+        Robot::PlanarArm(a) => RawRobot::PlanarArm {
+            bounds,
+            base: Some(a.base().to_vec()),
+            links: a.links().to_vec(),
+            link_radius: a.link_radius(),
+            self_collision: a.self_collision() == SelfCollision::Check,
+        },
+    }
+}
+
+fn raw_obstacle(o: &Obstacle) -> RawObstacle {
+    let name = o.name.clone();
+    match &o.shape {
+        Shape::Box { min, max } => RawObstacle::Box {
+            name,
+            min: min.clone(),
+            max: max.clone(),
+        },
+        Shape::Circle { center, radius } => RawObstacle::Circle {
+            name,
+            center: center.to_vec(),
+            radius: *radius,
+        },
+        Shape::Sphere { center, radius } => RawObstacle::Sphere {
+            name,
+            center: center.to_vec(),
+            radius: *radius,
+        },
+        Shape::Polygon { points } => RawObstacle::Polygon {
+            name,
+            points: points.iter().map(|p| p.to_vec()).collect(),
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn convexity() {
+        let sq = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        assert_eq!(check_convex(&sq), Ok(()));
+        let mut cw = sq;
+        cw.reverse();
+        assert_eq!(check_convex(&cw), Ok(()));
+        assert_eq!(check_convex(&sq[..2]), Err(PolygonProblem::TooFewPoints(2)));
+        let dart = [[0.0, 0.0], [2.0, 1.0], [0.0, 2.0], [0.5, 1.0]];
+        assert_eq!(check_convex(&dart), Err(PolygonProblem::NotConvex));
+        let line = [[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]];
+        assert_eq!(check_convex(&line), Err(PolygonProblem::Degenerate));
+        // a pentagram: every turn has the same sign, but it winds twice
+        let star: Vec<[f64; 2]> = (0..5)
+            .map(|i| {
+                let a = std::f64::consts::TAU * (2 * i) as f64 / 5.0;
+                [a.cos(), a.sin()]
+            })
+            .collect();
+        assert_eq!(check_convex(&star), Err(PolygonProblem::NotConvex));
+        let dup = [[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+        assert_eq!(check_convex(&dup), Err(PolygonProblem::Degenerate));
+    }
+}

@@ -1,0 +1,163 @@
+//! The exact swept-volume checks of point, disc and ball robots agree with the independent
+//! dense checker: what the exact check accepts, the dense walk accepts; what the dense walk
+//! rejects, the exact check rejects; and the reported valid prefix is valid.
+
+use crate::common::{random_config, scene};
+use prm_scene::Scene;
+use prm_scene::dense::DenseMotionChecker;
+use prm_scene::prm_core::{LocalPlanner, MotionCheck, ValidityChecker};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// A disc among every 2-D shape kind, polygons included.
+const MIXED: &str = r#"
+[robot]
+kind = "point"
+bounds = [[0.0, 10.0], [0.0, 10.0]]
+radius = 0.3
+[[obstacles]]
+shape = "box"
+min = [2.0, 2.0]
+max = [3.0, 6.0]
+[[obstacles]]
+shape = "circle"
+center = [6.0, 6.0]
+radius = 1.2
+[[obstacles]]
+shape = "polygon"
+points = [[6.0, 1.0], [9.0, 2.0], [8.0, 4.0], [6.5, 3.5]]
+[[obstacles]]
+shape = "polygon"
+points = [[1.0, 9.0], [2.0, 7.0], [4.0, 9.5]]
+"#;
+
+fn compare(scene: &Scene, segments: usize, seed: u64) -> (usize, usize) {
+    let checker = scene.checker();
+    let dense = DenseMotionChecker::new(scene, 2e-3);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (mut valid, mut invalid) = (0, 0);
+    let mut tested = 0;
+    while tested < segments {
+        let a = random_config(scene, &mut rng);
+        if !checker.is_valid(&a) {
+            continue;
+        }
+        // short and long segments
+        let len = if rng.random_bool(0.5) { 0.5 } else { 6.0 };
+        let b: Vec<f64> = a
+            .iter()
+            .zip(scene.bounds())
+            .map(|(x, bd)| (x + rng.random_range(-len..len)).clamp(bd[0], bd[1]))
+            .collect();
+        tested += 1;
+        let exact = checker.check_motion(&a, &b);
+        let slow = dense.check_motion(&a, &b);
+        if exact.is_valid() {
+            valid += 1;
+            assert!(
+                slow.is_valid(),
+                "exact accepts {a:?} -> {b:?}, dense rejects it"
+            );
+        } else {
+            invalid += 1;
+        }
+        if !slow.is_valid() {
+            assert!(
+                !exact.is_valid(),
+                "dense rejects {a:?} -> {b:?}, exact accepts it"
+            );
+        }
+        // the valid prefix reported by the exact check is valid, and a little more is not
+        if let MotionCheck::Invalid { last_valid } = checker.check_motion_prefix(&a, &b) {
+            assert!(!exact.is_valid());
+            // just short of the reported fraction: at the fraction itself the robot touches
+            // the obstacle (to 2^-48), where the two checkers' tolerances differ
+            let t = (last_valid - 1e-6).max(0.0);
+            let mid: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect();
+            assert!(
+                dense.check_motion(&a, &mid).is_valid(),
+                "prefix {last_valid} of {a:?} -> {b:?}"
+            );
+            assert!(checker.check_motion(&a, &mid).is_valid());
+            let t = (last_valid + 1e-6).min(1.0);
+            let past: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect();
+            assert!(!checker.check_motion(&a, &past).is_valid());
+        } else {
+            assert!(exact.is_valid());
+        }
+    }
+    (valid, invalid)
+}
+
+#[test]
+fn narrow_passage_exact_agrees_with_dense() {
+    let (v, i) = compare(&scene("narrow-passage.toml"), 300, 1);
+    assert!(v > 30 && i > 30, "{v} valid, {i} invalid");
+}
+
+#[test]
+fn maze_exact_agrees_with_dense() {
+    let (v, i) = compare(&scene("maze.toml"), 300, 2);
+    assert!(v > 30 && i > 30, "{v} valid, {i} invalid");
+}
+
+#[test]
+fn window3d_exact_agrees_with_dense() {
+    let (v, i) = compare(&scene("window3d.toml"), 200, 3);
+    assert!(v > 20 && i > 20, "{v} valid, {i} invalid");
+}
+
+#[test]
+fn mixed_shapes_exact_agrees_with_dense() {
+    let mixed = Scene::from_toml_str(MIXED, "mixed.toml").unwrap();
+    let (v, i) = compare(&mixed, 300, 4);
+    assert!(v > 30 && i > 30, "{v} valid, {i} invalid");
+    let point = Scene::from_toml_str(
+        &MIXED.replace("radius = 0.3", "radius = 0.0"),
+        "mixed0.toml",
+    )
+    .unwrap();
+    compare(&point, 300, 5);
+}
+
+#[test]
+fn configurations_agree_with_dense() {
+    for name in [
+        "narrow-passage.toml",
+        "maze.toml",
+        "window3d.toml",
+        "arm7.toml",
+    ] {
+        let s = scene(name);
+        let checker = s.checker();
+        let dense = DenseMotionChecker::tenth_of_resolution(&s);
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        for _ in 0..500 {
+            let q = random_config(&s, &mut rng);
+            assert_eq!(checker.is_valid(&q), dense.is_valid(&q), "{name}: {q:?}");
+        }
+    }
+    let mixed = Scene::from_toml_str(MIXED, "mixed.toml").unwrap();
+    let checker = mixed.checker();
+    let dense = DenseMotionChecker::new(&mixed, 0.01);
+    let mut rng = ChaCha8Rng::seed_from_u64(8);
+    for _ in 0..2000 {
+        let q = random_config(&mixed, &mut rng);
+        assert_eq!(checker.is_valid(&q), dense.is_valid(&q), "{q:?}");
+        let c = checker.clearance(&q).unwrap();
+        assert_eq!(c > 0.0, checker.is_valid(&q), "clearance {c} at {q:?}");
+    }
+}
+
+/// A collision hidden between two far-apart samples: sampling at the resolution of a
+/// coarse space misses a thin wall, the exact check does not.
+#[test]
+fn no_collision_hides_between_samples() {
+    let text = MIXED.replace("[robot]", "[planner]\nresolution = 5.0\n[robot]");
+    let s = Scene::from_toml_str(&text, "coarse.toml").unwrap();
+    let checker = s.checker();
+    // through the box [2, 3] x [2, 6], endpoints free
+    assert!(!checker.check_motion(&[1.0, 4.0], &[4.0, 4.0]).is_valid());
+    let sampled = prm_scene::prm_core::StraightLine::new(s.space(), &checker);
+    assert!(sampled.check_motion(&[1.0, 4.0], &[4.0, 4.0]).is_valid());
+}
