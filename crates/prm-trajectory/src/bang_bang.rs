@@ -113,7 +113,7 @@ pub(crate) fn fixed_time_phases(
     let t = duration;
     let lo = (-vmax).max(0.5 * (v0 + vf - a * t));
     let hi = vmax.min(0.5 * (v0 + vf + a * t));
-    if !(lo <= hi) || a * t < (v0 - vf).abs() * (1.0 - 1e-12) {
+    if lo.partial_cmp(&hi) == Some(std::cmp::Ordering::Greater) || lo.is_nan() || hi.is_nan() || a * t < (v0 - vf).abs() * (1.0 - 1e-12) {
         return None;
     }
     let f = |vp: f64| {

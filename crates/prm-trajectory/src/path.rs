@@ -584,10 +584,10 @@ impl Planner<'_> {
             if k > 0 && k < m && w > 0.0 && beta[k] > 0.0 {
                 let tau = w * beta[k];
                 let (a, b) = (&segs[k - 1], &segs[k]);
-                for j in 0..dof {
+                for (j, pj) in pieces.iter_mut().enumerate() {
                     let start = nodes[k].p[j] - a.u[j] * w * tau / 2.0;
                     let acc = (b.u[j] - a.u[j]) / beta[k];
-                    pieces[j].push((tau, vec![start, w * a.u[j], 0.5 * acc]));
+                    pj.push((tau, vec![start, w * a.u[j], 0.5 * acc]));
                 }
                 node_time[k] = t + tau / 2.0;
                 account(a, tau / 2.0, &mut zone_times, &mut free_time);
@@ -609,9 +609,9 @@ impl Planner<'_> {
                 if d <= 0.0 {
                     continue;
                 }
-                for j in 0..dof {
+                for (j, pj) in pieces.iter_mut().enumerate() {
                     let uj = seg.u[j];
-                    pieces[j].push((d, vec![nodes[k].p[j] + uj * sigma, uj * nu, 0.5 * uj * acc]));
+                    pj.push((d, vec![nodes[k].p[j] + uj * sigma, uj * nu, 0.5 * uj * acc]));
                 }
                 sigma += nu * d + 0.5 * acc * d * d;
                 nu += acc * d;

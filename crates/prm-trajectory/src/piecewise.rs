@@ -206,7 +206,12 @@ impl Piecewise {
     /// The same law held constant (at its final state) until `end`, if `end` is later.
     pub(crate) fn extended_to(mut self, end: f64) -> Self {
         let tf = self.end_time();
-        if end > tf {
+        if end > tf && end - tf <= 1e-9 * (1.0 + tf.abs()) {
+            // A rounding gap: stretch the last piece rather than hold a different state.
+            let n = self.pieces.len();
+            let last = &mut self.pieces[n - 1];
+            last.duration = end - last.start;
+        } else if end > tf {
             let s = self.sample(tf);
             self.pieces.push(Piece {
                 start: tf,

@@ -281,7 +281,8 @@ impl ViaPoints {
             let piv = (col..n)
                 .max_by(|&a, &b| rows[a][col].abs().total_cmp(&rows[b][col].abs()))
                 .unwrap_or(col);
-            if !(rows[piv][col].abs() > 1e-13 * scale) {
+            let pivot = rows[piv][col].abs();
+            if pivot.is_nan() || pivot <= 1e-13 * scale {
                 return Err(ill);
             }
             rows.swap(col, piv);
@@ -289,8 +290,9 @@ impl ViaPoints {
             for r in col + 1..n {
                 let f = rows[r][col] / rows[col][col];
                 if f != 0.0 {
-                    for c in col..n {
-                        rows[r][c] -= f * rows[col][c];
+                    let (top, bottom) = rows.split_at_mut(r);
+                    for (x, p) in bottom[0][col..].iter_mut().zip(&top[col][col..]) {
+                        *x -= f * p;
                     }
                     rhs[r] -= f * rhs[col];
                 }
@@ -310,7 +312,27 @@ impl ViaPoints {
         if coeffs.iter().any(|c| !c.is_finite()) {
             return Err(ill);
         }
-        Ok(Piecewise::from_pieces(t0, vec![(big_t, coeffs)]))
+        let p = Piecewise::from_pieces(t0, vec![(big_t, coeffs)]);
+        // Refuse when rounding has visibly spoiled the interpolation conditions.
+        let scale = self.positions.iter().fold(0.0f64, |a, q| a.max(q.abs()))
+            + (v0.abs() + vf.abs()) * big_t
+            + (a0.abs() + af.abs()) * big_t * big_t;
+        let tol = 1e-9 * scale.max(1e-300);
+        let s0 = p.sample(t0);
+        let sf = p.sample(t0 + big_t);
+        let bad = self
+            .times
+            .iter()
+            .zip(&self.positions)
+            .any(|(t, q)| (p.sample(*t).position - q).abs() > tol)
+            || (s0.velocity - v0).abs() * big_t > tol
+            || (sf.velocity - vf).abs() * big_t > tol
+            || (s0.acceleration - a0).abs() * big_t * big_t > tol
+            || (sf.acceleration - af).abs() * big_t * big_t > tol;
+        if bad {
+            return Err(ill);
+        }
+        Ok(p)
     }
 
     /// The C² cubic spline through all points (continuous position, velocity and

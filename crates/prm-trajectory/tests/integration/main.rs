@@ -1,0 +1,9 @@
+//! Integration tests of prm-trajectory: textbook worked examples (exact values) and
+//! property tests acting as oracles (boundary conditions, continuity, limits, minimality).
+
+mod common;
+mod multi_joint;
+mod path;
+mod point_to_point;
+mod textbook;
+mod via;
