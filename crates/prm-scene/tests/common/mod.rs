@@ -87,13 +87,13 @@ pub fn grid_connected(scene: &Scene, h: f64) -> bool {
         }
         let p = point(i);
         let mut stride = 1;
-        for d in 0..dim {
-            let c = (i / stride) % counts[d];
+        for &count in &counts {
+            let c = (i / stride) % count;
             let mut nbrs = Vec::with_capacity(2);
             if c > 0 {
                 nbrs.push(i - stride);
             }
-            if c + 1 < counts[d] {
+            if c + 1 < count {
                 nbrs.push(i + stride);
             }
             for j in nbrs {
@@ -102,7 +102,7 @@ pub fn grid_connected(scene: &Scene, h: f64) -> bool {
                     stack.push(j);
                 }
             }
-            stride *= counts[d];
+            stride *= count;
         }
     }
     false
