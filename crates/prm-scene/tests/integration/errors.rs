@@ -376,7 +376,9 @@ fn query_outside_bounds_or_in_collision() {
     ));
     // an arm goal pointing straight up through the circle
     let arm = load(ARM).unwrap();
-    let e = arm.check_query(&[0.0, 0.0], &[std::f64::consts::FRAC_PI_2, 0.0]).unwrap_err();
+    let e = arm
+        .check_query(&[0.0, 0.0], &[std::f64::consts::FRAC_PI_2, 0.0])
+        .unwrap_err();
     assert!(matches!(e, InvalidQueryError::InCollision { .. }), "{e:?}");
 }
 

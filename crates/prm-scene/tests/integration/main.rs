@@ -9,4 +9,5 @@ mod counting;
 mod errors;
 mod exact_vs_dense;
 mod fuzz;
+mod ik;
 mod scenes;
