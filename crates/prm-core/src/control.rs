@@ -25,6 +25,8 @@ pub enum Phase {
     Enhancing,
     /// Smoothing a path.
     Smoothing,
+    /// Answering a query (joining start and goal, searching the graph).
+    Querying,
 }
 
 /// A progress report: `done` of `total` units of work in `phase`.
@@ -81,4 +83,94 @@ impl Termination {
 /// A progress callback that never stops the work.
 pub fn no_progress(_: Progress) -> Control {
     Control::Continue
+}
+
+/// Why a long-running call stopped before finishing its work.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+#[non_exhaustive]
+pub enum StopReason {
+    /// The deadline passed.
+    Timeout,
+    /// The sample budget was used up.
+    SampleBudget,
+    /// The progress callback returned [`Control::Break`].
+    Cancelled,
+}
+
+impl std::fmt::Display for StopReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            StopReason::Timeout => "the time limit was reached",
+            StopReason::SampleBudget => "the sample budget was used up",
+            StopReason::Cancelled => "the run was cancelled",
+        })
+    }
+}
+
+/// Calls a progress callback about every 1% of the work and remembers a `Break`.
+pub(crate) struct Reporter<'a> {
+    callback: &'a mut dyn FnMut(Progress) -> Control,
+    phase: Phase,
+    total: u64,
+    next: u64,
+    stopped: Option<StopReason>,
+}
+
+impl<'a> Reporter<'a> {
+    pub(crate) fn new(
+        callback: &'a mut dyn FnMut(Progress) -> Control,
+        phase: Phase,
+        total: u64,
+    ) -> Self {
+        Self {
+            callback,
+            phase,
+            total,
+            next: 0,
+            stopped: None,
+        }
+    }
+
+    /// Reports `done` if another 1% is complete; returns whether to stop.
+    pub(crate) fn tick(&mut self, done: u64, term: &Termination) -> bool {
+        if self.stopped.is_some() {
+            return true;
+        }
+        if done >= self.next {
+            self.next = done + (self.total / 100).max(1);
+            let p = Progress {
+                phase: self.phase,
+                done,
+                total: self.total.max(done),
+            };
+            if (self.callback)(p) == Control::Break {
+                self.stopped = Some(StopReason::Cancelled);
+                return true;
+            }
+            if term.timed_out() {
+                self.stopped = Some(StopReason::Timeout);
+                return true;
+            }
+        }
+        false
+    }
+
+    /// Switches to another phase with another total.
+    pub(crate) fn phase(&mut self, phase: Phase, total: u64) {
+        self.phase = phase;
+        self.total = total;
+        self.next = 0;
+    }
+
+    /// Records a stop decided elsewhere.
+    pub(crate) fn stop(&mut self, reason: StopReason) {
+        self.stopped.get_or_insert(reason);
+    }
+
+    /// Why the work stopped early, if it did.
+    pub(crate) fn stopped(&self) -> Option<StopReason> {
+        self.stopped
+    }
 }

@@ -55,7 +55,9 @@ pub enum SpaceError {
         max: f64,
     },
     /// A lower bound is not below its upper bound.
-    #[error("bounds of coordinate {coordinate} are [{min}, {max}]: the lower bound must be below the upper")]
+    #[error(
+        "bounds of coordinate {coordinate} are [{min}, {max}]: the lower bound must be below the upper"
+    )]
     InvertedBound {
         /// Index of the coordinate (0-based).
         coordinate: usize,
@@ -67,4 +69,234 @@ pub enum SpaceError {
     /// The resolution is not a positive finite number.
     #[error("resolution is {0}, but it must be a positive finite number")]
     BadResolution(f64),
+}
+
+/// An option value that cannot be used (returned by the `validate()` methods of the option
+/// structs, and by every call that takes options).
+#[derive(Clone, Debug, PartialEq, Error)]
+#[non_exhaustive]
+pub enum OptionsError {
+    /// An option has a value outside its allowed range.
+    #[error("option `{field}` is {value}, but {reason}")]
+    InvalidOption {
+        /// The option's name, as written in a `[planner]` table.
+        field: &'static str,
+        /// The value given, formatted.
+        value: String,
+        /// What the value must be, as a sentence fragment (`"it must be positive"`).
+        reason: &'static str,
+    },
+    /// Two options that exclude each other were both given.
+    #[error("options `{first}` and `{second}` cannot be given together")]
+    Conflict {
+        /// The first option's name.
+        first: &'static str,
+        /// The second option's name.
+        second: &'static str,
+    },
+}
+
+impl OptionsError {
+    /// Shorthand for [`OptionsError::InvalidOption`].
+    pub fn invalid(
+        field: &'static str,
+        value: impl std::fmt::Display,
+        reason: &'static str,
+    ) -> Self {
+        OptionsError::InvalidOption {
+            field,
+            value: value.to_string(),
+            reason,
+        }
+    }
+}
+
+/// A roadmap that cannot be built, grown or enhanced.
+#[derive(Clone, Debug, PartialEq, Error)]
+#[non_exhaustive]
+pub enum BuildRoadmapError {
+    /// The options are invalid.
+    #[error(transparent)]
+    Options(#[from] OptionsError),
+    /// A workspace metric was chosen but the context has no workspace map.
+    #[error("metric `{metric}` needs the robot's workspace reference points, but none were given")]
+    WorkspaceRequired {
+        /// The metric chosen.
+        metric: crate::Metric,
+    },
+    /// The roadmap and the configuration space have different dimensions.
+    #[error("the roadmap has {roadmap} coordinates per node but the space has {space}")]
+    DimensionMismatch {
+        /// Coordinates per roadmap node.
+        roadmap: usize,
+        /// Coordinates of the space.
+        space: usize,
+    },
+    /// No collision-free configuration was found (the whole space seems to be in collision).
+    #[error(
+        "no collision-free configuration found in {attempts} random samples; the free space is empty or very small"
+    )]
+    NoValidSamples {
+        /// Samples drawn.
+        attempts: u64,
+    },
+    /// The roadmap would exceed the node index range (`u32`).
+    #[error("the roadmap would have {nodes} nodes, more than the supported {max}")]
+    TooManyNodes {
+        /// Nodes requested.
+        nodes: u64,
+        /// Largest supported count.
+        max: u64,
+    },
+}
+
+/// Parts of a roadmap that do not fit together (see `Roadmap::from_parts`).
+#[derive(Clone, Debug, PartialEq, Error)]
+#[non_exhaustive]
+pub enum RoadmapPartsError {
+    /// The options are invalid.
+    #[error(transparent)]
+    Options(#[from] OptionsError),
+    /// The dimension is zero.
+    #[error("the roadmap dimension must be at least 1")]
+    ZeroDimension,
+    /// The flat node list is not a multiple of the dimension.
+    #[error("the node list has {len} values, which is not a multiple of the dimension {dof}")]
+    RaggedNodes {
+        /// Values in the node list.
+        len: usize,
+        /// The dimension.
+        dof: usize,
+    },
+    /// The flat key list does not match the node count.
+    #[error(
+        "the key list has {len} values but {nodes} nodes of key length {key_len} need {expected}"
+    )]
+    RaggedKeys {
+        /// Values in the key list.
+        len: usize,
+        /// Node count.
+        nodes: usize,
+        /// Key length per node.
+        key_len: usize,
+        /// Values needed.
+        expected: usize,
+    },
+    /// A node or key coordinate is not finite.
+    #[error("node {node} has a coordinate that is not a finite number")]
+    NonFiniteNode {
+        /// The node index.
+        node: usize,
+    },
+    /// An edge refers to a node that does not exist.
+    #[error("edge {edge} joins nodes {a} and {b}, but there are only {nodes} nodes")]
+    EdgeOutOfRange {
+        /// The edge index.
+        edge: usize,
+        /// First endpoint.
+        a: u32,
+        /// Second endpoint.
+        b: u32,
+        /// Node count.
+        nodes: usize,
+    },
+    /// An edge weight is negative or not finite.
+    #[error("edge {edge} has weight {weight}, but weights must be finite and non-negative")]
+    BadEdgeWeight {
+        /// The edge index.
+        edge: usize,
+        /// The weight given.
+        weight: f64,
+    },
+    /// Too many nodes.
+    #[error("the roadmap has {nodes} nodes, more than the supported {max}")]
+    TooManyNodes {
+        /// Nodes given.
+        nodes: u64,
+        /// Largest supported count.
+        max: u64,
+    },
+}
+
+/// Which end of a query is at fault.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+pub enum Endpoint {
+    /// The start configuration.
+    Start,
+    /// The goal configuration.
+    Goal,
+}
+
+impl std::fmt::Display for Endpoint {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Endpoint::Start => "start",
+            Endpoint::Goal => "goal",
+        })
+    }
+}
+
+/// A query that cannot be answered because its input is bad (a well-posed query without
+/// answer is `Ok(QueryOutcome::NoPath { .. })` instead).
+#[derive(Clone, Debug, PartialEq, Error)]
+#[non_exhaustive]
+pub enum QueryError {
+    /// The options are invalid.
+    #[error(transparent)]
+    Options(#[from] OptionsError),
+    /// The start configuration is malformed (dimension, NaN, out of bounds).
+    #[error("start configuration is invalid: {0}")]
+    StartInvalid(ConfigError),
+    /// The goal configuration is malformed (dimension, NaN, out of bounds).
+    #[error("goal configuration is invalid: {0}")]
+    GoalInvalid(ConfigError),
+    /// The start configuration is in collision.
+    #[error("start configuration is in collision")]
+    StartInCollision,
+    /// The goal configuration is in collision.
+    #[error("goal configuration is in collision")]
+    GoalInCollision,
+    /// A workspace metric was chosen but the context has no workspace map.
+    #[error("metric `{metric}` needs the robot's workspace reference points, but none were given")]
+    WorkspaceRequired {
+        /// The metric of the roadmap.
+        metric: crate::Metric,
+    },
+    /// The roadmap and the configuration space have different dimensions.
+    #[error("the roadmap has {roadmap} coordinates per node but the space has {space}")]
+    DimensionMismatch {
+        /// Coordinates per roadmap node.
+        roadmap: usize,
+        /// Coordinates of the space.
+        space: usize,
+    },
+}
+
+impl QueryError {
+    /// The endpoint at fault, when the error is about one.
+    pub fn endpoint(&self) -> Option<Endpoint> {
+        match self {
+            QueryError::StartInvalid(_) | QueryError::StartInCollision => Some(Endpoint::Start),
+            QueryError::GoalInvalid(_) | QueryError::GoalInCollision => Some(Endpoint::Goal),
+            _ => None,
+        }
+    }
+}
+
+/// A planning problem that cannot be solved because its input is bad (a well-posed problem
+/// without answer is `Ok` with `PlanOutcome::NoPath`).
+#[derive(Clone, Debug, PartialEq, Error)]
+#[non_exhaustive]
+pub enum PlanError {
+    /// The options are invalid.
+    #[error(transparent)]
+    Options(#[from] OptionsError),
+    /// The start or goal is bad.
+    #[error(transparent)]
+    Query(#[from] QueryError),
+    /// The roadmap cannot be built.
+    #[error(transparent)]
+    Build(#[from] BuildRoadmapError),
 }

@@ -15,13 +15,35 @@ pub mod config;
 pub mod control;
 pub mod error;
 pub mod metric;
+pub mod neighbors;
+pub mod options;
+pub mod path;
+pub mod plan;
+pub mod roadmap;
+pub mod sampling;
+pub mod smooth;
 pub mod space;
 pub mod validity;
 
 pub use config::Config;
-pub use control::{Control, Phase, Progress, Termination, no_progress};
-pub use error::{ConfigError, SpaceError};
+pub use control::{Control, Phase, Progress, StopReason, Termination, no_progress};
+pub use error::{
+    BuildRoadmapError, ConfigError, Endpoint, OptionsError, PlanError, QueryError,
+    RoadmapPartsError, SpaceError,
+};
 pub use metric::{Distance, Metric, Workspace};
+pub use neighbors::{KdNeighbors, KeyMetric, LinearNeighbors, NearestNeighbors, Neighbor};
+pub use options::{
+    ConnectStrategy, Connection, DirectLine, EnhanceOptions, PlanOptions, QueryOptions,
+    RoadmapOptions, SamplerKind, SmoothOptions,
+};
+pub use path::Path;
+pub use plan::{PlanOutcome, PlanReport, PlanTimings, plan};
+pub use roadmap::{
+    EnhanceReport, GrowReport, NoPathReason, NodeId, QueryOutcome, Roadmap, RoadmapParts, Solution,
+};
+pub use sampling::Sampler;
+pub use smooth::{SmoothReport, smooth, smooth_with};
 pub use space::{ConfigSpace, JointLimits};
 pub use validity::{LocalPlanner, MotionCheck, StraightLine, ValidityChecker};
 

@@ -215,7 +215,11 @@ mod tests {
     fn table_5_1_values() {
         let space = ConfigSpace::new(vec![[-10.0, 10.0]; 2], 0.1).unwrap();
         let (a, b) = ([0.0, 0.0], [3.0, 4.0]);
-        let d = |m| Distance::new(m, Some(&Doubler)).unwrap().between(&space, &a, &b);
+        let d = |m| {
+            Distance::new(m, Some(&Doubler))
+                .unwrap()
+                .between(&space, &a, &b)
+        };
         assert_eq!(d(Metric::ConfigEuclidean), 5.0);
         assert_eq!(d(Metric::ConfigMax), 4.0);
         // points move by 5 and 10: sqrt(25 + 100) and max(5, 10)

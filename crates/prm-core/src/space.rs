@@ -245,7 +245,10 @@ mod tests {
     #[test]
     fn interpolates_and_counts_steps() {
         let s = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.5).unwrap();
-        assert_eq!(s.interpolate(&[0.0, 0.0], &[2.0, 4.0], 0.25), vec![0.5, 1.0]);
+        assert_eq!(
+            s.interpolate(&[0.0, 0.0], &[2.0, 4.0], 0.25),
+            vec![0.5, 1.0]
+        );
         assert_eq!(s.steps(&[0.0, 0.0], &[3.0, 4.0]), 10);
         assert_eq!(s.steps(&[1.0, 1.0], &[1.0, 1.0]), 1);
     }

@@ -1,0 +1,232 @@
+//! Nearest-neighbour search over roadmap nodes (OMPL `NearestNeighbors`).
+//!
+//! An index stores only node ids (`u32`); the keys (the vectors the metric is evaluated on:
+//! configurations, or workspace reference points) live in the roadmap and are passed to every
+//! query as one flat slice with stride [`NearestNeighbors::key_len`]. Results are **exact**
+//! under the chosen [`Metric`] and sorted by `(distance, id)`, so ties are broken by node id
+//! and every back-end returns the same answer.
+//!
+//! - [`KdNeighbors`]: a kiddo k-d tree for key lengths 1 to [`MAX_KD_DIM`], with exact
+//!   re-ranking for the max metrics.
+//! - [`LinearNeighbors`]: brute force; the test oracle and the fallback for long keys.
+//! - [`NeighborIndex`]: picks the k-d tree when it can and the linear scan otherwise.
+
+mod kd;
+mod linear;
+
+pub use kd::{KdNeighbors, MAX_KD_DIM};
+pub use linear::LinearNeighbors;
+
+use crate::metric::Metric;
+
+/// A metric evaluated on keys (see [`Distance::key`](crate::Distance::key)): the metric and
+/// the number of values per workspace point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct KeyMetric {
+    metric: Metric,
+    group: usize,
+}
+
+impl KeyMetric {
+    /// `metric` over keys made of points of `group` values (1 for configuration metrics).
+    pub fn new(metric: Metric, group: usize) -> Self {
+        let group = if metric.needs_workspace() {
+            group.max(1)
+        } else {
+            1
+        };
+        Self { metric, group }
+    }
+
+    /// The metric.
+    pub fn metric(&self) -> Metric {
+        self.metric
+    }
+
+    /// Values per point (1 for configuration metrics).
+    pub fn group(&self) -> usize {
+        self.group
+    }
+
+    /// The distance between two keys.
+    #[inline]
+    pub fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
+        match self.metric {
+            Metric::ConfigEuclidean | Metric::WorkspaceEuclidean => sq_euclid(a, b).sqrt(),
+            Metric::ConfigMax => a
+                .iter()
+                .zip(b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max),
+            Metric::WorkspaceMax => a
+                .chunks(self.group)
+                .zip(b.chunks(self.group))
+                .map(|(p, r)| sq_euclid(p, r).sqrt())
+                .fold(0.0, f64::max),
+        }
+    }
+
+    /// The largest `c` with `distance(a, b) >= c * |a - b|₂` for keys of `key_len` values:
+    /// 1 for the Euclidean metrics, `1/sqrt(groups)` for the max metrics (the max of `m`
+    /// non-negative numbers is at least their 2-norm over `sqrt(m)`).
+    pub fn euclid_lower_factor(&self, key_len: usize) -> f64 {
+        match self.metric {
+            Metric::ConfigEuclidean | Metric::WorkspaceEuclidean => 1.0,
+            Metric::ConfigMax | Metric::WorkspaceMax => {
+                let groups = key_len.div_ceil(self.group).max(1);
+                1.0 / (groups as f64).sqrt()
+            }
+        }
+    }
+}
+
+#[inline]
+pub(crate) fn sq_euclid(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
+/// One search result: a node id and its distance to the query under the index's metric.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Neighbor {
+    /// The node id.
+    pub id: u32,
+    /// Distance to the query.
+    pub distance: f64,
+}
+
+/// Sorts by `(distance, id)`, NaN distances last.
+pub(crate) fn sort_neighbors(v: &mut [Neighbor]) {
+    v.sort_unstable_by(|a, b| a.distance.total_cmp(&b.distance).then(a.id.cmp(&b.id)));
+}
+
+/// The key of node `id` in the flat key slice `keys`.
+#[inline]
+pub(crate) fn key_of(keys: &[f64], key_len: usize, id: u32) -> &[f64] {
+    let start = id as usize * key_len;
+    keys.get(start..start + key_len).unwrap_or(&[])
+}
+
+/// A nearest-neighbour index over node ids.
+///
+/// Implementations must return exact results under [`metric`](Self::metric), sorted by
+/// `(distance, id)`.
+pub trait NearestNeighbors: Send + Sync {
+    /// The metric results are exact under.
+    fn metric(&self) -> KeyMetric;
+
+    /// Values per key.
+    fn key_len(&self) -> usize;
+
+    /// Number of ids stored.
+    fn len(&self) -> usize;
+
+    /// Whether no id is stored.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Adds node `id`, whose key is `key` (`key_len()` values, also present in the `keys` slice
+    /// passed to later queries).
+    fn insert(&mut self, id: u32, key: &[f64]);
+
+    /// Writes into `out` the `k` ids nearest to `query` (fewer if the index is smaller), sorted
+    /// by `(distance, id)`, leaving out `exclude`.
+    ///
+    /// `keys` holds the keys of all inserted ids, id after id.
+    ///
+    /// # Complexity
+    /// `O(k log n)` expected for the k-d tree in low dimension, `O(n)` for the linear scan.
+    fn nearest(
+        &self,
+        keys: &[f64],
+        query: &[f64],
+        k: usize,
+        exclude: Option<u32>,
+        out: &mut Vec<Neighbor>,
+    );
+
+    /// Writes into `out` every id within `radius` (inclusive) of `query`, sorted by
+    /// `(distance, id)`, leaving out `exclude`.
+    fn within(
+        &self,
+        keys: &[f64],
+        query: &[f64],
+        radius: f64,
+        exclude: Option<u32>,
+        out: &mut Vec<Neighbor>,
+    );
+}
+
+/// The index a roadmap uses: a [`KdNeighbors`] when the key length allows it, a
+/// [`LinearNeighbors`] otherwise.
+#[derive(Clone, Debug)]
+pub enum NeighborIndex {
+    /// A k-d tree.
+    Kd(KdNeighbors),
+    /// A linear scan.
+    Linear(LinearNeighbors),
+}
+
+impl NeighborIndex {
+    /// The best index for keys of `key_len` values under `metric`.
+    pub fn new(metric: KeyMetric, key_len: usize) -> Self {
+        match KdNeighbors::new(metric, key_len) {
+            Some(kd) => NeighborIndex::Kd(kd),
+            None => NeighborIndex::Linear(LinearNeighbors::new(metric, key_len)),
+        }
+    }
+}
+
+impl NearestNeighbors for NeighborIndex {
+    fn metric(&self) -> KeyMetric {
+        match self {
+            NeighborIndex::Kd(i) => i.metric(),
+            NeighborIndex::Linear(i) => i.metric(),
+        }
+    }
+    fn key_len(&self) -> usize {
+        match self {
+            NeighborIndex::Kd(i) => i.key_len(),
+            NeighborIndex::Linear(i) => i.key_len(),
+        }
+    }
+    fn len(&self) -> usize {
+        match self {
+            NeighborIndex::Kd(i) => i.len(),
+            NeighborIndex::Linear(i) => i.len(),
+        }
+    }
+    fn insert(&mut self, id: u32, key: &[f64]) {
+        match self {
+            NeighborIndex::Kd(i) => i.insert(id, key),
+            NeighborIndex::Linear(i) => i.insert(id, key),
+        }
+    }
+    fn nearest(
+        &self,
+        keys: &[f64],
+        query: &[f64],
+        k: usize,
+        exclude: Option<u32>,
+        out: &mut Vec<Neighbor>,
+    ) {
+        match self {
+            NeighborIndex::Kd(i) => i.nearest(keys, query, k, exclude, out),
+            NeighborIndex::Linear(i) => i.nearest(keys, query, k, exclude, out),
+        }
+    }
+    fn within(
+        &self,
+        keys: &[f64],
+        query: &[f64],
+        radius: f64,
+        exclude: Option<u32>,
+        out: &mut Vec<Neighbor>,
+    ) {
+        match self {
+            NeighborIndex::Kd(i) => i.within(keys, query, radius, exclude, out),
+            NeighborIndex::Linear(i) => i.within(keys, query, radius, exclude, out),
+        }
+    }
+}

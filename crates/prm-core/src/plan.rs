@@ -1,0 +1,239 @@
+//! The whole pipeline in one call: build, enhance, query, and grow until solved or out of
+//! budget, then smooth.
+
+use std::time::{Duration, Instant};
+
+use crate::PlanningContext;
+use crate::control::{Control, Progress, StopReason, Termination};
+use crate::error::PlanError;
+use crate::options::PlanOptions;
+use crate::path::Path;
+use crate::roadmap::{EnhanceReport, GrowReport, NoPathReason, QueryOutcome, Roadmap, Solution};
+use crate::smooth::{SmoothReport, smooth_with};
+
+/// Wall-clock time spent in each stage of [`plan`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub struct PlanTimings {
+    /// Sampling and connecting (build and every growth step).
+    pub build: Duration,
+    /// Enhancement.
+    pub enhance: Duration,
+    /// Queries.
+    pub query: Duration,
+    /// Smoothing.
+    pub smooth: Duration,
+}
+
+impl PlanTimings {
+    /// The sum of all stages.
+    pub fn total(&self) -> Duration {
+        self.build + self.enhance + self.query + self.smooth
+    }
+}
+
+/// The answer of [`plan`].
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+#[non_exhaustive]
+pub enum PlanOutcome {
+    /// A path was found: [`PlanReport::path`] is the smoothed one (or the raw one without
+    /// smoothing).
+    Found,
+    /// No path was found within the budget.
+    NoPath {
+        /// Why the last query failed.
+        reason: NoPathReason,
+        /// Which budget ended the search (`None` when growing was not possible at all).
+        stopped: Option<StopReason>,
+    },
+}
+
+impl std::fmt::Display for PlanOutcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PlanOutcome::Found => f.write_str("a path was found"),
+            PlanOutcome::NoPath { reason, stopped } => {
+                match reason {
+                    NoPathReason::DifferentComponents { .. } => {
+                        write!(f, "{reason} after enhancement")?
+                    }
+                    _ => write!(f, "{reason}")?,
+                }
+                if let Some(s) = stopped {
+                    write!(f, ", and {s}")?;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+/// Everything [`plan`] found out.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct PlanReport {
+    /// Found or not, and why not.
+    pub outcome: PlanOutcome,
+    /// The roadmap as it ended (reusable for further queries).
+    pub roadmap: Roadmap,
+    /// The path the query returned, before smoothing.
+    pub raw: Option<Solution>,
+    /// The smoothing result (`None` when smoothing was off or no path was found).
+    pub smoothed: Option<SmoothReport>,
+    /// Time per stage.
+    pub timings: PlanTimings,
+    /// One report per growth step (the first is the initial build).
+    pub growth: Vec<GrowReport>,
+    /// One report per enhancement call.
+    pub enhancements: Vec<EnhanceReport>,
+    /// Samples drawn in total (valid or not).
+    pub samples_drawn: u64,
+    /// Local-planner calls made by the planner (collision checks are counted by the checker).
+    pub motion_checks: u64,
+}
+
+impl PlanReport {
+    /// The final path: smoothed if smoothing ran, raw otherwise; `None` without a path.
+    pub fn path(&self) -> Option<&Path> {
+        match (&self.smoothed, &self.raw) {
+            (Some(s), _) => Some(&s.path),
+            (None, Some(r)) => Some(&r.path),
+            _ => None,
+        }
+    }
+
+    /// The raw path, before smoothing.
+    pub fn raw_path(&self) -> Option<&Path> {
+        self.raw.as_ref().map(|s| &s.path)
+    }
+
+    /// Whether a path was found.
+    pub fn is_found(&self) -> bool {
+        self.outcome == PlanOutcome::Found
+    }
+}
+
+/// Plans a path from `start` to `goal`: builds a roadmap of `options.roadmap.samples` nodes,
+/// enhances it, queries it; while start and goal are not connected, grows it by another
+/// `samples` nodes and enhances again, until they are or the budget (`max_samples` samples
+/// drawn, `timeout`, or a `Break` from `progress`) runs out; then smooths the path.
+///
+/// # Returns
+/// `Ok` with [`PlanOutcome::Found`] or [`PlanOutcome::NoPath`] (a well-posed problem without
+/// answer in the budget) and the roadmap, paths, timings and counters.
+///
+/// # Errors
+/// [`PlanError`] for bad input: invalid options, start or goal malformed or in collision, a
+/// workspace metric without a workspace map.
+///
+/// # Examples
+/// ```
+/// use prm_core::*;
+/// let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.02).unwrap();
+/// // a wall at 4.5 < x < 5.5 with a gap at 4 < y < 6
+/// let checker = |q: &[f64]| !(q[0] > 4.5 && q[0] < 5.5 && !(q[1] > 4.0 && q[1] < 6.0));
+/// let local = StraightLine::new(&space, &checker);
+/// let ctx = PlanningContext { space: &space, checker: &checker, local_planner: &local, workspace: None };
+/// let opts = PlanOptions::default().with_samples(300).with_seed(1);
+/// let report = plan(&ctx, &[1.0, 1.0], &[9.0, 9.0], &opts, &mut no_progress).unwrap();
+/// assert!(report.is_found());
+/// assert!(report.path().unwrap().length() < 13.0);
+/// ```
+pub fn plan(
+    ctx: &PlanningContext<'_>,
+    start: &[f64],
+    goal: &[f64],
+    options: &PlanOptions,
+    progress: &mut dyn FnMut(Progress) -> Control,
+) -> Result<PlanReport, PlanError> {
+    options.validate()?;
+    crate::roadmap::validate_ends(ctx, start, goal)?;
+    let mut roadmap = Roadmap::empty(ctx, &options.roadmap)?;
+    let mut termination = Termination::none().with_max_samples(options.sample_budget());
+    if let Some(t) = options.timeout {
+        termination.deadline = Instant::now().checked_add(t);
+    }
+    let mut timings = PlanTimings::default();
+    let mut growth = Vec::new();
+    let mut enhancements = Vec::new();
+    let mut motion_checks = 0u64;
+    let step = options.roadmap.samples.max(1);
+
+    let outcome;
+    let mut raw = None;
+    loop {
+        let t = Instant::now();
+        let g = roadmap.grow(ctx, step, &termination, progress)?;
+        timings.build += t.elapsed();
+        motion_checks += g.edge_checks;
+        let mut stopped = g.stopped;
+        growth.push(g);
+
+        if stopped.is_none() && roadmap.node_count() > 0 {
+            let t = Instant::now();
+            let e = roadmap.enhance(ctx, &options.enhance, &termination, progress)?;
+            timings.enhance += t.elapsed();
+            motion_checks += e.motion_checks;
+            stopped = e.stopped;
+            enhancements.push(e);
+        }
+
+        let t = Instant::now();
+        let answer = roadmap.query(ctx, start, goal, &options.query)?;
+        timings.query += t.elapsed();
+        let reason = match answer {
+            QueryOutcome::Found(s) => {
+                motion_checks += s.motion_checks;
+                raw = Some(s);
+                outcome = PlanOutcome::Found;
+                break;
+            }
+            QueryOutcome::NoPath { reason } => reason,
+        };
+        let reason = match reason {
+            NoPathReason::EmptyRoadmap if roadmap.samples_drawn() > 0 => {
+                NoPathReason::NoValidSamples {
+                    attempts: roadmap.samples_drawn(),
+                }
+            }
+            r => r,
+        };
+        if stopped.is_none() {
+            if termination.timed_out() {
+                stopped = Some(StopReason::Timeout);
+            } else if termination.samples_exhausted(roadmap.samples_drawn()) {
+                stopped = Some(StopReason::SampleBudget);
+            }
+        }
+        // a grow step that added nothing while the budget remains: the attempt budget per step
+        // is exhausted, growing again would draw from an almost empty free space; keep going
+        // only while the sample budget lasts
+        if stopped.is_some() {
+            outcome = PlanOutcome::NoPath { reason, stopped };
+            break;
+        }
+    }
+
+    let mut smoothed = None;
+    if let (Some(s), Some(opts)) = (&raw, &options.smooth) {
+        let t = Instant::now();
+        let r = smooth_with(ctx, &s.path, opts, &Termination::none(), progress);
+        timings.smooth += t.elapsed();
+        motion_checks += r.motion_checks;
+        smoothed = Some(r);
+    }
+    Ok(PlanReport {
+        outcome,
+        samples_drawn: roadmap.samples_drawn(),
+        roadmap,
+        raw,
+        smoothed,
+        timings,
+        growth,
+        enhancements,
+        motion_checks,
+    })
+}

@@ -1,0 +1,473 @@
+//! The probabilistic roadmap (textbook §5.5): nodes (milestones) in `Q_free` joined by
+//! collision-free straight-line edges.
+//!
+//! - [`Roadmap::build`] samples and connects (§5.5.1, §5.5.2), [`Roadmap::grow`] adds more;
+//! - [`Roadmap::enhance`] joins components (§5.5.3);
+//! - [`Roadmap::query`] joins a start and a goal and searches the graph, on `&self`.
+//!
+//! The roadmap owns its data and borrows nothing from the scene: node configurations are stored
+//! flat (`dof` values per node), the metric keys beside them (only for the workspace metrics;
+//! for the configuration metrics the key is the configuration), the graph is a petgraph
+//! `UnGraph<(), f64>` whose edge weights are metric lengths, and a union-find tracks the
+//! connected components. [`Roadmap::to_parts`] / [`Roadmap::from_parts`] expose the plain data
+//! so the roadmap can be saved and loaded.
+
+mod build;
+mod components;
+mod enhance;
+mod query;
+
+pub use build::GrowReport;
+pub use components::Components;
+pub use enhance::EnhanceReport;
+pub(crate) use query::validate_ends;
+pub use query::{NoPathReason, QueryOutcome, Solution};
+
+use petgraph::graph::{NodeIndex, UnGraph};
+use petgraph::visit::EdgeRef;
+
+use crate::PlanningContext;
+use crate::error::{BuildRoadmapError, RoadmapPartsError};
+use crate::metric::Distance;
+use crate::neighbors::{KeyMetric, NearestNeighbors, NeighborIndex, key_of};
+use crate::options::RoadmapOptions;
+
+/// The id of a roadmap node (a milestone). Ids are dense: `0..node_count()`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(transparent))]
+pub struct NodeId(pub u32);
+
+impl NodeId {
+    /// The id as an index.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl From<NodeIndex<u32>> for NodeId {
+    fn from(n: NodeIndex<u32>) -> Self {
+        NodeId(n.index() as u32)
+    }
+}
+
+impl From<NodeId> for NodeIndex<u32> {
+    fn from(n: NodeId) -> Self {
+        NodeIndex::new(n.index())
+    }
+}
+
+impl std::fmt::Display for NodeId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.0)
+    }
+}
+
+/// The largest number of nodes a roadmap may hold.
+pub const MAX_NODES: u64 = (u32::MAX - 1) as u64;
+
+/// A probabilistic roadmap. See the [module docs](self).
+///
+/// # Examples
+/// ```
+/// use prm_core::*;
+/// let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.05).unwrap();
+/// let checker = |q: &[f64]| (q[0] - 5.0).hypot(q[1] - 5.0) > 2.0; // a disc obstacle
+/// let local = StraightLine::new(&space, &checker);
+/// let ctx = PlanningContext { space: &space, checker: &checker, local_planner: &local, workspace: None };
+/// let opts = RoadmapOptions::default().with_samples(200);
+/// let roadmap = Roadmap::build(&ctx, &opts, &Termination::none(), &mut no_progress).unwrap();
+/// assert_eq!(roadmap.node_count(), 200);
+/// let answer = roadmap.query(&ctx, &[1.0, 5.0], &[9.0, 5.0], &QueryOptions::default()).unwrap();
+/// assert!(answer.path().is_some());
+/// ```
+#[derive(Clone, Debug)]
+pub struct Roadmap {
+    dof: usize,
+    options: RoadmapOptions,
+    key_metric: KeyMetric,
+    key_len: usize,
+    configs: Vec<f64>,
+    /// Workspace keys; empty for the configuration metrics (the configuration is the key).
+    keys: Vec<f64>,
+    graph: UnGraph<(), f64>,
+    components: Components,
+    index: NeighborIndex,
+    samples_drawn: u64,
+    enhance_rounds: u64,
+}
+
+/// The plain data of a roadmap, for saving and loading (see [`Roadmap::to_parts`]).
+///
+/// Edge weights are the exact `f64` metric lengths, so a roadmap rebuilt with
+/// [`Roadmap::from_parts`] answers every query identically.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct RoadmapParts {
+    /// Coordinates per node.
+    pub dof: usize,
+    /// The options the roadmap was built with (metric, connection, seed, ...).
+    pub options: RoadmapOptions,
+    /// Values per workspace point of the keys (1 for the configuration metrics).
+    pub key_group: usize,
+    /// Values per key (`dof` for the configuration metrics).
+    pub key_len: usize,
+    /// Node configurations, `dof` values per node.
+    pub nodes: Vec<f64>,
+    /// Node keys, `key_len` values per node; empty for the configuration metrics.
+    pub keys: Vec<f64>,
+    /// Edges as `(a, b, weight)` in insertion order.
+    pub edges: Vec<(u32, u32, f64)>,
+    /// Samples drawn so far (so that growing continues the random sequence).
+    pub samples_drawn: u64,
+    /// Enhancement rounds done so far (same reason).
+    pub enhance_rounds: u64,
+}
+
+impl Roadmap {
+    /// An empty roadmap for the context's space, ready to [`grow`](Self::grow).
+    ///
+    /// # Errors
+    /// [`BuildRoadmapError::Options`] for invalid options, and
+    /// [`BuildRoadmapError::WorkspaceRequired`] for a workspace metric without a workspace map.
+    pub fn empty(
+        ctx: &PlanningContext<'_>,
+        options: &RoadmapOptions,
+    ) -> Result<Self, BuildRoadmapError> {
+        options.validate()?;
+        let distance = Distance::new(options.metric, ctx.workspace).ok_or(
+            BuildRoadmapError::WorkspaceRequired {
+                metric: options.metric,
+            },
+        )?;
+        let key_len = distance.key_len(ctx.space);
+        let key_metric = KeyMetric::new(options.metric, distance.group());
+        Ok(Self {
+            dof: ctx.space.dof(),
+            options: options.clone(),
+            key_metric,
+            key_len,
+            configs: Vec::new(),
+            keys: Vec::new(),
+            graph: UnGraph::default(),
+            components: Components::default(),
+            index: NeighborIndex::new(key_metric, key_len),
+            samples_drawn: 0,
+            enhance_rounds: 0,
+        })
+    }
+
+    /// Coordinates per node.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+
+    /// Number of nodes.
+    pub fn node_count(&self) -> usize {
+        self.graph.node_count()
+    }
+
+    /// Number of edges.
+    pub fn edge_count(&self) -> usize {
+        self.graph.edge_count()
+    }
+
+    /// Number of connected components.
+    pub fn component_count(&self) -> usize {
+        self.components.count()
+    }
+
+    /// The configuration of node `id` (empty if there is no such node).
+    pub fn node(&self, id: NodeId) -> &[f64] {
+        key_of(&self.configs, self.dof, id.0)
+    }
+
+    /// All nodes with their configurations, in id order.
+    pub fn nodes(&self) -> impl ExactSizeIterator<Item = (NodeId, &[f64])> + '_ {
+        self.configs
+            .chunks_exact(self.dof.max(1))
+            .enumerate()
+            .map(|(i, q)| (NodeId(i as u32), q))
+    }
+
+    /// All edges as `(a, b, weight)` in insertion order (`a` is the node the edge was found
+    /// from).
+    pub fn edges(&self) -> impl ExactSizeIterator<Item = (NodeId, NodeId, f64)> + '_ {
+        self.graph
+            .edge_references()
+            .map(|e| (e.source().into(), e.target().into(), *e.weight()))
+    }
+
+    /// A representative id of the component of `id` (equal for nodes of one component).
+    pub fn component_of(&self, id: NodeId) -> NodeId {
+        NodeId(self.components.find(id.0))
+    }
+
+    /// Whether two nodes are in the same connected component.
+    pub fn same_component(&self, a: NodeId, b: NodeId) -> bool {
+        self.components.same(a.0, b.0)
+    }
+
+    /// Every connected component as a list of node ids (increasing), largest component first
+    /// (ties: the one with the smallest id first).
+    ///
+    /// # Complexity
+    /// `O(n α(n))`.
+    pub fn components(&self) -> Vec<Vec<NodeId>> {
+        self.components
+            .groups()
+            .into_iter()
+            .map(|g| g.into_iter().map(NodeId).collect())
+            .collect()
+    }
+
+    /// Number of edges at node `id`.
+    pub fn degree(&self, id: NodeId) -> usize {
+        if id.index() >= self.node_count() {
+            return 0;
+        }
+        self.graph.edges(id.into()).count()
+    }
+
+    /// The graph, read-only (node weights are `()`; node index `i` is [`NodeId`]`(i)`).
+    pub fn graph(&self) -> &UnGraph<(), f64> {
+        &self.graph
+    }
+
+    /// The options the roadmap was built with.
+    pub fn options(&self) -> &RoadmapOptions {
+        &self.options
+    }
+
+    /// Samples drawn so far, valid or not (by build, grow and enhancement).
+    pub fn samples_drawn(&self) -> u64 {
+        self.samples_drawn
+    }
+
+    /// The metric over keys used by the roadmap.
+    pub fn key_metric(&self) -> KeyMetric {
+        self.key_metric
+    }
+
+    /// The distance between two nodes under the roadmap's metric.
+    pub fn distance(&self, a: NodeId, b: NodeId) -> f64 {
+        self.key_metric.distance(self.key(a.0), self.key(b.0))
+    }
+
+    /// The `k` nodes nearest to node `id` (itself excluded) under the roadmap's metric, sorted
+    /// by distance then id.
+    pub fn nearest_nodes(&self, id: NodeId, k: usize) -> Vec<(NodeId, f64)> {
+        let mut out = Vec::new();
+        let key = self.key(id.0).to_vec();
+        self.index
+            .nearest(self.keys(), &key, k, Some(id.0), &mut out);
+        out.into_iter()
+            .map(|n| (NodeId(n.id), n.distance))
+            .collect()
+    }
+
+    /// Approximate heap memory held by the roadmap, in bytes (node and key storage, graph,
+    /// components; the k-d tree is estimated).
+    pub fn memory_bytes(&self) -> usize {
+        let f = std::mem::size_of::<f64>();
+        let nodes = self.configs.capacity() * f + self.keys.capacity() * f;
+        let graph = self.graph.capacity().0 * std::mem::size_of::<petgraph::graph::Node<(), u32>>()
+            + self.graph.capacity().1 * std::mem::size_of::<petgraph::graph::Edge<f64, u32>>();
+        let comps = self.components.len() * 8;
+        // kiddo leaves: key + u64 item per slot, buckets about 3/4 full
+        let tree = self.node_count() * (self.key_len * f + 8) * 4 / 3;
+        nodes + graph + comps + tree
+    }
+
+    /// The plain data of the roadmap (nodes, keys, edges with exact weights, options).
+    pub fn to_parts(&self) -> RoadmapParts {
+        RoadmapParts {
+            dof: self.dof,
+            options: self.options.clone(),
+            key_group: self.key_metric.group(),
+            key_len: self.key_len,
+            nodes: self.configs.clone(),
+            keys: self.keys.clone(),
+            edges: self
+                .graph
+                .edge_references()
+                .map(|e| {
+                    (
+                        e.source().index() as u32,
+                        e.target().index() as u32,
+                        *e.weight(),
+                    )
+                })
+                .collect(),
+            samples_drawn: self.samples_drawn,
+            enhance_rounds: self.enhance_rounds,
+        }
+    }
+
+    /// Rebuilds a roadmap from its parts: the nearest-neighbour index and the components are
+    /// recomputed, nodes and edges (with their weights) are kept exactly.
+    ///
+    /// # Errors
+    /// [`RoadmapPartsError`] when the parts do not fit together (ragged lists, edges out of
+    /// range, non-finite values, invalid options).
+    pub fn from_parts(parts: RoadmapParts) -> Result<Self, RoadmapPartsError> {
+        parts.options.validate()?;
+        let dof = parts.dof;
+        if dof == 0 {
+            return Err(RoadmapPartsError::ZeroDimension);
+        }
+        if !parts.nodes.len().is_multiple_of(dof) {
+            return Err(RoadmapPartsError::RaggedNodes {
+                len: parts.nodes.len(),
+                dof,
+            });
+        }
+        let n = parts.nodes.len() / dof;
+        if n as u64 > MAX_NODES {
+            return Err(RoadmapPartsError::TooManyNodes {
+                nodes: n as u64,
+                max: MAX_NODES,
+            });
+        }
+        let workspace = parts.options.metric.needs_workspace();
+        let key_len = if workspace { parts.key_len } else { dof };
+        let expected = if workspace { n * key_len } else { 0 };
+        if parts.keys.len() != expected || (workspace && key_len == 0) {
+            return Err(RoadmapPartsError::RaggedKeys {
+                len: parts.keys.len(),
+                nodes: n,
+                key_len,
+                expected,
+            });
+        }
+        for (i, q) in parts.nodes.chunks_exact(dof).enumerate() {
+            if !q.iter().all(|v| v.is_finite()) {
+                return Err(RoadmapPartsError::NonFiniteNode { node: i });
+            }
+        }
+        let key_metric = KeyMetric::new(parts.options.metric, parts.key_group);
+        let mut roadmap = Roadmap {
+            dof,
+            options: parts.options,
+            key_metric,
+            key_len,
+            configs: parts.nodes,
+            keys: parts.keys,
+            graph: UnGraph::with_capacity(n, parts.edges.len()),
+            components: Components::new(n),
+            index: NeighborIndex::new(key_metric, key_len),
+            samples_drawn: parts.samples_drawn,
+            enhance_rounds: parts.enhance_rounds,
+        };
+        for i in 0..n as u32 {
+            roadmap.graph.add_node(());
+            let key = key_of(roadmap.keys(), key_len, i).to_vec();
+            roadmap.index.insert(i, &key);
+        }
+        for (e, &(a, b, w)) in parts.edges.iter().enumerate() {
+            if a as usize >= n || b as usize >= n {
+                return Err(RoadmapPartsError::EdgeOutOfRange {
+                    edge: e,
+                    a,
+                    b,
+                    nodes: n,
+                });
+            }
+            if !(w.is_finite() && w >= 0.0) {
+                return Err(RoadmapPartsError::BadEdgeWeight { edge: e, weight: w });
+            }
+            roadmap
+                .graph
+                .add_edge(NodeIndex::new(a as usize), NodeIndex::new(b as usize), w);
+            roadmap.components.union(a, b);
+        }
+        Ok(roadmap)
+    }
+
+    // ---- internals shared by build, enhance and query ----
+
+    /// The flat key slice (the configurations for the configuration metrics).
+    pub(crate) fn keys(&self) -> &[f64] {
+        if self.key_metric.metric().needs_workspace() {
+            &self.keys
+        } else {
+            &self.configs
+        }
+    }
+
+    pub(crate) fn key(&self, id: u32) -> &[f64] {
+        key_of(self.keys(), self.key_len, id)
+    }
+
+    pub(crate) fn key_len(&self) -> usize {
+        self.key_len
+    }
+
+    /// The distance evaluator for keys of configurations outside the roadmap.
+    pub(crate) fn distance_fn<'a>(&self, ctx: &PlanningContext<'a>) -> Option<Distance<'a>> {
+        Distance::new(self.options.metric, ctx.workspace)
+    }
+
+    /// Adds a node (not connected) and returns its id.
+    pub(crate) fn push_node(&mut self, q: &[f64], distance: &Distance<'_>) -> u32 {
+        let id = self.graph.add_node(()).index() as u32;
+        self.configs.extend_from_slice(q);
+        if self.key_metric.metric().needs_workspace() {
+            let start = self.keys.len();
+            self.keys.resize(start + self.key_len, 0.0);
+            distance.key(q, &mut self.keys[start..]);
+        }
+        self.components.push();
+        let key_start = id as usize * self.key_len;
+        let keys = if self.key_metric.metric().needs_workspace() {
+            &self.keys
+        } else {
+            &self.configs
+        };
+        let key = &keys[key_start..key_start + self.key_len];
+        self.index.insert(id, key);
+        id
+    }
+
+    /// Adds the edge `a`-`b` with its metric length; returns whether it merged components.
+    pub(crate) fn push_edge(&mut self, a: u32, b: u32) -> bool {
+        let w = self.key_metric.distance(self.key(a), self.key(b));
+        self.graph
+            .add_edge(NodeIndex::new(a as usize), NodeIndex::new(b as usize), w);
+        self.components.union(a, b)
+    }
+
+    pub(crate) fn components_ref(&self) -> &Components {
+        &self.components
+    }
+
+    pub(crate) fn index(&self) -> &NeighborIndex {
+        &self.index
+    }
+
+    pub(crate) fn add_samples_drawn(&mut self, n: u64) {
+        self.samples_drawn = self.samples_drawn.saturating_add(n);
+    }
+
+    pub(crate) fn next_enhance_round(&mut self) -> u64 {
+        self.enhance_rounds += 1;
+        self.enhance_rounds - 1
+    }
+
+    /// Checks that the context fits the roadmap (same dimension; workspace map when needed).
+    pub(crate) fn check_context<'a>(
+        &self,
+        ctx: &PlanningContext<'a>,
+    ) -> Result<Distance<'a>, BuildRoadmapError> {
+        if ctx.space.dof() != self.dof {
+            return Err(BuildRoadmapError::DimensionMismatch {
+                roadmap: self.dof,
+                space: ctx.space.dof(),
+            });
+        }
+        self.distance_fn(ctx)
+            .ok_or(BuildRoadmapError::WorkspaceRequired {
+                metric: self.options.metric,
+            })
+    }
+}

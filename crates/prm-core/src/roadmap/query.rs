@@ -1,0 +1,346 @@
+//! Answering a query: join start and goal to the roadmap and search it (textbook §5.5,
+//! Figure 5.8(d)).
+
+use petgraph::graph::NodeIndex;
+
+use crate::PlanningContext;
+use crate::error::QueryError;
+use crate::neighbors::{NearestNeighbors, Neighbor};
+use crate::options::{DirectLine, QueryOptions};
+use crate::path::Path;
+
+use super::{NodeId, Roadmap};
+
+/// A path found by a query.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub struct Solution {
+    /// Start, the roadmap nodes passed, goal.
+    pub path: Path,
+    /// The roadmap nodes passed, in order (empty when the straight line was used).
+    pub nodes: Vec<NodeId>,
+    /// Length of the path under the roadmap's metric (what the graph search minimised).
+    pub cost: f64,
+    /// Local-planner calls made by the query.
+    pub motion_checks: u64,
+}
+
+/// Why a well-posed query has no answer. `Display` gives a sentence fragment.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+#[non_exhaustive]
+pub enum NoPathReason {
+    /// The roadmap has no nodes and the straight line collides.
+    EmptyRoadmap,
+    /// No collision-free configuration could be sampled at all.
+    NoValidSamples {
+        /// Samples drawn.
+        attempts: u64,
+    },
+    /// The start cannot be joined to any of its nearest nodes.
+    StartUnreachable {
+        /// Nodes tried.
+        tried: usize,
+    },
+    /// The goal cannot be joined to any of its nearest nodes.
+    GoalUnreachable {
+        /// Nodes tried.
+        tried: usize,
+    },
+    /// Start and goal join the roadmap, but only in different components.
+    DifferentComponents {
+        /// Nodes in the roadmap.
+        nodes: usize,
+        /// Components of the roadmap.
+        components: usize,
+    },
+}
+
+impl std::fmt::Display for NoPathReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            NoPathReason::EmptyRoadmap => write!(
+                f,
+                "the roadmap has no nodes and the straight line from start to goal collides"
+            ),
+            NoPathReason::NoValidSamples { attempts } => write!(
+                f,
+                "no collision-free configuration was found in {attempts} samples"
+            ),
+            NoPathReason::StartUnreachable { tried } => write!(
+                f,
+                "the start cannot be joined to any of its {tried} nearest roadmap nodes"
+            ),
+            NoPathReason::GoalUnreachable { tried } => write!(
+                f,
+                "the goal cannot be joined to any of its {tried} nearest roadmap nodes"
+            ),
+            NoPathReason::DifferentComponents { nodes, components } => write!(
+                f,
+                "start and goal are in different components ({nodes} nodes, {components} components)"
+            ),
+        }
+    }
+}
+
+/// The answer to a well-posed query.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+#[non_exhaustive]
+pub enum QueryOutcome {
+    /// A path was found.
+    Found(Solution),
+    /// There is no path in this roadmap.
+    NoPath {
+        /// Why.
+        reason: NoPathReason,
+    },
+}
+
+impl QueryOutcome {
+    /// The path, if one was found.
+    pub fn path(&self) -> Option<&Path> {
+        match self {
+            QueryOutcome::Found(s) => Some(&s.path),
+            QueryOutcome::NoPath { .. } => None,
+        }
+    }
+
+    /// The solution, if one was found.
+    pub fn solution(&self) -> Option<&Solution> {
+        match self {
+            QueryOutcome::Found(s) => Some(s),
+            QueryOutcome::NoPath { .. } => None,
+        }
+    }
+}
+
+/// One end of a query being joined to the roadmap.
+struct End<'a> {
+    is_start: bool,
+    candidates: &'a [Neighbor],
+    next: usize,
+    /// `(component, node, metric distance)` joined so far, one per component.
+    reached: Vec<(u32, u32, f64)>,
+    tried: usize,
+}
+
+impl End<'_> {
+    fn exhausted(&self) -> bool {
+        self.next >= self.candidates.len()
+    }
+}
+
+impl Roadmap {
+    /// Finds a path from `start` to `goal` through the roadmap, without changing it: start and
+    /// goal links are temporary (the multi-query case).
+    ///
+    /// 1. Validates both ends (dimension, finite, in bounds, collision-free).
+    /// 2. Tries the straight line from start to goal ([`DirectLine::Try`]).
+    /// 3. Joins start and goal to their nearest nodes under the metric (up to
+    ///    `max_candidates` each, nearest first, alternating ends), skipping nodes of a
+    ///    component that end already reaches, until both reach a common component.
+    /// 4. Searches that component with A*: edge weights are metric lengths, the heuristic is the
+    ///    metric distance to the goal link, which is consistent (so the search is optimal)
+    ///    because every metric of Table 5.1 obeys the triangle inequality.
+    ///
+    /// # Errors
+    /// [`QueryError`] for bad input: wrong dimension, non-finite, out of bounds
+    /// (`StartInvalid`/`GoalInvalid`), in collision (`StartInCollision`/`GoalInCollision`), a
+    /// workspace metric without a workspace map, invalid options.
+    ///
+    /// # Complexity
+    /// Two k-nearest searches, at most `2 max_candidates` local-planner calls, and one A*.
+    pub fn query(
+        &self,
+        ctx: &PlanningContext<'_>,
+        start: &[f64],
+        goal: &[f64],
+        options: &QueryOptions,
+    ) -> Result<QueryOutcome, QueryError> {
+        options.validate()?;
+        validate_ends(ctx, start, goal)?;
+        if ctx.space.dof() != self.dof {
+            return Err(QueryError::DimensionMismatch {
+                roadmap: self.dof,
+                space: ctx.space.dof(),
+            });
+        }
+        let distance = self.distance_fn(ctx).ok_or(QueryError::WorkspaceRequired {
+            metric: self.options.metric,
+        })?;
+        let mut ks = vec![0.0; self.key_len()];
+        let mut kg = vec![0.0; self.key_len()];
+        if distance.key_len(ctx.space) != self.key_len() {
+            return Err(QueryError::WorkspaceRequired {
+                metric: self.options.metric,
+            });
+        }
+        distance.key(start, &mut ks);
+        distance.key(goal, &mut kg);
+        let mut checks = 0u64;
+        if options.direct == DirectLine::Try {
+            checks += 1;
+            if ctx.local_planner.check_motion(start, goal).is_valid() {
+                let mut path =
+                    Path::from_configs(&[start, goal]).unwrap_or_else(|| unreachable_path(start));
+                path.dedup();
+                return Ok(QueryOutcome::Found(Solution {
+                    path,
+                    nodes: Vec::new(),
+                    cost: self.key_metric.distance(&ks, &kg),
+                    motion_checks: checks,
+                }));
+            }
+        }
+        if self.node_count() == 0 {
+            return Ok(QueryOutcome::NoPath {
+                reason: NoPathReason::EmptyRoadmap,
+            });
+        }
+        let (mut cs, mut cg) = (Vec::new(), Vec::new());
+        self.index()
+            .nearest(self.keys(), &ks, options.max_candidates, None, &mut cs);
+        self.index()
+            .nearest(self.keys(), &kg, options.max_candidates, None, &mut cg);
+        let mut s = End {
+            is_start: true,
+            candidates: &cs,
+            next: 0,
+            reached: Vec::new(),
+            tried: 0,
+        };
+        let mut g = End {
+            is_start: false,
+            candidates: &cg,
+            next: 0,
+            reached: Vec::new(),
+            tried: 0,
+        };
+        let comps = self.components_ref();
+        let mut meet: Option<((u32, f64), (u32, f64))> = None;
+        let mut start_side = true;
+        while meet.is_none() && !(s.exhausted() && g.exhausted()) {
+            let (this, other) = if start_side {
+                (&mut s, &g)
+            } else {
+                (&mut g, &s)
+            };
+            start_side = !start_side;
+            // next candidate of a component this end does not reach yet
+            while let Some(c) = this.candidates.get(this.next) {
+                this.next += 1;
+                let comp = comps.find(c.id);
+                if this.reached.iter().any(|r| r.0 == comp) {
+                    continue;
+                }
+                this.tried += 1;
+                checks += 1;
+                let q = self.node(NodeId(c.id));
+                let ok = if this.is_start {
+                    ctx.local_planner.check_motion(start, q).is_valid()
+                } else {
+                    ctx.local_planner.check_motion(q, goal).is_valid()
+                };
+                if ok {
+                    this.reached.push((comp, c.id, c.distance));
+                    if let Some(o) = other.reached.iter().find(|r| r.0 == comp) {
+                        let mine = (c.id, c.distance);
+                        let theirs = (o.1, o.2);
+                        meet = Some(if this.is_start {
+                            (mine, theirs)
+                        } else {
+                            (theirs, mine)
+                        });
+                    }
+                    break;
+                }
+            }
+        }
+        let Some(((sn, sd), (gn, gd))) = meet else {
+            let reason = if s.reached.is_empty() {
+                NoPathReason::StartUnreachable { tried: s.tried }
+            } else if g.reached.is_empty() {
+                NoPathReason::GoalUnreachable { tried: g.tried }
+            } else {
+                NoPathReason::DifferentComponents {
+                    nodes: self.node_count(),
+                    components: self.component_count(),
+                }
+            };
+            return Ok(QueryOutcome::NoPath { reason });
+        };
+        let Some((cost, route)) = self.search(sn, gn) else {
+            // cannot happen: sn and gn share a component; answer honestly anyway
+            return Ok(QueryOutcome::NoPath {
+                reason: NoPathReason::DifferentComponents {
+                    nodes: self.node_count(),
+                    components: self.component_count(),
+                },
+            });
+        };
+        let mut path = Path::from_configs(&[start]).unwrap_or_else(|| unreachable_path(start));
+        for &n in &route {
+            path.push(self.node(n));
+        }
+        path.push(goal);
+        path.dedup();
+        Ok(QueryOutcome::Found(Solution {
+            path,
+            nodes: route,
+            cost: sd + cost + gd,
+            motion_checks: checks,
+        }))
+    }
+
+    /// A* from node `a` to node `b`: the cost and the nodes passed (both ends included).
+    pub fn search(&self, a: u32, b: u32) -> Option<(f64, Vec<NodeId>)> {
+        if a as usize >= self.node_count() || b as usize >= self.node_count() {
+            return None;
+        }
+        if !self.components_ref().same(a, b) {
+            return None;
+        }
+        let goal_key = self.key(b);
+        let goal = NodeIndex::new(b as usize);
+        let (cost, nodes) = petgraph::algo::astar(
+            &self.graph,
+            NodeIndex::new(a as usize),
+            |n| n == goal,
+            |e| *e.weight(),
+            |n| {
+                self.key_metric
+                    .distance(self.key(n.index() as u32), goal_key)
+            },
+        )?;
+        Some((cost, nodes.into_iter().map(NodeId::from).collect()))
+    }
+}
+
+/// A one-point path for `q`; only reached if `q` is empty, which validation excludes.
+fn unreachable_path(q: &[f64]) -> Path {
+    Path::from_flat(q.len().max(1), vec![0.0; q.len().max(1)]).unwrap_or_else(|| {
+        // dof >= 1 and one point: from_flat cannot fail
+        Path::from_flat(1, vec![0.0]).expect("a one-point path is valid")
+    })
+}
+
+/// Checks start and goal: shape, bounds, collision.
+pub(crate) fn validate_ends(
+    ctx: &PlanningContext<'_>,
+    start: &[f64],
+    goal: &[f64],
+) -> Result<(), QueryError> {
+    ctx.space.check(start).map_err(QueryError::StartInvalid)?;
+    ctx.space.check(goal).map_err(QueryError::GoalInvalid)?;
+    if !ctx.checker.is_valid(start) {
+        return Err(QueryError::StartInCollision);
+    }
+    if !ctx.checker.is_valid(goal) {
+        return Err(QueryError::GoalInCollision);
+    }
+    Ok(())
+}
