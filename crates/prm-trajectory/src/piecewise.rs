@@ -154,6 +154,33 @@ impl Piecewise {
         Piecewise { pieces: out }
     }
 
+    /// Builds from `(start, end, coefficients)` spans with exact absolute break times
+    /// (consecutive spans should share their boundary). Empty spans are dropped.
+    pub(crate) fn from_spans(spans: Vec<(f64, f64, Vec<f64>)>) -> Self {
+        let t0 = spans.first().map_or(0.0, |s| s.0);
+        let mut out = Vec::with_capacity(spans.len());
+        let mut first = None;
+        for (a, b, c) in spans {
+            if b > a {
+                out.push(Piece {
+                    start: a,
+                    duration: b - a,
+                    coefficients: c,
+                });
+            } else if first.is_none() {
+                first = Some(c);
+            }
+        }
+        if out.is_empty() {
+            out.push(Piece {
+                start: t0,
+                duration: 0.0,
+                coefficients: first.unwrap_or_else(|| vec![0.0]),
+            });
+        }
+        Piecewise { pieces: out }
+    }
+
     /// Builds a piecewise parabola from a start state and `(duration, acceleration)` phases.
     pub(crate) fn from_phases(t0: f64, q0: f64, v0: f64, phases: &[(f64, f64)]) -> Self {
         let (mut q, mut v) = (q0, v0);

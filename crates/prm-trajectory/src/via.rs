@@ -403,10 +403,10 @@ impl ViaPoints {
                     velocities[i + 1],
                     h,
                 );
-                (h, c.to_vec())
+                (self.times[i], self.times[i + 1], c.to_vec())
             })
             .collect();
-        Ok(Piecewise::from_pieces(self.times[0], pieces))
+        Ok(Piecewise::from_spans(pieces))
     }
 
     /// Piecewise quintics with the given velocity and acceleration at every point
@@ -425,10 +425,10 @@ impl ViaPoints {
                 let h = self.times[i + 1] - self.times[i];
                 let s = Endpoint::new(self.positions[i], velocities[i], accelerations[i]);
                 let e = Endpoint::new(self.positions[i + 1], velocities[i + 1], accelerations[i + 1]);
-                (h, quintic_coefficients(&s, &e, h).to_vec())
+                (self.times[i], self.times[i + 1], quintic_coefficients(&s, &e, h).to_vec())
             })
             .collect();
-        Ok(Piecewise::from_pieces(self.times[0], pieces))
+        Ok(Piecewise::from_spans(pieces))
     }
 
     /// LSPB through the via points: linear segments joined by parabolic blends of
@@ -525,15 +525,12 @@ impl ViaPoints {
             tb[k] = dv.abs() / a;
         }
         // Linear durations must not be negative.
-        let mut lin = vec![0.0; n];
         for i in 0..n {
             let first = if i == 0 { tb[0] } else { 0.5 * tb[i] };
             let last = if i == n - 1 { tb[n] } else { 0.5 * tb[i + 1] };
-            lin[i] = td[i] - first - last;
-            if lin[i] < -1e-12 * td[i] {
+            if td[i] - first - last < -1e-12 * td[i] {
                 return None;
             }
-            lin[i] = lin[i].max(0.0);
         }
         // Line i passes through (t_i, q_i) for i >= 1 and through (t_1, q_1) for i = 0.
         let line = |i: usize, time: f64| {
@@ -543,18 +540,20 @@ impl ViaPoints {
                 q[i] + v[i] * (time - t[i])
             }
         };
-        let mut pieces = vec![(tb[0], vec![q[0], 0.0, 0.5 * acc[0]])];
+        let mut spans = vec![(t[0], t[0] + tb[0], vec![q[0], 0.0, 0.5 * acc[0]])];
         for i in 0..n {
             let start = if i == 0 { t[0] + tb[0] } else { t[i] + 0.5 * tb[i] };
-            pieces.push((lin[i], vec![line(i, start), v[i]]));
+            let end = if i + 1 < n { t[i + 1] - 0.5 * tb[i + 1] } else { t[n] - tb[n] };
+            spans.push((start, end.max(start), vec![line(i, start), v[i]]));
             if i + 1 < n {
                 let bs = t[i + 1] - 0.5 * tb[i + 1];
-                pieces.push((tb[i + 1], vec![line(i, bs), v[i], 0.5 * acc[i + 1]]));
+                let be = t[i + 1] + 0.5 * tb[i + 1];
+                spans.push((bs, be, vec![line(i, bs), v[i], 0.5 * acc[i + 1]]));
             }
         }
         let fs = t[n] - tb[n];
-        pieces.push((tb[n], vec![line(n - 1, fs), v[n - 1], 0.5 * acc[n]]));
-        let profile = Piecewise::from_pieces(t[0], pieces);
+        spans.push((fs, t[n], vec![line(n - 1, fs), v[n - 1], 0.5 * acc[n]]));
+        let profile = Piecewise::from_spans(spans);
         let deviations = (1..n)
             .map(|k| (profile.sample(t[k]).position - q[k]).abs())
             .collect();

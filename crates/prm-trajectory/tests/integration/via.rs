@@ -92,7 +92,7 @@ proptest! {
                 for (ti, qi) in t.iter().zip(&q) {
                     prop_assert!(close(p.sample(*ti).position, *qi, 1e-9, scale));
                 }
-                prop_assert!(close(p.sample(t[0]).velocity, v0, 1e-9, 50.0 / t[t.len() - 1]));
+                prop_assert!(close(p.sample(t[0]).velocity, v0, 1e-9, scale / big_t));
             }
             Err(e) => {
                 let ill = matches!(e, prm_trajectory::TrajectoryError::IllConditioned { .. });

@@ -1,0 +1,149 @@
+//! Sampling a trajectory into rows and writing CSV or JSON.
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use prm_trajectory::{JointState, JointTrajectory};
+
+use crate::error::{CliError, CliResult};
+use crate::output::write_atomic;
+
+/// The largest number of rows any `prm traj` command writes.
+const MAX_ROWS: f64 = 10_000_000.0;
+
+/// Output format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// `t,q,qd,qdd` (one joint) or `t,q1,qd1,qdd1,q2,…` (several).
+    Csv,
+    /// `{"duration", "t", "joints": [{"q", "qd", "qdd"}]}`.
+    Json,
+}
+
+/// Sampling and output options shared by every `prm traj` command.
+#[derive(Debug, Args)]
+pub struct OutputArgs {
+    /// Number of rows, evenly spaced from t0 to tf (both included).
+    #[arg(long, default_value_t = 101, conflicts_with = "dt")]
+    pub samples: usize,
+    /// Time step between rows instead of --samples (the last row is at tf).
+    #[arg(long, allow_hyphen_values = true)]
+    pub dt: Option<String>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    pub format: Format,
+    /// Output file (default: stdout), written atomically.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+fn rows(traj: &JointTrajectory, out: &OutputArgs) -> CliResult<Vec<(f64, JointState)>> {
+    match &out.dt {
+        Some(dt) => {
+            let dt = super::input::scalar("--dt", dt)?;
+            if dt <= 0.0 {
+                return Err(CliError::input(format!("--dt {dt} must be positive")));
+            }
+            let n = traj.duration() / dt;
+            if n > MAX_ROWS {
+                return Err(CliError::input(format!(
+                    "--dt {dt} would write {} rows, more than {MAX_ROWS}",
+                    n.ceil()
+                )));
+            }
+            traj.sample_every(dt).map_err(super::lib_error)
+        }
+        None => {
+            if out.samples == 0 {
+                return Err(CliError::input("--samples 0 must be at least 1"));
+            }
+            if out.samples as f64 > MAX_ROWS {
+                return Err(CliError::input(format!(
+                    "--samples {} is more than {MAX_ROWS}",
+                    out.samples
+                )));
+            }
+            Ok(traj.sample_evenly(out.samples))
+        }
+    }
+}
+
+/// A number as CSV text: shortest round-trip form, exponent notation for tiny and huge
+/// magnitudes, never `-0`.
+pub fn num(x: f64) -> String {
+    let x = x + 0.0; // -0 -> 0
+    if x != 0.0 && (x.abs() < 1e-4 || x.abs() >= 1e16) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// CSV text of `rows` for `dof` joints.
+pub fn csv(dof: usize, rows: &[(f64, JointState)]) -> String {
+    let mut s = String::from("t");
+    if dof == 1 {
+        s.push_str(",q,qd,qdd");
+    } else {
+        for j in 1..=dof {
+            s.push_str(&format!(",q{j},qd{j},qdd{j}"));
+        }
+    }
+    s.push('\n');
+    for (t, st) in rows {
+        s.push_str(&num(*t));
+        for j in 0..dof {
+            for v in [st.position[j], st.velocity[j], st.acceleration[j]] {
+                s.push(',');
+                s.push_str(&num(v));
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// JSON text of `rows`.
+pub fn json(duration: f64, dof: usize, rows: &[(f64, JointState)]) -> String {
+    let joints: Vec<serde_json::Value> = (0..dof)
+        .map(|j| {
+            serde_json::json!({
+                "q": rows.iter().map(|r| r.1.position[j] + 0.0).collect::<Vec<_>>(),
+                "qd": rows.iter().map(|r| r.1.velocity[j] + 0.0).collect::<Vec<_>>(),
+                "qdd": rows.iter().map(|r| r.1.acceleration[j] + 0.0).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let v = serde_json::json!({
+        "duration": duration,
+        "t": rows.iter().map(|r| r.0 + 0.0).collect::<Vec<_>>(),
+        "joints": joints,
+    });
+    let mut s = v.to_string();
+    s.push('\n');
+    s
+}
+
+/// Samples `traj`, writes it as asked, and prints `summary` to stderr unless the output is
+/// JSON on stdout.
+pub fn emit(traj: &JointTrajectory, out: &OutputArgs, summary: &str) -> CliResult {
+    let rows = rows(traj, out)?;
+    let text = match out.format {
+        Format::Csv => csv(traj.dof(), &rows),
+        Format::Json => json(traj.duration(), traj.dof(), &rows),
+    };
+    match &out.output {
+        Some(path) => write_atomic(path, text.as_bytes())?,
+        None => {
+            use std::io::Write;
+            let mut so = std::io::stdout().lock();
+            // A closed pipe (e.g. `| head`) is not an error worth reporting.
+            let _ = so.write_all(text.as_bytes());
+            let _ = so.flush();
+        }
+    }
+    if !(out.format == Format::Json && out.output.is_none()) {
+        eprintln!("{summary}");
+    }
+    Ok(())
+}

@@ -1,0 +1,176 @@
+//! Parsing of `prm traj` values: comma lists, per-joint broadcasting, waypoint CSV files.
+
+use std::path::Path;
+
+use crate::error::{CliError, CliResult};
+
+/// Parses one number of `flag`.
+pub fn number(flag: &str, cell: &str) -> CliResult<f64> {
+    let cell = cell.trim();
+    let v: f64 = cell
+        .parse()
+        .map_err(|_| CliError::input(format!("{flag}: '{cell}' is not a number")))?;
+    if !v.is_finite() {
+        return Err(CliError::input(format!("{flag} value {cell} is not finite")));
+    }
+    Ok(v)
+}
+
+/// Parses a comma list of numbers given to `flag`.
+pub fn list(flag: &str, s: &str) -> CliResult<Vec<f64>> {
+    if s.trim().is_empty() {
+        return Err(CliError::input(format!("{flag} needs at least one number")));
+    }
+    s.split(',').map(|c| number(flag, c)).collect()
+}
+
+/// Parses exactly one number given to `flag`.
+pub fn scalar(flag: &str, s: &str) -> CliResult<f64> {
+    let v = list(flag, s)?;
+    if v.len() != 1 {
+        return Err(CliError::input(format!(
+            "{flag} takes one number, got {} ({s})",
+            v.len()
+        )));
+    }
+    Ok(v[0])
+}
+
+/// Parses a `;`-separated group of comma lists (one per joint).
+pub fn groups(flag: &str, s: &str) -> CliResult<Vec<Vec<f64>>> {
+    s.split(';').map(|g| list(flag, g)).collect()
+}
+
+/// `v` broadcast to `n` joints: one value for all, or exactly `n`.
+pub fn per_joint(flag: &str, v: Vec<f64>, n: usize, reference: &str) -> CliResult<Vec<f64>> {
+    match v.len() {
+        1 => Ok(vec![v[0]; n]),
+        m if m == n => Ok(v),
+        m => Err(CliError::input(format!(
+            "{flag} has {m} values but {reference} has {n}"
+        ))),
+    }
+}
+
+/// `v` must have exactly `n` values (lists that define the joints).
+pub fn exactly(flag: &str, v: Vec<f64>, n: usize, reference: &str) -> CliResult<Vec<f64>> {
+    if v.len() == n {
+        Ok(v)
+    } else {
+        Err(CliError::input(format!(
+            "{flag} has {} values but {reference} has {n}",
+            v.len()
+        )))
+    }
+}
+
+/// Every value of `flag` must be strictly positive.
+pub fn positive(flag: &str, v: &[f64]) -> CliResult<()> {
+    match v.iter().find(|x| **x <= 0.0) {
+        Some(x) => Err(CliError::input(format!("{flag} {x} must be positive"))),
+        None => Ok(()),
+    }
+}
+
+/// `tf` must be greater than `t0`.
+pub fn interval(t0: f64, tf: f64) -> CliResult<()> {
+    if tf > t0 && (tf - t0).is_finite() {
+        Ok(())
+    } else {
+        Err(CliError::input(format!("--tf {tf} must be greater than --t0 {t0}")))
+    }
+}
+
+/// Reads a recorded joint path: one configuration per line, comma-separated, an optional
+/// header line first; blank lines and lines starting with `#` are skipped.
+pub fn waypoints_csv(path: &Path) -> CliResult<Vec<Vec<f64>>> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::input(format!("cannot read {}: {e}", path.display())))?;
+    parse_waypoints(&text, &path.display().to_string())
+}
+
+/// Parses the text of a waypoint CSV named `name` (for messages).
+pub fn parse_waypoints(text: &str, name: &str) -> CliResult<Vec<Vec<f64>>> {
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    let mut first_line: Option<usize> = None;
+    let mut seen_content = false;
+    for (i, line) in text.lines().enumerate() {
+        let line_no = i + 1;
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let parsed: Vec<Option<f64>> = cells.iter().map(|c| c.parse::<f64>().ok()).collect();
+        if !seen_content {
+            seen_content = true;
+            if parsed.iter().any(Option::is_none) {
+                continue; // header line
+            }
+        }
+        let mut row = Vec::with_capacity(cells.len());
+        for (col, (cell, v)) in cells.iter().zip(&parsed).enumerate() {
+            match v {
+                Some(v) if v.is_finite() => row.push(*v),
+                Some(_) => {
+                    return Err(CliError::input(format!(
+                        "{name} line {line_no}, column {}: '{cell}' is not finite",
+                        col + 1
+                    )));
+                }
+                None => {
+                    return Err(CliError::input(format!(
+                        "{name} line {line_no}, column {}: '{cell}' is not a number",
+                        col + 1
+                    )));
+                }
+            }
+        }
+        if let (Some(first), Some(r0)) = (first_line, rows.first())
+            && r0.len() != row.len()
+        {
+            return Err(CliError::input(format!(
+                "{name} line {line_no} has {} columns but line {first} has {}",
+                row.len(),
+                r0.len()
+            )));
+        }
+        if first_line.is_none() {
+            first_line = Some(line_no);
+        }
+        rows.push(row);
+    }
+    if rows.is_empty() {
+        return Err(CliError::input(format!("{name} has no waypoints")));
+    }
+    Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lists() {
+        assert_eq!(list("--q0", "1, -2,3e1").unwrap(), vec![1.0, -2.0, 30.0]);
+        assert_eq!(
+            list("--q0", "1,x").unwrap_err().message,
+            "--q0: 'x' is not a number"
+        );
+        assert_eq!(list("--q0", "inf").unwrap_err().message, "--q0 value inf is not finite");
+        assert_eq!(per_joint("--v0", vec![0.0], 3, "--q0").unwrap(), vec![0.0; 3]);
+        assert!(per_joint("--v0", vec![0.0, 1.0], 3, "--q0").is_err());
+        assert_eq!(groups("--q", "0,1;2,3").unwrap().len(), 2);
+    }
+
+    #[test]
+    fn csv() {
+        let w = parse_waypoints("q1,q2\n0,0\n\n1,2\n", "f.csv").unwrap();
+        assert_eq!(w, vec![vec![0.0, 0.0], vec![1.0, 2.0]]);
+        let e = parse_waypoints("q1,q2\n0,0\n1,zz\n", "f.csv").unwrap_err();
+        assert_eq!(e.message, "f.csv line 3, column 2: 'zz' is not a number");
+        let e = parse_waypoints("0,0\n1\n", "f.csv").unwrap_err();
+        assert_eq!(e.message, "f.csv line 2 has 1 columns but line 1 has 2");
+        assert!(parse_waypoints("a,b\n", "f.csv").is_err());
+    }
+}

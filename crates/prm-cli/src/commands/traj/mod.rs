@@ -1,0 +1,699 @@
+//! `prm traj`: joint-space trajectories from the command line (textbook §5.6).
+//!
+//! Each subcommand parses its flags (comma lists, one value per joint), builds the
+//! `prm-trajectory` objects, samples them and writes CSV or JSON. Bad input exits 2 with one
+//! sentence naming the flag and value; a well-posed request with no answer exits 1.
+
+mod emit;
+mod input;
+
+use std::path::PathBuf;
+
+use clap::{Args, Subcommand, ValueEnum};
+use prm_trajectory::{
+    BangBang, Cubic, Endpoint, JointTrajectory, Limits, Lspb, PathOptions, PathTiming, Piecewise,
+    Profile, Quintic, SplineEnds, Synchronization, TrajectoryError, ViaPoints, Zone, path_length,
+    time_path_with,
+};
+
+use self::emit::{OutputArgs, emit};
+use self::input::{exactly, groups, interval, list, per_joint, positive, scalar};
+use crate::error::{CliError, CliResult};
+
+/// Arguments of `prm traj`.
+#[derive(Debug, Args)]
+pub struct TrajArgs {
+    #[command(subcommand)]
+    command: TrajCommand,
+}
+
+#[derive(Debug, Subcommand)]
+enum TrajCommand {
+    /// Cubic polynomial: q0, v0 at t0 to qf, vf at tf (eq. 5.37-5.45).
+    Cubic(CubicArgs),
+    /// Quintic polynomial: also initial and final accelerations (eq. 5.55).
+    Quintic(QuinticArgs),
+    /// Linear segment with parabolic blends, from a cruise speed or an acceleration.
+    Lspb(LspbArgs),
+    /// Minimum time under acceleration (and velocity) limits; several joints are synchronised.
+    MinTime(MinTimeArgs),
+    /// Through via points: one polynomial, cubic spline, piecewise cubic/quintic, or LSPB.
+    Via(ViaArgs),
+    /// Time a recorded joint path (CSV of configurations) under velocity/acceleration limits.
+    Path(PathArgs),
+}
+
+#[derive(Debug, Args)]
+struct CubicArgs {
+    /// Start position(s), one per joint.
+    #[arg(long, allow_hyphen_values = true)]
+    q0: String,
+    /// Final position(s).
+    #[arg(long, allow_hyphen_values = true)]
+    qf: String,
+    /// Start time.
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    t0: String,
+    /// Final time.
+    #[arg(long, allow_hyphen_values = true)]
+    tf: String,
+    /// Start velocity (one value or one per joint).
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    v0: String,
+    /// Final velocity.
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    vf: String,
+    #[command(flatten)]
+    out: OutputArgs,
+}
+
+#[derive(Debug, Args)]
+struct QuinticArgs {
+    /// Start position(s), one per joint.
+    #[arg(long, allow_hyphen_values = true)]
+    q0: String,
+    /// Final position(s).
+    #[arg(long, allow_hyphen_values = true)]
+    qf: String,
+    /// Start time.
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    t0: String,
+    /// Final time.
+    #[arg(long, allow_hyphen_values = true)]
+    tf: String,
+    /// Start velocity.
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    v0: String,
+    /// Final velocity.
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    vf: String,
+    /// Start acceleration.
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    a0: String,
+    /// Final acceleration.
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    af: String,
+    #[command(flatten)]
+    out: OutputArgs,
+}
+
+#[derive(Debug, Args)]
+struct LspbArgs {
+    /// Start position(s), one per joint.
+    #[arg(long, allow_hyphen_values = true)]
+    q0: String,
+    /// Final position(s).
+    #[arg(long, allow_hyphen_values = true)]
+    qf: String,
+    /// Start time.
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    t0: String,
+    /// Final time.
+    #[arg(long, allow_hyphen_values = true)]
+    tf: String,
+    /// Cruise speed (positive; the direction comes from q0 and qf).
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "amax", conflicts_with = "amax")]
+    v: Option<String>,
+    /// Blend acceleration instead of a cruise speed.
+    #[arg(long, allow_hyphen_values = true)]
+    amax: Option<String>,
+    #[command(flatten)]
+    out: OutputArgs,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum SyncArg {
+    /// Same blend fractions for all joints: a straight line in joint space.
+    Phase,
+    /// Each joint keeps its acceleration limit; all finish together.
+    Time,
+    /// No synchronisation: every joint in its own minimum time.
+    None,
+}
+
+#[derive(Debug, Args)]
+struct MinTimeArgs {
+    /// Start position(s), one per joint.
+    #[arg(long, allow_hyphen_values = true)]
+    q0: String,
+    /// Final position(s).
+    #[arg(long, allow_hyphen_values = true)]
+    qf: String,
+    /// Acceleration limit (one value or one per joint).
+    #[arg(long, allow_hyphen_values = true)]
+    amax: String,
+    /// Velocity limit (one value or one per joint; default: none).
+    #[arg(long, allow_hyphen_values = true)]
+    vmax: Option<String>,
+    /// Start velocity.
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    v0: String,
+    /// Final velocity.
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    vf: String,
+    /// Start time.
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    t0: String,
+    /// How several joints are made to finish together.
+    #[arg(long, value_enum, default_value_t = SyncArg::Phase)]
+    sync: SyncArg,
+    #[command(flatten)]
+    out: OutputArgs,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ViaMethod {
+    /// One polynomial through all points (v and a given at both ends).
+    Poly,
+    /// C2 cubic spline (clamped by --v0/--vf, or --natural).
+    CubicSpline,
+    /// Piecewise cubics with heuristic (or --vv) via velocities.
+    Cubic,
+    /// Piecewise quintics with heuristic (or --vv) via velocities and zero (or --va) accelerations.
+    Quintic,
+    /// Linear segments with parabolic blends of acceleration --amax.
+    Lspb,
+}
+
+#[derive(Debug, Args)]
+struct ViaArgs {
+    /// Positions: a comma list per joint, joints separated by ';' ("0,30,10;5,5,20").
+    #[arg(long, allow_hyphen_values = true)]
+    q: String,
+    /// Times of the points (shared by all joints, strictly increasing).
+    #[arg(long, allow_hyphen_values = true)]
+    t: String,
+    /// Interpolation method.
+    #[arg(long, value_enum)]
+    method: ViaMethod,
+    /// Start velocity (one value or one per joint).
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    v0: String,
+    /// Final velocity.
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    vf: String,
+    /// Start acceleration (poly, quintic).
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    a0: String,
+    /// Final acceleration (poly, quintic).
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    af: String,
+    /// Velocities at the interior points (cubic, quintic): a comma list per joint, ';' between joints.
+    #[arg(long, allow_hyphen_values = true)]
+    vv: Option<String>,
+    /// Accelerations at the interior points (quintic).
+    #[arg(long, allow_hyphen_values = true)]
+    va: Option<String>,
+    /// Blend acceleration (lspb).
+    #[arg(long, allow_hyphen_values = true)]
+    amax: Option<String>,
+    /// Natural end conditions (zero end accelerations) for cubic-spline.
+    #[arg(long)]
+    natural: bool,
+    #[command(flatten)]
+    out: OutputArgs,
+}
+
+#[derive(Debug, Args)]
+struct PathArgs {
+    /// CSV file: one configuration per line, optional header line.
+    #[arg(long)]
+    waypoints: PathBuf,
+    /// Velocity limit (one value or one per joint).
+    #[arg(long, allow_hyphen_values = true)]
+    vmax: String,
+    /// Acceleration limit (one value or one per joint).
+    #[arg(long, allow_hyphen_values = true)]
+    amax: String,
+    /// Blend at the waypoints, staying within this configuration-space distance of the path.
+    #[arg(long, allow_hyphen_values = true)]
+    blend: Option<String>,
+    /// Guarded zones: this path distance from the start and from the end.
+    #[arg(long, allow_hyphen_values = true, requires_all = ["guard_vmax", "guard_amax"])]
+    guard_distance: Option<String>,
+    /// Velocity limit inside the guarded zones.
+    #[arg(long, allow_hyphen_values = true, requires = "guard_distance")]
+    guard_vmax: Option<String>,
+    /// Acceleration limit inside the guarded zones.
+    #[arg(long, allow_hyphen_values = true, requires = "guard_distance")]
+    guard_amax: Option<String>,
+    #[command(flatten)]
+    out: OutputArgs,
+}
+
+/// Runs `prm traj`.
+pub fn run(args: TrajArgs) -> CliResult {
+    match args.command {
+        TrajCommand::Cubic(a) => cubic(a),
+        TrajCommand::Quintic(a) => quintic(a),
+        TrajCommand::Lspb(a) => lspb(a),
+        TrajCommand::MinTime(a) => min_time(a),
+        TrajCommand::Via(a) => via(a),
+        TrajCommand::Path(a) => path(a),
+    }
+}
+
+/// A library error as a CLI error (exit 2), joints counted from 1 as in the CSV header.
+fn lib_error(e: TrajectoryError) -> CliError {
+    match e {
+        TrajectoryError::Joint { joint, source } => {
+            let inner = lib_error(*source);
+            CliError {
+                code: inner.code,
+                message: format!("joint {}: {}", joint + 1, inner.message),
+            }
+        }
+        TrajectoryError::DurationUnreachable { .. } => CliError::no_answer(e.to_string()),
+        e => CliError::input(e.to_string()),
+    }
+}
+
+/// `joint N: ` for several joints, nothing for one.
+fn joint_prefix(n: usize, j: usize) -> String {
+    if n > 1 { format!("joint {}: ", j + 1) } else { String::new() }
+}
+
+fn fmt_list(v: &[f64]) -> String {
+    v.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(", ")
+}
+
+fn positions(q0: &str, qf: &str) -> CliResult<(Vec<f64>, Vec<f64>)> {
+    let q0 = list("--q0", q0)?;
+    let n = q0.len();
+    let qf = exactly("--qf", list("--qf", qf)?, n, "--q0")?;
+    Ok((q0, qf))
+}
+
+fn joints_word(n: usize) -> String {
+    if n == 1 { "1 joint".into() } else { format!("{n} joints") }
+}
+
+fn cubic(a: CubicArgs) -> CliResult {
+    let (q0, qf) = positions(&a.q0, &a.qf)?;
+    let n = q0.len();
+    let (t0, tf) = (scalar("--t0", &a.t0)?, scalar("--tf", &a.tf)?);
+    interval(t0, tf)?;
+    let v0 = per_joint("--v0", list("--v0", &a.v0)?, n, "--q0")?;
+    let vf = per_joint("--vf", list("--vf", &a.vf)?, n, "--q0")?;
+    let profiles = (0..n)
+        .map(|j| Cubic::new(q0[j], v0[j], qf[j], vf[j], t0, tf).map_err(|e| e.for_joint(j)))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(lib_error)?;
+    let traj = JointTrajectory::from_profiles(profiles).map_err(lib_error)?;
+    let summary = format!("cubic: {}, duration {} s", joints_word(n), traj.duration());
+    emit(&traj, &a.out, &summary)
+}
+
+fn quintic(a: QuinticArgs) -> CliResult {
+    let (q0, qf) = positions(&a.q0, &a.qf)?;
+    let n = q0.len();
+    let (t0, tf) = (scalar("--t0", &a.t0)?, scalar("--tf", &a.tf)?);
+    interval(t0, tf)?;
+    let v0 = per_joint("--v0", list("--v0", &a.v0)?, n, "--q0")?;
+    let vf = per_joint("--vf", list("--vf", &a.vf)?, n, "--q0")?;
+    let a0 = per_joint("--a0", list("--a0", &a.a0)?, n, "--q0")?;
+    let af = per_joint("--af", list("--af", &a.af)?, n, "--q0")?;
+    let profiles = (0..n)
+        .map(|j| {
+            Quintic::new(
+                Endpoint::new(q0[j], v0[j], a0[j]),
+                Endpoint::new(qf[j], vf[j], af[j]),
+                t0,
+                tf,
+            )
+            .map_err(|e| e.for_joint(j))
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(lib_error)?;
+    let traj = JointTrajectory::from_profiles(profiles).map_err(lib_error)?;
+    let summary = format!("quintic: {}, duration {} s", joints_word(n), traj.duration());
+    emit(&traj, &a.out, &summary)
+}
+
+fn lspb(a: LspbArgs) -> CliResult {
+    let (q0, qf) = positions(&a.q0, &a.qf)?;
+    let n = q0.len();
+    let (t0, tf) = (scalar("--t0", &a.t0)?, scalar("--tf", &a.tf)?);
+    interval(t0, tf)?;
+    let mut profiles = Vec::with_capacity(n);
+    if let Some(v) = &a.v {
+        let v = per_joint("--v", list("--v", v)?, n, "--q0")?;
+        positive("--v", &v)?;
+        for j in 0..n {
+            let p = Lspb::new(q0[j], qf[j], t0, tf, v[j]).map_err(|e| match e {
+                TrajectoryError::SpeedOutOfRange { speed, min, max } => CliError::input(format!(
+                    "{}--v {speed} is outside the allowed range ({min}, {max}] for a move of {} in {} s",
+                    joint_prefix(n, j),
+                    qf[j] - q0[j],
+                    tf - t0
+                )),
+                e => lib_error(e.for_joint(j)),
+            })?;
+            profiles.push(p);
+        }
+    } else if let Some(acc) = &a.amax {
+        let acc = per_joint("--amax", list("--amax", acc)?, n, "--q0")?;
+        positive("--amax", &acc)?;
+        for j in 0..n {
+            let p = Lspb::with_acceleration(q0[j], qf[j], t0, tf, acc[j]).map_err(|e| match e {
+                TrajectoryError::AccelerationTooLow { acceleration, min } => CliError::input(format!(
+                    "{}--amax {acceleration} is too low to move {} in {} s, at least {min} is needed",
+                    joint_prefix(n, j),
+                    qf[j] - q0[j],
+                    tf - t0
+                )),
+                e => lib_error(e.for_joint(j)),
+            })?;
+            profiles.push(p);
+        }
+    }
+    let blends: Vec<f64> = profiles.iter().map(|p| p.blend_time()).collect();
+    let speeds: Vec<f64> = profiles.iter().map(|p| p.velocity()).collect();
+    let summary = format!(
+        "lspb: {}, duration {} s, blend time {} s, cruise velocity {}",
+        joints_word(n),
+        tf - t0,
+        fmt_list(&blends),
+        fmt_list(&speeds)
+    );
+    let traj = JointTrajectory::from_profiles(profiles).map_err(lib_error)?;
+    emit(&traj, &a.out, &summary)
+}
+
+fn limits(vmax: Option<&str>, amax: &str, n: usize, reference: &str) -> CliResult<Vec<Limits>> {
+    let am = per_joint("--amax", list("--amax", amax)?, n, reference)?;
+    positive("--amax", &am)?;
+    let vm = match vmax {
+        Some(v) => {
+            let v = per_joint("--vmax", list("--vmax", v)?, n, reference)?;
+            positive("--vmax", &v)?;
+            v
+        }
+        None => vec![f64::INFINITY; n],
+    };
+    Ok(vm.into_iter().zip(am).map(|(v, a)| Limits::new(v, a)).collect())
+}
+
+fn min_time(a: MinTimeArgs) -> CliResult {
+    let (q0, qf) = positions(&a.q0, &a.qf)?;
+    let n = q0.len();
+    let t0 = scalar("--t0", &a.t0)?;
+    let lim = limits(a.vmax.as_deref(), &a.amax, n, "--q0")?;
+    let v0 = per_joint("--v0", list("--v0", &a.v0)?, n, "--q0")?;
+    let vf = per_joint("--vf", list("--vf", &a.vf)?, n, "--q0")?;
+    for j in 0..n {
+        if vf[j].abs() > lim[j].vmax {
+            return Err(CliError::input(format!(
+                "{}--vf {} exceeds --vmax {}",
+                joint_prefix(n, j),
+                vf[j],
+                lim[j].vmax
+            )));
+        }
+    }
+    if n == 1 {
+        let b = BangBang::with_velocities(q0[0], v0[0], qf[0], vf[0], t0, &lim[0])
+            .map_err(lib_error)?;
+        let summary = format!(
+            "min-time: duration {} s, switch times {} s, peak velocity {}",
+            b.duration(),
+            fmt_list(&b.switch_times()),
+            b.peak_velocity()
+        );
+        let traj = JointTrajectory::from_profiles([b]).map_err(lib_error)?;
+        return emit(&traj, &a.out, &summary);
+    }
+    let sync = match a.sync {
+        SyncArg::Phase => Synchronization::Phase,
+        SyncArg::Time => Synchronization::Time,
+        SyncArg::None => Synchronization::None,
+    };
+    let traj = JointTrajectory::minimum_time_between(&q0, &v0, &qf, &vf, &lim, sync, t0)
+        .map_err(lib_error)?;
+    let own: Vec<f64> = (0..n)
+        .map(|j| {
+            BangBang::with_velocities(q0[j], v0[j], qf[j], vf[j], t0, &lim[j])
+                .map(|b| b.duration())
+                .unwrap_or(f64::NAN)
+        })
+        .collect();
+    let how = match a.sync {
+        SyncArg::Phase => "phase synchronisation",
+        SyncArg::Time => "time synchronisation",
+        SyncArg::None => "no synchronisation",
+    };
+    let summary = format!(
+        "min-time: {}, {how}, duration {} s (own minimum times {} s)",
+        joints_word(n),
+        traj.duration(),
+        fmt_list(&own)
+    );
+    emit(&traj, &a.out, &summary)
+}
+
+fn via(a: ViaArgs) -> CliResult {
+    let t = list("--t", &a.t)?;
+    let qs = groups("--q", &a.q)?;
+    let n = qs.len();
+    for (j, q) in qs.iter().enumerate() {
+        if q.len() != t.len() {
+            return Err(CliError::input(format!(
+                "--q {}has {} points but --t has {}",
+                if n > 1 { format!("joint {} ", j + 1) } else { String::new() },
+                q.len(),
+                t.len()
+            )));
+        }
+    }
+    for w in t.windows(2) {
+        if w[1] <= w[0] {
+            return Err(CliError::input(format!(
+                "--t {} is not greater than the previous time {}",
+                w[1], w[0]
+            )));
+        }
+    }
+    let v0 = per_joint("--v0", list("--v0", &a.v0)?, n, "--q")?;
+    let vf = per_joint("--vf", list("--vf", &a.vf)?, n, "--q")?;
+    let a0 = per_joint("--a0", list("--a0", &a.a0)?, n, "--q")?;
+    let af = per_joint("--af", list("--af", &a.af)?, n, "--q")?;
+    let interior = t.len().saturating_sub(2);
+    let parse_interior = |flag: &str, s: &Option<String>| -> CliResult<Option<Vec<Vec<f64>>>> {
+        let Some(s) = s else { return Ok(None) };
+        let g = groups(flag, s)?;
+        if g.len() != n {
+            return Err(CliError::input(format!(
+                "{flag} has {} joint lists but --q has {n}",
+                g.len()
+            )));
+        }
+        for v in &g {
+            if v.len() != interior {
+                return Err(CliError::input(format!(
+                    "{flag} has {} values but there are {interior} interior points",
+                    v.len()
+                )));
+            }
+        }
+        Ok(Some(g))
+    };
+    let vv = parse_interior("--vv", &a.vv)?;
+    let va = parse_interior("--va", &a.va)?;
+    if vv.is_some() && !matches!(a.method, ViaMethod::Cubic | ViaMethod::Quintic) {
+        return Err(CliError::input("--vv only applies to --method cubic or quintic"));
+    }
+    if va.is_some() && a.method != ViaMethod::Quintic {
+        return Err(CliError::input("--va only applies to --method quintic"));
+    }
+    if a.natural && a.method != ViaMethod::CubicSpline {
+        return Err(CliError::input("--natural only applies to --method cubic-spline"));
+    }
+    let amax = match (&a.amax, a.method) {
+        (Some(s), ViaMethod::Lspb) => {
+            let v = per_joint("--amax", list("--amax", s)?, n, "--q")?;
+            positive("--amax", &v)?;
+            v
+        }
+        (None, ViaMethod::Lspb) => {
+            return Err(CliError::input("--method lspb needs --amax"));
+        }
+        (Some(_), _) => return Err(CliError::input("--amax only applies to --method lspb")),
+        (None, _) => Vec::new(),
+    };
+    let with_ends = |inner: &[f64], s: f64, e: f64| {
+        let mut v = Vec::with_capacity(inner.len() + 2);
+        v.push(s);
+        v.extend_from_slice(inner);
+        if t.len() > 1 {
+            v.push(e);
+        }
+        v
+    };
+    let mut profiles: Vec<Piecewise> = Vec::with_capacity(n);
+    let mut deviations = Vec::new();
+    for j in 0..n {
+        let pts = ViaPoints::new(t.clone(), qs[j].clone()).map_err(|e| lib_error(e.for_joint(j)))?;
+        let wrap = |e: TrajectoryError| {
+            if n > 1 { lib_error(e.for_joint(j)) } else { lib_error(e) }
+        };
+        // Velocities at every point: given interior ones, or the heuristic.
+        let vel = match &vv {
+            Some(g) => with_ends(&g[j], v0[j], vf[j]),
+            None => pts.heuristic_velocities(v0[j], vf[j]),
+        };
+        let p = match a.method {
+            ViaMethod::Poly => pts.polynomial(v0[j], a0[j], vf[j], af[j]).map_err(|e| match e {
+                TrajectoryError::IllConditioned { points, max } => CliError::input(format!(
+                    "--method poly through {points} points is ill-conditioned, use at most {max} points or --method cubic-spline"
+                )),
+                e => wrap(e),
+            })?,
+            ViaMethod::CubicSpline => {
+                let ends = if a.natural {
+                    SplineEnds::Natural
+                } else {
+                    SplineEnds::Clamped { v0: v0[j], vf: vf[j] }
+                };
+                pts.cubic_spline(ends).map_err(wrap)?
+            }
+            ViaMethod::Cubic => pts.cubic(&vel).map_err(wrap)?,
+            ViaMethod::Quintic => {
+                let acc = match &va {
+                    Some(g) => with_ends(&g[j], a0[j], af[j]),
+                    None => {
+                        let mut z = vec![0.0; t.len()];
+                        z[0] = a0[j];
+                        if t.len() > 1 {
+                            z[t.len() - 1] = af[j];
+                        }
+                        z
+                    }
+                };
+                pts.quintic(&vel, &acc).map_err(wrap)?
+            }
+            ViaMethod::Lspb => {
+                let l = pts.lspb(amax[j]).map_err(|e| match e {
+                    TrajectoryError::AccelerationTooLow { acceleration, min } => {
+                        CliError::input(format!(
+                            "{}--amax {acceleration} is too low for these via points, at least {min} is needed",
+                            joint_prefix(n, j)
+                        ))
+                    }
+                    e => wrap(e),
+                })?;
+                deviations.push(l.max_deviation());
+                l.into_profile()
+            }
+        };
+        profiles.push(p);
+    }
+    let traj = JointTrajectory::new(profiles).map_err(lib_error)?;
+    let mut summary = format!(
+        "via {}: {}, {} points, duration {} s",
+        match a.method {
+            ViaMethod::Poly => "poly",
+            ViaMethod::CubicSpline => "cubic-spline",
+            ViaMethod::Cubic => "cubic",
+            ViaMethod::Quintic => "quintic",
+            ViaMethod::Lspb => "lspb",
+        },
+        joints_word(n),
+        t.len(),
+        traj.duration()
+    );
+    if a.method == ViaMethod::Lspb {
+        summary.push_str(&format!(
+            ", max deviation from interior via points {}",
+            fmt_list(&deviations)
+        ));
+    }
+    emit(&traj, &a.out, &summary)
+}
+
+fn path(a: PathArgs) -> CliResult {
+    let waypoints = input::waypoints_csv(&a.waypoints)?;
+    let dof = waypoints[0].len();
+    let reference = "the waypoint file";
+    let lim = limits(Some(&a.vmax), &a.amax, dof, reference)
+        .map_err(|e| CliError::input(e.message.replace("the waypoint file has", "the waypoints have")))?;
+    let timing = match &a.blend {
+        Some(b) => {
+            let tol = scalar("--blend", b)?;
+            if tol < 0.0 {
+                return Err(CliError::input(format!("--blend {tol} must not be negative")));
+            }
+            PathTiming::Blended { tolerance: tol }
+        }
+        None => PathTiming::StopAtWaypoints,
+    };
+    let length = path_length(&waypoints);
+    let mut zones = Vec::new();
+    if let Some(d) = &a.guard_distance {
+        let d = scalar("--guard-distance", d)?;
+        if d < 0.0 {
+            return Err(CliError::input(format!("--guard-distance {d} must not be negative")));
+        }
+        let gv = per_joint(
+            "--guard-vmax",
+            list("--guard-vmax", a.guard_vmax.as_deref().unwrap_or("1"))?,
+            dof,
+            "the waypoints",
+        )?;
+        positive("--guard-vmax", &gv)?;
+        let ga = per_joint(
+            "--guard-amax",
+            list("--guard-amax", a.guard_amax.as_deref().unwrap_or("1"))?,
+            dof,
+            "the waypoints",
+        )?;
+        positive("--guard-amax", &ga)?;
+        let gl = gv.into_iter().zip(ga).map(|(v, a)| Limits::new(v, a)).collect();
+        if 2.0 * d >= length {
+            zones.push(Zone::new(0.0, length, gl));
+        } else {
+            zones = Zone::guarded_ends(length, d, gl);
+        }
+    }
+    let opts = PathOptions {
+        timing,
+        zones,
+        t0: 0.0,
+    };
+    let timed = time_path_with(&waypoints, &lim, &opts).map_err(lib_error)?;
+    let mut summary = format!(
+        "path: {} waypoints, {}, length {}, duration {} s",
+        waypoints.len(),
+        joints_word(dof),
+        length,
+        timed.duration()
+    );
+    if let PathTiming::Blended { tolerance } = timing {
+        summary.push_str(&format!(
+            ", max deviation {} (tolerance {tolerance})",
+            timed.max_deviation()
+        ));
+    }
+    match timed.zone_times() {
+        [whole] => summary.push_str(&format!(", guarded {whole} s (whole path)")),
+        [start, end] => summary.push_str(&format!(
+            ", guarded start {start} s, free {} s, guarded end {end} s",
+            timed.free_time()
+        )),
+        _ => {}
+    }
+    emit(timed.trajectory(), &a.out, &summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn joint_errors_count_from_one() {
+        let e = lib_error(TrajectoryError::NonFinite { field: "q0", value: f64::NAN }.for_joint(0));
+        assert_eq!(e.message, "joint 1: q0 must be finite, got NaN");
+        assert_eq!(e.code, crate::error::EXIT_BAD_INPUT);
+        let u = lib_error(TrajectoryError::DurationUnreachable { duration: 1.0 }.for_joint(1));
+        assert_eq!(u.code, crate::error::EXIT_NO_ANSWER);
+    }
+}
