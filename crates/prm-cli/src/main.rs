@@ -3,8 +3,10 @@
 //! `main` is tiny: parse the low-level arguments, run the command, map the result to an exit
 //! code (0 success, 1 no path / infeasible, 2 bad input).
 
+mod args;
 mod commands;
 mod error;
+mod job;
 mod output;
 #[allow(dead_code)]
 mod render;
@@ -25,12 +27,15 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Plan a collision-free path in a scene: build a roadmap, enhance it, query it, smooth the path.
+    Plan(commands::plan::PlanArgs),
     /// Joint-space trajectories: cubic, quintic, LSPB, minimum time, via points.
     Traj(commands::traj::TrajArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
+        Command::Plan(args) => commands::plan::run(args),
         Command::Traj(args) => commands::traj::run(args),
     }
 }

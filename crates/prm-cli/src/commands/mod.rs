@@ -1,2 +1,4 @@
 //! One module per subcommand. Each owns its clap arguments and a `run` function.
+pub mod plan;
+pub mod timing;
 pub mod traj;

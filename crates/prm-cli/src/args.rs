@@ -1,0 +1,139 @@
+//! Low-level command-line arguments shared by several subcommands (ripgrep's "lowargs"): only
+//! parsing here; merging with scene files and validation happen in `job.rs`.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+/// Planner flags shared by `prm plan`, `prm build` and `prm bench`. Every flag is optional:
+/// unset flags fall back to the scene file's `[planner]` table, then to the library defaults.
+#[derive(Debug, Clone, Default, Args)]
+pub struct PlannerFlags {
+    /// Number of collision-free samples in the initial roadmap [default: 1000].
+    #[arg(long, value_name = "N")]
+    pub samples: Option<usize>,
+
+    /// Connect each node to its K nearest neighbours [default: 10].
+    #[arg(long, value_name = "K")]
+    pub k: Option<usize>,
+
+    /// Use PRM*: k grows as (e + e/d) ln n instead of a fixed K.
+    #[arg(long, conflicts_with = "k")]
+    pub prm_star: bool,
+
+    /// Seed of every random choice; the same seed gives the same roadmap and path [default: 0].
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+
+    /// Distance function: euclidean, max, workspace-euclidean or workspace-max [default: euclidean].
+    #[arg(long, value_name = "M")]
+    pub metric: Option<String>,
+
+    /// Largest configuration-space step between collision checks of a sampled motion.
+    #[arg(long, value_name = "R")]
+    pub resolution: Option<f64>,
+
+    /// Sampling strategy: uniform, gaussian or bridge [default: uniform].
+    #[arg(long, value_name = "S")]
+    pub sampler: Option<String>,
+
+    /// Neighbour connection: graph (every k nearest) or forest (skip pairs already connected) [default: graph].
+    #[arg(long, value_name = "C")]
+    pub connect: Option<String>,
+
+    /// Stop growing the roadmap after drawing this many samples in all [default: 20 x samples].
+    #[arg(long, value_name = "N")]
+    pub max_samples: Option<u64>,
+
+    /// Stop growing the roadmap after this many seconds [default: 10].
+    #[arg(long, value_name = "SECONDS")]
+    pub timeout: Option<f64>,
+
+    /// Worker threads [default: all cores]. The result does not depend on it.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+/// Start and goal given on the command line, overriding the scene's `[query]`.
+#[derive(Debug, Clone, Default, Args)]
+pub struct QueryFlags {
+    /// Start configuration, comma-separated (overrides the scene's query.start).
+    #[arg(long, value_name = "Q", allow_hyphen_values = true)]
+    pub start: Option<String>,
+
+    /// Goal configuration, comma-separated (overrides the scene's query.goal).
+    #[arg(long, value_name = "Q", allow_hyphen_values = true)]
+    pub goal: Option<String>,
+}
+
+/// Flags that time the planned path (`prm plan --trajectory`).
+#[derive(Debug, Clone, Default, Args)]
+pub struct TimingFlags {
+    /// Write the timed path as CSV (or JSON with a .json extension) to this file.
+    #[arg(long, value_name = "FILE")]
+    pub trajectory: Option<PathBuf>,
+
+    /// Velocity limit: one value for all joints or a comma list per joint [default: 1].
+    #[arg(long, value_name = "V")]
+    pub vmax: Option<String>,
+
+    /// Acceleration limit: one value for all joints or a comma list per joint [default: 2].
+    #[arg(long, value_name = "A")]
+    pub amax: Option<String>,
+
+    /// Blend at waypoints, leaving the path by at most TOL (configuration-space distance);
+    /// without it the robot stops at every waypoint.
+    #[arg(long, value_name = "TOL")]
+    pub blend: Option<f64>,
+
+    /// Rows in the trajectory file, evenly spaced over the duration [default: 101].
+    #[arg(long, value_name = "N")]
+    pub traj_samples: Option<usize>,
+}
+
+/// Parses a comma-separated list of finite numbers, naming `what` in the error.
+pub fn parse_numbers(what: &str, text: &str) -> Result<Vec<f64>, String> {
+    let text = text.trim();
+    if text.is_empty() {
+        return Err(format!(
+            "{what} is empty, but it needs comma-separated numbers"
+        ));
+    }
+    text.split(',')
+        .enumerate()
+        .map(|(i, cell)| {
+            let cell = cell.trim();
+            match cell.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                Ok(v) => Err(format!(
+                    "{what} value {} is {v}, which is not a finite number",
+                    i + 1
+                )),
+                Err(_) => Err(format!(
+                    "{what} value {} is '{cell}', which is not a number",
+                    i + 1
+                )),
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_lists() {
+        assert_eq!(
+            parse_numbers("--start", "1, 2.5,-3").unwrap(),
+            vec![1.0, 2.5, -3.0]
+        );
+        assert!(parse_numbers("--start", "1,x").unwrap_err().contains("'x'"));
+        assert!(parse_numbers("--start", "").unwrap_err().contains("empty"));
+        assert!(
+            parse_numbers("--start", "1,inf")
+                .unwrap_err()
+                .contains("finite")
+        );
+    }
+}

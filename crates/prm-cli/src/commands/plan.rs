@@ -1,0 +1,217 @@
+//! `prm plan SCENE`: build a roadmap, enhance it, answer the scene's query, smooth the path.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::Duration;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use prm_core::{Control, Phase, PlanOutcome, PlanReport, Progress};
+use serde_json::json;
+
+use crate::args::{PlannerFlags, QueryFlags, TimingFlags};
+use crate::error::{CliError, CliResult};
+use crate::job::{self, LoadedScene};
+
+/// Arguments of `prm plan`.
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// Scene file (.toml or .json).
+    pub scene: PathBuf,
+
+    #[command(flatten)]
+    pub planner: PlannerFlags,
+
+    #[command(flatten)]
+    pub query: QueryFlags,
+
+    /// Return the raw roadmap path, without shortcut smoothing.
+    #[arg(long)]
+    pub no_smooth: bool,
+
+    /// Print exactly one JSON object on stdout instead of the human summary.
+    #[arg(long)]
+    pub json: bool,
+
+    #[command(flatten)]
+    pub timing: TimingFlags,
+}
+
+/// Runs `prm plan`.
+pub fn run(args: PlanArgs) -> CliResult {
+    let loaded = job::load_scene(&args.scene, args.planner.resolution)?;
+    let options = job::plan_options(&loaded.scene, &args.planner, !args.no_smooth)?;
+    let (start, goal) = job::query_of(&loaded, &args.query)?;
+    let timing = crate::commands::timing::TimingRequest::from_flags(&args.timing, start.len())?;
+
+    let show_bar =
+        options.roadmap.samples >= 2000 && (!args.json || std::io::stderr().is_terminal());
+    let mut bar = ProgressReporter::new(show_bar);
+    let ctx = loaded.checkers.context();
+    let report = job::with_threads(args.planner.threads, || {
+        prm_core::plan(&ctx, &start, &goal, &options, &mut |p| bar.update(p))
+    })?
+    .map_err(|e| CliError::input(format!("{}: {e}", loaded.origin)))?;
+    bar.finish();
+
+    let timed = match (&timing, report.path()) {
+        (Some(t), Some(path)) => Some(t.time_and_write(path)?),
+        _ => None,
+    };
+
+    if args.json {
+        println!("{}", plan_json(&report, options.roadmap.seed, &loaded));
+    } else {
+        print_summary(&report, &loaded, timed.as_ref());
+    }
+    match &report.outcome {
+        PlanOutcome::Found => Ok(()),
+        other => Err(CliError::no_answer(format!("no path: {other}"))),
+    }
+}
+
+/// Milliseconds as a float.
+pub fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+/// The JSON object of `prm plan --json` (and of `prm query --json`).
+pub fn plan_json(report: &PlanReport, seed: u64, loaded: &LoadedScene) -> serde_json::Value {
+    let path: Vec<&[f64]> = report
+        .path()
+        .map(|p| p.waypoints().collect())
+        .unwrap_or_default();
+    let counts = loaded.checkers.checker().checks();
+    let mut v = json!({
+        "status": if report.is_found() { "found" } else { "no_path" },
+        "path": path,
+        "path_length": report.path().map_or(0.0, |p| p.length()),
+        "raw_path_length": report.raw_path().map_or(0.0, |p| p.length()),
+        "roadmap": {
+            "nodes": report.roadmap.node_count(),
+            "edges": report.roadmap.edge_count(),
+            "components": report.roadmap.component_count(),
+        },
+        "timings_ms": {
+            "build": ms(report.timings.build),
+            "enhance": ms(report.timings.enhance),
+            "query": ms(report.timings.query),
+            "smooth": ms(report.timings.smooth),
+        },
+        "seed": seed,
+        "samples_drawn": report.samples_drawn,
+        "collision_checks": {
+            "configurations": counts.configurations,
+            "motions": counts.motions,
+        },
+    });
+    if let PlanOutcome::NoPath { .. } = &report.outcome {
+        v["reason"] = json!(report.outcome.to_string());
+    }
+    v
+}
+
+fn print_summary(
+    report: &PlanReport,
+    loaded: &LoadedScene,
+    timed: Option<&crate::commands::timing::TimedSummary>,
+) {
+    let scene = &loaded.scene;
+    let r = &report.roadmap;
+    println!(
+        "scene      {} ({}, {} dof, {} obstacles)",
+        scene.name().unwrap_or(&loaded.origin),
+        scene.robot().kind_name(),
+        r.dof(),
+        scene.obstacles().len()
+    );
+    let merged: usize = report.enhancements.iter().map(|e| e.merges()).sum();
+    println!(
+        "roadmap    {} nodes, {} edges, {} component{} ({} samples drawn, enhancement merged {})",
+        r.node_count(),
+        r.edge_count(),
+        r.component_count(),
+        if r.component_count() == 1 { "" } else { "s" },
+        report.samples_drawn,
+        merged
+    );
+    match report.path() {
+        Some(path) => println!(
+            "path       {} waypoints, length {:.4} (raw {:.4}, {} waypoints)",
+            path.len(),
+            path.length(),
+            report.raw_path().map_or(0.0, |p| p.length()),
+            report.raw_path().map_or(0, |p| p.len()),
+        ),
+        None => println!("path       none: {}", report.outcome),
+    }
+    let t = &report.timings;
+    println!(
+        "time       build {:.1} ms, enhance {:.1} ms, query {:.2} ms, smooth {:.1} ms",
+        ms(t.build),
+        ms(t.enhance),
+        ms(t.query),
+        ms(t.smooth)
+    );
+    let counts = loaded.checkers.checker().checks();
+    println!(
+        "checks     {} configurations, {} motions",
+        counts.configurations, counts.motions
+    );
+    if let Some(t) = timed {
+        println!(
+            "trajectory {:.4} s, written to {} ({} rows)",
+            t.duration, t.file, t.rows
+        );
+    }
+}
+
+/// Draws an indicatif bar on stderr from planner progress reports.
+pub struct ProgressReporter {
+    bar: Option<ProgressBar>,
+    phase: Option<Phase>,
+}
+
+impl ProgressReporter {
+    /// A reporter that draws only when `show` is true.
+    pub fn new(show: bool) -> Self {
+        Self {
+            bar: show.then(|| {
+                let bar = ProgressBar::new(0);
+                bar.set_style(
+                    ProgressStyle::with_template("{prefix:>10} [{bar:40}] {pos}/{len} ({elapsed})")
+                        .unwrap_or_else(|_| ProgressStyle::default_bar())
+                        .progress_chars("=> "),
+                );
+                bar
+            }),
+            phase: None,
+        }
+    }
+
+    /// Updates the bar; never asks the planner to stop.
+    pub fn update(&mut self, p: Progress) -> Control {
+        if let Some(bar) = &self.bar {
+            if self.phase != Some(p.phase) {
+                self.phase = Some(p.phase);
+                bar.set_prefix(match p.phase {
+                    Phase::Sampling => "sampling",
+                    Phase::Connecting => "connecting",
+                    Phase::Enhancing => "enhancing",
+                    Phase::Smoothing => "smoothing",
+                    _ => "working",
+                });
+            }
+            bar.set_length(p.total);
+            bar.set_position(p.done);
+        }
+        Control::Continue
+    }
+
+    /// Removes the bar.
+    pub fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}

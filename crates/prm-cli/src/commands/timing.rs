@@ -1,0 +1,131 @@
+//! Glue from a planned path to a timed trajectory (`prm plan --trajectory`): parses the limit
+//! flags, times the path with `prm-trajectory`, and writes CSV or JSON atomically.
+
+use std::path::PathBuf;
+
+use prm_core::Path;
+use prm_trajectory::{Limits, PathTiming, TimedPath, time_path};
+
+use crate::args::{TimingFlags, parse_numbers};
+use crate::error::{CliError, CliResult};
+use crate::output::write_atomic;
+
+/// Default velocity limit per joint when `--vmax` is not given.
+pub const DEFAULT_VMAX: f64 = 1.0;
+/// Default acceleration limit per joint when `--amax` is not given.
+pub const DEFAULT_AMAX: f64 = 2.0;
+
+/// A validated request to time the planned path.
+#[derive(Debug, Clone)]
+pub struct TimingRequest {
+    file: PathBuf,
+    limits: Vec<Limits>,
+    timing: PathTiming,
+    rows: usize,
+}
+
+/// What was written.
+#[derive(Debug, Clone)]
+pub struct TimedSummary {
+    /// Duration of the trajectory in seconds.
+    pub duration: f64,
+    /// The file written.
+    pub file: String,
+    /// Rows written.
+    pub rows: usize,
+    /// The timed path itself.
+    pub timed: TimedPath,
+}
+
+/// Parses a per-joint limit flag: one value for all joints or one per joint, each > 0.
+pub fn per_joint(flag: &str, text: Option<&str>, default: f64, dof: usize) -> CliResult<Vec<f64>> {
+    let values = match text {
+        None => vec![default],
+        Some(t) => parse_numbers(flag, t).map_err(CliError::input)?,
+    };
+    for (i, v) in values.iter().enumerate() {
+        if *v <= 0.0 {
+            return Err(CliError::input(format!(
+                "{flag} value {} is {v}, but a limit must be greater than 0",
+                i + 1
+            )));
+        }
+    }
+    match values.len() {
+        1 => Ok(vec![values[0]; dof]),
+        n if n == dof => Ok(values),
+        n => Err(CliError::input(format!(
+            "{flag} has {n} values, but the robot has {dof} joints (give one value or {dof})"
+        ))),
+    }
+}
+
+impl TimingRequest {
+    /// The request the flags describe, or `None` without `--trajectory`.
+    pub fn from_flags(flags: &TimingFlags, dof: usize) -> CliResult<Option<Self>> {
+        let Some(file) = &flags.trajectory else {
+            if flags.vmax.is_some() || flags.amax.is_some() || flags.blend.is_some() {
+                return Err(CliError::input(
+                    "--vmax, --amax and --blend time the path and need --trajectory FILE",
+                ));
+            }
+            return Ok(None);
+        };
+        let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("");
+        if !matches!(ext, "csv" | "json") {
+            return Err(CliError::input(format!(
+                "--trajectory {}: the file must end in .csv or .json",
+                file.display()
+            )));
+        }
+        let vmax = per_joint("--vmax", flags.vmax.as_deref(), DEFAULT_VMAX, dof)?;
+        let amax = per_joint("--amax", flags.amax.as_deref(), DEFAULT_AMAX, dof)?;
+        let limits = vmax
+            .iter()
+            .zip(&amax)
+            .map(|(&v, &a)| Limits::new(v, a))
+            .collect();
+        let timing = match flags.blend {
+            None => PathTiming::StopAtWaypoints,
+            Some(t) if t.is_finite() && t > 0.0 => PathTiming::Blended { tolerance: t },
+            Some(t) => {
+                return Err(CliError::input(format!(
+                    "--blend is {t}, but the tolerance must be a positive number"
+                )));
+            }
+        };
+        let rows = flags.traj_samples.unwrap_or(101);
+        if rows < 2 {
+            return Err(CliError::input(format!(
+                "--traj-samples is {rows}, but it must be at least 2"
+            )));
+        }
+        Ok(Some(Self {
+            file: file.clone(),
+            limits,
+            timing,
+            rows,
+        }))
+    }
+
+    /// Times `path` and writes the trajectory file.
+    pub fn time_and_write(&self, path: &Path) -> CliResult<TimedSummary> {
+        let waypoints: Vec<&[f64]> = path.waypoints().collect();
+        let timed = time_path(&waypoints, &self.limits, self.timing)
+            .map_err(|e| CliError::input(format!("timing the path: {e}")))?;
+        let samples = timed.sample_evenly(self.rows);
+        let is_json = self.file.extension().is_some_and(|e| e == "json");
+        let text = if is_json {
+            crate::commands::traj::emit::json(timed.duration(), path.dof(), &samples)
+        } else {
+            crate::commands::traj::emit::csv(path.dof(), &samples)
+        };
+        write_atomic(&self.file, text.as_bytes())?;
+        Ok(TimedSummary {
+            duration: timed.duration(),
+            file: self.file.display().to_string(),
+            rows: samples.len(),
+            timed,
+        })
+    }
+}

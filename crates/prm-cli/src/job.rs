@@ -1,0 +1,170 @@
+//! The resolved, validated job (ripgrep's "hiargs"): loads the scene, merges command-line flags
+//! over the scene's `[planner]` table over the library defaults, and owns the glue between the
+//! planner, the scene and the trajectory crates.
+
+use std::num::NonZeroUsize;
+use std::path::Path;
+use std::time::Duration;
+
+use prm_core::{ConnectStrategy, Connection, Metric, PlanOptions, SamplerKind, SmoothOptions};
+use prm_scene::{ConnectKind, Scene, SceneCheckers};
+
+use crate::args::{PlannerFlags, QueryFlags, parse_numbers};
+use crate::error::{CliError, CliResult};
+
+/// A loaded scene with its checkers, ready to plan in.
+pub struct LoadedScene {
+    /// The scene as loaded.
+    pub scene: Scene,
+    /// The space and collision checkers (at the merged resolution).
+    pub checkers: SceneCheckers,
+    /// The file it came from, for messages.
+    pub origin: String,
+}
+
+/// Loads the scene at `path`; `resolution` (from a flag) overrides the scene's.
+pub fn load_scene(path: &Path, resolution: Option<f64>) -> CliResult<LoadedScene> {
+    let scene = Scene::from_path(path).map_err(|e| CliError::input(e.to_string()))?;
+    let checkers = match resolution {
+        None => scene.checkers(),
+        Some(r) => scene
+            .checkers_with_resolution(r)
+            .map_err(|e| CliError::input(format!("--resolution: {e}")))?,
+    };
+    Ok(LoadedScene {
+        scene,
+        checkers,
+        origin: path.display().to_string(),
+    })
+}
+
+/// Merges `flags` over the scene's `[planner]` table over the library defaults.
+pub fn plan_options(scene: &Scene, flags: &PlannerFlags, smooth: bool) -> CliResult<PlanOptions> {
+    let file = scene.planner();
+    let mut opts = PlanOptions::default();
+    let samples = flags
+        .samples
+        .or(file.samples)
+        .unwrap_or(opts.roadmap.samples);
+    if samples == 0 {
+        return Err(CliError::input("--samples is 0, but it must be at least 1"));
+    }
+    opts.roadmap.samples = samples;
+    opts.roadmap.connection = if flags.prm_star {
+        Connection::KStar
+    } else {
+        match flags.k.or(file.k) {
+            None => opts.roadmap.connection,
+            Some(k) => Connection::KNearest(
+                NonZeroUsize::new(k)
+                    .ok_or_else(|| CliError::input("--k is 0, but it must be at least 1"))?,
+            ),
+        }
+    };
+    let seed = flags.seed.or(file.seed).unwrap_or(opts.roadmap.seed);
+    opts.roadmap.seed = seed;
+    if let Some(m) = &flags.metric {
+        opts.roadmap.metric = Metric::from_name(m).ok_or_else(|| {
+            CliError::input(format!(
+                "--metric is '{m}', but it must be euclidean, max, workspace-euclidean or workspace-max"
+            ))
+        })?;
+    } else if let Some(m) = file.metric {
+        opts.roadmap.metric = m;
+    }
+    let sampler = match &flags.sampler {
+        Some(s) => match s.as_str() {
+            "uniform" => Some(prm_scene::SamplerKind::Uniform),
+            "gaussian" => Some(prm_scene::SamplerKind::Gaussian),
+            "bridge" => Some(prm_scene::SamplerKind::Bridge),
+            other => {
+                return Err(CliError::input(format!(
+                    "--sampler is '{other}', but it must be uniform, gaussian or bridge"
+                )));
+            }
+        },
+        None => file.sampler,
+    };
+    if let Some(s) = sampler {
+        opts.roadmap.sampler = match s {
+            prm_scene::SamplerKind::Uniform => SamplerKind::Uniform,
+            prm_scene::SamplerKind::Gaussian => SamplerKind::Gaussian { sigma: None },
+            prm_scene::SamplerKind::Bridge => SamplerKind::Bridge { sigma: None },
+        };
+    }
+    let connect = match &flags.connect {
+        Some(c) => match c.as_str() {
+            "graph" => Some(ConnectKind::Graph),
+            "forest" => Some(ConnectKind::Forest),
+            other => {
+                return Err(CliError::input(format!(
+                    "--connect is '{other}', but it must be graph or forest"
+                )));
+            }
+        },
+        None => file.connect,
+    };
+    if let Some(c) = connect {
+        opts.roadmap.strategy = match c {
+            ConnectKind::Graph => ConnectStrategy::Graph,
+            ConnectKind::Forest => ConnectStrategy::Forest,
+        };
+    }
+    if let Some(m) = flags.max_samples.or(file.max_samples) {
+        if m == 0 {
+            return Err(CliError::input(
+                "--max-samples is 0, but it must be at least 1",
+            ));
+        }
+        opts.max_samples = Some(m);
+    }
+    if let Some(t) = flags.timeout.or(file.timeout) {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(CliError::input(format!(
+                "--timeout is {t}, but it must be a positive number of seconds"
+            )));
+        }
+        opts.timeout = Duration::try_from_secs_f64(t).ok();
+    }
+    opts.smooth = smooth.then(|| SmoothOptions::default().with_seed(seed));
+    opts.validate()
+        .map_err(|e| CliError::input(format!("planner settings: {e}")))?;
+    Ok(opts)
+}
+
+/// The start and goal: from the flags when given, else from the scene's `[query]`; checked
+/// against the scene (dimension, bounds, collisions naming the obstacle).
+pub fn query_of(loaded: &LoadedScene, flags: &QueryFlags) -> CliResult<(Vec<f64>, Vec<f64>)> {
+    let from_scene = loaded.scene.query();
+    let pick = |flag: &Option<String>, name: &str, scene_value: Option<&Vec<f64>>| match flag {
+        Some(text) => parse_numbers(&format!("--{name}"), text).map_err(CliError::input),
+        None => scene_value.cloned().ok_or_else(|| {
+            CliError::input(format!(
+                "{}: there is no [query] {name} in the scene; give --{name}",
+                loaded.origin
+            ))
+        }),
+    };
+    let start = pick(&flags.start, "start", from_scene.map(|q| &q.start))?;
+    let goal = pick(&flags.goal, "goal", from_scene.map(|q| &q.goal))?;
+    loaded
+        .scene
+        .check_query(&start, &goal)
+        .map_err(|e| CliError::input(format!("{}: {e}", loaded.origin)))?;
+    Ok((start, goal))
+}
+
+/// Runs `f` on a rayon pool of `threads` workers (all cores when `None`).
+pub fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> CliResult<T> {
+    match threads {
+        None => Ok(f()),
+        Some(0) => Err(CliError::input("--threads is 0, but it must be at least 1")),
+        Some(n) => {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| CliError::input(format!("--threads {n}: {e}")))?;
+            Ok(pool.install(f))
+        }
+    }
+}
