@@ -368,10 +368,13 @@ impl Roadmap {
     }
 }
 
-/// The randomized potential field planner from `from` to `to`: descends the attractive
-/// potential `|q - to|² / 2` in steps of fixed length, each checked with the local planner,
-/// escapes local minima with random walks, and tries the straight line to `to` regularly.
-/// Returns the collision-free polyline (flat, both ends included), shortened greedily.
+/// The randomized potential field planner from `from` to `to` (Barraquand and Latombe):
+/// descends the attractive potential `|q - to|` in steps of fixed length, each checked with the
+/// local planner. When the straight step is blocked it slides: of a few random steps, the valid
+/// one with the lowest potential is taken if it descends. At a local minimum (no descending
+/// step) it makes a random walk, twice as long at each further minimum. The straight line to
+/// `to` is tried regularly. Returns the collision-free polyline (flat, both ends included),
+/// shortened greedily, or `None` after `rpp_iterations` steps.
 fn rpp(run: &mut Run<'_, '_>, from: &[f64], to: &[f64]) -> Option<Vec<f64>> {
     let ctx = run.ctx;
     let space = ctx.space;
@@ -383,25 +386,34 @@ fn rpp(run: &mut Run<'_, '_>, from: &[f64], to: &[f64]) -> Option<Vec<f64>> {
         .unwrap_or_else(|| (2.0 * space.resolution()).max(total / 40.0));
     let mut q = from.to_vec();
     let mut next = vec![0.0; dof];
+    let mut best = vec![0.0; dof];
     let mut poly = from.to_vec();
     let mut iterations = 0usize;
+    let mut walk = run.opts.rpp_walk.max(1);
     let check = |a: &[f64], b: &[f64], checks: &mut u64| {
         *checks += 1;
         space.contains(b) && ctx.local_planner.check_motion(a, b).is_valid()
     };
+    let random_step = |q: &[f64], out: &mut [f64], rng: &mut ChaCha8Rng| {
+        let mut norm = 0.0;
+        for o in out.iter_mut() {
+            let z: f64 = rng.sample(StandardNormal);
+            *o = z;
+            norm += z * z;
+        }
+        let norm = norm.sqrt().max(f64::MIN_POSITIVE);
+        for (o, a) in out.iter_mut().zip(q) {
+            *o = a + *o / norm * step;
+        }
+    };
     while iterations < run.opts.rpp_iterations {
         iterations += 1;
-        if iterations % 4 == 1 && check(&q, to, &mut run.report.motion_checks) {
+        let d = euclid(&q, to);
+        if (iterations % 4 == 1 || d <= step) && check(&q, to, &mut run.report.motion_checks) {
             poly.extend_from_slice(to);
             return Some(shorten(run, poly, dof));
         }
-        let d = euclid(&q, to);
-        if d <= step {
-            if check(&q, to, &mut run.report.motion_checks) {
-                poly.extend_from_slice(to);
-                return Some(shorten(run, poly, dof));
-            }
-        } else {
+        if d > step {
             for ((n, a), b) in next.iter_mut().zip(&q).zip(to) {
                 *n = a + (b - a) * step / d;
             }
@@ -411,24 +423,31 @@ fn rpp(run: &mut Run<'_, '_>, from: &[f64], to: &[f64]) -> Option<Vec<f64>> {
                 continue;
             }
         }
-        // local minimum: random walk
-        for _ in 0..run.opts.rpp_walk {
+        // blocked: slide (best descending random step)
+        let mut best_d = d;
+        for _ in 0..8 {
+            random_step(&q, &mut next, &mut run.rng);
+            let nd = euclid(&next, to);
+            if nd < best_d && check(&q, &next, &mut run.report.motion_checks) {
+                best_d = nd;
+                best.copy_from_slice(&next);
+            }
+        }
+        if best_d < d {
+            q.copy_from_slice(&best);
+            poly.extend_from_slice(&q);
+            continue;
+        }
+        // local minimum: random walk, longer each time
+        for _ in 0..walk {
             iterations += 1;
-            let mut norm = 0.0;
-            for n in next.iter_mut() {
-                let z: f64 = run.rng.sample(StandardNormal);
-                *n = z;
-                norm += z * z;
-            }
-            let norm = norm.sqrt().max(f64::MIN_POSITIVE);
-            for (n, a) in next.iter_mut().zip(&q) {
-                *n = a + *n / norm * step;
-            }
+            random_step(&q, &mut next, &mut run.rng);
             if check(&q, &next, &mut run.report.motion_checks) {
                 q.copy_from_slice(&next);
                 poly.extend_from_slice(&q);
             }
         }
+        walk = (walk * 2).min(run.opts.rpp_iterations.max(1));
     }
     None
 }

@@ -1,0 +1,134 @@
+use prm_core::*;
+
+use crate::common::*;
+
+fn narrow() -> Scene {
+    Scene::wall_with_gap(4.7, 5.3)
+}
+
+#[test]
+fn enhancement_joins_components_across_a_narrow_gap() {
+    let scene = narrow();
+    let space = square(0.02);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let opts = RoadmapOptions::default().with_samples(150).with_seed(2);
+    let mut r = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+    let before = r.component_count();
+    let mut reports = Vec::new();
+    for _ in 0..10 {
+        let e = r
+            .enhance(
+                &c,
+                &EnhanceOptions::default(),
+                &Termination::none(),
+                &mut no_progress,
+            )
+            .unwrap();
+        assert!(e.components_after <= e.components_before + e.nodes_added);
+        reports.push(e);
+        let a = r
+            .query(&c, &[1.0, 1.0], &[9.0, 1.0], &QueryOptions::default())
+            .unwrap();
+        if a.path().is_some() {
+            break;
+        }
+    }
+    assert!(r.component_count() < before, "{reports:#?}");
+    let merged: usize = reports.iter().map(EnhanceReport::merges).sum();
+    assert!(merged > 0);
+    for (a, b, _) in r.edges() {
+        assert!(scene.segment_free(r.node(a), r.node(b)));
+    }
+    for (_, q) in r.nodes() {
+        assert!(scene.free(q));
+    }
+    let a = r
+        .query(&c, &[1.0, 1.0], &[9.0, 1.0], &QueryOptions::default())
+        .unwrap();
+    assert!(a.path().is_some(), "{reports:#?}");
+}
+
+#[test]
+fn each_method_alone_reports_its_merges() {
+    let scene = narrow();
+    let space = square(0.02);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let opts = RoadmapOptions::default()
+        .with_samples(100)
+        .with_seed(5)
+        .with_k(3);
+    let base = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+    let mut only_largest = EnhanceOptions::none();
+    only_largest.closest_pairs = 3;
+    let mut only_random = EnhanceOptions::none();
+    only_random.random_fraction = 0.5;
+    let mut only_near = EnhanceOptions::none();
+    only_near.near_node_fraction = 0.5;
+    let mut r1 = base.clone();
+    let e1 = r1
+        .enhance(&c, &only_largest, &Termination::none(), &mut no_progress)
+        .unwrap();
+    assert_eq!((e1.random_merges, e1.near_node_merges), (0, 0));
+    assert_eq!(
+        e1.largest_merges,
+        e1.components_before - e1.components_after
+    );
+    let mut r2 = base.clone();
+    let e2 = r2
+        .enhance(&c, &only_random, &Termination::none(), &mut no_progress)
+        .unwrap();
+    assert_eq!((e2.largest_merges, e2.near_node_merges), (0, 0));
+    let mut r3 = base.clone();
+    let e3 = r3
+        .enhance(&c, &only_near, &Termination::none(), &mut no_progress)
+        .unwrap();
+    assert_eq!((e3.largest_merges, e3.random_merges), (0, 0));
+    assert!(e3.nodes_added > 0 && e3.samples_drawn > 0);
+    assert_eq!(r3.node_count(), base.node_count() + e3.nodes_added);
+    let none = base
+        .clone()
+        .enhance(
+            &c,
+            &EnhanceOptions::none(),
+            &Termination::none(),
+            &mut no_progress,
+        )
+        .unwrap();
+    assert_eq!(none.merges(), 0);
+}
+
+#[test]
+fn potential_field_planner_goes_around_an_obstacle() {
+    // a disc between two far components that the straight line crosses
+    let scene = Scene {
+        boxes: vec![],
+        discs: vec![Disc {
+            center: [5.0, 5.0],
+            radius: 1.0,
+        }],
+    };
+    let space = square(0.02);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    // two tiny clusters on both sides of the disc, connected only by radius 0.5
+    let opts = RoadmapOptions::default().with_connection(Connection::Radius(0.5));
+    let mut parts = Roadmap::empty(&c, &opts).unwrap().to_parts();
+    parts.nodes = vec![3.0, 5.0, 3.1, 5.1, 7.0, 5.0, 7.1, 4.9];
+    parts.edges = vec![(0, 1, 0.02f64.sqrt()), (2, 3, 0.02f64.sqrt())];
+    let mut r = Roadmap::from_parts(parts).unwrap();
+    assert_eq!(r.component_count(), 2);
+    let mut o = EnhanceOptions::none();
+    o.closest_pairs = 2;
+    o.rpp_iterations = 400;
+    let e = r
+        .enhance(&c, &o, &Termination::none(), &mut no_progress)
+        .unwrap();
+    assert_eq!(r.component_count(), 1, "{e:#?}");
+    assert_eq!(e.largest_merges, 1);
+    assert!(e.rpp_successes >= 1 && e.nodes_added >= 1);
+    for (a, b, _) in r.edges() {
+        assert!(scene.segment_free(r.node(a), r.node(b)));
+    }
+}

@@ -1,0 +1,88 @@
+use prm_core::*;
+
+use crate::common::*;
+
+#[test]
+fn round_trip_answers_identically() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    for m in Metric::ALL {
+        let opts = RoadmapOptions::default()
+            .with_samples(300)
+            .with_metric(m)
+            .with_seed(3);
+        let r = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+        let parts = r.to_parts();
+        let back = Roadmap::from_parts(parts.clone()).unwrap();
+        assert_eq!(back.to_parts(), parts);
+        assert_eq!(back.component_count(), r.component_count());
+        for (s, g) in [([1.0, 1.0], [9.0, 9.0]), ([0.2, 9.0], [9.5, 0.5])] {
+            let q = QueryOptions::default();
+            assert_eq!(
+                r.query(&c, &s, &g, &q).unwrap(),
+                back.query(&c, &s, &g, &q).unwrap()
+            );
+        }
+        // growing the reloaded roadmap continues the same random sequence
+        let mut a = r.clone();
+        let mut b = back;
+        a.grow(&c, 20, &Termination::none(), &mut no_progress)
+            .unwrap();
+        b.grow(&c, 20, &Termination::none(), &mut no_progress)
+            .unwrap();
+        assert_eq!(a.to_parts(), b.to_parts());
+    }
+}
+
+#[test]
+fn bad_parts_are_errors() {
+    let scene = Scene::default();
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let good = Roadmap::build(
+        &c,
+        &RoadmapOptions::default().with_samples(10),
+        &Termination::none(),
+        &mut no_progress,
+    )
+    .unwrap()
+    .to_parts();
+    let mut p = good.clone();
+    p.nodes.pop();
+    assert!(matches!(
+        Roadmap::from_parts(p),
+        Err(RoadmapPartsError::RaggedNodes { .. })
+    ));
+    let mut p = good.clone();
+    p.edges.push((0, 99, 1.0));
+    assert!(matches!(
+        Roadmap::from_parts(p),
+        Err(RoadmapPartsError::EdgeOutOfRange {
+            edge: _,
+            a: 0,
+            b: 99,
+            nodes: 10
+        })
+    ));
+    let mut p = good.clone();
+    p.edges.push((0, 1, f64::NAN));
+    assert!(matches!(
+        Roadmap::from_parts(p),
+        Err(RoadmapPartsError::BadEdgeWeight { .. })
+    ));
+    let mut p = good.clone();
+    p.nodes[3] = f64::INFINITY;
+    assert!(matches!(
+        Roadmap::from_parts(p),
+        Err(RoadmapPartsError::NonFiniteNode { node: 1 })
+    ));
+    let mut p = good;
+    p.dof = 0;
+    assert!(matches!(
+        Roadmap::from_parts(p),
+        Err(RoadmapPartsError::ZeroDimension)
+    ));
+}

@@ -1,0 +1,178 @@
+use std::time::Duration;
+
+use prm_core::*;
+
+use crate::common::*;
+
+#[test]
+fn plans_through_a_narrow_gap() {
+    let scene = Scene::wall_with_gap(4.8, 5.2);
+    let space = square(0.02);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let opts = PlanOptions::default()
+        .with_samples(200)
+        .with_seed(4)
+        .with_timeout(None);
+    let r = plan(&c, &[1.0, 1.0], &[9.0, 9.0], &opts, &mut no_progress).unwrap();
+    assert_eq!(r.outcome, PlanOutcome::Found);
+    let p = r.path().unwrap();
+    for w in p.waypoints().collect::<Vec<_>>().windows(2) {
+        assert!(scene.dense_free(w[0], w[1], 0.002));
+    }
+    assert!(p.length() <= r.raw_path().unwrap().length());
+    assert!(!r.enhancements.is_empty());
+    assert_eq!(r.samples_drawn, r.roadmap.samples_drawn());
+    assert!(r.timings.total() >= r.timings.build);
+}
+
+#[test]
+fn impossible_problem_is_no_path_within_budget() {
+    let scene = Scene {
+        boxes: vec![Aabb {
+            min: [4.5, -1.0],
+            max: [5.5, 11.0],
+        }],
+        discs: vec![],
+    };
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let mut opts = PlanOptions::default().with_samples(100).with_timeout(None);
+    opts.max_samples = Some(400);
+    let r = plan(&c, &[1.0, 1.0], &[9.0, 9.0], &opts, &mut no_progress).unwrap();
+    match &r.outcome {
+        PlanOutcome::NoPath { reason, stopped } => {
+            assert!(matches!(reason, NoPathReason::DifferentComponents { .. }));
+            assert_eq!(*stopped, Some(StopReason::SampleBudget));
+            let msg = r.outcome.to_string();
+            assert!(
+                msg.starts_with("start and goal are in different components (")
+                    && msg.contains("after enhancement"),
+                "{msg}"
+            );
+        }
+        _ => panic!("no path exists"),
+    }
+    assert!(r.samples_drawn >= 400);
+    assert!(r.path().is_none());
+}
+
+#[test]
+fn timeout_and_cancel_end_the_search() {
+    let scene = Scene {
+        boxes: vec![Aabb {
+            min: [4.5, -1.0],
+            max: [5.5, 11.0],
+        }],
+        discs: vec![],
+    };
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let opts = PlanOptions::default()
+        .with_samples(100)
+        .with_timeout(Some(Duration::from_millis(1)));
+    let r = plan(&c, &[1.0, 1.0], &[9.0, 9.0], &opts, &mut no_progress).unwrap();
+    assert!(matches!(
+        r.outcome,
+        PlanOutcome::NoPath {
+            stopped: Some(StopReason::Timeout),
+            ..
+        }
+    ));
+    let opts = PlanOptions::default().with_samples(100).with_timeout(None);
+    let mut cancel = |_: Progress| Control::Break;
+    let r = plan(&c, &[1.0, 1.0], &[9.0, 9.0], &opts, &mut cancel).unwrap();
+    assert!(matches!(
+        r.outcome,
+        PlanOutcome::NoPath {
+            stopped: Some(StopReason::Cancelled),
+            ..
+        }
+    ));
+}
+
+#[test]
+fn bad_input_is_an_error() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let o = PlanOptions::default();
+    assert_eq!(
+        plan(&c, &[5.0, 1.0], &[9.0, 9.0], &o, &mut no_progress).unwrap_err(),
+        PlanError::Query(QueryError::StartInCollision)
+    );
+    assert!(matches!(
+        plan(&c, &[1.0, 1.0, 1.0], &[9.0, 9.0], &o, &mut no_progress),
+        Err(PlanError::Query(QueryError::StartInvalid(_)))
+    ));
+    let mut bad = o.clone();
+    bad.max_samples = Some(0);
+    assert!(matches!(
+        plan(&c, &[1.0, 1.0], &[9.0, 9.0], &bad, &mut no_progress),
+        Err(PlanError::Options(OptionsError::InvalidOption {
+            field: "max_samples",
+            ..
+        }))
+    ));
+    let mut no_ws = c;
+    no_ws.workspace = None;
+    let mut ws = o.clone();
+    ws.roadmap.metric = Metric::WorkspaceEuclidean;
+    assert!(matches!(
+        plan(&no_ws, &[1.0, 1.0], &[9.0, 9.0], &ws, &mut no_progress),
+        Err(PlanError::Build(
+            BuildRoadmapError::WorkspaceRequired { .. }
+        ))
+    ));
+}
+
+#[test]
+fn no_smooth_returns_the_raw_path() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let o = PlanOptions::default().with_samples(200).with_smooth(None);
+    let r = plan(&c, &[1.0, 1.0], &[9.0, 9.0], &o, &mut no_progress).unwrap();
+    assert!(r.smoothed.is_none());
+    assert_eq!(r.path(), r.raw_path());
+}
+
+#[test]
+fn everything_blocked_but_the_ends_is_no_valid_samples() {
+    // only two small free pockets, around (1, 1) and (9, 9)
+    let b = |x0: f64, y0: f64, x1: f64, y1: f64| Aabb {
+        min: [x0, y0],
+        max: [x1, y1],
+    };
+    let scene = Scene {
+        boxes: vec![
+            b(-1.0, -1.0, 11.0, 0.9),
+            b(-1.0, 1.1, 11.0, 8.9),
+            b(-1.0, 9.1, 11.0, 11.0),
+            b(-1.0, 0.8, 0.9, 1.2),
+            b(1.1, 0.8, 11.0, 1.2),
+            b(-1.0, 8.8, 8.9, 9.2),
+            b(9.1, 8.8, 11.0, 9.2),
+        ],
+        discs: vec![],
+    };
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let mut o = PlanOptions::default().with_samples(2).with_timeout(None);
+    o.roadmap.attempts_per_sample = 10;
+    let r = plan(&c, &[1.0, 1.0], &[1.05, 1.05], &o, &mut no_progress).unwrap();
+    assert!(r.is_found(), "the straight line needs no roadmap");
+    let r = plan(&c, &[1.0, 1.0], &[9.0, 9.0], &o, &mut no_progress).unwrap();
+    assert_eq!(
+        r.outcome,
+        PlanOutcome::NoPath {
+            reason: NoPathReason::NoValidSamples { attempts: 40 },
+            stopped: Some(StopReason::SampleBudget)
+        }
+    );
+}

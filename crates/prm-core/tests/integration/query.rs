@@ -1,0 +1,200 @@
+use prm_core::*;
+use proptest::prelude::*;
+
+use crate::common::*;
+
+fn setup(scene: &Scene, samples: usize, seed: u64) -> Roadmap {
+    let space = square(0.05);
+    let local = Exact(scene);
+    let c = ctx(&space, scene, &local);
+    let opts = RoadmapOptions::default()
+        .with_samples(samples)
+        .with_seed(seed);
+    Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap()
+}
+
+#[test]
+fn finds_a_valid_path_through_the_gap() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let r = setup(&scene, 500, 1);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let out = r
+        .query(&c, &[1.0, 1.0], &[9.0, 1.0], &QueryOptions::default())
+        .unwrap();
+    let s = out.solution().expect("a path");
+    assert_eq!(s.path.start(), &[1.0, 1.0]);
+    assert_eq!(s.path.end(), &[9.0, 1.0]);
+    assert!(!s.nodes.is_empty());
+    for w in s.path.waypoints().collect::<Vec<_>>().windows(2) {
+        assert!(scene.dense_free(w[0], w[1], 0.005));
+    }
+    // A* cost equals the metric length of the path (ConfigEuclidean: its length)
+    assert!((s.cost - s.path.length()).abs() < 1e-9);
+}
+
+#[test]
+fn direct_line_first() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let r = setup(&scene, 100, 1);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let out = r
+        .query(&c, &[1.0, 1.0], &[3.0, 8.0], &QueryOptions::default())
+        .unwrap();
+    let s = out.solution().unwrap();
+    assert!(s.nodes.is_empty());
+    assert_eq!(s.path.len(), 2);
+}
+
+#[test]
+fn blocked_wall_answers_no_path() {
+    let scene = Scene {
+        boxes: vec![Aabb {
+            min: [4.5, -1.0],
+            max: [5.5, 11.0],
+        }],
+        discs: vec![],
+    };
+    let r = setup(&scene, 300, 2);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let out = r
+        .query(&c, &[1.0, 1.0], &[9.0, 1.0], &QueryOptions::default())
+        .unwrap();
+    assert_eq!(
+        out,
+        QueryOutcome::NoPath {
+            reason: NoPathReason::DifferentComponents {
+                nodes: 300,
+                components: r.component_count()
+            }
+        }
+    );
+    // the start boxed in
+    let mut boxed = scene.clone();
+    boxed.boxes.push(Aabb {
+        min: [0.5, 0.5],
+        max: [0.9, 3.0],
+    });
+    boxed.boxes.push(Aabb {
+        min: [1.1, 0.5],
+        max: [1.5, 3.0],
+    });
+    boxed.boxes.push(Aabb {
+        min: [0.5, 0.5],
+        max: [1.5, 0.9],
+    });
+    boxed.boxes.push(Aabb {
+        min: [0.5, 1.1],
+        max: [1.5, 3.0],
+    });
+    let local = Exact(&boxed);
+    let c = ctx(&space, &boxed, &local);
+    let out = r
+        .query(&c, &[1.0, 1.0], &[9.0, 1.0], &QueryOptions::default())
+        .unwrap();
+    assert!(matches!(
+        out,
+        QueryOutcome::NoPath {
+            reason: NoPathReason::StartUnreachable { .. }
+        }
+    ));
+}
+
+#[test]
+fn bad_input_is_an_error_naming_the_end() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let r = setup(&scene, 50, 1);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let q = QueryOptions::default();
+    let e = r.query(&c, &[1.0], &[9.0, 1.0], &q).unwrap_err();
+    assert_eq!(
+        e,
+        QueryError::StartInvalid(ConfigError::DimensionMismatch {
+            expected: 2,
+            found: 1
+        })
+    );
+    assert_eq!(e.endpoint(), Some(Endpoint::Start));
+    assert!(matches!(
+        r.query(&c, &[1.0, 1.0], &[f64::NAN, 1.0], &q),
+        Err(QueryError::GoalInvalid(ConfigError::NonFinite {
+            coordinate: 0,
+            ..
+        }))
+    ));
+    assert!(matches!(
+        r.query(&c, &[1.0, 11.0], &[9.0, 1.0], &q),
+        Err(QueryError::StartInvalid(ConfigError::OutOfBounds {
+            coordinate: 1,
+            ..
+        }))
+    ));
+    assert_eq!(
+        r.query(&c, &[5.0, 1.0], &[9.0, 1.0], &q),
+        Err(QueryError::StartInCollision)
+    );
+    let e = r.query(&c, &[1.0, 1.0], &[5.0, 9.0], &q).unwrap_err();
+    assert_eq!(e, QueryError::GoalInCollision);
+    assert_eq!(e.to_string(), "goal configuration is in collision");
+    let mut bad = QueryOptions::default();
+    bad.max_candidates = 0;
+    assert!(matches!(
+        r.query(&c, &[1.0, 1.0], &[9.0, 1.0], &bad),
+        Err(QueryError::Options(OptionsError::InvalidOption {
+            field: "max_candidates",
+            ..
+        }))
+    ));
+}
+
+#[test]
+fn workspace_metric_queries() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    for m in Metric::ALL {
+        let opts = RoadmapOptions::default().with_samples(400).with_metric(m);
+        let r = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+        let out = r
+            .query(&c, &[1.0, 1.0], &[9.0, 1.0], &QueryOptions::default())
+            .unwrap();
+        let s = out.solution().expect("path");
+        for w in s.path.waypoints().collect::<Vec<_>>().windows(2) {
+            assert!(scene.segment_free(w[0], w[1]));
+        }
+        let mut no_ws = c;
+        no_ws.workspace = None;
+        let res = r.query(&no_ws, &[1.0, 1.0], &[9.0, 1.0], &QueryOptions::default());
+        assert_eq!(res.is_err(), m.needs_workspace(), "{m}");
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(16))]
+
+    /// The query never changes the roadmap, and its path passes a finer independent check.
+    #[test]
+    fn query_does_not_mutate(sx in 0.0f64..4.4, sy in 0.0f64..10.0, gx in 5.6f64..10.0, gy in 0.0f64..10.0) {
+        let scene = Scene::wall_with_gap(4.0, 6.0);
+        let r = setup(&scene, 300, 9);
+        let before = r.to_parts();
+        let space = square(0.05);
+        let local = Exact(&scene);
+        let c = ctx(&space, &scene, &local);
+        let out = r.query(&c, &[sx, sy], &[gx, gy], &QueryOptions::default()).unwrap();
+        prop_assert_eq!(r.to_parts(), before);
+        if let Some(p) = out.path() {
+            for w in p.waypoints().collect::<Vec<_>>().windows(2) {
+                prop_assert!(scene.dense_free(w[0], w[1], 0.005));
+            }
+        }
+    }
+}
