@@ -30,7 +30,7 @@ pub struct PlannerFlags {
     pub metric: Option<String>,
 
     /// Largest configuration-space step between collision checks of a sampled motion.
-    #[arg(long, value_name = "R")]
+    #[arg(long, value_name = "R", allow_hyphen_values = true)]
     pub resolution: Option<f64>,
 
     /// Sampling strategy: uniform, gaussian or bridge [default: uniform].
@@ -46,7 +46,7 @@ pub struct PlannerFlags {
     pub max_samples: Option<u64>,
 
     /// Stop growing the roadmap after this many seconds [default: 10].
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub timeout: Option<f64>,
 
     /// Worker threads [default: all cores]. The result does not depend on it.
@@ -74,16 +74,16 @@ pub struct TimingFlags {
     pub trajectory: Option<PathBuf>,
 
     /// Velocity limit: one value for all joints or a comma list per joint [default: 1].
-    #[arg(long, value_name = "V")]
+    #[arg(long, value_name = "V", allow_hyphen_values = true)]
     pub vmax: Option<String>,
 
     /// Acceleration limit: one value for all joints or a comma list per joint [default: 2].
-    #[arg(long, value_name = "A")]
+    #[arg(long, value_name = "A", allow_hyphen_values = true)]
     pub amax: Option<String>,
 
     /// Blend at waypoints, leaving the path by at most TOL (configuration-space distance);
     /// without it the robot stops at every waypoint.
-    #[arg(long, value_name = "TOL")]
+    #[arg(long, value_name = "TOL", allow_hyphen_values = true)]
     pub blend: Option<f64>,
 
     /// Rows in the trajectory file, evenly spaced over the duration [default: 101].

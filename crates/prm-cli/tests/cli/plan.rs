@@ -1,0 +1,286 @@
+//! Tests of `prm plan` on the shipped scenes.
+
+use crate::common::{prm, stderr, stdout};
+use serde_json::Value;
+
+fn plan_json(args: &[&str]) -> (Value, i32) {
+    let mut all = vec!["plan"];
+    all.extend_from_slice(args);
+    all.push("--json");
+    let out = prm(&all);
+    let text = stdout(&out);
+    let v: Value = serde_json::from_str(text.trim())
+        .unwrap_or_else(|e| panic!("stdout is one JSON object ({e}): {text}\n{}", stderr(&out)));
+    (v, out.status.code().unwrap_or(-1))
+}
+
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
+}
+
+fn path_of(v: &Value) -> Vec<Vec<f64>> {
+    v["path"]
+        .as_array()
+        .expect("path is an array")
+        .iter()
+        .map(|q| {
+            q.as_array()
+                .expect("a waypoint is an array")
+                .iter()
+                .map(|x| x.as_f64().expect("a coordinate is a number"))
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn every_shipped_scene_is_solved_with_defaults() {
+    for scene in ["narrow-passage", "maze", "window3d", "arm7"] {
+        let file = format!("scenes/{scene}.toml");
+        let (v, code) = plan_json(&[&file]);
+        assert_eq!(code, 0, "{scene}: {v}");
+        assert_eq!(v["status"], "found", "{scene}");
+        let path = path_of(&v);
+        assert!(path.len() >= 2, "{scene}");
+        let length: f64 = path.windows(2).map(|w| dist(&w[0], &w[1])).sum();
+        let reported = v["path_length"].as_f64().unwrap();
+        assert!((length - reported).abs() < 1e-9 * (1.0 + length), "{scene}");
+        assert!(
+            reported <= v["raw_path_length"].as_f64().unwrap() + 1e-9,
+            "{scene}"
+        );
+        for key in ["nodes", "edges", "components"] {
+            assert!(v["roadmap"][key].as_u64().is_some(), "{scene}: {key}");
+        }
+        for key in ["build", "query", "smooth"] {
+            assert!(v["timings_ms"][key].as_f64().is_some(), "{scene}: {key}");
+        }
+    }
+}
+
+#[test]
+fn json_path_joins_the_scene_query() {
+    let (v, code) = plan_json(&["scenes/narrow-passage.toml", "--seed", "3"]);
+    assert_eq!(code, 0);
+    let path = path_of(&v);
+    assert_eq!(path.first().unwrap(), &vec![1.0, 1.0]);
+    assert_eq!(path.last().unwrap(), &vec![9.0, 9.0]);
+    assert_eq!(v["seed"], 3);
+}
+
+#[test]
+fn same_seed_same_answer() {
+    let strip = |mut v: Value| {
+        v.as_object_mut().unwrap().remove("timings_ms");
+        v
+    };
+    let (a, _) = plan_json(&["scenes/maze.toml", "--seed", "7"]);
+    let (b, _) = plan_json(&["scenes/maze.toml", "--seed", "7", "--threads", "1"]);
+    assert_eq!(strip(a), strip(b));
+}
+
+#[test]
+fn no_smooth_returns_the_raw_path() {
+    let (v, code) = plan_json(&["scenes/narrow-passage.toml", "--no-smooth"]);
+    assert_eq!(code, 0);
+    assert_eq!(v["path_length"], v["raw_path_length"]);
+}
+
+#[test]
+fn human_summary_names_the_parts() {
+    let out = prm(&["plan", "scenes/narrow-passage.toml"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stdout(&out);
+    for word in ["scene", "roadmap", "path", "time"] {
+        assert!(text.contains(word), "{text}");
+    }
+}
+
+#[test]
+fn no_path_exits_1_with_a_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("closed.toml");
+    // the goal is inside a closed box of walls
+    std::fs::write(
+        &scene,
+        r#"
+[robot]
+kind = "point"
+bounds = [[0.0, 10.0], [0.0, 10.0]]
+[[obstacles]]
+shape = "box"
+min = [6.0, 6.0]
+max = [10.0, 6.5]
+[[obstacles]]
+shape = "box"
+min = [6.0, 6.0]
+max = [6.5, 10.0]
+[query]
+start = [1.0, 1.0]
+goal = [9.0, 9.0]
+[planner]
+samples = 200
+max_samples = 2000
+timeout = 5
+"#,
+    )
+    .unwrap();
+    let out = prm(&["plan", scene.to_str().unwrap(), "--json"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    let v: Value = serde_json::from_str(stdout(&out).trim()).unwrap();
+    assert_eq!(v["status"], "no_path");
+    assert_eq!(v["path"].as_array().unwrap().len(), 0);
+    assert!(stderr(&out).contains("no path"), "{}", stderr(&out));
+}
+
+#[test]
+fn bad_input_exits_2_with_one_sentence() {
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["plan", "scenes/does-not-exist.toml"],
+            "does-not-exist.toml",
+        ),
+        (&["plan", "scenes/narrow-passage.toml", "--k", "0"], "--k"),
+        (
+            &["plan", "scenes/narrow-passage.toml", "--samples", "0"],
+            "--samples",
+        ),
+        (
+            &["plan", "scenes/narrow-passage.toml", "--samples", "abc"],
+            "abc",
+        ),
+        (
+            &[
+                "plan",
+                "scenes/narrow-passage.toml",
+                "--metric",
+                "manhattan",
+            ],
+            "manhattan",
+        ),
+        (
+            &["plan", "scenes/narrow-passage.toml", "--sampler", "sobol"],
+            "sobol",
+        ),
+        (
+            &["plan", "scenes/narrow-passage.toml", "--start", "5,1"],
+            "collides",
+        ),
+        (
+            &["plan", "scenes/narrow-passage.toml", "--goal", "1,2,3"],
+            "goal",
+        ),
+        (
+            &["plan", "scenes/narrow-passage.toml", "--goal", "11,1"],
+            "goal",
+        ),
+        (
+            &["plan", "scenes/narrow-passage.toml", "--goal", "1,x"],
+            "'x'",
+        ),
+        (
+            &["plan", "scenes/narrow-passage.toml", "--timeout", "-1"],
+            "--timeout",
+        ),
+        (
+            &["plan", "scenes/narrow-passage.toml", "--resolution", "0"],
+            "resolution",
+        ),
+        (
+            &["plan", "scenes/narrow-passage.toml", "--threads", "0"],
+            "--threads",
+        ),
+        (
+            &["plan", "scenes/narrow-passage.toml", "--vmax", "1"],
+            "--trajectory",
+        ),
+    ];
+    for (args, needle) in cases {
+        let out = prm(args);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(stdout(&out).is_empty(), "{args:?}");
+    }
+}
+
+#[test]
+fn bad_scene_files_exit_2_naming_the_problem() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            "typo.toml",
+            "[robot]\nkind = \"point\"\nbounds = [[0.0, 1.0], [0.0, 1.0]]\nradiuss = 0.1\n",
+            "radiuss",
+        ),
+        (
+            "syntax.toml",
+            "[robot\nkind = \"point\"\n",
+            "syntax.toml:1:",
+        ),
+        (
+            "kind.toml",
+            "[robot]\nkind = \"hexapod\"\nbounds = [[0.0, 1.0]]\n",
+            "hexapod",
+        ),
+        (
+            "bounds.toml",
+            "[robot]\nkind = \"point\"\nbounds = [[1.0, 0.0], [0.0, 1.0]]\n",
+            "bounds",
+        ),
+        ("scene.yaml", "robot: {}\n", "yaml"),
+    ];
+    for (name, text, needle) in cases {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        let out = prm(&["plan", p.to_str().unwrap()]);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(needle), "{name}: {err}");
+        assert!(err.contains(name), "{name} must be named: {err}");
+    }
+}
+
+#[test]
+fn trajectory_of_the_planned_path_respects_limits() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("traj.csv");
+    let out = prm(&[
+        "plan",
+        "scenes/narrow-passage.toml",
+        "--trajectory",
+        csv.to_str().unwrap(),
+        "--vmax",
+        "1.0",
+        "--amax",
+        "2.0,3.0",
+        "--traj-samples",
+        "501",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t,q1,qd1,qdd1,q2,qd2,qdd2"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 501);
+    for r in &rows {
+        assert!(
+            r[2].abs() <= 1.0 + 1e-9 && r[5].abs() <= 1.0 + 1e-9,
+            "{r:?}"
+        );
+        assert!(
+            r[3].abs() <= 2.0 + 1e-9 && r[6].abs() <= 3.0 + 1e-9,
+            "{r:?}"
+        );
+    }
+    assert_eq!((rows[0][1], rows[0][4]), (1.0, 1.0));
+    let last = rows.last().unwrap();
+    assert!((last[1] - 9.0).abs() < 1e-9 && (last[4] - 9.0).abs() < 1e-9);
+}
