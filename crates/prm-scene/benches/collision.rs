@@ -33,6 +33,40 @@ fn scenes() -> Vec<(String, Scene)> {
         .collect()
 }
 
+/// A synthetic 2-D scene of `n` random boxes and circles (no query), to see how the
+/// linear AABB broad phase scales with the obstacle count.
+fn clutter(n: usize) -> Scene {
+    use prm_scene::{Obstacle, PlannerSection, PointRobot, Robot, Shape};
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    let obstacles = (0..n)
+        .map(|i| {
+            let c = [rng.random_range(0.0..100.0), rng.random_range(0.0..100.0)];
+            let s = rng.random_range(0.2..1.5);
+            if i % 2 == 0 {
+                Obstacle::new(Shape::Box {
+                    min: vec![c[0], c[1]],
+                    max: vec![c[0] + s, c[1] + s],
+                })
+            } else {
+                Obstacle::new(Shape::Circle {
+                    center: c,
+                    radius: s / 2.0,
+                })
+            }
+        })
+        .collect();
+    let robot = Robot::Point(PointRobot::new(2, 0.1).unwrap());
+    Scene::new(
+        robot,
+        vec![[0.0, 100.0]; 2],
+        obstacles,
+        None,
+        PlannerSection::default(),
+        "clutter",
+    )
+    .unwrap()
+}
+
 fn random_configs(scene: &Scene, n: usize, seed: u64) -> Vec<Vec<f64>> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let bounds = scene.bounds();
@@ -81,7 +115,10 @@ fn edges(scene: &Scene, n: usize, seed: u64) -> Vec<(Vec<f64>, Vec<f64>)> {
 }
 
 fn collision(c: &mut Criterion) {
-    for (name, scene) in scenes() {
+    let mut all = scenes();
+    all.push(("clutter-100".into(), clutter(100)));
+    all.push(("clutter-1000".into(), clutter(1000)));
+    for (name, scene) in all {
         let checker = scene.checker();
         let configs = random_configs(&scene, BATCH, 1);
         let mut group = c.benchmark_group(format!("collision/{name}"));

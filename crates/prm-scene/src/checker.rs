@@ -131,8 +131,10 @@ impl SceneChecker {
         self.motions.store(0, Ordering::Relaxed);
     }
 
-    /// What the robot at `q` collides with first (obstacles in scene order, then
-    /// self-collision), or `None` when `q` is collision-free. Not counted as a check.
+    /// What the robot at `q` collides with (obstacles before self-collision; the
+    /// lowest-index obstacle hit, except in scenes of 32 obstacles or more, where the grid
+    /// broad phase reports the first it finds), or `None` when `q` is collision-free. Not
+    /// counted as a check.
     ///
     /// A configuration of the wrong dimension or with a non-finite coordinate is reported as
     /// colliding with nothing in particular: check it with the space first.

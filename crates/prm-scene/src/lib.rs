@@ -19,12 +19,31 @@
 //!   ([`CheckCounts`]).
 //! - [`robot`]: [`Robot`] ([`PointRobot`], [`PlanarArm`]), forward kinematics, the
 //!   [`Workspace`](prm_core::Workspace) reference points, [`RobotGeometry`] for drawing, and
-//!   inverse kinematics in [`robot::ik`].
+//!   inverse kinematics in [`robot::ik`] (two-link closed form, damped least squares).
 //! - [`Obstacle`] / [`Shape`]: the obstacles as given in the file, for drawing.
 //! - [`dense::DenseMotionChecker`]: an independent, slow test oracle.
 //! - [`format`]: the file schema.
+//!
+//! # Loading a scene and planning context
+//! ```
+//! use prm_scene::{Scene, prm_core::{LocalPlanner, ValidityChecker}};
+//! let scene = Scene::from_path("../../scenes/narrow-passage.toml".as_ref()).unwrap();
+//! let samples = scene.planner().samples.unwrap_or(1000); // flags > file > defaults
+//! let checkers = scene.checkers();
+//! let ctx = checkers.context(); // prm_core::PlanningContext
+//! let query = scene.query().unwrap();
+//! assert!(ctx.checker.is_valid(&query.start));
+//! if let Err(e) = scene.check_query(&[1.0, 1.0], &[5.0, 1.0]) {
+//!     assert_eq!(e.to_string(), "goal (5, 1) collides with obstacle 0 'wall-lower' (box)");
+//! }
+//! let _ = ctx.local_planner.check_motion(&query.start, &query.goal);
+//! let counts = checkers.checker().checks();
+//! assert_eq!((counts.configurations, counts.motions), (1, 1));
+//! # let _ = samples;
+//! ```
 #![warn(missing_docs)]
 
+mod broad;
 pub mod checker;
 pub mod dense;
 pub mod error;

@@ -5,6 +5,7 @@
 //! first (the broad phase: a flat array scanned linearly, which beats a tree at the obstacle
 //! counts of the shipped scenes; see the crate's collision bench).
 
+use crate::broad::{Grid, GridAnswer};
 use crate::geometry::{
     Aabb, capsule_hits_box2, dist2, point_box_dist2, point_segment_dist2, segment_segment_dist2_2d,
 };
@@ -25,6 +26,7 @@ enum Body {
 pub(crate) struct World2 {
     aabbs: Vec<Aabb<2>>,
     bodies: Vec<Body>,
+    grid: Option<Grid<2>>,
 }
 
 /// The box of a placeholder that no query ever reaches.
@@ -88,42 +90,59 @@ impl World2 {
             aabbs.push(aabb);
             bodies.push(body);
         }
-        Self { aabbs, bodies }
+        let grid = Grid::build(&aabbs);
+        Self {
+            aabbs,
+            bodies,
+            grid,
+        }
     }
 
-    /// Index of the first obstacle met by the capsule of radius `r` around segment `[a, b]`
-    /// (a disc when `a == b`).
+    /// Index of an obstacle met by the capsule of radius `r` around segment `[a, b]` (a disc
+    /// when `a == b`): the lowest such index, except with the grid (many obstacles), where it
+    /// is the first found in grid order.
     #[inline]
     pub fn capsule_hit(&self, a: &[f64; 2], b: &[f64; 2], r: f64) -> Option<usize> {
         let bb = Aabb::of_capsule(a, b, r);
-        let point = a == b;
-        for (i, (aabb, body)) in self.aabbs.iter().zip(&self.bodies).enumerate() {
-            if !aabb.overlaps(&bb) {
-                continue;
-            }
-            let hit = match body {
-                Body::Box { min, max } => {
-                    if point {
-                        point_box_dist2(a, min, max) <= r * r
-                    } else {
-                        capsule_hits_box2(a, b, r, min, max)
-                    }
-                }
-                Body::Circle { center, radius } => {
-                    let rr = r + radius;
-                    if point {
-                        dist2(a, center) <= rr * rr
-                    } else {
-                        point_segment_dist2(center, a, b) <= rr * rr
-                    }
-                }
-                Body::Polygon(poly) => polygon_hit(poly, a, b, r),
-            };
-            if hit {
-                return Some(i);
-            }
+        if let Some(grid) = &self.grid
+            && let GridAnswer::Answered(hit) = grid.query(&bb, |i| {
+                self.aabbs[i].overlaps(&bb) && self.body_hit(i, a, b, r)
+            })
+        {
+            return hit;
         }
-        None
+        self.capsule_hit_linear(a, b, r)
+    }
+
+    /// As [`capsule_hit`](Self::capsule_hit) without the grid: the lowest-index obstacle hit.
+    #[inline]
+    pub fn capsule_hit_linear(&self, a: &[f64; 2], b: &[f64; 2], r: f64) -> Option<usize> {
+        let bb = Aabb::of_capsule(a, b, r);
+        (0..self.bodies.len()).find(|&i| self.aabbs[i].overlaps(&bb) && self.body_hit(i, a, b, r))
+    }
+
+    /// Narrow phase: whether obstacle `i` meets the capsule.
+    #[inline]
+    fn body_hit(&self, i: usize, a: &[f64; 2], b: &[f64; 2], r: f64) -> bool {
+        let point = a == b;
+        match &self.bodies[i] {
+            Body::Box { min, max } => {
+                if point {
+                    point_box_dist2(a, min, max) <= r * r
+                } else {
+                    capsule_hits_box2(a, b, r, min, max)
+                }
+            }
+            Body::Circle { center, radius } => {
+                let rr = r + radius;
+                if point {
+                    dist2(a, center) <= rr * rr
+                } else {
+                    point_segment_dist2(center, a, b) <= rr * rr
+                }
+            }
+            Body::Polygon(poly) => polygon_hit(poly, a, b, r),
+        }
     }
 
     /// Smallest distance from the capsule (radius `r` around `[a, b]`) to any obstacle, minus

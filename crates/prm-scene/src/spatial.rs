@@ -5,6 +5,7 @@
 //! positive radius against a box goes to parry3d's `intersection_test` (a zero-radius one is
 //! an analytic slab test).
 
+use crate::broad::{Grid, GridAnswer};
 use crate::geometry::{Aabb, dist2, point_box_dist2, point_segment_dist2, segment_hits_box};
 use crate::obstacle::{Obstacle, Shape};
 use parry3d::math::{Pose, Vector};
@@ -29,6 +30,7 @@ enum Body {
 pub(crate) struct World3 {
     aabbs: Vec<Aabb<3>>,
     bodies: Vec<Body>,
+    grid: Option<Grid<3>>,
 }
 
 fn v(p: &[f64; 3]) -> Vector {
@@ -78,51 +80,68 @@ impl World3 {
             aabbs.push(aabb);
             bodies.push(body);
         }
-        Self { aabbs, bodies }
+        let grid = Grid::build(&aabbs);
+        Self {
+            aabbs,
+            bodies,
+            grid,
+        }
     }
 
-    /// Index of the first obstacle met by the capsule of radius `r` around `[a, b]` (a ball
-    /// when `a == b`).
+    /// Index of an obstacle met by the capsule of radius `r` around `[a, b]` (a ball when
+    /// `a == b`): the lowest such index, except with the grid (many obstacles), where it is
+    /// the first found in grid order.
     #[inline]
     pub fn capsule_hit(&self, a: &[f64; 3], b: &[f64; 3], r: f64) -> Option<usize> {
         let bb = Aabb::of_capsule(a, b, r);
+        if let Some(grid) = &self.grid
+            && let GridAnswer::Answered(hit) = grid.query(&bb, |i| {
+                self.aabbs[i].overlaps(&bb) && self.body_hit(i, a, b, r)
+            })
+        {
+            return hit;
+        }
+        self.capsule_hit_linear(a, b, r)
+    }
+
+    /// As [`capsule_hit`](Self::capsule_hit) without the grid: the lowest-index obstacle hit.
+    #[inline]
+    pub fn capsule_hit_linear(&self, a: &[f64; 3], b: &[f64; 3], r: f64) -> Option<usize> {
+        let bb = Aabb::of_capsule(a, b, r);
+        (0..self.bodies.len()).find(|&i| self.aabbs[i].overlaps(&bb) && self.body_hit(i, a, b, r))
+    }
+
+    /// Narrow phase: whether obstacle `i` meets the capsule.
+    #[inline]
+    fn body_hit(&self, i: usize, a: &[f64; 3], b: &[f64; 3], r: f64) -> bool {
         let point = a == b;
-        for (i, (aabb, body)) in self.aabbs.iter().zip(&self.bodies).enumerate() {
-            if !aabb.overlaps(&bb) {
-                continue;
+        match &self.bodies[i] {
+            Body::Box {
+                min,
+                max,
+                cuboid,
+                pose,
+            } => {
+                if point {
+                    point_box_dist2(a, min, max) <= r * r
+                } else if r == 0.0 {
+                    segment_hits_box(a, b, min, max)
+                } else {
+                    let capsule = Capsule::new(v(a), v(b), r);
+                    parry3d::query::intersection_test(&Pose::IDENTITY, &capsule, pose, cuboid)
+                        .map(|x| x.intersecting)
+                        .unwrap_or(true)
+                }
             }
-            let hit = match body {
-                Body::Box {
-                    min,
-                    max,
-                    cuboid,
-                    pose,
-                } => {
-                    if point {
-                        point_box_dist2(a, min, max) <= r * r
-                    } else if r == 0.0 {
-                        segment_hits_box(a, b, min, max)
-                    } else {
-                        let capsule = Capsule::new(v(a), v(b), r);
-                        parry3d::query::intersection_test(&Pose::IDENTITY, &capsule, pose, cuboid)
-                            .map(|x| x.intersecting)
-                            .unwrap_or(true)
-                    }
+            Body::Sphere { center, radius } => {
+                let rr = r + radius;
+                if point {
+                    dist2(a, center) <= rr * rr
+                } else {
+                    point_segment_dist2(center, a, b) <= rr * rr
                 }
-                Body::Sphere { center, radius } => {
-                    let rr = r + radius;
-                    if point {
-                        dist2(a, center) <= rr * rr
-                    } else {
-                        point_segment_dist2(center, a, b) <= rr * rr
-                    }
-                }
-            };
-            if hit {
-                return Some(i);
             }
         }
-        None
     }
 
     /// Smallest distance from the capsule (radius `r` around `[a, b]`) to any obstacle:

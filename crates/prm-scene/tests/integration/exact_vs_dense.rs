@@ -161,3 +161,62 @@ fn no_collision_hides_between_samples() {
     let sampled = prm_scene::prm_core::StraightLine::new(s.space(), &checker);
     assert!(sampled.check_motion(&[1.0, 4.0], &[4.0, 4.0]).is_valid());
 }
+
+/// A cluttered scene (enough obstacles for the grid broad phase), 2-D with polygons or 3-D.
+fn clutter(dim: usize, n: usize, radius: f64, seed: u64) -> Scene {
+    use prm_scene::{Obstacle, PlannerSection, PointRobot, Robot, Shape};
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let obstacles = (0..n)
+        .map(|i| {
+            let c: Vec<f64> = (0..dim).map(|_| rng.random_range(0.0..20.0)).collect();
+            let s = rng.random_range(0.2..1.5);
+            match (i % 3, dim) {
+                (0, _) => Obstacle::new(Shape::Box {
+                    min: c.clone(),
+                    max: c.iter().map(|v| v + s).collect(),
+                }),
+                (1, 2) => Obstacle::new(Shape::Circle {
+                    center: [c[0], c[1]],
+                    radius: s / 2.0,
+                }),
+                (1, _) => Obstacle::new(Shape::Sphere {
+                    center: [c[0], c[1], c[2]],
+                    radius: s / 2.0,
+                }),
+                (_, 2) => Obstacle::new(Shape::Polygon {
+                    points: vec![[c[0], c[1]], [c[0] + s, c[1]], [c[0] + s / 2.0, c[1] + s]],
+                }),
+                _ => Obstacle::new(Shape::Box {
+                    min: c.clone(),
+                    max: c.iter().map(|v| v + s / 3.0).collect(),
+                }),
+            }
+        })
+        .collect();
+    let robot = Robot::Point(PointRobot::new(dim, radius).unwrap());
+    Scene::new(
+        robot,
+        vec![[0.0, 20.0]; dim],
+        obstacles,
+        None,
+        PlannerSection::default(),
+        "clutter",
+    )
+    .unwrap()
+}
+
+#[test]
+fn grid_broad_phase_agrees_with_dense() {
+    for (dim, radius, seed) in [(2, 0.0, 1), (2, 0.2, 2), (3, 0.3, 3)] {
+        let s = clutter(dim, 120, radius, seed);
+        let checker = s.checker();
+        let dense = DenseMotionChecker::new(&s, 0.01);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed + 10);
+        for _ in 0..1000 {
+            let q = random_config(&s, &mut rng);
+            assert_eq!(checker.is_valid(&q), dense.is_valid(&q), "{dim}-d: {q:?}");
+        }
+        let (v, i) = compare(&s, 150, seed + 20);
+        assert!(v > 10 && i > 10, "{v} valid, {i} invalid");
+    }
+}
