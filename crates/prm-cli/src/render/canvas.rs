@@ -12,6 +12,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color, FontTransform, IntoFont, ShapeStyle, TextStyle};
 
 use super::geom::{self, P, Rect};
+use super::glyphs::GoodText;
 use super::{CSS_FONT_STACK, FONT_FAMILY, RenderError, Rgba, escape_xml};
 
 /// How a shape is painted.
@@ -345,7 +346,7 @@ impl Canvas for SvgCanvas {
 
 /// Draws into an RGB buffer through plotters' bitmap back-end.
 pub struct BitmapCanvas<'a> {
-    area: DrawingArea<BitMapBackend<'a>, Shift>,
+    area: DrawingArea<GoodText<BitMapBackend<'a>>, Shift>,
 }
 
 impl<'a> BitmapCanvas<'a> {
@@ -359,7 +360,7 @@ impl<'a> BitmapCanvas<'a> {
                 found: buf.len(),
             });
         }
-        let backend = BitMapBackend::with_buffer(buf, size);
+        let backend = GoodText::new(BitMapBackend::with_buffer(buf, size));
         let area = DrawingArea::from(backend);
         area.fill(&plotters::style::WHITE)
             .map_err(RenderError::backend)?;

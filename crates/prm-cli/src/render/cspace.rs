@@ -143,7 +143,8 @@ pub(crate) fn draw_cspace(
     // Obstacle region: merge blocked cells into horizontal runs.
     let [nx, ny] = d.cells;
     c.begin_group("cspace-obstacles", &[]);
-    let fill = Style::fill(palette::OBSTACLE.alpha(0.9)).class("cspace-obstacle");
+    // Opaque, so the half-pixel overlaps between rows do not show as stripes.
+    let fill = Style::fill(palette::OBSTACLE).class("cspace-obstacle");
     if nx > 0 && ny > 0 {
         let dx = (max[0] - min[0]) / nx as f64;
         let dy = (max[1] - min[1]) / ny as f64;

@@ -19,6 +19,7 @@
 pub mod canvas;
 pub mod cspace;
 pub mod geom;
+pub mod glyphs;
 pub mod html;
 pub mod scene;
 pub mod traj;
@@ -476,6 +477,52 @@ mod tests {
             for j in 0..i {
                 assert_ne!(colours[i], colours[j], "ranks {i} and {j}");
             }
+        }
+    }
+
+    /// `target/<sub>` of this workspace (or of `CARGO_TARGET_DIR`), created.
+    pub(crate) fn target_subdir(sub: &str) -> std::path::PathBuf {
+        let target = std::env::var_os("CARGO_TARGET_DIR")
+            .map(std::path::PathBuf::from)
+            .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target"));
+        let dir = target.join(sub);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    /// Writes example pictures into `target/render-examples/` for people to look at.
+    #[test]
+    fn write_examples() {
+        let dir = target_subdir("render-examples");
+        let scene = scene::tests::example();
+        let size = scene.default_size();
+        for (name, format) in [("scene.svg", Format::Svg), ("scene.png", Format::Png)] {
+            let bytes = scene::render_scene(&scene, format, size).unwrap();
+            std::fs::write(dir.join(name), bytes).unwrap();
+        }
+        let arm = scene::tests::arm_example();
+        let bytes = scene::render_scene(&arm, Format::Png, arm.default_size()).unwrap();
+        std::fs::write(dir.join("arm.png"), bytes).unwrap();
+        let cs = cspace::tests::example();
+        let bytes = scene::render_scene(&cs, Format::Png, cs.default_size()).unwrap();
+        std::fs::write(dir.join("cspace.png"), bytes).unwrap();
+        let p = scene::Projection::XZ;
+        let mut proj = scene::SceneDrawing::new(p.bounds([[0.0, 0.0, 0.0], [4.0, 5.0, 3.0]]))
+            .with_projection(p);
+        proj.title = "point robot in 3-D".into();
+        proj.obstacles = vec![
+            p.aabb([1.0, 1.0, 0.5], [2.0, 4.0, 2.0]),
+            p.sphere([3.0, 2.0, 2.0], 0.5),
+        ];
+        proj.start = Some(p.point([0.5, 0.5, 0.5]));
+        proj.goal = Some(p.point([3.5, 4.5, 2.6]));
+        proj.smooth_path = p.path(&[[0.5, 0.5, 0.5], [2.5, 2.5, 2.5], [3.5, 4.5, 2.6]]);
+        let bytes = scene::render_scene(&proj, Format::Png, (800, 600)).unwrap();
+        std::fs::write(dir.join("projection.png"), bytes).unwrap();
+        let traj = traj::tests::example();
+        for (name, format) in [("traj.svg", Format::Svg), ("traj.png", Format::Png)] {
+            let bytes = traj::render_traj(&traj, format, DEFAULT_TRAJ_SIZE).unwrap();
+            std::fs::write(dir.join(name), bytes).unwrap();
         }
     }
 

@@ -700,7 +700,7 @@ fn draw_scene(c: &mut dyn Canvas, d: &SceneDrawing, size: (u32, u32)) -> Result<
     // Scale bar (world units of the workspace panel).
     if view.scale.is_finite() && view.scale > 0.0 {
         let max_px = scale_w - m.text * 0.5;
-        let len = nice_floor(max_px * 0.6 / view.scale);
+        let len = nice_floor(max_px / view.scale);
         let px = len * view.scale;
         if px.is_finite() && px >= 4.0 {
             let x1 = w - m.margin;
@@ -1207,6 +1207,23 @@ pub(crate) mod tests {
         let s = svg(&d);
         assert_well_formed(&s);
         assert!(!s.contains("NaN") && !s.contains("inf"));
+    }
+
+    #[test]
+    fn small_and_odd_sizes_do_not_panic() {
+        let scenes = [
+            example(),
+            arm_example(),
+            crate::render::cspace::tests::example(),
+        ];
+        for d in &scenes {
+            for w in [16, 23, 40, 61, 97, 150] {
+                for h in [16, 29, 44, 70, 120, 200] {
+                    render_scene(d, Format::Png, (w, h)).unwrap();
+                    render_scene(d, Format::Svg, (w, h)).unwrap();
+                }
+            }
+        }
     }
 
     #[test]

@@ -16,6 +16,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color, IntoFont, ShapeStyle, TextStyle};
 
 use super::canvas::text_size;
+use super::glyphs::GoodText;
 use super::{
     DEFAULT_TRAJ_SIZE, FONT_FAMILY, Format, RenderError, Rgba, check_size, encode_png, ensure_font,
     fmt_num, palette,
@@ -216,7 +217,8 @@ pub fn render_traj(
             plot.validate()?;
             let mut buf = vec![0u8; size.0 as usize * size.1 as usize * 3];
             {
-                let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
+                let root =
+                    GoodText::new(BitMapBackend::with_buffer(&mut buf, size)).into_drawing_area();
                 draw_traj(&root, plot, size)?;
                 root.present().map_err(RenderError::backend)?;
             }
@@ -359,7 +361,8 @@ fn draw_traj<DB: DrawingBackend>(
     let font = |s: f64| (FONT_FAMILY, s).into_font();
     let ink = palette::INK.plotters();
 
-    let area = if plot.title.is_empty() {
+    // plotters panics when a title leaves a negative height: only title tall enough pictures.
+    let area = if plot.title.is_empty() || (h as f64) < base * 1.35 * 8.0 {
         root.clone()
     } else {
         root.titled(&plot.title, font(base * 1.35).color(&ink))
@@ -426,7 +429,7 @@ fn draw_traj<DB: DrawingBackend>(
         ("velocity", format!("{unit}/s"), |j| &j.qd, &plot.vmax),
         ("acceleration", format!("{unit}/s²"), |j| &j.qdd, &plot.amax),
     ];
-    let grid = palette::MUTED.alpha(0.12).plotters();
+    let grid = palette::MUTED.alpha(0.06).plotters();
     for (k, (panel, (name, qunit, pick, limits))) in panels.iter().zip(quantities).enumerate() {
         let lim_values: Vec<f64> = limits.clone().unwrap_or_default();
         let y_range = value_range(plot.joints.iter().flat_map(|j| pick(j).iter()), &lim_values);
@@ -707,6 +710,17 @@ pub(crate) mod tests {
                 for size in [(16, 16), (900, 700), (3000, 120)] {
                     render_traj(&p, f, size).unwrap_or_else(|e| panic!("{e}: {p:?}"));
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn small_and_odd_sizes_do_not_panic() {
+        let p = example();
+        for w in [16, 23, 40, 61, 97, 150, 230] {
+            for h in [16, 29, 44, 70, 120, 200, 333] {
+                render_traj(&p, Format::Png, (w, h)).unwrap();
+                render_traj(&p, Format::Svg, (w, h)).unwrap();
             }
         }
     }
