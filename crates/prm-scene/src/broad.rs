@@ -72,9 +72,9 @@ impl<const D: usize> Grid<D> {
             }
         }
         let mut acc = 0u32;
-        for c in 0..total {
-            grid.starts[c] = acc;
-            acc += counts[c];
+        for (start, count) in grid.starts.iter_mut().zip(&counts) {
+            *start = acc;
+            acc += count;
         }
         grid.starts[total] = acc;
         grid.items = vec![0; acc as usize];
