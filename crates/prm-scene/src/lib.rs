@@ -22,7 +22,7 @@
 //!   inverse kinematics in [`robot::ik`] (two-link closed form, damped least squares).
 //! - [`Obstacle`] / [`Shape`]: the obstacles as given in the file, for drawing.
 //! - [`dense::DenseMotionChecker`]: an independent, slow test oracle.
-//! - [`format`]: the file schema.
+//! - [`format`](mod@format): the file schema.
 //!
 //! # Loading a scene and planning context
 //! ```
