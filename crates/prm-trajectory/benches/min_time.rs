@@ -1,4 +1,5 @@
 //! Time to compute a synchronised 7-joint minimum-time trajectory.
+#![allow(missing_docs)] // criterion_group! generates undocumented items
 
 mod common;
 
@@ -11,7 +12,10 @@ fn bench(c: &mut Criterion) {
     let v0 = vec![0.1; 7];
     let vf = vec![-0.1; 7];
     let mut grp = c.benchmark_group("min_time");
-    for (name, sync) in [("phase", Synchronization::Phase), ("time", Synchronization::Time)] {
+    for (name, sync) in [
+        ("phase", Synchronization::Phase),
+        ("time", Synchronization::Time),
+    ] {
         grp.bench_function(format!("7_joints_{name}"), |b| {
             b.iter(|| JointTrajectory::minimum_time(black_box(&s), black_box(&g), &l, sync))
         });

@@ -1,4 +1,5 @@
 //! Samples evaluated per second for a 7-joint trajectory (a timed 100-waypoint path).
+#![allow(missing_docs)] // criterion_group! generates undocumented items
 
 mod common;
 

@@ -1,4 +1,5 @@
 //! Time to time a 100-waypoint, 7-joint path (stop at waypoints, blended).
+#![allow(missing_docs)] // criterion_group! generates undocumented items
 
 mod common;
 
@@ -14,7 +15,13 @@ fn bench(c: &mut Criterion) {
         b.iter(|| time_path(black_box(&path), &limits, PathTiming::StopAtWaypoints))
     });
     g.bench_function("100_waypoints_blended", |b| {
-        b.iter(|| time_path(black_box(&path), &limits, PathTiming::Blended { tolerance: 0.02 }))
+        b.iter(|| {
+            time_path(
+                black_box(&path),
+                &limits,
+                PathTiming::Blended { tolerance: 0.02 },
+            )
+        })
     });
     g.finish();
 }

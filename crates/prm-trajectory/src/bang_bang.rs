@@ -75,7 +75,9 @@ pub(crate) fn min_time_phases(h: f64, v0: f64, vf: f64, a: f64, vmax: f64) -> (V
     let direct = 0.5 * (v0 + vf) * (vf - v0).abs() / a;
     let s = if h >= direct { 1.0 } else { -1.0 };
     let (hs, v0s, vfs) = (s * h, s * v0, s * vf);
-    let mut vp = (0.5 * (2.0 * a * hs + v0s * v0s + vfs * vfs)).max(0.0).sqrt();
+    let mut vp = (0.5 * (2.0 * a * hs + v0s * v0s + vfs * vfs))
+        .max(0.0)
+        .sqrt();
     vp = vp.max(v0s).max(vfs);
     let mut tc = 0.0;
     if vp > vmax {
@@ -113,7 +115,11 @@ pub(crate) fn fixed_time_phases(
     let t = duration;
     let lo = (-vmax).max(0.5 * (v0 + vf - a * t));
     let hi = vmax.min(0.5 * (v0 + vf + a * t));
-    if lo.partial_cmp(&hi) == Some(std::cmp::Ordering::Greater) || lo.is_nan() || hi.is_nan() || a * t < (v0 - vf).abs() * (1.0 - 1e-12) {
+    if lo.partial_cmp(&hi) == Some(std::cmp::Ordering::Greater)
+        || lo.is_nan()
+        || hi.is_nan()
+        || a * t < (v0 - vf).abs() * (1.0 - 1e-12)
+    {
         return None;
     }
     let f = |vp: f64| {
@@ -135,7 +141,11 @@ pub(crate) fn fixed_time_phases(
         }
         if f(m) < h { l = m } else { r = m }
     }
-    let vp = if (f(l) - h).abs() <= (f(r) - h).abs() { l } else { r };
+    let vp = if (f(l) - h).abs() <= (f(r) - h).abs() {
+        l
+    } else {
+        r
+    };
     let t1 = (vp - v0).abs() / a;
     let t3 = (vf - vp).abs() / a;
     let tc = (t - t1 - t3).max(0.0);
@@ -236,7 +246,10 @@ impl BangBang {
     }
 
     pub(crate) fn from_phases(t0: f64, q0: f64, v0: f64, phases: Vec<Phase>, vp: f64) -> Self {
-        let raw: Vec<(f64, f64)> = phases.iter().map(|p| (p.duration, p.acceleration)).collect();
+        let raw: Vec<(f64, f64)> = phases
+            .iter()
+            .map(|p| (p.duration, p.acceleration))
+            .collect();
         BangBang {
             t0,
             law: Piecewise::from_phases(t0, q0, v0, &raw),

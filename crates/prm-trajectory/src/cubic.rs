@@ -47,7 +47,14 @@ impl Cubic {
     /// # Errors
     /// [`TrajectoryError::NonFinite`] for a non-finite argument,
     /// [`TrajectoryError::InvalidTimeInterval`] unless `tf > t0`.
-    pub fn new(q0: f64, v0: f64, qf: f64, vf: f64, t0: f64, tf: f64) -> Result<Self, TrajectoryError> {
+    pub fn new(
+        q0: f64,
+        v0: f64,
+        qf: f64,
+        vf: f64,
+        t0: f64,
+        tf: f64,
+    ) -> Result<Self, TrajectoryError> {
         finite("q0", q0)?;
         finite("v0", v0)?;
         finite("qf", qf)?;

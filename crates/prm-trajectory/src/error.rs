@@ -97,7 +97,9 @@ pub enum TrajectoryError {
         needed: usize,
     },
     /// A single polynomial through this many points would be numerically ill-conditioned.
-    #[error("one polynomial through {points} points is ill-conditioned, use at most {max} points or a piecewise method")]
+    #[error(
+        "one polynomial through {points} points is ill-conditioned, use at most {max} points or a piecewise method"
+    )]
     IllConditioned {
         /// Number of points given.
         points: usize,
@@ -200,7 +202,10 @@ mod tests {
             min: 40.0,
             max: 80.0,
         };
-        assert_eq!(e.to_string(), "cruise speed 30 is outside the allowed range (40, 80]");
+        assert_eq!(
+            e.to_string(),
+            "cruise speed 30 is outside the allowed range (40, 80]"
+        );
         let j = e.clone().for_joint(2);
         assert_eq!(
             j.to_string(),
@@ -216,6 +221,6 @@ mod tests {
         assert!(positive("amax", -1.0).is_err());
         assert_eq!(interval(1.0, 3.0), Ok(2.0));
         assert!(interval(1.0, 1.0).is_err());
-        assert!(interval(f64::MAX * -1.0, f64::MAX).is_err());
+        assert!(interval(-f64::MAX, f64::MAX).is_err());
     }
 }

@@ -51,7 +51,10 @@ pub struct JointTrajectory {
 }
 
 /// `limits` broadcast to `dof` joints (one value for all, or one per joint), validated.
-pub(crate) fn per_joint_limits(limits: &[Limits], dof: usize) -> Result<Vec<Limits>, TrajectoryError> {
+pub(crate) fn per_joint_limits(
+    limits: &[Limits],
+    dof: usize,
+) -> Result<Vec<Limits>, TrajectoryError> {
     let out = match limits.len() {
         1 => vec![limits[0]; dof],
         n if n == dof => limits.to_vec(),
@@ -94,8 +97,14 @@ impl JointTrajectory {
                 needed: 1,
             });
         }
-        let t0 = joints.iter().map(|p| p.start_time()).fold(f64::INFINITY, f64::min);
-        let tf = joints.iter().map(|p| p.end_time()).fold(f64::NEG_INFINITY, f64::max);
+        let t0 = joints
+            .iter()
+            .map(|p| p.start_time())
+            .fold(f64::INFINITY, f64::min);
+        let tf = joints
+            .iter()
+            .map(|p| p.end_time())
+            .fold(f64::NEG_INFINITY, f64::max);
         let joints = joints.into_iter().map(|p| p.extended_to(tf)).collect();
         Ok(JointTrajectory { joints, t0, tf })
     }
@@ -395,7 +404,11 @@ mod tests {
     use super::*;
 
     fn lim() -> Vec<Limits> {
-        vec![Limits::new(1.0, 2.0), Limits::new(0.5, 4.0), Limits::new(3.0, 1.0)]
+        vec![
+            Limits::new(1.0, 2.0),
+            Limits::new(0.5, 4.0),
+            Limits::new(3.0, 1.0),
+        ]
     }
 
     #[test]
@@ -422,8 +435,8 @@ mod tests {
         let p = JointTrajectory::minimum_time(&a, &b, &lim(), Synchronization::Phase).unwrap();
         assert!(t.duration() <= p.duration() * (1.0 + 1e-12));
         let e = t.sample(t.end_time());
-        for j in 0..3 {
-            assert!((e.position[j] - b[j]).abs() < 1e-9);
+        for (j, bj) in b.iter().enumerate() {
+            assert!((e.position[j] - bj).abs() < 1e-9);
             assert!(e.velocity[j].abs() < 1e-9);
         }
     }
@@ -437,8 +450,13 @@ mod tests {
 
     #[test]
     fn evenly_and_every() {
-        let t = JointTrajectory::minimum_time(&[0.0], &[1.0], &[Limits::new(1.0, 1.0)], Synchronization::Phase)
-            .unwrap();
+        let t = JointTrajectory::minimum_time(
+            &[0.0],
+            &[1.0],
+            &[Limits::new(1.0, 1.0)],
+            Synchronization::Phase,
+        )
+        .unwrap();
         let s = t.sample_evenly(5);
         assert_eq!(s.first().unwrap().0, 0.0);
         assert_eq!(s.last().unwrap().0, t.duration());

@@ -54,19 +54,11 @@ impl Lspb {
         let v = speed.abs();
         let (min, max) = (h.abs() / d, 2.0 * h.abs() / d);
         if !(v > min && v <= max) {
-            return Err(TrajectoryError::SpeedOutOfRange {
-                speed: v,
-                min,
-                max,
-            });
+            return Err(TrajectoryError::SpeedOutOfRange { speed: v, min, max });
         }
         let tb = (d - h.abs() / v).clamp(0.0, 0.5 * d);
         if tb <= 0.0 {
-            return Err(TrajectoryError::SpeedOutOfRange {
-                speed: v,
-                min,
-                max,
-            });
+            return Err(TrajectoryError::SpeedOutOfRange { speed: v, min, max });
         }
         Ok(Lspb::build(q0, qf, t0, tf, tb, v))
     }
@@ -216,7 +208,10 @@ mod tests {
         assert!((l.blend_time() - 1.0 / 3.0).abs() < 1e-12);
         assert!((l.velocity() - 60.0).abs() < 1e-9);
         let e = Lspb::with_acceleration(0.0, 40.0, 0.0, 1.0, 100.0).unwrap_err();
-        assert_eq!(e.to_string(), "acceleration 100 is too low, at least 160 is needed");
+        assert_eq!(
+            e.to_string(),
+            "acceleration 100 is too low, at least 160 is needed"
+        );
         // exactly the minimum: bang-bang
         let b = Lspb::with_acceleration(0.0, 40.0, 0.0, 1.0, 160.0).unwrap();
         assert!((b.blend_time() - 0.5).abs() < 1e-12);

@@ -413,7 +413,11 @@ impl Planner<'_> {
         }
         let length = nodes.last().map_or(0.0, |n| n.s);
         if nodes.len() == 1 {
-            let joints = nodes[0].p.iter().map(|&q| Piecewise::constant(q, self.t0)).collect();
+            let joints = nodes[0]
+                .p
+                .iter()
+                .map(|&q| Piecewise::constant(q, self.t0))
+                .collect();
             return Ok(TimedPath {
                 trajectory: JointTrajectory::new(joints)?,
                 waypoint_times: vec![self.t0; waypoints.len()],
@@ -444,7 +448,12 @@ impl Planner<'_> {
                         continue;
                     }
                     let f = (c - prev.s) / (n.s - prev.s);
-                    let p = prev.p.iter().zip(&n.p).map(|(a, b)| a + f * (b - a)).collect();
+                    let p = prev
+                        .p
+                        .iter()
+                        .zip(&n.p)
+                        .map(|(a, b)| a + f * (b - a))
+                        .collect();
                     with_cuts.push(Node {
                         p,
                         s: c,
@@ -496,7 +505,12 @@ impl Planner<'_> {
         let mut dev_coef = vec![0.0; m + 1];
         for k in 1..m {
             let (a, b) = (&segs[k - 1], &segs[k]);
-            let bl: Vec<Limits> = a.limits.iter().zip(&b.limits).map(|(p, q)| p.min(q)).collect();
+            let bl: Vec<Limits> = a
+                .limits
+                .iter()
+                .zip(&b.limits)
+                .map(|(p, q)| p.min(q))
+                .collect();
             let du: Vec<f64> = a.u.iter().zip(&b.u).map(|(p, q)| q - p).collect();
             let du_norm = du.iter().map(|v| v * v).sum::<f64>().sqrt();
             let bk = du
@@ -602,7 +616,11 @@ impl Planner<'_> {
             }
             let seg = &segs[k];
             let off0 = if k > 0 { x[k] * beta[k] / 2.0 } else { 0.0 };
-            let off1 = if k + 1 < m { x[k + 1] * beta[k + 1] / 2.0 } else { 0.0 };
+            let off1 = if k + 1 < m {
+                x[k + 1] * beta[k + 1] / 2.0
+            } else {
+                0.0
+            };
             let r = seg.len - off0 - off1;
             let (mut sigma, mut nu) = (off0, w);
             for (d, acc) in segment_phases(r, w, x[k + 1].sqrt(), seg.apath, seg.vpath) {
@@ -656,21 +674,33 @@ mod tests {
     fn check_limits(tp: &TimedPath, limits: &[Limits]) {
         for (e, l) in tp.trajectory().extrema().iter().zip(limits.iter().cycle()) {
             assert!(e.velocity.abs_max() <= l.vmax * (1.0 + 1e-9), "{e:?} {l:?}");
-            assert!(e.acceleration.abs_max() <= l.amax * (1.0 + 1e-9), "{e:?} {l:?}");
+            assert!(
+                e.acceleration.abs_max() <= l.amax * (1.0 + 1e-9),
+                "{e:?} {l:?}"
+            );
         }
     }
 
     #[test]
     fn single_segment_matches_trapezoid() {
-        let tp = time_path(&[[0.0], [40.0]], &[Limits::new(60.0, 160.0)], PathTiming::StopAtWaypoints)
-            .unwrap();
+        let tp = time_path(
+            &[[0.0], [40.0]],
+            &[Limits::new(60.0, 160.0)],
+            PathTiming::StopAtWaypoints,
+        )
+        .unwrap();
         let b = crate::BangBang::new(0.0, 40.0, 0.0, &Limits::new(60.0, 160.0)).unwrap();
         assert!((tp.duration() - b.duration()).abs() < 1e-12);
     }
 
     #[test]
     fn corner_blend_is_faster_and_within_tolerance() {
-        let path = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 1.0], vec![0.0, 1.0]];
+        let path = vec![
+            vec![0.0, 0.0],
+            vec![1.0, 0.0],
+            vec![1.0, 1.0],
+            vec![0.0, 1.0],
+        ];
         let lim = [Limits::new(1.0, 2.0), Limits::new(0.5, 1.0)];
         let stop = time_path(&path, &lim, PathTiming::StopAtWaypoints).unwrap();
         let blend = time_path(&path, &lim, PathTiming::Blended { tolerance: 0.1 }).unwrap();
@@ -687,8 +717,12 @@ mod tests {
 
     #[test]
     fn degenerate_paths() {
-        let one = time_path(&[[1.0, 2.0]], &[Limits::new(1.0, 1.0)], PathTiming::StopAtWaypoints)
-            .unwrap();
+        let one = time_path(
+            &[[1.0, 2.0]],
+            &[Limits::new(1.0, 1.0)],
+            PathTiming::StopAtWaypoints,
+        )
+        .unwrap();
         assert_eq!(one.duration(), 0.0);
         let dup = time_path(
             &[[0.0], [0.0], [1.0], [1.0]],
@@ -697,8 +731,18 @@ mod tests {
         )
         .unwrap();
         assert!((dup.duration() - 2.0).abs() < 1e-12);
-        assert!(time_path::<Vec<f64>>(&[], &[Limits::new(1.0, 1.0)], PathTiming::StopAtWaypoints).is_err());
-        assert!(time_path(&[[0.0], [f64::NAN]], &[Limits::new(1.0, 1.0)], PathTiming::StopAtWaypoints).is_err());
+        assert!(
+            time_path::<Vec<f64>>(&[], &[Limits::new(1.0, 1.0)], PathTiming::StopAtWaypoints)
+                .is_err()
+        );
+        assert!(
+            time_path(
+                &[[0.0], [f64::NAN]],
+                &[Limits::new(1.0, 1.0)],
+                PathTiming::StopAtWaypoints
+            )
+            .is_err()
+        );
     }
 
     #[test]

@@ -78,7 +78,11 @@ pub(crate) fn roots_in(c: &[f64], lo: f64, hi: f64) -> Vec<f64> {
         0 | 1 => Vec::new(),
         2 => {
             let r = -c[0] / c[1];
-            if r > lo && r < hi { vec![r] } else { Vec::new() }
+            if r > lo && r < hi {
+                vec![r]
+            } else {
+                Vec::new()
+            }
         }
         _ => {
             let crit = roots_in(&derivative(c), lo, hi);
@@ -274,7 +278,10 @@ impl Profile for Piecewise {
             let p = &self.pieces[self.pieces.len() - 1];
             (p, p.duration)
         } else {
-            let i = self.pieces.partition_point(|p| p.start <= t).saturating_sub(1);
+            let i = self
+                .pieces
+                .partition_point(|p| p.start <= t)
+                .saturating_sub(1);
             let p = &self.pieces[i];
             (p, (t - p.start).clamp(0.0, p.duration))
         };

@@ -134,7 +134,10 @@ impl ViaPoints {
                 needed: 1,
             });
         }
-        let (mut t, mut q) = (Vec::with_capacity(times.len()), Vec::with_capacity(times.len()));
+        let (mut t, mut q) = (
+            Vec::with_capacity(times.len()),
+            Vec::with_capacity(times.len()),
+        );
         for (i, (&ti, &qi)) in times.iter().zip(&positions).enumerate() {
             finite("time", ti)?;
             finite("position", qi)?;
@@ -224,7 +227,13 @@ impl ViaPoints {
     /// # Errors
     /// [`TrajectoryError::IllConditioned`] for more than [`MAX_POLYNOMIAL_POINTS`] points (or
     /// a numerically singular system), [`TrajectoryError::NonFinite`].
-    pub fn polynomial(&self, v0: f64, a0: f64, vf: f64, af: f64) -> Result<Piecewise, TrajectoryError> {
+    pub fn polynomial(
+        &self,
+        v0: f64,
+        a0: f64,
+        vf: f64,
+        af: f64,
+    ) -> Result<Piecewise, TrajectoryError> {
         for (f, v) in [("v0", v0), ("a0", a0), ("vf", vf), ("af", af)] {
             finite(f, v)?;
         }
@@ -240,36 +249,34 @@ impl ViaPoints {
         }
         let t0 = self.times[0];
         let big_t = self.times[m - 1] - t0;
-        let n = m + 4; // unknowns (degree m + 3)
+        // q(u) = Σ c_k u^k in normalised time u = (t - t0) / T. The start conditions fix
+        // c0, c1, c2 exactly; the other m + 1 coefficients solve the remaining conditions.
+        let fixed = [self.positions[0], v0 * big_t, 0.5 * a0 * big_t * big_t];
+        let n = m + 1; // unknowns c3 ..= c(m+3)
+        let deriv = |u: f64, i: usize, k: usize| -> f64 {
+            if i < k {
+                return 0.0;
+            }
+            let f: f64 = (0..k).map(|j| (i - j) as f64).product();
+            f * u.powi((i - k) as i32)
+        };
+        let known = |u: f64, k: usize| -> f64 {
+            fixed
+                .iter()
+                .enumerate()
+                .map(|(i, c)| c * deriv(u, i, k))
+                .sum()
+        };
         let mut rows: Vec<Vec<f64>> = Vec::with_capacity(n);
         let mut rhs = Vec::with_capacity(n);
-        let deriv_row = |u: f64, k: usize| -> Vec<f64> {
-            (0..n)
-                .map(|i| {
-                    if i < k {
-                        0.0
-                    } else {
-                        let mut f = 1.0;
-                        for j in 0..k {
-                            f *= (i - j) as f64;
-                        }
-                        f * u.powi((i - k) as i32)
-                    }
-                })
-                .collect()
-        };
-        for (t, q) in self.times.iter().zip(&self.positions) {
-            rows.push(deriv_row((t - t0) / big_t, 0));
-            rhs.push(*q);
+        for (t, q) in self.times.iter().zip(&self.positions).skip(1) {
+            let u = (t - t0) / big_t;
+            rows.push((3..n + 3).map(|i| deriv(u, i, 0)).collect());
+            rhs.push(q - known(u, 0));
         }
-        for (u, k, v) in [
-            (0.0, 1, v0 * big_t),
-            (0.0, 2, a0 * big_t * big_t),
-            (1.0, 1, vf * big_t),
-            (1.0, 2, af * big_t * big_t),
-        ] {
-            rows.push(deriv_row(u, k));
-            rhs.push(v);
+        for (k, v) in [(1, vf * big_t), (2, af * big_t * big_t)] {
+            rows.push((3..n + 3).map(|i| deriv(1.0, i, k)).collect());
+            rhs.push(v - known(1.0, k));
         }
         let ill = TrajectoryError::IllConditioned {
             points: m,
@@ -303,6 +310,7 @@ impl ViaPoints {
             let s: f64 = (r + 1..n).map(|c| rows[r][c] * x[c]).sum();
             x[r] = (rhs[r] - s) / rows[r][r];
         }
+        let x: Vec<f64> = fixed.iter().copied().chain(x).collect();
         // Back to local time τ = t - t0.
         let coeffs: Vec<f64> = x
             .iter()
@@ -414,7 +422,11 @@ impl ViaPoints {
     ///
     /// # Errors
     /// As [`ViaPoints::cubic`], for both lists.
-    pub fn quintic(&self, velocities: &[f64], accelerations: &[f64]) -> Result<Piecewise, TrajectoryError> {
+    pub fn quintic(
+        &self,
+        velocities: &[f64],
+        accelerations: &[f64],
+    ) -> Result<Piecewise, TrajectoryError> {
         self.check_len("velocities", velocities)?;
         self.check_len("accelerations", accelerations)?;
         if self.len() == 1 {
@@ -424,8 +436,16 @@ impl ViaPoints {
             .map(|i| {
                 let h = self.times[i + 1] - self.times[i];
                 let s = Endpoint::new(self.positions[i], velocities[i], accelerations[i]);
-                let e = Endpoint::new(self.positions[i + 1], velocities[i + 1], accelerations[i + 1]);
-                (self.times[i], self.times[i + 1], quintic_coefficients(&s, &e, h).to_vec())
+                let e = Endpoint::new(
+                    self.positions[i + 1],
+                    velocities[i + 1],
+                    accelerations[i + 1],
+                );
+                (
+                    self.times[i],
+                    self.times[i + 1],
+                    quintic_coefficients(&s, &e, h).to_vec(),
+                )
             })
             .collect();
         Ok(Piecewise::from_spans(pieces))
@@ -469,16 +489,17 @@ impl ViaPoints {
             let mut lo = acceleration;
             for _ in 0..100 {
                 let mid = 0.5 * (lo + hi);
-                if self.lspb_with(mid).is_some() { hi = mid } else { lo = mid }
+                if self.lspb_with(mid).is_some() {
+                    hi = mid
+                } else {
+                    lo = mid
+                }
             }
             hi
         } else {
             f64::INFINITY
         };
-        Err(TrajectoryError::AccelerationTooLow {
-            acceleration,
-            min,
-        })
+        Err(TrajectoryError::AccelerationTooLow { acceleration, min })
     }
 
     fn lspb_with(&self, a: f64) -> Option<ViaLspb> {
@@ -542,8 +563,16 @@ impl ViaPoints {
         };
         let mut spans = vec![(t[0], t[0] + tb[0], vec![q[0], 0.0, 0.5 * acc[0]])];
         for i in 0..n {
-            let start = if i == 0 { t[0] + tb[0] } else { t[i] + 0.5 * tb[i] };
-            let end = if i + 1 < n { t[i + 1] - 0.5 * tb[i + 1] } else { t[n] - tb[n] };
+            let start = if i == 0 {
+                t[0] + tb[0]
+            } else {
+                t[i] + 0.5 * tb[i]
+            };
+            let end = if i + 1 < n {
+                t[i + 1] - 0.5 * tb[i + 1]
+            } else {
+                t[n] - tb[n]
+            };
             spans.push((start, end.max(start), vec![line(i, start), v[i]]));
             if i + 1 < n {
                 let bs = t[i + 1] - 0.5 * tb[i + 1];
@@ -592,7 +621,10 @@ mod tests {
 
     #[test]
     fn spline_is_c2() {
-        for ends in [SplineEnds::Natural, SplineEnds::Clamped { v0: 1.0, vf: -2.0 }] {
+        for ends in [
+            SplineEnds::Natural,
+            SplineEnds::Clamped { v0: 1.0, vf: -2.0 },
+        ] {
             let s = via().cubic_spline(ends).unwrap();
             for k in 1..3 {
                 let t = via().times()[k];
@@ -636,7 +668,10 @@ mod tests {
     fn degenerate() {
         let one = ViaPoints::new(vec![1.0], vec![2.0]).unwrap();
         assert_eq!(one.lspb(1.0).unwrap().profile().sample(5.0).position, 2.0);
-        assert_eq!(one.cubic_spline(SplineEnds::Natural).unwrap().duration(), 0.0);
+        assert_eq!(
+            one.cubic_spline(SplineEnds::Natural).unwrap().duration(),
+            0.0
+        );
         let rep = ViaPoints::new(vec![0.0, 1.0, 1.0, 2.0], vec![0.0, 1.0, 1.0, 1.0]).unwrap();
         assert_eq!(rep.len(), 3);
         assert!(rep.lspb(100.0).is_ok());

@@ -52,7 +52,12 @@ pub fn distance_to_polyline(p: &[f64], path: &[Vec<f64>]) -> f64 {
             let ab: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
             let len2: f64 = ab.iter().map(|x| x * x).sum();
             let f = if len2 > 0.0 {
-                (p.iter().zip(a).zip(&ab).map(|((pi, ai), d)| (pi - ai) * d).sum::<f64>() / len2)
+                (p.iter()
+                    .zip(a)
+                    .zip(&ab)
+                    .map(|((pi, ai), d)| (pi - ai) * d)
+                    .sum::<f64>()
+                    / len2)
                     .clamp(0.0, 1.0)
             } else {
                 0.0
@@ -65,5 +70,9 @@ pub fn distance_to_polyline(p: &[f64], path: &[Vec<f64>]) -> f64 {
 
 /// Euclidean distance.
 pub fn dist(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
 }

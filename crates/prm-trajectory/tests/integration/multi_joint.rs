@@ -1,12 +1,15 @@
 //! Property tests of multi-joint synchronisation.
 
-use proptest::prelude::*;
 use prm_trajectory::{BangBang, JointTrajectory, Limits, Profile, Synchronization};
+use proptest::prelude::*;
 
 use crate::common::{SLACK, close};
 
 fn joints() -> impl Strategy<Value = Vec<(f64, f64, f64, f64)>> {
-    prop::collection::vec((-10.0..10.0f64, -10.0..10.0f64, 0.1..5.0f64, 0.1..20.0f64), 1..=7)
+    prop::collection::vec(
+        (-10.0..10.0f64, -10.0..10.0f64, 0.1..5.0f64, 0.1..20.0f64),
+        1..=7,
+    )
 }
 
 proptest! {
@@ -101,8 +104,9 @@ fn phase_never_breaks_a_limit_even_when_slowest_fractions_would() {
     // Joint 0 is velocity limited, joint 1 acceleration limited: scaling joint 0's trapezoid
     // to joint 1 would exceed joint 1's acceleration; phase sync must take longer instead.
     let limits = [Limits::new(0.1, 100.0), Limits::new(100.0, 0.1)];
-    let t = JointTrajectory::minimum_time(&[0.0, 0.0], &[1.0, 1.0], &limits, Synchronization::Phase)
-        .unwrap();
+    let t =
+        JointTrajectory::minimum_time(&[0.0, 0.0], &[1.0, 1.0], &limits, Synchronization::Phase)
+            .unwrap();
     crate::common::assert_limits_1khz(&t, &limits);
     let b0 = BangBang::new(0.0, 1.0, 0.0, &limits[0]).unwrap();
     assert!(t.duration() >= b0.duration());

@@ -1,10 +1,10 @@
 //! Path timing: limits never exceeded at 1 kHz, exact on the path when stopping, within
 //! the tolerance when blending, guard zones respected.
 
-use proptest::prelude::*;
 use prm_trajectory::{
     Limits, PathOptions, PathTiming, Zone, path_length, time_path, time_path_with,
 };
+use proptest::prelude::*;
 
 use crate::common::{SLACK, assert_limits_1khz, close, dist, distance_to_polyline};
 
@@ -115,18 +115,31 @@ proptest! {
 fn blended_guard_zones_and_hundred_waypoints() {
     // A 7-joint, 100-waypoint zig-zag: blended, guarded, limits at 1 kHz.
     let path: Vec<Vec<f64>> = (0..100)
-        .map(|i| (0..7).map(|j| ((i * (j + 1)) as f64 * 0.37).sin() * 0.5 + i as f64 * 0.01).collect())
+        .map(|i| {
+            (0..7)
+                .map(|j| ((i * (j + 1)) as f64 * 0.37).sin() * 0.5 + i as f64 * 0.01)
+                .collect()
+        })
         .collect();
     let limits = vec![Limits::new(1.0, 2.0); 7];
     let length = path_length(&path);
     let zones = Zone::guarded_ends(length, 0.1 * length, vec![Limits::new(0.2, 0.5)]);
-    let opts = PathOptions { timing: PathTiming::Blended { tolerance: 0.02 }, zones, t0: 0.0 };
+    let opts = PathOptions {
+        timing: PathTiming::Blended { tolerance: 0.02 },
+        zones,
+        t0: 0.0,
+    };
     let tp = time_path_with(&path, &limits, &opts).unwrap();
     assert_limits_1khz(tp.trajectory(), &limits);
     assert!(tp.max_deviation() <= 0.02 * (1.0 + 1e-9));
     assert!(tp.zone_times()[0] > 0.0 && tp.zone_times()[1] > 0.0 && tp.free_time() > 0.0);
     let stop = time_path(&path, &limits, PathTiming::StopAtWaypoints).unwrap();
-    assert!(time_path(&path, &limits, PathTiming::Blended { tolerance: 0.02 }).unwrap().duration() < stop.duration());
+    assert!(
+        time_path(&path, &limits, PathTiming::Blended { tolerance: 0.02 })
+            .unwrap()
+            .duration()
+            < stop.duration()
+    );
 }
 
 #[test]
@@ -143,12 +156,56 @@ fn collinear_waypoints_do_not_stop_when_blending() {
 #[test]
 fn bad_inputs_are_errors() {
     let lim = [Limits::new(1.0, 1.0)];
-    assert!(time_path(&[vec![0.0, 1.0], vec![1.0]], &lim, PathTiming::StopAtWaypoints).is_err());
-    assert!(time_path(&[vec![0.0], vec![1.0]], &[Limits::new(1.0, 1.0); 2], PathTiming::StopAtWaypoints).is_err());
-    assert!(time_path(&[vec![0.0], vec![1.0]], &lim, PathTiming::Blended { tolerance: -1.0 }).is_err());
-    assert!(time_path(&[vec![0.0], vec![1.0]], &lim, PathTiming::Blended { tolerance: f64::NAN }).is_err());
-    assert!(time_path(&[vec![0.0], vec![f64::INFINITY]], &lim, PathTiming::StopAtWaypoints).is_err());
-    assert!(time_path(&[vec![0.0], vec![1.0]], &[Limits::new(0.0, 1.0)], PathTiming::StopAtWaypoints).is_err());
+    assert!(
+        time_path(
+            &[vec![0.0, 1.0], vec![1.0]],
+            &lim,
+            PathTiming::StopAtWaypoints
+        )
+        .is_err()
+    );
+    assert!(
+        time_path(
+            &[vec![0.0], vec![1.0]],
+            &[Limits::new(1.0, 1.0); 2],
+            PathTiming::StopAtWaypoints
+        )
+        .is_err()
+    );
+    assert!(
+        time_path(
+            &[vec![0.0], vec![1.0]],
+            &lim,
+            PathTiming::Blended { tolerance: -1.0 }
+        )
+        .is_err()
+    );
+    assert!(
+        time_path(
+            &[vec![0.0], vec![1.0]],
+            &lim,
+            PathTiming::Blended {
+                tolerance: f64::NAN
+            }
+        )
+        .is_err()
+    );
+    assert!(
+        time_path(
+            &[vec![0.0], vec![f64::INFINITY]],
+            &lim,
+            PathTiming::StopAtWaypoints
+        )
+        .is_err()
+    );
+    assert!(
+        time_path(
+            &[vec![0.0], vec![1.0]],
+            &[Limits::new(0.0, 1.0)],
+            PathTiming::StopAtWaypoints
+        )
+        .is_err()
+    );
     let slices: Vec<&[f64]> = vec![&[0.0, 0.0], &[1.0, 1.0]];
     assert!(time_path(&slices, &lim, PathTiming::StopAtWaypoints).is_ok());
 }

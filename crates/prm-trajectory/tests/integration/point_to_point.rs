@@ -1,7 +1,7 @@
 //! Property tests of the single-joint profiles: boundary conditions, limits, minimality.
 
-use proptest::prelude::*;
 use prm_trajectory::{BangBang, Cubic, Endpoint, Limits, Lspb, Profile, Quintic, TrajectoryError};
+use proptest::prelude::*;
 
 use crate::common::{SLACK, close};
 

@@ -40,7 +40,9 @@ fn figure_5_17_lspb_blend_time_one_third() {
     assert!(Lspb::new(0.0, 40.0, 0.0, 1.0, 40.0).is_err());
     assert!(Lspb::new(0.0, 40.0, 0.0, 1.0, 80.0).is_ok());
     assert_eq!(
-        Lspb::new(0.0, 40.0, 0.0, 1.0, 81.0).unwrap_err().to_string(),
+        Lspb::new(0.0, 40.0, 0.0, 1.0, 81.0)
+            .unwrap_err()
+            .to_string(),
         "cruise speed 81 is outside the allowed range (40, 80]"
     );
 }

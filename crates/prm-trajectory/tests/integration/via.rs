@@ -1,7 +1,7 @@
 //! Via-point methods: interpolation, continuity to the promised order, degenerate input.
 
-use proptest::prelude::*;
 use prm_trajectory::{Piecewise, Profile, SplineEnds, ViaPoints};
+use proptest::prelude::*;
 
 use crate::common::close;
 
@@ -35,7 +35,13 @@ fn continuity(p: &Piecewise, order: usize, scale: f64) -> Result<(), TestCaseErr
         for k in 0..=order {
             let left = eval(&a.coefficients, a.duration, k);
             let right = eval(&b.coefficients, 0.0, k);
-            prop_assert!(close(left, right, 1e-9, scale), "order {} jump {} vs {}", k, left, right);
+            prop_assert!(
+                close(left, right, 1e-9, scale),
+                "order {} jump {} vs {}",
+                k,
+                left,
+                right
+            );
         }
     }
     Ok(())

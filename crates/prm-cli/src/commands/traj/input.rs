@@ -11,7 +11,9 @@ pub fn number(flag: &str, cell: &str) -> CliResult<f64> {
         .parse()
         .map_err(|_| CliError::input(format!("{flag}: '{cell}' is not a number")))?;
     if !v.is_finite() {
-        return Err(CliError::input(format!("{flag} value {cell} is not finite")));
+        return Err(CliError::input(format!(
+            "{flag} value {cell} is not finite"
+        )));
     }
     Ok(v)
 }
@@ -77,7 +79,9 @@ pub fn interval(t0: f64, tf: f64) -> CliResult<()> {
     if tf > t0 && (tf - t0).is_finite() {
         Ok(())
     } else {
-        Err(CliError::input(format!("--tf {tf} must be greater than --t0 {t0}")))
+        Err(CliError::input(format!(
+            "--tf {tf} must be greater than --t0 {t0}"
+        )))
     }
 }
 
@@ -157,8 +161,14 @@ mod tests {
             list("--q0", "1,x").unwrap_err().message,
             "--q0: 'x' is not a number"
         );
-        assert_eq!(list("--q0", "inf").unwrap_err().message, "--q0 value inf is not finite");
-        assert_eq!(per_joint("--v0", vec![0.0], 3, "--q0").unwrap(), vec![0.0; 3]);
+        assert_eq!(
+            list("--q0", "inf").unwrap_err().message,
+            "--q0 value inf is not finite"
+        );
+        assert_eq!(
+            per_joint("--v0", vec![0.0], 3, "--q0").unwrap(),
+            vec![0.0; 3]
+        );
         assert!(per_joint("--v0", vec![0.0, 1.0], 3, "--q0").is_err());
         assert_eq!(groups("--q", "0,1;2,3").unwrap().len(), 2);
     }

@@ -4,7 +4,7 @@
 //! `prm-trajectory` objects, samples them and writes CSV or JSON. Bad input exits 2 with one
 //! sentence naming the flag and value; a well-posed request with no answer exits 1.
 
-mod emit;
+pub(crate) mod emit;
 mod input;
 
 use std::path::PathBuf;
@@ -112,7 +112,12 @@ struct LspbArgs {
     #[arg(long, allow_hyphen_values = true)]
     tf: String,
     /// Cruise speed (positive; the direction comes from q0 and qf).
-    #[arg(long, allow_hyphen_values = true, required_unless_present = "amax", conflicts_with = "amax")]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        required_unless_present = "amax",
+        conflicts_with = "amax"
+    )]
     v: Option<String>,
     /// Blend acceleration instead of a cruise speed.
     #[arg(long, allow_hyphen_values = true)]
@@ -270,11 +275,18 @@ fn lib_error(e: TrajectoryError) -> CliError {
 
 /// `joint N: ` for several joints, nothing for one.
 fn joint_prefix(n: usize, j: usize) -> String {
-    if n > 1 { format!("joint {}: ", j + 1) } else { String::new() }
+    if n > 1 {
+        format!("joint {}: ", j + 1)
+    } else {
+        String::new()
+    }
 }
 
 fn fmt_list(v: &[f64]) -> String {
-    v.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(", ")
+    v.iter()
+        .map(|x| format!("{x}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn positions(q0: &str, qf: &str) -> CliResult<(Vec<f64>, Vec<f64>)> {
@@ -285,7 +297,11 @@ fn positions(q0: &str, qf: &str) -> CliResult<(Vec<f64>, Vec<f64>)> {
 }
 
 fn joints_word(n: usize) -> String {
-    if n == 1 { "1 joint".into() } else { format!("{n} joints") }
+    if n == 1 {
+        "1 joint".into()
+    } else {
+        format!("{n} joints")
+    }
 }
 
 fn cubic(a: CubicArgs) -> CliResult {
@@ -326,7 +342,11 @@ fn quintic(a: QuinticArgs) -> CliResult {
         .collect::<Result<Vec<_>, _>>()
         .map_err(lib_error)?;
     let traj = JointTrajectory::from_profiles(profiles).map_err(lib_error)?;
-    let summary = format!("quintic: {}, duration {} s", joints_word(n), traj.duration());
+    let summary = format!(
+        "quintic: {}, duration {} s",
+        joints_word(n),
+        traj.duration()
+    );
     emit(&traj, &a.out, &summary)
 }
 
@@ -391,7 +411,11 @@ fn limits(vmax: Option<&str>, amax: &str, n: usize, reference: &str) -> CliResul
         }
         None => vec![f64::INFINITY; n],
     };
-    Ok(vm.into_iter().zip(am).map(|(v, a)| Limits::new(v, a)).collect())
+    Ok(vm
+        .into_iter()
+        .zip(am)
+        .map(|(v, a)| Limits::new(v, a))
+        .collect())
 }
 
 fn min_time(a: MinTimeArgs) -> CliResult {
@@ -459,7 +483,11 @@ fn via(a: ViaArgs) -> CliResult {
         if q.len() != t.len() {
             return Err(CliError::input(format!(
                 "--q {}has {} points but --t has {}",
-                if n > 1 { format!("joint {} ", j + 1) } else { String::new() },
+                if n > 1 {
+                    format!("joint {} ", j + 1)
+                } else {
+                    String::new()
+                },
                 q.len(),
                 t.len()
             )));
@@ -500,13 +528,17 @@ fn via(a: ViaArgs) -> CliResult {
     let vv = parse_interior("--vv", &a.vv)?;
     let va = parse_interior("--va", &a.va)?;
     if vv.is_some() && !matches!(a.method, ViaMethod::Cubic | ViaMethod::Quintic) {
-        return Err(CliError::input("--vv only applies to --method cubic or quintic"));
+        return Err(CliError::input(
+            "--vv only applies to --method cubic or quintic",
+        ));
     }
     if va.is_some() && a.method != ViaMethod::Quintic {
         return Err(CliError::input("--va only applies to --method quintic"));
     }
     if a.natural && a.method != ViaMethod::CubicSpline {
-        return Err(CliError::input("--natural only applies to --method cubic-spline"));
+        return Err(CliError::input(
+            "--natural only applies to --method cubic-spline",
+        ));
     }
     let amax = match (&a.amax, a.method) {
         (Some(s), ViaMethod::Lspb) => {
@@ -532,9 +564,14 @@ fn via(a: ViaArgs) -> CliResult {
     let mut profiles: Vec<Piecewise> = Vec::with_capacity(n);
     let mut deviations = Vec::new();
     for j in 0..n {
-        let pts = ViaPoints::new(t.clone(), qs[j].clone()).map_err(|e| lib_error(e.for_joint(j)))?;
+        let pts =
+            ViaPoints::new(t.clone(), qs[j].clone()).map_err(|e| lib_error(e.for_joint(j)))?;
         let wrap = |e: TrajectoryError| {
-            if n > 1 { lib_error(e.for_joint(j)) } else { lib_error(e) }
+            if n > 1 {
+                lib_error(e.for_joint(j))
+            } else {
+                lib_error(e)
+            }
         };
         // Velocities at every point: given interior ones, or the heuristic.
         let vel = match &vv {
@@ -614,13 +651,19 @@ fn path(a: PathArgs) -> CliResult {
     let waypoints = input::waypoints_csv(&a.waypoints)?;
     let dof = waypoints[0].len();
     let reference = "the waypoint file";
-    let lim = limits(Some(&a.vmax), &a.amax, dof, reference)
-        .map_err(|e| CliError::input(e.message.replace("the waypoint file has", "the waypoints have")))?;
+    let lim = limits(Some(&a.vmax), &a.amax, dof, reference).map_err(|e| {
+        CliError::input(
+            e.message
+                .replace("the waypoint file has", "the waypoints have"),
+        )
+    })?;
     let timing = match &a.blend {
         Some(b) => {
             let tol = scalar("--blend", b)?;
             if tol < 0.0 {
-                return Err(CliError::input(format!("--blend {tol} must not be negative")));
+                return Err(CliError::input(format!(
+                    "--blend {tol} must not be negative"
+                )));
             }
             PathTiming::Blended { tolerance: tol }
         }
@@ -631,7 +674,9 @@ fn path(a: PathArgs) -> CliResult {
     if let Some(d) = &a.guard_distance {
         let d = scalar("--guard-distance", d)?;
         if d < 0.0 {
-            return Err(CliError::input(format!("--guard-distance {d} must not be negative")));
+            return Err(CliError::input(format!(
+                "--guard-distance {d} must not be negative"
+            )));
         }
         let gv = per_joint(
             "--guard-vmax",
@@ -647,7 +692,11 @@ fn path(a: PathArgs) -> CliResult {
             "the waypoints",
         )?;
         positive("--guard-amax", &ga)?;
-        let gl = gv.into_iter().zip(ga).map(|(v, a)| Limits::new(v, a)).collect();
+        let gl = gv
+            .into_iter()
+            .zip(ga)
+            .map(|(v, a)| Limits::new(v, a))
+            .collect();
         if 2.0 * d >= length {
             zones.push(Zone::new(0.0, length, gl));
         } else {
@@ -690,7 +739,13 @@ mod tests {
 
     #[test]
     fn joint_errors_count_from_one() {
-        let e = lib_error(TrajectoryError::NonFinite { field: "q0", value: f64::NAN }.for_joint(0));
+        let e = lib_error(
+            TrajectoryError::NonFinite {
+                field: "q0",
+                value: f64::NAN,
+            }
+            .for_joint(0),
+        );
         assert_eq!(e.message, "joint 1: q0 must be finite, got NaN");
         assert_eq!(e.code, crate::error::EXIT_BAD_INPUT);
         let u = lib_error(TrajectoryError::DurationUnreachable { duration: 1.0 }.for_joint(1));
