@@ -123,7 +123,7 @@ impl View {
     }
 
     /// World point to pixel point.
-    pub fn to_px(&self, p: P) -> P {
+    pub fn to_px(self, p: P) -> P {
         [
             self.frame.x0 + (p[0] - self.wx0) * self.scale,
             self.frame.y0 + (self.wy1 - p[1]) * self.scale_y,
@@ -131,7 +131,7 @@ impl View {
     }
 
     /// A world length to pixels (x scale).
-    pub fn len_px(&self, l: f64) -> f64 {
+    pub fn len_px(self, l: f64) -> f64 {
         l * self.scale
     }
 }

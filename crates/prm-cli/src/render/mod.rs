@@ -467,7 +467,7 @@ mod tests {
         assert_eq!(fmt_num(0.5), "0.5");
         assert_eq!(fmt_num(2.0), "2");
         assert_eq!(fmt_num(-1.25), "-1.25");
-        assert_eq!(fmt_num(3.14159), "3.142");
+        assert_eq!(fmt_num(1.23456), "1.235");
     }
 
     #[test]
