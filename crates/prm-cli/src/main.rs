@@ -29,6 +29,8 @@ struct Cli {
 enum Command {
     /// Plan a collision-free path in a scene: build a roadmap, enhance it, query it, smooth the path.
     Plan(commands::plan::PlanArgs),
+    /// Inverse kinematics: joint solutions that put the arm's tip at a pose.
+    Ik(commands::ik::IkArgs),
     /// Joint-space trajectories: cubic, quintic, LSPB, minimum time, via points.
     Traj(commands::traj::TrajArgs),
 }
@@ -36,6 +38,7 @@ enum Command {
 fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Plan(args) => commands::plan::run(args),
+        Command::Ik(args) => commands::ik::run(args),
         Command::Traj(args) => commands::traj::run(args),
     }
 }
