@@ -4,11 +4,42 @@
 //! dependency on any geometry library. Robots and obstacles plug in through three traits.
 //!
 //! Entry points:
+//! - [`plan()`] with [`PlanOptions`]: the whole pipeline (build, enhance, query, grow until
+//!   solved or out of budget, smooth), answering [`PlanReport`] with a [`PlanOutcome`].
+//! - [`Roadmap`]: [`Roadmap::build`], [`Roadmap::grow`], [`Roadmap::enhance`] (§5.5.3),
+//!   [`Roadmap::query`] (on `&self`, answering a [`QueryOutcome`]), read-only accessors, and
+//!   [`Roadmap::to_parts`] / [`Roadmap::from_parts`] for saving and loading.
+//! - [`smooth()`] with [`SmoothOptions`]: random shortcuts (§5.5.4), never lengthening.
+//! - [`RoadmapOptions`], [`EnhanceOptions`], [`QueryOptions`], [`SmoothOptions`]: plain option
+//!   structs with `Default`, `validate()` and a TOML form ([`options`]).
 //! - [`ConfigSpace`], [`Config`]: the space of configurations and its limits.
 //! - [`Metric`], [`Workspace`], [`Distance`]: the four distance functions of Table 5.1.
+//! - [`Sampler`] and the samplers of [`sampling`]: uniform, Gaussian, bridge test, near-node.
+//! - [`NearestNeighbors`], [`KdNeighbors`], [`LinearNeighbors`]: exact nearest neighbours.
 //! - [`ValidityChecker`], [`LocalPlanner`], [`StraightLine`]: collision checking roles.
 //! - [`PlanningContext`]: the bundle of the above that every planner call takes.
 //! - [`Control`], [`Progress`], [`Termination`]: progress, cancellation and budgets.
+//!
+//! Bad input is an `Err` ([`PlanError`], [`QueryError`], [`BuildRoadmapError`],
+//! [`OptionsError`]); a well-posed problem without answer is `Ok` with a `NoPath` outcome and a
+//! [`NoPathReason`].
+//!
+//! # Features
+//! - `rayon` (default): sampling, neighbour searches and edge checks run in parallel. Every
+//!   sample has its own random generator derived from `(seed, index)` and results are merged
+//!   in index order, so the thread count never changes a roadmap.
+//! - `serde` (default): serialization of options, paths, reports and [`RoadmapParts`].
+//!
+//! # Examples
+//! ```
+//! use prm_core::*;
+//! let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.02).unwrap();
+//! let checker = |q: &[f64]| (q[0] - 5.0).hypot(q[1] - 5.0) > 2.0;
+//! let local = StraightLine::new(&space, &checker);
+//! let ctx = PlanningContext { space: &space, checker: &checker, local_planner: &local, workspace: None };
+//! let report = plan(&ctx, &[1.0, 5.0], &[9.0, 5.0], &PlanOptions::default().with_samples(300), &mut no_progress).unwrap();
+//! assert!(report.is_found());
+//! ```
 #![warn(missing_docs)]
 
 pub mod config;

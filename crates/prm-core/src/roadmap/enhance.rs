@@ -78,8 +78,18 @@ struct Run<'c, 'r> {
 }
 
 impl Roadmap {
-    /// Enhances the roadmap with the three methods of textbook §5.5.3 (see the
-    /// [module docs](self)), to join as many components as possible.
+    /// Enhances the roadmap with the three methods of textbook §5.5.3, to join as many
+    /// components as possible:
+    /// 1. connect each smaller component to the largest, trying the `closest_pairs` closest
+    ///    node pairs between them;
+    /// 2. pick `random_fraction * n` nodes at random with weight `1 / (1 + degree)` and try
+    ///    to connect each to its nearest nodes of `random_targets` other components;
+    /// 3. draw `near_node_fraction * n` samples around nodes picked the same way (Gaussian,
+    ///    standard deviation shrinking after collisions and growing after free samples) and
+    ///    connect them like built nodes.
+    ///
+    /// Where the straight line between two components collides, methods 1 and 2 try a
+    /// randomized potential field planner and keep the polyline it finds as nodes and edges.
     ///
     /// Deterministic: the random choices of the `r`-th call on a roadmap come from
     /// `(seed, r)`.
