@@ -396,16 +396,30 @@ impl<'a> BitmapCanvas<'a> {
         }
         let pts: Vec<(i32, i32)> = points.iter().map(|&p| Self::px(p)).collect();
         let ss = Self::stroke_style(c, style.width);
-        match style.dash {
-            Some([d, g]) => self.area.draw(&DashedPathElement::new(
-                pts,
-                d.round().max(1.0) as i32,
-                g.round().max(1.0) as i32,
-                ss,
-            )),
-            None => self.area.draw(&PathElement::new(pts, ss)),
+        if let Some([d, g]) = style.dash {
+            return self
+                .area
+                .draw(&DashedPathElement::new(
+                    pts,
+                    d.round().max(1.0) as i32,
+                    g.round().max(1.0) as i32,
+                    ss,
+                ))
+                .map_err(RenderError::backend);
         }
-        .map_err(RenderError::backend)
+        self.area
+            .draw(&PathElement::new(pts.clone(), ss))
+            .map_err(RenderError::backend)?;
+        // plotters' 1-pixel lines can leave out a segment's last pixel, which shows as a
+        // dotted outline where many short segments meet: plot the vertices too.
+        if ss.stroke_width == 1 {
+            for p in pts {
+                self.area
+                    .draw_pixel(p, &ss.color)
+                    .map_err(RenderError::backend)?;
+            }
+        }
+        Ok(())
     }
 }
 
