@@ -15,7 +15,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use crate::error::{CliError, EXIT_BAD_INPUT};
+use crate::error::{CliError, EXIT_BAD_INPUT, EXIT_OK};
 
 /// Probabilistic roadmaps and joint-space trajectories for robot motion planning.
 #[derive(Debug, Parser)]
@@ -49,7 +49,7 @@ fn main() -> ExitCode {
         Err(e) => {
             use clap::error::ErrorKind;
             let code = match e.kind() {
-                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => 0,
+                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => EXIT_OK,
                 _ => EXIT_BAD_INPUT,
             };
             let _ = e.print();
@@ -57,7 +57,7 @@ fn main() -> ExitCode {
         }
     };
     match run(cli) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => ExitCode::from(EXIT_OK),
         Err(e) => {
             eprintln!("prm: {e}");
             e.exit_code()

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use prm_core::Path;
-use prm_trajectory::{Limits, PathTiming, TimedPath, time_path};
+use prm_trajectory::{Limits, PathTiming, time_path};
 
 use crate::args::{TimingFlags, parse_numbers};
 use crate::error::{CliError, CliResult};
@@ -33,8 +33,6 @@ pub struct TimedSummary {
     pub file: String,
     /// Rows written.
     pub rows: usize,
-    /// The timed path itself.
-    pub timed: TimedPath,
 }
 
 /// Parses a per-joint limit flag: one value for all joints or one per joint, each > 0.
@@ -125,7 +123,6 @@ impl TimingRequest {
             duration: timed.duration(),
             file: self.file.display().to_string(),
             rows: samples.len(),
-            timed,
         })
     }
 }
