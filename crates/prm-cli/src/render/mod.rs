@@ -13,6 +13,10 @@
 //! - [`Format::from_path`] picks SVG or PNG from an output file name and [`parse_size`] reads
 //!   the `--size WxH` option.
 //!
+//! Internals: [`canvas`] (SVG writer and plotters bitmap behind one trait, geometric clipping),
+//! [`geom`] (views, clipping), [`glyphs`] (a bitmap back-end wrapper that places glyphs
+//! correctly, working around plotters 0.3.7's `ab_glyph` spacing).
+//!
 //! Rendering functions return bytes; writing files is the caller's job. Nothing here panics on
 //! user data: bad input is a [`RenderError`], and non-finite coordinates are skipped.
 
