@@ -20,7 +20,7 @@ fn query(c: &mut Criterion) {
     c.bench_function("query/10000/across-the-wall", |b| {
         b.iter(|| {
             roadmap
-                .query(&ctx, &[1.0, 1.0], &[9.0, 9.0], &opts)
+                .query(&ctx, &[1.0, 1.0], &[9.0, 1.0], &opts)
                 .unwrap()
         })
     });

@@ -17,7 +17,7 @@ fn smoothing(c: &mut Criterion) {
         workspace: None,
     };
     let path = roadmap
-        .query(&ctx, &[1.0, 1.0], &[9.0, 9.0], &QueryOptions::default())
+        .query(&ctx, &[1.0, 1.0], &[9.0, 1.0], &QueryOptions::default())
         .unwrap()
         .path()
         .cloned()

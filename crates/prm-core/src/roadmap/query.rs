@@ -2,6 +2,7 @@
 //! Figure 5.8(d)).
 
 use petgraph::graph::NodeIndex;
+use petgraph::visit::EdgeRef;
 
 use crate::PlanningContext;
 use crate::error::QueryError;
@@ -297,26 +298,81 @@ impl Roadmap {
     }
 
     /// A* from node `a` to node `b`: the cost and the nodes passed (both ends included).
+    ///
+    /// Edge costs are the stored metric lengths; the heuristic is the metric distance to `b`,
+    /// consistent by the triangle inequality, so the first time `b` is settled its cost is
+    /// optimal. Dense arrays indexed by node id and a binary heap (ties by node id), so the
+    /// result is deterministic.
+    ///
+    /// # Complexity
+    /// `O((V + E) log V)` in the nodes and edges explored.
     pub fn search(&self, a: u32, b: u32) -> Option<(f64, Vec<NodeId>)> {
-        if a as usize >= self.node_count() || b as usize >= self.node_count() {
-            return None;
+        use std::cmp::Reverse;
+        use std::collections::BinaryHeap;
+
+        #[derive(PartialEq)]
+        struct Key(f64);
+        impl Eq for Key {}
+        impl PartialOrd for Key {
+            fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+                Some(self.cmp(o))
+            }
         }
-        if !self.components_ref().same(a, b) {
+        impl Ord for Key {
+            fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+                self.0.total_cmp(&o.0)
+            }
+        }
+
+        let n = self.node_count();
+        if a as usize >= n || b as usize >= n || !self.components_ref().same(a, b) {
             return None;
         }
         let goal_key = self.key(b);
-        let goal = NodeIndex::new(b as usize);
-        let (cost, nodes) = petgraph::algo::astar(
-            &self.graph,
-            NodeIndex::new(a as usize),
-            |n| n == goal,
-            |e| *e.weight(),
-            |n| {
-                self.key_metric
-                    .distance(self.key(n.index() as u32), goal_key)
-            },
-        )?;
-        Some((cost, nodes.into_iter().map(NodeId::from).collect()))
+        let mut g = vec![f64::INFINITY; n];
+        let mut parent = vec![u32::MAX; n];
+        let mut closed = vec![false; n];
+        let mut open = BinaryHeap::new();
+        g[a as usize] = 0.0;
+        open.push(Reverse((
+            Key(self.key_metric.distance(self.key(a), goal_key)),
+            a,
+        )));
+        while let Some(Reverse((_, u))) = open.pop() {
+            if closed[u as usize] {
+                continue;
+            }
+            if u == b {
+                let mut route = vec![NodeId(b)];
+                let mut x = b;
+                while x != a {
+                    x = parent[x as usize];
+                    route.push(NodeId(x));
+                }
+                route.reverse();
+                return Some((g[b as usize], route));
+            }
+            closed[u as usize] = true;
+            let gu = g[u as usize];
+            for e in self.graph.edges(NodeIndex::new(u as usize)) {
+                let v = if e.source().index() == u as usize {
+                    e.target().index()
+                } else {
+                    e.source().index()
+                };
+                if closed[v] {
+                    continue;
+                }
+                let gv = gu + *e.weight();
+                if gv < g[v] {
+                    g[v] = gv;
+                    parent[v] = u;
+                    let h = self.key_metric.distance(self.key(v as u32), goal_key);
+                    open.push(Reverse((Key(gv + h), v as u32)));
+                }
+            }
+        }
+        None
     }
 }
 
@@ -343,4 +399,38 @@ pub(crate) fn validate_ends(
         return Err(QueryError::GoalInCollision);
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ConfigSpace, RoadmapOptions, StraightLine, Termination, no_progress};
+
+    #[test]
+    fn search_is_optimal_like_dijkstra() {
+        let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.05).unwrap();
+        let checker = |q: &[f64]| !(q[0] > 4.5 && q[0] < 5.5 && !(q[1] > 4.0 && q[1] < 6.0));
+        let local = StraightLine::new(&space, &checker);
+        let ctx = PlanningContext {
+            space: &space,
+            checker: &checker,
+            local_planner: &local,
+            workspace: None,
+        };
+        let opts = RoadmapOptions::default().with_samples(400).with_k(6);
+        let r = Roadmap::build(&ctx, &opts, &Termination::none(), &mut no_progress).unwrap();
+        let dist = petgraph::algo::dijkstra(r.graph(), NodeIndex::new(0), None, |e| *e.weight());
+        for b in (0..400u32).step_by(7) {
+            match (r.search(0, b), dist.get(&NodeIndex::new(b as usize))) {
+                (Some((c, route)), Some(&d)) => {
+                    assert!((c - d).abs() < 1e-9, "{c} vs {d}");
+                    let along: f64 = route.windows(2).map(|w| r.distance(w[0], w[1])).sum();
+                    assert!((along - c).abs() < 1e-9);
+                    assert_eq!((route[0], *route.last().unwrap()), (NodeId(0), NodeId(b)));
+                }
+                (None, None) => {}
+                (x, y) => panic!("search {x:?} vs dijkstra {y:?}"),
+            }
+        }
+    }
 }
