@@ -3,9 +3,10 @@
 //! Measured with `benches/collision.rs`: at the shipped scenes' 4–15 obstacles a linear scan
 //! of a flat AABB array is fastest (no indirection), so the grid is only built from
 //! [`GRID_THRESHOLD`] obstacles up; at 1000 obstacles it made configuration checks ~90x and
-//! motion checks ~7x faster (100 obstacles: ~4x). Each cell lists the obstacles whose AABB overlaps it (a compressed sparse row
-//! layout: no allocation per query). An obstacle spanning several cells is listed in each
-//! and may be tested more than once by one query, which only costs time.
+//! motion checks ~7x faster (100 obstacles: ~4x). Each cell lists the obstacles whose AABB
+//! overlaps it (a compressed sparse row layout: no allocation per query). An obstacle
+//! spanning several cells is listed in each and may be tested more than once by one query,
+//! which only costs time.
 
 use crate::geometry::Aabb;
 
