@@ -89,6 +89,30 @@ pub struct TimingFlags {
     /// Rows in the trajectory file, evenly spaced over the duration [default: 101].
     #[arg(long, value_name = "N")]
     pub traj_samples: Option<usize>,
+
+    /// Plot position, velocity and acceleration of the timed path (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+
+    /// Write a self-contained HTML page animating the robot along the timed path.
+    #[arg(long, value_name = "FILE")]
+    pub html: Option<PathBuf>,
+}
+
+/// Picture flags shared by commands that draw a scene.
+#[derive(Debug, Clone, Default, Args)]
+pub struct PictureFlags {
+    /// Draw the scene, roadmap and raw and smoothed paths to this file (.svg or .png).
+    #[arg(long, visible_alias = "svg", value_name = "FILE")]
+    pub picture: Option<PathBuf>,
+
+    /// Picture size in pixels, e.g. 1200x900 [default: 800x800; 900x700 for plots].
+    #[arg(long, value_name = "WxH")]
+    pub size: Option<String>,
+
+    /// Plane a 3-D scene is drawn in: xy (top view), xz or yz [default: xy].
+    #[arg(long, value_name = "P")]
+    pub projection: Option<String>,
 }
 
 /// Parses a comma-separated list of finite numbers, naming `what` in the error.

@@ -5,10 +5,10 @@
 
 mod args;
 mod commands;
+mod draw;
 mod error;
 mod job;
 mod output;
-#[allow(dead_code)]
 mod render;
 
 use std::process::ExitCode;
@@ -33,6 +33,8 @@ enum Command {
     Ik(commands::ik::IkArgs),
     /// Joint-space trajectories: cubic, quintic, LSPB, minimum time, via points.
     Traj(commands::traj::TrajArgs),
+    /// Time build, enhancement, query and smoothing over seeded runs (medians, checks/s, memory).
+    Bench(commands::bench::BenchArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -40,6 +42,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Plan(args) => commands::plan::run(args),
         Command::Ik(args) => commands::ik::run(args),
         Command::Traj(args) => commands::traj::run(args),
+        Command::Bench(args) => commands::bench::run(args),
     }
 }
 

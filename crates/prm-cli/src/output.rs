@@ -11,16 +11,15 @@ use crate::error::{CliError, CliResult};
 /// # Errors
 /// A [`CliError`] (exit 2) naming the file when it cannot be written.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult {
-    let fail = |e: std::io::Error| {
-        CliError::input(format!("cannot write {}: {}", path.display(), e))
-    };
+    let fail =
+        |e: std::io::Error| CliError::input(format!("cannot write {}: {}", path.display(), e));
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => std::path::PathBuf::from("."),
     };
-    let name = path
-        .file_name()
-        .ok_or_else(|| CliError::input(format!("cannot write {}: not a file name", path.display())))?;
+    let name = path.file_name().ok_or_else(|| {
+        CliError::input(format!("cannot write {}: not a file name", path.display()))
+    })?;
     let tmp = dir.join(format!(
         ".{}.tmp-{}",
         name.to_string_lossy(),

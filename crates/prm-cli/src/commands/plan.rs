@@ -9,9 +9,12 @@ use indicatif::{ProgressBar, ProgressStyle};
 use prm_core::{Control, Phase, PlanOutcome, PlanReport, Progress};
 use serde_json::json;
 
-use crate::args::{PlannerFlags, QueryFlags, TimingFlags};
+use crate::args::{PictureFlags, PlannerFlags, QueryFlags, TimingFlags};
 use crate::error::{CliError, CliResult};
 use crate::job::{self, LoadedScene};
+
+/// Samples per trajectory plot and HTML animation (independent of the CSV's rows).
+const PLOT_SAMPLES: usize = 1000;
 
 /// Arguments of `prm plan`.
 #[derive(Debug, Args)]
@@ -35,6 +38,9 @@ pub struct PlanArgs {
 
     #[command(flatten)]
     pub timing: TimingFlags,
+
+    #[command(flatten)]
+    pub picture: PictureFlags,
 }
 
 /// Runs `prm plan`.
@@ -58,6 +64,41 @@ pub fn run(args: PlanArgs) -> CliResult {
         (Some(t), Some(path)) => Some(t.time_and_write(path)?),
         _ => None,
     };
+    let projection = crate::draw::projection_of(args.picture.projection.as_deref())?;
+    if let Some(file) = &args.picture.picture {
+        let what = crate::draw::ScenePicture {
+            roadmap: Some(&report.roadmap),
+            raw: report.raw_path(),
+            smooth: report.smoothed.as_ref().map(|s| &s.path),
+            start: Some(&start),
+            goal: Some(&goal),
+            projection: Some(projection),
+        };
+        crate::draw::write_scene_picture(file, &loaded.scene, &what, args.picture.size.as_deref())?;
+    }
+    if let (Some(t), Some(request)) = (&timed, &timing) {
+        let unit = crate::draw::unit_of(&loaded.scene);
+        let plot = crate::draw::traj_plot(
+            &t.timed.sample_evenly(PLOT_SAMPLES),
+            t.timed.waypoint_times(),
+            Some(request.vmax()),
+            Some(request.amax()),
+            unit,
+        );
+        if let Some(file) = &args.timing.plot {
+            crate::draw::write_traj_plot(file, &plot, args.picture.size.as_deref())?;
+        }
+        if let Some(file) = &args.timing.html {
+            crate::draw::write_html(
+                file,
+                &loaded.scene,
+                &t.timed,
+                Some(plot),
+                PLOT_SAMPLES / 2,
+                projection,
+            )?;
+        }
+    }
 
     if args.json {
         println!("{}", plan_json(&report, options.roadmap.seed, &loaded));
@@ -159,10 +200,13 @@ fn print_summary(
         counts.configurations, counts.motions
     );
     if let Some(t) = timed {
-        println!(
-            "trajectory {:.4} s, written to {} ({} rows)",
-            t.duration, t.file, t.rows
-        );
+        match &t.file {
+            Some(f) => println!(
+                "trajectory {:.4} s, written to {} ({} rows)",
+                t.duration, f, t.rows
+            ),
+            None => println!("trajectory {:.4} s", t.duration),
+        }
     }
 }
 

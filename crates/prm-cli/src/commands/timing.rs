@@ -18,21 +18,25 @@ pub const DEFAULT_AMAX: f64 = 2.0;
 /// A validated request to time the planned path.
 #[derive(Debug, Clone)]
 pub struct TimingRequest {
-    file: PathBuf,
+    file: Option<PathBuf>,
     limits: Vec<Limits>,
     timing: PathTiming,
     rows: usize,
 }
 
-/// What was written.
+/// What was timed and written.
 #[derive(Debug, Clone)]
 pub struct TimedSummary {
     /// Duration of the trajectory in seconds.
     pub duration: f64,
-    /// The file written.
-    pub file: String,
-    /// Rows written.
+    /// The file written, if any.
+    pub file: Option<String>,
+    /// Rows written (or sampled).
     pub rows: usize,
+    /// The timed path.
+    pub timed: prm_trajectory::TimedPath,
+    /// The evenly spaced samples written.
+    pub samples: Vec<(f64, prm_trajectory::JointState)>,
 }
 
 /// Parses a per-joint limit flag: one value for all joints or one per joint, each > 0.
@@ -61,20 +65,22 @@ pub fn per_joint(flag: &str, text: Option<&str>, default: f64, dof: usize) -> Cl
 impl TimingRequest {
     /// The request the flags describe, or `None` without `--trajectory`.
     pub fn from_flags(flags: &TimingFlags, dof: usize) -> CliResult<Option<Self>> {
-        let Some(file) = &flags.trajectory else {
+        if flags.trajectory.is_none() && flags.plot.is_none() && flags.html.is_none() {
             if flags.vmax.is_some() || flags.amax.is_some() || flags.blend.is_some() {
                 return Err(CliError::input(
-                    "--vmax, --amax and --blend time the path and need --trajectory FILE",
+                    "--vmax, --amax and --blend time the path and need --trajectory, --plot or --html",
                 ));
             }
             return Ok(None);
-        };
-        let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("");
-        if !matches!(ext, "csv" | "json") {
-            return Err(CliError::input(format!(
-                "--trajectory {}: the file must end in .csv or .json",
-                file.display()
-            )));
+        }
+        if let Some(file) = &flags.trajectory {
+            let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("");
+            if !matches!(ext, "csv" | "json") {
+                return Err(CliError::input(format!(
+                    "--trajectory {}: the file must end in .csv or .json",
+                    file.display()
+                )));
+            }
         }
         let vmax = per_joint("--vmax", flags.vmax.as_deref(), DEFAULT_VMAX, dof)?;
         let amax = per_joint("--amax", flags.amax.as_deref(), DEFAULT_AMAX, dof)?;
@@ -99,30 +105,44 @@ impl TimingRequest {
             )));
         }
         Ok(Some(Self {
-            file: file.clone(),
+            file: flags.trajectory.clone(),
             limits,
             timing,
             rows,
         }))
     }
 
-    /// Times `path` and writes the trajectory file.
+    /// The per-joint velocity limits.
+    pub fn vmax(&self) -> Vec<f64> {
+        self.limits.iter().map(|l| l.vmax).collect()
+    }
+
+    /// The per-joint acceleration limits.
+    pub fn amax(&self) -> Vec<f64> {
+        self.limits.iter().map(|l| l.amax).collect()
+    }
+
+    /// Times `path` and writes the trajectory file (when one was asked for).
     pub fn time_and_write(&self, path: &Path) -> CliResult<TimedSummary> {
         let waypoints: Vec<&[f64]> = path.waypoints().collect();
         let timed = time_path(&waypoints, &self.limits, self.timing)
             .map_err(|e| CliError::input(format!("timing the path: {e}")))?;
         let samples = timed.sample_evenly(self.rows);
-        let is_json = self.file.extension().is_some_and(|e| e == "json");
-        let text = if is_json {
-            crate::commands::traj::emit::json(timed.duration(), path.dof(), &samples)
-        } else {
-            crate::commands::traj::emit::csv(path.dof(), &samples)
-        };
-        write_atomic(&self.file, text.as_bytes())?;
+        if let Some(file) = &self.file {
+            let is_json = file.extension().is_some_and(|e| e == "json");
+            let text = if is_json {
+                crate::commands::traj::emit::json(timed.duration(), path.dof(), &samples)
+            } else {
+                crate::commands::traj::emit::csv(path.dof(), &samples)
+            };
+            write_atomic(file, text.as_bytes())?;
+        }
         Ok(TimedSummary {
             duration: timed.duration(),
-            file: self.file.display().to_string(),
+            file: self.file.as_ref().map(|f| f.display().to_string()),
             rows: samples.len(),
+            timed,
+            samples,
         })
     }
 }

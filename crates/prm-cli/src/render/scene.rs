@@ -54,14 +54,6 @@ impl Shape {
         }
     }
 
-    /// A box from its centre and half extents.
-    pub fn centered_box(center: [f64; 2], half: [f64; 2]) -> Shape {
-        Shape::rect(
-            [center[0] - half[0], center[1] - half[1]],
-            [center[0] + half[0], center[1] + half[1]],
-        )
-    }
-
     /// A disc.
     pub fn circle(center: [f64; 2], radius: f64) -> Shape {
         Shape::Circle { center, radius }
@@ -275,6 +267,7 @@ impl Projection {
     }
 
     /// Projects a 3-D path.
+    #[cfg(test)]
     pub fn path(self, path: &[[f64; 3]]) -> Vec<[f64; 2]> {
         path.iter().map(|&p| self.point(p)).collect()
     }

@@ -18,8 +18,7 @@ use plotters::style::{Color, IntoFont, ShapeStyle, TextStyle};
 use super::canvas::text_size;
 use super::glyphs::GoodText;
 use super::{
-    DEFAULT_TRAJ_SIZE, FONT_FAMILY, Format, RenderError, Rgba, check_size, encode_png, ensure_font,
-    fmt_num, palette,
+    FONT_FAMILY, Format, RenderError, Rgba, check_size, encode_png, ensure_font, fmt_num, palette,
 };
 
 /// The samples of one joint.
@@ -98,18 +97,6 @@ impl TrajPlot {
             }
         }
         self.t.push(t);
-    }
-
-    /// Sets the velocity limits (one shared value or one per joint).
-    pub fn with_vmax(mut self, v: Vec<f64>) -> Self {
-        self.vmax = Some(v);
-        self
-    }
-
-    /// Sets the acceleration limits (one shared value or one per joint).
-    pub fn with_amax(mut self, a: Vec<f64>) -> Self {
-        self.amax = Some(a);
-        self
     }
 
     fn unit(&self) -> &str {
@@ -244,9 +231,6 @@ pub(crate) fn render_traj_svg(
     };
     Ok((out, layout))
 }
-
-/// The default size, re-exported for callers that only look here.
-pub const DEFAULT_SIZE: (u32, u32) = DEFAULT_TRAJ_SIZE;
 
 /// Value range over finite values of `series` plus the ± limits, padded so it never has zero
 /// height.
