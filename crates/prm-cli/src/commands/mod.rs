@@ -1,4 +1,5 @@
 //! One module per subcommand. Each owns its clap arguments and a `run` function.
+pub mod bench;
 pub mod ik;
 pub mod plan;
 pub mod timing;

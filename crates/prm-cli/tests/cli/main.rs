@@ -1,5 +1,6 @@
 //! Integration tests that run the real `prm` binary.
 
+mod bench;
 mod common;
 mod ik;
 mod plan;

@@ -1,0 +1,164 @@
+//! Tests of `prm bench` (never of the timings themselves, only of their shape).
+
+use crate::common::{prm, root, stderr, stdout};
+use serde_json::Value;
+
+fn bench_json(args: &[&str]) -> (Value, i32) {
+    let mut all = vec!["bench"];
+    all.extend_from_slice(args);
+    all.push("--json");
+    let out = prm(&all);
+    let text = stdout(&out);
+    let v: Value = serde_json::from_str(text.trim())
+        .unwrap_or_else(|e| panic!("stdout is one JSON object ({e}): {text}\n{}", stderr(&out)));
+    (v, out.status.code().unwrap_or(-1))
+}
+
+fn stats_ok(v: &Value) {
+    let (lo, mid, hi) = (
+        v["min"].as_f64().expect("min"),
+        v["median"].as_f64().expect("median"),
+        v["max"].as_f64().expect("max"),
+    );
+    assert!(0.0 <= lo && lo <= mid && mid <= hi, "{v}");
+}
+
+#[test]
+fn json_has_every_phase_and_the_seeds() {
+    let (v, code) = bench_json(&[
+        "scenes/narrow-passage.toml",
+        "--samples",
+        "1000",
+        "--repeat",
+        "3",
+        "--seed",
+        "7",
+    ]);
+    assert_eq!(code, 0, "{v}");
+    assert_eq!(v["repeat"], 3);
+    assert_eq!(v["seeds"], serde_json::json!([7, 8, 9]));
+    for phase in ["build", "enhance", "query", "smooth"] {
+        stats_ok(&v["timings_ms"][phase]);
+    }
+    stats_ok(&v["roadmap"]["nodes"]);
+    assert!(v["roadmap"]["build_nodes"]["min"].as_f64().unwrap() >= 1000.0);
+    assert!(v["roadmap"]["edges"]["median"].as_f64().unwrap() > 0.0);
+    assert!(v["collision_checks"]["build_per_second"].as_f64().unwrap() > 0.0);
+    assert!(v["memory"]["roadmap_bytes"].as_f64().unwrap() > 0.0);
+    let peak = &v["memory"]["peak_rss_bytes"];
+    assert!(peak.is_u64() || peak == "unavailable", "{peak}");
+    assert_eq!(v["runs"].as_array().unwrap().len(), 3);
+    // the narrow passage is not always crossed without growing: the query may fail
+    let found = v["found"].as_u64().unwrap();
+    assert!((1..=3).contains(&found), "{found}");
+}
+
+#[test]
+fn same_roadmaps_and_paths_on_one_and_two_threads() {
+    let run = |threads: &str| {
+        let (v, code) = bench_json(&[
+            "scenes/maze.toml",
+            "--samples",
+            "2000",
+            "--repeat",
+            "2",
+            "--threads",
+            threads,
+        ]);
+        assert_eq!(code, 0, "{v}");
+        v["runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| {
+                (
+                    r["build_nodes"].clone(),
+                    r["build_edges"].clone(),
+                    r["nodes"].clone(),
+                    r["edges"].clone(),
+                    r["components"].clone(),
+                    r["build_checks"].clone(),
+                    r["raw_path_length"].clone(),
+                    r["path_length"].clone(),
+                )
+            })
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(run("1"), run("2"));
+}
+
+#[test]
+fn plan_gives_the_same_path_on_one_and_two_threads() {
+    let run = |threads: &str| {
+        let out = prm(&[
+            "plan",
+            "scenes/arm7.toml",
+            "--samples",
+            "1500",
+            "--threads",
+            threads,
+            "--json",
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        let v: Value = serde_json::from_str(stdout(&out).trim()).unwrap();
+        (
+            v["roadmap"].clone(),
+            v["path"].clone(),
+            v["samples_drawn"].clone(),
+        )
+    };
+    assert_eq!(run("1"), run("2"));
+}
+
+#[test]
+fn human_table_names_the_phases() {
+    let out = prm(&[
+        "bench",
+        "scenes/window3d.toml",
+        "--samples",
+        "200",
+        "--repeat",
+        "1",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stdout(&out);
+    for word in [
+        "build", "enhance", "query", "smooth", "roadmap", "checks", "memory",
+    ] {
+        assert!(text.contains(word), "{word} missing in\n{text}");
+    }
+}
+
+#[test]
+fn a_scene_without_query_times_build_and_enhancement_only() {
+    let text = std::fs::read_to_string(root().join("scenes/narrow-passage.toml")).unwrap();
+    let cut = text.find("[query]").unwrap();
+    let rest = &text[cut..];
+    let end = rest.find("[planner]").unwrap();
+    let stripped = format!("{}{}", &text[..cut], &rest[end..]);
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("no-query.toml");
+    std::fs::write(&file, stripped).unwrap();
+    let (v, code) = bench_json(&[file.to_str().unwrap(), "--samples", "200", "--repeat", "2"]);
+    assert_eq!(code, 0, "{v}");
+    stats_ok(&v["timings_ms"]["build"]);
+    assert!(v["timings_ms"]["query"].is_null());
+    assert!(v["timings_ms"]["smooth"].is_null());
+}
+
+#[test]
+fn bad_input_exits_2() {
+    for args in [
+        vec!["bench", "scenes/narrow-passage.toml", "--repeat", "0"],
+        vec!["bench", "scenes/narrow-passage.toml", "--samples", "0"],
+        vec!["bench", "scenes/narrow-passage.toml", "--k", "0"],
+        vec!["bench", "scenes/narrow-passage.toml", "--threads", "0"],
+        vec!["bench", "scenes/narrow-passage.toml", "--repeat", "-1"],
+        vec!["bench", "scenes/narrow-passage.toml", "--connect", "tree"],
+        vec!["bench", "scenes/does-not-exist.toml"],
+    ] {
+        let out = prm(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(stderr(&out).contains("prm") || stderr(&out).contains("error"));
+    }
+}
