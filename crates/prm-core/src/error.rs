@@ -216,6 +216,16 @@ pub enum RoadmapPartsError {
         /// Largest supported count.
         max: u64,
     },
+    /// A list of node or edge states has the wrong length.
+    #[error("the {what} state list has {len} entries but there are {expected} {what}s")]
+    RaggedStates {
+        /// `"node"` or `"edge"`.
+        what: &'static str,
+        /// Entries given.
+        len: usize,
+        /// Entries needed (or none).
+        expected: usize,
+    },
 }
 
 /// Which end of a query is at fault.

@@ -9,6 +9,11 @@
 //! - [`Roadmap`]: [`Roadmap::build`], [`Roadmap::grow`], [`Roadmap::enhance`] (§5.5.3),
 //!   [`Roadmap::query`] (on `&self`, answering a [`QueryOutcome`]), read-only accessors, and
 //!   [`Roadmap::to_parts`] / [`Roadmap::from_parts`] for saving and loading.
+//! - Roadmaps that last ([`roadmap::io`]): [`Roadmap::save`] / [`Roadmap::load`] (a versioned,
+//!   checksummed binary file, written atomically; [`LoadRoadmapError`], [`SaveRoadmapError`]),
+//!   [`roadmap::io::read_info`] (header only, [`RoadmapInfo`]); [`Roadmap::revalidate`]
+//!   against a changed scene ([`RevalidateReport`], [`EdgeState`], [`NodeState`]); Lazy PRM
+//!   with [`Roadmap::build_lazy`] and [`Roadmap::query_lazy`] ([`EdgeChecking`]).
 //! - [`smooth()`] with [`SmoothOptions`]: random shortcuts (§5.5.4), never lengthening.
 //! - [`RoadmapOptions`], [`EnhanceOptions`], [`QueryOptions`], [`SmoothOptions`]: plain option
 //!   structs with `Default`, `validate()` and a TOML form ([`options`]).
@@ -71,7 +76,9 @@ pub use options::{
 pub use path::Path;
 pub use plan::{PlanOutcome, PlanReport, PlanTimings, plan};
 pub use roadmap::{
-    EnhanceReport, GrowReport, NoPathReason, NodeId, QueryOutcome, Roadmap, RoadmapParts, Solution,
+    EdgeChecking, EdgeState, EnhanceReport, GrowReport, LoadRoadmapError, LoadedRoadmap,
+    NoPathReason, NodeId, NodeState, QueryOutcome, RevalidateReport, Roadmap, RoadmapInfo,
+    RoadmapParts, SaveRoadmapError, Solution, StateCounts,
 };
 pub use sampling::Sampler;
 pub use smooth::{SmoothReport, smooth, smooth_with};

@@ -11,7 +11,7 @@ use crate::neighbors::{NearestNeighbors, Neighbor};
 use crate::options::{ConnectStrategy, Connection, RoadmapOptions};
 use crate::sampling::{Mixed, Sampler, draw_batch, stream};
 
-use super::{MAX_NODES, Roadmap};
+use super::{EdgeChecking, EdgeState, MAX_NODES, Roadmap};
 
 /// Pairs checked per parallel chunk when connecting (fixed, so results never depend on the
 /// thread count).
@@ -223,6 +223,19 @@ impl Roadmap {
                     .iter()
                     .filter(|&&(a, b)| !forest || !self.components_ref().same(a, b)),
             );
+            if self.checking == EdgeChecking::Lazy {
+                // Lazy PRM: no local-planner call now, the edge is checked when a path uses it
+                for &(a, b) in &todo {
+                    let skip = (forest && self.components_ref().same(a, b))
+                        || self.node_invalid(a)
+                        || self.node_invalid(b);
+                    if !skip {
+                        self.push_edge_with(a, b, EdgeState::Unchecked);
+                        edges += 1;
+                    }
+                }
+                continue;
+            }
             check_pairs(ctx, &self.configs, self.dof, &todo, &mut ok);
             checks += todo.len() as u64;
             for (&(a, b), &valid) in todo.iter().zip(&ok) {

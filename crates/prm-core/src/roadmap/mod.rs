@@ -10,24 +10,42 @@
 //! for the configuration metrics the key is the configuration), the graph is a petgraph
 //! `UnGraph<(), f64>` whose edge weights are metric lengths, and a union-find tracks the
 //! connected components. [`Roadmap::to_parts`] / [`Roadmap::from_parts`] expose the plain data
-//! so the roadmap can be saved and loaded.
+//! so the roadmap can be saved and loaded; [`io`] is the binary file format
+//! ([`Roadmap::save`], [`Roadmap::load`], [`io::read_info`]).
+//!
+//! # Validity states
+//! Every node has a [`NodeState`] and every edge an [`EdgeState`], so that a roadmap can hold
+//! what it knows to be blocked without using it (after [`Roadmap::revalidate`] against a
+//! changed scene) and edges it has not checked yet (Lazy PRM, [`EdgeChecking::Lazy`]):
+//! - the graph search and the components use only edges that are not
+//!   [`EdgeState::Invalid`], and queries never join start or goal to an invalid node;
+//! - [`EdgeState::Unchecked`] edges are checked by [`Roadmap::query_lazy`] (or
+//!   [`Roadmap::query`], which forgets what it learned) when a candidate path uses them.
+//!
+//! A roadmap built eagerly has only valid nodes and edges, and behaves exactly as before.
 
 mod build;
 mod components;
 mod enhance;
+pub mod io;
+mod lazy;
 mod query;
+mod revalidate;
 
 pub use build::GrowReport;
 pub use components::Components;
 pub use enhance::EnhanceReport;
+pub use io::{LoadRoadmapError, LoadedRoadmap, RoadmapInfo, SaveRoadmapError};
 pub(crate) use query::validate_ends;
 pub use query::{NoPathReason, QueryOutcome, Solution};
+pub use revalidate::RevalidateReport;
 
 use petgraph::graph::{NodeIndex, UnGraph};
 use petgraph::visit::EdgeRef;
 
 use crate::PlanningContext;
 use crate::error::{BuildRoadmapError, RoadmapPartsError};
+
 use crate::metric::Distance;
 use crate::neighbors::{KeyMetric, NearestNeighbors, NeighborIndex, key_of};
 use crate::options::RoadmapOptions;
@@ -66,6 +84,129 @@ impl std::fmt::Display for NodeId {
 /// The largest number of nodes a roadmap may hold.
 pub const MAX_NODES: u64 = (u32::MAX - 1) as u64;
 
+/// What is known about an edge's motion.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+#[non_exhaustive]
+pub enum EdgeState {
+    /// Checked collision-free with the current scene.
+    #[default]
+    Valid,
+    /// Checked and found in collision (kept so that a scene change can free it again).
+    Invalid,
+    /// Not checked yet (Lazy PRM): usable by the search, checked before it is returned.
+    Unchecked,
+}
+
+impl EdgeState {
+    /// The state's byte in roadmap files (0 valid, 1 invalid, 2 unchecked).
+    pub fn to_byte(self) -> u8 {
+        match self {
+            EdgeState::Valid => 0,
+            EdgeState::Invalid => 1,
+            EdgeState::Unchecked => 2,
+        }
+    }
+
+    /// The state of a file byte, `None` for an unknown byte.
+    pub fn from_byte(b: u8) -> Option<Self> {
+        match b {
+            0 => Some(EdgeState::Valid),
+            1 => Some(EdgeState::Invalid),
+            2 => Some(EdgeState::Unchecked),
+            _ => None,
+        }
+    }
+
+    /// The state's name (`valid`, `invalid`, `unchecked`).
+    pub fn name(self) -> &'static str {
+        match self {
+            EdgeState::Valid => "valid",
+            EdgeState::Invalid => "invalid",
+            EdgeState::Unchecked => "unchecked",
+        }
+    }
+}
+
+/// What is known about a node's configuration.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+#[non_exhaustive]
+pub enum NodeState {
+    /// Collision-free in the current scene.
+    #[default]
+    Valid,
+    /// In collision in the current scene: never joined to a query, all its edges invalid.
+    Invalid,
+}
+
+impl NodeState {
+    /// The state's byte in roadmap files (0 valid, 1 invalid).
+    pub fn to_byte(self) -> u8 {
+        match self {
+            NodeState::Valid => 0,
+            NodeState::Invalid => 1,
+        }
+    }
+
+    /// The state of a file byte, `None` for an unknown byte.
+    pub fn from_byte(b: u8) -> Option<Self> {
+        match b {
+            0 => Some(NodeState::Valid),
+            1 => Some(NodeState::Invalid),
+            _ => None,
+        }
+    }
+}
+
+/// When the edges found by [`Roadmap::grow`] are checked with the local planner.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+#[non_exhaustive]
+pub enum EdgeChecking {
+    /// At once: only collision-free edges are added (the textbook's PRM).
+    #[default]
+    Eager,
+    /// Never while building: every candidate edge is added as [`EdgeState::Unchecked`] and
+    /// checked when a query's path uses it (Lazy PRM, Bohlin and Kavraki).
+    Lazy,
+}
+
+impl EdgeChecking {
+    /// The mode's name (`eager`, `lazy`).
+    pub fn name(self) -> &'static str {
+        match self {
+            EdgeChecking::Eager => "eager",
+            EdgeChecking::Lazy => "lazy",
+        }
+    }
+}
+
+/// Edges counted by state (see [`Roadmap::edge_state_counts`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct StateCounts {
+    /// Valid edges.
+    pub valid: u64,
+    /// Invalid edges.
+    pub invalid: u64,
+    /// Unchecked edges.
+    pub unchecked: u64,
+}
+
+impl StateCounts {
+    fn slot(&mut self, s: EdgeState) -> &mut u64 {
+        match s {
+            EdgeState::Valid => &mut self.valid,
+            EdgeState::Invalid => &mut self.invalid,
+            EdgeState::Unchecked => &mut self.unchecked,
+        }
+    }
+}
+
 /// A probabilistic roadmap. See the [module docs](self).
 ///
 /// # Examples
@@ -91,6 +232,13 @@ pub struct Roadmap {
     /// Workspace keys; empty for the configuration metrics (the configuration is the key).
     keys: Vec<f64>,
     graph: UnGraph<(), f64>,
+    /// One state per edge, by edge index.
+    edge_states: Vec<EdgeState>,
+    /// One state per node, by node id.
+    node_states: Vec<NodeState>,
+    checking: EdgeChecking,
+    /// Edges by state, kept current.
+    counts: StateCounts,
     components: Components,
     index: NeighborIndex,
     samples_drawn: u64,
@@ -122,6 +270,15 @@ pub struct RoadmapParts {
     pub samples_drawn: u64,
     /// Enhancement rounds done so far (same reason).
     pub enhance_rounds: u64,
+    /// One state per edge, in the order of `edges`; empty means every edge is valid.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub edge_states: Vec<EdgeState>,
+    /// One state per node; empty means every node is valid.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub node_states: Vec<NodeState>,
+    /// How new edges are checked.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub checking: EdgeChecking,
 }
 
 impl Roadmap {
@@ -150,11 +307,60 @@ impl Roadmap {
             configs: Vec::new(),
             keys: Vec::new(),
             graph: UnGraph::default(),
+            edge_states: Vec::new(),
+            node_states: Vec::new(),
+            checking: EdgeChecking::Eager,
+            counts: StateCounts::default(),
             components: Components::default(),
             index: NeighborIndex::new(key_metric, key_len),
             samples_drawn: 0,
             enhance_rounds: 0,
         })
+    }
+
+    /// How edges found by [`grow`](Self::grow) are checked (eager by default).
+    pub fn checking(&self) -> EdgeChecking {
+        self.checking
+    }
+
+    /// Sets how edges found by later [`grow`](Self::grow) calls (and enhancement's near-node
+    /// samples) are checked; edges already in the roadmap keep their states.
+    pub fn set_checking(&mut self, checking: EdgeChecking) {
+        self.checking = checking;
+    }
+
+    /// The state of edge `e` (edge indices follow [`edges`](Self::edges)); `None` if there is
+    /// no such edge.
+    pub fn edge_state(&self, e: usize) -> Option<EdgeState> {
+        self.edge_states.get(e).copied()
+    }
+
+    /// Every edge's state, in the order of [`edges`](Self::edges).
+    pub fn edge_states(&self) -> &[EdgeState] {
+        &self.edge_states
+    }
+
+    /// The state of node `id`; `None` if there is no such node.
+    pub fn node_state(&self, id: NodeId) -> Option<NodeState> {
+        self.node_states.get(id.index()).copied()
+    }
+
+    /// Every node's state, in id order.
+    pub fn node_states(&self) -> &[NodeState] {
+        &self.node_states
+    }
+
+    /// Edges counted by state.
+    pub fn edge_state_counts(&self) -> StateCounts {
+        self.counts
+    }
+
+    /// Number of invalid nodes.
+    pub fn invalid_node_count(&self) -> usize {
+        self.node_states
+            .iter()
+            .filter(|&&s| s == NodeState::Invalid)
+            .count()
     }
 
     /// Coordinates per node.
@@ -167,7 +373,7 @@ impl Roadmap {
         self.graph.node_count()
     }
 
-    /// Number of edges.
+    /// Number of edges, whatever their state (see [`edge_state_counts`](Self::edge_state_counts)).
     pub fn edge_count(&self) -> usize {
         self.graph.edge_count()
     }
@@ -191,7 +397,8 @@ impl Roadmap {
     }
 
     /// All edges as `(a, b, weight)` in insertion order (`a` is the node the edge was found
-    /// from).
+    /// from), whatever their state; the `i`-th edge's state is
+    /// [`edge_state(i)`](Self::edge_state).
     pub fn edges(&self) -> impl ExactSizeIterator<Item = (NodeId, NodeId, f64)> + '_ {
         self.graph
             .edge_references()
@@ -221,15 +428,20 @@ impl Roadmap {
             .collect()
     }
 
-    /// Number of edges at node `id`.
+    /// Number of edges at node `id` that are not known to be invalid.
     pub fn degree(&self, id: NodeId) -> usize {
         if id.index() >= self.node_count() {
             return 0;
         }
-        self.graph.edges(id.into()).count()
+        self.graph
+            .edges(id.into())
+            .filter(|e| self.edge_states.get(e.id().index()) != Some(&EdgeState::Invalid))
+            .count()
     }
 
-    /// The graph, read-only (node weights are `()`; node index `i` is [`NodeId`]`(i)`).
+    /// The graph, read-only (node weights are `()`; node index `i` is [`NodeId`]`(i)`). It
+    /// holds every edge whatever its state; edge index `i` has state
+    /// [`edge_state(i)`](Self::edge_state).
     pub fn graph(&self) -> &UnGraph<(), f64> {
         &self.graph
     }
@@ -301,15 +513,21 @@ impl Roadmap {
                 .collect(),
             samples_drawn: self.samples_drawn,
             enhance_rounds: self.enhance_rounds,
+            edge_states: self.edge_states.clone(),
+            node_states: self.node_states.clone(),
+            checking: self.checking,
         }
     }
 
     /// Rebuilds a roadmap from its parts: the nearest-neighbour index and the components are
-    /// recomputed, nodes and edges (with their weights) are kept exactly.
+    /// recomputed, nodes and edges (with their weights and states) are kept exactly.
     ///
     /// # Errors
     /// [`RoadmapPartsError`] when the parts do not fit together (ragged lists, edges out of
-    /// range, non-finite values, invalid options).
+    /// range, non-finite values, invalid options, state lists of the wrong length).
+    ///
+    /// # Complexity
+    /// `O(n log n + m)` for `n` nodes and `m` edges (the k-d tree is rebuilt).
     pub fn from_parts(parts: RoadmapParts) -> Result<Self, RoadmapPartsError> {
         parts.options.validate()?;
         let dof = parts.dof;
@@ -345,25 +563,14 @@ impl Roadmap {
                 return Err(RoadmapPartsError::NonFiniteNode { node: i });
             }
         }
-        let key_metric = KeyMetric::new(parts.options.metric, parts.key_group);
-        let mut roadmap = Roadmap {
-            dof,
-            options: parts.options,
-            key_metric,
-            key_len,
-            configs: parts.nodes,
-            keys: parts.keys,
-            graph: UnGraph::with_capacity(n, parts.edges.len()),
-            components: Components::new(n),
-            index: NeighborIndex::new(key_metric, key_len),
-            samples_drawn: parts.samples_drawn,
-            enhance_rounds: parts.enhance_rounds,
-        };
-        for i in 0..n as u32 {
-            roadmap.graph.add_node(());
-            let key = key_of(roadmap.keys(), key_len, i).to_vec();
-            roadmap.index.insert(i, &key);
+        if workspace {
+            for (i, k) in parts.keys.chunks_exact(key_len).enumerate() {
+                if !k.iter().all(|v| v.is_finite()) {
+                    return Err(RoadmapPartsError::NonFiniteNode { node: i });
+                }
+            }
         }
+        let m = parts.edges.len();
         for (e, &(a, b, w)) in parts.edges.iter().enumerate() {
             if a as usize >= n || b as usize >= n {
                 return Err(RoadmapPartsError::EdgeOutOfRange {
@@ -376,12 +583,97 @@ impl Roadmap {
             if !(w.is_finite() && w >= 0.0) {
                 return Err(RoadmapPartsError::BadEdgeWeight { edge: e, weight: w });
             }
+        }
+        if !(parts.edge_states.is_empty() || parts.edge_states.len() == m) {
+            return Err(RoadmapPartsError::RaggedStates {
+                what: "edge",
+                len: parts.edge_states.len(),
+                expected: m,
+            });
+        }
+        if !(parts.node_states.is_empty() || parts.node_states.len() == n) {
+            return Err(RoadmapPartsError::RaggedStates {
+                what: "node",
+                len: parts.node_states.len(),
+                expected: n,
+            });
+        }
+        let edge_states = if parts.edge_states.is_empty() {
+            vec![EdgeState::Valid; m]
+        } else {
+            parts.edge_states
+        };
+        let node_states = if parts.node_states.is_empty() {
+            vec![NodeState::Valid; n]
+        } else {
+            parts.node_states
+        };
+        let key_metric = KeyMetric::new(parts.options.metric, parts.key_group);
+        let mut roadmap = Roadmap {
+            dof,
+            options: parts.options,
+            key_metric,
+            key_len,
+            configs: parts.nodes,
+            keys: parts.keys,
+            graph: UnGraph::with_capacity(n, parts.edges.len()),
+            edge_states,
+            node_states,
+            checking: parts.checking,
+            counts: StateCounts::default(),
+            components: Components::new(n),
+            index: NeighborIndex::new(key_metric, key_len),
+            samples_drawn: parts.samples_drawn,
+            enhance_rounds: parts.enhance_rounds,
+        };
+        for _ in 0..n {
+            roadmap.graph.add_node(());
+        }
+        {
+            let keys = if workspace {
+                &roadmap.keys
+            } else {
+                &roadmap.configs
+            };
+            for i in 0..n as u32 {
+                roadmap.index.insert(i, key_of(keys, key_len, i));
+            }
+        }
+        // ranges and weights were checked above
+        for (e, &(a, b, w)) in parts.edges.iter().enumerate() {
             roadmap
                 .graph
                 .add_edge(NodeIndex::new(a as usize), NodeIndex::new(b as usize), w);
-            roadmap.components.union(a, b);
+            if roadmap.edge_states[e] != EdgeState::Invalid {
+                roadmap.components.union(a, b);
+            }
         }
+        roadmap.recount();
         Ok(roadmap)
+    }
+
+    /// Recomputes the edge counts by state.
+    pub(crate) fn recount(&mut self) {
+        let mut c = StateCounts::default();
+        for &s in &self.edge_states {
+            *c.slot(s) += 1;
+        }
+        self.counts = c;
+    }
+
+    /// Recomputes the components from the edges that are not invalid.
+    pub(crate) fn rebuild_components(&mut self) {
+        self.components = components_of(self.node_count(), &self.graph, &self.edge_states);
+    }
+
+    /// Sets the state of edge `e`, keeping the counts (not the components) current.
+    pub(crate) fn set_edge_state(&mut self, e: usize, state: EdgeState) {
+        let Some(slot) = self.edge_states.get_mut(e) else {
+            return;
+        };
+        let old = std::mem::replace(slot, state);
+        *self.counts.slot(old) -= 1;
+        *self.counts.slot(state) += 1;
     }
 
     // ---- internals shared by build, enhance and query ----
@@ -418,6 +710,7 @@ impl Roadmap {
             distance.key(q, &mut self.keys[start..]);
         }
         self.components.push();
+        self.node_states.push(NodeState::Valid);
         let key_start = id as usize * self.key_len;
         let keys = if self.key_metric.metric().needs_workspace() {
             &self.keys
@@ -429,12 +722,25 @@ impl Roadmap {
         id
     }
 
-    /// Adds the edge `a`-`b` with its metric length; returns whether it merged components.
+    /// Adds the valid edge `a`-`b` with its metric length; returns whether it merged
+    /// components.
     pub(crate) fn push_edge(&mut self, a: u32, b: u32) -> bool {
+        self.push_edge_with(a, b, EdgeState::Valid)
+    }
+
+    /// Adds the edge `a`-`b` in `state` with its metric length; returns whether it merged
+    /// components (invalid edges never do).
+    pub(crate) fn push_edge_with(&mut self, a: u32, b: u32, state: EdgeState) -> bool {
         let w = self.key_metric.distance(self.key(a), self.key(b));
         self.graph
             .add_edge(NodeIndex::new(a as usize), NodeIndex::new(b as usize), w);
-        self.components.union(a, b)
+        self.edge_states.push(state);
+        *self.counts.slot(state) += 1;
+        state != EdgeState::Invalid && self.components.union(a, b)
+    }
+
+    pub(crate) fn node_invalid(&self, id: u32) -> bool {
+        self.node_states.get(id as usize) == Some(&NodeState::Invalid)
     }
 
     pub(crate) fn components_ref(&self) -> &Components {
@@ -470,4 +776,19 @@ impl Roadmap {
                 metric: self.options.metric,
             })
     }
+}
+
+/// The components of `n` nodes joined by the edges of `graph` that are not invalid.
+pub(crate) fn components_of(
+    n: usize,
+    graph: &UnGraph<(), f64>,
+    states: &[EdgeState],
+) -> Components {
+    let mut c = Components::new(n);
+    for e in graph.edge_references() {
+        if states.get(e.id().index()) != Some(&EdgeState::Invalid) {
+            c.union(e.source().index() as u32, e.target().index() as u32);
+        }
+    }
+    c
 }

@@ -10,7 +10,7 @@ use crate::neighbors::{NearestNeighbors, Neighbor};
 use crate::options::{DirectLine, QueryOptions};
 use crate::path::Path;
 
-use super::{NodeId, Roadmap};
+use super::{Components, EdgeState, NodeId, Roadmap};
 
 /// A path found by a query.
 #[derive(Clone, Debug, PartialEq)]
@@ -123,6 +123,8 @@ impl QueryOutcome {
 struct End<'a> {
     is_start: bool,
     candidates: &'a [Neighbor],
+    /// Local-planner answers per candidate, kept across the rounds of a lazy query.
+    links: &'a mut [Option<bool>],
     next: usize,
     /// `(component, node, metric distance)` joined so far, one per component.
     reached: Vec<(u32, u32, f64)>,
@@ -135,18 +137,32 @@ impl End<'_> {
     }
 }
 
+/// A route through the roadmap found by one round of a query.
+struct Route {
+    start_link: f64,
+    goal_link: f64,
+    cost: f64,
+    nodes: Vec<NodeId>,
+    edges: Vec<u32>,
+}
+
 impl Roadmap {
     /// Finds a path from `start` to `goal` through the roadmap, without changing it: start and
     /// goal links are temporary (the multi-query case).
     ///
     /// 1. Validates both ends (dimension, finite, in bounds, collision-free).
     /// 2. Tries the straight line from start to goal ([`DirectLine::Try`]).
-    /// 3. Joins start and goal to their nearest nodes under the metric (up to
+    /// 3. Joins start and goal to their nearest valid nodes under the metric (up to
     ///    `max_candidates` each, nearest first, alternating ends), skipping nodes of a
     ///    component that end already reaches, until both reach a common component.
     /// 4. Searches that component with A*: edge weights are metric lengths, the heuristic is the
     ///    metric distance to the goal link, which is consistent (so the search is optimal)
-    ///    because every metric of Table 5.1 obeys the triangle inequality.
+    ///    because every metric of Table 5.1 obeys the triangle inequality. Invalid edges are
+    ///    never used.
+    /// 5. If the path uses [`EdgeState::Unchecked`] edges (Lazy PRM), checks them; when one is
+    ///    in collision, marks it invalid and goes back to 3, until every edge of the path is
+    ///    valid or there is no path. What was learned is forgotten: use
+    ///    [`query_lazy`](Self::query_lazy) to keep it.
     ///
     /// # Errors
     /// [`QueryError`] for bad input: wrong dimension, non-finite, out of bounds
@@ -154,13 +170,27 @@ impl Roadmap {
     /// workspace metric without a workspace map, invalid options.
     ///
     /// # Complexity
-    /// Two k-nearest searches, at most `2 max_candidates` local-planner calls, and one A*.
+    /// Two k-nearest searches, at most `2 max_candidates` local-planner calls, and one A*
+    /// (per round of step 5).
     pub fn query(
         &self,
         ctx: &PlanningContext<'_>,
         start: &[f64],
         goal: &[f64],
         options: &QueryOptions,
+    ) -> Result<QueryOutcome, QueryError> {
+        self.query_learning(ctx, start, goal, options, &mut Vec::new())
+    }
+
+    /// [`query`](Self::query), pushing the edge states it learned (`(edge index, state)`) to
+    /// `learned`.
+    pub(crate) fn query_learning(
+        &self,
+        ctx: &PlanningContext<'_>,
+        start: &[f64],
+        goal: &[f64],
+        options: &QueryOptions,
+        learned: &mut Vec<(u32, EdgeState)>,
     ) -> Result<QueryOutcome, QueryError> {
         options.validate()?;
         validate_ends(ctx, start, goal)?;
@@ -207,21 +237,106 @@ impl Roadmap {
             .nearest(self.keys(), &ks, options.max_candidates, None, &mut cs);
         self.index()
             .nearest(self.keys(), &kg, options.max_candidates, None, &mut cg);
+        cs.retain(|c| !self.node_invalid(c.id));
+        cg.retain(|c| !self.node_invalid(c.id));
+        let mut links_s = vec![None; cs.len()];
+        let mut links_g = vec![None; cg.len()];
+        // copies made only once a lazy round finds an invalid edge
+        let mut states: Option<Vec<EdgeState>> = None;
+        let mut comps: Option<Components> = None;
+        let mut ok = Vec::new();
+        loop {
+            let st = states.as_deref().unwrap_or(&self.edge_states);
+            let cp = comps.as_ref().unwrap_or(&self.components);
+            let ends = (&cs[..], &mut links_s[..], &cg[..], &mut links_g[..]);
+            let route = match self.join_and_search(ctx, start, goal, ends, cp, st, &mut checks) {
+                Ok(r) => r,
+                Err(reason) => return Ok(QueryOutcome::NoPath { reason }),
+            };
+            let unchecked: Vec<u32> = route
+                .edges
+                .iter()
+                .copied()
+                .filter(|&e| st.get(e as usize) == Some(&EdgeState::Unchecked))
+                .collect();
+            if !unchecked.is_empty() {
+                let pairs: Vec<(u32, u32)> = unchecked
+                    .iter()
+                    .map(|&e| {
+                        let (a, b) = self
+                            .graph
+                            .edge_endpoints(petgraph::graph::EdgeIndex::new(e as usize))
+                            .map_or((0, 0), |(a, b)| (a.index() as u32, b.index() as u32));
+                        (a, b)
+                    })
+                    .collect();
+                super::build::check_pairs(ctx, &self.configs, self.dof, &pairs, &mut ok);
+                checks += pairs.len() as u64;
+                let st = states.get_or_insert_with(|| self.edge_states.clone());
+                let mut blocked = false;
+                for (&e, &valid) in unchecked.iter().zip(&ok) {
+                    let state = if valid {
+                        EdgeState::Valid
+                    } else {
+                        EdgeState::Invalid
+                    };
+                    st[e as usize] = state;
+                    learned.push((e, state));
+                    blocked |= !valid;
+                }
+                if blocked {
+                    comps = Some(super::components_of(self.node_count(), &self.graph, st));
+                    continue;
+                }
+            }
+            let mut path = Path::from_configs(&[start]).unwrap_or_else(|| unreachable_path(start));
+            for &n in &route.nodes {
+                path.push(self.node(n));
+            }
+            path.push(goal);
+            path.dedup();
+            return Ok(QueryOutcome::Found(Solution {
+                path,
+                nodes: route.nodes,
+                cost: route.start_link + route.cost + route.goal_link,
+                motion_checks: checks,
+            }));
+        }
+    }
+
+    /// Steps 3 and 4 of [`query`](Self::query) with the given components and edge states.
+    #[allow(clippy::too_many_arguments)]
+    fn join_and_search(
+        &self,
+        ctx: &PlanningContext<'_>,
+        start: &[f64],
+        goal: &[f64],
+        (cs, links_s, cg, links_g): (
+            &[Neighbor],
+            &mut [Option<bool>],
+            &[Neighbor],
+            &mut [Option<bool>],
+        ),
+        comps: &Components,
+        states: &[EdgeState],
+        checks: &mut u64,
+    ) -> Result<Route, NoPathReason> {
         let mut s = End {
             is_start: true,
-            candidates: &cs,
+            candidates: cs,
+            links: links_s,
             next: 0,
             reached: Vec::new(),
             tried: 0,
         };
         let mut g = End {
             is_start: false,
-            candidates: &cg,
+            candidates: cg,
+            links: links_g,
             next: 0,
             reached: Vec::new(),
             tried: 0,
         };
-        let comps = self.components_ref();
         let mut meet: Option<((u32, f64), (u32, f64))> = None;
         let mut start_side = true;
         while meet.is_none() && !(s.exhausted() && g.exhausted()) {
@@ -233,18 +348,26 @@ impl Roadmap {
             start_side = !start_side;
             // next candidate of a component this end does not reach yet
             while let Some(c) = this.candidates.get(this.next) {
+                let slot = this.next;
                 this.next += 1;
                 let comp = comps.find(c.id);
                 if this.reached.iter().any(|r| r.0 == comp) {
                     continue;
                 }
                 this.tried += 1;
-                checks += 1;
-                let q = self.node(NodeId(c.id));
-                let ok = if this.is_start {
-                    ctx.local_planner.check_motion(start, q).is_valid()
-                } else {
-                    ctx.local_planner.check_motion(q, goal).is_valid()
+                let ok = match this.links[slot] {
+                    Some(ok) => ok,
+                    None => {
+                        *checks += 1;
+                        let q = self.node(NodeId(c.id));
+                        let ok = if this.is_start {
+                            ctx.local_planner.check_motion(start, q).is_valid()
+                        } else {
+                            ctx.local_planner.check_motion(q, goal).is_valid()
+                        };
+                        this.links[slot] = Some(ok);
+                        ok
+                    }
                 };
                 if ok {
                     this.reached.push((comp, c.id, c.distance));
@@ -262,42 +385,36 @@ impl Roadmap {
             }
         }
         let Some(((sn, sd), (gn, gd))) = meet else {
-            let reason = if s.reached.is_empty() {
+            return Err(if s.reached.is_empty() {
                 NoPathReason::StartUnreachable { tried: s.tried }
             } else if g.reached.is_empty() {
                 NoPathReason::GoalUnreachable { tried: g.tried }
             } else {
                 NoPathReason::DifferentComponents {
                     nodes: self.node_count(),
-                    components: self.component_count(),
+                    components: comps.count(),
                 }
-            };
-            return Ok(QueryOutcome::NoPath { reason });
-        };
-        let Some((cost, route)) = self.search(sn, gn) else {
-            // cannot happen: sn and gn share a component; answer honestly anyway
-            return Ok(QueryOutcome::NoPath {
-                reason: NoPathReason::DifferentComponents {
-                    nodes: self.node_count(),
-                    components: self.component_count(),
-                },
             });
         };
-        let mut path = Path::from_configs(&[start]).unwrap_or_else(|| unreachable_path(start));
-        for &n in &route {
-            path.push(self.node(n));
-        }
-        path.push(goal);
-        path.dedup();
-        Ok(QueryOutcome::Found(Solution {
-            path,
-            nodes: route,
-            cost: sd + cost + gd,
-            motion_checks: checks,
-        }))
+        // sn and gn share a component, so the search finds a route; answer honestly anyway
+        let (cost, nodes, edges) =
+            self.search_with(sn, gn, comps, states)
+                .ok_or(NoPathReason::DifferentComponents {
+                    nodes: self.node_count(),
+                    components: comps.count(),
+                })?;
+        Ok(Route {
+            start_link: sd,
+            goal_link: gd,
+            cost,
+            nodes,
+            edges,
+        })
     }
 
-    /// A* from node `a` to node `b`: the cost and the nodes passed (both ends included).
+    /// A* from node `a` to node `b`: the cost and the nodes passed (both ends included),
+    /// over the edges that are not [`EdgeState::Invalid`] (unchecked edges are used as if
+    /// valid).
     ///
     /// Edge costs are the stored metric lengths; the heuristic is the metric distance to `b`,
     /// consistent by the triangle inequality, so the first time `b` is settled its cost is
@@ -307,6 +424,19 @@ impl Roadmap {
     /// # Complexity
     /// `O((V + E) log V)` in the nodes and edges explored.
     pub fn search(&self, a: u32, b: u32) -> Option<(f64, Vec<NodeId>)> {
+        self.search_with(a, b, &self.components, &self.edge_states)
+            .map(|(c, n, _)| (c, n))
+    }
+
+    /// [`search`](Self::search) with the given components and edge states; also returns the
+    /// edge indices passed.
+    fn search_with(
+        &self,
+        a: u32,
+        b: u32,
+        comps: &Components,
+        states: &[EdgeState],
+    ) -> Option<(f64, Vec<NodeId>, Vec<u32>)> {
         use std::cmp::Reverse;
         use std::collections::BinaryHeap;
 
@@ -325,12 +455,13 @@ impl Roadmap {
         }
 
         let n = self.node_count();
-        if a as usize >= n || b as usize >= n || !self.components_ref().same(a, b) {
+        if a as usize >= n || b as usize >= n || !comps.same(a, b) {
             return None;
         }
         let goal_key = self.key(b);
         let mut g = vec![f64::INFINITY; n];
         let mut parent = vec![u32::MAX; n];
+        let mut parent_edge = vec![u32::MAX; n];
         let mut closed = vec![false; n];
         let mut open = BinaryHeap::new();
         g[a as usize] = 0.0;
@@ -344,17 +475,23 @@ impl Roadmap {
             }
             if u == b {
                 let mut route = vec![NodeId(b)];
+                let mut edges = Vec::new();
                 let mut x = b;
                 while x != a {
+                    edges.push(parent_edge[x as usize]);
                     x = parent[x as usize];
                     route.push(NodeId(x));
                 }
                 route.reverse();
-                return Some((g[b as usize], route));
+                edges.reverse();
+                return Some((g[b as usize], route, edges));
             }
             closed[u as usize] = true;
             let gu = g[u as usize];
             for e in self.graph.edges(NodeIndex::new(u as usize)) {
+                if states.get(e.id().index()) == Some(&EdgeState::Invalid) {
+                    continue;
+                }
                 let v = if e.source().index() == u as usize {
                     e.target().index()
                 } else {
@@ -367,6 +504,7 @@ impl Roadmap {
                 if gv < g[v] {
                     g[v] = gv;
                     parent[v] = u;
+                    parent_edge[v] = e.id().index() as u32;
                     let h = self.key_metric.distance(self.key(v as u32), goal_key);
                     open.push(Reverse((Key(gv + h), v as u32)));
                 }

@@ -1,0 +1,1338 @@
+//! The roadmap file format: a versioned, checksummed, little-endian binary file that holds a
+//! roadmap with everything needed to use it again (build once, query many times).
+//!
+//! # Layout (format version 1)
+//! All integers are little-endian and fixed-width; `f64` values are IEEE-754 bit patterns, so
+//! a loaded roadmap is bit-for-bit the saved one.
+//!
+//! | bytes | field |
+//! |---|---|
+//! | 0..8 | magic `\x89PRMRM\r\n` |
+//! | 8..12 | format version (`u32`, [`FORMAT_VERSION`]) |
+//! | 12..16 | section count `s` (`u32`) |
+//! | 16..24 | file length in bytes (`u64`): a shorter file is truncated |
+//! | 24..40 | version of the prm-core that wrote it (UTF-8, NUL-padded) |
+//! | 40..48 | flags (`u64`, 0) |
+//! | 48..56 | header checksum: XXH64 of bytes 0..48 followed by the section table |
+//! | 56..64 | reserved (0) |
+//! | 64..64+32s | section table: per section `kind: u32`, `0: u32`, `offset: u64`, `len: u64`, `checksum: u64` (XXH64 of the section's bytes) |
+//! | … | the sections, back to back, in table order |
+//!
+//! Sections (kind, content):
+//! 1. summary (88 bytes): `dof`, `key_group`, `key_len`, edge checking (`u32` each), then
+//!    node, edge and component counts, valid / invalid / unchecked edge counts, invalid node
+//!    count, samples drawn and enhancement rounds (`u64` each) — what [`read_info`] reports;
+//! 2. planner options: the [`RoadmapOptions`] in 49 bytes of fixed fields;
+//! 3. scene: an opaque blob given by the caller (the CLI stores the scene's TOML text);
+//! 4. metadata: another opaque blob (the CLI stores `key=value` lines, e.g. the resolution);
+//! 5. nodes: `n * dof` `f64`;
+//! 6. keys: `n * key_len` `f64` (empty for the configuration metrics);
+//! 7. node states: `n` bytes ([`NodeState::to_byte`]);
+//! 8. edge ends: `m` pairs of `u32`;
+//! 9. edge weights: `m` `f64`;
+//! 10. edge states: `m` bytes ([`EdgeState::to_byte`]);
+//! 11. components: `n` `u32`, the component number of each node (0 = the one holding node
+//!     0, numbered by first appearance); checked against the recomputed components.
+//!
+//! Readers ignore sections of unknown kinds, so later minor versions can add some.
+//!
+//! # Trust
+//! Loading never panics and never trusts the file: magic, version, length, checksums, and
+//! every count against the byte length of its section are checked before anything is
+//! allocated for it; the roadmap is then rebuilt with [`Roadmap::from_parts`], which checks
+//! ranges and values, and its components and state counts are compared with the summary.
+//! Writing goes to a temporary file in the same folder that is flushed, synced and renamed
+//! over the target, so a crash leaves the old file or the new one.
+//!
+//! # Examples
+//! ```
+//! use prm_core::*;
+//! let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.05).unwrap();
+//! let checker = |q: &[f64]| (q[0] - 5.0).hypot(q[1] - 5.0) > 2.0;
+//! let local = StraightLine::new(&space, &checker);
+//! let ctx = PlanningContext { space: &space, checker: &checker, local_planner: &local, workspace: None };
+//! let roadmap = Roadmap::build(&ctx, &RoadmapOptions::default().with_samples(100), &Termination::none(), &mut no_progress).unwrap();
+//! let bytes = roadmap.to_bytes(b"scene text", b"");
+//! let loaded = Roadmap::from_bytes(&bytes).unwrap();
+//! assert_eq!(loaded.roadmap.to_parts(), roadmap.to_parts());
+//! assert_eq!(loaded.scene, b"scene text");
+//! assert!(Roadmap::from_bytes(&bytes[..bytes.len() - 1]).is_err());
+//! ```
+
+use std::io::{Read, Seek, SeekFrom, Write};
+use std::num::NonZeroUsize;
+use std::path::Path;
+
+use thiserror::Error;
+
+use crate::error::RoadmapPartsError;
+use crate::metric::Metric;
+use crate::options::{ConnectStrategy, Connection, RoadmapOptions, SamplerKind};
+
+use super::{EdgeChecking, EdgeState, NodeState, Roadmap, RoadmapParts, StateCounts};
+
+/// The first 8 bytes of every roadmap file.
+pub const MAGIC: [u8; 8] = *b"\x89PRMRM\r\n";
+
+/// The format version this crate writes; it reads this one and older ones.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// Size of the fixed header in bytes.
+pub const HEADER_LEN: usize = 64;
+
+const ENTRY_LEN: usize = 32;
+const SUMMARY_LEN: usize = 88;
+const OPTIONS_LEN: usize = 49;
+
+/// The section kinds of format version 1.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    Summary = 1,
+    Options = 2,
+    Scene = 3,
+    Meta = 4,
+    Nodes = 5,
+    Keys = 6,
+    NodeStates = 7,
+    EdgeEnds = 8,
+    EdgeWeights = 9,
+    EdgeStates = 10,
+    Components = 11,
+}
+
+const KINDS: [Kind; 11] = [
+    Kind::Summary,
+    Kind::Options,
+    Kind::Scene,
+    Kind::Meta,
+    Kind::Nodes,
+    Kind::Keys,
+    Kind::NodeStates,
+    Kind::EdgeEnds,
+    Kind::EdgeWeights,
+    Kind::EdgeStates,
+    Kind::Components,
+];
+
+impl Kind {
+    fn name(self) -> &'static str {
+        match self {
+            Kind::Summary => "summary",
+            Kind::Options => "options",
+            Kind::Scene => "scene",
+            Kind::Meta => "metadata",
+            Kind::Nodes => "nodes",
+            Kind::Keys => "keys",
+            Kind::NodeStates => "node states",
+            Kind::EdgeEnds => "edge ends",
+            Kind::EdgeWeights => "edge weights",
+            Kind::EdgeStates => "edge states",
+            Kind::Components => "components",
+        }
+    }
+
+    fn from_u32(v: u32) -> Option<Self> {
+        KINDS.iter().copied().find(|k| *k as u32 == v)
+    }
+}
+
+/// A roadmap file that cannot be loaded. Messages are one lowercase sentence; the caller adds
+/// the file name.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum LoadRoadmapError {
+    /// The file cannot be read.
+    #[error("cannot read the file: {0}")]
+    Io(#[from] std::io::Error),
+    /// The file is shorter than the header.
+    #[error("the file has only {len} bytes, too few for a roadmap header of {HEADER_LEN}")]
+    TooShort {
+        /// Bytes in the file.
+        len: u64,
+    },
+    /// The magic bytes are wrong.
+    #[error("the file is not a prm roadmap (its first bytes are not the roadmap magic)")]
+    NotARoadmap,
+    /// The file was written by a newer prm.
+    #[error(
+        "the file has format version {found}, newer than the supported {supported}; it was written by prm {writer}, upgrade prm to read it"
+    )]
+    NewerVersion {
+        /// Version in the file.
+        found: u32,
+        /// Newest version this crate reads.
+        supported: u32,
+        /// The prm version that wrote the file.
+        writer: String,
+    },
+    /// The format version is 0, which no prm writes.
+    #[error("the file has format version {found}, which no prm version writes")]
+    UnknownVersion {
+        /// Version in the file.
+        found: u32,
+    },
+    /// The file is shorter than its header says.
+    #[error("the file is truncated: its header says {expected} bytes but it has {found}")]
+    Truncated {
+        /// Length in the header.
+        expected: u64,
+        /// Length found.
+        found: u64,
+    },
+    /// The file is longer than its header says.
+    #[error("the file has {found} bytes but its header says {expected}: data follows the roadmap")]
+    TrailingBytes {
+        /// Length in the header.
+        expected: u64,
+        /// Length found.
+        found: u64,
+    },
+    /// The header or section table does not match its checksum.
+    #[error("the header checksum does not match: the file is corrupt")]
+    HeaderChecksum,
+    /// A section does not match its checksum.
+    #[error("the checksum of the {section} section does not match: the file is corrupt")]
+    SectionChecksum {
+        /// The section's name.
+        section: &'static str,
+    },
+    /// A required section is missing.
+    #[error("the file has no {section} section")]
+    MissingSection {
+        /// The section's name.
+        section: &'static str,
+    },
+    /// A section's length does not fit its counts.
+    #[error("the {section} section has {len} bytes, but the counts in the summary need {expected}")]
+    SectionSize {
+        /// The section's name.
+        section: &'static str,
+        /// Bytes in the section.
+        len: u64,
+        /// Bytes the counts need (`u64::MAX` when they overflow).
+        expected: u64,
+    },
+    /// Another structural problem, described.
+    #[error("the file is corrupt: {0}")]
+    Corrupt(String),
+    /// The data does not form a roadmap.
+    #[error("the roadmap in the file is inconsistent: {0}")]
+    Parts(#[from] RoadmapPartsError),
+}
+
+/// A roadmap file that cannot be written.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum SaveRoadmapError {
+    /// Writing, syncing or renaming failed.
+    #[error("cannot write the file: {0}")]
+    Io(#[from] std::io::Error),
+    /// The path has no file name.
+    #[error("the path has no file name")]
+    NoFileName,
+}
+
+/// What a roadmap file holds, as far as its header, table and small sections tell (see
+/// [`read_info`]).
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct RoadmapInfo {
+    /// Format version of the file.
+    pub format_version: u32,
+    /// Version of the prm-core that wrote it.
+    pub prm_version: String,
+    /// File size in bytes.
+    pub file_len: u64,
+    /// Coordinates per node.
+    pub dof: usize,
+    /// Values per key.
+    pub key_len: usize,
+    /// Planner options the roadmap was built with.
+    pub options: RoadmapOptions,
+    /// How new edges are checked.
+    pub checking: EdgeChecking,
+    /// Nodes.
+    pub nodes: u64,
+    /// Edges (all states).
+    pub edges: u64,
+    /// Connected components.
+    pub components: u64,
+    /// Edges by state.
+    pub edge_states: StateCounts,
+    /// Nodes in collision.
+    pub invalid_nodes: u64,
+    /// Samples drawn while building.
+    pub samples_drawn: u64,
+    /// Enhancement rounds done.
+    pub enhance_rounds: u64,
+    /// The scene blob.
+    pub scene: Vec<u8>,
+    /// The metadata blob.
+    pub meta: Vec<u8>,
+}
+
+/// A loaded roadmap file.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct LoadedRoadmap {
+    /// The roadmap.
+    pub roadmap: Roadmap,
+    /// The scene blob saved with it.
+    pub scene: Vec<u8>,
+    /// The metadata blob saved with it.
+    pub meta: Vec<u8>,
+    /// Header and summary.
+    pub info: RoadmapInfo,
+}
+
+// ---------------------------------------------------------------------------------------------
+// XXH64, written from the published specification (Yann Collet's xxHash, XXH64 algorithm).
+
+const P1: u64 = 0x9E37_79B1_85EB_CA87;
+const P2: u64 = 0xC2B2_AE3D_27D4_EB4F;
+const P3: u64 = 0x1656_67B1_9E37_79F9;
+const P4: u64 = 0x85EB_CA77_C2B2_AE63;
+const P5: u64 = 0x27D4_EB2F_1656_67C5;
+
+fn u64_at(b: &[u8], i: usize) -> u64 {
+    let mut w = [0u8; 8];
+    w.copy_from_slice(&b[i..i + 8]);
+    u64::from_le_bytes(w)
+}
+
+fn u32_at(b: &[u8], i: usize) -> u32 {
+    let mut w = [0u8; 4];
+    w.copy_from_slice(&b[i..i + 4]);
+    u32::from_le_bytes(w)
+}
+
+fn xx_round(acc: u64, input: u64) -> u64 {
+    acc.wrapping_add(input.wrapping_mul(P2))
+        .rotate_left(31)
+        .wrapping_mul(P1)
+}
+
+fn xx_merge(acc: u64, v: u64) -> u64 {
+    (acc ^ xx_round(0, v)).wrapping_mul(P1).wrapping_add(P4)
+}
+
+/// Streaming XXH64 with seed 0.
+#[derive(Clone)]
+struct Xxh64 {
+    v: [u64; 4],
+    buf: [u8; 32],
+    buf_len: usize,
+    total: u64,
+}
+
+impl Xxh64 {
+    fn new() -> Self {
+        Self {
+            v: [P1.wrapping_add(P2), P2, 0, 0u64.wrapping_sub(P1)],
+            buf: [0; 32],
+            buf_len: 0,
+            total: 0,
+        }
+    }
+
+    fn stripe(v: &mut [u64; 4], s: &[u8]) {
+        v[0] = xx_round(v[0], u64_at(s, 0));
+        v[1] = xx_round(v[1], u64_at(s, 8));
+        v[2] = xx_round(v[2], u64_at(s, 16));
+        v[3] = xx_round(v[3], u64_at(s, 24));
+    }
+
+    fn update(&mut self, mut data: &[u8]) {
+        self.total += data.len() as u64;
+        if self.buf_len > 0 {
+            let take = (32 - self.buf_len).min(data.len());
+            self.buf[self.buf_len..self.buf_len + take].copy_from_slice(&data[..take]);
+            self.buf_len += take;
+            data = &data[take..];
+            if self.buf_len < 32 {
+                return;
+            }
+            let buf = self.buf;
+            Self::stripe(&mut self.v, &buf);
+            self.buf_len = 0;
+        }
+        let mut chunks = data.chunks_exact(32);
+        for s in &mut chunks {
+            Self::stripe(&mut self.v, s);
+        }
+        let rest = chunks.remainder();
+        self.buf[..rest.len()].copy_from_slice(rest);
+        self.buf_len = rest.len();
+    }
+
+    fn finish(&self) -> u64 {
+        let mut h = if self.total >= 32 {
+            let v = self.v;
+            let mut h = v[0]
+                .rotate_left(1)
+                .wrapping_add(v[1].rotate_left(7))
+                .wrapping_add(v[2].rotate_left(12))
+                .wrapping_add(v[3].rotate_left(18));
+            for x in v {
+                h = xx_merge(h, x);
+            }
+            h
+        } else {
+            P5
+        };
+        h = h.wrapping_add(self.total);
+        let rest = &self.buf[..self.buf_len];
+        let mut i = 0;
+        while i + 8 <= rest.len() {
+            h ^= xx_round(0, u64_at(rest, i));
+            h = h.rotate_left(27).wrapping_mul(P1).wrapping_add(P4);
+            i += 8;
+        }
+        if i + 4 <= rest.len() {
+            h ^= u64::from(u32_at(rest, i)).wrapping_mul(P1);
+            h = h.rotate_left(23).wrapping_mul(P2).wrapping_add(P3);
+            i += 4;
+        }
+        while i < rest.len() {
+            h ^= u64::from(rest[i]).wrapping_mul(P5);
+            h = h.rotate_left(11).wrapping_mul(P1);
+            i += 1;
+        }
+        h ^= h >> 33;
+        h = h.wrapping_mul(P2);
+        h ^= h >> 29;
+        h = h.wrapping_mul(P3);
+        h ^= h >> 32;
+        h
+    }
+}
+
+/// XXH64 (seed 0) of `data`.
+pub fn xxh64(data: &[u8]) -> u64 {
+    let mut h = Xxh64::new();
+    h.update(data);
+    h.finish()
+}
+
+// ---------------------------------------------------------------------------------------------
+// writing
+
+fn put_u32(out: &mut Vec<u8>, v: u32) {
+    out.extend_from_slice(&v.to_le_bytes());
+}
+
+fn put_u64(out: &mut Vec<u8>, v: u64) {
+    out.extend_from_slice(&v.to_le_bytes());
+}
+
+fn put_f64s(out: &mut Vec<u8>, vs: &[f64]) {
+    out.reserve(vs.len() * 8);
+    for v in vs {
+        out.extend_from_slice(&v.to_le_bytes());
+    }
+}
+
+fn metric_code(m: Metric) -> u8 {
+    match m {
+        Metric::ConfigEuclidean => 0,
+        Metric::ConfigMax => 1,
+        Metric::WorkspaceEuclidean => 2,
+        Metric::WorkspaceMax => 3,
+    }
+}
+
+fn encode_options(o: &RoadmapOptions, out: &mut Vec<u8>) {
+    put_u64(out, o.samples as u64);
+    let (tag, value) = match o.connection {
+        Connection::KNearest(k) => (0u8, k.get() as u64),
+        Connection::Radius(r) => (1, r.to_bits()),
+        Connection::KStar => (2, 0),
+    };
+    out.push(tag);
+    put_u64(out, value);
+    out.push(metric_code(o.metric));
+    let (tag, sigma) = match o.sampler {
+        SamplerKind::Uniform => (0u8, None),
+        SamplerKind::Gaussian { sigma } => (1, sigma),
+        SamplerKind::Bridge { sigma } => (2, sigma),
+    };
+    out.push(tag);
+    out.push(u8::from(sigma.is_some()));
+    put_u64(out, sigma.unwrap_or(0.0).to_bits());
+    out.push(match o.strategy {
+        ConnectStrategy::Graph => 0,
+        ConnectStrategy::Forest => 1,
+    });
+    put_u64(out, o.seed);
+    put_u64(out, o.uniform_fraction.to_bits());
+    put_u32(out, o.attempts_per_sample);
+}
+
+/// The prm-core version, NUL-padded to 16 bytes.
+fn version_field() -> [u8; 16] {
+    let mut v = [0u8; 16];
+    let s = env!("CARGO_PKG_VERSION").as_bytes();
+    let n = s.len().min(16);
+    v[..n].copy_from_slice(&s[..n]);
+    v
+}
+
+/// Component numbers by first appearance.
+fn component_labels(r: &Roadmap) -> Vec<u32> {
+    let n = r.node_count();
+    let mut label_of_root = vec![u32::MAX; n];
+    let mut next = 0u32;
+    (0..n as u32)
+        .map(|i| {
+            let root = r.components_ref().find(i) as usize;
+            if label_of_root[root] == u32::MAX {
+                label_of_root[root] = next;
+                next += 1;
+            }
+            label_of_root[root]
+        })
+        .collect()
+}
+
+impl Roadmap {
+    /// The roadmap as the bytes of a roadmap file (see the [module docs](self)), with the
+    /// opaque `scene` and `meta` blobs.
+    ///
+    /// # Complexity
+    /// One pass over the nodes and edges, `O(n + m)`, into one buffer of the file's size.
+    pub fn to_bytes(&self, scene: &[u8], meta: &[u8]) -> Vec<u8> {
+        let n = self.node_count();
+        let m = self.edge_count();
+        let stored_keys: &[f64] = if self.key_metric.metric().needs_workspace() {
+            &self.keys
+        } else {
+            &[]
+        };
+        let lens = [
+            SUMMARY_LEN,
+            OPTIONS_LEN,
+            scene.len(),
+            meta.len(),
+            self.configs.len() * 8,
+            stored_keys.len() * 8,
+            n,
+            m * 8,
+            m * 8,
+            m,
+            n * 4,
+        ];
+        let table_end = HEADER_LEN + KINDS.len() * ENTRY_LEN;
+        let total = table_end + lens.iter().sum::<usize>();
+        let mut out = Vec::with_capacity(total);
+        out.extend_from_slice(&MAGIC);
+        put_u32(&mut out, FORMAT_VERSION);
+        put_u32(&mut out, KINDS.len() as u32);
+        put_u64(&mut out, total as u64);
+        out.extend_from_slice(&version_field());
+        put_u64(&mut out, 0); // flags
+        put_u64(&mut out, 0); // header checksum, patched below
+        put_u64(&mut out, 0); // reserved
+        let mut offset = table_end;
+        for (kind, &len) in KINDS.iter().zip(&lens) {
+            put_u32(&mut out, *kind as u32);
+            put_u32(&mut out, 0);
+            put_u64(&mut out, offset as u64);
+            put_u64(&mut out, len as u64);
+            put_u64(&mut out, 0); // checksum, patched below
+            offset += len;
+        }
+        let mut starts = Vec::with_capacity(KINDS.len());
+        for kind in KINDS {
+            starts.push(out.len());
+            match kind {
+                Kind::Summary => {
+                    let c = self.edge_state_counts();
+                    put_u32(&mut out, self.dof as u32);
+                    put_u32(&mut out, self.key_metric.group() as u32);
+                    put_u32(&mut out, self.key_len as u32);
+                    put_u32(
+                        &mut out,
+                        match self.checking {
+                            EdgeChecking::Eager => 0,
+                            EdgeChecking::Lazy => 1,
+                        },
+                    );
+                    for v in [
+                        n as u64,
+                        m as u64,
+                        self.component_count() as u64,
+                        c.valid,
+                        c.invalid,
+                        c.unchecked,
+                        self.invalid_node_count() as u64,
+                        self.samples_drawn,
+                        self.enhance_rounds,
+                    ] {
+                        put_u64(&mut out, v);
+                    }
+                }
+                Kind::Options => encode_options(&self.options, &mut out),
+                Kind::Scene => out.extend_from_slice(scene),
+                Kind::Meta => out.extend_from_slice(meta),
+                Kind::Nodes => put_f64s(&mut out, &self.configs),
+                Kind::Keys => put_f64s(&mut out, stored_keys),
+                Kind::NodeStates => out.extend(self.node_states.iter().map(|s| s.to_byte())),
+                Kind::EdgeEnds => {
+                    for (a, b) in self
+                        .graph
+                        .raw_edges()
+                        .iter()
+                        .map(|e| (e.source().index() as u32, e.target().index() as u32))
+                    {
+                        put_u32(&mut out, a);
+                        put_u32(&mut out, b);
+                    }
+                }
+                Kind::EdgeWeights => {
+                    for e in self.graph.raw_edges() {
+                        out.extend_from_slice(&e.weight.to_le_bytes());
+                    }
+                }
+                Kind::EdgeStates => out.extend(self.edge_states.iter().map(|s| s.to_byte())),
+                Kind::Components => {
+                    for l in component_labels(self) {
+                        put_u32(&mut out, l);
+                    }
+                }
+            }
+        }
+        starts.push(out.len());
+        debug_assert_eq!(out.len(), total);
+        for i in 0..KINDS.len() {
+            let sum = xxh64(&out[starts[i]..starts[i + 1]]);
+            let at = HEADER_LEN + i * ENTRY_LEN + 24;
+            out[at..at + 8].copy_from_slice(&sum.to_le_bytes());
+        }
+        let sum = header_checksum(&out[..48], &out[HEADER_LEN..table_end]);
+        out[48..56].copy_from_slice(&sum.to_le_bytes());
+        out
+    }
+
+    /// Writes the roadmap file to `w` (see [`to_bytes`](Self::to_bytes)); returns the bytes
+    /// written.
+    ///
+    /// # Errors
+    /// [`SaveRoadmapError::Io`] when writing fails.
+    pub fn write_to(
+        &self,
+        w: &mut dyn Write,
+        scene: &[u8],
+        meta: &[u8],
+    ) -> Result<u64, SaveRoadmapError> {
+        let bytes = self.to_bytes(scene, meta);
+        w.write_all(&bytes)?;
+        w.flush()?;
+        Ok(bytes.len() as u64)
+    }
+
+    /// Saves the roadmap file at `path` atomically: the bytes go to a hidden temporary file in
+    /// the same folder (`.NAME.PID.tmp`), which is flushed, synced and renamed over `path`,
+    /// so that a crash at any moment leaves the old file or the new one. Returns the file
+    /// size.
+    ///
+    /// # Errors
+    /// [`SaveRoadmapError`] when the file cannot be written; the temporary file is removed.
+    pub fn save(&self, path: &Path, scene: &[u8], meta: &[u8]) -> Result<u64, SaveRoadmapError> {
+        let bytes = self.to_bytes(scene, meta);
+        write_atomic(path, &bytes)?;
+        Ok(bytes.len() as u64)
+    }
+
+    /// Loads a roadmap file from memory (see the [module docs](self)).
+    ///
+    /// # Errors
+    /// [`LoadRoadmapError`] for anything that is not a well-formed roadmap file of a
+    /// supported version.
+    ///
+    /// # Complexity
+    /// `O(b)` to check `b` bytes, plus `O(n log n + m)` to rebuild the roadmap.
+    pub fn from_bytes(bytes: &[u8]) -> Result<LoadedRoadmap, LoadRoadmapError> {
+        let table = parse_table(
+            bytes.get(..HEADER_LEN).unwrap_or(bytes),
+            bytes.get(HEADER_LEN..).unwrap_or(&[]),
+            bytes.len() as u64,
+        )?;
+        if bytes.len() as u64 > table.file_len {
+            return Err(LoadRoadmapError::TrailingBytes {
+                expected: table.file_len,
+                found: bytes.len() as u64,
+            });
+        }
+        let section = |k: Kind| -> Result<&[u8], LoadRoadmapError> {
+            let e = table.entry(k)?;
+            // parse_table checked offset + len <= file_len == bytes.len()
+            let s = bytes
+                .get(e.offset as usize..(e.offset + e.len) as usize)
+                .ok_or_else(|| LoadRoadmapError::Corrupt(format!("{} section", k.name())))?;
+            if xxh64(s) != e.checksum {
+                return Err(LoadRoadmapError::SectionChecksum { section: k.name() });
+            }
+            Ok(s)
+        };
+        let summary = parse_summary(section(Kind::Summary)?)?;
+        let options = parse_options(section(Kind::Options)?)?;
+        let scene = section(Kind::Scene)?.to_vec();
+        let meta = section(Kind::Meta)?.to_vec();
+        let n = summary.nodes;
+        let m = summary.edges;
+        let workspace = options.metric.needs_workspace();
+        let sized = |k: Kind, count: u64, width: u64| -> Result<&[u8], LoadRoadmapError> {
+            let s = section(k)?;
+            let expected = count.checked_mul(width).unwrap_or(u64::MAX);
+            if s.len() as u64 != expected {
+                return Err(LoadRoadmapError::SectionSize {
+                    section: k.name(),
+                    len: s.len() as u64,
+                    expected,
+                });
+            }
+            Ok(s)
+        };
+        let dof = summary.dof as u64;
+        let nodes = f64s(sized(
+            Kind::Nodes,
+            n,
+            dof.checked_mul(8).unwrap_or(u64::MAX),
+        )?);
+        let key_count = if workspace { n } else { 0 };
+        let keys = f64s(sized(
+            Kind::Keys,
+            key_count,
+            (summary.key_len as u64).checked_mul(8).unwrap_or(u64::MAX),
+        )?);
+        let node_states = sized(Kind::NodeStates, n, 1)?
+            .iter()
+            .enumerate()
+            .map(|(i, &b)| {
+                NodeState::from_byte(b)
+                    .ok_or_else(|| LoadRoadmapError::Corrupt(format!("node {i} has state {b}")))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let ends = sized(Kind::EdgeEnds, m, 8)?;
+        let weights = sized(Kind::EdgeWeights, m, 8)?;
+        let edges: Vec<(u32, u32, f64)> = ends
+            .chunks_exact(8)
+            .zip(weights.chunks_exact(8))
+            .map(|(e, w)| (u32_at(e, 0), u32_at(e, 4), f64::from_bits(u64_at(w, 0))))
+            .collect();
+        let edge_states = sized(Kind::EdgeStates, m, 1)?
+            .iter()
+            .enumerate()
+            .map(|(i, &b)| {
+                EdgeState::from_byte(b)
+                    .ok_or_else(|| LoadRoadmapError::Corrupt(format!("edge {i} has state {b}")))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let labels = sized(Kind::Components, n, 4)?;
+        let parts = RoadmapParts {
+            dof: summary.dof,
+            options: options.clone(),
+            key_group: summary.key_group,
+            key_len: summary.key_len,
+            nodes,
+            keys,
+            edges,
+            samples_drawn: summary.samples_drawn,
+            enhance_rounds: summary.enhance_rounds,
+            edge_states,
+            node_states,
+            checking: summary.checking,
+        };
+        if workspace && parts.key_group == 0 {
+            return Err(LoadRoadmapError::Corrupt(
+                "the workspace key group is 0".into(),
+            ));
+        }
+        let roadmap = Roadmap::from_parts(parts)?;
+        // the stored components and counts must agree with what the edges say
+        let counts = roadmap.edge_state_counts();
+        if counts != summary.states || roadmap.invalid_node_count() as u64 != summary.invalid_nodes
+        {
+            return Err(LoadRoadmapError::Corrupt(
+                "the edge and node state counts disagree with the summary".into(),
+            ));
+        }
+        if roadmap.component_count() as u64 != summary.components
+            || labels
+                .chunks_exact(4)
+                .map(|c| u32_at(c, 0))
+                .ne(component_labels(&roadmap))
+        {
+            return Err(LoadRoadmapError::Corrupt(
+                "the stored components disagree with the edges".into(),
+            ));
+        }
+        let info = RoadmapInfo {
+            format_version: table.version,
+            prm_version: table.writer.clone(),
+            file_len: table.file_len,
+            dof: summary.dof,
+            key_len: roadmap.key_len(),
+            options,
+            checking: summary.checking,
+            nodes: n,
+            edges: m,
+            components: summary.components,
+            edge_states: summary.states,
+            invalid_nodes: summary.invalid_nodes,
+            samples_drawn: summary.samples_drawn,
+            enhance_rounds: summary.enhance_rounds,
+            scene: scene.clone(),
+            meta: meta.clone(),
+        };
+        Ok(LoadedRoadmap {
+            roadmap,
+            scene,
+            meta,
+            info,
+        })
+    }
+
+    /// Loads the roadmap file at `path`.
+    ///
+    /// # Errors
+    /// [`LoadRoadmapError`] when the file cannot be read or is not a well-formed roadmap file
+    /// of a supported version.
+    pub fn load(path: &Path) -> Result<LoadedRoadmap, LoadRoadmapError> {
+        let bytes = std::fs::read(path)?;
+        Self::from_bytes(&bytes)
+    }
+}
+
+/// Reads what a roadmap file holds from its header, section table and small sections
+/// (summary, options, scene, metadata), without reading the nodes and edges.
+///
+/// # Errors
+/// [`LoadRoadmapError`] when the file cannot be read, or its header, table or small sections
+/// are malformed (the big sections are not checked).
+///
+/// # Complexity
+/// Reads `O(64 + 32 s + scene + meta)` bytes, whatever the roadmap's size.
+pub fn read_info(path: &Path) -> Result<RoadmapInfo, LoadRoadmapError> {
+    let mut f = std::fs::File::open(path)?;
+    let actual = f.metadata()?.len();
+    let mut header = Vec::with_capacity(HEADER_LEN);
+    (&mut f).take(HEADER_LEN as u64).read_to_end(&mut header)?;
+    if header.len() < HEADER_LEN {
+        return Err(LoadRoadmapError::TooShort { len: actual });
+    }
+    let count = u64::from(u32_at(&header, 12));
+    // the table must fit in the file before anything is allocated for it
+    let table_len = count.saturating_mul(ENTRY_LEN as u64);
+    let mut table_bytes = Vec::new();
+    check_magic_and_version(&header)?;
+    if table_len <= actual - HEADER_LEN as u64 {
+        (&mut f).take(table_len).read_to_end(&mut table_bytes)?;
+    }
+    let table = parse_table(&header, &table_bytes, actual)?;
+    let mut read = |k: Kind| -> Result<Vec<u8>, LoadRoadmapError> {
+        let e = table.entry(k)?;
+        f.seek(SeekFrom::Start(e.offset))?;
+        let mut buf = Vec::new();
+        (&mut f).take(e.len).read_to_end(&mut buf)?;
+        if buf.len() as u64 != e.len {
+            return Err(LoadRoadmapError::Truncated {
+                expected: table.file_len,
+                found: actual,
+            });
+        }
+        if xxh64(&buf) != e.checksum {
+            return Err(LoadRoadmapError::SectionChecksum { section: k.name() });
+        }
+        Ok(buf)
+    };
+    let summary = parse_summary(&read(Kind::Summary)?)?;
+    let options = parse_options(&read(Kind::Options)?)?;
+    let scene = read(Kind::Scene)?;
+    let meta = read(Kind::Meta)?;
+    if actual > table.file_len {
+        return Err(LoadRoadmapError::TrailingBytes {
+            expected: table.file_len,
+            found: actual,
+        });
+    }
+    Ok(RoadmapInfo {
+        format_version: table.version,
+        prm_version: table.writer,
+        file_len: table.file_len,
+        dof: summary.dof,
+        key_len: summary.key_len,
+        options,
+        checking: summary.checking,
+        nodes: summary.nodes,
+        edges: summary.edges,
+        components: summary.components,
+        edge_states: summary.states,
+        invalid_nodes: summary.invalid_nodes,
+        samples_drawn: summary.samples_drawn,
+        enhance_rounds: summary.enhance_rounds,
+        scene,
+        meta,
+    })
+}
+
+/// Writes `bytes` to `path` atomically: a hidden temporary file in the same folder
+/// (`.NAME.PID.tmp`), flushed and synced, then renamed over `path`; the folder is synced
+/// where the platform allows it.
+///
+/// # Errors
+/// [`SaveRoadmapError`] when any step fails; the temporary file is removed.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SaveRoadmapError> {
+    let name = path.file_name().ok_or(SaveRoadmapError::NoFileName)?;
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    let tmp = dir.join(format!(
+        ".{}.{}.tmp",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let result = (|| -> std::io::Result<()> {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.flush()?;
+        f.sync_all()?;
+        drop(f);
+        std::fs::rename(&tmp, path)?;
+        if let Ok(d) = std::fs::File::open(&dir) {
+            let _ = d.sync_all();
+        }
+        Ok(())
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    Ok(result?)
+}
+
+// ---------------------------------------------------------------------------------------------
+// reading
+
+fn header_checksum(head: &[u8], table: &[u8]) -> u64 {
+    let mut h = Xxh64::new();
+    h.update(head);
+    h.update(table);
+    h.finish()
+}
+
+fn f64s(b: &[u8]) -> Vec<f64> {
+    b.chunks_exact(8)
+        .map(|c| f64::from_bits(u64_at(c, 0)))
+        .collect()
+}
+
+#[derive(Clone, Copy)]
+struct Entry {
+    offset: u64,
+    len: u64,
+    checksum: u64,
+}
+
+struct Table {
+    version: u32,
+    writer: String,
+    file_len: u64,
+    entries: [Option<Entry>; KINDS.len()],
+}
+
+impl Table {
+    fn entry(&self, k: Kind) -> Result<Entry, LoadRoadmapError> {
+        self.entries[k as usize - 1].ok_or(LoadRoadmapError::MissingSection { section: k.name() })
+    }
+}
+
+/// Checks the magic bytes and the format version.
+fn check_magic_and_version(header: &[u8]) -> Result<(), LoadRoadmapError> {
+    if header.len() < HEADER_LEN {
+        return Err(LoadRoadmapError::TooShort {
+            len: header.len() as u64,
+        });
+    }
+    if header[..8] != MAGIC {
+        return Err(LoadRoadmapError::NotARoadmap);
+    }
+    let version = u32_at(header, 8);
+    if version == 0 {
+        return Err(LoadRoadmapError::UnknownVersion { found: version });
+    }
+    if version > FORMAT_VERSION {
+        return Err(LoadRoadmapError::NewerVersion {
+            found: version,
+            supported: FORMAT_VERSION,
+            writer: writer_of(header),
+        });
+    }
+    Ok(())
+}
+
+fn writer_of(header: &[u8]) -> String {
+    let field = &header[24..40];
+    let end = field.iter().position(|&b| b == 0).unwrap_or(field.len());
+    String::from_utf8_lossy(&field[..end]).into_owned()
+}
+
+/// Parses and checks the header and section table; `rest` holds at least the table bytes
+/// (more is fine), `actual` is the file's length.
+fn parse_table(header: &[u8], rest: &[u8], actual: u64) -> Result<Table, LoadRoadmapError> {
+    if header.len() < HEADER_LEN {
+        return Err(LoadRoadmapError::TooShort { len: actual });
+    }
+    check_magic_and_version(header)?;
+    let version = u32_at(header, 8);
+    let count = u32_at(header, 12) as usize;
+    let file_len = u64_at(header, 16);
+    if actual < file_len {
+        return Err(LoadRoadmapError::Truncated {
+            expected: file_len,
+            found: actual,
+        });
+    }
+    let table_len = (count as u64).saturating_mul(ENTRY_LEN as u64);
+    if table_len > file_len.saturating_sub(HEADER_LEN as u64) || (rest.len() as u64) < table_len {
+        return Err(LoadRoadmapError::Corrupt(format!(
+            "the header lists {count} sections, more than the file can hold"
+        )));
+    }
+    let table = &rest[..table_len as usize];
+    if header_checksum(&header[..48], table) != u64_at(header, 48) {
+        return Err(LoadRoadmapError::HeaderChecksum);
+    }
+    let table_end = HEADER_LEN as u64 + table_len;
+    let mut entries = [None; KINDS.len()];
+    for (i, e) in table.chunks_exact(ENTRY_LEN).enumerate() {
+        let kind = u32_at(e, 0);
+        let offset = u64_at(e, 8);
+        let len = u64_at(e, 16);
+        let end = offset.checked_add(len);
+        if offset < table_end || end.is_none_or(|end| end > file_len) {
+            return Err(LoadRoadmapError::Corrupt(format!(
+                "section {i} (kind {kind}) lies outside the file"
+            )));
+        }
+        if let Some(k) = Kind::from_u32(kind) {
+            let slot = &mut entries[k as usize - 1];
+            if slot.is_some() {
+                return Err(LoadRoadmapError::Corrupt(format!(
+                    "the {} section appears twice",
+                    k.name()
+                )));
+            }
+            *slot = Some(Entry {
+                offset,
+                len,
+                checksum: u64_at(e, 24),
+            });
+        }
+    }
+    Ok(Table {
+        version,
+        writer: writer_of(header),
+        file_len,
+        entries,
+    })
+}
+
+struct Summary {
+    dof: usize,
+    key_group: usize,
+    key_len: usize,
+    checking: EdgeChecking,
+    nodes: u64,
+    edges: u64,
+    components: u64,
+    states: StateCounts,
+    invalid_nodes: u64,
+    samples_drawn: u64,
+    enhance_rounds: u64,
+}
+
+fn parse_summary(b: &[u8]) -> Result<Summary, LoadRoadmapError> {
+    if b.len() != SUMMARY_LEN {
+        return Err(LoadRoadmapError::SectionSize {
+            section: Kind::Summary.name(),
+            len: b.len() as u64,
+            expected: SUMMARY_LEN as u64,
+        });
+    }
+    let checking = match u32_at(b, 12) {
+        0 => EdgeChecking::Eager,
+        1 => EdgeChecking::Lazy,
+        c => {
+            return Err(LoadRoadmapError::Corrupt(format!(
+                "unknown edge checking code {c}"
+            )));
+        }
+    };
+    let w = |i: usize| u64_at(b, 16 + 8 * i);
+    let s = Summary {
+        dof: u32_at(b, 0) as usize,
+        key_group: u32_at(b, 4) as usize,
+        key_len: u32_at(b, 8) as usize,
+        checking,
+        nodes: w(0),
+        edges: w(1),
+        components: w(2),
+        states: StateCounts {
+            valid: w(3),
+            invalid: w(4),
+            unchecked: w(5),
+        },
+        invalid_nodes: w(6),
+        samples_drawn: w(7),
+        enhance_rounds: w(8),
+    };
+    if s.dof == 0 {
+        return Err(LoadRoadmapError::Corrupt("the dimension is 0".into()));
+    }
+    if s.nodes > super::MAX_NODES || s.edges > u64::from(u32::MAX) {
+        return Err(LoadRoadmapError::Corrupt(format!(
+            "the summary claims {} nodes and {} edges, more than a roadmap can hold",
+            s.nodes, s.edges
+        )));
+    }
+    Ok(s)
+}
+
+fn parse_options(b: &[u8]) -> Result<RoadmapOptions, LoadRoadmapError> {
+    if b.len() != OPTIONS_LEN {
+        return Err(LoadRoadmapError::SectionSize {
+            section: Kind::Options.name(),
+            len: b.len() as u64,
+            expected: OPTIONS_LEN as u64,
+        });
+    }
+    let bad = |what: &str, v: u64| LoadRoadmapError::Corrupt(format!("unknown {what} code {v}"));
+    let samples = usize::try_from(u64_at(b, 0))
+        .map_err(|_| LoadRoadmapError::Corrupt("the sample count does not fit".into()))?;
+    let value = u64_at(b, 9);
+    let connection = match b[8] {
+        0 => Connection::KNearest(
+            usize::try_from(value)
+                .ok()
+                .and_then(NonZeroUsize::new)
+                .ok_or_else(|| bad("k", value))?,
+        ),
+        1 => Connection::Radius(f64::from_bits(value)),
+        2 => Connection::KStar,
+        t => return Err(bad("connection", u64::from(t))),
+    };
+    let metric = match b[17] {
+        0 => Metric::ConfigEuclidean,
+        1 => Metric::ConfigMax,
+        2 => Metric::WorkspaceEuclidean,
+        3 => Metric::WorkspaceMax,
+        t => return Err(bad("metric", u64::from(t))),
+    };
+    let sigma = match b[19] {
+        0 => None,
+        1 => Some(f64::from_bits(u64_at(b, 20))),
+        t => return Err(bad("sigma flag", u64::from(t))),
+    };
+    let sampler = match b[18] {
+        0 => SamplerKind::Uniform,
+        1 => SamplerKind::Gaussian { sigma },
+        2 => SamplerKind::Bridge { sigma },
+        t => return Err(bad("sampler", u64::from(t))),
+    };
+    let strategy = match b[28] {
+        0 => ConnectStrategy::Graph,
+        1 => ConnectStrategy::Forest,
+        t => return Err(bad("connection strategy", u64::from(t))),
+    };
+    let o = RoadmapOptions {
+        samples,
+        connection,
+        metric,
+        sampler,
+        strategy,
+        seed: u64_at(b, 29),
+        uniform_fraction: f64::from_bits(u64_at(b, 37)),
+        attempts_per_sample: u32_at(b, 45),
+    };
+    o.validate()
+        .map_err(|e| LoadRoadmapError::Parts(RoadmapPartsError::Options(e)))?;
+    Ok(o)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ConfigSpace, PlanningContext, StraightLine, Termination, no_progress};
+
+    #[test]
+    fn xxh64_matches_published_values() {
+        assert_eq!(xxh64(b""), 0xEF46_DB37_51D8_E999);
+        assert_eq!(xxh64(b"abc"), 0x44BC_2CF5_AD77_0999);
+        assert_eq!(
+            xxh64(b"Nobody inspects the spammish repetition"),
+            0xFBCE_A83C_8A37_8BF1
+        );
+        // streaming in odd pieces gives the same hash
+        let data: Vec<u8> = (0..1000u32).map(|i| (i * 7 + 3) as u8).collect();
+        let mut h = Xxh64::new();
+        for piece in data.chunks(13) {
+            h.update(piece);
+        }
+        assert_eq!(h.finish(), xxh64(&data));
+    }
+
+    fn small() -> Roadmap {
+        let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.05).unwrap();
+        let checker = |q: &[f64]| (q[0] - 5.0).hypot(q[1] - 5.0) > 2.0;
+        let local = StraightLine::new(&space, &checker);
+        let ctx = PlanningContext {
+            space: &space,
+            checker: &checker,
+            local_planner: &local,
+            workspace: None,
+        };
+        Roadmap::build(
+            &ctx,
+            &RoadmapOptions::default().with_samples(60).with_seed(4),
+            &Termination::none(),
+            &mut no_progress,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn options_round_trip() {
+        let r = small();
+        for o in [
+            RoadmapOptions::default(),
+            RoadmapOptions::default()
+                .with_connection(Connection::Radius(0.75))
+                .with_metric(Metric::WorkspaceMax)
+                .with_sampler(SamplerKind::Bridge { sigma: Some(0.3) })
+                .with_strategy(ConnectStrategy::Forest)
+                .with_seed(u64::MAX),
+            RoadmapOptions::default()
+                .with_connection(Connection::KStar)
+                .with_sampler(SamplerKind::Gaussian { sigma: None }),
+        ] {
+            let mut out = Vec::new();
+            encode_options(&o, &mut out);
+            assert_eq!(out.len(), OPTIONS_LEN);
+            assert_eq!(parse_options(&out).unwrap(), o);
+        }
+        let _ = r;
+    }
+
+    #[test]
+    fn clear_errors() {
+        let r = small();
+        let good = r.to_bytes(b"s", b"m");
+        let back = Roadmap::from_bytes(&good).unwrap();
+        assert_eq!(back.roadmap.to_parts(), r.to_parts());
+        assert_eq!(
+            (back.scene.as_slice(), back.meta.as_slice()),
+            (&b"s"[..], &b"m"[..])
+        );
+        let err = |b: &[u8]| Roadmap::from_bytes(b).unwrap_err();
+        assert!(matches!(
+            err(&good[..10]),
+            LoadRoadmapError::TooShort { .. }
+        ));
+        let mut b = good.clone();
+        b[0] = b'X';
+        assert!(matches!(err(&b), LoadRoadmapError::NotARoadmap));
+        let mut b = good.clone();
+        b[8..12].copy_from_slice(&2u32.to_le_bytes());
+        let e = err(&b);
+        assert!(matches!(e, LoadRoadmapError::NewerVersion { found: 2, .. }));
+        assert!(e.to_string().contains("newer"), "{e}");
+        assert!(matches!(
+            err(&good[..good.len() - 3]),
+            LoadRoadmapError::Truncated { .. }
+        ));
+        let mut b = good.clone();
+        b.push(0);
+        assert!(matches!(err(&b), LoadRoadmapError::TrailingBytes { .. }));
+        let mut b = good.clone();
+        let last = b.len() - 1;
+        b[last] ^= 1;
+        assert!(matches!(err(&b), LoadRoadmapError::SectionChecksum { .. }));
+        let mut b = good.clone();
+        b[70] ^= 1;
+        assert!(matches!(err(&b), LoadRoadmapError::HeaderChecksum));
+    }
+
+    /// Patches a file so that its checksums are right again (to test the checks behind them).
+    fn reseal(b: &mut [u8]) {
+        let count = u32_at(b, 12) as usize;
+        for i in 0..count {
+            let at = HEADER_LEN + i * ENTRY_LEN;
+            let (off, len) = (u64_at(b, at + 8) as usize, u64_at(b, at + 16) as usize);
+            let sum = xxh64(&b[off..off + len]);
+            b[at + 24..at + 32].copy_from_slice(&sum.to_le_bytes());
+        }
+        let table_end = HEADER_LEN + count * ENTRY_LEN;
+        let sum = header_checksum(&b[..48], &b[HEADER_LEN..table_end]);
+        b[48..56].copy_from_slice(&sum.to_le_bytes());
+    }
+
+    #[test]
+    fn absurd_counts_are_rejected_before_allocating() {
+        let r = small();
+        let good = r.to_bytes(b"", b"");
+        // the summary is the first section, right after the table
+        let summary = HEADER_LEN + KINDS.len() * ENTRY_LEN;
+        let mut b = good.clone();
+        b[summary + 16..summary + 24].copy_from_slice(&1_000_000_000_000u64.to_le_bytes());
+        reseal(&mut b);
+        let e = Roadmap::from_bytes(&b).unwrap_err();
+        assert!(matches!(e, LoadRoadmapError::Corrupt(_)), "{e}");
+        let mut b = good.clone();
+        b[summary + 16..summary + 24].copy_from_slice(&61u64.to_le_bytes());
+        reseal(&mut b);
+        let e = Roadmap::from_bytes(&b).unwrap_err();
+        assert!(matches!(e, LoadRoadmapError::SectionSize { .. }), "{e}");
+        let mut b = good.clone();
+        b[12..16].copy_from_slice(&u32::MAX.to_le_bytes());
+        assert!(matches!(
+            Roadmap::from_bytes(&b).unwrap_err(),
+            LoadRoadmapError::Corrupt(_)
+        ));
+        // a wrong stored component
+        let mut b = good;
+        let last = b.len() - 4;
+        b[last..].copy_from_slice(&999u32.to_le_bytes());
+        reseal(&mut b);
+        assert!(matches!(
+            Roadmap::from_bytes(&b).unwrap_err(),
+            LoadRoadmapError::Corrupt(_)
+        ));
+    }
+
+    #[test]
+    fn info_reads_the_header_and_small_sections() {
+        let r = small();
+        let dir = std::env::temp_dir().join(format!("prm-io-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("small.roadmap");
+        let size = r.save(&path, b"scene", b"resolution=0.05").unwrap();
+        let info = read_info(&path).unwrap();
+        assert_eq!(info.file_len, size);
+        assert_eq!(info.nodes as usize, r.node_count());
+        assert_eq!(info.edges as usize, r.edge_count());
+        assert_eq!(info.components as usize, r.component_count());
+        assert_eq!(info.options, *r.options());
+        assert_eq!(info.scene, b"scene");
+        assert_eq!(info.prm_version, env!("CARGO_PKG_VERSION"));
+        let loaded = Roadmap::load(&path).unwrap();
+        assert_eq!(loaded.info, info);
+        // only the roadmap is left in the folder
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names.len(), 1);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
