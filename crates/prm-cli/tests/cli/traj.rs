@@ -571,3 +571,530 @@ fn path_recorded_waypoints() {
         "--blend -1 must not be negative",
     );
 }
+
+// ---- `prm traj path --scene`: poses by inverse kinematics, --check, guarded zones ----
+
+use crate::ik::fk;
+
+fn run_json(args: &[&str]) -> serde_json::Value {
+    let o = prm(args);
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+    serde_json::from_str(&stdout(&o)).unwrap()
+}
+
+/// `(t, q)` of every waypoint in a `traj path` JSON answer.
+fn reached(v: &serde_json::Value) -> Vec<(f64, Vec<f64>)> {
+    v["waypoints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| {
+            let q = w["q"].as_array().unwrap();
+            (
+                w["t"].as_f64().unwrap(),
+                q.iter().map(|x| x.as_f64().unwrap()).collect(),
+            )
+        })
+        .collect()
+}
+
+const ARM2_POSES: [[f64; 2]; 6] = [
+    [1.5, 0.5],
+    [1.3, 0.9],
+    [1.0, 1.2],
+    [0.5, 1.4],
+    [0.0, 1.5],
+    [-0.5, 1.4],
+];
+
+fn pose_path(extra: &[&str]) -> Vec<&'static str> {
+    let mut a = vec![
+        "traj",
+        "path",
+        "--scene",
+        "scenes/arm2.toml",
+        "--poses",
+        "scenes/arm2-poses.csv",
+        "--vmax",
+        "1",
+        "--amax",
+        "2",
+    ];
+    for e in extra {
+        a.push(Box::leak(e.to_string().into_boxed_str()));
+    }
+    a
+}
+
+#[test]
+fn poses_are_reached_continuously_within_limits() {
+    for timing in [&[][..], &["--blend", "0.05"][..]] {
+        let mut args = pose_path(&["--format", "json", "--samples", "5"]);
+        args.extend_from_slice(timing);
+        let v = run_json(&args);
+        let w = reached(&v);
+        assert_eq!(w.len(), ARM2_POSES.len());
+        if timing.is_empty() {
+            // stop mode: the motion is at the pose at its waypoint time
+            for ((_, q), p) in w.iter().zip(ARM2_POSES) {
+                let [x, y, _] = fk([0.0, 0.0], &[1.0, 1.0], q);
+                assert!(
+                    (x - p[0]).abs() < 1e-9 && (y - p[1]).abs() < 1e-9,
+                    "{q:?} {p:?}"
+                );
+            }
+        }
+        // continuous: one elbow branch all along, small steps
+        for pair in w.windows(2) {
+            assert!(pair[1].0 > pair[0].0, "waypoint times increase");
+            for j in 0..2 {
+                assert!((pair[1].1[j] - pair[0].1[j]).abs() < 0.5, "{pair:?}");
+            }
+        }
+        // the first is the solution nearest the scene's query start [0, 1]: elbow q2 > 0
+        assert!(w.iter().all(|(_, q)| q[1] > 0.0));
+        assert_eq!(v["poses"].as_array().unwrap().len(), 6);
+    }
+    // 1 kHz sampling meets the limits; the end is the last pose
+    let o = prm(&pose_path(&["--dt", "0.001", "--check"]));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let r = rows(&stdout(&o));
+    assert!(r.len() > 1000);
+    for row in &r {
+        for j in 0..2 {
+            assert!(row[2 + 3 * j].abs() <= 1.0 * (1.0 + 1e-9), "{row:?}");
+            assert!(row[3 + 3 * j].abs() <= 2.0 * (1.0 + 1e-9), "{row:?}");
+        }
+    }
+    let last = r.last().unwrap();
+    let [x, y, _] = fk([0.0, 0.0], &[1.0, 1.0], &[last[1], last[4]]);
+    assert!((x + 0.5).abs() < 1e-9 && (y - 1.4).abs() < 1e-9);
+    let e = stderr(&o);
+    assert!(e.contains("poses: 6 from scenes/arm2-poses.csv"), "{e}");
+    assert!(e.contains("closed form"), "{e}");
+    assert!(
+        e.contains("check: 6 configurations and 5 segments are collision-free"),
+        "{e}"
+    );
+}
+
+#[test]
+fn first_pose_follows_the_query_start() {
+    // The same arm with its query start on the other elbow branch.
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("arm2-down.toml");
+    let text = std::fs::read_to_string(crate::common::root().join("scenes/arm2.toml"))
+        .unwrap()
+        .replace("start = [0.0, 1.0]", "start = [1.0, -1.0]");
+    std::fs::write(&f, text).unwrap();
+    let fp = f.to_str().unwrap();
+    let v = run_json(&[
+        "traj",
+        "path",
+        "--scene",
+        fp,
+        "--poses",
+        "scenes/arm2-poses.csv",
+        "--vmax",
+        "1",
+        "--amax",
+        "2",
+        "--format",
+        "json",
+        "--samples",
+        "2",
+    ]);
+    assert!(reached(&v).iter().all(|(_, q)| q[1] < 0.0), "{v}");
+}
+
+#[test]
+fn poses_with_orientation_on_three_links() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("arm3.toml");
+    std::fs::write(
+        &scene,
+        "[robot]\nkind = \"planar-arm\"\nlinks = [1.0, 1.0, 0.5]\n\
+         bounds = [[-3.2, 3.2], [-3.2, 3.2], [-3.2, 3.2]]\n",
+    )
+    .unwrap();
+    let poses = dir.path().join("p.csv");
+    std::fs::write(
+        &poses,
+        "# x, y, theta\n1.8,0.4,0.2\n1.5,0.9,0.6\n1.1,1.3,1.0\n0.6,1.6,1.4\n",
+    )
+    .unwrap();
+    let v = run_json(&[
+        "traj",
+        "path",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--poses",
+        poses.to_str().unwrap(),
+        "--vmax",
+        "1,1,2",
+        "--amax",
+        "2",
+        "--format",
+        "json",
+        "--samples",
+        "3",
+    ]);
+    let expected = [
+        [1.8, 0.4, 0.2],
+        [1.5, 0.9, 0.6],
+        [1.1, 1.3, 1.0],
+        [0.6, 1.6, 1.4],
+    ];
+    let w = reached(&v);
+    for ((_, q), p) in w.iter().zip(expected) {
+        let [x, y, th] = fk([0.0, 0.0], &[1.0, 1.0, 0.5], q);
+        assert!((x - p[0]).abs() < 1e-9 && (y - p[1]).abs() < 1e-9, "{q:?}");
+        assert!((th - p[2]).abs() < 1e-9, "{q:?}");
+    }
+    for pair in w.windows(2) {
+        assert!(
+            (0..3).all(|j| (pair[1].1[j] - pair[0].1[j]).abs() < 0.8),
+            "{pair:?}"
+        );
+    }
+}
+
+#[test]
+fn check_reports_the_colliding_segment() {
+    // Without obstacles, the straight joint-space segment from pose 2 to pose 3 is found;
+    // a small disc at its middle's tip blocks that segment and nothing else.
+    let dir = tempfile::tempdir().unwrap();
+    let free = dir.path().join("free.toml");
+    let head = "[robot]\nkind = \"planar-arm\"\nlinks = [1.0, 1.0]\nlink_radius = 0.02\n\
+                bounds = [[-3.2, 3.2], [-3.0, 3.0]]\n";
+    std::fs::write(&free, head).unwrap();
+    let poses = dir.path().join("p.csv");
+    std::fs::write(&poses, "x,y\n1.9,0.2\n1.6,0.9\n-0.6,1.5\n-1.2,1.0\n").unwrap();
+    let args = |scene: &str| {
+        vec![
+            "traj".to_string(),
+            "path".into(),
+            "--scene".into(),
+            scene.into(),
+            "--poses".into(),
+            poses.to_str().unwrap().into(),
+            "--vmax".into(),
+            "1".into(),
+            "--amax".into(),
+            "2".into(),
+            "--check".into(),
+            "--format".into(),
+            "json".into(),
+            "--samples".into(),
+            "2".into(),
+        ]
+    };
+    let a: Vec<String> = args(free.to_str().unwrap());
+    let v = run_json(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    let w = reached(&v);
+    let mid: Vec<f64> = (0..2).map(|j| 0.5 * (w[1].1[j] + w[2].1[j])).collect();
+    let tip = fk([0.0, 0.0], &[1.0, 1.0], &mid);
+    let blocked = dir.path().join("blocked.toml");
+    std::fs::write(
+        &blocked,
+        format!(
+            "{head}[[obstacles]]\nshape = \"circle\"\nname = \"blocker\"\ncenter = [{}, {}]\nradius = 0.05\n",
+            tip[0], tip[1]
+        ),
+    )
+    .unwrap();
+    let a = args(blocked.to_str().unwrap());
+    fails(
+        &a.iter().map(String::as_str).collect::<Vec<_>>(),
+        1,
+        "prm: segment 2 (pose 2 to pose 3) collides with obstacle 0 'blocker' (circle)",
+    );
+    // Without --check the path is timed anyway.
+    let a: Vec<String> = args(blocked.to_str().unwrap())
+        .into_iter()
+        .filter(|s| s != "--check")
+        .collect();
+    assert_eq!(
+        prm(&a.iter().map(String::as_str).collect::<Vec<_>>())
+            .status
+            .code(),
+        Some(0)
+    );
+    // A pose whose arm is in collision is named with its line.
+    std::fs::write(
+        &poses,
+        "x,y\n# the first one touches the blocker\n1.9,0.2\n1.6,0.9\n",
+    )
+    .unwrap();
+    let p1 = fk([0.0, 0.0], &[1.0, 1.0], &w[0].1);
+    std::fs::write(
+        &blocked,
+        format!(
+            "{head}[[obstacles]]\nshape = \"circle\"\nname = \"blocker\"\ncenter = [{}, {}]\nradius = 0.05\n",
+            p1[0], p1[1]
+        ),
+    )
+    .unwrap();
+    let a = args(blocked.to_str().unwrap());
+    fails(
+        &a.iter().map(String::as_str).collect::<Vec<_>>(),
+        1,
+        "prm: pose 1 (line 3) collides with obstacle 0 'blocker' (circle) at configuration (",
+    );
+}
+
+#[test]
+fn waypoints_checked_in_a_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("wp.csv");
+    std::fs::write(&f, "q1,q2\n1,1\n3,1\n8,1\n").unwrap();
+    let fp = f.to_str().unwrap();
+    let base = [
+        "traj",
+        "path",
+        "--scene",
+        "scenes/narrow-passage.toml",
+        "--waypoints",
+        fp,
+        "--vmax",
+        "1",
+        "--amax",
+        "2",
+    ];
+    let mut a = base.to_vec();
+    a.push("--check");
+    fails(
+        &a,
+        1,
+        "segment 2 (waypoint 2 to waypoint 3) collides with obstacle 0 'wall-lower' (box)",
+    );
+    std::fs::write(&f, "1,1\n11,1\n").unwrap();
+    fails(
+        &a,
+        1,
+        "waypoint 2 (line 2) is outside the scene's bounds: coordinate 1 is 11, not in [0, 10]",
+    );
+    std::fs::write(&f, "1,1,1\n2,2,2\n").unwrap();
+    fails(
+        &base,
+        2,
+        "has 3 columns but the robot of scenes/narrow-passage.toml has 2",
+    );
+}
+
+#[test]
+fn guard_clearance_limits_the_speed_near_obstacles() {
+    let scene =
+        prm_scene::Scene::from_path(&crate::common::root().join("scenes/arm2.toml")).unwrap();
+    let checker = scene.checker();
+    use prm_scene::prm_core::ValidityChecker;
+    let c = 0.4;
+    let o = prm(&pose_path(&[
+        "--dt",
+        "0.001",
+        "--guard-clearance",
+        "0.4",
+        "--guard-vmax",
+        "0.2",
+        "--guard-amax",
+        "0.5",
+    ]));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let r = rows(&stdout(&o));
+    let (mut inside, mut fast_outside) = (0, 0);
+    for row in &r {
+        let q = [row[1], row[4]];
+        let speed = row[2].abs().max(row[5].abs());
+        for j in 0..2 {
+            assert!(row[2 + 3 * j].abs() <= 1.0 * (1.0 + 1e-9), "{row:?}");
+            assert!(row[3 + 3 * j].abs() <= 2.0 * (1.0 + 1e-9), "{row:?}");
+        }
+        if checker.clearance(&q).unwrap() < c {
+            inside += 1;
+            assert!(
+                speed <= 0.2 * (1.0 + 1e-9),
+                "too fast near an obstacle: {row:?}"
+            );
+            for j in 0..2 {
+                assert!(row[3 + 3 * j].abs() <= 0.5 * (1.0 + 1e-9), "{row:?}");
+            }
+        } else if speed > 0.2 * 1.01 {
+            fast_outside += 1;
+        }
+    }
+    assert!(
+        inside > 100 && fast_outside > 100,
+        "{inside} {fast_outside}"
+    );
+    let e = stderr(&o);
+    assert!(
+        e.contains("in 2 zones (clearance below 0.4 at path distance [0, "),
+        "{e}"
+    );
+    assert!(e.contains(", free "), "{e}");
+    // Guarded and free time add up to the duration.
+    let v = run_json(&pose_path(&[
+        "--format",
+        "json",
+        "--guard-clearance",
+        "0.4",
+        "--guard-vmax",
+        "0.2",
+        "--guard-amax",
+        "0.5",
+    ]));
+    let zones = v["zones"].as_array().unwrap();
+    assert_eq!(zones.len(), 2);
+    assert_eq!(zones[0][0].as_f64(), Some(0.0));
+    // A clearance no configuration comes below: no zone.
+    let o = prm(&pose_path(&[
+        "--guard-clearance",
+        "0.01",
+        "--guard-vmax",
+        "0.2",
+        "--guard-amax",
+        "0.5",
+    ]));
+    assert!(stderr(&o).contains("guarded 0 s (the clearance never falls below 0.01)"));
+}
+
+#[test]
+fn guard_distance_with_poses() {
+    let o = prm(&pose_path(&[
+        "--dt",
+        "0.001",
+        "--guard-distance",
+        "0.3",
+        "--guard-vmax",
+        "0.1",
+        "--guard-amax",
+        "0.5",
+    ]));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let r = rows(&stdout(&o));
+    // path distance travelled so far, from the 1 kHz samples (slightly under the true one)
+    let mut s = 0.0;
+    let mut prev = [r[0][1], r[0][4]];
+    for row in &r {
+        let q = [row[1], row[4]];
+        s += ((q[0] - prev[0]).powi(2) + (q[1] - prev[1]).powi(2)).sqrt();
+        prev = q;
+        if s < 0.3 - 1e-3 {
+            let speed = (row[2] * row[2] + row[5] * row[5]).sqrt();
+            assert!(row[2].abs() <= 0.1 * (1.0 + 1e-9), "{row:?}");
+            assert!(row[5].abs() <= 0.1 * (1.0 + 1e-9), "{row:?}");
+            assert!(speed.is_finite());
+        }
+    }
+    assert!(stderr(&o).contains("guarded start"), "{}", stderr(&o));
+}
+
+#[test]
+fn pose_path_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("p.csv");
+    let fp = f.to_str().unwrap().to_string();
+    let with = |file: &str| {
+        vec![
+            "traj".to_string(),
+            "path".into(),
+            "--scene".into(),
+            "scenes/arm2.toml".into(),
+            "--poses".into(),
+            file.into(),
+            "--vmax".into(),
+            "1".into(),
+            "--amax".into(),
+            "2".into(),
+        ]
+    };
+    let a = with(&fp);
+    let a: Vec<&str> = a.iter().map(String::as_str).collect();
+    std::fs::write(&f, "x,y\n1.5,0.5\n3,0\n").unwrap();
+    fails(
+        &a,
+        1,
+        "p.csv line 3: pose 2 (3, 0) is unreachable: it is 3 from the base, farther than the arm's reach 2",
+    );
+    std::fs::write(&f, "x,y\n1.5,0.5\n1,zz\n").unwrap();
+    fails(&a, 2, "p.csv line 3, column 2: 'zz' is not a number");
+    std::fs::write(&f, "1,2,3,4\n").unwrap();
+    fails(&a, 2, "has 4 columns, but a pose is x,y or x,y,theta");
+    std::fs::write(&f, "x,y\n").unwrap();
+    fails(&a, 2, "p.csv has no poses");
+    std::fs::write(&f, "1,1\n").unwrap();
+    let mut point = a.clone();
+    point[3] = "scenes/narrow-passage.toml";
+    fails(
+        &point,
+        2,
+        "needs a planar-arm robot, but the scene's robot is a point",
+    );
+    // --poses, --check and --guard-clearance need --scene
+    for extra in [
+        &["--poses", "x.csv"][..],
+        &["--waypoints", "x.csv", "--check"][..],
+        &[
+            "--waypoints",
+            "x.csv",
+            "--guard-clearance",
+            "0.1",
+            "--guard-vmax",
+            "1",
+            "--guard-amax",
+            "1",
+        ][..],
+    ] {
+        let mut b = vec!["traj", "path", "--vmax", "1", "--amax", "2"];
+        b.extend_from_slice(extra);
+        fails(&b, 2, "--scene");
+    }
+    let mut b = a.clone();
+    b.extend_from_slice(&[
+        "--guard-clearance",
+        "0",
+        "--guard-vmax",
+        "1",
+        "--guard-amax",
+        "1",
+    ]);
+    fails(&b, 2, "--guard-clearance 0 must be positive");
+    let mut b = a.clone();
+    b.extend_from_slice(&[
+        "--guard-clearance",
+        "0.1",
+        "--guard-distance",
+        "1",
+        "--guard-vmax",
+        "1",
+        "--guard-amax",
+        "1",
+    ]);
+    fails(&b, 2, "cannot be used with");
+    let mut b = a.clone();
+    b.extend_from_slice(&["--resolution", "-1"]);
+    fails(&b, 2, "--resolution");
+}
+
+#[test]
+fn pose_path_output_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("arm2.json");
+    let o = prm(&pose_path(&[
+        "--format",
+        "json",
+        "-o",
+        out.to_str().unwrap(),
+    ]));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).is_empty());
+    assert!(stderr(&o).contains("path: 6 waypoints"));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(v["joints"].as_array().unwrap().len(), 2);
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        1,
+        "no temp file left"
+    );
+}

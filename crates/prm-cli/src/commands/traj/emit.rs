@@ -105,6 +105,16 @@ pub fn csv(dof: usize, rows: &[(f64, JointState)]) -> String {
 
 /// JSON text of `rows`.
 pub fn json(duration: f64, dof: usize, rows: &[(f64, JointState)]) -> String {
+    json_with(duration, dof, rows, &serde_json::Map::new())
+}
+
+/// JSON text of `rows`, with the `extra` keys added to the top-level object.
+pub fn json_with(
+    duration: f64,
+    dof: usize,
+    rows: &[(f64, JointState)],
+    extra: &serde_json::Map<String, serde_json::Value>,
+) -> String {
     let joints: Vec<serde_json::Value> = (0..dof)
         .map(|j| {
             serde_json::json!({
@@ -114,11 +124,16 @@ pub fn json(duration: f64, dof: usize, rows: &[(f64, JointState)]) -> String {
             })
         })
         .collect();
-    let v = serde_json::json!({
+    let mut v = serde_json::json!({
         "duration": duration,
         "t": rows.iter().map(|r| r.0 + 0.0).collect::<Vec<_>>(),
         "joints": joints,
     });
+    if let Some(obj) = v.as_object_mut() {
+        for (k, x) in extra {
+            obj.insert(k.clone(), x.clone());
+        }
+    }
     let mut s = v.to_string();
     s.push('\n');
     s
@@ -127,10 +142,20 @@ pub fn json(duration: f64, dof: usize, rows: &[(f64, JointState)]) -> String {
 /// Samples `traj`, writes it as asked, and prints `summary` to stderr unless the output is
 /// JSON on stdout.
 pub fn emit(traj: &JointTrajectory, out: &OutputArgs, summary: &str) -> CliResult {
+    emit_with(traj, out, summary, &serde_json::Map::new())
+}
+
+/// As [`emit`], adding the `extra` keys to the JSON object (CSV is unchanged).
+pub fn emit_with(
+    traj: &JointTrajectory,
+    out: &OutputArgs,
+    summary: &str,
+    extra: &serde_json::Map<String, serde_json::Value>,
+) -> CliResult {
     let rows = rows(traj, out)?;
     let text = match out.format {
         Format::Csv => csv(traj.dof(), &rows),
-        Format::Json => json(traj.duration(), traj.dof(), &rows),
+        Format::Json => json_with(traj.duration(), traj.dof(), &rows, extra),
     };
     match &out.output {
         Some(path) => write_atomic(path, text.as_bytes())?,

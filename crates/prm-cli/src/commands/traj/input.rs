@@ -85,17 +85,30 @@ pub fn interval(t0: f64, tf: f64) -> CliResult<()> {
     }
 }
 
-/// Reads a recorded joint path: one configuration per line, comma-separated, an optional
-/// header line first; blank lines and lines starting with `#` are skipped.
-pub fn waypoints_csv(path: &Path) -> CliResult<Vec<Vec<f64>>> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::input(format!("cannot read {}: {e}", path.display())))?;
-    parse_waypoints(&text, &path.display().to_string())
+/// Parses the text of a waypoint CSV named `name` (for messages).
+#[cfg(test)]
+fn parse_waypoints(text: &str, name: &str) -> CliResult<Vec<Vec<f64>>> {
+    Ok(parse_rows(text, name, "waypoints")?
+        .into_iter()
+        .map(|(_, r)| r)
+        .collect())
 }
 
-/// Parses the text of a waypoint CSV named `name` (for messages).
-pub fn parse_waypoints(text: &str, name: &str) -> CliResult<Vec<Vec<f64>>> {
-    let mut rows: Vec<Vec<f64>> = Vec::new();
+/// Reads a CSV of numbers (a recorded joint path, or poses): one row per line,
+/// comma-separated, an optional header line first, blank lines and lines starting with `#`
+/// skipped; each row comes with its line number (from 1).
+/// `what` names the rows in the message for a file without any (`waypoints`, `poses`).
+pub fn rows_csv(path: &Path, what: &str) -> CliResult<Vec<(usize, Vec<f64>)>> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::input(format!("cannot read {}: {e}", path.display())))?;
+    parse_rows(&text, &path.display().to_string(), what)
+}
+
+/// Parses the text of a CSV of numbers named `name`: `(line number, row)` for every data
+/// line, all rows of the same length, an optional header line first; `what` names the rows
+/// when there are none.
+pub fn parse_rows(text: &str, name: &str, what: &str) -> CliResult<Vec<(usize, Vec<f64>)>> {
+    let mut rows: Vec<(usize, Vec<f64>)> = Vec::new();
     let mut first_line: Option<usize> = None;
     let mut seen_content = false;
     for (i, line) in text.lines().enumerate() {
@@ -130,7 +143,7 @@ pub fn parse_waypoints(text: &str, name: &str) -> CliResult<Vec<Vec<f64>>> {
                 }
             }
         }
-        if let (Some(first), Some(r0)) = (first_line, rows.first())
+        if let (Some(first), Some((_, r0))) = (first_line, rows.first())
             && r0.len() != row.len()
         {
             return Err(CliError::input(format!(
@@ -142,10 +155,10 @@ pub fn parse_waypoints(text: &str, name: &str) -> CliResult<Vec<Vec<f64>>> {
         if first_line.is_none() {
             first_line = Some(line_no);
         }
-        rows.push(row);
+        rows.push((line_no, row));
     }
     if rows.is_empty() {
-        return Err(CliError::input(format!("{name} has no waypoints")));
+        return Err(CliError::input(format!("{name} has no {what}")));
     }
     Ok(rows)
 }
@@ -182,5 +195,9 @@ mod tests {
         let e = parse_waypoints("0,0\n1\n", "f.csv").unwrap_err();
         assert_eq!(e.message, "f.csv line 2 has 1 columns but line 1 has 2");
         assert!(parse_waypoints("a,b\n", "f.csv").is_err());
+        let r = parse_rows("# poses\nx,y\n1,2\n\n3,4\n", "p.csv", "poses").unwrap();
+        assert_eq!(r, vec![(3, vec![1.0, 2.0]), (5, vec![3.0, 4.0])]);
+        let e = parse_rows("x,y\n", "p.csv", "poses").unwrap_err();
+        assert_eq!(e.message, "p.csv has no poses");
     }
 }

@@ -6,19 +6,21 @@
 
 pub(crate) mod emit;
 mod input;
+mod scene_path;
 
 use std::path::PathBuf;
 
-use clap::{Args, Subcommand, ValueEnum};
+use clap::{ArgGroup, Args, Subcommand, ValueEnum};
 use prm_trajectory::{
     BangBang, Cubic, Endpoint, JointTrajectory, Limits, Lspb, PathOptions, PathTiming, Piecewise,
     Profile, Quintic, SplineEnds, Synchronization, TrajectoryError, ViaPoints, Zone, path_length,
     time_path_with,
 };
 
-use self::emit::{OutputArgs, emit};
+use self::emit::{OutputArgs, emit, emit_with};
 use self::input::{exactly, groups, interval, list, per_joint, positive, scalar};
 use crate::error::{CliError, CliResult};
+use crate::job::{LoadedScene, load_scene};
 
 /// Arguments of `prm traj`.
 #[derive(Debug, Args)]
@@ -220,10 +222,30 @@ struct ViaArgs {
 }
 
 #[derive(Debug, Args)]
+#[command(group(ArgGroup::new("source").required(true).args(["waypoints", "poses"])))]
+#[command(group(ArgGroup::new("guard").args(["guard_distance", "guard_clearance"])))]
 struct PathArgs {
     /// CSV file: one configuration per line, optional header line.
-    #[arg(long)]
-    waypoints: PathBuf,
+    #[arg(long, value_name = "FILE")]
+    waypoints: Option<PathBuf>,
+    /// CSV file of end-effector poses x,y[,theta] (one per line, optional header line),
+    /// turned into joint configurations by inverse kinematics; needs --scene.
+    #[arg(long, value_name = "FILE", requires = "scene")]
+    poses: Option<PathBuf>,
+    /// Scene file: its planar arm for --poses, its obstacles for --check and --guard-clearance.
+    #[arg(long, value_name = "SCENE")]
+    scene: Option<PathBuf>,
+    /// Verify every configuration and every straight segment between consecutive ones
+    /// against the scene (bounds, obstacles); exit 1 naming the first that collides.
+    #[arg(long, requires = "scene")]
+    check: bool,
+    /// Seed of the numeric inverse kinematics restarts (arms without a closed form) [default: 0].
+    #[arg(long, value_name = "S", requires = "poses")]
+    seed: Option<u64>,
+    /// Configuration-space step for --check and --guard-clearance sampling [default: the
+    /// scene's resolution].
+    #[arg(long, value_name = "R", allow_hyphen_values = true, requires = "scene")]
+    resolution: Option<String>,
     /// Velocity limit (one value or one per joint).
     #[arg(long, allow_hyphen_values = true)]
     vmax: String,
@@ -236,11 +258,20 @@ struct PathArgs {
     /// Guarded zones: this path distance from the start and from the end.
     #[arg(long, allow_hyphen_values = true, requires_all = ["guard_vmax", "guard_amax"])]
     guard_distance: Option<String>,
+    /// Guarded zones: wherever the robot's workspace clearance (distance to the nearest
+    /// obstacle) is below C along the path; needs --scene.
+    #[arg(
+        long,
+        value_name = "C",
+        allow_hyphen_values = true,
+        requires_all = ["guard_vmax", "guard_amax", "scene"]
+    )]
+    guard_clearance: Option<String>,
     /// Velocity limit inside the guarded zones.
-    #[arg(long, allow_hyphen_values = true, requires = "guard_distance")]
+    #[arg(long, allow_hyphen_values = true, requires = "guard")]
     guard_vmax: Option<String>,
     /// Acceleration limit inside the guarded zones.
-    #[arg(long, allow_hyphen_values = true, requires = "guard_distance")]
+    #[arg(long, allow_hyphen_values = true, requires = "guard")]
     guard_amax: Option<String>,
     #[command(flatten)]
     out: OutputArgs,
@@ -647,8 +678,103 @@ fn via(a: ViaArgs) -> CliResult {
     emit(&traj, &a.out, &summary)
 }
 
+/// Limits for `n` joints from the `--guard-vmax` / `--guard-amax` flags.
+fn guard_limits(a: &PathArgs, n: usize) -> CliResult<Vec<Limits>> {
+    let gv = per_joint(
+        "--guard-vmax",
+        list("--guard-vmax", a.guard_vmax.as_deref().unwrap_or("1"))?,
+        n,
+        "the waypoints",
+    )?;
+    positive("--guard-vmax", &gv)?;
+    let ga = per_joint(
+        "--guard-amax",
+        list("--guard-amax", a.guard_amax.as_deref().unwrap_or("1"))?,
+        n,
+        "the waypoints",
+    )?;
+    positive("--guard-amax", &ga)?;
+    Ok(gv
+        .into_iter()
+        .zip(ga)
+        .map(|(v, a)| Limits::new(v, a))
+        .collect())
+}
+
+/// `[a, b], [c, d]` of at most `max` intervals (then `, …`).
+fn intervals_text(zones: &[(f64, f64)], max: usize) -> String {
+    let mut parts: Vec<String> = zones
+        .iter()
+        .take(max)
+        .map(|(a, b)| format!("[{}, {}]", emit::num(*a), emit::num(*b)))
+        .collect();
+    if zones.len() > max {
+        parts.push("…".into());
+    }
+    parts.join(", ")
+}
+
 fn path(a: PathArgs) -> CliResult {
-    let waypoints = input::waypoints_csv(&a.waypoints)?;
+    let loaded: Option<LoadedScene> = match &a.scene {
+        Some(p) => {
+            let resolution = a
+                .resolution
+                .as_deref()
+                .map(|r| scalar("--resolution", r))
+                .transpose()?;
+            Some(load_scene(p, resolution)?)
+        }
+        None => None,
+    };
+    let mut lines: Vec<String> = Vec::new();
+    let mut extra = serde_json::Map::new();
+    let (waypoints, labels) = match (&a.waypoints, &a.poses, &loaded) {
+        (Some(file), _, _) => {
+            let rows = input::rows_csv(file, "waypoints")?;
+            if let Some(l) = &loaded {
+                let dof = l.scene.robot().dof();
+                if rows[0].1.len() != dof {
+                    return Err(CliError::input(format!(
+                        "{} has {} columns but the robot of {} has {dof} degrees of freedom",
+                        file.display(),
+                        rows[0].1.len(),
+                        l.origin
+                    )));
+                }
+            }
+            let labels = scene_path::labels("waypoint", &rows);
+            (rows.into_iter().map(|r| r.1).collect::<Vec<_>>(), labels)
+        }
+        (None, Some(file), Some(l)) => {
+            let rows = input::rows_csv(file, "poses")?;
+            let name = file.display().to_string();
+            let sol = scene_path::poses_to_configs(l, &rows, &name, a.seed.unwrap_or(0))?;
+            let mut line = format!(
+                "poses: {} from {name} to joint configurations ({} inverse kinematics)",
+                rows.len(),
+                sol.methods
+            );
+            if let Some((step, i)) = sol.largest_step {
+                line.push_str(&format!(
+                    ", largest joint step {} (pose {} to pose {})",
+                    emit::num(step),
+                    i + 1,
+                    i + 2
+                ));
+            }
+            lines.push(line);
+            extra.insert(
+                "poses".into(),
+                rows.iter().map(|r| r.1.clone()).collect::<Vec<_>>().into(),
+            );
+            (sol.configs, scene_path::labels("pose", &rows))
+        }
+        _ => {
+            return Err(CliError::input(
+                "prm traj path needs --waypoints FILE, or --poses FILE with --scene SCENE",
+            ));
+        }
+    };
     let dof = waypoints[0].len();
     let reference = "the waypoint file";
     let lim = limits(Some(&a.vmax), &a.amax, dof, reference).map_err(|e| {
@@ -669,8 +795,20 @@ fn path(a: PathArgs) -> CliResult {
         }
         None => PathTiming::StopAtWaypoints,
     };
+    if a.check
+        && let Some(l) = &loaded
+    {
+        scene_path::check_path(l, &waypoints, &labels)?;
+        lines.push(format!(
+            "check: {} configurations and {} segments are collision-free (resolution {})",
+            waypoints.len(),
+            waypoints.len() - 1,
+            emit::num(l.checkers.space().resolution())
+        ));
+    }
     let length = path_length(&waypoints);
     let mut zones = Vec::new();
+    let mut clearance_zones: Option<(f64, Vec<(f64, f64)>)> = None;
     if let Some(d) = &a.guard_distance {
         let d = scalar("--guard-distance", d)?;
         if d < 0.0 {
@@ -678,30 +816,27 @@ fn path(a: PathArgs) -> CliResult {
                 "--guard-distance {d} must not be negative"
             )));
         }
-        let gv = per_joint(
-            "--guard-vmax",
-            list("--guard-vmax", a.guard_vmax.as_deref().unwrap_or("1"))?,
-            dof,
-            "the waypoints",
-        )?;
-        positive("--guard-vmax", &gv)?;
-        let ga = per_joint(
-            "--guard-amax",
-            list("--guard-amax", a.guard_amax.as_deref().unwrap_or("1"))?,
-            dof,
-            "the waypoints",
-        )?;
-        positive("--guard-amax", &ga)?;
-        let gl = gv
-            .into_iter()
-            .zip(ga)
-            .map(|(v, a)| Limits::new(v, a))
-            .collect();
+        let gl = guard_limits(&a, dof)?;
         if 2.0 * d >= length {
             zones.push(Zone::new(0.0, length, gl));
         } else {
             zones = Zone::guarded_ends(length, d, gl);
         }
+    } else if let (Some(c), Some(l)) = (&a.guard_clearance, &loaded) {
+        let c = scalar("--guard-clearance", c)?;
+        if c <= 0.0 {
+            return Err(CliError::input(format!(
+                "--guard-clearance {c} must be positive"
+            )));
+        }
+        let gl = guard_limits(&a, dof)?;
+        let step = l.checkers.space().resolution();
+        let found = scene_path::clearance_zones(l.checkers.checker(), &waypoints, step, c);
+        zones = found
+            .iter()
+            .map(|(s0, s1)| Zone::new(*s0, s1.min(length), gl.clone()))
+            .collect();
+        clearance_zones = Some((c, found));
     }
     let opts = PathOptions {
         timing,
@@ -722,15 +857,49 @@ fn path(a: PathArgs) -> CliResult {
             timed.max_deviation()
         ));
     }
-    match timed.zone_times() {
-        [whole] => summary.push_str(&format!(", guarded {whole} s (whole path)")),
-        [start, end] => summary.push_str(&format!(
+    match (&clearance_zones, timed.zone_times()) {
+        (Some((c, found)), times) => {
+            let guarded: f64 = times.iter().sum();
+            if found.is_empty() {
+                summary.push_str(&format!(
+                    ", guarded 0 s (the clearance never falls below {c}), free {} s",
+                    timed.free_time()
+                ));
+            } else {
+                summary.push_str(&format!(
+                    ", guarded {guarded} s in {} zone{} (clearance below {c} at path distance {}), free {} s",
+                    found.len(),
+                    if found.len() == 1 { "" } else { "s" },
+                    intervals_text(found, 6),
+                    timed.free_time()
+                ));
+            }
+        }
+        (None, [whole]) => summary.push_str(&format!(", guarded {whole} s (whole path)")),
+        (None, [start, end]) => summary.push_str(&format!(
             ", guarded start {start} s, free {} s, guarded end {end} s",
             timed.free_time()
         )),
         _ => {}
     }
-    emit(timed.trajectory(), &a.out, &summary)
+    lines.push(summary);
+    let reached: Vec<serde_json::Value> = timed
+        .waypoint_times()
+        .iter()
+        .map(|&t| serde_json::json!({"t": t, "q": timed.sample(t).position}))
+        .collect();
+    extra.insert("waypoints".into(), reached.into());
+    if let Some((_, found)) = &clearance_zones {
+        extra.insert(
+            "zones".into(),
+            found
+                .iter()
+                .map(|(s0, s1)| serde_json::json!([s0, s1.min(length)]))
+                .collect::<Vec<_>>()
+                .into(),
+        );
+    }
+    emit_with(timed.trajectory(), &a.out, &lines.join("\n"), &extra)
 }
 
 #[cfg(test)]

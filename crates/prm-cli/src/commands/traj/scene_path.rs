@@ -1,0 +1,357 @@
+//! `prm traj path` in a scene: end-effector poses to joint configurations by inverse
+//! kinematics (textbook §5.6), collision checks of the joint path, and guarded zones where
+//! the robot comes near an obstacle (Fig. 5.10).
+
+use prm_core::{LocalPlanner, MotionCheck, ValidityChecker};
+use prm_scene::SceneChecker;
+
+use crate::commands::ik::{Method, config_text, nearest, planar_arm, pose_text, solve_pose};
+use crate::error::{CliError, CliResult};
+use crate::job::LoadedScene;
+
+/// Where a configuration of the joint path came from, for messages.
+#[derive(Debug, Clone)]
+pub struct Label {
+    /// `pose` or `waypoint`.
+    pub kind: &'static str,
+    /// Position in the path, from 1.
+    pub index: usize,
+    /// Line of the CSV file it was read from.
+    pub line: usize,
+}
+
+impl Label {
+    /// `pose 3`.
+    pub fn short(&self) -> String {
+        format!("{} {}", self.kind, self.index)
+    }
+
+    /// `pose 3 (line 4)`.
+    pub fn long(&self) -> String {
+        format!("{} {} (line {})", self.kind, self.index, self.line)
+    }
+}
+
+/// Labels for rows read from a CSV file.
+pub fn labels(kind: &'static str, rows: &[(usize, Vec<f64>)]) -> Vec<Label> {
+    rows.iter()
+        .enumerate()
+        .map(|(i, (line, _))| Label {
+            kind,
+            index: i + 1,
+            line: *line,
+        })
+        .collect()
+}
+
+/// The joint path found for a pose sequence.
+#[derive(Debug, Clone)]
+pub struct PoseSolution {
+    /// One configuration per pose.
+    pub configs: Vec<Vec<f64>>,
+    /// The methods used (closed form, numeric, or both).
+    pub methods: String,
+    /// Largest change of any joint between consecutive configurations, and the index of the
+    /// first configuration of that step (`None` for a single pose).
+    pub largest_step: Option<(f64, usize)>,
+}
+
+/// Converts `rows` (poses `x,y[,theta]` read from the file `name`) into joint configurations:
+/// every pose's solution nearest the previous configuration, the first nearest the scene's
+/// query start when it has one (else the inverse kinematics default).
+///
+/// # Errors
+/// Exit 2 when the robot is not a planar arm or a row is not a pose; exit 1 naming the line
+/// of an unreachable pose.
+pub fn poses_to_configs(
+    loaded: &LoadedScene,
+    rows: &[(usize, Vec<f64>)],
+    name: &str,
+    seed: u64,
+) -> CliResult<PoseSolution> {
+    let arm = planar_arm(&loaded.scene, &loaded.origin)?;
+    if let Some((_, r)) = rows.first()
+        && !(r.len() == 2 || r.len() == 3)
+    {
+        return Err(CliError::input(format!(
+            "{name} has {} columns, but a pose is x,y or x,y,theta",
+            r.len()
+        )));
+    }
+    let bounds = loaded.scene.bounds();
+    let start = loaded
+        .scene
+        .query()
+        .map(|q| q.start.clone())
+        .filter(|q| q.len() == arm.link_count());
+    let mut previous: Option<Vec<f64>> = start;
+    let mut configs: Vec<Vec<f64>> = Vec::with_capacity(rows.len());
+    let (mut closed, mut numeric) = (false, false);
+    for (i, (line, pose)) in rows.iter().enumerate() {
+        let near = previous.as_deref();
+        let solutions = solve_pose(arm, &bounds, pose, near, seed)?.map_err(|reason| {
+            CliError::no_answer(format!(
+                "{name} line {line}: pose {} {} is unreachable: {reason}",
+                i + 1,
+                pose_text(pose)
+            ))
+        })?;
+        match solutions.method {
+            Method::ClosedForm => closed = true,
+            Method::Numeric => numeric = true,
+        }
+        let q = solutions.configs[nearest(&solutions.configs, near)].clone();
+        previous = Some(q.clone());
+        configs.push(q);
+    }
+    let methods = match (closed, numeric) {
+        (true, true) => "closed form and numeric",
+        (false, true) => "numeric",
+        _ => "closed form",
+    }
+    .to_string();
+    let largest_step = configs
+        .windows(2)
+        .enumerate()
+        .map(|(i, w)| {
+            let step = w[0]
+                .iter()
+                .zip(&w[1])
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            (step, i)
+        })
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(PoseSolution {
+        configs,
+        methods,
+        largest_step,
+    })
+}
+
+fn lerp(a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
+    for ((o, x), y) in out.iter_mut().zip(a).zip(b) {
+        *o = x + t * (y - x);
+    }
+}
+
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (y - x) * (y - x))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// Number of equal steps of at most `step` along a segment of length `d` (at least 1).
+fn steps(d: f64, step: f64) -> usize {
+    let n = (d / step).ceil();
+    if n.is_finite() && n >= 1.0 {
+        n.min(1e7) as usize
+    } else {
+        1
+    }
+}
+
+/// Verifies every configuration (joint limits, obstacles) and every straight segment between
+/// consecutive ones (the scene's local planner), in path order.
+///
+/// # Errors
+/// Exit 1 naming the first configuration outside the bounds, the first configuration in
+/// collision, or the first colliding segment with the obstacle it hits (found with
+/// `first_collision` on points sampled along the segment when the local planner only says
+/// invalid).
+pub fn check_path(loaded: &LoadedScene, configs: &[Vec<f64>], labels: &[Label]) -> CliResult {
+    let checker: &SceneChecker = loaded.checkers.checker();
+    let bounds = loaded.scene.bounds();
+    let resolution = loaded.checkers.space().resolution();
+    let word = match loaded.scene.robot() {
+        prm_scene::Robot::PlanarArm(_) => "joint",
+        _ => "coordinate",
+    };
+    for (q, label) in configs.iter().zip(labels) {
+        for (j, (v, b)) in q.iter().zip(&bounds).enumerate() {
+            if !(b[0]..=b[1]).contains(v) {
+                return Err(CliError::no_answer(format!(
+                    "{} is outside the scene's bounds: {word} {} is {v}, not in [{}, {}]",
+                    label.long(),
+                    j + 1,
+                    b[0],
+                    b[1]
+                )));
+            }
+        }
+    }
+    let config_hit = |q: &[f64], label: &Label| -> CliResult {
+        match checker.first_collision(q) {
+            Some(c) => Err(CliError::no_answer(format!(
+                "{} collides with {c} at configuration {}",
+                label.long(),
+                config_text(q)
+            ))),
+            None => Ok(()),
+        }
+    };
+    if let (Some(q), Some(label)) = (configs.first(), labels.first()) {
+        config_hit(q, label)?;
+    }
+    let mut buf = vec![0.0; configs.first().map_or(0, Vec::len)];
+    for (i, w) in configs.windows(2).enumerate() {
+        let (a, b) = (&w[0], &w[1]);
+        if let MotionCheck::Valid = checker.check_motion(a, b) {
+            continue;
+        }
+        // The local planner says invalid: find the first colliding point, 4x finer.
+        let n = steps(dist(a, b), resolution / 4.0);
+        let mut found = None;
+        for k in 1..=n {
+            lerp(a, b, k as f64 / n as f64, &mut buf);
+            if let Some(c) = checker.first_collision(&buf) {
+                found = Some((k, c));
+                break;
+            }
+        }
+        let segment = format!(
+            "segment {} ({} to {})",
+            i + 1,
+            labels[i].short(),
+            labels[i + 1].short()
+        );
+        return Err(match found {
+            Some((k, _)) if k == n => config_hit(b, &labels[i + 1])
+                .err()
+                .unwrap_or_else(|| CliError::no_answer(format!("{segment} ends in collision"))),
+            Some((_, c)) => CliError::no_answer(format!("{segment} collides with {c}")),
+            None => CliError::no_answer(format!(
+                "{segment} collides (the scene's local planner rejects it)"
+            )),
+        });
+    }
+    Ok(())
+}
+
+/// The path-distance intervals where the robot's clearance (workspace distance to the nearest
+/// obstacle) is below `clearance`, sampling every segment at most `step` apart and merging
+/// neighbours. An interval between two samples is guarded when either end is, so the zones
+/// cover every sampled crossing; a configuration without a clearance counts as guarded.
+pub fn clearance_zones(
+    checker: &SceneChecker,
+    configs: &[Vec<f64>],
+    step: f64,
+    clearance: f64,
+) -> Vec<(f64, f64)> {
+    let inside = |q: &[f64]| checker.clearance(q).is_none_or(|c| c < clearance);
+    let mut zones: Vec<(f64, f64)> = Vec::new();
+    let mut push = |s0: f64, s1: f64| match zones.last_mut() {
+        Some(last) if last.1 >= s0 => last.1 = last.1.max(s1),
+        _ => zones.push((s0, s1)),
+    };
+    let mut buf = vec![0.0; configs.first().map_or(0, Vec::len)];
+    let mut s = 0.0;
+    for w in configs.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        let len = dist(a, b);
+        if len == 0.0 {
+            continue;
+        }
+        let n = steps(len, step);
+        let mut prev_inside = inside(a);
+        let mut prev_s = s;
+        for k in 1..=n {
+            let t = k as f64 / n as f64;
+            lerp(a, b, t, &mut buf);
+            let here = if k == n { inside(b) } else { inside(&buf) };
+            let sk = if k == n { s + len } else { s + t * len };
+            if prev_inside || here {
+                push(prev_s, sk);
+            }
+            prev_inside = here;
+            prev_s = sk;
+        }
+        s += len;
+    }
+    zones
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::job::load_scene;
+
+    fn scene(text: &str) -> (tempfile::TempDir, LoadedScene) {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("s.toml");
+        std::fs::write(&p, text).unwrap();
+        let loaded = load_scene(&p, None).unwrap();
+        (dir, loaded)
+    }
+
+    const POINT: &str = r#"
+[robot]
+kind = "point"
+bounds = [[0.0, 10.0], [0.0, 10.0]]
+[[obstacles]]
+shape = "box"
+name = "wall"
+min = [4.0, 0.0]
+max = [6.0, 5.0]
+[planner]
+resolution = 0.01
+"#;
+
+    #[test]
+    fn zones_merge_and_cover_the_near_part() {
+        let (_d, l) = scene(POINT);
+        // along y = 6: clearance 1 above the wall for x in [4, 6], more elsewhere
+        let path = vec![vec![0.0, 6.0], vec![10.0, 6.0]];
+        let z = clearance_zones(l.checkers.checker(), &path, 0.01, 1.5);
+        assert_eq!(z.len(), 1, "{z:?}");
+        // clearance < 1.5 where the distance to the corner (4, 5) or (6, 5) is < 1.5:
+        // x > 4 - sqrt(1.5² - 1) = 2.882
+        let edge = 4.0 - (1.5f64 * 1.5 - 1.0).sqrt();
+        assert!(z[0].0 <= edge && z[0].0 > edge - 0.011, "{z:?}");
+        assert!(
+            z[0].1 >= 10.0 - edge && z[0].1 < 10.0 - edge + 0.011,
+            "{z:?}"
+        );
+        assert!(clearance_zones(l.checkers.checker(), &path, 0.01, 0.5).is_empty());
+        // repeated waypoints add nothing
+        let rep = vec![vec![0.0, 6.0], vec![0.0, 6.0], vec![10.0, 6.0]];
+        assert_eq!(clearance_zones(l.checkers.checker(), &rep, 0.01, 1.5), z);
+    }
+
+    #[test]
+    fn check_names_segment_and_config() {
+        let (_d, l) = scene(POINT);
+        let rows = vec![
+            (2, vec![1.0, 1.0]),
+            (3, vec![3.0, 1.0]),
+            (4, vec![8.0, 1.0]),
+        ];
+        let labels = labels("waypoint", &rows);
+        let configs: Vec<Vec<f64>> = rows.iter().map(|r| r.1.clone()).collect();
+        let e = check_path(&l, &configs, &labels).unwrap_err();
+        assert_eq!(e.code, crate::error::EXIT_NO_ANSWER);
+        assert_eq!(
+            e.message,
+            "segment 2 (waypoint 2 to waypoint 3) collides with obstacle 0 'wall' (box)"
+        );
+        // the segment into the wall is reported before its end, the start by itself
+        let e = check_path(&l, &[vec![5.0, 1.0], vec![1.0, 1.0]], &labels).unwrap_err();
+        assert!(
+            e.message.starts_with(
+                "waypoint 1 (line 2) collides with obstacle 0 'wall' (box) at configuration (5, 1)"
+            ),
+            "{}",
+            e.message
+        );
+        let e = check_path(&l, &[vec![11.0, 1.0]], &labels).unwrap_err();
+        assert!(
+            e.message
+                .contains("outside the scene's bounds: coordinate 1 is 11, not in [0, 10]"),
+            "{}",
+            e.message
+        );
+        assert!(check_path(&l, &configs[..2], &labels).is_ok());
+    }
+}
