@@ -41,7 +41,8 @@ enum TrajCommand {
     MinTime(MinTimeArgs),
     /// Through via points: one polynomial, cubic spline, piecewise cubic/quintic, or LSPB.
     Via(ViaArgs),
-    /// Time a recorded joint path (CSV of configurations) under velocity/acceleration limits.
+    /// Time a recorded joint path (CSV of configurations) or a path of end-effector poses
+    /// (inverse kinematics in a scene) under velocity/acceleration limits, with guarded zones.
     Path(PathArgs),
 }
 
