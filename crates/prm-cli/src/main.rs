@@ -31,6 +31,8 @@ enum Command {
     Plan(commands::plan::PlanArgs),
     /// Inverse kinematics: joint solutions that put the arm's tip at a pose.
     Ik(commands::ik::IkArgs),
+    /// Draw a scene, optionally with a planned path, to SVG or PNG.
+    Render(commands::render::RenderArgs),
     /// Joint-space trajectories: cubic, quintic, LSPB, minimum time, via points.
     Traj(commands::traj::TrajArgs),
     /// Time build, enhancement, query and smoothing over seeded runs (medians, checks/s, memory).
@@ -41,6 +43,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Plan(args) => commands::plan::run(args),
         Command::Ik(args) => commands::ik::run(args),
+        Command::Render(args) => commands::render::run(args),
         Command::Traj(args) => commands::traj::run(args),
         Command::Bench(args) => commands::bench::run(args),
     }

@@ -2,5 +2,6 @@
 pub mod bench;
 pub mod ik;
 pub mod plan;
+pub mod render;
 pub mod timing;
 pub mod traj;

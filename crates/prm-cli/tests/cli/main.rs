@@ -3,5 +3,6 @@
 mod bench;
 mod common;
 mod ik;
+mod pictures;
 mod plan;
 mod traj;

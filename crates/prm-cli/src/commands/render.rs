@@ -1,0 +1,102 @@
+//! `prm render SCENE`: draw a scene, optionally with a saved roadmap and a planned path.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use prm_core::Path;
+
+use crate::draw::{ScenePicture, projection_of, write_scene_picture};
+use crate::error::{CliError, CliResult};
+use crate::job;
+
+/// Arguments of `prm render`.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// Scene file (.toml or .json).
+    pub scene: PathBuf,
+
+    /// A path to draw: the JSON written by `prm plan --json` (its "path" field).
+    #[arg(long, value_name = "FILE")]
+    pub path: Option<PathBuf>,
+
+    /// Output picture (.svg or .png).
+    #[arg(short, long, value_name = "FILE")]
+    pub output: PathBuf,
+
+    /// Picture size in pixels, e.g. 1200x900 [default: 800x800].
+    #[arg(long, value_name = "WxH")]
+    pub size: Option<String>,
+
+    /// Plane a 3-D scene is drawn in: xy (top view), xz or yz [default: xy].
+    #[arg(long, value_name = "P")]
+    pub projection: Option<String>,
+}
+
+/// Reads the "path" array of a `prm plan --json` result.
+pub fn read_path_json(file: &std::path::Path, dof: usize) -> CliResult<Option<Path>> {
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| CliError::input(format!("cannot read {}: {e}", file.display())))?;
+    let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
+        CliError::input(format!(
+            "{}:{}:{}: not JSON: {e}",
+            file.display(),
+            e.line(),
+            e.column()
+        ))
+    })?;
+    let Some(list) = value.get("path").and_then(|p| p.as_array()) else {
+        return Err(CliError::input(format!(
+            "{} has no \"path\" array (write it with prm plan --json)",
+            file.display()
+        )));
+    };
+    let mut flat = Vec::with_capacity(list.len() * dof);
+    for (i, q) in list.iter().enumerate() {
+        let coords = q.as_array().filter(|c| c.len() == dof).ok_or_else(|| {
+            CliError::input(format!(
+                "{}: path[{i}] is not a list of {dof} numbers",
+                file.display()
+            ))
+        })?;
+        for (j, c) in coords.iter().enumerate() {
+            match c.as_f64() {
+                Some(v) if v.is_finite() => flat.push(v),
+                _ => {
+                    return Err(CliError::input(format!(
+                        "{}: path[{i}][{j}] is not a finite number",
+                        file.display()
+                    )));
+                }
+            }
+        }
+    }
+    Ok(Path::from_flat(dof, flat))
+}
+
+/// Runs `prm render`.
+pub fn run(args: RenderArgs) -> CliResult {
+    let loaded = job::load_scene(&args.scene, None)?;
+    let dof = loaded.scene.robot().dof();
+    let path = match &args.path {
+        Some(f) => read_path_json(f, dof)?,
+        None => None,
+    };
+    let query = loaded.scene.query();
+    let start = path
+        .as_ref()
+        .map(|p| p.start().to_vec())
+        .or_else(|| query.map(|q| q.start.clone()));
+    let goal = path
+        .as_ref()
+        .map(|p| p.end().to_vec())
+        .or_else(|| query.map(|q| q.goal.clone()));
+    let what = ScenePicture {
+        roadmap: None,
+        raw: None,
+        smooth: path.as_ref(),
+        start: start.as_deref(),
+        goal: goal.as_deref(),
+        projection: Some(projection_of(args.projection.as_deref())?),
+    };
+    write_scene_picture(&args.output, &loaded.scene, &what, args.size.as_deref())
+}

@@ -1,0 +1,233 @@
+//! Tests of the pictures: `prm plan --picture/--plot/--html` and `prm render`.
+
+use crate::common::{prm, stderr};
+
+const CLOSED: &str = r#"
+name = "closed"
+[robot]
+kind = "point"
+bounds = [[0.0, 10.0], [0.0, 10.0]]
+[[obstacles]]
+shape = "box"
+min = [6.0, 6.0]
+max = [10.0, 6.5]
+[[obstacles]]
+shape = "box"
+min = [6.0, 6.0]
+max = [6.5, 10.0]
+[query]
+start = [1.0, 1.0]
+goal = [9.0, 9.0]
+[planner]
+samples = 150
+max_samples = 300
+"#;
+
+fn attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
+    let key = format!("{name}=\"");
+    let i = tag.find(&key)? + key.len();
+    Some(&tag[i..i + tag[i..].find('"')?])
+}
+
+#[test]
+fn scene_svg_has_markers_edges_and_component_colours() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("closed.toml");
+    std::fs::write(&scene, CLOSED).unwrap();
+    let svg = dir.path().join("closed.svg");
+    let out = prm(&[
+        "plan",
+        scene.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") || text.starts_with("<?xml"));
+    assert_eq!(text.matches("class=\"start\"").count(), 1);
+    assert_eq!(text.matches("class=\"goal\"").count(), 1);
+    assert_eq!(text.matches("class=\"obstacle\"").count(), 2);
+    // one node marker per roadmap node; components drawn in distinct colours
+    let nodes = v["roadmap"]["nodes"].as_u64().unwrap() as usize;
+    assert_eq!(text.matches("class=\"node\"").count(), nodes);
+    let groups: Vec<&str> = text
+        .match_indices("<g class=\"component\"")
+        .map(|(i, _)| &text[i..i + text[i..].find('>').unwrap()])
+        .collect();
+    let components = v["roadmap"]["components"].as_u64().unwrap() as usize;
+    assert!(components >= 2, "the closed scene has two regions");
+    assert_eq!(groups.len(), components);
+    let mut colours: Vec<&str> = groups
+        .iter()
+        .map(|g| attr(g, "data-color").unwrap())
+        .collect();
+    colours.sort();
+    colours.dedup();
+    assert!(colours.len() >= 2.min(components), "{colours:?}");
+    // every edge is one "M ... L ..." move in the component paths
+    let edges = v["roadmap"]["edges"].as_u64().unwrap() as usize;
+    let drawn: usize = text
+        .match_indices("class=\"edges\"")
+        .map(|(i, _)| {
+            let tag = &text[i..i + text[i..].find("/>").unwrap_or(0)];
+            attr(tag, "d").map_or(0, |d| d.matches('M').count())
+        })
+        .sum();
+    assert_eq!(drawn, edges);
+}
+
+#[test]
+fn png_pictures_decode_at_the_requested_size() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("plan.png");
+    let plot = dir.path().join("traj.png");
+    let out = prm(&[
+        "plan",
+        "scenes/narrow-passage.toml",
+        "--picture",
+        png.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
+        "--size",
+        "640x480",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    for file in [&png, &plot] {
+        let img = image::open(file).unwrap();
+        assert_eq!(
+            (img.width(), img.height()),
+            (640, 480),
+            "{}",
+            file.display()
+        );
+    }
+}
+
+#[test]
+fn html_embeds_the_animated_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let html = dir.path().join("motion.html");
+    let csv = dir.path().join("traj.csv");
+    let out = prm(&[
+        "plan",
+        "scenes/arm7.toml",
+        "--html",
+        html.to_str().unwrap(),
+        "--trajectory",
+        csv.to_str().unwrap(),
+        "--vmax",
+        "1",
+        "--amax",
+        "2",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let page = std::fs::read_to_string(&html).unwrap();
+    assert!(
+        !page.contains("http://") && !page.contains("https://"),
+        "no network"
+    );
+    let open = "<script type=\"application/json\" id=\"prm-data\">";
+    let start = page.find(open).expect("data tag") + open.len();
+    let end = start + page[start..].find("</script>").unwrap();
+    let data: serde_json::Value = serde_json::from_str(&page[start..end]).unwrap();
+    let times = data["times"].as_array().unwrap();
+    let configs = data["configs"].as_array().unwrap();
+    assert!(times.len() >= 2);
+    assert_eq!(times.len(), configs.len());
+    assert_eq!(configs[0].as_array().unwrap().len(), 7);
+    assert_eq!(data["robot"]["kind"], "arm");
+    // the animation ends where the trajectory file ends
+    let last_row: Vec<f64> = std::fs::read_to_string(&csv)
+        .unwrap()
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|c| c.parse().unwrap())
+        .collect();
+    let t_end = times.last().unwrap().as_f64().unwrap();
+    assert!((t_end - last_row[0]).abs() < 1e-9);
+    let q_end = configs.last().unwrap().as_array().unwrap();
+    for j in 0..7 {
+        assert!((q_end[j].as_f64().unwrap() - last_row[1 + 3 * j]).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn render_draws_a_saved_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let result = dir.path().join("result.json");
+    let out = prm(&["plan", "scenes/maze.toml", "--json"]);
+    assert_eq!(out.status.code(), Some(0));
+    std::fs::write(&result, &out.stdout).unwrap();
+    let svg = dir.path().join("maze.svg");
+    let out = prm(&[
+        "render",
+        "scenes/maze.toml",
+        "--path",
+        result.to_str().unwrap(),
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert_eq!(text.matches("class=\"smooth-path\"").count(), 1);
+}
+
+#[test]
+fn bad_picture_requests_exit_2() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["plan", "scenes/maze.toml", "--svg", "/tmp/x.gif"], "gif"),
+        (
+            &[
+                "plan",
+                "scenes/maze.toml",
+                "--svg",
+                "/tmp/x.svg",
+                "--size",
+                "10x10",
+            ],
+            "--size",
+        ),
+        (
+            &[
+                "plan",
+                "scenes/maze.toml",
+                "--svg",
+                "/tmp/x.svg",
+                "--size",
+                "big",
+            ],
+            "--size",
+        ),
+        (
+            &[
+                "plan",
+                "scenes/window3d.toml",
+                "--svg",
+                "/tmp/x.svg",
+                "--projection",
+                "zz",
+            ],
+            "--projection",
+        ),
+        (
+            &[
+                "render",
+                "scenes/maze.toml",
+                "--path",
+                "/nonexistent.json",
+                "-o",
+                "/tmp/x.svg",
+            ],
+            "nonexistent",
+        ),
+    ];
+    for (args, needle) in cases {
+        let out = prm(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(stderr(&out).contains(needle), "{args:?}: {}", stderr(&out));
+    }
+}
