@@ -168,3 +168,109 @@ pub fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Sen
         }
     }
 }
+
+/// A roadmap file loaded with the scene it was built for.
+pub struct RoadmapFile {
+    /// The roadmap.
+    pub roadmap: prm_core::Roadmap,
+    /// The scene embedded in the file.
+    pub scene: Scene,
+    /// The file's size in bytes.
+    pub file_bytes: u64,
+    /// The collision-check resolution the roadmap was built with.
+    pub resolution: f64,
+    /// The file, for messages.
+    pub origin: String,
+    /// Time spent reading and rebuilding it.
+    pub load_time: Duration,
+}
+
+/// The metadata blob of roadmap files written by the CLI: `key=value` lines.
+pub fn roadmap_meta(resolution: f64) -> String {
+    format!(
+        "resolution={resolution}\nwriter=prm {}\n",
+        env!("CARGO_PKG_VERSION")
+    )
+}
+
+/// The `resolution=` value of a metadata blob.
+pub fn meta_resolution(meta: &[u8]) -> Option<f64> {
+    std::str::from_utf8(meta).ok()?.lines().find_map(|l| {
+        l.strip_prefix("resolution=")
+            .and_then(|v| v.trim().parse::<f64>().ok())
+            .filter(|r| r.is_finite() && *r > 0.0)
+    })
+}
+
+/// The scene stored in a roadmap file's scene blob (`origin` names the file).
+pub fn scene_of_blob(blob: &[u8], origin: &str) -> CliResult<Scene> {
+    let text = std::str::from_utf8(blob).map_err(|_| {
+        CliError::input(format!(
+            "cannot load {origin}: the embedded scene is not UTF-8 text"
+        ))
+    })?;
+    Scene::from_toml_str(text, &format!("the scene embedded in {origin}"))
+        .map_err(|e| CliError::input(format!("cannot load {origin}: {e}")))
+}
+
+/// Loads a roadmap file and its embedded scene; every failure is one sentence naming the
+/// file (exit 2).
+pub fn load_roadmap_file(path: &Path) -> CliResult<RoadmapFile> {
+    let origin = path.display().to_string();
+    let t = std::time::Instant::now();
+    let loaded = prm_core::Roadmap::load(path)
+        .map_err(|e| CliError::input(format!("cannot load {origin}: {e}")))?;
+    let load_time = t.elapsed();
+    let scene = scene_of_blob(&loaded.scene, &origin)?;
+    let resolution = meta_resolution(&loaded.meta).unwrap_or_else(|| scene.space().resolution());
+    if loaded.roadmap.dof() != scene.robot().dof() {
+        return Err(CliError::input(format!(
+            "cannot load {origin}: its roadmap has {} coordinates per node but its scene's robot has {}",
+            loaded.roadmap.dof(),
+            scene.robot().dof()
+        )));
+    }
+    Ok(RoadmapFile {
+        roadmap: loaded.roadmap,
+        scene,
+        file_bytes: loaded.info.file_len,
+        resolution,
+        origin,
+        load_time,
+    })
+}
+
+/// The checkers of `scene` at `resolution`.
+pub fn checkers_at(scene: &Scene, resolution: f64) -> CliResult<SceneCheckers> {
+    scene
+        .checkers_with_resolution(resolution)
+        .map_err(|e| CliError::input(format!("resolution {resolution}: {e}")))
+}
+
+/// Saves `roadmap` with `scene` embedded at `path`, atomically; returns the file size.
+pub fn save_roadmap(
+    path: &Path,
+    roadmap: &prm_core::Roadmap,
+    scene: &Scene,
+    resolution: f64,
+) -> CliResult<u64> {
+    let text = scene.to_toml_string().map_err(|e| {
+        CliError::input(format!(
+            "cannot write {}: the scene cannot be stored: {e}",
+            path.display()
+        ))
+    })?;
+    roadmap
+        .save(path, text.as_bytes(), roadmap_meta(resolution).as_bytes())
+        .map_err(|e| CliError::input(format!("cannot write {}: {e}", path.display())))
+}
+
+/// Bytes as `12.3 MB`.
+pub fn human_bytes(n: u64) -> String {
+    match n {
+        n if n >= 1 << 30 => format!("{:.2} GB", n as f64 / f64::from(1u32 << 30)),
+        n if n >= 1 << 20 => format!("{:.1} MB", n as f64 / f64::from(1u32 << 20)),
+        n if n >= 1 << 10 => format!("{:.1} kB", n as f64 / 1024.0),
+        n => format!("{n} B"),
+    }
+}

@@ -10,6 +10,7 @@ mod error;
 mod job;
 mod output;
 mod render;
+mod revalidate;
 
 use std::process::ExitCode;
 
@@ -37,6 +38,14 @@ enum Command {
     Traj(commands::traj::TrajArgs),
     /// Time build, enhancement, query and smoothing over seeded runs (medians, checks/s, memory).
     Bench(commands::bench::BenchArgs),
+    /// Build and enhance a roadmap once and save it (or grow a saved one with --extend).
+    Build(commands::build::BuildArgs),
+    /// Answer queries with a saved roadmap, optionally in a changed scene.
+    Query(commands::query::QueryArgs),
+    /// Show what a roadmap file holds, reading only its header.
+    Info(commands::info::InfoArgs),
+    /// Revalidate a saved roadmap against a changed scene and save it.
+    Update(commands::update::UpdateArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -46,6 +55,10 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Render(args) => commands::render::run(args),
         Command::Traj(args) => commands::traj::run(args),
         Command::Bench(args) => commands::bench::run(args),
+        Command::Build(args) => commands::build::run(args),
+        Command::Query(args) => commands::query::run(args),
+        Command::Info(args) => commands::info::run(args),
+        Command::Update(args) => commands::update::run(args),
     }
 }
 

@@ -1,0 +1,211 @@
+//! `prm build SCENE -o FILE`: build and enhance a roadmap once and save it for many queries;
+//! `prm build --extend FILE`: grow a saved roadmap.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use clap::Args;
+use prm_core::{EdgeChecking, Roadmap, Termination};
+use serde_json::json;
+
+use crate::args::PlannerFlags;
+use crate::commands::plan::{ProgressReporter, ms};
+use crate::error::{CliError, CliResult};
+use crate::job;
+
+/// Arguments of `prm build`.
+#[derive(Debug, Args)]
+pub struct BuildArgs {
+    /// Scene file (.toml or .json) to build a roadmap for.
+    #[arg(required_unless_present = "extend", conflicts_with = "extend")]
+    pub scene: Option<PathBuf>,
+
+    /// Grow this saved roadmap by --samples more nodes, enhance it again and save it in place
+    /// (or to -o); every old node and edge is kept.
+    #[arg(long, value_name = "FILE")]
+    pub extend: Option<PathBuf>,
+
+    /// Roadmap file to write [default: the scene's file name with .roadmap, in the current
+    /// folder].
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+
+    /// Lazy PRM: do not check edges now; `prm query` checks the ones its paths use.
+    #[arg(long, conflicts_with = "extend")]
+    pub lazy: bool,
+
+    /// Print one JSON object instead of the summary.
+    #[arg(long)]
+    pub json: bool,
+
+    #[command(flatten)]
+    pub planner: PlannerFlags,
+}
+
+/// Runs `prm build`.
+pub fn run(args: BuildArgs) -> CliResult {
+    match (&args.scene, &args.extend) {
+        (_, Some(file)) => extend(&args, file),
+        (Some(scene), None) => build(&args, scene),
+        (None, None) => Err(CliError::input("give a scene file or --extend FILE")),
+    }
+}
+
+/// The deadline of a build: only an explicit `--timeout` (growth-until-solved does not apply).
+fn termination(flags: &PlannerFlags) -> CliResult<Termination> {
+    match flags.timeout {
+        None => Ok(Termination::none()),
+        Some(t) if t.is_finite() && t > 0.0 => Ok(Termination::after(Duration::from_secs_f64(t))),
+        Some(t) => Err(CliError::input(format!(
+            "--timeout is {t}, but it must be a positive number of seconds"
+        ))),
+    }
+}
+
+fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
+    let loaded = job::load_scene(scene_path, args.planner.resolution)?;
+    let options = job::plan_options(&loaded.scene, &args.planner, false)?;
+    let output = match &args.output {
+        Some(o) => o.clone(),
+        None => default_output(scene_path)?,
+    };
+    let termination = termination(&args.planner)?;
+    let ctx = loaded.checkers.context();
+    let mut bar = ProgressReporter::new(options.roadmap.samples >= 2000);
+    let t = Instant::now();
+    let (roadmap, build_time, enhance_time) = job::with_threads(args.planner.threads, || {
+        let built = if args.lazy {
+            Roadmap::build_lazy(&ctx, &options.roadmap, &termination, &mut |p| bar.update(p))
+        } else {
+            Roadmap::build(&ctx, &options.roadmap, &termination, &mut |p| bar.update(p))
+        };
+        let mut roadmap = built?;
+        let build_time = t.elapsed();
+        let t = Instant::now();
+        roadmap.enhance(&ctx, &options.enhance, &termination, &mut |p| bar.update(p))?;
+        Ok::<_, prm_core::BuildRoadmapError>((roadmap, build_time, t.elapsed()))
+    })?
+    .map_err(|e| CliError::input(format!("{}: {e}", loaded.origin)))?;
+    bar.finish();
+    let resolution = loaded.checkers.space().resolution();
+    let size = job::save_roadmap(&output, &roadmap, &loaded.scene, resolution)?;
+    report(
+        args.json,
+        "built",
+        &output,
+        &roadmap,
+        build_time,
+        enhance_time,
+        size,
+        None,
+    );
+    Ok(())
+}
+
+fn extend(args: &BuildArgs, file: &Path) -> CliResult {
+    let mut saved = job::load_roadmap_file(file)?;
+    let resolution = args.planner.resolution.unwrap_or(saved.resolution);
+    let checkers = job::checkers_at(&saved.scene, resolution)?;
+    let options = job::plan_options(&saved.scene, &args.planner, false)?;
+    let extra = args
+        .planner
+        .samples
+        .unwrap_or(saved.roadmap.options().samples);
+    let termination = termination(&args.planner)?;
+    let ctx = checkers.context();
+    let before = (saved.roadmap.node_count(), saved.roadmap.edge_count());
+    let mut bar = ProgressReporter::new(extra >= 2000);
+    let roadmap = &mut saved.roadmap;
+    let t = Instant::now();
+    let (build_time, enhance_time) = job::with_threads(args.planner.threads, || {
+        roadmap.grow(&ctx, extra, &termination, &mut |p| bar.update(p))?;
+        let build_time = t.elapsed();
+        let t = Instant::now();
+        roadmap.enhance(&ctx, &options.enhance, &termination, &mut |p| bar.update(p))?;
+        Ok::<_, prm_core::BuildRoadmapError>((build_time, t.elapsed()))
+    })?
+    .map_err(|e| CliError::input(format!("{}: {e}", saved.origin)))?;
+    bar.finish();
+    let output = args.output.clone().unwrap_or_else(|| file.to_path_buf());
+    let size = job::save_roadmap(&output, &saved.roadmap, &saved.scene, resolution)?;
+    report(
+        args.json,
+        "extended",
+        &output,
+        &saved.roadmap,
+        build_time,
+        enhance_time,
+        size,
+        Some(before),
+    );
+    Ok(())
+}
+
+/// `scenes/arm7.toml` gives `arm7.roadmap` in the current folder.
+fn default_output(scene: &Path) -> CliResult<PathBuf> {
+    let stem = scene.file_stem().ok_or_else(|| {
+        CliError::input(format!(
+            "{}: not a file name; give -o FILE",
+            scene.display()
+        ))
+    })?;
+    Ok(PathBuf::from(stem).with_extension("roadmap"))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn report(
+    json: bool,
+    verb: &str,
+    output: &Path,
+    r: &Roadmap,
+    build: Duration,
+    enhance: Duration,
+    size: u64,
+    before: Option<(usize, usize)>,
+) {
+    let c = r.edge_state_counts();
+    if json {
+        let mut v = json!({
+            "file": output.display().to_string(),
+            "nodes": r.node_count(),
+            "edges": r.edge_count(),
+            "edges_by_state": { "valid": c.valid, "invalid": c.invalid, "unchecked": c.unchecked },
+            "components": r.component_count(),
+            "checking": r.checking().name(),
+            "samples_drawn": r.samples_drawn(),
+            "timings_ms": { "build": ms(build), "enhance": ms(enhance) },
+            "file_bytes": size,
+        });
+        if let Some((n, m)) = before {
+            v["nodes_before"] = json!(n);
+            v["edges_before"] = json!(m);
+        }
+        println!("{v}");
+        return;
+    }
+    let grown = match before {
+        Some((n, m)) => format!(" (was {n} nodes and {m} edges; every old node and edge is kept)"),
+        None => String::new(),
+    };
+    let lazy = if r.checking() == EdgeChecking::Lazy {
+        format!(
+            " Lazy PRM: {} edges are unchecked and will be checked by the queries that use them.",
+            c.unchecked
+        )
+    } else {
+        String::new()
+    };
+    println!(
+        "{verb} {}: {} nodes, {} edges, {} component{}{grown}, in {:.2} s (sampling and connecting {:.2} s, enhancement {:.2} s); {} samples drawn; file {}.{lazy}",
+        output.display(),
+        r.node_count(),
+        r.edge_count(),
+        r.component_count(),
+        if r.component_count() == 1 { "" } else { "s" },
+        (build + enhance).as_secs_f64(),
+        build.as_secs_f64(),
+        enhance.as_secs_f64(),
+        r.samples_drawn(),
+        job::human_bytes(size),
+    );
+}

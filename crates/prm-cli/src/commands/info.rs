@@ -1,0 +1,112 @@
+//! `prm info FILE`: what a roadmap file holds, read from its header and small sections only.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use prm_core::Connection;
+use serde_json::json;
+
+use crate::error::{CliError, CliResult};
+use crate::job;
+
+/// Arguments of `prm info`.
+#[derive(Debug, Args)]
+pub struct InfoArgs {
+    /// Roadmap file written by `prm build`.
+    pub roadmap: PathBuf,
+
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `prm info`.
+pub fn run(args: InfoArgs) -> CliResult {
+    let origin = args.roadmap.display().to_string();
+    let info = prm_core::roadmap::io::read_info(&args.roadmap)
+        .map_err(|e| CliError::input(format!("cannot load {origin}: {e}")))?;
+    let scene = job::scene_of_blob(&info.scene, &origin)?;
+    let o = &info.options;
+    let connection = match o.connection {
+        Connection::KNearest(k) => format!("k = {k}"),
+        Connection::Radius(r) => format!("radius = {r}"),
+        Connection::KStar => "k-star (PRM*)".to_string(),
+        _ => "other".to_string(),
+    };
+    let k = match o.connection {
+        Connection::KNearest(k) => json!(k.get()),
+        _ => json!(null),
+    };
+    let resolution = job::meta_resolution(&info.meta);
+    let c = info.edge_states;
+    if args.json {
+        println!(
+            "{}",
+            json!({
+                "file": origin,
+                "format_version": info.format_version,
+                "prm_version": info.prm_version,
+                "file_bytes": info.file_len,
+                "scene": scene.name(),
+                "robot": scene.robot().kind_name(),
+                "dof": info.dof,
+                "metric": o.metric.name(),
+                "connection": connection,
+                "samples": o.samples,
+                "k": k,
+                "seed": o.seed,
+                "sampler": o.sampler.name(),
+                "resolution": resolution,
+                "checking": info.checking.name(),
+                "nodes": info.nodes,
+                "invalid_nodes": info.invalid_nodes,
+                "edges": info.edges,
+                "edges_by_state": { "valid": c.valid, "invalid": c.invalid, "unchecked": c.unchecked },
+                "components": info.components,
+                "samples_drawn": info.samples_drawn,
+                "enhance_rounds": info.enhance_rounds,
+            })
+        );
+        return Ok(());
+    }
+    println!("file       {origin} ({})", job::human_bytes(info.file_len));
+    println!(
+        "format     version {}, written by prm {}",
+        info.format_version, info.prm_version
+    );
+    println!(
+        "scene      {} ({}, {} dof, {} obstacles)",
+        scene.name().unwrap_or("unnamed"),
+        scene.robot().kind_name(),
+        info.dof,
+        scene.obstacles().len()
+    );
+    println!(
+        "planner    {} samples, {connection}, seed {}, metric {}, sampler {}{}, {} edge checking",
+        o.samples,
+        o.seed,
+        o.metric.name(),
+        o.sampler.name(),
+        resolution.map_or_else(String::new, |r| format!(", resolution {r}")),
+        info.checking.name()
+    );
+    println!(
+        "roadmap    {} nodes ({} invalid), {} edges, {} component{}",
+        info.nodes,
+        info.invalid_nodes,
+        info.edges,
+        info.components,
+        if info.components == 1 { "" } else { "s" }
+    );
+    println!(
+        "edges      {} valid, {} invalid, {} unchecked",
+        c.valid, c.invalid, c.unchecked
+    );
+    println!(
+        "history    {} samples drawn, {} enhancement round{}",
+        info.samples_drawn,
+        info.enhance_rounds,
+        if info.enhance_rounds == 1 { "" } else { "s" }
+    );
+    Ok(())
+}

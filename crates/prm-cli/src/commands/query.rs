@@ -1,0 +1,545 @@
+//! `prm query FILE`: answer start/goal queries with a saved roadmap, optionally against a
+//! changed scene (revalidated, not rebuilt).
+//!
+//! Lazy roadmaps (`prm build --lazy`) check the edges their paths use; what a run learns is
+//! saved back into the file only with `--save`. With `--scene NEW.toml` the roadmap is
+//! revalidated in memory; `--save` (or `prm update`) stores it with the new scene.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use clap::Args;
+use prm_core::{
+    EdgeChecking, NoPathReason, QueryOptions, QueryOutcome, RevalidateReport, Roadmap,
+    SmoothOptions, Termination, no_progress,
+};
+use prm_scene::{Scene, SceneCheckers};
+use serde_json::json;
+
+use crate::args::QueryFlags;
+use crate::commands::plan::ms;
+use crate::error::{CliError, CliResult};
+use crate::job::{self, LoadedScene, RoadmapFile};
+use crate::revalidate::SceneChange;
+
+/// Arguments of `prm query`.
+#[derive(Debug, Args)]
+pub struct QueryArgs {
+    /// Roadmap file written by `prm build`.
+    pub roadmap: PathBuf,
+
+    #[command(flatten)]
+    pub query: QueryFlags,
+
+    /// Many queries from a CSV file: one per line, the start's then the goal's coordinates
+    /// (2 x dof numbers); an optional header line; `#` starts a comment line.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["start", "goal"])]
+    pub queries: Option<PathBuf>,
+
+    /// Answer in this scene instead of the one the roadmap was built for: the roadmap is
+    /// revalidated against its added, moved and removed obstacles (same robot required).
+    #[arg(long, value_name = "SCENE")]
+    pub scene: Option<PathBuf>,
+
+    /// Save the roadmap back into FILE afterwards: the edge states a lazy roadmap learned,
+    /// and the revalidated roadmap with the new scene after --scene.
+    #[arg(long)]
+    pub save: bool,
+
+    /// Return the raw roadmap paths, without shortcut smoothing.
+    #[arg(long)]
+    pub no_smooth: bool,
+
+    /// Print one JSON object per query (JSON lines) instead of the human summary; a batch's
+    /// summary then goes to stderr as JSON.
+    #[arg(long)]
+    pub json: bool,
+
+    /// Worker threads [default: all cores].
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+/// A roadmap file made ready for queries in its (possibly new) scene.
+pub struct Ready {
+    /// The file as loaded (and revalidated).
+    pub file: RoadmapFile,
+    /// The scene queries are answered in.
+    pub scene: LoadedScene,
+    /// What revalidation did, when a new scene was given.
+    pub revalidation: Option<Revalidation>,
+}
+
+/// What `--scene` did.
+pub struct Revalidation {
+    /// The core's report.
+    pub report: RevalidateReport,
+    /// Changed obstacles (names).
+    pub changed: Vec<String>,
+    /// Time taken.
+    pub time: Duration,
+}
+
+impl Revalidation {
+    /// The report as JSON.
+    pub fn json(&self) -> serde_json::Value {
+        let r = &self.report;
+        json!({
+            "changed_obstacles": self.changed,
+            "nodes_checked": r.nodes_checked,
+            "nodes_changed": r.nodes_changed(),
+            "nodes_invalidated": r.nodes_invalidated,
+            "nodes_restored": r.nodes_restored,
+            "edges_checked": r.edges_checked,
+            "edges_changed": r.edges_changed(),
+            "edges_invalidated": r.edges_invalidated,
+            "edges_restored": r.edges_restored,
+            "components_before": r.components_before,
+            "components_after": r.components_after,
+            "ms": ms(self.time),
+        })
+    }
+
+    /// The report as one sentence.
+    pub fn sentence(&self) -> String {
+        let r = &self.report;
+        format!(
+            "revalidated against {} changed obstacle{} ({}): {} node{} and {} edge{} changed state ({} nodes and {} edges re-checked), {} -> {} components, in {:.1} ms",
+            self.changed.len(),
+            if self.changed.len() == 1 { "" } else { "s" },
+            self.changed.join(", "),
+            r.nodes_changed(),
+            if r.nodes_changed() == 1 { "" } else { "s" },
+            r.edges_changed(),
+            if r.edges_changed() == 1 { "" } else { "s" },
+            r.nodes_checked,
+            r.edges_checked,
+            r.components_before,
+            r.components_after,
+            ms(self.time)
+        )
+    }
+}
+
+/// Loads `file` and, with `new_scene`, revalidates it against that scene.
+pub fn prepare(file: &Path, new_scene: Option<&Path>, threads: Option<usize>) -> CliResult<Ready> {
+    let mut file = job::load_roadmap_file(file)?;
+    let Some(path) = new_scene else {
+        let checkers = job::checkers_at(&file.scene, file.resolution)?;
+        let scene = LoadedScene {
+            scene: file.scene.clone(),
+            checkers,
+            origin: file.origin.clone(),
+        };
+        return Ok(Ready {
+            file,
+            scene,
+            revalidation: None,
+        });
+    };
+    let loaded = job::load_scene(path, Some(file.resolution))?;
+    if loaded.scene.robot() != file.scene.robot() {
+        return Err(CliError::input(format!(
+            "{}: the roadmap was built for a different robot (a {} with {} degrees of freedom in {}), not the {} with {} in {}",
+            file.origin,
+            file.scene.robot().kind_name(),
+            file.scene.robot().dof(),
+            file.scene.name().unwrap_or("its scene"),
+            loaded.scene.robot().kind_name(),
+            loaded.scene.robot().dof(),
+            loaded.origin
+        )));
+    }
+    let change = SceneChange::between(&file.scene, &loaded.scene);
+    let robot = loaded.scene.robot().clone();
+    let ctx = loaded.checkers.context();
+    let t = Instant::now();
+    let roadmap = &mut file.roadmap;
+    let report = job::with_threads(threads, || {
+        roadmap.revalidate(&ctx, &|a, b| change.affected(&robot, a, b))
+    })?
+    .map_err(|e| CliError::input(format!("{}: {e}", file.origin)))?;
+    let time = t.elapsed();
+    Ok(Ready {
+        file,
+        scene: loaded,
+        revalidation: Some(Revalidation {
+            report,
+            changed: change.names,
+            time,
+        }),
+    })
+}
+
+/// One query's answer.
+struct Answer {
+    outcome: QueryOutcome,
+    smoothed: Option<prm_core::SmoothReport>,
+    query_time: Duration,
+    smooth_time: Duration,
+    configurations: u64,
+    motions: u64,
+}
+
+impl Answer {
+    fn found(&self) -> bool {
+        self.outcome.path().is_some()
+    }
+
+    fn path(&self) -> Option<&prm_core::Path> {
+        match &self.smoothed {
+            Some(s) => Some(&s.path),
+            None => self.outcome.path(),
+        }
+    }
+}
+
+fn answer(
+    roadmap: &mut Roadmap,
+    checkers: &SceneCheckers,
+    start: &[f64],
+    goal: &[f64],
+    smooth: bool,
+) -> Result<Answer, prm_core::QueryError> {
+    let ctx = checkers.context();
+    checkers.checker().reset_checks();
+    let opts = QueryOptions::default();
+    let t = Instant::now();
+    let outcome =
+        if roadmap.checking() == EdgeChecking::Lazy || roadmap.edge_state_counts().unchecked > 0 {
+            roadmap.query_lazy(&ctx, start, goal, &opts)?
+        } else {
+            roadmap.query(&ctx, start, goal, &opts)?
+        };
+    let query_time = t.elapsed();
+    let t = Instant::now();
+    let smoothed = match (smooth, outcome.path()) {
+        (true, Some(path)) => Some(prm_core::smooth_with(
+            &ctx,
+            path,
+            &SmoothOptions::default().with_seed(roadmap.options().seed),
+            &Termination::none(),
+            &mut no_progress,
+        )),
+        _ => None,
+    };
+    let smooth_time = t.elapsed();
+    let counts = checkers.checker().checks();
+    Ok(Answer {
+        outcome,
+        smoothed,
+        query_time,
+        smooth_time,
+        configurations: counts.configurations,
+        motions: counts.motions,
+    })
+}
+
+/// The JSON object of one answer: the keys of `prm plan --json`, plus `load_ms`.
+fn answer_json(a: &Answer, ready: &Ready, index: Option<usize>) -> serde_json::Value {
+    let r = &ready.file.roadmap;
+    let path: Vec<&[f64]> = a
+        .path()
+        .map(|p| p.waypoints().collect())
+        .unwrap_or_default();
+    let mut v = json!({
+        "status": if a.found() { "found" } else { "no_path" },
+        "path": path,
+        "path_length": a.path().map_or(0.0, |p| p.length()),
+        "raw_path_length": a.outcome.path().map_or(0.0, |p| p.length()),
+        "roadmap": {
+            "nodes": r.node_count(),
+            "edges": r.edge_count(),
+            "components": r.component_count(),
+        },
+        "timings_ms": {
+            "build": 0.0,
+            "enhance": 0.0,
+            "query": ms(a.query_time),
+            "smooth": ms(a.smooth_time),
+        },
+        "seed": r.options().seed,
+        "samples_drawn": r.samples_drawn(),
+        "collision_checks": {
+            "configurations": a.configurations,
+            "motions": a.motions,
+        },
+        "load_ms": ms(ready.file.load_time),
+    });
+    if let QueryOutcome::NoPath { reason } = &a.outcome {
+        v["reason"] = json!(reason.to_string());
+    }
+    if let Some(i) = index {
+        v["query"] = json!(i);
+    }
+    if let Some(rv) = &ready.revalidation {
+        v["revalidation"] = rv.json();
+    }
+    v
+}
+
+fn reason_of(o: &QueryOutcome) -> Option<NoPathReason> {
+    match o {
+        QueryOutcome::NoPath { reason } => Some(*reason),
+        _ => None,
+    }
+}
+
+/// Runs `prm query`.
+pub fn run(args: QueryArgs) -> CliResult {
+    let mut ready = prepare(&args.roadmap, args.scene.as_deref(), args.threads)?;
+    if let (Some(rv), false) = (&ready.revalidation, args.json) {
+        println!("{}", rv.sentence());
+    }
+    let queries: Vec<(usize, Vec<f64>, Vec<f64>)> = match &args.queries {
+        Some(file) => read_queries(file, &ready.scene.scene)?,
+        None => {
+            let (s, g) = job::query_of(&ready.scene, &args.query)?;
+            vec![(0, s, g)]
+        }
+    };
+    let batch = args.queries.is_some();
+    let mut answers = Vec::with_capacity(queries.len());
+    let roadmap = &mut ready.file.roadmap;
+    let checkers = &ready.scene.checkers;
+    let results = job::with_threads(args.threads, || {
+        let mut out = Vec::with_capacity(queries.len());
+        for (line, s, g) in &queries {
+            match answer(roadmap, checkers, s, g, !args.no_smooth) {
+                Ok(a) => out.push(a),
+                Err(e) => return Err((*line, e)),
+            }
+        }
+        Ok(out)
+    })?;
+    let origin = args
+        .queries
+        .as_ref()
+        .map_or_else(|| ready.scene.origin.clone(), |p| p.display().to_string());
+    match results {
+        Ok(a) => answers.extend(a),
+        Err((line, e)) if batch => {
+            return Err(CliError::input(format!("{origin} line {line}: {e}")));
+        }
+        Err((_, e)) => return Err(CliError::input(format!("{origin}: {e}"))),
+    }
+    for (i, a) in answers.iter().enumerate() {
+        if args.json {
+            println!("{}", answer_json(a, &ready, batch.then_some(i + 1)));
+        } else if batch {
+            print_batch_line(i + 1, queries[i].0, a);
+        } else {
+            print_single(a, &ready);
+        }
+    }
+    let unsolved = answers.iter().filter(|a| !a.found()).count();
+    if batch {
+        let mut times: Vec<f64> = answers.iter().map(|a| ms(a.query_time)).collect();
+        times.sort_by(f64::total_cmp);
+        let median = if times.is_empty() {
+            0.0
+        } else if times.len() % 2 == 1 {
+            times[times.len() / 2]
+        } else {
+            0.5 * (times[times.len() / 2 - 1] + times[times.len() / 2])
+        };
+        let worst = times.last().copied().unwrap_or(0.0);
+        if args.json {
+            eprintln!(
+                "{}",
+                json!({
+                    "queries": answers.len(),
+                    "solved": answers.len() - unsolved,
+                    "unsolved": unsolved,
+                    "median_query_ms": median,
+                    "worst_query_ms": worst,
+                    "load_ms": ms(ready.file.load_time),
+                })
+            );
+        } else {
+            println!(
+                "summary    {} queries: {} solved, {} unsolved; query time median {:.3} ms, worst {:.3} ms; roadmap loaded in {:.1} ms",
+                answers.len(),
+                answers.len() - unsolved,
+                unsolved,
+                median,
+                worst,
+                ms(ready.file.load_time)
+            );
+        }
+    }
+    if args.save {
+        job::save_roadmap(
+            &args.roadmap,
+            &ready.file.roadmap,
+            &ready.scene.scene,
+            ready.file.resolution,
+        )?;
+    }
+    match (
+        unsolved,
+        answers.first().and_then(|a| reason_of(&a.outcome)),
+    ) {
+        (0, _) => Ok(()),
+        (_, Some(reason)) if !batch => Err(CliError::no_answer(format!("no path: {reason}"))),
+        (n, _) => Err(CliError::no_answer(format!(
+            "{n} of {} queries have no path",
+            answers.len()
+        ))),
+    }
+}
+
+fn print_single(a: &Answer, ready: &Ready) {
+    let r = &ready.file.roadmap;
+    println!(
+        "roadmap    {} ({}): {} nodes, {} edges, {} component{} (loaded in {:.1} ms)",
+        ready.file.origin,
+        job::human_bytes(ready.file.file_bytes),
+        r.node_count(),
+        r.edge_count(),
+        r.component_count(),
+        if r.component_count() == 1 { "" } else { "s" },
+        ms(ready.file.load_time)
+    );
+    match a.path() {
+        Some(p) => println!(
+            "path       {} waypoints, length {:.4} (raw {:.4}, {} waypoints)",
+            p.len(),
+            p.length(),
+            a.outcome.path().map_or(0.0, |p| p.length()),
+            a.outcome.path().map_or(0, |p| p.len())
+        ),
+        None => println!(
+            "path       none: {}",
+            reason_of(&a.outcome).map_or_else(String::new, |r| r.to_string())
+        ),
+    }
+    println!(
+        "time       query {:.3} ms, smooth {:.1} ms",
+        ms(a.query_time),
+        ms(a.smooth_time)
+    );
+    println!(
+        "checks     {} configurations, {} motions",
+        a.configurations, a.motions
+    );
+}
+
+fn print_batch_line(i: usize, line: usize, a: &Answer) {
+    match a.path() {
+        Some(p) => println!(
+            "query {i:<4} line {line}: found, {} waypoints, length {:.4} (raw {:.4}), {:.3} ms",
+            p.len(),
+            p.length(),
+            a.outcome.path().map_or(0.0, |p| p.length()),
+            ms(a.query_time)
+        ),
+        None => println!(
+            "query {i:<4} line {line}: no path: {}, {:.3} ms",
+            reason_of(&a.outcome).map_or_else(String::new, |r| r.to_string()),
+            ms(a.query_time)
+        ),
+    }
+}
+
+/// Reads a queries CSV: per line the start's and the goal's coordinates; returns
+/// `(line number, start, goal)`. Errors name the line and column.
+fn read_queries(path: &Path, scene: &Scene) -> CliResult<Vec<(usize, Vec<f64>, Vec<f64>)>> {
+    let origin = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::input(format!("cannot read {origin}: {e}")))?;
+    parse_queries(&text, &origin, scene)
+}
+
+fn parse_queries(
+    text: &str,
+    origin: &str,
+    scene: &Scene,
+) -> CliResult<Vec<(usize, Vec<f64>, Vec<f64>)>> {
+    let dof = scene.robot().dof();
+    let mut out = Vec::new();
+    let mut first = true;
+    for (i, raw) in text.lines().enumerate() {
+        let line = i + 1;
+        let l = raw.trim();
+        if l.is_empty() || l.starts_with('#') {
+            continue;
+        }
+        let cells: Vec<&str> = l.split(',').map(str::trim).collect();
+        let parsed: Vec<Option<f64>> = cells
+            .iter()
+            .map(|c| c.parse::<f64>().ok().filter(|v| v.is_finite()))
+            .collect();
+        if first && cells.iter().any(|c| c.parse::<f64>().is_err()) {
+            // a header line
+            first = false;
+            continue;
+        }
+        first = false;
+        if cells.len() != 2 * dof {
+            return Err(CliError::input(format!(
+                "{origin} line {line}: has {} values, but a query needs {} (the start's then the goal's {dof} coordinates)",
+                cells.len(),
+                2 * dof
+            )));
+        }
+        let mut values = Vec::with_capacity(2 * dof);
+        for (c, (cell, v)) in cells.iter().zip(&parsed).enumerate() {
+            match v {
+                Some(v) => values.push(*v),
+                None => {
+                    return Err(CliError::input(format!(
+                        "{origin} line {line}, column {}: '{cell}' is not a finite number",
+                        c + 1
+                    )));
+                }
+            }
+        }
+        let goal = values.split_off(dof);
+        scene
+            .check_query(&values, &goal)
+            .map_err(|e| CliError::input(format!("{origin} line {line}: {e}")))?;
+        out.push((line, values, goal));
+    }
+    if out.is_empty() {
+        return Err(CliError::input(format!("{origin}: has no queries")));
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene() -> Scene {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+        Scene::from_path(&root.join("narrow-passage.toml")).unwrap()
+    }
+
+    #[test]
+    fn parses_queries_with_header_and_comments() {
+        let q =
+            parse_queries("sx,sy,gx,gy\n# c\n1,1, 9,9\n\n2,2,8,8\n", "q.csv", &scene()).unwrap();
+        assert_eq!(q.len(), 2);
+        assert_eq!(q[0], (3, vec![1.0, 1.0], vec![9.0, 9.0]));
+        assert_eq!(q[1].0, 5);
+    }
+
+    #[test]
+    fn errors_name_line_and_column() {
+        let e = parse_queries("1,1,9,9\n1,x,9,9\n", "q.csv", &scene()).unwrap_err();
+        assert_eq!(
+            e.message,
+            "q.csv line 2, column 2: 'x' is not a finite number"
+        );
+        let e = parse_queries("1,1,9\n", "q.csv", &scene()).unwrap_err();
+        assert!(
+            e.message.starts_with("q.csv line 1: has 3 values"),
+            "{}",
+            e.message
+        );
+        let e = parse_queries("1,1,5,1\n", "q.csv", &scene()).unwrap_err();
+        assert!(e.message.starts_with("q.csv line 1: goal"), "{}", e.message);
+        assert!(parse_queries("# nothing\n", "q.csv", &scene()).is_err());
+    }
+}

@@ -1,0 +1,83 @@
+//! `prm update FILE --scene NEW.toml`: revalidate a saved roadmap against a changed scene and
+//! save it with the new scene embedded.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use serde_json::json;
+
+use crate::commands::query;
+use crate::error::CliResult;
+use crate::job;
+
+/// Arguments of `prm update`.
+#[derive(Debug, Args)]
+pub struct UpdateArgs {
+    /// Roadmap file written by `prm build`.
+    pub roadmap: PathBuf,
+
+    /// The changed scene (same robot; added, moved and removed obstacles).
+    #[arg(long, value_name = "SCENE")]
+    pub scene: PathBuf,
+
+    /// Write the updated roadmap here instead of over FILE.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+
+    /// Print one JSON object instead of the sentence.
+    #[arg(long)]
+    pub json: bool,
+
+    /// Worker threads [default: all cores].
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+/// Runs `prm update`.
+pub fn run(args: UpdateArgs) -> CliResult {
+    let ready = query::prepare(&args.roadmap, Some(&args.scene), args.threads)?;
+    let output = args.output.clone().unwrap_or_else(|| args.roadmap.clone());
+    let size = job::save_roadmap(
+        &output,
+        &ready.file.roadmap,
+        &ready.scene.scene,
+        ready.file.resolution,
+    )?;
+    let r = &ready.file.roadmap;
+    let c = r.edge_state_counts();
+    if args.json {
+        let mut v = json!({
+            "file": output.display().to_string(),
+            "scene": ready.scene.origin,
+            "nodes": r.node_count(),
+            "edges": r.edge_count(),
+            "edges_by_state": { "valid": c.valid, "invalid": c.invalid, "unchecked": c.unchecked },
+            "components": r.component_count(),
+            "file_bytes": size,
+            "load_ms": crate::commands::plan::ms(ready.file.load_time),
+        });
+        if let Some(rv) = &ready.revalidation {
+            v["revalidation"] = rv.json();
+        }
+        println!("{v}");
+    } else {
+        if let Some(rv) = &ready.revalidation {
+            println!("{}", rv.sentence());
+        }
+        println!(
+            "saved {} for {}: {} nodes ({} invalid), {} edges ({} valid, {} invalid, {} unchecked), {} component{}; file {}",
+            output.display(),
+            ready.scene.origin,
+            r.node_count(),
+            r.invalid_node_count(),
+            r.edge_count(),
+            c.valid,
+            c.invalid,
+            c.unchecked,
+            r.component_count(),
+            if r.component_count() == 1 { "" } else { "s" },
+            job::human_bytes(size)
+        );
+    }
+    Ok(())
+}
