@@ -7,6 +7,7 @@ mod common;
 mod build;
 mod determinism;
 mod enhance;
+mod io;
 mod neighbors;
 mod parts;
 mod plan;
