@@ -35,8 +35,6 @@ pub struct TimedSummary {
     pub rows: usize,
     /// The timed path.
     pub timed: prm_trajectory::TimedPath,
-    /// The evenly spaced samples written.
-    pub samples: Vec<(f64, prm_trajectory::JointState)>,
 }
 
 /// Parses a per-joint limit flag: one value for all joints or one per joint, each > 0.
@@ -142,7 +140,6 @@ impl TimingRequest {
             file: self.file.as_ref().map(|f| f.display().to_string()),
             rows: samples.len(),
             timed,
-            samples,
         })
     }
 }

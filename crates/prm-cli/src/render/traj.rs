@@ -585,6 +585,7 @@ enum LegendMark {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use crate::render::DEFAULT_TRAJ_SIZE;
 
     /// Two joints on a quintic-like rest-to-rest motion with one via point, limits given.
     pub(crate) fn example() -> TrajPlot {
@@ -724,9 +725,11 @@ pub(crate) mod tests {
             err.to_string(),
             "qd of `joint 1` has 120 entries, expected 121"
         );
-        let p = example().with_vmax(vec![1.0, 2.0, 3.0]);
+        let mut p = example();
+        p.vmax = Some(vec![1.0, 2.0, 3.0]);
         assert!(render_traj(&p, Format::Svg, (900, 700)).is_err());
-        let p = example().with_amax(vec![0.0]);
+        let mut p = example();
+        p.amax = Some(vec![0.0]);
         assert!(render_traj(&p, Format::Svg, (900, 700)).is_err());
         assert!(render_traj(&example(), Format::Svg, (9000, 700)).is_err());
     }

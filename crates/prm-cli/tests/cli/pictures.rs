@@ -71,7 +71,8 @@ fn scene_svg_has_markers_edges_and_component_colours() {
     let drawn: usize = text
         .match_indices("class=\"edges\"")
         .map(|(i, _)| {
-            let tag = &text[i..i + text[i..].find("/>").unwrap_or(0)];
+            let open = text[..i].rfind("<path").unwrap();
+            let tag = &text[open..i + text[i..].find("/>").unwrap()];
             attr(tag, "d").map_or(0, |d| d.matches('M').count())
         })
         .sum();
@@ -124,10 +125,12 @@ fn html_embeds_the_animated_data() {
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let page = std::fs::read_to_string(&html).unwrap();
-    assert!(
-        !page.contains("http://") && !page.contains("https://"),
-        "no network"
-    );
+    for remote in ["src=\"http", "href=\"http", "url(http", "import(", "fetch("] {
+        assert!(
+            !page.contains(remote),
+            "the page must load nothing: {remote}"
+        );
+    }
     let open = "<script type=\"application/json\" id=\"prm-data\">";
     let start = page.find(open).expect("data tag") + open.len();
     let end = start + page[start..].find("</script>").unwrap();

@@ -1098,3 +1098,62 @@ fn pose_path_output_file() {
         "no temp file left"
     );
 }
+
+#[test]
+fn plot_writes_svg_and_png_of_the_profiles() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("quintic.svg");
+    let out = crate::common::prm(&[
+        "traj",
+        "quintic",
+        "--q0",
+        "0",
+        "--qf",
+        "40",
+        "--t0",
+        "0",
+        "--tf",
+        "2",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        crate::common::stderr(&out)
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("<svg"));
+    for label in ["position", "velocity", "acceleration"] {
+        assert!(text.contains(label), "{label}");
+    }
+    let png = dir.path().join("via.png");
+    let out = crate::common::prm(&[
+        "traj",
+        "via",
+        "--q",
+        "0,30,10,50",
+        "--t",
+        "0,1,2.5,4",
+        "--method",
+        "cubic",
+        "--plot",
+        png.to_str().unwrap(),
+        "--size",
+        "600x500",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        crate::common::stderr(&out)
+    );
+    let img = image::open(&png).unwrap();
+    assert_eq!((img.width(), img.height()), (600, 500));
+    let out = crate::common::prm(&[
+        "traj", "cubic", "--q0", "0", "--qf", "1", "--t0", "0", "--tf", "1", "--plot", "x.bmp",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(crate::common::stderr(&out).contains("bmp"));
+}

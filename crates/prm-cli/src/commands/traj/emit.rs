@@ -35,7 +35,27 @@ pub struct OutputArgs {
     /// Output file (default: stdout), written atomically.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
+    /// Also plot position, velocity and acceleration against time (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    /// Plot size in pixels [default: 900x700].
+    #[arg(long, value_name = "WxH", requires = "plot")]
+    pub size: Option<String>,
 }
+
+/// What a `--plot` marks besides the curves: via-point times and the limits.
+#[derive(Debug, Clone, Default)]
+pub struct PlotMarks {
+    /// Times of via points or waypoints.
+    pub via_times: Vec<f64>,
+    /// Velocity limits (one shared or one per joint).
+    pub vmax: Option<Vec<f64>>,
+    /// Acceleration limits (one shared or one per joint).
+    pub amax: Option<Vec<f64>>,
+}
+
+/// Samples drawn in a `--plot`, independent of the rows written.
+const PLOT_SAMPLES: usize = 1000;
 
 fn rows(traj: &JointTrajectory, out: &OutputArgs) -> CliResult<Vec<(f64, JointState)>> {
     match &out.dt {
@@ -152,7 +172,34 @@ pub fn emit_with(
     summary: &str,
     extra: &serde_json::Map<String, serde_json::Value>,
 ) -> CliResult {
+    emit_marked(traj, out, summary, extra, &PlotMarks::default())
+}
+
+/// As [`emit_with`], marking `marks` in the `--plot`.
+pub fn emit_marked(
+    traj: &JointTrajectory,
+    out: &OutputArgs,
+    summary: &str,
+    extra: &serde_json::Map<String, serde_json::Value>,
+    marks: &PlotMarks,
+) -> CliResult {
     let rows = rows(traj, out)?;
+    if let Some(file) = &out.plot {
+        let samples = traj.sample_evenly(PLOT_SAMPLES);
+        let finite = |v: &Option<Vec<f64>>| {
+            v.as_ref()
+                .filter(|l| l.iter().all(|x| x.is_finite()))
+                .cloned()
+        };
+        let plot = crate::draw::traj_plot(
+            &samples,
+            &marks.via_times,
+            finite(&marks.vmax),
+            finite(&marks.amax),
+            "rad",
+        );
+        crate::draw::write_traj_plot(file, &plot, out.size.as_deref())?;
+    }
     let text = match out.format {
         Format::Csv => csv(traj.dof(), &rows),
         Format::Json => json_with(traj.duration(), traj.dof(), &rows, extra),

@@ -17,7 +17,7 @@ use prm_trajectory::{
     time_path_with,
 };
 
-use self::emit::{OutputArgs, emit, emit_with};
+use self::emit::{OutputArgs, PlotMarks, emit, emit_marked};
 use self::input::{exactly, groups, interval, list, per_joint, positive, scalar};
 use crate::error::{CliError, CliResult};
 use crate::job::{LoadedScene, load_scene};
@@ -477,7 +477,12 @@ fn min_time(a: MinTimeArgs) -> CliResult {
             b.peak_velocity()
         );
         let traj = JointTrajectory::from_profiles([b]).map_err(lib_error)?;
-        return emit(&traj, &a.out, &summary);
+        let marks = PlotMarks {
+            via_times: Vec::new(),
+            vmax: Some(vec![lim[0].vmax]),
+            amax: Some(vec![lim[0].amax]),
+        };
+        return emit_marked(&traj, &a.out, &summary, &Default::default(), &marks);
     }
     let sync = match a.sync {
         SyncArg::Phase => Synchronization::Phase,
@@ -504,7 +509,12 @@ fn min_time(a: MinTimeArgs) -> CliResult {
         traj.duration(),
         fmt_list(&own)
     );
-    emit(&traj, &a.out, &summary)
+    let marks = PlotMarks {
+        via_times: Vec::new(),
+        vmax: Some(lim.iter().map(|l| l.vmax).collect()),
+        amax: Some(lim.iter().map(|l| l.amax).collect()),
+    };
+    emit_marked(&traj, &a.out, &summary, &Default::default(), &marks)
 }
 
 fn via(a: ViaArgs) -> CliResult {
@@ -676,7 +686,11 @@ fn via(a: ViaArgs) -> CliResult {
             fmt_list(&deviations)
         ));
     }
-    emit(&traj, &a.out, &summary)
+    let marks = PlotMarks {
+        via_times: t.clone(),
+        ..PlotMarks::default()
+    };
+    emit_marked(&traj, &a.out, &summary, &Default::default(), &marks)
 }
 
 /// Limits for `n` joints from the `--guard-vmax` / `--guard-amax` flags.
@@ -900,7 +914,18 @@ fn path(a: PathArgs) -> CliResult {
                 .into(),
         );
     }
-    emit_with(timed.trajectory(), &a.out, &lines.join("\n"), &extra)
+    let marks = PlotMarks {
+        via_times: timed.waypoint_times().to_vec(),
+        vmax: Some(lim.iter().map(|l| l.vmax).collect()),
+        amax: Some(lim.iter().map(|l| l.amax).collect()),
+    };
+    emit_marked(
+        timed.trajectory(),
+        &a.out,
+        &lines.join("\n"),
+        &extra,
+        &marks,
+    )
 }
 
 #[cfg(test)]
