@@ -209,3 +209,79 @@ fn report(
         job::human_bytes(size),
     );
 }
+
+#[cfg(test)]
+mod tests {
+    use prm_core::{
+        EnhanceOptions, QueryOptions, Roadmap, RoadmapOptions, Termination, no_progress,
+    };
+    use prm_scene::Scene;
+
+    /// Every shipped scene: a roadmap saved and loaded answers every query exactly as the one
+    /// in memory (same path, same length), and `grow` keeps every old node and edge.
+    #[test]
+    fn loaded_roadmaps_answer_like_the_ones_in_memory_on_every_shipped_scene() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+        let mut names: Vec<_> = std::fs::read_dir(&root)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            .collect();
+        names.sort();
+        assert!(names.len() >= 4);
+        for path in names {
+            let scene = Scene::from_path(&path).unwrap();
+            let checkers = scene.checkers();
+            let ctx = checkers.context();
+            let samples = if scene.robot().dof() > 3 { 300 } else { 500 };
+            let opts = RoadmapOptions::default().with_samples(samples).with_seed(3);
+            let mut r =
+                Roadmap::build(&ctx, &opts, &Termination::none(), &mut no_progress).unwrap();
+            r.enhance(
+                &ctx,
+                &EnhanceOptions::default(),
+                &Termination::none(),
+                &mut no_progress,
+            )
+            .unwrap();
+            let text = scene.to_toml_string().unwrap();
+            let loaded = Roadmap::from_bytes(&r.to_bytes(text.as_bytes(), b"")).unwrap();
+            assert_eq!(
+                loaded.roadmap.to_parts(),
+                r.to_parts(),
+                "{}",
+                path.display()
+            );
+            assert_eq!(Scene::from_toml_str(&text, "x").unwrap(), scene);
+            // the scene's query, and queries between random roadmap nodes
+            let mut queries: Vec<(Vec<f64>, Vec<f64>)> = scene
+                .query()
+                .map(|q| (q.start.clone(), q.goal.clone()))
+                .into_iter()
+                .collect();
+            let n = r.node_count() as u32;
+            for i in 0..10u32 {
+                let a = prm_core::NodeId((i * 7919) % n);
+                let b = prm_core::NodeId((i * 104_729 + 13) % n);
+                queries.push((r.node(a).to_vec(), r.node(b).to_vec()));
+            }
+            let q = QueryOptions::default();
+            for (s, g) in &queries {
+                let mine = r.query(&ctx, s, g, &q).unwrap();
+                let theirs = loaded.roadmap.query(&ctx, s, g, &q).unwrap();
+                assert_eq!(mine, theirs, "{}", path.display());
+                if let (Some(a), Some(b)) = (mine.path(), theirs.path()) {
+                    assert_eq!(a.length().to_bits(), b.length().to_bits());
+                }
+            }
+            // growing keeps every old node and edge, in order
+            let mut grown = loaded.roadmap;
+            grown
+                .grow(&ctx, 50, &Termination::none(), &mut no_progress)
+                .unwrap();
+            let (old, new) = (r.to_parts(), grown.to_parts());
+            assert_eq!(&new.nodes[..old.nodes.len()], &old.nodes[..]);
+            assert_eq!(&new.edges[..old.edges.len()], &old.edges[..]);
+        }
+    }
+}

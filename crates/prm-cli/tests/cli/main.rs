@@ -5,4 +5,5 @@ mod common;
 mod ik;
 mod pictures;
 mod plan;
+mod roadmap;
 mod traj;

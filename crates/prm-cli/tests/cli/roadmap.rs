@@ -1,0 +1,437 @@
+//! Tests of `prm build`, `prm query`, `prm info` and `prm update`: saved roadmaps.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Duration;
+
+use prm_core::{LocalPlanner, Roadmap};
+use serde_json::Value;
+
+use crate::common::{prm, root, stderr, stdout};
+
+fn tmp() -> tempfile::TempDir {
+    tempfile::tempdir().expect("a temp dir")
+}
+
+fn s(p: &Path) -> String {
+    p.display().to_string()
+}
+
+fn json_of(text: &str) -> Value {
+    serde_json::from_str(text.trim()).unwrap_or_else(|e| panic!("one JSON object ({e}): {text}"))
+}
+
+/// Builds `scene` with extra flags into `dir/name`.
+fn build(dir: &tempfile::TempDir, scene: &str, name: &str, flags: &[&str]) -> PathBuf {
+    let out = dir.path().join(name);
+    let mut args = vec!["build", scene, "-o"];
+    let o = s(&out);
+    args.push(&o);
+    args.extend_from_slice(flags);
+    let r = prm(&args);
+    assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
+    out
+}
+
+#[test]
+fn build_then_info_then_query() {
+    let dir = tmp();
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "np.roadmap",
+        &["--samples", "400"],
+    );
+    let out = prm(&[
+        "build",
+        "scenes/narrow-passage.toml",
+        "--samples",
+        "50",
+        "-o",
+        &s(&dir.path().join("x.roadmap")),
+    ]);
+    let summary = stdout(&out);
+    assert!(
+        summary.contains("nodes") && summary.contains("file"),
+        "{summary}"
+    );
+
+    let info = prm(&["info", &s(&f), "--json"]);
+    assert_eq!(info.status.code(), Some(0), "{}", stderr(&info));
+    let v = json_of(&stdout(&info));
+    assert_eq!(v["format_version"], 1);
+    assert_eq!(v["scene"], "narrow-passage");
+    assert_eq!(v["robot"], "point");
+    assert_eq!(v["dof"], 2);
+    assert_eq!(v["samples"], 400);
+    assert_eq!(v["metric"], "euclidean");
+    assert_eq!(v["file_bytes"], std::fs::metadata(&f).unwrap().len());
+    assert_eq!(v["edges_by_state"]["valid"], v["edges"]);
+    let text = stdout(&prm(&["info", &s(&f)]));
+    assert!(text.contains("format     version 1"), "{text}");
+
+    // query --json has every key of plan --json, plus load_ms
+    let q = prm(&["query", &s(&f), "--json"]);
+    assert_eq!(q.status.code(), Some(0), "{}", stderr(&q));
+    let qv = json_of(&stdout(&q));
+    let p = prm(&[
+        "plan",
+        "scenes/narrow-passage.toml",
+        "--samples",
+        "400",
+        "--json",
+    ]);
+    let pv = json_of(&stdout(&p));
+    for key in pv.as_object().unwrap().keys() {
+        assert!(qv.get(key).is_some(), "query --json lacks {key}: {qv}");
+    }
+    assert!(qv["load_ms"].as_f64().is_some());
+    assert_eq!(qv["status"], "found");
+    assert_eq!(qv["roadmap"]["nodes"], v["nodes"]);
+    // explicit start and goal, human output
+    let h = prm(&["query", &s(&f), "--start", "1,1", "--goal", "9,9"]);
+    assert_eq!(h.status.code(), Some(0), "{}", stderr(&h));
+    assert!(stdout(&h).contains("path "), "{}", stdout(&h));
+    // a query through the same roadmap is deterministic
+    let again = json_of(&stdout(&prm(&["query", &s(&f), "--json"])));
+    assert_eq!(again["path"], qv["path"]);
+}
+
+#[test]
+fn default_output_is_the_scene_name_in_the_current_folder() {
+    let dir = tmp();
+    let scene = root().join("scenes/narrow-passage.toml");
+    let out = Command::new(env!("CARGO_BIN_EXE_prm"))
+        .args(["build", &s(&scene), "--samples", "50"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(dir.path().join("narrow-passage.roadmap").is_file());
+}
+
+#[test]
+fn batch_queries_print_json_lines_and_a_summary() {
+    let dir = tmp();
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "np.roadmap",
+        &["--samples", "400"],
+    );
+    let csv = dir.path().join("q.csv");
+    std::fs::write(
+        &csv,
+        "sx,sy,gx,gy\n1,1,9,9\n# comment\n\n1,9,9,1\n2,5,8,5\n",
+    )
+    .unwrap();
+    let out = prm(&["query", &s(&f), "--queries", &s(&csv), "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let lines: Vec<Value> = stdout(&out).lines().map(json_of).collect();
+    assert_eq!(lines.len(), 3);
+    for (i, v) in lines.iter().enumerate() {
+        assert_eq!(v["query"], i + 1);
+        assert_eq!(v["status"], "found");
+    }
+    let summary = json_of(&stderr(&out));
+    assert_eq!(summary["solved"], 3);
+    assert_eq!(summary["unsolved"], 0);
+    assert!(summary["median_query_ms"].as_f64().is_some());
+    // human mode: the summary on stdout
+    let h = prm(&["query", &s(&f), "--queries", &s(&csv)]);
+    assert!(
+        stdout(&h).contains("3 queries: 3 solved, 0 unsolved"),
+        "{}",
+        stdout(&h)
+    );
+    // errors name the line and column
+    std::fs::write(&csv, "1,1,9,9\n1,1,x,9\n").unwrap();
+    let bad = prm(&["query", &s(&f), "--queries", &s(&csv)]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(
+        stderr(&bad).contains("line 2, column 3"),
+        "{}",
+        stderr(&bad)
+    );
+    std::fs::write(&csv, "1,1,9\n").unwrap();
+    let bad = prm(&["query", &s(&f), "--queries", &s(&csv)]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(
+        stderr(&bad).contains("line 1: has 3 values"),
+        "{}",
+        stderr(&bad)
+    );
+}
+
+#[test]
+fn unsolved_query_exits_1() {
+    let dir = tmp();
+    // 5 nodes, no enhancement help: the passage is not crossed
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "np.roadmap",
+        &["--samples", "5", "--k", "1"],
+    );
+    let csv = dir.path().join("q.csv");
+    std::fs::write(&csv, "1,1,1.5,1.5\n1,1,9,9\n").unwrap();
+    let out = prm(&[
+        "query",
+        &s(&f),
+        "--queries",
+        &s(&csv),
+        "--json",
+        "--no-smooth",
+    ]);
+    let err = stderr(&out);
+    let summary = json_of(err.lines().find(|l| l.starts_with('{')).unwrap_or_default());
+    assert_eq!(summary["solved"], 1, "{err}");
+    assert_eq!(summary["unsolved"], 1, "{err}");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(err.contains("1 of 2 queries have no path"), "{err}");
+}
+
+#[test]
+fn extend_keeps_every_old_node_and_edge() {
+    let dir = tmp();
+    let f = build(
+        &dir,
+        "scenes/maze.toml",
+        "maze.roadmap",
+        &["--samples", "300"],
+    );
+    let old = Roadmap::load(&f).unwrap().roadmap.to_parts();
+    let out = prm(&["build", "--extend", &s(&f), "--samples", "200"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(
+        stdout(&out).contains("every old node and edge is kept"),
+        "{}",
+        stdout(&out)
+    );
+    let new = Roadmap::load(&f).unwrap().roadmap.to_parts();
+    assert!(new.nodes.len() >= old.nodes.len() + 2 * 200);
+    assert_eq!(&new.nodes[..old.nodes.len()], &old.nodes[..]);
+    assert_eq!(&new.edges[..old.edges.len()], &old.edges[..]);
+    assert!(new.samples_drawn > old.samples_drawn);
+    // no temp file is left next to it
+    let names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, vec!["maze.roadmap".to_string()]);
+}
+
+#[test]
+fn changed_scene_is_revalidated_and_update_saves_it() {
+    let dir = tmp();
+    let f = build(
+        &dir,
+        "scenes/arm7.toml",
+        "arm7.roadmap",
+        &["--samples", "300"],
+    );
+    let out = prm(&[
+        "query",
+        &s(&f),
+        "--scene",
+        "scenes/arm7-moved.toml",
+        "--json",
+        "--no-smooth",
+    ]);
+    assert!(matches!(out.status.code(), Some(0 | 1)), "{}", stderr(&out));
+    let v = json_of(&stdout(&out));
+    let rv = &v["revalidation"];
+    assert_eq!(rv["changed_obstacles"].as_array().unwrap().len(), 3, "{rv}");
+    assert!(rv["edges_checked"].as_u64().unwrap() > 0);
+    assert!(rv["ms"].as_f64().is_some());
+    let human = prm(&[
+        "query",
+        &s(&f),
+        "--scene",
+        "scenes/arm7-moved.toml",
+        "--no-smooth",
+    ]);
+    assert!(
+        stdout(&human).contains("changed state"),
+        "{}",
+        stdout(&human)
+    );
+    // the file is unchanged until update
+    let info = json_of(&stdout(&prm(&["info", &s(&f), "--json"])));
+    assert_eq!(info["scene"], "arm7");
+    let up = prm(&[
+        "update",
+        &s(&f),
+        "--scene",
+        "scenes/arm7-moved.toml",
+        "--json",
+    ]);
+    assert_eq!(up.status.code(), Some(0), "{}", stderr(&up));
+    let info = json_of(&stdout(&prm(&["info", &s(&f), "--json"])));
+    assert_eq!(info["scene"], "arm7-moved");
+    let changed = rv["edges_invalidated"].as_u64().unwrap();
+    assert_eq!(info["edges_by_state"]["invalid"].as_u64().unwrap(), changed);
+    // querying the updated file in its own scene needs no revalidation, and updating back
+    // to the original scene frees every edge again
+    let back = prm(&["update", &s(&f), "--scene", "scenes/arm7.toml", "--json"]);
+    assert_eq!(back.status.code(), Some(0), "{}", stderr(&back));
+    let info = json_of(&stdout(&prm(&["info", &s(&f), "--json"])));
+    assert_eq!(info["edges_by_state"]["invalid"], 0);
+    // another robot is refused
+    let other = prm(&["query", &s(&f), "--scene", "scenes/narrow-passage.toml"]);
+    assert_eq!(other.status.code(), Some(2));
+    let e = stderr(&other);
+    assert!(
+        e.contains("the roadmap was built for a different robot"),
+        "{e}"
+    );
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
+}
+
+#[test]
+fn lazy_roadmaps_answer_with_valid_paths_and_save_what_they_learned() {
+    let dir = tmp();
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "lazy.roadmap",
+        &["--samples", "600", "--lazy"],
+    );
+    let info = json_of(&stdout(&prm(&["info", &s(&f), "--json"])));
+    assert_eq!(info["checking"], "lazy");
+    let unchecked = info["edges_by_state"]["unchecked"].as_u64().unwrap();
+    assert!(unchecked > 0);
+    let out = prm(&["query", &s(&f), "--json", "--no-smooth", "--save"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v = json_of(&stdout(&out));
+    // re-check the answer with a dense checker
+    let scene = prm_scene::Scene::from_path(&root().join("scenes/narrow-passage.toml")).unwrap();
+    let dense = prm_scene::dense::DenseMotionChecker::tenth_of_resolution(&scene);
+    let path: Vec<Vec<f64>> = serde_json::from_value(v["path"].clone()).unwrap();
+    for w in path.windows(2) {
+        assert!(
+            dense.check_motion(&w[0], &w[1]).is_valid(),
+            "{:?} -> {:?}",
+            w[0],
+            w[1]
+        );
+    }
+    let after = json_of(&stdout(&prm(&["info", &s(&f), "--json"])));
+    let left = after["edges_by_state"]["unchecked"].as_u64().unwrap();
+    assert!(left < unchecked, "--save keeps the checked states");
+    assert!(after["edges_by_state"]["valid"].as_u64().unwrap() > 0);
+    // without --save the file is unchanged
+    let bytes = std::fs::read(&f).unwrap();
+    let again = prm(&["query", &s(&f), "--start", "1,9", "--goal", "9,1", "--json"]);
+    assert_eq!(again.status.code(), Some(0), "{}", stderr(&again));
+    assert_eq!(std::fs::read(&f).unwrap(), bytes);
+}
+
+#[test]
+fn bad_files_exit_2_with_one_sentence_naming_the_file() {
+    let dir = tmp();
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "np.roadmap",
+        &["--samples", "100"],
+    );
+    let good = std::fs::read(&f).unwrap();
+    let cases: Vec<(&str, Vec<u8>, &str)> = vec![
+        (
+            "truncated.roadmap",
+            good[..good.len() / 2].to_vec(),
+            "truncated",
+        ),
+        (
+            "garbage.roadmap",
+            b"hello, this is not a roadmap at all......................................".to_vec(),
+            "not a prm roadmap",
+        ),
+        ("empty.roadmap", Vec::new(), "too few"),
+        (
+            "newer.roadmap",
+            {
+                let mut b = good.clone();
+                b[8] = 9;
+                b
+            },
+            "newer",
+        ),
+        (
+            "flipped.roadmap",
+            {
+                let mut b = good.clone();
+                let i = b.len() - 20;
+                b[i] ^= 0x40;
+                b
+            },
+            "checksum",
+        ),
+    ];
+    for (name, bytes, words) in cases {
+        let p = dir.path().join(name);
+        std::fs::write(&p, bytes).unwrap();
+        for cmd in ["query", "info"] {
+            if cmd == "info" && name == "flipped.roadmap" {
+                continue; // info reads only the header and small sections
+            }
+            let out = prm(&[cmd, &s(&p)]);
+            assert_eq!(out.status.code(), Some(2), "{cmd} {name}");
+            let e = stderr(&out);
+            assert!(e.contains(name) && e.contains(words), "{cmd} {name}: {e}");
+            assert_eq!(e.trim().lines().count(), 1, "{e}");
+        }
+    }
+    let missing = prm(&["query", &s(&dir.path().join("missing.roadmap"))]);
+    assert_eq!(missing.status.code(), Some(2));
+}
+
+/// Killing `prm build` at any moment leaves the old file or the new one, never a broken one,
+/// and no leftover that looks like a roadmap.
+#[test]
+fn killed_build_leaves_the_old_or_the_new_file() {
+    let dir = tmp();
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "big.roadmap",
+        &["--samples", "50"],
+    );
+    let old_nodes = Roadmap::load(&f).unwrap().roadmap.node_count();
+    let mut saw_new = false;
+    for delay in [30u64, 150, 400, 800, 1100, 1250, 1400, 1600] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_prm"))
+            .args([
+                "build",
+                "scenes/narrow-passage.toml",
+                "--samples",
+                "100000",
+                "-o",
+                &s(&f),
+            ])
+            .current_dir(root())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(delay));
+        let _ = child.kill();
+        let _ = child.wait();
+        let loaded = Roadmap::load(&f).unwrap_or_else(|e| panic!("after {delay} ms: {e}"));
+        let n = loaded.roadmap.node_count();
+        assert!(
+            n == old_nodes || n >= 100_000,
+            "after {delay} ms: {n} nodes"
+        );
+        saw_new |= n >= 100_000;
+        for e in std::fs::read_dir(dir.path()).unwrap() {
+            let name = e.unwrap().file_name().to_string_lossy().into_owned();
+            assert!(
+                name == "big.roadmap" || (name.starts_with('.') && name.ends_with(".tmp")),
+                "leftover {name}"
+            );
+        }
+    }
+    let _ = saw_new;
+}
