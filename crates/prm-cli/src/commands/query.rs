@@ -291,7 +291,7 @@ pub fn run(args: QueryArgs) -> CliResult {
     if let (Some(rv), false) = (&ready.revalidation, args.json) {
         println!("{}", rv.sentence());
     }
-    let queries: Vec<(usize, Vec<f64>, Vec<f64>)> = match &args.queries {
+    let queries: Vec<QueryLine> = match &args.queries {
         Some(file) => read_queries(file, &ready.scene.scene)?,
         None => {
             let (s, g) = job::query_of(&ready.scene, &args.query)?;
@@ -442,20 +442,19 @@ fn print_batch_line(i: usize, line: usize, a: &Answer) {
     }
 }
 
+/// One query of a CSV file: line number, start, goal.
+type QueryLine = (usize, Vec<f64>, Vec<f64>);
+
 /// Reads a queries CSV: per line the start's and the goal's coordinates; returns
 /// `(line number, start, goal)`. Errors name the line and column.
-fn read_queries(path: &Path, scene: &Scene) -> CliResult<Vec<(usize, Vec<f64>, Vec<f64>)>> {
+fn read_queries(path: &Path, scene: &Scene) -> CliResult<Vec<QueryLine>> {
     let origin = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::input(format!("cannot read {origin}: {e}")))?;
     parse_queries(&text, &origin, scene)
 }
 
-fn parse_queries(
-    text: &str,
-    origin: &str,
-    scene: &Scene,
-) -> CliResult<Vec<(usize, Vec<f64>, Vec<f64>)>> {
+fn parse_queries(text: &str, origin: &str, scene: &Scene) -> CliResult<Vec<QueryLine>> {
     let dof = scene.robot().dof();
     let mut out = Vec::new();
     let mut first = true;

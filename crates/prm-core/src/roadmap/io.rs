@@ -683,7 +683,7 @@ impl Roadmap {
         let workspace = options.metric.needs_workspace();
         let sized = |k: Kind, count: u64, width: u64| -> Result<&[u8], LoadRoadmapError> {
             let s = section(k)?;
-            let expected = count.checked_mul(width).unwrap_or(u64::MAX);
+            let expected = count.saturating_mul(width);
             if s.len() as u64 != expected {
                 return Err(LoadRoadmapError::SectionSize {
                     section: k.name(),
@@ -694,16 +694,12 @@ impl Roadmap {
             Ok(s)
         };
         let dof = summary.dof as u64;
-        let nodes = f64s(sized(
-            Kind::Nodes,
-            n,
-            dof.checked_mul(8).unwrap_or(u64::MAX),
-        )?);
+        let nodes = f64s(sized(Kind::Nodes, n, dof.saturating_mul(8))?);
         let key_count = if workspace { n } else { 0 };
         let keys = f64s(sized(
             Kind::Keys,
             key_count,
-            (summary.key_len as u64).checked_mul(8).unwrap_or(u64::MAX),
+            (summary.key_len as u64).saturating_mul(8),
         )?);
         let node_states = sized(Kind::NodeStates, n, 1)?
             .iter()

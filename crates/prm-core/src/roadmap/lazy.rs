@@ -105,13 +105,6 @@ mod tests {
     #[test]
     fn lazy_answers_are_checked_and_remembered() {
         let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.02).unwrap();
-        let local = StraightLine::new(&space, &wall);
-        let ctx = PlanningContext {
-            space: &space,
-            checker: &wall,
-            local_planner: &local,
-            workspace: None,
-        };
         // plan with a slightly thicker wall, so that the fine re-check below cannot find a
         // corner the resolution-spaced checks skipped
         let thick = |q: &[f64]| !(q[0] > 4.4 && q[0] < 5.6 && !(q[1] > 4.1 && q[1] < 5.9));

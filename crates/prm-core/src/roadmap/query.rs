@@ -137,6 +137,14 @@ impl End<'_> {
     }
 }
 
+/// The candidates of both ends and their cached local-planner answers.
+type Ends<'a> = (
+    &'a [Neighbor],
+    &'a mut [Option<bool>],
+    &'a [Neighbor],
+    &'a mut [Option<bool>],
+);
+
 /// A route through the roadmap found by one round of a query.
 struct Route {
     start_link: f64,
@@ -311,12 +319,7 @@ impl Roadmap {
         ctx: &PlanningContext<'_>,
         start: &[f64],
         goal: &[f64],
-        (cs, links_s, cg, links_g): (
-            &[Neighbor],
-            &mut [Option<bool>],
-            &[Neighbor],
-            &mut [Option<bool>],
-        ),
+        (cs, links_s, cg, links_g): Ends<'_>,
         comps: &Components,
         states: &[EdgeState],
         checks: &mut u64,
