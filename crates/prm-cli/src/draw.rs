@@ -195,6 +195,9 @@ pub fn scene_drawing(scene: &Scene, what: &ScenePicture<'_>) -> SceneDrawing {
             let tip = |q: &[f64]| *drawing.joint_positions(q).last().unwrap_or(&drawing.base);
             d.start = what.start.map(tip);
             d.goal = what.goal.map(tip);
+            // an arm's roadmap is drawn at its nodes' tip positions (edges as straight lines
+            // between them, a sketch of where the tip can go)
+            d.roadmap = what.roadmap.map(|r| roadmap_drawing(r, tip));
             d.raw_path = densify(&waypoints(what.raw), 200)
                 .iter()
                 .map(|q| tip(q))

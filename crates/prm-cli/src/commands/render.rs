@@ -12,8 +12,13 @@ use crate::job;
 /// Arguments of `prm render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// Scene file (.toml or .json).
-    pub scene: PathBuf,
+    /// Scene file (.toml or .json); optional with --roadmap, whose file embeds its scene.
+    pub scene: Option<PathBuf>,
+
+    /// A roadmap file written by `prm build`: its nodes and edges are drawn, coloured by
+    /// connected component.
+    #[arg(long, value_name = "FILE")]
+    pub roadmap: Option<PathBuf>,
 
     /// A path to draw: the JSON written by `prm plan --json` (its "path" field).
     #[arg(long, value_name = "FILE")]
@@ -75,13 +80,35 @@ pub fn read_path_json(file: &std::path::Path, dof: usize) -> CliResult<Option<Pa
 
 /// Runs `prm render`.
 pub fn run(args: RenderArgs) -> CliResult {
-    let loaded = job::load_scene(&args.scene, None)?;
-    let dof = loaded.scene.robot().dof();
+    let file = match &args.roadmap {
+        Some(f) => Some(job::load_roadmap_file(f)?),
+        None => None,
+    };
+    let scene = match (&args.scene, &file) {
+        (Some(path), _) => job::load_scene(path, None)?.scene,
+        (None, Some(f)) => f.scene.clone(),
+        (None, None) => {
+            return Err(CliError::input(
+                "prm render needs a scene file or --roadmap FILE",
+            ));
+        }
+    };
+    if let Some(f) = &file
+        && f.roadmap.dof() != scene.robot().dof()
+    {
+        return Err(CliError::input(format!(
+            "{} has {} coordinates per node, but the scene's robot has {} degrees of freedom",
+            f.origin,
+            f.roadmap.dof(),
+            scene.robot().dof()
+        )));
+    }
+    let dof = scene.robot().dof();
     let path = match &args.path {
         Some(f) => read_path_json(f, dof)?,
         None => None,
     };
-    let query = loaded.scene.query();
+    let query = scene.query();
     let start = path
         .as_ref()
         .map(|p| p.start().to_vec())
@@ -91,12 +118,12 @@ pub fn run(args: RenderArgs) -> CliResult {
         .map(|p| p.end().to_vec())
         .or_else(|| query.map(|q| q.goal.clone()));
     let what = ScenePicture {
-        roadmap: None,
+        roadmap: file.as_ref().map(|f| &f.roadmap),
         raw: None,
         smooth: path.as_ref(),
         start: start.as_deref(),
         goal: goal.as_deref(),
         projection: Some(projection_of(args.projection.as_deref())?),
     };
-    write_scene_picture(&args.output, &loaded.scene, &what, args.size.as_deref())
+    write_scene_picture(&args.output, &scene, &what, args.size.as_deref())
 }

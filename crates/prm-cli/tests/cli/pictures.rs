@@ -234,3 +234,46 @@ fn bad_picture_requests_exit_2() {
         assert!(stderr(&out).contains(needle), "{args:?}: {}", stderr(&out));
     }
 }
+
+#[test]
+fn render_draws_a_saved_roadmap_from_its_embedded_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("np.roadmap");
+    let out = prm(&[
+        "build",
+        "scenes/narrow-passage.toml",
+        "--samples",
+        "200",
+        "-o",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let info = prm(&["info", file.to_str().unwrap(), "--json"]);
+    let info: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
+    let svg = dir.path().join("np.svg");
+    let out = prm(&[
+        "render",
+        "--roadmap",
+        file.to_str().unwrap(),
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let nodes = text.matches("class=\"node\"").count() as u64;
+    let expected = info["nodes"]
+        .as_u64()
+        .or_else(|| info["roadmap"]["nodes"].as_u64())
+        .expect("prm info --json names the node count");
+    assert_eq!(nodes, expected);
+    // a scene of another robot is refused
+    let out = prm(&[
+        "render",
+        "scenes/window3d.toml",
+        "--roadmap",
+        file.to_str().unwrap(),
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}
