@@ -1,13 +1,14 @@
 //! Collision-checking throughput on every shipped scene: configuration checks per second
-//! and motion (edge) checks per second, on configurations drawn from a seeded RNG.
+//! and motion (edge) checks per second, on configurations drawn from a seeded RNG. Arm
+//! scenes bench both edge checks: `motion` (the default, certified) and `motion-sampled`.
 //!
 //! Run: `cargo bench -p prm-scene --bench collision -- --warm-up-time 1 --measurement-time 3`
 
 #![allow(missing_docs)] // criterion_group! generates an undocumented function
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
-use prm_scene::Scene;
 use prm_scene::prm_core::{LocalPlanner, ValidityChecker};
+use prm_scene::{ArmEdgeCheck, Scene, SceneChecker};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
@@ -133,19 +134,35 @@ fn collision(c: &mut Criterion) {
             })
         });
         let pairs = edges(&scene, BATCH, 2);
-        group.bench_function("motion", |bch| {
-            bch.iter_batched(
-                || (),
-                |()| {
-                    let mut ok = 0usize;
-                    for (a, b) in &pairs {
-                        ok += checker.check_motion(black_box(a), black_box(b)).is_valid() as usize;
-                    }
-                    ok
-                },
-                BatchSize::SmallInput,
-            )
-        });
+        let is_arm = matches!(scene.robot(), prm_scene::Robot::PlanarArm(_));
+        // arms: "motion" is the default (certified); "motion-sampled" samples at the resolution
+        let variants: Vec<(&str, SceneChecker)> = if is_arm {
+            vec![
+                ("motion", scene.checker()),
+                (
+                    "motion-sampled",
+                    scene.checker().with_edge_check(ArmEdgeCheck::Sampled),
+                ),
+            ]
+        } else {
+            vec![("motion", scene.checker())]
+        };
+        for (label, checker) in &variants {
+            group.bench_function(*label, |bch| {
+                bch.iter_batched(
+                    || (),
+                    |()| {
+                        let mut ok = 0usize;
+                        for (a, b) in &pairs {
+                            ok += checker.check_motion(black_box(a), black_box(b)).is_valid()
+                                as usize;
+                        }
+                        ok
+                    },
+                    BatchSize::SmallInput,
+                )
+            });
+        }
         group.finish();
     }
 }

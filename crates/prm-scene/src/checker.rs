@@ -2,11 +2,13 @@
 //! [`ValidityChecker`] and [`LocalPlanner`] and counts the checks it performs;
 //! [`SceneCheckers`] bundles it with the configuration space into a [`PlanningContext`].
 
+use crate::arm::{ArmKernel, Certificate};
 use crate::obstacle::{Collision, Obstacle};
 use crate::planar::{self, World2};
 use crate::robot::{MAX_LINKS, PlanarArm, Robot, SelfCollision};
 use crate::spatial::World3;
 use prm_core::{ConfigSpace, LocalPlanner, MotionCheck, PlanningContext, ValidityChecker};
+use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Number of bisection steps used to locate the last valid fraction of an exactly checked
@@ -19,6 +21,64 @@ enum World {
     Spatial(World3),
 }
 
+/// How a [`SceneChecker`] checks the motions of a planar arm (`[planner] edge_check` in a
+/// scene file: `"sampled"` or `"certified"`). Point robots are always checked exactly, by
+/// their swept volume, whatever this says.
+///
+/// The default is [`Certified`](Self::Certified): on the shipped arm scenes it is faster than
+/// sampling at the default resolution 0.01 and it never accepts a colliding edge (see the
+/// crate's `collision` bench and `edge_check_comparison` test).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ArmEdgeCheck {
+    /// Configurations at most `resolution` apart (configuration-space 2-norm) are checked,
+    /// endpoint first, then in bisection order (OMPL `DiscreteMotionValidator`). A collision
+    /// shorter than one step can be missed.
+    Sampled,
+    /// Proves the edge free: from a configuration with workspace clearance `c`, no point of
+    /// link `i` can move more than `t·Bᵢ(Δq)` over a fraction `t` of the edge, so the edge
+    /// advances by `c / Bᵢ` per evaluation, from both ends (per link, and per link pair for
+    /// self-collision). Accepted edges are collision-free up to a 1e-9 tolerance; an edge
+    /// passing closer than that to an obstacle is rejected (conservatively). Crate docs of
+    /// `arm` explain the bound.
+    #[default]
+    Certified,
+}
+
+impl ArmEdgeCheck {
+    /// The name used in scene files and on the command line (`sampled`, `certified`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ArmEdgeCheck::Sampled => "sampled",
+            ArmEdgeCheck::Certified => "certified",
+        }
+    }
+}
+
+impl std::fmt::Display for ArmEdgeCheck {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for ArmEdgeCheck {
+    type Err = ParseEdgeCheckError;
+
+    /// Parses `sampled` or `certified` (the command-line and file spelling).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "sampled" => Ok(ArmEdgeCheck::Sampled),
+            "certified" => Ok(ArmEdgeCheck::Certified),
+            other => Err(ParseEdgeCheckError(other.to_string())),
+        }
+    }
+}
+
+/// A string that names no [`ArmEdgeCheck`].
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown edge check '{0}' (expected 'sampled' or 'certified')")]
+pub struct ParseEdgeCheckError(pub String);
+
 /// How many checks a [`SceneChecker`] has performed since it was built or last reset.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct CheckCounts {
@@ -29,6 +89,13 @@ pub struct CheckCounts {
     /// (an exact swept-volume test of a point robot counts as one motion and no
     /// configuration).
     pub motions: u64,
+    /// Configurations evaluated by certified arm edge checks ([`ArmEdgeCheck::Certified`]):
+    /// forward kinematics plus the clearance of every link and link pair still unproven.
+    /// Each costs about as much as two or three configuration checks.
+    pub clearances: u64,
+    /// Certified arm edges rejected without a collision found: the proof stopped within the
+    /// tolerance of an obstacle (conservative rejections).
+    pub uncertified: u64,
 }
 
 /// Collision checker for a robot among obstacles, for every robot kind.
@@ -71,8 +138,12 @@ pub struct SceneChecker {
     obstacles: Vec<Obstacle>,
     world: World,
     resolution: f64,
+    arm: Option<ArmKernel>,
+    edge_check: ArmEdgeCheck,
     configurations: AtomicU64,
     motions: AtomicU64,
+    clearances: AtomicU64,
+    uncertified: AtomicU64,
 }
 
 /// What a configuration hits, without allocating.
@@ -83,7 +154,9 @@ enum Hit {
 }
 
 impl SceneChecker {
-    /// A checker for `robot` among `obstacles`, sampling arm motions at `resolution`.
+    /// A checker for `robot` among `obstacles`, with arm motions checked by the default
+    /// [`ArmEdgeCheck`] (certified; `resolution` is the sampling step of
+    /// [`ArmEdgeCheck::Sampled`]).
     ///
     /// The obstacles should have the robot's workspace dimension (a [`Scene`](crate::Scene)
     /// guarantees it); others are never hit.
@@ -92,14 +165,45 @@ impl SceneChecker {
             3 => World::Spatial(World3::new(obstacles)),
             _ => World::Planar(World2::new(obstacles)),
         };
+        let arm = match (&robot, &world) {
+            (Robot::PlanarArm(arm), World::Planar(w)) => Some(ArmKernel::new(arm, obstacles, w)),
+            _ => None,
+        };
         Self {
             robot,
             obstacles: obstacles.to_vec(),
             world,
             resolution,
+            arm,
+            edge_check: ArmEdgeCheck::default(),
             configurations: AtomicU64::new(0),
             motions: AtomicU64::new(0),
+            clearances: AtomicU64::new(0),
+            uncertified: AtomicU64::new(0),
         }
+    }
+
+    /// The same checker with arm motions checked by `edge_check` (builder style).
+    ///
+    /// # Examples
+    /// ```
+    /// use prm_scene::{ArmEdgeCheck, Scene, prm_core::LocalPlanner};
+    /// let scene = Scene::from_path("../../scenes/arm7.toml".as_ref()).unwrap();
+    /// let sampled = scene.checker().with_edge_check(ArmEdgeCheck::Sampled);
+    /// assert_eq!(sampled.edge_check(), ArmEdgeCheck::Sampled);
+    /// let (a, mut b) = ([0.0; 7], [0.0; 7]);
+    /// b[6] = 0.3;
+    /// assert!(sampled.check_motion(&a, &b).is_valid());
+    /// assert!(scene.checker().check_motion(&a, &b).is_valid()); // certified by default
+    /// ```
+    pub fn with_edge_check(mut self, edge_check: ArmEdgeCheck) -> Self {
+        self.edge_check = edge_check;
+        self
+    }
+
+    /// How arm motions are checked.
+    pub fn edge_check(&self) -> ArmEdgeCheck {
+        self.edge_check
     }
 
     /// The robot.
@@ -122,6 +226,8 @@ impl SceneChecker {
         CheckCounts {
             configurations: self.configurations.load(Ordering::Relaxed),
             motions: self.motions.load(Ordering::Relaxed),
+            clearances: self.clearances.load(Ordering::Relaxed),
+            uncertified: self.uncertified.load(Ordering::Relaxed),
         }
     }
 
@@ -129,6 +235,8 @@ impl SceneChecker {
     pub fn reset_checks(&self) {
         self.configurations.store(0, Ordering::Relaxed);
         self.motions.store(0, Ordering::Relaxed);
+        self.clearances.store(0, Ordering::Relaxed);
+        self.uncertified.store(0, Ordering::Relaxed);
     }
 
     /// What the robot at `q` collides with (obstacles before self-collision; the
@@ -155,6 +263,49 @@ impl SceneChecker {
     /// Whether `q` has the robot's dimension and only finite coordinates.
     fn well_formed(&self, q: &[f64]) -> bool {
         q.len() == self.robot.dof() && q.iter().all(|v| v.is_finite())
+    }
+
+    /// Whether `q` collides (or is ill-formed): the fast path of [`ValidityChecker::is_valid`]
+    /// and of sampled motions, same answer as [`hit`](Self::hit)`.is_some()`.
+    #[inline]
+    fn collides(&self, q: &[f64]) -> bool {
+        match (&self.arm, &self.world) {
+            (Some(arm), World::Planar(w)) => !self.well_formed(q) || arm.collides(w, q),
+            _ => self.hit(q).is_some(),
+        }
+    }
+
+    /// Certified check of an arm motion (`None` when the robot is no arm).
+    fn certified_motion(&self, a: &[f64], b: &[f64], two_sided: bool) -> Option<MotionCheck> {
+        let (Some(arm), World::Planar(w)) = (&self.arm, &self.world) else {
+            return None;
+        };
+        if !self.well_formed(a) || !self.well_formed(b) {
+            return Some(MotionCheck::Invalid { last_valid: 0.0 });
+        }
+        // when a step falls below two sampling steps, probe that far ahead for a collision
+        let length = a
+            .iter()
+            .zip(b)
+            .map(|(x, y)| (x - y) * (x - y))
+            .sum::<f64>()
+            .sqrt();
+        let probe = if length > 0.0 {
+            2.0 * self.resolution / length
+        } else {
+            1.0
+        };
+        let (certificate, evaluated, probes) = arm.certify(w, a, b, two_sided, probe);
+        self.clearances.fetch_add(evaluated, Ordering::Relaxed);
+        self.configurations.fetch_add(probes, Ordering::Relaxed);
+        Some(match certificate {
+            Certificate::Free => MotionCheck::Valid,
+            Certificate::Collides { last_valid } => MotionCheck::Invalid { last_valid },
+            Certificate::Uncertified { last_valid } => {
+                self.uncertified.fetch_add(1, Ordering::Relaxed);
+                MotionCheck::Invalid { last_valid }
+            }
+        })
     }
 
     /// The first thing `q` hits. Ill-formed configurations hit obstacle `usize::MAX`.
@@ -219,7 +370,7 @@ impl SceneChecker {
         }
         let mut evaluated = 1u64;
         let result = (|| {
-            if self.hit(b).is_some() {
+            if self.collides(b) {
                 return invalid;
             }
             let n = self.steps(a, b);
@@ -241,7 +392,7 @@ impl SceneChecker {
                         *o = x + t * (y - x);
                     }
                     evaluated += 1;
-                    if self.hit(q).is_some() {
+                    if self.collides(q) {
                         return invalid;
                     }
                     i = match i.checked_add(2 * s) {
@@ -274,7 +425,7 @@ impl SceneChecker {
                 *o = x + t * (y - x);
             }
             evaluated += 1;
-            if self.hit(q).is_some() {
+            if self.collides(q) {
                 result = MotionCheck::Invalid {
                     last_valid: (i - 1) as f64 / n as f64,
                 };
@@ -313,7 +464,7 @@ fn arm_hit(arm: &PlanarArm, w: &World2, q: &[f64]) -> Option<Hit> {
 impl ValidityChecker for SceneChecker {
     fn is_valid(&self, q: &[f64]) -> bool {
         self.configurations.fetch_add(1, Ordering::Relaxed);
-        self.hit(q).is_none()
+        !self.collides(q)
     }
 
     /// The workspace distance from the robot's surface to the nearest obstacle (negative or 0
@@ -331,20 +482,8 @@ impl ValidityChecker for SceneChecker {
                 let c = [q[0], q[1], q[2]];
                 Some(w.capsule_distance(&c, &c, p.radius()))
             }
-            (Robot::PlanarArm(arm), World::Planar(w)) => {
-                let mut joints = [[0.0; 2]; MAX_LINKS + 1];
-                arm.for_each_joint(q, |i, p| {
-                    if let Some(slot) = joints.get_mut(i) {
-                        *slot = p;
-                    }
-                });
-                let r = arm.link_radius();
-                let n = arm.link_count();
-                Some(
-                    (0..n)
-                        .map(|i| w.capsule_distance(&joints[i], &joints[i + 1], r))
-                        .fold(f64::INFINITY, f64::min),
-                )
+            (Robot::PlanarArm(_), World::Planar(w)) => {
+                self.arm.as_ref().map(|arm| arm.clearance(w, q))
             }
             _ => None,
         }
@@ -352,20 +491,28 @@ impl ValidityChecker for SceneChecker {
 }
 
 impl LocalPlanner for SceneChecker {
-    /// Point robots: exact swept-volume test (`last_valid` is 0 on failure). Arms: endpoint
-    /// `b`, then samples in bisection order at the resolution.
+    /// Point robots: exact swept-volume test (`last_valid` is 0 on failure). Arms:
+    /// [`ArmEdgeCheck::Certified`] proves the motion free from both ends (`last_valid` is the
+    /// certified prefix); [`ArmEdgeCheck::Sampled`] checks endpoint `b`, then samples in
+    /// bisection order at the resolution (`last_valid` is 0).
     fn check_motion(&self, a: &[f64], b: &[f64]) -> MotionCheck {
         self.motions.fetch_add(1, Ordering::Relaxed);
         match self.point_motion_free(a, b) {
             Some(true) => MotionCheck::Valid,
             Some(false) => MotionCheck::Invalid { last_valid: 0.0 },
-            None => self.sampled_motion(a, b),
+            None => match self.edge_check {
+                ArmEdgeCheck::Certified => self
+                    .certified_motion(a, b, true)
+                    .unwrap_or_else(|| self.sampled_motion(a, b)),
+                ArmEdgeCheck::Sampled => self.sampled_motion(a, b),
+            },
         }
     }
 
     /// Point robots: exact test, then bisection on the exact test of the prefix `[a, a + t (b -
     /// a)]`, so `last_valid` is the largest valid fraction to within 2⁻⁴⁸ (rounded down).
-    /// Arms: forward scan at the resolution.
+    /// Arms, certified: proof from `a` only, `last_valid` being the certified prefix; sampled:
+    /// forward scan at the resolution.
     fn check_motion_prefix(&self, a: &[f64], b: &[f64]) -> MotionCheck {
         self.motions.fetch_add(1, Ordering::Relaxed);
         match self.point_motion_free(a, b) {
@@ -387,7 +534,12 @@ impl LocalPlanner for SceneChecker {
                 }
                 MotionCheck::Invalid { last_valid: lo }
             }
-            None => self.sampled_prefix(a, b),
+            None => match self.edge_check {
+                ArmEdgeCheck::Certified => self
+                    .certified_motion(a, b, false)
+                    .unwrap_or_else(|| self.sampled_prefix(a, b)),
+                ArmEdgeCheck::Sampled => self.sampled_prefix(a, b),
+            },
         }
     }
 }

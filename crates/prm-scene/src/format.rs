@@ -27,6 +27,7 @@
 //! max_samples = 100000
 //! timeout = 10.0         # seconds
 //! connect = "graph"      # "graph" | "forest"
+//! edge_check = "certified" # arms: "certified" (default) | "sampled"
 //! ```
 //!
 //! Unknown keys are errors in every table.

@@ -43,6 +43,7 @@
 //! ```
 #![warn(missing_docs)]
 
+mod arm;
 mod broad;
 pub mod checker;
 pub mod dense;
@@ -55,11 +56,11 @@ pub mod robot;
 pub mod scene;
 mod spatial;
 
-pub use checker::{CheckCounts, SceneChecker, SceneCheckers};
+pub use checker::{ArmEdgeCheck, CheckCounts, ParseEdgeCheckError, SceneChecker, SceneCheckers};
 pub use error::{InvalidQueryError, LoadSceneError, PolygonProblem};
 pub use obstacle::{Collision, Obstacle, Shape};
 pub use robot::{PlanarArm, PointRobot, Robot, RobotGeometry, SelfCollision};
-pub use scene::{ConnectKind, PlannerSection, Query, SamplerKind, Scene};
+pub use scene::{CheckerOptions, ConnectKind, PlannerSection, Query, SamplerKind, Scene};
 
 /// The planner core this crate implements against.
 pub use prm_core;

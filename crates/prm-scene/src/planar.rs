@@ -167,6 +167,38 @@ impl World2 {
         best
     }
 
+    /// Whether the grid broad phase is built (many obstacles).
+    pub fn has_grid(&self) -> bool {
+        self.grid.is_some()
+    }
+
+    /// Whether obstacle `i` (AABB first) meets the capsule of radius `r` around `[a, b]`
+    /// (false for an index out of range).
+    #[inline]
+    pub fn obstacle_hit(&self, i: usize, a: &[f64; 2], b: &[f64; 2], r: f64) -> bool {
+        i < self.bodies.len()
+            && self.aabbs[i].overlaps(&Aabb::of_capsule(a, b, r))
+            && self.body_hit(i, a, b, r)
+    }
+
+    /// Distance from the segment `[a, b]` to obstacle `i` (0 when they meet; infinity for
+    /// an index out of range).
+    pub fn obstacle_distance(&self, i: usize, a: &[f64; 2], b: &[f64; 2]) -> f64 {
+        match self.bodies.get(i) {
+            Some(Body::Box { min, max }) => segment_box_distance2(a, b, min, max),
+            Some(Body::Circle { center, radius }) => {
+                point_segment_dist2(center, a, b).sqrt() - radius
+            }
+            Some(Body::Polygon(poly)) => {
+                let seg = Segment::new(v(a), v(b));
+                parry2d::query::distance(&Pose::IDENTITY, &seg, &Pose::IDENTITY, poly)
+                    .map(|d| d.distance)
+                    .unwrap_or(0.0)
+            }
+            None => f64::INFINITY,
+        }
+    }
+
     /// Number of obstacles.
     #[cfg(test)]
     pub fn len(&self) -> usize {
@@ -176,7 +208,12 @@ impl World2 {
 
 /// Segment-to-box distance in 2-D: 0 when they meet, else the smallest of the endpoint-to-box
 /// and corner-to-segment distances (exact for a convex box in the plane).
-fn segment_box_distance2(a: &[f64; 2], b: &[f64; 2], min: &[f64; 2], max: &[f64; 2]) -> f64 {
+pub(crate) fn segment_box_distance2(
+    a: &[f64; 2],
+    b: &[f64; 2],
+    min: &[f64; 2],
+    max: &[f64; 2],
+) -> f64 {
     if crate::geometry::segment_hits_box(a, b, min, max) {
         return 0.0;
     }

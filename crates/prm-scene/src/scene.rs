@@ -1,7 +1,7 @@
 //! [`Scene`]: a robot, its configuration bounds, obstacles, an optional query and planner
 //! settings, loaded from a TOML or JSON file (see [`crate::format`]) and validated.
 
-use crate::checker::{SceneChecker, SceneCheckers};
+use crate::checker::{ArmEdgeCheck, SceneChecker, SceneCheckers};
 use crate::error::{InvalidQueryError, LoadSceneError, PolygonProblem};
 use crate::format::{self, RawObstacle, RawQuery, RawRobot, RawScene};
 use crate::obstacle::{Collision, Obstacle, Shape};
@@ -73,6 +73,10 @@ pub struct PlannerSection {
     /// Connection strategy.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub connect: Option<ConnectKind>,
+    /// How arm motions are checked (`"sampled"` or `"certified"`; default certified). Point
+    /// robots are always checked exactly; the key is accepted and ignored for them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge_check: Option<ArmEdgeCheck>,
 }
 
 impl PlannerSection {
@@ -107,6 +111,26 @@ impl PlannerSection {
             }
         }
         Ok(())
+    }
+}
+
+/// Command-line overrides of the checker settings for [`Scene::checkers_with`]: `None`
+/// keeps the scene file's value (or the default).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CheckerOptions {
+    /// Collision-checking resolution (sampling step of arm motions, and the space's).
+    pub resolution: Option<f64>,
+    /// How arm motions are checked.
+    pub edge_check: Option<ArmEdgeCheck>,
+}
+
+impl CheckerOptions {
+    /// Options overriding only the edge check.
+    pub fn with_edge_check(edge_check: ArmEdgeCheck) -> Self {
+        Self {
+            resolution: None,
+            edge_check: Some(edge_check),
+        }
     }
 }
 
@@ -392,9 +416,41 @@ impl Scene {
         &self.space
     }
 
-    /// A collision checker for this scene at the space's resolution.
+    /// A collision checker for this scene at the space's resolution, checking arm motions
+    /// as `[planner] edge_check` says (default [`ArmEdgeCheck::Certified`]).
     pub fn checker(&self) -> SceneChecker {
         SceneChecker::new(self.robot.clone(), &self.obstacles, self.space.resolution())
+            .with_edge_check(self.planner.edge_check.unwrap_or_default())
+    }
+
+    /// The space and checker with command-line overrides: each [`CheckerOptions`] field
+    /// that is `Some` replaces the scene file's setting (flag > file > default).
+    ///
+    /// # Errors
+    /// [`SpaceError::BadResolution`] when the resolution is not a positive finite number.
+    ///
+    /// # Examples
+    /// ```
+    /// use prm_scene::{ArmEdgeCheck, CheckerOptions, Scene};
+    /// let scene = Scene::from_path("../../scenes/arm7.toml".as_ref()).unwrap();
+    /// let options = CheckerOptions {
+    ///     edge_check: Some(ArmEdgeCheck::Sampled),
+    ///     ..CheckerOptions::default()
+    /// };
+    /// let checkers = scene.checkers_with(&options).unwrap();
+    /// assert_eq!(checkers.checker().edge_check(), ArmEdgeCheck::Sampled);
+    /// assert_eq!(checkers.space().resolution(), 0.01);
+    /// ```
+    pub fn checkers_with(&self, options: &CheckerOptions) -> Result<SceneCheckers, SpaceError> {
+        let resolution = options.resolution.unwrap_or(self.space.resolution());
+        let space = self.space.with_resolution(resolution)?;
+        let edge_check = options
+            .edge_check
+            .or(self.planner.edge_check)
+            .unwrap_or_default();
+        let checker = SceneChecker::new(self.robot.clone(), &self.obstacles, resolution)
+            .with_edge_check(edge_check);
+        Ok(SceneCheckers::new(space, checker))
     }
 
     /// The space and checker bundled, ready for [`SceneCheckers::context`].
@@ -407,9 +463,10 @@ impl Scene {
     /// # Errors
     /// [`SpaceError::BadResolution`] when `resolution` is not a positive finite number.
     pub fn checkers_with_resolution(&self, resolution: f64) -> Result<SceneCheckers, SpaceError> {
-        let space = self.space.with_resolution(resolution)?;
-        let checker = SceneChecker::new(self.robot.clone(), &self.obstacles, resolution);
-        Ok(SceneCheckers::new(space, checker))
+        self.checkers_with(&CheckerOptions {
+            resolution: Some(resolution),
+            edge_check: None,
+        })
     }
 
     /// What the robot at `q` collides with, if anything (see

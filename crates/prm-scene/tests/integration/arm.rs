@@ -9,7 +9,7 @@
 use crate::common::{random_config, scene};
 use prm_scene::dense::DenseMotionChecker;
 use prm_scene::prm_core::{LocalPlanner, ValidityChecker};
-use prm_scene::{Collision, Robot, Scene};
+use prm_scene::{ArmEdgeCheck, Collision, Robot, Scene};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -75,7 +75,7 @@ bounds = [[-3.2, 3.2], [-3.2, 3.2], [-3.2, 3.2]]
 #[test]
 fn sampled_arm_check_agrees_with_dense_except_grazing() {
     let s = scene("arm7.toml");
-    let checker = s.checker();
+    let checker = s.checker().with_edge_check(ArmEdgeCheck::Sampled);
     let dense = DenseMotionChecker::tenth_of_resolution(&s);
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let (mut agree, mut missed, mut extra, mut invalid) = (0, 0, 0, 0);

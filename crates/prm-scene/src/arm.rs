@@ -1,0 +1,626 @@
+//! The planar-arm fast path: [`ArmKernel`] answers configuration checks, per-link clearances
+//! and certified edge checks for a [`PlanarArm`] among 2-D obstacles.
+//!
+//! # Configuration checks
+//! Forward kinematics accumulates the absolute link angles and takes one `sin_cos` per link
+//! into a stack buffer (no allocation). Every link is a capsule; discs and boxes are tested
+//! analytically (point-segment distance, rounded-box slab test), polygons go to parry through
+//! [`World2`]. Two bounds cut the work before any narrow-phase test:
+//! - **reach**: every point of link `i` is within `l₀ + … + lᵢ` of the base in every
+//!   configuration, so an obstacle farther than that (plus the link radius) from the base is
+//!   never tested against link `i`. Obstacles are sorted by the first link that can reach
+//!   them, so link `i` scans a prefix of the array and unreachable ones are never scanned;
+//! - **link AABBs** for self-collision: a non-adjacent pair is only measured when the link
+//!   boxes are within `2 r` of each other on both axes.
+//!
+//! The answer is the same as the general path (`capsule_hit` per link, then every
+//! non-adjacent pair), which the unit tests keep as the oracle.
+//!
+//! # Certified edges
+//! For relative joint angles, a point `p` of link `i` moves with speed
+//! `|ṗ| ≤ Σ_{j≤i} |Δq_j| |p − p_j| ≤ Σ_{j≤i} |Δq_j| L_{j,i}` along the straight edge
+//! `q(t) = a + t Δq`, `L_{j,i} = l_j + … + l_i` being the longest possible distance from joint
+//! `j` to a point of link `i`. So over `[t, t + s]` no point of link `i` moves more than
+//! `s B_i` with `B_i = Σ_{j≤i} |Δq_j| L_{j,i}`. If the link's segment is at distance `d` from
+//! every obstacle at `q(t)`, the capsule (radius `r`) is free on the whole interval as long
+//! as `s B_i < d − r`. For self-collision the distance between links `i < j` is invariant
+//! under rigid motions, so it is measured in link `i`'s frame, where only joints `i+1 … j`
+//! move link `j`: the pair stays apart while `s S_ij < d_ij − 2 r` with
+//! `S_ij = Σ_{k=i+1..j} |Δq_k| L_{k,j}` (tighter than twice the absolute bound).
+//!
+//! Each body (a link against the obstacles, or a link pair) keeps its own certified frontier
+//! from each end; the edge is certified once the two frontiers of every body meet. See
+//! [`ArmKernel::certify`] for the exact guarantee and its tolerance.
+
+use crate::geometry::{Aabb, capsule_hits_box2, point_box_dist2, point_segment_dist2};
+use crate::geometry::{dist2, segment_segment_dist2_2d};
+use crate::obstacle::{Obstacle, Shape};
+use crate::planar::{World2, segment_box_distance2};
+use crate::robot::{MAX_LINKS, PlanarArm, SelfCollision};
+
+/// Smallest certified step, as a fraction of the edge: a body whose step falls below it is
+/// "stuck" and the edge is rejected (conservatively, unless the configuration collides).
+pub(crate) const MIN_STEP: f64 = 1e-6;
+
+/// Absolute clearance margin per unit of scene scale, absorbing rounding in forward
+/// kinematics and distances (both about 1e-15 relative).
+const TOLERANCE: f64 = 1e-9;
+
+/// Configuration-space length of edge per collision pre-probe.
+const PRE_PROBE_LENGTH: f64 = 0.25;
+
+/// Most collision pre-probes per edge (a full bisection level: midpoint, quarters, eighths).
+const PRE_PROBES: usize = 7;
+
+/// Bodies handled on the stack during certification (links plus pairs; 16 links give 121).
+const STACK_BODIES: usize = 128;
+
+#[derive(Clone, Copy, Debug)]
+struct Disc {
+    center: [f64; 2],
+    radius: f64,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Rect {
+    min: [f64; 2],
+    max: [f64; 2],
+}
+
+/// Why a certified check did not accept an edge.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Certificate {
+    /// Every body's frontiers met: the whole edge is free.
+    Free,
+    /// A configuration on the edge (at `t`) collides: a genuine collision.
+    Collides {
+        /// The certified prefix from `a` (fraction of the edge).
+        last_valid: f64,
+    },
+    /// The proof got stuck at a configuration that is free but closer than the tolerance
+    /// (or the minimum step) allows: rejected without a collision found.
+    Uncertified {
+        /// The certified prefix from `a` (fraction of the edge).
+        last_valid: f64,
+    },
+}
+
+/// A planar arm among 2-D obstacles, compiled for fast checks.
+#[derive(Clone, Debug)]
+pub(crate) struct ArmKernel {
+    base: [f64; 2],
+    lengths: Vec<f64>,
+    radius: f64,
+    self_check: bool,
+    /// Discs sorted by the first link that can reach them; link `i` scans `discs[..disc_end[i]]`.
+    discs: Vec<Disc>,
+    disc_end: Vec<usize>,
+    rects: Vec<Rect>,
+    rect_end: Vec<usize>,
+    /// Obstacles (scene indices) answered by [`World2`] (polygons).
+    others: Vec<usize>,
+    /// With many obstacles the world's grid answers obstacle queries instead.
+    use_grid: bool,
+    /// Non-adjacent link pairs `(i, j)`, `j >= i + 2` (empty without self-collision).
+    pairs: Vec<(u16, u16)>,
+    tolerance: f64,
+}
+
+impl ArmKernel {
+    /// Compiles `arm` among `obstacles` (2-D ones; others are skipped).
+    pub fn new(arm: &PlanarArm, obstacles: &[Obstacle], world: &World2) -> Self {
+        let n = arm.link_count();
+        let r = arm.link_radius();
+        let base = arm.base();
+        let mut reach = Vec::with_capacity(n);
+        let mut total = 0.0;
+        for &l in arm.links() {
+            total += l;
+            reach.push(total);
+        }
+        let tolerance = TOLERANCE * (1.0 + total + base[0].abs().max(base[1].abs()));
+        // an obstacle at surface distance d from the base is reachable by link i when
+        // d <= reach_i + r (with slack, so rounding never drops a reachable one)
+        let first_link = |d: f64| {
+            reach
+                .iter()
+                .position(|&ri| d <= ri + r + tolerance + 1e-9 * ri)
+                .unwrap_or(n)
+        };
+        let mut discs: Vec<(usize, Disc)> = Vec::new();
+        let mut rects: Vec<(usize, Rect)> = Vec::new();
+        let mut others = Vec::new();
+        for (index, o) in obstacles.iter().enumerate() {
+            match &o.shape {
+                Shape::Circle { center, radius } => {
+                    let d = dist2(&base, center).sqrt() - radius;
+                    discs.push((
+                        first_link(d),
+                        Disc {
+                            center: *center,
+                            radius: *radius,
+                        },
+                    ));
+                }
+                Shape::Box { min, max } if min.len() == 2 && max.len() == 2 => {
+                    let (min, max) = ([min[0], min[1]], [max[0], max[1]]);
+                    let d = point_box_dist2(&base, &min, &max).sqrt();
+                    rects.push((first_link(d), Rect { min, max }));
+                }
+                Shape::Polygon { .. } => others.push(index),
+                _ => {}
+            }
+        }
+        let end = |firsts: &[usize]| -> Vec<usize> {
+            (0..n)
+                .map(|i| firsts.iter().filter(|&&f| f <= i).count())
+                .collect()
+        };
+        discs.sort_by_key(|d| d.0);
+        rects.sort_by_key(|d| d.0);
+        let disc_end = end(&discs.iter().map(|d| d.0).collect::<Vec<_>>());
+        let rect_end = end(&rects.iter().map(|d| d.0).collect::<Vec<_>>());
+        let self_check = arm.self_collision() == SelfCollision::Check;
+        let mut pairs = Vec::new();
+        if self_check {
+            for i in 0..n {
+                for j in i + 2..n {
+                    pairs.push((i as u16, j as u16));
+                }
+            }
+        }
+        Self {
+            base,
+            lengths: arm.links().to_vec(),
+            radius: r,
+            self_check,
+            discs: discs.into_iter().map(|d| d.1).collect(),
+            disc_end,
+            rects: rects.into_iter().map(|d| d.1).collect(),
+            rect_end,
+            others,
+            use_grid: world.has_grid(),
+            pairs,
+            tolerance,
+        }
+    }
+
+    /// Number of links.
+    #[inline]
+    fn links(&self) -> usize {
+        self.lengths.len()
+    }
+
+    /// Joint positions at `q` into `out[..=n]` (the same arithmetic as
+    /// [`PlanarArm::for_each_joint`], so both give bit-identical points).
+    #[inline]
+    fn joints(&self, q: &[f64], out: &mut [[f64; 2]]) {
+        let mut p = self.base;
+        let mut theta = 0.0;
+        out[0] = p;
+        for (i, (&l, &qi)) in self.lengths.iter().zip(q).enumerate() {
+            theta += qi;
+            let (s, c) = theta.sin_cos();
+            p = [p[0] + l * c, p[1] + l * s];
+            out[i + 1] = p;
+        }
+    }
+
+    /// Whether link `i` (segment `[a, b]`) meets an obstacle.
+    #[inline]
+    fn link_hits(&self, world: &World2, i: usize, a: &[f64; 2], b: &[f64; 2]) -> bool {
+        let r = self.radius;
+        if self.use_grid {
+            return world.capsule_hit(a, b, r).is_some();
+        }
+        let point = a == b;
+        for d in &self.discs[..self.disc_end[i]] {
+            let rr = r + d.radius;
+            if point_segment_dist2(&d.center, a, b) <= rr * rr {
+                return true;
+            }
+        }
+        let rects = &self.rects[..self.rect_end[i]];
+        if !rects.is_empty() {
+            let bb = Aabb::of_capsule(a, b, r);
+            for rect in rects {
+                let rb = Aabb {
+                    min: rect.min,
+                    max: rect.max,
+                };
+                if rb.overlaps(&bb)
+                    && if point {
+                        point_box_dist2(a, &rect.min, &rect.max) <= r * r
+                    } else {
+                        capsule_hits_box2(a, b, r, &rect.min, &rect.max)
+                    }
+                {
+                    return true;
+                }
+            }
+        }
+        self.others.iter().any(|&o| world.obstacle_hit(o, a, b, r))
+    }
+
+    /// Whether some non-adjacent pair of links meets (joints `j[..=n]`).
+    #[inline]
+    fn self_hits(&self, j: &[[f64; 2]]) -> bool {
+        let n = self.links();
+        let d = 2.0 * self.radius;
+        let d2 = d * d;
+        for i in 0..n {
+            let (a, b) = (&j[i], &j[i + 1]);
+            let (ax0, ax1) = (a[0].min(b[0]), a[0].max(b[0]));
+            let (ay0, ay1) = (a[1].min(b[1]), a[1].max(b[1]));
+            for k in i + 2..n {
+                let (c, e) = (&j[k], &j[k + 1]);
+                // separated by more than 2r on an axis: the segments are farther than 2r
+                if c[0].min(e[0]) - ax1 > d
+                    || ax0 - c[0].max(e[0]) > d
+                    || c[1].min(e[1]) - ay1 > d
+                    || ay0 - c[1].max(e[1]) > d
+                {
+                    continue;
+                }
+                if segment_segment_dist2_2d(a, b, c, e) <= d2 {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// Whether the arm at `q` collides (obstacles, then self-collision). `q` must have one
+    /// finite angle per link.
+    #[inline]
+    pub fn collides(&self, world: &World2, q: &[f64]) -> bool {
+        let mut joints = [[0.0; 2]; MAX_LINKS + 1];
+        let n = self.links();
+        let joints = &mut joints[..=n];
+        self.joints(q, joints);
+        // outer links sweep the most space, so test from the tip inwards
+        for i in (0..n).rev() {
+            if self.link_hits(world, i, &joints[i], &joints[i + 1]) {
+                return true;
+            }
+        }
+        self.self_check && self.self_hits(joints)
+    }
+
+    /// Distance from link `i`'s segment to the obstacles it can reach, minus the link
+    /// radius (infinity when none can reach it).
+    #[inline]
+    fn link_clearance(&self, world: &World2, i: usize, a: &[f64; 2], b: &[f64; 2]) -> f64 {
+        let r = self.radius;
+        if self.use_grid {
+            return world.capsule_distance(a, b, r);
+        }
+        let mut best = f64::INFINITY;
+        for d in &self.discs[..self.disc_end[i]] {
+            best = best.min(point_segment_dist2(&d.center, a, b).sqrt() - d.radius);
+        }
+        for rect in &self.rects[..self.rect_end[i]] {
+            best = best.min(segment_box_distance2(a, b, &rect.min, &rect.max));
+        }
+        for &o in &self.others {
+            best = best.min(world.obstacle_distance(o, a, b));
+        }
+        best - r
+    }
+
+    /// Clearance of the arm at `q` against every obstacle (the public
+    /// [`clearance`](prm_core::ValidityChecker::clearance): all obstacles, not only the
+    /// reachable ones, so the value is the true distance).
+    pub fn clearance(&self, world: &World2, q: &[f64]) -> f64 {
+        let mut joints = [[0.0; 2]; MAX_LINKS + 1];
+        let n = self.links();
+        self.joints(q, &mut joints[..=n]);
+        (0..n)
+            .map(|i| world.capsule_distance(&joints[i], &joints[i + 1], self.radius))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The motion bounds of every body for the edge direction `delta` into `bound`: links
+    /// first (`B_i`), then pairs (`S_ij`) in [`pairs`](Self) order.
+    pub fn bounds(&self, delta: &[f64], bound: &mut [f64]) {
+        let n = self.links();
+        // B_i = B_{i-1} + l_i * A_i, A_i = sum_{j<=i} |dq_j|
+        let mut acc = 0.0;
+        let mut b = 0.0;
+        for i in 0..n {
+            acc += delta[i].abs();
+            b += self.lengths[i] * acc;
+            bound[i] = b;
+        }
+        if self.self_check {
+            let mut k = n;
+            // pairs are ordered by i, then j: S_{i,j} = S_{i,j-1} + l_j * sum_{m=i+1..j} |dq_m|
+            for i in 0..n {
+                let mut acc = 0.0;
+                let mut s = 0.0;
+                for j in i + 1..n {
+                    acc += delta[j].abs();
+                    s += self.lengths[j] * acc;
+                    if j >= i + 2 {
+                        bound[k] = s;
+                        k += 1;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Number of certification bodies: links plus non-adjacent pairs.
+    #[inline]
+    pub fn body_count(&self) -> usize {
+        self.links() + self.pairs.len()
+    }
+
+    /// The clearance of body `k` at joints `j`.
+    #[inline]
+    fn body_clearance(&self, world: &World2, k: usize, j: &[[f64; 2]]) -> f64 {
+        let n = self.links();
+        if k < n {
+            self.link_clearance(world, k, &j[k], &j[k + 1])
+        } else {
+            let (a, b) = self.pairs[k - n];
+            let (a, b) = (a as usize, b as usize);
+            segment_segment_dist2_2d(&j[a], &j[a + 1], &j[b], &j[b + 1]).sqrt() - 2.0 * self.radius
+        }
+    }
+
+    /// Certifies the straight edge `a → b` (one finite angle per link each).
+    ///
+    /// `two_sided` advances from both ends alternately (for `check_motion`); otherwise only
+    /// from `a` (for `check_motion_prefix`, so that `last_valid` is the certified prefix).
+    /// Returns the certificate and the number of configurations evaluated (forward
+    /// kinematics plus clearances).
+    ///
+    /// # What is proven
+    /// [`Certificate::Free`] means: for every `t ∈ [0, 1]` and every link, the segment at
+    /// `a + t (b − a)` is farther than `r + tol` from every obstacle, minus what the rounding
+    /// of one forward-kinematics and distance evaluation can hide, and every non-adjacent
+    /// pair is farther apart than `2 r + tol`; `tol` is 1e-9 times
+    /// `(1 + reach + |base|∞)`, far above that rounding. So no collision can hide between
+    /// evaluations. A body whose clearance is below `tol`, or whose next step would be
+    /// shorter than [`MIN_STEP`] of the edge, stops the proof: the edge is rejected, as
+    /// [`Certificate::Collides`] when that configuration collides (exact test) and
+    /// [`Certificate::Uncertified`] otherwise (a free edge passing within about `tol` or
+    /// `MIN_STEP·B` of an obstacle; rejecting it is conservative, never wrong).
+    pub fn certify(
+        &self,
+        world: &World2,
+        a: &[f64],
+        b: &[f64],
+        two_sided: bool,
+        probe: f64,
+    ) -> (Certificate, u64, u64) {
+        let bodies = self.body_count();
+        if bodies <= STACK_BODIES {
+            let mut bound = [0.0; STACK_BODIES];
+            let mut fa = [0.0; STACK_BODIES];
+            let mut fb = [0.0; STACK_BODIES];
+            let mut active = [0u16; STACK_BODIES];
+            self.certify_with(
+                world,
+                a,
+                b,
+                two_sided,
+                probe,
+                Scratch {
+                    bound: &mut bound[..bodies],
+                    fa: &mut fa[..bodies],
+                    fb: &mut fb[..bodies],
+                    active: &mut active[..bodies],
+                },
+            )
+        } else {
+            let mut bound = vec![0.0; bodies];
+            let mut fa = vec![0.0; bodies];
+            let mut fb = vec![0.0; bodies];
+            let mut active = vec![0u16; bodies];
+            self.certify_with(
+                world,
+                a,
+                b,
+                two_sided,
+                probe,
+                Scratch {
+                    bound: &mut bound,
+                    fa: &mut fa,
+                    fb: &mut fb,
+                    active: &mut active,
+                },
+            )
+        }
+    }
+
+    fn certify_with(
+        &self,
+        world: &World2,
+        a: &[f64],
+        b: &[f64],
+        two_sided: bool,
+        probe: f64,
+        s: Scratch<'_>,
+    ) -> (Certificate, u64, u64) {
+        let n = self.links();
+        let mut delta = [0.0; MAX_LINKS];
+        for ((d, x), y) in delta.iter_mut().zip(a).zip(b) {
+            *d = y - x;
+        }
+        self.bounds(&delta[..n], s.bound);
+        let bodies = s.bound.len();
+        for k in 0..bodies {
+            s.fa[k] = 0.0;
+            s.fb[k] = if two_sided { 1.0 } else { f64::INFINITY };
+            s.active[k] = k as u16;
+        }
+        let mut live = bodies;
+        let mut evaluated = 0u64;
+        let mut probes = 0u64;
+        // Colliding edges: a few samples in bisection order find most collisions far sooner
+        // than certified steps shrinking towards them (one per PRE_PROBE_LENGTH of edge,
+        // at most PRE_PROBES; measured on arm7 roadmaps).
+        let length = delta[..n].iter().map(|d| d * d).sum::<f64>().sqrt();
+        let pre = ((length / PRE_PROBE_LENGTH) as usize).min(PRE_PROBES);
+        if two_sided && pre > 0 {
+            let mut qq = [0.0; MAX_LINKS];
+            // midpoint, then quarters, eighths: the first `pre` samples of a bisection order
+            let mut done = 0;
+            let mut level = 2usize;
+            'outer: while done < pre {
+                let mut i = 1;
+                while i < level {
+                    let t = i as f64 / level as f64;
+                    for ((o, x), d) in qq.iter_mut().zip(a).zip(&delta[..n]) {
+                        *o = x + t * d;
+                    }
+                    probes += 1;
+                    if self.collides(world, &qq[..n]) {
+                        return (Certificate::Collides { last_valid: 0.0 }, 0, probes);
+                    }
+                    done += 1;
+                    if done >= pre {
+                        break 'outer;
+                    }
+                    i += 2;
+                }
+                level *= 2;
+            }
+        }
+        let (mut probe_a, mut probe_b) = (0.0f64, 1.0f64);
+        let mut q = [0.0; MAX_LINKS];
+        let mut joints = [[0.0; 2]; MAX_LINKS + 1];
+        let tol = self.tolerance;
+        let mut from_a = true;
+        // the first evaluations are the endpoints: t = 0, then t = 1
+        let mut started_b = false;
+        while live > 0 {
+            // the evaluation point: the lowest a-frontier or the highest b-frontier
+            let t = if from_a {
+                (0..live)
+                    .map(|x| s.fa[s.active[x] as usize])
+                    .fold(f64::INFINITY, f64::min)
+            } else if !started_b {
+                started_b = true;
+                1.0
+            } else {
+                (0..live)
+                    .map(|x| s.fb[s.active[x] as usize])
+                    .fold(f64::NEG_INFINITY, f64::max)
+            };
+            let t = t.clamp(0.0, 1.0);
+            for ((o, x), d) in q.iter_mut().zip(a).zip(&delta[..n]) {
+                *o = x + t * d;
+            }
+            if t == 1.0 {
+                q[..n].copy_from_slice(b);
+            }
+            self.joints(&q[..n], &mut joints[..=n]);
+            evaluated += 1;
+            let mut smallest = f64::INFINITY;
+            let mut x = 0;
+            while x < live {
+                let k = s.active[x] as usize;
+                let at_frontier = if from_a { s.fa[k] <= t } else { s.fb[k] >= t };
+                // bodies ahead of the frontier are evaluated too: the forward kinematics is
+                // shared, and extending every frontier at once measured fastest
+                let c = self.body_clearance(world, k, &joints[..=n]) - tol;
+                let bound = s.bound[k];
+                let step = if bound > 0.0 {
+                    c / bound
+                } else {
+                    f64::INFINITY
+                };
+                if c <= 0.0 || step < MIN_STEP {
+                    if at_frontier {
+                        return (
+                            self.stuck(world, &q[..n], s.fa, s.active, live),
+                            evaluated,
+                            probes,
+                        );
+                    }
+                    x += 1;
+                    continue;
+                }
+                if at_frontier {
+                    smallest = smallest.min(step);
+                }
+                if from_a {
+                    s.fa[k] = s.fa[k].max(t + step);
+                } else {
+                    s.fb[k] = s.fb[k].min(t - step);
+                }
+                if s.fa[k] >= s.fb[k] || (!two_sided && s.fa[k] >= 1.0) {
+                    live -= 1;
+                    s.active.swap(x, live);
+                } else {
+                    x += 1;
+                }
+            }
+            // approaching something: look one probe spacing ahead for a genuine collision,
+            // which ends the check far sooner than steps shrinking towards it
+            if smallest < probe && live > 0 {
+                let p = if from_a {
+                    (from_a && t >= probe_a).then(|| (t + probe).min(1.0))
+                } else {
+                    (t <= probe_b).then(|| (t - probe).max(0.0))
+                };
+                if let Some(p) = p {
+                    if from_a {
+                        probe_a = p;
+                    } else {
+                        probe_b = p;
+                    }
+                    for ((o, x), d) in q.iter_mut().zip(a).zip(&delta[..n]) {
+                        *o = x + p * d;
+                    }
+                    probes += 1;
+                    if self.collides(world, &q[..n]) {
+                        let last_valid = last_valid(s.fa, s.active, live);
+                        return (Certificate::Collides { last_valid }, evaluated, probes);
+                    }
+                }
+            }
+            if two_sided {
+                from_a = !from_a;
+            }
+        }
+        (Certificate::Free, evaluated, probes)
+    }
+
+    /// The verdict when the proof is stuck at `q`.
+    fn stuck(
+        &self,
+        world: &World2,
+        q: &[f64],
+        fa: &[f64],
+        active: &[u16],
+        live: usize,
+    ) -> Certificate {
+        let last_valid = last_valid(fa, active, live);
+        if self.collides(world, q) {
+            Certificate::Collides { last_valid }
+        } else {
+            Certificate::Uncertified { last_valid }
+        }
+    }
+}
+
+/// The certified prefix from `a`: the lowest a-frontier of the unfinished bodies, in `[0, 1)`.
+fn last_valid(fa: &[f64], active: &[u16], live: usize) -> f64 {
+    let t = (0..live)
+        .map(|x| fa[active[x] as usize])
+        .fold(1.0, f64::min)
+        .clamp(0.0, 1.0);
+    if t >= 1.0 { 0.0 } else { t }
+}
+
+/// Per-edge bookkeeping of [`ArmKernel::certify`], on the stack for small arms.
+struct Scratch<'a> {
+    bound: &'a mut [f64],
+    fa: &'a mut [f64],
+    fb: &'a mut [f64],
+    active: &'a mut [u16],
+}
