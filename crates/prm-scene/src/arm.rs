@@ -624,3 +624,211 @@ struct Scratch<'a> {
     fb: &'a mut [f64],
     active: &'a mut [u16],
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn random_arm(rng: &mut ChaCha8Rng) -> PlanarArm {
+        let n = rng.random_range(1..=10);
+        let links = (0..n).map(|_| rng.random_range(0.0..2.0)).collect();
+        let base = [rng.random_range(-2.0..2.0), rng.random_range(-2.0..2.0)];
+        PlanarArm::new(base, links, 0.1, SelfCollision::Check).unwrap()
+    }
+
+    /// A point at fraction `s` along link `i` at `q`, and the link's absolute angle.
+    fn material_point(arm: &PlanarArm, q: &[f64], i: usize, s: f64) -> ([f64; 2], f64) {
+        let j = arm.joint_positions(q);
+        let theta: f64 = q[..=i].iter().sum();
+        (
+            [
+                j[i][0] + s * (j[i + 1][0] - j[i][0]),
+                j[i][1] + s * (j[i + 1][1] - j[i][1]),
+            ],
+            theta,
+        )
+    }
+
+    #[test]
+    fn motion_bounds_hold() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        for _ in 0..300 {
+            let arm = random_arm(&mut rng);
+            let kernel = ArmKernel::new(&arm, &[], &World2::new(&[]));
+            let n = arm.link_count();
+            let q: Vec<f64> = (0..n).map(|_| rng.random_range(-3.2..3.2)).collect();
+            let scale = rng.random_range(0.01..3.0);
+            let delta: Vec<f64> = (0..n)
+                .map(|_| scale * rng.random_range(-1.0..1.0))
+                .collect();
+            let mut bound = vec![0.0; kernel.body_count()];
+            kernel.bounds(&delta, &mut bound);
+            for step in 1..=20 {
+                let t = step as f64 / 20.0;
+                let qt: Vec<f64> = q.iter().zip(&delta).map(|(x, d)| x + t * d).collect();
+                for i in 0..n {
+                    for s in [0.0, 0.3, 0.7, 1.0] {
+                        let (p0, _) = material_point(&arm, &q, i, s);
+                        let (p1, _) = material_point(&arm, &qt, i, s);
+                        let moved = dist2(&p0, &p1).sqrt();
+                        assert!(
+                            moved <= t * bound[i] + 1e-12,
+                            "link {i}: {moved} > {t} * {}",
+                            bound[i]
+                        );
+                    }
+                }
+                // pairs: link j relative to link i's frame moves at most t * S_ij
+                for (k, &(i, j)) in kernel.pairs.iter().enumerate() {
+                    let (i, j) = (i as usize, j as usize);
+                    let frame = |q: &[f64], p: [f64; 2]| {
+                        let (o, th) = material_point(&arm, q, i, 0.0);
+                        let (sn, cs) = th.sin_cos();
+                        let d = [p[0] - o[0], p[1] - o[1]];
+                        [cs * d[0] + sn * d[1], -sn * d[0] + cs * d[1]]
+                    };
+                    for s in [0.0, 0.5, 1.0] {
+                        let a = frame(&q, material_point(&arm, &q, j, s).0);
+                        let b = frame(&qt, material_point(&arm, &qt, j, s).0);
+                        let moved = dist2(&a, &b).sqrt();
+                        let sij = bound[n + k];
+                        assert!(
+                            moved <= t * sij + 1e-12,
+                            "pair ({i}, {j}): {moved} > {t} * {sij}"
+                        );
+                        // and the relative bound is never looser than the sum of the absolute ones
+                        assert!(sij <= bound[i] + bound[j] + 1e-12);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Random scenes of discs, boxes and triangles (many of them, for the grid, every tenth).
+    fn random_world(rng: &mut ChaCha8Rng, arm: &PlanarArm, many: bool) -> Vec<Obstacle> {
+        let span = arm.reach() + 1.0;
+        let count = if many { 40 } else { rng.random_range(1..7) };
+        (0..count)
+            .map(|_| {
+                let c = [
+                    arm.base()[0] + rng.random_range(-span..span),
+                    arm.base()[1] + rng.random_range(-span..span),
+                ];
+                let s = rng.random_range(0.1..0.8);
+                match rng.random_range(0..3) {
+                    0 => Obstacle::new(Shape::Circle {
+                        center: c,
+                        radius: s,
+                    }),
+                    1 => Obstacle::new(Shape::Box {
+                        min: vec![c[0], c[1]],
+                        max: vec![c[0] + s, c[1] + s],
+                    }),
+                    _ => Obstacle::new(Shape::Polygon {
+                        points: vec![c, [c[0] + s, c[1]], [c[0], c[1] + s]],
+                    }),
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn certified_edges_are_free_at_fine_steps() {
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let (mut free, mut certified, mut found, mut uncertified) = (0, 0, 0, 0);
+        for case in 0..1500 {
+            let mut arm = random_arm(&mut rng);
+            if case % 3 == 0 {
+                arm = PlanarArm::new(arm.base(), arm.links().to_vec(), 0.0, SelfCollision::Ignore)
+                    .unwrap();
+            }
+            let obstacles = random_world(&mut rng, &arm, case % 10 == 0);
+            let world = World2::new(&obstacles);
+            let kernel = ArmKernel::new(&arm, &obstacles, &world);
+            let n = arm.link_count();
+            let pick = |rng: &mut ChaCha8Rng| -> Option<Vec<f64>> {
+                (0..50).find_map(|_| {
+                    let q: Vec<f64> = (0..n).map(|_| rng.random_range(-3.0..3.0)).collect();
+                    (!kernel.collides(&world, &q)).then_some(q)
+                })
+            };
+            let Some(a) = pick(&mut rng) else { continue };
+            let len = rng.random_range(0.05..2.5);
+            let dir: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+            let norm = dir.iter().map(|d| d * d).sum::<f64>().sqrt().max(1e-12);
+            let b: Vec<f64> = a
+                .iter()
+                .zip(&dir)
+                .map(|(x, d)| x + len * d / norm)
+                .collect();
+            if kernel.collides(&world, &b) {
+                continue;
+            }
+            // the fine oracle: every 1e-4 of configuration-space length
+            let steps = ((len / 1e-4).ceil() as usize).max(1);
+            let fine_free = (0..=steps).all(|i| {
+                let t = i as f64 / steps as f64;
+                let q: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect();
+                !kernel.collides(&world, &q)
+            });
+            free += fine_free as usize;
+            for two_sided in [true, false] {
+                let (cert, _, _) = kernel.certify(&world, &a, &b, two_sided, 0.02 / len);
+                match cert {
+                    Certificate::Free => {
+                        assert!(fine_free, "case {case}: certified a colliding edge");
+                        certified += two_sided as usize;
+                    }
+                    Certificate::Collides { last_valid } => {
+                        found += two_sided as usize;
+                        // the prefix is certified free
+                        let q: Vec<f64> = a
+                            .iter()
+                            .zip(&b)
+                            .map(|(x, y)| x + last_valid * (y - x))
+                            .collect();
+                        assert!(!kernel.collides(&world, &q), "case {case}");
+                    }
+                    Certificate::Uncertified { .. } => uncertified += two_sided as usize,
+                }
+            }
+        }
+        // most free edges are certified; found collisions are real
+        eprintln!(
+            "free {free}, certified {certified}, collides {found}, uncertified {uncertified}"
+        );
+        assert!(free > 100, "{free}");
+        assert!(
+            certified * 100 >= free * 97,
+            "certified {certified} of {free} free edges"
+        );
+        assert!(uncertified <= free / 50, "{uncertified}");
+        assert!(found > 50, "{found}");
+    }
+
+    #[test]
+    fn endpoints_in_collision_are_rejected() {
+        let arm = PlanarArm::new([0.0, 0.0], vec![1.0, 1.0], 0.1, SelfCollision::Check).unwrap();
+        let obstacles = [Obstacle::new(Shape::Circle {
+            center: [2.0, 0.0],
+            radius: 0.3,
+        })];
+        let world = World2::new(&obstacles);
+        let kernel = ArmKernel::new(&arm, &obstacles, &world);
+        let (free, hit) = ([1.5, 0.0], [0.0, 0.0]);
+        for (a, b) in [(free, hit), (hit, free)] {
+            for two_sided in [true, false] {
+                let (cert, _, _) = kernel.certify(&world, &a, &b, two_sided, 0.01);
+                assert!(
+                    matches!(cert, Certificate::Collides { .. }),
+                    "{a:?} -> {b:?}: {cert:?}"
+                );
+            }
+        }
+        // a zero-length edge at a free configuration is free
+        let (cert, evaluated, _) = kernel.certify(&world, &free, &free, true, 0.01);
+        assert_eq!((cert, evaluated), (Certificate::Free, 1));
+    }
+}

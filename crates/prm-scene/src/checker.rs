@@ -589,3 +589,116 @@ impl SceneCheckers {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::obstacle::Shape;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// Random arms among random discs, boxes and triangles (and, with `many`, enough of them
+    /// for the grid broad phase), with and without self-collision and zero-length links.
+    fn random_case(rng: &mut ChaCha8Rng, many: bool) -> SceneChecker {
+        let n = rng.random_range(1..=9);
+        let links: Vec<f64> = (0..n)
+            .map(|_| {
+                if rng.random_bool(0.1) {
+                    0.0
+                } else {
+                    rng.random_range(0.2..1.5)
+                }
+            })
+            .collect();
+        let sc = if rng.random_bool(0.5) {
+            SelfCollision::Check
+        } else {
+            SelfCollision::Ignore
+        };
+        let radius = if rng.random_bool(0.2) {
+            0.0
+        } else {
+            rng.random_range(0.0..0.2)
+        };
+        let base = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
+        let arm = PlanarArm::new(base, links, radius, sc).unwrap();
+        let count = if many { 40 } else { rng.random_range(0..8) };
+        let span = arm.reach() + 1.0;
+        let obstacles: Vec<Obstacle> = (0..count)
+            .map(|_| {
+                let c = [rng.random_range(-span..span), rng.random_range(-span..span)];
+                let s = rng.random_range(0.1..1.0);
+                match rng.random_range(0..3) {
+                    0 => Obstacle::new(Shape::Circle {
+                        center: c,
+                        radius: s,
+                    }),
+                    1 => Obstacle::new(Shape::Box {
+                        min: vec![c[0], c[1]],
+                        max: vec![c[0] + s, c[1] + 0.5 * s],
+                    }),
+                    _ => Obstacle::new(Shape::Polygon {
+                        points: vec![c, [c[0] + s, c[1]], [c[0], c[1] + s]],
+                    }),
+                }
+            })
+            .collect();
+        SceneChecker::new(Robot::PlanarArm(arm), &obstacles, 0.01)
+    }
+
+    #[test]
+    fn fast_arm_check_agrees_with_general_path() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let (mut hits, mut total) = (0, 0);
+        for case in 0..120 {
+            let checker = random_case(&mut rng, case % 10 == 0);
+            let n = checker.robot().dof();
+            for _ in 0..400 {
+                let q: Vec<f64> = (0..n).map(|_| rng.random_range(-3.2..3.2)).collect();
+                let fast = checker.collides(&q);
+                assert_eq!(fast, checker.hit(&q).is_some(), "case {case}, q {q:?}");
+                hits += fast as usize;
+                total += 1;
+            }
+            // ill-formed input collides with nothing in particular, never panics
+            assert!(checker.collides(&vec![f64::NAN; n]));
+            assert!(checker.collides(&vec![0.0; n + 1]));
+        }
+        // both answers are well represented
+        assert!(
+            hits > total / 10 && hits < total * 9 / 10,
+            "{hits} of {total}"
+        );
+    }
+
+    #[test]
+    fn fast_clearance_matches_capsule_distances() {
+        let mut rng = ChaCha8Rng::seed_from_u64(6);
+        for case in 0..60 {
+            let checker = random_case(&mut rng, case % 10 == 0);
+            let (Robot::PlanarArm(arm), World::Planar(w)) = (&checker.robot, &checker.world) else {
+                unreachable!()
+            };
+            let n = arm.link_count();
+            for _ in 0..50 {
+                let q: Vec<f64> = (0..n).map(|_| rng.random_range(-3.2..3.2)).collect();
+                let j = arm.joint_positions(&q);
+                let expected = (0..n)
+                    .map(|i| w.capsule_distance(&j[i], &j[i + 1], arm.link_radius()))
+                    .fold(f64::INFINITY, f64::min);
+                let got = checker.clearance(&q).unwrap();
+                assert!(
+                    got == expected || (got - expected).abs() < 1e-12,
+                    "{got} {expected}"
+                );
+                // a positive clearance means free of obstacles
+                if got > 0.0 {
+                    assert!(
+                        !matches!(checker.hit(&q), Some(Hit::Obstacle(_))),
+                        "case {case}"
+                    );
+                }
+            }
+        }
+    }
+}

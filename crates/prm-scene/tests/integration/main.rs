@@ -5,6 +5,7 @@
 mod common;
 
 mod arm;
+mod certified;
 mod counting;
 mod errors;
 mod exact_vs_dense;
