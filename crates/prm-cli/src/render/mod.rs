@@ -235,7 +235,8 @@ pub(crate) fn ensure_font() -> Result<(), RenderError> {
 pub(crate) fn encode_png(rgb: &[u8], (width, height): (u32, u32)) -> Result<Vec<u8>, RenderError> {
     use image::ImageEncoder;
     let mut out = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut out)
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    PngEncoder::new_with_quality(&mut out, CompressionType::Best, FilterType::Adaptive)
         .write_image(rgb, width, height, image::ColorType::Rgb8)
         .map_err(RenderError::backend)?;
     Ok(out)
