@@ -338,9 +338,9 @@ impl ArmKernel {
             for i in 0..n {
                 let mut acc = 0.0;
                 let mut s = 0.0;
-                for j in i + 1..n {
-                    acc += delta[j].abs();
-                    s += self.lengths[j] * acc;
+                for (j, (d, l)) in delta.iter().zip(&self.lengths).enumerate().skip(i + 1) {
+                    acc += d.abs();
+                    s += l * acc;
                     if j >= i + 2 {
                         bound[k] = s;
                         k += 1;
@@ -668,16 +668,12 @@ mod tests {
             for step in 1..=20 {
                 let t = step as f64 / 20.0;
                 let qt: Vec<f64> = q.iter().zip(&delta).map(|(x, d)| x + t * d).collect();
-                for i in 0..n {
+                for (i, &bi) in bound.iter().enumerate().take(n) {
                     for s in [0.0, 0.3, 0.7, 1.0] {
                         let (p0, _) = material_point(&arm, &q, i, s);
                         let (p1, _) = material_point(&arm, &qt, i, s);
                         let moved = dist2(&p0, &p1).sqrt();
-                        assert!(
-                            moved <= t * bound[i] + 1e-12,
-                            "link {i}: {moved} > {t} * {}",
-                            bound[i]
-                        );
+                        assert!(moved <= t * bi + 1e-12, "link {i}: {moved} > {t} * {bi}");
                     }
                 }
                 // pairs: link j relative to link i's frame moves at most t * S_ij

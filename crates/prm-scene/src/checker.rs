@@ -35,12 +35,22 @@ pub enum ArmEdgeCheck {
     /// endpoint first, then in bisection order (OMPL `DiscreteMotionValidator`). A collision
     /// shorter than one step can be missed.
     Sampled,
-    /// Proves the edge free: from a configuration with workspace clearance `c`, no point of
-    /// link `i` can move more than `t·Bᵢ(Δq)` over a fraction `t` of the edge, so the edge
-    /// advances by `c / Bᵢ` per evaluation, from both ends (per link, and per link pair for
-    /// self-collision). Accepted edges are collision-free up to a 1e-9 tolerance; an edge
-    /// passing closer than that to an obstacle is rejected (conservatively). Crate docs of
-    /// `arm` explain the bound.
+    /// Proves the edge free. Along `q(t) = a + t Δq` (relative joint angles), a point of
+    /// link `i` moves at most `t·Bᵢ` over a fraction `t`, with
+    /// `Bᵢ = Σ_{j≤i} |Δq_j| (l_j + … + l_i)`; so from a configuration where link `i` is at
+    /// distance `c` from every obstacle (its clearance, computed analytically for discs and
+    /// boxes) the link is free for a further `c / Bᵢ` of the edge. Each link, and each
+    /// non-adjacent link pair for self-collision (with the bound of their relative motion,
+    /// `S_ij = Σ_{k=i+1..j} |Δq_k| (l_k + … + l_j)`), advances its own certified frontier
+    /// from both ends until they meet. A few bisection-order samples first, and a probe
+    /// two resolution steps ahead whenever a step gets shorter than that, find most
+    /// collisions early.
+    ///
+    /// Accepted edges are collision-free (every link farther than its radius plus a 1e-9
+    /// relative tolerance from every obstacle at every point of the edge), with no sampling
+    /// gap. An edge is rejected when a configuration on it collides, or conservatively when
+    /// the proof gets stuck without finding a collision (a clearance below the tolerance or
+    /// a step below 1e-6 of the edge; counted in [`CheckCounts::uncertified`]).
     #[default]
     Certified,
 }
