@@ -76,9 +76,9 @@ pub use options::{
 pub use path::Path;
 pub use plan::{PlanOutcome, PlanReport, PlanTimings, plan};
 pub use roadmap::{
-    EdgeChecking, EdgeState, EnhanceReport, GrowReport, LoadRoadmapError, LoadedRoadmap,
-    NoPathReason, NodeId, NodeState, QueryOutcome, RevalidateReport, Roadmap, RoadmapInfo,
-    RoadmapParts, SaveRoadmapError, Solution, StateCounts,
+    DEFAULT_LANDMARKS, EdgeChecking, EdgeState, EnhanceReport, GrowReport, Heuristic, Landmarks,
+    LoadRoadmapError, LoadedRoadmap, NoPathReason, NodeId, NodeState, QueryOutcome,
+    RevalidateReport, Roadmap, RoadmapInfo, RoadmapParts, SaveRoadmapError, Solution, StateCounts,
 };
 pub use sampling::Sampler;
 pub use smooth::{SmoothReport, smooth, smooth_with};

@@ -28,6 +28,7 @@ mod build;
 mod components;
 mod enhance;
 pub mod io;
+pub mod landmarks;
 mod lazy;
 mod query;
 mod revalidate;
@@ -36,9 +37,12 @@ pub use build::GrowReport;
 pub use components::Components;
 pub use enhance::EnhanceReport;
 pub use io::{LoadRoadmapError, LoadedRoadmap, RoadmapInfo, SaveRoadmapError};
+pub use landmarks::{DEFAULT_LANDMARKS, Heuristic, Landmarks};
 pub(crate) use query::validate_ends;
 pub use query::{NoPathReason, QueryOutcome, Solution};
 pub use revalidate::RevalidateReport;
+
+use std::sync::OnceLock;
 
 use petgraph::graph::{NodeIndex, UnGraph};
 use petgraph::visit::EdgeRef;
@@ -243,6 +247,9 @@ pub struct Roadmap {
     index: NeighborIndex,
     samples_drawn: u64,
     enhance_rounds: u64,
+    /// Landmark distances for the query search, computed on first use (see [`Landmarks`]);
+    /// dropped when the usable graph can get shorter distances.
+    landmarks: OnceLock<Landmarks>,
 }
 
 /// The plain data of a roadmap, for saving and loading (see [`Roadmap::to_parts`]).
@@ -315,6 +322,7 @@ impl Roadmap {
             index: NeighborIndex::new(key_metric, key_len),
             samples_drawn: 0,
             enhance_rounds: 0,
+            landmarks: OnceLock::new(),
         })
     }
 
@@ -478,8 +486,28 @@ impl Roadmap {
             .collect()
     }
 
+    /// The `k` nodes nearest to a key (a configuration for the configuration metrics, a
+    /// workspace key of [`key_len`](Self::node_key) values otherwise) under the roadmap's
+    /// metric, sorted by distance then id; empty if the key has the wrong length.
+    pub fn nearest_to_key(&self, key: &[f64], k: usize) -> Vec<(NodeId, f64)> {
+        if key.len() != self.key_len {
+            return Vec::new();
+        }
+        let mut out = Vec::new();
+        self.index.nearest(self.keys(), key, k, None, &mut out);
+        out.into_iter()
+            .map(|n| (NodeId(n.id), n.distance))
+            .collect()
+    }
+
+    /// The metric key of node `id` (its configuration for the configuration metrics; empty
+    /// if there is no such node).
+    pub fn node_key(&self, id: NodeId) -> &[f64] {
+        self.key(id.0)
+    }
+
     /// Approximate heap memory held by the roadmap, in bytes (node and key storage, graph,
-    /// components; the k-d tree is estimated).
+    /// components, the landmark table once computed; the k-d tree is estimated).
     pub fn memory_bytes(&self) -> usize {
         let f = std::mem::size_of::<f64>();
         let nodes = self.configs.capacity() * f + self.keys.capacity() * f;
@@ -488,7 +516,39 @@ impl Roadmap {
         let comps = self.components.len() * 8;
         // kiddo leaves: key + u64 item per slot, buckets about 3/4 full
         let tree = self.node_count() * (self.key_len * f + 8) * 4 / 3;
-        nodes + graph + comps + tree
+        let landmarks = self.landmarks.get().map_or(0, Landmarks::memory_bytes);
+        nodes + graph + comps + tree + landmarks
+    }
+
+    /// The landmark table of the query search ([`Landmarks`]), computed now if it is not
+    /// there yet (after a change that can shorten graph distances, or for a roadmap loaded
+    /// without one). Queries call this themselves; call it after building to pay the cost
+    /// up front.
+    ///
+    /// # Complexity
+    /// `O(l (n + m) log n)` for `l` = [`DEFAULT_LANDMARKS`] + 1 the first time, `O(1)` after.
+    pub fn landmarks(&self) -> &Landmarks {
+        self.landmarks.get_or_init(|| {
+            Landmarks::compute(
+                &self.graph,
+                &self.edge_states,
+                &self.components,
+                DEFAULT_LANDMARKS,
+            )
+        })
+    }
+
+    /// The landmark table if it has been computed (or loaded) and is still current.
+    pub fn landmarks_if_ready(&self) -> Option<&Landmarks> {
+        self.landmarks.get()
+    }
+
+    /// Installs a loaded landmark table; ignored unless it was made for this many nodes and
+    /// edges.
+    pub(crate) fn install_landmarks(&mut self, table: Landmarks) {
+        if table.node_count() == self.node_count() && table.edge_count() == self.edge_count() {
+            self.landmarks = OnceLock::from(table);
+        }
     }
 
     /// The plain data of the roadmap (nodes, keys, edges with exact weights, options).
@@ -625,6 +685,7 @@ impl Roadmap {
             index: NeighborIndex::new(key_metric, key_len),
             samples_drawn: parts.samples_drawn,
             enhance_rounds: parts.enhance_rounds,
+            landmarks: OnceLock::new(),
         };
         for _ in 0..n {
             roadmap.graph.add_node(());
@@ -674,6 +735,10 @@ impl Roadmap {
         let old = std::mem::replace(slot, state);
         *self.counts.slot(old) -= 1;
         *self.counts.slot(state) += 1;
+        if old == EdgeState::Invalid && state != EdgeState::Invalid {
+            // a freed edge can shorten distances: the landmark bounds may no longer hold
+            self.landmarks.take();
+        }
     }
 
     // ---- internals shared by build, enhance and query ----
@@ -703,6 +768,7 @@ impl Roadmap {
     /// Adds a node (not connected) and returns its id.
     pub(crate) fn push_node(&mut self, q: &[f64], distance: &Distance<'_>) -> u32 {
         let id = self.graph.add_node(()).index() as u32;
+        self.landmarks.take();
         self.configs.extend_from_slice(q);
         if self.key_metric.metric().needs_workspace() {
             let start = self.keys.len();
@@ -736,6 +802,9 @@ impl Roadmap {
             .add_edge(NodeIndex::new(a as usize), NodeIndex::new(b as usize), w);
         self.edge_states.push(state);
         *self.counts.slot(state) += 1;
+        if state != EdgeState::Invalid {
+            self.landmarks.take();
+        }
         state != EdgeState::Invalid && self.components.union(a, b)
     }
 

@@ -1,6 +1,10 @@
 //! Answering a query: join start and goal to the roadmap and search it (textbook §5.5,
 //! Figure 5.8(d)).
 
+use std::cell::RefCell;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
 use petgraph::graph::NodeIndex;
 use petgraph::visit::EdgeRef;
 
@@ -10,6 +14,7 @@ use crate::neighbors::{NearestNeighbors, Neighbor};
 use crate::options::{DirectLine, QueryOptions};
 use crate::path::Path;
 
+use super::landmarks::{Heuristic, Key, Landmarks};
 use super::{Components, EdgeState, NodeId, Roadmap};
 
 /// A path found by a query.
@@ -400,12 +405,12 @@ impl Roadmap {
             });
         };
         // sn and gn share a component, so the search finds a route; answer honestly anyway
-        let (cost, nodes, edges) =
-            self.search_with(sn, gn, comps, states)
-                .ok_or(NoPathReason::DifferentComponents {
-                    nodes: self.node_count(),
-                    components: comps.count(),
-                })?;
+        let (cost, nodes, edges) = self
+            .search_with(sn, gn, comps, states, Heuristic::Landmarks)
+            .ok_or(NoPathReason::DifferentComponents {
+                nodes: self.node_count(),
+                components: comps.count(),
+            })?;
         Ok(Route {
             start_link: sd,
             goal_link: gd,
@@ -417,63 +422,96 @@ impl Roadmap {
 
     /// A* from node `a` to node `b`: the cost and the nodes passed (both ends included),
     /// over the edges that are not [`EdgeState::Invalid`] (unchecked edges are used as if
-    /// valid).
+    /// valid), with the default [`Heuristic::Landmarks`].
     ///
-    /// Edge costs are the stored metric lengths; the heuristic is the metric distance to `b`,
-    /// consistent by the triangle inequality, so the first time `b` is settled its cost is
-    /// optimal. Dense arrays indexed by node id and a binary heap (ties by node id), so the
-    /// result is deterministic.
+    /// Edge costs are the stored metric lengths. The heuristic is the larger of the metric
+    /// distance to `b` (consistent by the triangle inequality, as edges are straight segments)
+    /// and the landmark bound (ALT, see [`landmarks`](super::landmarks)), so the first time `b`
+    /// is settled its cost is optimal: the same cost as Dijkstra's algorithm. Dense arrays
+    /// indexed by node id (kept per thread between searches) and a binary heap with ties
+    /// broken by node id, so the result is deterministic.
+    ///
+    /// The first search after a change that can shorten graph distances computes the landmark
+    /// table ([`landmarks`](Self::landmarks)).
     ///
     /// # Complexity
-    /// `O((V + E) log V)` in the nodes and edges explored.
+    /// `O((V + E) log V)` in the nodes and edges explored, which the landmarks keep close to
+    /// the nodes near a shortest path.
     pub fn search(&self, a: u32, b: u32) -> Option<(f64, Vec<NodeId>)> {
-        self.search_with(a, b, &self.components, &self.edge_states)
+        self.search_with_heuristic(a, b, Heuristic::Landmarks)
+    }
+
+    /// [`search`](Self::search) with the given heuristic (for comparisons: every heuristic
+    /// gives the optimal cost; [`Heuristic::Landmarks`] explores the fewest nodes).
+    pub fn search_with_heuristic(
+        &self,
+        a: u32,
+        b: u32,
+        heuristic: Heuristic,
+    ) -> Option<(f64, Vec<NodeId>)> {
+        self.search_with(a, b, &self.components, &self.edge_states, heuristic)
             .map(|(c, n, _)| (c, n))
     }
 
     /// [`search`](Self::search) with the given components and edge states; also returns the
     /// edge indices passed.
+    ///
+    /// `states` may mark more edges invalid than the roadmap's own states (a lazy query's
+    /// copy), never fewer: the landmark table stays a consistent lower bound then (removing
+    /// edges only lengthens distances).
     fn search_with(
         &self,
         a: u32,
         b: u32,
         comps: &Components,
         states: &[EdgeState],
+        heuristic: Heuristic,
     ) -> Option<(f64, Vec<NodeId>, Vec<u32>)> {
-        use std::cmp::Reverse;
-        use std::collections::BinaryHeap;
-
-        #[derive(PartialEq)]
-        struct Key(f64);
-        impl Eq for Key {}
-        impl PartialOrd for Key {
-            fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-                Some(self.cmp(o))
-            }
-        }
-        impl Ord for Key {
-            fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-                self.0.total_cmp(&o.0)
-            }
-        }
-
         let n = self.node_count();
         if a as usize >= n || b as usize >= n || !comps.same(a, b) {
             return None;
         }
+        let table = match heuristic {
+            Heuristic::Landmarks => Some(self.landmarks()),
+            _ => None,
+        };
+        let run = |s: &mut Scratch| self.astar(a, b, states, heuristic, table, s);
+        SCRATCH
+            .try_with(|cell| match cell.try_borrow_mut() {
+                Ok(mut s) => run(&mut s),
+                Err(_) => run(&mut Scratch::default()),
+            })
+            .unwrap_or_else(|_| run(&mut Scratch::default()))
+    }
+
+    /// The A* loop of [`search_with`](Self::search_with) on reusable scratch arrays.
+    fn astar(
+        &self,
+        a: u32,
+        b: u32,
+        states: &[EdgeState],
+        heuristic: Heuristic,
+        table: Option<&Landmarks>,
+        s: &mut Scratch,
+    ) -> Option<(f64, Vec<NodeId>, Vec<u32>)> {
+        s.reset(self.node_count());
         let goal_key = self.key(b);
-        let mut g = vec![f64::INFINITY; n];
-        let mut parent = vec![u32::MAX; n];
-        let mut parent_edge = vec![u32::MAX; n];
-        let mut closed = vec![false; n];
-        let mut open = BinaryHeap::new();
-        g[a as usize] = 0.0;
-        open.push(Reverse((
-            Key(self.key_metric.distance(self.key(a), goal_key)),
-            a,
-        )));
-        while let Some(Reverse((_, u))) = open.pop() {
-            if closed[u as usize] {
+        let goal_row = table.map_or(&[][..], |t| t.row(b));
+        let h = |v: u32| -> f64 {
+            match heuristic {
+                Heuristic::Zero => 0.0,
+                Heuristic::Metric => self.key_metric.distance(self.key(v), goal_key),
+                Heuristic::Landmarks => {
+                    let m = self.key_metric.distance(self.key(v), goal_key);
+                    table.map_or(m, |t| m.max(Landmarks::bound(t.row(v), goal_row)))
+                }
+            }
+        };
+        s.visit(a as usize, 0.0, u32::MAX, u32::MAX);
+        s.open.push(Reverse((Key(h(a)), a)));
+        while let Some(Reverse((_, u))) = s.open.pop() {
+            let ui = u as usize;
+            if s.closed[ui] {
                 continue;
             }
             if u == b {
@@ -481,39 +519,92 @@ impl Roadmap {
                 let mut edges = Vec::new();
                 let mut x = b;
                 while x != a {
-                    edges.push(parent_edge[x as usize]);
-                    x = parent[x as usize];
+                    edges.push(s.parent_edge[x as usize]);
+                    x = s.parent[x as usize];
                     route.push(NodeId(x));
                 }
                 route.reverse();
                 edges.reverse();
-                return Some((g[b as usize], route, edges));
+                return Some((s.g[ui], route, edges));
             }
-            closed[u as usize] = true;
-            let gu = g[u as usize];
-            for e in self.graph.edges(NodeIndex::new(u as usize)) {
-                if states.get(e.id().index()) == Some(&EdgeState::Invalid) {
+            s.closed[ui] = true;
+            let gu = s.g[ui];
+            for e in self.graph.edges(NodeIndex::new(ui)) {
+                let id = e.id().index();
+                if states.get(id) == Some(&EdgeState::Invalid) {
                     continue;
                 }
-                let v = if e.source().index() == u as usize {
+                let v = if e.source().index() == ui {
                     e.target().index()
                 } else {
                     e.source().index()
                 };
-                if closed[v] {
-                    continue;
-                }
                 let gv = gu + *e.weight();
-                if gv < g[v] {
-                    g[v] = gv;
-                    parent[v] = u;
-                    parent_edge[v] = e.id().index() as u32;
-                    let h = self.key_metric.distance(self.key(v as u32), goal_key);
-                    open.push(Reverse((Key(gv + h), v as u32)));
+                let seen = s.seen(v);
+                if !seen || gv < s.g[v] {
+                    // a closed node is reopened if it improves (never with a consistent
+                    // heuristic, kept so rounding in the bounds cannot cost optimality)
+                    let hv = if seen { s.h[v] } else { h(v as u32) };
+                    s.visit(v, gv, u, id as u32);
+                    s.h[v] = hv;
+                    s.open.push(Reverse((Key(gv + hv), v as u32)));
                 }
             }
         }
         None
+    }
+}
+
+thread_local! {
+    /// Search arrays reused by the queries of one thread (results never depend on them).
+    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
+}
+
+/// Dense per-node search state, valid where `stamp` equals the current generation, so that a
+/// search costs nothing for the nodes it does not reach.
+#[derive(Default)]
+struct Scratch {
+    generation: u32,
+    stamp: Vec<u32>,
+    g: Vec<f64>,
+    h: Vec<f64>,
+    parent: Vec<u32>,
+    parent_edge: Vec<u32>,
+    closed: Vec<bool>,
+    open: BinaryHeap<Reverse<(Key, u32)>>,
+}
+
+impl Scratch {
+    fn reset(&mut self, n: usize) {
+        self.open.clear();
+        if self.stamp.len() < n {
+            self.stamp.resize(n, 0);
+            self.g.resize(n, f64::INFINITY);
+            self.h.resize(n, 0.0);
+            self.parent.resize(n, u32::MAX);
+            self.parent_edge.resize(n, u32::MAX);
+            self.closed.resize(n, false);
+        }
+        self.generation = self.generation.wrapping_add(1);
+        if self.generation == 0 {
+            self.stamp.fill(0);
+            self.generation = 1;
+        }
+    }
+
+    #[inline]
+    fn seen(&self, v: usize) -> bool {
+        self.stamp[v] == self.generation
+    }
+
+    /// Records `v` as reached with cost `g` from `parent` over `edge` (open, not closed).
+    #[inline]
+    fn visit(&mut self, v: usize, g: f64, parent: u32, edge: u32) {
+        self.stamp[v] = self.generation;
+        self.g[v] = g;
+        self.parent[v] = parent;
+        self.parent_edge[v] = edge;
+        self.closed[v] = false;
     }
 }
 
