@@ -1,7 +1,8 @@
-//! The kiddo k-d tree back-end.
+//! The kiddo k-d tree back-end (the default until our own tree in `kd.rs` beat it; kept as a
+//! second oracle and as the baseline of `benches/neighbors.rs`).
 //!
 //! kiddo's tree is const-generic in the dimension, so the tree sits behind a `match` over key
-//! lengths 1 to [`MAX_KD_DIM`]; longer keys use [`LinearNeighbors`](super::LinearNeighbors).
+//! lengths 1 to [`MAX_KD_DIM`](super::MAX_KD_DIM); longer keys use [`LinearNeighbors`](super::LinearNeighbors).
 //!
 //! The tree searches in the Euclidean norm of the keys. Results are made exact for every metric
 //! of Table 5.1 by re-ranking: with `c` = [`KeyMetric::euclid_lower_factor`], `metric >= c * 2-norm`,
@@ -15,9 +16,6 @@ use kiddo::SquaredEuclidean;
 use kiddo::float::kdtree::KdTree;
 
 use super::{KeyMetric, NearestNeighbors, Neighbor, key_of, sort_neighbors};
-
-/// The longest key the k-d tree handles (16: e.g. 8 planar workspace points).
-pub const MAX_KD_DIM: usize = 16;
 
 /// Relative slack on search radii, far above the rounding error of a distance evaluation.
 const SLACK: f64 = 1e-9;
@@ -115,7 +113,7 @@ trees!(
     D16 = 16,
 );
 
-/// A k-d tree index (kiddo) with exact results under any metric of Table 5.1.
+/// A k-d tree index (kiddo 5) with exact results under any metric of Table 5.1.
 ///
 /// Keys that coincide exactly with a stored key are kept beside it rather than in the tree
 /// (kiddo's fixed-size buckets cannot split more than 32 identical points), and keys that are
@@ -125,7 +123,7 @@ trees!(
 /// Insertion `O(log n)`; a k-nearest query `O(k log n)` expected in low dimension (two tree
 /// searches when the metric is a max metric or when distances tie at the k-th place).
 #[derive(Clone, Debug)]
-pub struct KdNeighbors {
+pub struct KiddoNeighbors {
     metric: KeyMetric,
     key_len: usize,
     tree: AnyTree,
@@ -136,9 +134,9 @@ pub struct KdNeighbors {
     unindexed: Vec<u32>,
 }
 
-impl KdNeighbors {
+impl KiddoNeighbors {
     /// An empty tree for keys of `key_len` values under `metric`, or `None` when `key_len` is 0
-    /// or above [`MAX_KD_DIM`].
+    /// or above [`MAX_KD_DIM`](super::MAX_KD_DIM).
     pub fn new(metric: KeyMetric, key_len: usize) -> Option<Self> {
         Some(Self {
             metric,
@@ -181,7 +179,7 @@ impl KdNeighbors {
     }
 }
 
-impl NearestNeighbors for KdNeighbors {
+impl NearestNeighbors for KiddoNeighbors {
     fn metric(&self) -> KeyMetric {
         self.metric
     }
@@ -317,7 +315,7 @@ mod tests {
 
     fn compare(metric: Metric, dim: usize, group: usize, grid: bool) {
         let km = KeyMetric::new(metric, group);
-        let mut kd = KdNeighbors::new(km, dim).unwrap();
+        let mut kd = KiddoNeighbors::new(km, dim).unwrap();
         let mut lin = LinearNeighbors::new(km, dim);
         let mut rng = ChaCha8Rng::seed_from_u64(dim as u64);
         let n = 300;
@@ -361,7 +359,7 @@ mod tests {
 
     #[test]
     fn too_long_keys_have_no_tree() {
-        assert!(KdNeighbors::new(KeyMetric::new(Metric::ConfigEuclidean, 1), 17).is_none());
-        assert!(KdNeighbors::new(KeyMetric::new(Metric::ConfigEuclidean, 1), 0).is_none());
+        assert!(KiddoNeighbors::new(KeyMetric::new(Metric::ConfigEuclidean, 1), 17).is_none());
+        assert!(KiddoNeighbors::new(KeyMetric::new(Metric::ConfigEuclidean, 1), 0).is_none());
     }
 }

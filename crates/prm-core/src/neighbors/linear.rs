@@ -23,6 +23,11 @@ impl LinearNeighbors {
         }
     }
 
+    /// Heap memory held by the index, in bytes.
+    pub fn memory_bytes(&self) -> usize {
+        self.ids.capacity() * std::mem::size_of::<u32>()
+    }
+
     fn scan(&self, keys: &[f64], query: &[f64], exclude: Option<u32>, out: &mut Vec<Neighbor>) {
         out.clear();
         out.extend(

@@ -6,15 +6,20 @@
 //! under the chosen [`Metric`] and sorted by `(distance, id)`, so ties are broken by node id
 //! and every back-end returns the same answer.
 //!
-//! - [`KdNeighbors`]: a kiddo k-d tree for key lengths 1 to [`MAX_KD_DIM`], with exact
-//!   re-ranking for the max metrics.
+//! - [`KdNeighbors`]: our own bucket k-d tree for key lengths 1 to [`MAX_KD_DIM`], searching
+//!   in the roadmap's metric directly (faster than kiddo here: see `kd.rs` and
+//!   `benches/neighbors.rs`).
+//! - [`KiddoNeighbors`]: the kiddo 5 k-d tree with exact re-ranking for the max metrics; the
+//!   former default, kept as a second oracle and as the bench baseline.
 //! - [`LinearNeighbors`]: brute force; the test oracle and the fallback for long keys.
 //! - [`NeighborIndex`]: picks the k-d tree when it can and the linear scan otherwise.
 
 mod kd;
+mod kiddo;
 mod linear;
 
-pub use kd::{KdNeighbors, MAX_KD_DIM};
+pub use kd::{BUCKET, KdNeighbors, MAX_KD_DIM};
+pub use kiddo::KiddoNeighbors;
 pub use linear::LinearNeighbors;
 
 use crate::metric::Metric;
@@ -174,6 +179,14 @@ impl NeighborIndex {
         match KdNeighbors::new(metric, key_len) {
             Some(kd) => NeighborIndex::Kd(kd),
             None => NeighborIndex::Linear(LinearNeighbors::new(metric, key_len)),
+        }
+    }
+
+    /// Heap memory held by the index itself, in bytes (the linear scan holds only ids).
+    pub fn memory_bytes(&self) -> usize {
+        match self {
+            NeighborIndex::Kd(i) => i.memory_bytes(),
+            NeighborIndex::Linear(i) => i.memory_bytes(),
         }
     }
 }

@@ -1,0 +1,921 @@
+//! Our own bucket k-d tree: runtime dimension, exact under every metric of Table 5.1 in one
+//! pass, no allocation per query.
+//!
+//! **Why not kiddo** (the project rule: a hand-written structure must beat the crate in a
+//! criterion bench). `benches/neighbors.rs` measures both on the access pattern of a roadmap
+//! build: insert n uniform keys one by one, then ask the k = 10 nearest of every key. CPU time
+//! per insert-all-then-query-all (`perf stat -e task-clock` on the same workload, 2-core
+//! machine under a load of about 4, two runs each):
+//!
+//! | keys, metric            | this tree  | kiddo 5    |
+//! |-------------------------|------------|------------|
+//! | 10,000 2-D, Euclidean   | 10-12 ms   | 12-14 ms   |
+//! | 100,000 2-D, Euclidean  | 138-175 ms | 195-250 ms |
+//! | 10,000 3-D, Euclidean   | 15 ms      | 16-17 ms   |
+//! | 10,000 7-D, Euclidean   | 73-78 ms   | 81-93 ms   |
+//! | 10,000 7-D, max metric  | 63-84 ms   | 770-840 ms |
+//!
+//! [`KiddoNeighbors`](super::KiddoNeighbors) stays as a second oracle and as the baseline.
+//! The gains come from
+//! - searching in the roadmap's own metric (the coordinate distances from the query to a
+//!   cell bound all four metrics of Table 5.1 from below, since each grows with every
+//!   coordinate distance), so the max metrics need no second, wider Euclidean search and no
+//!   re-ranking pass; squared distances for the Euclidean metrics, with one extra candidate
+//!   to catch ties the square root's rounding could create at the k-th place;
+//! - bucket keys stored column by column, so a bucket's 32 distances vectorise;
+//! - keeping the `k` best in the caller's output vector by insertion (k is small), instead of
+//!   a heap allocated per query and sorted at the end;
+//! - handling identical keys while splitting a full bucket (they hang off one stored id), so
+//!   an insertion is one descent, not a nearest-one search plus a descent;
+//! - flat arrays of nodes, bucket ids and bucket keys, so one type serves every key length
+//!   (const generics only in the small distance kernels).
+//!
+//! Buckets hold up to [`BUCKET`] keys; a full bucket splits at the median of its widest
+//! coordinate (ties moved so both sides are non-empty). A tree made deep by ordered insertions
+//! is rebuilt balanced (median splits), at most geometrically often, so insertion stays
+//! `O(log n)` amortised for random keys and never worse than `O(n / BUCKET)` per insertion.
+
+use std::collections::HashMap;
+
+use super::{KeyMetric, NearestNeighbors, Neighbor, key_of, sort_neighbors};
+
+/// The longest key the k-d tree is used for (16: e.g. 8 planar workspace points); longer keys
+/// fall back to the linear scan, where a k-d tree stops paying off.
+pub const MAX_KD_DIM: usize = 16;
+
+/// Keys per bucket.
+pub const BUCKET: usize = 32;
+
+/// Marks a leaf in [`Node::dim`].
+const LEAF: u32 = u32::MAX;
+
+/// Relative slack on pruning bounds: a computed distance can be an ulp or so below the
+/// computed plane distance (rounding of squares and square roots), never more than this.
+const SLACK: f64 = 1e-12;
+
+/// A tree node: inner (`dim`, `split`, children `a` (keys `< split`) and `b`), or a leaf
+/// (`dim == LEAF`, bucket `a`).
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    split: f64,
+    dim: u32,
+    a: u32,
+    b: u32,
+}
+
+impl Node {
+    fn leaf(bucket: u32) -> Self {
+        Self {
+            split: 0.0,
+            dim: LEAF,
+            a: bucket,
+            b: 0,
+        }
+    }
+}
+
+/// A bucket k-d tree with exact results under any metric of Table 5.1.
+///
+/// The tree keeps its own copy of the keys, bucket by bucket (so a search reads contiguous
+/// memory). Keys that coincide exactly with more than a bucketful of others hang off one
+/// stored id, and keys that are not finite are kept in a list every query scans; both are
+/// reported like any other id.
+///
+/// # Complexity
+/// Insertion `O(log n)` amortised for keys in random order; a k-nearest query `O(k + log n)`
+/// expected in low dimension.
+#[derive(Clone, Debug)]
+pub struct KdNeighbors {
+    metric: KeyMetric,
+    key_len: usize,
+    nodes: Vec<Node>,
+    bucket_len: Vec<u32>,
+    /// `BUCKET` slots per bucket.
+    bucket_ids: Vec<u32>,
+    /// `BUCKET * key_len` values per bucket, column by column: coordinate `d` of slot `j` of
+    /// bucket `b` is at `(b * key_len + d) * BUCKET + j`, so a bucket's distances vectorise.
+    bucket_keys: Vec<f64>,
+    len: usize,
+    /// Ids stored in buckets.
+    in_tree: usize,
+    /// Ids whose key equals the key of a stored id, by that id.
+    duplicates: HashMap<u32, Vec<u32>>,
+    /// Ids with non-finite keys.
+    unindexed: Vec<u32>,
+    /// Deepest leaf (root = 0).
+    depth: u32,
+    /// `in_tree` at the last balanced rebuild.
+    rebuilt_at: usize,
+}
+
+impl KdNeighbors {
+    /// An empty tree for keys of `key_len` values under `metric`, or `None` when `key_len` is 0
+    /// or above [`MAX_KD_DIM`].
+    pub fn new(metric: KeyMetric, key_len: usize) -> Option<Self> {
+        if key_len == 0 || key_len > MAX_KD_DIM {
+            return None;
+        }
+        Some(Self {
+            metric,
+            key_len,
+            nodes: Vec::new(),
+            bucket_len: Vec::new(),
+            bucket_ids: Vec::new(),
+            bucket_keys: Vec::new(),
+            len: 0,
+            in_tree: 0,
+            duplicates: HashMap::new(),
+            unindexed: Vec::new(),
+            depth: 0,
+            rebuilt_at: 0,
+        })
+    }
+
+    /// Heap memory held by the index, in bytes.
+    pub fn memory_bytes(&self) -> usize {
+        self.nodes.capacity() * std::mem::size_of::<Node>()
+            + self.bucket_len.capacity() * 4
+            + self.bucket_ids.capacity() * 4
+            + self.bucket_keys.capacity() * 8
+            + self.unindexed.capacity() * 4
+            + self
+                .duplicates
+                .values()
+                .map(|v| v.capacity() * 4 + 32)
+                .sum::<usize>()
+    }
+
+    fn new_bucket(&mut self) -> u32 {
+        let b = self.bucket_len.len() as u32;
+        self.bucket_len.push(0);
+        self.bucket_ids.resize(self.bucket_ids.len() + BUCKET, 0);
+        self.bucket_keys
+            .resize(self.bucket_keys.len() + BUCKET * self.key_len, 0.0);
+        b
+    }
+
+    fn push_into(&mut self, bucket: u32, id: u32, key: &[f64]) {
+        let b = bucket as usize;
+        let j = self.bucket_len[b] as usize;
+        self.bucket_ids[b * BUCKET + j] = id;
+        for (d, &v) in key.iter().enumerate() {
+            self.bucket_keys[(b * self.key_len + d) * BUCKET + j] = v;
+        }
+        self.bucket_len[b] += 1;
+    }
+
+    /// Coordinate `d` of slot `j` of bucket `b`.
+    #[inline]
+    fn coord(&self, b: usize, j: usize, d: usize) -> f64 {
+        self.bucket_keys[(b * self.key_len + d) * BUCKET + j]
+    }
+
+    /// The key of slot `j` of bucket `b`, copied into `out`.
+    fn key_into<'a>(&self, b: usize, j: usize, out: &'a mut [f64; MAX_KD_DIM]) -> &'a [f64] {
+        for (d, o) in out.iter_mut().enumerate().take(self.key_len) {
+            *o = self.coord(b, j, d);
+        }
+        &out[..self.key_len]
+    }
+
+    /// The split (dimension, value) of the keys of full bucket `b` plus `key`: the widest
+    /// coordinate at its median, moved so both sides (`< split`, `>= split`) are non-empty;
+    /// `None` when all the keys are identical.
+    fn choose_split(&self, b: usize, key: &[f64]) -> Option<(usize, f64)> {
+        let n = self.bucket_len[b] as usize;
+        let mut best = (0usize, 0.0f64);
+        for (d, &kd) in key.iter().enumerate().take(self.key_len) {
+            let (mut lo, mut hi) = (kd, kd);
+            for j in 0..n {
+                let v = self.coord(b, j, d);
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+            if hi - lo > best.1 {
+                best = (d, hi - lo);
+            }
+        }
+        if best.1 <= 0.0 {
+            return None;
+        }
+        let d = best.0;
+        let mut vals = [0.0f64; BUCKET + 1];
+        for (j, v) in vals.iter_mut().enumerate().take(n) {
+            *v = self.coord(b, j, d);
+        }
+        vals[n] = key[d];
+        let vals = &mut vals[..=n];
+        vals.sort_unstable_by(f64::total_cmp);
+        split_of(vals).map(|s| (d, s))
+    }
+
+    /// Splits full leaf `node` (bucket `b`) at `(dim, split)`.
+    fn split_leaf(&mut self, node: usize, b: u32, dim: usize, split: f64) {
+        let right = self.new_bucket();
+        let bu = b as usize;
+        let n = self.bucket_len[bu] as usize;
+        let kl = self.key_len;
+        let r = right as usize;
+        let mut keep = 0usize;
+        for j in 0..n {
+            let id = self.bucket_ids[bu * BUCKET + j];
+            let (to_b, to_j) = if self.coord(bu, j, dim) < split {
+                keep += 1;
+                (bu, keep - 1)
+            } else {
+                self.bucket_len[r] += 1;
+                (r, self.bucket_len[r] as usize - 1)
+            };
+            if (to_b, to_j) != (bu, j) {
+                self.bucket_ids[to_b * BUCKET + to_j] = id;
+                for d in 0..kl {
+                    self.bucket_keys[(to_b * kl + d) * BUCKET + to_j] =
+                        self.bucket_keys[(bu * kl + d) * BUCKET + j];
+                }
+            }
+        }
+        self.bucket_len[bu] = keep as u32;
+        let left_node = self.nodes.len() as u32;
+        self.nodes.push(Node::leaf(b));
+        self.nodes.push(Node::leaf(right));
+        self.nodes[node] = Node {
+            split,
+            dim: dim as u32,
+            a: left_node,
+            b: left_node + 1,
+        };
+    }
+
+    /// Whether the tree is deep enough, and has grown enough since the last rebuild, to be
+    /// rebuilt balanced.
+    fn needs_rebuild(&self) -> bool {
+        let buckets = self.bucket_len.len().max(1);
+        let balanced = usize::BITS - buckets.leading_zeros();
+        self.depth > 3 * balanced + 8
+            && self.in_tree > self.rebuilt_at + self.rebuilt_at / 4 + BUCKET
+    }
+
+    /// Rebuilds the tree balanced: median splits of the widest coordinate, buckets 3/4 full.
+    fn rebuild(&mut self) {
+        let kl = self.key_len;
+        let mut ids = Vec::with_capacity(self.in_tree);
+        let mut keys = Vec::with_capacity(self.in_tree * kl);
+        for b in 0..self.bucket_len.len() {
+            for j in 0..self.bucket_len[b] as usize {
+                ids.push(self.bucket_ids[b * BUCKET + j]);
+                let mut buf = [0.0; MAX_KD_DIM];
+                keys.extend_from_slice(self.key_into(b, j, &mut buf));
+            }
+        }
+        self.nodes.clear();
+        self.bucket_len.clear();
+        self.bucket_ids.clear();
+        self.bucket_keys.clear();
+        self.depth = 0;
+        let mut order: Vec<u32> = (0..ids.len() as u32).collect();
+        self.nodes.push(Node::leaf(0));
+        self.build_node(0, &mut order, &ids, &keys, 0);
+        self.rebuilt_at = self.in_tree;
+    }
+
+    fn build_node(
+        &mut self,
+        node: usize,
+        order: &mut [u32],
+        ids: &[u32],
+        keys: &[f64],
+        depth: u32,
+    ) {
+        let kl = self.key_len;
+        let key = |i: u32| &keys[i as usize * kl..(i as usize + 1) * kl];
+        self.depth = self.depth.max(depth);
+        if order.len() <= BUCKET * 3 / 4 {
+            let b = self.new_bucket();
+            self.nodes[node] = Node::leaf(b);
+            for &i in order.iter() {
+                self.push_into(b, ids[i as usize], key(i));
+            }
+            return;
+        }
+        let mut best = (0usize, 0.0f64);
+        for d in 0..kl {
+            let (lo, hi) = order
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &i| {
+                    (l.min(key(i)[d]), h.max(key(i)[d]))
+                });
+            if hi - lo > best.1 {
+                best = (d, hi - lo);
+            }
+        }
+        let d = best.0;
+        order.sort_unstable_by(|&x, &y| key(x)[d].total_cmp(&key(y)[d]));
+        let vals: Vec<f64> = order.iter().map(|&i| key(i)[d]).collect();
+        let Some(split) = (best.1 > 0.0).then(|| split_of(&vals)).flatten() else {
+            // all identical: one bucket, the rest hang off its first id
+            let b = self.new_bucket();
+            self.nodes[node] = Node::leaf(b);
+            let first = ids[order[0] as usize];
+            for (n, &i) in order.iter().enumerate() {
+                if n < BUCKET {
+                    self.push_into(b, ids[i as usize], key(i));
+                } else {
+                    self.duplicates
+                        .entry(first)
+                        .or_default()
+                        .push(ids[i as usize]);
+                }
+            }
+            return;
+        };
+        let cut = vals.partition_point(|&v| v < split);
+        let left = self.nodes.len() as u32;
+        self.nodes.push(Node::leaf(0));
+        self.nodes.push(Node::leaf(0));
+        self.nodes[node] = Node {
+            split,
+            dim: d as u32,
+            a: left,
+            b: left + 1,
+        };
+        let (lo, hi) = order.split_at_mut(cut);
+        self.build_node(left as usize, lo, ids, keys, depth + 1);
+        self.build_node(left as usize + 1, hi, ids, keys, depth + 1);
+    }
+
+    /// Offers `id` at `distance` (and the ids identical to it) to the sorted best list `out`
+    /// of at most `k`.
+    #[inline]
+    fn offer(
+        &self,
+        id: u32,
+        distance: f64,
+        k: usize,
+        exclude: Option<u32>,
+        finite: bool,
+        out: &mut Vec<Neighbor>,
+    ) {
+        if Some(id) != exclude {
+            offer_one(Neighbor { id, distance }, k, out, finite);
+        }
+        if !self.duplicates.is_empty()
+            && let Some(d) = self.duplicates.get(&id)
+        {
+            for &other in d {
+                if Some(other) != exclude {
+                    offer_one(
+                        Neighbor {
+                            id: other,
+                            distance,
+                        },
+                        k,
+                        out,
+                        finite,
+                    );
+                }
+            }
+        }
+    }
+
+    /// The k-nearest search below `node` in `rank` units, keeping the `want` best in `out`;
+    /// `prune` is false for a query with a non-finite value, where the plane distance bounds
+    /// nothing (`f64::max` skips NaN).
+    ///
+    /// `off` holds the distance from the query to the current cell along each coordinate; a
+    /// cell is skipped when [`Rank::cell`] of it exceeds the current `want`-th best.
+    #[allow(clippy::too_many_arguments)]
+    fn knn<R: Rank>(
+        &self,
+        rank: &R,
+        node: usize,
+        query: &[f64],
+        want: usize,
+        exclude: Option<u32>,
+        prune: bool,
+        off: &mut [f64; MAX_KD_DIM],
+        out: &mut Vec<Neighbor>,
+    ) {
+        let n = self.nodes[node];
+        let kl = self.key_len;
+        if n.dim == LEAF {
+            let b = n.a as usize;
+            let len = self.bucket_len[b] as usize;
+            let cols = &self.bucket_keys[b * kl * BUCKET..(b + 1) * kl * BUCKET];
+            let ids = &self.bucket_ids[b * BUCKET..b * BUCKET + len];
+            let mut ranks = [0.0f64; BUCKET];
+            rank.bucket(cols, kl, query, &mut ranks);
+            let dups = !self.duplicates.is_empty();
+            for (&d, &id) in ranks.iter().zip(ids) {
+                if dups || out.len() < want || better(d, id, &out[out.len() - 1], prune) {
+                    self.offer(id, d, want, exclude, prune, out);
+                }
+            }
+            return;
+        }
+        let dim = n.dim as usize;
+        let diff = query[dim] - n.split;
+        let (near, far) = if diff < 0.0 { (n.a, n.b) } else { (n.b, n.a) };
+        self.knn(rank, near as usize, query, want, exclude, prune, off, out);
+        let old = off[dim];
+        off[dim] = diff.abs();
+        if !prune
+            || out.len() < want
+            || may_hold(rank.cell(&off[..kl]), bound(out[out.len() - 1].distance))
+        {
+            self.knn(rank, far as usize, query, want, exclude, prune, off, out);
+        }
+        off[dim] = old;
+    }
+
+    /// The `k` nearest in the tree (not the unindexed ids), exact, sorted.
+    fn tree_nearest(
+        &self,
+        keys: &[f64],
+        query: &[f64],
+        k: usize,
+        exclude: Option<u32>,
+        out: &mut Vec<Neighbor>,
+    ) {
+        let prune = query.iter().all(|v| v.is_finite());
+        let euclid = matches!(
+            self.metric.metric(),
+            crate::Metric::ConfigEuclidean | crate::Metric::WorkspaceEuclidean
+        );
+        if !euclid || !prune {
+            let mut off = [0.0; MAX_KD_DIM];
+            match self.metric.metric() {
+                crate::Metric::ConfigMax => {
+                    self.knn(&MaxAbs, 0, query, k, exclude, prune, &mut off, out)
+                }
+                _ => self.knn(
+                    &Exact(self.metric),
+                    0,
+                    query,
+                    k,
+                    exclude,
+                    prune,
+                    &mut off,
+                    out,
+                ),
+            }
+            return;
+        }
+        // Squared distances, one extra to see whether rounding in the square root ties the
+        // k-th place (then a radius search settles it).
+        let want = k + 1;
+        let off = &mut [0.0; MAX_KD_DIM];
+        match self.key_len {
+            1 => self.knn(&SqEuclid::<1>, 0, query, want, exclude, prune, off, out),
+            2 => self.knn(&SqEuclid::<2>, 0, query, want, exclude, prune, off, out),
+            3 => self.knn(&SqEuclid::<3>, 0, query, want, exclude, prune, off, out),
+            4 => self.knn(&SqEuclid::<4>, 0, query, want, exclude, prune, off, out),
+            6 => self.knn(&SqEuclid::<6>, 0, query, want, exclude, prune, off, out),
+            7 => self.knn(&SqEuclid::<7>, 0, query, want, exclude, prune, off, out),
+            _ => self.knn(&SqEuclid::<0>, 0, query, want, exclude, prune, off, out),
+        }
+        for n in out.iter_mut() {
+            n.distance = n.distance.sqrt();
+        }
+        if out.len() == want {
+            if out[k - 1].distance.total_cmp(&out[k].distance).is_eq() {
+                let r = out[k - 1].distance;
+                self.within(keys, query, r, exclude, out);
+                if !self.unindexed.is_empty() {
+                    // `nearest` adds the unindexed ids itself
+                    out.retain(|n| !self.unindexed.contains(&n.id));
+                }
+            }
+            sort_neighbors(out);
+            out.truncate(k);
+        } else {
+            sort_neighbors(out);
+        }
+    }
+
+    fn collect_within(
+        &self,
+        node: usize,
+        query: &[f64],
+        radius: f64,
+        limit: f64,
+        exclude: Option<u32>,
+        out: &mut Vec<Neighbor>,
+    ) {
+        let n = self.nodes[node];
+        if n.dim == LEAF {
+            let b = n.a as usize;
+            let mut buf = [0.0; MAX_KD_DIM];
+            for j in 0..self.bucket_len[b] as usize {
+                let distance = self.metric.distance(self.key_into(b, j, &mut buf), query);
+                if distance <= radius {
+                    let id = self.bucket_ids[b * BUCKET + j];
+                    if Some(id) != exclude {
+                        out.push(Neighbor { id, distance });
+                    }
+                    if let Some(d) = self.duplicates.get(&id) {
+                        out.extend(
+                            d.iter()
+                                .filter(|&&o| Some(o) != exclude)
+                                .map(|&o| Neighbor { id: o, distance }),
+                        );
+                    }
+                }
+            }
+            return;
+        }
+        let diff = query[n.dim as usize] - n.split;
+        let (near, far) = if diff < 0.0 { (n.a, n.b) } else { (n.b, n.a) };
+        self.collect_within(near as usize, query, radius, limit, exclude, out);
+        if may_hold(diff.abs(), limit) {
+            self.collect_within(far as usize, query, radius, limit, exclude, out);
+        }
+    }
+}
+
+/// What the search orders candidates by: a value monotone in the metric distance (so that
+/// ordering by it and by the distance agree), and its lower bound over a cell.
+trait Rank {
+    /// The ranks of the keys of one bucket (`kl` columns of [`BUCKET`] values) into `out`
+    /// (slots past the bucket's length hold anything).
+    fn bucket(&self, cols: &[f64], kl: usize, q: &[f64], out: &mut [f64; BUCKET]);
+    /// A lower bound of the rank of every key whose coordinate distances from the query are
+    /// at least `off`.
+    fn cell(&self, off: &[f64]) -> f64;
+}
+
+/// Squared Euclidean distance over `D` values (`D = 0`: any length), summed in the order of
+/// [`sq_euclid`](super::sq_euclid), so its square root is bit-identical to the metric's.
+struct SqEuclid<const D: usize>;
+
+impl<const D: usize> Rank for SqEuclid<D> {
+    #[inline(always)]
+    fn bucket(&self, cols: &[f64], kl: usize, q: &[f64], out: &mut [f64; BUCKET]) {
+        let kl = if D == 0 { kl } else { D };
+        let mut acc = [0.0f64; BUCKET];
+        for d in 0..kl {
+            let Ok(col) = <&[f64; BUCKET]>::try_from(&cols[d * BUCKET..(d + 1) * BUCKET]) else {
+                return;
+            };
+            let qd = q[d];
+            for j in 0..BUCKET {
+                let t = col[j] - qd;
+                acc[j] += t * t;
+            }
+        }
+        *out = acc;
+    }
+    #[inline(always)]
+    fn cell(&self, off: &[f64]) -> f64 {
+        off.iter().map(|o| o * o).sum()
+    }
+}
+
+/// The max metric over coordinates: `max |p - q|`, folded like [`KeyMetric::distance`].
+struct MaxAbs;
+
+impl Rank for MaxAbs {
+    #[inline(always)]
+    fn bucket(&self, cols: &[f64], _kl: usize, q: &[f64], out: &mut [f64; BUCKET]) {
+        let mut acc = [0.0f64; BUCKET];
+        for (d, &qd) in q.iter().enumerate() {
+            let Ok(col) = <&[f64; BUCKET]>::try_from(&cols[d * BUCKET..(d + 1) * BUCKET]) else {
+                return;
+            };
+            for j in 0..BUCKET {
+                acc[j] = acc[j].max((col[j] - qd).abs());
+            }
+        }
+        *out = acc;
+    }
+    #[inline(always)]
+    fn cell(&self, off: &[f64]) -> f64 {
+        off.iter().copied().fold(0.0, f64::max)
+    }
+}
+
+/// Any metric, evaluated key by key (the workspace max metric).
+struct Exact(KeyMetric);
+
+impl Rank for Exact {
+    fn bucket(&self, cols: &[f64], kl: usize, q: &[f64], out: &mut [f64; BUCKET]) {
+        let mut key = [0.0; MAX_KD_DIM];
+        for (j, o) in out.iter_mut().enumerate() {
+            for (d, k) in key.iter_mut().enumerate().take(kl) {
+                *k = cols[d * BUCKET + j];
+            }
+            *o = self.0.distance(&key[..kl], q);
+        }
+    }
+    fn cell(&self, off: &[f64]) -> f64 {
+        // every metric of Table 5.1 grows with each coordinate distance
+        let zero = [0.0; MAX_KD_DIM];
+        self.0.distance(off, &zero[..off.len()])
+    }
+}
+
+/// The split value of sorted `vals` (not all equal): the median, moved up past a run of the
+/// minimum so that `< split` is non-empty (and `>= split` holds the median or above).
+fn split_of(vals: &[f64]) -> Option<f64> {
+    let mid = vals.len() / 2;
+    let s = vals[mid];
+    if s > vals[0] {
+        return Some(s);
+    }
+    // the lower half is all the minimum: split at the first larger value
+    vals.iter().copied().find(|&v| v > vals[0])
+}
+
+/// Whether a cell whose keys are at least `lower` away may hold keys within `limit`: not
+/// `lower > limit` (so a NaN on either side visits the cell).
+#[inline(always)]
+fn may_hold(lower: f64, limit: f64) -> bool {
+    lower.partial_cmp(&limit) != Some(std::cmp::Ordering::Greater)
+}
+
+/// The search bound for a current worst distance (slack for rounding).
+#[inline]
+fn bound(worst: f64) -> f64 {
+    worst + worst.abs() * SLACK + f64::MIN_POSITIVE
+}
+
+/// Whether `(d, id)` sorts before `n`: by distance, then id. Distances are compared with
+/// `<`, which agrees with the total order [`sort_neighbors`] uses for the ranks of a finite
+/// query (never NaN, never `-0.0`); a query with a non-finite value takes `total_cmp`.
+#[inline(always)]
+fn better(d: f64, id: u32, n: &Neighbor, finite: bool) -> bool {
+    if finite {
+        d < n.distance || (d == n.distance && id < n.id)
+    } else {
+        match d.total_cmp(&n.distance) {
+            std::cmp::Ordering::Less => true,
+            std::cmp::Ordering::Equal => id < n.id,
+            std::cmp::Ordering::Greater => false,
+        }
+    }
+}
+
+/// Inserts `c` into the sorted list `out` of at most `k`.
+#[inline]
+fn offer_one(c: Neighbor, k: usize, out: &mut Vec<Neighbor>, finite: bool) {
+    if out.len() == k {
+        if !better(c.distance, c.id, &out[k - 1], finite) {
+            return;
+        }
+        out.pop();
+    }
+    out.push(c);
+    let mut i = out.len() - 1;
+    while i > 0 && better(c.distance, c.id, &out[i - 1], finite) {
+        out[i] = out[i - 1];
+        i -= 1;
+    }
+    out[i] = c;
+}
+
+impl NearestNeighbors for KdNeighbors {
+    fn metric(&self) -> KeyMetric {
+        self.metric
+    }
+
+    fn key_len(&self) -> usize {
+        self.key_len
+    }
+
+    fn len(&self) -> usize {
+        self.len
+    }
+
+    fn insert(&mut self, id: u32, key: &[f64]) {
+        self.len += 1;
+        if key.len() != self.key_len || !key.iter().all(|v| v.is_finite()) {
+            self.unindexed.push(id);
+            return;
+        }
+        self.in_tree += 1;
+        if self.nodes.is_empty() {
+            let b = self.new_bucket();
+            self.nodes.push(Node::leaf(b));
+        }
+        let mut node = 0usize;
+        let mut depth = 0u32;
+        loop {
+            let n = self.nodes[node];
+            if n.dim == LEAF {
+                break;
+            }
+            node = if key[n.dim as usize] < n.split {
+                n.a
+            } else {
+                n.b
+            } as usize;
+            depth += 1;
+        }
+        let b = self.nodes[node].a;
+        if (self.bucket_len[b as usize] as usize) < BUCKET {
+            self.push_into(b, id, key);
+            return;
+        }
+        match self.choose_split(b as usize, key) {
+            None => {
+                let first = self.bucket_ids[b as usize * BUCKET];
+                self.duplicates.entry(first).or_default().push(id);
+            }
+            Some((dim, split)) => {
+                self.split_leaf(node, b, dim, split);
+                let n = self.nodes[node];
+                let child = if key[dim] < split { n.a } else { n.b };
+                let cb = self.nodes[child as usize].a;
+                self.push_into(cb, id, key);
+                self.depth = self.depth.max(depth + 1);
+                if self.needs_rebuild() {
+                    self.rebuild();
+                }
+            }
+        }
+    }
+
+    fn nearest(
+        &self,
+        keys: &[f64],
+        query: &[f64],
+        k: usize,
+        exclude: Option<u32>,
+        out: &mut Vec<Neighbor>,
+    ) {
+        out.clear();
+        if k == 0 || self.len == 0 || query.len() != self.key_len {
+            return;
+        }
+        out.reserve(k + 1);
+        if !self.nodes.is_empty() {
+            self.tree_nearest(keys, query, k, exclude, out);
+        }
+        if !self.unindexed.is_empty() {
+            out.extend(
+                self.unindexed
+                    .iter()
+                    .filter(|&&id| Some(id) != exclude)
+                    .map(|&id| Neighbor {
+                        id,
+                        distance: self.metric.distance(key_of(keys, self.key_len, id), query),
+                    }),
+            );
+            sort_neighbors(out);
+            out.truncate(k);
+        }
+    }
+
+    fn within(
+        &self,
+        keys: &[f64],
+        query: &[f64],
+        radius: f64,
+        exclude: Option<u32>,
+        out: &mut Vec<Neighbor>,
+    ) {
+        out.clear();
+        if self.len == 0 || query.len() != self.key_len || radius.is_nan() || radius < 0.0 {
+            return;
+        }
+        if !self.nodes.is_empty() {
+            // no pruning for a query with a non-finite value (see `knn`)
+            let limit = if query.iter().all(|v| v.is_finite()) {
+                bound(radius)
+            } else {
+                f64::NAN
+            };
+            self.collect_within(0, query, radius, limit, exclude, out);
+        }
+        out.extend(
+            self.unindexed
+                .iter()
+                .filter(|&&id| Some(id) != exclude)
+                .map(|&id| Neighbor {
+                    id,
+                    distance: self.metric.distance(key_of(keys, self.key_len, id), query),
+                })
+                .filter(|n| n.distance <= radius),
+        );
+        sort_neighbors(out);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{KiddoNeighbors, LinearNeighbors};
+    use super::*;
+    use crate::Metric;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn keys_of(dim: usize, n: u32, grid: bool, seed: u64) -> Vec<f64> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        (0..n as usize * dim)
+            .map(|_| {
+                if grid {
+                    f64::from(rng.random_range(0..4u8))
+                } else {
+                    rng.random()
+                }
+            })
+            .collect()
+    }
+
+    fn compare_keys(metric: Metric, dim: usize, group: usize, keys: &[f64]) {
+        let km = KeyMetric::new(metric, group);
+        let mut kd = KdNeighbors::new(km, dim).unwrap();
+        let mut lin = LinearNeighbors::new(km, dim);
+        let mut kiddo = KiddoNeighbors::new(km, dim).unwrap();
+        let n = (keys.len() / dim) as u32;
+        for id in 0..n {
+            let key = &keys[id as usize * dim..(id as usize + 1) * dim];
+            kd.insert(id, key);
+            lin.insert(id, key);
+            kiddo.insert(id, key);
+        }
+        assert_eq!(kd.len(), n as usize);
+        let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
+        // compare bits, so that NaN distances (of non-finite keys) compare equal
+        let bits = |v: &[Neighbor]| {
+            v.iter()
+                .map(|n| (n.id, n.distance.to_bits()))
+                .collect::<Vec<_>>()
+        };
+        for i in (0..n).step_by((n as usize / 40).max(1)) {
+            let q: Vec<f64> = keys[i as usize * dim..(i as usize + 1) * dim].to_vec();
+            for k in [1, 5, 17, 40] {
+                kd.nearest(keys, &q, k, Some(i), &mut a);
+                lin.nearest(keys, &q, k, Some(i), &mut b);
+                assert_eq!(bits(&a), bits(&b), "{metric} dim {dim} k {k}");
+                if q.iter().all(|v| v.is_finite()) {
+                    // (kiddo does not handle a query with a NaN)
+                    kiddo.nearest(keys, &q, k, Some(i), &mut c);
+                    assert_eq!(bits(&a), bits(&c), "{metric} dim {dim} k {k} (kiddo)");
+                }
+            }
+            for r in [0.0, 0.1, 0.3] {
+                kd.within(keys, &q, r, None, &mut a);
+                lin.within(keys, &q, r, None, &mut b);
+                assert_eq!(bits(&a), bits(&b), "{metric} dim {dim} within {r}");
+            }
+        }
+    }
+
+    #[test]
+    fn matches_linear_scan_and_kiddo() {
+        for m in Metric::ALL {
+            for dim in [1, 2, 3, 6, 7] {
+                let group = if dim % 2 == 0 { 2 } else { 1 };
+                compare_keys(m, dim, group, &keys_of(dim, 600, false, dim as u64));
+            }
+            // many exact ties and identical keys (more than a bucket)
+            compare_keys(m, 2, 2, &keys_of(2, 600, true, 9));
+            compare_keys(m, 3, 1, &keys_of(3, 600, true, 10));
+        }
+    }
+
+    #[test]
+    fn sorted_insertions_rebuild_and_stay_exact() {
+        // keys on a line, inserted in order: the worst case of a bucket tree
+        let keys: Vec<f64> = (0..3000).flat_map(|i| [f64::from(i), 0.5]).collect();
+        compare_keys(Metric::ConfigEuclidean, 2, 1, &keys);
+        let km = KeyMetric::new(Metric::ConfigEuclidean, 1);
+        let mut kd = KdNeighbors::new(km, 2).unwrap();
+        for (i, key) in keys.chunks(2).enumerate() {
+            kd.insert(i as u32, key);
+        }
+        // without rebuilds the tree would be a chain of about 3000 / 16 = 190 levels
+        assert!(kd.depth <= 64, "depth {}", kd.depth);
+    }
+
+    #[test]
+    fn non_finite_keys_are_reported_like_the_oracle() {
+        let mut keys = keys_of(2, 200, false, 3);
+        keys[10] = f64::NAN;
+        keys[21] = f64::INFINITY;
+        keys[40] = f64::NEG_INFINITY;
+        for m in Metric::ALL {
+            compare_keys(m, 2, 2, &keys);
+        }
+        let km = KeyMetric::new(Metric::ConfigEuclidean, 1);
+        let mut kd = KdNeighbors::new(km, 2).unwrap();
+        let mut lin = LinearNeighbors::new(km, 2);
+        for (i, key) in keys.chunks(2).enumerate() {
+            kd.insert(i as u32, key);
+            lin.insert(i as u32, key);
+        }
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        for q in [[f64::NAN, 0.5], [0.5, f64::INFINITY], [1e300, -1e300]] {
+            kd.nearest(&keys, &q, 7, None, &mut a);
+            lin.nearest(&keys, &q, 7, None, &mut b);
+            let ids = |v: &[Neighbor]| v.iter().map(|n| n.id).collect::<Vec<_>>();
+            assert_eq!(ids(&a), ids(&b), "{q:?}");
+        }
+    }
+
+    #[test]
+    fn too_long_keys_have_no_tree() {
+        assert!(KdNeighbors::new(KeyMetric::new(Metric::ConfigEuclidean, 1), 17).is_none());
+        assert!(KdNeighbors::new(KeyMetric::new(Metric::ConfigEuclidean, 1), 0).is_none());
+    }
+}
