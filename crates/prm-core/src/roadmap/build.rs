@@ -11,7 +11,7 @@ use crate::neighbors::{NearestNeighbors, Neighbor};
 use crate::options::{ConnectStrategy, Connection, RoadmapOptions};
 use crate::sampling::{Mixed, Sampler, draw_batch, stream};
 
-use super::{EdgeChecking, EdgeState, MAX_NODES, Roadmap};
+use super::{EdgeChecking, EdgeState, MAX_NODES, RejectedEdges, Roadmap};
 
 /// Pairs checked per parallel chunk when connecting (fixed, so results never depend on the
 /// thread count).
@@ -56,7 +56,25 @@ impl Roadmap {
         termination: &Termination,
         progress: &mut dyn FnMut(Progress) -> Control,
     ) -> Result<Self, BuildRoadmapError> {
+        Self::build_with(ctx, options, RejectedEdges::Discard, termination, progress)
+    }
+
+    /// [`build`](Self::build), choosing what happens to candidate edges that fail their
+    /// check: with [`RejectedEdges::Keep`] they are stored as [`EdgeState::Invalid`], so that
+    /// [`revalidate`](Self::revalidate) can free them when the scene changes. The choice is
+    /// kept by the roadmap for later [`grow`](Self::grow) calls (and saved in its file).
+    ///
+    /// # Errors
+    /// As [`build`](Self::build).
+    pub fn build_with(
+        ctx: &PlanningContext<'_>,
+        options: &RoadmapOptions,
+        rejected: RejectedEdges,
+        termination: &Termination,
+        progress: &mut dyn FnMut(Progress) -> Control,
+    ) -> Result<Self, BuildRoadmapError> {
         let mut roadmap = Roadmap::empty(ctx, options)?;
+        roadmap.set_rejected_edges(rejected);
         let report = roadmap.grow(ctx, options.samples, termination, progress)?;
         if roadmap.node_count() == 0 && options.samples > 0 && report.stopped.is_none() {
             return Err(BuildRoadmapError::NoValidSamples {
@@ -241,6 +259,10 @@ impl Roadmap {
             for (&(a, b), &valid) in todo.iter().zip(&ok) {
                 if valid && (!forest || !self.components_ref().same(a, b)) {
                     self.push_edge(a, b);
+                    edges += 1;
+                } else if !valid && self.rejected_edges() == RejectedEdges::Keep {
+                    // kept so that revalidation can free it (counted as an edge added)
+                    self.push_edge_with(a, b, EdgeState::Invalid);
                     edges += 1;
                 }
             }

@@ -32,9 +32,16 @@
 //! 9. edge weights: `m` `f64`;
 //! 10. edge states: `m` bytes ([`EdgeState::to_byte`]);
 //! 11. components: `n` `u32`, the component number of each node (0 = the one holding node
-//!     0, numbered by first appearance); checked against the recomputed components.
+//!     0, numbered by first appearance); checked against the recomputed components;
+//! 12. landmarks (optional): `count: u32`, `0: u32`, node count `u64`, edge count `u64`, then
+//!     `n * count` `f32`, the landmark distances of the query search
+//!     ([`Landmarks`](super::Landmarks)), node-major; a loaded roadmap uses them without
+//!     recomputing, and recomputes them when they are missing or do not fit;
+//! 13. settings (optional, 8 bytes): rejected-edge policy (`u32`, 0 discard, 1 keep,
+//!     [`RejectedEdges`]), then 0 (`u32`); missing means discard.
 //!
-//! Readers ignore sections of unknown kinds, so later minor versions can add some.
+//! Readers ignore sections of unknown kinds, so later minor versions can add some (files
+//! without sections 12 and 13, written before them, load as before).
 //!
 //! # Trust
 //! Loading never panics and never trusts the file: magic, version, length, checksums, and
@@ -69,7 +76,10 @@ use crate::error::RoadmapPartsError;
 use crate::metric::Metric;
 use crate::options::{ConnectStrategy, Connection, RoadmapOptions, SamplerKind};
 
-use super::{EdgeChecking, EdgeState, NodeState, Roadmap, RoadmapParts, StateCounts};
+use super::{
+    EdgeChecking, EdgeState, Landmarks, NodeState, RejectedEdges, Roadmap, RoadmapParts,
+    StateCounts,
+};
 
 /// The first 8 bytes of every roadmap file.
 pub const MAGIC: [u8; 8] = *b"\x89PRMRM\r\n";
@@ -83,6 +93,8 @@ pub const HEADER_LEN: usize = 64;
 const ENTRY_LEN: usize = 32;
 const SUMMARY_LEN: usize = 88;
 const OPTIONS_LEN: usize = 49;
+const LANDMARKS_HEAD: usize = 24;
+const SETTINGS_LEN: usize = 8;
 
 /// The section kinds of format version 1.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -98,9 +110,11 @@ enum Kind {
     EdgeWeights = 9,
     EdgeStates = 10,
     Components = 11,
+    Landmarks = 12,
+    Settings = 13,
 }
 
-const KINDS: [Kind; 11] = [
+const KINDS: [Kind; 13] = [
     Kind::Summary,
     Kind::Options,
     Kind::Scene,
@@ -112,6 +126,8 @@ const KINDS: [Kind; 11] = [
     Kind::EdgeWeights,
     Kind::EdgeStates,
     Kind::Components,
+    Kind::Landmarks,
+    Kind::Settings,
 ];
 
 impl Kind {
@@ -128,6 +144,8 @@ impl Kind {
             Kind::EdgeWeights => "edge weights",
             Kind::EdgeStates => "edge states",
             Kind::Components => "components",
+            Kind::Landmarks => "landmarks",
+            Kind::Settings => "settings",
         }
     }
 
@@ -498,11 +516,16 @@ impl Roadmap {
     /// The roadmap as the bytes of a roadmap file (see the [module docs](self)), with the
     /// opaque `scene` and `meta` blobs.
     ///
+    /// The landmark table of the query search is stored too, computed first if it is not
+    /// there yet ([`Roadmap::landmarks`]).
+    ///
     /// # Complexity
-    /// One pass over the nodes and edges, `O(n + m)`, into one buffer of the file's size.
+    /// One pass over the nodes and edges, `O(n + m)`, into one buffer of the file's size,
+    /// plus the landmark table's computation if needed.
     pub fn to_bytes(&self, scene: &[u8], meta: &[u8]) -> Vec<u8> {
         let n = self.node_count();
         let m = self.edge_count();
+        let landmarks = self.landmarks();
         let stored_keys: &[f64] = if self.key_metric.metric().needs_workspace() {
             &self.keys
         } else {
@@ -520,6 +543,8 @@ impl Roadmap {
             m * 8,
             m,
             n * 4,
+            LANDMARKS_HEAD + landmarks.raw().len() * 4,
+            SETTINGS_LEN,
         ];
         let table_end = HEADER_LEN + KINDS.len() * ENTRY_LEN;
         let total = table_end + lens.iter().sum::<usize>();
@@ -598,6 +623,19 @@ impl Roadmap {
                     for l in component_labels(self) {
                         put_u32(&mut out, l);
                     }
+                }
+                Kind::Landmarks => {
+                    put_u32(&mut out, landmarks.count() as u32);
+                    put_u32(&mut out, 0);
+                    put_u64(&mut out, landmarks.node_count() as u64);
+                    put_u64(&mut out, landmarks.edge_count() as u64);
+                    for x in landmarks.raw() {
+                        out.extend_from_slice(&x.to_le_bytes());
+                    }
+                }
+                Kind::Settings => {
+                    put_u32(&mut out, self.rejected.to_code());
+                    put_u32(&mut out, 0);
                 }
             }
         }
@@ -725,6 +763,17 @@ impl Roadmap {
             })
             .collect::<Result<Vec<_>, _>>()?;
         let labels = sized(Kind::Components, n, 4)?;
+        let optional = |k: Kind| -> Result<Option<&[u8]>, LoadRoadmapError> {
+            match table.entry(k) {
+                Ok(_) => section(k).map(Some),
+                Err(_) => Ok(None),
+            }
+        };
+        let rejected_edges = match optional(Kind::Settings)? {
+            None => RejectedEdges::Discard,
+            Some(b) => parse_settings(b)?,
+        };
+        let landmarks = optional(Kind::Landmarks)?.and_then(parse_landmarks);
         let parts = RoadmapParts {
             dof: summary.dof,
             options: options.clone(),
@@ -738,13 +787,17 @@ impl Roadmap {
             edge_states,
             node_states,
             checking: summary.checking,
+            rejected_edges,
         };
         if workspace && parts.key_group == 0 {
             return Err(LoadRoadmapError::Corrupt(
                 "the workspace key group is 0".into(),
             ));
         }
-        let roadmap = Roadmap::from_parts(parts)?;
+        let mut roadmap = Roadmap::from_parts(parts)?;
+        if let Some(table) = landmarks {
+            roadmap.install_landmarks(table);
+        }
         // the stored components and counts must agree with what the edges say
         let counts = roadmap.edge_state_counts();
         if counts != summary.states || roadmap.invalid_node_count() as u64 != summary.invalid_nodes
@@ -1034,6 +1087,40 @@ fn parse_table(header: &[u8], rest: &[u8], actual: u64) -> Result<Table, LoadRoa
     })
 }
 
+/// The settings section: the rejected-edge policy.
+fn parse_settings(b: &[u8]) -> Result<RejectedEdges, LoadRoadmapError> {
+    if b.len() != SETTINGS_LEN {
+        return Err(LoadRoadmapError::SectionSize {
+            section: Kind::Settings.name(),
+            len: b.len() as u64,
+            expected: SETTINGS_LEN as u64,
+        });
+    }
+    let code = u32_at(b, 0);
+    RejectedEdges::from_code(code)
+        .ok_or_else(|| LoadRoadmapError::Corrupt(format!("unknown rejected-edge code {code}")))
+}
+
+/// The landmark section, `None` when it does not parse (the table is then recomputed when a
+/// query needs it, so a damaged table never stops a load).
+fn parse_landmarks(b: &[u8]) -> Option<Landmarks> {
+    if b.len() < LANDMARKS_HEAD {
+        return None;
+    }
+    let count = u32_at(b, 0) as usize;
+    let nodes = usize::try_from(u64_at(b, 8)).ok()?;
+    let edges = usize::try_from(u64_at(b, 16)).ok()?;
+    let body = &b[LANDMARKS_HEAD..];
+    if count == 0 || nodes.checked_mul(count)?.checked_mul(4)? != body.len() {
+        return None;
+    }
+    let dist = body
+        .chunks_exact(4)
+        .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+        .collect();
+    Landmarks::from_raw(count, nodes, edges, dist)
+}
+
 struct Summary {
     dof: usize,
     key_group: usize,
@@ -1297,8 +1384,9 @@ mod tests {
         ));
         // a wrong stored component
         let mut b = good;
-        let last = b.len() - 4;
-        b[last..].copy_from_slice(&999u32.to_le_bytes());
+        let at = HEADER_LEN + (Kind::Components as usize - 1) * ENTRY_LEN;
+        let last = (u64_at(&b, at + 8) + u64_at(&b, at + 16)) as usize - 4;
+        b[last..last + 4].copy_from_slice(&999u32.to_le_bytes());
         reseal(&mut b);
         assert!(matches!(
             Roadmap::from_bytes(&b).unwrap_err(),

@@ -189,6 +189,50 @@ impl EdgeChecking {
     }
 }
 
+/// What building does with a candidate edge that fails its local-planner check.
+///
+/// Keeping them costs memory (one edge each) but lets [`Roadmap::revalidate`] free them
+/// when an obstacle is removed or moved away; discarded edges can never come back.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+#[non_exhaustive]
+pub enum RejectedEdges {
+    /// Forget them (the default: the least memory).
+    #[default]
+    Discard,
+    /// Store them as [`EdgeState::Invalid`] edges: never searched and never joining
+    /// components, re-checked by [`Roadmap::revalidate`] when its predicate marks them.
+    Keep,
+}
+
+impl RejectedEdges {
+    /// The policy's name (`discard`, `keep`).
+    pub fn name(self) -> &'static str {
+        match self {
+            RejectedEdges::Discard => "discard",
+            RejectedEdges::Keep => "keep",
+        }
+    }
+
+    /// The policy's code in roadmap files (0 discard, 1 keep).
+    pub fn to_code(self) -> u32 {
+        match self {
+            RejectedEdges::Discard => 0,
+            RejectedEdges::Keep => 1,
+        }
+    }
+
+    /// The policy of a file code, `None` for an unknown code.
+    pub fn from_code(code: u32) -> Option<Self> {
+        match code {
+            0 => Some(RejectedEdges::Discard),
+            1 => Some(RejectedEdges::Keep),
+            _ => None,
+        }
+    }
+}
+
 /// Edges counted by state (see [`Roadmap::edge_state_counts`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -241,6 +285,8 @@ pub struct Roadmap {
     /// One state per node, by node id.
     node_states: Vec<NodeState>,
     checking: EdgeChecking,
+    /// What eager building does with candidate edges that fail their check.
+    rejected: RejectedEdges,
     /// Edges by state, kept current.
     counts: StateCounts,
     components: Components,
@@ -286,6 +332,9 @@ pub struct RoadmapParts {
     /// How new edges are checked.
     #[cfg_attr(feature = "serde", serde(default))]
     pub checking: EdgeChecking,
+    /// What building does with candidate edges that fail their check.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub rejected_edges: RejectedEdges,
 }
 
 impl Roadmap {
@@ -317,6 +366,7 @@ impl Roadmap {
             edge_states: Vec::new(),
             node_states: Vec::new(),
             checking: EdgeChecking::Eager,
+            rejected: RejectedEdges::Discard,
             counts: StateCounts::default(),
             components: Components::default(),
             index: NeighborIndex::new(key_metric, key_len),
@@ -335,6 +385,18 @@ impl Roadmap {
     /// samples) are checked; edges already in the roadmap keep their states.
     pub fn set_checking(&mut self, checking: EdgeChecking) {
         self.checking = checking;
+    }
+
+    /// What later [`grow`](Self::grow) calls do with candidate edges that fail their check
+    /// ([`RejectedEdges::Discard`] by default).
+    pub fn rejected_edges(&self) -> RejectedEdges {
+        self.rejected
+    }
+
+    /// Sets what later [`grow`](Self::grow) calls do with candidate edges that fail their
+    /// check; see [`build_with`](Self::build_with) to choose it for a build.
+    pub fn set_rejected_edges(&mut self, rejected: RejectedEdges) {
+        self.rejected = rejected;
     }
 
     /// The state of edge `e` (edge indices follow [`edges`](Self::edges)); `None` if there is
@@ -576,6 +638,7 @@ impl Roadmap {
             edge_states: self.edge_states.clone(),
             node_states: self.node_states.clone(),
             checking: self.checking,
+            rejected_edges: self.rejected,
         }
     }
 
@@ -680,6 +743,7 @@ impl Roadmap {
             edge_states,
             node_states,
             checking: parts.checking,
+            rejected: parts.rejected_edges,
             counts: StateCounts::default(),
             components: Components::new(n),
             index: NeighborIndex::new(key_metric, key_len),
