@@ -14,7 +14,9 @@
 //!   [`PlanningContext`](prm_core::PlanningContext) for the planner.
 //! - [`SceneChecker`]: [`ValidityChecker`](prm_core::ValidityChecker) (with `clearance`),
 //!   [`LocalPlanner`](prm_core::LocalPlanner) (exact swept-volume checks for point, disc and
-//!   ball robots; sampled at the resolution for arms), [`SceneChecker::first_collision`]
+//!   ball robots; for arms, certified edges by default or sampling at the resolution, chosen
+//!   by [`ArmEdgeCheck`] through [`SceneChecker::with_edge_check`], [`Scene::checkers_with`]
+//!   ([`CheckerOptions`]) or `[planner] edge_check`), [`SceneChecker::first_collision`]
 //!   naming the culprit ([`Collision`]), and [`SceneChecker::checks`] counting checks
 //!   ([`CheckCounts`]).
 //! - [`robot`]: [`Robot`] ([`PointRobot`], [`PlanarArm`]), forward kinematics, the
