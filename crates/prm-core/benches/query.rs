@@ -5,7 +5,8 @@
 //!   local-planner calls a query makes here;
 //! - `search/N/{zero,metric,landmarks}`: the graph search alone between the nodes the query
 //!   joins, with each heuristic (zero = Dijkstra, metric = the former A*, landmarks = ALT);
-//! - `query/N/random-100`: 100 random start/goal pairs per iteration (divide by 100);
+//! - `query/N/random-100`: 100 random start/goal pairs on both sides of the wall per
+//!   iteration (divide by 100; the median per pair is printed to stderr);
 //! - `landmarks/N/compute`: computing the landmark table.
 #![allow(missing_docs)] // criterion_group! generates undocumented public functions
 
