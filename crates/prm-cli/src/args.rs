@@ -49,6 +49,11 @@ pub struct PlannerFlags {
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub timeout: Option<f64>,
 
+    /// How arm motions are checked: certified (proved free from clearance bounds) or sampled
+    /// (at the resolution) [default: the scene's, else certified]. Point robots are always exact.
+    #[arg(long, value_name = "C")]
+    pub edge_check: Option<String>,
+
     /// Worker threads [default: all cores]. The result does not depend on it.
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,

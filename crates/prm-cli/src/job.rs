@@ -7,7 +7,7 @@ use std::path::Path;
 use std::time::Duration;
 
 use prm_core::{ConnectStrategy, Connection, Metric, PlanOptions, SamplerKind, SmoothOptions};
-use prm_scene::{ConnectKind, Scene, SceneCheckers};
+use prm_scene::{ArmEdgeCheck, CheckerOptions, ConnectKind, Scene, SceneCheckers};
 
 use crate::args::{PlannerFlags, QueryFlags, parse_numbers};
 use crate::error::{CliError, CliResult};
@@ -22,13 +22,44 @@ pub struct LoadedScene {
     pub origin: String,
 }
 
+/// Parses `--edge-check`.
+pub fn edge_check_of(flag: Option<&str>) -> CliResult<Option<ArmEdgeCheck>> {
+    flag.map(|s| {
+        s.parse::<ArmEdgeCheck>().map_err(|_| {
+            CliError::input(format!(
+                "--edge-check is '{s}', but it must be certified or sampled"
+            ))
+        })
+    })
+    .transpose()
+}
+
+/// Loads the scene at `path` with the checker settings of the planner flags (`--resolution`,
+/// `--edge-check`) over the scene's.
+pub fn load_scene_for(path: &Path, flags: &PlannerFlags) -> CliResult<LoadedScene> {
+    let edge_check = edge_check_of(flags.edge_check.as_deref())?;
+    load_scene_with(path, flags.resolution, edge_check)
+}
+
 /// Loads the scene at `path`; `resolution` (from a flag) overrides the scene's.
 pub fn load_scene(path: &Path, resolution: Option<f64>) -> CliResult<LoadedScene> {
+    load_scene_with(path, resolution, None)
+}
+
+/// Loads the scene at `path` with optional overrides of its resolution and arm edge check.
+pub fn load_scene_with(
+    path: &Path,
+    resolution: Option<f64>,
+    edge_check: Option<ArmEdgeCheck>,
+) -> CliResult<LoadedScene> {
     let scene = Scene::from_path(path).map_err(|e| CliError::input(e.to_string()))?;
-    let checkers = match resolution {
-        None => scene.checkers(),
-        Some(r) => scene
-            .checkers_with_resolution(r)
+    let checkers = match (resolution, edge_check) {
+        (None, None) => scene.checkers(),
+        (r, c) => scene
+            .checkers_with(&CheckerOptions {
+                resolution: r,
+                edge_check: c,
+            })
             .map_err(|e| CliError::input(format!("--resolution: {e}")))?,
     };
     Ok(LoadedScene {
@@ -179,6 +210,8 @@ pub struct RoadmapFile {
     pub file_bytes: u64,
     /// The collision-check resolution the roadmap was built with.
     pub resolution: f64,
+    /// How its arm motions were checked (`None` for files that do not say).
+    pub edge_check: Option<ArmEdgeCheck>,
     /// The file, for messages.
     pub origin: String,
     /// Time spent reading and rebuilding it.
@@ -186,11 +219,19 @@ pub struct RoadmapFile {
 }
 
 /// The metadata blob of roadmap files written by the CLI: `key=value` lines.
-pub fn roadmap_meta(resolution: f64) -> String {
+pub fn roadmap_meta(resolution: f64, edge_check: ArmEdgeCheck) -> String {
     format!(
-        "resolution={resolution}\nwriter=prm {}\n",
+        "resolution={resolution}\nedge_check={edge_check}\nwriter=prm {}\n",
         env!("CARGO_PKG_VERSION")
     )
+}
+
+/// The `edge_check=` value of a metadata blob.
+pub fn meta_edge_check(meta: &[u8]) -> Option<ArmEdgeCheck> {
+    std::str::from_utf8(meta).ok()?.lines().find_map(|l| {
+        l.strip_prefix("edge_check=")
+            .and_then(|v| v.trim().parse::<ArmEdgeCheck>().ok())
+    })
 }
 
 /// The `resolution=` value of a metadata blob.
@@ -223,6 +264,7 @@ pub fn load_roadmap_file(path: &Path) -> CliResult<RoadmapFile> {
     let load_time = t.elapsed();
     let scene = scene_of_blob(&loaded.scene, &origin)?;
     let resolution = meta_resolution(&loaded.meta).unwrap_or_else(|| scene.space().resolution());
+    let edge_check = meta_edge_check(&loaded.meta);
     if loaded.roadmap.dof() != scene.robot().dof() {
         return Err(CliError::input(format!(
             "cannot load {origin}: its roadmap has {} coordinates per node but its scene's robot has {}",
@@ -235,15 +277,24 @@ pub fn load_roadmap_file(path: &Path) -> CliResult<RoadmapFile> {
         scene,
         file_bytes: loaded.info.file_len,
         resolution,
+        edge_check,
         origin,
         load_time,
     })
 }
 
-/// The checkers of `scene` at `resolution`.
-pub fn checkers_at(scene: &Scene, resolution: f64) -> CliResult<SceneCheckers> {
+/// The checkers of `scene` at `resolution`, checking arm motions with `edge_check` (the
+/// scene's setting when `None`).
+pub fn checkers_at(
+    scene: &Scene,
+    resolution: f64,
+    edge_check: Option<ArmEdgeCheck>,
+) -> CliResult<SceneCheckers> {
     scene
-        .checkers_with_resolution(resolution)
+        .checkers_with(&CheckerOptions {
+            resolution: Some(resolution),
+            edge_check,
+        })
         .map_err(|e| CliError::input(format!("resolution {resolution}: {e}")))
 }
 
@@ -252,8 +303,10 @@ pub fn save_roadmap(
     path: &Path,
     roadmap: &prm_core::Roadmap,
     scene: &Scene,
-    resolution: f64,
+    checkers: &SceneCheckers,
 ) -> CliResult<u64> {
+    let resolution = checkers.space().resolution();
+    let edge_check = checkers.checker().edge_check();
     let text = scene.to_toml_string().map_err(|e| {
         CliError::input(format!(
             "cannot write {}: the scene cannot be stored: {e}",
@@ -261,7 +314,11 @@ pub fn save_roadmap(
         ))
     })?;
     roadmap
-        .save(path, text.as_bytes(), roadmap_meta(resolution).as_bytes())
+        .save(
+            path,
+            text.as_bytes(),
+            roadmap_meta(resolution, edge_check).as_bytes(),
+        )
         .map_err(|e| CliError::input(format!("cannot write {}: {e}", path.display())))
 }
 

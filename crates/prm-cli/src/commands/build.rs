@@ -63,7 +63,7 @@ fn termination(flags: &PlannerFlags) -> CliResult<Termination> {
 }
 
 fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
-    let loaded = job::load_scene(scene_path, args.planner.resolution)?;
+    let loaded = job::load_scene_for(scene_path, &args.planner)?;
     let options = job::plan_options(&loaded.scene, &args.planner, false)?;
     let output = match &args.output {
         Some(o) => o.clone(),
@@ -87,8 +87,7 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
     })?
     .map_err(|e| CliError::input(format!("{}: {e}", loaded.origin)))?;
     bar.finish();
-    let resolution = loaded.checkers.space().resolution();
-    let size = job::save_roadmap(&output, &roadmap, &loaded.scene, resolution)?;
+    let size = job::save_roadmap(&output, &roadmap, &loaded.scene, &loaded.checkers)?;
     report(
         args.json,
         "built",
@@ -105,7 +104,11 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
 fn extend(args: &BuildArgs, file: &Path) -> CliResult {
     let mut saved = job::load_roadmap_file(file)?;
     let resolution = args.planner.resolution.unwrap_or(saved.resolution);
-    let checkers = job::checkers_at(&saved.scene, resolution)?;
+    let checkers = job::checkers_at(
+        &saved.scene,
+        resolution,
+        job::edge_check_of(args.planner.edge_check.as_deref())?.or(saved.edge_check),
+    )?;
     let options = job::plan_options(&saved.scene, &args.planner, false)?;
     let extra = args
         .planner
@@ -127,7 +130,7 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
     .map_err(|e| CliError::input(format!("{}: {e}", saved.origin)))?;
     bar.finish();
     let output = args.output.clone().unwrap_or_else(|| file.to_path_buf());
-    let size = job::save_roadmap(&output, &saved.roadmap, &saved.scene, resolution)?;
+    let size = job::save_roadmap(&output, &saved.roadmap, &saved.scene, &checkers)?;
     report(
         args.json,
         "extended",

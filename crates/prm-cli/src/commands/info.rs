@@ -38,6 +38,7 @@ pub fn run(args: InfoArgs) -> CliResult {
         _ => json!(null),
     };
     let resolution = job::meta_resolution(&info.meta);
+    let edge_check = job::meta_edge_check(&info.meta).map(|c| c.to_string());
     let c = info.edge_states;
     if args.json {
         println!(
@@ -57,6 +58,7 @@ pub fn run(args: InfoArgs) -> CliResult {
                 "seed": o.seed,
                 "sampler": o.sampler.name(),
                 "resolution": resolution,
+                "edge_check": edge_check,
                 "checking": info.checking.name(),
                 "nodes": info.nodes,
                 "invalid_nodes": info.invalid_nodes,
@@ -82,13 +84,16 @@ pub fn run(args: InfoArgs) -> CliResult {
         scene.obstacles().len()
     );
     println!(
-        "planner    {} samples, {connection}, seed {}, metric {}, sampler {}{}, {} edge checking",
+        "planner    {} samples, {connection}, seed {}, metric {}, sampler {}{}, {} edge checking{}",
         o.samples,
         o.seed,
         o.metric.name(),
         o.sampler.name(),
         resolution.map_or_else(String::new, |r| format!(", resolution {r}")),
-        info.checking.name()
+        info.checking.name(),
+        edge_check
+            .as_ref()
+            .map_or_else(String::new, |c| format!(" ({c} arm motions)"))
     );
     println!(
         "roadmap    {} nodes ({} invalid), {} edges, {} component{}",

@@ -45,7 +45,7 @@ pub struct PlanArgs {
 
 /// Runs `prm plan`.
 pub fn run(args: PlanArgs) -> CliResult {
-    let loaded = job::load_scene(&args.scene, args.planner.resolution)?;
+    let loaded = job::load_scene_for(&args.scene, &args.planner)?;
     let options = job::plan_options(&loaded.scene, &args.planner, !args.no_smooth)?;
     let (start, goal) = job::query_of(&loaded, &args.query)?;
     let timing = crate::commands::timing::TimingRequest::from_flags(&args.timing, start.len())?;

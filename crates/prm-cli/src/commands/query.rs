@@ -125,7 +125,7 @@ impl Revalidation {
 pub fn prepare(file: &Path, new_scene: Option<&Path>, threads: Option<usize>) -> CliResult<Ready> {
     let mut file = job::load_roadmap_file(file)?;
     let Some(path) = new_scene else {
-        let checkers = job::checkers_at(&file.scene, file.resolution)?;
+        let checkers = job::checkers_at(&file.scene, file.resolution, file.edge_check)?;
         let scene = LoadedScene {
             scene: file.scene.clone(),
             checkers,
@@ -137,7 +137,7 @@ pub fn prepare(file: &Path, new_scene: Option<&Path>, threads: Option<usize>) ->
             revalidation: None,
         });
     };
-    let loaded = job::load_scene(path, Some(file.resolution))?;
+    let loaded = job::load_scene_with(path, Some(file.resolution), file.edge_check)?;
     if loaded.scene.robot() != file.scene.robot() {
         return Err(CliError::input(format!(
             "{}: the roadmap was built for a different robot (a {} with {} degrees of freedom in {}), not the {} with {} in {}",
@@ -373,7 +373,7 @@ pub fn run(args: QueryArgs) -> CliResult {
             &args.roadmap,
             &ready.file.roadmap,
             &ready.scene.scene,
-            ready.file.resolution,
+            &ready.scene.checkers,
         )?;
     }
     match (

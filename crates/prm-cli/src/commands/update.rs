@@ -41,7 +41,7 @@ pub fn run(args: UpdateArgs) -> CliResult {
         &output,
         &ready.file.roadmap,
         &ready.scene.scene,
-        ready.file.resolution,
+        &ready.scene.checkers,
     )?;
     let r = &ready.file.roadmap;
     let c = r.edge_state_counts();
