@@ -84,6 +84,15 @@ fn same_seed_same_answer() {
 }
 
 #[test]
+fn arm_edges_can_be_sampled_or_certified() {
+    for mode in ["sampled", "certified"] {
+        let (v, code) = plan_json(&["scenes/arm7.toml", "--edge-check", mode]);
+        assert_eq!(code, 0, "{mode}: {v}");
+        assert_eq!(v["status"], "found", "{mode}");
+    }
+}
+
+#[test]
 fn no_smooth_returns_the_raw_path() {
     let (v, code) = plan_json(&["scenes/narrow-passage.toml", "--no-smooth"]);
     assert_eq!(code, 0);
