@@ -126,7 +126,7 @@ pub fn run(args: BenchArgs) -> CliResult {
     if args.repeat == 0 {
         return Err(CliError::input("--repeat is 0, but it must be at least 1"));
     }
-    let loaded = job::load_scene(&args.scene, args.planner.resolution)?;
+    let loaded = job::load_scene_for(&args.scene, &args.planner)?;
     let options = job::plan_options(&loaded.scene, &args.planner, !args.no_smooth)?;
     let has_query =
         loaded.scene.query().is_some() || args.query.start.is_some() || args.query.goal.is_some();
