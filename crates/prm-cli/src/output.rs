@@ -1,7 +1,6 @@
 //! Output files are written atomically: a temp file in the same folder, flushed and synced,
 //! then renamed over the target, so a crash leaves either the old file or the new one.
 
-use std::io::Write;
 use std::path::Path;
 
 use crate::error::{CliError, CliResult};
@@ -11,37 +10,9 @@ use crate::error::{CliError, CliResult};
 /// # Errors
 /// A [`CliError`] (exit 2) naming the file when it cannot be written.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult {
-    let fail =
-        |e: std::io::Error| CliError::input(format!("cannot write {}: {}", path.display(), e));
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
-    let name = path.file_name().ok_or_else(|| {
-        CliError::input(format!("cannot write {}: not a file name", path.display()))
-    })?;
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.flush()?;
-        f.sync_all()?;
-        drop(f);
-        std::fs::rename(&tmp, path)?;
-        // Make the rename itself durable where the platform allows it.
-        if let Ok(d) = std::fs::File::open(&dir) {
-            let _ = d.sync_all();
-        }
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map_err(fail)
+    // One implementation serves roadmap files and every other output.
+    prm_core::roadmap::io::write_atomic(path, bytes)
+        .map_err(|e| CliError::input(format!("cannot write {}: {e}", path.display())))
 }
 
 #[cfg(test)]
