@@ -2,7 +2,8 @@
 
 use crate::error::{TrajectoryError, finite, interval};
 use crate::piecewise::Piecewise;
-use crate::profile::{Extrema, JointState, Profile};
+#[cfg(test)]
+use crate::profile::Profile;
 
 /// A cubic `q(t) = a0 + a1 τ + a2 τ² + a3 τ³` with `τ = t - t0`, from `(q0, v0)` at `t0` to
 /// `(qf, vf)` at `tf`.
@@ -89,29 +90,7 @@ impl Cubic {
     }
 }
 
-impl Profile for Cubic {
-    fn start_time(&self) -> f64 {
-        self.t0
-    }
-    fn duration(&self) -> f64 {
-        self.tf - self.t0
-    }
-    fn end_time(&self) -> f64 {
-        self.tf
-    }
-    fn sample(&self, t: f64) -> JointState<f64> {
-        self.law.sample(t)
-    }
-    fn extrema(&self) -> Extrema {
-        self.law.extrema()
-    }
-}
-
-impl From<Cubic> for Piecewise {
-    fn from(c: Cubic) -> Self {
-        c.law
-    }
-}
+crate::profile::piecewise_profile!(Cubic);
 
 #[cfg(test)]
 mod tests {

@@ -2,7 +2,8 @@
 
 use crate::error::{TrajectoryError, finite, interval, positive};
 use crate::piecewise::Piecewise;
-use crate::profile::{Extrema, JointState, Profile};
+#[cfg(test)]
+use crate::profile::Profile;
 
 /// An LSPB (trapezoidal velocity) profile from rest at `q0` to rest at `qf` over `[t0, tf]`:
 /// a parabolic blend of duration `tb`, a linear segment at the cruise velocity `V`, and a
@@ -149,29 +150,7 @@ impl Lspb {
     }
 }
 
-impl Profile for Lspb {
-    fn start_time(&self) -> f64 {
-        self.t0
-    }
-    fn duration(&self) -> f64 {
-        self.tf - self.t0
-    }
-    fn end_time(&self) -> f64 {
-        self.tf
-    }
-    fn sample(&self, t: f64) -> JointState<f64> {
-        self.law.sample(t)
-    }
-    fn extrema(&self) -> Extrema {
-        self.law.extrema()
-    }
-}
-
-impl From<Lspb> for Piecewise {
-    fn from(l: Lspb) -> Self {
-        l.law
-    }
-}
+crate::profile::piecewise_profile!(Lspb);
 
 #[cfg(test)]
 mod tests {

@@ -183,3 +183,34 @@ mod tests {
         assert_eq!(b.abs_max(), 3.0);
     }
 }
+
+/// Implements [`Profile`] and `From<$ty> for Piecewise` for a profile type with fields `t0`,
+/// `tf` and `law: Piecewise`, delegating sampling and extrema to the piecewise law.
+macro_rules! piecewise_profile {
+    ($ty:ty) => {
+        impl $crate::profile::Profile for $ty {
+            fn start_time(&self) -> f64 {
+                self.t0
+            }
+            fn duration(&self) -> f64 {
+                self.tf - self.t0
+            }
+            fn end_time(&self) -> f64 {
+                self.tf
+            }
+            fn sample(&self, t: f64) -> $crate::profile::JointState<f64> {
+                $crate::profile::Profile::sample(&self.law, t)
+            }
+            fn extrema(&self) -> $crate::profile::Extrema {
+                $crate::profile::Profile::extrema(&self.law)
+            }
+        }
+
+        impl From<$ty> for $crate::piecewise::Piecewise {
+            fn from(p: $ty) -> Self {
+                p.law
+            }
+        }
+    };
+}
+pub(crate) use piecewise_profile;

@@ -2,7 +2,8 @@
 
 use crate::error::{TrajectoryError, finite, interval};
 use crate::piecewise::Piecewise;
-use crate::profile::{Extrema, JointState, Profile};
+#[cfg(test)]
+use crate::profile::Profile;
 
 /// Position, velocity and acceleration of one joint at an end of a motion.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -107,29 +108,7 @@ impl Quintic {
     }
 }
 
-impl Profile for Quintic {
-    fn start_time(&self) -> f64 {
-        self.t0
-    }
-    fn duration(&self) -> f64 {
-        self.tf - self.t0
-    }
-    fn end_time(&self) -> f64 {
-        self.tf
-    }
-    fn sample(&self, t: f64) -> JointState<f64> {
-        self.law.sample(t)
-    }
-    fn extrema(&self) -> Extrema {
-        self.law.extrema()
-    }
-}
-
-impl From<Quintic> for Piecewise {
-    fn from(q: Quintic) -> Self {
-        q.law
-    }
-}
+crate::profile::piecewise_profile!(Quintic);
 
 #[cfg(test)]
 mod tests {
