@@ -158,32 +158,6 @@ impl Limits {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn limits_validate() {
-        assert!(Limits::new(1.0, 2.0).validate().is_ok());
-        assert!(Limits::acceleration(2.0).validate().is_ok());
-        assert!(Limits::new(0.0, 2.0).validate().is_err());
-        assert!(Limits::new(1.0, f64::INFINITY).validate().is_err());
-        assert!(Limits::new(f64::NAN, 1.0).validate().is_err());
-        assert_eq!(
-            Limits::new(1.0, -2.0).validate().unwrap_err().to_string(),
-            "amax must be positive, got -2"
-        );
-    }
-
-    #[test]
-    fn bounds() {
-        let mut b = Bounds::EMPTY;
-        b.include(-3.0);
-        b.include(2.0);
-        assert_eq!(b.abs_max(), 3.0);
-    }
-}
-
 /// Implements [`Profile`] and `From<$ty> for Piecewise` for a profile type with fields `t0`,
 /// `tf` and `law: Piecewise`, delegating sampling and extrema to the piecewise law.
 macro_rules! piecewise_profile {
@@ -214,3 +188,29 @@ macro_rules! piecewise_profile {
     };
 }
 pub(crate) use piecewise_profile;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn limits_validate() {
+        assert!(Limits::new(1.0, 2.0).validate().is_ok());
+        assert!(Limits::acceleration(2.0).validate().is_ok());
+        assert!(Limits::new(0.0, 2.0).validate().is_err());
+        assert!(Limits::new(1.0, f64::INFINITY).validate().is_err());
+        assert!(Limits::new(f64::NAN, 1.0).validate().is_err());
+        assert_eq!(
+            Limits::new(1.0, -2.0).validate().unwrap_err().to_string(),
+            "amax must be positive, got -2"
+        );
+    }
+
+    #[test]
+    fn bounds() {
+        let mut b = Bounds::EMPTY;
+        b.include(-3.0);
+        b.include(2.0);
+        assert_eq!(b.abs_max(), 3.0);
+    }
+}
