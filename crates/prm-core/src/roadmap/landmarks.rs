@@ -121,9 +121,7 @@ impl Landmarks {
             for v in 0..n {
                 let x = if d[v].is_finite() { d[v] } else { 0.0 };
                 dist[v * count + j] = x as f32;
-                if j == 0 {
-                    nearest[v] = x;
-                } else if x < nearest[v] {
+                if j == 0 || x < nearest[v] {
                     nearest[v] = x;
                 }
             }
