@@ -35,7 +35,7 @@
 //!     0, numbered by first appearance); checked against the recomputed components;
 //! 12. landmarks (optional): `count: u32`, `0: u32`, node count `u64`, edge count `u64`, then
 //!     `n * count` `f32`, the landmark distances of the query search
-//!     ([`Landmarks`](super::Landmarks)), node-major; a loaded roadmap uses them without
+//!     ([`Landmarks`]), node-major; a loaded roadmap uses them without
 //!     recomputing, and recomputes them when they are missing or do not fit;
 //! 13. settings (optional, 8 bytes): rejected-edge policy (`u32`, 0 discard, 1 keep,
 //!     [`RejectedEdges`]), then 0 (`u32`); missing means discard.
