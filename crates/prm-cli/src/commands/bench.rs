@@ -8,8 +8,8 @@
 //! estimate ([`Roadmap::memory_bytes`]) and the process's peak resident memory (`VmHWM` of
 //! `/proc/self/status`; "unavailable" on systems without it).
 //!
-//! The query of a run is repeated (at most [`QUERY_REPEATS`] times, or until about
-//! [`QUERY_BUDGET`] has passed) and its median is the run's query time: one query takes
+//! The query of a run is repeated (at least [`QUERY_MIN_REPEATS`] and at most
+//! [`QUERY_REPEATS`] times, stopping after about [`QUERY_BUDGET`]) and its median is the run's query time: one query takes
 //! microseconds, below the noise of a single clock reading. This is the multi-query case the
 //! roadmap exists for: the roadmap is shared and `query` never changes it.
 
@@ -26,7 +26,9 @@ use crate::job::{self, LoadedScene};
 
 /// Most times one run's query is repeated.
 pub const QUERY_REPEATS: usize = 21;
-/// Time after which a run stops repeating its query.
+/// Fewest times one run's query is repeated.
+pub const QUERY_MIN_REPEATS: usize = 7;
+/// Time after which a run stops repeating its query (once it ran [`QUERY_MIN_REPEATS`] times).
 pub const QUERY_BUDGET: Duration = Duration::from_millis(50);
 
 /// Arguments of `prm bench`.
@@ -212,7 +214,10 @@ fn one_run(
         let mut times = Vec::with_capacity(QUERY_REPEATS);
         let began = Instant::now();
         let mut answer = None;
-        while times.len() < QUERY_REPEATS && (times.is_empty() || began.elapsed() < QUERY_BUDGET) {
+        // at least QUERY_MIN_REPEATS, so one preempted call cannot be the median
+        while times.len() < QUERY_MIN_REPEATS
+            || (times.len() < QUERY_REPEATS && began.elapsed() < QUERY_BUDGET)
+        {
             let t = Instant::now();
             let a = roadmap
                 .query(&ctx, start, goal, &options.query)
