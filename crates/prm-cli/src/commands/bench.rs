@@ -9,8 +9,8 @@
 //! `/proc/self/status`; "unavailable" on systems without it).
 //!
 //! The query of a run is repeated (at least [`QUERY_MIN_REPEATS`] and at most
-//! [`QUERY_REPEATS`] times, stopping after about [`QUERY_BUDGET`]) and its median is the run's query time: one query takes
-//! microseconds, below the noise of a single clock reading. This is the multi-query case the
+//! [`QUERY_REPEATS`] times, stopping after about [`QUERY_BUDGET`]) and its median is the
+//! run's query time: one query takes microseconds, below the noise of a single clock reading. This is the multi-query case the
 //! roadmap exists for: the roadmap is shared and `query` never changes it.
 
 use std::path::PathBuf;
