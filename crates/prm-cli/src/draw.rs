@@ -121,10 +121,14 @@ fn obstacles(scene: &Scene, proj: Projection) -> Vec<Shape> {
 fn roadmap_drawing(roadmap: &Roadmap, f: impl Fn(&[f64]) -> [f64; 2]) -> RoadmapDrawing {
     let n = roadmap.node_count().min(MAX_DRAWN_NODES);
     let nodes = roadmap.nodes().take(n).map(|(_, q)| f(q)).collect();
+    // invalid edges (kept for revalidation) are not part of the roadmap a query uses
     let edges = roadmap
         .edges()
-        .filter(|(a, b, _)| a.index() < n && b.index() < n)
-        .map(|(a, b, _)| (a.index(), b.index()))
+        .enumerate()
+        .filter(|(e, _)| roadmap.edge_state(*e) != Some(prm_core::EdgeState::Invalid))
+        .map(|(_, (a, b, _))| (a, b))
+        .filter(|(a, b)| a.index() < n && b.index() < n)
+        .map(|(a, b)| (a.index(), b.index()))
         .collect();
     RoadmapDrawing::from_edges(nodes, edges)
 }

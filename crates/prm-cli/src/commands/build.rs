@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use clap::Args;
-use prm_core::{EdgeChecking, Roadmap, Termination};
+use prm_core::{EdgeChecking, RejectedEdges, Roadmap, Termination};
 use serde_json::json;
 
 use crate::args::PlannerFlags;
@@ -33,6 +33,11 @@ pub struct BuildArgs {
     /// Lazy PRM: do not check edges now; `prm query` checks the ones its paths use.
     #[arg(long, conflicts_with = "extend")]
     pub lazy: bool,
+
+    /// Do not keep the candidate edges that failed their check (by default they are kept as
+    /// invalid, so that a revalidation after an obstacle is removed can free them again).
+    #[arg(long, conflicts_with = "extend")]
+    pub discard_rejected: bool,
 
     /// Print one JSON object instead of the summary.
     #[arg(long)]
@@ -77,7 +82,14 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
         let built = if args.lazy {
             Roadmap::build_lazy(&ctx, &options.roadmap, &termination, &mut |p| bar.update(p))
         } else {
-            Roadmap::build(&ctx, &options.roadmap, &termination, &mut |p| bar.update(p))
+            let rejected = if args.discard_rejected {
+                RejectedEdges::Discard
+            } else {
+                RejectedEdges::Keep
+            };
+            Roadmap::build_with(&ctx, &options.roadmap, rejected, &termination, &mut |p| {
+                bar.update(p)
+            })
         };
         let mut roadmap = built?;
         let build_time = t.elapsed();
@@ -198,11 +210,19 @@ fn report(
     } else {
         String::new()
     };
+    let edges = if c.invalid > 0 {
+        format!(
+            "{} edges (+ {} rejected, kept as invalid for revalidation)",
+            c.valid + c.unchecked,
+            c.invalid
+        )
+    } else {
+        format!("{} edges", r.edge_count())
+    };
     println!(
-        "{verb} {}: {} nodes, {} edges, {} component{}{grown}, in {:.2} s (sampling and connecting {:.2} s, enhancement {:.2} s); {} samples drawn; file {}.{lazy}",
+        "{verb} {}: {} nodes, {edges}, {} component{}{grown}, in {:.2} s (sampling and connecting {:.2} s, enhancement {:.2} s); {} samples drawn; file {}.{lazy}",
         output.display(),
         r.node_count(),
-        r.edge_count(),
         r.component_count(),
         if r.component_count() == 1 { "" } else { "s" },
         (build + enhance).as_secs_f64(),

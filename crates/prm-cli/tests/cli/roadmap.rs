@@ -66,7 +66,12 @@ fn build_then_info_then_query() {
     assert_eq!(v["samples"], 400);
     assert_eq!(v["metric"], "euclidean");
     assert_eq!(v["file_bytes"], std::fs::metadata(&f).unwrap().len());
-    assert_eq!(v["edges_by_state"]["valid"], v["edges"]);
+    // rejected candidate edges are kept as invalid, so the states add up to all edges
+    let by_state = &v["edges_by_state"];
+    assert_eq!(
+        by_state["valid"].as_u64().unwrap() + by_state["invalid"].as_u64().unwrap(),
+        v["edges"].as_u64().unwrap()
+    );
     let text = stdout(&prm(&["info", &s(&f)]));
     assert!(text.contains("format     version 1"), "{text}");
 
@@ -259,6 +264,7 @@ fn changed_scene_is_revalidated_and_update_saves_it() {
     // the file is unchanged until update
     let info = json_of(&stdout(&prm(&["info", &s(&f), "--json"])));
     assert_eq!(info["scene"], "arm7");
+    let rejected = info["edges_by_state"]["invalid"].as_u64().unwrap();
     let up = prm(&[
         "update",
         &s(&f),
@@ -270,13 +276,20 @@ fn changed_scene_is_revalidated_and_update_saves_it() {
     let info = json_of(&stdout(&prm(&["info", &s(&f), "--json"])));
     assert_eq!(info["scene"], "arm7-moved");
     let changed = rv["edges_invalidated"].as_u64().unwrap();
-    assert_eq!(info["edges_by_state"]["invalid"].as_u64().unwrap(), changed);
+    let freed = rv["edges_restored"].as_u64().unwrap();
+    assert_eq!(
+        info["edges_by_state"]["invalid"].as_u64().unwrap(),
+        rejected + changed - freed
+    );
     // querying the updated file in its own scene needs no revalidation, and updating back
     // to the original scene frees every edge again
     let back = prm(&["update", &s(&f), "--scene", "scenes/arm7.toml", "--json"]);
     assert_eq!(back.status.code(), Some(0), "{}", stderr(&back));
     let info = json_of(&stdout(&prm(&["info", &s(&f), "--json"])));
-    assert_eq!(info["edges_by_state"]["invalid"], 0);
+    assert_eq!(
+        info["edges_by_state"]["invalid"].as_u64().unwrap(),
+        rejected
+    );
     // another robot is refused
     let other = prm(&["query", &s(&f), "--scene", "scenes/narrow-passage.toml"]);
     assert_eq!(other.status.code(), Some(2));
@@ -434,4 +447,43 @@ fn killed_build_leaves_the_old_or_the_new_file() {
         }
     }
     let _ = saw_new;
+}
+
+/// Issue 4: "removed obstacles free previously invalid edges again" — the candidate edges a
+/// wall rejected at build time are kept, and freed when the wall is removed.
+#[test]
+fn issue_4_removing_an_obstacle_frees_rejected_edges() {
+    let dir = tmp();
+    let walled = dir.path().join("walled.toml");
+    let open = dir.path().join("open.toml");
+    let scene = |wall: &str| {
+        format!(
+            "name = \"wall\"\n[robot]\nkind = \"point\"\nbounds = [[0.0, 10.0], [0.0, 10.0]]\n{wall}[query]\nstart = [1.0, 5.0]\ngoal = [9.0, 5.0]\n"
+        )
+    };
+    std::fs::write(
+        &walled,
+        scene("[[obstacles]]\nshape = \"box\"\nmin = [4.9, 0.0]\nmax = [5.1, 10.0]\n"),
+    )
+    .unwrap();
+    std::fs::write(&open, scene("")).unwrap();
+    let f = dir.path().join("wall.roadmap");
+    let out = prm(&["build", &s(&walled), "--samples", "300", "-o", &s(&f)]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let before = json_of(&stdout(&prm(&["info", &s(&f), "--json"])));
+    assert!(
+        before["components"].as_u64().unwrap() >= 2,
+        "the wall splits the roadmap"
+    );
+    assert!(before["edges_by_state"]["invalid"].as_u64().unwrap() > 0);
+    let up = prm(&["update", &s(&f), "--scene", &s(&open), "--json"]);
+    assert_eq!(up.status.code(), Some(0), "{}", stderr(&up));
+    let after = json_of(&stdout(&prm(&["info", &s(&f), "--json"])));
+    assert_eq!(
+        after["edges_by_state"]["invalid"], 0,
+        "every edge is free now"
+    );
+    assert_eq!(after["components"], 1);
+    let q = prm(&["query", &s(&f), "--json"]);
+    assert_eq!(q.status.code(), Some(0), "{}", stderr(&q));
 }
