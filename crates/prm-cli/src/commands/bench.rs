@@ -10,7 +10,9 @@
 //!
 //! The query of a run is repeated (at least [`QUERY_MIN_REPEATS`] and at most
 //! [`QUERY_REPEATS`] times, stopping after about [`QUERY_BUDGET`]) and its median is the
-//! run's query time: one query takes microseconds, below the noise of a single clock reading. This is the multi-query case the
+//! run's query time: one query takes microseconds, below the noise of a single clock reading.
+//! The first call is also reported on its own (`query_first`): it pays for any structure the
+//! roadmap builds lazily for its queries. This is the multi-query case the
 //! roadmap exists for: the roadmap is shared and `query` never changes it.
 
 use std::path::PathBuf;
@@ -63,6 +65,8 @@ struct Run {
     build: Duration,
     enhance: Duration,
     query: Option<Duration>,
+    /// The first query call alone (it may build lazy query structures, e.g. landmarks).
+    query_first: Option<Duration>,
     smooth: Option<Duration>,
     nodes: usize,
     edges: usize,
@@ -225,6 +229,7 @@ fn one_run(
             times.push(t.elapsed());
             answer = Some(a);
         }
+        run.query_first = times.first().copied();
         times.sort();
         run.query = times.get(times.len() / 2).copied();
         match answer {
@@ -306,6 +311,7 @@ fn bench_json(
                 "build_ms": ms(r.build),
                 "enhance_ms": ms(r.enhance),
                 "query_ms": r.query.map(ms),
+                "query_first_ms": r.query_first.map(ms),
                 "smooth_ms": r.smooth.map(ms),
                 "build_nodes": r.build_nodes,
                 "build_edges": r.build_edges,
@@ -339,6 +345,7 @@ fn bench_json(
             "build": opt(stats_ms(runs, |r| Some(r.build))),
             "enhance": opt(stats_ms(runs, |r| Some(r.enhance))),
             "query": opt(stats_ms(runs, |r| r.query)),
+            "query_first": opt(stats_ms(runs, |r| r.query_first)),
             "smooth": opt(stats_ms(runs, |r| r.smooth)),
         },
         "roadmap": {
@@ -410,6 +417,7 @@ fn print_table(
     row("build", stats_ms(runs, |r| Some(r.build)));
     row("enhance", stats_ms(runs, |r| Some(r.enhance)));
     row("query", stats_ms(runs, |r| r.query));
+    row("1st query", stats_ms(runs, |r| r.query_first));
     row("smooth", stats_ms(runs, |r| r.smooth));
     let med = |f: &dyn Fn(&Run) -> f64| Stats::of(runs.iter().map(f)).map_or(0.0, |s| s.median);
     let nodes = med(&|r| r.nodes as f64);

@@ -37,7 +37,7 @@ fn json_has_every_phase_and_the_seeds() {
     assert_eq!(code, 0, "{v}");
     assert_eq!(v["repeat"], 3);
     assert_eq!(v["seeds"], serde_json::json!([7, 8, 9]));
-    for phase in ["build", "enhance", "query", "smooth"] {
+    for phase in ["build", "enhance", "query", "query_first", "smooth"] {
         stats_ok(&v["timings_ms"][phase]);
     }
     stats_ok(&v["roadmap"]["nodes"]);
