@@ -174,9 +174,9 @@ impl SceneChange {
                 let mut chain = vec![0.0f64; n];
                 for j in 0..n {
                     let mut d = 0.0;
-                    for l in 0..=j {
-                        chain[l] += links[j];
-                        d += dq.get(l).copied().unwrap_or(0.0) * chain[l];
+                    for (l, c) in chain.iter_mut().enumerate().take(j + 1) {
+                        *c += links[j];
+                        d += dq.get(l).copied().unwrap_or(0.0) * *c;
                     }
                     let mut bx = Aabb::empty();
                     for p in [ja[j], ja[j + 1], jb[j], jb[j + 1]] {
