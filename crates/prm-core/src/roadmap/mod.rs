@@ -569,17 +569,18 @@ impl Roadmap {
     }
 
     /// Approximate heap memory held by the roadmap, in bytes (node and key storage, graph,
-    /// components, the landmark table once computed; the k-d tree is estimated).
+    /// edge and node states, components, the nearest-neighbour index, the landmark table once
+    /// computed).
     pub fn memory_bytes(&self) -> usize {
         let f = std::mem::size_of::<f64>();
         let nodes = self.configs.capacity() * f + self.keys.capacity() * f;
         let graph = self.graph.capacity().0 * std::mem::size_of::<petgraph::graph::Node<(), u32>>()
             + self.graph.capacity().1 * std::mem::size_of::<petgraph::graph::Edge<f64, u32>>();
         let comps = self.components.len() * 8;
-        // kiddo leaves: key + u64 item per slot, buckets about 3/4 full
-        let tree = self.node_count() * (self.key_len * f + 8) * 4 / 3;
+        let states = self.edge_states.capacity() + self.node_states.capacity();
+        let tree = self.index.memory_bytes();
         let landmarks = self.landmarks.get().map_or(0, Landmarks::memory_bytes);
-        nodes + graph + comps + tree + landmarks
+        nodes + graph + comps + states + tree + landmarks
     }
 
     /// The landmark table of the query search ([`Landmarks`]), computed now if it is not
