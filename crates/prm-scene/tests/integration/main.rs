@@ -11,4 +11,5 @@ mod errors;
 mod exact_vs_dense;
 mod fuzz;
 mod ik;
+mod planned;
 mod scenes;
