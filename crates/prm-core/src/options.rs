@@ -23,6 +23,7 @@ use std::time::Duration;
 
 use crate::error::OptionsError;
 use crate::metric::Metric;
+use crate::roadmap::Heuristic;
 
 /// How each node chooses the neighbours it tries to connect to (textbook §5.5.2).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -383,6 +384,10 @@ pub struct QueryOptions {
     pub max_candidates: usize,
     /// Whether to try the straight line first (default `Try`).
     pub direct: DirectLine,
+    /// The lower bound guiding the graph search (default `Landmarks`: the landmark table is
+    /// computed on the first query and pays off over many queries; [`plan`](crate::plan),
+    /// which answers one query on a roadmap that keeps changing, uses `Metric`).
+    pub heuristic: Heuristic,
 }
 
 impl Default for QueryOptions {
@@ -390,6 +395,7 @@ impl Default for QueryOptions {
         Self {
             max_candidates: 30,
             direct: DirectLine::Try,
+            heuristic: Heuristic::Landmarks,
         }
     }
 }

@@ -161,6 +161,10 @@ pub fn plan(
     let mut enhancements = Vec::new();
     let mut motion_checks = 0u64;
     let step = options.roadmap.samples.max(1);
+    // one query on a roadmap that changes between queries: a landmark table would be rebuilt
+    // for every query and never pay off
+    let mut query = options.query.clone();
+    query.heuristic = crate::roadmap::Heuristic::Metric;
 
     let outcome;
     let mut raw = None;
@@ -182,7 +186,7 @@ pub fn plan(
         }
 
         let t = Instant::now();
-        let answer = roadmap.query(ctx, start, goal, &options.query)?;
+        let answer = roadmap.query(ctx, start, goal, &query)?;
         timings.query += t.elapsed();
         let reason = match answer {
             QueryOutcome::Found(s) => {

@@ -262,7 +262,16 @@ impl Roadmap {
             let st = states.as_deref().unwrap_or(&self.edge_states);
             let cp = comps.as_ref().unwrap_or(&self.components);
             let ends = (&cs[..], &mut links_s[..], &cg[..], &mut links_g[..]);
-            let route = match self.join_and_search(ctx, start, goal, ends, cp, st, &mut checks) {
+            let route = match self.join_and_search(
+                ctx,
+                start,
+                goal,
+                ends,
+                cp,
+                st,
+                &mut checks,
+                options.heuristic,
+            ) {
                 Ok(r) => r,
                 Err(reason) => return Ok(QueryOutcome::NoPath { reason }),
             };
@@ -328,6 +337,7 @@ impl Roadmap {
         comps: &Components,
         states: &[EdgeState],
         checks: &mut u64,
+        heuristic: Heuristic,
     ) -> Result<Route, NoPathReason> {
         let mut s = End {
             is_start: true,
@@ -405,12 +415,12 @@ impl Roadmap {
             });
         };
         // sn and gn share a component, so the search finds a route; answer honestly anyway
-        let (cost, nodes, edges) = self
-            .search_with(sn, gn, comps, states, Heuristic::Landmarks)
-            .ok_or(NoPathReason::DifferentComponents {
+        let (cost, nodes, edges) = self.search_with(sn, gn, comps, states, heuristic).ok_or(
+            NoPathReason::DifferentComponents {
                 nodes: self.node_count(),
                 components: comps.count(),
-            })?;
+            },
+        )?;
         Ok(Route {
             start_link: sd,
             goal_link: gd,
