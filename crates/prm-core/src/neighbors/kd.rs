@@ -46,6 +46,9 @@ pub const MAX_KD_DIM: usize = 16;
 /// Keys per bucket.
 pub const BUCKET: usize = 32;
 
+/// Keys sampled to choose the split of a big node in a bulk build.
+const SAMPLE: usize = 255;
+
 /// Marks a leaf in [`Node::dim`].
 const LEAF: u32 = u32::MAX;
 
@@ -129,6 +132,55 @@ impl KdNeighbors {
             depth: 0,
             rebuilt_at: 0,
         })
+    }
+
+    /// A tree holding ids `0..n` with keys `keys` (`n * key_len` values, id after id), built
+    /// at once by median splits in `O(n log n)`; `None` like [`new`](Self::new).
+    ///
+    /// Queries answer exactly as on a tree built by inserting the same keys one by one (every
+    /// answer is exact and sorted by `(distance, id)`); later insertions work as usual.
+    /// Keys that are not finite are kept aside like [`insert`](NearestNeighbors::insert)
+    /// does, and a trailing partial key is ignored.
+    pub fn from_keys(metric: KeyMetric, key_len: usize, keys: &[f64]) -> Option<Self> {
+        let mut tree = Self::new(metric, key_len)?;
+        let n = keys.len() / key_len;
+        let keys = &keys[..n * key_len];
+        let finite: Vec<u32> = keys
+            .chunks_exact(key_len)
+            .enumerate()
+            .filter(|(_, k)| k.iter().all(|v| v.is_finite()))
+            .map(|(i, _)| i as u32)
+            .collect();
+        tree.len = n;
+        tree.in_tree = finite.len();
+        if finite.len() < n {
+            let mut is_finite = vec![false; n];
+            for &i in &finite {
+                is_finite[i as usize] = true;
+            }
+            tree.unindexed = (0..n as u32).filter(|&i| !is_finite[i as usize]).collect();
+        }
+        if finite.is_empty() {
+            return Some(tree);
+        }
+        let buckets = finite.len().div_ceil(BUCKET * 3 / 8) + 1;
+        tree.nodes.reserve(2 * buckets);
+        tree.bucket_len.reserve(buckets);
+        tree.bucket_ids.reserve(buckets * BUCKET);
+        tree.bucket_keys.reserve(buckets * BUCKET * key_len);
+        tree.nodes.push(Node::leaf(0));
+        if finite.len() == n {
+            tree.build_all(&finite, keys);
+        } else {
+            let compact: Vec<f64> = finite
+                .iter()
+                .flat_map(|&i| keys[i as usize * key_len..(i as usize + 1) * key_len].iter())
+                .copied()
+                .collect();
+            tree.build_all(&finite, &compact);
+        }
+        tree.rebuilt_at = tree.in_tree;
+        Some(tree)
     }
 
     /// Heap memory held by the index, in bytes.
@@ -272,63 +324,120 @@ impl KdNeighbors {
         self.bucket_ids.clear();
         self.bucket_keys.clear();
         self.depth = 0;
-        let mut order: Vec<u32> = (0..ids.len() as u32).collect();
         self.nodes.push(Node::leaf(0));
-        self.build_node(0, &mut order, &ids, &keys, 0);
+        self.build_all(&ids, &keys);
         self.rebuilt_at = self.in_tree;
     }
 
-    fn build_node(
+    /// Builds the tree (which must be a single placeholder leaf at node 0) from `ids` and
+    /// their keys (`keys`, `key_len` values per id, in the order of `ids`).
+    fn build_all(&mut self, ids: &[u32], keys: &[f64]) {
+        macro_rules! dispatch {
+            ($($k:literal)*) => {
+                match self.key_len {
+                    $($k => self.build_records::<$k>(ids, keys),)*
+                    _ => {}
+                }
+            };
+        }
+        dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
+    }
+
+    /// [`build_all`](Self::build_all) for keys of `K` values: records (id and key) are
+    /// permuted in place, so every level reads contiguous memory.
+    fn build_records<const K: usize>(&mut self, ids: &[u32], keys: &[f64]) {
+        let mut recs: Vec<(u32, [f64; K])> = ids
+            .iter()
+            .zip(keys.chunks_exact(K))
+            .map(|(&id, k)| {
+                let mut key = [0.0; K];
+                key.copy_from_slice(k);
+                (id, key)
+            })
+            .collect();
+        self.build_node(0, &mut recs, 0);
+    }
+
+    fn build_node<const K: usize>(
         &mut self,
         node: usize,
-        order: &mut [u32],
-        ids: &[u32],
-        keys: &[f64],
+        recs: &mut [(u32, [f64; K])],
         depth: u32,
     ) {
-        let kl = self.key_len;
-        let key = |i: u32| &keys[i as usize * kl..(i as usize + 1) * kl];
         self.depth = self.depth.max(depth);
-        if order.len() <= BUCKET * 3 / 4 {
+        if recs.len() <= BUCKET * 3 / 4 {
             let b = self.new_bucket();
             self.nodes[node] = Node::leaf(b);
-            for &i in order.iter() {
-                self.push_into(b, ids[i as usize], key(i));
+            for (id, key) in recs.iter() {
+                self.push_into(b, *id, key);
             }
             return;
         }
         let mut best = (0usize, 0.0f64);
-        for d in 0..kl {
-            let (lo, hi) = order
+        for d in 0..K {
+            let (lo, hi) = recs
                 .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &i| {
-                    (l.min(key(i)[d]), h.max(key(i)[d]))
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), r| {
+                    (l.min(r.1[d]), h.max(r.1[d]))
                 });
             if hi - lo > best.1 {
                 best = (d, hi - lo);
             }
         }
         let d = best.0;
-        order.sort_unstable_by(|&x, &y| key(x)[d].total_cmp(&key(y)[d]));
-        let vals: Vec<f64> = order.iter().map(|&i| key(i)[d]).collect();
-        let Some(split) = (best.1 > 0.0).then(|| split_of(&vals)).flatten() else {
+        // the split of `split_of` on the sorted values, found by selection: the median, or
+        // the smallest value above the minimum when the lower half is all the minimum
+        // big nodes split at the median of an evenly spaced sample (any split with both sides
+        // non-empty keeps the answers exact)
+        let min = recs.iter().map(|r| r.1[d]).fold(f64::INFINITY, f64::min);
+        let sampled = (recs.len() > 4 * SAMPLE)
+            .then(|| {
+                let step = recs.len() / SAMPLE;
+                let mut vals: Vec<f64> = recs.iter().step_by(step).map(|r| r.1[d]).collect();
+                let mid = vals.len() / 2;
+                let (_, &mut m, _) = vals.select_nth_unstable_by(mid, f64::total_cmp);
+                m
+            })
+            .filter(|&m| m > min);
+        let split = if let Some(m) = sampled {
+            Some(m)
+        } else if best.1 > 0.0 {
+            let mid = recs.len() / 2;
+            let (_, m, _) = recs.select_nth_unstable_by(mid, |x, y| x.1[d].total_cmp(&y.1[d]));
+            let median = m.1[d];
+            if median > min {
+                Some(median)
+            } else {
+                recs.iter()
+                    .map(|r| r.1[d])
+                    .filter(|&v| v > min)
+                    .min_by(f64::total_cmp)
+            }
+        } else {
+            None
+        };
+        let Some(split) = split else {
             // all identical: one bucket, the rest hang off its first id
             let b = self.new_bucket();
             self.nodes[node] = Node::leaf(b);
-            let first = ids[order[0] as usize];
-            for (n, &i) in order.iter().enumerate() {
+            let first = recs[0].0;
+            for (n, (id, key)) in recs.iter().enumerate() {
                 if n < BUCKET {
-                    self.push_into(b, ids[i as usize], key(i));
+                    self.push_into(b, *id, key);
                 } else {
-                    self.duplicates
-                        .entry(first)
-                        .or_default()
-                        .push(ids[i as usize]);
+                    self.duplicates.entry(first).or_default().push(*id);
                 }
             }
             return;
         };
-        let cut = vals.partition_point(|&v| v < split);
+        // partition: `< split` first
+        let mut cut = 0usize;
+        for j in 0..recs.len() {
+            if recs[j].1[d] < split {
+                recs.swap(cut, j);
+                cut += 1;
+            }
+        }
         let left = self.nodes.len() as u32;
         self.nodes.push(Node::leaf(0));
         self.nodes.push(Node::leaf(0));
@@ -338,9 +447,9 @@ impl KdNeighbors {
             a: left,
             b: left + 1,
         };
-        let (lo, hi) = order.split_at_mut(cut);
-        self.build_node(left as usize, lo, ids, keys, depth + 1);
-        self.build_node(left as usize + 1, hi, ids, keys, depth + 1);
+        let (lo, hi) = recs.split_at_mut(cut);
+        self.build_node(left as usize, lo, depth + 1);
+        self.build_node(left as usize + 1, hi, depth + 1);
     }
 
     /// Offers `id` at `distance` (and the ids identical to it) to the sorted best list `out`
@@ -910,6 +1019,82 @@ mod tests {
             lin.nearest(&keys, &q, 7, None, &mut b);
             let ids = |v: &[Neighbor]| v.iter().map(|n| n.id).collect::<Vec<_>>();
             assert_eq!(ids(&a), ids(&b), "{q:?}");
+        }
+    }
+
+    #[test]
+    fn bulk_build_matches_linear_scan_and_incremental_tree() {
+        let bits = |v: &[Neighbor]| {
+            v.iter()
+                .map(|n| (n.id, n.distance.to_bits()))
+                .collect::<Vec<_>>()
+        };
+        let mut nan_keys = keys_of(2, 500, false, 5);
+        nan_keys[14] = f64::NAN;
+        nan_keys[31] = f64::INFINITY;
+        // random keys, grid keys (many exact ties, identical keys beyond a bucket), sorted
+        // keys on a line, big enough for sampled splits, and non-finite keys
+        let cases: Vec<(usize, Vec<f64>)> = vec![
+            (2, keys_of(2, 3000, false, 1)),
+            (3, keys_of(3, 1500, false, 2)),
+            (2, keys_of(2, 3000, true, 3)),
+            (3, keys_of(3, 800, true, 4)),
+            (2, (0..2500).flat_map(|i| [f64::from(i), 0.5]).collect()),
+            (1, vec![0.25; 200]),
+            (2, nan_keys),
+        ];
+        for m in Metric::ALL {
+            for (dim, keys) in &cases {
+                let dim = *dim;
+                let km = KeyMetric::new(m, if dim % 2 == 0 { 2 } else { 1 });
+                let n = (keys.len() / dim) as u32;
+                let bulk = KdNeighbors::from_keys(km, dim, keys).unwrap();
+                let mut inc = KdNeighbors::new(km, dim).unwrap();
+                let mut lin = LinearNeighbors::new(km, dim);
+                for id in 0..n {
+                    let key = &keys[id as usize * dim..(id as usize + 1) * dim];
+                    inc.insert(id, key);
+                    lin.insert(id, key);
+                }
+                assert_eq!(bulk.len(), n as usize);
+                let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
+                for i in (0..n).step_by((n as usize / 50).max(1)) {
+                    let q = &keys[i as usize * dim..(i as usize + 1) * dim];
+                    for k in [1, 3, 10, 11, 40] {
+                        for ex in [Some(i), None] {
+                            bulk.nearest(keys, q, k, ex, &mut a);
+                            lin.nearest(keys, q, k, ex, &mut b);
+                            inc.nearest(keys, q, k, ex, &mut c);
+                            assert_eq!(bits(&a), bits(&b), "{m} dim {dim} k {k}");
+                            assert_eq!(bits(&a), bits(&c), "{m} dim {dim} k {k} (incremental)");
+                        }
+                    }
+                    for r in [0.0, 0.2, 1.0] {
+                        bulk.within(keys, q, r, None, &mut a);
+                        lin.within(keys, q, r, None, &mut b);
+                        assert_eq!(bits(&a), bits(&b), "{m} dim {dim} within {r}");
+                    }
+                }
+            }
+        }
+        // a bulk-built tree keeps answering exactly after more insertions
+        let keys = keys_of(2, 2000, false, 8);
+        let km = KeyMetric::new(Metric::ConfigEuclidean, 1);
+        let mut bulk = KdNeighbors::from_keys(km, 2, &keys[..2000]).unwrap();
+        let mut lin = LinearNeighbors::new(km, 2);
+        for id in 0..2000u32 {
+            let key = &keys[id as usize * 2..id as usize * 2 + 2];
+            if id >= 1000 {
+                bulk.insert(id, key);
+            }
+            lin.insert(id, key);
+        }
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        for i in (0..2000u32).step_by(37) {
+            let q = &keys[i as usize * 2..i as usize * 2 + 2];
+            bulk.nearest(&keys, q, 10, Some(i), &mut a);
+            lin.nearest(&keys, q, 10, Some(i), &mut b);
+            assert_eq!(bits(&a), bits(&b));
         }
     }
 

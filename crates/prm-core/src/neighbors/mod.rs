@@ -182,6 +182,23 @@ impl NeighborIndex {
         }
     }
 
+    /// The best index for keys of `key_len` values under `metric`, holding ids `0..n` with
+    /// keys `keys` (`n * key_len` values, id after id): the k-d tree is built at once
+    /// ([`KdNeighbors::from_keys`]), and answers like an index filled by inserting the ids in
+    /// order.
+    pub fn from_keys(metric: KeyMetric, key_len: usize, keys: &[f64]) -> Self {
+        if let Some(kd) = KdNeighbors::from_keys(metric, key_len, keys) {
+            return NeighborIndex::Kd(kd);
+        }
+        let mut index = NeighborIndex::Linear(LinearNeighbors::new(metric, key_len));
+        if key_len > 0 {
+            for (i, key) in keys.chunks_exact(key_len).enumerate() {
+                index.insert(i as u32, key);
+            }
+        }
+        index
+    }
+
     /// Heap memory held by the index itself, in bytes (the linear scan holds only ids).
     pub fn memory_bytes(&self) -> usize {
         match self {

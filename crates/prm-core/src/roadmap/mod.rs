@@ -733,6 +733,40 @@ impl Roadmap {
             parts.node_states
         };
         let key_metric = KeyMetric::new(parts.options.metric, parts.key_group);
+        // three independent rebuilds (in parallel with rayon): the neighbour index, built at
+        // once from all keys; the graph; the components of the edges that are not invalid
+        let (index, graph, components) = {
+            let index_keys: &[f64] = if workspace { &parts.keys } else { &parts.nodes };
+            let edges = &parts.edges;
+            let states = &edge_states;
+            let build_index = || NeighborIndex::from_keys(key_metric, key_len, index_keys);
+            // ranges and weights were checked above
+            let build_graph = || {
+                let mut graph = UnGraph::with_capacity(n, edges.len());
+                for _ in 0..n {
+                    graph.add_node(());
+                }
+                for &(a, b, w) in edges {
+                    graph.add_edge(NodeIndex::new(a as usize), NodeIndex::new(b as usize), w);
+                }
+                graph
+            };
+            let build_components = || {
+                let mut components = Components::new(n);
+                for (&(a, b, _), &s) in edges.iter().zip(states) {
+                    if s != EdgeState::Invalid {
+                        components.union(a, b);
+                    }
+                }
+                components
+            };
+            #[cfg(feature = "rayon")]
+            let (index, (graph, components)) =
+                rayon::join(build_index, || rayon::join(build_graph, build_components));
+            #[cfg(not(feature = "rayon"))]
+            let (index, graph, components) = (build_index(), build_graph(), build_components());
+            (index, graph, components)
+        };
         let mut roadmap = Roadmap {
             dof,
             options: parts.options,
@@ -740,40 +774,18 @@ impl Roadmap {
             key_len,
             configs: parts.nodes,
             keys: parts.keys,
-            graph: UnGraph::with_capacity(n, parts.edges.len()),
+            graph,
             edge_states,
             node_states,
             checking: parts.checking,
             rejected: parts.rejected_edges,
             counts: StateCounts::default(),
-            components: Components::new(n),
-            index: NeighborIndex::new(key_metric, key_len),
+            components,
+            index,
             samples_drawn: parts.samples_drawn,
             enhance_rounds: parts.enhance_rounds,
             landmarks: OnceLock::new(),
         };
-        for _ in 0..n {
-            roadmap.graph.add_node(());
-        }
-        {
-            let keys = if workspace {
-                &roadmap.keys
-            } else {
-                &roadmap.configs
-            };
-            for i in 0..n as u32 {
-                roadmap.index.insert(i, key_of(keys, key_len, i));
-            }
-        }
-        // ranges and weights were checked above
-        for (e, &(a, b, w)) in parts.edges.iter().enumerate() {
-            roadmap
-                .graph
-                .add_edge(NodeIndex::new(a as usize), NodeIndex::new(b as usize), w);
-            if roadmap.edge_states[e] != EdgeState::Invalid {
-                roadmap.components.union(a, b);
-            }
-        }
         roadmap.recount();
         Ok(roadmap)
     }
