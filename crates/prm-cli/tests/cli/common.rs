@@ -30,3 +30,32 @@ pub fn stdout(o: &Output) -> String {
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
+
+/// A 2-D point scene whose goal lies in a corner closed off by two walls: a well-posed problem
+/// with no path (the roadmap has at least two components), with the given sample budgets.
+#[allow(dead_code)]
+pub fn closed_scene(samples: usize, max_samples: usize) -> String {
+    format!(
+        r#"
+name = "closed"
+[robot]
+kind = "point"
+bounds = [[0.0, 10.0], [0.0, 10.0]]
+[[obstacles]]
+shape = "box"
+min = [6.0, 6.0]
+max = [10.0, 6.5]
+[[obstacles]]
+shape = "box"
+min = [6.0, 6.0]
+max = [6.5, 10.0]
+[query]
+start = [1.0, 1.0]
+goal = [9.0, 9.0]
+[planner]
+samples = {samples}
+max_samples = {max_samples}
+timeout = 5
+"#
+    )
+}

@@ -2,27 +2,6 @@
 
 use crate::common::{prm, stderr};
 
-const CLOSED: &str = r#"
-name = "closed"
-[robot]
-kind = "point"
-bounds = [[0.0, 10.0], [0.0, 10.0]]
-[[obstacles]]
-shape = "box"
-min = [6.0, 6.0]
-max = [10.0, 6.5]
-[[obstacles]]
-shape = "box"
-min = [6.0, 6.0]
-max = [6.5, 10.0]
-[query]
-start = [1.0, 1.0]
-goal = [9.0, 9.0]
-[planner]
-samples = 150
-max_samples = 300
-"#;
-
 fn attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
     let key = format!("{name}=\"");
     let i = tag.find(&key)? + key.len();
@@ -33,7 +12,7 @@ fn attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
 fn scene_svg_has_markers_edges_and_component_colours() {
     let dir = tempfile::tempdir().unwrap();
     let scene = dir.path().join("closed.toml");
-    std::fs::write(&scene, CLOSED).unwrap();
+    std::fs::write(&scene, crate::common::closed_scene(150, 300)).unwrap();
     let svg = dir.path().join("closed.svg");
     let out = prm(&[
         "plan",

@@ -113,31 +113,7 @@ fn human_summary_names_the_parts() {
 fn no_path_exits_1_with_a_reason() {
     let dir = tempfile::tempdir().unwrap();
     let scene = dir.path().join("closed.toml");
-    // the goal is inside a closed box of walls
-    std::fs::write(
-        &scene,
-        r#"
-[robot]
-kind = "point"
-bounds = [[0.0, 10.0], [0.0, 10.0]]
-[[obstacles]]
-shape = "box"
-min = [6.0, 6.0]
-max = [10.0, 6.5]
-[[obstacles]]
-shape = "box"
-min = [6.0, 6.0]
-max = [6.5, 10.0]
-[query]
-start = [1.0, 1.0]
-goal = [9.0, 9.0]
-[planner]
-samples = 200
-max_samples = 2000
-timeout = 5
-"#,
-    )
-    .unwrap();
+    std::fs::write(&scene, crate::common::closed_scene(200, 2000)).unwrap();
     let out = prm(&["plan", scene.to_str().unwrap(), "--json"]);
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
     let v: Value = serde_json::from_str(stdout(&out).trim()).unwrap();
