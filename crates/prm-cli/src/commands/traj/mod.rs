@@ -46,8 +46,9 @@ enum TrajCommand {
     Path(PathArgs),
 }
 
+/// Start and final positions and times of a point-to-point move (cubic, quintic, LSPB).
 #[derive(Debug, Args)]
-struct CubicArgs {
+struct TimedMoveArgs {
     /// Start position(s), one per joint.
     #[arg(long, allow_hyphen_values = true)]
     q0: String,
@@ -60,6 +61,30 @@ struct CubicArgs {
     /// Final time.
     #[arg(long, allow_hyphen_values = true)]
     tf: String,
+}
+
+/// A parsed, checked [`TimedMoveArgs`].
+struct TimedMove {
+    q0: Vec<f64>,
+    qf: Vec<f64>,
+    t0: f64,
+    tf: f64,
+}
+
+impl TimedMoveArgs {
+    /// Parses the positions (equal lengths) and the times (`tf > t0`).
+    fn parse(&self) -> CliResult<TimedMove> {
+        let (q0, qf) = positions(&self.q0, &self.qf)?;
+        let (t0, tf) = (scalar("--t0", &self.t0)?, scalar("--tf", &self.tf)?);
+        interval(t0, tf)?;
+        Ok(TimedMove { q0, qf, t0, tf })
+    }
+}
+
+#[derive(Debug, Args)]
+struct CubicArgs {
+    #[command(flatten)]
+    mv: TimedMoveArgs,
     /// Start velocity (one value or one per joint).
     #[arg(long, allow_hyphen_values = true, default_value = "0")]
     v0: String,
@@ -72,18 +97,8 @@ struct CubicArgs {
 
 #[derive(Debug, Args)]
 struct QuinticArgs {
-    /// Start position(s), one per joint.
-    #[arg(long, allow_hyphen_values = true)]
-    q0: String,
-    /// Final position(s).
-    #[arg(long, allow_hyphen_values = true)]
-    qf: String,
-    /// Start time.
-    #[arg(long, allow_hyphen_values = true, default_value = "0")]
-    t0: String,
-    /// Final time.
-    #[arg(long, allow_hyphen_values = true)]
-    tf: String,
+    #[command(flatten)]
+    mv: TimedMoveArgs,
     /// Start velocity.
     #[arg(long, allow_hyphen_values = true, default_value = "0")]
     v0: String,
@@ -102,18 +117,8 @@ struct QuinticArgs {
 
 #[derive(Debug, Args)]
 struct LspbArgs {
-    /// Start position(s), one per joint.
-    #[arg(long, allow_hyphen_values = true)]
-    q0: String,
-    /// Final position(s).
-    #[arg(long, allow_hyphen_values = true)]
-    qf: String,
-    /// Start time.
-    #[arg(long, allow_hyphen_values = true, default_value = "0")]
-    t0: String,
-    /// Final time.
-    #[arg(long, allow_hyphen_values = true)]
-    tf: String,
+    #[command(flatten)]
+    mv: TimedMoveArgs,
     /// Cruise speed (positive; the direction comes from q0 and qf).
     #[arg(
         long,
@@ -337,10 +342,8 @@ fn joints_word(n: usize) -> String {
 }
 
 fn cubic(a: CubicArgs) -> CliResult {
-    let (q0, qf) = positions(&a.q0, &a.qf)?;
+    let TimedMove { q0, qf, t0, tf } = a.mv.parse()?;
     let n = q0.len();
-    let (t0, tf) = (scalar("--t0", &a.t0)?, scalar("--tf", &a.tf)?);
-    interval(t0, tf)?;
     let v0 = per_joint("--v0", list("--v0", &a.v0)?, n, "--q0")?;
     let vf = per_joint("--vf", list("--vf", &a.vf)?, n, "--q0")?;
     let profiles = (0..n)
@@ -353,10 +356,8 @@ fn cubic(a: CubicArgs) -> CliResult {
 }
 
 fn quintic(a: QuinticArgs) -> CliResult {
-    let (q0, qf) = positions(&a.q0, &a.qf)?;
+    let TimedMove { q0, qf, t0, tf } = a.mv.parse()?;
     let n = q0.len();
-    let (t0, tf) = (scalar("--t0", &a.t0)?, scalar("--tf", &a.tf)?);
-    interval(t0, tf)?;
     let v0 = per_joint("--v0", list("--v0", &a.v0)?, n, "--q0")?;
     let vf = per_joint("--vf", list("--vf", &a.vf)?, n, "--q0")?;
     let a0 = per_joint("--a0", list("--a0", &a.a0)?, n, "--q0")?;
@@ -383,10 +384,8 @@ fn quintic(a: QuinticArgs) -> CliResult {
 }
 
 fn lspb(a: LspbArgs) -> CliResult {
-    let (q0, qf) = positions(&a.q0, &a.qf)?;
+    let TimedMove { q0, qf, t0, tf } = a.mv.parse()?;
     let n = q0.len();
-    let (t0, tf) = (scalar("--t0", &a.t0)?, scalar("--tf", &a.tf)?);
-    interval(t0, tf)?;
     let mut profiles = Vec::with_capacity(n);
     if let Some(v) = &a.v {
         let v = per_joint("--v", list("--v", v)?, n, "--q0")?;
