@@ -134,6 +134,34 @@ impl KdNeighbors {
         })
     }
 
+    /// Every stored id once, bucket after bucket in depth-first order of the tree (each id's
+    /// duplicates right after it, ids with non-finite keys last): nearby keys come out
+    /// nearby, an order for memory locality. `O(n)`.
+    pub fn spatial_order(&self) -> Vec<u32> {
+        let mut out = Vec::with_capacity(self.len);
+        if !self.nodes.is_empty() {
+            let mut stack = vec![0usize];
+            while let Some(i) = stack.pop() {
+                let n = self.nodes[i];
+                if n.dim == LEAF {
+                    let b = n.a as usize;
+                    let len = self.bucket_len[b] as usize;
+                    for &id in &self.bucket_ids[b * BUCKET..b * BUCKET + len] {
+                        out.push(id);
+                        if let Some(d) = self.duplicates.get(&id) {
+                            out.extend_from_slice(d);
+                        }
+                    }
+                } else {
+                    stack.push(n.b as usize);
+                    stack.push(n.a as usize);
+                }
+            }
+        }
+        out.extend_from_slice(&self.unindexed);
+        out
+    }
+
     /// A tree holding ids `0..n` with keys `keys` (`n * key_len` values, id after id), built
     /// at once by median splits in `O(n log n)`; `None` like [`new`](Self::new).
     ///

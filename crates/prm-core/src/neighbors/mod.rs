@@ -199,6 +199,15 @@ impl NeighborIndex {
         index
     }
 
+    /// Every id once in an order where nearby keys tend to be nearby ([`KdNeighbors::spatial_order`]);
+    /// `None` for the linear scan.
+    pub fn spatial_order(&self) -> Option<Vec<u32>> {
+        match self {
+            NeighborIndex::Kd(i) => Some(i.spatial_order()),
+            NeighborIndex::Linear(_) => None,
+        }
+    }
+
     /// Heap memory held by the index itself, in bytes (the linear scan holds only ids).
     pub fn memory_bytes(&self) -> usize {
         match self {

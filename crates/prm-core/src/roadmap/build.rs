@@ -2,8 +2,6 @@
 
 use std::collections::HashSet;
 
-use petgraph::graph::NodeIndex;
-
 use crate::PlanningContext;
 use crate::control::{Control, Phase, Progress, Reporter, StopReason, Termination};
 use crate::error::BuildRoadmapError;
@@ -323,11 +321,7 @@ impl Roadmap {
                     if dup {
                         continue;
                     }
-                } else if self
-                    .graph
-                    .find_edge(NodeIndex::new(a as usize), NodeIndex::new(b as usize))
-                    .is_some()
-                {
+                } else if self.has_edge(a, b) {
                     continue;
                 }
                 pairs.push((a, b));

@@ -77,8 +77,7 @@ use crate::metric::Metric;
 use crate::options::{ConnectStrategy, Connection, RoadmapOptions, SamplerKind};
 
 use super::{
-    EdgeChecking, EdgeState, Landmarks, NodeState, RejectedEdges, Roadmap, RoadmapParts,
-    StateCounts,
+    EdgeChecking, EdgeState, NodeState, RejectedEdges, Roadmap, RoadmapParts, StateCounts,
 };
 
 /// The first 8 bytes of every roadmap file.
@@ -543,7 +542,7 @@ impl Roadmap {
             m * 8,
             m,
             n * 4,
-            LANDMARKS_HEAD + landmarks.raw().len() * 4,
+            LANDMARKS_HEAD + landmarks.node_count() * landmarks.count() * 4,
             SETTINGS_LEN,
         ];
         let table_end = HEADER_LEN + KINDS.len() * ENTRY_LEN;
@@ -603,19 +602,14 @@ impl Roadmap {
                 Kind::Keys => put_f64s(&mut out, stored_keys),
                 Kind::NodeStates => out.extend(self.node_states.iter().map(|s| s.to_byte())),
                 Kind::EdgeEnds => {
-                    for (a, b) in self
-                        .graph
-                        .raw_edges()
-                        .iter()
-                        .map(|e| (e.source().index() as u32, e.target().index() as u32))
-                    {
-                        put_u32(&mut out, a);
-                        put_u32(&mut out, b);
+                    for e in self.raw_edges() {
+                        put_u32(&mut out, e.a);
+                        put_u32(&mut out, e.b);
                     }
                 }
                 Kind::EdgeWeights => {
-                    for e in self.graph.raw_edges() {
-                        out.extend_from_slice(&e.weight.to_le_bytes());
+                    for e in self.raw_edges() {
+                        out.extend_from_slice(&e.w.to_le_bytes());
                     }
                 }
                 Kind::EdgeStates => out.extend(self.edge_states.iter().map(|s| s.to_byte())),
@@ -629,7 +623,7 @@ impl Roadmap {
                     put_u32(&mut out, 0);
                     put_u64(&mut out, landmarks.node_count() as u64);
                     put_u64(&mut out, landmarks.edge_count() as u64);
-                    for x in landmarks.raw() {
+                    for x in landmarks.to_node_major() {
                         out.extend_from_slice(&x.to_le_bytes());
                     }
                 }
@@ -796,7 +790,7 @@ impl Roadmap {
         }
         let mut roadmap = Roadmap::from_parts(parts)?;
         if let Some(table) = landmarks {
-            roadmap.install_landmarks(table);
+            roadmap.install_landmarks(&table);
         }
         // the stored components and counts must agree with what the edges say
         let counts = roadmap.edge_state_counts();
@@ -1103,7 +1097,15 @@ fn parse_settings(b: &[u8]) -> Result<RejectedEdges, LoadRoadmapError> {
 
 /// The landmark section, `None` when it does not parse (the table is then recomputed when a
 /// query needs it, so a damaged table never stops a load).
-fn parse_landmarks(b: &[u8]) -> Option<Landmarks> {
+/// A landmark table as read from a file (node-major), before it is fitted to the roadmap.
+pub(crate) struct StoredLandmarks {
+    pub(crate) count: usize,
+    pub(crate) nodes: usize,
+    pub(crate) edges: usize,
+    pub(crate) dist: Vec<f32>,
+}
+
+fn parse_landmarks(b: &[u8]) -> Option<StoredLandmarks> {
     if b.len() < LANDMARKS_HEAD {
         return None;
     }
@@ -1118,7 +1120,12 @@ fn parse_landmarks(b: &[u8]) -> Option<Landmarks> {
         .chunks_exact(4)
         .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
         .collect();
-    Landmarks::from_raw(count, nodes, edges, dist)
+    Some(StoredLandmarks {
+        count,
+        nodes,
+        edges,
+        dist,
+    })
 }
 
 struct Summary {

@@ -24,21 +24,31 @@
 //! node. The heuristic subtracts a margin of `2^-23 (a + b)` from each `|a - b|`, which covers
 //! the rounding of both values, so it stays a lower bound of the exact (`f64`) one.
 //!
+//! Rows are kept in the search order of the roadmap's search index (nodes near each other in
+//! the metric near each other in memory, see `search.rs`); [`distance`](Landmarks::distance)
+//! takes node ids and the file holds the table node-major.
+//!
 //! Landmarks are chosen by farthest-point selection inside each component: the first is the
 //! node farthest (in graph distance) from the component's smallest id, each next one the node
-//! whose nearest landmark is farthest (ties: smallest id). The choice and the table depend only
-//! on the graph, never on the thread count.
+//! whose nearest landmark is farthest (ties: smallest id). The choice and the table depend
+//! only on the graph, never on the search order or the thread count.
+//!
+//! A query uses only the [`ACTIVE`] landmarks that give the largest bound between its two
+//! ends (Goldberg and Harrelson's active landmarks): any subset keeps the heuristic
+//! consistent, and a few well-placed ones bound nearly as well as all of them at a fraction
+//! of the cost per node.
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use petgraph::graph::UnGraph;
-use petgraph::visit::EdgeRef;
-
+use super::search::SearchIndex;
 use super::{Components, EdgeState};
 
-/// Landmarks per component used by the roadmap (8 `f32` values, 32 bytes per node).
-pub const DEFAULT_LANDMARKS: usize = 8;
+/// Landmarks per component used by the roadmap (16 `f32` values, 64 bytes per node).
+pub const DEFAULT_LANDMARKS: usize = 16;
+
+/// Landmarks a query uses: those with the largest bounds between its ends.
+pub const ACTIVE: usize = 6;
 
 /// Relative margin that makes the `f32` differences lower bounds of the exact ones (2^-23).
 const MARGIN: f64 = 1.0 / 8_388_608.0;
@@ -58,14 +68,18 @@ pub enum Heuristic {
     Zero,
 }
 
-/// Graph distances from a few landmarks per component (see the [module docs](self)).
-#[derive(Clone, Debug, PartialEq)]
+/// Graph distances from a few landmarks per component (see the [module docs](self)). Two
+/// tables are equal when they hold the same distances for the same node ids, whatever their
+/// row order.
+#[derive(Clone, Debug)]
 pub struct Landmarks {
     count: usize,
     nodes: usize,
     edges: usize,
-    /// `count` distances per node, node-major.
+    /// `count` distances per node, rows in search order.
     dist: Vec<f32>,
+    /// Row of each node id.
+    rank: Vec<u32>,
 }
 
 impl Landmarks {
@@ -75,15 +89,17 @@ impl Landmarks {
     /// # Complexity
     /// `count + 1` multi-source Dijkstra runs, `O((count + 1) (n + m) log n)`.
     pub(crate) fn compute(
-        graph: &UnGraph<(), f64>,
+        index: &SearchIndex,
         states: &[EdgeState],
         comps: &Components,
         count: usize,
+        edges: usize,
     ) -> Self {
-        let n = graph.node_count();
+        let n = index.len();
         let count = count.max(1);
-        let csr = Csr::new(graph, states);
-        // dense component labels in order of smallest node id, and each component's first node
+        let graph = Usable { index, states };
+        // dense component labels by node id in order of smallest id, and each component's
+        // smallest id (as a search id)
         let mut label = vec![0u32; n];
         let mut first: Vec<u32> = Vec::new();
         let mut of_root = vec![u32::MAX; n];
@@ -94,7 +110,7 @@ impl Landmarks {
             }
             if of_root[r] == u32::MAX {
                 of_root[r] = first.len() as u32;
-                first.push(v);
+                first.push(index.rank(v));
             }
             label[v as usize] = of_root[r];
         }
@@ -103,21 +119,22 @@ impl Landmarks {
         let mut d = vec![f64::INFINITY; n];
         let mut nearest = vec![f64::INFINITY; n];
         let mut heap = BinaryHeap::new();
-        csr.dijkstra(&first, &mut d, &mut heap);
+        graph.dijkstra(&first, &mut d, &mut heap);
         nearest.copy_from_slice(&d);
         let mut sources = first.clone();
         for j in 0..count {
             // the farthest node of each component from the landmarks chosen so far
             let mut best = vec![f64::NEG_INFINITY; first.len()];
-            for v in 0..n {
-                let c = label[v] as usize;
-                let x = nearest[v];
+            for v in 0..n as u32 {
+                let c = label[v as usize] as usize;
+                let s = index.rank(v);
+                let x = nearest[s as usize];
                 if x.is_finite() && x > best[c] {
                     best[c] = x;
-                    sources[c] = v as u32;
+                    sources[c] = s;
                 }
             }
-            csr.dijkstra(&sources, &mut d, &mut heap);
+            graph.dijkstra(&sources, &mut d, &mut heap);
             for v in 0..n {
                 let x = if d[v].is_finite() { d[v] } else { 0.0 };
                 dist[v * count + j] = x as f32;
@@ -129,29 +146,53 @@ impl Landmarks {
         Self {
             count,
             nodes: n,
-            edges: graph.edge_count(),
+            edges,
             dist,
+            rank: index.ranks().to_vec(),
         }
     }
 
     /// Rebuilds a table from stored values: `count` per node, node-major, for a roadmap of
-    /// `nodes` nodes and `edges` edges. `None` if the sizes do not fit or a value is negative
-    /// or not finite.
-    pub(crate) fn from_raw(
+    /// `nodes` nodes and `edges` edges, rows reordered for `index`. `None` if the sizes do
+    /// not fit or a value is negative or not finite.
+    pub(crate) fn from_node_major(
         count: usize,
         nodes: usize,
         edges: usize,
-        dist: Vec<f32>,
+        dist: &[f32],
+        index: &SearchIndex,
     ) -> Option<Self> {
         let ok = count >= 1
+            && nodes == index.len()
             && nodes.checked_mul(count) == Some(dist.len())
             && dist.iter().all(|x| x.is_finite() && *x >= 0.0);
-        ok.then_some(Self {
+        if !ok {
+            return None;
+        }
+        let mut rows = Vec::with_capacity(dist.len());
+        for &v in index.order() {
+            let s = v as usize * count;
+            rows.extend_from_slice(&dist[s..s + count]);
+        }
+        Some(Self {
             count,
             nodes,
             edges,
-            dist,
+            dist: rows,
+            rank: index.ranks().to_vec(),
         })
+    }
+
+    /// The table node-major (`count()` values per node id), as the file stores it.
+    ///
+    /// # Complexity
+    /// `O(n count)`, a new vector.
+    pub fn to_node_major(&self) -> Vec<f32> {
+        let mut out = Vec::with_capacity(self.dist.len());
+        for v in 0..self.nodes as u32 {
+            out.extend_from_slice(self.node_row(v));
+        }
+        out
     }
 
     /// Landmarks per component.
@@ -172,27 +213,52 @@ impl Landmarks {
     /// The stored distance from the `j`-th landmark of `node`'s component to `node` (`None`
     /// out of range).
     pub fn distance(&self, node: u32, j: usize) -> Option<f32> {
-        if j >= self.count {
-            return None;
-        }
-        self.dist.get(node as usize * self.count + j).copied()
-    }
-
-    /// The whole table, `count()` values per node, node-major.
-    pub fn raw(&self) -> &[f32] {
-        &self.dist
+        self.node_row(node).get(j).copied()
     }
 
     /// Heap memory of the table in bytes.
     pub fn memory_bytes(&self) -> usize {
         self.dist.capacity() * std::mem::size_of::<f32>()
+            + self.rank.capacity() * std::mem::size_of::<u32>()
     }
 
-    /// The row of `node` (empty out of range).
+    /// The row of node id `node` (empty out of range).
+    fn node_row(&self, node: u32) -> &[f32] {
+        self.rank.get(node as usize).map_or(&[], |&s| self.row(s))
+    }
+
+    /// The row of search id `s` (empty out of range).
     #[inline]
-    pub(crate) fn row(&self, node: u32) -> &[f32] {
-        let s = node as usize * self.count;
+    pub(crate) fn row(&self, s: u32) -> &[f32] {
+        let s = s as usize * self.count;
         self.dist.get(s..s + self.count).unwrap_or(&[])
+    }
+
+    /// The `ACTIVE` columns with the largest bounds between search ids `a` and `b`, with
+    /// `b`'s values: `(column, distance from that landmark to b)`.
+    pub(crate) fn active(&self, a: u32, b: u32) -> Vec<(usize, f32)> {
+        let (ra, rb) = (self.row(a), self.row(b));
+        let mut cols: Vec<(f64, usize)> = ra
+            .iter()
+            .zip(rb)
+            .enumerate()
+            .map(|(j, (&x, &y))| (Self::bound(&[x], &[y]), j))
+            .collect();
+        cols.sort_by(|p, q| q.0.total_cmp(&p.0).then(p.1.cmp(&q.1)));
+        cols.truncate(ACTIVE);
+        cols.sort_by_key(|c| c.1);
+        cols.into_iter().map(|(_, j)| (j, rb[j])).collect()
+    }
+
+    /// The landmark bound between row `v` and the target values of [`active`](Self::active).
+    #[inline]
+    pub(crate) fn bound_active(v: &[f32], target: &[(usize, f32)]) -> f64 {
+        let mut h = 0.0f64;
+        for &(j, y) in target {
+            let (x, y) = (f64::from(v[j]), f64::from(y));
+            h = h.max((x - y).abs() - MARGIN * (x + y));
+        }
+        h
     }
 
     /// The landmark lower bound of the distance between the nodes of rows `a` and `b`.
@@ -208,48 +274,24 @@ impl Landmarks {
     }
 }
 
-/// A compressed adjacency of the edges that are not invalid.
-struct Csr {
-    start: Vec<u32>,
-    to: Vec<u32>,
-    w: Vec<f64>,
+impl PartialEq for Landmarks {
+    fn eq(&self, o: &Self) -> bool {
+        self.count == o.count
+            && self.nodes == o.nodes
+            && self.edges == o.edges
+            && (0..self.nodes as u32).all(|v| self.node_row(v) == o.node_row(v))
+    }
 }
 
-impl Csr {
-    fn new(graph: &UnGraph<(), f64>, states: &[EdgeState]) -> Self {
-        let n = graph.node_count();
-        let usable = |i: usize| states.get(i) != Some(&EdgeState::Invalid);
-        let mut deg = vec![0u32; n + 1];
-        for e in graph.edge_references() {
-            if usable(e.id().index()) {
-                deg[e.source().index()] += 1;
-                deg[e.target().index()] += 1;
-            }
-        }
-        let mut start = vec![0u32; n + 1];
-        for v in 0..n {
-            start[v + 1] = start[v] + deg[v];
-        }
-        let total = start[n] as usize;
-        let mut to = vec![0u32; total];
-        let mut w = vec![0f64; total];
-        let mut fill: Vec<u32> = start[..n].to_vec();
-        for e in graph.edge_references() {
-            if !usable(e.id().index()) {
-                continue;
-            }
-            let (a, b) = (e.source().index(), e.target().index());
-            for (x, y) in [(a, b), (b, a)] {
-                let slot = fill[x] as usize;
-                to[slot] = y as u32;
-                w[slot] = *e.weight();
-                fill[x] += 1;
-            }
-        }
-        Self { start, to, w }
-    }
+/// The usable edges (not invalid) for the landmark runs.
+struct Usable<'a> {
+    index: &'a SearchIndex,
+    states: &'a [EdgeState],
+}
 
-    /// Distances from the nearest of `sources` into `d` (infinite where unreachable).
+impl Usable<'_> {
+    /// Distances from the nearest of `sources` (search ids) into `d` (infinite where
+    /// unreachable).
     fn dijkstra(&self, sources: &[u32], d: &mut [f64], heap: &mut BinaryHeap<Reverse<(Key, u32)>>) {
         d.fill(f64::INFINITY);
         heap.clear();
@@ -259,17 +301,20 @@ impl Csr {
                 heap.push(Reverse((Key(0.0), s)));
             }
         }
+        let halves = self.index.halves();
         while let Some(Reverse((Key(du), u))) = heap.pop() {
-            let u = u as usize;
-            if du > d[u] {
+            if du > d[u as usize] {
                 continue;
             }
-            let (s, e) = (self.start[u] as usize, self.start[u + 1] as usize);
-            for (&v, &w) in self.to[s..e].iter().zip(&self.w[s..e]) {
-                let dv = du + w;
-                if dv < d[v as usize] {
-                    d[v as usize] = dv;
-                    heap.push(Reverse((Key(dv), v)));
+            for slot in self.index.range(u) {
+                let h = halves[slot];
+                if self.states.get(h.edge as usize) == Some(&EdgeState::Invalid) {
+                    continue;
+                }
+                let dv = du + self.index.weight(slot, u);
+                if dv < d[h.to as usize] {
+                    d[h.to as usize] = dv;
+                    heap.push(Reverse((Key(dv), h.to)));
                 }
             }
         }
@@ -297,30 +342,44 @@ impl Ord for Key {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use petgraph::graph::NodeIndex;
 
     #[test]
     fn bound_is_below_graph_distance_on_a_path() {
-        // 0 - 1 - 2 - 3 with weights 1, 2, 3; and a lone node 4
-        let mut g = UnGraph::<(), f64>::default();
-        for _ in 0..5 {
-            g.add_node(());
-        }
-        for (a, b, w) in [(0, 1, 1.0), (1, 2, 2.0), (2, 3, 3.0)] {
-            g.add_edge(NodeIndex::new(a), NodeIndex::new(b), w);
-        }
+        // 0 - 1 - 2 - 3 with weights 1, 2, 3 (points on a line); and a lone node 4
+        use super::super::graph::Edge;
+        use crate::{Metric, neighbors::KeyMetric};
+        let xs: [f64; 5] = [3.0, 0.0, 100.0, 6.0, 1.0];
+        let ids = [1u32, 4, 0, 3];
+        let edges: Vec<Edge> = ids
+            .windows(2)
+            .map(|w| Edge {
+                a: w[0],
+                b: w[1],
+                w: (xs[w[0] as usize] - xs[w[1] as usize]).abs(),
+            })
+            .collect();
+        let metric = KeyMetric::new(Metric::ConfigEuclidean, 1);
+        let index = SearchIndex::new(metric, 1, &xs, &edges, true, None);
         let states = vec![EdgeState::Valid; 3];
         let mut c = Components::new(5);
-        c.union(0, 1);
-        c.union(1, 2);
-        c.union(2, 3);
-        let l = Landmarks::compute(&g, &states, &c, 2);
-        // farthest from node 0 is node 3, then node 0
-        assert_eq!(l.row(3)[0], 0.0);
-        assert_eq!(l.row(0)[0], 6.0);
-        assert_eq!(l.row(0)[1], 0.0);
-        let h = Landmarks::bound(l.row(0), l.row(3));
+        for w in ids.windows(2) {
+            c.union(w[0], w[1]);
+        }
+        let l = Landmarks::compute(&index, &states, &c, 2, 3);
+        // farthest from node 0 (x = 3) are nodes 1 and 3 (x = 0 and 6), the tie goes to the
+        // smaller id; then node 3, farthest from node 1
+        assert_eq!(l.distance(1, 0), Some(0.0));
+        assert_eq!(l.distance(3, 0), Some(6.0));
+        assert_eq!(l.distance(3, 1), Some(0.0));
+        assert_eq!(l.distance(2, 0), Some(0.0));
+        assert_eq!(l.distance(2, 2), None);
+        let h = Landmarks::bound(l.node_row(1), l.node_row(3));
         assert!(h <= 6.0 && h > 5.99);
-        assert_eq!(l.row(4), &[0.0, 0.0]);
+        let active = l.active(index.rank(1), index.rank(3));
+        assert_eq!(active.len(), 2);
+        assert!(Landmarks::bound_active(l.node_row(1), &active) > 5.99);
+        // node-major round trip
+        let again = Landmarks::from_node_major(2, 5, 3, &l.to_node_major(), &index).unwrap();
+        assert_eq!(again, l);
     }
 }

@@ -7,9 +7,11 @@
 //!
 //! The roadmap owns its data and borrows nothing from the scene: node configurations are stored
 //! flat (`dof` values per node), the metric keys beside them (only for the workspace metrics;
-//! for the configuration metrics the key is the configuration), the graph is a petgraph
-//! `UnGraph<(), f64>` whose edge weights are metric lengths, and a union-find tracks the
-//! connected components. [`Roadmap::to_parts`] / [`Roadmap::from_parts`] expose the plain data
+//! for the configuration metrics the key is the configuration), the edges are a list in
+//! insertion order with their metric lengths (`graph.rs`, measured faster and smaller than
+//! petgraph's graph), the query search runs on its own layout with nodes renumbered for
+//! memory locality (`search.rs`), and a union-find tracks the connected
+//! components. [`Roadmap::to_parts`] / [`Roadmap::from_parts`] expose the plain data
 //! so the roadmap can be saved and loaded; [`io`] is the binary file format
 //! ([`Roadmap::save`], [`Roadmap::load`], [`io::read_info`]).
 //!
@@ -27,11 +29,13 @@
 mod build;
 mod components;
 mod enhance;
+mod graph;
 pub mod io;
 pub mod landmarks;
 mod lazy;
 mod query;
 mod revalidate;
+mod search;
 
 pub use build::GrowReport;
 pub use components::Components;
@@ -44,15 +48,15 @@ pub use revalidate::RevalidateReport;
 
 use std::sync::OnceLock;
 
-use petgraph::graph::{NodeIndex, UnGraph};
-use petgraph::visit::EdgeRef;
-
 use crate::PlanningContext;
 use crate::error::{BuildRoadmapError, RoadmapPartsError};
 
 use crate::metric::Distance;
 use crate::neighbors::{KeyMetric, NearestNeighbors, NeighborIndex, key_of};
 use crate::options::RoadmapOptions;
+
+use graph::Edge;
+use search::SearchIndex;
 
 /// The id of a roadmap node (a milestone). Ids are dense: `0..node_count()`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -64,18 +68,6 @@ impl NodeId {
     /// The id as an index.
     pub fn index(self) -> usize {
         self.0 as usize
-    }
-}
-
-impl From<NodeIndex<u32>> for NodeId {
-    fn from(n: NodeIndex<u32>) -> Self {
-        NodeId(n.index() as u32)
-    }
-}
-
-impl From<NodeId> for NodeIndex<u32> {
-    fn from(n: NodeId) -> Self {
-        NodeIndex::new(n.index())
     }
 }
 
@@ -279,7 +271,16 @@ pub struct Roadmap {
     configs: Vec<f64>,
     /// Workspace keys; empty for the configuration metrics (the configuration is the key).
     keys: Vec<f64>,
-    graph: UnGraph<(), f64>,
+    /// Every edge in insertion order (the edge index is the position).
+    edges: Vec<Edge>,
+    /// Whether every edge weight is the metric distance of its ends' keys (always for a
+    /// built roadmap; checked for one made from parts).
+    lengths_exact: bool,
+    /// The search layout with the landmark table, built on first use after nodes or edges
+    /// were added (see `search.rs`).
+    search: OnceLock<SearchIndex>,
+    /// Nodes from this id on have no edges (they were added after the last edge).
+    edgeless_from: u32,
     /// One state per edge, by edge index.
     edge_states: Vec<EdgeState>,
     /// One state per node, by node id.
@@ -293,9 +294,6 @@ pub struct Roadmap {
     index: NeighborIndex,
     samples_drawn: u64,
     enhance_rounds: u64,
-    /// Landmark distances for the query search, computed on first use (see [`Landmarks`]);
-    /// dropped when the usable graph can get shorter distances.
-    landmarks: OnceLock<Landmarks>,
 }
 
 /// The plain data of a roadmap, for saving and loading (see [`Roadmap::to_parts`]).
@@ -362,7 +360,10 @@ impl Roadmap {
             key_len,
             configs: Vec::new(),
             keys: Vec::new(),
-            graph: UnGraph::default(),
+            edges: Vec::new(),
+            lengths_exact: true,
+            search: OnceLock::new(),
+            edgeless_from: 0,
             edge_states: Vec::new(),
             node_states: Vec::new(),
             checking: EdgeChecking::Eager,
@@ -372,7 +373,6 @@ impl Roadmap {
             index: NeighborIndex::new(key_metric, key_len),
             samples_drawn: 0,
             enhance_rounds: 0,
-            landmarks: OnceLock::new(),
         })
     }
 
@@ -440,12 +440,12 @@ impl Roadmap {
 
     /// Number of nodes.
     pub fn node_count(&self) -> usize {
-        self.graph.node_count()
+        self.configs.len() / self.dof.max(1)
     }
 
     /// Number of edges, whatever their state (see [`edge_state_counts`](Self::edge_state_counts)).
     pub fn edge_count(&self) -> usize {
-        self.graph.edge_count()
+        self.edges.len()
     }
 
     /// Number of connected components.
@@ -470,9 +470,7 @@ impl Roadmap {
     /// from), whatever their state; the `i`-th edge's state is
     /// [`edge_state(i)`](Self::edge_state).
     pub fn edges(&self) -> impl ExactSizeIterator<Item = (NodeId, NodeId, f64)> + '_ {
-        self.graph
-            .edge_references()
-            .map(|e| (e.source().into(), e.target().into(), *e.weight()))
+        self.edges.iter().map(|e| (NodeId(e.a), NodeId(e.b), e.w))
     }
 
     /// A representative id of the component of `id` (equal for nodes of one component).
@@ -503,17 +501,73 @@ impl Roadmap {
         if id.index() >= self.node_count() {
             return 0;
         }
-        self.graph
-            .edges(id.into())
-            .filter(|e| self.edge_states.get(e.id().index()) != Some(&EdgeState::Invalid))
+        let index = self.search_index();
+        index
+            .at(index.rank(id.0))
+            .iter()
+            .filter(|h| self.edge_states.get(h.edge as usize) != Some(&EdgeState::Invalid))
             .count()
     }
 
-    /// The graph, read-only (node weights are `()`; node index `i` is [`NodeId`]`(i)`). It
-    /// holds every edge whatever its state; edge index `i` has state
-    /// [`edge_state(i)`](Self::edge_state).
-    pub fn graph(&self) -> &UnGraph<(), f64> {
-        &self.graph
+    /// The edges at node `id` as `(edge index, other end, weight)`, in increasing edge
+    /// index, whatever their state (empty if there is no such node). An edge from a node to
+    /// itself is listed once.
+    ///
+    /// # Complexity
+    /// `O(degree)`; the first call after nodes or edges were added rebuilds the search index,
+    /// `O(n log n + m)`.
+    pub fn edges_at(&self, id: NodeId) -> impl ExactSizeIterator<Item = (usize, NodeId, f64)> + '_ {
+        let index = self.search_index();
+        index.at(index.rank(id.0)).iter().map(move |h| {
+            let edge = &self.edges[h.edge as usize];
+            (h.edge as usize, NodeId(edge.other(id.0)), edge.w)
+        })
+    }
+
+    /// The index of an edge between `a` and `b` (either direction), the smallest if there
+    /// are several; `None` if there is none.
+    pub fn find_edge(&self, a: NodeId, b: NodeId) -> Option<usize> {
+        let index = self.search_index();
+        let rb = index.rank(b.0);
+        index
+            .at(index.rank(a.0))
+            .iter()
+            .find(|h| h.to == rb)
+            .map(|h| h.edge as usize)
+    }
+
+    /// Whether an edge joins `a` and `b`; free of the search index (no rebuild) when either was
+    /// added after the last edge, as the new nodes of a growth round are.
+    pub(crate) fn has_edge(&self, a: u32, b: u32) -> bool {
+        if a >= self.edgeless_from || b >= self.edgeless_from {
+            return false;
+        }
+        self.find_edge(NodeId(a), NodeId(b)).is_some()
+    }
+
+    /// The search layout, rebuilt if nodes or edges were added since it was last used.
+    pub(crate) fn search_index(&self) -> &SearchIndex {
+        self.search.get_or_init(|| {
+            SearchIndex::new(
+                self.key_metric,
+                self.key_len,
+                self.keys(),
+                &self.edges,
+                self.lengths_exact,
+                self.index.spatial_order(),
+            )
+        })
+    }
+
+    /// The edge with index `e` (callers pass indices below `edge_count()`).
+    #[inline]
+    pub(crate) fn edge(&self, e: u32) -> &Edge {
+        &self.edges[e as usize]
+    }
+
+    /// Every edge, by index.
+    pub(crate) fn raw_edges(&self) -> &[Edge] {
+        &self.edges
     }
 
     /// The options the roadmap was built with.
@@ -574,13 +628,12 @@ impl Roadmap {
     pub fn memory_bytes(&self) -> usize {
         let f = std::mem::size_of::<f64>();
         let nodes = self.configs.capacity() * f + self.keys.capacity() * f;
-        let graph = self.graph.capacity().0 * std::mem::size_of::<petgraph::graph::Node<(), u32>>()
-            + self.graph.capacity().1 * std::mem::size_of::<petgraph::graph::Edge<f64, u32>>();
+        let graph = self.edges.capacity() * std::mem::size_of::<Edge>()
+            + self.search.get().map_or(0, SearchIndex::memory_bytes);
         let comps = self.components.len() * 8;
         let states = self.edge_states.capacity() + self.node_states.capacity();
         let tree = self.index.memory_bytes();
-        let landmarks = self.landmarks.get().map_or(0, Landmarks::memory_bytes);
-        nodes + graph + comps + states + tree + landmarks
+        nodes + graph + comps + states + tree
     }
 
     /// The landmark table of the query search ([`Landmarks`]), computed now if it is not
@@ -591,26 +644,34 @@ impl Roadmap {
     /// # Complexity
     /// `O(l (n + m) log n)` for `l` = [`DEFAULT_LANDMARKS`] + 1 the first time, `O(1)` after.
     pub fn landmarks(&self) -> &Landmarks {
-        self.landmarks.get_or_init(|| {
+        let index = self.search_index();
+        index.landmarks.get_or_init(|| {
             Landmarks::compute(
-                &self.graph,
+                index,
                 &self.edge_states,
                 &self.components,
                 DEFAULT_LANDMARKS,
+                self.edge_count(),
             )
         })
     }
 
     /// The landmark table if it has been computed (or loaded) and is still current.
     pub fn landmarks_if_ready(&self) -> Option<&Landmarks> {
-        self.landmarks.get()
+        self.search.get().and_then(|s| s.landmarks.get())
     }
 
-    /// Installs a loaded landmark table; ignored unless it was made for this many nodes and
-    /// edges.
-    pub(crate) fn install_landmarks(&mut self, table: Landmarks) {
-        if table.node_count() == self.node_count() && table.edge_count() == self.edge_count() {
-            self.landmarks = OnceLock::from(table);
+    /// Installs a loaded landmark table (building the search index); ignored unless it was
+    /// made for this many nodes and edges and its values are sound.
+    pub(crate) fn install_landmarks(&mut self, table: &io::StoredLandmarks) {
+        if table.nodes != self.node_count() || table.edges != self.edge_count() {
+            return;
+        }
+        let index = self.search_index();
+        if let Some(t) =
+            Landmarks::from_node_major(table.count, table.nodes, table.edges, &table.dist, index)
+        {
+            let _ = index.landmarks.set(t);
         }
     }
 
@@ -623,17 +684,7 @@ impl Roadmap {
             key_len: self.key_len,
             nodes: self.configs.clone(),
             keys: self.keys.clone(),
-            edges: self
-                .graph
-                .edge_references()
-                .map(|e| {
-                    (
-                        e.source().index() as u32,
-                        e.target().index() as u32,
-                        *e.weight(),
-                    )
-                })
-                .collect(),
+            edges: self.edges.iter().map(|e| (e.a, e.b, e.w)).collect(),
             samples_drawn: self.samples_drawn,
             enhance_rounds: self.enhance_rounds,
             edge_states: self.edge_states.clone(),
@@ -734,38 +785,38 @@ impl Roadmap {
         };
         let key_metric = KeyMetric::new(parts.options.metric, parts.key_group);
         // three independent rebuilds (in parallel with rayon): the neighbour index, built at
-        // once from all keys; the graph; the components of the edges that are not invalid
-        let (index, graph, components) = {
+        // once from all keys; whether the weights are the metric lengths of the keys; the
+        // components of the edges that are not invalid (ranges and weights were checked above)
+        let edges: Vec<Edge> = parts
+            .edges
+            .iter()
+            .map(|&(a, b, w)| Edge { a, b, w })
+            .collect();
+        drop(parts.edges);
+        let (index, lengths_exact, components) = {
             let index_keys: &[f64] = if workspace { &parts.keys } else { &parts.nodes };
-            let edges = &parts.edges;
-            let states = &edge_states;
+            let (edges, states) = (&edges, &edge_states);
             let build_index = || NeighborIndex::from_keys(key_metric, key_len, index_keys);
-            // ranges and weights were checked above
-            let build_graph = || {
-                let mut graph = UnGraph::with_capacity(n, edges.len());
-                for _ in 0..n {
-                    graph.add_node(());
-                }
-                for &(a, b, w) in edges {
-                    graph.add_edge(NodeIndex::new(a as usize), NodeIndex::new(b as usize), w);
-                }
-                graph
-            };
-            let build_components = || {
-                let mut components = Components::new(n);
-                for (&(a, b, _), &s) in edges.iter().zip(states) {
-                    if s != EdgeState::Invalid {
-                        components.union(a, b);
-                    }
-                }
-                components
+            let keys: &[f64] = index_keys;
+            let exact = |e: &Edge| {
+                let key = |v: u32| key_of(keys, key_len, v);
+                key_metric.distance(key(e.a), key(e.b)).to_bits() == e.w.to_bits()
             };
             #[cfg(feature = "rayon")]
-            let (index, (graph, components)) =
-                rayon::join(build_index, || rayon::join(build_graph, build_components));
+            let check_lengths = || {
+                use rayon::prelude::*;
+                edges.par_iter().with_min_len(4096).all(exact)
+            };
             #[cfg(not(feature = "rayon"))]
-            let (index, graph, components) = (build_index(), build_graph(), build_components());
-            (index, graph, components)
+            let check_lengths = || edges.iter().all(exact);
+            let build_components = || components_of(n, edges, states);
+            #[cfg(feature = "rayon")]
+            let (index, (lengths_exact, components)) =
+                rayon::join(build_index, || rayon::join(check_lengths, build_components));
+            #[cfg(not(feature = "rayon"))]
+            let (index, lengths_exact, components) =
+                (build_index(), check_lengths(), build_components());
+            (index, lengths_exact, components)
         };
         let mut roadmap = Roadmap {
             dof,
@@ -774,7 +825,10 @@ impl Roadmap {
             key_len,
             configs: parts.nodes,
             keys: parts.keys,
-            graph,
+            edges,
+            lengths_exact,
+            search: OnceLock::new(),
+            edgeless_from: n as u32,
             edge_states,
             node_states,
             checking: parts.checking,
@@ -784,7 +838,6 @@ impl Roadmap {
             index,
             samples_drawn: parts.samples_drawn,
             enhance_rounds: parts.enhance_rounds,
-            landmarks: OnceLock::new(),
         };
         roadmap.recount();
         Ok(roadmap)
@@ -801,7 +854,7 @@ impl Roadmap {
 
     /// Recomputes the components from the edges that are not invalid.
     pub(crate) fn rebuild_components(&mut self) {
-        self.components = components_of(self.node_count(), &self.graph, &self.edge_states);
+        self.components = components_of(self.node_count(), &self.edges, &self.edge_states);
     }
 
     /// Sets the state of edge `e`, keeping the counts (not the components) current.
@@ -814,7 +867,9 @@ impl Roadmap {
         *self.counts.slot(state) += 1;
         if old == EdgeState::Invalid && state != EdgeState::Invalid {
             // a freed edge can shorten distances: the landmark bounds may no longer hold
-            self.landmarks.take();
+            if let Some(index) = self.search.get_mut() {
+                index.landmarks.take();
+            }
         }
     }
 
@@ -844,8 +899,8 @@ impl Roadmap {
 
     /// Adds a node (not connected) and returns its id.
     pub(crate) fn push_node(&mut self, q: &[f64], distance: &Distance<'_>) -> u32 {
-        let id = self.graph.add_node(()).index() as u32;
-        self.landmarks.take();
+        let id = self.node_count() as u32;
+        self.search.take();
         self.configs.extend_from_slice(q);
         if self.key_metric.metric().needs_workspace() {
             let start = self.keys.len();
@@ -875,13 +930,11 @@ impl Roadmap {
     /// components (invalid edges never do).
     pub(crate) fn push_edge_with(&mut self, a: u32, b: u32, state: EdgeState) -> bool {
         let w = self.key_metric.distance(self.key(a), self.key(b));
-        self.graph
-            .add_edge(NodeIndex::new(a as usize), NodeIndex::new(b as usize), w);
+        self.edges.push(Edge { a, b, w });
+        self.search.take();
+        self.edgeless_from = self.node_count() as u32;
         self.edge_states.push(state);
         *self.counts.slot(state) += 1;
-        if state != EdgeState::Invalid {
-            self.landmarks.take();
-        }
         state != EdgeState::Invalid && self.components.union(a, b)
     }
 
@@ -924,16 +977,12 @@ impl Roadmap {
     }
 }
 
-/// The components of `n` nodes joined by the edges of `graph` that are not invalid.
-pub(crate) fn components_of(
-    n: usize,
-    graph: &UnGraph<(), f64>,
-    states: &[EdgeState],
-) -> Components {
+/// The components of `n` nodes joined by the `edges` that are not invalid.
+pub(crate) fn components_of(n: usize, edges: &[Edge], states: &[EdgeState]) -> Components {
     let mut c = Components::new(n);
-    for e in graph.edge_references() {
-        if states.get(e.id().index()) != Some(&EdgeState::Invalid) {
-            c.union(e.source().index() as u32, e.target().index() as u32);
+    for (i, e) in edges.iter().enumerate() {
+        if states.get(i) != Some(&EdgeState::Invalid) {
+            c.union(e.a, e.b);
         }
     }
     c

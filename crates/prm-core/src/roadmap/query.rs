@@ -5,9 +5,6 @@ use std::cell::RefCell;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use petgraph::graph::NodeIndex;
-use petgraph::visit::EdgeRef;
-
 use crate::PlanningContext;
 use crate::error::QueryError;
 use crate::neighbors::{NearestNeighbors, Neighbor};
@@ -15,6 +12,7 @@ use crate::options::{DirectLine, QueryOptions};
 use crate::path::Path;
 
 use super::landmarks::{Heuristic, Key, Landmarks};
+use super::search::{SearchIndex, WithDistance, with_distance};
 use super::{Components, EdgeState, NodeId, Roadmap};
 
 /// A path found by a query.
@@ -285,11 +283,8 @@ impl Roadmap {
                 let pairs: Vec<(u32, u32)> = unchecked
                     .iter()
                     .map(|&e| {
-                        let (a, b) = self
-                            .graph
-                            .edge_endpoints(petgraph::graph::EdgeIndex::new(e as usize))
-                            .map_or((0, 0), |(a, b)| (a.index() as u32, b.index() as u32));
-                        (a, b)
+                        let x = self.edge(e);
+                        (x.a, x.b)
                     })
                     .collect();
                 super::build::check_pairs(ctx, &self.configs, self.dof, &pairs, &mut ok);
@@ -307,7 +302,11 @@ impl Roadmap {
                     blocked |= !valid;
                 }
                 if blocked {
-                    comps = Some(super::components_of(self.node_count(), &self.graph, st));
+                    comps = Some(super::components_of(
+                        self.node_count(),
+                        self.raw_edges(),
+                        st,
+                    ));
                     continue;
                 }
             }
@@ -481,11 +480,23 @@ impl Roadmap {
         if a as usize >= n || b as usize >= n || !comps.same(a, b) {
             return None;
         }
+        let index = self.search_index();
         let table = match heuristic {
             Heuristic::Landmarks => Some(self.landmarks()),
             _ => None,
         };
-        let run = |s: &mut Scratch| self.astar(a, b, states, heuristic, table, s);
+        let run = |s: &mut Scratch| {
+            let job = Astar {
+                index,
+                a: index.rank(a),
+                b: index.rank(b),
+                states,
+                heuristic,
+                table,
+                scratch: s,
+            };
+            with_distance(self.key_metric, self.key_len, job)
+        };
         SCRATCH
             .try_with(|cell| match cell.try_borrow_mut() {
                 Ok(mut s) => run(&mut s),
@@ -493,45 +504,63 @@ impl Roadmap {
             })
             .unwrap_or_else(|_| run(&mut Scratch::default()))
     }
+}
 
-    /// The A* loop of [`search_with`](Self::search_with) on reusable scratch arrays.
-    fn astar(
-        &self,
-        a: u32,
-        b: u32,
-        states: &[EdgeState],
-        heuristic: Heuristic,
-        table: Option<&Landmarks>,
-        s: &mut Scratch,
-    ) -> Option<(f64, Vec<NodeId>, Vec<u32>)> {
-        s.reset(self.node_count());
-        let goal_key = self.key(b);
-        let goal_row = table.map_or(&[][..], |t| t.row(b));
+/// One A* search of [`Roadmap::search_with`] on the search index (`a` and `b` are search
+/// ids) with reusable scratch arrays.
+struct Astar<'a> {
+    index: &'a SearchIndex,
+    a: u32,
+    b: u32,
+    states: &'a [EdgeState],
+    heuristic: Heuristic,
+    table: Option<&'a Landmarks>,
+    scratch: &'a mut Scratch,
+}
+
+impl WithDistance for Astar<'_> {
+    type Output = Option<(f64, Vec<NodeId>, Vec<u32>)>;
+
+    fn run<D: Fn(&[f64], &[f64]) -> f64 + Copy>(self, distance: D) -> Self::Output {
+        let Astar {
+            index,
+            a,
+            b,
+            states,
+            heuristic,
+            table,
+            scratch: s,
+        } = self;
+        s.reset(index.len());
+        let goal_key = index.key(b);
+        let active = table.map_or_else(Vec::new, |t| t.active(a, b));
         let h = |v: u32| -> f64 {
             match heuristic {
                 Heuristic::Zero => 0.0,
-                Heuristic::Metric => self.key_metric.distance(self.key(v), goal_key),
+                Heuristic::Metric => distance(index.key(v), goal_key),
                 Heuristic::Landmarks => {
-                    let m = self.key_metric.distance(self.key(v), goal_key);
-                    table.map_or(m, |t| m.max(Landmarks::bound(t.row(v), goal_row)))
+                    let m = distance(index.key(v), goal_key);
+                    table.map_or(m, |t| m.max(Landmarks::bound_active(t.row(v), &active)))
                 }
             }
         };
+        let halves = index.halves();
         s.visit(a as usize, 0.0, u32::MAX, u32::MAX);
-        s.open.push(Reverse((Key(h(a)), a)));
-        while let Some(Reverse((_, u))) = s.open.pop() {
+        // ties are broken by node id, so the answer does not depend on the search order
+        s.open.push(Reverse((Key(h(a)), index.node(a), a)));
+        while let Some(Reverse((_, _, u))) = s.open.pop() {
             let ui = u as usize;
             if s.closed[ui] {
                 continue;
             }
             if u == b {
-                let mut route = vec![NodeId(b)];
+                let mut route = vec![NodeId(index.node(b))];
                 let mut edges = Vec::new();
                 let mut x = b;
                 while x != a {
                     edges.push(s.parent_edge[x as usize]);
                     x = s.parent[x as usize];
-                    route.push(NodeId(x));
+                    route.push(NodeId(index.node(x)));
                 }
                 route.reverse();
                 edges.reverse();
@@ -539,25 +568,22 @@ impl Roadmap {
             }
             s.closed[ui] = true;
             let gu = s.g[ui];
-            for e in self.graph.edges(NodeIndex::new(ui)) {
-                let id = e.id().index();
-                if states.get(id) == Some(&EdgeState::Invalid) {
+            for slot in index.range(u) {
+                let half = halves[slot];
+                if states.get(half.edge as usize) == Some(&EdgeState::Invalid) {
                     continue;
                 }
-                let v = if e.source().index() == ui {
-                    e.target().index()
-                } else {
-                    e.source().index()
-                };
-                let gv = gu + *e.weight();
+                let v = half.to as usize;
+                let gv = gu + index.weight_with(slot, u, distance);
                 let seen = s.seen(v);
                 if !seen || gv < s.g[v] {
                     // a closed node is reopened if it improves (never with a consistent
-                    // heuristic, kept so rounding in the bounds cannot cost optimality)
-                    let hv = if seen { s.h[v] } else { h(v as u32) };
-                    s.visit(v, gv, u, id as u32);
+                    // heuristic, kept so that rounding in the bounds cannot cost optimality)
+                    let hv = if seen { s.h[v] } else { h(half.to) };
+                    s.visit(v, gv, u, half.edge);
                     s.h[v] = hv;
-                    s.open.push(Reverse((Key(gv + hv), v as u32)));
+                    s.open
+                        .push(Reverse((Key(gv + hv), index.node(half.to), half.to)));
                 }
             }
         }
@@ -581,7 +607,8 @@ struct Scratch {
     parent: Vec<u32>,
     parent_edge: Vec<u32>,
     closed: Vec<bool>,
-    open: BinaryHeap<Reverse<(Key, u32)>>,
+    /// `(f, node id, search id)`.
+    open: BinaryHeap<Reverse<(Key, u32, u32)>>,
 }
 
 impl Scratch {
@@ -661,7 +688,15 @@ mod tests {
         };
         let opts = RoadmapOptions::default().with_samples(400).with_k(6);
         let r = Roadmap::build(&ctx, &opts, &Termination::none(), &mut no_progress).unwrap();
-        let dist = petgraph::algo::dijkstra(r.graph(), NodeIndex::new(0), None, |e| *e.weight());
+        use petgraph::graph::{NodeIndex, UnGraph};
+        let mut g = UnGraph::<(), f64>::with_capacity(r.node_count(), r.edge_count());
+        for _ in 0..r.node_count() {
+            g.add_node(());
+        }
+        for (a, b, w) in r.edges() {
+            g.add_edge(NodeIndex::new(a.index()), NodeIndex::new(b.index()), w);
+        }
+        let dist = petgraph::algo::dijkstra(&g, NodeIndex::new(0), None, |e| *e.weight());
         for b in (0..400u32).step_by(7) {
             match (r.search(0, b), dist.get(&NodeIndex::new(b as usize))) {
                 (Some((c, route)), Some(&d)) => {

@@ -127,22 +127,16 @@ impl Roadmap {
         let todo: Vec<Todo> = {
             let this = &*self;
             map_indices(this.edge_count(), |e| {
-                let Some((a, b)) = this
-                    .graph
-                    .edge_endpoints(petgraph::graph::EdgeIndex::new(e))
-                    .map(|(a, b)| (a.index(), b.index()))
-                else {
+                let Some((a, b)) = this.raw_edges().get(e).map(|x| (x.a, x.b)) else {
                     return Todo::Keep;
                 };
-                if this.node_invalid(a as u32) || this.node_invalid(b as u32) {
+                if this.node_invalid(a) || this.node_invalid(b) {
                     return Todo::Invalid;
                 }
                 let state = this.edge_states[e];
-                let marked = (state == EdgeState::Invalid && (restored[a] || restored[b]))
-                    || affected(
-                        this.node(super::NodeId(a as u32)),
-                        this.node(super::NodeId(b as u32)),
-                    );
+                let marked = (state == EdgeState::Invalid
+                    && (restored[a as usize] || restored[b as usize]))
+                    || affected(this.node(super::NodeId(a)), this.node(super::NodeId(b)));
                 match (marked, state) {
                     (false, _) => Todo::Keep,
                     (true, EdgeState::Unchecked) => Todo::Keep,
@@ -213,11 +207,7 @@ impl Roadmap {
     pub(crate) fn recheck_edges(&mut self, ctx: &PlanningContext<'_>, edges: &[usize]) -> usize {
         let pairs: Vec<(u32, u32)> = edges
             .iter()
-            .map(|&e| {
-                self.graph
-                    .edge_endpoints(petgraph::graph::EdgeIndex::new(e))
-                    .map_or((0, 0), |(a, b)| (a.index() as u32, b.index() as u32))
-            })
+            .map(|&e| self.raw_edges().get(e).map_or((0, 0), |x| (x.a, x.b)))
             .collect();
         let mut ok = Vec::new();
         super::build::check_pairs(ctx, &self.configs, self.dof, &pairs, &mut ok);

@@ -1,7 +1,6 @@
 //! The ALT query search (landmark bounds): optimal like Dijkstra, deterministic, saved in the
 //! roadmap file and recomputed when a file has no landmark section.
 
-use petgraph::visit::EdgeRef;
 use prm_core::*;
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
@@ -24,8 +23,22 @@ fn build(scene: &Scene, samples: usize, seed: u64, checking: EdgeChecking) -> Ro
     r
 }
 
+/// The usable edges at every node, from the public edge list (independent of the crate's
+/// search layout): `(other end, weight)`.
+fn usable_adjacency(r: &Roadmap) -> Vec<Vec<(usize, f64)>> {
+    let mut adj = vec![Vec::new(); r.node_count()];
+    for (i, (a, b, w)) in r.edges().enumerate() {
+        if r.edge_state(i) != Some(EdgeState::Invalid) {
+            adj[a.index()].push((b.index(), w));
+            adj[b.index()].push((a.index(), w));
+        }
+    }
+    adj
+}
+
 /// Dijkstra's distances from `a` over the edges that are not invalid (the oracle).
 fn dijkstra(r: &Roadmap, a: u32) -> Vec<f64> {
+    let adj = usable_adjacency(r);
     let mut d = vec![f64::INFINITY; r.node_count()];
     let mut done = vec![false; r.node_count()];
     d[a as usize] = 0.0;
@@ -41,22 +54,15 @@ fn dijkstra(r: &Roadmap, a: u32) -> Vec<f64> {
             return d;
         }
         done[u] = true;
-        for e in r.graph().edges(petgraph::graph::NodeIndex::new(u)) {
-            if r.edge_state(e.id().index()) == Some(EdgeState::Invalid) {
-                continue;
-            }
-            let v = if e.source().index() == u {
-                e.target().index()
-            } else {
-                e.source().index()
-            };
-            d[v] = d[v].min(d[u] + *e.weight());
+        for &(v, w) in &adj[u] {
+            d[v] = d[v].min(d[u] + w);
         }
     }
 }
 
 /// Checks `search` against Dijkstra from a few sources to every node.
 fn check_optimal(r: &Roadmap, sources: &[u32]) -> Result<(), TestCaseError> {
+    let adj = usable_adjacency(r);
     for &a in sources {
         let d = dijkstra(r, a);
         for b in 0..r.node_count() as u32 {
@@ -72,11 +78,10 @@ fn check_optimal(r: &Roadmap, sources: &[u32]) -> Result<(), TestCaseError> {
                     // the route is made of usable edges and costs what it says
                     let mut along = 0.0;
                     for w in route.windows(2) {
-                        let e = r
-                            .graph()
-                            .edges_connecting(w[0].into(), w[1].into())
-                            .filter(|e| r.edge_state(e.id().index()) != Some(EdgeState::Invalid))
-                            .map(|e| *e.weight())
+                        let e = adj[w[0].index()]
+                            .iter()
+                            .filter(|&&(v, _)| v == w[1].index())
+                            .map(|&(_, x)| x)
                             .fold(f64::INFINITY, f64::min);
                         prop_assert!(e.is_finite(), "{a}->{b}: route uses a missing edge");
                         along += e;
