@@ -212,7 +212,6 @@ fn one_run(
     run.nodes = roadmap.node_count();
     run.edges = roadmap.edge_count();
     run.components = roadmap.component_count();
-    run.memory_bytes = roadmap.memory_bytes();
 
     if let Some((start, goal)) = ends {
         let mut times = Vec::with_capacity(QUERY_REPEATS);
@@ -247,6 +246,8 @@ fn one_run(
             _ => run.found = Some(false),
         }
     }
+    // after the queries: with the search index and landmark table they built
+    run.memory_bytes = roadmap.memory_bytes();
     Ok(run)
 }
 

@@ -211,7 +211,16 @@ impl KdNeighbors {
         Some(tree)
     }
 
-    /// Heap memory held by the index, in bytes.
+    /// Gives back the spare capacity of the tree's vectors.
+    pub fn shrink(&mut self) {
+        self.nodes.shrink_to_fit();
+        self.bucket_len.shrink_to_fit();
+        self.bucket_ids.shrink_to_fit();
+        self.bucket_keys.shrink_to_fit();
+        self.unindexed.shrink_to_fit();
+    }
+
+    /// Heap memory held by the tree, in bytes.
     pub fn memory_bytes(&self) -> usize {
         self.nodes.capacity() * std::mem::size_of::<Node>()
             + self.bucket_len.capacity() * 4

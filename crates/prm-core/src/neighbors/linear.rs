@@ -28,6 +28,11 @@ impl LinearNeighbors {
         self.ids.capacity() * std::mem::size_of::<u32>()
     }
 
+    /// Gives back the spare capacity of the id list.
+    pub fn shrink(&mut self) {
+        self.ids.shrink_to_fit();
+    }
+
     fn scan(&self, keys: &[f64], query: &[f64], exclude: Option<u32>, out: &mut Vec<Neighbor>) {
         out.clear();
         out.extend(

@@ -208,6 +208,14 @@ impl NeighborIndex {
         }
     }
 
+    /// Gives back the spare capacity of the index's vectors.
+    pub fn shrink(&mut self) {
+        match self {
+            NeighborIndex::Kd(i) => i.shrink(),
+            NeighborIndex::Linear(i) => i.shrink(),
+        }
+    }
+
     /// Heap memory held by the index itself, in bytes (the linear scan holds only ids).
     pub fn memory_bytes(&self) -> usize {
         match self {

@@ -130,6 +130,7 @@ impl Roadmap {
             report.edge_checks = checks;
         }
         report.stopped = reporter.stopped();
+        self.shrink();
         Ok(report)
     }
 

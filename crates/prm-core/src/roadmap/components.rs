@@ -31,6 +31,12 @@ impl Components {
         id
     }
 
+    /// Gives back the spare capacity of the sets' vectors.
+    pub fn shrink(&mut self) {
+        self.parent.shrink_to_fit();
+        self.size.shrink_to_fit();
+    }
+
     /// Number of ids.
     pub fn len(&self) -> usize {
         self.parent.len()

@@ -144,6 +144,7 @@ impl Roadmap {
         }
         run.report.components_after = self.component_count();
         run.report.stopped = run.reporter.stopped();
+        self.shrink();
         Ok(run.report)
     }
 

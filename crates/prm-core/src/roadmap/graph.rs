@@ -3,18 +3,17 @@
 //! Until 0.1 the roadmap kept its edges in a petgraph `UnGraph<(), f64>`. Its adjacency is a
 //! linked list threaded through a 24-byte edge record, so walking a node's edges is a chain of
 //! dependent loads over nodes scattered in memory, and the graph search of a query was memory
-//! bound. The roadmap now keeps a plain edge list (16 bytes an edge: both ends and the exact
-//! `f64` metric length) and, for the search, a compressed adjacency over nodes renumbered for
+//! bound. The roadmap now keeps a plain edge list (8 bytes an edge: both ends; the weight is
+//! the metric distance of the ends' keys, recomputed bit for bit when needed, and stored only
+//! for a roadmap made from parts whose weights are something else) and, for the search, a compressed adjacency over nodes renumbered for
 //! locality (`search.rs`); figures in `docs/benchmarks.md`. petgraph stays a dev-dependency,
 //! as the Dijkstra oracle of the tests.
 
-/// One edge of the roadmap: ends `a` (the node it was found from) and `b`, and its metric
-/// length.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// One edge of the roadmap: ends `a` (the node it was found from) and `b`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Edge {
     pub(crate) a: u32,
     pub(crate) b: u32,
-    pub(crate) w: f64,
 }
 
 impl Edge {
@@ -31,9 +30,9 @@ mod tests {
 
     #[test]
     fn other_end() {
-        let e = Edge { a: 2, b: 1, w: 1.0 };
+        let e = Edge { a: 2, b: 1 };
         assert_eq!((e.other(1), e.other(2)), (2, 1));
-        let l = Edge { a: 3, b: 3, w: 0.0 };
+        let l = Edge { a: 3, b: 3 };
         assert_eq!(l.other(3), 3);
     }
 }

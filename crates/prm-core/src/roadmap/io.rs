@@ -33,9 +33,10 @@
 //! 10. edge states: `m` bytes ([`EdgeState::to_byte`]);
 //! 11. components: `n` `u32`, the component number of each node (0 = the one holding node
 //!     0, numbered by first appearance); checked against the recomputed components;
-//! 12. landmarks (optional): `count: u32`, `0: u32`, node count `u64`, edge count `u64`, then
-//!     `n * count` `f32`, the landmark distances of the query search
-//!     ([`Landmarks`]), node-major; a loaded roadmap uses them without
+//! 12. landmarks (optional): `count: u32`, encoding `u32`, node count `u64`, edge count
+//!     `u64`, then the landmark distances of the query search ([`Landmarks`]), node-major:
+//!     for encoding 1 (written since 0.1.1) the step `f64` and `n * count` quantised `u16`,
+//!     for encoding 0 (read only) `n * count` `f32`; a loaded roadmap uses them without
 //!     recomputing, and recomputes them when they are missing or do not fit;
 //! 13. settings (optional, 8 bytes): rejected-edge policy (`u32`, 0 discard, 1 keep,
 //!     [`RejectedEdges`]), then 0 (`u32`); missing means discard.
@@ -93,6 +94,10 @@ const ENTRY_LEN: usize = 32;
 const SUMMARY_LEN: usize = 88;
 const OPTIONS_LEN: usize = 49;
 const LANDMARKS_HEAD: usize = 24;
+
+/// Landmark section encodings: `f32` values (read only) and `u16` steps with an `f64` step.
+const LANDMARKS_F32: u32 = 0;
+const LANDMARKS_QUANTISED: u32 = 1;
 const SETTINGS_LEN: usize = 8;
 
 /// The section kinds of format version 1.
@@ -542,7 +547,7 @@ impl Roadmap {
             m * 8,
             m,
             n * 4,
-            LANDMARKS_HEAD + landmarks.node_count() * landmarks.count() * 4,
+            LANDMARKS_HEAD + 8 + landmarks.node_count() * landmarks.count() * 2,
             SETTINGS_LEN,
         ];
         let table_end = HEADER_LEN + KINDS.len() * ENTRY_LEN;
@@ -608,8 +613,8 @@ impl Roadmap {
                     }
                 }
                 Kind::EdgeWeights => {
-                    for e in self.raw_edges() {
-                        out.extend_from_slice(&e.w.to_le_bytes());
+                    for (_, _, w) in self.edges() {
+                        out.extend_from_slice(&w.to_le_bytes());
                     }
                 }
                 Kind::EdgeStates => out.extend(self.edge_states.iter().map(|s| s.to_byte())),
@@ -620,10 +625,12 @@ impl Roadmap {
                 }
                 Kind::Landmarks => {
                     put_u32(&mut out, landmarks.count() as u32);
-                    put_u32(&mut out, 0);
+                    put_u32(&mut out, LANDMARKS_QUANTISED);
                     put_u64(&mut out, landmarks.node_count() as u64);
                     put_u64(&mut out, landmarks.edge_count() as u64);
-                    for x in landmarks.to_node_major() {
+                    let (step, q) = landmarks.to_node_major();
+                    out.extend_from_slice(&step.to_le_bytes());
+                    for x in q {
                         out.extend_from_slice(&x.to_le_bytes());
                     }
                 }
@@ -1102,7 +1109,15 @@ pub(crate) struct StoredLandmarks {
     pub(crate) count: usize,
     pub(crate) nodes: usize,
     pub(crate) edges: usize,
-    pub(crate) dist: Vec<f32>,
+    pub(crate) values: StoredValues,
+}
+
+/// The values of a stored landmark table, by encoding.
+pub(crate) enum StoredValues {
+    /// `f32` distances (encoding 0).
+    F32(Vec<f32>),
+    /// Quantised distances and their step (encoding 1).
+    Quantised { step: f64, q: Vec<u16> },
 }
 
 fn parse_landmarks(b: &[u8]) -> Option<StoredLandmarks> {
@@ -1110,21 +1125,36 @@ fn parse_landmarks(b: &[u8]) -> Option<StoredLandmarks> {
         return None;
     }
     let count = u32_at(b, 0) as usize;
+    let encoding = u32_at(b, 4);
     let nodes = usize::try_from(u64_at(b, 8)).ok()?;
     let edges = usize::try_from(u64_at(b, 16)).ok()?;
     let body = &b[LANDMARKS_HEAD..];
-    if count == 0 || nodes.checked_mul(count)?.checked_mul(4)? != body.len() {
+    let values = nodes.checked_mul(count)?;
+    if count == 0 {
         return None;
     }
-    let dist = body
-        .chunks_exact(4)
-        .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
-        .collect();
+    let values = match encoding {
+        LANDMARKS_F32 if values.checked_mul(4)? == body.len() => StoredValues::F32(
+            body.chunks_exact(4)
+                .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+                .collect(),
+        ),
+        LANDMARKS_QUANTISED if values.checked_mul(2)?.checked_add(8)? == body.len() => {
+            StoredValues::Quantised {
+                step: f64::from_le_bytes(body[..8].try_into().ok()?),
+                q: body[8..]
+                    .chunks_exact(2)
+                    .map(|c| u16::from_le_bytes([c[0], c[1]]))
+                    .collect(),
+            }
+        }
+        _ => return None,
+    };
     Some(StoredLandmarks {
         count,
         nodes,
         edges,
-        dist,
+        values,
     })
 }
 

@@ -20,9 +20,12 @@
 //! query (or [`Roadmap::landmarks`](super::Roadmap::landmarks)).
 //!
 //! # Storage
-//! Distances are kept as `f32` (rounded to nearest) in node-major order, `count` values per
-//! node. The heuristic subtracts a margin of `2^-23 (a + b)` from each `|a - b|`, which covers
-//! the rounding of both values, so it stays a lower bound of the exact (`f64`) one.
+//! Distances are quantised to `u16` steps of `max / 65535` (`max` the largest distance in the
+//! table; rounded to nearest), `count` values per node: 32 bytes a node for 16 landmarks, half
+//! of `f32`. The heuristic subtracts 1.01 steps from each difference, which covers
+//! the rounding of both values, so it stays a lower bound of the exact one. The bound is then
+//! admissible but may break consistency by a step; the search reopens a node whose cost
+//! improves, so it stays optimal.
 //!
 //! Rows are kept in the search order of the roadmap's search index (nodes near each other in
 //! the metric near each other in memory, see `search.rs`); [`distance`](Landmarks::distance)
@@ -40,18 +43,21 @@
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+use std::sync::Arc;
 
 use super::search::SearchIndex;
 use super::{Components, EdgeState};
 
-/// Landmarks per component used by the roadmap (16 `f32` values, 64 bytes per node).
+/// Landmarks per component used by the roadmap (16 `u16` values, 32 bytes per node).
 pub const DEFAULT_LANDMARKS: usize = 16;
 
 /// Landmarks a query uses: those with the largest bounds between its ends.
 pub const ACTIVE: usize = 6;
 
-/// Relative margin that makes the `f32` differences lower bounds of the exact ones (2^-23).
-const MARGIN: f64 = 1.0 / 8_388_608.0;
+/// Quantisation steps subtracted from a difference of stored values: one for the rounding
+/// of both values (half a step each), and a hundredth more for the rounding of the `f32`
+/// values they may come from (relative `2^-24`, at most `0.004` steps at the largest value).
+const MARGIN_STEPS: f64 = 1.01;
 
 /// Which lower bound guides the query search (see [`Roadmap::search_with_heuristic`](super::Roadmap::search_with_heuristic)).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -69,22 +75,25 @@ pub enum Heuristic {
 }
 
 /// Graph distances from a few landmarks per component (see the [module docs](self)). Two
-/// tables are equal when they hold the same distances for the same node ids, whatever their
-/// row order.
+/// tables are equal when they hold the same values for the same node ids, whatever their row
+/// order.
 #[derive(Clone, Debug)]
 pub struct Landmarks {
     count: usize,
     nodes: usize,
     edges: usize,
-    /// `count` distances per node, rows in search order.
-    dist: Vec<f32>,
-    /// Row of each node id.
-    rank: Vec<u32>,
+    /// Distance per quantisation step: a stored `q` stands for `q * step`.
+    step: f64,
+    /// `count` quantised distances per node, rows in search order.
+    q: Vec<u16>,
+    /// Row of each node id (shared with the search index).
+    rank: Arc<[u32]>,
 }
 
 impl Landmarks {
-    /// Computes the table for a graph with the given edge states and components (which must be
-    /// the components of the edges that are not invalid).
+    /// Computes the table for the search index with the given edge states and components
+    /// (which must be the components of the edges that are not invalid), for a roadmap of
+    /// `edges` edges.
     ///
     /// # Complexity
     /// `count + 1` multi-source Dijkstra runs, `O((count + 1) (n + m) log n)`.
@@ -143,56 +152,77 @@ impl Landmarks {
                 }
             }
         }
+        let (step, q) = quantise(&dist);
         Self {
             count,
             nodes: n,
             edges,
-            dist,
-            rank: index.ranks().to_vec(),
+            step,
+            q,
+            rank: index.shared_ranks(),
         }
     }
 
-    /// Rebuilds a table from stored values: `count` per node, node-major, for a roadmap of
-    /// `nodes` nodes and `edges` edges, rows reordered for `index`. `None` if the sizes do
-    /// not fit or a value is negative or not finite.
+    /// Rebuilds a table from stored quantised values: `count` per node, node-major, with
+    /// their step, for a roadmap of `nodes` nodes and `edges` edges, rows reordered for
+    /// `index`. `None` if the sizes do not fit or the step is negative or not finite.
     pub(crate) fn from_node_major(
         count: usize,
-        nodes: usize,
-        edges: usize,
-        dist: &[f32],
+        (nodes, edges): (usize, usize),
+        step: f64,
+        q: &[u16],
         index: &SearchIndex,
     ) -> Option<Self> {
         let ok = count >= 1
             && nodes == index.len()
-            && nodes.checked_mul(count) == Some(dist.len())
-            && dist.iter().all(|x| x.is_finite() && *x >= 0.0);
+            && nodes.checked_mul(count) == Some(q.len())
+            && step.is_finite()
+            && step >= 0.0;
         if !ok {
             return None;
         }
-        let mut rows = Vec::with_capacity(dist.len());
+        let mut rows = Vec::with_capacity(q.len());
         for &v in index.order() {
             let s = v as usize * count;
-            rows.extend_from_slice(&dist[s..s + count]);
+            rows.extend_from_slice(&q[s..s + count]);
         }
         Some(Self {
             count,
             nodes,
             edges,
-            dist: rows,
-            rank: index.ranks().to_vec(),
+            step,
+            q: rows,
+            rank: index.shared_ranks(),
         })
     }
 
-    /// The table node-major (`count()` values per node id), as the file stores it.
+    /// [`from_node_major`](Self::from_node_major) from `f32` distances (the encoding of
+    /// files written before the quantised one); `None` also for a negative or non-finite
+    /// value.
+    pub(crate) fn from_node_major_f32(
+        count: usize,
+        sizes: (usize, usize),
+        dist: &[f32],
+        index: &SearchIndex,
+    ) -> Option<Self> {
+        if !dist.iter().all(|x| x.is_finite() && *x >= 0.0) {
+            return None;
+        }
+        let (step, q) = quantise(dist);
+        Self::from_node_major(count, sizes, step, &q, index)
+    }
+
+    /// The quantised table node-major (`count()` values per node id) and its step, as the
+    /// file stores it.
     ///
     /// # Complexity
     /// `O(n count)`, a new vector.
-    pub fn to_node_major(&self) -> Vec<f32> {
-        let mut out = Vec::with_capacity(self.dist.len());
+    pub fn to_node_major(&self) -> (f64, Vec<u16>) {
+        let mut out = Vec::with_capacity(self.q.len());
         for v in 0..self.nodes as u32 {
             out.extend_from_slice(self.node_row(v));
         }
-        out
+        (self.step, out)
     }
 
     /// Landmarks per component.
@@ -210,68 +240,96 @@ impl Landmarks {
         self.edges
     }
 
-    /// The stored distance from the `j`-th landmark of `node`'s component to `node` (`None`
-    /// out of range).
-    pub fn distance(&self, node: u32, j: usize) -> Option<f32> {
-        self.node_row(node).get(j).copied()
+    /// The distance one quantisation step stands for: a stored distance is within half a
+    /// step (plus `f32` rounding) of the graph distance.
+    pub fn step(&self) -> f64 {
+        self.step
     }
 
-    /// Heap memory of the table in bytes.
+    /// The stored distance from the `j`-th landmark of `node`'s component to `node` (`None`
+    /// out of range).
+    pub fn distance(&self, node: u32, j: usize) -> Option<f64> {
+        self.node_row(node)
+            .get(j)
+            .map(|&q| f64::from(q) * self.step)
+    }
+
+    /// Heap memory of the table in bytes (the row map is the search index's).
     pub fn memory_bytes(&self) -> usize {
-        self.dist.capacity() * std::mem::size_of::<f32>()
-            + self.rank.capacity() * std::mem::size_of::<u32>()
+        self.q.capacity() * std::mem::size_of::<u16>()
     }
 
     /// The row of node id `node` (empty out of range).
-    fn node_row(&self, node: u32) -> &[f32] {
+    fn node_row(&self, node: u32) -> &[u16] {
         self.rank.get(node as usize).map_or(&[], |&s| self.row(s))
     }
 
     /// The row of search id `s` (empty out of range).
     #[inline]
-    pub(crate) fn row(&self, s: u32) -> &[f32] {
+    pub(crate) fn row(&self, s: u32) -> &[u16] {
         let s = s as usize * self.count;
-        self.dist.get(s..s + self.count).unwrap_or(&[])
+        self.q.get(s..s + self.count).unwrap_or(&[])
     }
 
     /// The `ACTIVE` columns with the largest bounds between search ids `a` and `b`, with
-    /// `b`'s values: `(column, distance from that landmark to b)`.
-    pub(crate) fn active(&self, a: u32, b: u32) -> Vec<(usize, f32)> {
+    /// `b`'s values: `(column, stored value at b)`.
+    pub(crate) fn active(&self, a: u32, b: u32) -> Vec<(usize, u16)> {
         let (ra, rb) = (self.row(a), self.row(b));
-        let mut cols: Vec<(f64, usize)> = ra
+        let mut cols: Vec<(u16, usize)> = ra
             .iter()
             .zip(rb)
             .enumerate()
-            .map(|(j, (&x, &y))| (Self::bound(&[x], &[y]), j))
+            .map(|(j, (&x, &y))| (x.abs_diff(y), j))
             .collect();
-        cols.sort_by(|p, q| q.0.total_cmp(&p.0).then(p.1.cmp(&q.1)));
+        cols.sort_by(|p, q| q.0.cmp(&p.0).then(p.1.cmp(&q.1)));
         cols.truncate(ACTIVE);
         cols.sort_by_key(|c| c.1);
         cols.into_iter().map(|(_, j)| (j, rb[j])).collect()
     }
 
-    /// The landmark bound between row `v` and the target values of [`active`](Self::active).
+    /// The landmark lower bound of the graph distance between the node of row `v` and the
+    /// target of [`active`](Self::active): the largest difference of stored values, less
+    /// the rounding margin, in distance units (0 when negative).
     #[inline]
-    pub(crate) fn bound_active(v: &[f32], target: &[(usize, f32)]) -> f64 {
-        let mut h = 0.0f64;
+    pub(crate) fn bound_active(&self, v: &[u16], target: &[(usize, u16)]) -> f64 {
+        let mut h = 0u16;
         for &(j, y) in target {
-            let (x, y) = (f64::from(v[j]), f64::from(y));
-            h = h.max((x - y).abs() - MARGIN * (x + y));
+            h = h.max(v[j].abs_diff(y));
         }
-        h
+        ((f64::from(h) - MARGIN_STEPS) * self.step).max(0.0)
     }
 
-    /// The landmark lower bound of the distance between the nodes of rows `a` and `b`.
-    #[inline]
-    pub(crate) fn bound(a: &[f32], b: &[f32]) -> f64 {
-        let mut h = 0.0f64;
-        for (&x, &y) in a.iter().zip(b) {
-            let (x, y) = (f64::from(x), f64::from(y));
-            let v = (x - y).abs() - MARGIN * (x + y);
-            h = h.max(v);
-        }
-        h
+    /// The landmark lower bound between rows `a` and `b` over every landmark.
+    #[cfg(test)]
+    fn bound(&self, a: &[u16], b: &[u16]) -> f64 {
+        let h = a
+            .iter()
+            .zip(b)
+            .map(|(x, y)| x.abs_diff(*y))
+            .max()
+            .unwrap_or(0);
+        ((f64::from(h) - MARGIN_STEPS) * self.step).max(0.0)
     }
+}
+
+/// The step and the quantised values of distances: `step = max / 65535`, each value rounded
+/// to the nearest step.
+fn quantise(dist: &[f32]) -> (f64, Vec<u16>) {
+    let max = dist.iter().fold(0.0f64, |m, &x| m.max(f64::from(x)));
+    let step = max / f64::from(u16::MAX);
+    let q = dist
+        .iter()
+        .map(|&x| {
+            if step > 0.0 {
+                (f64::from(x) / step)
+                    .round()
+                    .clamp(0.0, f64::from(u16::MAX)) as u16
+            } else {
+                0
+            }
+        })
+        .collect();
+    (step, q)
 }
 
 impl PartialEq for Landmarks {
@@ -350,16 +408,9 @@ mod tests {
         use crate::{Metric, neighbors::KeyMetric};
         let xs: [f64; 5] = [3.0, 0.0, 100.0, 6.0, 1.0];
         let ids = [1u32, 4, 0, 3];
-        let edges: Vec<Edge> = ids
-            .windows(2)
-            .map(|w| Edge {
-                a: w[0],
-                b: w[1],
-                w: (xs[w[0] as usize] - xs[w[1] as usize]).abs(),
-            })
-            .collect();
+        let edges: Vec<Edge> = ids.windows(2).map(|w| Edge { a: w[0], b: w[1] }).collect();
         let metric = KeyMetric::new(Metric::ConfigEuclidean, 1);
-        let index = SearchIndex::new(metric, 1, &xs, &edges, true, None);
+        let index = SearchIndex::new(metric, 1, &xs, &edges, None, None);
         let states = vec![EdgeState::Valid; 3];
         let mut c = Components::new(5);
         for w in ids.windows(2) {
@@ -368,18 +419,31 @@ mod tests {
         let l = Landmarks::compute(&index, &states, &c, 2, 3);
         // farthest from node 0 (x = 3) are nodes 1 and 3 (x = 0 and 6), the tie goes to the
         // smaller id; then node 3, farthest from node 1
-        assert_eq!(l.distance(1, 0), Some(0.0));
-        assert_eq!(l.distance(3, 0), Some(6.0));
-        assert_eq!(l.distance(3, 1), Some(0.0));
+        let near = |x: Option<f64>, want: f64| x.is_some_and(|x| (x - want).abs() <= l.step());
+        assert!(near(l.distance(1, 0), 0.0));
+        assert!(near(l.distance(3, 0), 6.0));
+        assert!(near(l.distance(3, 1), 0.0));
+        assert!(near(l.distance(0, 0), 3.0));
         assert_eq!(l.distance(2, 0), Some(0.0));
         assert_eq!(l.distance(2, 2), None);
-        let h = Landmarks::bound(l.node_row(1), l.node_row(3));
-        assert!(h <= 6.0 && h > 5.99);
+        assert!((l.step() - 6.0 / 65535.0).abs() < 1e-15);
+        let h = l.bound(l.node_row(1), l.node_row(3));
+        assert!(h <= 6.0 && h > 5.999);
         let active = l.active(index.rank(1), index.rank(3));
         assert_eq!(active.len(), 2);
-        assert!(Landmarks::bound_active(l.node_row(1), &active) > 5.99);
-        // node-major round trip
-        let again = Landmarks::from_node_major(2, 5, 3, &l.to_node_major(), &index).unwrap();
+        assert!(l.bound_active(l.node_row(1), &active) > 5.999);
+        // a bound is never above the true distance: 0 to 4 (x = 3 and 1) is 2 apart
+        let b04 = l.bound(l.node_row(0), l.node_row(4));
+        assert!(b04 <= 2.0 && b04 > 1.999, "{b04}");
+        // node-major round trips, quantised and from f32
+        let (step, q) = l.to_node_major();
+        let again = Landmarks::from_node_major(2, (5, 3), step, &q, &index).unwrap();
         assert_eq!(again, l);
+        let f: Vec<f32> = q.iter().map(|&x| (f64::from(x) * step) as f32).collect();
+        let from_f32 = Landmarks::from_node_major_f32(2, (5, 3), &f, &index).unwrap();
+        assert_eq!(from_f32, l);
+        assert!(Landmarks::from_node_major_f32(2, (5, 3), &[-1.0; 10], &index).is_none());
+        assert!(Landmarks::from_node_major(2, (5, 3), f64::NAN, &q, &index).is_none());
+        assert!(Landmarks::from_node_major(3, (5, 3), step, &q, &index).is_none());
     }
 }

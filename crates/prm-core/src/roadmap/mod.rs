@@ -273,9 +273,10 @@ pub struct Roadmap {
     keys: Vec<f64>,
     /// Every edge in insertion order (the edge index is the position).
     edges: Vec<Edge>,
-    /// Whether every edge weight is the metric distance of its ends' keys (always for a
-    /// built roadmap; checked for one made from parts).
-    lengths_exact: bool,
+    /// The edge weights, by edge index, only when they are not the metric distances of the
+    /// ends' keys (never for a built roadmap; checked for one made from parts): otherwise a
+    /// weight is recomputed, bit for bit the same, when needed.
+    weights: Option<Vec<f64>>,
     /// The search layout with the landmark table, built on first use after nodes or edges
     /// were added (see `search.rs`).
     search: OnceLock<SearchIndex>,
@@ -361,7 +362,7 @@ impl Roadmap {
             configs: Vec::new(),
             keys: Vec::new(),
             edges: Vec::new(),
-            lengths_exact: true,
+            weights: None,
             search: OnceLock::new(),
             edgeless_from: 0,
             edge_states: Vec::new(),
@@ -470,7 +471,10 @@ impl Roadmap {
     /// from), whatever their state; the `i`-th edge's state is
     /// [`edge_state(i)`](Self::edge_state).
     pub fn edges(&self) -> impl ExactSizeIterator<Item = (NodeId, NodeId, f64)> + '_ {
-        self.edges.iter().map(|e| (NodeId(e.a), NodeId(e.b), e.w))
+        (0..self.edges.len()).map(|i| {
+            let e = self.edges[i];
+            (NodeId(e.a), NodeId(e.b), self.edge_weight(i))
+        })
     }
 
     /// A representative id of the component of `id` (equal for nodes of one component).
@@ -520,7 +524,8 @@ impl Roadmap {
         let index = self.search_index();
         index.at(index.rank(id.0)).iter().map(move |h| {
             let edge = &self.edges[h.edge as usize];
-            (h.edge as usize, NodeId(edge.other(id.0)), edge.w)
+            let e = h.edge as usize;
+            (e, NodeId(edge.other(id.0)), self.edge_weight(e))
         })
     }
 
@@ -553,7 +558,7 @@ impl Roadmap {
                 self.key_len,
                 self.keys(),
                 &self.edges,
-                self.lengths_exact,
+                self.weights.as_deref(),
                 self.index.spatial_order(),
             )
         })
@@ -563,6 +568,18 @@ impl Roadmap {
     #[inline]
     pub(crate) fn edge(&self, e: u32) -> &Edge {
         &self.edges[e as usize]
+    }
+
+    /// The weight of edge `e` (below `edge_count()`): the stored one if the roadmap keeps
+    /// weights, else the metric distance of its ends' keys.
+    pub(crate) fn edge_weight(&self, e: usize) -> f64 {
+        match &self.weights {
+            Some(w) => w[e],
+            None => {
+                let x = self.edges[e];
+                self.key_metric.distance(self.key(x.a), self.key(x.b))
+            }
+        }
     }
 
     /// Every edge, by index.
@@ -629,6 +646,7 @@ impl Roadmap {
         let f = std::mem::size_of::<f64>();
         let nodes = self.configs.capacity() * f + self.keys.capacity() * f;
         let graph = self.edges.capacity() * std::mem::size_of::<Edge>()
+            + self.weights.as_ref().map_or(0, |w| w.capacity() * f)
             + self.search.get().map_or(0, SearchIndex::memory_bytes);
         let comps = self.components.len() * 8;
         let states = self.edge_states.capacity() + self.node_states.capacity();
@@ -668,9 +686,16 @@ impl Roadmap {
             return;
         }
         let index = self.search_index();
-        if let Some(t) =
-            Landmarks::from_node_major(table.count, table.nodes, table.edges, &table.dist, index)
-        {
+        let sizes = (table.nodes, table.edges);
+        let fitted = match &table.values {
+            io::StoredValues::Quantised { step, q } => {
+                Landmarks::from_node_major(table.count, sizes, *step, q, index)
+            }
+            io::StoredValues::F32(d) => {
+                Landmarks::from_node_major_f32(table.count, sizes, d, index)
+            }
+        };
+        if let Some(t) = fitted {
             let _ = index.landmarks.set(t);
         }
     }
@@ -684,7 +709,7 @@ impl Roadmap {
             key_len: self.key_len,
             nodes: self.configs.clone(),
             keys: self.keys.clone(),
-            edges: self.edges.iter().map(|e| (e.a, e.b, e.w)).collect(),
+            edges: self.edges().map(|(a, b, w)| (a.0, b.0, w)).collect(),
             samples_drawn: self.samples_drawn,
             enhance_rounds: self.enhance_rounds,
             edge_states: self.edge_states.clone(),
@@ -787,28 +812,24 @@ impl Roadmap {
         // three independent rebuilds (in parallel with rayon): the neighbour index, built at
         // once from all keys; whether the weights are the metric lengths of the keys; the
         // components of the edges that are not invalid (ranges and weights were checked above)
-        let edges: Vec<Edge> = parts
-            .edges
-            .iter()
-            .map(|&(a, b, w)| Edge { a, b, w })
-            .collect();
-        drop(parts.edges);
+        let edges: Vec<Edge> = parts.edges.iter().map(|&(a, b, _)| Edge { a, b }).collect();
         let (index, lengths_exact, components) = {
             let index_keys: &[f64] = if workspace { &parts.keys } else { &parts.nodes };
             let (edges, states) = (&edges, &edge_states);
             let build_index = || NeighborIndex::from_keys(key_metric, key_len, index_keys);
             let keys: &[f64] = index_keys;
-            let exact = |e: &Edge| {
+            let exact = |&(a, b, w): &(u32, u32, f64)| {
                 let key = |v: u32| key_of(keys, key_len, v);
-                key_metric.distance(key(e.a), key(e.b)).to_bits() == e.w.to_bits()
+                key_metric.distance(key(a), key(b)).to_bits() == w.to_bits()
             };
+            let given = &parts.edges;
             #[cfg(feature = "rayon")]
             let check_lengths = || {
                 use rayon::prelude::*;
-                edges.par_iter().with_min_len(4096).all(exact)
+                given.par_iter().with_min_len(4096).all(exact)
             };
             #[cfg(not(feature = "rayon"))]
-            let check_lengths = || edges.iter().all(exact);
+            let check_lengths = || given.iter().all(exact);
             let build_components = || components_of(n, edges, states);
             #[cfg(feature = "rayon")]
             let (index, (lengths_exact, components)) =
@@ -825,8 +846,8 @@ impl Roadmap {
             key_len,
             configs: parts.nodes,
             keys: parts.keys,
+            weights: (!lengths_exact).then(|| parts.edges.iter().map(|e| e.2).collect()),
             edges,
-            lengths_exact,
             search: OnceLock::new(),
             edgeless_from: n as u32,
             edge_states,
@@ -841,6 +862,21 @@ impl Roadmap {
         };
         roadmap.recount();
         Ok(roadmap)
+    }
+
+    /// Gives back the spare capacity of the growing vectors (after a build or enhancement
+    /// round, so that memory is what the roadmap holds, not what its vectors reserved).
+    pub(crate) fn shrink(&mut self) {
+        self.configs.shrink_to_fit();
+        self.keys.shrink_to_fit();
+        self.edges.shrink_to_fit();
+        if let Some(w) = self.weights.as_mut() {
+            w.shrink_to_fit();
+        }
+        self.edge_states.shrink_to_fit();
+        self.node_states.shrink_to_fit();
+        self.components.shrink();
+        self.index.shrink();
     }
 
     /// Recomputes the edge counts by state.
@@ -930,7 +966,10 @@ impl Roadmap {
     /// components (invalid edges never do).
     pub(crate) fn push_edge_with(&mut self, a: u32, b: u32, state: EdgeState) -> bool {
         let w = self.key_metric.distance(self.key(a), self.key(b));
-        self.edges.push(Edge { a, b, w });
+        self.edges.push(Edge { a, b });
+        if let Some(ws) = self.weights.as_mut() {
+            ws.push(w);
+        }
         self.search.take();
         self.edgeless_from = self.node_count() as u32;
         self.edge_states.push(state);

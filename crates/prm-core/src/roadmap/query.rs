@@ -540,7 +540,7 @@ impl WithDistance for Astar<'_> {
                 Heuristic::Metric => distance(index.key(v), goal_key),
                 Heuristic::Landmarks => {
                     let m = distance(index.key(v), goal_key);
-                    table.map_or(m, |t| m.max(Landmarks::bound_active(t.row(v), &active)))
+                    table.map_or(m, |t| m.max(t.bound_active(t.row(v), &active)))
                 }
             }
         };

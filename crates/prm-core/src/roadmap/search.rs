@@ -24,7 +24,7 @@
 //! The index is built on first use after the roadmap's nodes or edges changed, in
 //! `O(n log n + m)`.
 
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
 use crate::neighbors::KeyMetric;
 
@@ -44,7 +44,7 @@ pub(crate) struct SearchIndex {
     key_len: usize,
     metric: KeyMetric,
     order: Vec<u32>,
-    rank: Vec<u32>,
+    rank: Arc<[u32]>,
     start: Vec<u32>,
     half: Vec<Half>,
     keys: Vec<f64>,
@@ -62,8 +62,8 @@ const PARALLEL_CELL: usize = 8192;
 
 impl SearchIndex {
     /// The index of `n` nodes with flat `keys` (`key_len` values each, node order) and
-    /// `edges`; `lengths_exact` says that every edge's weight is the metric distance of its
-    /// ends' keys (otherwise the stored weights are copied).
+    /// `edges`; `weights` are the edge weights when they are not the metric distances of the
+    /// ends' keys (copied per half-edge then).
     ///
     /// `order` is a proposed renumbering (search id to node id, e.g. the nearest-neighbour
     /// tree's [`spatial_order`](crate::KdNeighbors::spatial_order)); when it is not a
@@ -73,7 +73,7 @@ impl SearchIndex {
         key_len: usize,
         keys: &[f64],
         edges: &[Edge],
-        lengths_exact: bool,
+        weights: Option<&[f64]>,
         order: Option<Vec<u32>>,
     ) -> Self {
         let n = keys.len() / key_len.max(1);
@@ -113,7 +113,7 @@ impl SearchIndex {
         let mut fill: Vec<u32> = start[..n].to_vec();
         let total = start[n] as usize;
         let mut half = vec![Half { to: 0, edge: 0 }; total];
-        let mut weights = (!lengths_exact).then(|| vec![0.0; total]);
+        let mut per_half = weights.map(|_| vec![0.0; total]);
         for (i, e) in edges.iter().enumerate() {
             let (ra, rb) = (rank[e.a as usize], rank[e.b as usize]);
             let ends: &[(u32, u32)] = if ra == rb {
@@ -127,8 +127,8 @@ impl SearchIndex {
                     to: y,
                     edge: i as u32,
                 };
-                if let Some(w) = weights.as_mut() {
-                    w[slot] = e.w;
+                if let (Some(w), Some(given)) = (per_half.as_mut(), weights) {
+                    w[slot] = given[i];
                 }
                 fill[x as usize] += 1;
             }
@@ -142,11 +142,11 @@ impl SearchIndex {
             key_len,
             metric,
             order,
-            rank,
+            rank: rank.into(),
             start,
             half,
             keys: sorted_keys,
-            weights,
+            weights: per_half,
             landmarks: OnceLock::new(),
         }
     }
@@ -173,9 +173,9 @@ impl SearchIndex {
         &self.order
     }
 
-    /// The renumbering, search id by node id.
-    pub(crate) fn ranks(&self) -> &[u32] {
-        &self.rank
+    /// The renumbering, search id by node id, shared.
+    pub(crate) fn shared_ranks(&self) -> Arc<[u32]> {
+        Arc::clone(&self.rank)
     }
 
     /// The range in `half` of search id `s` (empty out of range).
@@ -231,7 +231,7 @@ impl SearchIndex {
     /// Heap memory in bytes, the landmark table included once computed.
     pub(crate) fn memory_bytes(&self) -> usize {
         let u = std::mem::size_of::<u32>();
-        (self.order.capacity() + self.rank.capacity() + self.start.capacity()) * u
+        (self.order.capacity() + self.rank.len() + self.start.capacity()) * u
             + self.half.capacity() * std::mem::size_of::<Half>()
             + self.keys.capacity() * std::mem::size_of::<f64>()
             + self
@@ -327,21 +327,14 @@ mod tests {
         let xs = [5.0, 0.0, 3.0, 1.0, 4.0, 2.0];
         let keys: Vec<f64> = xs.iter().flat_map(|&x| [x, 0.0]).collect();
         let by_x = [1u32, 3, 5, 2, 4, 0];
-        let mut edges: Vec<Edge> = by_x
-            .windows(2)
-            .map(|w| Edge {
-                a: w[0],
-                b: w[1],
-                w: 1.0,
-            })
-            .collect();
-        edges.push(Edge { a: 0, b: 0, w: 0.0 });
+        let mut edges: Vec<Edge> = by_x.windows(2).map(|w| Edge { a: w[0], b: w[1] }).collect();
+        edges.push(Edge { a: 0, b: 0 });
         let metric = KeyMetric::new(Metric::ConfigEuclidean, 1);
-        let idx = SearchIndex::new(metric, 2, &keys, &edges, true, None);
+        let idx = SearchIndex::new(metric, 2, &keys, &edges, None, None);
         // a proposed order that is not a permutation is replaced by the k-d order
-        let bad = SearchIndex::new(metric, 2, &keys, &edges, true, Some(vec![0, 0, 1, 2, 3, 4]));
+        let bad = SearchIndex::new(metric, 2, &keys, &edges, None, Some(vec![0, 0, 1, 2, 3, 4]));
         assert_eq!(bad.order(), idx.order());
-        let given = SearchIndex::new(metric, 2, &keys, &edges, true, Some(vec![5, 4, 3, 2, 1, 0]));
+        let given = SearchIndex::new(metric, 2, &keys, &edges, None, Some(vec![5, 4, 3, 2, 1, 0]));
         assert_eq!(given.order(), &[5, 4, 3, 2, 1, 0]);
         assert_eq!(given.rank(5), 0);
         assert_eq!(idx.len(), 6);
@@ -368,9 +361,10 @@ mod tests {
             assert!(ids.windows(2).all(|w| w[0] < w[1]));
         }
         assert_eq!(seen, 2 * 5 + 1);
-        let stored = SearchIndex::new(metric, 2, &keys, &edges, false, None);
+        let given = [7.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+        let stored = SearchIndex::new(metric, 2, &keys, &edges, Some(&given), None);
         let s = stored.rank(1);
-        assert_eq!(stored.weight(stored.range(s).start, s), 1.0);
+        assert_eq!(stored.weight(stored.range(s).start, s), 7.0);
     }
 
     struct Apply<'a>(&'a [f64], &'a [f64]);
