@@ -15,24 +15,3 @@ pub(crate) struct Edge {
     pub(crate) a: u32,
     pub(crate) b: u32,
 }
-
-impl Edge {
-    /// The end that is not `v` (`a` when both ends are `v`).
-    #[inline]
-    pub(crate) fn other(&self, v: u32) -> u32 {
-        if self.a == v { self.b } else { self.a }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn other_end() {
-        let e = Edge { a: 2, b: 1 };
-        assert_eq!((e.other(1), e.other(2)), (2, 1));
-        let l = Edge { a: 3, b: 3 };
-        assert_eq!(l.other(3), 3);
-    }
-}

@@ -21,7 +21,7 @@
 //!
 //! # Storage
 //! Distances are quantised to `u16` steps of `max / 65535` (`max` the largest distance in the
-//! table; rounded to nearest), `count` values per node: 32 bytes a node for 16 landmarks, half
+//! table; rounded to nearest), `count` values per node: 64 bytes a node for 32 landmarks, half
 //! of `f32`. The heuristic subtracts 1.01 steps from each difference, which covers
 //! the rounding of both values, so it stays a lower bound of the exact one. The bound is then
 //! admissible but may break consistency by a step; the search reopens a node whose cost
@@ -45,14 +45,14 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::sync::Arc;
 
-use super::search::SearchIndex;
-use super::{Components, EdgeState};
+use super::Components;
+use super::search::{Adjacency, SearchIndex};
 
-/// Landmarks per component used by the roadmap (16 `u16` values, 32 bytes per node).
-pub const DEFAULT_LANDMARKS: usize = 16;
+/// Landmarks per component used by the roadmap (32 `u16` values, 64 bytes per node).
+pub const DEFAULT_LANDMARKS: usize = 32;
 
 /// Landmarks a query uses: those with the largest bounds between its ends.
-pub const ACTIVE: usize = 6;
+pub const ACTIVE: usize = 8;
 
 /// Quantisation steps subtracted from a difference of stored values: one for the rounding
 /// of both values (half a step each), and a hundredth more for the rounding of the `f32`
@@ -91,22 +91,21 @@ pub struct Landmarks {
 }
 
 impl Landmarks {
-    /// Computes the table for the search index with the given edge states and components
-    /// (which must be the components of the edges that are not invalid), for a roadmap of
-    /// `edges` edges.
+    /// Computes the table over the usable edges of `adjacency` with the given components
+    /// (which must be theirs), for a roadmap of `edges` edges.
     ///
     /// # Complexity
     /// `count + 1` multi-source Dijkstra runs, `O((count + 1) (n + m) log n)`.
     pub(crate) fn compute(
         index: &SearchIndex,
-        states: &[EdgeState],
+        adjacency: &Adjacency,
         comps: &Components,
         count: usize,
         edges: usize,
     ) -> Self {
         let n = index.len();
         let count = count.max(1);
-        let graph = Usable { index, states };
+        let graph = Usable { index, adjacency };
         // dense component labels by node id in order of smallest id, and each component's
         // smallest id (as a search id)
         let mut label = vec![0u32; n];
@@ -344,7 +343,7 @@ impl PartialEq for Landmarks {
 /// The usable edges (not invalid) for the landmark runs.
 struct Usable<'a> {
     index: &'a SearchIndex,
-    states: &'a [EdgeState],
+    adjacency: &'a Adjacency,
 }
 
 impl Usable<'_> {
@@ -359,20 +358,17 @@ impl Usable<'_> {
                 heap.push(Reverse((Key(0.0), s)));
             }
         }
-        let halves = self.index.halves();
+        let to = self.adjacency.to();
         while let Some(Reverse((Key(du), u))) = heap.pop() {
             if du > d[u as usize] {
                 continue;
             }
-            for slot in self.index.range(u) {
-                let h = halves[slot];
-                if self.states.get(h.edge as usize) == Some(&EdgeState::Invalid) {
-                    continue;
-                }
-                let dv = du + self.index.weight(slot, u);
-                if dv < d[h.to as usize] {
-                    d[h.to as usize] = dv;
-                    heap.push(Reverse((Key(dv), h.to)));
+            for slot in self.adjacency.range(u) {
+                let v = to[slot];
+                let dv = du + self.adjacency.weight(self.index, slot, u);
+                if dv < d[v as usize] {
+                    d[v as usize] = dv;
+                    heap.push(Reverse((Key(dv), v)));
                 }
             }
         }
@@ -410,13 +406,14 @@ mod tests {
         let ids = [1u32, 4, 0, 3];
         let edges: Vec<Edge> = ids.windows(2).map(|w| Edge { a: w[0], b: w[1] }).collect();
         let metric = KeyMetric::new(Metric::ConfigEuclidean, 1);
-        let index = SearchIndex::new(metric, 1, &xs, &edges, None, None);
-        let states = vec![EdgeState::Valid; 3];
+        let index = SearchIndex::new(metric, 1, &xs, None);
+        let states = vec![super::super::EdgeState::Valid; 3];
+        let adjacency = Adjacency::new(&index, &edges, &states, None, false);
         let mut c = Components::new(5);
         for w in ids.windows(2) {
             c.union(w[0], w[1]);
         }
-        let l = Landmarks::compute(&index, &states, &c, 2, 3);
+        let l = Landmarks::compute(&index, &adjacency, &c, 2, 3);
         // farthest from node 0 (x = 3) are nodes 1 and 3 (x = 0 and 6), the tie goes to the
         // smaller id; then node 3, farthest from node 1
         let near = |x: Option<f64>, want: f64| x.is_some_and(|x| (x - want).abs() <= l.step());

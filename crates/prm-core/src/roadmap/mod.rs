@@ -56,7 +56,7 @@ use crate::neighbors::{KeyMetric, NearestNeighbors, NeighborIndex, key_of};
 use crate::options::RoadmapOptions;
 
 use graph::Edge;
-use search::SearchIndex;
+use search::{Adjacency, SearchIndex};
 
 /// The id of a roadmap node (a milestone). Ids are dense: `0..node_count()`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -501,48 +501,31 @@ impl Roadmap {
     }
 
     /// Number of edges at node `id` that are not known to be invalid.
+    ///
+    /// # Complexity
+    /// `O(1)`; the first call after edges were added or changed state rebuilds the search
+    /// adjacency, `O(n + m)`.
     pub fn degree(&self, id: NodeId) -> usize {
         if id.index() >= self.node_count() {
             return 0;
         }
         let index = self.search_index();
-        index
-            .at(index.rank(id.0))
-            .iter()
-            .filter(|h| self.edge_states.get(h.edge as usize) != Some(&EdgeState::Invalid))
-            .count()
+        self.adjacency().degree(index.rank(id.0))
     }
 
-    /// The edges at node `id` as `(edge index, other end, weight)`, in increasing edge
-    /// index, whatever their state (empty if there is no such node). An edge from a node to
-    /// itself is listed once.
+    /// The index of the first edge between `a` and `b` (either direction, any state);
+    /// `None` if there is none.
     ///
     /// # Complexity
-    /// `O(degree)`; the first call after nodes or edges were added rebuilds the search index,
-    /// `O(n log n + m)`.
-    pub fn edges_at(&self, id: NodeId) -> impl ExactSizeIterator<Item = (usize, NodeId, f64)> + '_ {
-        let index = self.search_index();
-        index.at(index.rank(id.0)).iter().map(move |h| {
-            let edge = &self.edges[h.edge as usize];
-            let e = h.edge as usize;
-            (e, NodeId(edge.other(id.0)), self.edge_weight(e))
-        })
-    }
-
-    /// The index of an edge between `a` and `b` (either direction), the smallest if there
-    /// are several; `None` if there is none.
+    /// `O(m)`: a scan of the edge list (the search adjacency holds no edge ids).
     pub fn find_edge(&self, a: NodeId, b: NodeId) -> Option<usize> {
-        let index = self.search_index();
-        let rb = index.rank(b.0);
-        index
-            .at(index.rank(a.0))
+        self.edges
             .iter()
-            .find(|h| h.to == rb)
-            .map(|h| h.edge as usize)
+            .position(|e| (e.a, e.b) == (a.0, b.0) || (e.a, e.b) == (b.0, a.0))
     }
 
-    /// Whether an edge joins `a` and `b`; free of the search index (no rebuild) when either was
-    /// added after the last edge, as the new nodes of a growth round are.
+    /// Whether an edge joins `a` and `b`: `O(1)` when either was added after the last edge,
+    /// as the new nodes of a growth round are, else [`find_edge`](Self::find_edge).
     pub(crate) fn has_edge(&self, a: u32, b: u32) -> bool {
         if a >= self.edgeless_from || b >= self.edgeless_from {
             return false;
@@ -557,9 +540,22 @@ impl Roadmap {
                 self.key_metric,
                 self.key_len,
                 self.keys(),
-                &self.edges,
-                self.weights.as_deref(),
                 self.index.spatial_order(),
+            )
+        })
+    }
+
+    /// The usable edges by search id, rebuilt if edges were added or changed usability
+    /// since it was last used; with edge ids when the roadmap has unchecked edges.
+    pub(crate) fn adjacency(&self) -> &Adjacency {
+        let index = self.search_index();
+        index.adjacency.get_or_init(|| {
+            Adjacency::new(
+                index,
+                &self.edges,
+                &self.edge_states,
+                self.weights.as_deref(),
+                self.counts.unchecked > 0,
             )
         })
     }
@@ -663,10 +659,11 @@ impl Roadmap {
     /// `O(l (n + m) log n)` for `l` = [`DEFAULT_LANDMARKS`] + 1 the first time, `O(1)` after.
     pub fn landmarks(&self) -> &Landmarks {
         let index = self.search_index();
+        let adjacency = self.adjacency();
         index.landmarks.get_or_init(|| {
             Landmarks::compute(
                 index,
-                &self.edge_states,
+                adjacency,
                 &self.components,
                 DEFAULT_LANDMARKS,
                 self.edge_count(),
@@ -901,9 +898,15 @@ impl Roadmap {
         let old = std::mem::replace(slot, state);
         *self.counts.slot(old) -= 1;
         *self.counts.slot(state) += 1;
-        if old == EdgeState::Invalid && state != EdgeState::Invalid {
-            // a freed edge can shorten distances: the landmark bounds may no longer hold
-            if let Some(index) = self.search.get_mut() {
+        let (was, is) = (old == EdgeState::Invalid, state == EdgeState::Invalid);
+        if let Some(index) = self.search.get_mut() {
+            let needs_ids = state == EdgeState::Unchecked
+                && index.adjacency.get().is_some_and(|a| a.ids().is_none());
+            if was != is || needs_ids {
+                index.adjacency.take();
+            }
+            if was && !is {
+                // a freed edge can shorten distances: the landmark bounds may no longer hold
                 index.landmarks.take();
             }
         }
@@ -970,7 +973,13 @@ impl Roadmap {
         if let Some(ws) = self.weights.as_mut() {
             ws.push(w);
         }
-        self.search.take();
+        if let Some(index) = self.search.get_mut() {
+            index.adjacency.take();
+            if state != EdgeState::Invalid {
+                // a new edge can shorten distances: the landmark bounds may no longer hold
+                index.landmarks.take();
+            }
+        }
         self.edgeless_from = self.node_count() as u32;
         self.edge_states.push(state);
         *self.counts.slot(state) += 1;

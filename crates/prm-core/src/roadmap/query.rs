@@ -12,7 +12,7 @@ use crate::options::{DirectLine, QueryOptions};
 use crate::path::Path;
 
 use super::landmarks::{Heuristic, Key, Landmarks};
-use super::search::{SearchIndex, WithDistance, with_distance};
+use super::search::{Adjacency, SearchIndex, WithDistance, with_distance};
 use super::{Components, EdgeState, NodeId, Roadmap};
 
 /// A path found by a query.
@@ -255,6 +255,8 @@ impl Roadmap {
         // copies made only once a lazy round finds an invalid edge
         let mut states: Option<Vec<EdgeState>> = None;
         let mut comps: Option<Components> = None;
+        // edges found invalid by this query, sorted (the search skips them)
+        let mut blocked: Vec<u32> = Vec::new();
         let mut ok = Vec::new();
         loop {
             let st = states.as_deref().unwrap_or(&self.edge_states);
@@ -266,7 +268,7 @@ impl Roadmap {
                 goal,
                 ends,
                 cp,
-                st,
+                &blocked,
                 &mut checks,
                 options.heuristic,
             ) {
@@ -290,7 +292,7 @@ impl Roadmap {
                 super::build::check_pairs(ctx, &self.configs, self.dof, &pairs, &mut ok);
                 checks += pairs.len() as u64;
                 let st = states.get_or_insert_with(|| self.edge_states.clone());
-                let mut blocked = false;
+                let mut any_blocked = false;
                 for (&e, &valid) in unchecked.iter().zip(&ok) {
                     let state = if valid {
                         EdgeState::Valid
@@ -299,9 +301,14 @@ impl Roadmap {
                     };
                     st[e as usize] = state;
                     learned.push((e, state));
-                    blocked |= !valid;
+                    if !valid {
+                        any_blocked = true;
+                        if let Err(at) = blocked.binary_search(&e) {
+                            blocked.insert(at, e);
+                        }
+                    }
                 }
-                if blocked {
+                if any_blocked {
                     comps = Some(super::components_of(
                         self.node_count(),
                         self.raw_edges(),
@@ -325,7 +332,8 @@ impl Roadmap {
         }
     }
 
-    /// Steps 3 and 4 of [`query`](Self::query) with the given components and edge states.
+    /// Steps 3 and 4 of [`query`](Self::query) with the given components, skipping the
+    /// `blocked` edges (sorted ids).
     #[allow(clippy::too_many_arguments)]
     fn join_and_search(
         &self,
@@ -334,7 +342,7 @@ impl Roadmap {
         goal: &[f64],
         (cs, links_s, cg, links_g): Ends<'_>,
         comps: &Components,
-        states: &[EdgeState],
+        blocked: &[u32],
         checks: &mut u64,
         heuristic: Heuristic,
     ) -> Result<Route, NoPathReason> {
@@ -414,7 +422,7 @@ impl Roadmap {
             });
         };
         // sn and gn share a component, so the search finds a route; answer honestly anyway
-        let (cost, nodes, edges) = self.search_with(sn, gn, comps, states, heuristic).ok_or(
+        let (cost, nodes, edges) = self.search_with(sn, gn, comps, blocked, heuristic).ok_or(
             NoPathReason::DifferentComponents {
                 nodes: self.node_count(),
                 components: comps.count(),
@@ -458,22 +466,21 @@ impl Roadmap {
         b: u32,
         heuristic: Heuristic,
     ) -> Option<(f64, Vec<NodeId>)> {
-        self.search_with(a, b, &self.components, &self.edge_states, heuristic)
+        self.search_with(a, b, &self.components, &[], heuristic)
             .map(|(c, n, _)| (c, n))
     }
 
-    /// [`search`](Self::search) with the given components and edge states; also returns the
-    /// edge indices passed.
+    /// [`search`](Self::search) with the given components, skipping the `blocked` edges
+    /// (sorted ids; a lazy query's edges found invalid); also returns the edge indices
+    /// passed when the roadmap has unchecked edges (an empty list otherwise).
     ///
-    /// `states` may mark more edges invalid than the roadmap's own states (a lazy query's
-    /// copy), never fewer: the landmark table stays a consistent lower bound then (removing
-    /// edges only lengthens distances).
+    /// Blocking edges only lengthens distances, so the landmark table stays a lower bound.
     fn search_with(
         &self,
         a: u32,
         b: u32,
         comps: &Components,
-        states: &[EdgeState],
+        blocked: &[u32],
         heuristic: Heuristic,
     ) -> Option<(f64, Vec<NodeId>, Vec<u32>)> {
         let n = self.node_count();
@@ -481,6 +488,7 @@ impl Roadmap {
             return None;
         }
         let index = self.search_index();
+        let adjacency = self.adjacency();
         let table = match heuristic {
             Heuristic::Landmarks => Some(self.landmarks()),
             _ => None,
@@ -488,9 +496,10 @@ impl Roadmap {
         let run = |s: &mut Scratch| {
             let job = Astar {
                 index,
+                adjacency,
                 a: index.rank(a),
                 b: index.rank(b),
-                states,
+                blocked,
                 heuristic,
                 table,
                 scratch: s,
@@ -510,9 +519,10 @@ impl Roadmap {
 /// ids) with reusable scratch arrays.
 struct Astar<'a> {
     index: &'a SearchIndex,
+    adjacency: &'a Adjacency,
     a: u32,
     b: u32,
-    states: &'a [EdgeState],
+    blocked: &'a [u32],
     heuristic: Heuristic,
     table: Option<&'a Landmarks>,
     scratch: &'a mut Scratch,
@@ -524,9 +534,10 @@ impl WithDistance for Astar<'_> {
     fn run<D: Fn(&[f64], &[f64]) -> f64 + Copy>(self, distance: D) -> Self::Output {
         let Astar {
             index,
+            adjacency,
             a,
             b,
-            states,
+            blocked,
             heuristic,
             table,
             scratch: s,
@@ -544,13 +555,14 @@ impl WithDistance for Astar<'_> {
                 }
             }
         };
-        let halves = index.halves();
+        let to = adjacency.to();
+        let ids = adjacency.ids();
         s.visit(a as usize, 0.0, u32::MAX, u32::MAX);
         // ties are broken by node id, so the answer does not depend on the search order
         s.open.push(Reverse((Key(h(a)), index.node(a), a)));
         while let Some(Reverse((_, _, u))) = s.open.pop() {
             let ui = u as usize;
-            if s.closed[ui] {
+            if s.at[ui].closed {
                 continue;
             }
             if u == b {
@@ -558,32 +570,35 @@ impl WithDistance for Astar<'_> {
                 let mut edges = Vec::new();
                 let mut x = b;
                 while x != a {
-                    edges.push(s.parent_edge[x as usize]);
-                    x = s.parent[x as usize];
+                    if let Some(ids) = ids {
+                        edges.push(ids[s.at[x as usize].parent_slot as usize]);
+                    }
+                    x = s.at[x as usize].parent;
                     route.push(NodeId(index.node(x)));
                 }
                 route.reverse();
                 edges.reverse();
-                return Some((s.g[ui], route, edges));
+                return Some((s.at[ui].g, route, edges));
             }
-            s.closed[ui] = true;
-            let gu = s.g[ui];
-            for slot in index.range(u) {
-                let half = halves[slot];
-                if states.get(half.edge as usize) == Some(&EdgeState::Invalid) {
+            s.at[ui].closed = true;
+            let gu = s.at[ui].g;
+            for slot in adjacency.range(u) {
+                if let (false, Some(ids)) = (blocked.is_empty(), ids)
+                    && blocked.binary_search(&ids[slot]).is_ok()
+                {
                     continue;
                 }
-                let v = half.to as usize;
-                let gv = gu + index.weight_with(slot, u, distance);
+                let to_s = to[slot];
+                let v = to_s as usize;
+                let gv = gu + adjacency.weight_with(index, slot, u, distance);
                 let seen = s.seen(v);
-                if !seen || gv < s.g[v] {
+                if !seen || gv < s.at[v].g {
                     // a closed node is reopened if it improves (never with a consistent
                     // heuristic, kept so that rounding in the bounds cannot cost optimality)
-                    let hv = if seen { s.h[v] } else { h(half.to) };
-                    s.visit(v, gv, u, half.edge);
-                    s.h[v] = hv;
-                    s.open
-                        .push(Reverse((Key(gv + hv), index.node(half.to), half.to)));
+                    let hv = if seen { s.at[v].h } else { h(to_s) };
+                    s.visit(v, gv, u, slot as u32);
+                    s.at[v].h = hv;
+                    s.open.push(Reverse((Key(gv + hv), index.node(to_s), to_s)));
                 }
             }
         }
@@ -596,17 +611,24 @@ thread_local! {
     static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
 }
 
-/// Dense per-node search state, valid where `stamp` equals the current generation, so that a
-/// search costs nothing for the nodes it does not reach.
+/// The search state of one node, valid when `stamp` equals the search's generation. One
+/// record per node (not one array per field), so that reaching a node touches one cache line.
+#[derive(Clone, Copy, Default)]
+struct NodeSearch {
+    g: f64,
+    h: f64,
+    stamp: u32,
+    parent: u32,
+    parent_slot: u32,
+    closed: bool,
+}
+
+/// Dense per-node search state (by search id), so that a search costs nothing for the nodes
+/// it does not reach.
 #[derive(Default)]
 struct Scratch {
     generation: u32,
-    stamp: Vec<u32>,
-    g: Vec<f64>,
-    h: Vec<f64>,
-    parent: Vec<u32>,
-    parent_edge: Vec<u32>,
-    closed: Vec<bool>,
+    at: Vec<NodeSearch>,
     /// `(f, node id, search id)`.
     open: BinaryHeap<Reverse<(Key, u32, u32)>>,
 }
@@ -614,34 +636,31 @@ struct Scratch {
 impl Scratch {
     fn reset(&mut self, n: usize) {
         self.open.clear();
-        if self.stamp.len() < n {
-            self.stamp.resize(n, 0);
-            self.g.resize(n, f64::INFINITY);
-            self.h.resize(n, 0.0);
-            self.parent.resize(n, u32::MAX);
-            self.parent_edge.resize(n, u32::MAX);
-            self.closed.resize(n, false);
+        if self.at.len() < n {
+            self.at.resize(n, NodeSearch::default());
         }
         self.generation = self.generation.wrapping_add(1);
         if self.generation == 0 {
-            self.stamp.fill(0);
+            self.at.iter_mut().for_each(|x| x.stamp = 0);
             self.generation = 1;
         }
     }
 
     #[inline]
     fn seen(&self, v: usize) -> bool {
-        self.stamp[v] == self.generation
+        self.at[v].stamp == self.generation
     }
 
-    /// Records `v` as reached with cost `g` from `parent` over `edge` (open, not closed).
+    /// Records `v` as reached with cost `g` from `parent` over the half-edge at `slot` of the
+    /// adjacency (open, not closed).
     #[inline]
-    fn visit(&mut self, v: usize, g: f64, parent: u32, edge: u32) {
-        self.stamp[v] = self.generation;
-        self.g[v] = g;
-        self.parent[v] = parent;
-        self.parent_edge[v] = edge;
-        self.closed[v] = false;
+    fn visit(&mut self, v: usize, g: f64, parent: u32, slot: u32) {
+        let x = &mut self.at[v];
+        x.stamp = self.generation;
+        x.g = g;
+        x.parent = parent;
+        x.parent_slot = slot;
+        x.closed = false;
     }
 }
 

@@ -5,52 +5,64 @@
 //! # Why a second numbering
 //! Node ids follow sampling order, which is random in space, so the neighbours of a node sit
 //! anywhere in memory and every edge a search relaxes costs a few cache misses (the edge, the
-//! neighbour's search state, its key, its landmark row). Measured on a 10^5-node, k = 10
-//! roadmap (wall-with-gap, `cargo bench -p prm-core --bench query`), renumbering the nodes
-//! along a recursive median split of their keys makes the same search 2-3x faster; the
-//! figures are in `docs/benchmarks.md`. The public ids do not change: the index maps both
-//! ways (`order`: search id to node id, `rank`: node id to search id).
+//! neighbour's search state, its key, its landmark row). Renumbering the nodes in the leaf
+//! order of the nearest-neighbour k-d tree (nearby keys share buckets) keeps a search's
+//! working set together; with the compact adjacency below, the query across the wall of a
+//! 10^5-node, k = 10 roadmap went from 1.7 ms (petgraph, node order) to about 0.5 ms (figures
+//! and commands in `docs/benchmarks.md`). The public ids do not change: the index maps both
+//! ways (`order`: search id to node id, `rank`: node id to search id), and the search breaks
+//! ties by node id, so answers do not depend on the numbering.
 //!
 //! # Contents
-//! - `order` / `rank`: the renumbering, a k-d order (split at the median of the widest
-//!   coordinate of each cell's bounding box, ties by node id), the same for any thread count;
-//! - `start` / `half`: for search id `s`, `half[start[s]..start[s + 1]]` are its edges (every
-//!   edge, whatever its state, in increasing edge id) with the other end's search id;
-//! - `keys`: the metric keys in search order; edge weights are their metric distances,
-//!   exactly the stored weights for a roadmap whose weights are the metric lengths (checked
-//!   when the roadmap is made from parts); otherwise the stored weights are kept per half-edge;
-//! - the landmark table ([`Landmarks`]), computed on first use, rows in search order.
-//!
-//! The index is built on first use after the roadmap's nodes or edges changed, in
-//! `O(n log n + m)`.
+//! - [`SearchIndex`]: `order` / `rank`, the renumbering (the k-d tree's
+//!   [`spatial_order`](crate::KdNeighbors::spatial_order), or for a linear index a k-d order
+//!   of the keys: split at the median of the widest coordinate, ties by node id); `keys`, the
+//!   metric keys in search order; the landmark table ([`Landmarks`], rows in search order),
+//!   computed on first use; the adjacency, built on first use. Rebuilt after nodes were
+//!   added.
+//! - [`Adjacency`]: for search id `s`, `to[start[s]..start[s + 1]]` are the other ends of its
+//!   edges that are not invalid, in increasing edge id: 4 bytes a half-edge. Edge ids are
+//!   kept beside them only for a roadmap with unchecked edges (Lazy PRM, whose query checks
+//!   the edges of a path); weights are the metric distances of the keys, exactly the stored
+//!   weights for a roadmap whose weights are metric lengths (checked when it is made from
+//!   parts), otherwise the stored weights are kept per half-edge. Rebuilt after edges were
+//!   added or changed between invalid and not, in `O(n + m)`.
 
 use std::sync::{Arc, OnceLock};
 
 use crate::neighbors::KeyMetric;
 
+use super::EdgeState;
 use super::graph::Edge;
 use super::landmarks::Landmarks;
 
-/// One end of an edge as seen from the other: the neighbour's search id and the edge id.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct Half {
-    pub(crate) to: u32,
-    pub(crate) edge: u32,
-}
-
-/// The query search's layout (see the [module docs](self)).
+/// The query search's layout (see the [module docs](self)): the renumbering and the keys,
+/// with the landmark table and the adjacency built on first use.
 #[derive(Clone, Debug)]
 pub(crate) struct SearchIndex {
     key_len: usize,
     metric: KeyMetric,
     order: Vec<u32>,
     rank: Arc<[u32]>,
-    start: Vec<u32>,
-    half: Vec<Half>,
     keys: Vec<f64>,
+    /// The landmark table; dropped when an edge is added or freed (distances may shrink).
+    pub(crate) landmarks: OnceLock<Landmarks>,
+    /// The usable edges; dropped when an edge is added or its usability changes.
+    pub(crate) adjacency: OnceLock<Adjacency>,
+}
+
+/// The edges that are not invalid, by search id (see the [module docs](self)).
+#[derive(Clone, Debug)]
+pub(crate) struct Adjacency {
+    /// `start[s]..start[s + 1]` is the range of search id `s` in `to`.
+    start: Vec<u32>,
+    /// The other end's search id, per half-edge.
+    to: Vec<u32>,
+    /// The edge id per half-edge, kept only when asked for (a roadmap with unchecked edges,
+    /// whose query must find the edges of a path to check them).
+    ids: Option<Vec<u32>>,
     /// Per half-edge weights, only when the stored weights are not the metric lengths.
     weights: Option<Vec<f64>>,
-    pub(crate) landmarks: OnceLock<Landmarks>,
 }
 
 /// Cells at most this large are not split further when ordering.
@@ -61,9 +73,7 @@ const LEAF: usize = 4;
 const PARALLEL_CELL: usize = 8192;
 
 impl SearchIndex {
-    /// The index of `n` nodes with flat `keys` (`key_len` values each, node order) and
-    /// `edges`; `weights` are the edge weights when they are not the metric distances of the
-    /// ends' keys (copied per half-edge then).
+    /// The index of the nodes with flat `keys` (`key_len` values each, node order).
     ///
     /// `order` is a proposed renumbering (search id to node id, e.g. the nearest-neighbour
     /// tree's [`spatial_order`](crate::KdNeighbors::spatial_order)); when it is not a
@@ -72,8 +82,6 @@ impl SearchIndex {
         metric: KeyMetric,
         key_len: usize,
         keys: &[f64],
-        edges: &[Edge],
-        weights: Option<&[f64]>,
         order: Option<Vec<u32>>,
     ) -> Self {
         let n = keys.len() / key_len.max(1);
@@ -100,39 +108,6 @@ impl SearchIndex {
                 o
             }
         };
-        let mut start = vec![0u32; n + 1];
-        for e in edges {
-            start[rank[e.a as usize] as usize + 1] += 1;
-            if e.a != e.b {
-                start[rank[e.b as usize] as usize + 1] += 1;
-            }
-        }
-        for s in 0..n {
-            start[s + 1] += start[s];
-        }
-        let mut fill: Vec<u32> = start[..n].to_vec();
-        let total = start[n] as usize;
-        let mut half = vec![Half { to: 0, edge: 0 }; total];
-        let mut per_half = weights.map(|_| vec![0.0; total]);
-        for (i, e) in edges.iter().enumerate() {
-            let (ra, rb) = (rank[e.a as usize], rank[e.b as usize]);
-            let ends: &[(u32, u32)] = if ra == rb {
-                &[(ra, rb)]
-            } else {
-                &[(ra, rb), (rb, ra)]
-            };
-            for &(x, y) in ends {
-                let slot = fill[x as usize] as usize;
-                half[slot] = Half {
-                    to: y,
-                    edge: i as u32,
-                };
-                if let (Some(w), Some(given)) = (per_half.as_mut(), weights) {
-                    w[slot] = given[i];
-                }
-                fill[x as usize] += 1;
-            }
-        }
         let mut sorted_keys = Vec::with_capacity(keys.len());
         for &v in &order {
             let s = v as usize * key_len;
@@ -143,11 +118,9 @@ impl SearchIndex {
             metric,
             order,
             rank: rank.into(),
-            start,
-            half,
             keys: sorted_keys,
-            weights: per_half,
             landmarks: OnceLock::new(),
+            adjacency: OnceLock::new(),
         }
     }
 
@@ -178,7 +151,91 @@ impl SearchIndex {
         Arc::clone(&self.rank)
     }
 
-    /// The range in `half` of search id `s` (empty out of range).
+    /// The key of search id `s`.
+    #[inline]
+    pub(crate) fn key(&self, s: u32) -> &[f64] {
+        let i = s as usize * self.key_len;
+        &self.keys[i..i + self.key_len]
+    }
+
+    /// The metric of the keys.
+    pub(crate) fn metric(&self) -> KeyMetric {
+        self.metric
+    }
+
+    /// Heap memory in bytes, the landmark table and the adjacency included once built.
+    pub(crate) fn memory_bytes(&self) -> usize {
+        (self.order.capacity() + self.rank.len()) * std::mem::size_of::<u32>()
+            + self.keys.capacity() * std::mem::size_of::<f64>()
+            + self.landmarks.get().map_or(0, Landmarks::memory_bytes)
+            + self.adjacency.get().map_or(0, Adjacency::memory_bytes)
+    }
+}
+
+impl Adjacency {
+    /// The usable edges of `edges` (those whose state is not invalid) for `index`;
+    /// `weights` are the edge weights when they are not the metric distances of the ends'
+    /// keys (copied per half-edge then); `with_ids` keeps the edge id of every half-edge.
+    ///
+    /// # Complexity
+    /// `O(n + m)`: a counting sort of the edge ends; each node's edges in increasing edge id.
+    pub(crate) fn new(
+        index: &SearchIndex,
+        edges: &[Edge],
+        states: &[EdgeState],
+        weights: Option<&[f64]>,
+        with_ids: bool,
+    ) -> Self {
+        let n = index.len();
+        let usable = |i: usize| states.get(i) != Some(&EdgeState::Invalid);
+        let mut start = vec![0u32; n + 1];
+        for (i, e) in edges.iter().enumerate() {
+            if usable(i) {
+                start[index.rank(e.a) as usize + 1] += 1;
+                if e.a != e.b {
+                    start[index.rank(e.b) as usize + 1] += 1;
+                }
+            }
+        }
+        for s in 0..n {
+            start[s + 1] += start[s];
+        }
+        let mut fill: Vec<u32> = start[..n].to_vec();
+        let total = start[n] as usize;
+        let mut to = vec![0u32; total];
+        let mut ids = with_ids.then(|| vec![0u32; total]);
+        let mut per_half = weights.map(|_| vec![0.0; total]);
+        for (i, e) in edges.iter().enumerate() {
+            if !usable(i) {
+                continue;
+            }
+            let (ra, rb) = (index.rank(e.a), index.rank(e.b));
+            let ends: &[(u32, u32)] = if ra == rb {
+                &[(ra, rb)]
+            } else {
+                &[(ra, rb), (rb, ra)]
+            };
+            for &(x, y) in ends {
+                let slot = fill[x as usize] as usize;
+                to[slot] = y;
+                if let Some(ids) = ids.as_mut() {
+                    ids[slot] = i as u32;
+                }
+                if let (Some(w), Some(given)) = (per_half.as_mut(), weights) {
+                    w[slot] = given[i];
+                }
+                fill[x as usize] += 1;
+            }
+        }
+        Self {
+            start,
+            to,
+            ids,
+            weights: per_half,
+        }
+    }
+
+    /// The range in [`to`](Self::to) of search id `s` (empty out of range).
     #[inline]
     pub(crate) fn range(&self, s: u32) -> std::ops::Range<usize> {
         let s = s as usize;
@@ -188,57 +245,54 @@ impl SearchIndex {
         }
     }
 
-    /// The edges at search id `s`.
+    /// The other end (search id) of every half-edge.
     #[inline]
-    pub(crate) fn at(&self, s: u32) -> &[Half] {
-        &self.half[self.range(s)]
+    pub(crate) fn to(&self) -> &[u32] {
+        &self.to
     }
 
-    /// The key of search id `s`.
+    /// The edge id of every half-edge, if kept.
     #[inline]
-    pub(crate) fn key(&self, s: u32) -> &[f64] {
-        let i = s as usize * self.key_len;
-        &self.keys[i..i + self.key_len]
+    pub(crate) fn ids(&self) -> Option<&[u32]> {
+        self.ids.as_deref()
     }
 
-    /// The weight of half-edge `slot` (an index into `half`) from search id `from`.
-    #[inline]
-    pub(crate) fn weight(&self, slot: usize, from: u32) -> f64 {
-        self.weight_with(slot, from, |a, b| self.metric.distance(a, b))
+    /// The usable edges at search id `s`.
+    pub(crate) fn degree(&self, s: u32) -> usize {
+        self.range(s).len()
     }
 
-    /// [`weight`](Self::weight) with `distance`, which must be the metric's own (bit for
-    /// bit; see [`with_distance`]).
+    /// The weight of half-edge `slot` from search id `from`, with `distance` the metric's
+    /// own (bit for bit; see [`with_distance`]).
     #[inline]
     pub(crate) fn weight_with(
         &self,
+        index: &SearchIndex,
         slot: usize,
         from: u32,
         distance: impl Fn(&[f64], &[f64]) -> f64,
     ) -> f64 {
         match &self.weights {
             Some(w) => w[slot],
-            None => distance(self.key(from), self.key(self.half[slot].to)),
+            None => distance(index.key(from), index.key(self.to[slot])),
         }
     }
 
-    /// All half-edges (index with [`range`](Self::range)).
+    /// [`weight_with`](Self::weight_with) with the index's metric.
     #[inline]
-    pub(crate) fn halves(&self) -> &[Half] {
-        &self.half
+    pub(crate) fn weight(&self, index: &SearchIndex, slot: usize, from: u32) -> f64 {
+        self.weight_with(index, slot, from, |a, b| index.metric().distance(a, b))
     }
 
-    /// Heap memory in bytes, the landmark table included once computed.
+    /// Heap memory in bytes.
     pub(crate) fn memory_bytes(&self) -> usize {
         let u = std::mem::size_of::<u32>();
-        (self.order.capacity() + self.rank.len() + self.start.capacity()) * u
-            + self.half.capacity() * std::mem::size_of::<Half>()
-            + self.keys.capacity() * std::mem::size_of::<f64>()
+        (self.start.capacity() + self.to.capacity()) * u
+            + self.ids.as_ref().map_or(0, |x| x.capacity() * u)
             + self
                 .weights
                 .as_ref()
                 .map_or(0, |w| w.capacity() * std::mem::size_of::<f64>())
-            + self.landmarks.get().map_or(0, Landmarks::memory_bytes)
     }
 }
 
@@ -322,21 +376,18 @@ mod tests {
     use crate::Metric;
 
     #[test]
-    fn index_renumbers_both_ways_and_keeps_every_edge() {
+    fn index_renumbers_both_ways_and_keeps_every_usable_edge() {
         // 6 nodes on a line, out of order; a path 0-1-2-3-4-5 by position plus a loop at 5
         let xs = [5.0, 0.0, 3.0, 1.0, 4.0, 2.0];
         let keys: Vec<f64> = xs.iter().flat_map(|&x| [x, 0.0]).collect();
         let by_x = [1u32, 3, 5, 2, 4, 0];
         let mut edges: Vec<Edge> = by_x.windows(2).map(|w| Edge { a: w[0], b: w[1] }).collect();
         edges.push(Edge { a: 0, b: 0 });
+        let mut states = vec![EdgeState::Valid; edges.len()];
+        states[2] = EdgeState::Invalid; // 5-2
+        states[3] = EdgeState::Unchecked; // 2-4
         let metric = KeyMetric::new(Metric::ConfigEuclidean, 1);
-        let idx = SearchIndex::new(metric, 2, &keys, &edges, None, None);
-        // a proposed order that is not a permutation is replaced by the k-d order
-        let bad = SearchIndex::new(metric, 2, &keys, &edges, None, Some(vec![0, 0, 1, 2, 3, 4]));
-        assert_eq!(bad.order(), idx.order());
-        let given = SearchIndex::new(metric, 2, &keys, &edges, None, Some(vec![5, 4, 3, 2, 1, 0]));
-        assert_eq!(given.order(), &[5, 4, 3, 2, 1, 0]);
-        assert_eq!(given.rank(5), 0);
+        let idx = SearchIndex::new(metric, 2, &keys, None);
         assert_eq!(idx.len(), 6);
         for v in 0..6u32 {
             assert_eq!(idx.node(idx.rank(v)), v);
@@ -344,27 +395,36 @@ mod tests {
         // search order follows x
         let sorted: Vec<f64> = (0..6).map(|s| idx.key(s)[0]).collect();
         assert_eq!(sorted, vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+        // a proposed order that is not a permutation is replaced by the k-d order
+        let bad = SearchIndex::new(metric, 2, &keys, Some(vec![0, 0, 1, 2, 3, 4]));
+        assert_eq!(bad.order(), idx.order());
+        let given = SearchIndex::new(metric, 2, &keys, Some(vec![5, 4, 3, 2, 1, 0]));
+        assert_eq!(given.order(), &[5, 4, 3, 2, 1, 0]);
+        assert_eq!(given.rank(5), 0);
+        let adj = Adjacency::new(&idx, &edges, &states, None, true);
+        let ids = adj.ids().unwrap();
         let mut seen = 0;
         for s in 0..6u32 {
-            for (i, h) in idx.at(s).iter().enumerate() {
-                let e = edges[h.edge as usize];
+            let r = adj.range(s);
+            for slot in r.clone() {
+                let e = edges[ids[slot] as usize];
                 let (a, b) = (idx.rank(e.a), idx.rank(e.b));
-                assert!((a, b) == (s, h.to) || (b, a) == (s, h.to));
-                let slot = idx.range(s).start + i;
-                assert_eq!(
-                    idx.weight(slot, s),
-                    (idx.key(s)[0] - idx.key(h.to)[0]).abs()
-                );
+                let to = adj.to()[slot];
+                assert!((a, b) == (s, to) || (b, a) == (s, to));
+                assert_ne!(ids[slot], 2, "an invalid edge is not usable");
+                let w = adj.weight(&idx, slot, s);
+                assert_eq!(w, (idx.key(s)[0] - idx.key(to)[0]).abs());
                 seen += 1;
             }
-            let ids: Vec<u32> = idx.at(s).iter().map(|h| h.edge).collect();
-            assert!(ids.windows(2).all(|w| w[0] < w[1]));
+            assert!(ids[r].windows(2).all(|w| w[0] < w[1]));
         }
-        assert_eq!(seen, 2 * 5 + 1);
+        assert_eq!(seen, 2 * 4 + 1);
+        assert_eq!(adj.degree(idx.rank(2)), 1);
         let given = [7.0, 1.0, 2.0, 3.0, 4.0, 5.0];
-        let stored = SearchIndex::new(metric, 2, &keys, &edges, Some(&given), None);
-        let s = stored.rank(1);
-        assert_eq!(stored.weight(stored.range(s).start, s), 7.0);
+        let stored = Adjacency::new(&idx, &edges, &states, Some(&given), false);
+        assert!(stored.ids().is_none());
+        let s = idx.rank(1);
+        assert_eq!(stored.weight(&idx, stored.range(s).start, s), 7.0);
     }
 
     struct Apply<'a>(&'a [f64], &'a [f64]);

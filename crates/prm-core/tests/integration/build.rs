@@ -40,11 +40,11 @@ fn k_nearest_graph_has_at_most_k_edges_found_per_node() {
     for (id, _) in r.nodes() {
         assert!(r.degree(id) >= 5);
         for (n, _) in r.nearest_nodes(id, 5) {
-            assert!(r.find_edge(id, n).is_some());
-            let listed = r
-                .edges_at(id)
-                .any(|(e, other, w)| other == n && r.edges().nth(e).is_some_and(|x| x.2 == w));
-            assert!(listed);
+            let e = r
+                .find_edge(id, n)
+                .expect("an edge to each of the 5 nearest");
+            let (a, b, _) = r.edges().nth(e).unwrap();
+            assert!((a, b) == (id, n) || (a, b) == (n, id));
         }
     }
     assert_eq!(r.component_count(), 1);
