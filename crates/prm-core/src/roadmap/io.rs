@@ -702,13 +702,25 @@ impl Roadmap {
                 found: bytes.len() as u64,
             });
         }
+        // every section's checksum at once (in parallel with rayon): they are independent
+        let slice = |e: &Entry| bytes.get(e.offset as usize..(e.offset + e.len) as usize);
+        let check = |e: &Option<Entry>| {
+            e.as_ref()
+                .is_some_and(|e| slice(e).is_some_and(|s| xxh64(s) == e.checksum))
+        };
+        #[cfg(feature = "rayon")]
+        let sound: Vec<bool> = {
+            use rayon::prelude::*;
+            table.entries.par_iter().map(check).collect()
+        };
+        #[cfg(not(feature = "rayon"))]
+        let sound: Vec<bool> = table.entries.iter().map(check).collect();
         let section = |k: Kind| -> Result<&[u8], LoadRoadmapError> {
             let e = table.entry(k)?;
             // parse_table checked offset + len <= file_len == bytes.len()
-            let s = bytes
-                .get(e.offset as usize..(e.offset + e.len) as usize)
+            let s = slice(&e)
                 .ok_or_else(|| LoadRoadmapError::Corrupt(format!("{} section", k.name())))?;
-            if xxh64(s) != e.checksum {
+            if !sound[k as usize - 1] {
                 return Err(LoadRoadmapError::SectionChecksum { section: k.name() });
             }
             Ok(s)

@@ -676,22 +676,30 @@ impl Roadmap {
         self.search.get().and_then(|s| s.landmarks.get())
     }
 
-    /// Installs a loaded landmark table (building the search index); ignored unless it was
-    /// made for this many nodes and edges and its values are sound.
+    /// Installs a loaded landmark table, building the search index and its adjacency (so
+    /// that a loaded roadmap answers its first query at full speed); the table is ignored
+    /// unless it was made for this many nodes and edges and its values are sound.
     pub(crate) fn install_landmarks(&mut self, table: &io::StoredLandmarks) {
-        if table.nodes != self.node_count() || table.edges != self.edge_count() {
-            return;
-        }
         let index = self.search_index();
-        let sizes = (table.nodes, table.edges);
-        let fitted = match &table.values {
-            io::StoredValues::Quantised { step, q } => {
-                Landmarks::from_node_major(table.count, sizes, *step, q, index)
-            }
-            io::StoredValues::F32(d) => {
-                Landmarks::from_node_major_f32(table.count, sizes, d, index)
-            }
+        let fit = || {
+            (table.nodes == self.node_count() && table.edges == self.edge_count())
+                .then(|| {
+                    let sizes = (table.nodes, table.edges);
+                    match &table.values {
+                        io::StoredValues::Quantised { step, q } => {
+                            Landmarks::from_node_major(table.count, sizes, *step, q, index)
+                        }
+                        io::StoredValues::F32(d) => {
+                            Landmarks::from_node_major_f32(table.count, sizes, d, index)
+                        }
+                    }
+                })
+                .flatten()
         };
+        #[cfg(feature = "rayon")]
+        let (_, fitted) = rayon::join(|| self.adjacency(), fit);
+        #[cfg(not(feature = "rayon"))]
+        let (_, fitted) = (self.adjacency(), fit());
         if let Some(t) = fitted {
             let _ = index.landmarks.set(t);
         }
@@ -815,18 +823,18 @@ impl Roadmap {
             let (edges, states) = (&edges, &edge_states);
             let build_index = || NeighborIndex::from_keys(key_metric, key_len, index_keys);
             let keys: &[f64] = index_keys;
-            let exact = |&(a, b, w): &(u32, u32, f64)| {
-                let key = |v: u32| key_of(keys, key_len, v);
-                key_metric.distance(key(a), key(b)).to_bits() == w.to_bits()
-            };
             let given = &parts.edges;
-            #[cfg(feature = "rayon")]
             let check_lengths = || {
-                use rayon::prelude::*;
-                given.par_iter().with_min_len(4096).all(exact)
+                search::with_distance(
+                    key_metric,
+                    key_len,
+                    LengthsExact {
+                        edges: given,
+                        keys,
+                        key_len,
+                    },
+                )
             };
-            #[cfg(not(feature = "rayon"))]
-            let check_lengths = || given.iter().all(exact);
             let build_components = || components_of(n, edges, states);
             #[cfg(feature = "rayon")]
             let (index, (lengths_exact, components)) =
@@ -1022,6 +1030,33 @@ impl Roadmap {
             .ok_or(BuildRoadmapError::WorkspaceRequired {
                 metric: self.options.metric,
             })
+    }
+}
+
+/// Whether every edge weight is bit for bit the distance of its ends' keys (a job for
+/// [`search::with_distance`], so that the check runs the unrolled distances).
+struct LengthsExact<'a> {
+    edges: &'a [(u32, u32, f64)],
+    keys: &'a [f64],
+    key_len: usize,
+}
+
+impl search::WithDistance for LengthsExact<'_> {
+    type Output = bool;
+
+    fn run<D: Fn(&[f64], &[f64]) -> f64 + Copy + Sync>(self, distance: D) -> bool {
+        let key = |v: u32| key_of(self.keys, self.key_len, v);
+        let exact =
+            |&(a, b, w): &(u32, u32, f64)| distance(key(a), key(b)).to_bits() == w.to_bits();
+        #[cfg(feature = "rayon")]
+        {
+            use rayon::prelude::*;
+            self.edges.par_iter().with_min_len(4096).all(exact)
+        }
+        #[cfg(not(feature = "rayon"))]
+        {
+            self.edges.iter().all(exact)
+        }
     }
 }
 

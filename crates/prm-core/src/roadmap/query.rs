@@ -531,7 +531,7 @@ struct Astar<'a> {
 impl WithDistance for Astar<'_> {
     type Output = Option<(f64, Vec<NodeId>, Vec<u32>)>;
 
-    fn run<D: Fn(&[f64], &[f64]) -> f64 + Copy>(self, distance: D) -> Self::Output {
+    fn run<D: Fn(&[f64], &[f64]) -> f64 + Copy + Sync>(self, distance: D) -> Self::Output {
         let Astar {
             index,
             adjacency,

@@ -302,35 +302,59 @@ pub(crate) trait WithDistance {
     /// The result.
     type Output;
     /// Runs with `distance`, equal bit for bit to [`KeyMetric::distance`].
-    fn run<D: Fn(&[f64], &[f64]) -> f64 + Copy>(self, distance: D) -> Self::Output;
+    fn run<D: Fn(&[f64], &[f64]) -> f64 + Copy + Sync>(self, distance: D) -> Self::Output;
 }
 
 /// Runs `job` with the distance of `metric` over keys of `key_len` values, unrolled for the
-/// 2-norm in 2 and 3 dimensions (the search evaluates it for every edge it relaxes; the
-/// general [`KeyMetric::distance`] is a loop over slices that the compiler does not inline
-/// there). The unrolled sums add the squares in the same order from the same start, so the
-/// results are bit for bit those of [`KeyMetric::distance`] (tested).
+/// configuration and workspace 2-norm and the configuration max-norm in 1 to 8 dimensions
+/// (the search evaluates it for every edge it relaxes; the general [`KeyMetric::distance`]
+/// is a loop over slices of any length that the compiler does not inline there). The
+/// unrolled forms add the squares (or take the maxima) in the same order from the same start,
+/// so the results are bit for bit those of [`KeyMetric::distance`] (tested).
 pub(crate) fn with_distance<J: WithDistance>(
     metric: KeyMetric,
     key_len: usize,
     job: J,
 ) -> J::Output {
     use crate::Metric;
-    let euclid = matches!(
-        metric.metric(),
-        Metric::ConfigEuclidean | Metric::WorkspaceEuclidean
-    );
-    match (euclid, key_len) {
-        (true, 2) => job.run(|a: &[f64], b: &[f64]| {
-            let (x, y) = (a[0] - b[0], a[1] - b[1]);
-            (x * x + y * y).sqrt()
-        }),
-        (true, 3) => job.run(|a: &[f64], b: &[f64]| {
-            let (x, y, z) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
-            (x * x + y * y + z * z).sqrt()
-        }),
-        _ => job.run(move |a: &[f64], b: &[f64]| metric.distance(a, b)),
+    let kind = match metric.metric() {
+        Metric::ConfigEuclidean | Metric::WorkspaceEuclidean => 0,
+        Metric::ConfigMax => 1,
+        Metric::WorkspaceMax => 2,
+    };
+    macro_rules! unrolled {
+        ($($n:literal)*) => {
+            match (kind, key_len) {
+                $((0, $n) => job.run(euclid::<$n>),)*
+                $((1, $n) => job.run(max_abs::<$n>),)*
+                _ => job.run(move |a: &[f64], b: &[f64]| metric.distance(a, b)),
+            }
+        };
     }
+    unrolled!(1 2 3 4 5 6 7 8)
+}
+
+/// The 2-norm of `a - b` over their first `N` values.
+#[inline]
+fn euclid<const N: usize>(a: &[f64], b: &[f64]) -> f64 {
+    let (a, b) = (&a[..N], &b[..N]);
+    let mut s = 0.0;
+    for i in 0..N {
+        let d = a[i] - b[i];
+        s += d * d;
+    }
+    s.sqrt()
+}
+
+/// The max-norm of `a - b` over their first `N` values.
+#[inline]
+fn max_abs<const N: usize>(a: &[f64], b: &[f64]) -> f64 {
+    let (a, b) = (&a[..N], &b[..N]);
+    let mut m = 0.0f64;
+    for i in 0..N {
+        m = m.max((a[i] - b[i]).abs());
+    }
+    m
 }
 
 /// Orders `ids` (node ids into flat `keys`) so that each half of a cell is the nodes on one
@@ -431,7 +455,7 @@ mod tests {
 
     impl WithDistance for Apply<'_> {
         type Output = f64;
-        fn run<D: Fn(&[f64], &[f64]) -> f64 + Copy>(self, distance: D) -> f64 {
+        fn run<D: Fn(&[f64], &[f64]) -> f64 + Copy + Sync>(self, distance: D) -> f64 {
             distance(self.0, self.1)
         }
     }
@@ -449,7 +473,7 @@ mod tests {
             Metric::WorkspaceEuclidean,
             Metric::WorkspaceMax,
         ] {
-            for len in [1usize, 2, 3, 4, 7] {
+            for len in [1usize, 2, 3, 4, 5, 6, 7, 8, 9, 24] {
                 let km = KeyMetric::new(metric, if len % 3 == 0 { 3 } else { 1 });
                 for _ in 0..200 {
                     let a: Vec<f64> = (0..len).map(|_| next()).collect();

@@ -298,3 +298,25 @@ fn growing_recomputes_the_table() {
     assert_eq!(r.landmarks().node_count(), n + 100);
     check_optimal(&r, &[0, 350]).unwrap();
 }
+
+/// A roadmap made from parts whose weights are not the metric lengths keeps them: `edges`
+/// returns them and the search runs on them (here every weight doubled, which keeps the
+/// metric a lower bound), still optimal like Dijkstra.
+#[test]
+fn stored_weights_that_are_not_metric_lengths_are_used() {
+    let scene = Scene::wall_with_gap(3.0, 4.0);
+    let r = build(&scene, 300, 11, EdgeChecking::Eager);
+    let mut parts = r.to_parts();
+    for e in &mut parts.edges {
+        e.2 *= 2.0;
+    }
+    let doubled = Roadmap::from_parts(parts.clone()).unwrap();
+    for ((_, _, w), (_, _, w2)) in r.edges().zip(doubled.edges()) {
+        assert_eq!(w2, 2.0 * w);
+    }
+    assert_eq!(doubled.to_parts().edges, parts.edges);
+    check_optimal(&doubled, &[0, 99, 250]).unwrap();
+    let (c, _) = r.search(0, 250).unwrap();
+    let (c2, _) = doubled.search(0, 250).unwrap();
+    assert!((c2 - 2.0 * c).abs() < 1e-9 * c.max(1.0));
+}
