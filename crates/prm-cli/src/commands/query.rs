@@ -391,12 +391,18 @@ pub fn run(args: QueryArgs) -> CliResult {
 
 fn print_single(a: &Answer, ready: &Ready) {
     let r = &ready.file.roadmap;
+    let c = r.edge_state_counts();
+    let invalid = if c.invalid > 0 {
+        format!(" (+ {} invalid)", c.invalid)
+    } else {
+        String::new()
+    };
     println!(
-        "roadmap    {} ({}): {} nodes, {} edges, {} component{} (loaded in {:.1} ms)",
+        "roadmap    {} ({}): {} nodes, {} edges{invalid}, {} component{} (loaded in {:.1} ms)",
         ready.file.origin,
         job::human_bytes(ready.file.file_bytes),
         r.node_count(),
-        r.edge_count(),
+        c.valid + c.unchecked,
         r.component_count(),
         if r.component_count() == 1 { "" } else { "s" },
         ms(ready.file.load_time)

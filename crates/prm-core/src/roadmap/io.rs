@@ -809,7 +809,7 @@ impl Roadmap {
         }
         let mut roadmap = Roadmap::from_parts(parts)?;
         if let Some(table) = landmarks {
-            roadmap.install_landmarks(&table);
+            roadmap.install_landmarks(table);
         }
         // the stored components and counts must agree with what the edges say
         let counts = roadmap.edge_state_counts();
@@ -1114,9 +1114,8 @@ fn parse_settings(b: &[u8]) -> Result<RejectedEdges, LoadRoadmapError> {
         .ok_or_else(|| LoadRoadmapError::Corrupt(format!("unknown rejected-edge code {code}")))
 }
 
-/// The landmark section, `None` when it does not parse (the table is then recomputed when a
-/// query needs it, so a damaged table never stops a load).
 /// A landmark table as read from a file (node-major), before it is fitted to the roadmap.
+#[derive(Clone, Debug)]
 pub(crate) struct StoredLandmarks {
     pub(crate) count: usize,
     pub(crate) nodes: usize,
@@ -1125,6 +1124,7 @@ pub(crate) struct StoredLandmarks {
 }
 
 /// The values of a stored landmark table, by encoding.
+#[derive(Clone, Debug)]
 pub(crate) enum StoredValues {
     /// `f32` distances (encoding 0).
     F32(Vec<f32>),
@@ -1132,6 +1132,18 @@ pub(crate) enum StoredValues {
     Quantised { step: f64, q: Vec<u16> },
 }
 
+impl StoredLandmarks {
+    /// Heap memory in bytes.
+    pub(crate) fn memory_bytes(&self) -> usize {
+        match &self.values {
+            StoredValues::F32(d) => d.capacity() * 4,
+            StoredValues::Quantised { q, .. } => q.capacity() * 2,
+        }
+    }
+}
+
+/// The landmark section, `None` when it does not parse (the table is then recomputed when a
+/// query needs it, so a damaged table never stops a load).
 fn parse_landmarks(b: &[u8]) -> Option<StoredLandmarks> {
     if b.len() < LANDMARKS_HEAD {
         return None;

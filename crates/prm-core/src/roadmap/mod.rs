@@ -280,6 +280,8 @@ pub struct Roadmap {
     /// The search layout with the landmark table, built on first use after nodes or edges
     /// were added (see `search.rs`).
     search: OnceLock<SearchIndex>,
+    /// A landmark table read from a file, fitted to the search layout by the first query.
+    pending: Pending,
     /// Nodes from this id on have no edges (they were added after the last edge).
     edgeless_from: u32,
     /// One state per edge, by edge index.
@@ -364,6 +366,7 @@ impl Roadmap {
             edges: Vec::new(),
             weights: None,
             search: OnceLock::new(),
+            pending: Pending::default(),
             edgeless_from: 0,
             edge_states: Vec::new(),
             node_states: Vec::new(),
@@ -643,7 +646,8 @@ impl Roadmap {
         let nodes = self.configs.capacity() * f + self.keys.capacity() * f;
         let graph = self.edges.capacity() * std::mem::size_of::<Edge>()
             + self.weights.as_ref().map_or(0, |w| w.capacity() * f)
-            + self.search.get().map_or(0, SearchIndex::memory_bytes);
+            + self.search.get().map_or(0, SearchIndex::memory_bytes)
+            + self.pending.memory_bytes();
         let comps = self.components.len() * 8;
         let states = self.edge_states.capacity() + self.node_states.capacity();
         let tree = self.index.memory_bytes();
@@ -661,47 +665,51 @@ impl Roadmap {
         let index = self.search_index();
         let adjacency = self.adjacency();
         index.landmarks.get_or_init(|| {
-            Landmarks::compute(
-                index,
-                adjacency,
-                &self.components,
-                DEFAULT_LANDMARKS,
-                self.edge_count(),
-            )
+            self.fit_pending(index).unwrap_or_else(|| {
+                Landmarks::compute(
+                    index,
+                    adjacency,
+                    &self.components,
+                    DEFAULT_LANDMARKS,
+                    self.edge_count(),
+                )
+            })
         })
     }
 
     /// The landmark table if it has been computed (or loaded) and is still current.
     pub fn landmarks_if_ready(&self) -> Option<&Landmarks> {
+        if self.pending.is_some() {
+            // a loaded table: fitted to the search layout now
+            return Some(self.landmarks());
+        }
         self.search.get().and_then(|s| s.landmarks.get())
     }
 
-    /// Installs a loaded landmark table, building the search index and its adjacency (so
-    /// that a loaded roadmap answers its first query at full speed); the table is ignored
-    /// unless it was made for this many nodes and edges and its values are sound.
-    pub(crate) fn install_landmarks(&mut self, table: &io::StoredLandmarks) {
-        let index = self.search_index();
-        let fit = || {
-            (table.nodes == self.node_count() && table.edges == self.edge_count())
-                .then(|| {
-                    let sizes = (table.nodes, table.edges);
-                    match &table.values {
-                        io::StoredValues::Quantised { step, q } => {
-                            Landmarks::from_node_major(table.count, sizes, *step, q, index)
-                        }
-                        io::StoredValues::F32(d) => {
-                            Landmarks::from_node_major_f32(table.count, sizes, d, index)
-                        }
-                    }
-                })
-                .flatten()
-        };
-        #[cfg(feature = "rayon")]
-        let (_, fitted) = rayon::join(|| self.adjacency(), fit);
-        #[cfg(not(feature = "rayon"))]
-        let (_, fitted) = (self.adjacency(), fit());
-        if let Some(t) = fitted {
-            let _ = index.landmarks.set(t);
+    /// Keeps a loaded landmark table until the first query needs it (so that loading does
+    /// not pay for the search layout); ignored unless it was made for this many nodes and
+    /// edges.
+    pub(crate) fn install_landmarks(&mut self, table: io::StoredLandmarks) {
+        if table.nodes == self.node_count() && table.edges == self.edge_count() {
+            self.pending.set(Some(table));
+        }
+    }
+
+    /// A pending loaded table fitted to the search index (`None` if there is none or it does
+    /// not fit: wrong sizes, unsound values).
+    fn fit_pending(&self, index: &SearchIndex) -> Option<Landmarks> {
+        let table = self.pending.take()?;
+        if table.nodes != self.node_count() || table.edges != self.edge_count() {
+            return None;
+        }
+        let sizes = (table.nodes, table.edges);
+        match &table.values {
+            io::StoredValues::Quantised { step, q } => {
+                Landmarks::from_node_major(table.count, sizes, *step, q, index)
+            }
+            io::StoredValues::F32(d) => {
+                Landmarks::from_node_major_f32(table.count, sizes, d, index)
+            }
         }
     }
 
@@ -854,6 +862,7 @@ impl Roadmap {
             weights: (!lengths_exact).then(|| parts.edges.iter().map(|e| e.2).collect()),
             edges,
             search: OnceLock::new(),
+            pending: Pending::default(),
             edgeless_from: n as u32,
             edge_states,
             node_states,
@@ -917,6 +926,9 @@ impl Roadmap {
                 // a freed edge can shorten distances: the landmark bounds may no longer hold
                 index.landmarks.take();
             }
+        }
+        if was && !is {
+            self.pending.set(None);
         }
     }
 
@@ -1030,6 +1042,53 @@ impl Roadmap {
             .ok_or(BuildRoadmapError::WorkspaceRequired {
                 metric: self.options.metric,
             })
+    }
+}
+
+/// A loaded landmark table waiting for the first query, behind a lock so that the query (on
+/// `&Roadmap`) can take it.
+#[derive(Default)]
+struct Pending(std::sync::Mutex<Option<io::StoredLandmarks>>);
+
+impl Pending {
+    fn set(&mut self, table: Option<io::StoredLandmarks>) {
+        if let Ok(slot) = self.0.get_mut() {
+            *slot = table;
+        }
+    }
+
+    fn take(&self) -> Option<io::StoredLandmarks> {
+        self.0.lock().ok().and_then(|mut slot| slot.take())
+    }
+
+    fn is_some(&self) -> bool {
+        self.0.lock().is_ok_and(|slot| slot.is_some())
+    }
+
+    fn memory_bytes(&self) -> usize {
+        self.0
+            .lock()
+            .ok()
+            .and_then(|slot| slot.as_ref().map(io::StoredLandmarks::memory_bytes))
+            .unwrap_or(0)
+    }
+}
+
+impl Clone for Pending {
+    fn clone(&self) -> Self {
+        Pending(std::sync::Mutex::new(
+            self.0.lock().ok().and_then(|slot| slot.clone()),
+        ))
+    }
+}
+
+impl std::fmt::Debug for Pending {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(if self.is_some() {
+            "Pending(table)"
+        } else {
+            "Pending(none)"
+        })
     }
 }
 
