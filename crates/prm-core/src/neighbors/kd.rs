@@ -49,6 +49,11 @@ pub const BUCKET: usize = 32;
 /// Keys sampled to choose the split of a big node in a bulk build.
 const SAMPLE: usize = 255;
 
+/// Nodes of a bulk build with more records than this have their two halves built as separate
+/// parts, in parallel with the `rayon` feature (see [`Part`]); fixed, so the tree never
+/// depends on the thread count.
+const PAR_BUILD: usize = 4096;
+
 /// Marks a leaf in [`Node::dim`].
 const LEAF: u32 = u32::MAX;
 
@@ -163,7 +168,9 @@ impl KdNeighbors {
     }
 
     /// A tree holding ids `0..n` with keys `keys` (`n * key_len` values, id after id), built
-    /// at once by median splits in `O(n log n)`; `None` like [`new`](Self::new).
+    /// at once by median splits in `O(n log n)`; `None` like [`new`](Self::new). With the
+    /// `rayon` feature the two halves of big nodes are built in parallel; the tree is the
+    /// same for any thread count.
     ///
     /// Queries answer exactly as on a tree built by inserting the same keys one by one (every
     /// answer is exact and sorted by `(distance, id)`); later insertions work as usual.
@@ -173,6 +180,21 @@ impl KdNeighbors {
         let mut tree = Self::new(metric, key_len)?;
         let n = keys.len() / key_len;
         let keys = &keys[..n * key_len];
+        #[cfg(feature = "rayon")]
+        let all_finite = {
+            use rayon::prelude::*;
+            keys.par_iter().with_min_len(4096).all(|v| v.is_finite())
+        };
+        #[cfg(not(feature = "rayon"))]
+        let all_finite = keys.iter().all(|v| v.is_finite());
+        if all_finite {
+            // the usual case, without listing the ids
+            tree.len = n;
+            tree.in_tree = n;
+            tree.build_all(None, keys);
+            tree.rebuilt_at = tree.in_tree;
+            return Some(tree);
+        }
         let finite: Vec<u32> = keys
             .chunks_exact(key_len)
             .enumerate()
@@ -191,22 +213,12 @@ impl KdNeighbors {
         if finite.is_empty() {
             return Some(tree);
         }
-        let buckets = finite.len().div_ceil(BUCKET * 3 / 8) + 1;
-        tree.nodes.reserve(2 * buckets);
-        tree.bucket_len.reserve(buckets);
-        tree.bucket_ids.reserve(buckets * BUCKET);
-        tree.bucket_keys.reserve(buckets * BUCKET * key_len);
-        tree.nodes.push(Node::leaf(0));
-        if finite.len() == n {
-            tree.build_all(&finite, keys);
-        } else {
-            let compact: Vec<f64> = finite
-                .iter()
-                .flat_map(|&i| keys[i as usize * key_len..(i as usize + 1) * key_len].iter())
-                .copied()
-                .collect();
-            tree.build_all(&finite, &compact);
-        }
+        let compact: Vec<f64> = finite
+            .iter()
+            .flat_map(|&i| keys[i as usize * key_len..(i as usize + 1) * key_len].iter())
+            .copied()
+            .collect();
+        tree.build_all(Some(&finite), &compact);
         tree.rebuilt_at = tree.in_tree;
         Some(tree)
     }
@@ -361,14 +373,16 @@ impl KdNeighbors {
         self.bucket_ids.clear();
         self.bucket_keys.clear();
         self.depth = 0;
-        self.nodes.push(Node::leaf(0));
-        self.build_all(&ids, &keys);
+        self.build_all(Some(&ids), &keys);
         self.rebuilt_at = self.in_tree;
     }
 
-    /// Builds the tree (which must be a single placeholder leaf at node 0) from `ids` and
-    /// their keys (`keys`, `key_len` values per id, in the order of `ids`).
-    fn build_all(&mut self, ids: &[u32], keys: &[f64]) {
+    /// Builds the tree (which must be empty) from `ids` (`None`: `0..n`) and their finite
+    /// keys (`keys`, `key_len` values per id, in the order of `ids`).
+    fn build_all(&mut self, ids: Option<&[u32]>, keys: &[f64]) {
+        if keys.len() < self.key_len {
+            return;
+        }
         macro_rules! dispatch {
             ($($k:literal)*) => {
                 match self.key_len {
@@ -381,112 +395,37 @@ impl KdNeighbors {
     }
 
     /// [`build_all`](Self::build_all) for keys of `K` values: records (id and key) are
-    /// permuted in place, so every level reads contiguous memory.
-    fn build_records<const K: usize>(&mut self, ids: &[u32], keys: &[f64]) {
-        let mut recs: Vec<(u32, [f64; K])> = ids
-            .iter()
-            .zip(keys.chunks_exact(K))
-            .map(|(&id, k)| {
-                let mut key = [0.0; K];
-                key.copy_from_slice(k);
-                (id, key)
-            })
-            .collect();
-        self.build_node(0, &mut recs, 0);
-    }
-
-    fn build_node<const K: usize>(
-        &mut self,
-        node: usize,
-        recs: &mut [(u32, [f64; K])],
-        depth: u32,
-    ) {
-        self.depth = self.depth.max(depth);
-        if recs.len() <= BUCKET * 3 / 4 {
-            let b = self.new_bucket();
-            self.nodes[node] = Node::leaf(b);
-            for (id, key) in recs.iter() {
-                self.push_into(b, *id, key);
-            }
-            return;
-        }
-        let mut best = (0usize, 0.0f64);
-        for d in 0..K {
-            let (lo, hi) = recs
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), r| {
-                    (l.min(r.1[d]), h.max(r.1[d]))
-                });
-            if hi - lo > best.1 {
-                best = (d, hi - lo);
-            }
-        }
-        let d = best.0;
-        // the split of `split_of` on the sorted values, found by selection: the median, or
-        // the smallest value above the minimum when the lower half is all the minimum
-        // big nodes split at the median of an evenly spaced sample (any split with both sides
-        // non-empty keeps the answers exact)
-        let min = recs.iter().map(|r| r.1[d]).fold(f64::INFINITY, f64::min);
-        let sampled = (recs.len() > 4 * SAMPLE)
-            .then(|| {
-                let step = recs.len() / SAMPLE;
-                let mut vals: Vec<f64> = recs.iter().step_by(step).map(|r| r.1[d]).collect();
-                let mid = vals.len() / 2;
-                let (_, &mut m, _) = vals.select_nth_unstable_by(mid, f64::total_cmp);
-                m
-            })
-            .filter(|&m| m > min);
-        let split = if let Some(m) = sampled {
-            Some(m)
-        } else if best.1 > 0.0 {
-            let mid = recs.len() / 2;
-            let (_, m, _) = recs.select_nth_unstable_by(mid, |x, y| x.1[d].total_cmp(&y.1[d]));
-            let median = m.1[d];
-            if median > min {
-                Some(median)
-            } else {
-                recs.iter()
-                    .map(|r| r.1[d])
-                    .filter(|&v| v > min)
-                    .min_by(f64::total_cmp)
-            }
-        } else {
-            None
+    /// permuted in place, so every level reads contiguous memory, and big subtrees are built
+    /// in parallel ([`Part::build`]).
+    fn build_records<const K: usize>(&mut self, ids: Option<&[u32]>, keys: &[f64]) {
+        let rec = |(i, k): (usize, &[f64])| {
+            let id = ids.map_or(i as u32, |ids| ids.get(i).copied().unwrap_or(i as u32));
+            let mut key = [0.0; K];
+            key.copy_from_slice(k);
+            (id, key)
         };
-        let Some(split) = split else {
-            // all identical: one bucket, the rest hang off its first id
-            let b = self.new_bucket();
-            self.nodes[node] = Node::leaf(b);
-            let first = recs[0].0;
-            for (n, (id, key)) in recs.iter().enumerate() {
-                if n < BUCKET {
-                    self.push_into(b, *id, key);
-                } else {
-                    self.duplicates.entry(first).or_default().push(*id);
-                }
-            }
-            return;
+        #[cfg(feature = "rayon")]
+        let mut recs: Vec<(u32, [f64; K])> = {
+            use rayon::prelude::*;
+            let mut recs = Vec::new();
+            keys.par_chunks_exact(K)
+                .enumerate()
+                .with_min_len(4096)
+                .map(rec)
+                .collect_into_vec(&mut recs);
+            recs
         };
-        // partition: `< split` first
-        let mut cut = 0usize;
-        for j in 0..recs.len() {
-            if recs[j].1[d] < split {
-                recs.swap(cut, j);
-                cut += 1;
-            }
+        #[cfg(not(feature = "rayon"))]
+        let mut recs: Vec<(u32, [f64; K])> = keys.chunks_exact(K).enumerate().map(rec).collect();
+        let part = Part::build(&mut recs);
+        self.nodes = part.nodes;
+        self.bucket_len = part.bucket_len;
+        self.bucket_ids = part.bucket_ids;
+        self.bucket_keys = part.bucket_keys;
+        self.depth = part.depth;
+        for (first, ids) in part.duplicates {
+            self.duplicates.entry(first).or_default().extend(ids);
         }
-        let left = self.nodes.len() as u32;
-        self.nodes.push(Node::leaf(0));
-        self.nodes.push(Node::leaf(0));
-        self.nodes[node] = Node {
-            split,
-            dim: d as u32,
-            a: left,
-            b: left + 1,
-        };
-        let (lo, hi) = recs.split_at_mut(cut);
-        self.build_node(left as usize, lo, depth + 1);
-        self.build_node(left as usize + 1, hi, depth + 1);
     }
 
     /// Offers `id` at `distance` (and the ids identical to it) to the sorted best list `out`
@@ -676,6 +615,296 @@ impl KdNeighbors {
             self.collect_within(far as usize, query, radius, limit, exclude, out);
         }
     }
+}
+
+/// A subtree of a bulk build with its own arrays (node 0 is its root, bucket keys column by
+/// column as in [`KdNeighbors`]), so that the two halves of a big node can be built at the
+/// same time and then joined.
+///
+/// Nodes of more than [`PAR_BUILD`] records are split and their halves built as separate
+/// parts (in parallel with the `rayon` feature), smaller ones in place. The split of a node
+/// depends only on its records, and the parts are joined left before right, so the tree
+/// (and its array layout) is the same for any thread count and with or without `rayon`.
+#[derive(Debug, Default)]
+struct Part {
+    nodes: Vec<Node>,
+    bucket_len: Vec<u32>,
+    bucket_ids: Vec<u32>,
+    bucket_keys: Vec<f64>,
+    /// Ids hanging off a stored id with an identical key, by that id.
+    duplicates: Vec<(u32, Vec<u32>)>,
+    /// Deepest leaf below the part's root (root = 0).
+    depth: u32,
+}
+
+impl Part {
+    /// The subtree of `recs` (ids with keys of `K` values), permuting `recs`.
+    fn build<const K: usize>(recs: &mut [(u32, [f64; K])]) -> Part {
+        let top = Top::build(recs);
+        let (mut nodes, mut buckets) = (0usize, 0usize);
+        top.sizes(&mut nodes, &mut buckets);
+        let mut part = Part {
+            nodes: Vec::with_capacity(nodes),
+            bucket_len: Vec::with_capacity(buckets),
+            bucket_ids: Vec::with_capacity(buckets * BUCKET),
+            bucket_keys: Vec::with_capacity(buckets * BUCKET * K),
+            ..Part::default()
+        };
+        part.depth = part.emit(top);
+        part
+    }
+
+    /// The subtree of `recs` built in place (no parallel halves).
+    fn build_small<const K: usize>(recs: &mut [(u32, [f64; K])]) -> Part {
+        let buckets = recs.len().div_ceil(BUCKET / 2) + 1;
+        let mut part = Part {
+            nodes: Vec::with_capacity(2 * buckets),
+            bucket_len: Vec::with_capacity(buckets),
+            bucket_ids: Vec::with_capacity(buckets * BUCKET),
+            bucket_keys: Vec::with_capacity(buckets * BUCKET * K),
+            ..Part::default()
+        };
+        part.nodes.push(Node::leaf(0));
+        part.build_node(0, recs, 0, &mut Vec::with_capacity(recs.len()));
+        part
+    }
+
+    /// Appends the subtree `top` (its root first, then the subtree below, then the one
+    /// above the split) and returns its depth.
+    fn emit(&mut self, top: Top) -> u32 {
+        match top {
+            Top::Part(p) => {
+                let depth = p.depth;
+                let (nodes, buckets) = (self.nodes.len() as u32, self.bucket_len.len() as u32);
+                self.append(p, nodes, buckets);
+                depth
+            }
+            Top::Inner { split, dim, a, b } => {
+                let at = self.nodes.len();
+                self.nodes.push(Node::leaf(0));
+                let da = self.emit(*a);
+                let right = self.nodes.len() as u32;
+                let db = self.emit(*b);
+                self.nodes[at] = Node {
+                    split,
+                    dim: dim as u32,
+                    a: at as u32 + 1,
+                    b: right,
+                };
+                da.max(db) + 1
+            }
+        }
+    }
+
+    /// Appends the nodes and buckets of `other`, its node `i` becoming node `nodes + i` and
+    /// its bucket `j` bucket `buckets + j`.
+    fn append(&mut self, other: Part, nodes: u32, buckets: u32) {
+        self.nodes.extend(other.nodes.iter().map(|n| {
+            if n.dim == LEAF {
+                Node::leaf(n.a + buckets)
+            } else {
+                Node {
+                    a: n.a + nodes,
+                    b: n.b + nodes,
+                    ..*n
+                }
+            }
+        }));
+        self.bucket_len.extend_from_slice(&other.bucket_len);
+        self.bucket_ids.extend_from_slice(&other.bucket_ids);
+        self.bucket_keys.extend_from_slice(&other.bucket_keys);
+        self.duplicates.extend(other.duplicates);
+    }
+
+    fn new_bucket<const K: usize>(&mut self) -> u32 {
+        let b = self.bucket_len.len() as u32;
+        self.bucket_len.push(0);
+        self.bucket_ids.resize(self.bucket_ids.len() + BUCKET, 0);
+        self.bucket_keys
+            .resize(self.bucket_keys.len() + BUCKET * K, 0.0);
+        b
+    }
+
+    fn push_into<const K: usize>(&mut self, bucket: u32, id: u32, key: &[f64; K]) {
+        let b = bucket as usize;
+        let j = self.bucket_len[b] as usize;
+        self.bucket_ids[b * BUCKET + j] = id;
+        for (d, &v) in key.iter().enumerate() {
+            self.bucket_keys[(b * K + d) * BUCKET + j] = v;
+        }
+        self.bucket_len[b] += 1;
+    }
+
+    /// Builds the subtree of `recs` at `node` (a placeholder leaf), `depth` below the root;
+    /// `scratch` is working space.
+    fn build_node<const K: usize>(
+        &mut self,
+        node: usize,
+        recs: &mut [(u32, [f64; K])],
+        depth: u32,
+        scratch: &mut Vec<f64>,
+    ) {
+        self.depth = self.depth.max(depth);
+        if recs.len() <= BUCKET * 3 / 4 {
+            let b = self.new_bucket::<K>();
+            self.nodes[node] = Node::leaf(b);
+            for (id, key) in recs.iter() {
+                self.push_into(b, *id, key);
+            }
+            return;
+        }
+        let Some((d, split)) = split_recs(recs, scratch) else {
+            // all identical: one bucket, the rest hang off its first id
+            let b = self.new_bucket::<K>();
+            self.nodes[node] = Node::leaf(b);
+            let first = recs[0].0;
+            for (id, key) in recs.iter().take(BUCKET) {
+                self.push_into(b, *id, key);
+            }
+            if recs.len() > BUCKET {
+                let rest = recs[BUCKET..].iter().map(|r| r.0).collect();
+                self.duplicates.push((first, rest));
+            }
+            return;
+        };
+        let cut = partition(recs, d, split);
+        let left = self.nodes.len() as u32;
+        self.nodes.push(Node::leaf(0));
+        self.nodes.push(Node::leaf(0));
+        self.nodes[node] = Node {
+            split,
+            dim: d as u32,
+            a: left,
+            b: left + 1,
+        };
+        let (lo, hi) = recs.split_at_mut(cut);
+        self.build_node(left as usize, lo, depth + 1, scratch);
+        self.build_node(left as usize + 1, hi, depth + 1, scratch);
+    }
+}
+
+/// The upper levels of a bulk build: nodes of more than [`PAR_BUILD`] records, split with
+/// their halves built independently (in parallel with the `rayon` feature), down to parts
+/// built in place. Joined into one [`Part`] by [`Part::emit`], copying every part once.
+#[derive(Debug)]
+enum Top {
+    Inner {
+        split: f64,
+        dim: usize,
+        a: Box<Top>,
+        b: Box<Top>,
+    },
+    Part(Part),
+}
+
+impl Top {
+    fn build<const K: usize>(recs: &mut [(u32, [f64; K])]) -> Top {
+        if recs.len() > PAR_BUILD
+            && let Some((dim, split)) = split_recs(recs, &mut Vec::new())
+        {
+            let cut = partition(recs, dim, split);
+            let (lo, hi) = recs.split_at_mut(cut);
+            #[cfg(feature = "rayon")]
+            let (a, b) = rayon::join(|| Top::build(lo), || Top::build(hi));
+            #[cfg(not(feature = "rayon"))]
+            let (a, b) = (Top::build(lo), Top::build(hi));
+            return Top::Inner {
+                split,
+                dim,
+                a: Box::new(a),
+                b: Box::new(b),
+            };
+        }
+        Top::Part(Part::build_small(recs))
+    }
+
+    /// Adds the tree nodes and buckets of the subtree to the counts.
+    fn sizes(&self, nodes: &mut usize, buckets: &mut usize) {
+        match self {
+            Top::Part(p) => {
+                *nodes += p.nodes.len();
+                *buckets += p.bucket_len.len();
+            }
+            Top::Inner { a, b, .. } => {
+                *nodes += 1;
+                a.sizes(nodes, buckets);
+                b.sizes(nodes, buckets);
+            }
+        }
+    }
+}
+
+/// The split `(dim, value)` of a bulk-build node over `recs` (more than a leaf's worth of
+/// finite keys): the coordinate of widest spread, at the median, or the smallest value above
+/// the minimum when the lower half is all the minimum; big nodes split at the median of an
+/// evenly spaced sample (any split with both sides non-empty keeps the answers exact).
+/// `None` when all keys are identical. `scratch` is working space.
+fn split_recs<const K: usize>(
+    recs: &[(u32, [f64; K])],
+    scratch: &mut Vec<f64>,
+) -> Option<(usize, f64)> {
+    // (the keys are finite, so plain comparisons are `f64::min` and `f64::max`)
+    let mut lo = [f64::INFINITY; K];
+    let mut hi = [f64::NEG_INFINITY; K];
+    for r in recs {
+        for d in 0..K {
+            let v = r.1[d];
+            lo[d] = if v < lo[d] { v } else { lo[d] };
+            hi[d] = if v > hi[d] { v } else { hi[d] };
+        }
+    }
+    let mut best = (0usize, 0.0f64);
+    for d in 0..K {
+        if hi[d] - lo[d] > best.1 {
+            best = (d, hi[d] - lo[d]);
+        }
+    }
+    let d = best.0;
+    let min = lo[d];
+    let sampled = (recs.len() > 4 * SAMPLE)
+        .then(|| {
+            let step = recs.len() / SAMPLE;
+            let mut vals: Vec<f64> = recs.iter().step_by(step).map(|r| r.1[d]).collect();
+            let mid = vals.len() / 2;
+            let (_, &mut m, _) = vals.select_nth_unstable_by(mid, f64::total_cmp);
+            m
+        })
+        .filter(|&m| m > min);
+    if let Some(m) = sampled {
+        return Some((d, m));
+    }
+    if best.1 <= 0.0 {
+        return None;
+    }
+    // the exact median, selected among the values alone (8 bytes each, not whole records)
+    scratch.clear();
+    scratch.extend(recs.iter().map(|r| r.1[d]));
+    let mid = scratch.len() / 2;
+    let (_, &mut median, _) = scratch.select_nth_unstable_by(mid, f64::total_cmp);
+    if median > min {
+        Some((d, median))
+    } else {
+        recs.iter()
+            .map(|r| r.1[d])
+            .filter(|&v| v > min)
+            .min_by(f64::total_cmp)
+            .map(|v| (d, v))
+    }
+}
+
+/// Moves the records with coordinate `d` below `split` first; returns how many there are.
+fn partition<const K: usize>(recs: &mut [(u32, [f64; K])], d: usize, split: f64) -> usize {
+    // branch-free (the comparison is a coin toss for the median): every record is swapped
+    // with the first one not below, which stays put when the record is not below either
+    let mut cut = 0usize;
+    for j in 0..recs.len() {
+        let r = recs[j];
+        let low = r.1[d] < split;
+        recs[j] = recs[cut];
+        recs[cut] = r;
+        cut += usize::from(low);
+    }
+    cut
 }
 
 /// What the search orders candidates by: a value monotone in the metric distance (so that
@@ -1132,6 +1361,94 @@ mod tests {
             bulk.nearest(&keys, q, 10, Some(i), &mut a);
             lin.nearest(&keys, q, 10, Some(i), &mut b);
             assert_eq!(bits(&a), bits(&b));
+        }
+    }
+
+    /// A tree's nodes (split values by their bits), bucket lengths, ids and keys (by their
+    /// bits), and depth.
+    type Layout = (Vec<(u64, u32, u32, u32)>, Vec<u32>, Vec<u32>, Vec<u64>, u32);
+
+    /// The tree's arrays, comparable.
+    fn layout(t: &KdNeighbors) -> Layout {
+        let nodes = t.nodes.iter().map(|n| (n.split.to_bits(), n.dim, n.a, n.b));
+        let keys = t.bucket_keys.iter().map(|v| v.to_bits());
+        let ids = (0..t.bucket_len.len())
+            .flat_map(|b| &t.bucket_ids[b * BUCKET..b * BUCKET + t.bucket_len[b] as usize])
+            .copied();
+        (
+            nodes.collect(),
+            t.bucket_len.clone(),
+            ids.collect(),
+            keys.collect(),
+            t.depth,
+        )
+    }
+
+    /// The tree of `keys` built by [`Part::build_small`] alone (no upper parts).
+    fn built_in_place<const K: usize>(km: KeyMetric, keys: &[f64]) -> KdNeighbors {
+        let mut recs: Vec<(u32, [f64; K])> = keys
+            .chunks_exact(K)
+            .enumerate()
+            .map(|(i, k)| (i as u32, k.try_into().unwrap()))
+            .collect();
+        let part = Part::build_small(&mut recs);
+        let mut tree = KdNeighbors::new(km, K).unwrap();
+        tree.len = recs.len();
+        tree.in_tree = recs.len();
+        tree.nodes = part.nodes;
+        tree.bucket_len = part.bucket_len;
+        tree.bucket_ids = part.bucket_ids;
+        tree.bucket_keys = part.bucket_keys;
+        tree.depth = part.depth;
+        for (first, ids) in part.duplicates {
+            tree.duplicates.entry(first).or_default().extend(ids);
+        }
+        tree
+    }
+
+    #[test]
+    fn big_bulk_builds_are_exact_and_the_same_for_any_thread_count() {
+        // more keys than PAR_BUILD, so that the upper levels are built as separate parts
+        let cases = [
+            (2, keys_of(2, 20_000, false, 31)),
+            (3, keys_of(3, 12_000, false, 32)),
+            (2, keys_of(2, 20_000, true, 33)),
+        ];
+        for (dim, keys) in &cases {
+            let dim = *dim;
+            let km = KeyMetric::new(Metric::ConfigEuclidean, 1);
+            let build = || KdNeighbors::from_keys(km, dim, keys).unwrap();
+            let tree = build();
+            assert_eq!(layout(&tree), layout(&build()));
+            #[cfg(feature = "rayon")]
+            for threads in [1, 2, 4] {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                let other = pool.install(build);
+                assert_eq!(layout(&tree), layout(&other), "{threads} threads");
+                assert_eq!(tree.spatial_order(), other.spatial_order());
+            }
+            // the same tree as one built in place, without parts
+            let small = match dim {
+                2 => built_in_place::<2>(km, keys),
+                _ => built_in_place::<3>(km, keys),
+            };
+            assert_eq!(small.spatial_order(), tree.spatial_order());
+            assert_eq!(small.depth, tree.depth);
+            let n = (keys.len() / dim) as u32;
+            let mut lin = LinearNeighbors::new(km, dim);
+            for id in 0..n {
+                lin.insert(id, &keys[id as usize * dim..(id as usize + 1) * dim]);
+            }
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            for i in (0..n).step_by(97) {
+                let q = &keys[i as usize * dim..(i as usize + 1) * dim];
+                tree.nearest(keys, q, 10, Some(i), &mut a);
+                lin.nearest(keys, q, 10, Some(i), &mut b);
+                assert_eq!(a, b, "dim {dim}");
+            }
         }
     }
 

@@ -1,19 +1,48 @@
 //! Building and growing a roadmap: sampling (§5.5.1) and connecting (§5.5.2).
+//!
+//! Every step runs in parallel with the `rayon` feature, on work split in pieces of fixed
+//! sizes and merged in a fixed order, so the roadmap never depends on the thread count:
+//! 1. samples are drawn in batches, each sample with its own random generator
+//!    (`sampling::draw_batch`);
+//! 2. the new nodes are added at once: their keys in parallel, and the k-d tree built anew
+//!    from all keys when the new nodes are many (`KdNeighbors::from_keys`, which answers
+//!    exactly like a tree filled one by one), otherwise inserted one by one;
+//! 3. the neighbours of the new nodes are searched in blocks of [`NODE_BLOCK`] nodes, and
+//!    the candidate pairs listed (each unordered pair once) block by block; with the
+//!    [`ConnectStrategy::Graph`] and eager checking, the motions of one segment of
+//!    [`SEGMENT`] nodes are checked while the neighbours of the next are searched;
+//! 4. the checked pairs are merged, in order, into the edge list and the union-find, the one
+//!    sequential step, while the motions of the last segment are checked.
 
 use std::collections::HashSet;
 
 use crate::PlanningContext;
 use crate::control::{Control, Phase, Progress, Reporter, StopReason, Termination};
 use crate::error::BuildRoadmapError;
-use crate::neighbors::{NearestNeighbors, Neighbor};
+use crate::metric::Distance;
+use crate::neighbors::{KeyMetric, NearestNeighbors, Neighbor, NeighborIndex, key_of};
 use crate::options::{ConnectStrategy, Connection, RoadmapOptions};
 use crate::sampling::{Mixed, Sampler, draw_batch, stream};
 
-use super::{EdgeChecking, EdgeState, MAX_NODES, RejectedEdges, Roadmap};
+use super::components::Components;
+use super::graph::Edge;
+use super::{EdgeChecking, EdgeState, MAX_NODES, NodeState, RejectedEdges, Roadmap, StateCounts};
 
-/// Pairs checked per parallel chunk when connecting (fixed, so results never depend on the
-/// thread count).
+/// Pairs per chunk when connecting: progress is reported, and a stop is seen, between chunks;
+/// with [`ConnectStrategy::Forest`] each chunk is checked against the components at its start
+/// (fixed, so results never depend on the thread count).
 const CHUNK: usize = 512;
+
+/// Nodes per block of the parallel neighbour search and pair listing.
+const NODE_BLOCK: usize = 64;
+
+/// Nodes per segment of the connection pipeline (a multiple of [`NODE_BLOCK`]): the pairs of
+/// one segment are listed and checked while the neighbours of the next are searched.
+const SEGMENT: usize = 128 * NODE_BLOCK;
+
+/// New nodes at least this share of all nodes (1 / `BULK_SHARE`) make [`Roadmap::grow`]
+/// rebuild the neighbour index from all keys at once rather than insert them one by one.
+const BULK_SHARE: usize = 4;
 
 /// What one [`Roadmap::grow`] call did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -115,9 +144,7 @@ impl Roadmap {
         let first_new = self.node_count() as u32;
         let drawn_before = self.samples_drawn;
         let configs = self.draw_valid(ctx, &sampler, extra_samples, termination, &mut reporter);
-        for q in configs.chunks_exact(self.dof) {
-            self.push_node(q, &distance);
-        }
+        self.push_nodes(configs, &distance);
         let mut report = GrowReport {
             nodes_added: self.node_count() - first_new as usize,
             samples_drawn: self.samples_drawn - drawn_before,
@@ -132,6 +159,62 @@ impl Roadmap {
         report.stopped = reporter.stopped();
         self.shrink();
         Ok(report)
+    }
+
+    /// Adds the nodes of `configs` (`dof` values each, not connected), like
+    /// [`push_node`](Self::push_node) for each in turn: keys are computed in parallel, and
+    /// when the new nodes are at least a quarter of all nodes the neighbour index is rebuilt
+    /// from all keys at once (in parallel; its answers do not depend on how it was filled).
+    fn push_nodes(&mut self, mut configs: Vec<f64>, distance: &Distance<'_>) {
+        let dof = self.dof.max(1);
+        let m = configs.len() / dof;
+        if m == 0 {
+            return;
+        }
+        configs.truncate(m * dof);
+        self.search.take();
+        let first = self.node_count();
+        if self.configs.is_empty() {
+            self.configs = configs;
+        } else {
+            self.configs.extend_from_slice(&configs);
+        }
+        let configs = &self.configs[first * dof..];
+        let workspace = self.key_metric.metric().needs_workspace();
+        if workspace {
+            let kl = self.key_len;
+            let start = self.keys.len();
+            self.keys.resize(start + m * kl, 0.0);
+            let out = &mut self.keys[start..];
+            let one = |(k, q): (&mut [f64], &[f64])| distance.key(q, k);
+            #[cfg(feature = "rayon")]
+            {
+                use rayon::prelude::*;
+                out.par_chunks_mut(kl.max(1))
+                    .zip(configs.par_chunks(dof))
+                    .with_min_len(64)
+                    .for_each(one);
+            }
+            #[cfg(not(feature = "rayon"))]
+            out.chunks_mut(kl.max(1))
+                .zip(configs.chunks(dof))
+                .for_each(one);
+        }
+        for _ in 0..m {
+            self.components.push();
+        }
+        self.node_states.resize(first + m, NodeState::Valid);
+        let total = first + m;
+        if m * BULK_SHARE >= total {
+            let keys = if workspace { &self.keys } else { &self.configs };
+            self.index = NeighborIndex::from_keys(self.key_metric, self.key_len, keys);
+        } else {
+            let keys = if workspace { &self.keys } else { &self.configs };
+            for id in first..total {
+                let key = &keys[id * self.key_len..(id + 1) * self.key_len];
+                self.index.insert(id as u32, key);
+            }
+        }
     }
 
     /// Draws attempts until `wanted` valid configurations are found (returned flat), the
@@ -223,9 +306,13 @@ impl Roadmap {
         termination: &Termination,
         reporter: &mut Reporter<'_>,
     ) -> (usize, u64) {
+        let forest = self.options.strategy == ConnectStrategy::Forest;
+        let fresh = new.first().is_some_and(|&a| a >= self.edgeless_from);
+        if !forest && self.checking == EdgeChecking::Eager && fresh && is_contiguous(new) {
+            return self.connect_pipelined(ctx, new, termination, reporter);
+        }
         let pairs = self.candidate_pairs(new);
         reporter.phase(Phase::Connecting, pairs.len() as u64);
-        let forest = self.options.strategy == ConnectStrategy::Forest;
         let mut edges = 0usize;
         let mut checks = 0u64;
         let mut todo: Vec<(u32, u32)> = Vec::with_capacity(CHUNK);
@@ -269,66 +356,382 @@ impl Roadmap {
         (edges, checks)
     }
 
-    /// Candidate pairs of `new` in order, each unordered pair once, excluding existing edges.
-    fn candidate_pairs(&self, new: &[u32]) -> Vec<(u32, u32)> {
-        let lists: Vec<Vec<Neighbor>> = {
-            #[cfg(feature = "rayon")]
-            {
-                use rayon::prelude::*;
-                new.par_iter()
-                    .with_min_len(64)
-                    .map(|&id| {
-                        let mut out = Vec::new();
-                        self.candidates(id, &mut out);
-                        out
-                    })
-                    .collect()
+    /// [`connect_nodes`](Self::connect_nodes) for new nodes `new` (consecutive ids, none
+    /// with an edge yet), the [`ConnectStrategy::Graph`] and eager checking, where no motion
+    /// check depends on an earlier result, so checks can run ahead of the merge.
+    ///
+    /// The nodes are taken in segments of [`SEGMENT`], in a pipeline: while the neighbours
+    /// of one segment are searched, the pairs of the segment before are listed and their
+    /// motions checked (in parallel with `rayon`), and this thread merges the pairs of the
+    /// segment before that into the edge list and the components, in order. Progress is
+    /// reported in new nodes, before the pairs of a node are merged (about every 1%), and a
+    /// stop there keeps the edges of the nodes before it; checks made ahead are discarded.
+    fn connect_pipelined(
+        &mut self,
+        ctx: &PlanningContext<'_>,
+        new: &[u32],
+        termination: &Termination,
+        reporter: &mut Reporter<'_>,
+    ) -> (usize, u64) {
+        reporter.phase(Phase::Connecting, new.len() as u64);
+        let segments: Vec<&[u32]> = new.chunks(SEGMENT).collect();
+        let count = segments.len();
+        let before = self.edges.len();
+        // what the merge writes is moved out of the roadmap, which the workers read, onto
+        // cache lines of its own (no line the merge writes is read by a worker)
+        let mut merger = Box::new(CacheLine(Merger {
+            edges: std::mem::take(&mut self.edges),
+            weights: self.weights.take(),
+            states: std::mem::take(&mut self.edge_states),
+            counts: self.counts,
+            components: std::mem::take(&mut self.components),
+            key_metric: self.key_metric,
+            key_len: self.key_len,
+            keep: self.rejected == RejectedEdges::Keep,
+            merged: 0,
+        }));
+        let roadmap = &*self;
+        let keys = roadmap.keys();
+        let mut lists = NeighborLists::default();
+        let mut checked: Vec<Option<Checked>> = Vec::with_capacity(count);
+        for step in 0..count + 2 {
+            // step: search segment `step`, list and check segment `step - 1`, merge `step - 2`
+            let search = segments.get(step).copied();
+            let check = step.checked_sub(1).filter(|&s| s < count);
+            let merge = step.checked_sub(2).filter(|&s| s < count);
+            let (mut found, mut made) = (None, None);
+            let aside = {
+                let (lists, found, made) = (&lists, &mut found, &mut made);
+                move || {
+                    let (m, f) = join(
+                        || {
+                            check.map(|s| {
+                                let pairs = roadmap.segment_pairs(lists, new, s);
+                                let mut ok = Vec::new();
+                                check_pairs(ctx, &roadmap.configs, roadmap.dof, &pairs, &mut ok);
+                                (pairs, ok)
+                            })
+                        },
+                        || search.map(|nodes| roadmap.neighbor_blocks(nodes)),
+                    );
+                    (*made, *found) = (m, f);
+                }
+            };
+            let done = merge
+                .and_then(|s| checked.get_mut(s))
+                .and_then(Option::take);
+            let merger = &mut merger.0;
+            let stop = in_scope(aside, || {
+                let (s, pairs) = (merge?, done?);
+                let nodes = segments.get(s)?;
+                merger.merge(nodes, &pairs, s * SEGMENT, keys, reporter, termination)
+            });
+            if stop.is_some() {
+                break;
             }
-            #[cfg(not(feature = "rayon"))]
-            {
-                new.iter()
-                    .map(|&id| {
-                        let mut out = Vec::new();
-                        self.candidates(id, &mut out);
-                        out
-                    })
-                    .collect()
+            lists.blocks.extend(found.into_iter().flatten());
+            if check.is_some() {
+                checked.push(made);
             }
+        }
+        let CacheLine(merged) = *merger;
+        let checks = merged.merged;
+        self.components = merged.components;
+        self.edges = merged.edges;
+        self.weights = merged.weights;
+        self.edge_states = merged.states;
+        self.counts = merged.counts;
+        let edges = self.edges.len() - before;
+        if edges > 0 {
+            // what `push_edge_with` does for each edge
+            let usable = self.edge_states[before..]
+                .iter()
+                .any(|&s| s != EdgeState::Invalid);
+            if let Some(index) = self.search.get_mut() {
+                index.adjacency.take();
+                if usable {
+                    // a new edge can shorten distances: the landmark bounds may no longer hold
+                    index.landmarks.take();
+                }
+            }
+            self.edgeless_from = self.node_count() as u32;
+        }
+        (edges, checks)
+    }
+
+    /// The neighbour candidates of `nodes`, in blocks of [`NODE_BLOCK`] nodes (searched in
+    /// parallel with `rayon`).
+    fn neighbor_blocks(&self, nodes: &[u32]) -> Vec<ListBlock> {
+        map_blocks(nodes, NODE_BLOCK, |_, block| {
+            let mut out = Vec::new();
+            let mut list = ListBlock {
+                ids: Vec::with_capacity(block.len() * 12),
+                ends: Vec::with_capacity(block.len()),
+            };
+            for &id in block {
+                self.candidates(id, &mut out);
+                list.ids.extend(out.iter().map(|n| n.id));
+                list.ends.push(list.ids.len() as u32);
+            }
+            list
+        })
+    }
+
+    /// The candidate pairs of segment `s` of the consecutive ids `new` ([`SEGMENT`] nodes
+    /// each), in order, each unordered pair of new nodes once (the occurrence from the node
+    /// listed first), without existing edges. `lists` holds the candidates of `new` up to the
+    /// end of the segment at least.
+    fn segment_pairs(&self, lists: &NeighborLists, new: &[u32], s: usize) -> Vec<(u32, u32)> {
+        let Some(&first) = new.first() else {
+            return Vec::new();
         };
-        let first_new = new.first().copied().unwrap_or(u32::MAX);
-        let contiguous = new
-            .iter()
-            .enumerate()
-            .all(|(i, &id)| id == first_new.wrapping_add(i as u32));
-        let total: usize = lists.iter().map(Vec::len).sum();
-        let mut seen: HashSet<u64> = HashSet::new();
-        let mut pairs = Vec::with_capacity(total);
-        let key = |a: u32, b: u32| (u64::from(a.min(b)) << 32) | u64::from(a.max(b));
-        for (&a, list) in new.iter().zip(&lists) {
-            for n in list {
-                let b = n.id;
-                let both_new = if contiguous {
-                    b >= first_new
-                } else {
-                    new.contains(&b)
-                };
-                if both_new {
-                    // found from both ends: keep the occurrence of the node listed first
-                    let dup = if contiguous {
-                        b < a && lists[(b - first_new) as usize].iter().any(|m| m.id == a)
-                    } else {
-                        !seen.insert(key(a, b))
-                    };
-                    if dup {
+        let end = u64::from(first) + new.len() as u64;
+        let lo = (s * SEGMENT).min(new.len());
+        let hi = (lo + SEGMENT).min(new.len());
+        let blocks = map_blocks(&new[lo..hi], NODE_BLOCK, |bi, block| {
+            let base = lo + bi * NODE_BLOCK;
+            let mut pairs = Vec::with_capacity(lists.get_block_len(base / NODE_BLOCK));
+            for (j, &a) in block.iter().enumerate() {
+                for &b in lists.get(base + j) {
+                    if b >= first && u64::from(b) < end {
+                        // found from both ends: keep the occurrence of the node listed first
+                        if b < a && lists.get((b - first) as usize).contains(&a) {
+                            continue;
+                        }
+                    } else if self.has_edge(a, b) {
                         continue;
                     }
-                } else if self.has_edge(a, b) {
-                    continue;
+                    pairs.push((a, b));
                 }
-                pairs.push((a, b));
+            }
+            pairs
+        });
+        concat(blocks)
+    }
+
+    /// Candidate pairs of `new` in order, each unordered pair once, excluding existing edges.
+    fn candidate_pairs(&self, new: &[u32]) -> Vec<(u32, u32)> {
+        if new.is_empty() {
+            return Vec::new();
+        }
+        let lists = NeighborLists {
+            blocks: self.neighbor_blocks(new),
+        };
+        if is_contiguous(new) {
+            let segments = new.len().div_ceil(SEGMENT);
+            return concat(
+                (0..segments)
+                    .map(|s| self.segment_pairs(&lists, new, s))
+                    .collect(),
+            );
+        }
+        // found from both ends: keep the first occurrence
+        let mut seen: HashSet<u64> = HashSet::new();
+        let key = |a: u32, b: u32| (u64::from(a.min(b)) << 32) | u64::from(a.max(b));
+        let mut pairs = Vec::new();
+        for (i, &a) in new.iter().enumerate() {
+            for &b in lists.get(i) {
+                let dup = if new.contains(&b) {
+                    !seen.insert(key(a, b))
+                } else {
+                    self.has_edge(a, b)
+                };
+                if !dup {
+                    pairs.push((a, b));
+                }
             }
         }
         pairs
+    }
+}
+
+/// Candidate pairs in order, with their check results.
+type Checked = (Vec<(u32, u32)>, Vec<bool>);
+
+/// Whether `ids` are consecutive (`a, a + 1, ...`).
+fn is_contiguous(ids: &[u32]) -> bool {
+    let first = ids.first().copied().unwrap_or(0);
+    ids.iter()
+        .enumerate()
+        .all(|(i, &id)| u64::from(id) == u64::from(first) + i as u64)
+}
+
+/// The lists in order, as one.
+fn concat<T: Copy>(parts: Vec<Vec<T>>) -> Vec<T> {
+    if parts.len() == 1 {
+        return parts.into_iter().next().unwrap_or_default();
+    }
+    let mut out = Vec::with_capacity(parts.iter().map(Vec::len).sum());
+    for p in &parts {
+        out.extend_from_slice(p);
+    }
+    out
+}
+
+/// The neighbour candidates (ids only) of [`NODE_BLOCK`] consecutive nodes of a list.
+#[derive(Debug, Default)]
+struct ListBlock {
+    /// The candidates of the nodes, one after the other.
+    ids: Vec<u32>,
+    /// Where each node's candidates end in `ids`.
+    ends: Vec<u32>,
+}
+
+/// The neighbour candidates of a list of nodes, by position in the list, in blocks of
+/// [`NODE_BLOCK`] nodes.
+#[derive(Debug, Default)]
+struct NeighborLists {
+    blocks: Vec<ListBlock>,
+}
+
+impl NeighborLists {
+    /// The candidates of the node at position `i` (empty if not listed).
+    fn get(&self, i: usize) -> &[u32] {
+        let Some(b) = self.blocks.get(i / NODE_BLOCK) else {
+            return &[];
+        };
+        let j = i % NODE_BLOCK;
+        let start = if j == 0 { 0 } else { b.ends[j - 1] as usize };
+        let end = b.ends.get(j).map_or(start, |&e| e as usize);
+        &b.ids[start..end]
+    }
+
+    /// Number of candidates in block `b`.
+    fn get_block_len(&self, b: usize) -> usize {
+        self.blocks.get(b).map_or(0, |l| l.ids.len())
+    }
+}
+
+/// `f(block index, block)` for the blocks of `size` items of `items`, results in block
+/// order; in parallel with the `rayon` feature.
+fn map_blocks<T: Sync, R: Send>(
+    items: &[T],
+    size: usize,
+    f: impl Fn(usize, &[T]) -> R + Sync + Send,
+) -> Vec<R> {
+    #[cfg(feature = "rayon")]
+    {
+        use rayon::prelude::*;
+        items
+            .par_chunks(size)
+            .enumerate()
+            .map(|(i, b)| f(i, b))
+            .collect()
+    }
+    #[cfg(not(feature = "rayon"))]
+    {
+        items
+            .chunks(size)
+            .enumerate()
+            .map(|(i, b)| f(i, b))
+            .collect()
+    }
+}
+
+/// Both results, `a` on this thread and `b` where a free thread takes it (with `rayon`;
+/// without, one after the other).
+fn join<A, B, RA, RB>(a: A, b: B) -> (RA, RB)
+where
+    A: FnOnce() -> RA + Send,
+    B: FnOnce() -> RB + Send,
+    RA: Send,
+    RB: Send,
+{
+    #[cfg(feature = "rayon")]
+    {
+        rayon::join(a, b)
+    }
+    #[cfg(not(feature = "rayon"))]
+    {
+        (a(), b())
+    }
+}
+
+/// Runs `here` on this thread (it need not be `Send`) while `aside` runs as a task another
+/// thread may take; returns when both are done, with `here`'s result. With one thread (or
+/// without the `rayon` feature) `aside` runs after `here`.
+fn in_scope<R>(aside: impl FnOnce() + Send, here: impl FnOnce() -> R) -> R {
+    #[cfg(feature = "rayon")]
+    {
+        rayon::in_place_scope(|s| {
+            s.spawn(move |_| aside());
+            here()
+        })
+    }
+    #[cfg(not(feature = "rayon"))]
+    {
+        let r = here();
+        aside();
+        r
+    }
+}
+
+/// A value alone on its cache line(s) (our own two-line wrapper rather than a dependency
+/// on crossbeam's `CachePadded` for one use).
+#[repr(align(64))]
+struct CacheLine<T>(T);
+
+/// The edge list and the components of a roadmap, taken out of it while edges are merged.
+struct Merger {
+    edges: Vec<Edge>,
+    weights: Option<Vec<f64>>,
+    states: Vec<EdgeState>,
+    counts: StateCounts,
+    components: Components,
+    key_metric: KeyMetric,
+    key_len: usize,
+    /// Whether pairs that failed their check are kept as invalid edges.
+    keep: bool,
+    /// Pairs merged (the local-planner calls counted).
+    merged: u64,
+}
+
+impl Merger {
+    /// Merges the checked pairs `(pairs, valid)` of `nodes`, whose first sits at `at` in
+    /// the new nodes: for each node in turn, progress is reported, then its pairs are added,
+    /// the valid ones as valid edges joining components, with `keep` the others as invalid
+    /// edges (as `push_edge_with` does one by one). Returns the position of a stop, if any.
+    fn merge(
+        &mut self,
+        nodes: &[u32],
+        (pairs, valid): &Checked,
+        at: usize,
+        keys: &[f64],
+        reporter: &mut Reporter<'_>,
+        termination: &Termination,
+    ) -> Option<usize> {
+        let mut i = 0usize;
+        for (j, &a) in nodes.iter().enumerate() {
+            if reporter.tick((at + j) as u64, termination) {
+                return Some(at + j);
+            }
+            let start = i;
+            while pairs.get(i).is_some_and(|p| p.0 == a) {
+                i += 1;
+            }
+            let flags = valid.get(start..i).unwrap_or(&[]);
+            for (&(a, b), &ok) in pairs[start..i].iter().zip(flags) {
+                let state = if ok {
+                    EdgeState::Valid
+                } else if self.keep {
+                    EdgeState::Invalid
+                } else {
+                    continue;
+                };
+                self.edges.push(Edge { a, b });
+                if let Some(ws) = self.weights.as_mut() {
+                    let key = |v: u32| key_of(keys, self.key_len, v);
+                    ws.push(self.key_metric.distance(key(a), key(b)));
+                }
+                self.states.push(state);
+                *self.counts.slot(state) += 1;
+                if ok {
+                    self.components.union(a, b);
+                }
+            }
+            self.merged += (i - start) as u64;
+        }
+        None
     }
 }
 

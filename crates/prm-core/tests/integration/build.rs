@@ -247,3 +247,259 @@ proptest! {
         }
     }
 }
+
+/// The edges (in order) that connecting the consecutive new nodes `new` of `r` must have
+/// added, by the textbook's sequential procedure with a brute-force neighbour search: for
+/// each new node in turn, its `k` nearest (by distance, then id), each unordered pair once
+/// (from the node listed first), no pair with an edge that was there before, checked with
+/// `local`, valid pairs in order (and invalid ones too with `keep`).
+fn reference_edges(
+    r: &Roadmap,
+    new: std::ops::Range<u32>,
+    k: usize,
+    existing: &[(NodeId, NodeId)],
+    local: &dyn LocalPlanner,
+    keep: bool,
+) -> Vec<(NodeId, NodeId, EdgeState)> {
+    let km = r.key_metric();
+    let key_len = r.node_key(NodeId(0)).len();
+    let mut lin = LinearNeighbors::new(km, key_len);
+    let keys: Vec<f64> = (0..r.node_count() as u32)
+        .flat_map(|i| r.node_key(NodeId(i)).to_vec())
+        .collect();
+    for i in 0..r.node_count() as u32 {
+        lin.insert(i, r.node_key(NodeId(i)));
+    }
+    let knn = |a: u32| {
+        let mut out = Vec::new();
+        lin.nearest(&keys, r.node_key(NodeId(a)), k, Some(a), &mut out);
+        out.into_iter().map(|n| n.id).collect::<Vec<u32>>()
+    };
+    let lists: Vec<Vec<u32>> = new.clone().map(knn).collect();
+    let had = |a: u32, b: u32| {
+        existing
+            .iter()
+            .any(|&(x, y)| (x.0, y.0) == (a, b) || (x.0, y.0) == (b, a))
+    };
+    let mut out = Vec::new();
+    for a in new.clone() {
+        for &b in &lists[(a - new.start) as usize] {
+            if new.contains(&b) {
+                if b < a && lists[(b - new.start) as usize].contains(&a) {
+                    continue;
+                }
+            } else if had(a, b) {
+                continue;
+            }
+            let valid = local
+                .check_motion(r.node(NodeId(a)), r.node(NodeId(b)))
+                .is_valid();
+            if valid {
+                out.push((NodeId(a), NodeId(b), EdgeState::Valid));
+            } else if keep {
+                out.push((NodeId(a), NodeId(b), EdgeState::Invalid));
+            }
+        }
+    }
+    out
+}
+
+/// The components of the valid edges, as a canonical labelling (each node labelled with the
+/// smallest id of its component).
+fn component_labels(r: &Roadmap) -> Vec<u32> {
+    let n = r.node_count();
+    let mut label: Vec<u32> = (0..n as u32).collect();
+    // relax to a fixed point: small graphs only
+    loop {
+        let mut changed = false;
+        for ((a, b, _), s) in r.edges().zip(r.edge_states()) {
+            if *s == EdgeState::Invalid {
+                continue;
+            }
+            let m = label[a.index()].min(label[b.index()]);
+            for v in [a, b] {
+                if label[v.index()] != m {
+                    label[v.index()] = m;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    label
+}
+
+/// Roadmaps of more nodes than one segment of the connection pipeline (8192) have exactly
+/// the edges, in the same order, of the sequential procedure, with the components of those
+/// edges, for a fresh build, a growth by many nodes (the neighbour index rebuilt at once)
+/// and a growth by few (inserted), with rejected edges discarded or kept.
+#[test]
+fn big_builds_and_growths_match_the_sequential_procedure() {
+    let scene = Scene::wall_with_gap(4.8, 5.2);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    for keep in [RejectedEdges::Discard, RejectedEdges::Keep] {
+        let opts = RoadmapOptions::default().with_samples(9000).with_seed(5);
+        let mut r =
+            Roadmap::build_with(&c, &opts, keep, &Termination::none(), &mut no_progress).unwrap();
+        let k = 10;
+        let mut expected =
+            reference_edges(&r, 0..9000, k, &[], &local, keep == RejectedEdges::Keep);
+        let mut start = 0u32;
+        for extra in [4000usize, 300] {
+            let got: Vec<_> = r
+                .edges()
+                .zip(r.edge_states())
+                .map(|((a, b, _), s)| (a, b, *s))
+                .collect();
+            assert_eq!(got, expected, "{keep:?}, nodes from {start}");
+            let labels = component_labels(&r);
+            for i in 0..r.node_count() as u32 {
+                let same = r.same_component(NodeId(i), NodeId(labels[i as usize]));
+                assert!(same, "node {i}");
+            }
+            let distinct = labels
+                .iter()
+                .enumerate()
+                .filter(|&(i, &l)| i as u32 == l)
+                .count();
+            assert_eq!(r.component_count(), distinct);
+            let existing: Vec<_> = r.edges().map(|(a, b, _)| (a, b)).collect();
+            start = r.node_count() as u32;
+            r.grow(&c, extra, &Termination::none(), &mut no_progress)
+                .unwrap();
+            let end = r.node_count() as u32;
+            expected.extend(reference_edges(
+                &r,
+                start..end,
+                k,
+                &existing,
+                &local,
+                keep == RejectedEdges::Keep,
+            ));
+        }
+        let got: Vec<_> = r
+            .edges()
+            .zip(r.edge_states())
+            .map(|((a, b, _), s)| (a, b, *s))
+            .collect();
+        assert_eq!(got, expected, "{keep:?}, after growing");
+    }
+}
+
+#[cfg(feature = "rayon")]
+fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
+/// What identifies a roadmap: its parts (nodes, edges with weights and states, counters)
+/// and the representative of every node's component.
+fn fingerprint(r: &Roadmap) -> (RoadmapParts, Vec<NodeId>) {
+    let reps = r.nodes().map(|(id, _)| r.component_of(id)).collect();
+    (r.to_parts(), reps)
+}
+
+/// Big roadmaps (several segments of the connection pipeline, bulk-built neighbour index)
+/// are the same for 1, 2 and 4 threads, for k nearest and radius connections, a workspace
+/// metric, kept rejected edges, and after growing.
+#[cfg(feature = "rayon")]
+#[test]
+fn big_builds_do_not_depend_on_the_thread_count() {
+    let scene = Scene::wall_with_gap(4.8, 5.2);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let cases = [
+        (RoadmapOptions::default(), RejectedEdges::Discard),
+        (RoadmapOptions::default(), RejectedEdges::Keep),
+        (
+            RoadmapOptions::default().with_connection(Connection::Radius(0.12)),
+            RejectedEdges::Discard,
+        ),
+        (
+            RoadmapOptions::default().with_metric(Metric::WorkspaceEuclidean),
+            RejectedEdges::Discard,
+        ),
+    ];
+    for (opts, keep) in cases {
+        let opts = opts.with_samples(17_000).with_seed(9);
+        let run = || {
+            let mut r =
+                Roadmap::build_with(&c, &opts, keep, &Termination::none(), &mut no_progress)
+                    .unwrap();
+            let built = fingerprint(&r);
+            r.grow(&c, 6000, &Termination::none(), &mut no_progress)
+                .unwrap();
+            (built, fingerprint(&r))
+        };
+        let one = in_pool(1, run);
+        assert_eq!(one, in_pool(2, run), "{:?} {keep:?}", opts.connection);
+        assert_eq!(one, in_pool(4, run), "{:?} {keep:?}", opts.connection);
+    }
+}
+
+/// A stop requested while connecting keeps the edges of the pairs merged before it: a prefix
+/// of the full roadmap's edges, with their components, whatever the thread count.
+#[test]
+fn a_stop_while_connecting_keeps_a_prefix_of_the_edges() {
+    let scene = Scene::wall_with_gap(4.8, 5.2);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let opts = RoadmapOptions::default().with_samples(10_000).with_seed(3);
+    let mut reports = 0usize;
+    let mut count = |p: Progress| {
+        reports += usize::from(p.phase == Phase::Connecting);
+        Control::Continue
+    };
+    let full = Roadmap::build(&c, &opts, &Termination::none(), &mut count).unwrap();
+    let all: Vec<_> = full.edges().collect();
+    assert!(reports > 10, "{reports} reports");
+    for stop_at in [1, 2, reports / 2, reports] {
+        let stopped = |threads: usize| {
+            let build = || {
+                let mut calls = 0usize;
+                let mut cb = |p: Progress| {
+                    if p.phase == Phase::Connecting {
+                        calls += 1;
+                        if calls == stop_at {
+                            return Control::Break;
+                        }
+                    }
+                    Control::Continue
+                };
+                Roadmap::build(&c, &opts, &Termination::none(), &mut cb).unwrap()
+            };
+            #[cfg(feature = "rayon")]
+            return in_pool(threads, build);
+            #[cfg(not(feature = "rayon"))]
+            {
+                let _ = threads;
+                build()
+            }
+        };
+        let r = stopped(1);
+        let edges: Vec<_> = r.edges().collect();
+        assert!(edges.len() < all.len(), "stop at report {stop_at}");
+        assert_eq!(edges[..], all[..edges.len()], "stop at report {stop_at}");
+        assert_eq!(r.edge_state_counts().valid as usize, edges.len());
+        let labels = component_labels(&r);
+        let distinct = labels
+            .iter()
+            .enumerate()
+            .filter(|&(i, &l)| i as u32 == l)
+            .count();
+        assert_eq!(r.component_count(), distinct);
+        for (i, &l) in labels.iter().enumerate() {
+            assert!(r.same_component(NodeId(i as u32), NodeId(l)));
+        }
+        assert_eq!(fingerprint(&r), fingerprint(&stopped(2)));
+    }
+}
