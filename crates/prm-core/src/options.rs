@@ -384,9 +384,10 @@ pub struct QueryOptions {
     pub max_candidates: usize,
     /// Whether to try the straight line first (default `Try`).
     pub direct: DirectLine,
-    /// The lower bound guiding the graph search (default `Landmarks`: the landmark table is
-    /// computed on the first query and pays off over many queries; [`plan`](crate::plan),
-    /// which answers one query on a roadmap that keeps changing, uses `Metric`).
+    /// The graph search (default `Auto`: the contraction hierarchy if the roadmap has one,
+    /// see [`Roadmap::prepare_queries`](crate::Roadmap::prepare_queries), otherwise A* with
+    /// landmarks, whose table is computed on the first query; [`plan`](crate::plan), which
+    /// answers one query on a roadmap that keeps changing, uses `Metric`).
     pub heuristic: Heuristic,
 }
 
@@ -395,7 +396,7 @@ impl Default for QueryOptions {
         Self {
             max_candidates: 30,
             direct: DirectLine::Try,
-            heuristic: Heuristic::Landmarks,
+            heuristic: Heuristic::Auto,
         }
     }
 }

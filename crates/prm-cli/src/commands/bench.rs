@@ -19,7 +19,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use clap::Args;
-use prm_core::{PlanOptions, QueryOutcome, Roadmap, Termination, no_progress};
+use prm_core::{PlanOptions, QueryIndex, QueryOutcome, Roadmap, Termination, no_progress};
 use serde_json::{Value, json};
 
 use crate::args::{PlannerFlags, QueryFlags};
@@ -53,6 +53,12 @@ pub struct BenchArgs {
     #[arg(long)]
     pub no_smooth: bool,
 
+    /// Prepare each roadmap for many queries before querying it (a contraction hierarchy,
+    /// see `prm query --index`), timed as its own phase; declined roadmaps (more than two
+    /// dimensions, large k) are queried with landmarks as without it.
+    #[arg(long)]
+    pub query_index: bool,
+
     /// Print exactly one JSON object on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -68,6 +74,10 @@ struct Run {
     /// The first query call alone (it may build lazy query structures, e.g. landmarks).
     query_first: Option<Duration>,
     smooth: Option<Duration>,
+    /// Time to prepare the query index (with `--query-index`).
+    index: Option<Duration>,
+    /// The index made (`None`: not asked for or declined).
+    index_made: Option<QueryIndex>,
     nodes: usize,
     edges: usize,
     components: usize,
@@ -151,7 +161,14 @@ pub fn run(args: BenchArgs) -> CliResult {
         (0..args.repeat as u64)
             .map(|r| {
                 let seed = options.roadmap.seed.wrapping_add(r);
-                one_run(&loaded, &options, seed, timeout, ends.as_ref())
+                one_run(
+                    &loaded,
+                    &options,
+                    seed,
+                    timeout,
+                    ends.as_ref(),
+                    args.query_index,
+                )
             })
             .collect::<CliResult<Vec<Run>>>()
     })??;
@@ -177,6 +194,7 @@ fn one_run(
     seed: u64,
     timeout: Option<Duration>,
     ends: Option<&(Vec<f64>, Vec<f64>)>,
+    query_index: bool,
 ) -> CliResult<Run> {
     let ctx = loaded.checkers.context();
     let mut roadmap_options = options.roadmap.clone();
@@ -212,6 +230,12 @@ fn one_run(
     run.nodes = roadmap.node_count();
     run.edges = roadmap.edge_count();
     run.components = roadmap.component_count();
+
+    if query_index {
+        let t = Instant::now();
+        run.index_made = roadmap.prepare_queries();
+        run.index = Some(t.elapsed());
+    }
 
     if let Some((start, goal)) = ends {
         let mut times = Vec::with_capacity(QUERY_REPEATS);
@@ -314,6 +338,8 @@ fn bench_json(
                 "query_ms": r.query.map(ms),
                 "query_first_ms": r.query_first.map(ms),
                 "smooth_ms": r.smooth.map(ms),
+                "query_index_ms": r.index.map(ms),
+                "query_index_shortcuts": r.index_made.map(|i| i.shortcuts),
                 "build_nodes": r.build_nodes,
                 "build_edges": r.build_edges,
                 "nodes": r.nodes,
@@ -348,6 +374,12 @@ fn bench_json(
             "query": opt(stats_ms(runs, |r| r.query)),
             "query_first": opt(stats_ms(runs, |r| r.query_first)),
             "smooth": opt(stats_ms(runs, |r| r.smooth)),
+            "query_index": opt(stats_ms(runs, |r| r.index)),
+        },
+        "query_index": {
+            "asked": runs.iter().any(|r| r.index.is_some()),
+            "made": runs.iter().filter(|r| r.index_made.is_some()).count(),
+            "shortcuts": opt(Stats::of(runs.iter().filter_map(|r| r.index_made.map(|i| i.shortcuts as f64)))),
         },
         "roadmap": {
             "build_nodes": opt(Stats::of(runs.iter().map(|r| r.build_nodes as f64))),
@@ -420,6 +452,9 @@ fn print_table(
     row("query", stats_ms(runs, |r| r.query));
     row("1st query", stats_ms(runs, |r| r.query_first));
     row("smooth", stats_ms(runs, |r| r.smooth));
+    if runs.iter().any(|r| r.index.is_some()) {
+        row("index", stats_ms(runs, |r| r.index));
+    }
     let med = |f: &dyn Fn(&Run) -> f64| Stats::of(runs.iter().map(f)).map_or(0.0, |s| s.median);
     let nodes = med(&|r| r.nodes as f64);
     let edges = med(&|r| r.edges as f64);
@@ -451,6 +486,24 @@ fn print_table(
         med(&|r| r.build_checks as f64),
         rate(runs, |r| r.enhance_checks, |r| r.enhance) / 1e6,
     );
+    if runs.iter().any(|r| r.index.is_some()) {
+        let made: Vec<&QueryIndex> = runs.iter().filter_map(|r| r.index_made.as_ref()).collect();
+        match Stats::of(made.iter().map(|i| i.shortcuts as f64)) {
+            Some(s) if made.len() == runs.len() => println!(
+                "index      contraction hierarchy in every run, {:.0} shortcuts (median); queries search it",
+                s.median
+            ),
+            Some(s) => println!(
+                "index      contraction hierarchy in {} of {} runs ({:.0} shortcuts, median); declined in the others, queried with landmarks",
+                made.len(),
+                runs.len(),
+                s.median
+            ),
+            None => println!(
+                "index      declined in every run (the roadmap does not contract well: more than two dimensions or a large k); queries use landmarks"
+            ),
+        }
+    }
     let per_node = if nodes > 0.0 { memory / nodes } else { 0.0 };
     let peak = peak.map_or("unavailable".to_string(), |b| {
         format!("{:.1} MB", b as f64 / 1e6)

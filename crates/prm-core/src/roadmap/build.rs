@@ -591,9 +591,11 @@ impl NeighborLists {
             return &[];
         };
         let j = i % NODE_BLOCK;
-        let start = if j == 0 { 0 } else { b.ends[j - 1] as usize };
-        let end = b.ends.get(j).map_or(start, |&e| e as usize);
-        &b.ids[start..end]
+        let Some(&end) = b.ends.get(j) else {
+            return &[];
+        };
+        let start = if j == 0 { 0 } else { b.ends[j - 1] };
+        b.ids.get(start as usize..end as usize).unwrap_or(&[])
     }
 
     /// Number of candidates in block `b`.

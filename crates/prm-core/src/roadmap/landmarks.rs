@@ -65,10 +65,20 @@ const MARGIN_STEPS: f64 = 1.01;
 #[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 #[non_exhaustive]
 pub enum Heuristic {
+    /// The default: [`Hierarchy`](Self::Hierarchy) when the roadmap has a current one (made
+    /// by [`Roadmap::prepare_queries`](super::Roadmap::prepare_queries)), otherwise
+    /// [`Landmarks`](Self::Landmarks).
+    #[default]
+    Auto,
+    /// A bidirectional search on the roadmap's contraction hierarchy, made first if it is not
+    /// there (see [`Roadmap::prepare_queries`](super::Roadmap::prepare_queries)); landmarks
+    /// when the roadmap does not contract well. Exact like the others, and it explores a few
+    /// hundred nodes where A* explores thousands. A lazy query whose path meets an edge in
+    /// collision goes on with [`Landmarks`](Self::Landmarks).
+    Hierarchy,
     /// The metric distance to the goal only (plain A*).
     Metric,
-    /// The larger of the metric distance and the landmark bound (ALT); the default.
-    #[default]
+    /// The larger of the metric distance and the landmark bound (ALT).
     Landmarks,
     /// No heuristic (Dijkstra's algorithm), the reference.
     Zero,

@@ -30,6 +30,7 @@ mod build;
 mod components;
 mod enhance;
 mod graph;
+mod hierarchy;
 pub mod io;
 pub mod landmarks;
 mod lazy;
@@ -40,6 +41,7 @@ mod search;
 pub use build::GrowReport;
 pub use components::Components;
 pub use enhance::EnhanceReport;
+pub use hierarchy::QueryIndex;
 pub use io::{LoadRoadmapError, LoadedRoadmap, RoadmapInfo, SaveRoadmapError};
 pub use landmarks::{DEFAULT_LANDMARKS, Heuristic, Landmarks};
 pub(crate) use query::validate_ends;
@@ -677,6 +679,63 @@ impl Roadmap {
         })
     }
 
+    /// The contraction hierarchy of the query search over the usable edges (see
+    /// `hierarchy.rs`), computed now if it is not there yet (after any change of the edges
+    /// or their usability); `None` when the roadmap is too dense for one.
+    pub(crate) fn hierarchy(&self) -> Option<&hierarchy::Hierarchy> {
+        let index = self.search_index();
+        let adjacency = self.adjacency();
+        index
+            .hierarchy
+            .get_or_init(|| hierarchy::Hierarchy::build(index, adjacency))
+            .as_ref()
+    }
+
+    /// The contraction hierarchy if it was prepared and is still current.
+    pub(crate) fn hierarchy_if_ready(&self) -> Option<&hierarchy::Hierarchy> {
+        self.search
+            .get()
+            .and_then(|s| s.hierarchy.get())
+            .and_then(Option::as_ref)
+    }
+
+    /// Prepares the roadmap for many queries: computes a contraction hierarchy of its graph,
+    /// which the default [`Heuristic::Auto`] then searches instead of running A* with
+    /// landmarks. Queries give the same costs (they are exact either way) in a fraction of the
+    /// time on roadmaps of 2-D scenes (10^4 nodes: tens of microseconds instead of hundreds on
+    /// a maze; figures in `docs/benchmarks.md`), at a one-time cost of about ten times the
+    /// roadmap's build. Returns what was made, or `None` when the graph does not contract
+    /// well (more than two dimensions, or a large `k`: see `hierarchy.rs`) and queries keep
+    /// using landmarks. Changing the edges (growing, enhancing, a lazy query that learns)
+    /// drops it; call this again afterwards.
+    ///
+    /// # Examples
+    /// ```
+    /// use prm_core::*;
+    /// let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.05).unwrap();
+    /// let checker = |q: &[f64]| (q[0] - 5.0).hypot(q[1] - 5.0) > 2.0;
+    /// let local = StraightLine::new(&space, &checker);
+    /// let ctx = PlanningContext { space: &space, checker: &checker, local_planner: &local, workspace: None };
+    /// let options = RoadmapOptions::default().with_samples(300);
+    /// let roadmap = Roadmap::build(&ctx, &options, &Termination::none(), &mut no_progress).unwrap();
+    /// let index = roadmap.prepare_queries().expect("a 2-D roadmap contracts well");
+    /// assert!(index.arcs >= roadmap.edge_count());
+    /// let found = roadmap.query(&ctx, &[1.0, 1.0], &[9.0, 9.0], &QueryOptions::default()).unwrap();
+    /// assert!(found.path().is_some());
+    /// ```
+    ///
+    /// # Complexity
+    /// About `n` contractions of `deg^2` witness checks; measured: 0.3 s for 10^4 nodes with
+    /// `k` = 10 in 2-D (see `docs/benchmarks.md`). `O(1)` when it is current.
+    pub fn prepare_queries(&self) -> Option<QueryIndex> {
+        self.hierarchy().map(QueryIndex::of)
+    }
+
+    /// What [`prepare_queries`](Self::prepare_queries) made, if it is current.
+    pub fn query_index(&self) -> Option<QueryIndex> {
+        self.hierarchy_if_ready().map(QueryIndex::of)
+    }
+
     /// The landmark table if it has been computed (or loaded) and is still current.
     pub fn landmarks_if_ready(&self) -> Option<&Landmarks> {
         if self.pending.is_some() {
@@ -921,6 +980,7 @@ impl Roadmap {
                 && index.adjacency.get().is_some_and(|a| a.ids().is_none());
             if was != is || needs_ids {
                 index.adjacency.take();
+                index.hierarchy.take();
             }
             if was && !is {
                 // a freed edge can shorten distances: the landmark bounds may no longer hold
@@ -995,6 +1055,7 @@ impl Roadmap {
         }
         if let Some(index) = self.search.get_mut() {
             index.adjacency.take();
+            index.hierarchy.take();
             if state != EdgeState::Invalid {
                 // a new edge can shorten distances: the landmark bounds may no longer hold
                 index.landmarks.take();

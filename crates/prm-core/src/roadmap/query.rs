@@ -11,6 +11,7 @@ use crate::neighbors::{NearestNeighbors, Neighbor};
 use crate::options::{DirectLine, QueryOptions};
 use crate::path::Path;
 
+use super::hierarchy;
 use super::landmarks::{Heuristic, Key, Landmarks};
 use super::search::{Adjacency, SearchIndex, WithDistance, with_distance};
 use super::{Components, EdgeState, NodeId, Roadmap};
@@ -437,25 +438,30 @@ impl Roadmap {
         })
     }
 
-    /// A* from node `a` to node `b`: the cost and the nodes passed (both ends included),
-    /// over the edges that are not [`EdgeState::Invalid`] (unchecked edges are used as if
-    /// valid), with the default [`Heuristic::Landmarks`].
+    /// A shortest route from node `a` to node `b`: the cost and the nodes passed (both ends
+    /// included), over the edges that are not [`EdgeState::Invalid`] (unchecked edges are
+    /// used as if valid), with the default [`Heuristic::Hierarchy`]: a bidirectional search
+    /// on the roadmap's contraction hierarchy, computed by the first search after the edges
+    /// changed (see [`prepare_queries`](Self::prepare_queries)); its cost is summed along the
+    /// route's edges from `a`, as A* sums it.
     ///
-    /// Edge costs are the stored metric lengths. The heuristic is the larger of the metric
+    /// With [`search_with_heuristic`](Self::search_with_heuristic) and the A* heuristics:
+    /// edge costs are the stored metric lengths. The heuristic is the larger of the metric
     /// distance to `b` (consistent by the triangle inequality, as edges are straight segments)
     /// and the landmark bound (ALT, see [`landmarks`](super::landmarks)), so the first time `b`
     /// is settled its cost is optimal: the same cost as Dijkstra's algorithm. Dense arrays
     /// indexed by node id (kept per thread between searches) and a binary heap with ties
     /// broken by node id, so the result is deterministic.
     ///
-    /// The first search after a change that can shorten graph distances computes the landmark
-    /// table ([`landmarks`](Self::landmarks)).
+    /// With landmarks, the first search after a change that can shorten graph distances
+    /// computes the landmark table ([`landmarks`](Self::landmarks)).
     ///
     /// # Complexity
-    /// `O((V + E) log V)` in the nodes and edges explored, which the landmarks keep close to
-    /// the nodes near a shortest path.
+    /// `O((V + E) log V)` in the nodes and edges explored: a few hundred for the hierarchy on
+    /// the roadmaps of 2-D and 3-D scenes; the landmarks keep A* close to the nodes near a
+    /// shortest path.
     pub fn search(&self, a: u32, b: u32) -> Option<(f64, Vec<NodeId>)> {
-        self.search_with_heuristic(a, b, Heuristic::Landmarks)
+        self.search_with_heuristic(a, b, Heuristic::Auto)
     }
 
     /// [`search`](Self::search) with the given heuristic (for comparisons: every heuristic
@@ -489,6 +495,20 @@ impl Roadmap {
         }
         let index = self.search_index();
         let adjacency = self.adjacency();
+        // the hierarchy holds the distances of all usable edges: a lazy round that blocked
+        // some goes on with landmarks (blocking only lengthens distances, so they still bound)
+        let hierarchy = match heuristic {
+            Heuristic::Auto => self.hierarchy_if_ready(),
+            Heuristic::Hierarchy => self.hierarchy(),
+            _ => None,
+        };
+        if let Some(h) = hierarchy.filter(|_| blocked.is_empty()) {
+            return self.search_hierarchy(h, index, adjacency, a, b);
+        }
+        let heuristic = match heuristic {
+            Heuristic::Auto | Heuristic::Hierarchy => Heuristic::Landmarks,
+            h => h,
+        };
         let table = match heuristic {
             Heuristic::Landmarks => Some(self.landmarks()),
             _ => None,
@@ -512,6 +532,48 @@ impl Roadmap {
                 Err(_) => run(&mut Scratch::default()),
             })
             .unwrap_or_else(|_| run(&mut Scratch::default()))
+    }
+}
+
+impl Roadmap {
+    /// [`search_with`](Self::search_with) on the contraction hierarchy (no blocked edges).
+    fn search_hierarchy(
+        &self,
+        hierarchy: &hierarchy::Hierarchy,
+        index: &SearchIndex,
+        adjacency: &Adjacency,
+        a: u32,
+        b: u32,
+    ) -> Option<(f64, Vec<NodeId>, Vec<u32>)> {
+        let route = HIERARCHY_SCRATCH
+            .try_with(|cell| match cell.try_borrow_mut() {
+                Ok(mut s) => hierarchy.route(index.rank(a), index.rank(b), &mut s),
+                Err(_) => hierarchy.route(index.rank(a), index.rank(b), &mut Default::default()),
+            })
+            .unwrap_or_else(|_| {
+                hierarchy.route(index.rank(a), index.rank(b), &mut Default::default())
+            })?;
+        // the cost summed from the start, as A* sums it
+        let cost = route.iter().fold(0.0, |c, &(_, w)| c + w);
+        let nodes = route.iter().map(|&(s, _)| NodeId(index.node(s))).collect();
+        let edges = match adjacency.ids() {
+            Some(ids) => route
+                .windows(2)
+                .map(|p| {
+                    let (u, v) = (p[0].0, p[1].0);
+                    // the lightest usable edge u-v (the one the hierarchy kept), lowest id;
+                    // every route step is one, as the hierarchy is made of them
+                    adjacency
+                        .range(u)
+                        .filter(|&slot| adjacency.to()[slot] == v)
+                        .map(|slot| (adjacency.weight(index, slot, u), ids[slot]))
+                        .min_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)))
+                        .map_or(u32::MAX, |(_, id)| id)
+                })
+                .collect(),
+            None => Vec::new(),
+        };
+        Some((cost, nodes, edges))
     }
 }
 
@@ -545,11 +607,18 @@ impl WithDistance for Astar<'_> {
         s.reset(index.len());
         let goal_key = index.key(b);
         let active = table.map_or_else(Vec::new, |t| t.active(a, b));
+        // stored weights below the metric lengths: the metric distance is no bound
+        let metric = adjacency.metric_bounds();
         let h = |v: u32| -> f64 {
             match heuristic {
                 Heuristic::Zero => 0.0,
+                Heuristic::Metric if !metric => 0.0,
                 Heuristic::Metric => distance(index.key(v), goal_key),
-                Heuristic::Landmarks => {
+                Heuristic::Landmarks | Heuristic::Auto | Heuristic::Hierarchy if !metric => {
+                    table.map_or(0.0, |t| t.bound_active(t.row(v), &active))
+                }
+                // (the hierarchy is searched before A*; treated as landmarks if it gets here)
+                Heuristic::Landmarks | Heuristic::Auto | Heuristic::Hierarchy => {
                     let m = distance(index.key(v), goal_key);
                     table.map_or(m, |t| m.max(t.bound_active(t.row(v), &active)))
                 }
@@ -604,6 +673,11 @@ impl WithDistance for Astar<'_> {
         }
         None
     }
+}
+
+thread_local! {
+    /// Arrays of the hierarchy searches of one thread (results never depend on them).
+    static HIERARCHY_SCRATCH: RefCell<hierarchy::Scratch> = RefCell::new(Default::default());
 }
 
 thread_local! {

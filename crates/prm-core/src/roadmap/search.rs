@@ -34,6 +34,7 @@ use crate::neighbors::KeyMetric;
 
 use super::EdgeState;
 use super::graph::Edge;
+use super::hierarchy::Hierarchy;
 use super::landmarks::Landmarks;
 
 /// The query search's layout (see the [module docs](self)): the renumbering and the keys,
@@ -49,6 +50,9 @@ pub(crate) struct SearchIndex {
     pub(crate) landmarks: OnceLock<Landmarks>,
     /// The usable edges; dropped when an edge is added or its usability changes.
     pub(crate) adjacency: OnceLock<Adjacency>,
+    /// The contraction hierarchy of the adjacency (`None`: declined, the graph is too dense);
+    /// made only when asked for, dropped with the adjacency.
+    pub(crate) hierarchy: OnceLock<Option<Hierarchy>>,
 }
 
 /// The edges that are not invalid, by search id (see the [module docs](self)).
@@ -63,6 +67,9 @@ pub(crate) struct Adjacency {
     ids: Option<Vec<u32>>,
     /// Per half-edge weights, only when the stored weights are not the metric lengths.
     weights: Option<Vec<f64>>,
+    /// Whether some stored weight is below the metric distance of its ends' keys (then the
+    /// metric distance is no lower bound of graph distances, and A* must not use it).
+    below_metric: bool,
 }
 
 /// Cells at most this large are not split further when ordering.
@@ -121,6 +128,7 @@ impl SearchIndex {
             keys: sorted_keys,
             landmarks: OnceLock::new(),
             adjacency: OnceLock::new(),
+            hierarchy: OnceLock::new(),
         }
     }
 
@@ -158,6 +166,11 @@ impl SearchIndex {
         &self.keys[i..i + self.key_len]
     }
 
+    /// Values per key.
+    pub(crate) fn key_len(&self) -> usize {
+        self.key_len
+    }
+
     /// The metric of the keys.
     pub(crate) fn metric(&self) -> KeyMetric {
         self.metric
@@ -169,6 +182,11 @@ impl SearchIndex {
             + self.keys.capacity() * std::mem::size_of::<f64>()
             + self.landmarks.get().map_or(0, Landmarks::memory_bytes)
             + self.adjacency.get().map_or(0, Adjacency::memory_bytes)
+            + self
+                .hierarchy
+                .get()
+                .and_then(Option::as_ref)
+                .map_or(0, Hierarchy::memory_bytes)
     }
 }
 
@@ -227,11 +245,20 @@ impl Adjacency {
                 fill[x as usize] += 1;
             }
         }
+        let below_metric = per_half.as_ref().is_some_and(|w| {
+            (0..n as u32).any(|s| {
+                let r = start[s as usize] as usize..start[s as usize + 1] as usize;
+                r.into_iter().any(|slot| {
+                    w[slot] < index.metric().distance(index.key(s), index.key(to[slot]))
+                })
+            })
+        });
         Self {
             start,
             to,
             ids,
             weights: per_half,
+            below_metric,
         }
     }
 
@@ -282,6 +309,12 @@ impl Adjacency {
     #[inline]
     pub(crate) fn weight(&self, index: &SearchIndex, slot: usize, from: u32) -> f64 {
         self.weight_with(index, slot, from, |a, b| index.metric().distance(a, b))
+    }
+
+    /// Whether the metric distance of two nodes' keys bounds their graph distance from
+    /// below (every weight is at least the metric length of its edge), as A* needs.
+    pub(crate) fn metric_bounds(&self) -> bool {
+        !self.below_metric
     }
 
     /// Heap memory in bytes.

@@ -8,7 +8,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::common::*;
 
-fn build(scene: &Scene, samples: usize, seed: u64, checking: EdgeChecking) -> Roadmap {
+pub fn build(scene: &Scene, samples: usize, seed: u64, checking: EdgeChecking) -> Roadmap {
     let space = square(0.05);
     let local = Exact(scene);
     let c = ctx(&space, scene, &local);
@@ -61,7 +61,7 @@ fn dijkstra(r: &Roadmap, a: u32) -> Vec<f64> {
 }
 
 /// Checks `search` against Dijkstra from a few sources to every node.
-fn check_optimal(r: &Roadmap, sources: &[u32]) -> Result<(), TestCaseError> {
+pub fn check_optimal(r: &Roadmap, sources: &[u32]) -> Result<(), TestCaseError> {
     let adj = usable_adjacency(r);
     for &a in sources {
         let d = dijkstra(r, a);
@@ -156,14 +156,14 @@ fn stale_landmarks_after_lazy_invalidation_stay_optimal() {
     check_optimal(&r, &[0, 50, 399]).unwrap();
 }
 
-fn answer(r: &Roadmap, scene: &Scene, s: [f64; 2], g: [f64; 2]) -> QueryOutcome {
+pub fn answer(r: &Roadmap, scene: &Scene, s: [f64; 2], g: [f64; 2]) -> QueryOutcome {
     let space = square(0.05);
     let local = Exact(scene);
     let c = ctx(&space, scene, &local);
     r.query(&c, &s, &g, &QueryOptions::default()).unwrap()
 }
 
-const PAIRS: [([f64; 2], [f64; 2]); 4] = [
+pub const PAIRS: [([f64; 2], [f64; 2]); 4] = [
     ([1.0, 1.0], [9.0, 1.0]),
     ([1.0, 9.0], [9.0, 8.0]),
     ([0.5, 2.0], [9.5, 3.0]),

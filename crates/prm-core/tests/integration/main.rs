@@ -7,6 +7,7 @@ mod common;
 mod build;
 mod determinism;
 mod enhance;
+mod hierarchy;
 mod io;
 mod landmarks;
 mod neighbors;

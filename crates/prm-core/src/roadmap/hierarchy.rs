@@ -1,0 +1,597 @@
+//! A contraction hierarchy over the usable edges, for exact query searches that explore a few
+//! hundred nodes where A* with landmarks explores thousands (Geisberger, Sanders, Schultes and
+//! Delling, "Contraction hierarchies: faster and simpler hierarchical routing in road
+//! networks", WEA 2008).
+//!
+//! # Idea
+//! Nodes are removed ("contracted") one at a time, least important first. Removing `v` adds a
+//! *shortcut* `u`-`w` (weight `d(u, v) + d(v, w)`, remembering `v`) for every pair of its
+//! remaining neighbours whose shortest connection passes through `v`, so the distances among
+//! the remaining nodes do not change. Every shortest path then climbs to a highest node and
+//! descends: a query runs Dijkstra's algorithm from both ends over *upward* arcs only (to nodes
+//! contracted later) and meets at that highest node. The arcs of a found route are unpacked
+//! into the original edges by following the shortcuts' middle nodes.
+//!
+//! # Construction
+//! - Order: the node with the smallest `shortcuts added - arcs removed + neighbours already
+//!   contracted` goes next (Geisberger et al.'s edge difference and deleted neighbours), kept
+//!   in a heap with lazy updates (a popped node's priority is recomputed and it is put back
+//!   if it is no longer the smallest); ties by search id, so the hierarchy depends only on the
+//!   graph and its weights.
+//! - Witness searches: a shortcut `u`-`w` is skipped when a bounded Dijkstra search from `u`
+//!   that avoids `v` finds a path no longer than the one through `v`. The search settles at
+//!   most [`WITNESS_SETTLED`] nodes; when it gives up, the shortcut is added, which is never
+//!   wrong (a shortcut is a real path), only larger.
+//! - Declined: in more than two dimensions the graph being contracted densifies (separators
+//!   of a `d`-dimensional roadmap have about `n^(1 - 1/d)` nodes, and the top of the
+//!   hierarchy becomes nearly complete on them). The contraction gives up when the shortcuts
+//!   pass [`SHORTCUT_BUDGET`] times the edges or a node to contract has more than
+//!   [`MAX_DEGREE`] neighbours, and the query search keeps using landmarks.
+//!
+//! # Query
+//! Both searches run alternately; one stops when the smallest key in its heap is at least the
+//! best meeting cost found so far. Stall-on-demand: a node reached more cheaply through a
+//! higher neighbour is not expanded (its distance cannot be a shortest one). The route's cost
+//! is summed again along the original edges from the start, in the same order as A*'s, so a
+//! route found by both searches has the same cost bit for bit.
+//!
+//! # Why not a crate
+//! `fast_paths`, the maintained Rust implementation, takes integer weights (a metric length
+//! rounded to an integer cannot give the cost Dijkstra's algorithm computes on the `f64`
+//! weights, nor the same choice between nearly equal routes) and stores directed arcs in both
+//! directions with their unpacking references (about 40 bytes per arc and direction, against
+//! 16 bytes per undirected arc here, which the roadmap's memory budget cannot carry).
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use super::landmarks::Key;
+use super::search::{Adjacency, SearchIndex, WithDistance, with_distance};
+
+/// Marks an arc that is an original edge (no middle node).
+const EDGE: u32 = u32::MAX;
+
+/// Nodes a witness search settles before it gives up (and the shortcut is added), when a
+/// node is contracted.
+pub(crate) const WITNESS_SETTLED: usize = 64;
+
+/// No hierarchy is made when a node to contract has more neighbours than this (each
+/// contraction checks `deg^2` pairs): the graph is too dense (roadmaps with a large `k`).
+pub(crate) const MAX_DEGREE: usize = 96;
+
+/// No hierarchy is made when the shortcuts exceed this many times the usable edges: the
+/// graph does not contract well, as in more than two dimensions, where separators are large
+/// (3-D scene, 10^4 nodes: 3.6 times the edges and 3.2 s, against 1.0 times and 0.36 s in
+/// 2-D); the query search then uses landmarks.
+pub(crate) const SHORTCUT_BUDGET: usize = 2;
+
+/// The hierarchy (see the [module docs](self)), by search id: `to[start[s]..start[s + 1]]`
+/// are the arcs of `s` to nodes contracted after it, sorted by search id.
+#[derive(Clone, Debug)]
+pub(crate) struct Hierarchy {
+    start: Vec<u32>,
+    to: Vec<u32>,
+    weight: Vec<f64>,
+    /// The middle node of a shortcut, [`EDGE`] for an original edge.
+    via: Vec<u32>,
+    shortcuts: usize,
+}
+
+/// What [`Roadmap::prepare_queries`](super::Roadmap::prepare_queries) made: the size of the
+/// roadmap's contraction hierarchy.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct QueryIndex {
+    /// Shortcuts added to the edges.
+    pub shortcuts: usize,
+    /// Arcs searched by queries: every usable edge once, and the shortcuts.
+    pub arcs: usize,
+    /// Heap memory in bytes (included in [`Roadmap::memory_bytes`](super::Roadmap::memory_bytes)).
+    pub memory_bytes: usize,
+}
+
+impl QueryIndex {
+    pub(crate) fn of(h: &Hierarchy) -> Self {
+        Self {
+            shortcuts: h.shortcuts,
+            arcs: h.to.len(),
+            memory_bytes: h.memory_bytes(),
+        }
+    }
+}
+
+/// A neighbour in the graph being contracted: `(other end, weight, middle node)`.
+type Arc = (u32, f64, u32);
+
+impl Hierarchy {
+    /// Contracts the usable edges of `adjacency` (weights as the search uses them); `None`
+    /// when the graph is too dense for a hierarchy to pay (see [`SHORTCUT_BUDGET`] and
+    /// [`MAX_DEGREE`]).
+    ///
+    /// # Complexity
+    /// `n` contractions of `deg^2` witness checks each (most answered by two arcs, the rest by
+    /// a bounded search), and a few estimates per node of `deg^3`; `O(n + m)` memory plus
+    /// the shortcuts.
+    pub(crate) fn build(index: &SearchIndex, adjacency: &Adjacency) -> Option<Self> {
+        with_distance(index.metric(), index.key_len(), Build { index, adjacency })
+    }
+
+    /// [`build`](Self::build) with the metric's distance (unrolled, see [`with_distance`]).
+    fn build_with<D: Fn(&[f64], &[f64]) -> f64 + Copy>(
+        index: &SearchIndex,
+        adjacency: &Adjacency,
+        distance: D,
+    ) -> Option<Self> {
+        let n = index.len();
+        // the metric distance bounds graph distances from below when every weight is at
+        // least its edge's metric length (shortcuts are sums of them): witness searches
+        // then skip nodes that cannot reach a target in time
+        let metric = adjacency.metric_bounds();
+        let lower = move |x: u32, t: u32| {
+            if metric {
+                distance(index.key(x), index.key(t))
+            } else {
+                0.0
+            }
+        };
+        let mut graph: Vec<Vec<Arc>> = (0..n as u32)
+            .map(|u| {
+                let mut arcs: Vec<Arc> = adjacency
+                    .range(u)
+                    .filter(|&slot| adjacency.to()[slot] != u)
+                    .map(|slot| (adjacency.to()[slot], adjacency.weight(index, slot, u), EDGE))
+                    .collect();
+                // parallel edges: the lightest one stands for all
+                arcs.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+                arcs.dedup_by_key(|a| a.0);
+                arcs
+            })
+            .collect();
+        if graph.iter().any(|a| a.len() > MAX_DEGREE) {
+            return None;
+        }
+        let edges: usize = graph.iter().map(Vec::len).sum::<usize>() / 2;
+        let budget = edges.saturating_mul(SHORTCUT_BUDGET).max(n);
+        let mut up: Vec<Vec<Arc>> = vec![Vec::new(); n];
+        let mut deleted = vec![0u32; n];
+        let mut witness = Witness::new(n);
+        let mut found: Vec<(u32, u32, f64)> = Vec::new();
+        let mut pairs: Vec<(u32, f64)> = Vec::new();
+        let mut heap: BinaryHeap<Reverse<(i64, u32)>> = (0..n as u32)
+            .map(|v| Reverse((estimate(&graph, &deleted, v, &mut witness), v)))
+            .collect();
+        let mut shortcuts = 0usize;
+        while let Some(Reverse((_, v))) = heap.pop() {
+            let vi = v as usize;
+            if graph[vi].len() > MAX_DEGREE {
+                return None;
+            }
+            let p = estimate(&graph, &deleted, v, &mut witness);
+            if heap.peek().is_some_and(|Reverse(top)| (p, v) > *top) {
+                heap.push(Reverse((p, v)));
+                continue;
+            }
+            shortcuts_of(&graph, v, &mut witness, &lower, &mut pairs, &mut found);
+            let mine = std::mem::take(&mut graph[vi]);
+            for &(u, _, _) in &mine {
+                let ui = u as usize;
+                graph[ui].retain(|a| a.0 != v);
+                deleted[ui] += 1;
+            }
+            for &(a, b, w) in &found {
+                if add_arc(&mut graph[a as usize], b, w, v) {
+                    shortcuts += 1;
+                }
+                add_arc(&mut graph[b as usize], a, w, v);
+            }
+            if shortcuts > budget {
+                return None;
+            }
+            up[vi] = mine;
+        }
+        let total: usize = up.iter().map(Vec::len).sum();
+        let mut h = Hierarchy {
+            start: Vec::with_capacity(n + 1),
+            to: Vec::with_capacity(total),
+            weight: Vec::with_capacity(total),
+            via: Vec::with_capacity(total),
+            shortcuts,
+        };
+        h.start.push(0);
+        for mut arcs in up {
+            arcs.sort_by_key(|a| a.0);
+            for (t, w, m) in arcs {
+                h.to.push(t);
+                h.weight.push(w);
+                h.via.push(m);
+            }
+            h.start.push(h.to.len() as u32);
+        }
+        Some(h)
+    }
+
+    /// The arcs of search id `s`.
+    #[inline]
+    fn range(&self, s: u32) -> std::ops::Range<usize> {
+        self.start[s as usize] as usize..self.start[s as usize + 1] as usize
+    }
+
+    /// Heap memory in bytes.
+    pub(crate) fn memory_bytes(&self) -> usize {
+        let u = std::mem::size_of::<u32>();
+        (self.start.capacity() + self.to.capacity() + self.via.capacity()) * u
+            + self.weight.capacity() * std::mem::size_of::<f64>()
+    }
+
+    /// A shortest route from search id `a` to `b`: the search ids passed (both ends
+    /// included) and the weight of the edge into each (0 for `a`), or `None` when `b` cannot
+    /// be reached.
+    pub(crate) fn route(&self, a: u32, b: u32, s: &mut Scratch) -> Option<Vec<(u32, f64)>> {
+        let n = self.start.len().saturating_sub(1);
+        if a as usize >= n || b as usize >= n {
+            return None;
+        }
+        if a == b {
+            return Some(vec![(a, 0.0)]);
+        }
+        s.reset(n);
+        let mut best = f64::INFINITY;
+        let mut meet = u32::MAX;
+        for (side, end) in [(0, a), (1, b)] {
+            s.side[side].reach(end, 0.0, u32::MAX, u32::MAX);
+            s.side[side].open.push(Reverse((Key(0.0), end)));
+        }
+        let mut turn = 0usize;
+        loop {
+            let live = |x: &Side| x.open.peek().is_some_and(|Reverse((k, _))| k.0 < best);
+            let (l0, l1) = (live(&s.side[0]), live(&s.side[1]));
+            if !l0 && !l1 {
+                break;
+            }
+            if !(if turn == 0 { l0 } else { l1 }) {
+                turn = 1 - turn;
+            }
+            let (this, other) = if turn == 0 {
+                let (x, y) = s.side.split_at_mut(1);
+                (&mut x[0], &y[0])
+            } else {
+                let (x, y) = s.side.split_at_mut(1);
+                (&mut y[0], &x[0])
+            };
+            turn = 1 - turn;
+            let Some(Reverse((Key(d), v))) = this.open.pop() else {
+                continue;
+            };
+            let vi = v as usize;
+            if d > this.at[vi].dist {
+                continue;
+            }
+            if other.seen(vi) {
+                let total = d + other.at[vi].dist;
+                if total < best || (total == best && v < meet) {
+                    best = total;
+                    meet = v;
+                }
+            }
+            let range = self.range(v);
+            // stall-on-demand: reached more cheaply through a higher neighbour
+            let stalled = range.clone().any(|slot| {
+                let w = self.to[slot] as usize;
+                this.seen(w) && this.at[w].dist + self.weight[slot] < d
+            });
+            if stalled {
+                continue;
+            }
+            for slot in range {
+                let w = self.to[slot];
+                let nd = d + self.weight[slot];
+                let wi = w as usize;
+                if !this.seen(wi) || nd < this.at[wi].dist {
+                    this.reach(w, nd, v, slot as u32);
+                    this.open.push(Reverse((Key(nd), w)));
+                }
+            }
+        }
+        if meet == u32::MAX {
+            return None;
+        }
+        // arcs from a up to meet, then from meet down to b
+        let mut climb = Vec::new();
+        let mut x = meet;
+        while x != a {
+            let at = s.side[0].at[x as usize];
+            climb.push((at.parent, x, at.slot));
+            x = at.parent;
+        }
+        climb.reverse();
+        let mut x = meet;
+        while x != b {
+            let at = s.side[1].at[x as usize];
+            climb.push((x, at.parent, at.slot));
+            x = at.parent;
+        }
+        let mut out = vec![(a, 0.0)];
+        for (from, to, slot) in climb {
+            self.unpack(from, to, slot as usize, &mut out);
+        }
+        Some(out)
+    }
+
+    /// Pushes the nodes after `from` up to `to` (with the weight of the edge into each) for
+    /// the arc at `slot` (an arc of `from` or of `to`).
+    fn unpack(&self, from: u32, to: u32, slot: usize, out: &mut Vec<(u32, f64)>) {
+        // arcs still to unpack, the next one on top; each pushes its far end once unpacked
+        let mut stack = vec![(from, to, slot)];
+        while let Some((p, q, slot)) = stack.pop() {
+            let m = self.via[slot];
+            // both halves of a shortcut are arcs of its middle node, contracted before p and q
+            match (m != EDGE).then(|| (self.arc(m, p), self.arc(m, q))) {
+                Some((Some(sp), Some(sq))) => {
+                    stack.push((m, q, sq));
+                    stack.push((p, m, sp));
+                }
+                // an edge (a shortcut always has both halves in a hierarchy built here)
+                _ => out.push((q, self.weight[slot])),
+            }
+        }
+    }
+
+    /// The slot of the arc of `from` to `to`.
+    fn arc(&self, from: u32, to: u32) -> Option<usize> {
+        let r = self.range(from);
+        let base = r.start;
+        self.to[r].binary_search(&to).ok().map(|i| base + i)
+    }
+}
+
+/// [`Hierarchy::build`] as a job of [`with_distance`].
+struct Build<'a> {
+    index: &'a SearchIndex,
+    adjacency: &'a Adjacency,
+}
+
+impl WithDistance for Build<'_> {
+    type Output = Option<Hierarchy>;
+
+    fn run<D: Fn(&[f64], &[f64]) -> f64 + Copy + Sync>(self, distance: D) -> Self::Output {
+        Hierarchy::build_with(self.index, self.adjacency, distance)
+    }
+}
+
+/// Adds (or lightens) the arc to `to` in `arcs`; returns whether it is new.
+fn add_arc(arcs: &mut Vec<Arc>, to: u32, w: f64, via: u32) -> bool {
+    match arcs.iter_mut().find(|a| a.0 == to) {
+        Some(a) => {
+            if w < a.1 {
+                a.1 = w;
+                a.2 = via;
+            }
+            false
+        }
+        None => {
+            arcs.push((to, w, via));
+            true
+        }
+    }
+}
+
+/// The contraction priority of `v`: shortcuts its contraction may add (pairs of neighbours
+/// without a witness of one or two arcs, counted generously) minus its arcs, plus its
+/// neighbours already contracted.
+fn estimate(graph: &[Vec<Arc>], deleted: &[u32], v: u32, marks: &mut Witness) -> i64 {
+    let arcs = &graph[v as usize];
+    let mut need = 0i64;
+    for i in 0..arcs.len().saturating_sub(1) {
+        need += unwitnessed(graph, v, i, marks).count() as i64;
+    }
+    need - arcs.len() as i64 + i64::from(deleted[v as usize])
+}
+
+/// The neighbours `w` after the `i`-th neighbour `u` of `v` (with the weight through `v`)
+/// that have no witness of one or two arcs avoiding `v` no longer than the path through `v`.
+/// Leaves the neighbours of `u` marked in `marks`.
+fn unwitnessed<'a>(
+    graph: &'a [Vec<Arc>],
+    v: u32,
+    i: usize,
+    marks: &'a mut Witness,
+) -> impl Iterator<Item = (u32, f64)> + 'a {
+    let arcs = &graph[v as usize];
+    let (u, wu, _) = arcs[i];
+    marks.mark_neighbours(graph, u);
+    let marks = &*marks;
+    arcs[i + 1..].iter().filter_map(move |&(w, ww, _)| {
+        let through = wu + ww;
+        let witnessed = marks.distance(w) <= through
+            || graph[w as usize]
+                .iter()
+                .any(|&(x, wx, _)| x != v && marks.distance(x) + wx <= through);
+        (!witnessed).then_some((w, through))
+    })
+}
+
+/// The shortcuts the contraction of `v` needs, as `(u, w, weight)` in `found`: the pairs of
+/// its neighbours without a short witness path (two arcs, then a bounded search, see
+/// [`WITNESS_SETTLED`]).
+fn shortcuts_of(
+    graph: &[Vec<Arc>],
+    v: u32,
+    witness: &mut Witness,
+    lower: &impl Fn(u32, u32) -> f64,
+    pairs: &mut Vec<(u32, f64)>,
+    found: &mut Vec<(u32, u32, f64)>,
+) {
+    found.clear();
+    let arcs = &graph[v as usize];
+    let pairs_from = arcs.len().saturating_sub(1);
+    for (i, &(u, _, _)) in arcs.iter().enumerate().take(pairs_from) {
+        pairs.clear();
+        pairs.extend(unwitnessed(graph, v, i, witness));
+        let Some(limit) = pairs.iter().map(|p| p.1).reduce(f64::max) else {
+            continue;
+        };
+        witness.run(graph, (u, v), limit, WITNESS_SETTLED, pairs, lower);
+        for &(w, through) in pairs.iter() {
+            if witness.distance(w) > through {
+                found.push((u, w, through));
+            }
+        }
+    }
+}
+
+/// Bounded Dijkstra searches that avoid one node, with reusable arrays.
+struct Witness {
+    stamp: Vec<u32>,
+    dist: Vec<f64>,
+    generation: u32,
+    open: BinaryHeap<Reverse<(Key, u32)>>,
+}
+
+impl Witness {
+    fn new(n: usize) -> Self {
+        Self {
+            stamp: vec![0; n],
+            dist: vec![0.0; n],
+            generation: 0,
+            open: BinaryHeap::new(),
+        }
+    }
+
+    /// Distances from `from` avoiding `skip`, up to `limit` and `settle` settled nodes, or
+    /// until every node of `targets` is settled.
+    ///
+    /// `lower(x, t)` is a lower bound of the distance from `x` to `t` (0 when nothing better
+    /// is known): a node is not reached when it cannot reach any target within its weight
+    /// through the contracted node.
+    fn run(
+        &mut self,
+        graph: &[Vec<Arc>],
+        (from, skip): (u32, u32),
+        limit: f64,
+        settle: usize,
+        targets: &[(u32, f64)],
+        lower: &impl Fn(u32, u32) -> f64,
+    ) {
+        self.next_generation();
+        self.open.clear();
+        self.set(from, 0.0);
+        self.open.push(Reverse((Key(0.0), from)));
+        let mut settled = 0;
+        let mut left = targets.len();
+        while let Some(Reverse((Key(d), u))) = self.open.pop() {
+            if d > self.dist[u as usize] {
+                continue;
+            }
+            if d > limit || settled >= settle {
+                break;
+            }
+            settled += 1;
+            if targets.iter().any(|t| t.0 == u) {
+                left -= 1;
+                if left == 0 {
+                    break;
+                }
+            }
+            for &(w, c, _) in &graph[u as usize] {
+                if w == skip {
+                    continue;
+                }
+                let nd = d + c;
+                if nd <= limit
+                    && nd < self.distance(w)
+                    && targets
+                        .iter()
+                        .any(|&(t, through)| nd + lower(w, t) <= through)
+                {
+                    self.set(w, nd);
+                    self.open.push(Reverse((Key(nd), w)));
+                }
+            }
+        }
+    }
+
+    /// Marks the neighbours of `u` with their arc weights (read by [`distance`](Self::distance)).
+    fn mark_neighbours(&mut self, graph: &[Vec<Arc>], u: u32) {
+        self.next_generation();
+        for &(x, w, _) in &graph[u as usize] {
+            self.set(x, w);
+        }
+    }
+
+    fn next_generation(&mut self) {
+        self.generation = self.generation.wrapping_add(1);
+        if self.generation == 0 {
+            self.stamp.iter_mut().for_each(|s| *s = 0);
+            self.generation = 1;
+        }
+    }
+
+    fn set(&mut self, v: u32, d: f64) {
+        self.stamp[v as usize] = self.generation;
+        self.dist[v as usize] = d;
+    }
+
+    fn distance(&self, v: u32) -> f64 {
+        if self.stamp[v as usize] == self.generation {
+            self.dist[v as usize]
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
+/// The search state of one node on one side of a hierarchy query.
+#[derive(Clone, Copy, Default)]
+struct NodeState {
+    dist: f64,
+    stamp: u32,
+    parent: u32,
+    slot: u32,
+}
+
+/// One side (forward or backward) of a hierarchy query.
+#[derive(Default)]
+struct Side {
+    generation: u32,
+    at: Vec<NodeState>,
+    open: BinaryHeap<Reverse<(Key, u32)>>,
+}
+
+impl Side {
+    #[inline]
+    fn seen(&self, v: usize) -> bool {
+        self.at[v].stamp == self.generation
+    }
+
+    #[inline]
+    fn reach(&mut self, v: u32, dist: f64, parent: u32, slot: u32) {
+        self.at[v as usize] = NodeState {
+            dist,
+            stamp: self.generation,
+            parent,
+            slot,
+        };
+    }
+}
+
+/// Reusable arrays of hierarchy queries (results never depend on them).
+#[derive(Default)]
+pub(crate) struct Scratch {
+    side: [Side; 2],
+}
+
+impl Scratch {
+    fn reset(&mut self, n: usize) {
+        for s in &mut self.side {
+            s.open.clear();
+            if s.at.len() < n {
+                s.at.resize(n, NodeState::default());
+            }
+            s.generation = s.generation.wrapping_add(1);
+            if s.generation == 0 {
+                s.at.iter_mut().for_each(|x| x.stamp = 0);
+                s.generation = 1;
+            }
+        }
+    }
+}

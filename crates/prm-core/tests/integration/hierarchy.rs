@@ -1,0 +1,212 @@
+//! The contraction hierarchy of `Roadmap::prepare_queries`: searches on it are optimal like
+//! Dijkstra's, routes are made of usable edges, queries answer as with landmarks, the index is
+//! dropped when the edges change, and dense roadmaps are declined.
+
+use prm_core::*;
+use proptest::prelude::*;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::common::*;
+use crate::landmarks::{PAIRS, answer, build, check_optimal};
+
+/// `r` with its edges made valid, invalid or unchecked at random.
+fn with_random_states(r: &Roadmap, seed: u64, invalid: f64, unchecked: f64) -> Roadmap {
+    let mut parts = r.to_parts();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    parts.edge_states = (0..parts.edges.len())
+        .map(|_| {
+            let x: f64 = rng.random();
+            if x < invalid {
+                EdgeState::Invalid
+            } else if x < invalid + unchecked {
+                EdgeState::Unchecked
+            } else {
+                EdgeState::Valid
+            }
+        })
+        .collect();
+    Roadmap::from_parts(parts).unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(8))]
+
+    /// On random roadmaps whose edges are made valid, invalid or unchecked at random, the
+    /// hierarchy gives Dijkstra's cost (to rounding) from several sources to every node, over
+    /// routes of usable edges (`check_optimal` searches with the default, which uses the
+    /// prepared hierarchy).
+    #[test]
+    fn hierarchy_costs_equal_dijkstra(seed in 0u64..1_000_000, invalid in 0.0f64..0.4, unchecked in 0.0f64..0.4) {
+        let scene = Scene::wall_with_gap(3.0, 4.0);
+        let r = with_random_states(&build(&scene, 300, seed, EdgeChecking::Eager), seed, invalid, unchecked);
+        let index = r.prepare_queries();
+        prop_assert!(index.is_some(), "a 2-D roadmap with k = 6 contracts");
+        prop_assert_eq!(r.query_index(), index);
+        check_optimal(&r, &[0, 7, 123, 299])?;
+    }
+
+    /// Weights that are not metric lengths (some below them), and parallel edges: A* and the
+    /// hierarchy (which keeps the lightest of parallel edges) stay optimal.
+    #[test]
+    fn hierarchy_with_stored_weights_and_parallel_edges(seed in 0u64..1_000_000) {
+        let scene = Scene::wall_with_gap(3.0, 4.0);
+        let mut parts = build(&scene, 200, seed, EdgeChecking::Eager).to_parts();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        for e in &mut parts.edges {
+            e.2 *= rng.random_range(1.0..3.0);
+        }
+        let copies: Vec<_> = parts.edges.iter().step_by(3).map(|&(a, b, w)| (b, a, w * 0.5)).collect();
+        parts.edges.extend(copies);
+        parts.edge_states.clear();
+        let r = Roadmap::from_parts(parts).unwrap();
+        // A* first: weights below the metric lengths must not be pruned by the metric bound
+        check_optimal(&r, &[0, 11, 199])?;
+        prop_assert!(r.prepare_queries().is_some());
+        check_optimal(&r, &[0, 11, 199])?;
+    }
+}
+
+/// A query answers with the same cost and a valid path whether it searches the hierarchy or
+/// runs A* with landmarks.
+#[test]
+fn queries_match_landmark_queries() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let plain = build(&scene, 1500, 9, EdgeChecking::Eager);
+    let indexed = Roadmap::from_parts(plain.to_parts()).unwrap();
+    assert!(indexed.query_index().is_none());
+    let index = indexed.prepare_queries().expect("contracts");
+    assert!(index.arcs >= indexed.edge_count() && index.memory_bytes > 0);
+    assert!(indexed.memory_bytes() > plain.memory_bytes());
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let mut pairs: Vec<([f64; 2], [f64; 2])> = PAIRS.to_vec();
+    while pairs.len() < 60 {
+        let mut q = || [rng.random_range(0.0..10.0), rng.random_range(0.0..10.0)];
+        let (s, g) = (q(), q());
+        if scene.free(&s) && scene.free(&g) {
+            pairs.push((s, g));
+        }
+    }
+    let mut found = 0;
+    for (s, g) in pairs {
+        let a = answer(&plain, &scene, s, g);
+        let b = answer(&indexed, &scene, s, g);
+        match (a.solution(), b.solution()) {
+            (Some(x), Some(y)) => {
+                assert!(
+                    (x.cost - y.cost).abs() <= 1e-9 * x.cost.max(1.0),
+                    "{s:?} -> {g:?}: {} vs {}",
+                    x.cost,
+                    y.cost
+                );
+                let p = &y.path;
+                for i in 1..p.len() {
+                    assert!(scene.segment_free(p.waypoint(i - 1), p.waypoint(i)));
+                }
+                found += 1;
+            }
+            (x, y) => assert_eq!(x.is_some(), y.is_some(), "{s:?} -> {g:?}"),
+        }
+        // the explicit choice gives the same answer as the default on a prepared roadmap
+        let mut opts = QueryOptions::default();
+        opts.heuristic = Heuristic::Hierarchy;
+        assert_eq!(indexed.query(&c, &s, &g, &opts).unwrap(), b);
+    }
+    assert!(found > 30);
+}
+
+/// Lazy roadmaps: the hierarchy is searched over unchecked edges, a route's unchecked edges
+/// are checked, and a blocked one sends the query on with landmarks; learning that an edge
+/// is invalid drops the hierarchy (distances changed).
+#[test]
+fn lazy_queries_with_the_hierarchy() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let mut r = build(&scene, 800, 4, EdgeChecking::Lazy);
+    assert!(r.prepare_queries().is_some());
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let opts = QueryOptions::default();
+    for &(s, g) in &PAIRS {
+        let Some(sol) = r.query(&c, &s, &g, &opts).unwrap().solution().cloned() else {
+            continue;
+        };
+        for i in 1..sol.path.len() {
+            assert!(scene.segment_free(sol.path.waypoint(i - 1), sol.path.waypoint(i)));
+        }
+    }
+    assert!(
+        r.query_index().is_some(),
+        "query() does not change the roadmap"
+    );
+    // learning that edges are valid keeps the hierarchy (distances are the same); learning
+    // that one is in collision drops it
+    for &(s, g) in &PAIRS {
+        let before = r.edge_state_counts().invalid;
+        r.query_lazy(&c, &s, &g, &opts).unwrap();
+        if r.edge_state_counts().invalid > before {
+            assert!(
+                r.query_index().is_none(),
+                "an edge found invalid drops the hierarchy"
+            );
+            break;
+        }
+        assert!(r.query_index().is_some(), "valid edges keep it");
+    }
+    assert!(
+        r.edge_state_counts().invalid > 0,
+        "the wall blocks some lazy edges"
+    );
+    assert!(r.prepare_queries().is_some());
+    check_optimal(&r, &[0, 99]).unwrap();
+}
+
+/// Growing adds nodes and edges: the hierarchy is dropped, and a new one can be made.
+#[test]
+fn growing_drops_the_hierarchy() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let mut r = build(&scene, 300, 2, EdgeChecking::Eager);
+    assert!(r.prepare_queries().is_some());
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    r.grow(&c, 100, &Termination::none(), &mut no_progress)
+        .unwrap();
+    assert!(r.query_index().is_none());
+    assert!(r.prepare_queries().is_some());
+    check_optimal(&r, &[0, 350]).unwrap();
+}
+
+/// A dense roadmap (k far above the hierarchy's degree limit) is declined, and queries keep
+/// working with landmarks.
+#[test]
+fn dense_roadmaps_are_declined() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let opts = RoadmapOptions::default()
+        .with_samples(400)
+        .with_seed(1)
+        .with_k(150);
+    let r = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+    assert_eq!(r.prepare_queries(), None);
+    assert_eq!(r.query_index(), None);
+    let (s, g) = PAIRS[0];
+    assert!(answer(&r, &scene, s, g).path().is_some());
+}
+
+/// The same roadmap gives the same hierarchy and the same answers, twice.
+#[test]
+fn hierarchy_is_deterministic() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let a = build(&scene, 1000, 5, EdgeChecking::Eager);
+    let b = Roadmap::from_parts(a.to_parts()).unwrap();
+    assert_eq!(a.prepare_queries(), b.prepare_queries());
+    for &(s, g) in &PAIRS {
+        assert_eq!(answer(&a, &scene, s, g), answer(&b, &scene, s, g));
+    }
+}
