@@ -77,9 +77,9 @@ pub use path::Path;
 pub use plan::{PlanOutcome, PlanReport, PlanTimings, plan};
 pub use roadmap::{
     DEFAULT_LANDMARKS, EdgeChecking, EdgeState, EnhanceReport, GrowReport, Heuristic, Landmarks,
-    LoadRoadmapError, LoadedRoadmap, NoPathReason, NodeId, NodeState, QueryIndex, QueryOutcome,
-    RejectedEdges, RevalidateReport, Roadmap, RoadmapInfo, RoadmapParts, SaveRoadmapError,
-    Solution, StateCounts,
+    LoadRoadmapError, LoadedRoadmap, NoPathReason, NodeId, NodeState, QueryIndex,
+    QueryIndexDeclined, QueryOutcome, RejectedEdges, RevalidateReport, Roadmap, RoadmapInfo,
+    RoadmapParts, SaveRoadmapError, Solution, StateCounts,
 };
 pub use sampling::Sampler;
 pub use smooth::{SmoothReport, smooth, smooth_with};

@@ -19,7 +19,9 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use clap::Args;
-use prm_core::{PlanOptions, QueryIndex, QueryOutcome, Roadmap, Termination, no_progress};
+use prm_core::{
+    PlanOptions, QueryIndex, QueryIndexDeclined, QueryOutcome, Roadmap, Termination, no_progress,
+};
 use serde_json::{Value, json};
 
 use crate::args::{PlannerFlags, QueryFlags};
@@ -78,6 +80,8 @@ struct Run {
     index: Option<Duration>,
     /// The index made (`None`: not asked for or declined).
     index_made: Option<QueryIndex>,
+    /// Why it was declined.
+    index_declined: Option<QueryIndexDeclined>,
     nodes: usize,
     edges: usize,
     components: usize,
@@ -233,7 +237,10 @@ fn one_run(
 
     if query_index {
         let t = Instant::now();
-        run.index_made = roadmap.prepare_queries();
+        match roadmap.prepare_queries() {
+            Ok(i) => run.index_made = Some(i),
+            Err(why) => run.index_declined = Some(why),
+        }
         run.index = Some(t.elapsed());
     }
 
@@ -500,7 +507,10 @@ fn print_table(
                 s.median
             ),
             None => println!(
-                "index      declined in every run (the roadmap does not contract well: more than two dimensions or a large k); queries use landmarks"
+                "index      declined in every run ({}); queries use A* with landmarks",
+                runs.iter()
+                    .find_map(|r| r.index_declined)
+                    .map_or_else(String::new, |w| w.to_string())
             ),
         }
     }

@@ -46,6 +46,14 @@ pub struct QueryArgs {
     #[arg(long)]
     pub save: bool,
 
+    /// Prepare the roadmap for many queries first: a contraction hierarchy of its graph that
+    /// the queries search instead of running A* (same costs; on 2-D scenes a query takes a
+    /// fraction of the time, after a one-time cost of about ten times the roadmap's build).
+    /// Declined, with a note, when the graph does not contract well (more than two
+    /// dimensions, large k); a lazy roadmap drops it when a query finds an edge in collision.
+    #[arg(long)]
+    pub index: bool,
+
     /// Return the raw roadmap paths, without shortcut smoothing.
     #[arg(long)]
     pub no_smooth: bool,
@@ -299,6 +307,14 @@ pub fn run(args: QueryArgs) -> CliResult {
         }
     };
     let batch = args.queries.is_some();
+    let index = args.index.then(|| {
+        let t = Instant::now();
+        let made = ready.file.roadmap.prepare_queries();
+        (made, t.elapsed())
+    });
+    if let (Some((made, time)), false) = (&index, args.json) {
+        println!("{}", index_sentence(*made, *time));
+    }
     let mut answers = Vec::with_capacity(queries.len());
     let roadmap = &mut ready.file.roadmap;
     let checkers = &ready.scene.checkers;
@@ -354,6 +370,8 @@ pub fn run(args: QueryArgs) -> CliResult {
                     "median_query_ms": median,
                     "worst_query_ms": worst,
                     "load_ms": ms(ready.file.load_time),
+                    "index_ms": index.as_ref().map(|i| ms(i.1)),
+                    "index_shortcuts": index.as_ref().and_then(|i| i.0.ok()).map(|i| i.shortcuts),
                 })
             );
         } else {
@@ -450,6 +468,25 @@ fn print_batch_line(i: usize, line: usize, a: &Answer) {
 
 /// One query of a CSV file: line number, start, goal.
 type QueryLine = (usize, Vec<f64>, Vec<f64>);
+
+/// The line `prm query --index` prints: what was made, and how long it took.
+fn index_sentence(
+    made: Result<prm_core::QueryIndex, prm_core::QueryIndexDeclined>,
+    time: Duration,
+) -> String {
+    match made {
+        Ok(i) => format!(
+            "index      contraction hierarchy with {} shortcuts ({:.1} MB) in {:.1} ms; queries search it",
+            i.shortcuts,
+            i.memory_bytes as f64 / 1e6,
+            ms(time)
+        ),
+        Err(why) => format!(
+            "index      declined after {:.1} ms: {why}; queries use A* with landmarks",
+            ms(time)
+        ),
+    }
+}
 
 /// Reads a queries CSV: per line the start's and the goal's coordinates; returns
 /// `(line number, start, goal)`. Errors name the line and column.

@@ -162,3 +162,65 @@ fn bad_input_exits_2() {
         assert!(stderr(&out).contains("prm") || stderr(&out).contains("error"));
     }
 }
+
+#[test]
+fn query_index_is_timed_and_gives_the_same_paths() {
+    let args = ["scenes/maze.toml", "--samples", "800", "--repeat", "2"];
+    let (plain, code) = bench_json(&args);
+    assert_eq!(code, 0, "{plain}");
+    assert_eq!(plain["query_index"]["asked"], false);
+    assert!(plain["timings_ms"]["query_index"].is_null());
+    let mut with = args.to_vec();
+    with.push("--query-index");
+    let (indexed, code) = bench_json(&with);
+    assert_eq!(code, 0, "{indexed}");
+    assert_eq!(indexed["query_index"]["asked"], true);
+    assert_eq!(indexed["query_index"]["made"], 2, "a 2-D maze contracts");
+    stats_ok(&indexed["timings_ms"]["query_index"]);
+    stats_ok(&indexed["query_index"]["shortcuts"]);
+    // exact searches either way: the same raw path lengths
+    for (a, b) in plain["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(indexed["runs"].as_array().unwrap())
+    {
+        let (x, y) = (
+            a["raw_path_length"].as_f64().unwrap(),
+            b["raw_path_length"].as_f64().unwrap(),
+        );
+        assert!((x - y).abs() <= 1e-9 * x, "{x} vs {y}");
+    }
+    // a dense roadmap (k above the hierarchy's degree limit) is declined; queries still answer
+    let (dense, code) = bench_json(&[
+        "scenes/narrow-passage.toml",
+        "--samples",
+        "300",
+        "--k",
+        "150",
+        "--repeat",
+        "1",
+        "--query-index",
+    ]);
+    assert_eq!(code, 0, "{dense}");
+    assert_eq!(dense["query_index"]["made"], 0, "{dense}");
+    assert!(
+        dense["timings_ms"]["query"]["median"].as_f64().is_some(),
+        "{dense}"
+    );
+    let human = prm(&[
+        "bench",
+        "scenes/maze.toml",
+        "--samples",
+        "300",
+        "--repeat",
+        "1",
+        "--query-index",
+    ]);
+    let text = stdout(&human);
+    assert!(text.contains("\nindex "), "{text}");
+    assert!(
+        text.contains("contraction hierarchy in every run"),
+        "{text}"
+    );
+}

@@ -149,6 +149,61 @@ fn batch_queries_print_json_lines_and_a_summary() {
         "{}",
         stdout(&h)
     );
+    // with the query index: the same costs, and a line saying what was made (on 400 nodes
+    // of an open scene A* does as little work: declined)
+    let indexed = prm(&[
+        "query",
+        &s(&f),
+        "--queries",
+        &s(&csv),
+        "--index",
+        "--no-smooth",
+    ]);
+    assert_eq!(indexed.status.code(), Some(0), "{}", stderr(&indexed));
+    let text = stdout(&indexed);
+    assert!(text.contains("index      declined after"), "{text}");
+    assert!(text.contains("A* with landmarks does less work"), "{text}");
+    let dir2 = tmp();
+    let maze = build(
+        &dir2,
+        "scenes/maze.toml",
+        "maze.roadmap",
+        &["--samples", "3000"],
+    );
+    let m = prm(&["query", &s(&maze), "--index", "--no-smooth"]);
+    assert_eq!(m.status.code(), Some(0), "{}", stderr(&m));
+    assert!(
+        stdout(&m).contains("index      contraction hierarchy with"),
+        "{}",
+        stdout(&m)
+    );
+    let plain = prm(&[
+        "query",
+        &s(&f),
+        "--queries",
+        &s(&csv),
+        "--no-smooth",
+        "--json",
+    ]);
+    let indexed = prm(&[
+        "query",
+        &s(&f),
+        "--queries",
+        &s(&csv),
+        "--no-smooth",
+        "--json",
+        "--index",
+    ]);
+    let lengths = |o: &std::process::Output| -> Vec<f64> {
+        stdout(o)
+            .lines()
+            .map(|l| json_of(l)["path_length"].as_f64().unwrap())
+            .collect()
+    };
+    for (a, b) in lengths(&plain).iter().zip(lengths(&indexed)) {
+        assert!((a - b).abs() <= 1e-9 * a, "{a} vs {b}");
+    }
+    assert!(json_of(&stderr(&indexed))["index_ms"].as_f64().is_some());
     // errors name the line and column
     std::fs::write(&csv, "1,1,9,9\n1,1,x,9\n").unwrap();
     let bad = prm(&["query", &s(&f), "--queries", &s(&csv)]);

@@ -65,6 +65,10 @@ pub(crate) const MAX_DEGREE: usize = 96;
 /// 2-D); the query search then uses landmarks.
 pub(crate) const SHORTCUT_BUDGET: usize = 2;
 
+/// Node pairs searched both ways to decide whether a hierarchy pays (see
+/// [`Roadmap::prepare_queries`](super::Roadmap::prepare_queries)).
+pub(crate) const TRIAL_QUERIES: usize = 32;
+
 /// The hierarchy (see the [module docs](self)), by search id: `to[start[s]..start[s + 1]]`
 /// are the arcs of `s` to nodes contracted after it, sorted by search id.
 #[derive(Clone, Debug)]
@@ -98,6 +102,22 @@ impl QueryIndex {
             memory_bytes: h.memory_bytes(),
         }
     }
+}
+
+/// Why [`Roadmap::prepare_queries`](super::Roadmap::prepare_queries) made no query index.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum QueryIndexDeclined {
+    /// The graph does not contract well: too many shortcuts or too dense (as in more than two
+    /// dimensions, or with a large `k`).
+    #[error(
+        "the roadmap does not contract well (too many shortcuts or neighbours, as in more than two dimensions or with a large k)"
+    )]
+    DoesNotContract,
+    /// It contracts, but on the trial pairs its searches did more work than A* with
+    /// landmarks.
+    #[error("A* with landmarks does less work on this roadmap (a trial on fixed node pairs)")]
+    NotFaster,
 }
 
 /// A neighbour in the graph being contracted: `(other end, weight, middle node)`.
@@ -242,6 +262,7 @@ impl Hierarchy {
             s.side[side].open.push(Reverse((Key(0.0), end)));
         }
         let mut turn = 0usize;
+        let mut s_relaxed = 0u64;
         loop {
             let live = |x: &Side| x.open.peek().is_some_and(|Reverse((k, _))| k.0 < best);
             let (l0, l1) = (live(&s.side[0]), live(&s.side[1]));
@@ -282,6 +303,7 @@ impl Hierarchy {
             if stalled {
                 continue;
             }
+            s_relaxed += range.len() as u64;
             for slot in range {
                 let w = self.to[slot];
                 let nd = d + self.weight[slot];
@@ -292,6 +314,7 @@ impl Hierarchy {
                 }
             }
         }
+        s.relaxed = s_relaxed;
         if meet == u32::MAX {
             return None;
         }
@@ -578,10 +601,13 @@ impl Side {
 #[derive(Default)]
 pub(crate) struct Scratch {
     side: [Side; 2],
+    /// Arcs relaxed by the last route (how much work it was).
+    pub(crate) relaxed: u64,
 }
 
 impl Scratch {
     fn reset(&mut self, n: usize) {
+        self.relaxed = 0;
         for s in &mut self.side {
             s.open.clear();
             if s.at.len() < n {

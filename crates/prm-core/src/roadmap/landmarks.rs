@@ -70,11 +70,11 @@ pub enum Heuristic {
     /// [`Landmarks`](Self::Landmarks).
     #[default]
     Auto,
-    /// A bidirectional search on the roadmap's contraction hierarchy, made first if it is not
-    /// there (see [`Roadmap::prepare_queries`](super::Roadmap::prepare_queries)); landmarks
-    /// when the roadmap does not contract well. Exact like the others, and it explores a few
-    /// hundred nodes where A* explores thousands. A lazy query whose path meets an edge in
-    /// collision goes on with [`Landmarks`](Self::Landmarks).
+    /// A bidirectional search on the roadmap's contraction hierarchy, made first if there is
+    /// none, without the trial of [`Roadmap::prepare_queries`](super::Roadmap::prepare_queries)
+    /// (which it cannot overrule once made); landmarks when the roadmap does not contract
+    /// well or the trial declined it. Exact like the others. A lazy query whose path meets an
+    /// edge in collision goes on with [`Landmarks`](Self::Landmarks).
     Hierarchy,
     /// The metric distance to the goal only (plain A*).
     Metric,

@@ -41,7 +41,7 @@ mod search;
 pub use build::GrowReport;
 pub use components::Components;
 pub use enhance::EnhanceReport;
-pub use hierarchy::QueryIndex;
+pub use hierarchy::{QueryIndex, QueryIndexDeclined};
 pub use io::{LoadRoadmapError, LoadedRoadmap, RoadmapInfo, SaveRoadmapError};
 pub use landmarks::{DEFAULT_LANDMARKS, Heuristic, Landmarks};
 pub(crate) use query::validate_ends;
@@ -680,15 +680,60 @@ impl Roadmap {
     }
 
     /// The contraction hierarchy of the query search over the usable edges (see
-    /// `hierarchy.rs`), computed now if it is not there yet (after any change of the edges
-    /// or their usability); `None` when the roadmap is too dense for one.
+    /// `hierarchy.rs`), made now if there is no decision yet (after any change of the edges
+    /// or their usability); `None` when the roadmap does not contract, or when
+    /// [`prepare_queries`](Self::prepare_queries) found it would not pay.
     pub(crate) fn hierarchy(&self) -> Option<&hierarchy::Hierarchy> {
         let index = self.search_index();
         let adjacency = self.adjacency();
         index
             .hierarchy
-            .get_or_init(|| hierarchy::Hierarchy::build(index, adjacency))
+            .get_or_init(|| {
+                hierarchy::Hierarchy::build(index, adjacency)
+                    .ok_or(QueryIndexDeclined::DoesNotContract)
+            })
             .as_ref()
+            .ok()
+    }
+
+    /// [`hierarchy`](Self::hierarchy), but a new one is kept only if it pays: on
+    /// [`hierarchy::TRIAL_QUERIES`] seeded node pairs its searches relax at most 1.5 times
+    /// the arcs A* with landmarks relaxes (an arc of the hierarchy is about half as costly;
+    /// counts, not times, so the choice is reproducible). Otherwise the landmark table of the
+    /// trial is kept for the queries.
+    fn hierarchy_if_it_pays(&self) -> Result<&hierarchy::Hierarchy, QueryIndexDeclined> {
+        let index = self.search_index();
+        let adjacency = self.adjacency();
+        let slower = QueryIndexDeclined::NotFaster;
+        index
+            .hierarchy
+            .get_or_init(|| {
+                let h = hierarchy::Hierarchy::build(index, adjacency)
+                    .ok_or(QueryIndexDeclined::DoesNotContract)?;
+                // the current table, or one just for the trial (kept if the hierarchy is not)
+                if self.pending.is_some() || index.landmarks.get().is_some() {
+                    return if self.hierarchy_pays(&h, self.landmarks()) {
+                        Ok(h)
+                    } else {
+                        Err(slower)
+                    };
+                }
+                let table = Landmarks::compute(
+                    index,
+                    adjacency,
+                    &self.components,
+                    DEFAULT_LANDMARKS,
+                    self.edge_count(),
+                );
+                if self.hierarchy_pays(&h, &table) {
+                    Ok(h)
+                } else {
+                    let _ = index.landmarks.set(table);
+                    Err(slower)
+                }
+            })
+            .as_ref()
+            .map_err(|e| *e)
     }
 
     /// The contraction hierarchy if it was prepared and is still current.
@@ -696,7 +741,7 @@ impl Roadmap {
         self.search
             .get()
             .and_then(|s| s.hierarchy.get())
-            .and_then(Option::as_ref)
+            .and_then(|h| h.as_ref().ok())
     }
 
     /// Prepares the roadmap for many queries: computes a contraction hierarchy of its graph,
@@ -704,10 +749,11 @@ impl Roadmap {
     /// landmarks. Queries give the same costs (they are exact either way) in a fraction of the
     /// time on roadmaps of 2-D scenes (10^4 nodes: tens of microseconds instead of hundreds on
     /// a maze; figures in `docs/benchmarks.md`), at a one-time cost of about ten times the
-    /// roadmap's build. Returns what was made, or `None` when the graph does not contract
-    /// well (more than two dimensions, or a large `k`: see `hierarchy.rs`) and queries keep
-    /// using landmarks. Changing the edges (growing, enhancing, a lazy query that learns)
-    /// drops it; call this again afterwards.
+    /// roadmap's build. Returns what was made, or why it would not pay (queries then keep
+    /// using A* with landmarks): the graph does not contract well (more than two dimensions,
+    /// or a large `k`: see `hierarchy.rs`), or searches on it do more work than A* on a fixed
+    /// sample of node pairs. The decision stands until the edges change. Changing the edges (growing, enhancing, a lazy query
+    /// that finds an edge in collision) drops it; call this again afterwards.
     ///
     /// # Examples
     /// ```
@@ -718,8 +764,12 @@ impl Roadmap {
     /// let ctx = PlanningContext { space: &space, checker: &checker, local_planner: &local, workspace: None };
     /// let options = RoadmapOptions::default().with_samples(300);
     /// let roadmap = Roadmap::build(&ctx, &options, &Termination::none(), &mut no_progress).unwrap();
-    /// let index = roadmap.prepare_queries().expect("a 2-D roadmap contracts well");
-    /// assert!(index.arcs >= roadmap.edge_count());
+    /// // kept where it pays (mazes), declined where A* with landmarks is as fast (this
+    /// // open square); queries are answered either way
+    /// match roadmap.prepare_queries() {
+    ///     Ok(index) => assert!(index.arcs >= roadmap.edge_count()),
+    ///     Err(why) => println!("no query index: {why}"),
+    /// }
     /// let found = roadmap.query(&ctx, &[1.0, 1.0], &[9.0, 9.0], &QueryOptions::default()).unwrap();
     /// assert!(found.path().is_some());
     /// ```
@@ -727,11 +777,13 @@ impl Roadmap {
     /// # Complexity
     /// About `n` contractions of `deg^2` witness checks; measured: 0.3 s for 10^4 nodes with
     /// `k` = 10 in 2-D (see `docs/benchmarks.md`). `O(1)` when it is current.
-    pub fn prepare_queries(&self) -> Option<QueryIndex> {
-        self.hierarchy().map(QueryIndex::of)
+    pub fn prepare_queries(&self) -> Result<QueryIndex, QueryIndexDeclined> {
+        self.hierarchy_if_it_pays().map(QueryIndex::of)
     }
 
-    /// What [`prepare_queries`](Self::prepare_queries) made, if it is current.
+    /// The contraction hierarchy queries search, if there is a current one: made by
+    /// [`prepare_queries`](Self::prepare_queries), or by a query with
+    /// [`Heuristic::Hierarchy`].
     pub fn query_index(&self) -> Option<QueryIndex> {
         self.hierarchy_if_ready().map(QueryIndex::of)
     }

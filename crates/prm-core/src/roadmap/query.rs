@@ -577,6 +577,55 @@ impl Roadmap {
     }
 }
 
+impl Roadmap {
+    /// Whether searches on `h` do less work than A* with the landmarks `table`: the arcs
+    /// both relax over [`hierarchy::TRIAL_QUERIES`] seeded pairs of nodes of one component
+    /// (deterministic counts, whatever the machine), the hierarchy's allowed 1.5 times as
+    /// many.
+    pub(crate) fn hierarchy_pays(&self, h: &hierarchy::Hierarchy, table: &Landmarks) -> bool {
+        use rand::{Rng, SeedableRng};
+        let index = self.search_index();
+        let adjacency = self.adjacency();
+        let n = index.len() as u32;
+        if n < 2 {
+            return true;
+        }
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x0c0a_11ed);
+        let (mut ch, mut alt) = (0u64, 0u64);
+        let mut hs = hierarchy::Scratch::default();
+        let mut s = Scratch::default();
+        let mut tried = 0;
+        for _ in 0..hierarchy::TRIAL_QUERIES * 8 {
+            if tried == hierarchy::TRIAL_QUERIES {
+                break;
+            }
+            let (a, b) = (rng.random_range(0..n), rng.random_range(0..n));
+            if a == b || !self.components.same(a, b) {
+                continue;
+            }
+            tried += 1;
+            let (ra, rb) = (index.rank(a), index.rank(b));
+            h.route(ra, rb, &mut hs);
+            ch += hs.relaxed;
+            let job = Astar {
+                index,
+                adjacency,
+                a: ra,
+                b: rb,
+                blocked: &[],
+                heuristic: Heuristic::Landmarks,
+                table: Some(table),
+                scratch: &mut s,
+            };
+            with_distance(self.key_metric, self.key_len, job);
+            alt += s.relaxed;
+        }
+        // an arc of the hierarchy costs about half an edge of A* (a stored weight, no bound
+        // to evaluate): measured on the 2-D scenes, equal query times at about twice the arcs
+        ch.saturating_mul(2) <= alt.saturating_mul(3)
+    }
+}
+
 /// One A* search of [`Roadmap::search_with`] on the search index (`a` and `b` are search
 /// ids) with reusable scratch arrays.
 struct Astar<'a> {
@@ -651,6 +700,7 @@ impl WithDistance for Astar<'_> {
             }
             s.at[ui].closed = true;
             let gu = s.at[ui].g;
+            s.relaxed += adjacency.range(u).len() as u64;
             for slot in adjacency.range(u) {
                 if let (false, Some(ids)) = (blocked.is_empty(), ids)
                     && blocked.binary_search(&ids[slot]).is_ok()
@@ -705,11 +755,14 @@ struct Scratch {
     at: Vec<NodeSearch>,
     /// `(f, node id, search id)`.
     open: BinaryHeap<Reverse<(Key, u32, u32)>>,
+    /// Edges relaxed by the last search (how much work it was).
+    relaxed: u64,
 }
 
 impl Scratch {
     fn reset(&mut self, n: usize) {
         self.open.clear();
+        self.relaxed = 0;
         if self.at.len() < n {
             self.at.resize(n, NodeSearch::default());
         }

@@ -34,7 +34,7 @@ use crate::neighbors::KeyMetric;
 
 use super::EdgeState;
 use super::graph::Edge;
-use super::hierarchy::Hierarchy;
+use super::hierarchy::{Hierarchy, QueryIndexDeclined};
 use super::landmarks::Landmarks;
 
 /// The query search's layout (see the [module docs](self)): the renumbering and the keys,
@@ -50,9 +50,9 @@ pub(crate) struct SearchIndex {
     pub(crate) landmarks: OnceLock<Landmarks>,
     /// The usable edges; dropped when an edge is added or its usability changes.
     pub(crate) adjacency: OnceLock<Adjacency>,
-    /// The contraction hierarchy of the adjacency (`None`: declined, the graph is too dense);
-    /// made only when asked for, dropped with the adjacency.
-    pub(crate) hierarchy: OnceLock<Option<Hierarchy>>,
+    /// The contraction hierarchy of the adjacency, or why there is none; made only when asked
+    /// for, dropped with the adjacency.
+    pub(crate) hierarchy: OnceLock<Result<Hierarchy, QueryIndexDeclined>>,
 }
 
 /// The edges that are not invalid, by search id (see the [module docs](self)).
@@ -185,7 +185,7 @@ impl SearchIndex {
             + self
                 .hierarchy
                 .get()
-                .and_then(Option::as_ref)
+                .and_then(|h| h.as_ref().ok())
                 .map_or(0, Hierarchy::memory_bytes)
     }
 }

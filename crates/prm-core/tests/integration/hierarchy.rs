@@ -1,6 +1,7 @@
-//! The contraction hierarchy of `Roadmap::prepare_queries`: searches on it are optimal like
-//! Dijkstra's, routes are made of usable edges, queries answer as with landmarks, the index is
-//! dropped when the edges change, and dense roadmaps are declined.
+//! The contraction hierarchy (`Heuristic::Hierarchy`, `Roadmap::prepare_queries`): searches on
+//! it are optimal like Dijkstra's, routes are made of usable edges, queries answer as with
+//! landmarks, it is dropped when the edges change, it is kept by `prepare_queries` where it
+//! pays (a maze) and declined where it does not (dense or open roadmaps).
 
 use prm_core::*;
 use proptest::prelude::*;
@@ -8,7 +9,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::common::*;
-use crate::landmarks::{PAIRS, answer, build, check_optimal};
+use crate::landmarks::{PAIRS, answer, build, check_optimal, check_optimal_with};
 
 /// `r` with its edges made valid, invalid or unchecked at random.
 fn with_random_states(r: &Roadmap, seed: u64, invalid: f64, unchecked: f64) -> Roadmap {
@@ -34,16 +35,15 @@ proptest! {
 
     /// On random roadmaps whose edges are made valid, invalid or unchecked at random, the
     /// hierarchy gives Dijkstra's cost (to rounding) from several sources to every node, over
-    /// routes of usable edges (`check_optimal` searches with the default, which uses the
-    /// prepared hierarchy).
+    /// routes of usable edges (searched with `Heuristic::Hierarchy`, which makes the
+    /// hierarchy on the first search, without the trial of `prepare_queries`).
     #[test]
     fn hierarchy_costs_equal_dijkstra(seed in 0u64..1_000_000, invalid in 0.0f64..0.4, unchecked in 0.0f64..0.4) {
         let scene = Scene::wall_with_gap(3.0, 4.0);
         let r = with_random_states(&build(&scene, 300, seed, EdgeChecking::Eager), seed, invalid, unchecked);
-        let index = r.prepare_queries();
-        prop_assert!(index.is_some(), "a 2-D roadmap with k = 6 contracts");
-        prop_assert_eq!(r.query_index(), index);
-        check_optimal(&r, &[0, 7, 123, 299])?;
+        prop_assert!(r.query_index().is_none());
+        check_optimal_with(&r, &[0, 7, 123, 299], Heuristic::Hierarchy)?;
+        prop_assert!(r.query_index().is_some(), "a 2-D roadmap with k = 6 contracts");
     }
 
     /// Weights that are not metric lengths (some below them), and parallel edges: A* and the
@@ -62,8 +62,8 @@ proptest! {
         let r = Roadmap::from_parts(parts).unwrap();
         // A* first: weights below the metric lengths must not be pruned by the metric bound
         check_optimal(&r, &[0, 11, 199])?;
-        prop_assert!(r.prepare_queries().is_some());
-        check_optimal(&r, &[0, 11, 199])?;
+        check_optimal_with(&r, &[0, 11, 199], Heuristic::Hierarchy)?;
+        prop_assert!(r.query_index().is_some());
     }
 }
 
@@ -75,9 +75,8 @@ fn queries_match_landmark_queries() {
     let plain = build(&scene, 1500, 9, EdgeChecking::Eager);
     let indexed = Roadmap::from_parts(plain.to_parts()).unwrap();
     assert!(indexed.query_index().is_none());
-    let index = indexed.prepare_queries().expect("contracts");
-    assert!(index.arcs >= indexed.edge_count() && index.memory_bytes > 0);
-    assert!(indexed.memory_bytes() > plain.memory_bytes());
+    let mut opts = QueryOptions::default();
+    opts.heuristic = Heuristic::Hierarchy;
     let space = square(0.05);
     let local = Exact(&scene);
     let c = ctx(&space, &scene, &local);
@@ -93,7 +92,7 @@ fn queries_match_landmark_queries() {
     let mut found = 0;
     for (s, g) in pairs {
         let a = answer(&plain, &scene, s, g);
-        let b = answer(&indexed, &scene, s, g);
+        let b = indexed.query(&c, &s, &g, &opts).unwrap();
         match (a.solution(), b.solution()) {
             (Some(x), Some(y)) => {
                 assert!(
@@ -110,12 +109,13 @@ fn queries_match_landmark_queries() {
             }
             (x, y) => assert_eq!(x.is_some(), y.is_some(), "{s:?} -> {g:?}"),
         }
-        // the explicit choice gives the same answer as the default on a prepared roadmap
-        let mut opts = QueryOptions::default();
-        opts.heuristic = Heuristic::Hierarchy;
-        assert_eq!(indexed.query(&c, &s, &g, &opts).unwrap(), b);
+        // once made, the default searches it too
+        assert_eq!(answer(&indexed, &scene, s, g), b);
     }
     assert!(found > 30);
+    let index = indexed.query_index().expect("made by the first query");
+    assert!(index.arcs >= indexed.edge_count() && index.memory_bytes > 0);
+    assert!(indexed.memory_bytes() > plain.memory_bytes());
 }
 
 /// Lazy roadmaps: the hierarchy is searched over unchecked edges, a route's unchecked edges
@@ -125,11 +125,11 @@ fn queries_match_landmark_queries() {
 fn lazy_queries_with_the_hierarchy() {
     let scene = Scene::wall_with_gap(4.0, 6.0);
     let mut r = build(&scene, 800, 4, EdgeChecking::Lazy);
-    assert!(r.prepare_queries().is_some());
     let space = square(0.05);
     let local = Exact(&scene);
     let c = ctx(&space, &scene, &local);
-    let opts = QueryOptions::default();
+    let mut opts = QueryOptions::default();
+    opts.heuristic = Heuristic::Hierarchy;
     for &(s, g) in &PAIRS {
         let Some(sol) = r.query(&c, &s, &g, &opts).unwrap().solution().cloned() else {
             continue;
@@ -160,8 +160,8 @@ fn lazy_queries_with_the_hierarchy() {
         r.edge_state_counts().invalid > 0,
         "the wall blocks some lazy edges"
     );
-    assert!(r.prepare_queries().is_some());
-    check_optimal(&r, &[0, 99]).unwrap();
+    check_optimal_with(&r, &[0, 99], Heuristic::Hierarchy).unwrap();
+    assert!(r.query_index().is_some());
 }
 
 /// Growing adds nodes and edges: the hierarchy is dropped, and a new one can be made.
@@ -169,15 +169,16 @@ fn lazy_queries_with_the_hierarchy() {
 fn growing_drops_the_hierarchy() {
     let scene = Scene::wall_with_gap(4.0, 6.0);
     let mut r = build(&scene, 300, 2, EdgeChecking::Eager);
-    assert!(r.prepare_queries().is_some());
+    r.search_with_heuristic(0, 1, Heuristic::Hierarchy);
+    assert!(r.query_index().is_some());
     let space = square(0.05);
     let local = Exact(&scene);
     let c = ctx(&space, &scene, &local);
     r.grow(&c, 100, &Termination::none(), &mut no_progress)
         .unwrap();
     assert!(r.query_index().is_none());
-    assert!(r.prepare_queries().is_some());
-    check_optimal(&r, &[0, 350]).unwrap();
+    check_optimal_with(&r, &[0, 350], Heuristic::Hierarchy).unwrap();
+    assert!(r.query_index().is_some());
 }
 
 /// A dense roadmap (k far above the hierarchy's degree limit) is declined, and queries keep
@@ -193,10 +194,15 @@ fn dense_roadmaps_are_declined() {
         .with_seed(1)
         .with_k(150);
     let r = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
-    assert_eq!(r.prepare_queries(), None);
+    assert_eq!(
+        r.prepare_queries(),
+        Err(QueryIndexDeclined::DoesNotContract)
+    );
     assert_eq!(r.query_index(), None);
     let (s, g) = PAIRS[0];
     assert!(answer(&r, &scene, s, g).path().is_some());
+    check_optimal_with(&r, &[0], Heuristic::Hierarchy).unwrap();
+    assert_eq!(r.query_index(), None, "the decision stands");
 }
 
 /// The same roadmap gives the same hierarchy and the same answers, twice.
@@ -209,4 +215,52 @@ fn hierarchy_is_deterministic() {
     for &(s, g) in &PAIRS {
         assert_eq!(answer(&a, &scene, s, g), answer(&b, &scene, s, g));
     }
+}
+
+/// A zigzag maze in `[0, 10]²`: four walls, with gaps at alternating ends.
+fn maze() -> Scene {
+    let wall = |y: f64, from: f64, to: f64| Aabb {
+        min: [from, y - 0.15],
+        max: [to, y + 0.15],
+    };
+    Scene {
+        boxes: vec![
+            wall(2.0, -1.0, 8.8),
+            wall(4.0, 1.2, 11.0),
+            wall(6.0, -1.0, 8.8),
+            wall(8.0, 1.2, 11.0),
+        ],
+        discs: vec![],
+    }
+}
+
+/// In a maze, where A* with landmarks explores most of the roadmap, `prepare_queries` keeps
+/// the hierarchy, and the default queries search it with the same costs.
+#[test]
+fn prepare_queries_keeps_the_hierarchy_where_it_pays() {
+    let scene = maze();
+    let plain = build(&scene, 3000, 1, EdgeChecking::Eager);
+    let indexed = Roadmap::from_parts(plain.to_parts()).unwrap();
+    let index = indexed.prepare_queries().expect("a maze pays");
+    assert_eq!(indexed.query_index(), Some(index));
+    assert_eq!(indexed.prepare_queries(), Ok(index), "prepared once");
+    let mut found = 0;
+    for (s, g) in [
+        ([1.0, 1.0], [9.0, 9.0]),
+        ([9.5, 1.0], [0.5, 9.0]),
+        ([5.0, 3.0], [5.0, 7.0]),
+    ] {
+        let (a, b) = (answer(&plain, &scene, s, g), answer(&indexed, &scene, s, g));
+        if let (Some(x), Some(y)) = (a.solution(), b.solution()) {
+            assert!(
+                (x.cost - y.cost).abs() <= 1e-9 * x.cost,
+                "{} vs {}",
+                x.cost,
+                y.cost
+            );
+            found += 1;
+        }
+    }
+    assert_eq!(found, 3);
+    check_optimal(&indexed, &[0, 1500]).unwrap();
 }

@@ -62,11 +62,20 @@ fn dijkstra(r: &Roadmap, a: u32) -> Vec<f64> {
 
 /// Checks `search` against Dijkstra from a few sources to every node.
 pub fn check_optimal(r: &Roadmap, sources: &[u32]) -> Result<(), TestCaseError> {
+    check_optimal_with(r, sources, Heuristic::Auto)
+}
+
+/// [`check_optimal`] for searches with `heuristic`.
+pub fn check_optimal_with(
+    r: &Roadmap,
+    sources: &[u32],
+    heuristic: Heuristic,
+) -> Result<(), TestCaseError> {
     let adj = usable_adjacency(r);
     for &a in sources {
         let d = dijkstra(r, a);
         for b in 0..r.node_count() as u32 {
-            let found = r.search(a, b);
+            let found = r.search_with_heuristic(a, b, heuristic);
             match found {
                 None => prop_assert!(d[b as usize].is_infinite(), "{a}->{b}: no route"),
                 Some((cost, route)) => {
@@ -92,7 +101,7 @@ pub fn check_optimal(r: &Roadmap, sources: &[u32]) -> Result<(), TestCaseError> 
             for h in [Heuristic::Metric, Heuristic::Zero] {
                 let (x, y) = (a.min(b), a.max(b));
                 let other = r.search_with_heuristic(x, y, h).map(|x| x.0);
-                let alt = r.search(x, y).map(|x| x.0);
+                let alt = r.search_with_heuristic(x, y, heuristic).map(|x| x.0);
                 match (other, alt) {
                     (Some(p), Some(q)) => prop_assert!((p - q).abs() <= 1e-9 * p.max(1.0)),
                     (p, q) => prop_assert_eq!(p.is_some(), q.is_some()),
