@@ -115,7 +115,13 @@ impl Landmarks {
     ) -> Self {
         let n = index.len();
         let count = count.max(1);
-        let graph = Usable { index, adjacency };
+        let graph = Usable {
+            adjacency,
+            weights: (0..n as u32)
+                .flat_map(|u| adjacency.range(u).map(move |slot| (u, slot)))
+                .map(|(u, slot)| adjacency.weight(index, slot, u))
+                .collect(),
+        };
         // dense component labels by node id in order of smallest id, and each component's
         // smallest id (as a search id)
         let mut label = vec![0u32; n];
@@ -352,8 +358,10 @@ impl PartialEq for Landmarks {
 
 /// The usable edges (not invalid) for the landmark runs.
 struct Usable<'a> {
-    index: &'a SearchIndex,
     adjacency: &'a Adjacency,
+    /// The weight of every half-edge, computed once for all the runs (a square root per edge
+    /// and run otherwise: about a fifth of the table's time).
+    weights: Vec<f64>,
 }
 
 impl Usable<'_> {
@@ -375,7 +383,7 @@ impl Usable<'_> {
             }
             for slot in self.adjacency.range(u) {
                 let v = to[slot];
-                let dv = du + self.adjacency.weight(self.index, slot, u);
+                let dv = du + self.weights[slot];
                 if dv < d[v as usize] {
                     d[v as usize] = dv;
                     heap.push(Reverse((Key(dv), v)));
