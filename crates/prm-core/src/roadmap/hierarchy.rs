@@ -22,11 +22,15 @@
 //!   that avoids `v` finds a path no longer than the one through `v`. The search settles at
 //!   most [`WITNESS_SETTLED`] nodes; when it gives up, the shortcut is added, which is never
 //!   wrong (a shortcut is a real path), only larger.
-//! - Declined: in more than two dimensions the graph being contracted densifies (separators
-//!   of a `d`-dimensional roadmap have about `n^(1 - 1/d)` nodes, and the top of the
-//!   hierarchy becomes nearly complete on them). The contraction gives up when the shortcuts
-//!   pass [`SHORTCUT_BUDGET`] times the edges or a node to contract has more than
-//!   [`MAX_DEGREE`] neighbours, and the query search keeps using landmarks.
+//! - Core: the last nodes to contract are the separators of the roadmap's big regions, and
+//!   their remaining graph is nearly complete. Contraction stops when the next node has more
+//!   than [`MAX_DEGREE`] neighbours; the nodes left form a core whose arcs are kept in both
+//!   directions, and queries run plain bidirectional Dijkstra inside it (any shortest route
+//!   still climbs, crosses the core and descends, so the search stays exact).
+//! - Declined: in more than two dimensions the graph being contracted densifies everywhere
+//!   (separators of a `d`-dimensional roadmap have about `n^(1 - 1/d)` nodes). The
+//!   contraction gives up when the shortcuts pass [`SHORTCUT_BUDGET`] times the edges or the
+//!   core would be large ([`CORE_SHARE`]), and the query search keeps using landmarks.
 //!
 //! # Query
 //! Both searches run alternately; one stops when the smallest key in its heap is at least the
@@ -55,9 +59,17 @@ const EDGE: u32 = u32::MAX;
 /// node is contracted.
 pub(crate) const WITNESS_SETTLED: usize = 64;
 
-/// No hierarchy is made when a node to contract has more neighbours than this (each
-/// contraction checks `deg^2` pairs): the graph is too dense (roadmaps with a large `k`).
+/// Contraction stops when the next node has more neighbours than this (each contraction
+/// checks `deg^2` pairs, each estimate `deg^3`): the nodes left are the core. No hierarchy is
+/// made when a node has more from the start (roadmaps with a large `k`).
 pub(crate) const MAX_DEGREE: usize = 96;
+
+/// No hierarchy is made when the core would hold more than a `1 / CORE_SHARE` of the nodes
+/// (and more than [`MIN_CORE`]).
+pub(crate) const CORE_SHARE: usize = 8;
+
+/// A core this small is always accepted.
+pub(crate) const MIN_CORE: usize = 256;
 
 /// No hierarchy is made when the shortcuts exceed this many times the usable edges: the
 /// graph does not contract well, as in more than two dimensions, where separators are large
@@ -70,7 +82,8 @@ pub(crate) const SHORTCUT_BUDGET: usize = 2;
 pub(crate) const TRIAL_QUERIES: usize = 32;
 
 /// The hierarchy (see the [module docs](self)), by search id: `to[start[s]..start[s + 1]]`
-/// are the arcs of `s` to nodes contracted after it, sorted by search id.
+/// are the arcs of `s` to nodes contracted after it (to all its neighbours, for a node of the
+/// core), sorted by search id.
 #[derive(Clone, Debug)]
 pub(crate) struct Hierarchy {
     start: Vec<u32>,
@@ -79,6 +92,8 @@ pub(crate) struct Hierarchy {
     /// The middle node of a shortcut, [`EDGE`] for an original edge.
     via: Vec<u32>,
     shortcuts: usize,
+    /// Nodes left uncontracted.
+    core: usize,
 }
 
 /// What [`Roadmap::prepare_queries`](super::Roadmap::prepare_queries) made: the size of the
@@ -88,8 +103,10 @@ pub(crate) struct Hierarchy {
 pub struct QueryIndex {
     /// Shortcuts added to the edges.
     pub shortcuts: usize,
-    /// Arcs searched by queries: every usable edge once, and the shortcuts.
+    /// Arcs searched by queries: every usable edge and shortcut once, those of the core twice.
     pub arcs: usize,
+    /// Nodes left uncontracted at the top of the hierarchy (searched with plain Dijkstra).
+    pub core: usize,
     /// Heap memory in bytes (included in [`Roadmap::memory_bytes`](super::Roadmap::memory_bytes)).
     pub memory_bytes: usize,
 }
@@ -99,6 +116,7 @@ impl QueryIndex {
         Self {
             shortcuts: h.shortcuts,
             arcs: h.to.len(),
+            core: h.core,
             memory_bytes: h.memory_bytes(),
         }
     }
@@ -111,7 +129,7 @@ pub enum QueryIndexDeclined {
     /// The graph does not contract well: too many shortcuts or too dense (as in more than two
     /// dimensions, or with a large `k`).
     #[error(
-        "the roadmap does not contract well (too many shortcuts or neighbours, as in more than two dimensions or with a large k)"
+        "the roadmap does not contract well: too many shortcuts or neighbours, as in more than two dimensions or with a large k"
     )]
     DoesNotContract,
     /// It contracts, but on the trial pairs its searches did more work than A* with
@@ -133,13 +151,24 @@ impl Hierarchy {
     /// a bounded search), and a few estimates per node of `deg^3`; `O(n + m)` memory plus
     /// the shortcuts.
     pub(crate) fn build(index: &SearchIndex, adjacency: &Adjacency) -> Option<Self> {
-        with_distance(index.metric(), index.key_len(), Build { index, adjacency })
+        Self::build_limited(index, adjacency, Limits::DEFAULT)
+    }
+
+    /// [`build`](Self::build) with other limits (tests use small ones to make a core).
+    fn build_limited(index: &SearchIndex, adjacency: &Adjacency, limits: Limits) -> Option<Self> {
+        let job = Build {
+            index,
+            adjacency,
+            limits,
+        };
+        with_distance(index.metric(), index.key_len(), job)
     }
 
     /// [`build`](Self::build) with the metric's distance (unrolled, see [`with_distance`]).
     fn build_with<D: Fn(&[f64], &[f64]) -> f64 + Copy>(
         index: &SearchIndex,
         adjacency: &Adjacency,
+        limits: Limits,
         distance: D,
     ) -> Option<Self> {
         let n = index.len();
@@ -167,11 +196,11 @@ impl Hierarchy {
                 arcs
             })
             .collect();
-        if graph.iter().any(|a| a.len() > MAX_DEGREE) {
+        if graph.iter().any(|a| a.len() > limits.max_degree) {
             return None;
         }
         let edges: usize = graph.iter().map(Vec::len).sum::<usize>() / 2;
-        let budget = edges.saturating_mul(SHORTCUT_BUDGET).max(n);
+        let budget = edges.saturating_mul(limits.shortcut_budget).max(n);
         let mut up: Vec<Vec<Arc>> = vec![Vec::new(); n];
         let mut deleted = vec![0u32; n];
         let mut witness = Witness::new(n);
@@ -181,10 +210,15 @@ impl Hierarchy {
             .map(|v| Reverse((estimate(&graph, &deleted, v, &mut witness), v)))
             .collect();
         let mut shortcuts = 0usize;
+        let mut contracted = vec![false; n];
         while let Some(Reverse((_, v))) = heap.pop() {
             let vi = v as usize;
-            if graph[vi].len() > MAX_DEGREE {
-                return None;
+            if graph[vi].len() > limits.max_degree {
+                // the rest is the core (see the module docs)
+                if heap.len() + 1 > (n / limits.core_share).max(limits.min_core) {
+                    return None;
+                }
+                break;
             }
             let p = estimate(&graph, &deleted, v, &mut witness);
             if heap.peek().is_some_and(|Reverse(top)| (p, v) > *top) {
@@ -208,6 +242,15 @@ impl Hierarchy {
                 return None;
             }
             up[vi] = mine;
+            contracted[vi] = true;
+        }
+        // the core keeps its arcs both ways: it ranks above every contracted node
+        let mut core = 0;
+        for (v, arcs) in graph.into_iter().enumerate() {
+            if !contracted[v] {
+                up[v] = arcs;
+                core += 1;
+            }
         }
         let total: usize = up.iter().map(Vec::len).sum();
         let mut h = Hierarchy {
@@ -216,6 +259,7 @@ impl Hierarchy {
             weight: Vec::with_capacity(total),
             via: Vec::with_capacity(total),
             shortcuts,
+            core,
         };
         h.start.push(0);
         for mut arcs in up {
@@ -371,13 +415,32 @@ impl Hierarchy {
 struct Build<'a> {
     index: &'a SearchIndex,
     adjacency: &'a Adjacency,
+    limits: Limits,
+}
+
+/// Where contraction stops or gives up (see the constants).
+#[derive(Clone, Copy, Debug)]
+struct Limits {
+    max_degree: usize,
+    core_share: usize,
+    min_core: usize,
+    shortcut_budget: usize,
+}
+
+impl Limits {
+    const DEFAULT: Self = Self {
+        max_degree: MAX_DEGREE,
+        core_share: CORE_SHARE,
+        min_core: MIN_CORE,
+        shortcut_budget: SHORTCUT_BUDGET,
+    };
 }
 
 impl WithDistance for Build<'_> {
     type Output = Option<Hierarchy>;
 
     fn run<D: Fn(&[f64], &[f64]) -> f64 + Copy + Sync>(self, distance: D) -> Self::Output {
-        Hierarchy::build_with(self.index, self.adjacency, distance)
+        Hierarchy::build_with(self.index, self.adjacency, self.limits, distance)
     }
 }
 
@@ -619,5 +682,116 @@ impl Scratch {
                 s.generation = 1;
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::roadmap::NodeId;
+    use crate::{
+        ConfigSpace, PlanningContext, Roadmap, RoadmapOptions, StraightLine, Termination,
+        no_progress,
+    };
+
+    /// A roadmap of 600 nodes, k = 8, around a wall with a gap.
+    fn roadmap() -> Roadmap {
+        let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.05).unwrap();
+        let checker = |q: &[f64]| !(q[0] > 4.5 && q[0] < 5.5 && !(q[1] > 4.0 && q[1] < 6.0));
+        let local = StraightLine::new(&space, &checker);
+        let ctx = PlanningContext {
+            space: &space,
+            checker: &checker,
+            local_planner: &local,
+            workspace: None,
+        };
+        let opts = RoadmapOptions::default().with_samples(600).with_k(8);
+        Roadmap::build(&ctx, &opts, &Termination::none(), &mut no_progress).unwrap()
+    }
+
+    /// Dijkstra's distances by search id from `a` (petgraph, the reference).
+    fn reference(r: &Roadmap, a: u32) -> Vec<Option<f64>> {
+        use petgraph::graph::{NodeIndex, UnGraph};
+        let index = r.search_index();
+        let mut g = UnGraph::<(), f64>::with_capacity(r.node_count(), r.edge_count());
+        for _ in 0..r.node_count() {
+            g.add_node(());
+        }
+        for (x, y, w) in r.edges() {
+            let (x, y) = (index.rank(x.0), index.rank(y.0));
+            g.add_edge(NodeIndex::new(x as usize), NodeIndex::new(y as usize), w);
+        }
+        let d = petgraph::algo::dijkstra(&g, NodeIndex::new(a as usize), None, |e| *e.weight());
+        (0..r.node_count())
+            .map(|v| d.get(&NodeIndex::new(v)).copied())
+            .collect()
+    }
+
+    /// Every route of `h` from a few sources costs Dijkstra's distance and is made of edges.
+    fn check(r: &Roadmap, h: &Hierarchy) {
+        let index = r.search_index();
+        let mut s = Scratch::default();
+        for a in [0u32, 17, 301, 599] {
+            let want = reference(r, a);
+            for b in 0..r.node_count() as u32 {
+                let got = h.route(a, b, &mut s);
+                match (&got, want[b as usize]) {
+                    (Some(route), Some(d)) => {
+                        let cost: f64 = route.iter().map(|x| x.1).sum();
+                        assert!(
+                            (cost - d).abs() <= 1e-9 * d.max(1.0),
+                            "{a}->{b}: {cost} vs {d}"
+                        );
+                        assert_eq!((route[0].0, route[route.len() - 1].0), (a, b));
+                        for w in route.windows(2) {
+                            let (x, y) = (NodeId(index.node(w[0].0)), NodeId(index.node(w[1].0)));
+                            let e = r.find_edge(x, y).expect("route steps are edges");
+                            assert_eq!(r.edge_weight(e).to_bits(), w[1].1.to_bits());
+                        }
+                    }
+                    (None, None) => {}
+                    (x, y) => panic!("{a}->{b}: {x:?} vs {y:?}"),
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn routes_equal_dijkstra() {
+        let r = roadmap();
+        let h = Hierarchy::build(r.search_index(), r.adjacency()).expect("contracts");
+        assert_eq!(h.core, 0);
+        check(&r, &h);
+    }
+
+    #[test]
+    fn routes_through_a_core_equal_dijkstra() {
+        let r = roadmap();
+        // just above the largest degree before contraction: the densest part is left over
+        let degree = (0..r.node_count() as u32)
+            .map(|s| r.adjacency().degree(s))
+            .max()
+            .unwrap_or(0);
+        let limits = Limits {
+            max_degree: degree + 1,
+            min_core: 600,
+            ..Limits::DEFAULT
+        };
+        let h = Hierarchy::build_limited(r.search_index(), r.adjacency(), limits).expect("a core");
+        assert!(h.core > 20, "core {}", h.core);
+        check(&r, &h);
+        // no hierarchy when the core would be too big, or a node has too many neighbours
+        let small = Limits {
+            max_degree: degree + 1,
+            min_core: 1,
+            core_share: 600,
+            ..Limits::DEFAULT
+        };
+        assert!(Hierarchy::build_limited(r.search_index(), r.adjacency(), small).is_none());
+        let dense = Limits {
+            max_degree: 2,
+            ..Limits::DEFAULT
+        };
+        assert!(Hierarchy::build_limited(r.search_index(), r.adjacency(), dense).is_none());
     }
 }
