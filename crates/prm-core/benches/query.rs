@@ -5,6 +5,8 @@
 //!   local-planner calls a query makes here;
 //! - `search/N/{zero,metric,landmarks}`: the graph search alone between the nodes the query
 //!   joins, with each heuristic (zero = Dijkstra, metric = the former A*, landmarks = ALT);
+//! - `search/N/hierarchy`: the same on the contraction hierarchy (made once beforehand; its
+//!   time and the decision of `prepare_queries`' trial are printed to stderr);
 //! - `query/N/random-100`: 100 random start/goal pairs on both sides of the wall per
 //!   iteration (divide by 100; the median per pair is printed to stderr);
 //! - `landmarks/N/compute`: computing the landmark table.
@@ -67,6 +69,32 @@ fn query(c: &mut Criterion) {
             }
             c.bench_function(&format!("search/{n}/{name}"), |b| {
                 b.iter(|| roadmap.search_with_heuristic(a, z, h).unwrap())
+            });
+        }
+        // the contraction hierarchy, on a copy (the default queries above and below use it
+        // once it exists)
+        let indexed = Roadmap::from_parts(roadmap.to_parts()).unwrap();
+        let t = std::time::Instant::now();
+        let made = indexed
+            .search_with_heuristic(a, z, Heuristic::Hierarchy)
+            .is_some()
+            && indexed.query_index().is_some();
+        eprintln!(
+            "{n} nodes: hierarchy {:?} in {:.1} ms; prepare_queries' trial: {:?}",
+            indexed.query_index(),
+            t.elapsed().as_secs_f64() * 1e3,
+            Roadmap::from_parts(roadmap.to_parts())
+                .unwrap()
+                .prepare_queries()
+                .map(|i| i.shortcuts),
+        );
+        if made {
+            c.bench_function(&format!("search/{n}/hierarchy"), |b| {
+                b.iter(|| {
+                    indexed
+                        .search_with_heuristic(a, z, Heuristic::Hierarchy)
+                        .unwrap()
+                })
             });
         }
         let mut rng = ChaCha8Rng::seed_from_u64(7);

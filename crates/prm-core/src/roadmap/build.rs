@@ -449,6 +449,7 @@ impl Roadmap {
                 .any(|&s| s != EdgeState::Invalid);
             if let Some(index) = self.search.get_mut() {
                 index.adjacency.take();
+                index.hierarchy.take();
                 if usable {
                     // a new edge can shorten distances: the landmark bounds may no longer hold
                     index.landmarks.take();

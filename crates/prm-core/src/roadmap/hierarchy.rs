@@ -16,15 +16,16 @@
 //! - Order: the node with the smallest `shortcuts added - arcs removed + neighbours already
 //!   contracted` goes next (Geisberger et al.'s edge difference and deleted neighbours), kept
 //!   in a heap with lazy updates (a popped node's priority is recomputed and it is put back
-//!   if it is no longer the smallest); ties by search id, so the hierarchy depends only on the
-//!   graph and its weights.
+//!   if it is no longer the smallest); ties by node id. Contraction runs on node ids, so the
+//!   hierarchy depends only on the graph and its weights (not on the search numbering).
 //! - Witness searches: a shortcut `u`-`w` is skipped when a bounded Dijkstra search from `u`
 //!   that avoids `v` finds a path no longer than the one through `v`. The search settles at
 //!   most [`WITNESS_SETTLED`] nodes; when it gives up, the shortcut is added, which is never
 //!   wrong (a shortcut is a real path), only larger.
 //! - Core: the last nodes to contract are the separators of the roadmap's big regions, and
-//!   their remaining graph is nearly complete. Contraction stops when the next node has more
-//!   than [`MAX_DEGREE`] neighbours; the nodes left form a core whose arcs are kept in both
+//!   their remaining graph is nearly complete. Contraction stops when the node whose turn it
+//!   is (its priority brought up to date) has more than [`MAX_DEGREE`] neighbours; the nodes
+//!   left form a core that ranks above every contracted node, whose arcs are kept in both
 //!   directions, and queries run plain bidirectional Dijkstra inside it (any shortest route
 //!   still climbs, crosses the core and descends, so the search stays exact).
 //! - Declined: in more than two dimensions the graph being contracted densifies everywhere
@@ -172,23 +173,31 @@ impl Hierarchy {
         distance: D,
     ) -> Option<Self> {
         let n = index.len();
+        // contraction works on node ids (every choice and tie below depends on the graph,
+        // not on the search numbering, which depends on how the roadmap was grown); the
+        // result is renumbered into search ids for the queries at the end
+        let node = |s: u32| index.node(s);
         // the metric distance bounds graph distances from below when every weight is at
         // least its edge's metric length (shortcuts are sums of them): witness searches
         // then skip nodes that cannot reach a target in time
         let metric = adjacency.metric_bounds();
         let lower = move |x: u32, t: u32| {
             if metric {
-                distance(index.key(x), index.key(t))
+                distance(index.key(index.rank(x)), index.key(index.rank(t)))
             } else {
                 0.0
             }
         };
         let mut graph: Vec<Vec<Arc>> = (0..n as u32)
-            .map(|u| {
+            .map(|v| {
+                let u = index.rank(v);
                 let mut arcs: Vec<Arc> = adjacency
                     .range(u)
                     .filter(|&slot| adjacency.to()[slot] != u)
-                    .map(|slot| (adjacency.to()[slot], adjacency.weight(index, slot, u), EDGE))
+                    .map(|slot| {
+                        let w = adjacency.weight(index, slot, u);
+                        (node(adjacency.to()[slot]), w, EDGE)
+                    })
                     .collect();
                 // parallel edges: the lightest one stands for all
                 arcs.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
@@ -211,19 +220,23 @@ impl Hierarchy {
             .collect();
         let mut shortcuts = 0usize;
         let mut contracted = vec![false; n];
+        let mut core = 0usize;
+        let core_limit = (n / limits.core_share.max(1)).max(limits.min_core);
         while let Some(Reverse((_, v))) = heap.pop() {
             let vi = v as usize;
-            if graph[vi].len() > limits.max_degree {
-                // the rest is the core (see the module docs)
-                if heap.len() + 1 > (n / limits.core_share).max(limits.min_core) {
-                    return None;
-                }
-                break;
-            }
             let p = estimate(&graph, &deleted, v, &mut witness);
             if heap.peek().is_some_and(|Reverse(top)| (p, v) > *top) {
                 heap.push(Reverse((p, v)));
                 continue;
+            }
+            if graph[vi].len() > limits.max_degree {
+                // the node whose turn it is has too many neighbours to contract: the graph
+                // left is dense, and it is the core (see the module docs)
+                core = heap.len() + 1;
+                if core > core_limit {
+                    return None;
+                }
+                break;
             }
             shortcuts_of(&graph, v, &mut witness, &lower, &mut pairs, &mut found);
             let mine = std::mem::take(&mut graph[vi]);
@@ -244,15 +257,15 @@ impl Hierarchy {
             up[vi] = mine;
             contracted[vi] = true;
         }
-        // the core keeps its arcs both ways: it ranks above every contracted node
-        let mut core = 0;
+        // the core keeps its arcs (to other core nodes only) both ways
         for (v, arcs) in graph.into_iter().enumerate() {
             if !contracted[v] {
                 up[v] = arcs;
-                core += 1;
             }
         }
+        // into search ids, arcs sorted by the other end's search id (for `arc`)
         let total: usize = up.iter().map(Vec::len).sum();
+        u32::try_from(total).ok()?;
         let mut h = Hierarchy {
             start: Vec::with_capacity(n + 1),
             to: Vec::with_capacity(total),
@@ -262,9 +275,15 @@ impl Hierarchy {
             core,
         };
         h.start.push(0);
-        for mut arcs in up {
+        let mut arcs: Vec<Arc> = Vec::new();
+        for s in 0..n as u32 {
+            arcs.clear();
+            arcs.extend(up[node(s) as usize].iter().map(|&(t, w, m)| {
+                let m = if m == EDGE { EDGE } else { index.rank(m) };
+                (index.rank(t), w, m)
+            }));
             arcs.sort_by_key(|a| a.0);
-            for (t, w, m) in arcs {
+            for &(t, w, m) in &arcs {
                 h.to.push(t);
                 h.weight.push(w);
                 h.via.push(m);
@@ -767,24 +786,24 @@ mod tests {
     #[test]
     fn routes_through_a_core_equal_dijkstra() {
         let r = roadmap();
-        // just above the largest degree before contraction: the densest part is left over
+        // the largest degree before contraction: nodes whose degree grows past it are left over
         let degree = (0..r.node_count() as u32)
             .map(|s| r.adjacency().degree(s))
             .max()
             .unwrap_or(0);
         let limits = Limits {
-            max_degree: degree + 1,
+            max_degree: degree,
             min_core: 600,
             ..Limits::DEFAULT
         };
         let h = Hierarchy::build_limited(r.search_index(), r.adjacency(), limits).expect("a core");
-        assert!(h.core > 20, "core {}", h.core);
+        assert!(h.core > 0, "core {}", h.core);
         check(&r, &h);
         // no hierarchy when the core would be too big, or a node has too many neighbours
         let small = Limits {
-            max_degree: degree + 1,
-            min_core: 1,
-            core_share: 600,
+            max_degree: degree,
+            min_core: 0,
+            core_share: usize::MAX,
             ..Limits::DEFAULT
         };
         assert!(Hierarchy::build_limited(r.search_index(), r.adjacency(), small).is_none());

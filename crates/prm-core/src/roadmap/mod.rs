@@ -697,9 +697,9 @@ impl Roadmap {
     }
 
     /// [`hierarchy`](Self::hierarchy), but a new one is kept only if it pays: on
-    /// [`hierarchy::TRIAL_QUERIES`] seeded node pairs its searches relax at most 1.5 times
-    /// the arcs A* with landmarks relaxes (an arc of the hierarchy is about half as costly;
-    /// counts, not times, so the choice is reproducible). Otherwise the landmark table of the
+    /// [`hierarchy::TRIAL_QUERIES`] seeded node pairs its searches relax at most twice the
+    /// arcs A* with landmarks relaxes (an arc of the hierarchy costs a half to a third as
+    /// much; counts, not times, so the choice is reproducible). Otherwise the landmark table of the
     /// trial is kept for the queries.
     fn hierarchy_if_it_pays(&self) -> Result<&hierarchy::Hierarchy, QueryIndexDeclined> {
         let index = self.search_index();
@@ -746,7 +746,9 @@ impl Roadmap {
 
     /// Prepares the roadmap for many queries: computes a contraction hierarchy of its graph,
     /// which the default [`Heuristic::Auto`] then searches instead of running A* with
-    /// landmarks. Queries give the same costs (they are exact either way) in a fraction of the
+    /// landmarks. Queries give the same costs (both searches are exact, to rounding: sums of
+    /// the same weights in another order can differ in the last bit, and so can the choice
+    /// between routes of equal cost) in a fraction of the
     /// time on roadmaps of 2-D scenes (10^4 nodes: tens of microseconds instead of hundreds on
     /// a maze; figures in `docs/benchmarks.md`), at a one-time cost of about ten times the
     /// roadmap's build. Returns what was made, or why it would not pay (queries then keep

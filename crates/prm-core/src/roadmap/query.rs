@@ -440,10 +440,10 @@ impl Roadmap {
 
     /// A shortest route from node `a` to node `b`: the cost and the nodes passed (both ends
     /// included), over the edges that are not [`EdgeState::Invalid`] (unchecked edges are
-    /// used as if valid), with the default [`Heuristic::Hierarchy`]: a bidirectional search
-    /// on the roadmap's contraction hierarchy, computed by the first search after the edges
-    /// changed (see [`prepare_queries`](Self::prepare_queries)); its cost is summed along the
-    /// route's edges from `a`, as A* sums it.
+    /// used as if valid), with the default [`Heuristic::Auto`]: a bidirectional search on the
+    /// roadmap's contraction hierarchy if [`prepare_queries`](Self::prepare_queries) made one
+    /// (its cost summed along the route's edges from `a`, as A* sums it), else A* with
+    /// landmarks.
     ///
     /// With [`search_with_heuristic`](Self::search_with_heuristic) and the A* heuristics:
     /// edge costs are the stored metric lengths. The heuristic is the larger of the metric
@@ -580,8 +580,7 @@ impl Roadmap {
 impl Roadmap {
     /// Whether searches on `h` do less work than A* with the landmarks `table`: the arcs
     /// both relax over [`hierarchy::TRIAL_QUERIES`] seeded pairs of nodes of one component
-    /// (deterministic counts, whatever the machine), the hierarchy's allowed 1.5 times as
-    /// many.
+    /// (deterministic counts, whatever the machine), the hierarchy's allowed twice as many.
     pub(crate) fn hierarchy_pays(&self, h: &hierarchy::Hierarchy, table: &Landmarks) -> bool {
         use rand::{Rng, SeedableRng};
         let index = self.search_index();
@@ -620,9 +619,10 @@ impl Roadmap {
             with_distance(self.key_metric, self.key_len, job);
             alt += s.relaxed;
         }
-        // an arc of the hierarchy costs about half an edge of A* (a stored weight, no bound
-        // to evaluate): measured on the 2-D scenes, equal query times at about twice the arcs
-        ch.saturating_mul(2) <= alt.saturating_mul(3)
+        // an arc of the hierarchy costs a half to a third of an edge of A* (a stored weight,
+        // no bound to evaluate): measured on the 2-D scenes, equal query times at about twice
+        // the arcs (k = 20), 1.6 times faster at 1.7 times (wall scene)
+        ch <= alt.saturating_mul(2)
     }
 }
 

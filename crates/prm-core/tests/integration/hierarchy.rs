@@ -264,3 +264,29 @@ fn prepare_queries_keeps_the_hierarchy_where_it_pays() {
     assert_eq!(found, 3);
     check_optimal(&indexed, &[0, 1500]).unwrap();
 }
+
+/// The hierarchy depends on the graph only: a roadmap grown in steps and its copy rebuilt from
+/// parts (whose search numbering differs) get the same one, and the same answers.
+#[test]
+fn hierarchy_does_not_depend_on_the_search_numbering() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let mut grown = build(&scene, 300, 8, EdgeChecking::Eager);
+    for _ in 0..3 {
+        grown
+            .grow(&c, 150, &Termination::none(), &mut no_progress)
+            .unwrap();
+    }
+    let copy = Roadmap::from_parts(grown.to_parts()).unwrap();
+    let mut opts = QueryOptions::default();
+    opts.heuristic = Heuristic::Hierarchy;
+    for &(s, g) in &PAIRS {
+        let a = grown.query(&c, &s, &g, &opts).unwrap();
+        let b = copy.query(&c, &s, &g, &opts).unwrap();
+        assert_eq!(a, b, "{s:?} -> {g:?}");
+    }
+    assert!(grown.query_index().is_some());
+    assert_eq!(grown.query_index(), copy.query_index());
+}
