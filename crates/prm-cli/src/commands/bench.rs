@@ -56,8 +56,9 @@ pub struct BenchArgs {
     pub no_smooth: bool,
 
     /// Prepare each roadmap for many queries before querying it (a contraction hierarchy,
-    /// see `prm query --index`), timed as its own phase; declined roadmaps (more than two
-    /// dimensions, large k) are queried with landmarks as without it.
+    /// see `prm query --index`), timed as its own phase; roadmaps where it would not pay
+    /// (more than two dimensions, large k, or A* doing less work in its trial) are queried
+    /// with landmarks as without it.
     #[arg(long)]
     pub query_index: bool,
 

@@ -49,8 +49,9 @@ pub struct QueryArgs {
     /// Prepare the roadmap for many queries first: a contraction hierarchy of its graph that
     /// the queries search instead of running A* (same costs; on 2-D scenes a query takes a
     /// fraction of the time, after a one-time cost of about ten times the roadmap's build).
-    /// Declined, with a note, when the graph does not contract well (more than two
-    /// dimensions, large k); a lazy roadmap drops it when a query finds an edge in collision.
+    /// Declined, with a note, when it would not pay: the graph does not contract well (more
+    /// than two dimensions, large k), or a fixed trial finds that A* does less work (open
+    /// scenes); a lazy roadmap drops it when a query finds an edge in collision.
     #[arg(long)]
     pub index: bool,
 
