@@ -126,6 +126,9 @@ impl QueryOutcome {
 /// One end of a query being joined to the roadmap.
 struct End<'a> {
     is_start: bool,
+    /// Whether `candidates` are all the candidates this end may get (else more can be
+    /// fetched, see [`FIRST_CANDIDATES`]).
+    complete: bool,
     candidates: &'a [Neighbor],
     /// Local-planner answers per candidate, kept across the rounds of a lazy query.
     links: &'a mut [Option<bool>],
@@ -141,13 +144,28 @@ impl End<'_> {
     }
 }
 
-/// The candidates of both ends and their cached local-planner answers.
+/// The candidates of both ends and their cached local-planner answers, and whether each list
+/// is complete.
 type Ends<'a> = (
-    &'a [Neighbor],
-    &'a mut [Option<bool>],
-    &'a [Neighbor],
-    &'a mut [Option<bool>],
+    (&'a [Neighbor], &'a mut [Option<bool>], bool),
+    (&'a [Neighbor], &'a mut [Option<bool>], bool),
 );
+
+/// Candidates fetched first per end when joining a query to the roadmap: the nearest-node
+/// search for all `max_candidates` (30) costs about 1.6 times as much in 4-D and 7-D (arm
+/// scenes, 10^4 nodes: 40 against 25 µs per end from the scenes' start configurations), and a
+/// query usually joins within its first few. The rest are fetched only when an end runs out
+/// before the ends meet, and the join then goes on exactly as it would have with all of them
+/// (the first ones are a prefix of the full list, with their answers kept).
+const FIRST_CANDIDATES: usize = 8;
+
+/// Why a join stopped without a route.
+enum JoinStop {
+    /// No path, for this reason.
+    NoPath(NoPathReason),
+    /// An end ran out of the candidates fetched so far, and has more.
+    NeedMore,
+}
 
 /// A route through the roadmap found by one round of a query.
 struct Route {
@@ -245,12 +263,15 @@ impl Roadmap {
             });
         }
         let (mut cs, mut cg) = (Vec::new(), Vec::new());
-        self.index()
-            .nearest(self.keys(), &ks, options.max_candidates, None, &mut cs);
-        self.index()
-            .nearest(self.keys(), &kg, options.max_candidates, None, &mut cg);
-        cs.retain(|c| !self.node_invalid(c.id));
-        cg.retain(|c| !self.node_invalid(c.id));
+        let fetch = |key: &[f64], k: usize, out: &mut Vec<Neighbor>| -> bool {
+            self.index().nearest(self.keys(), key, k, None, out);
+            let complete = k >= options.max_candidates || out.len() < k;
+            out.retain(|c| !self.node_invalid(c.id));
+            complete
+        };
+        let first = options.max_candidates.min(FIRST_CANDIDATES);
+        let mut complete_s = fetch(&ks, first, &mut cs);
+        let mut complete_g = fetch(&kg, first, &mut cg);
         let mut links_s = vec![None; cs.len()];
         let mut links_g = vec![None; cg.len()];
         // copies made only once a lazy round finds an invalid edge
@@ -262,7 +283,10 @@ impl Roadmap {
         loop {
             let st = states.as_deref().unwrap_or(&self.edge_states);
             let cp = comps.as_ref().unwrap_or(&self.components);
-            let ends = (&cs[..], &mut links_s[..], &cg[..], &mut links_g[..]);
+            let ends = (
+                (&cs[..], &mut links_s[..], complete_s),
+                (&cg[..], &mut links_g[..], complete_g),
+            );
             let route = match self.join_and_search(
                 ctx,
                 start,
@@ -274,7 +298,20 @@ impl Roadmap {
                 options.heuristic,
             ) {
                 Ok(r) => r,
-                Err(reason) => return Ok(QueryOutcome::NoPath { reason }),
+                Err(JoinStop::NoPath(reason)) => return Ok(QueryOutcome::NoPath { reason }),
+                Err(JoinStop::NeedMore) => {
+                    // all candidates of both ends; the answers so far are kept (a prefix)
+                    for (key, list, links, complete) in [
+                        (&ks, &mut cs, &mut links_s, &mut complete_s),
+                        (&kg, &mut cg, &mut links_g, &mut complete_g),
+                    ] {
+                        if !*complete {
+                            *complete = fetch(key, options.max_candidates, list);
+                            links.resize(list.len(), None);
+                        }
+                    }
+                    continue;
+                }
             };
             let unchecked: Vec<u32> = route
                 .edges
@@ -341,14 +378,15 @@ impl Roadmap {
         ctx: &PlanningContext<'_>,
         start: &[f64],
         goal: &[f64],
-        (cs, links_s, cg, links_g): Ends<'_>,
+        ((cs, links_s, complete_s), (cg, links_g, complete_g)): Ends<'_>,
         comps: &Components,
         blocked: &[u32],
         checks: &mut u64,
         heuristic: Heuristic,
-    ) -> Result<Route, NoPathReason> {
+    ) -> Result<Route, JoinStop> {
         let mut s = End {
             is_start: true,
+            complete: complete_s,
             candidates: cs,
             links: links_s,
             next: 0,
@@ -357,6 +395,7 @@ impl Roadmap {
         };
         let mut g = End {
             is_start: false,
+            complete: complete_g,
             candidates: cg,
             links: links_g,
             next: 0,
@@ -366,6 +405,9 @@ impl Roadmap {
         let mut meet: Option<((u32, f64), (u32, f64))> = None;
         let mut start_side = true;
         while meet.is_none() && !(s.exhausted() && g.exhausted()) {
+            if (s.exhausted() && !s.complete) || (g.exhausted() && !g.complete) {
+                return Err(JoinStop::NeedMore);
+            }
             let (this, other) = if start_side {
                 (&mut s, &g)
             } else {
@@ -411,7 +453,7 @@ impl Roadmap {
             }
         }
         let Some(((sn, sd), (gn, gd))) = meet else {
-            return Err(if s.reached.is_empty() {
+            return Err(JoinStop::NoPath(if s.reached.is_empty() {
                 NoPathReason::StartUnreachable { tried: s.tried }
             } else if g.reached.is_empty() {
                 NoPathReason::GoalUnreachable { tried: g.tried }
@@ -420,15 +462,15 @@ impl Roadmap {
                     nodes: self.node_count(),
                     components: comps.count(),
                 }
-            });
+            }));
         };
         // sn and gn share a component, so the search finds a route; answer honestly anyway
-        let (cost, nodes, edges) = self.search_with(sn, gn, comps, blocked, heuristic).ok_or(
-            NoPathReason::DifferentComponents {
-                nodes: self.node_count(),
-                components: comps.count(),
-            },
-        )?;
+        let (cost, nodes, edges) =
+            self.search_with(sn, gn, comps, blocked, heuristic)
+                .ok_or(JoinStop::NoPath(NoPathReason::DifferentComponents {
+                    nodes: self.node_count(),
+                    components: comps.count(),
+                }))?;
         Ok(Route {
             start_link: sd,
             goal_link: gd,

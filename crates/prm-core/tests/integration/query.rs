@@ -198,3 +198,59 @@ proptest! {
         }
     }
 }
+
+/// A start whose nearest roadmap nodes all lie behind a wall: the join runs past the first
+/// candidates it fetched, fetches the rest and joins a farther node on its own side, as with
+/// all of them from the start; with `max_candidates` 8 it gives up.
+#[test]
+fn joins_past_the_first_candidates() {
+    let scene = Scene::wall_with_gap(8.0, 9.0);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let empty = Roadmap::empty(&c, &RoadmapOptions::default()).unwrap();
+    let mut parts = empty.to_parts();
+    // 12 nodes just behind the wall (x = 5.6), then a line of nodes on the start's side
+    // (x = 2.5) up through the gap and back down on the far side
+    let mut nodes: Vec<[f64; 2]> = (0..12).map(|i| [5.6, 0.5 + 0.1 * i as f64]).collect();
+    let left: Vec<[f64; 2]> = (0..=17).map(|i| [2.5, 0.5 * i as f64]).collect();
+    nodes.extend(&left);
+    nodes.push([5.0, 8.5]);
+    nodes.extend((0..=17).rev().map(|i| [7.5, 0.5 * i as f64]));
+    parts.nodes = nodes.iter().flatten().copied().collect();
+    let mut edges = Vec::new();
+    let dist = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
+    for i in 12..nodes.len() - 1 {
+        edges.push((i as u32, i as u32 + 1, dist(nodes[i], nodes[i + 1])));
+    }
+    // the nodes behind the wall hang off the far side's line
+    for i in 0..12 {
+        let j = nodes.len() - 1 - (i / 2);
+        edges.push((i as u32, j as u32, dist(nodes[i], nodes[j])));
+    }
+    for &(a, b, _) in &edges {
+        assert!(scene.segment_free(&nodes[a as usize], &nodes[b as usize]));
+    }
+    parts.edges = edges;
+    let r = Roadmap::from_parts(parts).unwrap();
+    let (s, g) = ([4.3, 1.0], [7.0, 1.0]);
+    let mut opts = QueryOptions::default();
+    opts.direct = DirectLine::Skip;
+    let found = r.query(&c, &s, &g, &opts).unwrap();
+    let sol = found.solution().expect("joined past the first 8");
+    assert!(
+        sol.nodes.first().is_some_and(|n| n.index() >= 12),
+        "{:?}",
+        sol.nodes
+    );
+    for i in 1..sol.path.len() {
+        assert!(scene.segment_free(sol.path.waypoint(i - 1), sol.path.waypoint(i)));
+    }
+    opts.max_candidates = 8;
+    assert!(matches!(
+        r.query(&c, &s, &g, &opts).unwrap(),
+        QueryOutcome::NoPath {
+            reason: NoPathReason::StartUnreachable { .. }
+        }
+    ));
+}
