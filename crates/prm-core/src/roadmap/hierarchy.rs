@@ -707,25 +707,11 @@ impl Scratch {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::roadmap::NodeId;
-    use crate::{
-        ConfigSpace, PlanningContext, Roadmap, RoadmapOptions, StraightLine, Termination,
-        no_progress,
-    };
+    use crate::roadmap::{NodeId, Roadmap};
 
     /// A roadmap of 600 nodes, k = 8, around a wall with a gap.
     fn roadmap() -> Roadmap {
-        let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.05).unwrap();
-        let checker = |q: &[f64]| !(q[0] > 4.5 && q[0] < 5.5 && !(q[1] > 4.0 && q[1] < 6.0));
-        let local = StraightLine::new(&space, &checker);
-        let ctx = PlanningContext {
-            space: &space,
-            checker: &checker,
-            local_planner: &local,
-            workspace: None,
-        };
-        let opts = RoadmapOptions::default().with_samples(600).with_k(8);
-        Roadmap::build(&ctx, &opts, &Termination::none(), &mut no_progress).unwrap()
+        crate::roadmap::test_roadmaps::wall(600, 8)
     }
 
     /// Dijkstra's distances by search id from `a` (petgraph, the reference).

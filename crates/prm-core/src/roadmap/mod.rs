@@ -1244,3 +1244,28 @@ pub(crate) fn components_of(n: usize, edges: &[Edge], states: &[EdgeState]) -> C
     }
     c
 }
+
+/// Roadmaps for the unit tests of the roadmap's modules.
+#[cfg(test)]
+pub(crate) mod test_roadmaps {
+    use crate::{
+        ConfigSpace, PlanningContext, Roadmap, RoadmapOptions, StraightLine, Termination,
+        no_progress,
+    };
+
+    /// `samples` nodes with `k` neighbours in `[0, 10]²` around a wall at `4.5 < x < 5.5`
+    /// with a gap at `4 < y < 6`, seed 0.
+    pub(crate) fn wall(samples: usize, k: usize) -> Roadmap {
+        let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.05).unwrap();
+        let checker = |q: &[f64]| !(q[0] > 4.5 && q[0] < 5.5 && !(q[1] > 4.0 && q[1] < 6.0));
+        let local = StraightLine::new(&space, &checker);
+        let ctx = PlanningContext {
+            space: &space,
+            checker: &checker,
+            local_planner: &local,
+            workspace: None,
+        };
+        let opts = RoadmapOptions::default().with_samples(samples).with_k(k);
+        Roadmap::build(&ctx, &opts, &Termination::none(), &mut no_progress).unwrap()
+    }
+}

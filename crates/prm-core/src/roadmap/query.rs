@@ -861,21 +861,10 @@ pub(crate) fn validate_ends(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{ConfigSpace, RoadmapOptions, StraightLine, Termination, no_progress};
 
     #[test]
     fn search_is_optimal_like_dijkstra() {
-        let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.05).unwrap();
-        let checker = |q: &[f64]| !(q[0] > 4.5 && q[0] < 5.5 && !(q[1] > 4.0 && q[1] < 6.0));
-        let local = StraightLine::new(&space, &checker);
-        let ctx = PlanningContext {
-            space: &space,
-            checker: &checker,
-            local_planner: &local,
-            workspace: None,
-        };
-        let opts = RoadmapOptions::default().with_samples(400).with_k(6);
-        let r = Roadmap::build(&ctx, &opts, &Termination::none(), &mut no_progress).unwrap();
+        let r = super::super::test_roadmaps::wall(400, 6);
         use petgraph::graph::{NodeIndex, UnGraph};
         let mut g = UnGraph::<(), f64>::with_capacity(r.node_count(), r.edge_count());
         for _ in 0..r.node_count() {

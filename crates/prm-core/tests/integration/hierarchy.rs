@@ -9,26 +9,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::common::*;
-use crate::landmarks::{PAIRS, answer, build, check_optimal, check_optimal_with};
-
-/// `r` with its edges made valid, invalid or unchecked at random.
-fn with_random_states(r: &Roadmap, seed: u64, invalid: f64, unchecked: f64) -> Roadmap {
-    let mut parts = r.to_parts();
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    parts.edge_states = (0..parts.edges.len())
-        .map(|_| {
-            let x: f64 = rng.random();
-            if x < invalid {
-                EdgeState::Invalid
-            } else if x < invalid + unchecked {
-                EdgeState::Unchecked
-            } else {
-                EdgeState::Valid
-            }
-        })
-        .collect();
-    Roadmap::from_parts(parts).unwrap()
-}
+use crate::landmarks::{
+    PAIRS, answer, build, check_optimal, check_optimal_with, with_random_states,
+};
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(8))]

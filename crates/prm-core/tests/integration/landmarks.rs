@@ -36,6 +36,25 @@ fn usable_adjacency(r: &Roadmap) -> Vec<Vec<(usize, f64)>> {
     adj
 }
 
+/// `r` with its edges made valid, invalid or unchecked at random.
+pub fn with_random_states(r: &Roadmap, seed: u64, invalid: f64, unchecked: f64) -> Roadmap {
+    let mut parts = r.to_parts();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    parts.edge_states = (0..parts.edges.len())
+        .map(|_| {
+            let x: f64 = rng.random();
+            if x < invalid {
+                EdgeState::Invalid
+            } else if x < invalid + unchecked {
+                EdgeState::Unchecked
+            } else {
+                EdgeState::Valid
+            }
+        })
+        .collect();
+    Roadmap::from_parts(parts).unwrap()
+}
+
 /// Dijkstra's distances from `a` over the edges that are not invalid (the oracle).
 fn dijkstra(r: &Roadmap, a: u32) -> Vec<f64> {
     let adj = usable_adjacency(r);
@@ -120,22 +139,7 @@ proptest! {
     #[test]
     fn alt_costs_equal_dijkstra(seed in 0u64..1_000_000, invalid in 0.0f64..0.4, unchecked in 0.0f64..0.4) {
         let scene = Scene::wall_with_gap(3.0, 4.0);
-        let r = build(&scene, 300, seed, EdgeChecking::Eager);
-        let mut parts = r.to_parts();
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        parts.edge_states = (0..parts.edges.len())
-            .map(|_| {
-                let x: f64 = rng.random();
-                if x < invalid {
-                    EdgeState::Invalid
-                } else if x < invalid + unchecked {
-                    EdgeState::Unchecked
-                } else {
-                    EdgeState::Valid
-                }
-            })
-            .collect();
-        let r = Roadmap::from_parts(parts).unwrap();
+        let r = with_random_states(&build(&scene, 300, seed, EdgeChecking::Eager), seed, invalid, unchecked);
         check_optimal(&r, &[0, 7, 123, 299])?;
     }
 }
