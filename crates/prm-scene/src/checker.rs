@@ -3,13 +3,13 @@
 //! [`SceneCheckers`] bundles it with the configuration space into a [`PlanningContext`].
 
 use crate::arm::{ArmKernel, Certificate};
+use crate::counters::{Count, Counters};
 use crate::obstacle::{Collision, Obstacle};
 use crate::planar::{self, World2};
 use crate::robot::{MAX_LINKS, PlanarArm, Robot, SelfCollision};
 use crate::spatial::World3;
 use prm_core::{ConfigSpace, LocalPlanner, MotionCheck, PlanningContext, ValidityChecker};
 use serde::{Deserialize, Serialize};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Number of bisection steps used to locate the last valid fraction of an exactly checked
 /// motion in [`LocalPlanner::check_motion_prefix`] (the fraction is then known to 2⁻⁴⁸).
@@ -119,7 +119,8 @@ pub struct CheckCounts {
 ///   step), endpoint first and then in bisection order, like prm-core's `StraightLine`.
 ///
 /// Bounds are not checked here (keeping configurations inside them is the planner's job).
-/// No check allocates. Counting uses relaxed atomics, so one checker serves many threads.
+/// No check allocates. Each thread counts in a shard of its own (relaxed atomics on cache
+/// lines no other thread writes), so one checker serves many threads at full speed.
 ///
 /// # Examples
 /// ```
@@ -150,10 +151,7 @@ pub struct SceneChecker {
     resolution: f64,
     arm: Option<ArmKernel>,
     edge_check: ArmEdgeCheck,
-    configurations: AtomicU64,
-    motions: AtomicU64,
-    clearances: AtomicU64,
-    uncertified: AtomicU64,
+    counts: Counters,
 }
 
 /// What a configuration hits, without allocating.
@@ -186,10 +184,7 @@ impl SceneChecker {
             resolution,
             arm,
             edge_check: ArmEdgeCheck::default(),
-            configurations: AtomicU64::new(0),
-            motions: AtomicU64::new(0),
-            clearances: AtomicU64::new(0),
-            uncertified: AtomicU64::new(0),
+            counts: Counters::default(),
         }
     }
 
@@ -233,20 +228,12 @@ impl SceneChecker {
 
     /// The checks counted so far.
     pub fn checks(&self) -> CheckCounts {
-        CheckCounts {
-            configurations: self.configurations.load(Ordering::Relaxed),
-            motions: self.motions.load(Ordering::Relaxed),
-            clearances: self.clearances.load(Ordering::Relaxed),
-            uncertified: self.uncertified.load(Ordering::Relaxed),
-        }
+        self.counts.total()
     }
 
     /// Sets the counters back to zero.
     pub fn reset_checks(&self) {
-        self.configurations.store(0, Ordering::Relaxed);
-        self.motions.store(0, Ordering::Relaxed);
-        self.clearances.store(0, Ordering::Relaxed);
-        self.uncertified.store(0, Ordering::Relaxed);
+        self.counts.reset();
     }
 
     /// What the robot at `q` collides with (obstacles before self-collision; the
@@ -306,13 +293,13 @@ impl SceneChecker {
             1.0
         };
         let (certificate, evaluated, probes) = arm.certify(w, a, b, two_sided, probe);
-        self.clearances.fetch_add(evaluated, Ordering::Relaxed);
-        self.configurations.fetch_add(probes, Ordering::Relaxed);
+        self.counts.add(Count::Clearances, evaluated);
+        self.counts.add(Count::Configurations, probes);
         Some(match certificate {
             Certificate::Free => MotionCheck::Valid,
             Certificate::Collides { last_valid } => MotionCheck::Invalid { last_valid },
             Certificate::Uncertified { last_valid } => {
-                self.uncertified.fetch_add(1, Ordering::Relaxed);
+                self.counts.add(Count::Uncertified, 1);
                 MotionCheck::Invalid { last_valid }
             }
         })
@@ -414,7 +401,7 @@ impl SceneChecker {
             }
             MotionCheck::Valid
         })();
-        self.configurations.fetch_add(evaluated, Ordering::Relaxed);
+        self.counts.add(Count::Configurations, evaluated);
         result
     }
 
@@ -442,7 +429,7 @@ impl SceneChecker {
                 break;
             }
         }
-        self.configurations.fetch_add(evaluated, Ordering::Relaxed);
+        self.counts.add(Count::Configurations, evaluated);
         result
     }
 }
@@ -473,7 +460,7 @@ fn arm_hit(arm: &PlanarArm, w: &World2, q: &[f64]) -> Option<Hit> {
 
 impl ValidityChecker for SceneChecker {
     fn is_valid(&self, q: &[f64]) -> bool {
-        self.configurations.fetch_add(1, Ordering::Relaxed);
+        self.counts.add(Count::Configurations, 1);
         !self.collides(q)
     }
 
@@ -506,7 +493,7 @@ impl LocalPlanner for SceneChecker {
     /// certified prefix); [`ArmEdgeCheck::Sampled`] checks endpoint `b`, then samples in
     /// bisection order at the resolution (`last_valid` is 0).
     fn check_motion(&self, a: &[f64], b: &[f64]) -> MotionCheck {
-        self.motions.fetch_add(1, Ordering::Relaxed);
+        self.counts.add(Count::Motions, 1);
         match self.point_motion_free(a, b) {
             Some(true) => MotionCheck::Valid,
             Some(false) => MotionCheck::Invalid { last_valid: 0.0 },
@@ -524,7 +511,7 @@ impl LocalPlanner for SceneChecker {
     /// Arms, certified: proof from `a` only, `last_valid` being the certified prefix; sampled:
     /// forward scan at the resolution.
     fn check_motion_prefix(&self, a: &[f64], b: &[f64]) -> MotionCheck {
-        self.motions.fetch_add(1, Ordering::Relaxed);
+        self.counts.add(Count::Motions, 1);
         match self.point_motion_free(a, b) {
             Some(true) => MotionCheck::Valid,
             Some(false) => {

@@ -48,6 +48,7 @@
 mod arm;
 mod broad;
 pub mod checker;
+mod counters;
 pub mod dense;
 pub mod error;
 pub mod format;
