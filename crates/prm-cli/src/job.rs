@@ -6,7 +6,10 @@ use std::num::NonZeroUsize;
 use std::path::Path;
 use std::time::Duration;
 
-use prm_core::{ConnectStrategy, Connection, Metric, PlanOptions, SamplerKind, SmoothOptions};
+use prm_core::{
+    ConnectStrategy, Connection, Metric, PlanOptions, QueryIndex, QueryIndexDeclined, SamplerKind,
+    SmoothOptions,
+};
 use prm_scene::{ArmEdgeCheck, CheckerOptions, ConnectKind, Scene, SceneCheckers};
 
 use crate::args::{PlannerFlags, QueryFlags, parse_numbers};
@@ -320,6 +323,69 @@ pub fn save_roadmap(
             roadmap_meta(resolution, edge_check).as_bytes(),
         )
         .map_err(|e| CliError::input(format!("cannot write {}: {e}", path.display())))
+}
+
+/// What a roadmap's query index is (see `prm query --index`): made or declined, with how
+/// long that took, or `None` for a decision saved with the roadmap.
+pub type IndexDecision = (Result<QueryIndex, QueryIndexDeclined>, Option<Duration>);
+
+/// Prepares `roadmap` for many queries (`prm build --index`, `prm query --index`); a
+/// decision it already has (loaded with it) is kept and reported as saved.
+pub fn prepare_index(roadmap: &prm_core::Roadmap) -> IndexDecision {
+    if let Some(saved) = roadmap.query_index_decision() {
+        return (saved, None);
+    }
+    let t = std::time::Instant::now();
+    let made = roadmap.prepare_queries();
+    (made, Some(t.elapsed()))
+}
+
+/// The `index` line of `prm build` and `prm query`: what the query index is and where it
+/// came from.
+pub fn index_sentence((made, time): &IndexDecision) -> String {
+    let ms = |d: &Duration| d.as_secs_f64() * 1e3;
+    match (made, time) {
+        (Ok(i), Some(t)) => format!(
+            "index      contraction hierarchy with {} shortcuts ({:.1} MB) in {:.1} ms; queries search it",
+            i.shortcuts,
+            i.memory_bytes as f64 / 1e6,
+            ms(t)
+        ),
+        (Ok(i), None) => format!(
+            "index      contraction hierarchy with {} shortcuts ({:.1} MB), saved with the roadmap; queries search it",
+            i.shortcuts,
+            i.memory_bytes as f64 / 1e6
+        ),
+        (Err(why), Some(t)) => format!(
+            "index      declined after {:.1} ms: {why}; queries use A* with landmarks",
+            ms(t)
+        ),
+        (Err(why), None) => format!(
+            "index      declined when the roadmap was saved: {why}; queries use A* with landmarks"
+        ),
+    }
+}
+
+/// The JSON fields of an index decision: `index_ms` (null when saved with the roadmap),
+/// `index_shortcuts` (null when declined), `index_declined` (the reason, or null).
+pub fn index_json(decision: Option<&IndexDecision>) -> serde_json::Value {
+    let ms = decision.and_then(|d| d.1).map(|t| t.as_secs_f64() * 1e3);
+    let made = decision.and_then(|d| d.0.ok());
+    let declined = decision.and_then(|d| d.0.err()).map(|e| e.to_string());
+    serde_json::json!({
+        "index_ms": ms,
+        "index_shortcuts": made.map(|i| i.shortcuts),
+        "index_declined": declined,
+        "index_saved": decision.is_some_and(|d| d.1.is_none()),
+    })
+}
+
+/// `a` with the fields of the JSON object `b` added (both objects).
+pub fn merged(mut a: serde_json::Value, b: serde_json::Value) -> serde_json::Value {
+    if let (Some(a), serde_json::Value::Object(b)) = (a.as_object_mut(), b) {
+        a.extend(b);
+    }
+    a
 }
 
 /// Bytes as `12.3 MB`.

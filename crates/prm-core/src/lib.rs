@@ -79,7 +79,7 @@ pub use roadmap::{
     DEFAULT_LANDMARKS, EdgeChecking, EdgeState, EnhanceReport, GrowReport, Heuristic, Landmarks,
     LoadRoadmapError, LoadedRoadmap, NoPathReason, NodeId, NodeState, QueryIndex,
     QueryIndexDeclined, QueryOutcome, RejectedEdges, RevalidateReport, Roadmap, RoadmapInfo,
-    RoadmapParts, SaveRoadmapError, Solution, StateCounts,
+    RoadmapParts, SaveRoadmapError, SavedIndex, Solution, StateCounts,
 };
 pub use sampling::Sampler;
 pub use smooth::{SmoothReport, smooth, smooth_with};

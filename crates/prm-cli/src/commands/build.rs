@@ -39,6 +39,13 @@ pub struct BuildArgs {
     #[arg(long, conflicts_with = "extend")]
     pub discard_rejected: bool,
 
+    /// Prepare the roadmap for many queries and save that in the file: a contraction
+    /// hierarchy of its graph (see `prm query --index`; about ten times the build's time),
+    /// or why it would not pay. `prm query` then searches it from the first query. Growing a
+    /// roadmap (--extend) drops a saved index; give --index again to make a new one.
+    #[arg(long)]
+    pub index: bool,
+
     /// Print one JSON object instead of the summary.
     #[arg(long)]
     pub json: bool,
@@ -99,16 +106,17 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
     })?
     .map_err(|e| CliError::input(format!("{}: {e}", loaded.origin)))?;
     bar.finish();
+    let index = args.index.then(|| job::prepare_index(&roadmap));
     let size = job::save_roadmap(&output, &roadmap, &loaded.scene, &loaded.checkers)?;
     report(
         args.json,
         "built",
         &output,
         &roadmap,
-        build_time,
-        enhance_time,
+        (build_time, enhance_time),
         size,
         None,
+        index.as_ref(),
     );
     Ok(())
 }
@@ -142,16 +150,17 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
     .map_err(|e| CliError::input(format!("{}: {e}", saved.origin)))?;
     bar.finish();
     let output = args.output.clone().unwrap_or_else(|| file.to_path_buf());
+    let index = args.index.then(|| job::prepare_index(&saved.roadmap));
     let size = job::save_roadmap(&output, &saved.roadmap, &saved.scene, &checkers)?;
     report(
         args.json,
         "extended",
         &output,
         &saved.roadmap,
-        build_time,
-        enhance_time,
+        (build_time, enhance_time),
         size,
         Some(before),
+        index.as_ref(),
     );
     Ok(())
 }
@@ -167,16 +176,18 @@ fn default_output(scene: &Path) -> CliResult<PathBuf> {
     Ok(PathBuf::from(stem).with_extension("roadmap"))
 }
 
+/// Prints what `prm build` made: the roadmap, the times of building and enhancing it, the
+/// file's size, the sizes before growing (`--extend`) and the query index (`--index`).
 #[allow(clippy::too_many_arguments)]
 fn report(
     json: bool,
     verb: &str,
     output: &Path,
     r: &Roadmap,
-    build: Duration,
-    enhance: Duration,
+    (build, enhance): (Duration, Duration),
     size: u64,
     before: Option<(usize, usize)>,
+    index: Option<&job::IndexDecision>,
 ) {
     let c = r.edge_state_counts();
     if json {
@@ -194,6 +205,9 @@ fn report(
         if let Some((n, m)) = before {
             v["nodes_before"] = json!(n);
             v["edges_before"] = json!(m);
+        }
+        if index.is_some() {
+            v = job::merged(v, job::index_json(index));
         }
         println!("{v}");
         return;
@@ -231,6 +245,9 @@ fn report(
         r.samples_drawn(),
         job::human_bytes(size),
     );
+    if let Some(decision) = index {
+        println!("{}", job::index_sentence(decision));
+    }
 }
 
 #[cfg(test)]

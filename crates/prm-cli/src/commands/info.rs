@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use prm_core::Connection;
+use prm_core::{Connection, SavedIndex};
 use serde_json::json;
 
 use crate::error::{CliError, CliResult};
@@ -40,6 +40,23 @@ pub fn run(args: InfoArgs) -> CliResult {
     let resolution = job::meta_resolution(&info.meta);
     let edge_check = job::meta_edge_check(&info.meta).map(|c| c.to_string());
     let c = info.edge_states;
+    let index = match info.query_index {
+        Some(SavedIndex::Made { shortcuts, bytes }) => (
+            format!(
+                "contraction hierarchy with {shortcuts} shortcuts ({}), searched by the queries",
+                job::human_bytes(bytes)
+            ),
+            json!({ "made": true, "shortcuts": shortcuts, "bytes": bytes }),
+        ),
+        Some(SavedIndex::Declined(why)) => (
+            format!("declined: {why}"),
+            json!({ "made": false, "declined": why.to_string() }),
+        ),
+        _ => (
+            "none (prm build --index or prm query --index --save makes one)".to_string(),
+            json!(null),
+        ),
+    };
     if args.json {
         println!(
             "{}",
@@ -67,6 +84,7 @@ pub fn run(args: InfoArgs) -> CliResult {
                 "components": info.components,
                 "samples_drawn": info.samples_drawn,
                 "enhance_rounds": info.enhance_rounds,
+                "query_index": index.1,
             })
         );
         return Ok(());
@@ -113,5 +131,6 @@ pub fn run(args: InfoArgs) -> CliResult {
         info.enhance_rounds,
         if info.enhance_rounds == 1 { "" } else { "s" }
     );
+    println!("index      {}", index.0);
     Ok(())
 }

@@ -42,7 +42,8 @@ pub struct QueryArgs {
     pub scene: Option<PathBuf>,
 
     /// Save the roadmap back into FILE afterwards: the edge states a lazy roadmap learned,
-    /// and the revalidated roadmap with the new scene after --scene.
+    /// the revalidated roadmap with the new scene after --scene, and the query index made by
+    /// --index (if still current).
     #[arg(long)]
     pub save: bool,
 
@@ -308,13 +309,18 @@ pub fn run(args: QueryArgs) -> CliResult {
         }
     };
     let batch = args.queries.is_some();
-    let index = args.index.then(|| {
-        let t = Instant::now();
-        let made = ready.file.roadmap.prepare_queries();
-        (made, t.elapsed())
-    });
-    if let (Some((made, time)), false) = (&index, args.json) {
-        println!("{}", index_sentence(*made, *time));
+    // asked for, or saved with the roadmap (and still current after a revalidation)
+    let index = if args.index {
+        Some(job::prepare_index(&ready.file.roadmap))
+    } else {
+        ready
+            .file
+            .roadmap
+            .query_index_decision()
+            .map(|saved| (saved, None))
+    };
+    if let (Some(decision), false) = (&index, args.json) {
+        println!("{}", job::index_sentence(decision));
     }
     let mut answers = Vec::with_capacity(queries.len());
     let roadmap = &mut ready.file.roadmap;
@@ -364,16 +370,17 @@ pub fn run(args: QueryArgs) -> CliResult {
         if args.json {
             eprintln!(
                 "{}",
-                json!({
-                    "queries": answers.len(),
-                    "solved": answers.len() - unsolved,
-                    "unsolved": unsolved,
-                    "median_query_ms": median,
-                    "worst_query_ms": worst,
-                    "load_ms": ms(ready.file.load_time),
-                    "index_ms": index.as_ref().map(|i| ms(i.1)),
-                    "index_shortcuts": index.as_ref().and_then(|i| i.0.ok()).map(|i| i.shortcuts),
-                })
+                job::merged(
+                    json!({
+                        "queries": answers.len(),
+                        "solved": answers.len() - unsolved,
+                        "unsolved": unsolved,
+                        "median_query_ms": median,
+                        "worst_query_ms": worst,
+                        "load_ms": ms(ready.file.load_time),
+                    }),
+                    job::index_json(index.as_ref())
+                )
             );
         } else {
             println!(
@@ -469,25 +476,6 @@ fn print_batch_line(i: usize, line: usize, a: &Answer) {
 
 /// One query of a CSV file: line number, start, goal.
 type QueryLine = (usize, Vec<f64>, Vec<f64>);
-
-/// The line `prm query --index` prints: what was made, and how long it took.
-fn index_sentence(
-    made: Result<prm_core::QueryIndex, prm_core::QueryIndexDeclined>,
-    time: Duration,
-) -> String {
-    match made {
-        Ok(i) => format!(
-            "index      contraction hierarchy with {} shortcuts ({:.1} MB) in {:.1} ms; queries search it",
-            i.shortcuts,
-            i.memory_bytes as f64 / 1e6,
-            ms(time)
-        ),
-        Err(why) => format!(
-            "index      declined after {:.1} ms: {why}; queries use A* with landmarks",
-            ms(time)
-        ),
-    }
-}
 
 /// Reads a queries CSV: per line the start's and the goal's coordinates; returns
 /// `(line number, start, goal)`. Errors name the line and column.

@@ -544,3 +544,95 @@ fn issue_4_removing_an_obstacle_frees_rejected_edges() {
     let q = prm(&["query", &s(&f), "--json"]);
     assert_eq!(q.status.code(), Some(0), "{}", stderr(&q));
 }
+
+/// `prm build --index` saves the query index with the roadmap: `prm query` searches it from
+/// the first query (same paths as without) and says it was saved; a declined index is saved
+/// as a decision too; `--extend` drops it unless asked again.
+#[test]
+fn build_index_is_saved_and_used() {
+    let dir = tmp();
+    let f = dir.path().join("maze.roadmap");
+    let built = prm(&[
+        "build",
+        "scenes/maze.toml",
+        "--samples",
+        "3000",
+        "--index",
+        "-o",
+        &s(&f),
+    ]);
+    assert_eq!(built.status.code(), Some(0), "{}", stderr(&built));
+    assert!(
+        stdout(&built).contains("index      contraction hierarchy with"),
+        "{}",
+        stdout(&built)
+    );
+    let q = prm(&["query", &s(&f), "--no-smooth"]);
+    assert_eq!(q.status.code(), Some(0), "{}", stderr(&q));
+    assert!(
+        stdout(&q).contains("saved with the roadmap; queries search it"),
+        "{}",
+        stdout(&q)
+    );
+    let plain = build(
+        &dir,
+        "scenes/maze.toml",
+        "plain.roadmap",
+        &["--samples", "3000"],
+    );
+    let csv = "scenes/maze-queries.csv";
+    let batch =
+        |file: &PathBuf| prm(&["query", &s(file), "--queries", csv, "--no-smooth", "--json"]);
+    let (a, b) = (batch(&plain), batch(&f));
+    let lengths = |o: &std::process::Output| -> Vec<f64> {
+        stdout(o)
+            .lines()
+            .map(|l| json_of(l)["path_length"].as_f64().unwrap())
+            .collect()
+    };
+    let (la, lb) = (lengths(&a), lengths(&b));
+    assert_eq!(la.len(), 200);
+    for (x, y) in la.iter().zip(&lb) {
+        assert!((x - y).abs() <= 1e-9 * x, "{x} vs {y}");
+    }
+    let summary = json_of(&stderr(&b));
+    assert_eq!(summary["index_saved"], true);
+    assert!(summary["index_shortcuts"].as_u64().unwrap() > 0);
+    assert!(summary["index_ms"].is_null());
+    assert!(json_of(&stderr(&a))["index_shortcuts"].is_null());
+    let info = |file: &PathBuf| {
+        json_of(&stdout(&prm(&["info", &s(file), "--json"])))["query_index"].clone()
+    };
+    assert_eq!(info(&f)["made"], true);
+    assert_eq!(info(&f)["shortcuts"], summary["index_shortcuts"]);
+    assert!(info(&plain).is_null());
+
+    // a small 7-D arm roadmap: the index does not pay; the decision is saved and reported
+    let arm = dir.path().join("arm7.roadmap");
+    let built = prm(&[
+        "build",
+        "scenes/arm7.toml",
+        "--samples",
+        "300",
+        "--index",
+        "--json",
+        "-o",
+        &s(&arm),
+    ]);
+    assert_eq!(built.status.code(), Some(0), "{}", stderr(&built));
+    let v = json_of(&stdout(&built));
+    assert!(v["index_declined"].is_string(), "{v}");
+    assert_eq!(info(&arm)["made"], false);
+    let q = prm(&["query", &s(&arm), "--index", "--no-smooth"]);
+    assert!(
+        stdout(&q).contains("index      declined when the roadmap was saved"),
+        "{}",
+        stdout(&q)
+    );
+
+    // growing drops the saved index
+    let grown = prm(&["build", "--extend", &s(&f), "--samples", "200"]);
+    assert_eq!(grown.status.code(), Some(0), "{}", stderr(&grown));
+    let q = prm(&["query", &s(&f), "--no-smooth"]);
+    assert!(!stdout(&q).contains("index "), "{}", stdout(&q));
+}

@@ -85,16 +85,39 @@ pub(crate) const TRIAL_QUERIES: usize = 32;
 /// The hierarchy (see the [module docs](self)), by search id: `to[start[s]..start[s + 1]]`
 /// are the arcs of `s` to nodes contracted after it (to all its neighbours, for a node of the
 /// core), sorted by search id.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Hierarchy {
     start: Vec<u32>,
     to: Vec<u32>,
     weight: Vec<f64>,
     /// The middle node of a shortcut, [`EDGE`] for an original edge.
     via: Vec<u32>,
+    /// The contraction order: every arc of a contracted node goes to a higher level, every
+    /// shortcut's middle node is below both its ends; the core's nodes are the top `core`
+    /// levels (in node-id order). Kept so that a saved hierarchy can be checked on loading.
+    level: Vec<u32>,
     shortcuts: usize,
     /// Nodes left uncontracted.
     core: usize,
+}
+
+/// A hierarchy by node id, as the roadmap file stores it (see [`Hierarchy::to_stored`]).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct StoredHierarchy {
+    /// The contraction level of each node.
+    pub(crate) level: Vec<u32>,
+    /// `start[v]..start[v + 1]` is the range of node `v`'s arcs.
+    pub(crate) start: Vec<u32>,
+    /// The other end of each arc.
+    pub(crate) to: Vec<u32>,
+    /// The middle node of each arc, `u32::MAX` for an original edge.
+    pub(crate) via: Vec<u32>,
+    /// The weight of each arc.
+    pub(crate) weight: Vec<f64>,
+    /// Shortcuts added by the contraction.
+    pub(crate) shortcuts: usize,
+    /// Nodes left uncontracted.
+    pub(crate) core: usize,
 }
 
 /// What [`Roadmap::prepare_queries`](super::Roadmap::prepare_queries) made: the size of the
@@ -220,6 +243,8 @@ impl Hierarchy {
             .collect();
         let mut shortcuts = 0usize;
         let mut contracted = vec![false; n];
+        let mut level = vec![0u32; n];
+        let mut next_level = 0u32;
         let mut core = 0usize;
         let core_limit = (n / limits.core_share.max(1)).max(limits.min_core);
         while let Some(Reverse((_, v))) = heap.pop() {
@@ -256,41 +281,65 @@ impl Hierarchy {
             }
             up[vi] = mine;
             contracted[vi] = true;
+            level[vi] = next_level;
+            next_level += 1;
         }
         // the core keeps its arcs (to other core nodes only) both ways
         for (v, arcs) in graph.into_iter().enumerate() {
             if !contracted[v] {
                 up[v] = arcs;
+                level[v] = next_level;
+                next_level += 1;
             }
         }
-        // into search ids, arcs sorted by the other end's search id (for `arc`)
         let total: usize = up.iter().map(Vec::len).sum();
         u32::try_from(total).ok()?;
+        Some(Self::by_search_id(
+            index,
+            &level,
+            (shortcuts, core, total),
+            |v| up[v as usize].iter().copied(),
+        ))
+    }
+
+    /// The hierarchy by search id, arcs sorted by the other end's search id (for `arc`), from
+    /// the levels by node id and `arcs(v)`, the `(other end, weight, middle node or EDGE)`
+    /// arcs of node `v` by node id; `sizes` are the shortcuts, the core and the arcs.
+    fn by_search_id<I: Iterator<Item = Arc>>(
+        index: &SearchIndex,
+        level: &[u32],
+        (shortcuts, core, total): (usize, usize, usize),
+        arcs: impl Fn(u32) -> I,
+    ) -> Self {
+        let n = index.len();
         let mut h = Hierarchy {
             start: Vec::with_capacity(n + 1),
             to: Vec::with_capacity(total),
             weight: Vec::with_capacity(total),
             via: Vec::with_capacity(total),
+            level: (0..n as u32)
+                .map(|s| level[index.node(s) as usize])
+                .collect(),
             shortcuts,
             core,
         };
         h.start.push(0);
-        let mut arcs: Vec<Arc> = Vec::new();
+        let mut list: Vec<Arc> = Vec::new();
         for s in 0..n as u32 {
-            arcs.clear();
-            arcs.extend(up[node(s) as usize].iter().map(|&(t, w, m)| {
+            list.clear();
+            list.extend(arcs(index.node(s)).map(|(t, w, m)| {
                 let m = if m == EDGE { EDGE } else { index.rank(m) };
                 (index.rank(t), w, m)
             }));
-            arcs.sort_by_key(|a| a.0);
-            for &(t, w, m) in &arcs {
+            list.sort_by_key(|a| a.0);
+            for &(t, w, m) in &list {
                 h.to.push(t);
                 h.weight.push(w);
                 h.via.push(m);
             }
             h.start.push(h.to.len() as u32);
         }
-        Some(h)
+        h
     }
 
     /// The arcs of search id `s`.
@@ -302,8 +351,156 @@ impl Hierarchy {
     /// Heap memory in bytes.
     pub(crate) fn memory_bytes(&self) -> usize {
         let u = std::mem::size_of::<u32>();
-        (self.start.capacity() + self.to.capacity() + self.via.capacity()) * u
+        (self.start.capacity() + self.to.capacity() + self.via.capacity() + self.level.capacity())
+            * u
             + self.weight.capacity() * std::mem::size_of::<f64>()
+    }
+
+    /// The hierarchy by node id, for the roadmap file (arcs of each node sorted by node id).
+    pub(crate) fn to_stored(&self, index: &SearchIndex) -> StoredHierarchy {
+        let n = self.level.len();
+        let mut out = StoredHierarchy {
+            level: vec![0; n],
+            start: Vec::with_capacity(n + 1),
+            to: Vec::with_capacity(self.to.len()),
+            via: Vec::with_capacity(self.to.len()),
+            weight: Vec::with_capacity(self.to.len()),
+            shortcuts: self.shortcuts,
+            core: self.core,
+        };
+        for (s, &l) in self.level.iter().enumerate() {
+            out.level[index.node(s as u32) as usize] = l;
+        }
+        out.start.push(0);
+        let mut arcs: Vec<(u32, f64, u32)> = Vec::new();
+        for v in 0..n as u32 {
+            let s = index.rank(v);
+            arcs.clear();
+            arcs.extend(self.range(s).map(|slot| {
+                let m = self.via[slot];
+                let m = if m == EDGE { EDGE } else { index.node(m) };
+                (index.node(self.to[slot]), self.weight[slot], m)
+            }));
+            arcs.sort_by_key(|a| a.0);
+            for &(t, w, m) in &arcs {
+                out.to.push(t);
+                out.weight.push(w);
+                out.via.push(m);
+            }
+            out.start.push(out.to.len() as u32);
+        }
+        out
+    }
+
+    /// The hierarchy of a roadmap file, by search id, if it is sound for this roadmap's
+    /// usable edges (`None` otherwise, and it is not used): sizes agree; the levels are a
+    /// permutation; every arc of a contracted node goes up a level, every arc of a core node
+    /// stays in the core; every original edge is a usable edge of the same weight; every
+    /// shortcut's middle node is a contracted node below both ends, with arcs to both whose
+    /// weights sum to the shortcut's. Then queries end, unpacking ends (each step goes down
+    /// a level), and every route is made of usable edges. (The checksums of the file already
+    /// exclude accidental damage; this excludes a file made to mislead.)
+    ///
+    /// # Complexity
+    /// `O(n + a (d + log d))` for `a` arcs and `d` the largest number of arcs of a node.
+    pub(crate) fn from_stored(
+        stored: &StoredHierarchy,
+        index: &SearchIndex,
+        adjacency: &Adjacency,
+    ) -> Option<Self> {
+        let n = index.len();
+        let arcs = stored.to.len();
+        if stored.level.len() != n
+            || stored.start.len() != n + 1
+            || stored.via.len() != arcs
+            || stored.weight.len() != arcs
+            || stored.start.first() != Some(&0)
+            || stored.start.last().map(|&e| e as usize) != Some(arcs)
+            || stored.start.windows(2).any(|w| w[0] > w[1])
+            || stored.core > n
+            || stored.shortcuts > arcs
+        {
+            return None;
+        }
+        let mut seen = vec![false; n];
+        for &l in &stored.level {
+            let slot = seen.get_mut(l as usize)?;
+            if *slot {
+                return None;
+            }
+            *slot = true;
+        }
+        let lv = |v: u32| stored.level[v as usize];
+        let core_from = (n - stored.core) as u32;
+        let arcs_of = |v: u32| {
+            let r = stored.start[v as usize] as usize..stored.start[v as usize + 1] as usize;
+            (
+                &stored.to[r.clone()],
+                &stored.via[r.clone()],
+                &stored.weight[r],
+            )
+        };
+        // the arc of `from` to `to`, by binary search (targets sorted and distinct)
+        let find = |from: u32, to: u32| {
+            let (t, _, w) = arcs_of(from);
+            t.binary_search(&to).ok().map(|i| w[i])
+        };
+        // the arcs of node `v` are sound
+        let sound = |v: u32| -> bool {
+            let (to, via, weight) = arcs_of(v);
+            if to.windows(2).any(|p| p[0] >= p[1]) {
+                return false;
+            }
+            let in_core = lv(v) >= core_from;
+            to.iter().zip(via).zip(weight).all(|((&t, &m), &w)| {
+                if t as usize >= n || t == v || !(w >= 0.0 && w.is_finite()) {
+                    return false;
+                }
+                let upward = if in_core {
+                    lv(t) >= core_from
+                } else {
+                    lv(t) > lv(v)
+                };
+                if !upward {
+                    return false;
+                }
+                if m == EDGE {
+                    let (sv, st) = (index.rank(v), index.rank(t));
+                    adjacency.range(sv).any(|slot| {
+                        adjacency.to()[slot] == st
+                            && adjacency.weight(index, slot, sv).to_bits() == w.to_bits()
+                    })
+                } else {
+                    m < n as u32
+                        && lv(m) < core_from
+                        && lv(m) < lv(v)
+                        && lv(m) < lv(t)
+                        && matches!((find(m, v), find(m, t)), (Some(a), Some(b)) if (a + b).to_bits() == w.to_bits())
+                }
+            })
+        };
+        #[cfg(feature = "rayon")]
+        let all_sound = {
+            use rayon::prelude::*;
+            (0..n as u32).into_par_iter().with_min_len(1024).all(sound)
+        };
+        #[cfg(not(feature = "rayon"))]
+        let all_sound = (0..n as u32).all(sound);
+        if !all_sound {
+            return None;
+        }
+        Some(Self::by_search_id(
+            index,
+            &stored.level,
+            (stored.shortcuts, stored.core, arcs),
+            |v| {
+                let (to, via, weight) = arcs_of(v);
+                to.iter()
+                    .zip(via)
+                    .zip(weight)
+                    .map(|((&t, &m), &w)| (t, w, m))
+            },
+        ))
     }
 
     /// A shortest route from search id `a` to `b`: the search ids passed (both ends
@@ -798,5 +995,109 @@ mod tests {
             ..Limits::DEFAULT
         };
         assert!(Hierarchy::build_limited(r.search_index(), r.adjacency(), dense).is_none());
+    }
+
+    /// The hierarchy with a core of `roadmap()`, and its stored form.
+    fn with_core(r: &Roadmap) -> (Hierarchy, StoredHierarchy) {
+        let degree = (0..r.node_count() as u32)
+            .map(|s| r.adjacency().degree(s))
+            .max()
+            .unwrap_or(0);
+        let limits = Limits {
+            max_degree: degree,
+            min_core: 600,
+            ..Limits::DEFAULT
+        };
+        let h = Hierarchy::build_limited(r.search_index(), r.adjacency(), limits).expect("a core");
+        assert!(h.core > 0);
+        let stored = h.to_stored(r.search_index());
+        (h, stored)
+    }
+
+    #[test]
+    fn stored_hierarchies_come_back_equal() {
+        let r = roadmap();
+        let (index, adjacency) = (r.search_index(), r.adjacency());
+        let plain = Hierarchy::build(index, adjacency).expect("contracts");
+        let (cored, _) = with_core(&r);
+        for h in [plain, cored] {
+            let stored = h.to_stored(index);
+            assert_eq!(stored.level.len(), r.node_count());
+            assert!(stored.via.iter().any(|&m| m != EDGE), "has shortcuts");
+            assert_eq!(Hierarchy::from_stored(&stored, index, adjacency), Some(h));
+        }
+    }
+
+    /// Every kind of unsound stored hierarchy is refused (so no query or unpacking can loop,
+    /// and no route can use a pair of nodes that is not a usable edge).
+    #[test]
+    fn unsound_stored_hierarchies_are_refused() {
+        let r = roadmap();
+        let (index, adjacency) = (r.search_index(), r.adjacency());
+        let (_, good) = with_core(&r);
+        let n = r.node_count();
+        let core_from = (n - good.core) as u32;
+        let arcs_of = |s: &StoredHierarchy, v: usize| s.start[v] as usize..s.start[v + 1] as usize;
+        // an arc of a contracted node, a shortcut, and an edge
+        let contracted = (0..n)
+            .find(|&v| good.level[v] < core_from && !arcs_of(&good, v).is_empty())
+            .unwrap();
+        let shortcut = (0..good.to.len()).find(|&i| good.via[i] != EDGE).unwrap();
+        let edge = (0..good.to.len()).find(|&i| good.via[i] == EDGE).unwrap();
+        let core_node = (0..n).find(|&v| good.level[v] >= core_from).unwrap();
+        let mut cases: Vec<(&str, StoredHierarchy)> = Vec::new();
+        let mut case = |name, f: &dyn Fn(&mut StoredHierarchy)| {
+            let mut s = good.clone();
+            f(&mut s);
+            cases.push((name, s));
+        };
+        case("levels repeat", &|s| s.level[1] = s.level[0]);
+        case("a level out of range", &|s| s.level[0] = n as u32);
+        case("an arc goes down", &|s| {
+            let i = s.start[contracted] as usize;
+            let t = s.to[i] as usize;
+            s.level.swap(contracted, t);
+        });
+        case("a core arc leaves the core", &|s| {
+            let i = s.start[core_node] as usize;
+            s.to[i] = contracted as u32;
+        });
+        case("an edge that is not one", &|s| s.weight[edge] *= 1.5);
+        case("a shortcut that does not add up", &|s| {
+            s.weight[shortcut] = f64::from_bits(s.weight[shortcut].to_bits() + 1);
+        });
+        case("a shortcut through a higher node", &|s| {
+            s.via[shortcut] = core_node as u32;
+        });
+        case("a shortcut through no node", &|s| {
+            s.via[shortcut] = n as u32
+        });
+        case("a negative weight", &|s| s.weight[edge] = -1.0);
+        case("NaN", &|s| s.weight[edge] = f64::NAN);
+        case("an arc to itself", &|s| {
+            let i = s.start[contracted] as usize;
+            s.to[i] = contracted as u32;
+        });
+        case("an arc to no node", &|s| {
+            let last = s.to.len() - 1;
+            s.to[last] = n as u32 + 5;
+        });
+        case("ranges backwards", &|s| s.start[3] = s.start[4] + 1);
+        case("ranges past the arcs", &|s| {
+            let last = s.start.len() - 1;
+            s.start[last] += 1;
+        });
+        case("too few levels", &|s| {
+            s.level.pop();
+        });
+        case("a core larger than the roadmap", &|s| s.core = n + 1);
+        case("arcs out of order", &|s| {
+            let r = arcs_of(s, contracted);
+            s.to[r].reverse();
+        });
+        for (name, s) in &cases {
+            assert_ne!(s, &good, "{name}: changed");
+            assert_eq!(Hierarchy::from_stored(s, index, adjacency), None, "{name}");
+        }
     }
 }

@@ -39,10 +39,19 @@
 //!     for encoding 0 (read only) `n * count` `f32`; a loaded roadmap uses them without
 //!     recomputing, and recomputes them when they are missing or do not fit;
 //! 13. settings (optional, 8 bytes): rejected-edge policy (`u32`, 0 discard, 1 keep,
-//!     [`RejectedEdges`]), then 0 (`u32`); missing means discard.
+//!     [`RejectedEdges`]), then 0 (`u32`); missing means discard;
+//! 14. query index (optional, written when the roadmap has one or has declined one, see
+//!     [`Roadmap::prepare_queries`]): `status: u32` (0 made, 1 declined as it does not
+//!     contract, 2 declined as A* does less work), 0 (`u32`), node count and edge count
+//!     (`u64`); when made, then shortcuts, core nodes and arcs `a` (`u64` each), the
+//!     contraction level of each node (`n` `u32`), the arc ranges (`n + 1` `u32`), the arcs'
+//!     other ends (`a` `u32`), middle nodes (`a` `u32`, `u32::MAX` for an edge) and weights
+//!     (`a` `f64`), by node id. A loaded roadmap uses it only after checking it against its
+//!     edges (levels, upward arcs, edges and their weights, shortcuts and their halves);
+//!     one that does not fit is ignored, like a damaged landmark table.
 //!
 //! Readers ignore sections of unknown kinds, so later minor versions can add some (files
-//! without sections 12 and 13, written before them, load as before).
+//! without sections 12 to 14, written before them, load as before).
 //!
 //! # Trust
 //! Loading never panics and never trusts the file: magic, version, length, checksums, and
@@ -77,6 +86,7 @@ use crate::error::RoadmapPartsError;
 use crate::metric::Metric;
 use crate::options::{ConnectStrategy, Connection, RoadmapOptions, SamplerKind};
 
+use super::hierarchy::{QueryIndexDeclined, StoredHierarchy};
 use super::{
     EdgeChecking, EdgeState, NodeState, RejectedEdges, Roadmap, RoadmapParts, StateCounts,
 };
@@ -99,6 +109,13 @@ const LANDMARKS_HEAD: usize = 24;
 const LANDMARKS_F32: u32 = 0;
 const LANDMARKS_QUANTISED: u32 = 1;
 const SETTINGS_LEN: usize = 8;
+const INDEX_HEAD: usize = 24;
+const INDEX_SIZES: usize = 24;
+
+/// Query index section statuses.
+const INDEX_MADE: u32 = 0;
+const INDEX_DOES_NOT_CONTRACT: u32 = 1;
+const INDEX_NOT_FASTER: u32 = 2;
 
 /// The section kinds of format version 1.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -116,9 +133,10 @@ enum Kind {
     Components = 11,
     Landmarks = 12,
     Settings = 13,
+    QueryIndex = 14,
 }
 
-const KINDS: [Kind; 13] = [
+const KINDS: [Kind; 14] = [
     Kind::Summary,
     Kind::Options,
     Kind::Scene,
@@ -132,6 +150,7 @@ const KINDS: [Kind; 13] = [
     Kind::Components,
     Kind::Landmarks,
     Kind::Settings,
+    Kind::QueryIndex,
 ];
 
 impl Kind {
@@ -150,6 +169,7 @@ impl Kind {
             Kind::Components => "components",
             Kind::Landmarks => "landmarks",
             Kind::Settings => "settings",
+            Kind::QueryIndex => "query index",
         }
     }
 
@@ -291,6 +311,25 @@ pub struct RoadmapInfo {
     pub scene: Vec<u8>,
     /// The metadata blob.
     pub meta: Vec<u8>,
+    /// The query index decision the file holds, if any (see [`SavedIndex`]).
+    pub query_index: Option<SavedIndex>,
+}
+
+/// What the query index section of a roadmap file says (the head of the section, as
+/// written; the index itself is checked when the roadmap is loaded, and ignored if it does
+/// not fit).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum SavedIndex {
+    /// A contraction hierarchy: its shortcuts and its size in the file.
+    Made {
+        /// Shortcuts added to the edges.
+        shortcuts: u64,
+        /// Bytes of the section.
+        bytes: u64,
+    },
+    /// Declined, and why.
+    Declined(QueryIndexDeclined),
 }
 
 /// A loaded roadmap file.
@@ -530,39 +569,46 @@ impl Roadmap {
         let n = self.node_count();
         let m = self.edge_count();
         let landmarks = self.landmarks();
+        let stored_index = self.stored_query_index();
         let stored_keys: &[f64] = if self.key_metric.metric().needs_workspace() {
             &self.keys
         } else {
             &[]
         };
-        let lens = [
-            SUMMARY_LEN,
-            OPTIONS_LEN,
-            scene.len(),
-            meta.len(),
-            self.configs.len() * 8,
-            stored_keys.len() * 8,
-            n,
-            m * 8,
-            m * 8,
-            m,
-            n * 4,
-            LANDMARKS_HEAD + 8 + landmarks.node_count() * landmarks.count() * 2,
-            SETTINGS_LEN,
-        ];
-        let table_end = HEADER_LEN + KINDS.len() * ENTRY_LEN;
+        let kinds: Vec<Kind> = KINDS
+            .iter()
+            .copied()
+            .filter(|&k| k != Kind::QueryIndex || stored_index.is_some())
+            .collect();
+        let len_of = |k: Kind| match k {
+            Kind::Summary => SUMMARY_LEN,
+            Kind::Options => OPTIONS_LEN,
+            Kind::Scene => scene.len(),
+            Kind::Meta => meta.len(),
+            Kind::Nodes => self.configs.len() * 8,
+            Kind::Keys => stored_keys.len() * 8,
+            Kind::NodeStates => n,
+            Kind::EdgeEnds | Kind::EdgeWeights => m * 8,
+            Kind::EdgeStates => m,
+            Kind::Components => n * 4,
+            Kind::Landmarks => LANDMARKS_HEAD + 8 + landmarks.node_count() * landmarks.count() * 2,
+            Kind::Settings => SETTINGS_LEN,
+            Kind::QueryIndex => stored_index.as_ref().map_or(0, index_section_len),
+        };
+        let lens: Vec<usize> = kinds.iter().map(|&k| len_of(k)).collect();
+        let table_end = HEADER_LEN + kinds.len() * ENTRY_LEN;
         let total = table_end + lens.iter().sum::<usize>();
         let mut out = Vec::with_capacity(total);
         out.extend_from_slice(&MAGIC);
         put_u32(&mut out, FORMAT_VERSION);
-        put_u32(&mut out, KINDS.len() as u32);
+        put_u32(&mut out, kinds.len() as u32);
         put_u64(&mut out, total as u64);
         out.extend_from_slice(&version_field());
         put_u64(&mut out, 0); // flags
         put_u64(&mut out, 0); // header checksum, patched below
         put_u64(&mut out, 0); // reserved
         let mut offset = table_end;
-        for (kind, &len) in KINDS.iter().zip(&lens) {
+        for (kind, &len) in kinds.iter().zip(&lens) {
             put_u32(&mut out, *kind as u32);
             put_u32(&mut out, 0);
             put_u64(&mut out, offset as u64);
@@ -570,8 +616,8 @@ impl Roadmap {
             put_u64(&mut out, 0); // checksum, patched below
             offset += len;
         }
-        let mut starts = Vec::with_capacity(KINDS.len());
-        for kind in KINDS {
+        let mut starts = Vec::with_capacity(kinds.len());
+        for &kind in &kinds {
             starts.push(out.len());
             match kind {
                 Kind::Summary => {
@@ -638,11 +684,16 @@ impl Roadmap {
                     put_u32(&mut out, self.rejected.to_code());
                     put_u32(&mut out, 0);
                 }
+                Kind::QueryIndex => {
+                    if let Some(stored) = &stored_index {
+                        put_index_section(&mut out, stored);
+                    }
+                }
             }
         }
         starts.push(out.len());
         debug_assert_eq!(out.len(), total);
-        for i in 0..KINDS.len() {
+        for i in 0..kinds.len() {
             let sum = xxh64(&out[starts[i]..starts[i + 1]]);
             let at = HEADER_LEN + i * ENTRY_LEN + 24;
             out[at..at + 8].copy_from_slice(&sum.to_le_bytes());
@@ -787,6 +838,9 @@ impl Roadmap {
             Some(b) => parse_settings(b)?,
         };
         let landmarks = optional(Kind::Landmarks)?.and_then(parse_landmarks);
+        let index_section = optional(Kind::QueryIndex)?;
+        let saved_index = index_section.and_then(|b| saved_index_of(b, b.len() as u64));
+        let query_index = index_section.and_then(parse_index);
         let parts = RoadmapParts {
             dof: summary.dof,
             options: options.clone(),
@@ -829,6 +883,9 @@ impl Roadmap {
                 "the stored components disagree with the edges".into(),
             ));
         }
+        if let Some(stored) = query_index {
+            roadmap.install_query_index(&stored);
+        }
         let info = RoadmapInfo {
             format_version: table.version,
             prm_version: table.writer.clone(),
@@ -846,6 +903,7 @@ impl Roadmap {
             enhance_rounds: summary.enhance_rounds,
             scene: scene.clone(),
             meta: meta.clone(),
+            query_index: saved_index,
         };
         Ok(LoadedRoadmap {
             roadmap,
@@ -912,6 +970,17 @@ pub fn read_info(path: &Path) -> Result<RoadmapInfo, LoadRoadmapError> {
     let options = parse_options(&read(Kind::Options)?)?;
     let scene = read(Kind::Scene)?;
     let meta = read(Kind::Meta)?;
+    let query_index = match table.entry(Kind::QueryIndex) {
+        Ok(e) => {
+            f.seek(SeekFrom::Start(e.offset))?;
+            let mut head = Vec::new();
+            (&mut f)
+                .take(e.len.min((INDEX_HEAD + INDEX_SIZES) as u64))
+                .read_to_end(&mut head)?;
+            saved_index_of(&head, e.len)
+        }
+        Err(_) => None,
+    };
     if actual > table.file_len {
         return Err(LoadRoadmapError::TrailingBytes {
             expected: table.file_len,
@@ -935,7 +1004,21 @@ pub fn read_info(path: &Path) -> Result<RoadmapInfo, LoadRoadmapError> {
         enhance_rounds: summary.enhance_rounds,
         scene,
         meta,
+        query_index,
     })
+}
+
+/// What the first bytes `head` of a query index section of `len` bytes say.
+fn saved_index_of(head: &[u8], len: u64) -> Option<SavedIndex> {
+    match u32_at(head.get(..INDEX_HEAD)?, 0) {
+        INDEX_MADE => Some(SavedIndex::Made {
+            shortcuts: u64_at(head.get(INDEX_HEAD..INDEX_HEAD + INDEX_SIZES)?, 0),
+            bytes: len,
+        }),
+        INDEX_DOES_NOT_CONTRACT => Some(SavedIndex::Declined(QueryIndexDeclined::DoesNotContract)),
+        INDEX_NOT_FASTER => Some(SavedIndex::Declined(QueryIndexDeclined::NotFaster)),
+        _ => None,
+    }
 }
 
 /// Writes `bytes` to `path` atomically: a hidden temporary file in the same folder
@@ -1112,6 +1195,107 @@ fn parse_settings(b: &[u8]) -> Result<RejectedEdges, LoadRoadmapError> {
     let code = u32_at(b, 0);
     RejectedEdges::from_code(code)
         .ok_or_else(|| LoadRoadmapError::Corrupt(format!("unknown rejected-edge code {code}")))
+}
+
+/// A query index decision as a roadmap file holds it (see [`Roadmap::prepare_queries`]).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct StoredIndex {
+    /// Nodes of the roadmap it was made for.
+    pub(crate) nodes: usize,
+    /// Edges of the roadmap it was made for.
+    pub(crate) edges: usize,
+    /// The hierarchy by node id, or why there is none.
+    pub(crate) decision: Result<StoredHierarchy, QueryIndexDeclined>,
+}
+
+/// The byte length of the query index section of `stored`.
+fn index_section_len(stored: &StoredIndex) -> usize {
+    match &stored.decision {
+        Ok(h) => INDEX_HEAD + INDEX_SIZES + h.level.len() * 4 + h.start.len() * 4 + h.to.len() * 16,
+        Err(_) => INDEX_HEAD,
+    }
+}
+
+/// Appends the query index section of `stored`.
+fn put_index_section(out: &mut Vec<u8>, stored: &StoredIndex) {
+    put_u32(
+        out,
+        match &stored.decision {
+            Ok(_) => INDEX_MADE,
+            Err(QueryIndexDeclined::DoesNotContract) => INDEX_DOES_NOT_CONTRACT,
+            Err(QueryIndexDeclined::NotFaster) => INDEX_NOT_FASTER,
+        },
+    );
+    put_u32(out, 0);
+    put_u64(out, stored.nodes as u64);
+    put_u64(out, stored.edges as u64);
+    if let Ok(h) = &stored.decision {
+        put_u64(out, h.shortcuts as u64);
+        put_u64(out, h.core as u64);
+        put_u64(out, h.to.len() as u64);
+        for v in h.level.iter().chain(&h.start).chain(&h.to).chain(&h.via) {
+            put_u32(out, *v);
+        }
+        put_f64s(out, &h.weight);
+    }
+}
+
+/// The query index section, `None` when it does not parse (queries then use A*, and
+/// [`Roadmap::prepare_queries`] decides again, so a damaged index never stops a load).
+fn parse_index(b: &[u8]) -> Option<StoredIndex> {
+    let head = b.get(..INDEX_HEAD)?;
+    let nodes = usize::try_from(u64_at(head, 8)).ok()?;
+    let edges = usize::try_from(u64_at(head, 16)).ok()?;
+    let declined = |why| {
+        (b.len() == INDEX_HEAD).then_some(StoredIndex {
+            nodes,
+            edges,
+            decision: Err(why),
+        })
+    };
+    match u32_at(head, 0) {
+        INDEX_DOES_NOT_CONTRACT => return declined(QueryIndexDeclined::DoesNotContract),
+        INDEX_NOT_FASTER => return declined(QueryIndexDeclined::NotFaster),
+        INDEX_MADE => {}
+        _ => return None,
+    }
+    let sizes = b.get(INDEX_HEAD..INDEX_HEAD + INDEX_SIZES)?;
+    let shortcuts = usize::try_from(u64_at(sizes, 0)).ok()?;
+    let core = usize::try_from(u64_at(sizes, 8)).ok()?;
+    let arcs = usize::try_from(u64_at(sizes, 16)).ok()?;
+    // every count against the section's length before anything is allocated
+    let body = &b[INDEX_HEAD + INDEX_SIZES..];
+    let expected = nodes
+        .checked_mul(8)?
+        .checked_add(4)?
+        .checked_add(arcs.checked_mul(16)?)?;
+    if body.len() != expected {
+        return None;
+    }
+    let u32s = |at: usize, count: usize| -> Vec<u32> {
+        body[at..at + count * 4]
+            .chunks_exact(4)
+            .map(|c| u32_at(c, 0))
+            .collect()
+    };
+    let level = u32s(0, nodes);
+    let start = u32s(nodes * 4, nodes + 1);
+    let to = u32s(nodes * 8 + 4, arcs);
+    let via = u32s(nodes * 8 + 4 + arcs * 4, arcs);
+    let weight = f64s(&body[nodes * 8 + 4 + arcs * 8..]);
+    Some(StoredIndex {
+        nodes,
+        edges,
+        decision: Ok(StoredHierarchy {
+            level,
+            start,
+            to,
+            via,
+            weight,
+            shortcuts,
+            core,
+        }),
+    })
 }
 
 /// A landmark table as read from a file (node-major), before it is fitted to the roadmap.
@@ -1421,12 +1605,59 @@ mod tests {
         b[48..56].copy_from_slice(&sum.to_le_bytes());
     }
 
+    /// The bytes of the section of kind `k` (offset and length) in file `b`.
+    fn section_at(b: &[u8], k: Kind) -> (usize, usize) {
+        let count = u32_at(b, 12) as usize;
+        (0..count)
+            .map(|i| HEADER_LEN + i * ENTRY_LEN)
+            .find(|&at| u32_at(b, at) == k as u32)
+            .map(|at| (u64_at(b, at + 8) as usize, u64_at(b, at + 16) as usize))
+            .expect("the section is there")
+    }
+
+    /// A query index section that was changed (checksums made right again) is ignored: the
+    /// roadmap loads, without the index, and queries fall back to A*.
+    #[test]
+    fn a_tampered_query_index_is_ignored() {
+        let r = crate::roadmap::test_roadmaps::wall(400, 8);
+        assert!(r.hierarchy().is_some());
+        let good = r.to_bytes(b"", b"");
+        let (off, len) = section_at(&good, Kind::QueryIndex);
+        let loaded = Roadmap::from_bytes(&good).unwrap().roadmap;
+        assert_eq!(loaded.query_index(), r.query_index());
+        type Edit<'a> = Box<dyn Fn(&mut [u8]) + 'a>;
+        let edits: [(&str, Edit); 4] = [
+            (
+                "a weight",
+                Box::new(|b: &mut [u8]| b[off + len - 1] ^= 0x40),
+            ),
+            ("a status", Box::new(|b: &mut [u8]| b[off] = 9)),
+            (
+                "a level",
+                Box::new(|b: &mut [u8]| {
+                    let at = off + INDEX_HEAD + INDEX_SIZES;
+                    let next = b[at + 4..at + 8].to_vec();
+                    b[at..at + 4].copy_from_slice(&next);
+                }),
+            ),
+            ("the node count", Box::new(|b: &mut [u8]| b[off + 8] ^= 1)),
+        ];
+        for (what, edit) in &edits {
+            let mut b = good.clone();
+            edit(&mut b);
+            reseal(&mut b);
+            let loaded = Roadmap::from_bytes(&b).unwrap_or_else(|e| panic!("{what}: {e}"));
+            assert_eq!(loaded.roadmap.query_index(), None, "{what}");
+            assert!(loaded.roadmap.search(0, 1).is_some(), "{what}");
+        }
+    }
+
     #[test]
     fn absurd_counts_are_rejected_before_allocating() {
         let r = small();
         let good = r.to_bytes(b"", b"");
         // the summary is the first section, right after the table
-        let summary = HEADER_LEN + KINDS.len() * ENTRY_LEN;
+        let summary = HEADER_LEN + u32_at(&good, 12) as usize * ENTRY_LEN;
         let mut b = good.clone();
         b[summary + 16..summary + 24].copy_from_slice(&1_000_000_000_000u64.to_le_bytes());
         reseal(&mut b);

@@ -42,7 +42,7 @@ pub use build::GrowReport;
 pub use components::Components;
 pub use enhance::EnhanceReport;
 pub use hierarchy::{QueryIndex, QueryIndexDeclined};
-pub use io::{LoadRoadmapError, LoadedRoadmap, RoadmapInfo, SaveRoadmapError};
+pub use io::{LoadRoadmapError, LoadedRoadmap, RoadmapInfo, SaveRoadmapError, SavedIndex};
 pub use landmarks::{DEFAULT_LANDMARKS, Heuristic, Landmarks};
 pub(crate) use query::validate_ends;
 pub use query::{NoPathReason, QueryOutcome, Solution};
@@ -788,6 +788,51 @@ impl Roadmap {
     /// [`Heuristic::Hierarchy`].
     pub fn query_index(&self) -> Option<QueryIndex> {
         self.hierarchy_if_ready().map(QueryIndex::of)
+    }
+
+    /// The current decision of [`prepare_queries`](Self::prepare_queries), without making
+    /// one: `None` when there is none yet (or the edges changed since), else what
+    /// `prepare_queries` would return at once. A roadmap file keeps the decision (the
+    /// hierarchy, or why there is none), so a loaded roadmap has it when the saved one did.
+    pub fn query_index_decision(&self) -> Option<Result<QueryIndex, QueryIndexDeclined>> {
+        let decision = self.search.get()?.hierarchy.get()?;
+        Some(decision.as_ref().map(QueryIndex::of).map_err(|e| *e))
+    }
+
+    /// The query index decision to save in a roadmap file: the hierarchy by node id, or why
+    /// there is none; `None` when no decision is current (nothing is computed here).
+    pub(crate) fn stored_query_index(&self) -> Option<io::StoredIndex> {
+        let index = self.search.get()?;
+        let decision = match index.hierarchy.get()? {
+            Ok(h) => Ok(h.to_stored(index)),
+            Err(why) => Err(*why),
+        };
+        Some(io::StoredIndex {
+            nodes: self.node_count(),
+            edges: self.edge_count(),
+            decision,
+        })
+    }
+
+    /// Adopts a query index decision read from a roadmap file, if it was made for this many
+    /// nodes and edges and (a hierarchy) passes [`Hierarchy::from_stored`]'s checks against
+    /// the usable edges; otherwise it is ignored and queries use A* until
+    /// [`prepare_queries`](Self::prepare_queries) decides again.
+    ///
+    /// [`Hierarchy::from_stored`]: hierarchy::Hierarchy::from_stored
+    pub(crate) fn install_query_index(&self, stored: &io::StoredIndex) {
+        if stored.nodes != self.node_count() || stored.edges != self.edge_count() {
+            return;
+        }
+        let index = self.search_index();
+        let decision = match &stored.decision {
+            Ok(h) => match hierarchy::Hierarchy::from_stored(h, index, self.adjacency()) {
+                Some(h) => Ok(h),
+                None => return,
+            },
+            Err(why) => Err(*why),
+        };
+        let _ = index.hierarchy.set(decision);
     }
 
     /// The landmark table if it has been computed (or loaded) and is still current.

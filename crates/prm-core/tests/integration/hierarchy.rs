@@ -273,3 +273,76 @@ fn hierarchy_does_not_depend_on_the_search_numbering() {
     assert!(grown.query_index().is_some());
     assert_eq!(grown.query_index(), copy.query_index());
 }
+
+/// A roadmap file keeps the query index: the loaded roadmap searches the saved hierarchy
+/// (checked, not recomputed) with the same answers, and saves the same bytes again.
+#[test]
+fn saved_query_index_is_loaded() {
+    let scene = maze();
+    let r = build(&scene, 3000, 1, EdgeChecking::Eager);
+    let plain_bytes = r.to_bytes(b"scene", b"");
+    let index = r.prepare_queries().expect("a maze pays");
+    let bytes = r.to_bytes(b"scene", b"");
+    assert!(bytes.len() > plain_bytes.len() + 16 * index.arcs);
+    let loaded = Roadmap::from_bytes(&bytes).unwrap().roadmap;
+    let again = loaded.query_index().expect("loaded with its index");
+    assert_eq!(
+        (again.shortcuts, again.arcs, again.core),
+        (index.shortcuts, index.arcs, index.core)
+    );
+    assert_eq!(loaded.prepare_queries(), Ok(again), "not made again");
+    for (s, g) in [
+        ([1.0, 1.0], [9.0, 9.0]),
+        ([9.5, 1.0], [0.5, 9.0]),
+        ([5.0, 3.0], [5.0, 7.0]),
+    ] {
+        let a = answer(&r, &scene, s, g);
+        assert!(a.path().is_some());
+        assert_eq!(a, answer(&loaded, &scene, s, g));
+    }
+    check_optimal(&loaded, &[0, 1500]).unwrap();
+    assert_eq!(loaded.to_bytes(b"scene", b""), bytes);
+    // a roadmap without a decision writes no index section
+    let fresh = Roadmap::from_bytes(&plain_bytes).unwrap().roadmap;
+    assert_eq!(fresh.query_index(), None);
+    assert_eq!(fresh.to_bytes(b"scene", b""), plain_bytes);
+}
+
+/// A declined index is saved as a decision too, so that a loaded roadmap does not spend the
+/// contraction again to decline it; changing the edges drops a loaded index as a made one.
+#[test]
+fn saved_decisions_stand_until_the_edges_change() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let opts = RoadmapOptions::default()
+        .with_samples(400)
+        .with_seed(1)
+        .with_k(150);
+    let dense = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+    let before = dense.to_bytes(b"", b"").len();
+    assert_eq!(
+        dense.prepare_queries(),
+        Err(QueryIndexDeclined::DoesNotContract)
+    );
+    let bytes = dense.to_bytes(b"", b"");
+    assert!(bytes.len() > before, "the decision is saved");
+    let loaded = Roadmap::from_bytes(&bytes).unwrap().roadmap;
+    assert_eq!(loaded.query_index(), None);
+    assert_eq!(loaded.to_bytes(b"", b""), bytes, "and kept");
+
+    let maze = maze();
+    let space = square(0.05);
+    let local = Exact(&maze);
+    let c = ctx(&space, &maze, &local);
+    let r = build(&maze, 1500, 3, EdgeChecking::Eager);
+    r.prepare_queries().expect("a maze pays");
+    let mut loaded = Roadmap::from_bytes(&r.to_bytes(b"", b"")).unwrap().roadmap;
+    assert!(loaded.query_index().is_some());
+    loaded
+        .grow(&c, 50, &Termination::none(), &mut no_progress)
+        .unwrap();
+    assert_eq!(loaded.query_index(), None, "growing drops it");
+    check_optimal_with(&loaded, &[0, 1520], Heuristic::Hierarchy).unwrap();
+}
