@@ -43,7 +43,7 @@ pub fn run(args: InfoArgs) -> CliResult {
     let index = match info.query_index {
         Some(SavedIndex::Made { shortcuts, bytes }) => (
             format!(
-                "contraction hierarchy with {shortcuts} shortcuts ({}), searched by the queries",
+                "contraction hierarchy with {shortcuts} shortcuts ({} in the file), searched by the queries",
                 job::human_bytes(bytes)
             ),
             json!({ "made": true, "shortcuts": shortcuts, "bytes": bytes }),

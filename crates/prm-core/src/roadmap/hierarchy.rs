@@ -966,22 +966,21 @@ mod tests {
         check(&r, &h);
     }
 
+    /// The largest degree of `r` before contraction: with it as the limit, nodes whose
+    /// degree grows past it are left over as a core.
+    fn largest_degree(r: &Roadmap) -> usize {
+        (0..r.node_count() as u32)
+            .map(|s| r.adjacency().degree(s))
+            .max()
+            .unwrap_or(0)
+    }
+
     #[test]
     fn routes_through_a_core_equal_dijkstra() {
         let r = roadmap();
-        // the largest degree before contraction: nodes whose degree grows past it are left over
-        let degree = (0..r.node_count() as u32)
-            .map(|s| r.adjacency().degree(s))
-            .max()
-            .unwrap_or(0);
-        let limits = Limits {
-            max_degree: degree,
-            min_core: 600,
-            ..Limits::DEFAULT
-        };
-        let h = Hierarchy::build_limited(r.search_index(), r.adjacency(), limits).expect("a core");
-        assert!(h.core > 0, "core {}", h.core);
+        let (h, _) = with_core(&r);
         check(&r, &h);
+        let degree = largest_degree(&r);
         // no hierarchy when the core would be too big, or a node has too many neighbours
         let small = Limits {
             max_degree: degree,
@@ -999,17 +998,13 @@ mod tests {
 
     /// The hierarchy with a core of `roadmap()`, and its stored form.
     fn with_core(r: &Roadmap) -> (Hierarchy, StoredHierarchy) {
-        let degree = (0..r.node_count() as u32)
-            .map(|s| r.adjacency().degree(s))
-            .max()
-            .unwrap_or(0);
         let limits = Limits {
-            max_degree: degree,
+            max_degree: largest_degree(r),
             min_core: 600,
             ..Limits::DEFAULT
         };
         let h = Hierarchy::build_limited(r.search_index(), r.adjacency(), limits).expect("a core");
-        assert!(h.core > 0);
+        assert!(h.core > 0, "core {}", h.core);
         let stored = h.to_stored(r.search_index());
         (h, stored)
     }

@@ -164,10 +164,8 @@ fn growing_drops_the_hierarchy() {
     assert!(r.query_index().is_some());
 }
 
-/// A dense roadmap (k far above the hierarchy's degree limit) is declined, and queries keep
-/// working with landmarks.
-#[test]
-fn dense_roadmaps_are_declined() {
+/// A roadmap around a wall with a gap with k = 150, far above the hierarchy's degree limit.
+fn dense() -> (Scene, Roadmap) {
     let scene = Scene::wall_with_gap(4.0, 6.0);
     let space = square(0.05);
     let local = Exact(&scene);
@@ -177,6 +175,14 @@ fn dense_roadmaps_are_declined() {
         .with_seed(1)
         .with_k(150);
     let r = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+    (scene, r)
+}
+
+/// A dense roadmap (k far above the hierarchy's degree limit) is declined, and queries keep
+/// working with landmarks.
+#[test]
+fn dense_roadmaps_are_declined() {
+    let (scene, r) = dense();
     assert_eq!(
         r.prepare_queries(),
         Err(QueryIndexDeclined::DoesNotContract)
@@ -312,15 +318,7 @@ fn saved_query_index_is_loaded() {
 /// contraction again to decline it; changing the edges drops a loaded index as a made one.
 #[test]
 fn saved_decisions_stand_until_the_edges_change() {
-    let scene = Scene::wall_with_gap(4.0, 6.0);
-    let space = square(0.05);
-    let local = Exact(&scene);
-    let c = ctx(&space, &scene, &local);
-    let opts = RoadmapOptions::default()
-        .with_samples(400)
-        .with_seed(1)
-        .with_k(150);
-    let dense = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+    let (_, dense) = dense();
     let before = dense.to_bytes(b"", b"").len();
     assert_eq!(
         dense.prepare_queries(),
