@@ -430,77 +430,86 @@ impl Hierarchy {
             }
             *slot = true;
         }
-        let lv = |v: u32| stored.level[v as usize];
-        let core_from = (n - stored.core) as u32;
+        // in range, so that renumbering is safe; the rest is checked by search id, where the
+        // ends and the middle node of an arc lie near each other in memory
+        if stored.to.iter().any(|&t| t as usize >= n)
+            || stored.via.iter().any(|&m| m != EDGE && m as usize >= n)
+        {
+            return None;
+        }
         let arcs_of = |v: u32| {
             let r = stored.start[v as usize] as usize..stored.start[v as usize + 1] as usize;
-            (
-                &stored.to[r.clone()],
-                &stored.via[r.clone()],
-                &stored.weight[r],
-            )
+            stored.to[r.clone()]
+                .iter()
+                .zip(&stored.via[r.clone()])
+                .zip(&stored.weight[r])
+                .map(|((&t, &m), &w)| (t, w, m))
         };
-        // the arc of `from` to `to`, by binary search (targets sorted and distinct)
-        let find = |from: u32, to: u32| {
-            let (t, _, w) = arcs_of(from);
-            t.binary_search(&to).ok().map(|i| w[i])
-        };
-        // the arcs of node `v` are sound
-        let sound = |v: u32| -> bool {
-            let (to, via, weight) = arcs_of(v);
-            if to.windows(2).any(|p| p[0] >= p[1]) {
+        let h = Self::by_search_id(
+            index,
+            &stored.level,
+            (stored.shortcuts, stored.core, arcs),
+            arcs_of,
+        );
+        h.sound(index, adjacency).then_some(h)
+    }
+
+    /// Whether every arc is sound (see [`from_stored`](Self::from_stored)); checked in
+    /// parallel with `rayon`.
+    fn sound(&self, index: &SearchIndex, adjacency: &Adjacency) -> bool {
+        let n = self.level.len();
+        let core_from = (n - self.core.min(n)) as u32;
+        let lv = |s: u32| self.level.get(s as usize).copied().unwrap_or(u32::MAX);
+        let node_ok = |s: u32| -> bool {
+            let r = self.range(s);
+            // sorted by `by_search_id`: equal neighbours mean a target listed twice
+            if self.to[r.clone()].windows(2).any(|p| p[0] >= p[1]) {
                 return false;
             }
-            let in_core = lv(v) >= core_from;
-            to.iter().zip(via).zip(weight).all(|((&t, &m), &w)| {
-                if t as usize >= n || t == v || !(w >= 0.0 && w.is_finite()) {
+            let in_core = lv(s) >= core_from;
+            r.into_iter().all(|slot| {
+                let (t, m, w) = (self.to[slot], self.via[slot], self.weight[slot]);
+                if t as usize >= n || t == s || !(w >= 0.0 && w.is_finite()) {
                     return false;
                 }
                 let upward = if in_core {
                     lv(t) >= core_from
                 } else {
-                    lv(t) > lv(v)
+                    lv(t) > lv(s)
                 };
                 if !upward {
                     return false;
                 }
                 if m == EDGE {
-                    let (sv, st) = (index.rank(v), index.rank(t));
-                    adjacency.range(sv).any(|slot| {
-                        adjacency.to()[slot] == st
-                            && adjacency.weight(index, slot, sv).to_bits() == w.to_bits()
+                    adjacency.range(s).any(|x| {
+                        adjacency.to()[x] == t
+                            && adjacency.weight(index, x, s).to_bits() == w.to_bits()
                     })
                 } else {
-                    m < n as u32
+                    (m as usize) < n
                         && lv(m) < core_from
-                        && lv(m) < lv(v)
+                        && lv(m) < lv(s)
                         && lv(m) < lv(t)
-                        && matches!((find(m, v), find(m, t)), (Some(a), Some(b)) if (a + b).to_bits() == w.to_bits())
+                        && matches!(
+                            (self.arc(m, s), self.arc(m, t)),
+                            (Some(a), Some(b))
+                                if (self.weight[a] + self.weight[b]).to_bits() == w.to_bits()
+                        )
                 }
             })
         };
         #[cfg(feature = "rayon")]
-        let all_sound = {
+        {
             use rayon::prelude::*;
-            (0..n as u32).into_par_iter().with_min_len(1024).all(sound)
-        };
-        #[cfg(not(feature = "rayon"))]
-        let all_sound = (0..n as u32).all(sound);
-        if !all_sound {
-            return None;
+            (0..n as u32)
+                .into_par_iter()
+                .with_min_len(1024)
+                .all(node_ok)
         }
-        Some(Self::by_search_id(
-            index,
-            &stored.level,
-            (stored.shortcuts, stored.core, arcs),
-            |v| {
-                let (to, via, weight) = arcs_of(v);
-                to.iter()
-                    .zip(via)
-                    .zip(weight)
-                    .map(|((&t, &m), &w)| (t, w, m))
-            },
-        ))
+        #[cfg(not(feature = "rayon"))]
+        {
+            (0..n as u32).all(node_ok)
+        }
     }
 
     /// A shortest route from search id `a` to `b`: the search ids passed (both ends
@@ -1035,7 +1044,7 @@ mod tests {
         let arcs_of = |s: &StoredHierarchy, v: usize| s.start[v] as usize..s.start[v + 1] as usize;
         // an arc of a contracted node, a shortcut, and an edge
         let contracted = (0..n)
-            .find(|&v| good.level[v] < core_from && !arcs_of(&good, v).is_empty())
+            .find(|&v| good.level[v] < core_from && arcs_of(&good, v).len() >= 2)
             .unwrap();
         let shortcut = (0..good.to.len()).find(|&i| good.via[i] != EDGE).unwrap();
         let edge = (0..good.to.len()).find(|&i| good.via[i] == EDGE).unwrap();
@@ -1086,13 +1095,26 @@ mod tests {
             s.level.pop();
         });
         case("a core larger than the roadmap", &|s| s.core = n + 1);
-        case("arcs out of order", &|s| {
+        case("a target listed twice", &|s| {
             let r = arcs_of(s, contracted);
-            s.to[r].reverse();
+            assert!(r.len() >= 2);
+            s.to[r.start + 1] = s.to[r.start];
+            s.via[r.start + 1] = s.via[r.start];
+            s.weight[r.start + 1] = s.weight[r.start];
         });
         for (name, s) in &cases {
             assert_ne!(s, &good, "{name}: changed");
             assert_eq!(Hierarchy::from_stored(s, index, adjacency), None, "{name}");
         }
+        // the order of a node's arcs in the file does not matter
+        let mut reordered = good.clone();
+        let r = arcs_of(&reordered, contracted);
+        reordered.to[r.clone()].reverse();
+        reordered.via[r.clone()].reverse();
+        reordered.weight[r].reverse();
+        assert_eq!(
+            Hierarchy::from_stored(&reordered, index, adjacency),
+            Hierarchy::from_stored(&good, index, adjacency)
+        );
     }
 }
