@@ -33,6 +33,22 @@ fn build(dir: &tempfile::TempDir, scene: &str, name: &str, flags: &[&str]) -> Pa
     out
 }
 
+/// `prm query FILE FLAGS...`.
+fn query(file: &Path, flags: &[&str]) -> std::process::Output {
+    let f = s(file);
+    let mut args = vec!["query", f.as_str()];
+    args.extend_from_slice(flags);
+    prm(&args)
+}
+
+/// The path lengths of `prm query --json` lines.
+fn path_lengths(o: &std::process::Output) -> Vec<f64> {
+    stdout(o)
+        .lines()
+        .map(|l| json_of(l)["path_length"].as_f64().unwrap())
+        .collect()
+}
+
 #[test]
 fn build_then_info_then_query() {
     let dir = tmp();
@@ -76,7 +92,7 @@ fn build_then_info_then_query() {
     assert!(text.contains("format     version 1"), "{text}");
 
     // query --json has every key of plan --json, plus load_ms
-    let q = prm(&["query", &s(&f), "--json"]);
+    let q = query(&f, &["--json"]);
     assert_eq!(q.status.code(), Some(0), "{}", stderr(&q));
     let qv = json_of(&stdout(&q));
     let p = prm(&[
@@ -94,11 +110,11 @@ fn build_then_info_then_query() {
     assert_eq!(qv["status"], "found");
     assert_eq!(qv["roadmap"]["nodes"], v["nodes"]);
     // explicit start and goal, human output
-    let h = prm(&["query", &s(&f), "--start", "1,1", "--goal", "9,9"]);
+    let h = query(&f, &["--start", "1,1", "--goal", "9,9"]);
     assert_eq!(h.status.code(), Some(0), "{}", stderr(&h));
     assert!(stdout(&h).contains("path "), "{}", stdout(&h));
     // a query through the same roadmap is deterministic
-    let again = json_of(&stdout(&prm(&["query", &s(&f), "--json"])));
+    let again = json_of(&stdout(&query(&f, &["--json"])));
     assert_eq!(again["path"], qv["path"]);
 }
 
@@ -130,7 +146,7 @@ fn batch_queries_print_json_lines_and_a_summary() {
         "sx,sy,gx,gy\n1,1,9,9\n# comment\n\n1,9,9,1\n2,5,8,5\n",
     )
     .unwrap();
-    let out = prm(&["query", &s(&f), "--queries", &s(&csv), "--json"]);
+    let out = query(&f, &["--queries", &s(&csv), "--json"]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let lines: Vec<Value> = stdout(&out).lines().map(json_of).collect();
     assert_eq!(lines.len(), 3);
@@ -143,7 +159,7 @@ fn batch_queries_print_json_lines_and_a_summary() {
     assert_eq!(summary["unsolved"], 0);
     assert!(summary["median_query_ms"].as_f64().is_some());
     // human mode: the summary on stdout
-    let h = prm(&["query", &s(&f), "--queries", &s(&csv)]);
+    let h = query(&f, &["--queries", &s(&csv)]);
     assert!(
         stdout(&h).contains("3 queries: 3 solved, 0 unsolved"),
         "{}",
@@ -151,14 +167,7 @@ fn batch_queries_print_json_lines_and_a_summary() {
     );
     // with the query index: the same costs, and a line saying what was made (on 400 nodes of
     // an open scene the trial may go either way; on a maze the hierarchy is kept)
-    let indexed = prm(&[
-        "query",
-        &s(&f),
-        "--queries",
-        &s(&csv),
-        "--index",
-        "--no-smooth",
-    ]);
+    let indexed = query(&f, &["--queries", &s(&csv), "--index", "--no-smooth"]);
     assert_eq!(indexed.status.code(), Some(0), "{}", stderr(&indexed));
     let text = stdout(&indexed);
     assert!(
@@ -172,43 +181,25 @@ fn batch_queries_print_json_lines_and_a_summary() {
         "maze.roadmap",
         &["--samples", "3000"],
     );
-    let m = prm(&["query", &s(&maze), "--index", "--no-smooth"]);
+    let m = query(&maze, &["--index", "--no-smooth"]);
     assert_eq!(m.status.code(), Some(0), "{}", stderr(&m));
     assert!(
         stdout(&m).contains("index      contraction hierarchy with"),
         "{}",
         stdout(&m)
     );
-    let plain = prm(&[
-        "query",
-        &s(&f),
-        "--queries",
-        &s(&csv),
-        "--no-smooth",
-        "--json",
-    ]);
-    let indexed = prm(&[
-        "query",
-        &s(&f),
-        "--queries",
-        &s(&csv),
-        "--no-smooth",
-        "--json",
-        "--index",
-    ]);
-    let lengths = |o: &std::process::Output| -> Vec<f64> {
-        stdout(o)
-            .lines()
-            .map(|l| json_of(l)["path_length"].as_f64().unwrap())
-            .collect()
-    };
-    for (a, b) in lengths(&plain).iter().zip(lengths(&indexed)) {
+    let plain = query(&f, &["--queries", &s(&csv), "--no-smooth", "--json"]);
+    let indexed = query(
+        &f,
+        &["--queries", &s(&csv), "--no-smooth", "--json", "--index"],
+    );
+    for (a, b) in path_lengths(&plain).iter().zip(path_lengths(&indexed)) {
         assert!((a - b).abs() <= 1e-9 * a, "{a} vs {b}");
     }
     assert!(json_of(&stderr(&indexed))["index_ms"].as_f64().is_some());
     // errors name the line and column
     std::fs::write(&csv, "1,1,9,9\n1,1,x,9\n").unwrap();
-    let bad = prm(&["query", &s(&f), "--queries", &s(&csv)]);
+    let bad = query(&f, &["--queries", &s(&csv)]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(
         stderr(&bad).contains("line 2, column 3"),
@@ -216,7 +207,7 @@ fn batch_queries_print_json_lines_and_a_summary() {
         stderr(&bad)
     );
     std::fs::write(&csv, "1,1,9\n").unwrap();
-    let bad = prm(&["query", &s(&f), "--queries", &s(&csv)]);
+    let bad = query(&f, &["--queries", &s(&csv)]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(
         stderr(&bad).contains("line 1: has 3 values"),
@@ -237,14 +228,7 @@ fn unsolved_query_exits_1() {
     );
     let csv = dir.path().join("q.csv");
     std::fs::write(&csv, "1,1,1.5,1.5\n1,1,9,9\n").unwrap();
-    let out = prm(&[
-        "query",
-        &s(&f),
-        "--queries",
-        &s(&csv),
-        "--json",
-        "--no-smooth",
-    ]);
+    let out = query(&f, &["--queries", &s(&csv), "--json", "--no-smooth"]);
     let err = stderr(&out);
     let summary = json_of(err.lines().find(|l| l.starts_with('{')).unwrap_or_default());
     assert_eq!(summary["solved"], 1, "{err}");
@@ -292,27 +276,17 @@ fn changed_scene_is_revalidated_and_update_saves_it() {
         "arm7.roadmap",
         &["--samples", "300"],
     );
-    let out = prm(&[
-        "query",
-        &s(&f),
-        "--scene",
-        "scenes/arm7-moved.toml",
-        "--json",
-        "--no-smooth",
-    ]);
+    let out = query(
+        &f,
+        &["--scene", "scenes/arm7-moved.toml", "--json", "--no-smooth"],
+    );
     assert!(matches!(out.status.code(), Some(0 | 1)), "{}", stderr(&out));
     let v = json_of(&stdout(&out));
     let rv = &v["revalidation"];
     assert_eq!(rv["changed_obstacles"].as_array().unwrap().len(), 3, "{rv}");
     assert!(rv["edges_checked"].as_u64().unwrap() > 0);
     assert!(rv["ms"].as_f64().is_some());
-    let human = prm(&[
-        "query",
-        &s(&f),
-        "--scene",
-        "scenes/arm7-moved.toml",
-        "--no-smooth",
-    ]);
+    let human = query(&f, &["--scene", "scenes/arm7-moved.toml", "--no-smooth"]);
     assert!(
         stdout(&human).contains("changed state"),
         "{}",
@@ -348,7 +322,7 @@ fn changed_scene_is_revalidated_and_update_saves_it() {
         rejected
     );
     // another robot is refused
-    let other = prm(&["query", &s(&f), "--scene", "scenes/narrow-passage.toml"]);
+    let other = query(&f, &["--scene", "scenes/narrow-passage.toml"]);
     assert_eq!(other.status.code(), Some(2));
     let e = stderr(&other);
     assert!(
@@ -371,7 +345,7 @@ fn lazy_roadmaps_answer_with_valid_paths_and_save_what_they_learned() {
     assert_eq!(info["checking"], "lazy");
     let unchecked = info["edges_by_state"]["unchecked"].as_u64().unwrap();
     assert!(unchecked > 0);
-    let out = prm(&["query", &s(&f), "--json", "--no-smooth", "--save"]);
+    let out = query(&f, &["--json", "--no-smooth", "--save"]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let v = json_of(&stdout(&out));
     // re-check the answer with a dense checker
@@ -392,7 +366,7 @@ fn lazy_roadmaps_answer_with_valid_paths_and_save_what_they_learned() {
     assert!(after["edges_by_state"]["valid"].as_u64().unwrap() > 0);
     // without --save the file is unchanged
     let bytes = std::fs::read(&f).unwrap();
-    let again = prm(&["query", &s(&f), "--start", "1,9", "--goal", "9,1", "--json"]);
+    let again = query(&f, &["--start", "1,9", "--goal", "9,1", "--json"]);
     assert_eq!(again.status.code(), Some(0), "{}", stderr(&again));
     assert_eq!(std::fs::read(&f).unwrap(), bytes);
 }
@@ -541,7 +515,7 @@ fn issue_4_removing_an_obstacle_frees_rejected_edges() {
         "every edge is free now"
     );
     assert_eq!(after["components"], 1);
-    let q = prm(&["query", &s(&f), "--json"]);
+    let q = query(&f, &["--json"]);
     assert_eq!(q.status.code(), Some(0), "{}", stderr(&q));
 }
 
@@ -567,7 +541,7 @@ fn build_index_is_saved_and_used() {
         "{}",
         stdout(&built)
     );
-    let q = prm(&["query", &s(&f), "--no-smooth"]);
+    let q = query(&f, &["--no-smooth"]);
     assert_eq!(q.status.code(), Some(0), "{}", stderr(&q));
     assert!(
         stdout(&q).contains("saved with the roadmap; queries search it"),
@@ -581,16 +555,9 @@ fn build_index_is_saved_and_used() {
         &["--samples", "3000"],
     );
     let csv = "scenes/maze-queries.csv";
-    let batch =
-        |file: &PathBuf| prm(&["query", &s(file), "--queries", csv, "--no-smooth", "--json"]);
+    let batch = |file: &PathBuf| query(file, &["--queries", csv, "--no-smooth", "--json"]);
     let (a, b) = (batch(&plain), batch(&f));
-    let lengths = |o: &std::process::Output| -> Vec<f64> {
-        stdout(o)
-            .lines()
-            .map(|l| json_of(l)["path_length"].as_f64().unwrap())
-            .collect()
-    };
-    let (la, lb) = (lengths(&a), lengths(&b));
+    let (la, lb) = (path_lengths(&a), path_lengths(&b));
     assert_eq!(la.len(), 200);
     for (x, y) in la.iter().zip(&lb) {
         assert!((x - y).abs() <= 1e-9 * x, "{x} vs {y}");
@@ -623,7 +590,7 @@ fn build_index_is_saved_and_used() {
     let v = json_of(&stdout(&built));
     assert!(v["index_declined"].is_string(), "{v}");
     assert_eq!(info(&arm)["made"], false);
-    let q = prm(&["query", &s(&arm), "--index", "--no-smooth"]);
+    let q = query(&arm, &["--index", "--no-smooth"]);
     assert!(
         stdout(&q).contains("index      declined when the roadmap was saved"),
         "{}",
@@ -633,6 +600,6 @@ fn build_index_is_saved_and_used() {
     // growing drops the saved index
     let grown = prm(&["build", "--extend", &s(&f), "--samples", "200"]);
     assert_eq!(grown.status.code(), Some(0), "{}", stderr(&grown));
-    let q = prm(&["query", &s(&f), "--no-smooth"]);
+    let q = query(&f, &["--no-smooth"]);
     assert!(!stdout(&q).contains("index "), "{}", stdout(&q));
 }
