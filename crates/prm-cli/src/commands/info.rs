@@ -41,9 +41,11 @@ pub fn run(args: InfoArgs) -> CliResult {
     let edge_check = job::meta_edge_check(&info.meta).map(|c| c.to_string());
     let c = info.edge_states;
     let index = match info.query_index {
-        Some(SavedIndex::Made { shortcuts, bytes }) => (
+        Some(SavedIndex::Made {
+            shortcuts, bytes, ..
+        }) => (
             format!(
-                "contraction hierarchy with {shortcuts} shortcuts ({} in the file), searched by the queries",
+                "contraction hierarchy with {shortcuts} shortcuts ({} in the file), checked when loaded and searched by the queries",
                 job::human_bytes(bytes)
             ),
             json!({ "made": true, "shortcuts": shortcuts, "bytes": bytes }),

@@ -405,9 +405,10 @@ fn bad_files_exit_2_with_one_sentence_naming_the_file() {
         (
             "flipped.roadmap",
             {
+                // a byte of the summary, the first section after the section table
                 let mut b = good.clone();
-                let i = b.len() - 20;
-                b[i] ^= 0x40;
+                let count = u32::from_le_bytes([b[12], b[13], b[14], b[15]]) as usize;
+                b[64 + 32 * count + 10] ^= 0x40;
                 b
             },
             "checksum",
@@ -417,9 +418,6 @@ fn bad_files_exit_2_with_one_sentence_naming_the_file() {
         let p = dir.path().join(name);
         std::fs::write(&p, bytes).unwrap();
         for cmd in ["query", "info"] {
-            if cmd == "info" && name == "flipped.roadmap" {
-                continue; // info reads only the header and small sections
-            }
             let out = prm(&[cmd, &s(&p)]);
             assert_eq!(out.status.code(), Some(2), "{cmd} {name}");
             let e = stderr(&out);

@@ -397,12 +397,21 @@ impl Hierarchy {
     /// permutation; every arc of a contracted node goes up a level, every arc of a core node
     /// stays in the core; every original edge is a usable edge of the same weight; every
     /// shortcut's middle node is a contracted node below both ends, with arcs to both whose
-    /// weights sum to the shortcut's. Then queries end, unpacking ends (each step goes down
-    /// a level), and every route is made of usable edges. (The checksums of the file already
-    /// exclude accidental damage; this excludes a file made to mislead.)
+    /// weights sum to the shortcut's; and every usable edge is an arc of its lower end (of
+    /// both ends in the core) no heavier than the edge, as contraction leaves it.
+    ///
+    /// Then a query ends, every route is made of usable edges, and unpacking an arc ends
+    /// (each step goes down a level; a route longer than any shortest one, which only a
+    /// doctored file can give, is given up for A*, see [`route`](Self::route)). A hierarchy
+    /// written by this code for other edge states (a file changed after saving) passes only
+    /// if no usable edge is missing from it, and then still gives the shortest routes: its
+    /// arcs are paths of the current edges, and every current edge is no shorter than an
+    /// arc. (Checksums already exclude accidental damage; these checks exclude a file that
+    /// would make the queries loop, fail or leave the roadmap's edges.)
     ///
     /// # Complexity
-    /// `O(n + a (d + log d))` for `a` arcs and `d` the largest number of arcs of a node.
+    /// `O(n + m log d + a log d)` for `m` usable edges, `a` arcs and `d` the largest degree,
+    /// in parallel with `rayon`.
     pub(crate) fn from_stored(
         stored: &StoredHierarchy,
         index: &SearchIndex,
@@ -454,19 +463,40 @@ impl Hierarchy {
         h.sound(index, adjacency).then_some(h)
     }
 
-    /// Whether every arc is sound (see [`from_stored`](Self::from_stored)); checked in
-    /// parallel with `rayon`.
+    /// Whether every arc is sound and every usable edge is represented (see
+    /// [`from_stored`](Self::from_stored)); checked in parallel with `rayon`.
     fn sound(&self, index: &SearchIndex, adjacency: &Adjacency) -> bool {
         let n = self.level.len();
         let core_from = (n - self.core.min(n)) as u32;
         let lv = |s: u32| self.level.get(s as usize).copied().unwrap_or(u32::MAX);
-        let node_ok = |s: u32| -> bool {
+        // `edges`: the usable edges of `s` as (other end, weight), sorted (reused buffer)
+        let node_ok = |edges: &mut Vec<(u32, f64)>, s: u32| -> bool {
             let r = self.range(s);
             // sorted by `by_search_id`: equal neighbours mean a target listed twice
             if self.to[r.clone()].windows(2).any(|p| p[0] >= p[1]) {
                 return false;
             }
+            edges.clear();
+            edges.extend(
+                adjacency
+                    .range(s)
+                    .map(|x| (adjacency.to()[x], adjacency.weight(index, x, s))),
+            );
+            edges.sort_by(|p, q| p.0.cmp(&q.0).then(p.1.total_cmp(&q.1)));
             let in_core = lv(s) >= core_from;
+            // complete: every usable edge s-t is an arc of its lower end (of both ends in the
+            // core) no heavier than the edge, as contraction keeps it (or a lighter shortcut)
+            let complete = edges.iter().all(|&(t, w)| {
+                let below = if in_core {
+                    lv(t) >= core_from
+                } else {
+                    lv(s) < lv(t)
+                };
+                t == s || !below || self.arc(s, t).is_some_and(|a| self.weight[a] <= w)
+            });
+            if !complete {
+                return false;
+            }
             r.into_iter().all(|slot| {
                 let (t, m, w) = (self.to[slot], self.via[slot], self.weight[slot]);
                 if t as usize >= n || t == s || !(w >= 0.0 && w.is_finite()) {
@@ -481,10 +511,12 @@ impl Hierarchy {
                     return false;
                 }
                 if m == EDGE {
-                    adjacency.range(s).any(|x| {
-                        adjacency.to()[x] == t
-                            && adjacency.weight(index, x, s).to_bits() == w.to_bits()
-                    })
+                    // a usable edge s-t of exactly this weight
+                    let first = edges.partition_point(|e| e.0 < t);
+                    edges[first..]
+                        .iter()
+                        .take_while(|e| e.0 == t)
+                        .any(|e| e.1.to_bits() == w.to_bits())
                 } else {
                     (m as usize) < n
                         && lv(m) < core_from
@@ -504,11 +536,13 @@ impl Hierarchy {
             (0..n as u32)
                 .into_par_iter()
                 .with_min_len(1024)
-                .all(node_ok)
+                .map_init(Vec::new, node_ok)
+                .all(|ok| ok)
         }
         #[cfg(not(feature = "rayon"))]
         {
-            (0..n as u32).all(node_ok)
+            let mut edges = Vec::new();
+            (0..n as u32).all(|s| node_ok(&mut edges, s))
         }
     }
 
@@ -603,18 +637,35 @@ impl Hierarchy {
             x = at.parent;
         }
         let mut out = vec![(a, 0.0)];
+        // a shortest route is simple (at most n nodes, with slack for ties); a longer one
+        // can only come from a doctored file (shortcuts that double at every level), and is
+        // given up rather than unpacked to the end (the caller then runs A*)
+        let limit = 4 * n + 16;
         for (from, to, slot) in climb {
-            self.unpack(from, to, slot as usize, &mut out);
+            if !self.unpack(from, to, slot as usize, &mut out, limit) {
+                return None;
+            }
         }
         Some(out)
     }
 
     /// Pushes the nodes after `from` up to `to` (with the weight of the edge into each) for
-    /// the arc at `slot` (an arc of `from` or of `to`).
-    fn unpack(&self, from: u32, to: u32, slot: usize, out: &mut Vec<(u32, f64)>) {
+    /// the arc at `slot` (an arc of `from` or of `to`); `false`, with `out` unfinished, when
+    /// `out` would grow past `limit` nodes.
+    fn unpack(
+        &self,
+        from: u32,
+        to: u32,
+        slot: usize,
+        out: &mut Vec<(u32, f64)>,
+        limit: usize,
+    ) -> bool {
         // arcs still to unpack, the next one on top; each pushes its far end once unpacked
         let mut stack = vec![(from, to, slot)];
         while let Some((p, q, slot)) = stack.pop() {
+            if out.len() + stack.len() > limit {
+                return false;
+            }
             let m = self.via[slot];
             // both halves of a shortcut are arcs of its middle node, contracted before p and q
             match (m != EDGE).then(|| (self.arc(m, p), self.arc(m, q))) {
@@ -626,6 +677,7 @@ impl Hierarchy {
                 _ => out.push((q, self.weight[slot])),
             }
         }
+        true
     }
 
     /// The slot of the arc of `from` to `to`.

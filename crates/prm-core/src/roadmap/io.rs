@@ -47,8 +47,12 @@
 //!     contraction level of each node (`n` `u32`), the arc ranges (`n + 1` `u32`), the arcs'
 //!     other ends (`a` `u32`), middle nodes (`a` `u32`, `u32::MAX` for an edge) and weights
 //!     (`a` `f64`), by node id. A loaded roadmap uses it only after checking it against its
-//!     edges (levels, upward arcs, edges and their weights, shortcuts and their halves);
-//!     one that does not fit is ignored, like a damaged landmark table.
+//!     edges (levels, upward arcs, edges and their weights, shortcuts and their halves,
+//!     every usable edge represented); one that does not fit is ignored.
+//!
+//! Sections 12 and 14 are caches: when one is damaged (wrong checksum) or does not parse, the
+//! roadmap loads without it, and the landmark table or the query index is made again when
+//! needed.
 //!
 //! Readers ignore sections of unknown kinds, so later minor versions can add some (files
 //! without sections 12 to 14, written before them, load as before).
@@ -315,13 +319,15 @@ pub struct RoadmapInfo {
     pub query_index: Option<SavedIndex>,
 }
 
-/// What the query index section of a roadmap file says (the head of the section, as
-/// written; the index itself is checked when the roadmap is loaded, and ignored if it does
-/// not fit).
+/// The query index decision a roadmap file holds. From [`read_info`], what the head of its
+/// section says (for the file's node and edge counts; the hierarchy itself is checked only
+/// when the roadmap is loaded, and ignored if it does not fit); from [`Roadmap::from_bytes`],
+/// what the loaded roadmap kept.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum SavedIndex {
     /// A contraction hierarchy: its shortcuts and its size in the file.
+    #[non_exhaustive]
     Made {
         /// Shortcuts added to the edges.
         shortcuts: u64,
@@ -837,9 +843,11 @@ impl Roadmap {
             None => RejectedEdges::Discard,
             Some(b) => parse_settings(b)?,
         };
-        let landmarks = optional(Kind::Landmarks)?.and_then(parse_landmarks);
-        let index_section = optional(Kind::QueryIndex)?;
-        let saved_index = index_section.and_then(|b| saved_index_of(b, b.len() as u64));
+        // the landmark table and the query index are caches: damaged (a wrong checksum) or
+        // unparsable, they are ignored and made again when needed
+        let cache = |k: Kind| table.entry(k).ok().and_then(|_| section(k).ok());
+        let landmarks = cache(Kind::Landmarks).and_then(parse_landmarks);
+        let index_section = cache(Kind::QueryIndex);
         let query_index = index_section.and_then(parse_index);
         let parts = RoadmapParts {
             dof: summary.dof,
@@ -886,6 +894,14 @@ impl Roadmap {
         if let Some(stored) = query_index {
             roadmap.install_query_index(&stored);
         }
+        // what was kept, not what the file claims
+        let saved_index = roadmap.query_index_decision().map(|d| match d {
+            Ok(i) => SavedIndex::Made {
+                shortcuts: i.shortcuts as u64,
+                bytes: index_section.map_or(0, |b| b.len() as u64),
+            },
+            Err(why) => SavedIndex::Declined(why),
+        });
         let info = RoadmapInfo {
             format_version: table.version,
             prm_version: table.writer.clone(),
@@ -977,7 +993,7 @@ pub fn read_info(path: &Path) -> Result<RoadmapInfo, LoadRoadmapError> {
             (&mut f)
                 .take(e.len.min((INDEX_HEAD + INDEX_SIZES) as u64))
                 .read_to_end(&mut head)?;
-            saved_index_of(&head, e.len)
+            saved_index_of(&head, e.len, summary.nodes, summary.edges)
         }
         Err(_) => None,
     };
@@ -1008,9 +1024,14 @@ pub fn read_info(path: &Path) -> Result<RoadmapInfo, LoadRoadmapError> {
     })
 }
 
-/// What the first bytes `head` of a query index section of `len` bytes say.
-fn saved_index_of(head: &[u8], len: u64) -> Option<SavedIndex> {
-    match u32_at(head.get(..INDEX_HEAD)?, 0) {
+/// What the first bytes `head` of a query index section of `len` bytes say, if it was made
+/// for a roadmap of `nodes` and `edges`.
+fn saved_index_of(head: &[u8], len: u64, nodes: u64, edges: u64) -> Option<SavedIndex> {
+    let h = head.get(..INDEX_HEAD)?;
+    if u64_at(h, 8) != nodes || u64_at(h, 16) != edges {
+        return None;
+    }
+    match u32_at(h, 0) {
         INDEX_MADE => Some(SavedIndex::Made {
             shortcuts: u64_at(head.get(INDEX_HEAD..INDEX_HEAD + INDEX_SIZES)?, 0),
             bytes: len,
@@ -1650,6 +1671,20 @@ mod tests {
             assert_eq!(loaded.roadmap.query_index(), None, "{what}");
             assert!(loaded.roadmap.search(0, 1).is_some(), "{what}");
         }
+        // damaged (checksums left wrong), the caches are ignored too: the landmark table is
+        // computed again, the index is gone
+        for kind in [Kind::QueryIndex, Kind::Landmarks] {
+            let (off, _) = section_at(&good, kind);
+            let mut b = good.clone();
+            b[off + 30] ^= 0x10;
+            let loaded = Roadmap::from_bytes(&b).unwrap().roadmap;
+            assert_eq!(loaded.query_index().is_some(), kind != Kind::QueryIndex);
+            assert_eq!(loaded.search(0, 1), r.search(0, 1));
+            assert_eq!(
+                loaded.landmarks().to_node_major(),
+                r.landmarks().to_node_major()
+            );
+        }
     }
 
     #[test]
@@ -1710,5 +1745,225 @@ mod tests {
             .collect();
         assert_eq!(names.len(), 1);
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Hand-made hierarchies for the tests below (a review found the cases they cover).
+    mod doctored {
+        use super::*;
+        use crate::roadmap::hierarchy::StoredHierarchy;
+        use crate::{Heuristic, NodeId, NodeState, RoadmapOptions};
+        use rand::{Rng, SeedableRng};
+
+        const EDGE: u32 = u32::MAX;
+
+        /// A star: hub 0 at the origin, nodes 1..=k on the unit circle, an edge hub-leaf each.
+        fn star(k: usize) -> Roadmap {
+            let mut nodes = vec![0.0, 0.0];
+            let mut edges = Vec::new();
+            for j in 1..=k {
+                let t = j as f64 / k as f64 * 6.0;
+                nodes.extend_from_slice(&[t.cos(), t.sin()]);
+                // the metric length, bit for bit (the distance from the origin)
+                edges.push((
+                    0u32,
+                    j as u32,
+                    (t.cos() * t.cos() + t.sin() * t.sin()).sqrt(),
+                ));
+            }
+            Roadmap::from_parts(RoadmapParts {
+                dof: 2,
+                options: RoadmapOptions::default(),
+                key_group: 1,
+                key_len: 2,
+                nodes,
+                keys: vec![],
+                edges,
+                samples_drawn: 0,
+                enhance_rounds: 0,
+                edge_states: vec![],
+                node_states: vec![],
+                checking: Default::default(),
+                rejected_edges: Default::default(),
+            })
+            .unwrap()
+        }
+
+        /// A sound-looking hierarchy of `star(k)` whose arcs double at every level: level
+        /// `v` for node `v`; node 0's arcs are its edges, node `i` has arcs to every `j > i`
+        /// through node `i - 1`, weights the exact sums. Unpacked in full, the arc from
+        /// `k - 1` to `k` is `2^(k-1)` edges long.
+        fn doubling(r: &Roadmap, k: usize) -> StoredHierarchy {
+            let n = k + 1;
+            let mut w = vec![vec![f64::NAN; n]; n];
+            for (j, x) in w[0].iter_mut().enumerate().skip(1) {
+                *x = r.distance(NodeId(0), NodeId(j as u32));
+            }
+            for i in 1..k {
+                for j in i + 1..=k {
+                    w[i][j] = w[i - 1][i] + w[i - 1][j];
+                }
+            }
+            let mut h = StoredHierarchy {
+                level: (0..n as u32).collect(),
+                start: vec![0],
+                to: vec![],
+                via: vec![],
+                weight: vec![],
+                shortcuts: 0,
+                core: 0,
+            };
+            for (i, row) in w.iter().enumerate() {
+                for (j, &wij) in row.iter().enumerate().skip(i + 1) {
+                    h.to.push(j as u32);
+                    h.via.push(if i == 0 { EDGE } else { i as u32 - 1 });
+                    h.shortcuts += usize::from(i > 0);
+                    h.weight.push(wij);
+                }
+                h.start.push(h.to.len() as u32);
+            }
+            h
+        }
+
+        /// Exponential unpacking is cut short: the search gives the hierarchy's route up and
+        /// runs A*, with Dijkstra's answer.
+        #[test]
+        fn a_doubling_hierarchy_is_given_up() {
+            let k = 24;
+            let r = star(k);
+            r.install_query_index(&StoredIndex {
+                nodes: r.node_count(),
+                edges: r.edge_count(),
+                decision: Ok(doubling(&r, k)),
+            });
+            assert!(r.query_index().is_some(), "it passes the checks");
+            let loaded = Roadmap::from_bytes(&r.to_bytes(b"", b"")).unwrap().roadmap;
+            assert!(loaded.query_index().is_some());
+            let (a, b) = (k as u32 - 1, k as u32);
+            let (cost, route) = loaded.search(a, b).unwrap();
+            let (want, shortest) = loaded.search_with_heuristic(a, b, Heuristic::Zero).unwrap();
+            assert_eq!(route, shortest);
+            assert_eq!(route.len(), 3);
+            assert!((cost - want).abs() <= 1e-12);
+        }
+
+        /// Hierarchies this code writes come back from a file whatever the edges: random
+        /// states, parallel, zero-weight and self-loop edges, 0 and 1 nodes; and answer like
+        /// Dijkstra's algorithm.
+        #[test]
+        fn written_hierarchies_come_back() {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+            let mut accepted = 0;
+            for case in 0..16 {
+                let base = crate::roadmap::test_roadmaps::wall(200 + 40 * case, 4 + case % 9);
+                let mut parts = base.to_parts();
+                parts.edge_states = (0..parts.edges.len())
+                    .map(|_| match rng.random_range(0..10) {
+                        0 | 1 => EdgeState::Invalid,
+                        2 if case % 2 == 0 => EdgeState::Unchecked,
+                        _ => EdgeState::Valid,
+                    })
+                    .collect();
+                if case % 3 == 0 {
+                    let (a, b, w) = parts.edges[0];
+                    parts.edges.push((a, b, w * 2.0));
+                    parts.edges.push((b, a, w * 0.5));
+                    parts.edges.push((a, a, 0.0));
+                    let q: Vec<f64> = parts.nodes[..2].to_vec();
+                    parts.nodes.extend_from_slice(&q);
+                    let dup = (parts.nodes.len() / 2 - 1) as u32;
+                    parts.edges.push((0, dup, 0.0));
+                    parts.edge_states.extend([EdgeState::Valid; 4]);
+                    if !parts.node_states.is_empty() {
+                        parts.node_states.push(NodeState::Valid);
+                    }
+                }
+                let r = Roadmap::from_parts(parts).unwrap();
+                if r.hierarchy().is_none() {
+                    continue;
+                }
+                let loaded = Roadmap::from_bytes(&r.to_bytes(b"", b"")).unwrap().roadmap;
+                assert_eq!(loaded.query_index(), r.query_index(), "case {case}");
+                accepted += 1;
+                let n = loaded.node_count() as u32;
+                for a in [0, 1, n / 2, n - 1] {
+                    for b in (0..n).step_by(7) {
+                        let h = loaded.search(a, b).map(|x| x.0);
+                        let d = loaded
+                            .search_with_heuristic(a, b, Heuristic::Zero)
+                            .map(|x| x.0);
+                        match (h, d) {
+                            (Some(h), Some(d)) => {
+                                assert!(
+                                    (h - d).abs() <= 1e-9 * d.max(1.0),
+                                    "case {case}: {h} vs {d}"
+                                )
+                            }
+                            (None, None) => {}
+                            x => panic!("case {case} {a}->{b}: {x:?}"),
+                        }
+                    }
+                }
+            }
+            assert!(accepted >= 12, "{accepted}");
+            for k in [0usize, 1] {
+                let mut parts = crate::roadmap::test_roadmaps::wall(10, 3).to_parts();
+                parts.nodes.truncate(2 * k);
+                parts.edges.clear();
+                parts.edge_states.clear();
+                parts.node_states.clear();
+                let r = Roadmap::from_parts(parts).unwrap();
+                assert!(r.hierarchy().is_some());
+                let loaded = Roadmap::from_bytes(&r.to_bytes(b"", b"")).unwrap().roadmap;
+                assert_eq!(loaded.query_index(), r.query_index(), "{k} nodes");
+            }
+        }
+
+        /// A file whose edge states were changed after its index was made (an invalid edge
+        /// made valid again, checksums and counts made right): the index is refused unless
+        /// the freed edge changes no distance, so the answers stay Dijkstra's.
+        #[test]
+        fn a_stale_index_gives_no_wrong_answer() {
+            let base = crate::roadmap::test_roadmaps::wall(600, 8);
+            let comps = base.component_count();
+            let (mut tried, mut refused) = (0, 0);
+            for e in 0..base.edge_count() {
+                let mut r = Roadmap::from_parts(base.to_parts()).unwrap();
+                if r.edge_state(e) != Some(EdgeState::Valid) {
+                    continue;
+                }
+                r.set_edge_state(e, EdgeState::Invalid);
+                r.rebuild_components();
+                if r.component_count() != comps {
+                    continue;
+                }
+                assert!(r.hierarchy().is_some());
+                let mut b = r.to_bytes(b"", b"");
+                let (off, _) = section_at(&b, Kind::EdgeStates);
+                assert_eq!(b[off + e], EdgeState::Invalid.to_byte());
+                b[off + e] = EdgeState::Valid.to_byte();
+                let (so, _) = section_at(&b, Kind::Summary);
+                let valid = u64_at(&b, so + 40) + 1;
+                let invalid = u64_at(&b, so + 48) - 1;
+                b[so + 40..so + 48].copy_from_slice(&valid.to_le_bytes());
+                b[so + 48..so + 56].copy_from_slice(&invalid.to_le_bytes());
+                reseal(&mut b);
+                let loaded = Roadmap::from_bytes(&b).unwrap().roadmap;
+                tried += 1;
+                if loaded.query_index().is_none() {
+                    refused += 1;
+                }
+                let x = base.raw_edges()[e];
+                let (hc, _) = loaded.search(x.a, x.b).unwrap();
+                let (dc, _) = loaded
+                    .search_with_heuristic(x.a, x.b, Heuristic::Zero)
+                    .unwrap();
+                assert!(hc <= dc * (1.0 + 1e-9), "edge {e}: {hc} vs {dc}");
+                if tried == 60 {
+                    break;
+                }
+            }
+            assert_eq!(tried, 60);
+            assert!(refused > 30, "{refused} of {tried} refused");
+        }
     }
 }

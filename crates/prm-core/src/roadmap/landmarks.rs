@@ -66,8 +66,8 @@ const MARGIN_STEPS: f64 = 1.01;
 #[non_exhaustive]
 pub enum Heuristic {
     /// The default: [`Hierarchy`](Self::Hierarchy) when the roadmap has a current one (made
-    /// by [`Roadmap::prepare_queries`](super::Roadmap::prepare_queries)), otherwise
-    /// [`Landmarks`](Self::Landmarks).
+    /// by [`Roadmap::prepare_queries`](super::Roadmap::prepare_queries), or loaded with it
+    /// from a roadmap file), otherwise [`Landmarks`](Self::Landmarks).
     #[default]
     Auto,
     /// A bidirectional search on the roadmap's contraction hierarchy, made first if there is

@@ -784,8 +784,9 @@ impl Roadmap {
     }
 
     /// The contraction hierarchy queries search, if there is a current one: made by
-    /// [`prepare_queries`](Self::prepare_queries), or by a query with
-    /// [`Heuristic::Hierarchy`].
+    /// [`prepare_queries`](Self::prepare_queries) or by a query with
+    /// [`Heuristic::Hierarchy`], or loaded with the roadmap from a file (and kept there by
+    /// its checks).
     pub fn query_index(&self) -> Option<QueryIndex> {
         self.hierarchy_if_ready().map(QueryIndex::of)
     }
@@ -793,7 +794,8 @@ impl Roadmap {
     /// The current decision of [`prepare_queries`](Self::prepare_queries), without making
     /// one: `None` when there is none yet (or the edges changed since), else what
     /// `prepare_queries` would return at once. A roadmap file keeps the decision (the
-    /// hierarchy, or why there is none), so a loaded roadmap has it when the saved one did.
+    /// hierarchy, or why there is none), so a loaded roadmap has it when the saved one did,
+    /// unless the saved hierarchy failed the checks made on loading (it is then dropped).
     pub fn query_index_decision(&self) -> Option<Result<QueryIndex, QueryIndexDeclined>> {
         let decision = self.search.get()?.hierarchy.get()?;
         Some(decision.as_ref().map(QueryIndex::of).map_err(|e| *e))

@@ -544,9 +544,13 @@ impl Roadmap {
             Heuristic::Hierarchy => self.hierarchy(),
             _ => None,
         };
-        if let Some(h) = hierarchy.filter(|_| blocked.is_empty()) {
-            return self.search_hierarchy(h, index, adjacency, a, b);
+        if let Some(h) = hierarchy.filter(|_| blocked.is_empty())
+            && let Some(found) = self.search_hierarchy(h, index, adjacency, a, b)
+        {
+            return Some(found);
         }
+        // (a and b share a component: a hierarchy that finds no route, which only a doctored
+        // file can give, is passed over for A*)
         let heuristic = match heuristic {
             Heuristic::Auto | Heuristic::Hierarchy => Heuristic::Landmarks,
             h => h,

@@ -143,7 +143,13 @@ proptest! {
             Ok(l) => {
                 // whatever loads is a consistent roadmap
                 prop_assert_eq!(l.roadmap.edge_states().len(), l.roadmap.edge_count());
-                if mode != 3 { prop_assert_eq!(&b, &good); }
+                if mode != 3 && b != good {
+                    // only damage to a cache (the landmark table) is passed over: the roadmap,
+                    // its scene and its metadata are the saved ones
+                    let want = Roadmap::from_bytes(&good).unwrap();
+                    prop_assert_eq!(l.roadmap.to_parts(), want.roadmap.to_parts());
+                    prop_assert_eq!((&l.scene, &l.meta), (&want.scene, &want.meta));
+                }
             }
             Err(e) => { prop_assert!(!e.to_string().is_empty()); }
         }
