@@ -312,34 +312,19 @@ impl Hierarchy {
         arcs: impl Fn(u32) -> I,
     ) -> Self {
         let n = index.len();
-        let mut h = Hierarchy {
-            start: Vec::with_capacity(n + 1),
-            to: Vec::with_capacity(total),
-            weight: Vec::with_capacity(total),
-            via: Vec::with_capacity(total),
+        let (start, to, weight, via) =
+            renumbered(n, total, |s| arcs(index.node(s)), |v| index.rank(v));
+        Hierarchy {
+            start,
+            to,
+            weight,
+            via,
             level: (0..n as u32)
                 .map(|s| level[index.node(s) as usize])
                 .collect(),
             shortcuts,
             core,
-        };
-        h.start.push(0);
-        let mut list: Vec<Arc> = Vec::new();
-        for s in 0..n as u32 {
-            list.clear();
-            list.extend(arcs(index.node(s)).map(|(t, w, m)| {
-                let m = if m == EDGE { EDGE } else { index.rank(m) };
-                (index.rank(t), w, m)
-            }));
-            list.sort_by_key(|a| a.0);
-            for &(t, w, m) in &list {
-                h.to.push(t);
-                h.weight.push(w);
-                h.via.push(m);
-            }
-            h.start.push(h.to.len() as u32);
         }
-        h
     }
 
     /// The arcs of search id `s`.
@@ -359,37 +344,28 @@ impl Hierarchy {
     /// The hierarchy by node id, for the roadmap file (arcs of each node sorted by node id).
     pub(crate) fn to_stored(&self, index: &SearchIndex) -> StoredHierarchy {
         let n = self.level.len();
-        let mut out = StoredHierarchy {
-            level: vec![0; n],
-            start: Vec::with_capacity(n + 1),
-            to: Vec::with_capacity(self.to.len()),
-            via: Vec::with_capacity(self.to.len()),
-            weight: Vec::with_capacity(self.to.len()),
+        let (start, to, weight, via) = renumbered(
+            n,
+            self.to.len(),
+            |v| {
+                self.range(index.rank(v))
+                    .map(|slot| (self.to[slot], self.weight[slot], self.via[slot]))
+            },
+            |s| index.node(s),
+        );
+        let mut level = vec![0; n];
+        for (s, &l) in self.level.iter().enumerate() {
+            level[index.node(s as u32) as usize] = l;
+        }
+        StoredHierarchy {
+            level,
+            start,
+            to,
+            via,
+            weight,
             shortcuts: self.shortcuts,
             core: self.core,
-        };
-        for (s, &l) in self.level.iter().enumerate() {
-            out.level[index.node(s as u32) as usize] = l;
         }
-        out.start.push(0);
-        let mut arcs: Vec<(u32, f64, u32)> = Vec::new();
-        for v in 0..n as u32 {
-            let s = index.rank(v);
-            arcs.clear();
-            arcs.extend(self.range(s).map(|slot| {
-                let m = self.via[slot];
-                let m = if m == EDGE { EDGE } else { index.node(m) };
-                (index.node(self.to[slot]), self.weight[slot], m)
-            }));
-            arcs.sort_by_key(|a| a.0);
-            for &(t, w, m) in &arcs {
-                out.to.push(t);
-                out.weight.push(w);
-                out.via.push(m);
-            }
-            out.start.push(out.to.len() as u32);
-        }
-        out
     }
 
     /// The hierarchy of a roadmap file, by search id, if it is sound for this roadmap's
@@ -686,6 +662,40 @@ impl Hierarchy {
         let base = r.start;
         self.to[r].binary_search(&to).ok().map(|i| base + i)
     }
+}
+
+/// Arcs in another numbering, as arrays `(start, to, weight, via)`: the arcs of new id `v`
+/// (`0..n`) are `arcs(v)`, whose other ends and middle nodes ([`EDGE`] kept) are renumbered by
+/// `new` and sorted by other end; `total` is the number of arcs.
+fn renumbered<I: Iterator<Item = Arc>>(
+    n: usize,
+    total: usize,
+    arcs: impl Fn(u32) -> I,
+    new: impl Fn(u32) -> u32,
+) -> (Vec<u32>, Vec<u32>, Vec<f64>, Vec<u32>) {
+    let mut start = Vec::with_capacity(n + 1);
+    let (mut to, mut weight, mut via) = (
+        Vec::with_capacity(total),
+        Vec::with_capacity(total),
+        Vec::with_capacity(total),
+    );
+    start.push(0);
+    let mut list: Vec<Arc> = Vec::new();
+    for v in 0..n as u32 {
+        list.clear();
+        list.extend(arcs(v).map(|(t, w, m)| {
+            let m = if m == EDGE { EDGE } else { new(m) };
+            (new(t), w, m)
+        }));
+        list.sort_by_key(|a| a.0);
+        for &(t, w, m) in &list {
+            to.push(t);
+            weight.push(w);
+            via.push(m);
+        }
+        start.push(to.len() as u32);
+    }
+    (start, to, weight, via)
 }
 
 /// [`Hierarchy::build`] as a job of [`with_distance`].
