@@ -52,7 +52,9 @@ pub struct QueryArgs {
     /// fraction of the time, after a one-time cost of about ten times the roadmap's build).
     /// Declined, with a note, when it would not pay: the graph does not contract well (more
     /// than two dimensions, large k), or a fixed trial finds that A* does less work (open
-    /// scenes); a lazy roadmap drops it when a query finds an edge in collision.
+    /// scenes); a lazy roadmap drops it when a query finds an edge in collision. A file built
+    /// with `prm build --index` (or saved with --index --save) already holds the index or the
+    /// decision, and every query uses it without this flag.
     #[arg(long)]
     pub index: bool,
 
