@@ -343,13 +343,13 @@ pub fn prepare_index(roadmap: &prm_core::Roadmap) -> IndexDecision {
 /// The `index` line of `prm build` and `prm query`: what the query index is and where it
 /// came from.
 pub fn index_sentence((made, time): &IndexDecision) -> String {
-    let ms = |d: &Duration| d.as_secs_f64() * 1e3;
+    use crate::commands::plan::ms;
     match (made, time) {
         (Ok(i), Some(t)) => format!(
             "index      contraction hierarchy with {} shortcuts ({:.1} MB) in {:.1} ms; queries search it",
             i.shortcuts,
             i.memory_bytes as f64 / 1e6,
-            ms(t)
+            ms(*t)
         ),
         (Ok(i), None) => format!(
             "index      contraction hierarchy with {} shortcuts ({:.1} MB), saved with the roadmap; queries search it",
@@ -358,7 +358,7 @@ pub fn index_sentence((made, time): &IndexDecision) -> String {
         ),
         (Err(why), Some(t)) => format!(
             "index      declined after {:.1} ms: {why}; queries use A* with landmarks",
-            ms(t)
+            ms(*t)
         ),
         (Err(why), None) => format!(
             "index      declined when the roadmap was saved: {why}; queries use A* with landmarks"
@@ -369,7 +369,7 @@ pub fn index_sentence((made, time): &IndexDecision) -> String {
 /// The JSON fields of an index decision: `index_ms` (null when saved with the roadmap),
 /// `index_shortcuts` (null when declined), `index_declined` (the reason, or null).
 pub fn index_json(decision: Option<&IndexDecision>) -> serde_json::Value {
-    let ms = decision.and_then(|d| d.1).map(|t| t.as_secs_f64() * 1e3);
+    let ms = decision.and_then(|d| d.1).map(crate::commands::plan::ms);
     let made = decision.and_then(|d| d.0.ok());
     let declined = decision.and_then(|d| d.0.err()).map(|e| e.to_string());
     serde_json::json!({

@@ -1512,7 +1512,6 @@ fn parse_options(b: &[u8]) -> Result<RoadmapOptions, LoadRoadmapError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{ConfigSpace, PlanningContext, StraightLine, Termination, no_progress};
 
     #[test]
     fn xxh64_matches_published_values() {
@@ -1532,22 +1531,10 @@ mod tests {
     }
 
     fn small() -> Roadmap {
-        let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.05).unwrap();
-        let checker = |q: &[f64]| (q[0] - 5.0).hypot(q[1] - 5.0) > 2.0;
-        let local = StraightLine::new(&space, &checker);
-        let ctx = PlanningContext {
-            space: &space,
-            checker: &checker,
-            local_planner: &local,
-            workspace: None,
-        };
-        Roadmap::build(
-            &ctx,
+        crate::roadmap::test_roadmaps::square(
+            |q: &[f64]| (q[0] - 5.0).hypot(q[1] - 5.0) > 2.0,
             &RoadmapOptions::default().with_samples(60).with_seed(4),
-            &Termination::none(),
-            &mut no_progress,
         )
-        .unwrap()
     }
 
     #[test]

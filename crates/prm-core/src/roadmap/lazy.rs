@@ -98,9 +98,7 @@ mod tests {
     use super::*;
     use crate::{ConfigSpace, StraightLine, no_progress};
 
-    fn wall(q: &[f64]) -> bool {
-        !(q[0] > 4.5 && q[0] < 5.5 && !(q[1] > 4.0 && q[1] < 6.0))
-    }
+    use crate::roadmap::test_roadmaps::wall_free as wall;
 
     #[test]
     fn lazy_answers_are_checked_and_remembered() {

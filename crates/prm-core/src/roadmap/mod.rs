@@ -1300,19 +1300,33 @@ pub(crate) mod test_roadmaps {
         no_progress,
     };
 
-    /// `samples` nodes with `k` neighbours in `[0, 10]²` around a wall at `4.5 < x < 5.5`
-    /// with a gap at `4 < y < 6`, seed 0.
-    pub(crate) fn wall(samples: usize, k: usize) -> Roadmap {
+    /// Whether `q` is free of a wall at `4.5 < x < 5.5` with a gap at `4 < y < 6`.
+    pub(crate) fn wall_free(q: &[f64]) -> bool {
+        !(q[0] > 4.5 && q[0] < 5.5 && !(q[1] > 4.0 && q[1] < 6.0))
+    }
+
+    /// A roadmap built with `opts` in `[0, 10]²` (resolution 0.05) where `free` holds.
+    pub(crate) fn square<F>(free: F, opts: &RoadmapOptions) -> Roadmap
+    where
+        F: Fn(&[f64]) -> bool + Send + Sync,
+    {
         let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.05).unwrap();
-        let checker = |q: &[f64]| !(q[0] > 4.5 && q[0] < 5.5 && !(q[1] > 4.0 && q[1] < 6.0));
-        let local = StraightLine::new(&space, &checker);
+        let local = StraightLine::new(&space, &free);
         let ctx = PlanningContext {
             space: &space,
-            checker: &checker,
+            checker: &free,
             local_planner: &local,
             workspace: None,
         };
-        let opts = RoadmapOptions::default().with_samples(samples).with_k(k);
-        Roadmap::build(&ctx, &opts, &Termination::none(), &mut no_progress).unwrap()
+        Roadmap::build(&ctx, opts, &Termination::none(), &mut no_progress).unwrap()
+    }
+
+    /// `samples` nodes with `k` neighbours in `[0, 10]²` around the wall of [`wall_free`],
+    /// seed 0.
+    pub(crate) fn wall(samples: usize, k: usize) -> Roadmap {
+        square(
+            wall_free,
+            &RoadmapOptions::default().with_samples(samples).with_k(k),
+        )
     }
 }
