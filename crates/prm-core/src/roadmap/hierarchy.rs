@@ -50,7 +50,7 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use super::landmarks::Key;
+use super::landmarks::Entry;
 use super::search::{Adjacency, SearchIndex, WithDistance, with_distance};
 
 /// Marks an arc that is an original edge (no middle node).
@@ -538,12 +538,12 @@ impl Hierarchy {
         let mut meet = u32::MAX;
         for (side, end) in [(0, a), (1, b)] {
             s.side[side].reach(end, 0.0, u32::MAX, u32::MAX);
-            s.side[side].open.push(Reverse((Key(0.0), end)));
+            s.side[side].open.push(Reverse(Entry::new(0.0, 0, end)));
         }
         let mut turn = 0usize;
         let mut s_relaxed = 0u64;
         loop {
-            let live = |x: &Side| x.open.peek().is_some_and(|Reverse((k, _))| k.0 < best);
+            let live = |x: &Side| x.open.peek().is_some_and(|Reverse(k)| k.cost() < best);
             let (l0, l1) = (live(&s.side[0]), live(&s.side[1]));
             if !l0 && !l1 {
                 break;
@@ -559,9 +559,10 @@ impl Hierarchy {
                 (&mut y[0], &x[0])
             };
             turn = 1 - turn;
-            let Some(Reverse((Key(d), v))) = this.open.pop() else {
+            let Some(Reverse(top)) = this.open.pop() else {
                 continue;
             };
+            let (d, v) = (top.cost(), top.id());
             let vi = v as usize;
             if d > this.at[vi].dist {
                 continue;
@@ -589,7 +590,7 @@ impl Hierarchy {
                 let wi = w as usize;
                 if !this.seen(wi) || nd < this.at[wi].dist {
                     this.reach(w, nd, v, slot as u32);
-                    this.open.push(Reverse((Key(nd), w)));
+                    this.open.push(Reverse(Entry::new(nd, 0, w)));
                 }
             }
         }
@@ -817,7 +818,7 @@ struct Witness {
     stamp: Vec<u32>,
     dist: Vec<f64>,
     generation: u32,
-    open: BinaryHeap<Reverse<(Key, u32)>>,
+    open: BinaryHeap<Reverse<Entry>>,
 }
 
 impl Witness {
@@ -848,10 +849,11 @@ impl Witness {
         self.next_generation();
         self.open.clear();
         self.set(from, 0.0);
-        self.open.push(Reverse((Key(0.0), from)));
+        self.open.push(Reverse(Entry::new(0.0, 0, from)));
         let mut settled = 0;
         let mut left = targets.len();
-        while let Some(Reverse((Key(d), u))) = self.open.pop() {
+        while let Some(Reverse(top)) = self.open.pop() {
+            let (d, u) = (top.cost(), top.id());
             if d > self.dist[u as usize] {
                 continue;
             }
@@ -877,7 +879,7 @@ impl Witness {
                         .any(|&(t, through)| nd + lower(w, t) <= through)
                 {
                     self.set(w, nd);
-                    self.open.push(Reverse((Key(nd), w)));
+                    self.open.push(Reverse(Entry::new(nd, 0, w)));
                 }
             }
         }
@@ -927,7 +929,7 @@ struct NodeState {
 struct Side {
     generation: u32,
     at: Vec<NodeState>,
-    open: BinaryHeap<Reverse<(Key, u32)>>,
+    open: BinaryHeap<Reverse<Entry>>,
 }
 
 impl Side {

@@ -36,10 +36,12 @@
 //! whose nearest landmark is farthest (ties: smallest id). The choice and the table depend
 //! only on the graph, never on the search order or the thread count.
 //!
-//! A query uses only the [`ACTIVE`] landmarks that give the largest bound between its two
-//! ends (Goldberg and Harrelson's active landmarks): any subset keeps the heuristic
-//! consistent, and a few well-placed ones bound nearly as well as all of them at a fraction
-//! of the cost per node.
+//! A query uses every landmark of the table: the 32 differences of a row are taken in two
+//! 16-lane vector steps, which costs less than picking a few "active" landmarks per query
+//! (Goldberg and Harrelson) and gives the strongest bound. Measured on random pairs of
+//! 10^4-node roadmaps against the 8 active landmarks used before: 19-40% fewer
+//! instructions per search, 47% fewer nodes settled on the arm7 scene's query
+//! (`docs/benchmarks.md`).
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -50,9 +52,6 @@ use super::search::{Adjacency, SearchIndex};
 
 /// Landmarks per component used by the roadmap (32 `u16` values, 64 bytes per node).
 pub const DEFAULT_LANDMARKS: usize = 32;
-
-/// Landmarks a query uses: those with the largest bounds between its ends.
-pub const ACTIVE: usize = 8;
 
 /// Quantisation steps subtracted from a difference of stored values: one for the rounding
 /// of both values (half a step each), and a hundredth more for the rounding of the `f32`
@@ -286,45 +285,42 @@ impl Landmarks {
         self.q.get(s..s + self.count).unwrap_or(&[])
     }
 
-    /// The `ACTIVE` columns with the largest bounds between search ids `a` and `b`, with
-    /// `b`'s values: `(column, stored value at b)`.
-    pub(crate) fn active(&self, a: u32, b: u32) -> Vec<(usize, u16)> {
-        let (ra, rb) = (self.row(a), self.row(b));
-        let mut cols: Vec<(u16, usize)> = ra
-            .iter()
-            .zip(rb)
-            .enumerate()
-            .map(|(j, (&x, &y))| (x.abs_diff(y), j))
-            .collect();
-        cols.sort_by(|p, q| q.0.cmp(&p.0).then(p.1.cmp(&q.1)));
-        cols.truncate(ACTIVE);
-        cols.sort_by_key(|c| c.1);
-        cols.into_iter().map(|(_, j)| (j, rb[j])).collect()
-    }
-
-    /// The landmark lower bound of the graph distance between the node of row `v` and the
-    /// target of [`active`](Self::active): the largest difference of stored values, less
-    /// the rounding margin, in distance units (0 when negative).
+    /// The landmark lower bound of the graph distance between the nodes of rows `v` and
+    /// `t`: the largest difference of stored values over every landmark, less the rounding
+    /// margin, in distance units (0 when negative). For 16 and 32 landmarks it compiles to a
+    /// few vector instructions.
     #[inline]
-    pub(crate) fn bound_active(&self, v: &[u16], target: &[(usize, u16)]) -> f64 {
-        let mut h = 0u16;
-        for &(j, y) in target {
-            h = h.max(v[j].abs_diff(y));
-        }
+    pub(crate) fn bound(&self, v: &[u16], t: &[u16]) -> f64 {
+        let h = match (v.len(), t.len()) {
+            (32, 32) => max_diff::<16>(v, t).max(max_diff::<16>(&v[16..], &t[16..])),
+            (16, 16) => max_diff::<16>(v, t),
+            _ => v
+                .iter()
+                .zip(t)
+                .map(|(x, y)| x.abs_diff(*y))
+                .max()
+                .unwrap_or(0),
+        };
         ((f64::from(h) - MARGIN_STEPS) * self.step).max(0.0)
     }
+}
 
-    /// The landmark lower bound between rows `a` and `b` over every landmark.
-    #[cfg(test)]
-    fn bound(&self, a: &[u16], b: &[u16]) -> f64 {
-        let h = a
-            .iter()
-            .zip(b)
-            .map(|(x, y)| x.abs_diff(*y))
-            .max()
-            .unwrap_or(0);
-        ((f64::from(h) - MARGIN_STEPS) * self.step).max(0.0)
+/// The largest difference of the first `N` values of `v` and `t` (both at least that long),
+/// written with a constant length so that it compiles to vector instructions.
+#[inline]
+fn max_diff<const N: usize>(v: &[u16], t: &[u16]) -> u16 {
+    let (Some(v), Some(t)) = (v.first_chunk::<N>(), t.first_chunk::<N>()) else {
+        return 0;
+    };
+    let (v, _) = v.as_chunks::<8>();
+    let (t, _) = t.as_chunks::<8>();
+    let mut lanes = [0u16; 8];
+    for (x, y) in v.iter().zip(t) {
+        lanes = std::array::from_fn(|i| {
+            lanes[i].max(x[i].saturating_sub(y[i]) | y[i].saturating_sub(x[i]))
+        });
     }
+    lanes.into_iter().max().unwrap_or(0)
 }
 
 /// The step and the quantised values of distances: `step = max / 65535`, each value rounded
@@ -367,17 +363,18 @@ struct Usable<'a> {
 impl Usable<'_> {
     /// Distances from the nearest of `sources` (search ids) into `d` (infinite where
     /// unreachable).
-    fn dijkstra(&self, sources: &[u32], d: &mut [f64], heap: &mut BinaryHeap<Reverse<(Key, u32)>>) {
+    fn dijkstra(&self, sources: &[u32], d: &mut [f64], heap: &mut BinaryHeap<Reverse<Entry>>) {
         d.fill(f64::INFINITY);
         heap.clear();
         for &s in sources {
             if let Some(x) = d.get_mut(s as usize) {
                 *x = 0.0;
-                heap.push(Reverse((Key(0.0), s)));
+                heap.push(Reverse(Entry::new(0.0, 0, s)));
             }
         }
         let to = self.adjacency.to();
-        while let Some(Reverse((Key(du), u))) = heap.pop() {
+        while let Some(Reverse(top)) = heap.pop() {
+            let (du, u) = (top.cost(), top.id());
             if du > d[u as usize] {
                 continue;
             }
@@ -386,34 +383,96 @@ impl Usable<'_> {
                 let dv = du + self.weights[slot];
                 if dv < d[v as usize] {
                     d[v as usize] = dv;
-                    heap.push(Reverse((Key(dv), v)));
+                    heap.push(Reverse(Entry::new(dv, 0, v)));
                 }
             }
         }
     }
 }
 
-/// An `f64` ordered by `total_cmp`, for heaps.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Key(pub(crate) f64);
+/// A heap entry ordered by a cost (as [`f64::total_cmp`] orders it), then by two ids, held
+/// as one integer so that a step of the heap is one comparison instead of three (34% fewer
+/// instructions per A* search with the landmark bound change, see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub(crate) struct Entry(u128);
 
-impl Eq for Key {}
+impl Entry {
+    /// The entry of `cost`, ordered among equal costs by `tie`, then by `id`.
+    #[inline]
+    pub(crate) fn new(cost: f64, tie: u32, id: u32) -> Self {
+        let ordered = flip(cost.to_bits() as i64) ^ (1 << 63);
+        Self((u128::from(ordered) << 64) | (u128::from(tie) << 32) | u128::from(id))
+    }
 
-impl PartialOrd for Key {
-    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(o))
+    /// The cost, exactly as given.
+    #[inline]
+    pub(crate) fn cost(self) -> f64 {
+        f64::from_bits(flip(((self.0 >> 64) as u64 ^ (1 << 63)) as i64))
+    }
+
+    /// The last id.
+    #[inline]
+    pub(crate) fn id(self) -> u32 {
+        self.0 as u32
     }
 }
 
-impl Ord for Key {
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&o.0)
-    }
+/// The bits of a float turned into an integer of the same order as `total_cmp` (negative
+/// values have their magnitude bits reversed); its own inverse.
+#[inline]
+fn flip(bits: i64) -> u64 {
+    (bits ^ (((bits >> 63) as u64) >> 1) as i64) as u64
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Entries order exactly as `(cost by total_cmp, tie, id)` and give back their cost.
+        #[test]
+        fn entries_order_like_the_tuple(
+            a in (any::<f64>(), 0u32..4, 0u32..4),
+            b in (any::<f64>(), 0u32..4, 0u32..4),
+        ) {
+            let (x, y) = (Entry::new(a.0, a.1, a.2), Entry::new(b.0, b.1, b.2));
+            let tuple = a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2));
+            prop_assert_eq!(x.cmp(&y), tuple);
+            prop_assert_eq!(x.cost().to_bits(), a.0.to_bits());
+            prop_assert_eq!(x.id(), a.2);
+        }
+
+        /// The vector bound is the scalar one, whatever the row length.
+        #[test]
+        fn bound_is_the_largest_difference(
+            rows in (0usize..40).prop_flat_map(|n| (
+                proptest::collection::vec(any::<u16>(), n),
+                proptest::collection::vec(any::<u16>(), n),
+            )),
+        ) {
+            let (v, t) = rows;
+            let table = Landmarks {
+                count: v.len(),
+                nodes: 0,
+                edges: 0,
+                step: 0.5,
+                q: Vec::new(),
+                rank: Arc::from(Vec::new()),
+            };
+            let h = v.iter().zip(&t).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0);
+            let want = ((f64::from(h) - MARGIN_STEPS) * 0.5).max(0.0);
+            prop_assert_eq!(table.bound(&v, &t).to_bits(), want.to_bits());
+        }
+    }
+
+    #[test]
+    fn entries_of_the_signed_zeros_and_infinity() {
+        assert!(Entry::new(-0.0, 0, 0) < Entry::new(0.0, 0, 0));
+        assert!(Entry::new(f64::MAX, 9, 9) < Entry::new(f64::INFINITY, 0, 0));
+        assert!(Entry::new(-1.0, 0, 0) < Entry::new(-0.5, 0, 0));
+        assert_eq!(Entry::new(f64::INFINITY, 1, 2).cost(), f64::INFINITY);
+    }
 
     #[test]
     fn bound_is_below_graph_distance_on_a_path() {
@@ -444,9 +503,6 @@ mod tests {
         assert!((l.step() - 6.0 / 65535.0).abs() < 1e-15);
         let h = l.bound(l.node_row(1), l.node_row(3));
         assert!(h <= 6.0 && h > 5.999);
-        let active = l.active(index.rank(1), index.rank(3));
-        assert_eq!(active.len(), 2);
-        assert!(l.bound_active(l.node_row(1), &active) > 5.999);
         // a bound is never above the true distance: 0 to 4 (x = 3 and 1) is 2 apart
         let b04 = l.bound(l.node_row(0), l.node_row(4));
         assert!(b04 <= 2.0 && b04 > 1.999, "{b04}");

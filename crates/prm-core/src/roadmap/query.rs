@@ -12,7 +12,7 @@ use crate::options::{DirectLine, QueryOptions};
 use crate::path::Path;
 
 use super::hierarchy;
-use super::landmarks::{Heuristic, Key, Landmarks};
+use super::landmarks::{Entry, Heuristic, Landmarks};
 use super::search::{Adjacency, SearchIndex, WithDistance, with_distance};
 use super::{Components, EdgeState, NodeId, Roadmap};
 
@@ -701,7 +701,7 @@ impl WithDistance for Astar<'_> {
         } = self;
         s.reset(index.len());
         let goal_key = index.key(b);
-        let active = table.map_or_else(Vec::new, |t| t.active(a, b));
+        let goal_row = table.map_or(&[][..], |t| t.row(b));
         // stored weights below the metric lengths: the metric distance is no bound
         let metric = adjacency.metric_bounds();
         let h = |v: u32| -> f64 {
@@ -710,12 +710,12 @@ impl WithDistance for Astar<'_> {
                 Heuristic::Metric if !metric => 0.0,
                 Heuristic::Metric => distance(index.key(v), goal_key),
                 Heuristic::Landmarks | Heuristic::Auto | Heuristic::Hierarchy if !metric => {
-                    table.map_or(0.0, |t| t.bound_active(t.row(v), &active))
+                    table.map_or(0.0, |t| t.bound(t.row(v), goal_row))
                 }
                 // (the hierarchy is searched before A*; treated as landmarks if it gets here)
                 Heuristic::Landmarks | Heuristic::Auto | Heuristic::Hierarchy => {
                     let m = distance(index.key(v), goal_key);
-                    table.map_or(m, |t| m.max(t.bound_active(t.row(v), &active)))
+                    table.map_or(m, |t| m.max(t.bound(t.row(v), goal_row)))
                 }
             }
         };
@@ -723,8 +723,9 @@ impl WithDistance for Astar<'_> {
         let ids = adjacency.ids();
         s.visit(a as usize, 0.0, u32::MAX, u32::MAX);
         // ties are broken by node id, so the answer does not depend on the search order
-        s.open.push(Reverse((Key(h(a)), index.node(a), a)));
-        while let Some(Reverse((_, _, u))) = s.open.pop() {
+        s.open.push(Reverse(Entry::new(h(a), index.node(a), a)));
+        while let Some(Reverse(top)) = s.open.pop() {
+            let u = top.id();
             let ui = u as usize;
             if s.at[ui].closed {
                 continue;
@@ -763,7 +764,8 @@ impl WithDistance for Astar<'_> {
                     let hv = if seen { s.at[v].h } else { h(to_s) };
                     s.visit(v, gv, u, slot as u32);
                     s.at[v].h = hv;
-                    s.open.push(Reverse((Key(gv + hv), index.node(to_s), to_s)));
+                    s.open
+                        .push(Reverse(Entry::new(gv + hv, index.node(to_s), to_s)));
                 }
             }
         }
@@ -799,8 +801,8 @@ struct NodeSearch {
 struct Scratch {
     generation: u32,
     at: Vec<NodeSearch>,
-    /// `(f, node id, search id)`.
-    open: BinaryHeap<Reverse<(Key, u32, u32)>>,
+    /// `f`, then node id, then search id.
+    open: BinaryHeap<Reverse<Entry>>,
     /// Edges relaxed by the last search (how much work it was).
     relaxed: u64,
 }
