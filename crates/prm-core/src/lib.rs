@@ -76,10 +76,11 @@ pub use options::{
 pub use path::Path;
 pub use plan::{PlanOutcome, PlanReport, PlanTimings, plan};
 pub use roadmap::{
-    DEFAULT_LANDMARKS, EdgeChecking, EdgeState, EnhanceReport, GrowReport, Heuristic, Landmarks,
-    LoadRoadmapError, LoadedRoadmap, NoPathReason, NodeId, NodeState, QueryIndex,
-    QueryIndexDeclined, QueryOutcome, RejectedEdges, RevalidateReport, Roadmap, RoadmapInfo,
-    RoadmapParts, SaveRoadmapError, SavedIndex, Solution, StateCounts,
+    DEFAULT_LANDMARKS, EdgeChecking, EdgeState, EnhanceReport, GrowReport,
+    HIGH_DIMENSION_LANDMARKS, Heuristic, Landmarks, LoadRoadmapError, LoadedRoadmap, NoPathReason,
+    NodeId, NodeState, QueryIndex, QueryIndexDeclined, QueryOutcome, RejectedEdges,
+    RevalidateReport, Roadmap, RoadmapInfo, RoadmapParts, SaveRoadmapError, SavedIndex, Solution,
+    StateCounts, landmarks_for,
 };
 pub use sampling::Sampler;
 pub use smooth::{SmoothReport, smooth, smooth_with};

@@ -36,8 +36,9 @@
 //! whose nearest landmark is farthest (ties: smallest id). The choice and the table depend
 //! only on the graph, never on the search order or the thread count.
 //!
-//! A query uses every landmark of the table: the 32 differences of a row are taken in two
-//! 16-lane vector steps, which costs less than picking a few "active" landmarks per query
+//! A roadmap of up to three dimensions has [`DEFAULT_LANDMARKS`] per component, one of more
+//! dimensions [`HIGH_DIMENSION_LANDMARKS`] ([`landmarks_for`]). A query uses every landmark
+//! of the table: the 32 differences of a row are taken in two 16-lane vector steps, which costs less than picking a few "active" landmarks per query
 //! (Goldberg and Harrelson) and gives the strongest bound. Measured on random pairs of
 //! 10^4-node roadmaps against the 8 active landmarks used before: 19-40% fewer
 //! instructions per search, 47% fewer nodes settled on the arm7 scene's query
@@ -50,8 +51,26 @@ use std::sync::Arc;
 use super::Components;
 use super::search::{Adjacency, SearchIndex};
 
-/// Landmarks per component used by the roadmap (32 `u16` values, 64 bytes per node).
+/// Landmarks per component of a roadmap of up to three dimensions (32 `u16` values, 64 bytes
+/// per node).
 pub const DEFAULT_LANDMARKS: usize = 32;
+
+/// Landmarks per component of a roadmap of more than three dimensions (64 `u16` values, 128
+/// bytes per node). There the metric bound is weak and the contraction hierarchy does not
+/// pay, so the landmarks carry the search: on random pairs of the shipped 10^4-node arm7
+/// roadmap A* settles 107 nodes on average with 64 farthest landmarks against 232 with 32,
+/// on arm4-discs 83 against 147 (figures in `docs/benchmarks.md`).
+pub const HIGH_DIMENSION_LANDMARKS: usize = 64;
+
+/// The landmarks per component of a roadmap of `dof` dimensions:
+/// [`DEFAULT_LANDMARKS`] up to three, [`HIGH_DIMENSION_LANDMARKS`] above.
+pub fn landmarks_for(dof: usize) -> usize {
+    if dof > 3 {
+        HIGH_DIMENSION_LANDMARKS
+    } else {
+        DEFAULT_LANDMARKS
+    }
+}
 
 /// Quantisation steps subtracted from a difference of stored values: one for the rounding
 /// of both values (half a step each), and a hundredth more for the rounding of the `f32`
@@ -287,11 +306,14 @@ impl Landmarks {
 
     /// The landmark lower bound of the graph distance between the nodes of rows `v` and
     /// `t`: the largest difference of stored values over every landmark, less the rounding
-    /// margin, in distance units (0 when negative). For 16 and 32 landmarks it compiles to a
-    /// few vector instructions.
+    /// margin, in distance units (0 when negative). For 16, 32 and 64 landmarks it compiles
+    /// to a few vector instructions.
     #[inline]
     pub(crate) fn bound(&self, v: &[u16], t: &[u16]) -> f64 {
         let h = match (v.len(), t.len()) {
+            (64, 64) => (0..4)
+                .map(|c| max_diff::<16>(&v[c * 16..], &t[c * 16..]))
+                .fold(0, u16::max),
             (32, 32) => max_diff::<16>(v, t).max(max_diff::<16>(&v[16..], &t[16..])),
             (16, 16) => max_diff::<16>(v, t),
             _ => v
@@ -446,7 +468,7 @@ mod tests {
         /// The vector bound is the scalar one, whatever the row length.
         #[test]
         fn bound_is_the_largest_difference(
-            rows in (0usize..40).prop_flat_map(|n| (
+            rows in (0usize..70).prop_flat_map(|n| (
                 proptest::collection::vec(any::<u16>(), n),
                 proptest::collection::vec(any::<u16>(), n),
             )),

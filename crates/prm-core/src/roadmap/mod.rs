@@ -43,7 +43,9 @@ pub use components::Components;
 pub use enhance::EnhanceReport;
 pub use hierarchy::{QueryIndex, QueryIndexDeclined};
 pub use io::{LoadRoadmapError, LoadedRoadmap, RoadmapInfo, SaveRoadmapError, SavedIndex};
-pub use landmarks::{DEFAULT_LANDMARKS, Heuristic, Landmarks};
+pub use landmarks::{
+    DEFAULT_LANDMARKS, HIGH_DIMENSION_LANDMARKS, Heuristic, Landmarks, landmarks_for,
+};
 pub(crate) use query::validate_ends;
 pub use query::{NoPathReason, QueryOutcome, Solution};
 pub use revalidate::RevalidateReport;
@@ -662,7 +664,8 @@ impl Roadmap {
     /// up front.
     ///
     /// # Complexity
-    /// `O(l (n + m) log n)` for `l` = [`DEFAULT_LANDMARKS`] + 1 the first time, `O(1)` after.
+    /// `O(l (n + m) log n)` the first time, for `l` one more than [`landmarks_for`] the
+    /// roadmap's dimension (32, or 64 above three dimensions); `O(1)` after.
     pub fn landmarks(&self) -> &Landmarks {
         let index = self.search_index();
         let adjacency = self.adjacency();
@@ -672,7 +675,7 @@ impl Roadmap {
                     index,
                     adjacency,
                     &self.components,
-                    DEFAULT_LANDMARKS,
+                    landmarks::landmarks_for(self.dof),
                     self.edge_count(),
                 )
             })
@@ -722,7 +725,7 @@ impl Roadmap {
                     index,
                     adjacency,
                     &self.components,
-                    DEFAULT_LANDMARKS,
+                    landmarks::landmarks_for(self.dof),
                     self.edge_count(),
                 );
                 if self.hierarchy_pays(&h, &table) {

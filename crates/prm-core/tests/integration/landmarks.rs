@@ -144,6 +144,34 @@ proptest! {
     }
 }
 
+/// A roadmap of more than three dimensions gets 64 landmarks per component (32 up to three),
+/// and its searches stay exact, on random edge states too.
+#[test]
+fn high_dimensional_roadmaps_use_more_landmarks_and_stay_optimal() {
+    // a ball of radius 0.3 in the middle of the unit cube of 2, 3, 4 and 6 dimensions
+    let free = |q: &[f64]| q.iter().map(|x| (x - 0.5) * (x - 0.5)).sum::<f64>() > 0.09;
+    for (dof, landmarks) in [(2, 32), (3, 32), (4, 64), (6, 64)] {
+        let space = ConfigSpace::new(vec![[0.0, 1.0]; dof], 0.02).unwrap();
+        let local = StraightLine::new(&space, &free);
+        let c = PlanningContext {
+            space: &space,
+            checker: &free,
+            local_planner: &local,
+            workspace: None,
+        };
+        let opts = RoadmapOptions::default()
+            .with_samples(400)
+            .with_seed(dof as u64)
+            .with_k(8);
+        let r = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+        assert_eq!(landmarks_for(dof), landmarks);
+        assert_eq!(r.landmarks().count(), landmarks, "{dof} dimensions");
+        check_optimal(&r, &[0, 11, 222, 399]).unwrap();
+        let r = with_random_states(&r, 5, 0.2, 0.2);
+        check_optimal(&r, &[3, 99]).unwrap();
+    }
+}
+
 /// A lazy roadmap keeps its landmark table when queries mark edges invalid (distances only
 /// grow, so the old bounds still hold): answers stay optimal on the changed graph.
 #[test]
