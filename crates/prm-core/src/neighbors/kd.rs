@@ -488,7 +488,7 @@ impl KdNeighbors {
             let cols = &self.bucket_keys[b * kl * BUCKET..(b + 1) * kl * BUCKET];
             let ids = &self.bucket_ids[b * BUCKET..b * BUCKET + len];
             let mut ranks = [0.0f64; BUCKET];
-            rank.bucket(cols, kl, query, &mut ranks);
+            rank.bucket(cols, kl, query, len, &mut ranks);
             let dups = !self.duplicates.is_empty();
             for (&d, &id) in ranks.iter().zip(ids) {
                 if dups || out.len() < want || better(d, id, &out[out.len() - 1], prune) {
@@ -910,9 +910,10 @@ fn partition<const K: usize>(recs: &mut [(u32, [f64; K])], d: usize, split: f64)
 /// What the search orders candidates by: a value monotone in the metric distance (so that
 /// ordering by it and by the distance agree), and its lower bound over a cell.
 trait Rank {
-    /// The ranks of the keys of one bucket (`kl` columns of [`BUCKET`] values) into `out`
-    /// (slots past the bucket's length hold anything).
-    fn bucket(&self, cols: &[f64], kl: usize, q: &[f64], out: &mut [f64; BUCKET]);
+    /// The ranks of the first `len` keys of one bucket (`kl` columns of [`BUCKET`] values)
+    /// into `out`, in groups of [`GROUP`] slots (slots past `len` hold anything): a bucket
+    /// partly filled costs only its groups.
+    fn bucket(&self, cols: &[f64], kl: usize, q: &[f64], len: usize, out: &mut [f64; BUCKET]);
     /// A lower bound of the rank of every key whose coordinate distances from the query are
     /// at least `off`.
     fn cell(&self, off: &[f64]) -> f64;
@@ -924,20 +925,21 @@ struct SqEuclid<const D: usize>;
 
 impl<const D: usize> Rank for SqEuclid<D> {
     #[inline(always)]
-    fn bucket(&self, cols: &[f64], kl: usize, q: &[f64], out: &mut [f64; BUCKET]) {
+    fn bucket(&self, cols: &[f64], kl: usize, q: &[f64], len: usize, out: &mut [f64; BUCKET]) {
         let kl = if D == 0 { kl } else { D };
-        let mut acc = [0.0f64; BUCKET];
-        for d in 0..kl {
-            let Ok(col) = <&[f64; BUCKET]>::try_from(&cols[d * BUCKET..(d + 1) * BUCKET]) else {
-                return;
-            };
-            let qd = q[d];
-            for j in 0..BUCKET {
-                let t = col[j] - qd;
-                acc[j] += t * t;
+        let (groups, _) = out.as_chunks_mut::<GROUP>();
+        for (g, acc) in groups.iter_mut().enumerate().take(len.div_ceil(GROUP)) {
+            *acc = [0.0; GROUP];
+            for (d, &qd) in q.iter().enumerate().take(kl) {
+                let Some(col) = group_of(cols, d, g) else {
+                    return;
+                };
+                for j in 0..GROUP {
+                    let t = col[j] - qd;
+                    acc[j] += t * t;
+                }
             }
         }
-        *out = acc;
     }
     #[inline(always)]
     fn cell(&self, off: &[f64]) -> f64 {
@@ -950,17 +952,19 @@ struct MaxAbs;
 
 impl Rank for MaxAbs {
     #[inline(always)]
-    fn bucket(&self, cols: &[f64], _kl: usize, q: &[f64], out: &mut [f64; BUCKET]) {
-        let mut acc = [0.0f64; BUCKET];
-        for (d, &qd) in q.iter().enumerate() {
-            let Ok(col) = <&[f64; BUCKET]>::try_from(&cols[d * BUCKET..(d + 1) * BUCKET]) else {
-                return;
-            };
-            for j in 0..BUCKET {
-                acc[j] = acc[j].max((col[j] - qd).abs());
+    fn bucket(&self, cols: &[f64], _kl: usize, q: &[f64], len: usize, out: &mut [f64; BUCKET]) {
+        let (groups, _) = out.as_chunks_mut::<GROUP>();
+        for (g, acc) in groups.iter_mut().enumerate().take(len.div_ceil(GROUP)) {
+            *acc = [0.0; GROUP];
+            for (d, &qd) in q.iter().enumerate() {
+                let Some(col) = group_of(cols, d, g) else {
+                    return;
+                };
+                for j in 0..GROUP {
+                    acc[j] = acc[j].max((col[j] - qd).abs());
+                }
             }
         }
-        *out = acc;
     }
     #[inline(always)]
     fn cell(&self, off: &[f64]) -> f64 {
@@ -968,13 +972,24 @@ impl Rank for MaxAbs {
     }
 }
 
+/// Slots per group of a bucket's distance kernels: a multiple of the vector width.
+const GROUP: usize = 8;
+const _: () = assert!(BUCKET.is_multiple_of(GROUP));
+
+/// Values `g * GROUP ..` of column `d` of a bucket's `cols`.
+#[inline(always)]
+fn group_of(cols: &[f64], d: usize, g: usize) -> Option<&[f64; GROUP]> {
+    let start = d * BUCKET + g * GROUP;
+    cols.get(start..start + GROUP)?.first_chunk::<GROUP>()
+}
+
 /// Any metric, evaluated key by key (the workspace max metric).
 struct Exact(KeyMetric);
 
 impl Rank for Exact {
-    fn bucket(&self, cols: &[f64], kl: usize, q: &[f64], out: &mut [f64; BUCKET]) {
+    fn bucket(&self, cols: &[f64], kl: usize, q: &[f64], len: usize, out: &mut [f64; BUCKET]) {
         let mut key = [0.0; MAX_KD_DIM];
-        for (j, o) in out.iter_mut().enumerate() {
+        for (j, o) in out.iter_mut().enumerate().take(len) {
             for (d, k) in key.iter_mut().enumerate().take(kl) {
                 *k = cols[d * BUCKET + j];
             }
