@@ -36,13 +36,16 @@
 //! whose nearest landmark is farthest (ties: smallest id). The choice and the table depend
 //! only on the graph, never on the search order or the thread count.
 //!
-//! A roadmap of up to three dimensions has [`DEFAULT_LANDMARKS`] per component, one of more
-//! dimensions [`HIGH_DIMENSION_LANDMARKS`] ([`landmarks_for`]). A query uses every landmark
-//! of the table: the 32 differences of a row are taken in two 16-lane vector steps, which costs less than picking a few "active" landmarks per query
-//! (Goldberg and Harrelson) and gives the strongest bound. Measured on random pairs of
-//! 10^4-node roadmaps against the 8 active landmarks used before: 19-40% fewer
-//! instructions per search, 47% fewer nodes settled on the arm7 scene's query
-//! (`docs/benchmarks.md`).
+//! A table computed by the roadmap has [`DEFAULT_LANDMARKS`] per component up to three
+//! dimensions and [`HIGH_DIMENSION_LANDMARKS`] above ([`landmarks_for`]); a table loaded from
+//! a roadmap file keeps the count it was saved with (any count gives exact answers).
+//!
+//! A query uses every landmark of the table: the 16, 32 or 64 differences of a row are taken
+//! in 8-lane vector steps (SSE2's `u16` lanes), which costs less than picking a few "active"
+//! landmarks per query (Goldberg and Harrelson) and gives the strongest bound. Against the 8
+//! active landmarks used before, with the one-integer heap entries ([`Entry`]): 31-49% fewer
+//! instructions per A* search on random pairs of the shipped 10^4-node roadmaps
+//! (`docs/benchmarks.md`, "Fifth session").
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -57,9 +60,11 @@ pub const DEFAULT_LANDMARKS: usize = 32;
 
 /// Landmarks per component of a roadmap of more than three dimensions (64 `u16` values, 128
 /// bytes per node). There the metric bound is weak and the contraction hierarchy does not
-/// pay, so the landmarks carry the search: on random pairs of the shipped 10^4-node arm7
-/// roadmap A* settles 107 nodes on average with 64 farthest landmarks against 232 with 32,
-/// on arm4-discs 83 against 147 (figures in `docs/benchmarks.md`).
+/// pay, so the landmarks carry the search: in an experiment with exact distance tables on
+/// random pairs of the shipped 10^4-node arm7 roadmap, A* settled 107 nodes on average with
+/// 64 landmarks against 232 with 32 (arm4-discs: 83 against 147); the crate's searches on
+/// those roadmaps take 2.6-2.7 times fewer instructions than before both changes (figures in
+/// `docs/benchmarks.md`).
 pub const HIGH_DIMENSION_LANDMARKS: usize = 64;
 
 /// The landmarks per component of a roadmap of `dof` dimensions:
@@ -413,8 +418,8 @@ impl Usable<'_> {
 }
 
 /// A heap entry ordered by a cost (as [`f64::total_cmp`] orders it), then by two ids, held
-/// as one integer so that a step of the heap is one comparison instead of three (34% fewer
-/// instructions per A* search with the landmark bound change, see the module docs).
+/// as one integer so that a step of the heap is one comparison instead of three (part of the
+/// gain in the module docs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub(crate) struct Entry(u128);
 
@@ -455,8 +460,8 @@ mod tests {
         /// Entries order exactly as `(cost by total_cmp, tie, id)` and give back their cost.
         #[test]
         fn entries_order_like_the_tuple(
-            a in (any::<f64>(), 0u32..4, 0u32..4),
-            b in (any::<f64>(), 0u32..4, 0u32..4),
+            a in (cost(), 0u32..4, 0u32..4),
+            b in (cost(), 0u32..4, 0u32..4),
         ) {
             let (x, y) = (Entry::new(a.0, a.1, a.2), Entry::new(b.0, b.1, b.2));
             let tuple = a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2));
@@ -468,7 +473,7 @@ mod tests {
         /// The vector bound is the scalar one, whatever the row length.
         #[test]
         fn bound_is_the_largest_difference(
-            rows in (0usize..70).prop_flat_map(|n| (
+            rows in prop_oneof![Just(16usize), Just(32), Just(64), 0usize..70].prop_flat_map(|n| (
                 proptest::collection::vec(any::<u16>(), n),
                 proptest::collection::vec(any::<u16>(), n),
             )),
@@ -488,12 +493,31 @@ mod tests {
         }
     }
 
+    /// Costs for the entry tests: a few that tie often (and the special values), or any
+    /// bit pattern (NaNs and infinities included).
+    fn cost() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            Just(0.0),
+            Just(-0.0),
+            Just(1.0),
+            Just(f64::INFINITY),
+            Just(f64::NEG_INFINITY),
+            Just(f64::NAN),
+            proptest::num::f64::ANY,
+        ]
+    }
+
     #[test]
     fn entries_of_the_signed_zeros_and_infinity() {
         assert!(Entry::new(-0.0, 0, 0) < Entry::new(0.0, 0, 0));
         assert!(Entry::new(f64::MAX, 9, 9) < Entry::new(f64::INFINITY, 0, 0));
+        assert!(Entry::new(f64::NEG_INFINITY, 9, 9) < Entry::new(f64::MIN, 0, 0));
         assert!(Entry::new(-1.0, 0, 0) < Entry::new(-0.5, 0, 0));
+        // the tie before the id
+        assert!(Entry::new(1.0, 0, 9) < Entry::new(1.0, 1, 0));
         assert_eq!(Entry::new(f64::INFINITY, 1, 2).cost(), f64::INFINITY);
+        let nan = f64::from_bits(0x7ff8_0000_0000_0123);
+        assert_eq!(Entry::new(nan, 0, 0).cost().to_bits(), nan.to_bits());
     }
 
     #[test]

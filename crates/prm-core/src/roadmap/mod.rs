@@ -665,7 +665,8 @@ impl Roadmap {
     ///
     /// # Complexity
     /// `O(l (n + m) log n)` the first time, for `l` one more than [`landmarks_for`] the
-    /// roadmap's dimension (32, or 64 above three dimensions); `O(1)` after.
+    /// roadmap's dimension (32, or 64 above three dimensions); `O(1)` after. A table loaded
+    /// with the roadmap is used as saved, with the number of landmarks it was saved with.
     pub fn landmarks(&self) -> &Landmarks {
         let index = self.search_index();
         let adjacency = self.adjacency();
