@@ -170,6 +170,20 @@ pub fn ctx<'a>(
     }
 }
 
+/// A context of `checker` and `local` without a workspace.
+pub fn plain_ctx<'a>(
+    space: &'a ConfigSpace,
+    checker: &'a dyn ValidityChecker,
+    local: &'a dyn LocalPlanner,
+) -> PlanningContext<'a> {
+    PlanningContext {
+        space,
+        checker,
+        local_planner: local,
+        workspace: None,
+    }
+}
+
 /// Exact shortest path length for a point among open axis-aligned boxes (no discs), by a
 /// visibility graph over the box corners and Dijkstra.
 pub fn visibility_shortest(scene: &Scene, start: [f64; 2], goal: [f64; 2]) -> Option<f64> {

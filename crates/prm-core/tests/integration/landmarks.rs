@@ -153,12 +153,7 @@ fn high_dimensional_roadmaps_use_more_landmarks_and_stay_optimal() {
     for (dof, landmarks) in [(2, 32), (3, 32), (4, 64), (6, 64)] {
         let space = ConfigSpace::new(vec![[0.0, 1.0]; dof], 0.02).unwrap();
         let local = StraightLine::new(&space, &free);
-        let c = PlanningContext {
-            space: &space,
-            checker: &free,
-            local_planner: &local,
-            workspace: None,
-        };
+        let c = plain_ctx(&space, &free, &local);
         let opts = RoadmapOptions::default()
             .with_samples(400)
             .with_seed(dof as u64)

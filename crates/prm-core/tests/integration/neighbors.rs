@@ -95,12 +95,7 @@ fn long_keys_fall_back_to_linear() {
     let space = ConfigSpace::new(vec![[0.0, 1.0]; 20], 0.1).unwrap();
     let free = |_: &[f64]| true;
     let local = StraightLine::new(&space, &free);
-    let c = PlanningContext {
-        space: &space,
-        checker: &free,
-        local_planner: &local,
-        workspace: None,
-    };
+    let c = plain_ctx(&space, &free, &local);
     let r = Roadmap::build(
         &c,
         &RoadmapOptions::default().with_samples(100),
