@@ -490,9 +490,19 @@ impl KdNeighbors {
             let mut ranks = [0.0f64; BUCKET];
             rank.bucket(cols, kl, query, len, &mut ranks);
             let dups = !self.duplicates.is_empty();
-            for (&d, &id) in ranks.iter().zip(ids) {
-                if dups || out.len() < want || better(d, id, &out[out.len() - 1], prune) {
-                    self.offer(id, d, want, exclude, prune, out);
+            for (group, ids) in ranks.chunks(GROUP).zip(ids.chunks(GROUP)) {
+                // a full list and a group all farther than its worst: nothing to offer (a
+                // minimum of 8 values in vector steps instead of 8 comparisons)
+                if prune && !dups && out.len() == want {
+                    let nearest = group.iter().copied().fold(f64::INFINITY, f64::min);
+                    if nearest > out[want - 1].distance {
+                        continue;
+                    }
+                }
+                for (&d, &id) in group.iter().zip(ids) {
+                    if dups || out.len() < want || better(d, id, &out[out.len() - 1], prune) {
+                        self.offer(id, d, want, exclude, prune, out);
+                    }
                 }
             }
             return;
