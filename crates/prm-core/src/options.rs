@@ -386,7 +386,7 @@ pub struct QueryOptions {
     pub direct: DirectLine,
     /// The graph search (default `Auto`: the contraction hierarchy if the roadmap has one,
     /// see [`Roadmap::prepare_queries`](crate::Roadmap::prepare_queries), otherwise A* with
-    /// landmarks, whose table is computed on the first query; [`plan`](crate::plan), which
+    /// landmarks, whose table is computed on the first query; [`plan`](crate::plan()), which
     /// answers one query on a roadmap that keeps changing, uses `Metric`).
     pub heuristic: Heuristic,
 }

@@ -34,9 +34,10 @@
 //! 11. components: `n` `u32`, the component number of each node (0 = the one holding node
 //!     0, numbered by first appearance); checked against the recomputed components;
 //! 12. landmarks (optional): `count: u32`, encoding `u32`, node count `u64`, edge count
-//!     `u64`, then the landmark distances of the query search ([`Landmarks`]), node-major:
-//!     for encoding 1 (written since 0.1.1) the step `f64` and `n * count` quantised `u16`,
-//!     for encoding 0 (read only) `n * count` `f32`; a loaded roadmap uses them without
+//!     `u64`, then the landmark distances of the query search
+//!     ([`Landmarks`](super::Landmarks)), node-major: for encoding 1 (written since 0.1.1)
+//!     the step `f64` and `n * count` quantised `u16`, for encoding 0 (read only)
+//!     `n * count` `f32`; a loaded roadmap uses them without
 //!     recomputing, and recomputes them when they are missing or do not fit;
 //! 13. settings (optional, 8 bytes): rejected-edge policy (`u32`, 0 discard, 1 keep,
 //!     [`RejectedEdges`]), then 0 (`u32`); missing means discard;

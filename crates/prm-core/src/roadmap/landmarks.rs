@@ -3,8 +3,8 @@
 //!
 //! For a few landmark nodes `L` per component, the table holds the graph distance `d(L, v)`
 //! from `L` to every node `v` of its component, over the edges that are not
-//! [`EdgeState::Invalid`] (valid and unchecked ones). By the triangle inequality
-//! `d(v, t) >= |d(L, t) - d(L, v)|` for every pair in that component, so
+//! [`EdgeState::Invalid`](super::EdgeState::Invalid) (valid and unchecked ones). By the
+//! triangle inequality `d(v, t) >= |d(L, t) - d(L, v)|` for every pair in that component, so
 //!
 //! `h(v) = max_L |d(L, t) - d(L, v)|`
 //!
@@ -43,7 +43,7 @@
 //! A query uses every landmark of the table: the 16, 32 or 64 differences of a row are taken
 //! in 8-lane vector steps (SSE2's `u16` lanes), which costs less than picking a few "active"
 //! landmarks per query (Goldberg and Harrelson) and gives the strongest bound. Against the 8
-//! active landmarks used before, with the one-integer heap entries ([`Entry`]): 31-49% fewer
+//! active landmarks used before, with the one-integer heap entries (`Entry`): 31-49% fewer
 //! instructions per A* search on random pairs of the shipped 10^4-node roadmaps
 //! (`docs/benchmarks.md`, "Fifth session").
 
