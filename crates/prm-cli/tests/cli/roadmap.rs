@@ -23,6 +23,16 @@ fn json_of(text: &str) -> Value {
 
 /// Builds `scene` with extra flags into `dir/name`.
 fn build(dir: &tempfile::TempDir, scene: &str, name: &str, flags: &[&str]) -> PathBuf {
+    build_output(dir, scene, name, flags).0
+}
+
+/// [`build`], with what `prm build` printed.
+fn build_output(
+    dir: &tempfile::TempDir,
+    scene: &str,
+    name: &str,
+    flags: &[&str],
+) -> (PathBuf, std::process::Output) {
     let out = dir.path().join(name);
     let mut args = vec!["build", scene, "-o"];
     let o = s(&out);
@@ -30,7 +40,7 @@ fn build(dir: &tempfile::TempDir, scene: &str, name: &str, flags: &[&str]) -> Pa
     args.extend_from_slice(flags);
     let r = prm(&args);
     assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
-    out
+    (out, r)
 }
 
 /// `prm query FILE FLAGS...`.
@@ -523,17 +533,12 @@ fn issue_4_removing_an_obstacle_frees_rejected_edges() {
 #[test]
 fn build_index_is_saved_and_used() {
     let dir = tmp();
-    let f = dir.path().join("maze.roadmap");
-    let built = prm(&[
-        "build",
+    let (f, built) = build_output(
+        &dir,
         "scenes/maze.toml",
-        "--samples",
-        "3000",
-        "--index",
-        "-o",
-        &s(&f),
-    ]);
-    assert_eq!(built.status.code(), Some(0), "{}", stderr(&built));
+        "maze.roadmap",
+        &["--samples", "3000", "--index"],
+    );
     assert!(
         stdout(&built).contains("index      contraction hierarchy with"),
         "{}",
@@ -573,18 +578,12 @@ fn build_index_is_saved_and_used() {
     assert!(info(&plain).is_null());
 
     // a small 7-D arm roadmap: the index does not pay; the decision is saved and reported
-    let arm = dir.path().join("arm7.roadmap");
-    let built = prm(&[
-        "build",
+    let (arm, built) = build_output(
+        &dir,
         "scenes/arm7.toml",
-        "--samples",
-        "300",
-        "--index",
-        "--json",
-        "-o",
-        &s(&arm),
-    ]);
-    assert_eq!(built.status.code(), Some(0), "{}", stderr(&built));
+        "arm7.roadmap",
+        &["--samples", "300", "--index", "--json"],
+    );
     let v = json_of(&stdout(&built));
     assert!(v["index_declined"].is_string(), "{v}");
     assert_eq!(info(&arm)["made"], false);
