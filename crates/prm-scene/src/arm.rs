@@ -200,7 +200,7 @@ impl ArmKernel {
         out[0] = p;
         for (i, (&l, &qi)) in self.lengths.iter().zip(q).enumerate() {
             theta += qi;
-            let (s, c) = theta.sin_cos();
+            let (s, c) = crate::trig::sin_cos(theta);
             p = [p[0] + l * c, p[1] + l * s];
             out[i + 1] = p;
         }

@@ -58,6 +58,7 @@ mod planar;
 pub mod robot;
 pub mod scene;
 mod spatial;
+mod trig;
 
 pub use checker::{ArmEdgeCheck, CheckCounts, ParseEdgeCheckError, SceneChecker, SceneCheckers};
 pub use error::{InvalidQueryError, LoadSceneError, PolygonProblem};

@@ -15,7 +15,9 @@ impl PlanarArm {
         f(0, p);
         for (i, &l) in self.links.iter().enumerate() {
             theta += q.get(i).copied().unwrap_or(0.0);
-            let (s, c) = theta.sin_cos();
+            // the kernel's own (see `trig.rs`), so that every part of the crate places the
+            // arm at the same points
+            let (s, c) = crate::trig::sin_cos(theta);
             p = [p[0] + l * c, p[1] + l * s];
             f(i + 1, p);
         }
