@@ -10,7 +10,9 @@
 //!
 //! is an admissible and consistent A* heuristic towards `t`; the search takes the larger of it
 //! and the metric distance (another consistent lower bound, because every edge is a straight
-//! segment whose weight is its metric length).
+//! segment whose weight is its metric length), except with a table of
+//! [`HIGH_DIMENSION_LANDMARKS`] or more, where the landmark bound alone is cheaper (the
+//! metric distance rarely exceeds it there, and costs a high-dimensional distance per node).
 //!
 //! # Staleness
 //! Removing edges (marking them invalid) only makes graph distances longer, so a table
@@ -101,7 +103,9 @@ pub enum Heuristic {
     Hierarchy,
     /// The metric distance to the goal only (plain A*).
     Metric,
-    /// The larger of the metric distance and the landmark bound (ALT).
+    /// The larger of the metric distance and the landmark bound (ALT); the landmark bound
+    /// alone with a table of [`HIGH_DIMENSION_LANDMARKS`] or more (roadmaps of more than three
+    /// dimensions), where it measured faster.
     Landmarks,
     /// No heuristic (Dijkstra's algorithm), the reference.
     Zero,

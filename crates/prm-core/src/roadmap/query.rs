@@ -12,7 +12,7 @@ use crate::options::{DirectLine, QueryOptions};
 use crate::path::Path;
 
 use super::hierarchy;
-use super::landmarks::{Entry, Heuristic, Landmarks};
+use super::landmarks::{Entry, HIGH_DIMENSION_LANDMARKS, Heuristic, Landmarks};
 use super::search::{Adjacency, SearchIndex, WithDistance, with_distance};
 use super::{Components, EdgeState, NodeId, Roadmap};
 
@@ -490,7 +490,8 @@ impl Roadmap {
     /// With [`search_with_heuristic`](Self::search_with_heuristic) and the A* heuristics:
     /// edge costs are the stored metric lengths. The heuristic is the larger of the metric
     /// distance to `b` (consistent by the triangle inequality, as edges are straight segments)
-    /// and the landmark bound (ALT, see [`landmarks`](super::landmarks)), so the first time `b`
+    /// and the landmark bound (ALT, see [`landmarks`](super::landmarks); the landmark bound
+    /// alone with 64 landmarks or more, above three dimensions), so the first time `b`
     /// is settled its cost is optimal: the same cost as Dijkstra's algorithm. Dense arrays
     /// indexed by node id (kept per thread between searches) and a binary heap with ties
     /// broken by node id, so the result is deterministic.
@@ -704,6 +705,12 @@ impl WithDistance for Astar<'_> {
         let goal_row = table.map_or(&[][..], |t| t.row(b));
         // stored weights below the metric lengths: the metric distance is no bound
         let metric = adjacency.metric_bounds();
+        // A table of HIGH_DIMENSION_LANDMARKS or more (made for more than three dimensions)
+        // bounds almost every node above the metric distance, which then costs a high-
+        // dimensional distance per reached node for little: 8-9 % fewer instructions per search
+        // without it on the 7-D roadmaps (docs/benchmarks.md, "Sixth session"); with fewer
+        // landmarks (2-D, 3-D) the two bounds are kept, their maximum (measured neutral there).
+        let landmarks_only = table.is_some_and(|t| t.count() >= HIGH_DIMENSION_LANDMARKS);
         let h = |v: u32| -> f64 {
             match heuristic {
                 Heuristic::Zero => 0.0,
@@ -714,6 +721,9 @@ impl WithDistance for Astar<'_> {
                 }
                 // (the hierarchy is searched before A*; treated as landmarks if it gets here)
                 Heuristic::Landmarks | Heuristic::Auto | Heuristic::Hierarchy => {
+                    if let (true, Some(t)) = (landmarks_only, table) {
+                        return t.bound(t.row(v), goal_row);
+                    }
                     let m = distance(index.key(v), goal_key);
                     table.map_or(m, |t| m.max(t.bound(t.row(v), goal_row)))
                 }
