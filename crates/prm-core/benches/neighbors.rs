@@ -17,8 +17,8 @@ fn keys(n: usize, dim: usize) -> Vec<f64> {
 
 /// Inserts every key, then queries k = 10 for each; returns a checksum of the ids.
 fn build_and_query<I: NearestNeighbors>(mut index: I, keys: &[f64], dim: usize) -> u64 {
-    for (i, key) in keys.chunks_exact(dim).enumerate() {
-        index.insert(i as u32, key);
+    for i in 0..keys.len() / dim {
+        index.insert(keys, i as u32);
     }
     let mut out: Vec<Neighbor> = Vec::new();
     let mut sum = 0u64;

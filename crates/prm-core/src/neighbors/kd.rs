@@ -22,7 +22,10 @@
 //!   coordinate distance), so the max metrics need no second, wider Euclidean search and no
 //!   re-ranking pass; squared distances for the Euclidean metrics, with one extra candidate
 //!   to catch ties the square root's rounding could create at the k-th place;
-//! - bucket keys stored column by column, so a bucket's 32 distances vectorise;
+//! - bucket keys stored column by column, so a bucket's 32 distances vectorise; keys of four
+//!   values or more as `f32` offsets from the bucket's first key, ranked in `f32` and
+//!   re-ranked exactly from the roadmap's keys only where they can enter the answer (half the
+//!   memory, twice the values per vector step; see [`KeyStore`] and [`Rank::slack`]);
 //! - keeping the `k` best in the caller's output vector by insertion (k is small), instead of
 //!   a heap allocated per query and sorted at the end;
 //! - handling identical keys while splitting a full bucket (they hang off one stored id), so
@@ -82,10 +85,109 @@ impl Node {
     }
 }
 
+/// Keys of this length and more are kept as `f32` offsets (see [`KeyStore`]); shorter ones
+/// exactly. Measured (`prm bench`, 10⁵ samples, one thread): the `f32` offsets made the 2-D
+/// and 3-D builds 4 % more instructions and up to a third slower (the exact re-ranking reads
+/// each candidate's key from the roadmap, out of the bucket), while on 7-D roadmaps the
+/// nearest-node search from arm7's start takes 15 % fewer instructions and about 1.3x less
+/// time, and the tree 39 bytes a node less.
+const F32_FROM: usize = 4;
+
+/// The keys of a tree's buckets, `BUCKET` slots per bucket, column by column (coordinate `d`
+/// of slot `j` of bucket `b` at `(b * key_len + d) * BUCKET + j`, so a bucket's distances
+/// vectorise), in one of two forms by key length:
+/// - `exact` (keys shorter than [`F32_FROM`]): the keys themselves;
+/// - `approx` (longer keys): each key less its bucket's `origin` (the bucket's first key),
+///   rounded to `f32`: half the memory and twice the values per vector step; the search ranks
+///   them in `f32` and re-ranks exactly, from the roadmap's keys, only the keys that can
+///   enter the result ([`Rank::slack`]). `reach` is per bucket the largest `|x_d − origin_d|`.
+#[derive(Clone, Debug, Default)]
+struct KeyStore {
+    approximate: bool,
+    exact: Vec<f64>,
+    approx: Vec<f32>,
+    origin: Vec<f64>,
+    reach: Vec<f64>,
+}
+
+impl KeyStore {
+    fn new(key_len: usize) -> Self {
+        Self {
+            approximate: key_len >= F32_FROM,
+            ..Self::default()
+        }
+    }
+
+    fn with_capacity(key_len: usize, buckets: usize) -> Self {
+        let mut s = Self::new(key_len);
+        if s.approximate {
+            s.approx.reserve(buckets * BUCKET * key_len);
+            s.origin.reserve(buckets * key_len);
+            s.reach.reserve(buckets);
+        } else {
+            s.exact.reserve(buckets * BUCKET * key_len);
+        }
+        s
+    }
+
+    fn add_bucket(&mut self, kl: usize) {
+        if self.approximate {
+            self.approx.resize(self.approx.len() + BUCKET * kl, 0.0);
+            self.origin.resize(self.origin.len() + kl, 0.0);
+            self.reach.push(0.0);
+        } else {
+            self.exact.resize(self.exact.len() + BUCKET * kl, 0.0);
+        }
+    }
+
+    /// Writes `key` into slot `j` of bucket `b` (slot 0 sets an approximate bucket's origin).
+    #[inline]
+    fn put(&mut self, kl: usize, b: usize, j: usize, key: &[f64]) {
+        if !self.approximate {
+            for (d, &v) in key.iter().enumerate() {
+                self.exact[(b * kl + d) * BUCKET + j] = v;
+            }
+            return;
+        }
+        let origin = &mut self.origin[b * kl..(b + 1) * kl];
+        if j == 0 {
+            origin.copy_from_slice(key);
+            self.reach[b] = 0.0;
+        }
+        let mut reach = self.reach[b];
+        for (d, (&v, &o)) in key.iter().zip(origin.iter()).enumerate() {
+            let off = v - o;
+            reach = reach.max(off.abs());
+            self.approx[(b * kl + d) * BUCKET + j] = off as f32;
+        }
+        self.reach[b] = reach;
+    }
+
+    fn extend(&mut self, other: &KeyStore) {
+        self.exact.extend_from_slice(&other.exact);
+        self.approx.extend_from_slice(&other.approx);
+        self.origin.extend_from_slice(&other.origin);
+        self.reach.extend_from_slice(&other.reach);
+    }
+
+    fn shrink(&mut self) {
+        self.exact.shrink_to_fit();
+        self.approx.shrink_to_fit();
+        self.origin.shrink_to_fit();
+        self.reach.shrink_to_fit();
+    }
+
+    fn memory_bytes(&self) -> usize {
+        (self.exact.capacity() + self.origin.capacity() + self.reach.capacity()) * 8
+            + self.approx.capacity() * 4
+    }
+}
+
 /// A bucket k-d tree with exact results under any metric of Table 5.1.
 ///
 /// The tree keeps its own copy of the keys, bucket by bucket (so a search reads contiguous
-/// memory). Keys that coincide exactly with more than a bucketful of others hang off one
+/// memory): exact for keys of up to three values, `f32` offsets for longer ones, whose
+/// candidates are re-ranked from the `keys` every call passes. Keys that coincide exactly with more than a bucketful of others hang off one
 /// stored id, and keys that are not finite are kept in a list every query scans; both are
 /// reported like any other id.
 ///
@@ -100,9 +202,8 @@ pub struct KdNeighbors {
     bucket_len: Vec<u32>,
     /// `BUCKET` slots per bucket.
     bucket_ids: Vec<u32>,
-    /// `BUCKET * key_len` values per bucket, column by column: coordinate `d` of slot `j` of
-    /// bucket `b` is at `(b * key_len + d) * BUCKET + j`, so a bucket's distances vectorise.
-    bucket_keys: Vec<f64>,
+    /// The buckets' keys, column by column.
+    store: KeyStore,
     len: usize,
     /// Ids stored in buckets.
     in_tree: usize,
@@ -129,7 +230,7 @@ impl KdNeighbors {
             nodes: Vec::new(),
             bucket_len: Vec::new(),
             bucket_ids: Vec::new(),
-            bucket_keys: Vec::new(),
+            store: KeyStore::new(key_len),
             len: 0,
             in_tree: 0,
             duplicates: HashMap::new(),
@@ -228,7 +329,7 @@ impl KdNeighbors {
         self.nodes.shrink_to_fit();
         self.bucket_len.shrink_to_fit();
         self.bucket_ids.shrink_to_fit();
-        self.bucket_keys.shrink_to_fit();
+        self.store.shrink();
         self.unindexed.shrink_to_fit();
     }
 
@@ -237,7 +338,7 @@ impl KdNeighbors {
         self.nodes.capacity() * std::mem::size_of::<Node>()
             + self.bucket_len.capacity() * 4
             + self.bucket_ids.capacity() * 4
-            + self.bucket_keys.capacity() * 8
+            + self.store.memory_bytes()
             + self.unindexed.capacity() * 4
             + self
                 .duplicates
@@ -250,8 +351,7 @@ impl KdNeighbors {
         let b = self.bucket_len.len() as u32;
         self.bucket_len.push(0);
         self.bucket_ids.resize(self.bucket_ids.len() + BUCKET, 0);
-        self.bucket_keys
-            .resize(self.bucket_keys.len() + BUCKET * self.key_len, 0.0);
+        self.store.add_bucket(self.key_len);
         b
     }
 
@@ -259,36 +359,31 @@ impl KdNeighbors {
         let b = bucket as usize;
         let j = self.bucket_len[b] as usize;
         self.bucket_ids[b * BUCKET + j] = id;
-        for (d, &v) in key.iter().enumerate() {
-            self.bucket_keys[(b * self.key_len + d) * BUCKET + j] = v;
-        }
+        self.store.put(self.key_len, b, j, key);
         self.bucket_len[b] += 1;
     }
 
-    /// Coordinate `d` of slot `j` of bucket `b`.
+    /// Coordinate `d` of the key of `id` in `keys` (NaN if `keys` does not hold it, which
+    /// the callers' contract rules out).
     #[inline]
-    fn coord(&self, b: usize, j: usize, d: usize) -> f64 {
-        self.bucket_keys[(b * self.key_len + d) * BUCKET + j]
-    }
-
-    /// The key of slot `j` of bucket `b`, copied into `out`.
-    fn key_into<'a>(&self, b: usize, j: usize, out: &'a mut [f64; MAX_KD_DIM]) -> &'a [f64] {
-        for (d, o) in out.iter_mut().enumerate().take(self.key_len) {
-            *o = self.coord(b, j, d);
-        }
-        &out[..self.key_len]
+    fn coord_of(&self, keys: &[f64], id: u32, d: usize) -> f64 {
+        key_of(keys, self.key_len, id)
+            .get(d)
+            .copied()
+            .unwrap_or(f64::NAN)
     }
 
     /// The split (dimension, value) of the keys of full bucket `b` plus `key`: the widest
     /// coordinate at its median, moved so both sides (`< split`, `>= split`) are non-empty;
     /// `None` when all the keys are identical.
-    fn choose_split(&self, b: usize, key: &[f64]) -> Option<(usize, f64)> {
+    fn choose_split(&self, keys: &[f64], b: usize, key: &[f64]) -> Option<(usize, f64)> {
         let n = self.bucket_len[b] as usize;
+        let ids = &self.bucket_ids[b * BUCKET..b * BUCKET + n];
         let mut best = (0usize, 0.0f64);
         for (d, &kd) in key.iter().enumerate().take(self.key_len) {
             let (mut lo, mut hi) = (kd, kd);
-            for j in 0..n {
-                let v = self.coord(b, j, d);
+            for &id in ids {
+                let v = self.coord_of(keys, id, d);
                 lo = lo.min(v);
                 hi = hi.max(v);
             }
@@ -301,8 +396,8 @@ impl KdNeighbors {
         }
         let d = best.0;
         let mut vals = [0.0f64; BUCKET + 1];
-        for (j, v) in vals.iter_mut().enumerate().take(n) {
-            *v = self.coord(b, j, d);
+        for (v, &id) in vals.iter_mut().zip(ids) {
+            *v = self.coord_of(keys, id, d);
         }
         vals[n] = key[d];
         let vals = &mut vals[..=n];
@@ -310,32 +405,24 @@ impl KdNeighbors {
         split_of(vals).map(|s| (d, s))
     }
 
-    /// Splits full leaf `node` (bucket `b`) at `(dim, split)`.
-    fn split_leaf(&mut self, node: usize, b: u32, dim: usize, split: f64) {
+    /// Splits full leaf `node` (bucket `b`) at `(dim, split)`, re-encoding both halves from
+    /// their exact keys in `keys`.
+    fn split_leaf(&mut self, keys: &[f64], node: usize, b: u32, dim: usize, split: f64) {
         let right = self.new_bucket();
         let bu = b as usize;
         let n = self.bucket_len[bu] as usize;
-        let kl = self.key_len;
-        let r = right as usize;
-        let mut keep = 0usize;
-        for j in 0..n {
-            let id = self.bucket_ids[bu * BUCKET + j];
-            let (to_b, to_j) = if self.coord(bu, j, dim) < split {
-                keep += 1;
-                (bu, keep - 1)
+        let mut ids = [0u32; BUCKET];
+        ids[..n].copy_from_slice(&self.bucket_ids[bu * BUCKET..bu * BUCKET + n]);
+        self.bucket_len[bu] = 0;
+        for &id in &ids[..n] {
+            let key = key_of(keys, self.key_len, id);
+            let to = if self.coord_of(keys, id, dim) < split {
+                b
             } else {
-                self.bucket_len[r] += 1;
-                (r, self.bucket_len[r] as usize - 1)
+                right
             };
-            if (to_b, to_j) != (bu, j) {
-                self.bucket_ids[to_b * BUCKET + to_j] = id;
-                for d in 0..kl {
-                    self.bucket_keys[(to_b * kl + d) * BUCKET + to_j] =
-                        self.bucket_keys[(bu * kl + d) * BUCKET + j];
-                }
-            }
+            self.push_into(to, id, key);
         }
-        self.bucket_len[bu] = keep as u32;
         let left_node = self.nodes.len() as u32;
         self.nodes.push(Node::leaf(b));
         self.nodes.push(Node::leaf(right));
@@ -357,21 +444,20 @@ impl KdNeighbors {
     }
 
     /// Rebuilds the tree balanced: median splits of the widest coordinate, buckets 3/4 full.
-    fn rebuild(&mut self) {
+    fn rebuild(&mut self, all_keys: &[f64]) {
         let kl = self.key_len;
         let mut ids = Vec::with_capacity(self.in_tree);
         let mut keys = Vec::with_capacity(self.in_tree * kl);
         for b in 0..self.bucket_len.len() {
-            for j in 0..self.bucket_len[b] as usize {
-                ids.push(self.bucket_ids[b * BUCKET + j]);
-                let mut buf = [0.0; MAX_KD_DIM];
-                keys.extend_from_slice(self.key_into(b, j, &mut buf));
+            for &id in &self.bucket_ids[b * BUCKET..b * BUCKET + self.bucket_len[b] as usize] {
+                ids.push(id);
+                keys.extend_from_slice(key_of(all_keys, kl, id));
             }
         }
         self.nodes.clear();
         self.bucket_len.clear();
         self.bucket_ids.clear();
-        self.bucket_keys.clear();
+        self.store = KeyStore::new(kl);
         self.depth = 0;
         self.build_all(Some(&ids), &keys);
         self.rebuilt_at = self.in_tree;
@@ -421,7 +507,7 @@ impl KdNeighbors {
         self.nodes = part.nodes;
         self.bucket_len = part.bucket_len;
         self.bucket_ids = part.bucket_ids;
-        self.bucket_keys = part.bucket_keys;
+        self.store = part.store;
         self.depth = part.depth;
         for (first, ids) in part.duplicates {
             self.duplicates.entry(first).or_default().extend(ids);
@@ -430,7 +516,7 @@ impl KdNeighbors {
 
     /// Offers `id` at `distance` (and the ids identical to it) to the sorted best list `out`
     /// of at most `k`.
-    #[inline]
+    #[inline(always)]
     fn offer(
         &self,
         id: u32,
@@ -464,14 +550,15 @@ impl KdNeighbors {
 
     /// The k-nearest search below `node` in `rank` units, keeping the `want` best in `out`;
     /// `prune` is false for a query with a non-finite value, where the plane distance bounds
-    /// nothing (`f64::max` skips NaN).
+    /// nothing (`f64::max` skips NaN). `leaves` reads the buckets ([`Leaves`]).
     ///
     /// `off` holds the distance from the query to the current cell along each coordinate; a
     /// cell is skipped when [`Rank::cell`] of it exceeds the current `want`-th best.
     #[allow(clippy::too_many_arguments)]
-    fn knn<R: Rank>(
+    fn knn<R: Rank, L: Leaves>(
         &self,
         rank: &R,
+        leaves: L,
         node: usize,
         query: &[f64],
         want: usize,
@@ -483,43 +570,182 @@ impl KdNeighbors {
         let n = self.nodes[node];
         let kl = self.key_len;
         if n.dim == LEAF {
-            let b = n.a as usize;
-            let len = self.bucket_len[b] as usize;
-            let cols = &self.bucket_keys[b * kl * BUCKET..(b + 1) * kl * BUCKET];
-            let ids = &self.bucket_ids[b * BUCKET..b * BUCKET + len];
-            let mut ranks = [0.0f64; BUCKET];
-            rank.bucket(cols, kl, query, len, &mut ranks);
-            let dups = !self.duplicates.is_empty();
-            for (group, ids) in ranks.chunks(GROUP).zip(ids.chunks(GROUP)) {
-                // a full list and a group all farther than its worst: nothing to offer (a
-                // minimum of 8 values in vector steps instead of 8 comparisons)
-                if prune && !dups && out.len() == want {
-                    let nearest = group.iter().copied().fold(f64::INFINITY, f64::min);
-                    if nearest > out[want - 1].distance {
-                        continue;
-                    }
-                }
-                for (&d, &id) in group.iter().zip(ids) {
-                    if dups || out.len() < want || better(d, id, &out[out.len() - 1], prune) {
-                        self.offer(id, d, want, exclude, prune, out);
-                    }
-                }
-            }
+            leaves.scan(self, rank, n.a as usize, query, want, exclude, prune, out);
             return;
         }
         let dim = n.dim as usize;
         let diff = query[dim] - n.split;
         let (near, far) = if diff < 0.0 { (n.a, n.b) } else { (n.b, n.a) };
-        self.knn(rank, near as usize, query, want, exclude, prune, off, out);
+        self.knn(
+            rank,
+            leaves,
+            near as usize,
+            query,
+            want,
+            exclude,
+            prune,
+            off,
+            out,
+        );
         let old = off[dim];
         off[dim] = diff.abs();
         if !prune
             || out.len() < want
             || may_hold(rank.cell(&off[..kl]), bound(out[out.len() - 1].distance))
         {
-            self.knn(rank, far as usize, query, want, exclude, prune, off, out);
+            self.knn(
+                rank,
+                leaves,
+                far as usize,
+                query,
+                want,
+                exclude,
+                prune,
+                off,
+                out,
+            );
         }
         off[dim] = old;
+    }
+
+    /// [`knn`](Self::knn) from the root, reading the buckets as the store holds them.
+    #[allow(clippy::too_many_arguments)]
+    fn knn_root<R: Rank>(
+        &self,
+        rank: &R,
+        keys: &[f64],
+        query: &[f64],
+        want: usize,
+        exclude: Option<u32>,
+        prune: bool,
+        out: &mut Vec<Neighbor>,
+    ) {
+        let off = &mut [0.0; MAX_KD_DIM];
+        if self.store.approximate {
+            self.knn(
+                rank,
+                F32Columns(keys),
+                0,
+                query,
+                want,
+                exclude,
+                prune,
+                off,
+                out,
+            );
+        } else {
+            self.knn(rank, ExactColumns, 0, query, want, exclude, prune, off, out);
+        }
+    }
+
+    /// A leaf of exact columns: every slot ranked exactly, in vector steps.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn scan_exact<R: Rank>(
+        &self,
+        rank: &R,
+        b: usize,
+        query: &[f64],
+        want: usize,
+        exclude: Option<u32>,
+        prune: bool,
+        out: &mut Vec<Neighbor>,
+    ) {
+        let kl = self.key_len;
+        let len = self.bucket_len[b] as usize;
+        let cols = &self.store.exact[b * kl * BUCKET..(b + 1) * kl * BUCKET];
+        let ids = &self.bucket_ids[b * BUCKET..b * BUCKET + len];
+        let mut ranks = [0.0f64; BUCKET];
+        rank.bucket(cols, kl, query, len, &mut ranks);
+        let dups = !self.duplicates.is_empty();
+        for (group, ids) in ranks.chunks(GROUP).zip(ids.chunks(GROUP)) {
+            // a full list and a group all farther than its worst: nothing to offer (a
+            // minimum of 8 values in vector steps instead of 8 comparisons)
+            if prune && !dups && out.len() == want {
+                let nearest = group.iter().copied().fold(f64::INFINITY, f64::min);
+                if nearest > out[want - 1].distance {
+                    continue;
+                }
+            }
+            for (&d, &id) in group.iter().zip(ids) {
+                if dups || out.len() < want || better(d, id, &out[out.len() - 1], prune) {
+                    self.offer(id, d, want, exclude, prune, out);
+                }
+            }
+        }
+    }
+
+    /// A leaf of `f32` offsets: the `f32` ranks of its slots ([`Rank::approx`]) pass on only
+    /// the keys (and groups of keys) that can beat the current `want`-th best by the bucket's
+    /// [`Rank::slack`]; those are ranked exactly from `keys`, so answers are exact.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn scan_f32<R: Rank>(
+        &self,
+        rank: &R,
+        keys: &[f64],
+        b: usize,
+        query: &[f64],
+        want: usize,
+        exclude: Option<u32>,
+        prune: bool,
+        out: &mut Vec<Neighbor>,
+    ) {
+        let kl = self.key_len;
+        let len = self.bucket_len[b] as usize;
+        let ids = &self.bucket_ids[b * BUCKET..b * BUCKET + len];
+        let dups = !self.duplicates.is_empty();
+        let offer = |id: u32, out: &mut Vec<Neighbor>| {
+            let d = rank.exact(key_of(keys, kl, id), query);
+            if dups || out.len() < want || better(d, id, &out[out.len() - 1], prune) {
+                self.offer(id, d, want, exclude, prune, out);
+            }
+        };
+        // the query as f32 offsets from the bucket's origin, and how far below the exact
+        // ranks the f32 ones can be (none: a non-finite query, or values f32 cannot hold)
+        let mut qf = [0.0f32; MAX_KD_DIM];
+        let slack = prune
+            .then(|| {
+                let origin = &self.store.origin[b * kl..(b + 1) * kl];
+                let reach = self.store.reach[b];
+                let (mut sum2, mut max) = (0.0f64, 0.0f64);
+                for ((f, &x), &o) in qf.iter_mut().zip(query).zip(origin) {
+                    let d = x - o;
+                    *f = d as f32;
+                    let a = reach + d.abs();
+                    sum2 += a * a;
+                    max = max.max(a);
+                }
+                rank.slack(kl, sum2, max)
+            })
+            .flatten();
+        let Some(slack) = slack else {
+            for &id in ids {
+                offer(id, out);
+            }
+            return;
+        };
+        let cols = &self.store.approx[b * kl * BUCKET..(b + 1) * kl * BUCKET];
+        let mut approx = [0.0f32; BUCKET];
+        rank.approx(cols, kl, &qf[..kl], len, &mut approx);
+        for (group, ids) in approx.chunks(GROUP).zip(ids.chunks(GROUP)) {
+            // a full list and a group all farther than its worst: nothing to offer (a
+            // minimum of 8 values in vector steps; slots past `len` hold old values, which can
+            // only keep a group from being skipped)
+            if out.len() == want {
+                let nearest = group.iter().copied().fold(f32::INFINITY, f32::min);
+                if f64::from(nearest) > out[want - 1].distance + slack {
+                    continue;
+                }
+            }
+            for (&a, &id) in group.iter().zip(ids) {
+                // `a > worst + slack` means an exact rank above the worst: neither the key
+                // nor an identical one can enter
+                if out.len() < want || f64::from(a) <= out[want - 1].distance + slack {
+                    offer(id, out);
+                }
+            }
+        }
     }
 
     /// The `k` nearest in the tree (not the unindexed ids), exact, sorted.
@@ -537,36 +763,30 @@ impl KdNeighbors {
             crate::Metric::ConfigEuclidean | crate::Metric::WorkspaceEuclidean
         );
         if !euclid || !prune {
-            let mut off = [0.0; MAX_KD_DIM];
             match self.metric.metric() {
                 crate::Metric::ConfigMax => {
-                    self.knn(&MaxAbs, 0, query, k, exclude, prune, &mut off, out)
+                    self.knn_root(&MaxAbs, keys, query, k, exclude, prune, out)
                 }
-                _ => self.knn(
-                    &Exact(self.metric),
-                    0,
-                    query,
-                    k,
-                    exclude,
-                    prune,
-                    &mut off,
-                    out,
-                ),
+                _ => self.knn_root(&Exact(self.metric), keys, query, k, exclude, prune, out),
             }
             return;
         }
         // Squared distances, one extra to see whether rounding in the square root ties the
         // k-th place (then a radius search settles it).
         let want = k + 1;
-        let off = &mut [0.0; MAX_KD_DIM];
+        macro_rules! sq {
+            ($d:literal) => {
+                self.knn_root(&SqEuclid::<$d>, keys, query, want, exclude, prune, out)
+            };
+        }
         match self.key_len {
-            1 => self.knn(&SqEuclid::<1>, 0, query, want, exclude, prune, off, out),
-            2 => self.knn(&SqEuclid::<2>, 0, query, want, exclude, prune, off, out),
-            3 => self.knn(&SqEuclid::<3>, 0, query, want, exclude, prune, off, out),
-            4 => self.knn(&SqEuclid::<4>, 0, query, want, exclude, prune, off, out),
-            6 => self.knn(&SqEuclid::<6>, 0, query, want, exclude, prune, off, out),
-            7 => self.knn(&SqEuclid::<7>, 0, query, want, exclude, prune, off, out),
-            _ => self.knn(&SqEuclid::<0>, 0, query, want, exclude, prune, off, out),
+            1 => sq!(1),
+            2 => sq!(2),
+            3 => sq!(3),
+            4 => sq!(4),
+            6 => sq!(6),
+            7 => sq!(7),
+            _ => sq!(0),
         }
         for n in out.iter_mut() {
             n.distance = n.distance.sqrt();
@@ -587,8 +807,10 @@ impl KdNeighbors {
         }
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn collect_within(
         &self,
+        keys: &[f64],
         node: usize,
         query: &[f64],
         radius: f64,
@@ -599,11 +821,9 @@ impl KdNeighbors {
         let n = self.nodes[node];
         if n.dim == LEAF {
             let b = n.a as usize;
-            let mut buf = [0.0; MAX_KD_DIM];
-            for j in 0..self.bucket_len[b] as usize {
-                let distance = self.metric.distance(self.key_into(b, j, &mut buf), query);
+            for &id in &self.bucket_ids[b * BUCKET..b * BUCKET + self.bucket_len[b] as usize] {
+                let distance = self.metric.distance(key_of(keys, self.key_len, id), query);
                 if distance <= radius {
-                    let id = self.bucket_ids[b * BUCKET + j];
                     if Some(id) != exclude {
                         out.push(Neighbor { id, distance });
                     }
@@ -620,9 +840,9 @@ impl KdNeighbors {
         }
         let diff = query[n.dim as usize] - n.split;
         let (near, far) = if diff < 0.0 { (n.a, n.b) } else { (n.b, n.a) };
-        self.collect_within(near as usize, query, radius, limit, exclude, out);
+        self.collect_within(keys, near as usize, query, radius, limit, exclude, out);
         if may_hold(diff.abs(), limit) {
-            self.collect_within(far as usize, query, radius, limit, exclude, out);
+            self.collect_within(keys, far as usize, query, radius, limit, exclude, out);
         }
     }
 }
@@ -640,7 +860,7 @@ struct Part {
     nodes: Vec<Node>,
     bucket_len: Vec<u32>,
     bucket_ids: Vec<u32>,
-    bucket_keys: Vec<f64>,
+    store: KeyStore,
     /// Ids hanging off a stored id with an identical key, by that id.
     duplicates: Vec<(u32, Vec<u32>)>,
     /// Deepest leaf below the part's root (root = 0).
@@ -657,7 +877,7 @@ impl Part {
             nodes: Vec::with_capacity(nodes),
             bucket_len: Vec::with_capacity(buckets),
             bucket_ids: Vec::with_capacity(buckets * BUCKET),
-            bucket_keys: Vec::with_capacity(buckets * BUCKET * K),
+            store: KeyStore::with_capacity(K, buckets),
             ..Part::default()
         };
         part.depth = part.emit(top);
@@ -671,7 +891,7 @@ impl Part {
             nodes: Vec::with_capacity(2 * buckets),
             bucket_len: Vec::with_capacity(buckets),
             bucket_ids: Vec::with_capacity(buckets * BUCKET),
-            bucket_keys: Vec::with_capacity(buckets * BUCKET * K),
+            store: KeyStore::with_capacity(K, buckets),
             ..Part::default()
         };
         part.nodes.push(Node::leaf(0));
@@ -722,7 +942,7 @@ impl Part {
         }));
         self.bucket_len.extend_from_slice(&other.bucket_len);
         self.bucket_ids.extend_from_slice(&other.bucket_ids);
-        self.bucket_keys.extend_from_slice(&other.bucket_keys);
+        self.store.extend(&other.store);
         self.duplicates.extend(other.duplicates);
     }
 
@@ -730,8 +950,7 @@ impl Part {
         let b = self.bucket_len.len() as u32;
         self.bucket_len.push(0);
         self.bucket_ids.resize(self.bucket_ids.len() + BUCKET, 0);
-        self.bucket_keys
-            .resize(self.bucket_keys.len() + BUCKET * K, 0.0);
+        self.store.add_bucket(K);
         b
     }
 
@@ -739,9 +958,7 @@ impl Part {
         let b = bucket as usize;
         let j = self.bucket_len[b] as usize;
         self.bucket_ids[b * BUCKET + j] = id;
-        for (d, &v) in key.iter().enumerate() {
-            self.bucket_keys[(b * K + d) * BUCKET + j] = v;
-        }
+        self.store.put(K, b, j, key);
         self.bucket_len[b] += 1;
     }
 
@@ -917,19 +1134,99 @@ fn partition<const K: usize>(recs: &mut [(u32, [f64; K])], d: usize, split: f64)
     cut
 }
 
+/// How [`KdNeighbors::knn`] reads a leaf: a zero-sized marker for exact columns, or the
+/// roadmap's keys for `f32` offsets (see [`KeyStore`]); a type parameter, so each form has its
+/// own compiled search and the exact one carries no keys.
+trait Leaves: Copy {
+    #[allow(clippy::too_many_arguments)]
+    fn scan<R: Rank>(
+        self,
+        tree: &KdNeighbors,
+        rank: &R,
+        b: usize,
+        query: &[f64],
+        want: usize,
+        exclude: Option<u32>,
+        prune: bool,
+        out: &mut Vec<Neighbor>,
+    );
+}
+
+/// Leaves of exact columns.
+#[derive(Clone, Copy)]
+struct ExactColumns;
+
+impl Leaves for ExactColumns {
+    #[inline(always)]
+    fn scan<R: Rank>(
+        self,
+        tree: &KdNeighbors,
+        rank: &R,
+        b: usize,
+        query: &[f64],
+        want: usize,
+        exclude: Option<u32>,
+        prune: bool,
+        out: &mut Vec<Neighbor>,
+    ) {
+        tree.scan_exact(rank, b, query, want, exclude, prune, out);
+    }
+}
+
+/// Leaves of `f32` offsets, re-ranked from the roadmap's keys.
+#[derive(Clone, Copy)]
+struct F32Columns<'a>(&'a [f64]);
+
+impl Leaves for F32Columns<'_> {
+    #[inline(always)]
+    fn scan<R: Rank>(
+        self,
+        tree: &KdNeighbors,
+        rank: &R,
+        b: usize,
+        query: &[f64],
+        want: usize,
+        exclude: Option<u32>,
+        prune: bool,
+        out: &mut Vec<Neighbor>,
+    ) {
+        tree.scan_f32(rank, self.0, b, query, want, exclude, prune, out);
+    }
+}
+
 /// What the search orders candidates by: a value monotone in the metric distance (so that
-/// ordering by it and by the distance agree), and its lower bound over a cell.
+/// ordering by it and by the distance agree), exact and in `f32` from a bucket's columns, and
+/// its lower bound over a cell.
 trait Rank {
-    /// The ranks of the first `len` keys of one bucket (`kl` columns of [`BUCKET`] values)
-    /// into `out`, in groups of [`GROUP`] slots (slots past `len` hold anything): a bucket
-    /// partly filled costs only its groups.
+    /// The exact ranks of the first `len` keys of one bucket of exact columns (`kl` columns
+    /// of [`BUCKET`] values) into `out`, in groups of [`GROUP`] slots (slots past `len` hold
+    /// anything): a bucket partly filled costs only its groups.
     fn bucket(&self, cols: &[f64], kl: usize, q: &[f64], len: usize, out: &mut [f64; BUCKET]);
+    /// The `f32` ranks of the first `len` slots of one bucket (`kl` columns of [`BUCKET`]
+    /// offsets from the bucket's origin) from `q` (the query's offsets from that origin), in
+    /// groups of [`GROUP`] slots (slots past `len` hold anything): a bucket partly filled
+    /// costs only its groups. Each is at least the exact rank less [`slack`](Self::slack).
+    fn approx(&self, cols: &[f32], kl: usize, q: &[f32], len: usize, out: &mut [f32; BUCKET]);
+    /// The exact rank of `key` from `query`.
+    fn exact(&self, key: &[f64], query: &[f64]) -> f64;
+    /// How far below the exact rank [`approx`](Self::approx) can be for keys of `kl` values,
+    /// given `sum2 = Σ_d a_d²` and `max = max_d a_d` with `a_d = reach + |q_d − o_d|` (every
+    /// `|x_d − o_d| + |q_d − o_d|` of the bucket is at most `a_d`); `None` when the values are
+    /// too large for `f32` (the bucket is then ranked exactly, slot by slot).
+    fn slack(&self, kl: usize, sum2: f64, max: f64) -> Option<f64>;
     /// A lower bound of the rank of every key whose coordinate distances from the query are
     /// at least `off`.
     fn cell(&self, off: &[f64]) -> f64;
 }
 
-/// Squared Euclidean distance over `D` values (`D = 0`: any length), summed in the order of
+/// `f32`'s unit roundoff.
+const U32: f64 = 1.0 / (1u64 << 24) as f64;
+
+/// The largest `sum2` or `max` of [`Rank::slack`] for which `f32` ranks are used: squares and
+/// sums below it stay far from `f32::MAX` (3.4e38).
+const F32_SAFE: f64 = 1e36;
+
+/// Squared Euclidean distance over `D` values (`D = 0`: any length); exactly by
 /// [`sq_euclid`](super::sq_euclid), so its square root is bit-identical to the metric's.
 struct SqEuclid<const D: usize>;
 
@@ -952,9 +1249,62 @@ impl<const D: usize> Rank for SqEuclid<D> {
         }
     }
     #[inline(always)]
+    fn approx(&self, cols: &[f32], kl: usize, q: &[f32], len: usize, out: &mut [f32; BUCKET]) {
+        let kl = if D == 0 { kl } else { D };
+        let (groups, _) = out.as_chunks_mut::<GROUP>();
+        for (g, acc) in groups.iter_mut().enumerate().take(len.div_ceil(GROUP)) {
+            *acc = [0.0; GROUP];
+            for (d, &qd) in q.iter().enumerate().take(kl) {
+                let Some(col) = group_of(cols, d, g) else {
+                    return;
+                };
+                for j in 0..GROUP {
+                    let t = col[j] - qd;
+                    acc[j] += t * t;
+                }
+            }
+        }
+    }
+    #[inline(always)]
+    fn exact(&self, key: &[f64], query: &[f64]) -> f64 {
+        super::sq_euclid(key, query)
+    }
+    #[inline(always)]
+    fn slack(&self, kl: usize, sum2: f64, _max: f64) -> Option<f64> {
+        // Each offset carries a relative error of u (f32) plus 2^-53 (the f64 difference), each
+        // f32 difference u more: |t̃ − t| ≤ 2.0001 u a_d, so |t̃² − t²| ≤ 4.001 u a_d²; the f32
+        // squares and sum add at most 1.001 kl u of Σ t̃². With margin: (kl + 8) u sum2, plus
+        // an absolute term for values in f32's subnormal range.
+        (sum2 <= F32_SAFE).then_some((kl as f64 + 8.0) * U32 * sum2 * 1.01 + 1e-36)
+    }
+    #[inline(always)]
     fn cell(&self, off: &[f64]) -> f64 {
         off.iter().map(|o| o * o).sum()
     }
+}
+
+/// The largest coordinate difference in `f32`, a lower bound (less its slack) of both max
+/// metrics: every coordinate difference is at most its point's Euclidean distance.
+#[inline(always)]
+fn approx_max_abs(cols: &[f32], q: &[f32], len: usize, out: &mut [f32; BUCKET]) {
+    let (groups, _) = out.as_chunks_mut::<GROUP>();
+    for (g, acc) in groups.iter_mut().enumerate().take(len.div_ceil(GROUP)) {
+        *acc = [0.0; GROUP];
+        for (d, &qd) in q.iter().enumerate() {
+            let Some(col) = group_of(cols, d, g) else {
+                return;
+            };
+            for j in 0..GROUP {
+                acc[j] = acc[j].max((col[j] - qd).abs());
+            }
+        }
+    }
+}
+
+/// The slack of [`approx_max_abs`]: `|t̃ − t| ≤ 2.0001 u a_d` (see [`SqEuclid`]), with margin.
+#[inline(always)]
+fn max_abs_slack(max: f64) -> Option<f64> {
+    (max <= F32_SAFE).then_some(2.1 * U32 * max + 1e-40)
 }
 
 /// The max metric over coordinates: `max |p - q|`, folded like [`KeyMetric::distance`].
@@ -977,6 +1327,21 @@ impl Rank for MaxAbs {
         }
     }
     #[inline(always)]
+    fn approx(&self, cols: &[f32], _kl: usize, q: &[f32], len: usize, out: &mut [f32; BUCKET]) {
+        approx_max_abs(cols, q, len, out);
+    }
+    #[inline(always)]
+    fn exact(&self, key: &[f64], query: &[f64]) -> f64 {
+        key.iter()
+            .zip(query)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    }
+    #[inline(always)]
+    fn slack(&self, _kl: usize, _sum2: f64, max: f64) -> Option<f64> {
+        max_abs_slack(max)
+    }
+    #[inline(always)]
     fn cell(&self, off: &[f64]) -> f64 {
         off.iter().copied().fold(0.0, f64::max)
     }
@@ -988,12 +1353,13 @@ const _: () = assert!(BUCKET.is_multiple_of(GROUP));
 
 /// Values `g * GROUP ..` of column `d` of a bucket's `cols`.
 #[inline(always)]
-fn group_of(cols: &[f64], d: usize, g: usize) -> Option<&[f64; GROUP]> {
+fn group_of<T>(cols: &[T], d: usize, g: usize) -> Option<&[T; GROUP]> {
     let start = d * BUCKET + g * GROUP;
     cols.get(start..start + GROUP)?.first_chunk::<GROUP>()
 }
 
-/// Any metric, evaluated key by key (the workspace max metric).
+/// Any metric, evaluated key by key (the workspace max metric, and any metric for a query
+/// with a non-finite value), filtered by the largest coordinate difference.
 struct Exact(KeyMetric);
 
 impl Rank for Exact {
@@ -1004,6 +1370,20 @@ impl Rank for Exact {
                 *k = cols[d * BUCKET + j];
             }
             *o = self.0.distance(&key[..kl], q);
+        }
+    }
+    fn approx(&self, cols: &[f32], _kl: usize, q: &[f32], len: usize, out: &mut [f32; BUCKET]) {
+        approx_max_abs(cols, q, len, out);
+    }
+    fn exact(&self, key: &[f64], query: &[f64]) -> f64 {
+        self.0.distance(key, query)
+    }
+    fn slack(&self, _kl: usize, _sum2: f64, max: f64) -> Option<f64> {
+        // a lower bound for both max metrics only; the Euclidean ones take `SqEuclid` when
+        // the query is finite, and a non-finite query is ranked exactly anyway
+        match self.0.metric() {
+            crate::Metric::ConfigMax | crate::Metric::WorkspaceMax => max_abs_slack(max),
+            _ => None,
         }
     }
     fn cell(&self, off: &[f64]) -> f64 {
@@ -1032,6 +1412,11 @@ fn may_hold(lower: f64, limit: f64) -> bool {
     lower.partial_cmp(&limit) != Some(std::cmp::Ordering::Greater)
 }
 
+/// Coordinate differences below this can vanish from a Euclidean distance (their squares
+/// underflow: `sqrt(f64::MIN_POSITIVE)` is 1.5e-154, times `sqrt(MAX_KD_DIM)`); a radius
+/// search never prunes a plane this close.
+const UNDERFLOW: f64 = 1e-153;
+
 /// The search bound for a current worst distance (slack for rounding).
 #[inline]
 fn bound(worst: f64) -> f64 {
@@ -1055,7 +1440,7 @@ fn better(d: f64, id: u32, n: &Neighbor, finite: bool) -> bool {
 }
 
 /// Inserts `c` into the sorted list `out` of at most `k`.
-#[inline]
+#[inline(always)]
 fn offer_one(c: Neighbor, k: usize, out: &mut Vec<Neighbor>, finite: bool) {
     if out.len() == k {
         if !better(c.distance, c.id, &out[k - 1], finite) {
@@ -1085,8 +1470,9 @@ impl NearestNeighbors for KdNeighbors {
         self.len
     }
 
-    fn insert(&mut self, id: u32, key: &[f64]) {
+    fn insert(&mut self, keys: &[f64], id: u32) {
         self.len += 1;
+        let key = key_of(keys, self.key_len, id);
         if key.len() != self.key_len || !key.iter().all(|v| v.is_finite()) {
             self.unindexed.push(id);
             return;
@@ -1115,20 +1501,20 @@ impl NearestNeighbors for KdNeighbors {
             self.push_into(b, id, key);
             return;
         }
-        match self.choose_split(b as usize, key) {
+        match self.choose_split(keys, b as usize, key) {
             None => {
                 let first = self.bucket_ids[b as usize * BUCKET];
                 self.duplicates.entry(first).or_default().push(id);
             }
             Some((dim, split)) => {
-                self.split_leaf(node, b, dim, split);
+                self.split_leaf(keys, node, b, dim, split);
                 let n = self.nodes[node];
                 let child = if key[dim] < split { n.a } else { n.b };
                 let cb = self.nodes[child as usize].a;
                 self.push_into(cb, id, key);
                 self.depth = self.depth.max(depth + 1);
                 if self.needs_rebuild() {
-                    self.rebuild();
+                    self.rebuild(keys);
                 }
             }
         }
@@ -1180,11 +1566,13 @@ impl NearestNeighbors for KdNeighbors {
         if !self.nodes.is_empty() {
             // no pruning for a query with a non-finite value (see `knn`)
             let limit = if query.iter().all(|v| v.is_finite()) {
-                bound(radius)
+                // a plane closer than UNDERFLOW may hold keys whose computed distance is
+                // below it (squares of such coordinate differences round to 0)
+                bound(radius).max(UNDERFLOW)
             } else {
                 f64::NAN
             };
-            self.collect_within(0, query, radius, limit, exclude, out);
+            self.collect_within(keys, 0, query, radius, limit, exclude, out);
         }
         out.extend(
             self.unindexed
@@ -1228,10 +1616,9 @@ mod tests {
         let mut kiddo = KiddoNeighbors::new(km, dim).unwrap();
         let n = (keys.len() / dim) as u32;
         for id in 0..n {
-            let key = &keys[id as usize * dim..(id as usize + 1) * dim];
-            kd.insert(id, key);
-            lin.insert(id, key);
-            kiddo.insert(id, key);
+            kd.insert(keys, id);
+            lin.insert(keys, id);
+            kiddo.insert(keys, id);
         }
         assert_eq!(kd.len(), n as usize);
         let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
@@ -1281,8 +1668,8 @@ mod tests {
         compare_keys(Metric::ConfigEuclidean, 2, 1, &keys);
         let km = KeyMetric::new(Metric::ConfigEuclidean, 1);
         let mut kd = KdNeighbors::new(km, 2).unwrap();
-        for (i, key) in keys.chunks(2).enumerate() {
-            kd.insert(i as u32, key);
+        for i in 0..keys.len() as u32 / 2 {
+            kd.insert(&keys, i);
         }
         // without rebuilds the tree would be a chain of about 3000 / 16 = 190 levels
         assert!(kd.depth <= 64, "depth {}", kd.depth);
@@ -1300,9 +1687,9 @@ mod tests {
         let km = KeyMetric::new(Metric::ConfigEuclidean, 1);
         let mut kd = KdNeighbors::new(km, 2).unwrap();
         let mut lin = LinearNeighbors::new(km, 2);
-        for (i, key) in keys.chunks(2).enumerate() {
-            kd.insert(i as u32, key);
-            lin.insert(i as u32, key);
+        for i in 0..keys.len() as u32 / 2 {
+            kd.insert(&keys, i);
+            lin.insert(&keys, i);
         }
         let (mut a, mut b) = (Vec::new(), Vec::new());
         for q in [[f64::NAN, 0.5], [0.5, f64::INFINITY], [1e300, -1e300]] {
@@ -1343,9 +1730,8 @@ mod tests {
                 let mut inc = KdNeighbors::new(km, dim).unwrap();
                 let mut lin = LinearNeighbors::new(km, dim);
                 for id in 0..n {
-                    let key = &keys[id as usize * dim..(id as usize + 1) * dim];
-                    inc.insert(id, key);
-                    lin.insert(id, key);
+                    inc.insert(keys, id);
+                    lin.insert(keys, id);
                 }
                 assert_eq!(bulk.len(), n as usize);
                 let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
@@ -1374,11 +1760,10 @@ mod tests {
         let mut bulk = KdNeighbors::from_keys(km, 2, &keys[..2000]).unwrap();
         let mut lin = LinearNeighbors::new(km, 2);
         for id in 0..2000u32 {
-            let key = &keys[id as usize * 2..id as usize * 2 + 2];
             if id >= 1000 {
-                bulk.insert(id, key);
+                bulk.insert(&keys, id);
             }
-            lin.insert(id, key);
+            lin.insert(&keys, id);
         }
         let (mut a, mut b) = (Vec::new(), Vec::new());
         for i in (0..2000u32).step_by(37) {
@@ -1396,7 +1781,14 @@ mod tests {
     /// The tree's arrays, comparable.
     fn layout(t: &KdNeighbors) -> Layout {
         let nodes = t.nodes.iter().map(|n| (n.split.to_bits(), n.dim, n.a, n.b));
-        let keys = t.bucket_keys.iter().map(|v| v.to_bits());
+        let st = &t.store;
+        let keys = st
+            .approx
+            .iter()
+            .map(|v| u64::from(v.to_bits()))
+            .chain(st.exact.iter().map(|v| v.to_bits()))
+            .chain(st.origin.iter().map(|v| v.to_bits()))
+            .chain(st.reach.iter().map(|v| v.to_bits()));
         let ids = (0..t.bucket_len.len())
             .flat_map(|b| &t.bucket_ids[b * BUCKET..b * BUCKET + t.bucket_len[b] as usize])
             .copied();
@@ -1423,7 +1815,7 @@ mod tests {
         tree.nodes = part.nodes;
         tree.bucket_len = part.bucket_len;
         tree.bucket_ids = part.bucket_ids;
-        tree.bucket_keys = part.bucket_keys;
+        tree.store = part.store;
         tree.depth = part.depth;
         for (first, ids) in part.duplicates {
             tree.duplicates.entry(first).or_default().extend(ids);
@@ -1438,6 +1830,8 @@ mod tests {
             (2, keys_of(2, 20_000, false, 31)),
             (3, keys_of(3, 12_000, false, 32)),
             (2, keys_of(2, 20_000, true, 33)),
+            // f32 offsets in the buckets (F32_FROM)
+            (7, keys_of(7, 9_000, false, 34)),
         ];
         for (dim, keys) in &cases {
             let dim = *dim;
@@ -1458,14 +1852,15 @@ mod tests {
             // the same tree as one built in place, without parts
             let small = match dim {
                 2 => built_in_place::<2>(km, keys),
-                _ => built_in_place::<3>(km, keys),
+                3 => built_in_place::<3>(km, keys),
+                _ => built_in_place::<7>(km, keys),
             };
             assert_eq!(small.spatial_order(), tree.spatial_order());
             assert_eq!(small.depth, tree.depth);
             let n = (keys.len() / dim) as u32;
             let mut lin = LinearNeighbors::new(km, dim);
             for id in 0..n {
-                lin.insert(id, &keys[id as usize * dim..(id as usize + 1) * dim]);
+                lin.insert(keys, id);
             }
             let (mut a, mut b) = (Vec::new(), Vec::new());
             for i in (0..n).step_by(97) {
@@ -1475,6 +1870,80 @@ mod tests {
                 assert_eq!(a, b, "dim {dim}");
             }
         }
+    }
+
+    #[test]
+    fn f32_ranks_stay_exact_at_every_scale_and_offset() {
+        // Buckets rank in f32 offsets from their origin and re-rank exactly: keys far from 0
+        // with tiny spacing, tiny keys, huge keys (beyond what f32 holds: ranked exactly),
+        // and buckets mixing magnitudes must all answer like the linear scan, bit for bit.
+        let bits = |v: &[Neighbor]| {
+            v.iter()
+                .map(|n| (n.id, n.distance.to_bits()))
+                .collect::<Vec<_>>()
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(41);
+        for (offset, scale) in [
+            (0.0, 1.0),
+            (1e8, 1e-3),
+            (-3e15, 7.0),
+            (0.0, 1e-30),
+            (0.0, 1e-300),
+            (1e20, 1e10),
+            (0.0, 1e200),
+        ] {
+            for dim in [2usize, 7] {
+                let n = 700u32;
+                let mut keys: Vec<f64> = (0..n as usize * dim)
+                    .map(|_| offset + scale * rng.random::<f64>())
+                    .collect();
+                // some keys of another magnitude, in buckets with the others
+                for i in (0..n as usize).step_by(23) {
+                    keys[i * dim] = -keys[i * dim] * 1e6 + 1.0;
+                }
+                let queries: Vec<Vec<f64>> = (0..n)
+                    .step_by(41)
+                    .map(|i| keys[i as usize * dim..(i as usize + 1) * dim].to_vec())
+                    .chain([
+                        vec![offset; dim],
+                        vec![1e300; dim],
+                        vec![-offset * 3.0; dim],
+                    ])
+                    .collect();
+                for m in Metric::ALL {
+                    let km = KeyMetric::new(m, if dim % 2 == 0 { 2 } else { 1 });
+                    let bulk = KdNeighbors::from_keys(km, dim, &keys).unwrap();
+                    let mut inc = KdNeighbors::new(km, dim).unwrap();
+                    let mut lin = LinearNeighbors::new(km, dim);
+                    for id in 0..n {
+                        inc.insert(&keys, id);
+                        lin.insert(&keys, id);
+                    }
+                    let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
+                    for q in &queries {
+                        for k in [1, 9, 30] {
+                            bulk.nearest(&keys, q, k, None, &mut a);
+                            inc.nearest(&keys, q, k, None, &mut b);
+                            lin.nearest(&keys, q, k, None, &mut c);
+                            let what = format!("{m} dim {dim} scale {scale} offset {offset} k {k}");
+                            assert_eq!(bits(&a), bits(&c), "{what}");
+                            assert_eq!(bits(&b), bits(&c), "{what} (incremental)");
+                        }
+                        let r = lin_radius(&lin, &keys, q);
+                        bulk.within(&keys, q, r, None, &mut a);
+                        lin.within(&keys, q, r, None, &mut c);
+                        assert_eq!(bits(&a), bits(&c), "{m} dim {dim} within {r}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// The distance of the fifth-nearest key (a radius that holds a few keys).
+    fn lin_radius(lin: &LinearNeighbors, keys: &[f64], q: &[f64]) -> f64 {
+        let mut out = Vec::new();
+        lin.nearest(keys, q, 5, None, &mut out);
+        out.last().map_or(0.0, |n| n.distance)
     }
 
     #[test]

@@ -192,8 +192,9 @@ impl NearestNeighbors for KiddoNeighbors {
         self.len
     }
 
-    fn insert(&mut self, id: u32, key: &[f64]) {
+    fn insert(&mut self, keys: &[f64], id: u32) {
         self.len += 1;
+        let key = super::key_of(keys, self.key_len, id);
         if key.len() != self.key_len || !key.iter().all(|v| v.is_finite()) {
             self.unindexed.push(id);
             return;
@@ -329,8 +330,8 @@ mod tests {
                 };
                 keys.push(v);
             }
-            kd.insert(id, &keys[id as usize * dim..(id as usize + 1) * dim]);
-            lin.insert(id, &[]);
+            kd.insert(&keys, id);
+            lin.insert(&keys, id);
         }
         let (mut a, mut b) = (Vec::new(), Vec::new());
         for i in 0..40u32 {

@@ -57,7 +57,7 @@ impl NearestNeighbors for LinearNeighbors {
     fn len(&self) -> usize {
         self.ids.len()
     }
-    fn insert(&mut self, id: u32, _key: &[f64]) {
+    fn insert(&mut self, _keys: &[f64], id: u32) {
         self.ids.push(id);
     }
     fn nearest(

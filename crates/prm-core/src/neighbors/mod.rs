@@ -131,9 +131,12 @@ pub trait NearestNeighbors: Send + Sync {
         self.len() == 0
     }
 
-    /// Adds node `id`, whose key is `key` (`key_len()` values, also present in the `keys` slice
-    /// passed to later queries).
-    fn insert(&mut self, id: u32, key: &[f64]);
+    /// Adds node `id`, whose key is the `id`-th of `keys` (`key_len()` values each, id after
+    /// id). `keys` must hold the keys of every id inserted so far, as the `keys` of queries
+    /// do (the k-d tree reads its stored ids' keys there when it splits a bucket); an id
+    /// whose key is missing from `keys` or not finite is kept aside and scanned by every
+    /// query.
+    fn insert(&mut self, keys: &[f64], id: u32);
 
     /// Writes into `out` the `k` ids nearest to `query` (fewer if the index is smaller), sorted
     /// by `(distance, id)`, leaving out `exclude`.
@@ -166,6 +169,8 @@ pub trait NearestNeighbors: Send + Sync {
 /// The index a roadmap uses: a [`KdNeighbors`] when the key length allows it, a
 /// [`LinearNeighbors`] otherwise.
 #[derive(Clone, Debug)]
+// one per roadmap, searched on every query: the k-d tree inline, not behind a box
+#[allow(clippy::large_enum_variant)]
 pub enum NeighborIndex {
     /// A k-d tree.
     Kd(KdNeighbors),
@@ -191,10 +196,8 @@ impl NeighborIndex {
             return NeighborIndex::Kd(kd);
         }
         let mut index = NeighborIndex::Linear(LinearNeighbors::new(metric, key_len));
-        if key_len > 0 {
-            for (i, key) in keys.chunks_exact(key_len).enumerate() {
-                index.insert(i as u32, key);
-            }
+        for i in 0..keys.len().checked_div(key_len).unwrap_or(0) {
+            index.insert(keys, i as u32);
         }
         index
     }
@@ -244,10 +247,10 @@ impl NearestNeighbors for NeighborIndex {
             NeighborIndex::Linear(i) => i.len(),
         }
     }
-    fn insert(&mut self, id: u32, key: &[f64]) {
+    fn insert(&mut self, keys: &[f64], id: u32) {
         match self {
-            NeighborIndex::Kd(i) => i.insert(id, key),
-            NeighborIndex::Linear(i) => i.insert(id, key),
+            NeighborIndex::Kd(i) => i.insert(keys, id),
+            NeighborIndex::Linear(i) => i.insert(keys, id),
         }
     }
     fn nearest(

@@ -211,8 +211,7 @@ impl Roadmap {
         } else {
             let keys = if workspace { &self.keys } else { &self.configs };
             for id in first..total {
-                let key = &keys[id * self.key_len..(id + 1) * self.key_len];
-                self.index.insert(id as u32, key);
+                self.index.insert(keys, id as u32);
             }
         }
     }

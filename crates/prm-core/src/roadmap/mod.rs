@@ -1133,14 +1133,12 @@ impl Roadmap {
         }
         self.components.push();
         self.node_states.push(NodeState::Valid);
-        let key_start = id as usize * self.key_len;
         let keys = if self.key_metric.metric().needs_workspace() {
             &self.keys
         } else {
             &self.configs
         };
-        let key = &keys[key_start..key_start + self.key_len];
-        self.index.insert(id, key);
+        self.index.insert(keys, id);
         id
     }
 

@@ -268,7 +268,7 @@ fn reference_edges(
         .flat_map(|i| r.node_key(NodeId(i)).to_vec())
         .collect();
     for i in 0..r.node_count() as u32 {
-        lin.insert(i, r.node_key(NodeId(i)));
+        lin.insert(&keys, i);
     }
     let knn = |a: u32| {
         let mut out = Vec::new();

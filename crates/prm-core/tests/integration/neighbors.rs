@@ -41,8 +41,8 @@ proptest! {
         for (i, &(a, b)) in configs.iter().enumerate() {
             let key = key_of([snap(a), snap(b)]);
             keys.extend_from_slice(&key);
-            kd.insert(i as u32, &key);
-            lin.insert(i as u32, &key);
+            kd.insert(&keys, i as u32);
+            lin.insert(&keys, i as u32);
         }
         let q = key_of([snap(query.0), snap(query.1)]);
         let (mut a, mut b) = (Vec::new(), Vec::new());
