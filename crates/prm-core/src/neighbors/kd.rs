@@ -86,11 +86,11 @@ impl Node {
 }
 
 /// Keys of this length and more are kept as `f32` offsets (see [`KeyStore`]); shorter ones
-/// exactly. Measured (`prm bench`, 10⁵ samples, one thread): the `f32` offsets made the 2-D
-/// and 3-D builds 4 % more instructions and up to a third slower (the exact re-ranking reads
-/// each candidate's key from the roadmap, out of the bucket), while on 7-D roadmaps the
-/// nearest-node search from arm7's start takes 15 % fewer instructions and about 1.3x less
-/// time, and the tree 39 bytes a node less.
+/// exactly. Measured (docs/benchmarks.md, "Sixth session"): `f32` offsets for every length
+/// made the 2-D and 3-D builds 4 % more instructions and 30–40 % slower at 10⁵ samples (the
+/// exact re-ranking reads each candidate's key from the roadmap, out of the bucket), while on
+/// 7-D roadmaps the nearest-node search from arm7's start takes 13 % fewer instructions and
+/// about 1.3x less time, and the roadmap 39 bytes a node less.
 const F32_FROM: usize = 4;
 
 /// The keys of a tree's buckets, `BUCKET` slots per bucket, column by column (coordinate `d`
