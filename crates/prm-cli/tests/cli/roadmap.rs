@@ -68,14 +68,12 @@ fn build_then_info_then_query() {
         "np.roadmap",
         &["--samples", "400"],
     );
-    let out = prm(&[
-        "build",
+    let (_, out) = build_output(
+        &dir,
         "scenes/narrow-passage.toml",
-        "--samples",
-        "50",
-        "-o",
-        &s(&dir.path().join("x.roadmap")),
-    ]);
+        "x.roadmap",
+        &["--samples", "50"],
+    );
     let summary = stdout(&out);
     assert!(
         summary.contains("nodes") && summary.contains("file"),
