@@ -7,11 +7,11 @@
 //! 64 multiples of π/32 and two short polynomials do the same work in about a quarter of the
 //! instructions (figures in `docs/benchmarks.md`, "Sixth session").
 //!
-//! **Accuracy**: for `|x| ≤` [`REDUCED`] both values are within `4.5e-16` (absolute, two ulp
-//! of 1) of `f64::sin_cos` (tests below check 10⁶ arguments); the arm checkers certify motions with a
-//! tolerance of `1e-9` times the arm's reach, far above it. Larger and non-finite arguments go
-//! to `f64::sin_cos`. The result depends only on IEEE double arithmetic (no fused multiply-add),
-//! so it is the same on every machine for a given table.
+//! **Accuracy**: for `|x| ≤` [`REDUCED`] both values are within `4.5e-16` (absolute, two
+//! ulp of 1) of `f64::sin_cos` (tests below check 10⁶ arguments); the arm checkers certify
+//! motions with a tolerance of `1e-9` times the arm's reach, far above it. Larger and
+//! non-finite arguments go to `f64::sin_cos`. The result depends only on IEEE double
+//! arithmetic (no fused multiply-add), so it is the same on every machine for a given table.
 
 use std::f64::consts::PI;
 use std::sync::LazyLock;
@@ -24,7 +24,7 @@ pub(crate) const REDUCED: f64 = 1.0e5;
 const STEP_HI: f64 = f64::from_bits((PI / 32.0).to_bits() & !((1u64 << 20) - 1));
 /// The rest of `f64` `π/32` (exact: a difference of nearby doubles).
 const STEP_MID: f64 = PI / 32.0 - STEP_HI;
-/// `π/32` minus `f64` `π/32`: the tail of π (`π − f64 π ≈ 1.2246467991473532e-16`) over 32.
+/// `π/32` minus `f64` `π/32`: the tail of π (`π − f64 π`, about 1.2246e-16) over 32.
 const STEP_LO: f64 = 1.224_646_799_147_353_2e-16 / 32.0;
 /// Adding and subtracting `1.5 · 2^52` rounds a double below 2^51 to the nearest integer.
 const ROUND: f64 = 6_755_399_441_055_744.0;

@@ -143,15 +143,17 @@ impl KeyStore {
     /// Writes `key` into slot `j` of bucket `b` (slot 0 sets an approximate bucket's origin).
     #[inline]
     fn put(&mut self, kl: usize, b: usize, j: usize, key: &[f64]) {
+        // (`key` has `kl` values for every caller; `take` and `zip` keep a shorter one, from
+        // a `keys` slice that breaks the `insert` contract, from writing past its slot)
         if !self.approximate {
-            for (d, &v) in key.iter().enumerate() {
+            for (d, &v) in key.iter().enumerate().take(kl) {
                 self.exact[(b * kl + d) * BUCKET + j] = v;
             }
             return;
         }
         let origin = &mut self.origin[b * kl..(b + 1) * kl];
         if j == 0 {
-            origin.copy_from_slice(key);
+            origin.iter_mut().zip(key).for_each(|(o, &v)| *o = v);
             self.reach[b] = 0.0;
         }
         let mut reach = self.reach[b];
@@ -187,9 +189,9 @@ impl KeyStore {
 ///
 /// The tree keeps its own copy of the keys, bucket by bucket (so a search reads contiguous
 /// memory): exact for keys of up to three values, `f32` offsets for longer ones, whose
-/// candidates are re-ranked from the `keys` every call passes. Keys that coincide exactly with more than a bucketful of others hang off one
-/// stored id, and keys that are not finite are kept in a list every query scans; both are
-/// reported like any other id.
+/// candidates are re-ranked from the `keys` every call passes. Keys that coincide exactly
+/// with more than a bucketful of others hang off one stored id, and keys that are not finite
+/// are kept in a list every query scans; both are reported like any other id.
 ///
 /// # Complexity
 /// Insertion `O(log n)` amortised for keys in random order; a k-nearest query `O(k + log n)`
@@ -1205,11 +1207,12 @@ trait Rank {
     /// The `f32` ranks of the first `len` slots of one bucket (`kl` columns of [`BUCKET`]
     /// offsets from the bucket's origin) from `q` (the query's offsets from that origin), in
     /// groups of [`GROUP`] slots (slots past `len` hold anything): a bucket partly filled
-    /// costs only its groups. Each is at least the exact rank less [`slack`](Self::slack).
+    /// costs only its groups. Each is at most the exact rank plus [`slack`](Self::slack)
+    /// (so a slot whose `f32` rank exceeds the current worst by more cannot enter).
     fn approx(&self, cols: &[f32], kl: usize, q: &[f32], len: usize, out: &mut [f32; BUCKET]);
     /// The exact rank of `key` from `query`.
     fn exact(&self, key: &[f64], query: &[f64]) -> f64;
-    /// How far below the exact rank [`approx`](Self::approx) can be for keys of `kl` values,
+    /// How far above the exact rank [`approx`](Self::approx) can be for keys of `kl` values,
     /// given `sum2 = Σ_d a_d²` and `max = max_d a_d` with `a_d = reach + |q_d − o_d|` (every
     /// `|x_d − o_d| + |q_d − o_d|` of the bucket is at most `a_d`); `None` when the values are
     /// too large for `f32` (the bucket is then ranked exactly, slot by slot).
@@ -1271,10 +1274,11 @@ impl<const D: usize> Rank for SqEuclid<D> {
     }
     #[inline(always)]
     fn slack(&self, kl: usize, sum2: f64, _max: f64) -> Option<f64> {
-        // Each offset carries a relative error of u (f32) plus 2^-53 (the f64 difference), each
-        // f32 difference u more: |t̃ − t| ≤ 2.0001 u a_d, so |t̃² − t²| ≤ 4.001 u a_d²; the f32
-        // squares and sum add at most 1.001 kl u of Σ t̃². With margin: (kl + 8) u sum2, plus
-        // an absolute term for values in f32's subnormal range.
+        // Each offset carries a relative error of u (f32) plus 2^-53 (the f64 difference),
+        // each f32 difference u more: |t̃ − t| ≤ 2.0001 u a_d, so |t̃² − t²| ≤ 4.001 u a_d²;
+        // the f32 squares and sum add at most 1.001 kl u of Σ t̃². With margin: (kl + 8) u
+        // sum2, plus an absolute term for values in f32's subnormal range. (Both directions
+        // hold; the search needs approx ≤ exact + slack.)
         (sum2 <= F32_SAFE).then_some((kl as f64 + 8.0) * U32 * sum2 * 1.01 + 1e-36)
     }
     #[inline(always)]
