@@ -1236,37 +1236,11 @@ struct SqEuclid<const D: usize>;
 impl<const D: usize> Rank for SqEuclid<D> {
     #[inline(always)]
     fn bucket(&self, cols: &[f64], kl: usize, q: &[f64], len: usize, out: &mut [f64; BUCKET]) {
-        let kl = if D == 0 { kl } else { D };
-        let (groups, _) = out.as_chunks_mut::<GROUP>();
-        for (g, acc) in groups.iter_mut().enumerate().take(len.div_ceil(GROUP)) {
-            *acc = [0.0; GROUP];
-            for (d, &qd) in q.iter().enumerate().take(kl) {
-                let Some(col) = group_of(cols, d, g) else {
-                    return;
-                };
-                for j in 0..GROUP {
-                    let t = col[j] - qd;
-                    acc[j] += t * t;
-                }
-            }
-        }
+        sq_groups(cols, if D == 0 { kl } else { D }, q, len, out);
     }
     #[inline(always)]
     fn approx(&self, cols: &[f32], kl: usize, q: &[f32], len: usize, out: &mut [f32; BUCKET]) {
-        let kl = if D == 0 { kl } else { D };
-        let (groups, _) = out.as_chunks_mut::<GROUP>();
-        for (g, acc) in groups.iter_mut().enumerate().take(len.div_ceil(GROUP)) {
-            *acc = [0.0; GROUP];
-            for (d, &qd) in q.iter().enumerate().take(kl) {
-                let Some(col) = group_of(cols, d, g) else {
-                    return;
-                };
-                for j in 0..GROUP {
-                    let t = col[j] - qd;
-                    acc[j] += t * t;
-                }
-            }
-        }
+        sq_groups(cols, if D == 0 { kl } else { D }, q, len, out);
     }
     #[inline(always)]
     fn exact(&self, key: &[f64], query: &[f64]) -> f64 {
@@ -1287,13 +1261,63 @@ impl<const D: usize> Rank for SqEuclid<D> {
     }
 }
 
-/// The largest coordinate difference in `f32`, a lower bound (less its slack) of both max
-/// metrics: every coordinate difference is at most its point's Euclidean distance.
+/// A value of a bucket's columns: `f64` (exact) or `f32` (offsets).
+trait Lane: Copy + std::ops::Sub<Output = Self> + std::ops::Mul<Output = Self> {
+    const ZERO: Self;
+    fn add(self, other: Self) -> Self;
+    fn max(self, other: Self) -> Self;
+    fn abs(self) -> Self;
+}
+
+macro_rules! lane {
+    ($t:ty) => {
+        impl Lane for $t {
+            const ZERO: Self = 0.0;
+            #[inline(always)]
+            fn add(self, other: Self) -> Self {
+                self + other
+            }
+            #[inline(always)]
+            fn max(self, other: Self) -> Self {
+                <$t>::max(self, other)
+            }
+            #[inline(always)]
+            fn abs(self) -> Self {
+                <$t>::abs(self)
+            }
+        }
+    };
+}
+lane!(f64);
+lane!(f32);
+
+/// Squared differences summed over the first `kl` columns, for the groups holding the first
+/// `len` slots (in `f64`: the order of [`sq_euclid`](super::sq_euclid), bit for bit).
 #[inline(always)]
-fn approx_max_abs(cols: &[f32], q: &[f32], len: usize, out: &mut [f32; BUCKET]) {
+fn sq_groups<T: Lane>(cols: &[T], kl: usize, q: &[T], len: usize, out: &mut [T; BUCKET]) {
     let (groups, _) = out.as_chunks_mut::<GROUP>();
     for (g, acc) in groups.iter_mut().enumerate().take(len.div_ceil(GROUP)) {
-        *acc = [0.0; GROUP];
+        *acc = [T::ZERO; GROUP];
+        for (d, &qd) in q.iter().enumerate().take(kl) {
+            let Some(col) = group_of(cols, d, g) else {
+                return;
+            };
+            for j in 0..GROUP {
+                let t = col[j] - qd;
+                acc[j] = acc[j].add(t * t);
+            }
+        }
+    }
+}
+
+/// The largest coordinate difference, for the groups holding the first `len` slots. In
+/// `f32`, a lower bound (less its slack) of both max metrics: every coordinate difference is
+/// at most its point's Euclidean distance.
+#[inline(always)]
+fn max_abs_groups<T: Lane>(cols: &[T], q: &[T], len: usize, out: &mut [T; BUCKET]) {
+    let (groups, _) = out.as_chunks_mut::<GROUP>();
+    for (g, acc) in groups.iter_mut().enumerate().take(len.div_ceil(GROUP)) {
+        *acc = [T::ZERO; GROUP];
         for (d, &qd) in q.iter().enumerate() {
             let Some(col) = group_of(cols, d, g) else {
                 return;
@@ -1305,7 +1329,7 @@ fn approx_max_abs(cols: &[f32], q: &[f32], len: usize, out: &mut [f32; BUCKET]) 
     }
 }
 
-/// The slack of [`approx_max_abs`]: `|t̃ − t| ≤ 2.0001 u a_d` (see [`SqEuclid`]), with margin.
+/// The slack of [`max_abs_groups`]: `|t̃ − t| ≤ 2.0001 u a_d` (see [`SqEuclid`]), with margin.
 #[inline(always)]
 fn max_abs_slack(max: f64) -> Option<f64> {
     (max <= F32_SAFE).then_some(2.1 * U32 * max + 1e-40)
@@ -1317,22 +1341,11 @@ struct MaxAbs;
 impl Rank for MaxAbs {
     #[inline(always)]
     fn bucket(&self, cols: &[f64], _kl: usize, q: &[f64], len: usize, out: &mut [f64; BUCKET]) {
-        let (groups, _) = out.as_chunks_mut::<GROUP>();
-        for (g, acc) in groups.iter_mut().enumerate().take(len.div_ceil(GROUP)) {
-            *acc = [0.0; GROUP];
-            for (d, &qd) in q.iter().enumerate() {
-                let Some(col) = group_of(cols, d, g) else {
-                    return;
-                };
-                for j in 0..GROUP {
-                    acc[j] = acc[j].max((col[j] - qd).abs());
-                }
-            }
-        }
+        max_abs_groups(cols, q, len, out);
     }
     #[inline(always)]
     fn approx(&self, cols: &[f32], _kl: usize, q: &[f32], len: usize, out: &mut [f32; BUCKET]) {
-        approx_max_abs(cols, q, len, out);
+        max_abs_groups(cols, q, len, out);
     }
     #[inline(always)]
     fn exact(&self, key: &[f64], query: &[f64]) -> f64 {
@@ -1377,7 +1390,7 @@ impl Rank for Exact {
         }
     }
     fn approx(&self, cols: &[f32], _kl: usize, q: &[f32], len: usize, out: &mut [f32; BUCKET]) {
-        approx_max_abs(cols, q, len, out);
+        max_abs_groups(cols, q, len, out);
     }
     fn exact(&self, key: &[f64], query: &[f64]) -> f64 {
         self.0.distance(key, query)
