@@ -557,7 +557,7 @@ impl KdNeighbors {
     /// `off` holds the distance from the query to the current cell along each coordinate; a
     /// cell is skipped when [`Rank::cell`] of it exceeds the current `want`-th best.
     #[allow(clippy::too_many_arguments)]
-    fn knn<R: Rank, L: Leaves>(
+    fn knn<'k, R: Rank, L: Leaves<'k>>(
         &self,
         rank: &R,
         leaves: L,
@@ -572,7 +572,11 @@ impl KdNeighbors {
         let n = self.nodes[node];
         let kl = self.key_len;
         if n.dim == LEAF {
-            leaves.scan(self, rank, n.a as usize, query, want, exclude, prune, out);
+            let b = n.a as usize;
+            match leaves.keys() {
+                Some(keys) => self.scan_f32(rank, keys, b, query, want, exclude, prune, out),
+                None => self.scan_exact(rank, b, query, want, exclude, prune, out),
+            }
             return;
         }
         let dim = n.dim as usize;
@@ -1139,39 +1143,19 @@ fn partition<const K: usize>(recs: &mut [(u32, [f64; K])], d: usize, split: f64)
 /// How [`KdNeighbors::knn`] reads a leaf: a zero-sized marker for exact columns, or the
 /// roadmap's keys for `f32` offsets (see [`KeyStore`]); a type parameter, so each form has its
 /// own compiled search and the exact one carries no keys.
-trait Leaves: Copy {
-    #[allow(clippy::too_many_arguments)]
-    fn scan<R: Rank>(
-        self,
-        tree: &KdNeighbors,
-        rank: &R,
-        b: usize,
-        query: &[f64],
-        want: usize,
-        exclude: Option<u32>,
-        prune: bool,
-        out: &mut Vec<Neighbor>,
-    );
+trait Leaves<'a>: Copy {
+    /// The roadmap's keys for `f32` leaves, `None` for exact ones (a constant per type).
+    fn keys(self) -> Option<&'a [f64]>;
 }
 
 /// Leaves of exact columns.
 #[derive(Clone, Copy)]
 struct ExactColumns;
 
-impl Leaves for ExactColumns {
+impl Leaves<'static> for ExactColumns {
     #[inline(always)]
-    fn scan<R: Rank>(
-        self,
-        tree: &KdNeighbors,
-        rank: &R,
-        b: usize,
-        query: &[f64],
-        want: usize,
-        exclude: Option<u32>,
-        prune: bool,
-        out: &mut Vec<Neighbor>,
-    ) {
-        tree.scan_exact(rank, b, query, want, exclude, prune, out);
+    fn keys(self) -> Option<&'static [f64]> {
+        None
     }
 }
 
@@ -1179,20 +1163,10 @@ impl Leaves for ExactColumns {
 #[derive(Clone, Copy)]
 struct F32Columns<'a>(&'a [f64]);
 
-impl Leaves for F32Columns<'_> {
+impl<'a> Leaves<'a> for F32Columns<'a> {
     #[inline(always)]
-    fn scan<R: Rank>(
-        self,
-        tree: &KdNeighbors,
-        rank: &R,
-        b: usize,
-        query: &[f64],
-        want: usize,
-        exclude: Option<u32>,
-        prune: bool,
-        out: &mut Vec<Neighbor>,
-    ) {
-        tree.scan_f32(rank, self.0, b, query, want, exclude, prune, out);
+    fn keys(self) -> Option<&'a [f64]> {
+        Some(self.0)
     }
 }
 
