@@ -418,7 +418,7 @@ impl KdNeighbors {
         self.bucket_len[bu] = 0;
         for &id in &ids[..n] {
             let key = key_of(keys, self.key_len, id);
-            let to = if self.coord_of(keys, id, dim) < split {
+            let to = if key.get(dim).copied().unwrap_or(f64::NAN) < split {
                 b
             } else {
                 right
@@ -674,10 +674,27 @@ impl KdNeighbors {
                 }
             }
             for (&d, &id) in group.iter().zip(ids) {
-                if dups || out.len() < want || better(d, id, &out[out.len() - 1], prune) {
-                    self.offer(id, d, want, exclude, prune, out);
-                }
+                self.consider(id, d, dups, want, exclude, prune, out);
             }
+        }
+    }
+
+    /// Offers `id` at rank `d` if it can enter the best `want` (with `dups`, every id is
+    /// offered: an identical key with a smaller id may tie the worst).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn consider(
+        &self,
+        id: u32,
+        d: f64,
+        dups: bool,
+        want: usize,
+        exclude: Option<u32>,
+        prune: bool,
+        out: &mut Vec<Neighbor>,
+    ) {
+        if dups || out.len() < want || better(d, id, &out[out.len() - 1], prune) {
+            self.offer(id, d, want, exclude, prune, out);
         }
     }
 
@@ -703,9 +720,7 @@ impl KdNeighbors {
         let dups = !self.duplicates.is_empty();
         let offer = |id: u32, out: &mut Vec<Neighbor>| {
             let d = rank.exact(key_of(keys, kl, id), query);
-            if dups || out.len() < want || better(d, id, &out[out.len() - 1], prune) {
-                self.offer(id, d, want, exclude, prune, out);
-            }
+            self.consider(id, d, dups, want, exclude, prune, out);
         };
         // the query as f32 offsets from the bucket's origin, and how far below the exact
         // ranks the f32 ones can be (none: a non-finite query, or values f32 cannot hold)
