@@ -8,12 +8,13 @@
 //! estimate ([`Roadmap::memory_bytes`]) and the process's peak resident memory (`VmHWM` of
 //! `/proc/self/status`; "unavailable" on systems without it).
 //!
-//! The query of a run is repeated (at least [`QUERY_MIN_REPEATS`] and at most
-//! [`QUERY_REPEATS`] times, stopping after about [`QUERY_BUDGET`]) and its median is the
-//! run's query time: one query takes microseconds, below the noise of a single clock reading.
-//! The first call is also reported on its own (`query_first`): it pays for any structure the
-//! roadmap builds lazily for its queries. This is the multi-query case the
-//! roadmap exists for: the roadmap is shared and `query` never changes it.
+//! The first query call of a run is reported on its own (`query_first`): it pays for any
+//! structure the roadmap builds lazily for its queries (the landmark table, tens of
+//! milliseconds at 10^4 nodes). The query is then repeated (at least [`QUERY_MIN_REPEATS`]
+//! and at most [`QUERY_REPEATS`] times, stopping after about [`QUERY_BUDGET`]) and the median
+//! of these repeats is the run's query time: one query takes microseconds, below the noise of
+//! a single clock reading. This is the multi-query case the roadmap exists for: the roadmap
+//! is shared and `query` never changes it.
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -246,25 +247,30 @@ fn one_run(
     }
 
     if let Some((start, goal)) = ends {
-        let mut times = Vec::with_capacity(QUERY_REPEATS);
-        let began = Instant::now();
-        let mut answer = None;
-        // at least QUERY_MIN_REPEATS, so one preempted call cannot be the median
-        while times.len() < QUERY_MIN_REPEATS
-            || (times.len() < QUERY_REPEATS && began.elapsed() < QUERY_BUDGET)
-        {
+        let timed = || -> CliResult<(Duration, QueryOutcome)> {
             let t = Instant::now();
             let a = roadmap
                 .query(&ctx, start, goal, &options.query)
                 .map_err(|e| fail(&e))?;
-            times.push(t.elapsed());
-            answer = Some(a);
+            Ok((t.elapsed(), a))
+        };
+        // the first call alone (lazy structures), then the repeats on their own budget
+        let (first, mut answer) = timed()?;
+        run.query_first = Some(first);
+        let mut times = Vec::with_capacity(QUERY_REPEATS);
+        let began = Instant::now();
+        // at least QUERY_MIN_REPEATS, so one preempted call cannot be the median
+        while times.len() < QUERY_MIN_REPEATS
+            || (times.len() < QUERY_REPEATS && began.elapsed() < QUERY_BUDGET)
+        {
+            let (t, a) = timed()?;
+            times.push(t);
+            answer = a;
         }
-        run.query_first = times.first().copied();
         times.sort();
         run.query = times.get(times.len() / 2).copied();
         match answer {
-            Some(QueryOutcome::Found(s)) => {
+            QueryOutcome::Found(s) => {
                 run.found = Some(true);
                 run.raw_length = Some(s.path.length());
                 if let Some(smooth) = &options.smooth {

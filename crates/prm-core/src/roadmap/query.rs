@@ -163,8 +163,9 @@ const FIRST_CANDIDATES: usize = 8;
 enum JoinStop {
     /// No path, for this reason.
     NoPath(NoPathReason),
-    /// An end ran out of the candidates fetched so far, and has more.
-    NeedMore,
+    /// An end ran out of the candidates fetched so far, and has more: which of them (start,
+    /// goal) need the rest of theirs.
+    NeedMore(bool, bool),
 }
 
 /// A route through the roadmap found by one round of a query.
@@ -299,13 +300,15 @@ impl Roadmap {
             ) {
                 Ok(r) => r,
                 Err(JoinStop::NoPath(reason)) => return Ok(QueryOutcome::NoPath { reason }),
-                Err(JoinStop::NeedMore) => {
-                    // all candidates of both ends; the answers so far are kept (a prefix)
-                    for (key, list, links, complete) in [
-                        (&ks, &mut cs, &mut links_s, &mut complete_s),
-                        (&kg, &mut cg, &mut links_g, &mut complete_g),
+                Err(JoinStop::NeedMore(more_s, more_g)) => {
+                    // all candidates of the ends that ran out (the other end may never need
+                    // its rest: a search for all of them costs about 1.6 of the first); the
+                    // answers so far are kept (a prefix)
+                    for (key, list, links, complete, more) in [
+                        (&ks, &mut cs, &mut links_s, &mut complete_s, more_s),
+                        (&kg, &mut cg, &mut links_g, &mut complete_g, more_g),
                     ] {
-                        if !*complete {
+                        if more && !*complete {
                             *complete = fetch(key, options.max_candidates, list);
                             links.resize(list.len(), None);
                         }
@@ -405,8 +408,10 @@ impl Roadmap {
         let mut meet: Option<((u32, f64), (u32, f64))> = None;
         let mut start_side = true;
         while meet.is_none() && !(s.exhausted() && g.exhausted()) {
-            if (s.exhausted() && !s.complete) || (g.exhausted() && !g.complete) {
-                return Err(JoinStop::NeedMore);
+            let more_s = s.exhausted() && !s.complete;
+            let more_g = g.exhausted() && !g.complete;
+            if more_s || more_g {
+                return Err(JoinStop::NeedMore(more_s, more_g));
             }
             let (this, other) = if start_side {
                 (&mut s, &g)

@@ -246,6 +246,20 @@ fn joins_past_the_first_candidates() {
     for i in 1..sol.path.len() {
         assert!(scene.segment_free(sol.path.waypoint(i - 1), sol.path.waypoint(i)));
     }
+    // the same with the ends swapped: the goal is the end that fetches the rest
+    let back = r.query(&c, &g, &s, &opts).unwrap();
+    let back = back.solution().expect("joined past the first 8");
+    assert!(
+        back.nodes.last().is_some_and(|n| n.index() >= 12),
+        "{:?}",
+        back.nodes
+    );
+    assert!(
+        (back.cost - sol.cost).abs() < 1e-9,
+        "{} {}",
+        back.cost,
+        sol.cost
+    );
     opts.max_candidates = 8;
     assert!(matches!(
         r.query(&c, &s, &g, &opts).unwrap(),
