@@ -169,6 +169,11 @@ impl<'a> Reporter<'a> {
         self.stopped.get_or_insert(reason);
     }
 
+    /// Forgets a stop, returning it: work that the stop did not end goes on.
+    pub(crate) fn resume(&mut self) -> Option<StopReason> {
+        self.stopped.take()
+    }
+
     /// Why the work stopped early, if it did.
     pub(crate) fn stopped(&self) -> Option<StopReason> {
         self.stopped

@@ -67,7 +67,11 @@ pub fn run(args: BuildArgs) -> CliResult {
 fn termination(flags: &PlannerFlags) -> CliResult<Termination> {
     match flags.timeout {
         None => Ok(Termination::none()),
-        Some(t) if t.is_finite() && t > 0.0 => Ok(Termination::after(Duration::from_secs_f64(t))),
+        // (a timeout beyond what a `Duration` holds, about 5.8e11 years, is no deadline)
+        Some(t) if t.is_finite() && t > 0.0 => {
+            Ok(Duration::try_from_secs_f64(t)
+                .map_or_else(|_| Termination::none(), Termination::after))
+        }
         Some(t) => Err(CliError::input(format!(
             "--timeout is {t}, but it must be a positive number of seconds"
         ))),

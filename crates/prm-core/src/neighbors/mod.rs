@@ -261,6 +261,8 @@ impl NearestNeighbors for NeighborIndex {
         exclude: Option<u32>,
         out: &mut Vec<Neighbor>,
     ) {
+        // (no answer holds more than every id: a `k` beyond that would only size buffers)
+        let k = k.min(self.len());
         match self {
             NeighborIndex::Kd(i) => i.nearest(keys, query, k, exclude, out),
             NeighborIndex::Linear(i) => i.nearest(keys, query, k, exclude, out),

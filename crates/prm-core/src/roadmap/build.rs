@@ -61,13 +61,25 @@ pub struct GrowReport {
     pub stopped: Option<StopReason>,
 }
 
+/// Nodes drawn by the first round of a [`grow`](Roadmap::grow) with a deadline; later rounds
+/// draw as many nodes as the roadmap has (so rounds double it).
+const FIRST_ROUND: usize = 256;
+
+/// The share of the time left before a deadline that the next round of a
+/// [`grow`](Roadmap::grow) may be sized to fill, at the time per node of the rounds before it.
+const ROUND_MARGIN: f64 = 0.7;
+
+/// A round that would have fewer nodes than this before the deadline is not started.
+const MIN_ROUND: usize = 16;
+
 impl Roadmap {
     /// Builds a roadmap: draws `options.samples` collision-free configurations with
     /// `options.sampler` and connects each to its neighbours (`options.connection`) with the
     /// context's local planner (textbook §5.5.1 and §5.5.2).
     ///
     /// Stops early, returning the nodes and edges made so far, when `termination` ends or
-    /// `progress` returns [`Control::Break`].
+    /// `progress` returns [`Control::Break`] (see [`grow`](Self::grow) for what a sample
+    /// budget and a deadline leave).
     ///
     /// # Errors
     /// - [`BuildRoadmapError::Options`] for invalid options;
@@ -115,7 +127,14 @@ impl Roadmap {
     /// the existing nodes) like [`build`](Self::build). The random sequence continues where the
     /// previous call ended, so `build(n)` then `grow(m)` is reproducible.
     ///
-    /// Gives up after `extra_samples * attempts_per_sample` draws.
+    /// Gives up after `extra_samples * attempts_per_sample` draws. A sample budget
+    /// (`termination.max_samples`) that runs out ends the drawing; the nodes drawn are still
+    /// connected. With a deadline the nodes are drawn and connected in rounds (256 nodes, then
+    /// as many as the roadmap has, each round sized to what the rounds before it made in the
+    /// time left), so that the deadline leaves the nodes connected: nodes drawn by a round
+    /// that the deadline interrupts are dropped, except in a roadmap's first round. A
+    /// roadmap grown with a deadline that does not pass therefore differs from one grown
+    /// without: edges of its early nodes to later ones are found from the later nodes' side.
     ///
     /// # Errors
     /// [`BuildRoadmapError::DimensionMismatch`] or [`BuildRoadmapError::WorkspaceRequired`] when
@@ -141,24 +160,118 @@ impl Roadmap {
             ctx.space,
             self.options.uniform_fraction,
         );
-        let first_new = self.node_count() as u32;
+        let first_new = self.node_count();
         let drawn_before = self.samples_drawn;
-        let configs = self.draw_valid(ctx, &sampler, extra_samples, termination, &mut reporter);
-        self.push_nodes(configs, &distance);
-        let mut report = GrowReport {
-            nodes_added: self.node_count() - first_new as usize,
-            samples_drawn: self.samples_drawn - drawn_before,
-            ..GrowReport::default()
-        };
-        if reporter.stopped().is_none() {
-            let new: Vec<u32> = (first_new..self.node_count() as u32).collect();
-            let (edges, checks) = self.connect_nodes(ctx, &new, termination, &mut reporter);
-            report.edges_added = edges;
-            report.edge_checks = checks;
+        let mut report = GrowReport::default();
+        if termination.deadline.is_none() {
+            self.grow_round(
+                ctx,
+                &sampler,
+                &distance,
+                extra_samples,
+                termination,
+                &mut reporter,
+                &mut report,
+                false,
+            );
+        } else {
+            // rounds, each connected before the next is drawn, so that a deadline leaves the
+            // nodes drawn before it connected (one round of all samples could leave
+            // hundreds of thousands of nodes and no edge)
+            let mut left = extra_samples;
+            let began = std::time::Instant::now();
+            let mut done = 0usize;
+            while left > 0 && reporter.stopped().is_none() {
+                let mut round = left.min(self.node_count().max(FIRST_ROUND));
+                if let (Some(deadline), true) = (termination.deadline, done > 0) {
+                    // no round that would not finish: as many nodes as the rounds so far
+                    // made in the time left, by their time per node, with a margin
+                    let per_node = began.elapsed().as_secs_f64() / done as f64;
+                    let remaining = deadline
+                        .saturating_duration_since(std::time::Instant::now())
+                        .as_secs_f64();
+                    let fit = (ROUND_MARGIN * remaining / per_node.max(1e-12)).min(round as f64);
+                    if fit < MIN_ROUND as f64 {
+                        reporter.stop(StopReason::Timeout);
+                        break;
+                    }
+                    round = fit as usize;
+                }
+                reporter.phase(Phase::Sampling, round as u64);
+                // the first nodes of a roadmap are connected even past the deadline (a round
+                // of at most FIRST_ROUND nodes): a roadmap with nodes and no edge answers nothing
+                let keep = self.node_count() == 0;
+                let before = self.node_count();
+                self.grow_round(
+                    ctx,
+                    &sampler,
+                    &distance,
+                    round,
+                    termination,
+                    &mut reporter,
+                    &mut report,
+                    !keep,
+                );
+                done += (self.node_count() - before).max(1);
+                left -= round;
+            }
         }
+        report.nodes_added = self.node_count() - first_new;
+        report.samples_drawn = self.samples_drawn - drawn_before;
         report.stopped = reporter.stopped();
         self.shrink();
         Ok(report)
+    }
+
+    /// One round of [`grow`](Self::grow): draws up to `wanted` valid nodes, adds them and
+    /// connects them, adding to `report`'s edges and checks. The sample budget ends the
+    /// drawing, not the connection (which draws nothing). When the deadline passes or the run
+    /// is cancelled while drawing, the nodes drawn are dropped if `drop_on_stop` (no node is
+    /// left without its connection round), else added and, after a deadline, connected
+    /// without it.
+    #[allow(clippy::too_many_arguments)]
+    fn grow_round(
+        &mut self,
+        ctx: &PlanningContext<'_>,
+        sampler: &dyn Sampler,
+        distance: &Distance<'_>,
+        wanted: usize,
+        termination: &Termination,
+        reporter: &mut Reporter<'_>,
+        report: &mut GrowReport,
+        drop_on_stop: bool,
+    ) {
+        let first = self.node_count() as u32;
+        let configs = self.draw_valid(ctx, sampler, wanted, termination, reporter);
+        let stopped = reporter.stopped();
+        let connect_with = match stopped {
+            None => *termination,
+            Some(StopReason::SampleBudget) => Termination {
+                max_samples: None,
+                ..*termination
+            },
+            Some(_) if drop_on_stop => return,
+            Some(StopReason::Timeout) if termination.deadline.is_some() => Termination {
+                deadline: None,
+                ..*termination
+            },
+            // cancelled (or stopped otherwise) in a one-round grow: the nodes are kept, as
+            // drawn, unconnected
+            Some(_) => {
+                self.push_nodes(configs, distance);
+                return;
+            }
+        };
+        self.push_nodes(configs, distance);
+        let new: Vec<u32> = (first..self.node_count() as u32).collect();
+        // the stop of the drawing is reported after the connection, which it did not end
+        let resumed = reporter.resume();
+        let (edges, checks) = self.connect_nodes(ctx, &new, &connect_with, reporter);
+        report.edges_added += edges;
+        report.edge_checks += checks;
+        if let Some(why) = resumed {
+            reporter.stop(why);
+        }
     }
 
     /// Adds the nodes of `configs` (`dof` values each, not connected), like

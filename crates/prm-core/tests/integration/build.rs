@@ -503,3 +503,72 @@ fn a_stop_while_connecting_keeps_a_prefix_of_the_edges() {
         assert_eq!(fingerprint(&r), fingerprint(&stopped(2)));
     }
 }
+
+/// A sample budget that runs out while the nodes are drawn ends the drawing, not the
+/// connection: the nodes drawn are connected as in a build without the budget.
+#[test]
+fn a_sample_budget_still_connects_the_nodes_drawn() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let opts = RoadmapOptions::default().with_samples(400).with_seed(2);
+    let budget = Termination::none().with_max_samples(300);
+    let mut r = Roadmap::empty(&c, &opts).unwrap();
+    let g = r.grow(&c, 400, &budget, &mut no_progress).unwrap();
+    assert_eq!(g.stopped, Some(StopReason::SampleBudget));
+    assert_eq!(r.samples_drawn(), 300);
+    assert!(r.node_count() > 0 && r.node_count() < 300);
+    assert!(r.edge_count() > r.node_count(), "{} edges", r.edge_count());
+    assert_eq!(g.edges_added, r.edge_count());
+    // the same nodes and edges as an unbudgeted build of the nodes drawn
+    let full = Roadmap::build(
+        &c,
+        &opts.clone().with_samples(r.node_count()),
+        &Termination::none(),
+        &mut no_progress,
+    )
+    .unwrap();
+    assert_eq!(full.node_count(), r.node_count());
+    assert_eq!(full.edge_count(), r.edge_count());
+}
+
+/// A `k` far above the node count (a user's typo) connects every pair, without sizing any
+/// buffer by `k`.
+#[test]
+fn a_huge_k_is_every_other_node() {
+    let scene = Scene::default();
+    let opts = RoadmapOptions::default()
+        .with_samples(30)
+        .with_k(usize::MAX / 2);
+    let r = build(&scene, &Exact(&scene), &opts);
+    assert_eq!(r.node_count(), 30);
+    assert_eq!(r.edge_count(), 30 * 29 / 2);
+}
+
+/// With a deadline the roadmap grows in rounds, each connected before the next: a deadline
+/// far away gives every node its edges; one already passed gives an empty roadmap (nothing
+/// was drawn), not nodes without edges.
+#[test]
+fn a_deadline_grows_connected_rounds() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let opts = RoadmapOptions::default().with_samples(1000).with_seed(3);
+    let far = Termination::after(std::time::Duration::from_secs(3600));
+    let r = Roadmap::build(&c, &opts, &far, &mut no_progress).unwrap();
+    assert_eq!(r.node_count(), 1000);
+    for (id, _) in r.nodes() {
+        assert!(r.degree(id) > 0, "node {id:?} has no edge");
+    }
+    for (a, b, _) in r.edges() {
+        assert!(scene.segment_free(r.node(a), r.node(b)));
+    }
+    let past = Termination {
+        deadline: Some(std::time::Instant::now()),
+        max_samples: None,
+    };
+    let r = Roadmap::build(&c, &opts, &past, &mut no_progress).unwrap();
+    assert_eq!(r.node_count(), 0);
+}
