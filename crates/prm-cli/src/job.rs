@@ -95,6 +95,7 @@ pub fn plan_options(scene: &Scene, flags: &PlannerFlags, smooth: bool) -> CliRes
             ),
         }
     };
+    fits_in_memory(samples, scene.space().dof(), &opts.roadmap.connection)?;
     let seed = flags.seed.or(file.seed).unwrap_or(opts.roadmap.seed);
     opts.roadmap.seed = seed;
     if let Some(m) = &flags.metric {
@@ -164,6 +165,36 @@ pub fn plan_options(scene: &Scene, flags: &PlannerFlags, smooth: bool) -> CliRes
     opts.validate()
         .map_err(|e| CliError::input(format!("planner settings: {e}")))?;
     Ok(opts)
+}
+
+/// Refuses a roadmap of `samples` nodes that would not fit in this machine's memory (an
+/// estimate, from `MemTotal` of `/proc/meminfo`; nothing is refused where that is not known):
+/// a mistyped `--samples` should be an error at once, not an out-of-memory abort minutes later.
+fn fits_in_memory(samples: usize, dof: usize, connection: &Connection) -> CliResult {
+    let Some(total) = total_memory_bytes() else {
+        return Ok(());
+    };
+    // measured roadmaps hold 250-420 bytes a node at k = 10 (docs/benchmarks.md) and a build
+    // needs its candidate lists on top: per node, the keys and configuration, the index and
+    // states, and about 24 bytes per neighbour
+    let k = connection.k_for(samples, dof).unwrap_or(10).min(samples) as f64;
+    let need = samples as f64 * (200.0 + 32.0 * dof as f64 + 24.0 * k);
+    if need > total as f64 {
+        return Err(CliError::input(format!(
+            "--samples {samples} would need about {:.0} GB for the roadmap, more than this machine's {:.0} GB",
+            need / 1e9,
+            total as f64 / 1e9
+        )));
+    }
+    Ok(())
+}
+
+/// The machine's memory in bytes (`MemTotal` of `/proc/meminfo`), if known.
+fn total_memory_bytes() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    kb.checked_mul(1024)
 }
 
 /// The start and goal: from the flags when given, else from the scene's `[query]`; checked

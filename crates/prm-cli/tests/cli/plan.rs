@@ -269,3 +269,47 @@ fn trajectory_of_the_planned_path_respects_limits() {
     let last = rows.last().unwrap();
     assert!((last[1] - 9.0).abs() < 1e-9 && (last[4] - 9.0).abs() < 1e-9);
 }
+
+/// Values far outside what a run can use: a sample count that cannot fit in memory is an
+/// error at once (exit 2, naming the flag), a timeout beyond what a `Duration` holds is no
+/// deadline, and a `k` above the node count connects every pair.
+#[test]
+fn extreme_values_are_refused_or_bounded() {
+    if std::fs::read_to_string("/proc/meminfo").is_ok() {
+        let out = prm(&[
+            "plan",
+            "scenes/narrow-passage.toml",
+            "--samples",
+            "2147483647",
+        ]);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains("--samples 2147483647") && err.contains("GB"),
+            "{err}"
+        );
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("np.roadmap");
+    let out = prm(&[
+        "build",
+        "scenes/narrow-passage.toml",
+        "--samples",
+        "200",
+        "--timeout",
+        "1e300",
+        "-o",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let (v, code) = plan_json(&[
+        "scenes/narrow-passage.toml",
+        "--samples",
+        "60",
+        "--k",
+        "4294967296",
+    ]);
+    assert_eq!(code, 0, "{v}");
+    let nodes = v["roadmap"]["nodes"].as_u64().unwrap();
+    assert!(v["roadmap"]["edges"].as_u64().unwrap() <= nodes * (nodes - 1) / 2);
+}

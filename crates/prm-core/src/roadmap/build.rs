@@ -342,7 +342,8 @@ impl Roadmap {
         let dof = self.dof;
         let max_attempts =
             (wanted as u64).saturating_mul(u64::from(self.options.attempts_per_sample));
-        let mut found = Vec::with_capacity(wanted * dof);
+        // (capacity for at most 2^20 nodes up front: a huge `wanted` grows as it is found)
+        let mut found = Vec::with_capacity(wanted.min(1 << 20) * dof);
         let mut attempts = 0u64;
         let mut batch_q = Vec::new();
         let mut batch_valid = Vec::new();
