@@ -101,6 +101,10 @@ pub struct SceneChange {
     pub added: Vec<Aabb>,
     /// Names (or indices) of the changed obstacles, for messages.
     pub names: Vec<String>,
+    /// The old and the new scene's bounds, when they differ: nodes outside either are
+    /// re-checked (outside the new ones they are invalid; outside the old ones they were, and
+    /// may be valid again); a straight motion between nodes inside a box stays inside.
+    pub bounds: Option<[Vec<[f64; 2]>; 2]>,
 }
 
 impl SceneChange {
@@ -132,12 +136,25 @@ impl SceneChange {
                 }
             }
         }
+        if old.bounds() != new.bounds() {
+            change.bounds = Some([old.bounds(), new.bounds()]);
+        }
         change
     }
 
     /// Whether nothing changed.
     pub fn is_empty(&self) -> bool {
-        self.removed.is_empty() && self.added.is_empty()
+        self.removed.is_empty() && self.added.is_empty() && self.bounds.is_none()
+    }
+
+    /// Whether `q` lies outside the old or the new bounds, when they changed.
+    fn out_of_bounds(&self, q: &[f64]) -> bool {
+        let outside = |b: &[[f64; 2]]| {
+            q.len() != b.len() || q.iter().zip(b).any(|(&v, l)| !(l[0] <= v && v <= l[1]))
+        };
+        self.bounds
+            .as_ref()
+            .is_some_and(|[old, new]| outside(old) || outside(new))
     }
 
     fn hits(&self, b: &Aabb) -> bool {
@@ -151,6 +168,13 @@ impl SceneChange {
     /// obstacle (for a node `q`, ask `affected(robot, q, q)`).
     pub fn affected(&self, robot: &Robot, a: &[f64], b: &[f64]) -> bool {
         if self.is_empty() {
+            return false;
+        }
+        // (a box is convex: only an end can leave it)
+        if self.out_of_bounds(a) || self.out_of_bounds(b) {
+            return true;
+        }
+        if self.removed.is_empty() && self.added.is_empty() {
             return false;
         }
         match robot {
@@ -277,6 +301,56 @@ mod tests {
         )
         .unwrap();
         same_as_from_scratch(&old, &new, 400);
+    }
+
+    /// Narrower bounds: the nodes outside them become invalid (with their edges), as a check
+    /// of everything from scratch finds, and a query never passes outside them.
+    #[test]
+    fn shrunk_bounds_invalidate_the_nodes_outside() {
+        for (file, joint, limit) in [
+            ("arm2.toml", 0, [0.0, 3.14159]),
+            ("narrow-passage.toml", 0, [0.0, 9.5]),
+        ] {
+            let old = scene(file);
+            let mut bounds = old.bounds();
+            bounds[joint] = limit;
+            let new = Scene::new(
+                old.robot().clone(),
+                bounds,
+                old.obstacles().to_vec(),
+                None,
+                old.planner().clone(),
+                "shrunk",
+            )
+            .unwrap();
+            assert_ne!(old.bounds(), new.bounds(), "{file}");
+            let change = SceneChange::between(&old, &new);
+            assert!(change.bounds.is_some() && change.names.is_empty());
+            same_as_from_scratch(&old, &new, 400);
+            // every valid node lies inside the new bounds
+            let checkers = old.checkers();
+            let ctx = checkers.context();
+            let opts = RoadmapOptions::default().with_samples(400).with_seed(5);
+            let mut r =
+                Roadmap::build(&ctx, &opts, &Termination::none(), &mut no_progress).unwrap();
+            let new_checkers = new.checkers();
+            let robot = new.robot().clone();
+            r.revalidate(&new_checkers.context(), &|a, b| {
+                change.affected(&robot, a, b)
+            })
+            .unwrap();
+            let limits = new.bounds();
+            let mut outside = 0;
+            for ((_, q), state) in r.nodes().zip(r.node_states()) {
+                let inside = q.iter().zip(&limits).all(|(&v, l)| l[0] <= v && v <= l[1]);
+                assert!(
+                    inside || *state == prm_core::NodeState::Invalid,
+                    "{file}: {q:?}"
+                );
+                outside += usize::from(!inside);
+            }
+            assert!(outside > 0, "{file}: the test shrinks nothing");
+        }
     }
 
     #[test]

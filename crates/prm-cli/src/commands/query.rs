@@ -88,6 +88,8 @@ pub struct Revalidation {
     pub report: RevalidateReport,
     /// Changed obstacles (names).
     pub changed: Vec<String>,
+    /// Whether the bounds changed (nodes outside the new ones are invalid).
+    pub bounds_changed: bool,
     /// Time taken.
     pub time: Duration,
 }
@@ -98,6 +100,7 @@ impl Revalidation {
         let r = &self.report;
         json!({
             "changed_obstacles": self.changed,
+            "bounds_changed": self.bounds_changed,
             "nodes_checked": r.nodes_checked,
             "nodes_changed": r.nodes_changed(),
             "nodes_invalidated": r.nodes_invalidated,
@@ -116,10 +119,15 @@ impl Revalidation {
     pub fn sentence(&self) -> String {
         let r = &self.report;
         format!(
-            "revalidated against {} changed obstacle{} ({}): {} node{} and {} edge{} changed state ({} nodes and {} edges re-checked), {} -> {} components, in {:.1} ms",
+            "revalidated against {} changed obstacle{} ({}){}: {} node{} and {} edge{} changed state ({} nodes and {} edges re-checked), {} -> {} components, in {:.1} ms",
             self.changed.len(),
             if self.changed.len() == 1 { "" } else { "s" },
             self.changed.join(", "),
+            if self.bounds_changed {
+                " and changed bounds"
+            } else {
+                ""
+            },
             r.nodes_changed(),
             if r.nodes_changed() == 1 { "" } else { "s" },
             r.edges_changed(),
@@ -177,6 +185,7 @@ pub fn prepare(file: &Path, new_scene: Option<&Path>, threads: Option<usize>) ->
         scene: loaded,
         revalidation: Some(Revalidation {
             report,
+            bounds_changed: change.bounds.is_some(),
             changed: change.names,
             time,
         }),

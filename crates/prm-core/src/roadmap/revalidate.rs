@@ -64,7 +64,8 @@ impl Roadmap {
     /// Re-checks, against the context's (changed) scene, the nodes `q` with `affected(q, q)`
     /// and the edges `a`-`b` with `affected(a, b)`, then recomputes the components.
     ///
-    /// - A re-checked node becomes [`NodeState::Valid`] or [`NodeState::Invalid`].
+    /// - A re-checked node becomes [`NodeState::Valid`] or [`NodeState::Invalid`] (invalid
+    ///   also when it lies outside the context's space: bounds can shrink).
     /// - Every edge at an invalid node becomes [`EdgeState::Invalid`] without a check.
     /// - A marked edge between valid nodes is checked with the local planner and becomes
     ///   valid or invalid; on a lazy roadmap an unchecked edge stays unchecked (the query
@@ -96,7 +97,8 @@ impl Roadmap {
             let this = &*self;
             map_indices(this.node_count(), |i| {
                 let q = this.node(super::NodeId(i as u32));
-                affected(q, q).then(|| ctx.checker.is_valid(q))
+                // (out of the space's bounds is invalid: the scene's bounds may have shrunk)
+                affected(q, q).then(|| ctx.space.contains(q) && ctx.checker.is_valid(q))
             })
         };
         let mut restored = vec![false; self.node_count()];
