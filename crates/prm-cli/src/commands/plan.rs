@@ -61,7 +61,7 @@ pub fn run(args: PlanArgs) -> CliResult {
     bar.finish();
 
     let timed = match (&timing, report.path()) {
-        (Some(t), Some(path)) => Some(t.time_and_write(path)?),
+        (Some(t), Some(path)) => Some(t.time_and_write(path, &loaded)?),
         _ => None,
     };
     let projection = crate::draw::projection_of(args.picture.projection.as_deref())?;

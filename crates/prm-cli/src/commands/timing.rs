@@ -8,6 +8,7 @@ use prm_trajectory::{Limits, PathTiming, time_path};
 
 use crate::args::{TimingFlags, parse_numbers};
 use crate::error::{CliError, CliResult};
+use crate::job::LoadedScene;
 use crate::output::write_atomic;
 
 /// Default velocity limit per joint when `--vmax` is not given.
@@ -120,11 +121,17 @@ impl TimingRequest {
         self.limits.iter().map(|l| l.amax).collect()
     }
 
-    /// Times `path` and writes the trajectory file (when one was asked for).
-    pub fn time_and_write(&self, path: &Path) -> CliResult<TimedSummary> {
+    /// Times `path` and writes the trajectory file (when one was asked for). With blends,
+    /// which leave the path's straight segments, the timed motion is first checked in `scene`
+    /// (see [`check_timed`](crate::commands::traj::scene_path::check_timed)): a motion
+    /// that collides is an error, and no file is written.
+    pub fn time_and_write(&self, path: &Path, scene: &LoadedScene) -> CliResult<TimedSummary> {
         let waypoints: Vec<&[f64]> = path.waypoints().collect();
         let timed = time_path(&waypoints, &self.limits, self.timing)
             .map_err(|e| CliError::input(format!("timing the path: {e}")))?;
+        if let PathTiming::Blended { .. } = self.timing {
+            crate::commands::traj::scene_path::check_timed(scene, &timed, &self.vmax())?;
+        }
         let samples = timed.sample_evenly(self.rows);
         if let Some(file) = &self.file {
             let is_json = file.extension().is_some_and(|e| e == "json");

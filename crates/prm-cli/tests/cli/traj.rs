@@ -1157,3 +1157,69 @@ fn plot_writes_svg_and_png_of_the_profiles() {
     assert_eq!(out.status.code(), Some(2));
     assert!(crate::common::stderr(&out).contains("bmp"));
 }
+
+/// Parabolic blends cut the path's corners: a blended motion that leaves the free space is
+/// refused (exit 1, naming the obstacle and the flag), by `plan --trajectory` and by
+/// `traj path --check`, and no trajectory file is written.
+#[test]
+fn blends_that_collide_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("wall.toml");
+    std::fs::write(
+        &scene,
+        "[robot]\nkind = \"point\"\nbounds = [[0.0, 10.0], [0.0, 10.0]]\n\n[[obstacles]]\nshape = \"box\"\nname = \"wall\"\nmin = [4.0, 0.0]\nmax = [6.0, 8.0]\n\n[query]\nstart = [1.0, 1.0]\ngoal = [9.0, 1.0]\n",
+    )
+    .unwrap();
+    let out_csv = dir.path().join("t.csv");
+    let s = scene.to_str().unwrap();
+    let o = out_csv.to_str().unwrap();
+    let plan = prm(&[
+        "plan",
+        s,
+        "--samples",
+        "500",
+        "--trajectory",
+        o,
+        "--blend",
+        "0.5",
+        "--vmax",
+        "10",
+    ]);
+    let err = stderr(&plan);
+    assert_eq!(plan.status.code(), Some(1), "{err}");
+    assert!(err.contains("'wall'") && err.contains("--blend"), "{err}");
+    assert!(!out_csv.exists());
+    let wp = dir.path().join("wp.csv");
+    std::fs::write(&wp, "x,y\n1,1\n3.99,8.01\n6.01,8.01\n9,1\n").unwrap();
+    let args = [
+        "traj",
+        "path",
+        "--scene",
+        s,
+        "--waypoints",
+        wp.to_str().unwrap(),
+        "--vmax",
+        "10",
+        "--amax",
+        "2",
+        "--blend",
+        "1",
+        "--check",
+        "-o",
+        o,
+    ];
+    let traj = prm(&args);
+    let err = stderr(&traj);
+    assert_eq!(traj.status.code(), Some(1), "{err}");
+    assert!(err.contains("'wall'") && err.contains("--blend"), "{err}");
+    assert!(!out_csv.exists());
+    // without blends the same waypoints pass the check (they go round the wall)
+    let plain: Vec<&str> = args
+        .iter()
+        .copied()
+        .filter(|a| *a != "--blend" && *a != "1")
+        .collect();
+    let ok = prm(&plain);
+    assert_eq!(ok.status.code(), Some(0), "{}", stderr(&ok));
+    assert!(out_csv.exists());
+}

@@ -6,7 +6,7 @@
 
 pub(crate) mod emit;
 mod input;
-mod scene_path;
+pub(crate) mod scene_path;
 
 use std::path::PathBuf;
 
@@ -858,6 +858,14 @@ fn path(a: PathArgs) -> CliResult {
         t0: 0.0,
     };
     let timed = time_path_with(&waypoints, &lim, &opts).map_err(lib_error)?;
+    if a.check
+        && let (Some(l), PathTiming::Blended { .. }) = (&loaded, timing)
+    {
+        // the blends leave the checked segments: the motion itself is checked
+        let vmax: Vec<f64> = lim.iter().map(|x| x.vmax).collect();
+        scene_path::check_timed(l, &timed, &vmax)?;
+        lines.push("check: the blended motion is collision-free too".into());
+    }
     let mut summary = format!(
         "path: {} waypoints, {}, length {}, duration {} s",
         waypoints.len(),
