@@ -12,6 +12,31 @@ use crate::quintic::{Endpoint, quintic_coefficients};
 /// (degree points + 3) is too ill-conditioned to be useful.
 pub const MAX_POLYNOMIAL_POINTS: usize = 10;
 
+/// The piecewise polynomial of `spans` if the given end velocities and accelerations and
+/// every coefficient are finite: times very close together (or huge values) make a
+/// segment's coefficients overflow, which would give NaN positions.
+fn finite_spans(
+    velocities: &[f64],
+    accelerations: &[f64],
+    spans: Vec<(f64, f64, Vec<f64>)>,
+) -> Result<Piecewise, TrajectoryError> {
+    for &v in velocities {
+        finite("velocities", v)?;
+    }
+    for &a in accelerations {
+        finite("accelerations", a)?;
+    }
+    for (_, _, c) in &spans {
+        if let Some(&bad) = c.iter().find(|c| !c.is_finite()) {
+            return Err(TrajectoryError::NonFinite {
+                field: "coefficient",
+                value: bad,
+            });
+        }
+    }
+    Ok(Piecewise::from_spans(spans))
+}
+
 /// Via points `q_0 … q_n` of one joint, reached at strictly increasing times `t_0 … t_n`.
 ///
 /// # Examples
@@ -414,7 +439,7 @@ impl ViaPoints {
                 (self.times[i], self.times[i + 1], c.to_vec())
             })
             .collect();
-        Ok(Piecewise::from_spans(pieces))
+        finite_spans(velocities, &[], pieces)
     }
 
     /// Piecewise quintics with the given velocity and acceleration at every point
@@ -448,7 +473,7 @@ impl ViaPoints {
                 )
             })
             .collect();
-        Ok(Piecewise::from_spans(pieces))
+        finite_spans(velocities, accelerations, pieces)
     }
 
     /// LSPB through the via points: linear segments joined by parabolic blends of
@@ -676,5 +701,26 @@ mod tests {
         assert_eq!(rep.len(), 3);
         assert!(rep.lspb(100.0).is_ok());
         assert!(ViaPoints::new(vec![0.0, 1.0, 1.0], vec![0.0, 1.0, 2.0]).is_err());
+    }
+
+    /// Times so close that a segment's coefficients overflow: an error, never NaN positions.
+    #[test]
+    fn overflowing_segments_are_errors() {
+        let v = ViaPoints::new(vec![0.0, 1e-200, 1.0], vec![0.0, 1.0, 2.0]).unwrap();
+        let vel = v.heuristic_velocities(0.0, 0.0);
+        assert!(matches!(
+            v.cubic(&vel),
+            Err(TrajectoryError::NonFinite { .. })
+        ));
+        let acc = vec![0.0; 3];
+        assert!(matches!(
+            v.quintic(&vel, &acc),
+            Err(TrajectoryError::NonFinite { .. })
+        ));
+        assert!(v.cubic_spline(SplineEnds::Natural).is_err());
+        // close but representable: fine, and exact at the points
+        let ok = ViaPoints::new(vec![0.0, 1e-3, 1.0], vec![0.0, 1.0, 2.0]).unwrap();
+        let p = ok.cubic(&ok.heuristic_velocities(0.0, 0.0)).unwrap();
+        assert!((p.sample(1e-3).position - 1.0).abs() < 1e-9);
     }
 }

@@ -306,6 +306,13 @@ fn lib_error(e: TrajectoryError) -> CliError {
             }
         }
         TrajectoryError::DurationUnreachable { .. } => CliError::no_answer(e.to_string()),
+        // computed values, not given ones: consecutive times too close for the positions
+        TrajectoryError::NonFinite {
+            field: "coefficient" | "velocities" | "accelerations",
+            ..
+        } => CliError::input(format!(
+            "the given times are too close together for the given positions: the polynomial between two of them overflows ({e})"
+        )),
         e => CliError::input(e.to_string()),
     }
 }
