@@ -199,6 +199,19 @@ pub enum LoadSceneError {
         /// The value.
         value: f64,
     },
+    /// A number too large for the collision checks (their squares and sums would lose all
+    /// precision or overflow).
+    #[error("{origin}: {field} is {value:e}, but scene numbers must lie within ±{max:e}")]
+    TooLarge {
+        /// The origin.
+        origin: String,
+        /// The field.
+        field: String,
+        /// The value.
+        value: f64,
+        /// The largest magnitude accepted ([`MAX_MAGNITUDE`](crate::MAX_MAGNITUDE)).
+        max: f64,
+    },
     /// A negative radius or length.
     #[error("{origin}: {field} is {value}, but a {what} must be >= 0")]
     Negative {
@@ -321,6 +334,7 @@ impl LoadSceneError {
             | ShapeDimension { origin, .. }
             | RobotDimension { origin, .. }
             | NonFinite { origin, .. }
+            | TooLarge { origin, .. }
             | Negative { origin, .. }
             | InvertedBound { origin, .. }
             | InvertedBox { origin, .. }

@@ -60,6 +60,12 @@ pub mod scene;
 mod spatial;
 mod trig;
 
+/// The largest magnitude of any number in a scene file (bounds, coordinates, sizes, link
+/// lengths): 1e12. Squared distances of larger values lose all precision against the
+/// collision checks' tolerances, and from about 1e154 they overflow to infinity, so a scene
+/// holding one is refused instead of being checked wrongly.
+pub const MAX_MAGNITUDE: f64 = 1e12;
+
 pub use checker::{ArmEdgeCheck, CheckCounts, ParseEdgeCheckError, SceneChecker, SceneCheckers};
 pub use error::{InvalidQueryError, LoadSceneError, PolygonProblem};
 pub use obstacle::{Collision, Obstacle, Shape};

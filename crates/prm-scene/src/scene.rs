@@ -330,8 +330,8 @@ impl Scene {
                     found: b.len(),
                 });
             }
-            for &v in b {
-                check_finite(origin, &field, v)?;
+            for (j, &v) in b.iter().enumerate() {
+                check_finite(origin, &format!("{field}[{j}]"), v)?;
             }
             if b[0] >= b[1] {
                 return Err(LoadSceneError::InvertedBound {
@@ -600,14 +600,21 @@ fn space_error(origin: &str, e: SpaceError) -> LoadSceneError {
 }
 
 fn check_finite(origin: &str, field: &str, value: f64) -> Result<(), LoadSceneError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
+    if !value.is_finite() {
         Err(LoadSceneError::NonFinite {
             origin: origin.to_string(),
             field: field.to_string(),
             value,
         })
+    } else if value.abs() > crate::MAX_MAGNITUDE {
+        Err(LoadSceneError::TooLarge {
+            origin: origin.to_string(),
+            field: field.to_string(),
+            value,
+            max: crate::MAX_MAGNITUDE,
+        })
+    } else {
+        Ok(())
     }
 }
 

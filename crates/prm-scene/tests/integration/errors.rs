@@ -400,7 +400,7 @@ fn bad_bounds() {
         "[0.0, 10.0], [0.0, inf]]",
     );
     assert!(
-        matches!(e, LoadSceneError::NonFinite { ref field, .. } if field == "robot.bounds[1]"),
+        matches!(e, LoadSceneError::NonFinite { ref field, .. } if field == "robot.bounds[1][1]"),
         "{e:?}"
     );
     let e = err_of(
@@ -409,6 +409,19 @@ fn bad_bounds() {
         "[0.0, nan], [0.0, 10.0]]",
     );
     assert!(matches!(e, LoadSceneError::NonFinite { .. }), "{e:?}");
+    // numbers whose squares would overflow the collision checks
+    let e = err_of(
+        BASE,
+        "[0.0, 10.0], [0.0, 10.0]]",
+        "[0.0, 10.0], [0.0, 1e155]]",
+    );
+    assert!(
+        matches!(e, LoadSceneError::TooLarge { ref field, .. } if field == "robot.bounds[1][1]"),
+        "{e:?}"
+    );
+    assert_message(&e, &["robot.bounds[1][1] is 1e155", "1e12"]);
+    let e = err_of(BASE, "radius = 1.0", "radius = 2e12");
+    assert!(matches!(e, LoadSceneError::TooLarge { .. }), "{e:?}");
 }
 
 #[test]
