@@ -32,7 +32,8 @@ pub struct QueryArgs {
     pub query: QueryFlags,
 
     /// Many queries from a CSV file: one per line, the start's then the goal's coordinates
-    /// (2 x dof numbers); an optional header line; `#` starts a comment line.
+    /// (2 x dof numbers); an optional header line (2 x dof names, no number); `#` starts a
+    /// comment line.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["start", "goal"])]
     pub queries: Option<PathBuf>,
 
@@ -512,16 +513,18 @@ fn parse_queries(text: &str, origin: &str, scene: &Scene) -> CliResult<Vec<Query
             .iter()
             .map(|c| c.parse::<f64>().ok().filter(|v| v.is_finite()))
             .collect();
-        if first && cells.iter().any(|c| c.parse::<f64>().is_err()) {
-            // a header line
+        if first && cells.len() == 2 * dof && cells.iter().all(|c| c.parse::<f64>().is_err()) {
+            // a header line: a name per column, no number (a mistyped first query, with a
+            // number in it or the wrong count, is an error below, not a skipped header)
             first = false;
             continue;
         }
         first = false;
         if cells.len() != 2 * dof {
             return Err(CliError::input(format!(
-                "{origin} line {line}: has {} values, but a query needs {} (the start's then the goal's {dof} coordinates)",
+                "{origin} line {line}: has {} value{}, but a query needs {} (the start's then the goal's {dof} coordinates)",
                 cells.len(),
+                if cells.len() == 1 { "" } else { "s" },
                 2 * dof
             )));
         }
@@ -565,6 +568,27 @@ mod tests {
         assert_eq!(q.len(), 2);
         assert_eq!(q[0], (3, vec![1.0, 1.0], vec![9.0, 9.0]));
         assert_eq!(q[1].0, 5);
+    }
+
+    #[test]
+    fn a_mistyped_first_query_is_not_a_header() {
+        let e = parse_queries("1,1,9,9x\n2,2,8,8\n", "q.csv", &scene()).unwrap_err();
+        assert_eq!(
+            e.message,
+            "q.csv line 1, column 4: '9x' is not a finite number"
+        );
+        let e = parse_queries("1,1,9,9,\n", "q.csv", &scene()).unwrap_err();
+        assert!(
+            e.message.starts_with("q.csv line 1: has 5 values"),
+            "{}",
+            e.message
+        );
+        let e = parse_queries("1 1 9 9\n", "q.csv", &scene()).unwrap_err();
+        assert!(
+            e.message.starts_with("q.csv line 1: has 1 value,"),
+            "{}",
+            e.message
+        );
     }
 
     #[test]
