@@ -78,6 +78,16 @@ pub enum ConnectStrategy {
     Forest,
 }
 
+impl ConnectStrategy {
+    /// The name used on the command line and in reports: `graph` or `forest`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ConnectStrategy::Graph => "graph",
+            ConnectStrategy::Forest => "forest",
+        }
+    }
+}
+
 /// How configurations are sampled (textbook §5.5.1).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[non_exhaustive]

@@ -315,10 +315,7 @@ fn stats_ms(runs: &[Run], f: impl Fn(&Run) -> Option<Duration>) -> Option<Stats>
 }
 
 fn connect_name(options: &PlanOptions) -> &'static str {
-    match options.roadmap.strategy {
-        prm_core::ConnectStrategy::Forest => "forest",
-        _ => "graph",
-    }
+    options.roadmap.strategy.name()
 }
 
 fn connection_name(options: &PlanOptions) -> String {

@@ -134,11 +134,21 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
         job::edge_check_of(args.planner.edge_check.as_deref())?.or(saved.edge_check),
     )?;
     let options = job::plan_options(&saved.scene, &args.planner, false)?;
+    kept_settings(
+        &args.planner,
+        &options.roadmap,
+        saved.roadmap.options(),
+        &saved.origin,
+    )?;
     let extra = args
         .planner
         .samples
         .unwrap_or(saved.roadmap.options().samples);
-    let termination = termination(&args.planner)?;
+    let mut termination = termination(&args.planner)?;
+    if let Some(m) = args.planner.max_samples {
+        // a budget for this extension's draws, on top of what the roadmap drew before
+        termination.max_samples = Some(saved.roadmap.samples_drawn().saturating_add(m));
+    }
     let ctx = checkers.context();
     let before = (saved.roadmap.node_count(), saved.roadmap.edge_count());
     let mut bar = ProgressReporter::new(extra >= 2000);
@@ -167,6 +177,73 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
         index.as_ref(),
     );
     Ok(())
+}
+
+/// Refuses flags of `--extend` that would change what the roadmap keeps from its build
+/// (the neighbours, seed, metric, sampler and connection strategy): its new nodes are made as
+/// the old ones were, and a flag that silently did nothing would mislead. The same value as
+/// the roadmap's is accepted.
+fn kept_settings(
+    flags: &PlannerFlags,
+    asked: &prm_core::RoadmapOptions,
+    kept: &prm_core::RoadmapOptions,
+    origin: &str,
+) -> CliResult {
+    let differs = [
+        (
+            "--k",
+            flags.k.is_some(),
+            asked.connection != kept.connection,
+        ),
+        (
+            "--prm-star",
+            flags.prm_star,
+            asked.connection != kept.connection,
+        ),
+        ("--seed", flags.seed.is_some(), asked.seed != kept.seed),
+        (
+            "--metric",
+            flags.metric.is_some(),
+            asked.metric != kept.metric,
+        ),
+        (
+            "--sampler",
+            flags.sampler.is_some(),
+            asked.sampler != kept.sampler,
+        ),
+        (
+            "--connect",
+            flags.connect.is_some(),
+            asked.strategy != kept.strategy,
+        ),
+    ];
+    match differs
+        .iter()
+        .find(|(_, given, differs)| *given && *differs)
+    {
+        Some((flag, _, _)) => Err(CliError::input(format!(
+            "{origin}: {flag} cannot change with --extend: the roadmap keeps the settings it was built with ({})",
+            settings_text(kept)
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// The kept settings of a roadmap, for messages.
+fn settings_text(o: &prm_core::RoadmapOptions) -> String {
+    let connection = match o.connection {
+        prm_core::Connection::KNearest(k) => format!("k {k}"),
+        prm_core::Connection::KStar => "k* (--prm-star)".to_string(),
+        prm_core::Connection::Radius(r) => format!("radius {r}"),
+        _ => "its connection".to_string(),
+    };
+    format!(
+        "{connection}, seed {}, metric {}, sampler {}, connect {}",
+        o.seed,
+        o.metric.name(),
+        o.sampler.name(),
+        o.strategy.name()
+    )
 }
 
 /// `scenes/arm7.toml` gives `arm7.roadmap` in the current folder.

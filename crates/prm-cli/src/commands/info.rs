@@ -113,6 +113,7 @@ pub fn run(args: InfoArgs) -> CliResult {
         info.checking.name(),
         edge_check
             .as_ref()
+            .filter(|_| matches!(scene.robot(), prm_scene::Robot::PlanarArm(_)))
             .map_or_else(String::new, |c| format!(" ({c} arm motions)"))
     );
     println!(

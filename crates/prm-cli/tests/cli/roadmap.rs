@@ -275,6 +275,55 @@ fn extend_keeps_every_old_node_and_edge() {
     assert_eq!(names, vec!["maze.roadmap".to_string()]);
 }
 
+/// `--extend` keeps the roadmap's own settings: a flag that would change them is refused
+/// (exit 2, the file untouched), the same value is accepted, and `--max-samples` bounds the
+/// samples of this extension.
+#[test]
+fn extend_refuses_settings_it_cannot_change() {
+    let dir = tmp();
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "np.roadmap",
+        &["--samples", "300"],
+    );
+    let before = std::fs::read(&f).unwrap();
+    let path = s(&f);
+    for flag in [
+        &["--k", "3"][..],
+        &["--metric", "max"],
+        &["--seed", "5"],
+        &["--sampler", "bridge"],
+        &["--prm-star"],
+    ] {
+        let mut args = vec!["build", "--extend", path.as_str()];
+        args.extend_from_slice(flag);
+        let out = prm(&args);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{flag:?}: {err}");
+        assert!(
+            err.contains(flag[0]) && err.contains("k 10, seed 0"),
+            "{err}"
+        );
+        assert_eq!(std::fs::read(&f).unwrap(), before);
+    }
+    let drawn = Roadmap::load(&f).unwrap().roadmap.samples_drawn();
+    let out = prm(&[
+        "build",
+        "--extend",
+        &s(&f),
+        "--k",
+        "10",
+        "--samples",
+        "500",
+        "--max-samples",
+        "40",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let r = Roadmap::load(&f).unwrap().roadmap;
+    assert!(r.samples_drawn() > drawn && r.samples_drawn() <= drawn + 40);
+}
+
 #[test]
 fn changed_scene_is_revalidated_and_update_saves_it() {
     let dir = tmp();

@@ -344,13 +344,22 @@ impl Roadmap {
         let mut q = vec![0.0; dof];
         let mut scratch = Vec::new();
         let mut fresh = Vec::new();
-        for _ in 0..count {
+        let drawn_before = self.samples_drawn();
+        let mut out_of_budget = false;
+        'nodes: for _ in 0..count {
             if self.tick(run) {
                 break;
             }
             let c = self.biased_pick(&weights, &mut run.rng);
             let center = self.node(NodeId(c)).to_vec();
             for _ in 0..4 {
+                if run
+                    .termination
+                    .samples_exhausted(drawn_before + run.report.samples_drawn)
+                {
+                    out_of_budget = true;
+                    break 'nodes;
+                }
                 run.report.samples_drawn += 1;
                 let s = NearNode {
                     center: &center,
@@ -365,16 +374,28 @@ impl Roadmap {
             }
         }
         self.add_samples_drawn(run.report.samples_drawn);
+        if run.reporter.stopped().is_some() {
+            // the deadline passed or the run was cancelled while drawing: the nodes drawn
+            // are dropped, so that no node is left without its connections
+            return;
+        }
         let mut ids = Vec::with_capacity(fresh.len() / dof);
         for q in fresh.chunks_exact(dof) {
             ids.push(self.push_node(q, &run.distance));
         }
         run.report.nodes_added += ids.len();
-        if !ids.is_empty() && run.reporter.stopped().is_none() {
-            let (edges, checks) =
-                self.connect_nodes(run.ctx, &ids, run.termination, &mut run.reporter);
+        if !ids.is_empty() {
+            // the sample budget ends the drawing, not the connection (which draws nothing)
+            let connect = Termination {
+                max_samples: None,
+                ..*run.termination
+            };
+            let (edges, checks) = self.connect_nodes(run.ctx, &ids, &connect, &mut run.reporter);
             run.report.edges_added += edges;
             run.report.motion_checks += checks;
+        }
+        if out_of_budget {
+            run.reporter.stop(StopReason::SampleBudget);
         }
     }
 }

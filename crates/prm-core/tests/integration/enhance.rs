@@ -132,3 +132,27 @@ fn potential_field_planner_goes_around_an_obstacle() {
         assert!(scene.segment_free(r.node(a), r.node(b)));
     }
 }
+
+/// The sample budget bounds the samples enhancement draws near nodes; the nodes it drew are
+/// connected, and the stop is reported.
+#[test]
+fn enhancement_keeps_to_the_sample_budget() {
+    let scene = narrow();
+    let space = square(0.02);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let opts = RoadmapOptions::default().with_samples(300).with_seed(2);
+    let mut r = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+    let drawn = r.samples_drawn();
+    let nodes = r.node_count();
+    let budget = Termination::none().with_max_samples(drawn + 5);
+    let e = r
+        .enhance(&c, &EnhanceOptions::default(), &budget, &mut no_progress)
+        .unwrap();
+    assert_eq!(r.samples_drawn(), drawn + 5);
+    assert_eq!(e.stopped, Some(StopReason::SampleBudget));
+    assert!(e.nodes_added > 0 && e.nodes_added <= 5);
+    for id in nodes..r.node_count() {
+        assert!(r.degree(NodeId(id as u32)) > 0, "new node {id} has no edge");
+    }
+}
