@@ -308,7 +308,7 @@ mod tests {
     #[test]
     fn shrunk_bounds_invalidate_the_nodes_outside() {
         for (file, joint, limit) in [
-            ("arm2.toml", 0, [0.0, 3.14159]),
+            ("arm2.toml", 0, [0.0, 3.0]),
             ("narrow-passage.toml", 0, [0.0, 9.5]),
         ] {
             let old = scene(file);

@@ -273,6 +273,53 @@ pub fn clearance_zones(
     zones
 }
 
+/// Most positions [`check_timed`] samples (a longer motion is sampled more coarsely; each
+/// step is still checked as a straight motion at the scene's resolution).
+const MAX_TIMED_SAMPLES: usize = 2_000_000;
+
+/// Checks a timed motion itself, which its parabolic blends make leave the straight
+/// segments of its path (they cut the corners): positions sampled in time so that consecutive
+/// ones are at most the scene's resolution apart (each joint moves at most at its `vmax`),
+/// and each step checked as a straight motion, as the roadmap's edges are. Fails (no answer,
+/// exit 1) naming the time, the configuration and the obstacle of the first collision.
+pub fn check_timed(
+    loaded: &LoadedScene,
+    timed: &prm_trajectory::TimedPath,
+    vmax: &[f64],
+) -> CliResult {
+    let checker: &SceneChecker = loaded.checkers.checker();
+    let resolution = loaded.checkers.space().resolution();
+    let speed = vmax.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let duration = timed.duration();
+    let wanted = (duration * speed / resolution).ceil();
+    let n = if wanted.is_finite() {
+        (wanted as usize).clamp(1, MAX_TIMED_SAMPLES)
+    } else {
+        MAX_TIMED_SAMPLES
+    };
+    let collides = |t: f64, q: &[f64], with: Option<String>| {
+        CliError::no_answer(format!(
+            "the timed motion collides{} at t = {t:.4} s, configuration {}: its parabolic blends leave the path's straight segments there; use a smaller --blend",
+            with.map(|c| format!(" with {c}")).unwrap_or_default(),
+            config_text(q)
+        ))
+    };
+    let mut prev = timed.sample(0.0).position;
+    if let Some(c) = checker.first_collision(&prev) {
+        return Err(collides(0.0, &prev, Some(c.to_string())));
+    }
+    for k in 1..=n {
+        let t = duration * k as f64 / n as f64;
+        let q = timed.sample(t).position;
+        if !matches!(checker.check_motion(&prev, &q), MotionCheck::Valid) {
+            let with = checker.first_collision(&q).map(|c| c.to_string());
+            return Err(collides(t, &q, with));
+        }
+        prev = q;
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -354,51 +401,4 @@ resolution = 0.01
         );
         assert!(check_path(&l, &configs[..2], &labels).is_ok());
     }
-}
-
-/// Most positions [`check_timed`] samples (a longer motion is sampled more coarsely; each
-/// step is still checked as a straight motion at the scene's resolution).
-const MAX_TIMED_SAMPLES: usize = 2_000_000;
-
-/// Checks a timed motion itself, which its parabolic blends make leave the straight
-/// segments of its path (they cut the corners): positions sampled in time so that consecutive
-/// ones are at most the scene's resolution apart (each joint moves at most at its `vmax`),
-/// and each step checked as a straight motion, as the roadmap's edges are. Fails (no answer,
-/// exit 1) naming the time, the configuration and the obstacle of the first collision.
-pub fn check_timed(
-    loaded: &LoadedScene,
-    timed: &prm_trajectory::TimedPath,
-    vmax: &[f64],
-) -> CliResult {
-    let checker: &SceneChecker = loaded.checkers.checker();
-    let resolution = loaded.checkers.space().resolution();
-    let speed = vmax.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let duration = timed.duration();
-    let wanted = (duration * speed / resolution).ceil();
-    let n = if wanted.is_finite() {
-        (wanted as usize).clamp(1, MAX_TIMED_SAMPLES)
-    } else {
-        MAX_TIMED_SAMPLES
-    };
-    let collides = |t: f64, q: &[f64], with: Option<String>| {
-        CliError::no_answer(format!(
-            "the timed motion collides{} at t = {t:.4} s, configuration {}: its parabolic blends leave the path's straight segments there; use a smaller --blend",
-            with.map(|c| format!(" with {c}")).unwrap_or_default(),
-            config_text(q)
-        ))
-    };
-    let mut prev = timed.sample(0.0).position;
-    if let Some(c) = checker.first_collision(&prev) {
-        return Err(collides(0.0, &prev, Some(c.to_string())));
-    }
-    for k in 1..=n {
-        let t = duration * k as f64 / n as f64;
-        let q = timed.sample(t).position;
-        if !matches!(checker.check_motion(&prev, &q), MotionCheck::Valid) {
-            let with = checker.first_collision(&q).map(|c| c.to_string());
-            return Err(collides(t, &q, with));
-        }
-        prev = q;
-    }
-    Ok(())
 }
