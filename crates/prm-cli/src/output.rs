@@ -29,6 +29,40 @@ mod tests {
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
     }
 
+    #[cfg(unix)]
+    #[test]
+    fn links_are_written_through_and_devices_refused() {
+        use std::os::unix::fs::FileTypeExt;
+        let dir = tempfile::tempdir().unwrap();
+        let real = dir.path().join("real.txt");
+        std::fs::write(&real, b"old").unwrap();
+        let link = dir.path().join("link.txt");
+        std::os::unix::fs::symlink("real.txt", &link).unwrap();
+        write_atomic(&link, b"new").unwrap();
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(std::fs::read(&real).unwrap(), b"new");
+        let e = write_atomic(Path::new("/dev/null"), b"x").unwrap_err();
+        assert_eq!(e.code, crate::error::EXIT_BAD_INPUT);
+        assert!(
+            e.message.contains("/dev/null") && e.message.contains("not a regular file"),
+            "{}",
+            e.message
+        );
+        assert!(
+            std::fs::metadata("/dev/null")
+                .unwrap()
+                .file_type()
+                .is_char_device()
+        );
+        let e = write_atomic(dir.path(), b"x").unwrap_err();
+        assert!(e.message.contains("not a regular file"), "{}", e.message);
+    }
+
     #[test]
     fn missing_folder_is_input_error() {
         let e = write_atomic(Path::new("/nonexistent-dir-xyz/out.txt"), b"x").unwrap_err();

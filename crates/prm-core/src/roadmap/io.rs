@@ -277,6 +277,10 @@ pub enum SaveRoadmapError {
     /// The path has no file name.
     #[error("the path has no file name")]
     NoFileName,
+    /// Something other than a regular file (a folder, a device, a pipe) is at the path:
+    /// replacing it with a file is not what anyone means.
+    #[error("it exists and is not a regular file")]
+    NotAFile,
 }
 
 /// What a roadmap file holds, as far as its header, table and small sections tell (see
@@ -1043,13 +1047,40 @@ fn saved_index_of(head: &[u8], len: u64, nodes: u64, edges: u64) -> Option<Saved
     }
 }
 
+/// Symbolic links [`write_atomic`] follows before it gives up (as the system does, with
+/// `ELOOP`, for a loop of links).
+const MAX_LINKS: usize = 40;
+
 /// Writes `bytes` to `path` atomically: a hidden temporary file in the same folder
 /// (`.NAME.PID.tmp`), flushed and synced, then renamed over `path`; the folder is synced
-/// where the platform allows it.
+/// where the platform allows it. A symbolic link at `path` is written through: the file it
+/// names is replaced and the link stays.
 ///
 /// # Errors
-/// [`SaveRoadmapError`] when any step fails; the temporary file is removed.
+/// [`SaveRoadmapError`] when any step fails (the temporary file is removed), and
+/// [`SaveRoadmapError::NotAFile`] when a folder, a device or anything but a regular file is
+/// at `path`.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SaveRoadmapError> {
+    // a symbolic link is written through (the file it names is replaced, the link stays),
+    // and only a regular file is ever replaced
+    let mut resolved = path.to_path_buf();
+    for _ in 0..MAX_LINKS {
+        match std::fs::symlink_metadata(&resolved) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let target = std::fs::read_link(&resolved)?;
+                resolved = match resolved.parent() {
+                    Some(dir) if target.is_relative() => dir.join(target),
+                    _ => target,
+                };
+            }
+            Ok(m) if !m.is_file() => return Err(SaveRoadmapError::NotAFile),
+            _ => break,
+        }
+    }
+    if std::fs::symlink_metadata(&resolved).is_ok_and(|m| m.file_type().is_symlink()) {
+        return Err(std::io::Error::other("too many levels of symbolic links").into());
+    }
+    let path = resolved.as_path();
     let name = path.file_name().ok_or(SaveRoadmapError::NoFileName)?;
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
