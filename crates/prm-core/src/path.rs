@@ -103,9 +103,10 @@ impl Path {
 
     /// Configuration-space Euclidean length (sum of the segment 2-norms).
     pub fn length(&self) -> f64 {
+        // (a fold from +0.0: `Sum` of no segment is -0.0, printed as "-0.0000")
         (0..self.len().saturating_sub(1))
             .map(|i| self.segment_length(i))
-            .sum()
+            .fold(0.0, |a, b| a + b)
     }
 
     /// Length under another distance function (sum over segments of the distance between their
@@ -113,7 +114,7 @@ impl Path {
     pub fn length_with(&self, space: &ConfigSpace, distance: &Distance<'_>) -> f64 {
         (0..self.len().saturating_sub(1))
             .map(|i| distance.between(space, self.waypoint(i), self.waypoint(i + 1)))
-            .sum()
+            .fold(0.0, |a, b| a + b)
     }
 
     /// Writes the point at arc length `s` (clamped to `[0, length]`) into `out`; returns the
@@ -174,6 +175,12 @@ mod tests {
         assert!(Path::from_flat(0, vec![]).is_none());
         assert!(Path::from_configs::<[f64; 2]>(&[]).is_none());
         assert!(Path::from_configs(&[vec![1.0], vec![1.0, 2.0]]).is_none());
+    }
+
+    #[test]
+    fn a_one_point_path_has_length_plus_zero() {
+        let p = Path::from_configs(&[[1.0, 1.0]]).unwrap();
+        assert_eq!(p.length().to_bits(), 0.0f64.to_bits());
     }
 
     #[test]

@@ -193,7 +193,8 @@ pub fn path_length<W: AsRef<[f64]>>(waypoints: &[W]) -> f64 {
     waypoints
         .windows(2)
         .map(|w| dist(w[0].as_ref(), w[1].as_ref()))
-        .sum()
+        // (from +0.0: `Sum` of nothing is -0.0)
+        .fold(0.0, |a, b| a + b)
 }
 
 fn dist(a: &[f64], b: &[f64]) -> f64 {

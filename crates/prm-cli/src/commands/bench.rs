@@ -157,6 +157,19 @@ pub fn run(args: BenchArgs) -> CliResult {
     } else {
         None
     };
+    if options
+        .roadmap
+        .seed
+        .checked_add(args.repeat as u64 - 1)
+        .is_none()
+    {
+        return Err(CliError::input(format!(
+            "--seed {} with --repeat {} would go past the largest seed, {}",
+            options.roadmap.seed,
+            args.repeat,
+            u64::MAX
+        )));
+    }
     // a benchmark runs to its sample budget; a deadline applies only when asked for
     let timeout = args
         .planner
@@ -166,7 +179,7 @@ pub fn run(args: BenchArgs) -> CliResult {
     let runs = job::with_threads(args.planner.threads, || {
         (0..args.repeat as u64)
             .map(|r| {
-                let seed = options.roadmap.seed.wrapping_add(r);
+                let seed = options.roadmap.seed + r;
                 one_run(
                     &loaded,
                     &options,

@@ -126,8 +126,8 @@ pub fn plan_json(report: &PlanReport, seed: u64, loaded: &LoadedScene) -> serde_
     let mut v = json!({
         "status": if report.is_found() { "found" } else { "no_path" },
         "path": path,
-        "path_length": report.path().map_or(0.0, |p| p.length()),
-        "raw_path_length": report.raw_path().map_or(0.0, |p| p.length()),
+        "path_length": report.path().map(|p| p.length()),
+        "raw_path_length": report.raw_path().map(|p| p.length()),
         "roadmap": {
             "nodes": report.roadmap.node_count(),
             "edges": report.roadmap.edge_count(),
