@@ -160,15 +160,25 @@ pub fn prepare(file: &Path, new_scene: Option<&Path>, threads: Option<usize>) ->
     };
     let loaded = job::load_scene_with(path, Some(file.resolution), file.edge_check)?;
     if loaded.scene.robot() != file.scene.robot() {
+        let (old, new) = (file.scene.robot(), loaded.scene.robot());
+        let same_shape = old.kind_name() == new.kind_name() && old.dof() == new.dof();
         return Err(CliError::input(format!(
-            "{}: the roadmap was built for a different robot (a {} with {} degrees of freedom in {}), not the {} with {} in {}",
+            "{}: the roadmap was built for a different robot (a {} with {} degrees of freedom in {}), not the {} with {} degrees of freedom in {}{}",
             file.origin,
-            file.scene.robot().kind_name(),
-            file.scene.robot().dof(),
+            old.kind_name(),
+            old.dof(),
             file.scene.name().unwrap_or("its scene"),
-            loaded.scene.robot().kind_name(),
-            loaded.scene.robot().dof(),
-            loaded.origin
+            new.kind_name(),
+            new.dof(),
+            loaded.origin,
+            match (same_shape, new) {
+                (false, _) => "",
+                (true, prm_scene::Robot::Point(_)) => " (its radius differs)",
+                (true, prm_scene::Robot::PlanarArm(_)) => {
+                    " (its links, link radius, base or self-collision differ)"
+                }
+                (true, _) => " (the same kind and degrees of freedom, but it differs)",
+            }
         )));
     }
     let change = SceneChange::between(&file.scene, &loaded.scene);
