@@ -62,8 +62,12 @@ pub struct GrowReport {
 }
 
 /// Nodes drawn by the first round of a [`grow`](Roadmap::grow) with a deadline; later rounds
-/// draw as many nodes as the roadmap has (so rounds double it).
-const FIRST_ROUND: usize = 256;
+/// draw as many nodes as the roadmap has (so rounds double it). A roadmap of up to this many
+/// samples is built in one round, as without a deadline (the textbook's k nearest among all
+/// nodes; later rounds connect their nodes to the nodes before them, and the early nodes
+/// keep the neighbours they had, so the graph has more edges than one round's). A first
+/// round is connected even past the deadline: about 0.1 s for 7 planar links.
+const FIRST_ROUND: usize = 1024;
 
 /// The share of the time left before a deadline that the next round of a
 /// [`grow`](Roadmap::grow) may be sized to fill, at the time per node of the rounds before it.
@@ -129,12 +133,14 @@ impl Roadmap {
     ///
     /// Gives up after `extra_samples * attempts_per_sample` draws. A sample budget
     /// (`termination.max_samples`) that runs out ends the drawing; the nodes drawn are still
-    /// connected. With a deadline the nodes are drawn and connected in rounds (256 nodes, then
+    /// connected. With a deadline the nodes are drawn and connected in rounds (1024 nodes, then
     /// as many as the roadmap has, each round sized to what the rounds before it made in the
     /// time left), so that the deadline leaves the nodes connected: nodes drawn by a round
-    /// that the deadline interrupts are dropped, except in a roadmap's first round. A
-    /// roadmap grown with a deadline that does not pass therefore differs from one grown
-    /// without: edges of its early nodes to later ones are found from the later nodes' side.
+    /// that the deadline interrupts are dropped, except in a roadmap's first round. Up to
+    /// 1024 samples this is one round, as without a deadline; a bigger roadmap grown with a
+    /// deadline that does not pass differs from one grown without (edges of its early nodes
+    /// to later ones are found from the later nodes' side), but does not depend on the
+    /// thread count either unless the deadline comes near.
     ///
     /// # Errors
     /// [`BuildRoadmapError::DimensionMismatch`] or [`BuildRoadmapError::WorkspaceRequired`] when

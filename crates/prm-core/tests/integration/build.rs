@@ -546,19 +546,24 @@ fn a_huge_k_is_every_other_node() {
     assert_eq!(r.edge_count(), 30 * 29 / 2);
 }
 
-/// With a deadline the roadmap grows in rounds, each connected before the next: a deadline
-/// far away gives every node its edges; one already passed gives an empty roadmap (nothing
-/// was drawn), not nodes without edges.
+/// With a deadline the roadmap grows in rounds, each connected before the next: up to 1024
+/// samples one round, the same roadmap as without a deadline; a bigger one with a deadline
+/// far away gives every node its edges; a deadline already passed gives an empty roadmap
+/// (nothing was drawn), not nodes without edges.
 #[test]
 fn a_deadline_grows_connected_rounds() {
     let scene = Scene::wall_with_gap(4.0, 6.0);
     let space = square(0.05);
     let local = Exact(&scene);
     let c = ctx(&space, &scene, &local);
-    let opts = RoadmapOptions::default().with_samples(1000).with_seed(3);
     let far = Termination::after(std::time::Duration::from_secs(3600));
+    let small = RoadmapOptions::default().with_samples(1000).with_seed(3);
+    let with = Roadmap::build(&c, &small, &far, &mut no_progress).unwrap();
+    let without = Roadmap::build(&c, &small, &Termination::none(), &mut no_progress).unwrap();
+    assert_eq!(with.to_parts(), without.to_parts());
+    let opts = RoadmapOptions::default().with_samples(3000).with_seed(3);
     let r = Roadmap::build(&c, &opts, &far, &mut no_progress).unwrap();
-    assert_eq!(r.node_count(), 1000);
+    assert_eq!(r.node_count(), 3000);
     for (id, _) in r.nodes() {
         assert!(r.degree(id) > 0, "node {id:?} has no edge");
     }
