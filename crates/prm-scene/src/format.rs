@@ -184,8 +184,19 @@ pub(crate) fn classify(origin: &str, line: usize, column: usize, message: &str) 
 /// Parses TOML text into the raw structs.
 pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<RawScene, LoadSceneError> {
     toml::from_str::<RawScene>(text).map_err(|e| {
-        let (line, column) = e.span().map_or((1, 1), |s| line_column(text, s.start));
-        classify(origin, line, column, e.message())
+        let (mut line, mut column) = e.span().map_or((1, 1), |s| line_column(text, s.start));
+        let mut message = e.message().to_string();
+        let value = toml::from_str::<toml::Table>(text)
+            .ok()
+            .and_then(|t| serde_json::to_value(t).ok());
+        if let Some((path, obstacle)) = value.as_ref().and_then(|v| mistyped(v, &message)) {
+            message = format!("{path}: {message}");
+            // the obstacle's own `[[obstacles]]` line (the reported span is its table's)
+            if let Some(l) = obstacle.and_then(|i| header_line(text, "[[obstacles]]", i)) {
+                (line, column) = (l, 1);
+            }
+        }
+        classify(origin, line, column, &message)
     })
 }
 
@@ -194,12 +205,87 @@ pub(crate) fn parse_json(text: &str, origin: &str) -> Result<RawScene, LoadScene
     serde_json::from_str::<RawScene>(text).map_err(|e| {
         let full = e.to_string();
         // serde_json appends " at line L column C"
-        let message = match full.rfind(" at line ") {
-            Some(i) => &full[..i],
-            None => &full[..],
+        let mut message = match full.rfind(" at line ") {
+            Some(i) => full[..i].to_string(),
+            None => full.clone(),
         };
-        classify(origin, e.line().max(1), e.column().max(1), message)
+        let value = serde_json::from_str::<serde_json::Value>(text).ok();
+        if let Some((path, _)) = value.as_ref().and_then(|v| mistyped(v, &message)) {
+            message = format!("{path}: {message}");
+        }
+        classify(origin, e.line().max(1), e.column().max(1), &message)
     })
+}
+
+/// What a key of `[robot]` or of an obstacle must hold.
+#[derive(Clone, Copy)]
+enum Kind {
+    Number,
+    Numbers,
+    NumberLists,
+    Text,
+    Flag,
+}
+
+impl Kind {
+    fn of_key(key: &str) -> Option<Self> {
+        Some(match key {
+            "radius" | "link_radius" => Kind::Number,
+            "base" | "links" | "min" | "max" | "center" => Kind::Numbers,
+            "bounds" | "points" => Kind::NumberLists,
+            "kind" | "shape" | "name" => Kind::Text,
+            "self_collision" => Kind::Flag,
+            _ => return None,
+        })
+    }
+
+    fn holds(self, v: &serde_json::Value) -> bool {
+        let numbers = |v: &serde_json::Value| {
+            v.as_array()
+                .is_some_and(|a| a.iter().all(serde_json::Value::is_number))
+        };
+        match self {
+            Kind::Number => v.is_number(),
+            Kind::Numbers => numbers(v),
+            Kind::NumberLists => v.as_array().is_some_and(|a| a.iter().all(numbers)),
+            Kind::Text => v.is_string(),
+            Kind::Flag => v.is_boolean(),
+        }
+    }
+}
+
+/// For a type error of serde (`invalid type: ...`) inside `[robot]` or an obstacle, which
+/// serde reports at the enclosing table without the key (both are tagged by a key of their
+/// own, `kind` and `shape`): the path of the first key holding the wrong kind of value, e.g.
+/// `obstacles[1].radius`, and the obstacle's index.
+fn mistyped(scene: &serde_json::Value, message: &str) -> Option<(String, Option<usize>)> {
+    if !message.contains("invalid type") {
+        return None;
+    }
+    let wrong = |table: &serde_json::Value| -> Option<String> {
+        table.as_object()?.iter().find_map(|(key, value)| {
+            Kind::of_key(key)
+                .filter(|k| !k.holds(value))
+                .map(|_| key.clone())
+        })
+    };
+    if let Some(key) = scene.get("robot").and_then(wrong) {
+        return Some((format!("robot.{key}"), None));
+    }
+    let obstacles = scene.get("obstacles")?.as_array()?;
+    obstacles
+        .iter()
+        .enumerate()
+        .find_map(|(i, o)| wrong(o).map(|key| (format!("obstacles[{i}].{key}"), Some(i))))
+}
+
+/// The 1-based line of the `index`-th (from 0) line of `text` that starts with `header`.
+fn header_line(text: &str, header: &str, index: usize) -> Option<usize> {
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| l.trim_start().starts_with(header))
+        .nth(index)
+        .map(|(i, _)| i + 1)
 }
 
 #[cfg(test)]
@@ -214,6 +300,22 @@ mod tests {
         assert_eq!(line_column(text, 9), (2, 3)); // after the two-byte é
         assert_eq!(line_column(text, 8), (2, 2)); // inside é: moved back to its start
         assert_eq!(line_column(text, 1000), (3, 1));
+    }
+
+    #[test]
+    fn type_errors_name_the_key() {
+        let text = "[robot]\nkind = \"point\"\nbounds = [[0.0, 10.0], [0.0, 10.0]]\n\n[[obstacles]]\nshape = \"circle\"\ncenter = [1.0, 1.0]\nradius = 1.0\n\n[[obstacles]]\nshape = \"circle\"\ncenter = [5.0, 5.0]\nradius = \"1\"\n";
+        let e = parse_toml(text, "s.toml").unwrap_err().to_string();
+        assert!(
+            e.starts_with("s.toml:10:1: obstacles[1].radius: invalid type"),
+            "{e}"
+        );
+        let bad_robot = text.replace("[0.0, 10.0], [0.0, 10.0]", "[0.0, 10.0], [0.0, \"10\"]");
+        let e = parse_toml(&bad_robot, "s.toml").unwrap_err().to_string();
+        assert!(e.contains("robot.bounds: invalid type"), "{e}");
+        let json = r#"{"robot": {"kind": "point", "bounds": [[0, 1], [0, 1]]}, "obstacles": [{"shape": "circle", "center": [0.5, 0.5], "radius": "x"}]}"#;
+        let e = parse_json(json, "s.json").unwrap_err().to_string();
+        assert!(e.contains("obstacles[0].radius: invalid type"), "{e}");
     }
 
     #[test]
