@@ -15,6 +15,34 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult {
         .map_err(|e| CliError::input(format!("cannot write {}: {e}", path.display())))
 }
 
+/// Checks, before any work, that `path` can be an output: its folder exists and nothing but
+/// a regular file (or a link to one) is there already. A command with several outputs checks
+/// them all first, so that a bad last one does not leave the first ones written and the run
+/// wasted.
+///
+/// # Errors
+/// A [`CliError`] (exit 2) naming `flag` and the path.
+pub fn check_output(flag: &str, path: &Path) -> CliResult {
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if !dir.is_dir() {
+        return Err(CliError::input(format!(
+            "{flag} {}: the folder {} does not exist",
+            path.display(),
+            dir.display()
+        )));
+    }
+    if path.exists() && !path.is_file() {
+        return Err(CliError::input(format!(
+            "{flag} {}: it exists and is not a regular file",
+            path.display()
+        )));
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -60,6 +88,16 @@ mod tests {
                 .is_char_device()
         );
         let e = write_atomic(dir.path(), b"x").unwrap_err();
+        assert!(e.message.contains("not a regular file"), "{}", e.message);
+    }
+
+    #[test]
+    fn outputs_are_checked_up_front() {
+        let dir = tempfile::tempdir().unwrap();
+        assert!(check_output("-o", &dir.path().join("new.csv")).is_ok());
+        let e = check_output("--picture", &dir.path().join("nodir/x.png")).unwrap_err();
+        assert!(e.message.starts_with("--picture ") && e.message.contains("does not exist"));
+        let e = check_output("-o", dir.path()).unwrap_err();
         assert!(e.message.contains("not a regular file"), "{}", e.message);
     }
 

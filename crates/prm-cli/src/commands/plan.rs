@@ -49,6 +49,17 @@ pub fn run(args: PlanArgs) -> CliResult {
     let options = job::plan_options(&loaded.scene, &args.planner, !args.no_smooth)?;
     let (start, goal) = job::query_of(&loaded, &args.query)?;
     let timing = crate::commands::timing::TimingRequest::from_flags(&args.timing, start.len())?;
+    // every output checked before the work, so a bad one does not leave the others written
+    for (flag, file) in [
+        ("--trajectory", &args.timing.trajectory),
+        ("--plot", &args.timing.plot),
+        ("--html", &args.timing.html),
+        ("--picture", &args.picture.picture),
+    ] {
+        if let Some(f) = file {
+            crate::output::check_output(flag, f)?;
+        }
+    }
 
     let show_bar =
         options.roadmap.samples >= 2000 && (!args.json || std::io::stderr().is_terminal());
