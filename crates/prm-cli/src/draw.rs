@@ -24,8 +24,15 @@ pub const MAX_DRAWN_NODES: usize = 20_000;
 /// Faint arm poses drawn between start and goal.
 const ARM_POSES: usize = 12;
 
-/// Parses `--projection` (`xy`, `xz` or `yz`; default `xy`).
-pub fn projection_of(name: Option<&str>) -> CliResult<Projection> {
+/// Parses `--projection` (`xy`, `xz` or `yz`; default `xy`) for a scene whose workspace has
+/// `dim` dimensions: in 2-D only `xy` means anything, and another value is an error rather
+/// than silently ignored.
+pub fn projection_for(name: Option<&str>, dim: usize) -> CliResult<Projection> {
+    if let (Some(p @ ("xz" | "yz")), true) = (name, dim < 3) {
+        return Err(CliError::input(format!(
+            "--projection is '{p}', but the scene's workspace is {dim}-D: only xy applies"
+        )));
+    }
     match name.unwrap_or("xy") {
         "xy" => Ok(Projection::XY),
         "xz" => Ok(Projection::XZ),

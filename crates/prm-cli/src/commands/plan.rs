@@ -75,7 +75,10 @@ pub fn run(args: PlanArgs) -> CliResult {
         (Some(t), Some(path)) => Some(t.time_and_write(path, &loaded)?),
         _ => None,
     };
-    let projection = crate::draw::projection_of(args.picture.projection.as_deref())?;
+    let projection = crate::draw::projection_for(
+        args.picture.projection.as_deref(),
+        loaded.scene.robot().workspace_dim(),
+    )?;
     if let Some(file) = &args.picture.picture {
         let what = crate::draw::ScenePicture {
             roadmap: Some(&report.roadmap),

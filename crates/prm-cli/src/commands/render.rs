@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 use prm_core::Path;
 
-use crate::draw::{ScenePicture, projection_of, write_scene_picture};
+use crate::draw::{ScenePicture, write_scene_picture};
 use crate::error::{CliError, CliResult};
 use crate::job;
 
@@ -103,6 +103,20 @@ pub fn run(args: RenderArgs) -> CliResult {
             scene.robot().dof()
         )));
     }
+    if let (Some(f), Some(path)) = (&file, &args.scene)
+        && (f.scene.robot() != scene.robot()
+            || f.scene.bounds() != scene.bounds()
+            || f.scene.obstacles() != scene.obstacles())
+    {
+        // drawing a roadmap over a changed scene is a use (see prm query --scene), but
+        // should not happen unnoticed
+        eprintln!(
+            "note: {} was built for scene '{}', whose robot, bounds or obstacles differ from {}'s; its nodes and edges are drawn as saved, not revalidated",
+            f.origin,
+            f.scene.name().unwrap_or("unnamed"),
+            path.display()
+        );
+    }
     let dof = scene.robot().dof();
     let path = match &args.path {
         Some(f) => read_path_json(f, dof)?,
@@ -123,7 +137,10 @@ pub fn run(args: RenderArgs) -> CliResult {
         smooth: path.as_ref(),
         start: start.as_deref(),
         goal: goal.as_deref(),
-        projection: Some(projection_of(args.projection.as_deref())?),
+        projection: Some(crate::draw::projection_for(
+            args.projection.as_deref(),
+            scene.robot().workspace_dim(),
+        )?),
     };
     write_scene_picture(&args.output, &scene, &what, args.size.as_deref())
 }
