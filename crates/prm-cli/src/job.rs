@@ -170,6 +170,8 @@ pub fn plan_options(scene: &Scene, flags: &PlannerFlags, smooth: bool) -> CliRes
 /// Refuses a roadmap of `samples` nodes that would not fit in this machine's memory (an
 /// estimate, from `MemTotal` of `/proc/meminfo`; nothing is refused where that is not known):
 /// a mistyped `--samples` should be an error at once, not an out-of-memory abort minutes later.
+/// A lower bound: growth beyond `samples` (plan's growing until solved, the nodes of a roadmap
+/// being extended) is not counted.
 fn fits_in_memory(samples: usize, dof: usize, connection: &Connection) -> CliResult {
     let Some(total) = total_memory_bytes() else {
         return Ok(());
@@ -181,7 +183,7 @@ fn fits_in_memory(samples: usize, dof: usize, connection: &Connection) -> CliRes
     let need = samples as f64 * (200.0 + 32.0 * dof as f64 + 24.0 * k);
     if need > total as f64 {
         return Err(CliError::input(format!(
-            "--samples {samples} would need about {:.0} GB for the roadmap, more than this machine's {:.0} GB",
+            "--samples {samples} with {k} neighbours a node would need about {:.0} GB for the roadmap, more than this machine's {:.0} GB",
             need / 1e9,
             total as f64 / 1e9
         )));

@@ -85,7 +85,9 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
         Some(o) => o.clone(),
         None => default_output(scene_path)?,
     };
-    let termination = termination(&args.planner)?;
+    let mut termination = termination(&args.planner)?;
+    // (only the flag: a scene's max_samples is plan's budget for growing until solved)
+    termination.max_samples = args.planner.max_samples;
     let ctx = loaded.checkers.context();
     let mut bar = ProgressReporter::new(options.roadmap.samples >= 2000);
     let t = Instant::now();

@@ -523,7 +523,8 @@ fn parse_queries(text: &str, origin: &str, scene: &Scene) -> CliResult<Vec<Query
             .iter()
             .map(|c| c.parse::<f64>().ok().filter(|v| v.is_finite()))
             .collect();
-        if first && cells.len() == 2 * dof && cells.iter().all(|c| c.parse::<f64>().is_err()) {
+        let number = |c: &&str| c.parse::<f64>().is_ok_and(f64::is_finite);
+        if first && cells.len() == 2 * dof && !cells.iter().any(number) {
             // a header line: a name per column, no number (a mistyped first query, with a
             // number in it or the wrong count, is an error below, not a skipped header)
             first = false;
@@ -592,6 +593,13 @@ mod tests {
             e.message.starts_with("q.csv line 1: has 5 values"),
             "{}",
             e.message
+        );
+        // names that read as numbers but not finite ones are names
+        assert_eq!(
+            parse_queries("inf,nan,x,y\n1,1,9,9\n", "q.csv", &scene())
+                .unwrap()
+                .len(),
+            1
         );
         let e = parse_queries("1 1 9 9\n", "q.csv", &scene()).unwrap_err();
         assert!(

@@ -62,19 +62,18 @@ pub struct GrowReport {
 }
 
 /// Nodes drawn by the first round of a [`grow`](Roadmap::grow) with a deadline; later rounds
-/// draw as many nodes as the roadmap has (so rounds double it). A roadmap of up to this many
-/// samples is built in one round, as without a deadline (the textbook's k nearest among all
-/// nodes; later rounds connect their nodes to the nodes before them, and the early nodes
-/// keep the neighbours they had, so the graph has more edges than one round's). A first
-/// round is connected even past the deadline: about 0.1 s for 7 planar links.
+/// draw as many nodes as the call added before them (so rounds double what it added). A
+/// growth of up to this many samples is one round, as without a deadline (the textbook's k
+/// nearest among all nodes; later rounds connect their nodes to the nodes before them, and
+/// the early nodes keep the neighbours they had, so the graph has more edges than one
+/// round's). A first round, whose time cannot be estimated, is connected whatever the
+/// deadline: about 0.1 s for 7 planar links.
 const FIRST_ROUND: usize = 1024;
 
 /// The share of the time left before a deadline that the next round of a
-/// [`grow`](Roadmap::grow) may be sized to fill, at the time per node of the rounds before it.
+/// [`grow`](Roadmap::grow) may take, at the time per node of the rounds before it; a round
+/// that would take more is not started.
 const ROUND_MARGIN: f64 = 0.7;
-
-/// A round that would have fewer nodes than this before the deadline is not started.
-const MIN_ROUND: usize = 16;
 
 impl Roadmap {
     /// Builds a roadmap: draws `options.samples` collision-free configurations with
@@ -134,13 +133,14 @@ impl Roadmap {
     /// Gives up after `extra_samples * attempts_per_sample` draws. A sample budget
     /// (`termination.max_samples`) that runs out ends the drawing; the nodes drawn are still
     /// connected. With a deadline the nodes are drawn and connected in rounds (1024 nodes, then
-    /// as many as the roadmap has, each round sized to what the rounds before it made in the
-    /// time left), so that the deadline leaves the nodes connected: nodes drawn by a round
-    /// that the deadline interrupts are dropped, except in a roadmap's first round. Up to
-    /// 1024 samples this is one round, as without a deadline; a bigger roadmap grown with a
-    /// deadline that does not pass differs from one grown without (edges of its early nodes
-    /// to later ones are found from the later nodes' side), but does not depend on the
-    /// thread count either unless the deadline comes near.
+    /// as many as this call added before; a round is started only if, at the time per node of
+    /// the rounds before it, it fits in the time left), so that the deadline leaves the nodes
+    /// connected: a round's connection is not cut by the deadline, and nodes drawn by a round
+    /// that the deadline interrupts while drawing are dropped, except in a roadmap's first
+    /// round. Up to 1024 samples this is one round, as without a deadline; a bigger growth
+    /// with a deadline differs from one without (edges of its early nodes to later ones are
+    /// found from the later nodes' side), and depends on the clock (and so on the thread
+    /// count) only through how many rounds are started before the deadline.
     ///
     /// # Errors
     /// [`BuildRoadmapError::DimensionMismatch`] or [`BuildRoadmapError::WorkspaceRequired`] when
@@ -183,29 +183,30 @@ impl Roadmap {
         } else {
             // rounds, each connected before the next is drawn, so that a deadline leaves the
             // nodes drawn before it connected (one round of all samples could leave
-            // hundreds of thousands of nodes and no edge)
+            // hundreds of thousands of nodes and no edge). Round sizes are fixed (FIRST_ROUND,
+            // then doubling what this call added), so the roadmap depends on the clock only
+            // through whether a round is started before the deadline.
             let mut left = extra_samples;
             let began = std::time::Instant::now();
-            let mut done = 0usize;
+            let mut added = 0usize;
             while left > 0 && reporter.stopped().is_none() {
-                let mut round = left.min(self.node_count().max(FIRST_ROUND));
-                if let (Some(deadline), true) = (termination.deadline, done > 0) {
-                    // no round that would not finish: as many nodes as the rounds so far
-                    // made in the time left, by their time per node, with a margin
-                    let per_node = began.elapsed().as_secs_f64() / done as f64;
+                let round = left.min(added.max(FIRST_ROUND));
+                if let (Some(deadline), true) = (termination.deadline, added > 0) {
+                    // a round is started only if, at the time per node of the rounds before
+                    // it, it fits in the time left with a margin
+                    let per_node = began.elapsed().as_secs_f64() / added as f64;
                     let remaining = deadline
                         .saturating_duration_since(std::time::Instant::now())
                         .as_secs_f64();
-                    let fit = (ROUND_MARGIN * remaining / per_node.max(1e-12)).min(round as f64);
-                    if fit < MIN_ROUND as f64 {
+                    if per_node * round as f64 > ROUND_MARGIN * remaining {
                         reporter.stop(StopReason::Timeout);
                         break;
                     }
-                    round = fit as usize;
                 }
                 reporter.phase(Phase::Sampling, round as u64);
-                // the first nodes of a roadmap are connected even past the deadline (a round
-                // of at most FIRST_ROUND nodes): a roadmap with nodes and no edge answers nothing
+                // the first nodes of a roadmap are kept and connected even past the deadline
+                // (at most FIRST_ROUND nodes): a roadmap with nodes and no edge answers
+                // nothing; later rounds that the deadline interrupts while drawing are dropped
                 let keep = self.node_count() == 0;
                 let before = self.node_count();
                 self.grow_round(
@@ -218,7 +219,7 @@ impl Roadmap {
                     &mut report,
                     !keep,
                 );
-                done += (self.node_count() - before).max(1);
+                added += self.node_count() - before;
                 left -= round;
             }
         }
@@ -230,11 +231,12 @@ impl Roadmap {
     }
 
     /// One round of [`grow`](Self::grow): draws up to `wanted` valid nodes, adds them and
-    /// connects them, adding to `report`'s edges and checks. The sample budget ends the
-    /// drawing, not the connection (which draws nothing). When the deadline passes or the run
-    /// is cancelled while drawing, the nodes drawn are dropped if `drop_on_stop` (no node is
-    /// left without its connection round), else added and, after a deadline, connected
-    /// without it.
+    /// connects them, adding to `report`'s edges and checks. Neither the sample budget nor
+    /// the deadline ends a connection once it began (it draws nothing, and a round is sized
+    /// to fit before the deadline; a connection cut short would leave nodes without their
+    /// edges); cancelling does. When the deadline passes or the run is cancelled while
+    /// drawing, the nodes drawn are dropped if `drop_on_stop`, else added and, after a
+    /// deadline, connected.
     #[allow(clippy::too_many_arguments)]
     fn grow_round(
         &mut self,
@@ -250,24 +252,18 @@ impl Roadmap {
         let first = self.node_count() as u32;
         let configs = self.draw_valid(ctx, sampler, wanted, termination, reporter);
         let stopped = reporter.stopped();
-        let connect_with = match stopped {
-            None => *termination,
-            Some(StopReason::SampleBudget) => Termination {
-                max_samples: None,
-                ..*termination
-            },
+        match stopped {
+            None | Some(StopReason::SampleBudget) => {}
             Some(_) if drop_on_stop => return,
-            Some(StopReason::Timeout) if termination.deadline.is_some() => Termination {
-                deadline: None,
-                ..*termination
-            },
+            Some(StopReason::Timeout) => {}
             // cancelled (or stopped otherwise) in a one-round grow: the nodes are kept, as
             // drawn, unconnected
             Some(_) => {
                 self.push_nodes(configs, distance);
                 return;
             }
-        };
+        }
+        let connect_with = Termination::none();
         self.push_nodes(configs, distance);
         let new: Vec<u32> = (first..self.node_count() as u32).collect();
         // the stop of the drawing is reported after the connection, which it did not end

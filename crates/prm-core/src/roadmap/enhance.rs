@@ -94,6 +94,11 @@ impl Roadmap {
     /// Deterministic: the random choices of the `r`-th call on a roadmap come from
     /// `(seed, r)`.
     ///
+    /// `termination` stops the work between steps. The samples of method 3 count against
+    /// its sample budget; the nodes method 3 adds are always connected (the deadline can pass
+    /// by the time that takes), and those drawn when the deadline passes are dropped, so no
+    /// node is left without its connections.
+    ///
     /// # Errors
     /// [`BuildRoadmapError::Options`] for invalid options; `DimensionMismatch` and
     /// `WorkspaceRequired` when the context does not fit the roadmap.
@@ -385,11 +390,10 @@ impl Roadmap {
         }
         run.report.nodes_added += ids.len();
         if !ids.is_empty() {
-            // the sample budget ends the drawing, not the connection (which draws nothing)
-            let connect = Termination {
-                max_samples: None,
-                ..*run.termination
-            };
+            // neither the sample budget nor the deadline ends the connection of nodes once
+            // added (it draws nothing, and cut short it would leave nodes without their
+            // edges); it can pass the deadline by the time it takes (cancelling ends it)
+            let connect = Termination::none();
             let (edges, checks) = self.connect_nodes(run.ctx, &ids, &connect, &mut run.reporter);
             run.report.edges_added += edges;
             run.report.motion_checks += checks;

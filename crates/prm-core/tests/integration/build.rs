@@ -577,3 +577,59 @@ fn a_deadline_grows_connected_rounds() {
     let r = Roadmap::build(&c, &opts, &past, &mut no_progress).unwrap();
     assert_eq!(r.node_count(), 0);
 }
+
+/// Rounds under a deadline have fixed sizes: any count of samples is drawn in full when the
+/// deadline is far (a small last round is not mistaken for a timeout), and a slow progress
+/// callback does not change the roadmap.
+#[test]
+fn deadline_rounds_do_not_depend_on_the_clock() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let far = || Termination::after(std::time::Duration::from_secs(3600));
+    for n in [260, 1030, 2100] {
+        let opts = RoadmapOptions::default().with_samples(n).with_seed(4);
+        let mut r = Roadmap::empty(&c, &opts).unwrap();
+        let g = r.grow(&c, n, &far(), &mut no_progress).unwrap();
+        assert_eq!((r.node_count(), g.stopped), (n, None), "{n} samples");
+    }
+    let opts = RoadmapOptions::default().with_samples(2100).with_seed(4);
+    let quick = Roadmap::build(&c, &opts, &far(), &mut no_progress).unwrap();
+    let mut slow = |_: Progress| {
+        std::thread::sleep(std::time::Duration::from_micros(300));
+        Control::Continue
+    };
+    let slowed = Roadmap::build(&c, &opts, &far(), &mut slow).unwrap();
+    assert_eq!(quick.to_parts(), slowed.to_parts());
+}
+
+/// Growing an existing roadmap under a deadline that passes: whatever the timing, the rounds
+/// it started are connected (a round's connection is not cut, and a round the deadline
+/// interrupts while drawing is dropped), so the new nodes are not left without edges.
+#[test]
+fn a_deadline_leaves_no_node_without_its_round() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let opts = RoadmapOptions::default().with_samples(2000).with_seed(5);
+    let mut r = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+    let before = r.node_count();
+    let mut slow = |_: Progress| {
+        std::thread::sleep(std::time::Duration::from_micros(200));
+        Control::Continue
+    };
+    let soon = Termination::after(std::time::Duration::from_millis(30));
+    let g = r.grow(&c, 50_000, &soon, &mut slow).unwrap();
+    assert_eq!(g.stopped, Some(StopReason::Timeout));
+    assert!(r.node_count() < before + 50_000);
+    let edgeless = (before..r.node_count())
+        .filter(|&i| r.degree(NodeId(i as u32)) == 0)
+        .count();
+    assert!(
+        edgeless * 100 <= (r.node_count() - before).max(1),
+        "{edgeless} of {} new nodes have no edge",
+        r.node_count() - before
+    );
+}

@@ -279,24 +279,24 @@ const MAX_TIMED_SAMPLES: usize = 2_000_000;
 
 /// Checks a timed motion itself, which its parabolic blends make leave the straight
 /// segments of its path (they cut the corners): positions sampled in time so that consecutive
-/// ones are at most the scene's resolution apart (each joint moves at most at its `vmax`),
-/// and each step checked as a straight motion, as the roadmap's edges are. Fails (no answer,
-/// exit 1) naming the time, the configuration and the obstacle of the first collision.
+/// ones are at most the scene's resolution apart, and each step checked as a straight
+/// motion, as the roadmap's edges are. The step is `0.8 r / (|v(t)| + sqrt(2 |a| r))` for
+/// resolution `r`, the speed `|v(t)|` at the step's start and `|a|` the norm of the joints'
+/// `amax`, so the motion covers at most `0.96 r` in it (`|v| dt + |a| dt^2 / 2`). Fails (no
+/// answer, exit 1) naming the time, the configuration and the obstacle of the first
+/// collision.
 pub fn check_timed(
     loaded: &LoadedScene,
     timed: &prm_trajectory::TimedPath,
-    vmax: &[f64],
+    amax: &[f64],
 ) -> CliResult {
     let checker: &SceneChecker = loaded.checkers.checker();
-    let resolution = loaded.checkers.space().resolution();
-    let speed = vmax.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let r = loaded.checkers.space().resolution();
+    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let slack = (2.0 * norm(amax) * r).sqrt();
     let duration = timed.duration();
-    let wanted = (duration * speed / resolution).ceil();
-    let n = if wanted.is_finite() {
-        (wanted as usize).clamp(1, MAX_TIMED_SAMPLES)
-    } else {
-        MAX_TIMED_SAMPLES
-    };
+    // (at least this step, so that MAX_TIMED_SAMPLES bounds the work)
+    let min_step = duration / MAX_TIMED_SAMPLES as f64;
     let collides = |t: f64, q: &[f64], with: Option<String>| {
         CliError::no_answer(format!(
             "the timed motion collides{} at t = {t:.4} s, configuration {}: its parabolic blends leave the path's straight segments there; use a smaller --blend",
@@ -304,18 +304,30 @@ pub fn check_timed(
             config_text(q)
         ))
     };
-    let mut prev = timed.sample(0.0).position;
-    if let Some(c) = checker.first_collision(&prev) {
-        return Err(collides(0.0, &prev, Some(c.to_string())));
+    let first = timed.sample(0.0);
+    if let Some(c) = checker.first_collision(&first.position) {
+        return Err(collides(0.0, &first.position, Some(c.to_string())));
     }
-    for k in 1..=n {
-        let t = duration * k as f64 / n as f64;
-        let q = timed.sample(t).position;
-        if !matches!(checker.check_motion(&prev, &q), MotionCheck::Valid) {
-            let with = checker.first_collision(&q).map(|c| c.to_string());
-            return Err(collides(t, &q, with));
+    let (mut t, mut prev, mut speed) = (0.0, first.position, norm(&first.velocity));
+    while t < duration {
+        let step = (0.8 * r / (speed + slack)).max(min_step);
+        t = if step.is_finite() {
+            (t + step).min(duration)
+        } else {
+            duration
+        };
+        let now = timed.sample(t);
+        if !matches!(
+            checker.check_motion(&prev, &now.position),
+            MotionCheck::Valid
+        ) {
+            let with = checker
+                .first_collision(&now.position)
+                .map(|c| c.to_string());
+            return Err(collides(t, &now.position, with));
         }
-        prev = q;
+        speed = norm(&now.velocity);
+        prev = now.position;
     }
     Ok(())
 }
