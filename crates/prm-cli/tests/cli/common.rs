@@ -59,3 +59,25 @@ timeout = 5
 "#
     )
 }
+
+/// Builds `scene` with extra flags into `dir/name`.
+pub fn build(dir: &tempfile::TempDir, scene: &str, name: &str, flags: &[&str]) -> PathBuf {
+    build_output(dir, scene, name, flags).0
+}
+
+/// [`build`], with what `prm build` printed.
+pub fn build_output(
+    dir: &tempfile::TempDir,
+    scene: &str,
+    name: &str,
+    flags: &[&str],
+) -> (PathBuf, std::process::Output) {
+    let out = dir.path().join(name);
+    let mut args = vec!["build", scene, "-o"];
+    let o = out.display().to_string();
+    args.push(&o);
+    args.extend_from_slice(flags);
+    let r = prm(&args);
+    assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
+    (out, r)
+}

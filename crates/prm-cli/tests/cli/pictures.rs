@@ -217,16 +217,12 @@ fn bad_picture_requests_exit_2() {
 #[test]
 fn render_draws_a_saved_roadmap_from_its_embedded_scene() {
     let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("np.roadmap");
-    let out = prm(&[
-        "build",
+    let file = crate::common::build(
+        &dir,
         "scenes/narrow-passage.toml",
-        "--samples",
-        "200",
-        "-o",
-        file.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        "np.roadmap",
+        &["--samples", "200"],
+    );
     let info = prm(&["info", file.to_str().unwrap(), "--json"]);
     let info: serde_json::Value = serde_json::from_slice(&info.stdout).unwrap();
     let svg = dir.path().join("np.svg");

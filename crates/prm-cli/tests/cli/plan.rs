@@ -289,19 +289,14 @@ fn extreme_values_are_refused_or_bounded() {
             "{err}"
         );
     }
+    // (`build` asserts exit 0)
     let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("np.roadmap");
-    let out = prm(&[
-        "build",
+    crate::common::build(
+        &dir,
         "scenes/narrow-passage.toml",
-        "--samples",
-        "200",
-        "--timeout",
-        "1e300",
-        "-o",
-        file.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        "np.roadmap",
+        &["--samples", "200", "--timeout", "1e300"],
+    );
     let (v, code) = plan_json(&[
         "scenes/narrow-passage.toml",
         "--samples",

@@ -7,7 +7,7 @@ use std::time::Duration;
 use prm_core::{LocalPlanner, Roadmap};
 use serde_json::Value;
 
-use crate::common::{prm, root, stderr, stdout};
+use crate::common::{build, build_output, prm, root, stderr, stdout};
 
 fn tmp() -> tempfile::TempDir {
     tempfile::tempdir().expect("a temp dir")
@@ -19,28 +19,6 @@ fn s(p: &Path) -> String {
 
 fn json_of(text: &str) -> Value {
     serde_json::from_str(text.trim()).unwrap_or_else(|e| panic!("one JSON object ({e}): {text}"))
-}
-
-/// Builds `scene` with extra flags into `dir/name`.
-fn build(dir: &tempfile::TempDir, scene: &str, name: &str, flags: &[&str]) -> PathBuf {
-    build_output(dir, scene, name, flags).0
-}
-
-/// [`build`], with what `prm build` printed.
-fn build_output(
-    dir: &tempfile::TempDir,
-    scene: &str,
-    name: &str,
-    flags: &[&str],
-) -> (PathBuf, std::process::Output) {
-    let out = dir.path().join(name);
-    let mut args = vec!["build", scene, "-o"];
-    let o = s(&out);
-    args.push(&o);
-    args.extend_from_slice(flags);
-    let r = prm(&args);
-    assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
-    (out, r)
 }
 
 /// `prm query FILE FLAGS...`.
