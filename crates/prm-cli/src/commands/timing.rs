@@ -130,7 +130,12 @@ impl TimingRequest {
         let timed = time_path(&waypoints, &self.limits, self.timing)
             .map_err(|e| CliError::input(format!("timing the path: {e}")))?;
         if let PathTiming::Blended { .. } = self.timing {
-            crate::commands::traj::scene_path::check_timed(scene, &timed, &self.amax())?;
+            crate::commands::traj::scene_path::check_timed(
+                scene,
+                &timed,
+                &self.vmax(),
+                &self.amax(),
+            )?;
         }
         let samples = timed.sample_evenly(self.rows);
         if let Some(file) = &self.file {

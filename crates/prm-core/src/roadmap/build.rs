@@ -68,12 +68,12 @@ pub struct GrowReport {
 /// the early nodes keep the neighbours they had, so the graph has more edges than one
 /// round's). A first round, whose time cannot be estimated, is connected whatever the
 /// deadline: about 0.1 s for 7 planar links.
-const FIRST_ROUND: usize = 1024;
+pub(crate) const FIRST_ROUND: usize = 1024;
 
 /// The share of the time left before a deadline that the next round of a
 /// [`grow`](Roadmap::grow) may take, at the time per node of the rounds before it; a round
 /// that would take more is not started.
-const ROUND_MARGIN: f64 = 0.7;
+pub(crate) const ROUND_MARGIN: f64 = 0.7;
 
 impl Roadmap {
     /// Builds a roadmap: draws `options.samples` collision-free configurations with

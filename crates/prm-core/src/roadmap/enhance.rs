@@ -95,9 +95,11 @@ impl Roadmap {
     /// `(seed, r)`.
     ///
     /// `termination` stops the work between steps. The samples of method 3 count against
-    /// its sample budget; the nodes method 3 adds are always connected (the deadline can pass
-    /// by the time that takes), and those drawn when the deadline passes are dropped, so no
-    /// node is left without its connections.
+    /// its sample budget. Under a deadline method 3 draws and connects its samples in chunks
+    /// of 1024, a chunk started only if it fits the time left (one chunk up to 1024 samples,
+    /// as without a deadline); the nodes of a chunk are always connected, and those of a
+    /// chunk the deadline interrupts while drawing are dropped, so no node is left without
+    /// its connections.
     ///
     /// # Errors
     /// [`BuildRoadmapError::Options`] for invalid options; `DimensionMismatch` and
@@ -348,55 +350,80 @@ impl Roadmap {
         let dof = self.dof;
         let mut q = vec![0.0; dof];
         let mut scratch = Vec::new();
-        let mut fresh = Vec::new();
         let drawn_before = self.samples_drawn();
         let mut out_of_budget = false;
-        'nodes: for _ in 0..count {
-            if self.tick(run) {
-                break;
-            }
-            let c = self.biased_pick(&weights, &mut run.rng);
-            let center = self.node(NodeId(c)).to_vec();
-            for _ in 0..4 {
-                if run
-                    .termination
-                    .samples_exhausted(drawn_before + run.report.samples_drawn)
-                {
-                    out_of_budget = true;
-                    break 'nodes;
+        // under a deadline, chunks of FIRST_ROUND drawn and connected in turn, a chunk
+        // started only if it fits the time left (as `grow`'s rounds); else one chunk
+        let chunk = if run.termination.deadline.is_some() {
+            super::build::FIRST_ROUND
+        } else {
+            count.max(1)
+        };
+        let began = std::time::Instant::now();
+        let (mut left, mut done) = (count, 0usize);
+        while left > 0 && !out_of_budget {
+            let this = left.min(chunk);
+            if let (Some(deadline), true) = (run.termination.deadline, done > 0) {
+                let per_node = began.elapsed().as_secs_f64() / done as f64;
+                let remaining = deadline
+                    .saturating_duration_since(std::time::Instant::now())
+                    .as_secs_f64();
+                if per_node * this as f64 > super::build::ROUND_MARGIN * remaining {
+                    run.reporter.stop(StopReason::Timeout);
+                    return;
                 }
-                run.report.samples_drawn += 1;
-                let s = NearNode {
-                    center: &center,
-                    sigma,
-                };
-                if s.sample(run.ctx, &mut run.rng, &mut q, &mut scratch) {
-                    sigma = (sigma * 1.1).min(hi);
-                    fresh.extend_from_slice(&q);
+            }
+            let drawn_at = run.report.samples_drawn;
+            let mut fresh = Vec::new();
+            'nodes: for _ in 0..this {
+                if self.tick(run) {
                     break;
                 }
-                sigma = (sigma * 0.8).max(lo);
+                let c = self.biased_pick(&weights, &mut run.rng);
+                let center = self.node(NodeId(c)).to_vec();
+                for _ in 0..4 {
+                    if run
+                        .termination
+                        .samples_exhausted(drawn_before + run.report.samples_drawn)
+                    {
+                        out_of_budget = true;
+                        break 'nodes;
+                    }
+                    run.report.samples_drawn += 1;
+                    let s = NearNode {
+                        center: &center,
+                        sigma,
+                    };
+                    if s.sample(run.ctx, &mut run.rng, &mut q, &mut scratch) {
+                        sigma = (sigma * 1.1).min(hi);
+                        fresh.extend_from_slice(&q);
+                        break;
+                    }
+                    sigma = (sigma * 0.8).max(lo);
+                }
             }
-        }
-        self.add_samples_drawn(run.report.samples_drawn);
-        if run.reporter.stopped().is_some() {
-            // the deadline passed or the run was cancelled while drawing: the nodes drawn
-            // are dropped, so that no node is left without its connections
-            return;
-        }
-        let mut ids = Vec::with_capacity(fresh.len() / dof);
-        for q in fresh.chunks_exact(dof) {
-            ids.push(self.push_node(q, &run.distance));
-        }
-        run.report.nodes_added += ids.len();
-        if !ids.is_empty() {
-            // neither the sample budget nor the deadline ends the connection of nodes once
-            // added (it draws nothing, and cut short it would leave nodes without their
-            // edges); it can pass the deadline by the time it takes (cancelling ends it)
-            let connect = Termination::none();
-            let (edges, checks) = self.connect_nodes(run.ctx, &ids, &connect, &mut run.reporter);
-            run.report.edges_added += edges;
-            run.report.motion_checks += checks;
+            self.add_samples_drawn(run.report.samples_drawn - drawn_at);
+            if run.reporter.stopped().is_some() {
+                // the deadline passed or the run was cancelled while drawing: the chunk's
+                // nodes are dropped, so that no node is left without its connections
+                return;
+            }
+            let mut ids = Vec::with_capacity(fresh.len() / dof);
+            for q in fresh.chunks_exact(dof) {
+                ids.push(self.push_node(q, &run.distance));
+            }
+            run.report.nodes_added += ids.len();
+            if !ids.is_empty() {
+                // neither the sample budget nor the deadline ends the connection of nodes
+                // once added (it draws nothing, a chunk was sized to fit, and cut short it
+                // would leave nodes without their edges); cancelling does
+                let (edges, checks) =
+                    self.connect_nodes(run.ctx, &ids, &Termination::none(), &mut run.reporter);
+                run.report.edges_added += edges;
+                run.report.motion_checks += checks;
+            }
+            done += this;
+            left -= this;
         }
         if out_of_budget {
             run.reporter.stop(StopReason::SampleBudget);

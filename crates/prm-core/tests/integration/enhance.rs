@@ -156,3 +156,39 @@ fn enhancement_keeps_to_the_sample_budget() {
         assert!(r.degree(NodeId(id as u32)) > 0, "new node {id} has no edge");
     }
 }
+
+/// Under a deadline that does not pass, enhancement of a roadmap whose near-node samples fit
+/// one chunk (up to 1024) is the same as without a deadline, whatever the clock.
+#[test]
+fn enhancement_with_a_far_deadline_is_the_same() {
+    let scene = narrow();
+    let space = square(0.02);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let opts = RoadmapOptions::default().with_samples(2000).with_seed(6);
+    let built = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+    let far = Termination::after(std::time::Duration::from_secs(3600));
+    let (mut a, mut b) = (built.clone(), built);
+    let mut slow = |_: Progress| {
+        std::thread::sleep(std::time::Duration::from_micros(100));
+        Control::Continue
+    };
+    let ea = a
+        .enhance(&c, &EnhanceOptions::default(), &far, &mut slow)
+        .unwrap();
+    let eb = b
+        .enhance(
+            &c,
+            &EnhanceOptions::default(),
+            &Termination::none(),
+            &mut no_progress,
+        )
+        .unwrap();
+    assert!(ea.nodes_added > 0);
+    assert_eq!(ea.stopped, None);
+    assert_eq!(
+        (ea.nodes_added, ea.edges_added),
+        (eb.nodes_added, eb.edges_added)
+    );
+    assert_eq!(a.to_parts(), b.to_parts());
+}

@@ -869,8 +869,9 @@ fn path(a: PathArgs) -> CliResult {
         && let (Some(l), PathTiming::Blended { .. }) = (&loaded, timing)
     {
         // the blends leave the checked segments: the motion itself is checked
+        let vmax: Vec<f64> = lim.iter().map(|x| x.vmax).collect();
         let amax: Vec<f64> = lim.iter().map(|x| x.amax).collect();
-        scene_path::check_timed(l, &timed, &amax)?;
+        scene_path::check_timed(l, &timed, &vmax, &amax)?;
         lines.push("check: the blended motion is collision-free too".into());
     }
     let mut summary = format!(

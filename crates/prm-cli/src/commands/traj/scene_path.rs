@@ -280,20 +280,30 @@ const MAX_TIMED_SAMPLES: usize = 2_000_000;
 /// Checks a timed motion itself, which its parabolic blends make leave the straight
 /// segments of its path (they cut the corners): positions sampled in time so that consecutive
 /// ones are at most the scene's resolution apart, and each step checked as a straight
-/// motion, as the roadmap's edges are. The step is `0.8 r / (|v(t)| + sqrt(2 |a| r))` for
-/// resolution `r`, the speed `|v(t)|` at the step's start and `|a|` the norm of the joints'
-/// `amax`, so the motion covers at most `0.96 r` in it (`|v| dt + |a| dt^2 / 2`). Fails (no
-/// answer, exit 1) naming the time, the configuration and the obstacle of the first
-/// collision.
+/// motion, as the roadmap's edges are. For resolution `r`, the joints' limits `vmax` and
+/// `amax` (norms `|vmax|`, `|a|`) and the speed `|v(t)|` at a step's start, the step is the
+/// larger of `0.8 r / (|v(t)| + sqrt(2 |a| r))` (the motion covers at most
+/// `|v| dt + |a| dt^2 / 2 <= 0.96 r`) and `0.96 r / |vmax|`, both bounds on the same
+/// motion. Fails (no answer, exit 1) naming the time, the configuration and the obstacle of
+/// the first collision.
 pub fn check_timed(
     loaded: &LoadedScene,
     timed: &prm_trajectory::TimedPath,
+    vmax: &[f64],
     amax: &[f64],
 ) -> CliResult {
     let checker: &SceneChecker = loaded.checkers.checker();
     let r = loaded.checkers.space().resolution();
-    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    // (scaled by the largest entry, so that tiny or huge limits neither underflow nor overflow)
+    let norm = |v: &[f64]| {
+        let m = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if m == 0.0 || !m.is_finite() {
+            return m;
+        }
+        m * v.iter().map(|x| (x / m) * (x / m)).sum::<f64>().sqrt()
+    };
     let slack = (2.0 * norm(amax) * r).sqrt();
+    let by_vmax = 0.96 * r / norm(vmax);
     let duration = timed.duration();
     // (at least this step, so that MAX_TIMED_SAMPLES bounds the work)
     let min_step = duration / MAX_TIMED_SAMPLES as f64;
@@ -310,12 +320,14 @@ pub fn check_timed(
     }
     let (mut t, mut prev, mut speed) = (0.0, first.position, norm(&first.velocity));
     while t < duration {
-        let step = (0.8 * r / (speed + slack)).max(min_step);
-        t = if step.is_finite() {
-            (t + step).min(duration)
+        let step = (0.8 * r / (speed + slack)).max(by_vmax);
+        // (never an infinite or a zero step: MAX_TIMED_SAMPLES bounds the work)
+        let step = if step.is_finite() {
+            step.max(min_step)
         } else {
-            duration
+            min_step
         };
+        t = (t + step).min(duration);
         let now = timed.sample(t);
         if !matches!(
             checker.check_motion(&prev, &now.position),
