@@ -41,11 +41,13 @@ pub struct PlannerFlags {
     #[arg(long, value_name = "C")]
     pub connect: Option<String>,
 
-    /// Stop growing the roadmap after drawing this many samples in all [default: 20 x samples].
+    /// Stop growing the roadmap after drawing this many samples in all [default for plan: 20 x
+    /// samples; build: none].
     #[arg(long, value_name = "N")]
     pub max_samples: Option<u64>,
 
-    /// Stop growing the roadmap after this many seconds [default: 10].
+    /// Stop growing the roadmap after this many seconds [default for plan: 10; build and
+    /// bench: none].
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub timeout: Option<f64>,
 
