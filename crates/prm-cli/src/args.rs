@@ -56,7 +56,8 @@ pub struct PlannerFlags {
     #[arg(long, value_name = "C")]
     pub edge_check: Option<String>,
 
-    /// Worker threads [default: all cores]. The result does not depend on it.
+    /// Worker threads [default: all cores]. The result does not depend on it (unless a time
+    /// limit is reached: how much is built before it does).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
 }
