@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use clap::Args;
-use prm_core::{EdgeChecking, RejectedEdges, Roadmap, Termination};
+use prm_core::{EdgeChecking, RejectedEdges, Roadmap, StopReason, Termination};
 use serde_json::json;
 
 use crate::args::PlannerFlags;
@@ -111,6 +111,7 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
         Ok::<_, prm_core::BuildRoadmapError>((roadmap, build_time, t.elapsed()))
     })?
     .map_err(|e| CliError::input(format!("{}: {e}", loaded.origin)))?;
+    let stopped = stopped_by(&termination, &roadmap);
     bar.finish();
     let index = args.index.then(|| job::prepare_index(&roadmap));
     let size = job::save_roadmap(&output, &roadmap, &loaded.scene, &loaded.checkers)?;
@@ -123,6 +124,7 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
         size,
         None,
         index.as_ref(),
+        stopped,
     );
     Ok(())
 }
@@ -164,6 +166,7 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
         Ok::<_, prm_core::BuildRoadmapError>((build_time, t.elapsed()))
     })?
     .map_err(|e| CliError::input(format!("{}: {e}", saved.origin)))?;
+    let stopped = stopped_by(&termination, &saved.roadmap);
     bar.finish();
     let output = args.output.clone().unwrap_or_else(|| file.to_path_buf());
     let index = args.index.then(|| job::prepare_index(&saved.roadmap));
@@ -177,6 +180,7 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
         size,
         Some(before),
         index.as_ref(),
+        stopped,
     );
     Ok(())
 }
@@ -259,8 +263,21 @@ fn default_output(scene: &Path) -> CliResult<PathBuf> {
     Ok(PathBuf::from(stem).with_extension("roadmap"))
 }
 
+/// Why a build or extension stopped before drawing all it was asked for: its budget of
+/// samples was used up or its deadline passed (checked after the work).
+fn stopped_by(termination: &Termination, r: &Roadmap) -> Option<StopReason> {
+    if termination.timed_out() {
+        Some(StopReason::Timeout)
+    } else if termination.samples_exhausted(r.samples_drawn()) {
+        Some(StopReason::SampleBudget)
+    } else {
+        None
+    }
+}
+
 /// Prints what `prm build` made: the roadmap, the times of building and enhancing it, the
-/// file's size, the sizes before growing (`--extend`) and the query index (`--index`).
+/// file's size, the sizes before growing (`--extend`), the query index (`--index`) and why
+/// it stopped early, if it did.
 #[allow(clippy::too_many_arguments)]
 fn report(
     json: bool,
@@ -271,6 +288,7 @@ fn report(
     size: u64,
     before: Option<(usize, usize)>,
     index: Option<&job::IndexDecision>,
+    stopped: Option<StopReason>,
 ) {
     let c = r.edge_state_counts();
     if json {
@@ -284,6 +302,7 @@ fn report(
             "samples_drawn": r.samples_drawn(),
             "timings_ms": { "build": ms(build), "enhance": ms(enhance) },
             "file_bytes": size,
+            "stopped": stopped.map(|s| s.to_string()),
         });
         if let Some((n, m)) = before {
             v["nodes_before"] = json!(n);
@@ -299,6 +318,7 @@ fn report(
         Some((n, m)) => format!(" (was {n} nodes and {m} edges; every old node and edge is kept)"),
         None => String::new(),
     };
+    let early = stopped.map_or_else(String::new, |s| format!(" Stopped early: {s}."));
     let lazy = if r.checking() == EdgeChecking::Lazy {
         format!(
             " Lazy PRM: {} edges are unchecked and will be checked by the queries that use them.",
@@ -317,7 +337,7 @@ fn report(
         format!("{} edges", r.edge_count())
     };
     println!(
-        "{verb} {}: {} nodes, {edges}, {} component{}{grown}, in {:.2} s (sampling and connecting {:.2} s, enhancement {:.2} s); {} samples drawn; file {}.{lazy}",
+        "{verb} {}: {} nodes, {edges}, {} component{}{grown}, in {:.2} s (sampling and connecting {:.2} s, enhancement {:.2} s); {} samples drawn; file {}.{early}{lazy}",
         output.display(),
         r.node_count(),
         r.component_count(),

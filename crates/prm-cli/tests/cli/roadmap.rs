@@ -302,6 +302,23 @@ fn extend_refuses_settings_it_cannot_change() {
     assert!(r.samples_drawn() > drawn && r.samples_drawn() <= drawn + 40);
 }
 
+/// `prm build --max-samples` bounds the samples drawn, and the summary says it stopped early.
+#[test]
+fn build_says_when_its_budget_stopped_it() {
+    let dir = tmp();
+    let (_, out) = build_output(
+        &dir,
+        "scenes/maze.toml",
+        "m.roadmap",
+        &["--samples", "3000", "--max-samples", "500", "--json"],
+    );
+    let v = json_of(&stdout(&out));
+    assert_eq!(v["samples_drawn"], 500);
+    assert_eq!(v["stopped"], "the sample budget was used up");
+    let (_, out) = build_output(&dir, "scenes/maze.toml", "n.roadmap", &["--samples", "300"]);
+    assert!(!stdout(&out).contains("Stopped early"), "{}", stdout(&out));
+}
+
 #[test]
 fn changed_scene_is_revalidated_and_update_saves_it() {
     let dir = tmp();
