@@ -212,7 +212,13 @@ impl BangBang {
             });
         }
         let (phases, vp) = min_time_phases(qf - q0, v0, vf, limits.amax, limits.vmax);
-        Ok(BangBang::from_phases(t0, q0, v0, phases, vp))
+        let b = BangBang::from_phases(t0, q0, v0, phases, vp);
+        crate::error::meets_end(
+            &b.law,
+            (qf, vf),
+            (q0.abs().max(qf.abs()), v0.abs().max(vf.abs())),
+        )?;
+        Ok(b)
     }
 
     /// A profile of exactly `duration` (at least the minimum time) from `(q0, v0)` to
@@ -242,7 +248,13 @@ impl BangBang {
         }
         let (phases, vp) = fixed_time_phases(qf - q0, v0, vf, limits.amax, limits.vmax, duration)
             .ok_or(TrajectoryError::DurationUnreachable { duration })?;
-        Ok(BangBang::from_phases(t0, q0, v0, phases, vp))
+        let b = BangBang::from_phases(t0, q0, v0, phases, vp);
+        crate::error::meets_end(
+            &b.law,
+            (qf, vf),
+            (q0.abs().max(qf.abs()), v0.abs().max(vf.abs())),
+        )?;
+        Ok(b)
     }
 
     pub(crate) fn from_phases(t0: f64, q0: f64, v0: f64, phases: Vec<Phase>, vp: f64) -> Self {

@@ -68,11 +68,17 @@ impl Cubic {
                 value: f64::INFINITY,
             });
         }
+        let law = Piecewise::from_pieces(t0, vec![(d, coefficients.to_vec())]);
+        crate::error::meets_end(
+            &law,
+            (qf, vf),
+            (q0.abs().max(qf.abs()), v0.abs().max(vf.abs())),
+        )?;
         Ok(Cubic {
             t0,
             tf,
             coefficients,
-            law: Piecewise::from_pieces(t0, vec![(d, coefficients.to_vec())]),
+            law,
         })
     }
 
@@ -94,6 +100,32 @@ crate::profile::piecewise_profile!(Cubic);
 
 #[cfg(test)]
 mod tests {
+    /// Values too far apart in magnitude: an error, not a law that misses its end.
+    #[test]
+    fn lost_end_conditions_are_errors() {
+        for (v0, tf) in [(0.0, 1e300), (1e300, 1.0)] {
+            assert!(
+                matches!(
+                    Cubic::new(0.0, v0, 1.0, 0.0, 0.0, tf),
+                    Err(TrajectoryError::Precision { .. })
+                ),
+                "v0 {v0}, tf {tf}"
+            );
+        }
+        assert!(Cubic::new(0.0, 100.0, 1.0, -50.0, 0.0, 1e3).is_ok());
+        assert!(matches!(
+            crate::BangBang::with_velocities(
+                0.0,
+                1e200,
+                1.0,
+                0.0,
+                0.0,
+                &crate::Limits::new(1.0, 1.0)
+            ),
+            Err(TrajectoryError::Precision { .. } | TrajectoryError::NonFinite { .. })
+        ));
+    }
+
     use super::*;
 
     #[test]

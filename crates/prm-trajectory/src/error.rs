@@ -8,6 +8,18 @@
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum TrajectoryError {
+    /// The values are too far apart in magnitude for `f64` (e.g. a huge duration whose
+    /// coefficients underflow, or a huge start velocity): the computed law would miss its end
+    /// conditions, ending at this position and velocity.
+    #[error(
+        "the values are too far apart in magnitude to compute this motion: it would end at q = {position:e}, qd = {velocity:e} instead of the requested end"
+    )]
+    Precision {
+        /// Where the computed law would end.
+        position: f64,
+        /// With this velocity.
+        velocity: f64,
+    },
     /// A number that must be finite is NaN or infinite.
     #[error("{field} must be finite, got {value}")]
     NonFinite {
@@ -161,6 +173,30 @@ impl TrajectoryError {
 }
 
 /// Checks that `value` is finite.
+/// Whether `law` meets its end conditions `(qf, vf)` at its end, to 1e-9 relative to the
+/// positions (`q_scale`, at least 1) and to the velocities (`v_scale`, at least 1) involved: values far apart in magnitude (a huge duration whose
+/// coefficients underflow, a start velocity whose square overflows) give a law that misses
+/// them, or that is not finite, which is refused rather than returned.
+pub(crate) fn meets_end(
+    law: &crate::Piecewise,
+    (qf, vf): (f64, f64),
+    (q_scale, v_scale): (f64, f64),
+) -> Result<(), TrajectoryError> {
+    use crate::Profile;
+    let end = law.sample(law.end_time());
+    let ok = law.end_time().is_finite()
+        && (end.position - qf).abs() <= 1e-9 * q_scale.abs().max(1.0)
+        && (end.velocity - vf).abs() <= 1e-9 * v_scale.abs().max(1.0);
+    if ok {
+        Ok(())
+    } else {
+        Err(TrajectoryError::Precision {
+            position: end.position,
+            velocity: end.velocity,
+        })
+    }
+}
+
 pub(crate) fn finite(field: &'static str, value: f64) -> Result<f64, TrajectoryError> {
     if value.is_finite() {
         Ok(value)

@@ -94,11 +94,15 @@ impl Quintic {
                 value: f64::INFINITY,
             });
         }
+        let law = Piecewise::from_pieces(t0, vec![(d, coefficients.to_vec())]);
+        let q_scale = start.position.abs().max(end.position.abs());
+        let v_scale = start.velocity.abs().max(end.velocity.abs());
+        crate::error::meets_end(&law, (end.position, end.velocity), (q_scale, v_scale))?;
         Ok(Quintic {
             t0,
             tf,
             coefficients,
-            law: Piecewise::from_pieces(t0, vec![(d, coefficients.to_vec())]),
+            law,
         })
     }
 

@@ -538,11 +538,12 @@ fn table(
 ) -> String {
     let dof = marked.first().map_or(0, |(q, _)| q.len());
     let mut s = format!(
-        "{name}: pose {}, {} solution{} ({}, {dof} joints)\n",
+        "{name}: pose {}, {} solution{} ({}, {dof} joint{})\n",
         pose_text(pose),
         kept.len(),
         if kept.len() == 1 { "" } else { "s" },
-        solutions.method
+        solutions.method,
+        if dof == 1 { "" } else { "s" }
     );
     s.push_str("   #");
     for j in 1..=dof {

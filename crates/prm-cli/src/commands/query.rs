@@ -120,10 +120,14 @@ impl Revalidation {
     pub fn sentence(&self) -> String {
         let r = &self.report;
         format!(
-            "revalidated against {} changed obstacle{} ({}){}: {} node{} and {} edge{} changed state ({} nodes and {} edges re-checked), {} -> {} components, in {:.1} ms",
+            "revalidated against {} changed obstacle{}{}{}: {} node{} and {} edge{} changed state ({} nodes and {} edges re-checked), {} -> {} components, in {:.1} ms",
             self.changed.len(),
             if self.changed.len() == 1 { "" } else { "s" },
-            self.changed.join(", "),
+            if self.changed.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", self.changed.join(", "))
+            },
             if self.bounds_changed {
                 " and changed bounds"
             } else {

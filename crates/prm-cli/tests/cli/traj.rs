@@ -320,7 +320,7 @@ fn via_errors() {
             "--amax",
             "10",
         ],
-        2,
+        1,
         "--amax 10 is too low",
     );
     let q: Vec<String> = (0..12).map(|i| i.to_string()).collect();
@@ -1222,4 +1222,81 @@ fn blends_that_collide_are_refused() {
     let ok = prm(&plain);
     assert_eq!(ok.status.code(), Some(0), "{}", stderr(&ok));
     assert!(out_csv.exists());
+}
+
+/// From the second black-box review: values too far apart in magnitude are refused instead of
+/// NaN rows or a motion that never arrives; flags that a method cannot honour are refused;
+/// infeasible combinations of valid values exit 1.
+#[test]
+fn extreme_and_unhonoured_inputs_are_refused() {
+    let cases: &[(&[&str], i32, &str)] = &[
+        (
+            &[
+                "traj", "min-time", "--q0", "0", "--qf", "1", "--amax", "1", "--v0", "1e200",
+            ],
+            2,
+            "too far apart",
+        ),
+        (
+            &["traj", "cubic", "--q0", "0", "--qf", "1", "--tf", "1e300"],
+            2,
+            "too far apart",
+        ),
+        (
+            &[
+                "traj",
+                "via",
+                "--q",
+                "0,30,10,50",
+                "--t",
+                "0,1,2.5,4",
+                "--method",
+                "lspb",
+                "--amax",
+                "400",
+                "--v0",
+                "5",
+            ],
+            2,
+            "--v0",
+        ),
+        (
+            &[
+                "traj", "min-time", "--q0", "0,0", "--qf", "1,2", "--amax", "2", "--vmax", "1",
+                "--vf", "0.8,0", "--sync", "none",
+            ],
+            2,
+            "--sync",
+        ),
+        (
+            &[
+                "traj", "lspb", "--q0", "0", "--qf", "40", "--tf", "1", "--v", "40",
+            ],
+            2,
+            "outside the allowed range",
+        ),
+        (
+            &[
+                "traj",
+                "via",
+                "--q",
+                "0,30,10,50",
+                "--t",
+                "0,1,2.5,4",
+                "--method",
+                "lspb",
+                "--amax",
+                "50",
+            ],
+            1,
+            "is needed",
+        ),
+    ];
+    for (args, code, needle) in cases {
+        let out = prm(args);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(*code), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!stdout(&out).contains("NaN"), "{args:?}");
+    }
 }

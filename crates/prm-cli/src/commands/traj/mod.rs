@@ -305,7 +305,10 @@ fn lib_error(e: TrajectoryError) -> CliError {
                 message: format!("joint {}: {}", joint + 1, inner.message),
             }
         }
-        TrajectoryError::DurationUnreachable { .. } => CliError::no_answer(e.to_string()),
+        // a combination of valid values that no motion meets: infeasible, exit 1 (a cruise
+        // speed outside its range for the move stays bad input: it names one flag's range)
+        TrajectoryError::DurationUnreachable { .. }
+        | TrajectoryError::AccelerationTooLow { .. } => CliError::no_answer(e.to_string()),
         // computed values, not given ones: consecutive times too close for the positions
         TrajectoryError::NonFinite {
             field: "coefficient" | "velocities" | "accelerations",
@@ -414,7 +417,8 @@ fn lspb(a: LspbArgs) -> CliResult {
         positive("--amax", &acc)?;
         for j in 0..n {
             let p = Lspb::with_acceleration(q0[j], qf[j], t0, tf, acc[j]).map_err(|e| match e {
-                TrajectoryError::AccelerationTooLow { acceleration, min } => CliError::input(format!(
+                // (infeasible with these limits, not malformed: exit 1)
+                TrajectoryError::AccelerationTooLow { acceleration, min } => CliError::no_answer(format!(
                     "{}--amax {acceleration} is too low to move {} in {} s, at least {min} is needed",
                     joint_prefix(n, j),
                     qf[j] - q0[j],
@@ -495,6 +499,17 @@ fn min_time(a: MinTimeArgs) -> CliResult {
         SyncArg::Time => Synchronization::Time,
         SyncArg::None => Synchronization::None,
     };
+    if matches!(sync, Synchronization::None)
+        && let Some(j) = (0..n).find(|&j| vf[j] != 0.0)
+        && n > 1
+    {
+        // unsynchronised joints that arrive early wait at their goal, at rest
+        return Err(CliError::input(format!(
+            "--vf {} for joint {}: with --sync none a joint that arrives before the others waits at rest, so its final velocity must be 0; use --sync phase or time",
+            vf[j],
+            j + 1
+        )));
+    }
     let traj = JointTrajectory::minimum_time_between(&q0, &v0, &qf, &vf, &lim, sync, t0)
         .map_err(lib_error)?;
     let own: Vec<f64> = (0..n)
@@ -588,6 +603,15 @@ fn via(a: ViaArgs) -> CliResult {
             "--natural only applies to --method cubic-spline",
         ));
     }
+    if a.method == ViaMethod::Lspb
+        && let Some((flag, _)) = [("--v0", &v0), ("--vf", &vf)]
+            .into_iter()
+            .find(|(_, v)| v.iter().any(|&x| x != 0.0))
+    {
+        return Err(CliError::input(format!(
+            "{flag} does not apply to --method lspb, which starts and ends at rest"
+        )));
+    }
     let amax = match (&a.amax, a.method) {
         (Some(s), ViaMethod::Lspb) => {
             let v = per_joint("--amax", list("--amax", s)?, n, "--q")?;
@@ -659,7 +683,7 @@ fn via(a: ViaArgs) -> CliResult {
             ViaMethod::Lspb => {
                 let l = pts.lspb(amax[j]).map_err(|e| match e {
                     TrajectoryError::AccelerationTooLow { acceleration, min } => {
-                        CliError::input(format!(
+                        CliError::no_answer(format!(
                             "{}--amax {acceleration} is too low for these via points, at least {min} is needed",
                             joint_prefix(n, j)
                         ))
