@@ -1300,3 +1300,37 @@ fn extreme_and_unhonoured_inputs_are_refused() {
         assert!(!stdout(&out).contains("NaN"), "{args:?}");
     }
 }
+
+/// The output format follows the file's extension unless `--format` says otherwise, and a
+/// `--format` that contradicts the extension is an error.
+#[test]
+fn output_format_follows_the_extension() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("out.json");
+    let base = [
+        "traj",
+        "cubic",
+        "--q0",
+        "0",
+        "--qf",
+        "1",
+        "--tf",
+        "1",
+        "--samples",
+        "3",
+    ];
+    let mut args: Vec<&str> = base.to_vec();
+    let j = json.to_str().unwrap();
+    args.extend(["-o", j]);
+    assert_eq!(prm(&args).status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    assert_eq!(v["duration"], 1.0);
+    let csv = dir.path().join("out.csv");
+    let c = csv.to_str().unwrap();
+    let mut args: Vec<&str> = base.to_vec();
+    args.extend(["-o", c, "--format", "json"]);
+    let out = prm(&args);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("--format json"), "{}", stderr(&out));
+    assert!(!csv.exists());
+}

@@ -29,9 +29,9 @@ pub struct OutputArgs {
     /// Time step between rows instead of --samples (the last row is at tf).
     #[arg(long, allow_hyphen_values = true)]
     pub dt: Option<String>,
-    /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Csv)]
-    pub format: Format,
+    /// Output format [default: from the output file's extension (.json), else csv].
+    #[arg(long, value_enum)]
+    pub format: Option<Format>,
     /// Output file (default: stdout), written atomically.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -175,6 +175,29 @@ pub fn emit_with(
     emit_marked(traj, out, summary, extra, &PlotMarks::default())
 }
 
+/// The format to write: `--format`, else the output file's extension (`.json`), else CSV; a
+/// `--format` that contradicts a `.csv` or `.json` extension is an error.
+fn format_of(out: &OutputArgs) -> CliResult<Format> {
+    let by_extension = out.output.as_ref().and_then(|p| {
+        match p.extension()?.to_str()?.to_ascii_lowercase().as_str() {
+            "json" => Some(Format::Json),
+            "csv" => Some(Format::Csv),
+            _ => None,
+        }
+    });
+    match (out.format, by_extension) {
+        (Some(f), Some(e)) if f != e => Err(CliError::input(format!(
+            "--format {} contradicts the extension of -o {}",
+            if f == Format::Json { "json" } else { "csv" },
+            out.output
+                .as_ref()
+                .map_or(String::new(), |p| p.display().to_string())
+        ))),
+        (Some(f), _) => Ok(f),
+        (None, e) => Ok(e.unwrap_or(Format::Csv)),
+    }
+}
+
 /// As [`emit_with`], marking `marks` in the `--plot`.
 pub fn emit_marked(
     traj: &JointTrajectory,
@@ -183,6 +206,7 @@ pub fn emit_marked(
     extra: &serde_json::Map<String, serde_json::Value>,
     marks: &PlotMarks,
 ) -> CliResult {
+    let format = format_of(out)?;
     let rows = rows(traj, out)?;
     if let Some(file) = &out.plot {
         let samples = traj.sample_evenly(PLOT_SAMPLES);
@@ -200,7 +224,7 @@ pub fn emit_marked(
         );
         crate::draw::write_traj_plot(file, &plot, out.size.as_deref())?;
     }
-    let text = match out.format {
+    let text = match format {
         Format::Csv => csv(traj.dof(), &rows),
         Format::Json => json_with(traj.duration(), traj.dof(), &rows, extra),
     };
@@ -214,7 +238,7 @@ pub fn emit_marked(
             let _ = so.flush();
         }
     }
-    if !(out.format == Format::Json && out.output.is_none()) {
+    if !(format == Format::Json && out.output.is_none()) {
         eprintln!("{summary}");
     }
     Ok(())
