@@ -67,8 +67,9 @@ fn rows(traj: &JointTrajectory, out: &OutputArgs) -> CliResult<Vec<(f64, JointSt
             let n = traj.duration() / dt;
             if n > MAX_ROWS {
                 return Err(CliError::input(format!(
-                    "--dt {dt} would write {} rows, more than {MAX_ROWS}",
-                    n.ceil()
+                    "--dt {} would write {} rows, more than {MAX_ROWS}",
+                    num(dt),
+                    num(n.ceil())
                 )));
             }
             traj.sample_every(dt).map_err(super::lib_error)
