@@ -480,11 +480,16 @@ fn min_time(a: MinTimeArgs) -> CliResult {
     if n == 1 {
         let b = BangBang::with_velocities(q0[0], v0[0], qf[0], vf[0], t0, &lim[0])
             .map_err(lib_error)?;
+        let switches = b.switch_times();
         let summary = format!(
-            "min-time: duration {} s, switch times {} s, peak velocity {}",
-            b.duration(),
-            fmt_list(&b.switch_times()),
-            b.peak_velocity()
+            "min-time: duration {} s, {}, peak velocity {}",
+            emit::num(b.duration()),
+            if switches.is_empty() {
+                "no switch".to_string()
+            } else {
+                format!("switch times {} s", fmt_list(&switches))
+            },
+            emit::num(b.peak_velocity())
         );
         let traj = JointTrajectory::from_profiles([b]).map_err(lib_error)?;
         let marks = PlotMarks {
