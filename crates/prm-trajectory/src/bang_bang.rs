@@ -212,13 +212,7 @@ impl BangBang {
             });
         }
         let (phases, vp) = min_time_phases(qf - q0, v0, vf, limits.amax, limits.vmax);
-        let b = BangBang::from_phases(t0, q0, v0, phases, vp);
-        crate::error::meets_end(
-            &b.law,
-            (qf, vf),
-            (q0.abs().max(qf.abs()), v0.abs().max(vf.abs())),
-        )?;
-        Ok(b)
+        BangBang::reaching(t0, (q0, v0), (qf, vf), phases, vp)
     }
 
     /// A profile of exactly `duration` (at least the minimum time) from `(q0, v0)` to
@@ -248,6 +242,19 @@ impl BangBang {
         }
         let (phases, vp) = fixed_time_phases(qf - q0, v0, vf, limits.amax, limits.vmax, duration)
             .ok_or(TrajectoryError::DurationUnreachable { duration })?;
+        BangBang::reaching(t0, (q0, v0), (qf, vf), phases, vp)
+    }
+
+    /// [`from_phases`](Self::from_phases), if the profile ends at `(qf, vf)` (values too far
+    /// apart in magnitude can make the computed one miss it: see
+    /// [`TrajectoryError::Precision`]).
+    fn reaching(
+        t0: f64,
+        (q0, v0): (f64, f64),
+        (qf, vf): (f64, f64),
+        phases: Vec<Phase>,
+        vp: f64,
+    ) -> Result<Self, TrajectoryError> {
         let b = BangBang::from_phases(t0, q0, v0, phases, vp);
         crate::error::meets_end(
             &b.law,

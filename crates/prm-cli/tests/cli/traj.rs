@@ -1292,12 +1292,9 @@ fn extreme_and_unhonoured_inputs_are_refused() {
             "is needed",
         ),
     ];
+    // (`fails` also asserts that nothing, so no NaN row, reaches stdout)
     for (args, code, needle) in cases {
-        let out = prm(args);
-        let err = stderr(&out);
-        assert_eq!(out.status.code(), Some(*code), "{args:?}: {err}");
-        assert!(err.contains(needle), "{args:?}: {err}");
-        assert!(!stdout(&out).contains("NaN"), "{args:?}");
+        fails(args, *code, needle);
     }
 }
 

@@ -73,7 +73,27 @@ pub(crate) const FIRST_ROUND: usize = 1024;
 /// The share of the time left before a deadline that the next round of a
 /// [`grow`](Roadmap::grow) may take, at the time per node of the rounds before it; a round
 /// that would take more is not started.
-pub(crate) const ROUND_MARGIN: f64 = 0.7;
+const ROUND_MARGIN: f64 = 0.7;
+
+/// Whether a round of `round` nodes may start under `termination`'s deadline: always without
+/// a deadline or before any round (`done == 0`, nothing to estimate from); else if, at the
+/// time per node of the `done` nodes made since `began`, it fits in [`ROUND_MARGIN`] of the
+/// time left. Used by [`Roadmap::grow`] and enhancement's near-node chunks.
+pub(crate) fn round_fits(
+    termination: &Termination,
+    began: std::time::Instant,
+    done: usize,
+    round: usize,
+) -> bool {
+    let Some(deadline) = termination.deadline.filter(|_| done > 0) else {
+        return true;
+    };
+    let per_node = began.elapsed().as_secs_f64() / done as f64;
+    let remaining = deadline
+        .saturating_duration_since(std::time::Instant::now())
+        .as_secs_f64();
+    per_node * round as f64 <= ROUND_MARGIN * remaining
+}
 
 impl Roadmap {
     /// Builds a roadmap: draws `options.samples` collision-free configurations with
@@ -191,17 +211,9 @@ impl Roadmap {
             let mut added = 0usize;
             while left > 0 && reporter.stopped().is_none() {
                 let round = left.min(added.max(FIRST_ROUND));
-                if let (Some(deadline), true) = (termination.deadline, added > 0) {
-                    // a round is started only if, at the time per node of the rounds before
-                    // it, it fits in the time left with a margin
-                    let per_node = began.elapsed().as_secs_f64() / added as f64;
-                    let remaining = deadline
-                        .saturating_duration_since(std::time::Instant::now())
-                        .as_secs_f64();
-                    if per_node * round as f64 > ROUND_MARGIN * remaining {
-                        reporter.stop(StopReason::Timeout);
-                        break;
-                    }
+                if !round_fits(termination, began, added, round) {
+                    reporter.stop(StopReason::Timeout);
+                    break;
                 }
                 reporter.phase(Phase::Sampling, round as u64);
                 // the first nodes of a roadmap are kept and connected even past the deadline
@@ -263,12 +275,12 @@ impl Roadmap {
                 return;
             }
         }
-        let connect_with = Termination::none();
+
         self.push_nodes(configs, distance);
         let new: Vec<u32> = (first..self.node_count() as u32).collect();
         // the stop of the drawing is reported after the connection, which it did not end
         let resumed = reporter.resume();
-        let (edges, checks) = self.connect_nodes(ctx, &new, &connect_with, reporter);
+        let (edges, checks) = self.connect_nodes(ctx, &new, &Termination::none(), reporter);
         report.edges_added += edges;
         report.edge_checks += checks;
         if let Some(why) = resumed {

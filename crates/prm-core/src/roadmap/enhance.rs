@@ -363,15 +363,9 @@ impl Roadmap {
         let (mut left, mut done) = (count, 0usize);
         while left > 0 && !out_of_budget {
             let this = left.min(chunk);
-            if let (Some(deadline), true) = (run.termination.deadline, done > 0) {
-                let per_node = began.elapsed().as_secs_f64() / done as f64;
-                let remaining = deadline
-                    .saturating_duration_since(std::time::Instant::now())
-                    .as_secs_f64();
-                if per_node * this as f64 > super::build::ROUND_MARGIN * remaining {
-                    run.reporter.stop(StopReason::Timeout);
-                    return;
-                }
+            if !super::build::round_fits(run.termination, began, done, this) {
+                run.reporter.stop(StopReason::Timeout);
+                return;
             }
             let drawn_at = run.report.samples_drawn;
             let mut fresh = Vec::new();
