@@ -40,12 +40,26 @@
 //! is summed again along the original edges from the start, in the same order as A*'s, so a
 //! route found by both searches has the same cost bit for bit.
 //!
+//! # Memory
+//! Only the shortcuts are stored (other end, weight, middle node: 16 bytes each, by the lower
+//! end, both ends in the core), with the levels and a range per node (8 bytes a node). The
+//! arcs that are original edges are the search adjacency's half-edges that go up a level (or
+//! stay in the core): a query reads them there, one level per half-edge, and computes their
+//! weights as A* does (the metric distance of the keys, or the stored weight). Relaxing the
+//! upward edges that contraction replaced by a lighter shortcut, or parallel edges heavier
+//! than the lightest, changes no distance, as they are real paths no shorter than an arc
+//! between the same nodes. On the 2-D scenes' 10^4-node roadmaps this is 81-114 bytes a node
+//! instead of 179-196 (16 bytes for every arc), for 15-25 % more time per query (it reads a
+//! level per half-edge and computes the edges' weights; figures in `docs/benchmarks.md`).
+//! The roadmap file keeps every arc, edges included, as before: [`Hierarchy::to_stored`]
+//! lists the edges again.
+//!
 //! # Why not a crate
 //! `fast_paths`, the maintained Rust implementation, takes integer weights (a metric length
 //! rounded to an integer cannot give the cost Dijkstra's algorithm computes on the `f64`
 //! weights, nor the same choice between nearly equal routes) and stores directed arcs in both
 //! directions with their unpacking references (about 40 bytes per arc and direction, against
-//! 16 bytes per undirected arc here, which the roadmap's memory budget cannot carry).
+//! 16 bytes per shortcut and none per edge here, which the roadmap's memory budget needs).
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -83,22 +97,53 @@ pub(crate) const SHORTCUT_BUDGET: usize = 2;
 pub(crate) const TRIAL_QUERIES: usize = 32;
 
 /// The hierarchy (see the [module docs](self)), by search id: `to[start[s]..start[s + 1]]`
-/// are the arcs of `s` to nodes contracted after it (to all its neighbours, for a node of the
-/// core), sorted by search id.
+/// are the shortcuts of `s` to nodes contracted after it (to all its neighbours, for a node of
+/// the core), sorted by search id. Its arcs that are original edges are not stored: a query
+/// reads them from the search adjacency, keeping those that go up ([`up`](Self::up)), with
+/// the weight the adjacency gives them (see the module docs, "Memory").
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Hierarchy {
     start: Vec<u32>,
     to: Vec<u32>,
     weight: Vec<f64>,
-    /// The middle node of a shortcut, [`EDGE`] for an original edge.
+    /// The middle node of each shortcut.
     via: Vec<u32>,
     /// The contraction order: every arc of a contracted node goes to a higher level, every
     /// shortcut's middle node is below both its ends; the core's nodes are the top `core`
-    /// levels (in node-id order). Kept so that a saved hierarchy can be checked on loading.
+    /// levels (in node-id order).
     level: Vec<u32>,
     shortcuts: usize,
     /// Nodes left uncontracted.
     core: usize,
+    /// The first level of the core (`n - core`).
+    core_from: u32,
+    /// Arcs searched by queries, original edges (one per pair of nodes) included.
+    arcs: usize,
+}
+
+/// Every arc of a hierarchy, original edges included, by search id (`to[start[s]..start[s +
+/// 1]]`, sorted by search id; [`EDGE`] as the middle node of an original edge): the form the
+/// contraction makes, the roadmap file stores and the checks of a stored one read.
+struct Full {
+    start: Vec<u32>,
+    to: Vec<u32>,
+    weight: Vec<f64>,
+    via: Vec<u32>,
+}
+
+impl Full {
+    /// The arcs of search id `s`.
+    #[inline]
+    fn range(&self, s: u32) -> std::ops::Range<usize> {
+        self.start[s as usize] as usize..self.start[s as usize + 1] as usize
+    }
+
+    /// The slot of the arc of `from` to `to`.
+    fn arc(&self, from: u32, to: u32) -> Option<usize> {
+        let r = self.range(from);
+        let base = r.start;
+        self.to[r].binary_search(&to).ok().map(|i| base + i)
+    }
 }
 
 /// A hierarchy by node id, as the roadmap file stores it (see [`Hierarchy::to_stored`]).
@@ -139,7 +184,7 @@ impl QueryIndex {
     pub(crate) fn of(h: &Hierarchy) -> Self {
         Self {
             shortcuts: h.shortcuts,
-            arcs: h.to.len(),
+            arcs: h.arcs,
             core: h.core,
             memory_bytes: h.memory_bytes(),
         }
@@ -294,43 +339,58 @@ impl Hierarchy {
         }
         let total: usize = up.iter().map(Vec::len).sum();
         u32::try_from(total).ok()?;
-        Some(Self::by_search_id(
-            index,
-            &level,
-            (shortcuts, core, total),
-            |v| up[v as usize].iter().copied(),
-        ))
+        let (level, full) = by_search_id(index, &level, total, |v| up[v as usize].iter().copied());
+        Some(Self::from_full(level, full, shortcuts, core))
     }
 
-    /// The hierarchy by search id, arcs sorted by the other end's search id (for `arc`), from
-    /// the levels by node id and `arcs(v)`, the `(other end, weight, middle node or EDGE)`
-    /// arcs of node `v` by node id; `sizes` are the shortcuts, the core and the arcs.
-    fn by_search_id<I: Iterator<Item = Arc>>(
-        index: &SearchIndex,
-        level: &[u32],
-        (shortcuts, core, total): (usize, usize, usize),
-        arcs: impl Fn(u32) -> I,
-    ) -> Self {
-        let n = index.len();
-        let (start, to, weight, via) =
-            renumbered(n, total, |s| arcs(index.node(s)), |v| index.rank(v));
+    /// The hierarchy of `full` (levels by search id): its shortcuts, the original edges left to
+    /// the adjacency.
+    fn from_full(level: Vec<u32>, full: Full, shortcuts: usize, core: usize) -> Self {
+        let n = level.len();
+        let arcs = full.to.len();
+        let mut start = Vec::with_capacity(n + 1);
+        start.push(0u32);
+        let kept = full.via.iter().filter(|&&m| m != EDGE).count();
+        let (mut to, mut weight, mut via) = (
+            Vec::with_capacity(kept),
+            Vec::with_capacity(kept),
+            Vec::with_capacity(kept),
+        );
+        for s in 0..n as u32 {
+            for slot in full.range(s) {
+                if full.via[slot] != EDGE {
+                    to.push(full.to[slot]);
+                    weight.push(full.weight[slot]);
+                    via.push(full.via[slot]);
+                }
+            }
+            start.push(to.len() as u32);
+        }
         Hierarchy {
             start,
             to,
             weight,
             via,
-            level: (0..n as u32)
-                .map(|s| level[index.node(s) as usize])
-                .collect(),
+            level,
             shortcuts,
             core,
+            core_from: (n - core.min(n)) as u32,
+            arcs,
         }
     }
 
-    /// The arcs of search id `s`.
+    /// The shortcuts of search id `s`.
     #[inline]
     fn range(&self, s: u32) -> std::ops::Range<usize> {
         self.start[s as usize] as usize..self.start[s as usize + 1] as usize
+    }
+
+    /// Whether the arc of `v` to its neighbour `t` goes up the hierarchy: to a higher level,
+    /// or within the core (whose arcs are kept both ways).
+    #[inline]
+    fn up(&self, v: u32, t: u32) -> bool {
+        let (lv, lt) = (self.level[v as usize], self.level[t as usize]);
+        lt > lv || (lv >= self.core_from && lt >= self.core_from && t != v)
     }
 
     /// Heap memory in bytes.
@@ -341,16 +401,38 @@ impl Hierarchy {
             + self.weight.capacity() * std::mem::size_of::<f64>()
     }
 
-    /// The hierarchy by node id, for the roadmap file (arcs of each node sorted by node id).
-    pub(crate) fn to_stored(&self, index: &SearchIndex) -> StoredHierarchy {
+    /// Every arc of search id `s`, original edges included, as `(other end, weight, middle
+    /// node or EDGE)` by search id: its shortcuts, and its upward usable edges to nodes
+    /// without a shortcut from it, the lightest of parallel ones (as contraction keeps them).
+    fn full_arcs(&self, index: &SearchIndex, adjacency: &Adjacency, s: u32) -> Vec<Arc> {
+        let mut edges: Vec<(u32, f64)> = adjacency
+            .range(s)
+            .filter(|&x| self.up(s, adjacency.to()[x]))
+            .map(|x| (adjacency.to()[x], adjacency.weight(index, x, s)))
+            .collect();
+        edges.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        edges.dedup_by_key(|e| e.0);
+        let mut arcs: Vec<Arc> = self
+            .range(s)
+            .map(|slot| (self.to[slot], self.weight[slot], self.via[slot]))
+            .collect();
+        arcs.extend(
+            edges
+                .into_iter()
+                .filter(|&(t, _)| self.arc(s, t).is_none())
+                .map(|(t, w)| (t, w, EDGE)),
+        );
+        arcs
+    }
+
+    /// The hierarchy by node id, for the roadmap file (arcs of each node sorted by node id,
+    /// original edges included).
+    pub(crate) fn to_stored(&self, index: &SearchIndex, adjacency: &Adjacency) -> StoredHierarchy {
         let n = self.level.len();
         let (start, to, weight, via) = renumbered(
             n,
-            self.to.len(),
-            |v| {
-                self.range(index.rank(v))
-                    .map(|slot| (self.to[slot], self.weight[slot], self.via[slot]))
-            },
+            self.arcs,
+            |v| self.full_arcs(index, adjacency, index.rank(v)).into_iter(),
             |s| index.node(s),
         );
         let mut level = vec![0; n];
@@ -371,10 +453,11 @@ impl Hierarchy {
     /// The hierarchy of a roadmap file, by search id, if it is sound for this roadmap's
     /// usable edges (`None` otherwise, and it is not used): sizes agree; the levels are a
     /// permutation; every arc of a contracted node goes up a level, every arc of a core node
-    /// stays in the core; every original edge is a usable edge of the same weight; every
-    /// shortcut's middle node is a contracted node below both ends, with arcs to both whose
-    /// weights sum to the shortcut's; and every usable edge is an arc of its lower end (of
-    /// both ends in the core) no heavier than the edge, as contraction leaves it.
+    /// stays in the core; every original edge is a usable edge of the same weight, the
+    /// lightest of parallel ones; every shortcut's middle node is a contracted node below both
+    /// ends, with arcs to both whose weights sum to the shortcut's; and every usable edge is an
+    /// arc of its lower end (of both ends in the core) no heavier than the edge, as contraction
+    /// leaves it.
     ///
     /// Then a query ends, every route is made of usable edges, and unpacking an arc ends
     /// (each step goes down a level; a route longer than any shortest one, which only a
@@ -383,7 +466,11 @@ impl Hierarchy {
     /// if no usable edge is missing from it, and then still gives the shortest routes: its
     /// arcs are paths of the current edges, and every current edge is no shorter than an
     /// arc. (Checksums already exclude accidental damage; these checks exclude a file that
-    /// would make the queries loop, fail or leave the roadmap's edges.)
+    /// would make the queries loop, fail or leave the roadmap's edges.) The original edges of
+    /// the file are then dropped: queries read them from the adjacency, where they are the
+    /// same (every edge the file lists is a usable edge, and the usable edges it does not
+    /// list are heavier than a shortcut between the same nodes, so relaxing them changes no
+    /// distance).
     ///
     /// # Complexity
     /// `O(n + m log d + a log d)` for `m` usable edges, `a` arcs and `d` the largest degree,
@@ -430,21 +517,288 @@ impl Hierarchy {
                 .zip(&stored.weight[r])
                 .map(|((&t, &m), &w)| (t, w, m))
         };
-        let h = Self::by_search_id(
-            index,
-            &stored.level,
-            (stored.shortcuts, stored.core, arcs),
-            arcs_of,
-        );
-        h.sound(index, adjacency).then_some(h)
+        let (level, full) = by_search_id(index, &stored.level, arcs, arcs_of);
+        full.sound(&level, stored.core, index, adjacency)
+            .then(|| Self::from_full(level, full, stored.shortcuts, stored.core))
     }
 
+    /// A shortest route from search id `a` to `b` on the roadmap whose search layout is
+    /// `index` and `adjacency` (those the hierarchy was made or checked with): the search
+    /// ids passed (both ends included) and the weight of the edge into each (0 for `a`), or
+    /// `None` when `b` cannot be reached.
+    pub(crate) fn route(
+        &self,
+        index: &SearchIndex,
+        adjacency: &Adjacency,
+        (a, b): (u32, u32),
+        s: &mut Scratch,
+    ) -> Option<Vec<(u32, f64)>> {
+        let job = Route {
+            h: self,
+            index,
+            adjacency,
+            ends: (a, b),
+            scratch: s,
+        };
+        with_distance(index.metric(), index.key_len(), job)
+    }
+
+    /// [`route`](Self::route) with the metric's distance (unrolled, see [`with_distance`]).
+    fn route_with<D: Fn(&[f64], &[f64]) -> f64 + Copy>(
+        &self,
+        index: &SearchIndex,
+        adjacency: &Adjacency,
+        (a, b): (u32, u32),
+        s: &mut Scratch,
+        distance: D,
+    ) -> Option<Vec<(u32, f64)>> {
+        let n = self.start.len().saturating_sub(1);
+        if a as usize >= n || b as usize >= n {
+            return None;
+        }
+        if a == b {
+            return Some(vec![(a, 0.0)]);
+        }
+        s.reset(n);
+        let mut best = f64::INFINITY;
+        let mut meet = u32::MAX;
+        for (side, end) in [(0, a), (1, b)] {
+            s.side[side].reach(end, 0.0, u32::MAX, EDGE);
+            s.side[side].open.push(Reverse(Entry::new(0.0, 0, end)));
+        }
+        let mut turn = 0usize;
+        let mut s_relaxed = 0u64;
+        loop {
+            let live = |x: &Side| x.open.peek().is_some_and(|Reverse(k)| k.cost() < best);
+            let (l0, l1) = (live(&s.side[0]), live(&s.side[1]));
+            if !l0 && !l1 {
+                break;
+            }
+            if !(if turn == 0 { l0 } else { l1 }) {
+                turn = 1 - turn;
+            }
+            let (this, other) = if turn == 0 {
+                let (x, y) = s.side.split_at_mut(1);
+                (&mut x[0], &y[0])
+            } else {
+                let (x, y) = s.side.split_at_mut(1);
+                (&mut y[0], &x[0])
+            };
+            turn = 1 - turn;
+            let Some(Reverse(top)) = this.open.pop() else {
+                continue;
+            };
+            let (d, v) = (top.cost(), top.id());
+            let vi = v as usize;
+            if d > this.at[vi].dist {
+                continue;
+            }
+            if other.seen(vi) {
+                let total = d + other.at[vi].dist;
+                if total < best || (total == best && v < meet) {
+                    best = total;
+                    meet = v;
+                }
+            }
+            let range = self.range(v);
+            // stall-on-demand: reached more cheaply through a higher neighbour (through a
+            // shortcut, then through an edge, whose weights are computed only then)
+            let this_ref = &*this;
+            let cheaper = |w: u32, weight: f64| {
+                this_ref.seen(w as usize) && this_ref.at[w as usize].dist + weight < d
+            };
+            if range
+                .clone()
+                .any(|slot| cheaper(self.to[slot], self.weight[slot]))
+            {
+                continue;
+            }
+            let ups = &mut s.ups;
+            self.up_edges(index, adjacency, v, distance, ups);
+            if ups.iter().any(|&(t, w)| cheaper(t, w)) {
+                continue;
+            }
+            // (the shortcuts first, then the upward edges: ties keep the first arc relaxed)
+            s_relaxed += (range.len() + ups.len()) as u64;
+            for slot in range {
+                this.relax(self.to[slot], d + self.weight[slot], v, slot as u32);
+            }
+            for &(t, w) in ups.iter() {
+                this.relax(t, d + w, v, EDGE);
+            }
+        }
+        s.relaxed = s_relaxed;
+        if meet == u32::MAX {
+            return None;
+        }
+        // arcs from a up to meet, then from meet down to b
+        let mut climb = Vec::new();
+        let mut x = meet;
+        while x != a {
+            let at = s.side[0].at[x as usize];
+            climb.push((at.parent, x, at.slot));
+            x = at.parent;
+        }
+        climb.reverse();
+        let mut x = meet;
+        while x != b {
+            let at = s.side[1].at[x as usize];
+            climb.push((x, at.parent, at.slot));
+            x = at.parent;
+        }
+        let mut out = vec![(a, 0.0)];
+        // a shortest route is simple (at most n nodes, with slack for ties); a longer one
+        // can only come from a doctored file (shortcuts that double at every level), and is
+        // given up rather than unpacked to the end (the caller then runs A*)
+        let limit = 4 * n + 16;
+        let unpack = Unpack {
+            h: self,
+            index,
+            adjacency,
+            distance,
+            limit,
+        };
+        for (from, to, slot) in climb {
+            if !unpack.arc(from, to, slot, &mut out) {
+                return None;
+            }
+        }
+        Some(out)
+    }
+
+    /// The upward usable edges of `v` with their weights, in adjacency order, into `out`
+    /// (one pass over the half-edges, a level each, a distance for those that go up).
+    #[inline]
+    fn up_edges<D: Fn(&[f64], &[f64]) -> f64>(
+        &self,
+        index: &SearchIndex,
+        adjacency: &Adjacency,
+        v: u32,
+        distance: D,
+        out: &mut Vec<(u32, f64)>,
+    ) {
+        out.clear();
+        let r = adjacency.range(v);
+        let lv = self.level[v as usize];
+        let in_core = lv >= self.core_from;
+        let up = |t: u32| {
+            let lt = self.level[t as usize];
+            lt > lv || (in_core && lt >= self.core_from && t != v)
+        };
+        let to = &adjacency.to()[r.clone()];
+        match adjacency.stored_weights() {
+            Some(w) => out.extend(
+                to.iter()
+                    .zip(&w[r])
+                    .filter(|p| up(*p.0))
+                    .map(|(&t, &w)| (t, w)),
+            ),
+            None => {
+                let kv = index.key(v);
+                out.extend(
+                    to.iter()
+                        .filter(|&&t| up(t))
+                        .map(|&t| (t, distance(kv, index.key(t)))),
+                );
+            }
+        }
+    }
+
+    /// The slot of the shortcut of `from` to `to`.
+    fn arc(&self, from: u32, to: u32) -> Option<usize> {
+        let r = self.range(from);
+        let base = r.start;
+        self.to[r].binary_search(&to).ok().map(|i| base + i)
+    }
+}
+
+/// Unpacking the arcs of a route into original edges (see [`Hierarchy::route_with`]).
+struct Unpack<'a, D> {
+    h: &'a Hierarchy,
+    index: &'a SearchIndex,
+    adjacency: &'a Adjacency,
+    /// The metric's distance (see [`with_distance`]).
+    distance: D,
+    /// The most nodes a route may have.
+    limit: usize,
+}
+
+impl<D: Fn(&[f64], &[f64]) -> f64> Unpack<'_, D> {
+    /// Pushes the nodes after `from` up to `to` (with the weight of the edge into each) for
+    /// the arc at `slot` (a shortcut of `from` or of `to`, or [`EDGE`] for an edge); `false`,
+    /// with `out` unfinished, when `out` would grow past the limit or an arc cannot be
+    /// unpacked (neither happens in a hierarchy made or checked here).
+    fn arc(&self, from: u32, to: u32, slot: u32, out: &mut Vec<(u32, f64)>) -> bool {
+        let h = self.h;
+        // arcs still to unpack, the next one on top; each pushes its far end once unpacked
+        let mut stack = vec![(from, to, slot)];
+        while let Some((p, q, slot)) = stack.pop() {
+            if out.len() + stack.len() > self.limit {
+                return false;
+            }
+            if slot == EDGE {
+                match self.lightest_edge(p, q) {
+                    Some(w) => out.push((q, w)),
+                    None => return false,
+                }
+                continue;
+            }
+            // both halves of a shortcut are arcs of its middle node, contracted before p and q
+            let m = h.via[slot as usize];
+            match (self.half(m, p), self.half(m, q)) {
+                (Some(sp), Some(sq)) => {
+                    stack.push((m, q, sq));
+                    stack.push((p, m, sp));
+                }
+                _ => return false,
+            }
+        }
+        true
+    }
+
+    /// The arc of `m` to `x`: its shortcut if it has one (contraction keeps the lighter of a
+    /// shortcut and an edge), else [`EDGE`] if they share an edge.
+    fn half(&self, m: u32, x: u32) -> Option<u32> {
+        match self.h.arc(m, x) {
+            Some(slot) => Some(slot as u32),
+            None => self
+                .adjacency
+                .range(m)
+                .any(|y| self.adjacency.to()[y] == x)
+                .then_some(EDGE),
+        }
+    }
+
+    /// The weight of the lightest usable edge from `p` to `q`, which the caller knows to
+    /// exist: the metric distance of their keys, unless the weights are stored (then the
+    /// lightest of parallel edges; `None` if there is none after all).
+    fn lightest_edge(&self, p: u32, q: u32) -> Option<f64> {
+        let a = self.adjacency;
+        match a.stored_weights() {
+            None => Some((self.distance)(self.index.key(p), self.index.key(q))),
+            Some(w) => a
+                .range(p)
+                .filter(|&y| a.to()[y] == q)
+                .map(|y| w[y])
+                .min_by(f64::total_cmp),
+        }
+    }
+}
+
+impl Full {
     /// Whether every arc is sound and every usable edge is represented (see
-    /// [`from_stored`](Self::from_stored)); checked in parallel with `rayon`.
-    fn sound(&self, index: &SearchIndex, adjacency: &Adjacency) -> bool {
-        let n = self.level.len();
-        let core_from = (n - self.core.min(n)) as u32;
-        let lv = |s: u32| self.level.get(s as usize).copied().unwrap_or(u32::MAX);
+    /// [`Hierarchy::from_stored`]), for levels `level` by search id and a core of `core`
+    /// nodes; checked in parallel with `rayon`.
+    fn sound(
+        &self,
+        level: &[u32],
+        core: usize,
+        index: &SearchIndex,
+        adjacency: &Adjacency,
+    ) -> bool {
+        let n = level.len();
+        let core_from = (n - core.min(n)) as u32;
+        let lv = |s: u32| level.get(s as usize).copied().unwrap_or(u32::MAX);
         // `edges`: the usable edges of `s` as (other end, weight), sorted (reused buffer)
         let node_ok = |edges: &mut Vec<(u32, f64)>, s: u32| -> bool {
             let r = self.range(s);
@@ -487,12 +841,11 @@ impl Hierarchy {
                     return false;
                 }
                 if m == EDGE {
-                    // a usable edge s-t of exactly this weight
+                    // the lightest usable edge s-t, of exactly this weight
                     let first = edges.partition_point(|e| e.0 < t);
-                    edges[first..]
-                        .iter()
-                        .take_while(|e| e.0 == t)
-                        .any(|e| e.1.to_bits() == w.to_bits())
+                    edges
+                        .get(first)
+                        .is_some_and(|e| e.0 == t && e.1.to_bits() == w.to_bits())
                 } else {
                     (m as usize) < n
                         && lv(m) < core_from
@@ -521,148 +874,31 @@ impl Hierarchy {
             (0..n as u32).all(|s| node_ok(&mut edges, s))
         }
     }
+}
 
-    /// A shortest route from search id `a` to `b`: the search ids passed (both ends
-    /// included) and the weight of the edge into each (0 for `a`), or `None` when `b` cannot
-    /// be reached.
-    pub(crate) fn route(&self, a: u32, b: u32, s: &mut Scratch) -> Option<Vec<(u32, f64)>> {
-        let n = self.start.len().saturating_sub(1);
-        if a as usize >= n || b as usize >= n {
-            return None;
-        }
-        if a == b {
-            return Some(vec![(a, 0.0)]);
-        }
-        s.reset(n);
-        let mut best = f64::INFINITY;
-        let mut meet = u32::MAX;
-        for (side, end) in [(0, a), (1, b)] {
-            s.side[side].reach(end, 0.0, u32::MAX, u32::MAX);
-            s.side[side].open.push(Reverse(Entry::new(0.0, 0, end)));
-        }
-        let mut turn = 0usize;
-        let mut s_relaxed = 0u64;
-        loop {
-            let live = |x: &Side| x.open.peek().is_some_and(|Reverse(k)| k.cost() < best);
-            let (l0, l1) = (live(&s.side[0]), live(&s.side[1]));
-            if !l0 && !l1 {
-                break;
-            }
-            if !(if turn == 0 { l0 } else { l1 }) {
-                turn = 1 - turn;
-            }
-            let (this, other) = if turn == 0 {
-                let (x, y) = s.side.split_at_mut(1);
-                (&mut x[0], &y[0])
-            } else {
-                let (x, y) = s.side.split_at_mut(1);
-                (&mut y[0], &x[0])
-            };
-            turn = 1 - turn;
-            let Some(Reverse(top)) = this.open.pop() else {
-                continue;
-            };
-            let (d, v) = (top.cost(), top.id());
-            let vi = v as usize;
-            if d > this.at[vi].dist {
-                continue;
-            }
-            if other.seen(vi) {
-                let total = d + other.at[vi].dist;
-                if total < best || (total == best && v < meet) {
-                    best = total;
-                    meet = v;
-                }
-            }
-            let range = self.range(v);
-            // stall-on-demand: reached more cheaply through a higher neighbour
-            let stalled = range.clone().any(|slot| {
-                let w = self.to[slot] as usize;
-                this.seen(w) && this.at[w].dist + self.weight[slot] < d
-            });
-            if stalled {
-                continue;
-            }
-            s_relaxed += range.len() as u64;
-            for slot in range {
-                let w = self.to[slot];
-                let nd = d + self.weight[slot];
-                let wi = w as usize;
-                if !this.seen(wi) || nd < this.at[wi].dist {
-                    this.reach(w, nd, v, slot as u32);
-                    this.open.push(Reverse(Entry::new(nd, 0, w)));
-                }
-            }
-        }
-        s.relaxed = s_relaxed;
-        if meet == u32::MAX {
-            return None;
-        }
-        // arcs from a up to meet, then from meet down to b
-        let mut climb = Vec::new();
-        let mut x = meet;
-        while x != a {
-            let at = s.side[0].at[x as usize];
-            climb.push((at.parent, x, at.slot));
-            x = at.parent;
-        }
-        climb.reverse();
-        let mut x = meet;
-        while x != b {
-            let at = s.side[1].at[x as usize];
-            climb.push((x, at.parent, at.slot));
-            x = at.parent;
-        }
-        let mut out = vec![(a, 0.0)];
-        // a shortest route is simple (at most n nodes, with slack for ties); a longer one
-        // can only come from a doctored file (shortcuts that double at every level), and is
-        // given up rather than unpacked to the end (the caller then runs A*)
-        let limit = 4 * n + 16;
-        for (from, to, slot) in climb {
-            if !self.unpack(from, to, slot as usize, &mut out, limit) {
-                return None;
-            }
-        }
-        Some(out)
-    }
-
-    /// Pushes the nodes after `from` up to `to` (with the weight of the edge into each) for
-    /// the arc at `slot` (an arc of `from` or of `to`); `false`, with `out` unfinished, when
-    /// `out` would grow past `limit` nodes.
-    fn unpack(
-        &self,
-        from: u32,
-        to: u32,
-        slot: usize,
-        out: &mut Vec<(u32, f64)>,
-        limit: usize,
-    ) -> bool {
-        // arcs still to unpack, the next one on top; each pushes its far end once unpacked
-        let mut stack = vec![(from, to, slot)];
-        while let Some((p, q, slot)) = stack.pop() {
-            if out.len() + stack.len() > limit {
-                return false;
-            }
-            let m = self.via[slot];
-            // both halves of a shortcut are arcs of its middle node, contracted before p and q
-            match (m != EDGE).then(|| (self.arc(m, p), self.arc(m, q))) {
-                Some((Some(sp), Some(sq))) => {
-                    stack.push((m, q, sq));
-                    stack.push((p, m, sp));
-                }
-                // an edge (a shortcut always has both halves in a hierarchy built here)
-                _ => out.push((q, self.weight[slot])),
-            }
-        }
-        true
-    }
-
-    /// The slot of the arc of `from` to `to`.
-    fn arc(&self, from: u32, to: u32) -> Option<usize> {
-        let r = self.range(from);
-        let base = r.start;
-        self.to[r].binary_search(&to).ok().map(|i| base + i)
-    }
+/// Every arc by search id, arcs sorted by the other end's search id (for `arc`), and the
+/// levels by search id, from the levels by node id and `arcs(v)`, the `(other end, weight,
+/// middle node or EDGE)` arcs of node `v` by node id; `total` is the number of arcs.
+fn by_search_id<I: Iterator<Item = Arc>>(
+    index: &SearchIndex,
+    level: &[u32],
+    total: usize,
+    arcs: impl Fn(u32) -> I,
+) -> (Vec<u32>, Full) {
+    let n = index.len();
+    let (start, to, weight, via) = renumbered(n, total, |s| arcs(index.node(s)), |v| index.rank(v));
+    let level = (0..n as u32)
+        .map(|s| level[index.node(s) as usize])
+        .collect();
+    (
+        level,
+        Full {
+            start,
+            to,
+            weight,
+            via,
+        },
+    )
 }
 
 /// Arcs in another numbering, as arrays `(start, to, weight, via)`: the arcs of new id `v`
@@ -729,6 +965,29 @@ impl WithDistance for Build<'_> {
 
     fn run<D: Fn(&[f64], &[f64]) -> f64 + Copy + Sync>(self, distance: D) -> Self::Output {
         Hierarchy::build_with(self.index, self.adjacency, self.limits, distance)
+    }
+}
+
+/// [`Hierarchy::route`] as a job of [`with_distance`].
+struct Route<'a> {
+    h: &'a Hierarchy,
+    index: &'a SearchIndex,
+    adjacency: &'a Adjacency,
+    ends: (u32, u32),
+    scratch: &'a mut Scratch,
+}
+
+impl WithDistance for Route<'_> {
+    type Output = Option<Vec<(u32, f64)>>;
+
+    fn run<D: Fn(&[f64], &[f64]) -> f64 + Copy + Sync>(self, distance: D) -> Self::Output {
+        self.h.route_with(
+            self.index,
+            self.adjacency,
+            self.ends,
+            self.scratch,
+            distance,
+        )
     }
 }
 
@@ -921,6 +1180,7 @@ struct NodeState {
     dist: f64,
     stamp: u32,
     parent: u32,
+    /// The arc from the parent: a shortcut's slot, or [`EDGE`] for an edge.
     slot: u32,
 }
 
@@ -947,12 +1207,25 @@ impl Side {
             slot,
         };
     }
+
+    /// Reaches `w` at `dist` from `parent` through the arc `slot` (a shortcut, or [`EDGE`])
+    /// if that is shorter than it was reached before.
+    #[inline]
+    fn relax(&mut self, w: u32, dist: f64, parent: u32, slot: u32) {
+        let wi = w as usize;
+        if !self.seen(wi) || dist < self.at[wi].dist {
+            self.reach(w, dist, parent, slot);
+            self.open.push(Reverse(Entry::new(dist, 0, w)));
+        }
+    }
 }
 
 /// Reusable arrays of hierarchy queries (results never depend on them).
 #[derive(Default)]
 pub(crate) struct Scratch {
     side: [Side; 2],
+    /// The upward edges of the node being expanded, with their weights.
+    ups: Vec<(u32, f64)>,
     /// Arcs relaxed by the last route (how much work it was).
     pub(crate) relaxed: u64,
 }
@@ -1009,7 +1282,7 @@ mod tests {
         for a in [0u32, 17, 301, 599] {
             let want = reference(r, a);
             for b in 0..r.node_count() as u32 {
-                let got = h.route(a, b, &mut s);
+                let got = h.route(index, r.adjacency(), (a, b), &mut s);
                 match (&got, want[b as usize]) {
                     (Some(route), Some(d)) => {
                         let cost: f64 = route.iter().map(|x| x.1).sum();
@@ -1078,7 +1351,7 @@ mod tests {
         };
         let h = Hierarchy::build_limited(r.search_index(), r.adjacency(), limits).expect("a core");
         assert!(h.core > 0, "core {}", h.core);
-        let stored = h.to_stored(r.search_index());
+        let stored = h.to_stored(r.search_index(), r.adjacency());
         (h, stored)
     }
 
@@ -1089,9 +1362,15 @@ mod tests {
         let plain = Hierarchy::build(index, adjacency).expect("contracts");
         let (cored, _) = with_core(&r);
         for h in [plain, cored] {
-            let stored = h.to_stored(index);
+            let stored = h.to_stored(index, adjacency);
             assert_eq!(stored.level.len(), r.node_count());
             assert!(stored.via.iter().any(|&m| m != EDGE), "has shortcuts");
+            // the file lists every arc; the hierarchy itself keeps only the shortcuts (its
+            // edges are the adjacency's upward half-edges)
+            let edges = stored.via.iter().filter(|&&m| m == EDGE).count();
+            assert_eq!(h.to.len() + edges, stored.to.len());
+            assert!(h.via.iter().all(|&m| m != EDGE));
+            assert_eq!(h.arcs, stored.to.len());
             assert_eq!(Hierarchy::from_stored(&stored, index, adjacency), Some(h));
         }
     }

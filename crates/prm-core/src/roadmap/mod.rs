@@ -810,7 +810,7 @@ impl Roadmap {
     pub(crate) fn stored_query_index(&self) -> Option<io::StoredIndex> {
         let index = self.search.get()?;
         let decision = match index.hierarchy.get()? {
-            Ok(h) => Ok(h.to_stored(index)),
+            Ok(h) => Ok(h.to_stored(index, self.adjacency())),
             Err(why) => Err(*why),
         };
         Some(io::StoredIndex {

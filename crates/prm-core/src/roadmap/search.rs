@@ -311,6 +311,13 @@ impl Adjacency {
         self.weight_with(index, slot, from, |a, b| index.metric().distance(a, b))
     }
 
+    /// The weight of every half-edge, when the stored weights are not the metric lengths
+    /// (see [`weight_with`](Self::weight_with)).
+    #[inline]
+    pub(crate) fn stored_weights(&self) -> Option<&[f64]> {
+        self.weights.as_deref()
+    }
+
     /// Whether the metric distance of two nodes' keys bounds their graph distance from
     /// below (every weight is at least the metric length of its edge), as A* needs.
     pub(crate) fn metric_bounds(&self) -> bool {

@@ -98,7 +98,19 @@ fn queries_match_landmark_queries() {
     assert!(found > 30);
     let index = indexed.query_index().expect("made by the first query");
     assert!(index.arcs >= indexed.edge_count() && index.memory_bytes > 0);
-    assert!(indexed.memory_bytes() > plain.memory_bytes());
+    // the hierarchy is counted in the roadmap's memory (beside the search layout a query
+    // without landmarks makes too); it stores shortcuts only (16 bytes each) and 8 bytes a
+    // node, original edges are read from the search adjacency
+    let bare = Roadmap::from_parts(plain.to_parts()).unwrap();
+    assert!(
+        bare.search_with_heuristic(0, 1, Heuristic::Metric)
+            .is_some()
+    );
+    assert_eq!(
+        indexed.memory_bytes(),
+        bare.memory_bytes() + index.memory_bytes
+    );
+    assert!(index.memory_bytes <= 16 * index.shortcuts * 11 / 10 + 8 * (indexed.node_count() + 1));
 }
 
 /// Lazy roadmaps: the hierarchy is searched over unchecked edges, a route's unchecked edges
