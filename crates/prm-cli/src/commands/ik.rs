@@ -402,11 +402,23 @@ pub fn solve_pose(
             distance,
             reach: arm.reach(),
         })),
+        _ if distance < inner_reach(arm.links()) => Ok(Err(Unreachable::TooNear {
+            distance,
+            inner: inner_reach(arm.links()),
+        })),
         _ => Ok(Err(Unreachable::NotFound {
             attempts: options.restarts + 1,
             seed,
         })),
     }
+}
+
+/// The least distance from the base that the tip of an arm with these link lengths reaches
+/// whatever its joint angles (limits ignored): the longest link less all the others, or 0.
+fn inner_reach(links: &[f64]) -> f64 {
+    let total: f64 = links.iter().sum();
+    let longest = links.iter().copied().fold(0.0, f64::max);
+    (longest - (total - longest)).max(0.0)
 }
 
 /// Index of the configuration nearest `near` (Euclidean); 0 without `near` or for an empty list.
@@ -537,11 +549,17 @@ fn table(
     check: bool,
 ) -> String {
     let dof = marked.first().map_or(0, |(q, _)| q.len());
+    // every row is listed; when some are not kept (in collision, or not the nearest to
+    // --near), the header says how many are
+    let count = |n: usize| format!("{n} solution{}", if n == 1 { "" } else { "s" });
+    let counted = if kept.len() == marked.len() {
+        count(kept.len())
+    } else {
+        format!("{}, {} kept", count(marked.len()), kept.len())
+    };
     let mut s = format!(
-        "{name}: pose {}, {} solution{} ({}, {dof} joint{})\n",
+        "{name}: pose {}, {counted} ({}, {dof} joint{})\n",
         pose_text(pose),
-        kept.len(),
-        if kept.len() == 1 { "" } else { "s" },
         solutions.method,
         if dof == 1 { "" } else { "s" }
     );

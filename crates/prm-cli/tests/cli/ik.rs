@@ -150,6 +150,41 @@ fn near_picks_the_nearest_solution() {
         "--json",
     ]);
     assert!(solutions(&json(&o))[0][1] > 0.0);
+    // the table lists both, and its header says how many are kept
+    let o = prm(&["ik", "scenes/arm2.toml", "--pose", "1,1", "--near", "0,1"]);
+    let t = stdout(&o);
+    assert!(
+        t.starts_with("arm2: pose (1, 1), 2 solutions, 1 kept (closed form"),
+        "{t}"
+    );
+    assert_eq!(t.matches("(not nearest to --near)").count(), 1, "{t}");
+}
+
+#[test]
+fn one_link_arm_says_why_a_pose_is_out_of_reach() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("arm1.toml");
+    std::fs::write(
+        &f,
+        "[robot]\nkind = \"planar-arm\"\nbase = [0, 0]\nlinks = [1.0]\nbounds = [[-3.2, 3.2]]\n",
+    )
+    .unwrap();
+    let f = f.to_str().unwrap();
+    let o = prm(&["ik", f, "--pose", "0.5,0"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("it is 0.5 from the base, nearer than the folded arm comes (1)"),
+        "{}",
+        stderr(&o)
+    );
+    let o = prm(&["ik", f, "--pose", "2,0"]);
+    assert!(
+        stderr(&o).contains("farther than the arm's reach 1"),
+        "{}",
+        stderr(&o)
+    );
+    let o = prm(&["ik", f, "--pose", "0,1"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
 
 #[test]

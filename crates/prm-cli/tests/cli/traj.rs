@@ -178,6 +178,34 @@ fn min_time_bang_bang_and_sync() {
         2,
         "--vf 2 exceeds --vmax 1",
     );
+    // a start above --vmax is slowed down at once, and the summary says so
+    let o = prm(&[
+        "traj",
+        "min-time",
+        "--q0",
+        "0",
+        "--qf",
+        "10",
+        "--v0",
+        "3",
+        "--vmax",
+        "1",
+        "--amax",
+        "1",
+        "--samples",
+        "5",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--v0 3 exceeds --vmax 1: the motion brakes at --amax from the start"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(rows(&stdout(&o))[0][3], -1.0);
+    let o = prm(&[
+        "traj", "min-time", "--q0", "0", "--qf", "10", "--vmax", "1", "--amax", "1",
+    ]);
+    assert!(!stderr(&o).contains("exceeds"), "{}", stderr(&o));
     fails(
         &["traj", "min-time", "--q0", "0", "--qf", "1", "--amax", "0"],
         2,

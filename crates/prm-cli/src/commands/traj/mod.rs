@@ -331,7 +331,7 @@ fn joint_prefix(n: usize, j: usize) -> String {
 
 fn fmt_list(v: &[f64]) -> String {
     v.iter()
-        .map(|x| format!("{x}"))
+        .map(|&x| emit::num(x))
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -361,7 +361,11 @@ fn cubic(a: CubicArgs) -> CliResult {
         .collect::<Result<Vec<_>, _>>()
         .map_err(lib_error)?;
     let traj = JointTrajectory::from_profiles(profiles).map_err(lib_error)?;
-    let summary = format!("cubic: {}, duration {} s", joints_word(n), traj.duration());
+    let summary = format!(
+        "cubic: {}, duration {} s",
+        joints_word(n),
+        emit::num(traj.duration())
+    );
     emit(&traj, &a.out, &summary)
 }
 
@@ -388,7 +392,7 @@ fn quintic(a: QuinticArgs) -> CliResult {
     let summary = format!(
         "quintic: {}, duration {} s",
         joints_word(n),
-        traj.duration()
+        emit::num(traj.duration())
     );
     emit(&traj, &a.out, &summary)
 }
@@ -434,7 +438,7 @@ fn lspb(a: LspbArgs) -> CliResult {
     let summary = format!(
         "lspb: {}, duration {} s, blend time {} s, cruise velocity {}",
         joints_word(n),
-        tf - t0,
+        emit::num(tf - t0),
         fmt_list(&blends),
         fmt_list(&speeds)
     );
@@ -477,6 +481,27 @@ fn min_time(a: MinTimeArgs) -> CliResult {
             )));
         }
     }
+    // a start faster than the limit is slowed down at once (the library's documented rule):
+    // said in the summary, as the motion exceeds --vmax until it has braked
+    let too_fast: Vec<String> = (0..n)
+        .filter(|&j| v0[j].abs() > lim[j].vmax)
+        .map(|j| {
+            format!(
+                "{}--v0 {} exceeds --vmax {}",
+                joint_prefix(n, j),
+                v0[j],
+                lim[j].vmax
+            )
+        })
+        .collect();
+    let braking = if too_fast.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "; {}: the motion brakes at --amax from the start until it is within the limit",
+            too_fast.join(", ")
+        )
+    };
     if n == 1 {
         let b = BangBang::with_velocities(q0[0], v0[0], qf[0], vf[0], t0, &lim[0])
             .map_err(lib_error)?;
@@ -490,7 +515,7 @@ fn min_time(a: MinTimeArgs) -> CliResult {
                 format!("switch times {} s", fmt_list(&switches))
             },
             emit::num(b.peak_velocity())
-        );
+        ) + &braking;
         let traj = JointTrajectory::from_profiles([b]).map_err(lib_error)?;
         let marks = PlotMarks {
             via_times: Vec::new(),
@@ -532,9 +557,9 @@ fn min_time(a: MinTimeArgs) -> CliResult {
     let summary = format!(
         "min-time: {}, {how}, duration {} s (own minimum times {} s)",
         joints_word(n),
-        traj.duration(),
+        emit::num(traj.duration()),
         fmt_list(&own)
-    );
+    ) + &braking;
     let marks = PlotMarks {
         via_times: Vec::new(),
         vmax: Some(lim.iter().map(|l| l.vmax).collect()),
@@ -713,7 +738,7 @@ fn via(a: ViaArgs) -> CliResult {
         },
         joints_word(n),
         t.len(),
-        traj.duration()
+        emit::num(traj.duration())
     );
     if a.method == ViaMethod::Lspb {
         summary.push_str(&format!(
@@ -908,7 +933,7 @@ fn path(a: PathArgs) -> CliResult {
         waypoints.len(),
         joints_word(dof),
         length,
-        timed.duration()
+        emit::num(timed.duration())
     );
     if let PathTiming::Blended { tolerance } = timing {
         summary.push_str(&format!(
