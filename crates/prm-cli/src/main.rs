@@ -3,6 +3,30 @@
 //! `main` is tiny: parse the low-level arguments, run the command, map the result to an exit
 //! code (0 success, 1 no path / infeasible, 2 bad input).
 
+/// `println!` that never panics (see [`output::write_stdout`]).
+macro_rules! outln {
+    () => {
+        $crate::output::write_stdout(b"\n")
+    };
+    ($($t:tt)*) => {
+        $crate::output::write_stdout(format!("{}\n", format_args!($($t)*)).as_bytes())
+    };
+}
+
+/// `print!` that never panics (see [`output::write_stdout`]).
+macro_rules! out {
+    ($($t:tt)*) => {
+        $crate::output::write_stdout(format!($($t)*).as_bytes())
+    };
+}
+
+/// `eprintln!` that never panics (see [`output::write_stderr`]).
+macro_rules! errln {
+    ($($t:tt)*) => {
+        $crate::output::write_stderr(format!("{}\n", format_args!($($t)*)).as_bytes())
+    };
+}
+
 mod args;
 mod commands;
 mod draw;
@@ -75,10 +99,19 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
-    match run(cli) {
+    let result = run(cli);
+    // output that could not be written (other than to a closed pipe) fails a command that
+    // otherwise succeeded
+    let result = match (result, output::stdout_error()) {
+        (Ok(()), Some(e)) => Err(CliError::input(format!(
+            "cannot write to standard output: {e}"
+        ))),
+        (r, _) => r,
+    };
+    match result {
         Ok(()) => ExitCode::from(EXIT_OK),
         Err(e) => {
-            eprintln!("prm: {e}");
+            errln!("prm: {e}");
             e.exit_code()
         }
     }

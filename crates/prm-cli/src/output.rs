@@ -2,8 +2,49 @@
 //! then renamed over the target, so a crash leaves either the old file or the new one.
 
 use std::path::Path;
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::error::{CliError, CliResult};
+
+/// Set once standard output is closed (a broken pipe, as with `| head`): what is printed
+/// after is dropped, and the command goes on (its files are still written).
+static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
+
+/// The first error writing standard output other than a closed pipe (a full disk, say),
+/// reported when the command ends.
+static STDOUT_ERROR: OnceLock<String> = OnceLock::new();
+
+/// Writes to standard output, never panicking (what `print!` would do on a closed pipe or a
+/// full device): a closed pipe silences the rest of the output, any other error is kept for
+/// [`stdout_error`].
+pub fn write_stdout(bytes: &[u8]) {
+    use std::io::Write;
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return;
+    }
+    let mut so = std::io::stdout().lock();
+    if let Err(e) = so.write_all(bytes).and_then(|()| so.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            STDOUT_CLOSED.store(true, Ordering::Relaxed);
+        } else {
+            let _ = STDOUT_ERROR.set(e.to_string());
+            STDOUT_CLOSED.store(true, Ordering::Relaxed);
+        }
+    }
+}
+
+/// Writes to standard error, ignoring errors (there is nowhere left to report them).
+pub fn write_stderr(bytes: &[u8]) {
+    use std::io::Write;
+    let mut se = std::io::stderr().lock();
+    let _ = se.write_all(bytes).and_then(|()| se.flush());
+}
+
+/// The error that stopped standard output, if any (not a closed pipe).
+pub fn stdout_error() -> Option<&'static str> {
+    STDOUT_ERROR.get().map(String::as_str)
+}
 
 /// Writes `bytes` to `path` atomically (temp file in the same folder, fsync, rename).
 ///

@@ -197,7 +197,7 @@ pub fn run(args: BenchArgs) -> CliResult {
         .unwrap_or_else(rayon::current_num_threads);
     let peak = peak_memory_bytes();
     if args.json {
-        println!(
+        outln!(
             "{}",
             bench_json(&loaded, &options, threads, &runs, peak, !args.no_smooth)
         );
@@ -441,14 +441,14 @@ fn print_table(
     let space = loaded.checkers.context().space;
     let first = runs.first().map_or(0, |r| r.seed);
     let last = runs.last().map_or(0, |r| r.seed);
-    println!(
+    outln!(
         "scene      {} ({}, {} dof, {} obstacles)",
         loaded.scene.name().unwrap_or(&loaded.origin),
         loaded.scene.robot().kind_name(),
         space.dof(),
         loaded.scene.obstacles().len()
     );
-    println!(
+    outln!(
         "settings   {} samples, {}, connect {}, metric {}, resolution {}, {} thread{}, {} run{} (seeds {first}..={last})",
         options.roadmap.samples,
         connection_name(options),
@@ -460,16 +460,21 @@ fn print_table(
         runs.len(),
         if runs.len() == 1 { "" } else { "s" },
     );
-    println!(
+    outln!(
         "{:<10} {:>12} {:>12} {:>12}",
-        "phase (ms)", "median", "min", "max"
+        "phase (ms)",
+        "median",
+        "min",
+        "max"
     );
     let row = |name: &str, s: Option<Stats>| match s {
-        Some(s) => println!(
+        Some(s) => outln!(
             "{name:<10} {:>12.3} {:>12.3} {:>12.3}",
-            s.median, s.min, s.max
+            s.median,
+            s.min,
+            s.max
         ),
-        None => println!("{name:<10} {:>12} {:>12} {:>12}", "-", "-", "-"),
+        None => outln!("{name:<10} {:>12} {:>12} {:>12}", "-", "-", "-"),
     };
     row("build", stats_ms(runs, |r| Some(r.build)));
     row("enhance", stats_ms(runs, |r| Some(r.enhance)));
@@ -483,7 +488,7 @@ fn print_table(
     let nodes = med(&|r| r.nodes as f64);
     let edges = med(&|r| r.edges as f64);
     let memory = med(&|r| r.memory_bytes as f64);
-    println!(
+    outln!(
         "roadmap    {nodes} nodes, {edges} edges, {} components (medians; after build {} nodes, {} edges)",
         med(&|r| r.components as f64),
         med(&|r| r.build_nodes as f64),
@@ -495,16 +500,17 @@ fn print_table(
         let len = Stats::of(runs.iter().filter_map(|r| r.smooth_length.or(r.raw_length)));
         let raw = Stats::of(runs.iter().filter_map(|r| r.raw_length));
         match (len, raw) {
-            (Some(l), Some(r)) => println!(
+            (Some(l), Some(r)) => outln!(
                 "path       found in {found} of {asked} runs, length median {:.4} (raw {:.4})",
-                l.median, r.median
+                l.median,
+                r.median
             ),
-            _ => println!("path       found in {found} of {asked} runs"),
+            _ => outln!("path       found in {found} of {asked} runs"),
         }
     } else {
-        println!("path       no query in the scene: build and enhancement only");
+        outln!("path       no query in the scene: build and enhancement only");
     }
-    println!(
+    outln!(
         "checks     {:.3} M/s in build ({:.0} per build), {:.3} M/s in enhancement",
         rate(runs, |r| r.build_checks, |r| r.build) / 1e6,
         med(&|r| r.build_checks as f64),
@@ -513,17 +519,17 @@ fn print_table(
     if runs.iter().any(|r| r.index.is_some()) {
         let made: Vec<&QueryIndex> = runs.iter().filter_map(|r| r.index_made.as_ref()).collect();
         match Stats::of(made.iter().map(|i| i.shortcuts as f64)) {
-            Some(s) if made.len() == runs.len() => println!(
+            Some(s) if made.len() == runs.len() => outln!(
                 "index      contraction hierarchy in every run, {:.0} shortcuts (median); queries search it",
                 s.median
             ),
-            Some(s) => println!(
+            Some(s) => outln!(
                 "index      contraction hierarchy in {} of {} runs ({:.0} shortcuts, median); declined in the others, queried with landmarks",
                 made.len(),
                 runs.len(),
                 s.median
             ),
-            None => println!(
+            None => outln!(
                 "index      declined in every run ({}); queries use A* with landmarks",
                 runs.iter()
                     .find_map(|r| r.index_declined)
@@ -535,12 +541,12 @@ fn print_table(
     let peak = peak.map_or("unavailable".to_string(), |b| {
         format!("{:.1} MB", b as f64 / 1e6)
     });
-    println!(
+    outln!(
         "memory     roadmap {:.2} MB ({per_node:.1} bytes/node), peak resident {peak}",
         memory / 1e6
     );
     if let Some(s) = runs.iter().find_map(|r| r.stopped.as_deref()) {
-        println!("note       a run stopped early: {s}");
+        outln!("note       a run stopped early: {s}");
     }
 }
 

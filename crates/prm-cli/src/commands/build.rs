@@ -311,7 +311,7 @@ fn report(
         if index.is_some() {
             v = job::merged(v, job::index_json(index));
         }
-        println!("{v}");
+        outln!("{v}");
         return;
     }
     let grown = match before {
@@ -336,7 +336,7 @@ fn report(
     } else {
         format!("{} edges", r.edge_count())
     };
-    println!(
+    outln!(
         "{verb} {}: {} nodes, {edges}, {} component{}{grown}, in {:.2} s (sampling and connecting {:.2} s, enhancement {:.2} s); {} samples drawn; file {}.{early}{lazy}",
         output.display(),
         r.node_count(),
@@ -349,7 +349,7 @@ fn report(
         job::human_bytes(size),
     );
     if let Some(decision) = index {
-        println!("{}", job::index_sentence(decision));
+        outln!("{}", job::index_sentence(decision));
     }
 }
 

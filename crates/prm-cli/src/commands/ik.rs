@@ -475,7 +475,7 @@ pub fn run(args: IkArgs) -> CliResult {
                     "reachable": false,
                     "reason": reason.to_string(),
                 });
-                println!("{v}");
+                outln!("{v}");
             }
             return Err(CliError::no_answer(message));
         }
@@ -517,9 +517,9 @@ pub fn run(args: IkArgs) -> CliResult {
                 })
                 .collect();
         }
-        println!("{v}");
+        outln!("{v}");
     } else {
-        print!(
+        out!(
             "{}",
             table(&name, &pose, &solutions, &marked, &kept, args.check)
         );

@@ -60,7 +60,7 @@ pub fn run(args: InfoArgs) -> CliResult {
         ),
     };
     if args.json {
-        println!(
+        outln!(
             "{}",
             json!({
                 "file": origin,
@@ -91,19 +91,20 @@ pub fn run(args: InfoArgs) -> CliResult {
         );
         return Ok(());
     }
-    println!("file       {origin} ({})", job::human_bytes(info.file_len));
-    println!(
+    outln!("file       {origin} ({})", job::human_bytes(info.file_len));
+    outln!(
         "format     version {}, written by prm {}",
-        info.format_version, info.prm_version
+        info.format_version,
+        info.prm_version
     );
-    println!(
+    outln!(
         "scene      {} ({}, {} dof, {} obstacles)",
         scene.name().unwrap_or("unnamed"),
         scene.robot().kind_name(),
         info.dof,
         scene.obstacles().len()
     );
-    println!(
+    outln!(
         "planner    {} samples, {connection}, seed {}, metric {}, sampler {}{}, {} edge checking{}",
         o.samples,
         o.seed,
@@ -116,7 +117,7 @@ pub fn run(args: InfoArgs) -> CliResult {
             .filter(|_| matches!(scene.robot(), prm_scene::Robot::PlanarArm(_)))
             .map_or_else(String::new, |c| format!(" ({c} arm motions)"))
     );
-    println!(
+    outln!(
         "roadmap    {} nodes ({} invalid), {} edges, {} component{}",
         info.nodes,
         info.invalid_nodes,
@@ -124,16 +125,18 @@ pub fn run(args: InfoArgs) -> CliResult {
         info.components,
         if info.components == 1 { "" } else { "s" }
     );
-    println!(
+    outln!(
         "edges      {} valid, {} invalid, {} unchecked",
-        c.valid, c.invalid, c.unchecked
+        c.valid,
+        c.invalid,
+        c.unchecked
     );
-    println!(
+    outln!(
         "history    {} samples drawn, {} enhancement round{}",
         info.samples_drawn,
         info.enhance_rounds,
         if info.enhance_rounds == 1 { "" } else { "s" }
     );
-    println!("index      {}", index.0);
+    outln!("index      {}", index.0);
     Ok(())
 }

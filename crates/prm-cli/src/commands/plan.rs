@@ -115,7 +115,7 @@ pub fn run(args: PlanArgs) -> CliResult {
     }
 
     if args.json {
-        println!("{}", plan_json(&report, options.roadmap.seed, &loaded));
+        outln!("{}", plan_json(&report, options.roadmap.seed, &loaded));
     } else {
         print_summary(&report, &loaded, timed.as_ref());
     }
@@ -173,7 +173,7 @@ fn print_summary(
 ) {
     let scene = &loaded.scene;
     let r = &report.roadmap;
-    println!(
+    outln!(
         "scene      {} ({}, {} dof, {} obstacles)",
         scene.name().unwrap_or(&loaded.origin),
         scene.robot().kind_name(),
@@ -181,7 +181,7 @@ fn print_summary(
         scene.obstacles().len()
     );
     let merged: usize = report.enhancements.iter().map(|e| e.merges()).sum();
-    println!(
+    outln!(
         "roadmap    {} nodes, {} edges, {} component{} ({} samples drawn, enhancement merged {})",
         r.node_count(),
         r.edge_count(),
@@ -191,17 +191,17 @@ fn print_summary(
         merged
     );
     match report.path() {
-        Some(path) => println!(
+        Some(path) => outln!(
             "path       {} waypoints, length {:.4} (raw {:.4}, {} waypoints)",
             path.len(),
             path.length(),
             report.raw_path().map_or(0.0, |p| p.length()),
             report.raw_path().map_or(0, |p| p.len()),
         ),
-        None => println!("path       none: {}", report.outcome),
+        None => outln!("path       none: {}", report.outcome),
     }
     let t = &report.timings;
-    println!(
+    outln!(
         "time       build {:.1} ms, enhance {:.1} ms, query {:.2} ms, smooth {:.1} ms",
         ms(t.build),
         ms(t.enhance),
@@ -209,17 +209,20 @@ fn print_summary(
         ms(t.smooth)
     );
     let counts = loaded.checkers.checker().checks();
-    println!(
+    outln!(
         "checks     {} configurations, {} motions",
-        counts.configurations, counts.motions
+        counts.configurations,
+        counts.motions
     );
     if let Some(t) = timed {
         match &t.file {
-            Some(f) => println!(
+            Some(f) => outln!(
                 "trajectory {:.4} s, written to {} ({} rows)",
-                t.duration, f, t.rows
+                t.duration,
+                f,
+                t.rows
             ),
-            None => println!("trajectory {:.4} s", t.duration),
+            None => outln!("trajectory {:.4} s", t.duration),
         }
     }
 }

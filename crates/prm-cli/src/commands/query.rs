@@ -325,7 +325,7 @@ fn reason_of(o: &QueryOutcome) -> Option<NoPathReason> {
 pub fn run(args: QueryArgs) -> CliResult {
     let mut ready = prepare(&args.roadmap, args.scene.as_deref(), args.threads)?;
     if let (Some(rv), false) = (&ready.revalidation, args.json) {
-        println!("{}", rv.sentence());
+        outln!("{}", rv.sentence());
     }
     let queries: Vec<QueryLine> = match &args.queries {
         Some(file) => read_queries(file, &ready.scene.scene)?,
@@ -346,7 +346,7 @@ pub fn run(args: QueryArgs) -> CliResult {
             .map(|saved| (saved, None))
     };
     if let (Some(decision), false) = (&index, args.json) {
-        println!("{}", job::index_sentence(decision));
+        outln!("{}", job::index_sentence(decision));
     }
     let mut answers = Vec::with_capacity(queries.len());
     let roadmap = &mut ready.file.roadmap;
@@ -374,7 +374,7 @@ pub fn run(args: QueryArgs) -> CliResult {
     }
     for (i, a) in answers.iter().enumerate() {
         if args.json {
-            println!("{}", answer_json(a, &ready, batch.then_some(i + 1)));
+            outln!("{}", answer_json(a, &ready, batch.then_some(i + 1)));
         } else if batch {
             print_batch_line(i + 1, queries[i].0, a);
         } else {
@@ -394,7 +394,7 @@ pub fn run(args: QueryArgs) -> CliResult {
         };
         let worst = times.last().copied().unwrap_or(0.0);
         if args.json {
-            eprintln!(
+            errln!(
                 "{}",
                 job::merged(
                     json!({
@@ -409,7 +409,7 @@ pub fn run(args: QueryArgs) -> CliResult {
                 )
             );
         } else {
-            println!(
+            outln!(
                 "summary    {} queries: {} solved, {} unsolved; query time median {:.3} ms, worst {:.3} ms; roadmap loaded in {:.1} ms",
                 answers.len(),
                 answers.len() - unsolved,
@@ -449,7 +449,7 @@ fn print_single(a: &Answer, ready: &Ready) {
     } else {
         String::new()
     };
-    println!(
+    outln!(
         "roadmap    {} ({}): {} nodes, {} edges{invalid}, {} component{} (loaded in {:.1} ms)",
         ready.file.origin,
         job::human_bytes(ready.file.file_bytes),
@@ -460,39 +460,40 @@ fn print_single(a: &Answer, ready: &Ready) {
         ms(ready.file.load_time)
     );
     match a.path() {
-        Some(p) => println!(
+        Some(p) => outln!(
             "path       {} waypoints, length {:.4} (raw {:.4}, {} waypoints)",
             p.len(),
             p.length(),
             a.outcome.path().map_or(0.0, |p| p.length()),
             a.outcome.path().map_or(0, |p| p.len())
         ),
-        None => println!(
+        None => outln!(
             "path       none: {}",
             reason_of(&a.outcome).map_or_else(String::new, |r| r.to_string())
         ),
     }
-    println!(
+    outln!(
         "time       query {:.3} ms, smooth {:.1} ms",
         ms(a.query_time),
         ms(a.smooth_time)
     );
-    println!(
+    outln!(
         "checks     {} configurations, {} motions",
-        a.configurations, a.motions
+        a.configurations,
+        a.motions
     );
 }
 
 fn print_batch_line(i: usize, line: usize, a: &Answer) {
     match a.path() {
-        Some(p) => println!(
+        Some(p) => outln!(
             "query {i:<4} line {line}: found, {} waypoints, length {:.4} (raw {:.4}), {:.3} ms",
             p.len(),
             p.length(),
             a.outcome.path().map_or(0.0, |p| p.length()),
             ms(a.query_time)
         ),
-        None => println!(
+        None => outln!(
             "query {i:<4} line {line}: no path: {}, {:.3} ms",
             reason_of(&a.outcome).map_or_else(String::new, |r| r.to_string()),
             ms(a.query_time)

@@ -110,7 +110,7 @@ pub fn run(args: RenderArgs) -> CliResult {
     {
         // drawing a roadmap over a changed scene is a use (see prm query --scene), but
         // should not happen unnoticed
-        eprintln!(
+        errln!(
             "note: {} was built for scene '{}', whose robot, bounds or obstacles differ from {}'s; its nodes and edges are drawn as saved, not revalidated",
             f.origin,
             f.scene.name().unwrap_or("unnamed"),

@@ -59,12 +59,12 @@ pub fn run(args: UpdateArgs) -> CliResult {
         if let Some(rv) = &ready.revalidation {
             v["revalidation"] = rv.json();
         }
-        println!("{v}");
+        outln!("{v}");
     } else {
         if let Some(rv) = &ready.revalidation {
-            println!("{}", rv.sentence());
+            outln!("{}", rv.sentence());
         }
-        println!(
+        outln!(
             "saved {} for {}: {} nodes ({} invalid), {} edges ({} valid, {} invalid, {} unchecked), {} component{}; file {}",
             output.display(),
             ready.scene.origin,

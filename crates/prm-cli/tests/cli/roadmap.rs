@@ -642,3 +642,44 @@ fn build_index_is_saved_and_used() {
     let q = query(&f, &["--no-smooth"]);
     assert!(!stdout(&q).contains("index "), "{}", stdout(&q));
 }
+
+/// Runs `prm` with its standard output closed before it prints (`| head -0`) or on a full
+/// device: it must neither panic nor lose the file it saves.
+fn with_stdout(args: &[&str], stdout: std::process::Stdio) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_prm"))
+        .args(args)
+        .current_dir(root())
+        .stdout(stdout)
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .expect("the prm binary runs")
+}
+
+#[test]
+fn closed_or_full_standard_output_is_not_a_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "np.roadmap",
+        &["--samples", "300"],
+    );
+    let r = r.to_str().unwrap();
+    // a pipe whose reader is gone: the output is dropped, the save still happens
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let o = with_stdout(&["query", r, "--index", "--save"], writer.into());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+    assert!(stdout(&prm(&["info", r])).contains("contraction hierarchy"));
+    // a full device: one sentence, exit 2
+    if let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") {
+        let o = with_stdout(&["info", r], full.into());
+        assert_eq!(o.status.code(), Some(2));
+        assert!(
+            stderr(&o).contains("cannot write to standard output"),
+            "{}",
+            stderr(&o)
+        );
+    }
+}

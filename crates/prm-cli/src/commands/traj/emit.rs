@@ -231,16 +231,10 @@ pub fn emit_marked(
     };
     match &out.output {
         Some(path) => write_atomic(path, text.as_bytes())?,
-        None => {
-            use std::io::Write;
-            let mut so = std::io::stdout().lock();
-            // A closed pipe (e.g. `| head`) is not an error worth reporting.
-            let _ = so.write_all(text.as_bytes());
-            let _ = so.flush();
-        }
+        None => crate::output::write_stdout(text.as_bytes()),
     }
     if !(format == Format::Json && out.output.is_none()) {
-        eprintln!("{summary}");
+        errln!("{summary}");
     }
     Ok(())
 }
