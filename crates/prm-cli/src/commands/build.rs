@@ -91,27 +91,28 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
     let ctx = loaded.checkers.context();
     let mut bar = ProgressReporter::new(options.roadmap.samples >= 2000);
     let t = Instant::now();
-    let (roadmap, build_time, enhance_time) = job::with_threads(args.planner.threads, || {
-        let built = if args.lazy {
-            Roadmap::build_lazy(&ctx, &options.roadmap, &termination, &mut |p| bar.update(p))
-        } else {
-            let rejected = if args.discard_rejected {
-                RejectedEdges::Discard
+    let (roadmap, build_time, enhance_time, stopped) =
+        job::with_threads(args.planner.threads, || {
+            let how = if args.lazy {
+                (RejectedEdges::Discard, EdgeChecking::Lazy)
+            } else if args.discard_rejected {
+                (RejectedEdges::Discard, EdgeChecking::Eager)
             } else {
-                RejectedEdges::Keep
+                (RejectedEdges::Keep, EdgeChecking::Eager)
             };
-            Roadmap::build_with(&ctx, &options.roadmap, rejected, &termination, &mut |p| {
-                bar.update(p)
-            })
-        };
-        let mut roadmap = built?;
-        let build_time = t.elapsed();
-        let t = Instant::now();
-        roadmap.enhance(&ctx, &options.enhance, &termination, &mut |p| bar.update(p))?;
-        Ok::<_, prm_core::BuildRoadmapError>((roadmap, build_time, t.elapsed()))
-    })?
-    .map_err(|e| CliError::input(format!("{}: {e}", loaded.origin)))?;
-    let stopped = stopped_by(&termination, &roadmap);
+            let (mut roadmap, grown) =
+                Roadmap::build_reporting(&ctx, &options.roadmap, how, &termination, &mut |p| {
+                    bar.update(p)
+                })?;
+            let build_time = t.elapsed();
+            let t = Instant::now();
+            let enhanced =
+                roadmap.enhance(&ctx, &options.enhance, &termination, &mut |p| bar.update(p))?;
+            let stopped = grown.stopped.or(enhanced.stopped);
+            Ok::<_, prm_core::BuildRoadmapError>((roadmap, build_time, t.elapsed(), stopped))
+        })?
+        .map_err(|e| CliError::input(format!("{}: {e}", loaded.origin)))?;
+    let stopped = stopped.or_else(|| stopped_by(&termination, &roadmap));
     bar.finish();
     let index = args.index.then(|| job::prepare_index(&roadmap));
     let size = job::save_roadmap(&output, &roadmap, &loaded.scene, &loaded.checkers)?;
@@ -158,15 +159,17 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
     let mut bar = ProgressReporter::new(extra >= 2000);
     let roadmap = &mut saved.roadmap;
     let t = Instant::now();
-    let (build_time, enhance_time) = job::with_threads(args.planner.threads, || {
-        roadmap.grow(&ctx, extra, &termination, &mut |p| bar.update(p))?;
+    let (build_time, enhance_time, stopped) = job::with_threads(args.planner.threads, || {
+        let grown = roadmap.grow(&ctx, extra, &termination, &mut |p| bar.update(p))?;
         let build_time = t.elapsed();
         let t = Instant::now();
-        roadmap.enhance(&ctx, &options.enhance, &termination, &mut |p| bar.update(p))?;
-        Ok::<_, prm_core::BuildRoadmapError>((build_time, t.elapsed()))
+        let enhanced =
+            roadmap.enhance(&ctx, &options.enhance, &termination, &mut |p| bar.update(p))?;
+        let stopped = grown.stopped.or(enhanced.stopped);
+        Ok::<_, prm_core::BuildRoadmapError>((build_time, t.elapsed(), stopped))
     })?
     .map_err(|e| CliError::input(format!("{}: {e}", saved.origin)))?;
-    let stopped = stopped_by(&termination, &saved.roadmap);
+    let stopped = stopped.or_else(|| stopped_by(&termination, &saved.roadmap));
     bar.finish();
     let output = args.output.clone().unwrap_or_else(|| file.to_path_buf());
     let index = args.index.then(|| job::prepare_index(&saved.roadmap));

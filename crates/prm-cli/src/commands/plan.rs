@@ -155,6 +155,7 @@ pub fn plan_json(report: &PlanReport, seed: u64, loaded: &LoadedScene) -> serde_
         },
         "seed": seed,
         "samples_drawn": report.samples_drawn,
+        "stopped": stopped_early(report).map(|s| s.to_string()),
         "collision_checks": {
             "configurations": counts.configurations,
             "motions": counts.motions,
@@ -164,6 +165,15 @@ pub fn plan_json(report: &PlanReport, seed: u64, loaded: &LoadedScene) -> serde_
         v["reason"] = json!(report.outcome.to_string());
     }
     v
+}
+
+/// Why the roadmap stopped growing before its sample count (a deadline, a sample budget),
+/// if it did: said even when a path was found on what was built.
+fn stopped_early(report: &PlanReport) -> Option<prm_core::StopReason> {
+    let grown = report.growth.iter().filter_map(|g| g.stopped);
+    grown
+        .chain(report.enhancements.iter().filter_map(|e| e.stopped))
+        .next()
 }
 
 fn print_summary(
@@ -181,8 +191,11 @@ fn print_summary(
         scene.obstacles().len()
     );
     let merged: usize = report.enhancements.iter().map(|e| e.merges()).sum();
+    let early = stopped_early(report).map_or_else(String::new, |s| {
+        format!("; the roadmap stopped growing early: {s}")
+    });
     outln!(
-        "roadmap    {} nodes, {} edges, {} component{} ({} samples drawn, enhancement merged {})",
+        "roadmap    {} nodes, {} edges, {} component{} ({} samples drawn, enhancement merged {}){early}",
         r.node_count(),
         r.edge_count(),
         r.component_count(),

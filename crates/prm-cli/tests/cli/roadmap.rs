@@ -317,6 +317,30 @@ fn build_says_when_its_budget_stopped_it() {
     assert_eq!(v["stopped"], "the sample budget was used up");
     let (_, out) = build_output(&dir, "scenes/maze.toml", "n.roadmap", &["--samples", "300"]);
     assert!(!stdout(&out).contains("Stopped early"), "{}", stdout(&out));
+    // a deadline that the next round would not fit in (10^6 samples cannot be built in
+    // 10 ms) is said too, though the deadline itself may not have passed when it stopped
+    let (_, out) = build_output(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "t.roadmap",
+        &["--samples", "1000000", "--timeout", "0.01", "--json"],
+    );
+    let v = json_of(&stdout(&out));
+    assert_eq!(v["stopped"], "the time limit was reached");
+    let o = prm(&[
+        "plan",
+        "scenes/narrow-passage.toml",
+        "--samples",
+        "1000000",
+        "--timeout",
+        "0.01",
+        "--no-smooth",
+    ]);
+    assert!(
+        stdout(&o).contains("the roadmap stopped growing early: the time limit was reached"),
+        "{}",
+        stdout(&o)
+    );
 }
 
 #[test]

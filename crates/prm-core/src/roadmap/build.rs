@@ -135,15 +135,40 @@ impl Roadmap {
         termination: &Termination,
         progress: &mut dyn FnMut(Progress) -> Control,
     ) -> Result<Self, BuildRoadmapError> {
+        Self::build_reporting(
+            ctx,
+            options,
+            (rejected, EdgeChecking::Eager),
+            termination,
+            progress,
+        )
+        .map(|(roadmap, _)| roadmap)
+    }
+
+    /// [`build_with`](Self::build_with) (or [`build_lazy`](Self::build_lazy) with
+    /// [`EdgeChecking::Lazy`]) that also returns what the growth did, in particular why it
+    /// stopped early (a deadline, a sample budget, a cancellation), which the roadmap alone
+    /// does not tell: a deadline that a next round was not started for has not passed yet.
+    ///
+    /// # Errors
+    /// As [`build`](Self::build).
+    pub fn build_reporting(
+        ctx: &PlanningContext<'_>,
+        options: &RoadmapOptions,
+        (rejected, checking): (RejectedEdges, EdgeChecking),
+        termination: &Termination,
+        progress: &mut dyn FnMut(Progress) -> Control,
+    ) -> Result<(Self, GrowReport), BuildRoadmapError> {
         let mut roadmap = Roadmap::empty(ctx, options)?;
         roadmap.set_rejected_edges(rejected);
+        roadmap.set_checking(checking);
         let report = roadmap.grow(ctx, options.samples, termination, progress)?;
         if roadmap.node_count() == 0 && options.samples > 0 && report.stopped.is_none() {
             return Err(BuildRoadmapError::NoValidSamples {
                 attempts: report.samples_drawn,
             });
         }
-        Ok(roadmap)
+        Ok((roadmap, report))
     }
 
     /// Adds up to `extra_samples` collision-free nodes and connects them (to each other and to

@@ -6,7 +6,7 @@ use crate::control::{Control, Progress, Termination};
 use crate::error::{BuildRoadmapError, QueryError};
 use crate::options::{QueryOptions, RoadmapOptions};
 
-use super::{EdgeChecking, EdgeState, QueryOutcome, Roadmap};
+use super::{EdgeChecking, EdgeState, QueryOutcome, RejectedEdges, Roadmap};
 
 impl Roadmap {
     /// Builds a Lazy PRM: like [`build`](Self::build), nodes are sampled collision-free, but
@@ -28,15 +28,14 @@ impl Roadmap {
         termination: &Termination,
         progress: &mut dyn FnMut(Progress) -> Control,
     ) -> Result<Self, BuildRoadmapError> {
-        let mut roadmap = Roadmap::empty(ctx, options)?;
-        roadmap.set_checking(EdgeChecking::Lazy);
-        let report = roadmap.grow(ctx, options.samples, termination, progress)?;
-        if roadmap.node_count() == 0 && options.samples > 0 && report.stopped.is_none() {
-            return Err(BuildRoadmapError::NoValidSamples {
-                attempts: report.samples_drawn,
-            });
-        }
-        Ok(roadmap)
+        Self::build_reporting(
+            ctx,
+            options,
+            (RejectedEdges::Discard, EdgeChecking::Lazy),
+            termination,
+            progress,
+        )
+        .map(|(roadmap, _)| roadmap)
     }
 
     /// Answers a query like [`query`](Self::query) and keeps what it learned: every unchecked
