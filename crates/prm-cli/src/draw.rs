@@ -127,15 +127,24 @@ fn obstacles(scene: &Scene, proj: Projection) -> Vec<Shape> {
 /// The roadmap's nodes (at most [`MAX_DRAWN_NODES`]) and edges among them, mapped by `f`.
 fn roadmap_drawing(roadmap: &Roadmap, f: impl Fn(&[f64]) -> [f64; 2]) -> RoadmapDrawing {
     let n = roadmap.node_count().min(MAX_DRAWN_NODES);
-    let nodes = roadmap.nodes().take(n).map(|(_, q)| f(q)).collect();
-    // invalid edges (kept for revalidation) are not part of the roadmap a query uses
+    // invalid nodes and edges (kept for revalidation) are not part of the roadmap a query
+    // uses: they are not drawn (an invalid node would show as a component of its own)
+    let mut drawn = vec![usize::MAX; n];
+    let mut nodes = Vec::with_capacity(n);
+    for (id, q) in roadmap.nodes().take(n) {
+        if roadmap.node_state(id) != Some(prm_core::NodeState::Invalid) {
+            drawn[id.index()] = nodes.len();
+            nodes.push(f(q));
+        }
+    }
     let edges = roadmap
         .edges()
         .enumerate()
         .filter(|(e, _)| roadmap.edge_state(*e) != Some(prm_core::EdgeState::Invalid))
-        .map(|(_, (a, b, _))| (a, b))
-        .filter(|(a, b)| a.index() < n && b.index() < n)
-        .map(|(a, b)| (a.index(), b.index()))
+        .filter_map(|(_, (a, b, _))| {
+            let (a, b) = (*drawn.get(a.index())?, *drawn.get(b.index())?);
+            (a != usize::MAX && b != usize::MAX).then_some((a, b))
+        })
         .collect();
     RoadmapDrawing::from_edges(nodes, edges)
 }

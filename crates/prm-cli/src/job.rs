@@ -214,10 +214,15 @@ pub fn query_of(loaded: &LoadedScene, flags: &QueryFlags) -> CliResult<(Vec<f64>
     };
     let start = pick(&flags.start, "start", from_scene.map(|q| &q.start))?;
     let goal = pick(&flags.goal, "goal", from_scene.map(|q| &q.goal))?;
-    loaded
-        .scene
-        .check_query(&start, &goal)
-        .map_err(|e| CliError::input(format!("{}: {e}", loaded.origin)))?;
+    loaded.scene.check_query(&start, &goal).map_err(|e| {
+        // an end taken from the scene file is named by its key there
+        let given = match e.which() {
+            "start" => flags.start.is_some(),
+            _ => flags.goal.is_some(),
+        };
+        let key = if given { "" } else { "query." };
+        CliError::input(format!("{}: {key}{e}", loaded.origin))
+    })?;
     Ok((start, goal))
 }
 

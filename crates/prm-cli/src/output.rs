@@ -46,6 +46,12 @@ pub fn stdout_error() -> Option<&'static str> {
     STDOUT_ERROR.get().map(String::as_str)
 }
 
+/// `n` and `word`, plural unless `n` is 1: `1 waypoint`, `3 waypoints`.
+pub fn count(n: impl Into<f64>, word: &str) -> String {
+    let n = n.into();
+    format!("{n} {word}{}", if n == 1.0 { "" } else { "s" })
+}
+
 /// Writes `bytes` to `path` atomically (temp file in the same folder, fsync, rename).
 ///
 /// # Errors

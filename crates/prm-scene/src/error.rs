@@ -319,6 +319,18 @@ pub enum LoadSceneError {
     },
 }
 
+impl InvalidQueryError {
+    /// Which end is at fault: `start` or `goal`.
+    pub fn which(&self) -> &'static str {
+        match self {
+            InvalidQueryError::Dimension { which, .. }
+            | InvalidQueryError::NonFinite { which, .. }
+            | InvalidQueryError::OutOfBounds { which, .. }
+            | InvalidQueryError::InCollision { which, .. } => which,
+        }
+    }
+}
+
 impl LoadSceneError {
     /// The file or origin name the error is about.
     pub fn origin(&self) -> &str {

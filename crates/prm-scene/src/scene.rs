@@ -365,8 +365,12 @@ impl Scene {
             space,
         };
         if let Some(q) = raw.query {
+            // only the form here (dimension, finite values): bounds and collisions are
+            // checked where the query is used (`check_query`), so that a scene whose
+            // obstacles moved onto its old start still loads for building, revalidating or
+            // queries given other ends
             scene
-                .check_query(&q.start, &q.goal)
+                .check_query_form(&q.start, &q.goal)
                 .map_err(|source| LoadSceneError::Query {
                     origin: o(),
                     source,
@@ -394,7 +398,9 @@ impl Scene {
         &self.obstacles
     }
 
-    /// The `[query]`, if any.
+    /// The `[query]`, if any: of the robot's dimension and finite, but not checked against
+    /// the bounds or the obstacles, which [`check_query`](Self::check_query) does where it
+    /// is used (a scene whose obstacles moved onto its old start still loads).
     pub fn query(&self) -> Option<&Query> {
         self.query.as_ref()
     }
@@ -481,24 +487,10 @@ impl Scene {
     /// [`InvalidQueryError`] naming `start` or `goal`, the coordinate, and for collisions the
     /// obstacle: `goal (9, 9) collides with obstacle 2 'wall' (box)`.
     pub fn check_query(&self, start: &[f64], goal: &[f64]) -> Result<(), InvalidQueryError> {
+        self.check_query_form(start, goal)?;
         let checker = self.checker();
         for (which, q) in [("start", start), ("goal", goal)] {
-            let dof = self.robot.dof();
-            if q.len() != dof {
-                return Err(InvalidQueryError::Dimension {
-                    which,
-                    expected: dof,
-                    found: q.len(),
-                });
-            }
             for (coordinate, (&value, l)) in q.iter().zip(self.space.limits()).enumerate() {
-                if !value.is_finite() {
-                    return Err(InvalidQueryError::NonFinite {
-                        which,
-                        coordinate,
-                        value,
-                    });
-                }
                 if !l.contains(value) {
                     return Err(InvalidQueryError::OutOfBounds {
                         which,
@@ -514,6 +506,29 @@ impl Scene {
                     which,
                     config: q.to_vec(),
                     collision,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The part of [`check_query`](Self::check_query) a scene file's `[query]` must pass to
+    /// load: the dimension and finite values.
+    fn check_query_form(&self, start: &[f64], goal: &[f64]) -> Result<(), InvalidQueryError> {
+        for (which, q) in [("start", start), ("goal", goal)] {
+            let dof = self.robot.dof();
+            if q.len() != dof {
+                return Err(InvalidQueryError::Dimension {
+                    which,
+                    expected: dof,
+                    found: q.len(),
+                });
+            }
+            if let Some((coordinate, &value)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                return Err(InvalidQueryError::NonFinite {
+                    which,
+                    coordinate,
+                    value,
                 });
             }
         }

@@ -489,8 +489,8 @@ fn print_table(
     let edges = med(&|r| r.edges as f64);
     let memory = med(&|r| r.memory_bytes as f64);
     outln!(
-        "roadmap    {nodes} nodes, {edges} edges, {} components (medians; after build {} nodes, {} edges)",
-        med(&|r| r.components as f64),
+        "roadmap    {nodes} nodes, {edges} edges, {} (medians; after build {} nodes, {} edges)",
+        crate::output::count(med(&|r| r.components as f64), "component"),
         med(&|r| r.build_nodes as f64),
         med(&|r| r.build_edges as f64),
     );

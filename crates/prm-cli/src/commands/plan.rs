@@ -144,7 +144,7 @@ pub fn plan_json(report: &PlanReport, seed: u64, loaded: &LoadedScene) -> serde_
         "raw_path_length": report.raw_path().map(|p| p.length()),
         "roadmap": {
             "nodes": report.roadmap.node_count(),
-            "edges": report.roadmap.edge_count(),
+            "edges": crate::commands::query::usable_edges(&report.roadmap),
             "components": report.roadmap.component_count(),
         },
         "timings_ms": {
@@ -205,11 +205,11 @@ fn print_summary(
     );
     match report.path() {
         Some(path) => outln!(
-            "path       {} waypoints, length {:.4} (raw {:.4}, {} waypoints)",
-            path.len(),
+            "path       {}, length {:.4} (raw {:.4}, {})",
+            crate::output::count(path.len() as u32, "waypoint"),
             path.length(),
             report.raw_path().map_or(0.0, |p| p.length()),
-            report.raw_path().map_or(0, |p| p.len()),
+            crate::output::count(report.raw_path().map_or(0, |p| p.len()) as u32, "waypoint"),
         ),
         None => outln!("path       none: {}", report.outcome),
     }

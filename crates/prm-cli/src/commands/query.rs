@@ -120,7 +120,7 @@ impl Revalidation {
     pub fn sentence(&self) -> String {
         let r = &self.report;
         format!(
-            "revalidated against {} changed obstacle{}{}{}: {} node{} and {} edge{} changed state ({} nodes and {} edges re-checked), {} -> {} components, in {:.1} ms",
+            "revalidated against {} changed obstacle{}{}{}: {} node{} and {} edge{} changed state ({} nodes and {} edges re-checked), {} -> {}, in {:.1} ms",
             self.changed.len(),
             if self.changed.len() == 1 { "" } else { "s" },
             if self.changed.is_empty() {
@@ -140,7 +140,7 @@ impl Revalidation {
             r.nodes_checked,
             r.edges_checked,
             r.components_before,
-            r.components_after,
+            crate::output::count(r.components_after as u32, "component"),
             ms(self.time)
         )
     }
@@ -281,11 +281,12 @@ fn answer_json(a: &Answer, ready: &Ready, index: Option<usize>) -> serde_json::V
     let mut v = json!({
         "status": if a.found() { "found" } else { "no_path" },
         "path": path,
-        "path_length": a.path().map_or(0.0, |p| p.length()),
-        "raw_path_length": a.outcome.path().map_or(0.0, |p| p.length()),
+        "path_length": a.path().map(|p| p.length()),
+        "raw_path_length": a.outcome.path().map(|p| p.length()),
         "roadmap": {
             "nodes": r.node_count(),
-            "edges": r.edge_count(),
+            // the edges a query can use, as the text says (invalid ones are kept aside)
+            "edges": usable_edges(r),
             "components": r.component_count(),
         },
         "timings_ms": {
@@ -296,6 +297,8 @@ fn answer_json(a: &Answer, ready: &Ready, index: Option<usize>) -> serde_json::V
         },
         "seed": r.options().seed,
         "samples_drawn": r.samples_drawn(),
+        // (a saved roadmap does not grow here: it did not stop early)
+        "stopped": null,
         "collision_checks": {
             "configurations": a.configurations,
             "motions": a.motions,
@@ -312,6 +315,13 @@ fn answer_json(a: &Answer, ready: &Ready, index: Option<usize>) -> serde_json::V
         v["revalidation"] = rv.json();
     }
     v
+}
+
+/// The edges a query can use: valid and unchecked ones (a saved roadmap keeps its invalid
+/// edges for revalidation), as the text output counts them.
+pub fn usable_edges(r: &Roadmap) -> u64 {
+    let c = r.edge_state_counts();
+    c.valid + c.unchecked
 }
 
 fn reason_of(o: &QueryOutcome) -> Option<NoPathReason> {
@@ -461,11 +471,11 @@ fn print_single(a: &Answer, ready: &Ready) {
     );
     match a.path() {
         Some(p) => outln!(
-            "path       {} waypoints, length {:.4} (raw {:.4}, {} waypoints)",
-            p.len(),
+            "path       {}, length {:.4} (raw {:.4}, {})",
+            crate::output::count(p.len() as u32, "waypoint"),
             p.length(),
             a.outcome.path().map_or(0.0, |p| p.length()),
-            a.outcome.path().map_or(0, |p| p.len())
+            crate::output::count(a.outcome.path().map_or(0, |p| p.len()) as u32, "waypoint")
         ),
         None => outln!(
             "path       none: {}",
@@ -487,8 +497,8 @@ fn print_single(a: &Answer, ready: &Ready) {
 fn print_batch_line(i: usize, line: usize, a: &Answer) {
     match a.path() {
         Some(p) => outln!(
-            "query {i:<4} line {line}: found, {} waypoints, length {:.4} (raw {:.4}), {:.3} ms",
-            p.len(),
+            "query {i:<4} line {line}: found, {}, length {:.4} (raw {:.4}), {:.3} ms",
+            crate::output::count(p.len() as u32, "waypoint"),
             p.length(),
             a.outcome.path().map_or(0.0, |p| p.length()),
             ms(a.query_time)

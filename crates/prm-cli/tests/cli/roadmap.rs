@@ -707,3 +707,56 @@ fn closed_or_full_standard_output_is_not_a_panic() {
         );
     }
 }
+
+/// A scene change that puts an obstacle on the scene's `[query]` start: the scene still loads
+/// for building, revalidating and queries with other ends (the `[query]` is checked where it
+/// is used), and the nodes it invalidates are in no component.
+#[test]
+fn obstacle_on_the_old_start_and_invalid_nodes() {
+    let dir = tmp();
+    let text = std::fs::read_to_string(root().join("scenes/narrow-passage.toml")).unwrap();
+    assert!(text.contains("center = [3.0, 3.0]"));
+    let moved = dir.path().join("onto-start.toml");
+    std::fs::write(
+        &moved,
+        text.replacen("center = [3.0, 3.0]", "center = [1.0, 1.5]", 1),
+    )
+    .unwrap();
+    let moved = moved.to_str().unwrap();
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "np.roadmap",
+        &["--samples", "300"],
+    );
+    let f = f.to_str().unwrap();
+    let u = dir.path().join("u.roadmap");
+    let o = prm(&["update", f, "--scene", moved, "-o", u.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("1 -> 1 component,"), "{}", stdout(&o));
+    let r = Roadmap::load(&u).unwrap().roadmap;
+    assert!(r.invalid_node_count() > 0);
+    assert_eq!(r.component_count(), 1);
+    assert_eq!(r.components().len(), 1);
+    let info = stdout(&prm(&["info", u.to_str().unwrap()]));
+    assert!(info.contains("1 component"), "{info}");
+    // the scene's own start is refused where it is used, named by its key
+    let o = prm(&["plan", moved]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("query.start (1, 1) collides with obstacle 2 'rock-west'"),
+        "{}",
+        stderr(&o)
+    );
+    let o = prm(&["plan", moved, "--start", "2,8", "--goal", "9,9"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = prm(&[
+        "query", f, "--scene", moved, "--start", "2,8", "--goal", "9,9", "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // the JSON counts the usable edges, as the text does
+    let v = json_of(&stdout(&o));
+    let c = r.edge_state_counts();
+    assert_eq!(v["roadmap"]["edges"], c.valid + c.unchecked);
+    assert_eq!(v["roadmap"]["components"], 1);
+}

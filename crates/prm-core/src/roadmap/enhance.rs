@@ -155,11 +155,11 @@ impl Roadmap {
         Ok(run.report)
     }
 
-    /// One representative per component.
+    /// One representative per component (invalid nodes, each alone, are in none).
     fn roots(&self) -> Vec<u32> {
         let c = self.components_ref();
         (0..self.node_count() as u32)
-            .filter(|&i| c.find(i) == i)
+            .filter(|&i| c.find(i) == i && !self.node_invalid(i))
             .collect()
     }
 
@@ -179,7 +179,9 @@ impl Roadmap {
 
     /// Method 1: each smaller component to the largest.
     fn connect_to_largest(&mut self, run: &mut Run<'_, '_>) {
-        let groups = self.components_ref().groups();
+        let mut groups = self.components_ref().groups();
+        // an invalid node (each alone) is in no component: nothing to connect
+        groups.retain(|g| !(g.len() == 1 && self.node_invalid(g[0])));
         let Some(largest) = groups.first() else {
             return;
         };

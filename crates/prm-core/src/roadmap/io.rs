@@ -306,7 +306,8 @@ pub struct RoadmapInfo {
     pub nodes: u64,
     /// Edges (all states).
     pub edges: u64,
-    /// Connected components.
+    /// Connected components of the valid nodes (as
+    /// [`Roadmap::component_count`](super::Roadmap::component_count)).
     pub components: u64,
     /// Edges by state.
     pub edge_states: StateCounts,
@@ -646,7 +647,7 @@ impl Roadmap {
                     for v in [
                         n as u64,
                         m as u64,
-                        self.component_count() as u64,
+                        self.component_sets() as u64,
                         c.valid,
                         c.invalid,
                         c.unchecked,
@@ -886,7 +887,7 @@ impl Roadmap {
                 "the edge and node state counts disagree with the summary".into(),
             ));
         }
-        if roadmap.component_count() as u64 != summary.components
+        if roadmap.component_sets() as u64 != summary.components
             || labels
                 .chunks_exact(4)
                 .map(|c| u32_at(c, 0))
@@ -917,7 +918,7 @@ impl Roadmap {
             checking: summary.checking,
             nodes: n,
             edges: m,
-            components: summary.components,
+            components: roadmap.component_count() as u64,
             edge_states: summary.states,
             invalid_nodes: summary.invalid_nodes,
             samples_drawn: summary.samples_drawn,
@@ -1018,7 +1019,8 @@ pub fn read_info(path: &Path) -> Result<RoadmapInfo, LoadRoadmapError> {
         checking: summary.checking,
         nodes: summary.nodes,
         edges: summary.edges,
-        components: summary.components,
+        // the file counts every invalid node (always alone) as a component of its own
+        components: summary.components.saturating_sub(summary.invalid_nodes),
         edge_states: summary.states,
         invalid_nodes: summary.invalid_nodes,
         samples_drawn: summary.samples_drawn,

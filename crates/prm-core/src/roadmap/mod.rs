@@ -298,6 +298,10 @@ pub struct Roadmap {
     /// Edges by state, kept current.
     counts: StateCounts,
     components: Components,
+    /// Invalid nodes alone in their set of `components` (all of them: every edge at an
+    /// invalid node is invalid), which [`component_count`](Self::component_count) leaves
+    /// out; recomputed with the components.
+    isolated_invalid: usize,
     index: NeighborIndex,
     samples_drawn: u64,
     enhance_rounds: u64,
@@ -378,6 +382,7 @@ impl Roadmap {
             rejected: RejectedEdges::Discard,
             counts: StateCounts::default(),
             components: Components::default(),
+            isolated_invalid: 0,
             index: NeighborIndex::new(key_metric, key_len),
             samples_drawn: 0,
             enhance_rounds: 0,
@@ -456,9 +461,10 @@ impl Roadmap {
         self.edges.len()
     }
 
-    /// Number of connected components.
+    /// Number of connected components of the valid nodes (an invalid node, in collision
+    /// after a scene change, is in none: every edge at it is invalid).
     pub fn component_count(&self) -> usize {
-        self.components.count()
+        self.components.count() - self.isolated_invalid
     }
 
     /// The configuration of node `id` (empty if there is no such node).
@@ -494,8 +500,8 @@ impl Roadmap {
         self.components.same(a.0, b.0)
     }
 
-    /// Every connected component as a list of node ids (increasing), largest component first
-    /// (ties: the one with the smallest id first).
+    /// Every connected component of the valid nodes as a list of node ids (increasing),
+    /// largest component first (ties: the one with the smallest id first).
     ///
     /// # Complexity
     /// `O(n α(n))`.
@@ -503,6 +509,8 @@ impl Roadmap {
         self.components
             .groups()
             .into_iter()
+            // an invalid node is in no component (see `component_count`)
+            .filter(|g| !(g.len() == 1 && self.node_invalid(g[0])))
             .map(|g| g.into_iter().map(NodeId).collect())
             .collect()
     }
@@ -1034,11 +1042,13 @@ impl Roadmap {
             rejected: parts.rejected_edges,
             counts: StateCounts::default(),
             components,
+            isolated_invalid: 0,
             index,
             samples_drawn: parts.samples_drawn,
             enhance_rounds: parts.enhance_rounds,
         };
         roadmap.recount();
+        roadmap.isolated_invalid = roadmap.count_isolated_invalid();
         Ok(roadmap)
     }
 
@@ -1069,6 +1079,22 @@ impl Roadmap {
     /// Recomputes the components from the edges that are not invalid.
     pub(crate) fn rebuild_components(&mut self) {
         self.components = components_of(self.node_count(), &self.edges, &self.edge_states);
+        self.isolated_invalid = self.count_isolated_invalid();
+    }
+
+    /// Invalid nodes alone in their set of the components.
+    fn count_isolated_invalid(&self) -> usize {
+        self.node_states
+            .iter()
+            .enumerate()
+            .filter(|&(i, &s)| s == NodeState::Invalid && self.components.size_of(i as u32) == 1)
+            .count()
+    }
+
+    /// Connected components as the union-find counts them, invalid nodes (each alone)
+    /// included: the number a roadmap file stores.
+    pub(crate) fn component_sets(&self) -> usize {
+        self.components.count()
     }
 
     /// Sets the state of edge `e`, keeping the counts (not the components) current.

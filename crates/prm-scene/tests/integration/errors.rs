@@ -319,47 +319,59 @@ fn wrong_dimensions() {
 
 #[test]
 fn query_outside_bounds_or_in_collision() {
-    let e = err_of(BASE, "goal = [9.0, 1.0]", "goal = [9.0, 11.0]");
+    // a [query] must have the robot's dimension and finite values to load; its bounds and
+    // collisions are checked where it is used (`check_query`): a scene whose obstacles moved
+    // onto its old start still loads for building, revalidating or other queries
+    let checked = |from: &str, to: &str| {
+        let scene = load(&BASE.replacen(from, to, 1)).expect("loads");
+        let q = scene.query().expect("a query");
+        scene.check_query(&q.start, &q.goal).unwrap_err()
+    };
+    let e = checked("goal = [9.0, 1.0]", "goal = [9.0, 11.0]");
     assert!(
         matches!(
             e,
-            LoadSceneError::Query {
-                source: InvalidQueryError::OutOfBounds {
-                    which: "goal",
-                    coordinate: 1,
-                    ..
-                },
+            InvalidQueryError::OutOfBounds {
+                which: "goal",
+                coordinate: 1,
                 ..
             }
         ),
         "{e:?}"
     );
-    assert_message(
-        &e,
-        &["query.goal coordinate 1 is 11, outside its bounds [0, 10]"],
+    assert_eq!(e.which(), "goal");
+    assert_eq!(
+        e.to_string(),
+        "goal coordinate 1 is 11, outside its bounds [0, 10]"
     );
-    let e = err_of(BASE, "goal = [9.0, 1.0]", "goal = [5.0, 1.0]");
+    let e = checked("goal = [9.0, 1.0]", "goal = [5.0, 1.0]");
     assert!(
-        matches!(
-            e,
-            LoadSceneError::Query {
-                source: InvalidQueryError::InCollision { which: "goal", .. },
-                ..
-            }
-        ),
+        matches!(e, InvalidQueryError::InCollision { which: "goal", .. }),
         "{e:?}"
     );
     assert_eq!(
         e.to_string(),
-        "scenes/x.toml: query.goal (5, 1) collides with obstacle 0 'wall' (box)"
+        "goal (5, 1) collides with obstacle 0 'wall' (box)"
     );
-    let e = err_of(BASE, "start = [1.0, 1.0]", "start = [2.0, 8.5]");
+    let e = checked("start = [1.0, 1.0]", "start = [2.0, 8.5]");
     assert_eq!(
         e.to_string(),
-        "scenes/x.toml: query.start (2, 8.5) collides with obstacle 1 (circle)"
+        "start (2, 8.5) collides with obstacle 1 (circle)"
     );
-    let e = err_of(BASE, "goal = [9.0, 1.0]", "goal = [8.0, 8.0]");
+    let e = checked("goal = [9.0, 1.0]", "goal = [8.0, 8.0]");
     assert!(e.to_string().contains("obstacle 2 (polygon)"), "{e}");
+    // the form is checked on loading
+    let e = err_of(BASE, "goal = [9.0, 1.0]", "goal = [9.0]");
+    assert!(
+        matches!(
+            e,
+            LoadSceneError::Query {
+                source: InvalidQueryError::Dimension { which: "goal", .. },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
     // the same check for command-line queries
     let scene = load(BASE).unwrap();
     assert!(scene.check_query(&[1.0, 1.0], &[9.0, 1.0]).is_ok());
