@@ -41,13 +41,13 @@ pub struct PlannerFlags {
     #[arg(long, value_name = "C")]
     pub connect: Option<String>,
 
-    /// Stop growing the roadmap after drawing this many samples in all [default for plan: 20 x
-    /// samples; build: none].
+    /// Stop growing the roadmap after drawing this many samples in all [default: the scene's
+    /// max_samples, else for plan 20 x samples, for build none; build --extend: none].
     #[arg(long, value_name = "N")]
     pub max_samples: Option<u64>,
 
-    /// Stop growing the roadmap after this many seconds [default for plan: 10; build and
-    /// bench: none].
+    /// Stop growing the roadmap after this many seconds [default: the scene's timeout, else for
+    /// plan 10, for build and bench none; build --extend: none].
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub timeout: Option<f64>,
 

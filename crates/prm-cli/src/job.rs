@@ -56,6 +56,7 @@ pub fn load_scene_with(
     edge_check: Option<ArmEdgeCheck>,
 ) -> CliResult<LoadedScene> {
     let scene = Scene::from_path(path).map_err(|e| CliError::input(e.to_string()))?;
+    crate::output::note_input(path);
     let checkers = match (resolution, edge_check) {
         (None, None) => scene.checkers(),
         (r, c) => scene
@@ -226,11 +227,27 @@ pub fn query_of(loaded: &LoadedScene, flags: &QueryFlags) -> CliResult<(Vec<f64>
     Ok((start, goal))
 }
 
-/// Runs `f` on a rayon pool of `threads` workers (all cores when `None`).
+/// Worker threads allowed per core: more only cost memory (a stack each) and time, and
+/// thousands can exhaust what the process may map (the runtime then aborts).
+const MAX_THREADS_PER_CORE: usize = 4;
+
+/// The most worker threads `--threads` accepts: [`MAX_THREADS_PER_CORE`] per core, at least
+/// 64.
+fn max_threads() -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    (cores * MAX_THREADS_PER_CORE).max(64)
+}
+
+/// Runs `f` on a rayon pool of `threads` workers (all cores when `None`); more than
+/// [`max_threads`] is refused.
 pub fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> CliResult<T> {
     match threads {
         None => Ok(f()),
         Some(0) => Err(CliError::input("--threads is 0, but it must be at least 1")),
+        Some(n) if n > max_threads() => Err(CliError::input(format!(
+            "--threads {n} is more than this machine can use: at most {} ({MAX_THREADS_PER_CORE} per core; the result does not depend on the count)",
+            max_threads()
+        ))),
         Some(n) => {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(n)
@@ -346,6 +363,7 @@ pub fn save_roadmap(
     scene: &Scene,
     checkers: &SceneCheckers,
 ) -> CliResult<u64> {
+    crate::output::not_an_input(path)?;
     let resolution = checkers.space().resolution();
     let edge_check = checkers.checker().edge_check();
     let text = scene.to_toml_string().map_err(|e| {

@@ -46,6 +46,36 @@ pub fn stdout_error() -> Option<&'static str> {
     STDOUT_ERROR.get().map(String::as_str)
 }
 
+/// The input files read so far (scenes), canonical: no output may replace one.
+static INPUTS: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// Records `path` as an input of the command, which [`write_atomic`], roadmap saving and
+/// [`check_output`] then refuse to write over.
+pub fn note_input(path: &Path) {
+    if let (Ok(p), Ok(mut inputs)) = (std::fs::canonicalize(path), INPUTS.lock()) {
+        inputs.push(p);
+    }
+}
+
+/// An error when writing `path` would replace an input file of the command (`-o
+/// scene.toml` given the scene itself).
+///
+/// # Errors
+/// A [`CliError`] (exit 2) naming the file.
+pub fn not_an_input(path: &Path) -> CliResult {
+    let Ok(target) = std::fs::canonicalize(path) else {
+        return Ok(()); // nothing there yet
+    };
+    let clash = INPUTS.lock().is_ok_and(|inputs| inputs.contains(&target));
+    if clash {
+        return Err(CliError::input(format!(
+            "cannot write {}: it is an input of this command (the scene), which would be replaced; choose another output",
+            path.display()
+        )));
+    }
+    Ok(())
+}
+
 /// `n` and `word`, plural unless `n` is 1: `1 waypoint`, `3 waypoints`.
 pub fn count(n: impl Into<f64>, word: &str) -> String {
     let n = n.into();
@@ -57,6 +87,7 @@ pub fn count(n: impl Into<f64>, word: &str) -> String {
 /// # Errors
 /// A [`CliError`] (exit 2) naming the file when it cannot be written.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult {
+    not_an_input(path)?;
     // One implementation serves roadmap files and every other output.
     prm_core::roadmap::io::write_atomic(path, bytes)
         .map_err(|e| CliError::input(format!("cannot write {}: {e}", path.display())))
@@ -70,6 +101,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult {
 /// # Errors
 /// A [`CliError`] (exit 2) naming `flag` and the path.
 pub fn check_output(flag: &str, path: &Path) -> CliResult {
+    not_an_input(path)?;
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),

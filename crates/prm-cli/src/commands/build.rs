@@ -63,9 +63,10 @@ pub fn run(args: BuildArgs) -> CliResult {
     }
 }
 
-/// The deadline of a build: only an explicit `--timeout` (growth-until-solved does not apply).
-fn termination(flags: &PlannerFlags) -> CliResult<Termination> {
-    match flags.timeout {
+/// The deadline of a build: `timeout` seconds (`--timeout`, or the scene's `timeout`), or
+/// none.
+fn termination(timeout: Option<f64>) -> CliResult<Termination> {
+    match timeout {
         None => Ok(Termination::none()),
         // (a timeout beyond what a `Duration` holds, about 5.8e11 years, is no deadline)
         Some(t) if t.is_finite() && t > 0.0 => {
@@ -85,9 +86,10 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
         Some(o) => o.clone(),
         None => default_output(scene_path)?,
     };
-    let mut termination = termination(&args.planner)?;
-    // (only the flag: a scene's max_samples is plan's budget for growing until solved)
-    termination.max_samples = args.planner.max_samples;
+    // the scene's [planner] keys are the defaults of the flags, as for plan and bench
+    let planner = loaded.scene.planner();
+    let mut termination = termination(args.planner.timeout.or(planner.timeout))?;
+    termination.max_samples = args.planner.max_samples.or(planner.max_samples);
     let ctx = loaded.checkers.context();
     let mut bar = ProgressReporter::new(options.roadmap.samples >= 2000);
     let t = Instant::now();
@@ -149,7 +151,8 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
         .planner
         .samples
         .unwrap_or(saved.roadmap.options().samples);
-    let mut termination = termination(&args.planner)?;
+    // (the flags only: the stored scene's budgets were the first build's)
+    let mut termination = termination(args.planner.timeout)?;
     if let Some(m) = args.planner.max_samples {
         // a budget for this extension's draws, on top of what the roadmap drew before
         termination.max_samples = Some(saved.roadmap.samples_drawn().saturating_add(m));

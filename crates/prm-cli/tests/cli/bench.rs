@@ -153,6 +153,7 @@ fn bad_input_exits_2() {
         vec!["bench", "scenes/narrow-passage.toml", "--samples", "0"],
         vec!["bench", "scenes/narrow-passage.toml", "--k", "0"],
         vec!["bench", "scenes/narrow-passage.toml", "--threads", "0"],
+        vec!["bench", "scenes/narrow-passage.toml", "--threads", "100000"],
         vec!["bench", "scenes/narrow-passage.toml", "--repeat", "-1"],
         vec!["bench", "scenes/narrow-passage.toml", "--connect", "tree"],
         vec!["bench", "scenes/does-not-exist.toml"],

@@ -317,6 +317,19 @@ fn build_says_when_its_budget_stopped_it() {
     assert_eq!(v["stopped"], "the sample budget was used up");
     let (_, out) = build_output(&dir, "scenes/maze.toml", "n.roadmap", &["--samples", "300"]);
     assert!(!stdout(&out).contains("Stopped early"), "{}", stdout(&out));
+    // the scene's [planner] max_samples is the default of the flag
+    let text = std::fs::read_to_string(root().join("scenes/maze.toml")).unwrap();
+    assert!(text.contains("[planner]\n"));
+    let budget = dir.path().join("budget.toml");
+    std::fs::write(
+        &budget,
+        text.replacen("[planner]\n", "[planner]\nmax_samples = 500\n", 1),
+    )
+    .unwrap();
+    let (_, out) = build_output(&dir, budget.to_str().unwrap(), "b.roadmap", &["--json"]);
+    let v = json_of(&stdout(&out));
+    assert_eq!(v["samples_drawn"], 500);
+    assert_eq!(v["stopped"], "the sample budget was used up");
     // a deadline that the next round would not fit in (10^6 samples cannot be built in
     // 10 ms) is said too, though the deadline itself may not have passed when it stopped
     let (_, out) = build_output(

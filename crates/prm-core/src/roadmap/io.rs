@@ -1093,8 +1093,13 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SaveRoadmapError> {
         name.to_string_lossy(),
         std::process::id()
     ));
+    // a file replaced keeps its permissions (the new one would otherwise get the defaults)
+    let keep = std::fs::metadata(path).ok().map(|m| m.permissions());
     let result = (|| -> std::io::Result<()> {
         let mut f = std::fs::File::create(&tmp)?;
+        if let Some(p) = keep {
+            f.set_permissions(p)?;
+        }
         f.write_all(bytes)?;
         f.flush()?;
         f.sync_all()?;
@@ -1546,6 +1551,25 @@ fn parse_options(b: &[u8]) -> Result<RoadmapOptions, LoadRoadmapError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A file replaced keeps its permissions; a new one gets the defaults.
+    #[cfg(unix)]
+    #[test]
+    fn replaced_files_keep_their_permissions() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = std::env::temp_dir().join(format!("prm-io-perm-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("r.bin");
+        std::fs::write(&f, b"old").unwrap();
+        std::fs::set_permissions(&f, std::fs::Permissions::from_mode(0o640)).unwrap();
+        write_atomic(&f, b"new").unwrap();
+        assert_eq!(std::fs::read(&f).unwrap(), b"new");
+        let mode = std::fs::metadata(&f).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, 0o640);
+        // nothing left beside it
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     #[test]
     fn xxh64_matches_published_values() {
