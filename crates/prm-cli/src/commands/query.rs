@@ -361,35 +361,48 @@ pub fn run(args: QueryArgs) -> CliResult {
     let mut answers = Vec::with_capacity(queries.len());
     let roadmap = &mut ready.file.roadmap;
     let checkers = &ready.scene.checkers;
-    let results = job::with_threads(args.threads, || {
-        let mut out = Vec::with_capacity(queries.len());
-        for (line, s, g) in &queries {
-            match answer(roadmap, checkers, s, g, !args.no_smooth) {
-                Ok(a) => out.push(a),
-                Err(e) => return Err((*line, e)),
-            }
-        }
-        Ok(out)
-    })?;
     let origin = args
         .queries
         .as_ref()
         .map_or_else(|| ready.scene.origin.clone(), |p| p.display().to_string());
-    match results {
-        Ok(a) => answers.extend(a),
-        Err((line, e)) if batch => {
-            return Err(CliError::input(format!("{origin} line {line}: {e}")));
-        }
-        Err((_, e)) => return Err(CliError::input(format!("{origin}: {e}"))),
-    }
-    for (i, a) in answers.iter().enumerate() {
+    let scene = &ready.scene.scene;
+    // per query: its answer, or why it cannot be asked (its start or goal outside the bounds
+    // or in an obstacle of this scene), which in a batch does not stop the others
+    let results = job::with_threads(args.threads, || {
+        queries
+            .iter()
+            .map(|(_, s, g)| {
+                scene.check_query(s, g).map_err(|e| e.to_string())?;
+                answer(roadmap, checkers, s, g, !args.no_smooth).map_err(|e| e.to_string())
+            })
+            .collect::<Vec<Result<Answer, String>>>()
+    })?;
+    let mut invalid: Vec<(usize, String)> = Vec::new();
+    for (i, (r, q)) in results.into_iter().zip(&queries).enumerate() {
+        let a = match r {
+            Ok(a) => a,
+            Err(e) if batch => {
+                if args.json {
+                    outln!(
+                        "{}",
+                        json!({"status": "invalid", "query": i + 1, "line": q.0, "reason": e})
+                    );
+                } else {
+                    outln!("query {:<4} line {}: invalid: {e}", i + 1, q.0);
+                }
+                invalid.push((q.0, e));
+                continue;
+            }
+            Err(e) => return Err(CliError::input(format!("{origin}: {e}"))),
+        };
         if args.json {
-            outln!("{}", answer_json(a, &ready, batch.then_some(i + 1)));
+            outln!("{}", answer_json(&a, &ready, batch.then_some(i + 1)));
         } else if batch {
-            print_batch_line(i + 1, queries[i].0, a);
+            print_batch_line(i + 1, q.0, &a);
         } else {
-            print_single(a, &ready);
+            print_single(&a, &ready);
         }
+        answers.push(a);
     }
     let unsolved = answers.iter().filter(|a| !a.found()).count();
     if batch {
@@ -408,9 +421,10 @@ pub fn run(args: QueryArgs) -> CliResult {
                 "{}",
                 job::merged(
                     json!({
-                        "queries": answers.len(),
+                        "queries": queries.len(),
                         "solved": answers.len() - unsolved,
                         "unsolved": unsolved,
+                        "invalid": invalid.len(),
                         "median_query_ms": median,
                         "worst_query_ms": worst,
                         "load_ms": ms(ready.file.load_time),
@@ -419,9 +433,14 @@ pub fn run(args: QueryArgs) -> CliResult {
                 )
             );
         } else {
+            let bad = if invalid.is_empty() {
+                String::new()
+            } else {
+                format!(", {} invalid", invalid.len())
+            };
             outln!(
-                "summary    {} queries: {} solved, {} unsolved; query time median {:.3} ms, worst {:.3} ms; roadmap loaded in {:.1} ms",
-                answers.len(),
+                "summary    {} queries: {} solved, {} unsolved{bad}; query time median {:.3} ms, worst {:.3} ms; roadmap loaded in {:.1} ms",
+                queries.len(),
                 answers.len() - unsolved,
                 unsolved,
                 median,
@@ -437,6 +456,13 @@ pub fn run(args: QueryArgs) -> CliResult {
             &ready.scene.scene,
             &ready.scene.checkers,
         )?;
+    }
+    if let Some((line, why)) = invalid.first() {
+        return Err(CliError::input(format!(
+            "{origin}: {} of {} queries cannot be asked in this scene (the others were answered), the first on line {line}: {why}",
+            invalid.len(),
+            queries.len()
+        )));
     }
     match (
         unsolved,
@@ -523,6 +549,15 @@ fn read_queries(path: &Path, scene: &Scene) -> CliResult<Vec<QueryLine>> {
     parse_queries(&text, &origin, scene)
 }
 
+/// A CSV cell without its surrounding spaces and double quotes.
+fn unquoted(cell: &str) -> &str {
+    let c = cell.trim();
+    match c.strip_prefix('"').and_then(|c| c.strip_suffix('"')) {
+        Some(inner) => inner.trim(),
+        None => c,
+    }
+}
+
 fn parse_queries(text: &str, origin: &str, scene: &Scene) -> CliResult<Vec<QueryLine>> {
     let dof = scene.robot().dof();
     let mut out = Vec::new();
@@ -533,7 +568,8 @@ fn parse_queries(text: &str, origin: &str, scene: &Scene) -> CliResult<Vec<Query
         if l.is_empty() || l.starts_with('#') {
             continue;
         }
-        let cells: Vec<&str> = l.split(',').map(str::trim).collect();
+        // (a cell in double quotes, as spreadsheets write them, is its content)
+        let cells: Vec<&str> = l.split(',').map(unquoted).collect();
         let parsed: Vec<Option<f64>> = cells
             .iter()
             .map(|c| c.parse::<f64>().ok().filter(|v| v.is_finite()))
@@ -566,10 +602,9 @@ fn parse_queries(text: &str, origin: &str, scene: &Scene) -> CliResult<Vec<Query
                 }
             }
         }
+        // (bounds and collisions are checked per query when it is answered: one start in
+        // a changed scene's obstacle does not stop the others)
         let goal = values.split_off(dof);
-        scene
-            .check_query(&values, &goal)
-            .map_err(|e| CliError::input(format!("{origin} line {line}: {e}")))?;
         out.push((line, values, goal));
     }
     if out.is_empty() {
@@ -637,8 +672,14 @@ mod tests {
             "{}",
             e.message
         );
-        let e = parse_queries("1,1,5,1\n", "q.csv", &scene()).unwrap_err();
-        assert!(e.message.starts_with("q.csv line 1: goal"), "{}", e.message);
+        // a goal in an obstacle is well-formed: it is refused when the query is answered
+        assert!(parse_queries("1,1,5,1\n", "q.csv", &scene()).is_ok());
         assert!(parse_queries("# nothing\n", "q.csv", &scene()).is_err());
+        // quoted cells, as spreadsheets write them
+        let q = parse_queries("\"1\",\"1\",\"9\",\"9\"\n2,2,8,8\n", "q.csv", &scene()).unwrap();
+        assert_eq!(q.len(), 2);
+        assert_eq!(q[0], (1, vec![1.0, 1.0], vec![9.0, 9.0]));
+        let q = parse_queries("\"sx\",\"sy\",\"gx\",\"gy\"\n2,2,8,8\n", "q.csv", &scene()).unwrap();
+        assert_eq!(q.len(), 1);
     }
 }

@@ -772,4 +772,59 @@ fn obstacle_on_the_old_start_and_invalid_nodes() {
     let c = r.edge_state_counts();
     assert_eq!(v["roadmap"]["edges"], c.valid + c.unchecked);
     assert_eq!(v["roadmap"]["components"], 1);
+    // in a batch, a query whose start is now in the obstacle does not stop the others
+    let q = dir.path().join("q.csv");
+    std::fs::write(&q, "1,1,9,9\n\"2\",\"8\",\"9\",\"9\"\n").unwrap();
+    let o = prm(&[
+        "query",
+        f,
+        "--scene",
+        moved,
+        "--queries",
+        q.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let out = stdout(&o);
+    assert!(
+        out.contains("line 1: invalid: start (1, 1) collides"),
+        "{out}"
+    );
+    assert!(out.contains("line 2: found"), "{out}");
+    assert!(
+        out.contains("2 queries: 1 solved, 0 unsolved, 1 invalid"),
+        "{out}"
+    );
+    assert!(
+        stderr(&o).contains("1 of 2 queries cannot be asked"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// `-o` naming the command's own scene is refused and the scene is left as it was.
+#[test]
+fn output_over_the_input_scene_is_refused() {
+    let dir = tmp();
+    let scene = dir.path().join("s.toml");
+    std::fs::copy(root().join("scenes/narrow-passage.toml"), &scene).unwrap();
+    let before = std::fs::read(&scene).unwrap();
+    let s = scene.to_str().unwrap();
+    let o = prm(&["build", s, "--samples", "100", "-o", s]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("it is an input of this command"),
+        "{}",
+        stderr(&o)
+    );
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "r.roadmap",
+        &["--samples", "100"],
+    );
+    let o = prm(&["update", f.to_str().unwrap(), "--scene", s, "-o", s]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = prm(&["plan", s, "--samples", "100", "-o", s]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(std::fs::read(&scene).unwrap(), before);
 }
