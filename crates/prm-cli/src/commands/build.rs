@@ -117,7 +117,9 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
     let stopped = stopped.or_else(|| stopped_by(&termination, &roadmap));
     bar.finish();
     let index = args.index.then(|| job::prepare_index(&roadmap));
+    let t = Instant::now();
     let size = job::save_roadmap(&output, &roadmap, &loaded.scene, &loaded.checkers)?;
+    let size = (size, t.elapsed());
     report(
         args.json,
         "built",
@@ -176,7 +178,9 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
     bar.finish();
     let output = args.output.clone().unwrap_or_else(|| file.to_path_buf());
     let index = args.index.then(|| job::prepare_index(&saved.roadmap));
+    let t = Instant::now();
     let size = job::save_roadmap(&output, &saved.roadmap, &saved.scene, &checkers)?;
+    let size = (size, t.elapsed());
     report(
         args.json,
         "extended",
@@ -282,7 +286,8 @@ fn stopped_by(termination: &Termination, r: &Roadmap) -> Option<StopReason> {
 }
 
 /// Prints what `prm build` made: the roadmap, the times of building and enhancing it, the
-/// file's size, the sizes before growing (`--extend`), the query index (`--index`) and why
+/// file's size and the time to write it (with the landmark table it stores, computed then),
+/// the sizes before growing (`--extend`), the query index (`--index`) and why
 /// it stopped early, if it did.
 #[allow(clippy::too_many_arguments)]
 fn report(
@@ -291,7 +296,7 @@ fn report(
     output: &Path,
     r: &Roadmap,
     (build, enhance): (Duration, Duration),
-    size: u64,
+    (size, saved): (u64, Duration),
     before: Option<(usize, usize)>,
     index: Option<&job::IndexDecision>,
     stopped: Option<StopReason>,
@@ -306,7 +311,7 @@ fn report(
             "components": r.component_count(),
             "checking": r.checking().name(),
             "samples_drawn": r.samples_drawn(),
-            "timings_ms": { "build": ms(build), "enhance": ms(enhance) },
+            "timings_ms": { "build": ms(build), "enhance": ms(enhance), "save": ms(saved) },
             "file_bytes": size,
             "stopped": stopped.map(|s| s.to_string()),
         });
@@ -343,7 +348,7 @@ fn report(
         format!("{} edges", r.edge_count())
     };
     outln!(
-        "{verb} {}: {} nodes, {edges}, {} component{}{grown}, in {:.2} s (sampling and connecting {:.2} s, enhancement {:.2} s); {} samples drawn; file {}.{early}{lazy}",
+        "{verb} {}: {} nodes, {edges}, {} component{}{grown}, in {:.2} s (sampling and connecting {:.2} s, enhancement {:.2} s); {} samples drawn; file {}, written in {:.2} s (with its landmark table).{early}{lazy}",
         output.display(),
         r.node_count(),
         r.component_count(),
@@ -353,6 +358,7 @@ fn report(
         enhance.as_secs_f64(),
         r.samples_drawn(),
         job::human_bytes(size),
+        saved.as_secs_f64(),
     );
     if let Some(decision) = index {
         outln!("{}", job::index_sentence(decision));
