@@ -6,8 +6,18 @@ use thiserror::Error;
 
 /// Formats a configuration as `(1, 2.5)`.
 pub(crate) fn fmt_config(q: &[f64]) -> String {
-    let parts: Vec<String> = q.iter().map(|v| v.to_string()).collect();
+    let parts: Vec<String> = q.iter().map(|&v| num(v)).collect();
     format!("({})", parts.join(", "))
+}
+
+/// A number as a message shows it: in scientific notation when very large or small (`1e300`
+/// rather than its 301 digits), else as Rust prints it.
+pub(crate) fn num(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && (v.abs() >= 1e16 || v.abs() < 1e-4) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 /// Why a polygon obstacle was rejected.
@@ -50,7 +60,12 @@ pub enum InvalidQueryError {
         value: f64,
     },
     /// A coordinate lies outside the bounds.
-    #[error("{which} coordinate {coordinate} is {value}, outside its bounds [{min}, {max}]")]
+    #[error(
+        "{which} coordinate {coordinate} is {}, outside its bounds [{}, {}]",
+        num(*value),
+        num(*min),
+        num(*max)
+    )]
     OutOfBounds {
         /// `start` or `goal`.
         which: &'static str,
