@@ -101,17 +101,21 @@ fn main() -> ExitCode {
     };
     let result = run(cli);
     // output that could not be written (other than to a closed pipe) fails a command that
-    // otherwise succeeded
-    let result = match (result, output::stdout_error()) {
-        (Ok(()), Some(e)) => Err(CliError::input(format!(
-            "cannot write to standard output: {e}"
-        ))),
-        (r, _) => r,
-    };
+    // otherwise succeeded, and is said beside any other error
+    let lost = output::stdout_error();
     match result {
-        Ok(()) => ExitCode::from(EXIT_OK),
+        Ok(()) => match lost {
+            None => ExitCode::from(EXIT_OK),
+            Some(l) => {
+                errln!("prm: cannot write to standard output: {l}");
+                ExitCode::from(EXIT_BAD_INPUT)
+            }
+        },
         Err(e) => {
             errln!("prm: {e}");
+            if let Some(l) = lost {
+                errln!("prm: and its output was lost: cannot write to standard output: {l}");
+            }
             e.exit_code()
         }
     }

@@ -86,6 +86,8 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
         Some(o) => o.clone(),
         None => default_output(scene_path)?,
     };
+    // before the work: an output that cannot be written (or would replace the scene)
+    crate::output::check_output("-o", &output)?;
     // the scene's [planner] keys are the defaults of the flags, as for plan and bench
     let planner = loaded.scene.planner();
     let mut termination = termination(args.planner.timeout.or(planner.timeout))?;
@@ -114,7 +116,8 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
             Ok::<_, prm_core::BuildRoadmapError>((roadmap, build_time, t.elapsed(), stopped))
         })?
         .map_err(|e| CliError::input(format!("{}: {e}", loaded.origin)))?;
-    let stopped = stopped.or_else(|| stopped_by(&termination, &roadmap));
+    // (what the growth and the enhancement said: a deadline passed during a last connection
+    // that was not cut stopped nothing)
     bar.finish();
     let index = args.index.then(|| job::prepare_index(&roadmap));
     let t = Instant::now();
@@ -174,7 +177,7 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
         Ok::<_, prm_core::BuildRoadmapError>((build_time, t.elapsed(), stopped))
     })?
     .map_err(|e| CliError::input(format!("{}: {e}", saved.origin)))?;
-    let stopped = stopped.or_else(|| stopped_by(&termination, &saved.roadmap));
+    // (as in `build`: what the growth and the enhancement said)
     bar.finish();
     let output = args.output.clone().unwrap_or_else(|| file.to_path_buf());
     let index = args.index.then(|| job::prepare_index(&saved.roadmap));
@@ -271,18 +274,6 @@ fn default_output(scene: &Path) -> CliResult<PathBuf> {
         ))
     })?;
     Ok(PathBuf::from(stem).with_extension("roadmap"))
-}
-
-/// Why a build or extension stopped before drawing all it was asked for: its budget of
-/// samples was used up or its deadline passed (checked after the work).
-fn stopped_by(termination: &Termination, r: &Roadmap) -> Option<StopReason> {
-    if termination.timed_out() {
-        Some(StopReason::Timeout)
-    } else if termination.samples_exhausted(r.samples_drawn()) {
-        Some(StopReason::SampleBudget)
-    } else {
-        None
-    }
 }
 
 /// Prints what `prm build` made: the roadmap, the times of building and enhancing it, the

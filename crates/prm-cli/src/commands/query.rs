@@ -459,7 +459,7 @@ pub fn run(args: QueryArgs) -> CliResult {
     }
     if let Some((line, why)) = invalid.first() {
         return Err(CliError::input(format!(
-            "{origin}: {} of {} queries cannot be asked in this scene (the others were answered), the first on line {line}: {why}",
+            "{origin}: {} of {} queries could not be answered (the others were), the first on line {line}: {why}",
             invalid.len(),
             queries.len()
         )));

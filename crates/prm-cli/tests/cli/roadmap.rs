@@ -795,7 +795,7 @@ fn obstacle_on_the_old_start_and_invalid_nodes() {
         "{out}"
     );
     assert!(
-        stderr(&o).contains("1 of 2 queries cannot be asked"),
+        stderr(&o).contains("1 of 2 queries could not be answered"),
         "{}",
         stderr(&o)
     );
@@ -827,4 +827,54 @@ fn output_over_the_input_scene_is_refused() {
     let o = prm(&["plan", s, "--samples", "100", "-o", s]);
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(std::fs::read(&scene).unwrap(), before);
+}
+
+/// Nodes left outside tighter bounds are invalid though collision-free: growing the roadmap
+/// afterwards gives them no edge (every edge at an invalid node stays invalid), so they stay
+/// out of every component and the counts agree everywhere.
+#[test]
+fn invalid_nodes_get_no_edges_when_the_roadmap_grows() {
+    let dir = tmp();
+    let text = std::fs::read_to_string(root().join("scenes/narrow-passage.toml")).unwrap();
+    let from = "bounds = [[0.0, 10.0], [0.0, 10.0]]";
+    assert!(text.contains(from));
+    let tight = dir.path().join("tight.toml");
+    std::fs::write(
+        &tight,
+        text.replacen(from, "bounds = [[0.0, 10.0], [0.0, 8.0]]", 1),
+    )
+    .unwrap();
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "np.roadmap",
+        &["--samples", "400"],
+    );
+    let f = f.to_str().unwrap();
+    let o = prm(&["update", f, "--scene", tight.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = prm(&["build", "--extend", f, "--samples", "400", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let said = json_of(&stdout(&o))["components"].as_u64().unwrap();
+    let r = Roadmap::load(Path::new(f)).unwrap().roadmap;
+    assert!(r.invalid_node_count() > 10, "{}", r.invalid_node_count());
+    for (e, (a, b, _)) in r.edges().enumerate() {
+        let at_invalid = [a, b]
+            .iter()
+            .any(|&v| r.node_state(v) == Some(prm_core::NodeState::Invalid));
+        if at_invalid {
+            assert_eq!(
+                r.edge_state(e),
+                Some(prm_core::EdgeState::Invalid),
+                "edge {e}"
+            );
+        }
+    }
+    assert_eq!(r.component_count(), r.components().len());
+    assert_eq!(said as usize, r.component_count());
+    let info = stdout(&prm(&["info", f]));
+    assert!(
+        info.contains(&format!(" {} component", r.component_count())),
+        "{info}"
+    );
 }

@@ -474,11 +474,12 @@ impl Roadmap {
                 break;
             }
             todo.clear();
-            todo.extend(
-                chunk
-                    .iter()
-                    .filter(|&&(a, b)| !forest || !self.components_ref().same(a, b)),
-            );
+            // (an invalid node, after a scene change, gets no edge: every edge at one is
+            // invalid, so it stays alone in the components)
+            todo.extend(chunk.iter().filter(|&&(a, b)| {
+                let joined = forest && self.components_ref().same(a, b);
+                !(joined || self.node_invalid(a) || self.node_invalid(b))
+            }));
             if self.checking == EdgeChecking::Lazy {
                 // Lazy PRM: no local-planner call now, the edge is checked when a path uses it
                 for &(a, b) in &todo {
@@ -651,7 +652,8 @@ impl Roadmap {
                         if b < a && lists.get((b - first) as usize).contains(&a) {
                             continue;
                         }
-                    } else if self.has_edge(a, b) {
+                    } else if self.has_edge(a, b) || self.node_invalid(b) {
+                        // (an invalid node, after a scene change, gets no edge)
                         continue;
                     }
                     pairs.push((a, b));
@@ -687,7 +689,8 @@ impl Roadmap {
                 let dup = if new.contains(&b) {
                     !seen.insert(key(a, b))
                 } else {
-                    self.has_edge(a, b)
+                    // (an invalid node, after a scene change, gets no edge)
+                    self.has_edge(a, b) || self.node_invalid(b)
                 };
                 if !dup {
                     pairs.push((a, b));

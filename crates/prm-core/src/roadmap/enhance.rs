@@ -240,6 +240,13 @@ impl Roadmap {
     /// Tries the pairs in order, straight line first then the potential field planner, until
     /// one joins its two components. Returns whether one did.
     fn try_join(&mut self, run: &mut Run<'_, '_>, pairs: &[(u32, u32)]) -> bool {
+        // an invalid node (after a scene change) is joined to nothing
+        let valid: Vec<(u32, u32)> = pairs
+            .iter()
+            .copied()
+            .filter(|&(u, v)| !self.node_invalid(u) && !self.node_invalid(v))
+            .collect();
+        let pairs = &valid[..];
         for &(u, v) in pairs {
             if self.components_ref().same(u, v) {
                 return true;
@@ -294,11 +301,15 @@ impl Roadmap {
             .min(cumulative.len() - 1) as u32
     }
 
+    /// Cumulative weights `1 / (1 + degree)` of the nodes, 0 for an invalid node (in
+    /// collision, or outside the bounds, after a scene change: nothing to connect).
     fn degree_weights(&self) -> Vec<f64> {
         let mut acc = 0.0;
         (0..self.node_count() as u32)
             .map(|i| {
-                acc += 1.0 / (1.0 + self.degree(NodeId(i)) as f64);
+                if !self.node_invalid(i) {
+                    acc += 1.0 / (1.0 + self.degree(NodeId(i)) as f64);
+                }
                 acc
             })
             .collect()
@@ -314,6 +325,9 @@ impl Roadmap {
                 return;
             }
             let c = self.biased_pick(&weights, &mut run.rng);
+            if self.node_invalid(c) {
+                return; // every node is invalid
+            }
             let key = self.key(c).to_vec();
             let k = (8 * want).max(32);
             self.index()
@@ -325,6 +339,7 @@ impl Roadmap {
                 }
                 let comp = self.components_ref().find(h.id);
                 if self.components_ref().same(c, h.id)
+                    || self.node_invalid(h.id)
                     || targets
                         .iter()
                         .any(|&(_, t)| self.components_ref().find(t) == comp)
@@ -376,6 +391,9 @@ impl Roadmap {
                     break;
                 }
                 let c = self.biased_pick(&weights, &mut run.rng);
+                if self.node_invalid(c) {
+                    break 'nodes; // every node is invalid
+                }
                 let center = self.node(NodeId(c)).to_vec();
                 for _ in 0..4 {
                     if run

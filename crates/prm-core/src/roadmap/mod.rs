@@ -464,7 +464,10 @@ impl Roadmap {
     /// Number of connected components of the valid nodes (an invalid node, in collision
     /// after a scene change, is in none: every edge at it is invalid).
     pub fn component_count(&self) -> usize {
-        self.components.count() - self.isolated_invalid
+        // (saturating: the invariant keeps them apart, a doctored file should not panic)
+        self.components
+            .count()
+            .saturating_sub(self.isolated_invalid)
     }
 
     /// The configuration of node `id` (empty if there is no such node).
