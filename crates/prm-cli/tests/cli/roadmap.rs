@@ -318,15 +318,14 @@ fn build_says_when_its_budget_stopped_it() {
     let (_, out) = build_output(&dir, "scenes/maze.toml", "n.roadmap", &["--samples", "300"]);
     assert!(!stdout(&out).contains("Stopped early"), "{}", stdout(&out));
     // the scene's [planner] max_samples is the default of the flag
-    let text = std::fs::read_to_string(root().join("scenes/maze.toml")).unwrap();
-    assert!(text.contains("[planner]\n"));
-    let budget = dir.path().join("budget.toml");
-    std::fs::write(
-        &budget,
-        text.replacen("[planner]\n", "[planner]\nmax_samples = 500\n", 1),
-    )
-    .unwrap();
-    let (_, out) = build_output(&dir, budget.to_str().unwrap(), "b.roadmap", &["--json"]);
+    let budget = edited_scene(
+        &dir,
+        "scenes/maze.toml",
+        "budget.toml",
+        "[planner]\n",
+        "[planner]\nmax_samples = 500\n",
+    );
+    let (_, out) = build_output(&dir, &budget, "b.roadmap", &["--json"]);
     let v = json_of(&stdout(&out));
     assert_eq!(v["samples_drawn"], 500);
     assert_eq!(v["stopped"], "the sample budget was used up");
@@ -727,15 +726,14 @@ fn closed_or_full_standard_output_is_not_a_panic() {
 #[test]
 fn obstacle_on_the_old_start_and_invalid_nodes() {
     let dir = tmp();
-    let text = std::fs::read_to_string(root().join("scenes/narrow-passage.toml")).unwrap();
-    assert!(text.contains("center = [3.0, 3.0]"));
-    let moved = dir.path().join("onto-start.toml");
-    std::fs::write(
-        &moved,
-        text.replacen("center = [3.0, 3.0]", "center = [1.0, 1.5]", 1),
-    )
-    .unwrap();
-    let moved = moved.to_str().unwrap();
+    let moved = edited_scene(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "onto-start.toml",
+        "center = [3.0, 3.0]",
+        "center = [1.0, 1.5]",
+    );
+    let moved = moved.as_str();
     let f = build(
         &dir,
         "scenes/narrow-passage.toml",
@@ -835,15 +833,13 @@ fn output_over_the_input_scene_is_refused() {
 #[test]
 fn invalid_nodes_get_no_edges_when_the_roadmap_grows() {
     let dir = tmp();
-    let text = std::fs::read_to_string(root().join("scenes/narrow-passage.toml")).unwrap();
-    let from = "bounds = [[0.0, 10.0], [0.0, 10.0]]";
-    assert!(text.contains(from));
-    let tight = dir.path().join("tight.toml");
-    std::fs::write(
-        &tight,
-        text.replacen(from, "bounds = [[0.0, 10.0], [0.0, 8.0]]", 1),
-    )
-    .unwrap();
+    let tight = edited_scene(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "tight.toml",
+        "bounds = [[0.0, 10.0], [0.0, 10.0]]",
+        "bounds = [[0.0, 10.0], [0.0, 8.0]]",
+    );
     let f = build(
         &dir,
         "scenes/narrow-passage.toml",
@@ -851,7 +847,7 @@ fn invalid_nodes_get_no_edges_when_the_roadmap_grows() {
         &["--samples", "400"],
     );
     let f = f.to_str().unwrap();
-    let o = prm(&["update", f, "--scene", tight.to_str().unwrap()]);
+    let o = prm(&["update", f, "--scene", &tight]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let o = prm(&["build", "--extend", f, "--samples", "400", "--json"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
@@ -877,4 +873,14 @@ fn invalid_nodes_get_no_edges_when_the_roadmap_grows() {
         info.contains(&format!(" {} component", r.component_count())),
         "{info}"
     );
+}
+
+/// A copy of shipped scene `scene` in `dir` (as `name`) with `from` replaced by `to` (which
+/// must occur), for a changed scene.
+fn edited_scene(dir: &tempfile::TempDir, scene: &str, name: &str, from: &str, to: &str) -> String {
+    let text = std::fs::read_to_string(root().join(scene)).unwrap();
+    assert!(text.contains(from), "{from:?} not in {scene}");
+    let path = dir.path().join(name);
+    std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
+    path.display().to_string()
 }
