@@ -458,8 +458,13 @@ pub fn run(args: QueryArgs) -> CliResult {
         )?;
     }
     if let Some((line, why)) = invalid.first() {
+        let others = if invalid.len() < queries.len() {
+            " (the others were)"
+        } else {
+            ""
+        };
         return Err(CliError::input(format!(
-            "{origin}: {} of {} queries could not be answered (the others were), the first on line {line}: {why}",
+            "{origin}: {} of {} queries could not be answered{others}, the first on line {line}: {why}",
             invalid.len(),
             queries.len()
         )));
