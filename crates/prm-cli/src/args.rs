@@ -56,7 +56,7 @@ pub struct PlannerFlags {
     #[arg(long, value_name = "C")]
     pub edge_check: Option<String>,
 
-    /// Worker threads [default: all cores]. The result does not depend on it (unless a time
+    /// Worker threads [default: all cores; at most 64, or 4 per core on bigger machines]. The result does not depend on it (unless a time
     /// limit is reached: how much is built before it does).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,

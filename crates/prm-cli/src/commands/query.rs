@@ -68,7 +68,7 @@ pub struct QueryArgs {
     #[arg(long)]
     pub json: bool,
 
-    /// Worker threads [default: all cores].
+    /// Worker threads [default: all cores; at most 64, or 4 per core on bigger machines].
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
 }
