@@ -372,7 +372,10 @@ pub fn run(args: QueryArgs) -> CliResult {
         queries
             .iter()
             .map(|(_, s, g)| {
-                scene.check_query(s, g).map_err(|e| e.to_string())?;
+                // (a single query's ends were checked by `query_of`)
+                if batch {
+                    scene.check_query(s, g).map_err(|e| e.to_string())?;
+                }
                 answer(roadmap, checkers, s, g, !args.no_smooth).map_err(|e| e.to_string())
             })
             .collect::<Vec<Result<Answer, String>>>()

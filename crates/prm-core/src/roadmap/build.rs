@@ -474,12 +474,12 @@ impl Roadmap {
                 break;
             }
             todo.clear();
-            // (an invalid node, after a scene change, gets no edge: every edge at one is
-            // invalid, so it stays alone in the components)
-            todo.extend(chunk.iter().filter(|&&(a, b)| {
-                let joined = forest && self.components_ref().same(a, b);
-                !(joined || self.node_invalid(a) || self.node_invalid(b))
-            }));
+            // (no pair has an invalid node: `candidate_pairs` leaves them out)
+            todo.extend(
+                chunk
+                    .iter()
+                    .filter(|&&(a, b)| !forest || !self.components_ref().same(a, b)),
+            );
             if self.checking == EdgeChecking::Lazy {
                 // Lazy PRM: no local-planner call now, the edge is checked when a path uses it
                 for &(a, b) in &todo {

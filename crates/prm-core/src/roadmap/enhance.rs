@@ -179,9 +179,7 @@ impl Roadmap {
 
     /// Method 1: each smaller component to the largest.
     fn connect_to_largest(&mut self, run: &mut Run<'_, '_>) {
-        let mut groups = self.components_ref().groups();
-        // an invalid node (each alone) is in no component: nothing to connect
-        groups.retain(|g| !(g.len() == 1 && self.node_invalid(g[0])));
+        let groups = self.valid_groups();
         let Some(largest) = groups.first() else {
             return;
         };
@@ -240,13 +238,7 @@ impl Roadmap {
     /// Tries the pairs in order, straight line first then the potential field planner, until
     /// one joins its two components. Returns whether one did.
     fn try_join(&mut self, run: &mut Run<'_, '_>, pairs: &[(u32, u32)]) -> bool {
-        // an invalid node (after a scene change) is joined to nothing
-        let valid: Vec<(u32, u32)> = pairs
-            .iter()
-            .copied()
-            .filter(|&(u, v)| !self.node_invalid(u) && !self.node_invalid(v))
-            .collect();
-        let pairs = &valid[..];
+        // (no pair has an invalid node: methods 1 and 2 leave them out of their picks)
         for &(u, v) in pairs {
             if self.components_ref().same(u, v) {
                 return true;

@@ -96,18 +96,15 @@ pub(crate) const SHORTCUT_BUDGET: usize = 2;
 /// [`Roadmap::prepare_queries`](super::Roadmap::prepare_queries)).
 pub(crate) const TRIAL_QUERIES: usize = 32;
 
-/// The hierarchy (see the [module docs](self)), by search id: `to[start[s]..start[s + 1]]`
-/// are the shortcuts of `s` to nodes contracted after it (to all its neighbours, for a node of
-/// the core), sorted by search id. Its arcs that are original edges are not stored: a query
-/// reads them from the search adjacency, keeping those that go up ([`up`](Self::up)), with
-/// the weight the adjacency gives them (see the module docs, "Memory").
+/// The hierarchy (see the [module docs](self)), by search id: its shortcuts, those of `s` to
+/// nodes contracted after it (to all its neighbours, for a node of the core). Its arcs that
+/// are original edges are not stored: a query reads them from the search adjacency, keeping
+/// those that go up ([`up`](Self::up)), with the weight the adjacency gives them (see the
+/// module docs, "Memory").
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Hierarchy {
-    start: Vec<u32>,
-    to: Vec<u32>,
-    weight: Vec<f64>,
-    /// The middle node of each shortcut.
-    via: Vec<u32>,
+    /// The shortcuts (no [`EDGE`] in `via`).
+    table: ArcTable,
     /// The contraction order: every arc of a contracted node goes to a higher level, every
     /// shortcut's middle node is below both its ends; the core's nodes are the top `core`
     /// levels (in node-id order).
@@ -121,17 +118,19 @@ pub(crate) struct Hierarchy {
     arcs: usize,
 }
 
-/// Every arc of a hierarchy, original edges included, by search id (`to[start[s]..start[s +
-/// 1]]`, sorted by search id; [`EDGE`] as the middle node of an original edge): the form the
-/// contraction makes, the roadmap file stores and the checks of a stored one read.
-struct Full {
+/// Arcs by search id: `to[start[s]..start[s + 1]]` are those of `s`, sorted by search id, with
+/// their weights and middle nodes ([`EDGE`] for an original edge). With every arc, original
+/// edges included, it is the form the contraction makes, the roadmap file stores and the
+/// checks of a stored one read; a [`Hierarchy`] keeps the shortcuts only.
+#[derive(Clone, Debug, PartialEq)]
+struct ArcTable {
     start: Vec<u32>,
     to: Vec<u32>,
     weight: Vec<f64>,
     via: Vec<u32>,
 }
 
-impl Full {
+impl ArcTable {
     /// The arcs of search id `s`.
     #[inline]
     fn range(&self, s: u32) -> std::ops::Range<usize> {
@@ -143,6 +142,35 @@ impl Full {
         let r = self.range(from);
         let base = r.start;
         self.to[r].binary_search(&to).ok().map(|i| base + i)
+    }
+
+    /// The arcs for which `keep(middle node)` holds, in the same order.
+    fn filtered(&self, keep: impl Fn(u32) -> bool) -> Self {
+        let n = self.start.len().saturating_sub(1);
+        let kept = self.via.iter().filter(|&&m| keep(m)).count();
+        let mut t = ArcTable {
+            start: Vec::with_capacity(n + 1),
+            to: Vec::with_capacity(kept),
+            weight: Vec::with_capacity(kept),
+            via: Vec::with_capacity(kept),
+        };
+        t.start.push(0);
+        for s in 0..n as u32 {
+            for slot in self.range(s).filter(|&slot| keep(self.via[slot])) {
+                t.to.push(self.to[slot]);
+                t.weight.push(self.weight[slot]);
+                t.via.push(self.via[slot]);
+            }
+            t.start.push(t.to.len() as u32);
+        }
+        t
+    }
+
+    /// Heap memory in bytes.
+    fn memory_bytes(&self) -> usize {
+        let u = std::mem::size_of::<u32>();
+        (self.start.capacity() + self.to.capacity() + self.via.capacity()) * u
+            + self.weight.capacity() * std::mem::size_of::<f64>()
     }
 }
 
@@ -345,44 +373,16 @@ impl Hierarchy {
 
     /// The hierarchy of `full` (levels by search id): its shortcuts, the original edges left to
     /// the adjacency.
-    fn from_full(level: Vec<u32>, full: Full, shortcuts: usize, core: usize) -> Self {
+    fn from_full(level: Vec<u32>, full: ArcTable, shortcuts: usize, core: usize) -> Self {
         let n = level.len();
-        let arcs = full.to.len();
-        let mut start = Vec::with_capacity(n + 1);
-        start.push(0u32);
-        let kept = full.via.iter().filter(|&&m| m != EDGE).count();
-        let (mut to, mut weight, mut via) = (
-            Vec::with_capacity(kept),
-            Vec::with_capacity(kept),
-            Vec::with_capacity(kept),
-        );
-        for s in 0..n as u32 {
-            for slot in full.range(s) {
-                if full.via[slot] != EDGE {
-                    to.push(full.to[slot]);
-                    weight.push(full.weight[slot]);
-                    via.push(full.via[slot]);
-                }
-            }
-            start.push(to.len() as u32);
-        }
         Hierarchy {
-            start,
-            to,
-            weight,
-            via,
+            table: full.filtered(|m| m != EDGE),
             level,
             shortcuts,
             core,
             core_from: (n - core.min(n)) as u32,
-            arcs,
+            arcs: full.to.len(),
         }
-    }
-
-    /// The shortcuts of search id `s`.
-    #[inline]
-    fn range(&self, s: u32) -> std::ops::Range<usize> {
-        self.start[s as usize] as usize..self.start[s as usize + 1] as usize
     }
 
     /// Whether the arc of `v` to its neighbour `t` goes up the hierarchy: to a higher level,
@@ -395,10 +395,7 @@ impl Hierarchy {
 
     /// Heap memory in bytes.
     pub(crate) fn memory_bytes(&self) -> usize {
-        let u = std::mem::size_of::<u32>();
-        (self.start.capacity() + self.to.capacity() + self.via.capacity() + self.level.capacity())
-            * u
-            + self.weight.capacity() * std::mem::size_of::<f64>()
+        self.table.memory_bytes() + self.level.capacity() * std::mem::size_of::<u32>()
     }
 
     /// Every arc of search id `s`, original edges included, as `(other end, weight, middle
@@ -412,14 +409,15 @@ impl Hierarchy {
             .collect();
         edges.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
         edges.dedup_by_key(|e| e.0);
-        let mut arcs: Vec<Arc> = self
+        let t = &self.table;
+        let mut arcs: Vec<Arc> = t
             .range(s)
-            .map(|slot| (self.to[slot], self.weight[slot], self.via[slot]))
+            .map(|slot| (t.to[slot], t.weight[slot], t.via[slot]))
             .collect();
         arcs.extend(
             edges
                 .into_iter()
-                .filter(|&(t, _)| self.arc(s, t).is_none())
+                .filter(|&(t, _)| self.table.arc(s, t).is_none())
                 .map(|(t, w)| (t, w, EDGE)),
         );
         arcs
@@ -552,7 +550,7 @@ impl Hierarchy {
         s: &mut Scratch,
         distance: D,
     ) -> Option<Vec<(u32, f64)>> {
-        let n = self.start.len().saturating_sub(1);
+        let n = self.table.start.len().saturating_sub(1);
         if a as usize >= n || b as usize >= n {
             return None;
         }
@@ -600,7 +598,7 @@ impl Hierarchy {
                     meet = v;
                 }
             }
-            let range = self.range(v);
+            let range = self.table.range(v);
             // stall-on-demand: reached more cheaply through a higher neighbour (through a
             // shortcut, then through an edge, whose weights are computed only then)
             let this_ref = &*this;
@@ -609,7 +607,7 @@ impl Hierarchy {
             };
             if range
                 .clone()
-                .any(|slot| cheaper(self.to[slot], self.weight[slot]))
+                .any(|slot| cheaper(self.table.to[slot], self.table.weight[slot]))
             {
                 continue;
             }
@@ -621,7 +619,12 @@ impl Hierarchy {
             // (the shortcuts first, then the upward edges: ties keep the first arc relaxed)
             s_relaxed += (range.len() + ups.len()) as u64;
             for slot in range {
-                this.relax(self.to[slot], d + self.weight[slot], v, slot as u32);
+                this.relax(
+                    self.table.to[slot],
+                    d + self.table.weight[slot],
+                    v,
+                    slot as u32,
+                );
             }
             for &(t, w) in ups.iter() {
                 this.relax(t, d + w, v, EDGE);
@@ -679,6 +682,8 @@ impl Hierarchy {
     ) {
         out.clear();
         let r = adjacency.range(v);
+        // `up(v, t)` with `v`'s level read once: calling `up` costs 3-4 % more instructions
+        // per search (callgrind, the 2-D scenes' saved roadmaps)
         let lv = self.level[v as usize];
         let in_core = lv >= self.core_from;
         let up = |t: u32| {
@@ -702,13 +707,6 @@ impl Hierarchy {
                 );
             }
         }
-    }
-
-    /// The slot of the shortcut of `from` to `to`.
-    fn arc(&self, from: u32, to: u32) -> Option<usize> {
-        let r = self.range(from);
-        let base = r.start;
-        self.to[r].binary_search(&to).ok().map(|i| base + i)
     }
 }
 
@@ -744,7 +742,7 @@ impl<D: Fn(&[f64], &[f64]) -> f64> Unpack<'_, D> {
                 continue;
             }
             // both halves of a shortcut are arcs of its middle node, contracted before p and q
-            let m = h.via[slot as usize];
+            let m = h.table.via[slot as usize];
             match (self.half(m, p), self.half(m, q)) {
                 (Some(sp), Some(sq)) => {
                     stack.push((m, q, sq));
@@ -759,7 +757,7 @@ impl<D: Fn(&[f64], &[f64]) -> f64> Unpack<'_, D> {
     /// The arc of `m` to `x`: its shortcut if it has one (contraction keeps the lighter of a
     /// shortcut and an edge), else [`EDGE`] if they share an edge.
     fn half(&self, m: u32, x: u32) -> Option<u32> {
-        match self.h.arc(m, x) {
+        match self.h.table.arc(m, x) {
             Some(slot) => Some(slot as u32),
             None => self
                 .adjacency
@@ -785,7 +783,7 @@ impl<D: Fn(&[f64], &[f64]) -> f64> Unpack<'_, D> {
     }
 }
 
-impl Full {
+impl ArcTable {
     /// Whether every arc is sound and every usable edge is represented (see
     /// [`Hierarchy::from_stored`]), for levels `level` by search id and a core of `core`
     /// nodes; checked in parallel with `rayon`.
@@ -884,7 +882,7 @@ fn by_search_id<I: Iterator<Item = Arc>>(
     level: &[u32],
     total: usize,
     arcs: impl Fn(u32) -> I,
-) -> (Vec<u32>, Full) {
+) -> (Vec<u32>, ArcTable) {
     let n = index.len();
     let (start, to, weight, via) = renumbered(n, total, |s| arcs(index.node(s)), |v| index.rank(v));
     let level = (0..n as u32)
@@ -892,7 +890,7 @@ fn by_search_id<I: Iterator<Item = Arc>>(
         .collect();
     (
         level,
-        Full {
+        ArcTable {
             start,
             to,
             weight,
@@ -1368,8 +1366,8 @@ mod tests {
             // the file lists every arc; the hierarchy itself keeps only the shortcuts (its
             // edges are the adjacency's upward half-edges)
             let edges = stored.via.iter().filter(|&&m| m == EDGE).count();
-            assert_eq!(h.to.len() + edges, stored.to.len());
-            assert!(h.via.iter().all(|&m| m != EDGE));
+            assert_eq!(h.table.to.len() + edges, stored.to.len());
+            assert!(h.table.via.iter().all(|&m| m != EDGE));
             assert_eq!(h.arcs, stored.to.len());
             assert_eq!(Hierarchy::from_stored(&stored, index, adjacency), Some(h));
         }

@@ -509,13 +509,18 @@ impl Roadmap {
     /// # Complexity
     /// `O(n α(n))`.
     pub fn components(&self) -> Vec<Vec<NodeId>> {
-        self.components
-            .groups()
+        self.valid_groups()
             .into_iter()
-            // an invalid node is in no component (see `component_count`)
-            .filter(|g| !(g.len() == 1 && self.node_invalid(g[0])))
             .map(|g| g.into_iter().map(NodeId).collect())
             .collect()
+    }
+
+    /// The sets of the components as [`Components::groups`] lists them, less the invalid
+    /// nodes (each alone: an invalid node is in no component, see `component_count`).
+    pub(crate) fn valid_groups(&self) -> Vec<Vec<u32>> {
+        let mut groups = self.components.groups();
+        groups.retain(|g| !(g.len() == 1 && self.node_invalid(g[0])));
+        groups
     }
 
     /// Number of edges at node `id` that are not known to be invalid.

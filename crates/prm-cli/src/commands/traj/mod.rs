@@ -344,11 +344,7 @@ fn positions(q0: &str, qf: &str) -> CliResult<(Vec<f64>, Vec<f64>)> {
 }
 
 fn joints_word(n: usize) -> String {
-    if n == 1 {
-        "1 joint".into()
-    } else {
-        format!("{n} joints")
-    }
+    crate::output::count(n as u32, "joint")
 }
 
 fn cubic(a: CubicArgs) -> CliResult {
