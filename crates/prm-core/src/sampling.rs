@@ -264,6 +264,7 @@ pub(crate) fn draw_batch(
             .zip(valid.par_iter_mut())
             .enumerate()
             .with_min_len(16)
+            .with_max_len(128)
             .for_each_init(Vec::new, |scratch, (i, (o, v))| one(i, o, v, scratch));
     }
     #[cfg(not(feature = "rayon"))]

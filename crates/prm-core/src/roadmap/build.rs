@@ -773,6 +773,7 @@ fn map_blocks<T: Sync, R: Send>(
         items
             .par_chunks(size)
             .enumerate()
+            .with_max_len(1)
             .map(|(i, b)| f(i, b))
             .collect()
     }
@@ -914,6 +915,7 @@ pub(crate) fn check_pairs(
         pairs
             .par_iter()
             .with_min_len(8)
+            .with_max_len(64)
             .map(one)
             .collect_into_vec(ok);
     }
