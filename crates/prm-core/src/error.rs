@@ -16,17 +16,17 @@ pub enum ConfigError {
         found: usize,
     },
     /// A coordinate is NaN or infinite.
-    #[error("coordinate {coordinate} is {value}, which is not a finite number")]
+    #[error("coordinate {} is {value}, which is not a finite number", coordinate + 1)]
     NonFinite {
-        /// Index of the coordinate (0-based).
+        /// Index of the coordinate (0-based; messages number coordinates from 1).
         coordinate: usize,
         /// The value given.
         value: f64,
     },
     /// A coordinate lies outside its limits.
-    #[error("coordinate {coordinate} is {value}, outside its bounds [{min}, {max}]")]
+    #[error("coordinate {} is {value}, outside its bounds [{min}, {max}]", coordinate + 1)]
     OutOfBounds {
-        /// Index of the coordinate (0-based).
+        /// Index of the coordinate (0-based; messages number coordinates from 1).
         coordinate: usize,
         /// The value given.
         value: f64,
@@ -45,9 +45,9 @@ pub enum SpaceError {
     #[error("the configuration space needs at least one coordinate")]
     NoCoordinates,
     /// A bound is NaN or infinite.
-    #[error("bounds of coordinate {coordinate} are [{min}, {max}], which are not finite")]
+    #[error("bounds of coordinate {} are [{min}, {max}], which are not finite", coordinate + 1)]
     NonFiniteBound {
-        /// Index of the coordinate (0-based).
+        /// Index of the coordinate (0-based; messages number coordinates from 1).
         coordinate: usize,
         /// Lower bound given.
         min: f64,
@@ -56,10 +56,11 @@ pub enum SpaceError {
     },
     /// A lower bound is not below its upper bound.
     #[error(
-        "bounds of coordinate {coordinate} are [{min}, {max}]: the lower bound must be below the upper"
+        "bounds of coordinate {} are [{min}, {max}]: the lower bound must be below the upper",
+        coordinate + 1
     )]
     InvertedBound {
-        /// Index of the coordinate (0-based).
+        /// Index of the coordinate (0-based; messages number coordinates from 1).
         coordinate: usize,
         /// Lower bound given.
         min: f64,

@@ -50,18 +50,19 @@ pub enum InvalidQueryError {
         found: usize,
     },
     /// A coordinate is NaN or infinite.
-    #[error("{which} coordinate {coordinate} is {value}, which is not a finite number")]
+    #[error("{which} coordinate {} is {value}, which is not a finite number", coordinate + 1)]
     NonFinite {
         /// `start` or `goal`.
         which: &'static str,
-        /// Index of the coordinate.
+        /// Index of the coordinate (0-based; messages number coordinates from 1).
         coordinate: usize,
         /// The value.
         value: f64,
     },
     /// A coordinate lies outside the bounds.
     #[error(
-        "{which} coordinate {coordinate} is {}, outside its bounds [{}, {}]",
+        "{which} coordinate {} is {}, outside its bounds [{}, {}]",
+        coordinate + 1,
         num(*value),
         num(*min),
         num(*max)
@@ -69,7 +70,7 @@ pub enum InvalidQueryError {
     OutOfBounds {
         /// `start` or `goal`.
         which: &'static str,
-        /// Index of the coordinate.
+        /// Index of the coordinate (0-based; messages number coordinates from 1).
         coordinate: usize,
         /// The value.
         value: f64,

@@ -359,7 +359,7 @@ impl SceneDrawing {
             for (i, &l) in arm.link_lengths.iter().enumerate() {
                 if !l.is_finite() || l < 0.0 {
                     return Err(RenderError::InvalidValue {
-                        what: format!("arm link {i} length"),
+                        what: format!("arm link {} length", i + 1),
                         requirement: "finite and non-negative",
                         value: l,
                     });
@@ -375,7 +375,7 @@ impl SceneDrawing {
             for (i, pose) in arm.poses.iter().enumerate() {
                 if pose.len() != arm.link_lengths.len() {
                     return Err(RenderError::LengthMismatch {
-                        what: format!("arm pose {i}"),
+                        what: format!("arm pose {}", i + 1),
                         expected: arm.link_lengths.len(),
                         found: pose.len(),
                     });

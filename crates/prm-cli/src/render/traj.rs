@@ -24,7 +24,7 @@ use super::{
 /// The samples of one joint.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct JointSeries {
-    /// Legend name, e.g. `joint 0`.
+    /// Legend name, e.g. `joint 1`.
     pub name: String,
     /// Positions, one per time sample.
     pub q: Vec<f64>,
@@ -74,14 +74,14 @@ impl TrajPlot {
     }
 
     /// Appends one time sample of every joint; joints are created on first use and named
-    /// `joint 0`, `joint 1`, …. Missing velocities or accelerations may be passed as empty
+    /// `joint 1`, `joint 2`, …. Missing velocities or accelerations may be passed as empty
     /// slices for every sample.
     pub fn push_sample(&mut self, t: f64, q: &[f64], qd: &[f64], qdd: &[f64]) {
         let n = q.len().max(qd.len()).max(qdd.len());
         while self.joints.len() < n {
             let i = self.joints.len();
             self.joints.push(JointSeries {
-                name: format!("joint {i}"),
+                name: format!("joint {}", i + 1),
                 ..Default::default()
             });
         }
@@ -625,8 +625,8 @@ pub(crate) mod tests {
             "velocity [rad/s]",
             "acceleration [rad/s²]",
             "time [s]",
-            "joint 0",
             "joint 1",
+            "joint 2",
             "via point",
             "limit",
             "example trajectory",
@@ -723,7 +723,7 @@ pub(crate) mod tests {
         let err = render_traj(&p, Format::Png, (900, 700)).unwrap_err();
         assert_eq!(
             err.to_string(),
-            "qd of `joint 1` has 120 entries, expected 121"
+            "qd of `joint 2` has 120 entries, expected 121"
         );
         let mut p = example();
         p.vmax = Some(vec![1.0, 2.0, 3.0]);

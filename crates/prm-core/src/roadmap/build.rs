@@ -483,10 +483,7 @@ impl Roadmap {
             if self.checking == EdgeChecking::Lazy {
                 // Lazy PRM: no local-planner call now, the edge is checked when a path uses it
                 for &(a, b) in &todo {
-                    let skip = (forest && self.components_ref().same(a, b))
-                        || self.node_invalid(a)
-                        || self.node_invalid(b);
-                    if !skip {
+                    if !(forest && self.components_ref().same(a, b)) {
                         self.push_edge_with(a, b, EdgeState::Unchecked);
                         edges += 1;
                     }

@@ -77,9 +77,9 @@ pub enum IkError {
         bounds: usize,
     },
     /// A joint limit is inverted or not finite.
-    #[error("joint {joint} has limits [{min}, {max}], which are not a finite interval")]
+    #[error("joint {} has limits [{min}, {max}], which are not a finite interval", joint + 1)]
     BadBounds {
-        /// The joint.
+        /// The joint (0-based; messages number joints from 1).
         joint: usize,
         /// Lower limit.
         min: f64,

@@ -342,7 +342,7 @@ fn query_outside_bounds_or_in_collision() {
     assert_eq!(e.which(), "goal");
     assert_eq!(
         e.to_string(),
-        "goal coordinate 1 is 11, outside its bounds [0, 10]"
+        "goal coordinate 2 is 11, outside its bounds [0, 10]"
     );
     let e = checked("goal = [9.0, 1.0]", "goal = [5.0, 1.0]");
     assert!(
