@@ -195,8 +195,13 @@ pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<RawScene, LoadScene
             if let Some(l) = obstacle.and_then(|i| header_line(text, "[[obstacles]]", i)) {
                 (line, column) = (l, 1);
             }
+        } else if (message.contains("invalid type") || message.contains("invalid value"))
+            && let Some(key) = e.span().and_then(|s| key_at(text, s.start))
+        {
+            // elsewhere serde's span is the value itself: the key is on its line
+            message = format!("{key}: {message}");
         }
-        classify(origin, line, column, &message)
+        classify(origin, line, column, &plain_types(&message))
     })
 }
 
@@ -213,7 +218,12 @@ pub(crate) fn parse_json(text: &str, origin: &str) -> Result<RawScene, LoadScene
         if let Some((path, _)) = value.as_ref().and_then(|v| mistyped(v, &message)) {
             message = format!("{path}: {message}");
         }
-        classify(origin, e.line().max(1), e.column().max(1), &message)
+        classify(
+            origin,
+            e.line().max(1),
+            e.column().max(1),
+            &plain_types(&message),
+        )
     })
 }
 
@@ -279,6 +289,56 @@ fn mistyped(scene: &serde_json::Value, message: &str) -> Option<(String, Option<
         .find_map(|(i, o)| wrong(o).map(|key| (format!("obstacles[{i}].{key}"), Some(i))))
 }
 
+/// The dotted path of the key whose value begins at byte `at` of the TOML `text`: the key
+/// before the last `=` ahead of `at` on its line (after an inline table's `{` or `,`), under
+/// the last table header above that line, e.g. `planner.k`. `None` when no `=` precedes `at`
+/// on its line (a value continued from an earlier line).
+fn key_at(text: &str, at: usize) -> Option<String> {
+    let at = (0..=at.min(text.len()))
+        .rev()
+        .find(|&i| text.is_char_boundary(i))?;
+    let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+    let before = &text[line_start..at];
+    let eq = before.rfind('=')?;
+    let key_from = before[..eq].rfind(['{', ',']).map_or(0, |i| i + 1);
+    let key = before[key_from..eq].trim().trim_matches(['"', '\'']);
+    if key.is_empty() {
+        return None;
+    }
+    let table = text[..line_start].lines().rev().find_map(|l| {
+        let l = l.trim();
+        l.starts_with('[').then(|| {
+            l.trim_start_matches('[')
+                .split(']')
+                .next()
+                .unwrap_or("")
+                .trim()
+        })
+    });
+    Some(match table {
+        Some(t) if !t.is_empty() => format!("{t}.{key}"),
+        _ => key.to_string(),
+    })
+}
+
+/// serde's Rust type names in a message said in words (`expected usize` is `expected a
+/// whole number of 0 or more`, `a sequence` is `an array`).
+fn plain_types(message: &str) -> String {
+    let Some(at) = message.rfind(", expected ") else {
+        return message.to_string();
+    };
+    let (head, tail) = message.split_at(at + ", expected ".len());
+    let words = match tail {
+        "usize" | "u64" | "u32" | "u16" | "u8" => "a whole number of 0 or more",
+        "isize" | "i64" | "i32" | "i16" | "i8" => "a whole number",
+        "f64" | "f32" => "a number",
+        "a sequence" => "an array",
+        "a boolean" | "bool" => "true or false",
+        other => other,
+    };
+    format!("{head}{words}")
+}
+
 /// The 1-based line of the `index`-th (from 0) line of `text` that starts with `header`.
 fn header_line(text: &str, header: &str, index: usize) -> Option<usize> {
     text.lines()
@@ -316,6 +376,40 @@ mod tests {
         let json = r#"{"robot": {"kind": "point", "bounds": [[0, 1], [0, 1]]}, "obstacles": [{"shape": "circle", "center": [0.5, 0.5], "radius": "x"}]}"#;
         let e = parse_json(json, "s.json").unwrap_err().to_string();
         assert!(e.contains("obstacles[0].radius: invalid type"), "{e}");
+        // outside [robot] and the obstacles: the key on the value's line, under its table
+        let text = text.replace("radius = \"1\"", "radius = 1.0");
+        let planner = format!("{text}\n[planner]\nseed = 1\nk = \"ten\"\n");
+        let e = parse_toml(&planner, "s.toml").unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "s.toml:17:5: planner.k: invalid type: string \"ten\", expected a whole number of 0 or more"
+        );
+        let query = format!("{text}\n[query]\nstart = \"a\"\ngoal = [1.0, 2.0]\n");
+        let e = parse_toml(&query, "s.toml").unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "s.toml:16:9: query.start: invalid type: string \"a\", expected an array"
+        );
+        let inline = format!("query = {{ goal = [1.0, 2.0], start = true }}\n{text}");
+        let e = parse_toml(&inline, "s.toml").unwrap_err().to_string();
+        assert!(e.contains("start: invalid type: boolean `true`"), "{e}");
+    }
+
+    #[test]
+    fn keys_and_type_words() {
+        let text = "name = 1\n[planner]\nk = 'x'\n[[obstacles]]\nradius = [\n 1, 2]\n";
+        assert_eq!(key_at(text, 7), Some("name".into()));
+        assert_eq!(key_at(text, 22), Some("planner.k".into()));
+        assert_eq!(
+            key_at(text, text.find("[\n").unwrap()),
+            Some("obstacles.radius".into())
+        );
+        assert_eq!(key_at(text, text.find(" 1,").unwrap()), None);
+        assert_eq!(
+            plain_types("invalid type: string \"x\", expected f64"),
+            "invalid type: string \"x\", expected a number"
+        );
+        assert_eq!(plain_types("no expectation"), "no expectation");
     }
 
     #[test]
