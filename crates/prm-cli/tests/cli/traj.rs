@@ -462,6 +462,30 @@ fn output_file_is_written() {
     let text = std::fs::read_to_string(&f).unwrap();
     assert_eq!(text.lines().count(), 6);
     assert!(text.lines().last().unwrap().starts_with("1,1,"));
+
+    // a bad -o is refused before the plot is written (nothing is left half done)
+    let plot = dir.path().join("p.svg");
+    let missing = dir.path().join("nodir").join("out.csv");
+    let o = prm(&[
+        "traj",
+        "cubic",
+        "--q0",
+        "0",
+        "--qf",
+        "1",
+        "--tf",
+        "1",
+        "--plot",
+        plot.to_str().unwrap(),
+        "-o",
+        missing.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("does not exist"), "{}", stderr(&o));
+    assert!(
+        !plot.exists(),
+        "the plot was written before the bad -o was found"
+    );
 }
 
 #[test]
