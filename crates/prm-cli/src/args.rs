@@ -123,6 +123,16 @@ pub struct PictureFlags {
     pub projection: Option<String>,
 }
 
+/// A CSV cell without its surrounding spaces and double quotes (a cell in quotes, as
+/// spreadsheets write them, is its content).
+pub fn unquoted(cell: &str) -> &str {
+    let c = cell.trim();
+    match c.strip_prefix('"').and_then(|c| c.strip_suffix('"')) {
+        Some(inner) => inner.trim(),
+        None => c,
+    }
+}
+
 /// Parses a comma-separated list of finite numbers, naming `what` in the error.
 pub fn parse_numbers(what: &str, text: &str) -> Result<Vec<f64>, String> {
     let text = text.trim();

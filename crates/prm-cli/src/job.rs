@@ -56,7 +56,7 @@ pub fn load_scene_with(
     edge_check: Option<ArmEdgeCheck>,
 ) -> CliResult<LoadedScene> {
     let scene = Scene::from_path(path).map_err(|e| CliError::input(e.to_string()))?;
-    crate::output::note_input(path);
+    crate::output::note_input(path, "the scene");
     let checkers = match (resolution, edge_check) {
         (None, None) => scene.checkers(),
         (r, c) => scene

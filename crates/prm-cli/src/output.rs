@@ -46,14 +46,17 @@ pub fn stdout_error() -> Option<&'static str> {
     STDOUT_ERROR.get().map(String::as_str)
 }
 
-/// The input files read so far (scenes), canonical: no output may replace one.
-static INPUTS: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
+/// The input files read so far, canonical, each with what it is (`the scene`, `the
+/// waypoints file`): no output may replace one.
+static INPUTS: std::sync::Mutex<Vec<(std::path::PathBuf, &'static str)>> =
+    std::sync::Mutex::new(Vec::new());
 
-/// Records `path` as an input of the command, which [`write_atomic`], roadmap saving and
-/// [`check_output`] then refuse to write over.
-pub fn note_input(path: &Path) {
+/// Records `path` as an input of the command (`what` it is, for the message), which
+/// [`write_atomic`], roadmap saving and [`check_output`] then refuse to write over. (A
+/// roadmap file is not recorded: `query --save` and `update` write it back on purpose.)
+pub fn note_input(path: &Path, what: &'static str) {
     if let (Ok(p), Ok(mut inputs)) = (std::fs::canonicalize(path), INPUTS.lock()) {
-        inputs.push(p);
+        inputs.push((p, what));
     }
 }
 
@@ -66,10 +69,15 @@ pub fn not_an_input(path: &Path) -> CliResult {
     let Ok(target) = std::fs::canonicalize(path) else {
         return Ok(()); // nothing there yet
     };
-    let clash = INPUTS.lock().is_ok_and(|inputs| inputs.contains(&target));
-    if clash {
+    let clash = INPUTS.lock().ok().and_then(|inputs| {
+        inputs
+            .iter()
+            .find(|(p, _)| *p == target)
+            .map(|&(_, what)| what)
+    });
+    if let Some(what) = clash {
         return Err(CliError::input(format!(
-            "cannot write {}: it is an input of this command (the scene), which would be replaced; choose another output",
+            "cannot write {}: it is an input of this command ({what}), which would be replaced; choose another output",
             path.display()
         )));
     }
@@ -118,6 +126,36 @@ pub fn check_output(flag: &str, path: &Path) -> CliResult {
             "{flag} {}: it exists and is not a regular file",
             path.display()
         )));
+    }
+    Ok(())
+}
+
+/// [`check_output`] for each output a command was given (`(flag, file)`, `None` when not
+/// asked for), and that no two of them name the same file (one would replace the other).
+///
+/// # Errors
+/// A [`CliError`] (exit 2) naming the flag (or the two flags) and the path.
+pub fn check_outputs(outputs: &[(&str, Option<&Path>)]) -> CliResult {
+    let mut seen: Vec<(&str, std::path::PathBuf)> = Vec::new();
+    for &(flag, file) in outputs {
+        let Some(path) = file else { continue };
+        check_output(flag, path)?;
+        // the same file whether or not it exists yet: the folder canonical, then the name
+        let dir = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        let key = std::fs::canonicalize(path).unwrap_or_else(|_| {
+            let dir = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
+            dir.join(path.file_name().unwrap_or_default())
+        });
+        if let Some((other, _)) = seen.iter().find(|(_, k)| *k == key) {
+            return Err(CliError::input(format!(
+                "{other} and {flag} both name {}: one would replace the other; give each output its own file",
+                path.display()
+            )));
+        }
+        seen.push((flag, key));
     }
     Ok(())
 }
@@ -178,6 +216,35 @@ mod tests {
         assert!(e.message.starts_with("--picture ") && e.message.contains("does not exist"));
         let e = check_output("-o", dir.path()).unwrap_err();
         assert!(e.message.contains("not a regular file"), "{}", e.message);
+    }
+
+    #[test]
+    fn two_outputs_cannot_share_a_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("t.csv");
+        let b = dir.path().join(".").join("t.csv");
+        let c = dir.path().join("p.svg");
+        assert!(check_outputs(&[("-o", Some(&a)), ("--plot", Some(&c)), ("--html", None)]).is_ok());
+        let e = check_outputs(&[("--trajectory", Some(&a)), ("--html", Some(&b))]).unwrap_err();
+        assert!(
+            e.message.starts_with("--trajectory and --html both name "),
+            "{}",
+            e.message
+        );
+        std::fs::write(&a, "x").unwrap();
+        assert!(check_outputs(&[("-o", Some(&a)), ("--plot", Some(&b))]).is_err());
+    }
+
+    #[test]
+    fn inputs_are_named_when_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let w = dir.path().join("wp.csv");
+        std::fs::write(&w, "0,0\n1,1\n").unwrap();
+        note_input(&w, "the waypoints file");
+        let e = check_output("-o", &w).unwrap_err();
+        assert!(e.message.contains("(the waypoints file)"), "{}", e.message);
+        assert!(write_atomic(&w, b"x").is_err());
+        assert_eq!(std::fs::read_to_string(&w).unwrap(), "0,0\n1,1\n");
     }
 
     #[test]

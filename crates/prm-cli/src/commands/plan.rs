@@ -50,16 +50,12 @@ pub fn run(args: PlanArgs) -> CliResult {
     let (start, goal) = job::query_of(&loaded, &args.query)?;
     let timing = crate::commands::timing::TimingRequest::from_flags(&args.timing, start.len())?;
     // every output checked before the work, so a bad one does not leave the others written
-    for (flag, file) in [
-        ("--trajectory", &args.timing.trajectory),
-        ("--plot", &args.timing.plot),
-        ("--html", &args.timing.html),
-        ("--picture", &args.picture.picture),
-    ] {
-        if let Some(f) = file {
-            crate::output::check_output(flag, f)?;
-        }
-    }
+    crate::output::check_outputs(&[
+        ("--trajectory", args.timing.trajectory.as_deref()),
+        ("--plot", args.timing.plot.as_deref()),
+        ("--html", args.timing.html.as_deref()),
+        ("--picture", args.picture.picture.as_deref()),
+    ])?;
 
     let show_bar =
         options.roadmap.samples >= 2000 && (!args.json || std::io::stderr().is_terminal());

@@ -557,15 +557,6 @@ fn read_queries(path: &Path, scene: &Scene) -> CliResult<Vec<QueryLine>> {
     parse_queries(&text, &origin, scene)
 }
 
-/// A CSV cell without its surrounding spaces and double quotes.
-fn unquoted(cell: &str) -> &str {
-    let c = cell.trim();
-    match c.strip_prefix('"').and_then(|c| c.strip_suffix('"')) {
-        Some(inner) => inner.trim(),
-        None => c,
-    }
-}
-
 fn parse_queries(text: &str, origin: &str, scene: &Scene) -> CliResult<Vec<QueryLine>> {
     let dof = scene.robot().dof();
     let mut out = Vec::new();
@@ -577,7 +568,7 @@ fn parse_queries(text: &str, origin: &str, scene: &Scene) -> CliResult<Vec<Query
             continue;
         }
         // (a cell in double quotes, as spreadsheets write them, is its content)
-        let cells: Vec<&str> = l.split(',').map(unquoted).collect();
+        let cells: Vec<&str> = l.split(',').map(crate::args::unquoted).collect();
         let parsed: Vec<Option<f64>> = cells
             .iter()
             .map(|c| c.parse::<f64>().ok().filter(|v| v.is_finite()))

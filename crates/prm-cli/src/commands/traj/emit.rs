@@ -210,11 +210,10 @@ pub fn emit_marked(
     let format = format_of(out)?;
     let rows = rows(traj, out)?;
     // both outputs checked before either is written, so a bad one does not leave the other
-    for (flag, file) in [("--plot", &out.plot), ("-o", &out.output)] {
-        if let Some(f) = file {
-            crate::output::check_output(flag, f)?;
-        }
-    }
+    crate::output::check_outputs(&[
+        ("--plot", out.plot.as_deref()),
+        ("-o", out.output.as_deref()),
+    ])?;
     if let Some(file) = &out.plot {
         let samples = traj.sample_evenly(PLOT_SAMPLES);
         let finite = |v: &Option<Vec<f64>>| {

@@ -74,14 +74,23 @@ pub fn positive(flag: &str, v: &[f64]) -> CliResult<()> {
     }
 }
 
-/// `tf` must be greater than `t0`.
+/// `tf` must be greater than `t0`, and the duration `tf - t0` a finite number.
 pub fn interval(t0: f64, tf: f64) -> CliResult<()> {
-    if tf > t0 && (tf - t0).is_finite() {
-        Ok(())
-    } else {
+    let num = super::emit::num;
+    if tf <= t0 {
         Err(CliError::input(format!(
-            "--tf {tf} must be greater than --t0 {t0}"
+            "--tf {} must be greater than --t0 {}",
+            num(tf),
+            num(t0)
         )))
+    } else if !(tf - t0).is_finite() {
+        Err(CliError::input(format!(
+            "--t0 {} to --tf {} is a duration too long to compute with (it overflows)",
+            num(t0),
+            num(tf)
+        )))
+    } else {
+        Ok(())
     }
 }
 
@@ -95,12 +104,21 @@ fn parse_waypoints(text: &str, name: &str) -> CliResult<Vec<Vec<f64>>> {
 }
 
 /// Reads a CSV of numbers (a recorded joint path, or poses): one row per line,
-/// comma-separated, an optional header line first, blank lines and lines starting with `#`
-/// skipped; each row comes with its line number (from 1).
-/// `what` names the rows in the message for a file without any (`waypoints`, `poses`).
-pub fn rows_csv(path: &Path, what: &str) -> CliResult<Vec<(usize, Vec<f64>)>> {
+/// comma-separated, an optional header line first (names, no number), blank lines and lines
+/// starting with `#` skipped; each row comes with its line number (from 1).
+/// `what` names the rows in the message for a file without any (`waypoints`, `poses`). The
+/// file is an input of the command: no output may replace it.
+pub fn rows_csv(path: &Path, what: &'static str) -> CliResult<Vec<(usize, Vec<f64>)>> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::input(format!("cannot read {}: {e}", path.display())))?;
+    crate::output::note_input(
+        path,
+        if what == "poses" {
+            "the poses file"
+        } else {
+            "the waypoints file"
+        },
+    );
     parse_rows(&text, &path.display().to_string(), what)
 }
 
@@ -117,12 +135,14 @@ pub fn parse_rows(text: &str, name: &str, what: &str) -> CliResult<Vec<(usize, V
         if line.is_empty() || line.starts_with('#') {
             continue;
         }
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let cells: Vec<&str> = line.split(',').map(crate::args::unquoted).collect();
         let parsed: Vec<Option<f64>> = cells.iter().map(|c| c.parse::<f64>().ok()).collect();
         if !seen_content {
             seen_content = true;
-            if parsed.iter().any(Option::is_none) {
-                continue; // header line
+            if parsed.iter().all(Option::is_none) {
+                // a header line: names only (a first row with a number in it and a typo
+                // elsewhere is an error below, not a skipped header)
+                continue;
             }
         }
         let mut row = Vec::with_capacity(cells.len());
@@ -197,6 +217,11 @@ mod tests {
         assert!(parse_waypoints("a,b\n", "f.csv").is_err());
         let r = parse_rows("# poses\nx,y\n1,2\n\n3,4\n", "p.csv", "poses").unwrap();
         assert_eq!(r, vec![(3, vec![1.0, 2.0]), (5, vec![3.0, 4.0])]);
+        // a mistyped first row is an error, not a header; quoted cells are their content
+        let e = parse_waypoints("0,0x\n3,4\n", "f.csv").unwrap_err();
+        assert_eq!(e.message, "f.csv line 1, column 2: '0x' is not a number");
+        let w = parse_waypoints("\"q1\",\"q2\"\n\"1\",\"2\"\n3, \"4\"\n", "f.csv").unwrap();
+        assert_eq!(w, vec![vec![1.0, 2.0], vec![3.0, 4.0]]);
         let e = parse_rows("x,y\n", "p.csv", "poses").unwrap_err();
         assert_eq!(e.message, "p.csv has no poses");
     }
