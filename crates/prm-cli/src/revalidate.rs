@@ -114,7 +114,7 @@ impl SceneChange {
         let mut unmatched: Vec<Option<&Obstacle>> = new.obstacles().iter().map(Some).collect();
         let mut change = SceneChange::default();
         let label =
-            |o: &Obstacle, i: usize| o.name.clone().unwrap_or_else(|| format!("obstacle {i}"));
+            |o: &Obstacle, i: usize| o.name.clone().unwrap_or_else(|| format!("obstacle {}", i + 1));
         for (i, o) in old.obstacles().iter().enumerate() {
             match unmatched
                 .iter_mut()

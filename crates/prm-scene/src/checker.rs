@@ -138,7 +138,7 @@ pub struct CheckCounts {
 /// let checkers = scene.checkers();
 /// let checker = checkers.checker();
 /// assert!(checker.is_valid(&[1.0, 1.0]));
-/// assert_eq!(checker.first_collision(&[5.0, 1.0]).unwrap().to_string(), "obstacle 0 'wall' (box)");
+/// assert_eq!(checker.first_collision(&[5.0, 1.0]).unwrap().to_string(), "obstacle 1 'wall' (box)");
 /// assert!(!checker.check_motion(&[1.0, 1.0], &[9.0, 1.0]).is_valid());
 /// assert!(checker.check_motion(&[1.0, 9.0], &[9.0, 9.0]).is_valid());
 /// assert_eq!(checker.checks().configurations, 1);

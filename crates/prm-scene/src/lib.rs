@@ -36,7 +36,7 @@
 //! let query = scene.query().unwrap();
 //! assert!(ctx.checker.is_valid(&query.start));
 //! if let Err(e) = scene.check_query(&[1.0, 1.0], &[5.0, 1.0]) {
-//!     assert_eq!(e.to_string(), "goal (5, 1) collides with obstacle 0 'wall-lower' (box)");
+//!     assert_eq!(e.to_string(), "goal (5, 1) collides with obstacle 1 'wall-lower' (box)");
 //! }
 //! let _ = ctx.local_planner.check_motion(&query.start, &query.goal);
 //! let counts = checkers.checker().checks();

@@ -81,8 +81,9 @@ impl Obstacle {
 /// What a configuration collides with, as reported by
 /// [`SceneChecker::first_collision`](crate::SceneChecker::first_collision).
 ///
-/// Displays as `obstacle 2 'wall' (box)`, `obstacle 0 (circle)` or
-/// `links 0 and 3 of the arm (self-collision)`.
+/// Displays as `obstacle 3 'wall' (box)`, `obstacle 1 (circle)` or
+/// `links 1 and 4 of the arm (self-collision)`: obstacles and links numbered from 1 in file
+/// order (the fields hold 0-based indices, as in `obstacles[0]`).
 #[derive(Clone, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Collision {
@@ -97,9 +98,9 @@ pub enum Collision {
     },
     /// Two non-adjacent links of an arm meet.
     SelfCollision {
-        /// The lower link index.
+        /// The lower link index (0-based).
         link_a: usize,
-        /// The higher link index.
+        /// The higher link index (0-based).
         link_b: usize,
     },
 }
@@ -111,14 +112,19 @@ impl fmt::Display for Collision {
                 index,
                 name: Some(name),
                 shape,
-            } => write!(f, "obstacle {index} '{name}' ({shape})"),
+            } => write!(f, "obstacle {} '{name}' ({shape})", index + 1),
             Collision::Obstacle {
                 index,
                 name: None,
                 shape,
-            } => write!(f, "obstacle {index} ({shape})"),
+            } => write!(f, "obstacle {} ({shape})", index + 1),
             Collision::SelfCollision { link_a, link_b } => {
-                write!(f, "links {link_a} and {link_b} of the arm (self-collision)")
+                write!(
+                    f,
+                    "links {} and {} of the arm (self-collision)",
+                    link_a + 1,
+                    link_b + 1
+                )
             }
         }
     }

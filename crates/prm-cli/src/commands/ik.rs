@@ -287,6 +287,9 @@ fn closed_form(
         (2, 2) => Ok(Some(
             two(arm, [pose[0], pose[1]])?.map(|v| v.into_iter().map(|q| q.to_vec()).collect()),
         )),
+        // with a zero-length link one joint is free (the tip stays put when it turns), which
+        // the two closed-form branches do not span: the numeric solver finds the orientation
+        (2, 3) if links.contains(&0.0) => Ok(None),
         (2, 3) => Ok(Some(two(arm, [pose[0], pose[1]])?.and_then(|v| {
             let all: Vec<Vec<f64>> = v.into_iter().map(|q| q.to_vec()).collect();
             let matching: Vec<Vec<f64>> = all
@@ -649,6 +652,35 @@ mod tests {
             .unwrap()
             .unwrap();
         assert_eq!(ok.configs.len(), 1, "stretched: the branches coincide");
+    }
+
+    #[test]
+    fn zero_length_links_leave_a_joint_free() {
+        let b = [[-3.1, 3.1]; 2];
+        // the last link has no length: any elbow keeps the tip, the orientation picks it
+        let short = arm(vec![1.0, 0.0]);
+        let s = solve_pose(&short, &b, &[1.0, 0.0, 0.5], None, 0)
+            .unwrap()
+            .unwrap();
+        assert!(residual(&short, &s.configs[0], &[1.0, 0.0, 0.5]) < 1e-9);
+        // no length at all: the tip is the base, any orientation is reached
+        let none = arm(vec![0.0, 0.0]);
+        let s = solve_pose(&none, &b, &[0.0, 0.0, 1.0], None, 0)
+            .unwrap()
+            .unwrap();
+        assert!(residual(&none, &s.configs[0], &[0.0, 0.0, 1.0]) < 1e-9);
+        // the first link has no length: the tip's direction is the last link's
+        let first = arm(vec![0.0, 1.0]);
+        assert!(
+            solve_pose(&first, &b, &[0.0, 1.0, 0.3], None, 0)
+                .unwrap()
+                .is_err(),
+            "the last link must point at the tip"
+        );
+        let s = solve_pose(&first, &b, &[0.0, 1.0, PI / 2.0], None, 0)
+            .unwrap()
+            .unwrap();
+        assert!(residual(&first, &s.configs[0], &[0.0, 1.0, PI / 2.0]) < 1e-9);
     }
 
     #[test]

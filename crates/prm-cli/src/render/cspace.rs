@@ -31,7 +31,7 @@ pub struct CSpaceDrawing {
     pub start: Option<[f64; 2]>,
     /// Goal configuration.
     pub goal: Option<[f64; 2]>,
-    /// Axis names (default `q0`, `q1`).
+    /// Axis names (default `q1`, `q2`: joints numbered from 1, as in every message).
     pub axis_names: [String; 2],
     /// Angle unit for the axis labels (default `rad`).
     pub unit: String,
@@ -49,7 +49,7 @@ impl CSpaceDrawing {
             smooth_path: Vec::new(),
             start: None,
             goal: None,
-            axis_names: ["q0".into(), "q1".into()],
+            axis_names: ["q1".into(), "q2".into()],
             unit: "rad".into(),
         }
     }
@@ -302,7 +302,7 @@ pub(crate) mod tests {
         assert!(s.matches("class=\"cspace-obstacle\"").count() > 10);
         assert_eq!(s.matches("class=\"start\"").count(), 2);
         assert_eq!(s.matches("class=\"goal\"").count(), 2);
-        assert!(s.contains(">q0 [rad]</text>") && s.contains(">q1 [rad]</text>"));
+        assert!(s.contains(">q1 [rad]</text>") && s.contains(">q2 [rad]</text>"));
         assert_eq!(s.matches("class=\"roadmap\"").count(), 1);
         let png = render_scene(&d, Format::Png, (700, 380)).unwrap();
         let img = image::load_from_memory(&png).unwrap();

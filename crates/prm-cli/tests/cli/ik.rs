@@ -203,10 +203,10 @@ fn check_drops_colliding_solutions() {
     assert_eq!(solutions(&v).len(), 1);
     let c = v["colliding"].as_array().unwrap();
     assert_eq!(c.len(), 1);
-    assert_eq!(c[0]["collides_with"], "obstacle 0 'wall' (box)");
+    assert_eq!(c[0]["collides_with"], "obstacle 1 'wall' (box)");
     let o = prm(&["ik", "scenes/arm2.toml", "--pose", "1.4,-0.5", "--check"]);
     assert!(
-        stdout(&o).contains("obstacle 0 'wall' (box) (dropped)"),
+        stdout(&o).contains("obstacle 1 'wall' (box) (dropped)"),
         "{}",
         stdout(&o)
     );
@@ -214,7 +214,7 @@ fn check_drops_colliding_solutions() {
     fails(
         &["ik", "scenes/arm2.toml", "--pose", "1.4,-1.0", "--check"],
         1,
-        "pose (1.4, -1) has no collision-free solution: solution 1 hits obstacle 0 'wall' (box)",
+        "pose (1.4, -1) has no collision-free solution: solution 1 hits obstacle 1 'wall' (box)",
     );
 }
 

@@ -755,7 +755,7 @@ fn obstacle_on_the_old_start_and_invalid_nodes() {
     let o = prm(&["plan", moved]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        stderr(&o).contains("query.start (1, 1) collides with obstacle 2 'rock-west'"),
+        stderr(&o).contains("query.start (1, 1) collides with obstacle 3 'rock-west'"),
         "{}",
         stderr(&o)
     );

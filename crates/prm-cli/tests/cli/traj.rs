@@ -859,7 +859,7 @@ fn check_reports_the_colliding_segment() {
     fails(
         &a.iter().map(String::as_str).collect::<Vec<_>>(),
         1,
-        "prm: segment 2 (pose 2 to pose 3) collides with obstacle 0 'blocker' (circle)",
+        "prm: segment 2 (pose 2 to pose 3) collides with obstacle 1 'blocker' (circle)",
     );
     // Without --check the path is timed anyway.
     let a: Vec<String> = args(blocked.to_str().unwrap())
@@ -891,7 +891,7 @@ fn check_reports_the_colliding_segment() {
     fails(
         &a.iter().map(String::as_str).collect::<Vec<_>>(),
         1,
-        "prm: pose 1 (line 3) collides with obstacle 0 'blocker' (circle) at configuration (",
+        "prm: pose 1 (line 3) collides with obstacle 1 'blocker' (circle) at configuration (",
     );
 }
 
@@ -918,7 +918,7 @@ fn waypoints_checked_in_a_scene() {
     fails(
         &a,
         1,
-        "segment 2 (waypoint 2 to waypoint 3) collides with obstacle 0 'wall-lower' (box)",
+        "segment 2 (waypoint 2 to waypoint 3) collides with obstacle 1 'wall-lower' (box)",
     );
     std::fs::write(&f, "1,1\n11,1\n").unwrap();
     fails(

@@ -62,7 +62,7 @@ bounds = [[-3.2, 3.2], [-3.2, 3.2], [-3.2, 3.2]]
     );
     assert_eq!(
         c.first_collision(&folded).unwrap().to_string(),
-        "links 0 and 2 of the arm (self-collision)"
+        "links 1 and 3 of the arm (self-collision)"
     );
     let dense = DenseMotionChecker::tenth_of_resolution(&s);
     assert!(!dense.is_valid(&folded));

@@ -351,15 +351,15 @@ fn query_outside_bounds_or_in_collision() {
     );
     assert_eq!(
         e.to_string(),
-        "goal (5, 1) collides with obstacle 0 'wall' (box)"
+        "goal (5, 1) collides with obstacle 1 'wall' (box)"
     );
     let e = checked("start = [1.0, 1.0]", "start = [2.0, 8.5]");
     assert_eq!(
         e.to_string(),
-        "start (2, 8.5) collides with obstacle 1 (circle)"
+        "start (2, 8.5) collides with obstacle 2 (circle)"
     );
     let e = checked("goal = [9.0, 1.0]", "goal = [8.0, 8.0]");
-    assert!(e.to_string().contains("obstacle 2 (polygon)"), "{e}");
+    assert!(e.to_string().contains("obstacle 3 (polygon)"), "{e}");
     // the form is checked on loading
     let e = err_of(BASE, "goal = [9.0, 1.0]", "goal = [9.0]");
     assert!(

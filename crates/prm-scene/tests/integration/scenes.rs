@@ -119,7 +119,7 @@ fn first_collision_names_the_obstacle() {
     let err = np.check_query(&[1.0, 1.0], &[5.0, 2.0]).unwrap_err();
     assert_eq!(
         err.to_string(),
-        "goal (5, 2) collides with obstacle 0 'wall-lower' (box)"
+        "goal (5, 2) collides with obstacle 1 'wall-lower' (box)"
     );
     assert!(np.first_collision(&[3.0, 3.0]).is_some());
     assert!(np.first_collision(&[1.0, 1.0]).is_none());

@@ -405,13 +405,13 @@ resolution = 0.01
         assert_eq!(e.code, crate::error::EXIT_NO_ANSWER);
         assert_eq!(
             e.message,
-            "segment 2 (waypoint 2 to waypoint 3) collides with obstacle 0 'wall' (box)"
+            "segment 2 (waypoint 2 to waypoint 3) collides with obstacle 1 'wall' (box)"
         );
         // the segment into the wall is reported before its end, the start by itself
         let e = check_path(&l, &[vec![5.0, 1.0], vec![1.0, 1.0]], &labels).unwrap_err();
         assert!(
             e.message.starts_with(
-                "waypoint 1 (line 2) collides with obstacle 0 'wall' (box) at configuration (5, 1)"
+                "waypoint 1 (line 2) collides with obstacle 1 'wall' (box) at configuration (5, 1)"
             ),
             "{}",
             e.message
