@@ -203,18 +203,17 @@ fn total_memory_bytes() -> Option<u64> {
 /// The start and goal: from the flags when given, else from the scene's `[query]`; checked
 /// against the scene (dimension, bounds, collisions naming the obstacle).
 pub fn query_of(loaded: &LoadedScene, flags: &QueryFlags) -> CliResult<(Vec<f64>, Vec<f64>)> {
-    let from_scene = loaded.scene.query();
-    let pick = |flag: &Option<String>, name: &str, scene_value: Option<&Vec<f64>>| match flag {
+    let pick = |flag: &Option<String>, name: &str, scene_value: Option<&[f64]>| match flag {
         Some(text) => parse_numbers(&format!("--{name}"), text).map_err(CliError::input),
-        None => scene_value.cloned().ok_or_else(|| {
+        None => scene_value.map(<[f64]>::to_vec).ok_or_else(|| {
             CliError::input(format!(
                 "{}: there is no [query] {name} in the scene; give --{name}",
                 loaded.origin
             ))
         }),
     };
-    let start = pick(&flags.start, "start", from_scene.map(|q| &q.start))?;
-    let goal = pick(&flags.goal, "goal", from_scene.map(|q| &q.goal))?;
+    let start = pick(&flags.start, "start", loaded.scene.query_start())?;
+    let goal = pick(&flags.goal, "goal", loaded.scene.query_goal())?;
     loaded.scene.check_query(&start, &goal).map_err(|e| {
         // an end taken from the scene file is named by its key there
         let given = match e.which() {

@@ -105,8 +105,11 @@ pub(crate) enum RawObstacle {
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawQuery {
-    pub start: Vec<f64>,
-    pub goal: Vec<f64>,
+    /// (a `[query]` may give one end only: the command line gives the other)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal: Option<Vec<f64>>,
 }
 
 /// 1-based line and column (in characters) of byte offset `at` in `text`.
@@ -200,6 +203,31 @@ pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<RawScene, LoadScene
         {
             // elsewhere serde's span is the value itself: the key is on its line
             message = format!("{key}: {message}");
+        } else if message.trim_end_matches('.') == "duplicate key"
+            && let Some(key) = e.span().and_then(|s| {
+                let line_start = text.get(..s.start)?.rfind('\n').map_or(0, |i| i + 1);
+                dotted(text, line_start, text.get(s.clone())?)
+            })
+        {
+            // the span is the repeated key itself
+            message = format!("duplicate key '{key}': each key once per table");
+        }
+        // inside an internally tagged table (`[robot]`, an obstacle) serde reports the
+        // table's own line: point at the key's line when there is one below it
+        let key = quoted(&message)
+            .filter(|_| message.starts_with("unknown field"))
+            .map(|(k, _)| k)
+            .or_else(|| {
+                message
+                    .split_once(": ")
+                    .and_then(|(path, _)| path.rsplit('.').next())
+                    .filter(|k| !k.contains(' '))
+                    .map(str::to_string)
+            });
+        if let Some(at) = key.and_then(|k| key_line(text, line, &k))
+            && at.0 != line
+        {
+            (line, column) = at;
         }
         classify(origin, line, column, &plain_types(&message))
     })
@@ -207,6 +235,8 @@ pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<RawScene, LoadScene
 
 /// Parses JSON text into the raw structs.
 pub(crate) fn parse_json(text: &str, origin: &str) -> Result<RawScene, LoadSceneError> {
+    // (a byte-order mark, which some editors write, is not JSON; TOML allows it)
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     serde_json::from_str::<RawScene>(text).map_err(|e| {
         let full = e.to_string();
         // serde_json appends " at line L column C"
@@ -301,7 +331,13 @@ fn key_at(text: &str, at: usize) -> Option<String> {
     let before = &text[line_start..at];
     let eq = before.rfind('=')?;
     let key_from = before[..eq].rfind(['{', ',']).map_or(0, |i| i + 1);
-    let key = before[key_from..eq].trim().trim_matches(['"', '\'']);
+    dotted(text, line_start, &before[key_from..eq])
+}
+
+/// `key` (spaces and quotes trimmed) under the last table header above byte `line_start`
+/// of `text`, dotted (`planner.k`); `None` for an empty key.
+fn dotted(text: &str, line_start: usize, key: &str) -> Option<String> {
+    let key = key.trim().trim_matches(['"', '\'']);
     if key.is_empty() {
         return None;
     }
@@ -321,6 +357,26 @@ fn key_at(text: &str, at: usize) -> Option<String> {
     })
 }
 
+/// The line and column (1-based) of the first line at or below `from` that sets `key`
+/// (`key = ...`), before the next table header; `None` if there is none.
+fn key_line(text: &str, from: usize, key: &str) -> Option<(usize, usize)> {
+    for (i, l) in text.lines().enumerate().skip(from.saturating_sub(1)) {
+        let t = l.trim_start();
+        if i + 1 > from && t.starts_with('[') {
+            return None;
+        }
+        let rest = t.strip_prefix(key).or_else(|| {
+            t.strip_prefix('"')
+                .and_then(|r| r.strip_prefix(key))
+                .and_then(|r| r.strip_prefix('"'))
+        });
+        if rest.is_some_and(|r| r.trim_start().starts_with('=')) {
+            return Some((i + 1, l.chars().count() - t.chars().count() + 1));
+        }
+    }
+    None
+}
+
 /// serde's Rust type names in a message said in words (`expected usize` is `expected a
 /// whole number of 0 or more`, `a sequence` is `an array`).
 fn plain_types(message: &str) -> String {
@@ -334,6 +390,8 @@ fn plain_types(message: &str) -> String {
         "f64" | "f32" => "a number",
         "a sequence" => "an array",
         "a boolean" | "bool" => "true or false",
+        "variant identifier" => "a name in quotes",
+        t if t.starts_with("internally tagged enum") => "a table",
         other => other,
     };
     format!("{head}{words}")
@@ -367,7 +425,7 @@ mod tests {
         let text = "[robot]\nkind = \"point\"\nbounds = [[0.0, 10.0], [0.0, 10.0]]\n\n[[obstacles]]\nshape = \"circle\"\ncenter = [1.0, 1.0]\nradius = 1.0\n\n[[obstacles]]\nshape = \"circle\"\ncenter = [5.0, 5.0]\nradius = \"1\"\n";
         let e = parse_toml(text, "s.toml").unwrap_err().to_string();
         assert!(
-            e.starts_with("s.toml:10:1: obstacles[1].radius: invalid type"),
+            e.starts_with("s.toml:13:1: obstacles[1].radius: invalid type"),
             "{e}"
         );
         let bad_robot = text.replace("[0.0, 10.0], [0.0, 10.0]", "[0.0, 10.0], [0.0, \"10\"]");
@@ -393,6 +451,36 @@ mod tests {
         let inline = format!("query = {{ goal = [1.0, 2.0], start = true }}\n{text}");
         let e = parse_toml(&inline, "s.toml").unwrap_err().to_string();
         assert!(e.contains("start: invalid type: boolean `true`"), "{e}");
+    }
+
+    #[test]
+    fn errors_point_at_the_key() {
+        let robot = "[robot]\nkind = \"point\"\nradious = 1\nbounds = [[0, 1], [0, 1]]\n";
+        let e = parse_toml(robot, "s.toml").unwrap_err().to_string();
+        assert!(e.starts_with("s.toml:3:1: unknown key 'radious'"), "{e}");
+        let typed = "[robot]\nkind = \"point\"\n  bounds = 3\n";
+        let e = parse_toml(typed, "s.toml").unwrap_err().to_string();
+        assert!(
+            e.starts_with("s.toml:3:3: robot.bounds: invalid type: integer `3`, expected an array"),
+            "{e}"
+        );
+        let twice = "[robot]\nkind = \"point\"\nbounds = [[0, 1]]\nbounds = [[0, 1]]\n";
+        let e = parse_toml(twice, "s.toml").unwrap_err().to_string();
+        assert!(
+            e.starts_with("s.toml:4:1: duplicate key 'robot.bounds'"),
+            "{e}"
+        );
+        let e = parse_toml("robot = 5\n", "s.toml").unwrap_err().to_string();
+        assert!(e.ends_with("expected a table"), "{e}");
+        let e = parse_toml("[robot]\nkind = 3\n", "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.ends_with("expected a name in quotes"), "{e}");
+        let json = "\u{feff}{\"robot\": {\"kind\": \"point\", \"bounds\": [[0, 1], [0, 1]]}}";
+        assert!(
+            parse_json(json, "s.json").is_ok(),
+            "a byte-order mark is skipped"
+        );
     }
 
     #[test]

@@ -174,6 +174,8 @@ pub struct Scene {
     robot: Robot,
     obstacles: Vec<Obstacle>,
     query: Option<Query>,
+    /// A `[query]` with one end only (`query` is `None` then): `start` or `goal`.
+    query_end: Option<(&'static str, Vec<f64>)>,
     planner: PlannerSection,
     space: ConfigSpace,
 }
@@ -186,6 +188,12 @@ impl Scene {
     /// or describes an invalid scene; the error names the path.
     pub fn from_path(path: &Path) -> Result<Self, LoadSceneError> {
         let origin = path.display().to_string();
+        if path.is_dir() {
+            return Err(LoadSceneError::Read {
+                origin,
+                source: std::io::Error::other("it is a folder, not a scene file"),
+            });
+        }
         let extension = path
             .extension()
             .map(|e| e.to_string_lossy().into_owned())
@@ -242,8 +250,8 @@ impl Scene {
             robot: raw_robot(&robot, &bounds),
             obstacles: obstacles.iter().map(raw_obstacle).collect(),
             query: query.map(|q| RawQuery {
-                start: q.start,
-                goal: q.goal,
+                start: Some(q.start),
+                goal: Some(q.goal),
             }),
             planner,
         };
@@ -361,6 +369,7 @@ impl Scene {
             robot,
             obstacles,
             query: None,
+            query_end: None,
             planner: raw.planner,
             space,
         };
@@ -369,16 +378,25 @@ impl Scene {
             // checked where the query is used (`check_query`), so that a scene whose
             // obstacles moved onto its old start still loads for building, revalidating or
             // queries given other ends
-            scene
-                .check_query_form(&q.start, &q.goal)
-                .map_err(|source| LoadSceneError::Query {
-                    origin: o(),
-                    source,
-                })?;
-            scene.query = Some(Query {
-                start: q.start,
-                goal: q.goal,
-            });
+            let form = |which, q: &[f64]| {
+                scene
+                    .check_end_form(which, q)
+                    .map_err(|source| LoadSceneError::Query {
+                        origin: o(),
+                        source,
+                    })
+            };
+            for (which, end) in [("start", &q.start), ("goal", &q.goal)] {
+                if let Some(end) = end {
+                    form(which, end)?;
+                }
+            }
+            match (q.start, q.goal) {
+                (Some(start), Some(goal)) => scene.query = Some(Query { start, goal }),
+                (Some(start), None) => scene.query_end = Some(("start", start)),
+                (None, Some(goal)) => scene.query_end = Some(("goal", goal)),
+                (None, None) => {}
+            }
         }
         Ok(scene)
     }
@@ -403,6 +421,26 @@ impl Scene {
     /// is used (a scene whose obstacles moved onto its old start still loads).
     pub fn query(&self) -> Option<&Query> {
         self.query.as_ref()
+    }
+
+    /// The `[query]` start, whether or not the file gave a goal too (a `[query]` may give
+    /// one end, the command line the other); checked like [`query`](Self::query).
+    pub fn query_start(&self) -> Option<&[f64]> {
+        self.query_end_of("start")
+    }
+
+    /// The `[query]` goal, whether or not the file gave a start too; see
+    /// [`query_start`](Self::query_start).
+    pub fn query_goal(&self) -> Option<&[f64]> {
+        self.query_end_of("goal")
+    }
+
+    fn query_end_of(&self, which: &str) -> Option<&[f64]> {
+        match (&self.query, &self.query_end) {
+            (Some(q), _) => Some(if which == "start" { &q.start } else { &q.goal }),
+            (None, Some((w, q))) if *w == which => Some(q),
+            _ => None,
+        }
     }
 
     /// The `[planner]` settings (all optional).
@@ -515,22 +553,26 @@ impl Scene {
     /// The part of [`check_query`](Self::check_query) a scene file's `[query]` must pass to
     /// load: the dimension and finite values.
     fn check_query_form(&self, start: &[f64], goal: &[f64]) -> Result<(), InvalidQueryError> {
-        for (which, q) in [("start", start), ("goal", goal)] {
-            let dof = self.robot.dof();
-            if q.len() != dof {
-                return Err(InvalidQueryError::Dimension {
-                    which,
-                    expected: dof,
-                    found: q.len(),
-                });
-            }
-            if let Some((coordinate, &value)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-                return Err(InvalidQueryError::NonFinite {
-                    which,
-                    coordinate,
-                    value,
-                });
-            }
+        self.check_end_form("start", start)?;
+        self.check_end_form("goal", goal)
+    }
+
+    /// [`check_query_form`](Self::check_query_form) for one end, `which` (`start`, `goal`).
+    fn check_end_form(&self, which: &'static str, q: &[f64]) -> Result<(), InvalidQueryError> {
+        let dof = self.robot.dof();
+        if q.len() != dof {
+            return Err(InvalidQueryError::Dimension {
+                which,
+                expected: dof,
+                found: q.len(),
+            });
+        }
+        if let Some((coordinate, &value)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(InvalidQueryError::NonFinite {
+                which,
+                coordinate,
+                value,
+            });
         }
         Ok(())
     }
@@ -540,9 +582,9 @@ impl Scene {
             name: self.name.clone(),
             robot: raw_robot(&self.robot, &self.bounds()),
             obstacles: self.obstacles.iter().map(raw_obstacle).collect(),
-            query: self.query.as_ref().map(|q| RawQuery {
-                start: q.start.clone(),
-                goal: q.goal.clone(),
+            query: (self.query.is_some() || self.query_end.is_some()).then(|| RawQuery {
+                start: self.query_start().map(<[f64]>::to_vec),
+                goal: self.query_goal().map(<[f64]>::to_vec),
             }),
             planner: self.planner.clone(),
         }

@@ -150,8 +150,10 @@ pub fn run(args: BenchArgs) -> CliResult {
     }
     let loaded = job::load_scene_for(&args.scene, &args.planner)?;
     let options = job::plan_options(&loaded.scene, &args.planner, !args.no_smooth)?;
-    let has_query =
-        loaded.scene.query().is_some() || args.query.start.is_some() || args.query.goal.is_some();
+    let has_query = loaded.scene.query_start().is_some()
+        || loaded.scene.query_goal().is_some()
+        || args.query.start.is_some()
+        || args.query.goal.is_some();
     let ends = if has_query {
         Some(job::query_of(&loaded, &args.query)?)
     } else {

@@ -122,15 +122,14 @@ pub fn run(args: RenderArgs) -> CliResult {
         Some(f) => read_path_json(f, dof)?,
         None => None,
     };
-    let query = scene.query();
     let start = path
         .as_ref()
         .map(|p| p.start().to_vec())
-        .or_else(|| query.map(|q| q.start.clone()));
+        .or_else(|| scene.query_start().map(<[f64]>::to_vec));
     let goal = path
         .as_ref()
         .map(|p| p.end().to_vec())
-        .or_else(|| query.map(|q| q.goal.clone()));
+        .or_else(|| scene.query_goal().map(<[f64]>::to_vec));
     let what = ScenePicture {
         roadmap: file.as_ref().map(|f| &f.roadmap),
         raw: None,

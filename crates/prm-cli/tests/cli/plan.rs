@@ -308,3 +308,28 @@ fn extreme_values_are_refused_or_bounded() {
     let nodes = v["roadmap"]["nodes"].as_u64().unwrap();
     assert!(v["roadmap"]["edges"].as_u64().unwrap() <= nodes * (nodes - 1) / 2);
 }
+
+#[test]
+fn a_scene_query_may_give_one_end() {
+    let dir = tempfile::tempdir().unwrap();
+    let text =
+        std::fs::read_to_string(crate::common::root().join("scenes/narrow-passage.toml")).unwrap();
+    let goal_line = text
+        .lines()
+        .find(|l| l.starts_with("goal"))
+        .expect("the scene has a goal");
+    let scene = dir.path().join("start-only.toml");
+    std::fs::write(&scene, text.replacen(goal_line, "", 1)).unwrap();
+    let s = scene.to_str().unwrap();
+    // the command line gives the other end
+    let (v, code) = plan_json(&[s, "--goal", "9,9", "--samples", "500"]);
+    assert_eq!(code, 0, "{v}");
+    assert_eq!(path_of(&v).last().unwrap(), &vec![9.0, 9.0]);
+    let o = prm(&["plan", s, "--samples", "500"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("there is no [query] goal in the scene; give --goal"),
+        "{}",
+        stderr(&o)
+    );
+}

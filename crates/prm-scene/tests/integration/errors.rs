@@ -125,6 +125,11 @@ fn missing_and_unreadable_files() {
     assert!(e.to_string().contains("'yaml'"), "{e}");
     let e = Scene::from_path("scene".as_ref()).unwrap_err();
     assert!(matches!(e, LoadSceneError::Extension { .. }));
+    let e = Scene::from_path(env!("CARGO_MANIFEST_DIR").as_ref()).unwrap_err();
+    assert!(
+        e.to_string().ends_with("it is a folder, not a scene file"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -132,10 +137,10 @@ fn syntax_errors_give_line_and_column() {
     let e = err_of(BASE, "radius = 0.1", "radius = = 0.1");
     assert!(matches!(e, LoadSceneError::Syntax { line: 5, .. }), "{e:?}");
     assert_message(&e, &["scenes/x.toml:5:"]);
-    // type errors inside the tagged [robot] table point at the table
+    // type errors inside the tagged [robot] table point at the key, which they name
     let e = err_of(BASE, "radius = 0.1", "radius = \"big\"");
-    assert!(matches!(e, LoadSceneError::Syntax { line: 2, .. }), "{e:?}");
-    assert_message(&e, &["invalid type"]);
+    assert!(matches!(e, LoadSceneError::Syntax { line: 5, .. }), "{e:?}");
+    assert_message(&e, &["robot.radius: invalid type"]);
     let e = err_of(BASE, "k = 5", "k = \"five\"");
     assert!(
         matches!(e, LoadSceneError::Syntax { line: 28, .. }),
@@ -227,11 +232,7 @@ fn unknown_kinds_shapes_and_names() {
         matches!(e, LoadSceneError::MissingKey { ref key, .. } if key == "kind"),
         "{e:?}"
     );
-    let e = err_of(BASE, "goal = [9.0, 1.0]", "");
-    assert!(
-        matches!(e, LoadSceneError::MissingKey { ref key, .. } if key == "goal"),
-        "{e:?}"
-    );
+    // (a [query] without its goal loads: see a_query_may_give_one_end)
 }
 
 #[test]
@@ -591,4 +592,31 @@ fn polygons() {
         matches!(e, LoadSceneError::Dimension { ref field, .. } if field == "obstacles[2].points[1]"),
         "{e:?}"
     );
+}
+
+#[test]
+fn a_query_may_give_one_end() {
+    let start_only = BASE.replacen("goal = [9.0, 1.0]\n", "", 1);
+    let scene = load(&start_only).unwrap();
+    assert!(scene.query().is_none());
+    assert_eq!(scene.query_start(), Some(&[1.0, 1.0][..]));
+    assert_eq!(scene.query_goal(), None);
+    // written back as it was given
+    let again = Scene::from_toml_str(&scene.to_toml_string().unwrap(), "again").unwrap();
+    assert_eq!(again, scene);
+    let goal_only = BASE.replacen("start = [1.0, 1.0]\n", "", 1);
+    let scene = load(&goal_only).unwrap();
+    assert_eq!(
+        (scene.query_start(), scene.query_goal()),
+        (None, Some(&[9.0, 1.0][..]))
+    );
+    // the one end is still checked for form on loading
+    let e = err_of(&start_only, "start = [1.0, 1.0]", "start = [1.0]");
+    assert!(
+        e.to_string().contains("query.start has 1 coordinates"),
+        "{e}"
+    );
+    let full = load(BASE).unwrap();
+    assert_eq!(full.query_start(), Some(&[1.0, 1.0][..]));
+    assert_eq!(full.query_goal(), Some(&[9.0, 1.0][..]));
 }
