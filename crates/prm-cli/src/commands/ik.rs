@@ -193,8 +193,8 @@ pub fn parse_pose(flag: &str, text: &str) -> CliResult<Vec<f64>> {
     let v = parse_numbers(flag, text).map_err(CliError::input)?;
     if !(v.len() == 2 || v.len() == 3) {
         return Err(CliError::input(format!(
-            "{flag} '{text}' has {} values, but a pose is x,y or x,y,theta",
-            v.len()
+            "{flag} '{text}' has {}, but a pose is x,y or x,y,theta",
+            crate::output::count(v.len() as u32, "value")
         )));
     }
     Ok(v)
@@ -349,9 +349,9 @@ pub fn solve_pose(
         && n.len() != arm.link_count()
     {
         return Err(CliError::input(format!(
-            "the configuration to stay near has {} values but the arm has {} joints",
-            n.len(),
-            arm.link_count()
+            "the configuration to stay near has {} but the arm has {}",
+            crate::output::count(n.len() as u32, "value"),
+            crate::output::count(arm.link_count() as u32, "joint")
         )));
     }
     if bounds.len() != arm.link_count() {
@@ -454,8 +454,9 @@ pub fn run(args: IkArgs) -> CliResult {
             let q = parse_numbers("--near", text).map_err(CliError::input)?;
             if q.len() != dof {
                 return Err(CliError::input(format!(
-                    "--near has {} values but the arm has {dof} joints",
-                    q.len()
+                    "--near has {} but the arm has {}",
+                    crate::output::count(q.len() as u32, "value"),
+                    crate::output::count(dof as u32, "joint")
                 )));
             }
             Some(q)
@@ -700,7 +701,7 @@ mod tests {
             parse_pose("--pose", "1")
                 .unwrap_err()
                 .message
-                .contains("has 1 values")
+                .contains("has 1 value,")
         );
         assert!(
             parse_pose("--pose", "1,x")

@@ -98,11 +98,11 @@ pub fn run(args: InfoArgs) -> CliResult {
         info.prm_version
     );
     outln!(
-        "scene      {} ({}, {} dof, {} obstacles)",
+        "scene      {} ({}, {} dof, {})",
         scene.name().unwrap_or("unnamed"),
         scene.robot().kind_name(),
         info.dof,
-        scene.obstacles().len()
+        crate::output::count(scene.obstacles().len() as u32, "obstacle")
     );
     outln!(
         "planner    {} samples, {connection}, seed {}, metric {}, sampler {}{}, {} edge checking{}",

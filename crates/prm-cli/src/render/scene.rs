@@ -651,10 +651,20 @@ fn draw_scene(c: &mut dyn Canvas, d: &SceneDrawing, size: (u32, u32)) -> Result<
         top += m.text * 1.6;
     }
 
-    // Bottom band: legend rows with the scale bar at the right of the first row.
+    // Bottom band: legend rows with the scale bar at the right of the first row; beside a
+    // configuration-space panel the scale bar stays under the workspace (the left half) and
+    // the legend goes under the configuration space
     let entries = legend_entries(d);
+    let split = d.cspace.is_some();
     let scale_w = (w * 0.22).clamp(60.0, 220.0);
-    let legend_w = (w - 2.0 * m.margin - scale_w - m.text).max(40.0);
+    let (legend_x0, legend_w) = if split {
+        (
+            w / 2.0 + m.margin / 2.0,
+            (w / 2.0 - 1.5 * m.margin).max(40.0),
+        )
+    } else {
+        (m.margin, (w - 2.0 * m.margin - scale_w - m.text).max(40.0))
+    };
     let (pos, rows) = layout_legend(&entries, legend_w, m.text);
     let row_h = m.text * 1.7;
     let band = rows.max(1) as f64 * row_h;
@@ -680,7 +690,7 @@ fn draw_scene(c: &mut dyn Canvas, d: &SceneDrawing, size: (u32, u32)) -> Result<
     c.begin_group("legend", &[]);
     for ((swatch, label), &(row, x)) in entries.iter().zip(&pos) {
         let y = band_top + row as f64 * row_h + row_h / 2.0;
-        let x = m.margin + x;
+        let x = legend_x0 + x;
         draw_swatch(c, swatch, [x, y], m.text)?;
         c.text(
             [x + SWATCH_W + 6.0, y],
@@ -696,7 +706,11 @@ fn draw_scene(c: &mut dyn Canvas, d: &SceneDrawing, size: (u32, u32)) -> Result<
         let len = nice_floor(max_px / view.scale);
         let px = len * view.scale;
         if px.is_finite() && px >= 4.0 {
-            let x1 = w - m.margin;
+            let x1 = if split {
+                w / 2.0 - m.margin / 2.0
+            } else {
+                w - m.margin
+            };
             let x0 = x1 - px;
             let y = band_top + row_h * 0.65;
             c.begin_group("scale-bar", &[("data-length", fmt_num(len))]);
@@ -1200,6 +1214,23 @@ pub(crate) mod tests {
         let s = svg(&d);
         assert_well_formed(&s);
         assert!(!s.contains("NaN") && !s.contains("inf"));
+    }
+
+    #[test]
+    fn scale_bar_stays_under_the_workspace_beside_a_cspace_panel() {
+        let d = crate::render::cspace::tests::example();
+        let s = String::from_utf8(render_scene(&d, Format::Svg, (1400, 760)).unwrap()).unwrap();
+        let group = &s[s.find("class=\"scale-bar\"").expect("a scale bar")..];
+        let points = attrs_of(group, "polyline ", "points");
+        let xs: Vec<f64> = points[0]
+            .split([' ', ','])
+            .step_by(2)
+            .filter_map(|v| v.parse().ok())
+            .collect();
+        assert!(
+            xs.len() == 2 && xs.iter().all(|&x| x < 700.0),
+            "scale bar at {xs:?}, not under the left (workspace) half"
+        );
     }
 
     #[test]

@@ -248,7 +248,7 @@ fn bad_input_exits_2() {
     fails(
         &["ik", "scenes/arm2.toml", "--pose", "1"],
         2,
-        "--pose '1' has 1 values",
+        "--pose '1' has 1 value,",
     );
     fails(
         &["ik", "scenes/arm2.toml", "--pose", "1,2,3,4"],
@@ -273,7 +273,7 @@ fn bad_input_exits_2() {
     fails(
         &["ik", "scenes/arm2.toml", "--pose", "1,1", "--near", "0"],
         2,
-        "--near has 1 values but the arm has 2 joints",
+        "--near has 1 value but the arm has 2 joints",
     );
     fails(
         &["ik", "scenes/missing.toml", "--pose", "1,1"],
