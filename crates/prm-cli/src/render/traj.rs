@@ -429,8 +429,13 @@ fn draw_traj<DB: DrawingBackend>(
             .map_err(e)?;
         let label_font = font(base * 0.85).color(&palette::MUTED.plotters());
         let desc_font = font(base).color(&ink);
-        let x_fmt = |v: &f64| fmt_num(*v);
-        let y_fmt = |v: &f64| fmt_num(*v);
+        let tick = tick_label;
+        let (t_span, y_span) = (
+            (t_range.end - t_range.start).abs(),
+            (y_range.end - y_range.start).abs(),
+        );
+        let x_fmt = |v: &f64| tick(*v, t_span);
+        let y_fmt = |v: &f64| tick(*v, y_span);
         let y_desc = format!("{name} [{qunit}]");
         let mut mesh = chart.configure_mesh();
         mesh.light_line_style(grid)
@@ -582,6 +587,12 @@ enum LegendMark {
     Limit,
 }
 
+/// An axis tick's label on an axis spanning `span`: a tick computed as a sum of steps can
+/// miss zero by rounding (`-5.55e-17`), which is labelled `0`.
+fn tick_label(v: f64, span: f64) -> String {
+    fmt_num(if v.abs() <= 1e-9 * span { 0.0 } else { v })
+}
+
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
@@ -708,6 +719,13 @@ pub(crate) mod tests {
                 render_traj(&p, Format::Svg, (w, h)).unwrap();
             }
         }
+    }
+
+    #[test]
+    fn ticks_near_zero_are_zero() {
+        assert_eq!(tick_label(-5.551115123125783e-17, 2.0), "0");
+        assert_eq!(tick_label(0.25, 2.0), "0.25");
+        assert_eq!(tick_label(1e-12, 1e-6), "1.00e-12");
     }
 
     #[test]
