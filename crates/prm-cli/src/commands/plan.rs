@@ -49,6 +49,29 @@ pub fn run(args: PlanArgs) -> CliResult {
     let options = job::plan_options(&loaded.scene, &args.planner, !args.no_smooth)?;
     let (start, goal) = job::query_of(&loaded, &args.query)?;
     let timing = crate::commands::timing::TimingRequest::from_flags(&args.timing, start.len())?;
+    // flags that shape an output need that output
+    let (picture, plot, html) = (
+        args.picture.picture.is_some(),
+        args.timing.plot.is_some(),
+        args.timing.html.is_some(),
+    );
+    let unused = [
+        (
+            args.picture.size.is_some() && !picture && !plot,
+            "--size needs --picture or --plot, whose size it sets",
+        ),
+        (
+            args.picture.projection.is_some() && !picture && !html,
+            "--projection needs --picture or --html, whose drawing plane it sets",
+        ),
+        (
+            args.timing.traj_samples.is_some() && args.timing.trajectory.is_none(),
+            "--traj-samples needs --trajectory, whose rows it sets",
+        ),
+    ];
+    if let Some((_, what)) = unused.iter().find(|(u, _)| *u) {
+        return Err(CliError::input(*what));
+    }
     // every output checked before the work, so a bad one does not leave the others written
     crate::output::check_outputs(&[
         ("--trajectory", args.timing.trajectory.as_deref()),
@@ -111,7 +134,15 @@ pub fn run(args: PlanArgs) -> CliResult {
     }
 
     if args.json {
-        outln!("{}", plan_json(&report, options.roadmap.seed, &loaded));
+        let mut v = plan_json(&report, options.roadmap.seed, &loaded);
+        if let Some(t) = &timed {
+            v["trajectory"] = serde_json::json!({
+                "duration_s": t.duration,
+                "file": t.file,
+                "rows": t.rows,
+            });
+        }
+        outln!("{v}");
     } else {
         print_summary(&report, &loaded, timed.as_ref());
     }

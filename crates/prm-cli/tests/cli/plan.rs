@@ -333,3 +333,43 @@ fn a_scene_query_may_give_one_end() {
         stderr(&o)
     );
 }
+
+#[test]
+fn flags_that_shape_an_output_need_it() {
+    let scene = crate::common::root().join("scenes/narrow-passage.toml");
+    let s = scene.to_str().unwrap();
+    for (flags, needle) in [
+        (
+            &["--size", "300x300"][..],
+            "--size needs --picture or --plot",
+        ),
+        (
+            &["--traj-samples", "5"][..],
+            "--traj-samples needs --trajectory",
+        ),
+        (
+            &["--projection", "xz"][..],
+            "--projection needs --picture or --html",
+        ),
+    ] {
+        let mut args = vec!["plan", s, "--samples", "300"];
+        args.extend_from_slice(flags);
+        let o = prm(&args);
+        assert_eq!(o.status.code(), Some(2), "{flags:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{flags:?}: {}", stderr(&o));
+    }
+    // with the output they shape, and the trajectory's duration in the JSON
+    let dir = tempfile::tempdir().unwrap();
+    let t = dir.path().join("t.csv");
+    let (v, code) = plan_json(&[
+        s,
+        "--trajectory",
+        t.to_str().unwrap(),
+        "--traj-samples",
+        "5",
+    ]);
+    assert_eq!(code, 0, "{v}");
+    assert_eq!(v["trajectory"]["rows"], 5);
+    assert!(v["trajectory"]["duration_s"].as_f64().unwrap() > 0.0, "{v}");
+    assert_eq!(std::fs::read_to_string(&t).unwrap().lines().count(), 6);
+}
