@@ -114,7 +114,7 @@ pub struct PictureFlags {
     #[arg(long, visible_alias = "svg", value_name = "FILE")]
     pub picture: Option<PathBuf>,
 
-    /// Picture size in pixels, e.g. 1200x900 [default: 800x800; 1400x760 for a planar arm, drawn beside its configuration space; 900x700 for plots].
+    /// Picture size in pixels, e.g. 1200x900 [default: 800x800; 1400x760 for a two-link arm, drawn beside its configuration space; 900x700 for plots].
     #[arg(long, value_name = "WxH")]
     pub size: Option<String>,
 

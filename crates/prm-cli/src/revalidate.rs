@@ -113,8 +113,11 @@ impl SceneChange {
     pub fn between(old: &Scene, new: &Scene) -> Self {
         let mut unmatched: Vec<Option<&Obstacle>> = new.obstacles().iter().map(Some).collect();
         let mut change = SceneChange::default();
-        let label =
-            |o: &Obstacle, i: usize| o.name.clone().unwrap_or_else(|| format!("obstacle {}", i + 1));
+        let label = |o: &Obstacle, i: usize| {
+            o.name
+                .clone()
+                .unwrap_or_else(|| format!("obstacle {}", i + 1))
+        };
         for (i, o) in old.obstacles().iter().enumerate() {
             match unmatched
                 .iter_mut()

@@ -10,6 +10,11 @@ pub(crate) fn fmt_config(q: &[f64]) -> String {
     format!("({})", parts.join(", "))
 }
 
+/// `n` and its noun, `one` for 1 and `many` otherwise: `1 coordinate`, `3 coordinates`.
+pub(crate) fn count(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
 /// A number as a message shows it: in scientific notation when very large or small (`1e300`
 /// rather than its 301 digits), else as Rust prints it.
 pub(crate) fn num(v: f64) -> String {
@@ -40,7 +45,10 @@ pub enum PolygonProblem {
 #[non_exhaustive]
 pub enum InvalidQueryError {
     /// Wrong number of coordinates.
-    #[error("{which} has {found} coordinates, but the robot has {expected} degrees of freedom")]
+    #[error(
+        "{which} has {}, but the robot has {expected} degrees of freedom",
+        count(*found, "coordinate", "coordinates")
+    )]
     Dimension {
         /// `start` or `goal`.
         which: &'static str,
@@ -168,7 +176,7 @@ pub enum LoadSceneError {
         key: String,
     },
     /// A point, corner or bound has the wrong number of coordinates.
-    #[error("{origin}: {field} has {found} values, but it needs {expected}")]
+    #[error("{origin}: {field} has {}, but it needs {expected}", count(*found, "value", "values"))]
     Dimension {
         /// The origin.
         origin: String,
@@ -197,7 +205,8 @@ pub enum LoadSceneError {
     },
     /// A point robot has neither 2 nor 3 bounds.
     #[error(
-        "{origin}: robot.bounds has {found} entries, but a point robot needs 2 (planar) or 3 (spatial)"
+        "{origin}: robot.bounds has {}, but a point robot needs 2 (planar) or 3 (spatial)",
+        count(*found, "entry", "entries")
     )]
     RobotDimension {
         /// The origin.
@@ -286,7 +295,9 @@ pub enum LoadSceneError {
     },
     /// An arm whose bounds count differs from its link count.
     #[error(
-        "{origin}: robot.bounds has {bounds} entries, but the arm has {links} links (one bound per joint)"
+        "{origin}: robot.bounds has {}, but the arm has {} (one bound per joint)",
+        count(*bounds, "entry", "entries"),
+        count(*links, "link", "links")
     )]
     LinkCount {
         /// The origin.

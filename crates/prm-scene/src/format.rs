@@ -14,7 +14,7 @@
 //! min = [4.9, 0.0]
 //! max = [5.1, 4.85]
 //! # circle/sphere: center = [..], radius = ..; polygon: points = [[x, y], ...] (convex)
-//! [query]                              # optional; both keys required when present
+//! [query]                              # optional; either end may be left to the command line
 //! start = [1.0, 1.0]
 //! goal = [9.0, 9.0]
 //! [planner]                            # every key optional; command-line flags override
@@ -204,13 +204,18 @@ pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<RawScene, LoadScene
             // elsewhere serde's span is the value itself: the key is on its line
             message = format!("{key}: {message}");
         } else if message.trim_end_matches('.') == "duplicate key"
-            && let Some(key) = e.span().and_then(|s| {
-                let line_start = text.get(..s.start)?.rfind('\n').map_or(0, |i| i + 1);
-                dotted(text, line_start, text.get(s.clone())?)
-            })
+            && let Some(s) = e.span()
         {
-            // the span is the repeated key itself
-            message = format!("duplicate key '{key}': each key once per table");
+            // the span is the repeated key itself, or a repeated table's name
+            let line_start = text
+                .get(..s.start)
+                .map_or(0, |t| t.rfind('\n').map_or(0, |i| i + 1));
+            let line_text = text[line_start..].lines().next().unwrap_or("");
+            if let Some(table) = table_header(line_text) {
+                message = format!("the table [{table}] is given twice: each table once");
+            } else if let Some(key) = text.get(s).and_then(|k| dotted(text, line_start, k)) {
+                message = format!("duplicate key '{key}': each key once per table");
+            }
         }
         // inside an internally tagged table (`[robot]`, an obstacle) serde reports the
         // table's own line: point at the key's line when there is one below it
@@ -341,20 +346,24 @@ fn dotted(text: &str, line_start: usize, key: &str) -> Option<String> {
     if key.is_empty() {
         return None;
     }
-    let table = text[..line_start].lines().rev().find_map(|l| {
-        let l = l.trim();
-        l.starts_with('[').then(|| {
-            l.trim_start_matches('[')
-                .split(']')
-                .next()
-                .unwrap_or("")
-                .trim()
-        })
-    });
+    let table = text[..line_start].lines().rev().find_map(table_header);
     Some(match table {
         Some(t) if !t.is_empty() => format!("{t}.{key}"),
         _ => key.to_string(),
     })
+}
+
+/// The table a TOML line opens (`[planner]`, `[[obstacles]]`: `planner`, `obstacles`), or
+/// `None` for any other line, a row of a multi-line array (`[-3.0, 3.0],`) included.
+fn table_header(line: &str) -> Option<&str> {
+    let t = line.trim().trim_start_matches('\u{feff}');
+    let inner = t.strip_prefix('[')?;
+    let inner = inner.strip_prefix('[').unwrap_or(inner);
+    let name = inner.split(']').next()?.trim();
+    let first = name.chars().next()?;
+    (first.is_alphabetic() || first == '_' || first == '"' || first == '\'')
+        .then_some(name)
+        .filter(|n| !n.contains(','))
 }
 
 /// The line and column (1-based) of the first line at or below `from` that sets `key`
@@ -362,7 +371,7 @@ fn dotted(text: &str, line_start: usize, key: &str) -> Option<String> {
 fn key_line(text: &str, from: usize, key: &str) -> Option<(usize, usize)> {
     for (i, l) in text.lines().enumerate().skip(from.saturating_sub(1)) {
         let t = l.trim_start();
-        if i + 1 > from && t.starts_with('[') {
+        if i + 1 > from && table_header(t).is_some() {
             return None;
         }
         let rest = t.strip_prefix(key).or_else(|| {
@@ -391,7 +400,10 @@ fn plain_types(message: &str) -> String {
         "a sequence" => "an array",
         "a boolean" | "bool" => "true or false",
         "variant identifier" => "a name in quotes",
-        t if t.starts_with("internally tagged enum") => "a table",
+        t if t.starts_with("internally tagged enum") || t.starts_with("struct ") => {
+            "a table (an object in JSON)"
+        }
+        t if t.starts_with("enum ") => "a name in quotes",
         other => other,
     };
     format!("{head}{words}")
@@ -401,7 +413,11 @@ fn plain_types(message: &str) -> String {
 fn header_line(text: &str, header: &str, index: usize) -> Option<usize> {
     text.lines()
         .enumerate()
-        .filter(|(_, l)| l.trim_start().starts_with(header))
+        .filter(|(_, l)| {
+            l.trim_start()
+                .trim_start_matches('\u{feff}')
+                .starts_with(header)
+        })
         .nth(index)
         .map(|(i, _)| i + 1)
 }
@@ -471,7 +487,7 @@ mod tests {
             "{e}"
         );
         let e = parse_toml("robot = 5\n", "s.toml").unwrap_err().to_string();
-        assert!(e.ends_with("expected a table"), "{e}");
+        assert!(e.ends_with("expected a table (an object in JSON)"), "{e}");
         let e = parse_toml("[robot]\nkind = 3\n", "s.toml")
             .unwrap_err()
             .to_string();
@@ -481,6 +497,25 @@ mod tests {
             parse_json(json, "s.json").is_ok(),
             "a byte-order mark is skipped"
         );
+    }
+
+    #[test]
+    fn array_rows_are_not_tables() {
+        let arm = "[robot]\nkind = \"planar-arm\"\nbase = [0, 0]\nbounds = [\n  [-3.0, 3.0],\n  [-3.0, 3.0],\n]\nlinks = [1, 1]\nlinks = [1, 1]\n";
+        let e = parse_toml(arm, "s.toml").unwrap_err().to_string();
+        assert!(e.contains("duplicate key 'robot.links'"), "{e}");
+        let typo = arm.replacen("links = [1, 1]\n", "self_colision = true\n", 1);
+        let e = parse_toml(&typo, "s.toml").unwrap_err().to_string();
+        assert!(
+            e.starts_with("s.toml:8:1: unknown key 'self_colision'"),
+            "{e}"
+        );
+        let twice = "[robot]\nkind = \"point\"\nbounds = [[0, 1]]\n[[obstacles]]\nshape = \"circle\"\ncenter = [0, 0]\nradius = 1\n[robot]\n";
+        let e = parse_toml(twice, "s.toml").unwrap_err().to_string();
+        assert!(e.contains("the table [robot] is given twice"), "{e}");
+        assert_eq!(table_header("  [-3.0, 3.0],"), None);
+        assert_eq!(table_header("[[obstacles]]"), Some("obstacles"));
+        assert_eq!(table_header("\u{feff}[planner] # comment"), Some("planner"));
     }
 
     #[test]

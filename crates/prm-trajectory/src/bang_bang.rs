@@ -72,17 +72,35 @@ pub(crate) fn min_time_phases(h: f64, v0: f64, vf: f64, a: f64, vmax: f64) -> (V
         v0 = v1;
     }
     // Displacement of braking/accelerating directly from v0 to vf.
-    let direct = 0.5 * (v0 + vf) * (vf - v0).abs() / a;
+    // (each formula has a scaled form for when its squares or products overflow: a long
+    // move under high limits would otherwise lose its cruise and be refused)
+    let mut direct = 0.5 * (v0 + vf) * (vf - v0).abs() / a;
+    if !direct.is_finite() {
+        direct = 0.5 * (v0 + vf) * ((vf - v0).abs() / a);
+    }
     let s = if h >= direct { 1.0 } else { -1.0 };
     let (hs, v0s, vfs) = (s * h, s * v0, s * vf);
     let mut vp = (0.5 * (2.0 * a * hs + v0s * v0s + vfs * vfs))
         .max(0.0)
         .sqrt();
+    if !vp.is_finite() && hs >= 0.0 {
+        // sqrt(p² + (v0² + vf²) / 2) with p = sqrt(a h), scaled by the largest term
+        let p = a.sqrt() * hs.sqrt();
+        let m = p.max(v0s.abs()).max(vfs.abs());
+        let (p, x0, x1) = (p / m, v0s / m, vfs / m);
+        vp = m * (p * p + 0.5 * (x0 * x0 + x1 * x1)).sqrt();
+    }
     vp = vp.max(v0s).max(vfs);
     let mut tc = 0.0;
     if vp > vmax {
         vp = vmax;
-        tc = ((hs - (2.0 * vmax * vmax - v0s * v0s - vfs * vfs) / (2.0 * a)) / vmax).max(0.0);
+        let need = (2.0 * vmax * vmax - v0s * v0s - vfs * vfs) / (2.0 * a);
+        tc = if need.is_finite() {
+            (hs - need) / vmax
+        } else {
+            hs / vmax - (vmax - 0.5 * v0s * (v0s / vmax) - 0.5 * vfs * (vfs / vmax)) / a
+        }
+        .max(0.0);
     }
     let t1 = ((vp - v0s) / a).max(0.0);
     let t3 = ((vp - vfs) / a).max(0.0);
@@ -245,9 +263,13 @@ impl BangBang {
         BangBang::reaching(t0, (q0, v0), (qf, vf), phases, vp)
     }
 
-    /// [`from_phases`](Self::from_phases), if the profile ends at `(qf, vf)` (values too far
-    /// apart in magnitude can make the computed one miss it: see
-    /// [`TrajectoryError::Precision`]).
+    /// The profile of `phases` from `(q0, v0)` at `t0`, if it is finite, continuous and ends
+    /// at `(qf, vf)` (values too far apart in magnitude can make the computed one miss it:
+    /// see [`TrajectoryError::Precision`]); its last sample is then exactly `(qf, vf)`.
+    ///
+    /// `vp` is the signed velocity between the ramps; the peak velocity is the largest in
+    /// magnitude of `v0`, `vp` and `vf` (the velocity is piecewise linear, and braking from
+    /// above `vmax` only lowers it).
     fn reaching(
         t0: f64,
         (q0, v0): (f64, f64),
@@ -255,26 +277,22 @@ impl BangBang {
         phases: Vec<Phase>,
         vp: f64,
     ) -> Result<Self, TrajectoryError> {
-        let b = BangBang::from_phases(t0, q0, v0, phases, vp);
-        crate::error::meets_end(
-            &b.law,
-            (qf, vf),
-            (q0.abs().max(qf.abs()), v0.abs().max(vf.abs())),
-        )?;
-        Ok(b)
-    }
-
-    pub(crate) fn from_phases(t0: f64, q0: f64, v0: f64, phases: Vec<Phase>, vp: f64) -> Self {
         let raw: Vec<(f64, f64)> = phases
             .iter()
             .map(|p| (p.duration, p.acceleration))
             .collect();
-        BangBang {
+        let law = Piecewise::from_phases(t0, q0, v0, &raw);
+        let peak = [vp, vf]
+            .into_iter()
+            .fold(v0, |m, v| if v.abs() > m.abs() { v } else { m });
+        crate::error::sound(&law, (qf, vf), (q0.abs().max(qf.abs()), peak.abs()))?;
+        let tf = law.end_time();
+        Ok(BangBang {
             t0,
-            law: Piecewise::from_phases(t0, q0, v0, &raw),
+            law: law.ending_at(tf, qf, vf, None),
             phases,
-            peak_velocity: vp,
-        }
+            peak_velocity: peak,
+        })
     }
 
     /// The absolute times where the acceleration changes (e.g. `[ts]` for a bang-bang
@@ -297,7 +315,9 @@ impl BangBang {
         &self.phases
     }
 
-    /// The signed peak (or cruise) velocity reached between the ramps.
+    /// The signed velocity of largest magnitude over the whole profile: the peak (or cruise)
+    /// velocity between the ramps, or the start or final velocity when that is larger (a
+    /// start above `vmax` that brakes first, or a move that must brake and come back).
     pub fn peak_velocity(&self) -> f64 {
         self.peak_velocity
     }
@@ -369,6 +389,71 @@ mod tests {
         assert!((e.position - 10.0).abs() < 1e-12 && e.velocity.abs() < 1e-12);
         assert_eq!(b.sample(0.0).acceleration, -1.0);
         assert!(BangBang::with_velocities(0.0, 0.0, 10.0, 3.0, 0.0, &l).is_err());
+    }
+
+    /// The peak velocity is the largest |q̇| of the profile, also when it is the start.
+    #[test]
+    fn peak_is_the_true_peak() {
+        let l = Limits::new(1.0, 2.0);
+        let b = BangBang::with_velocities(0.0, 2.0, 1.0, 0.0, 0.0, &l).unwrap();
+        assert_eq!(b.peak_velocity(), 2.0);
+        let e = b.extrema().velocity;
+        assert_eq!(e.abs_max(), 2.0);
+        // must reverse: the start (2) is faster than the way back
+        let r = BangBang::with_velocities(0.0, 2.0, 1.0, 0.0, 0.0, &Limits::new(10.0, 1.0));
+        assert_eq!(r.unwrap().peak_velocity(), 2.0);
+        // a trapezoid's peak is its cruise
+        let t = BangBang::new(0.0, -40.0, 0.0, &Limits::new(60.0, 160.0)).unwrap();
+        assert_eq!(t.peak_velocity(), -60.0);
+    }
+
+    /// Values whose durations overflow are errors, never NaN or infinite samples.
+    #[test]
+    fn overflow_is_an_error() {
+        for (qf, v0, vmax, amax) in [
+            (1e308, 0.0, f64::INFINITY, 1e-308),
+            (1e308, 0.0, 1e-300, 1.0),
+            (-1e308, 1e300, f64::INFINITY, 1.0),
+        ] {
+            let r = BangBang::with_velocities(0.0, v0, qf, 0.0, 0.0, &Limits::new(vmax, amax));
+            match r {
+                Ok(b) => {
+                    assert!(b.end_time().is_finite());
+                    let e = b.extrema();
+                    assert!(e.position.abs_max().is_finite() && e.velocity.abs_max().is_finite());
+                }
+                Err(e) => assert!(
+                    matches!(
+                        e,
+                        TrajectoryError::Precision { .. }
+                            | TrajectoryError::NonFinite { .. }
+                            | TrajectoryError::Discontinuity { .. }
+                    ),
+                    "{e}"
+                ),
+            }
+        }
+    }
+
+    /// A long move under high limits whose squares overflow (1e190² = inf) is computed, not
+    /// refused as "too far apart" (its cruise used to be lost).
+    #[test]
+    fn huge_but_representable() {
+        let b = BangBang::new(0.0, 1e200, 0.0, &Limits::new(1e190, 1e185)).unwrap();
+        assert_eq!(end(&b).position, 1e200);
+        assert!((b.duration() / (1e10 + 1e5) - 1.0).abs() < 1e-12);
+        assert_eq!(b.peak_velocity(), 1e190);
+        let t = BangBang::new(0.0, 1e300, 0.0, &Limits::acceleration(1e200)).unwrap();
+        assert!((t.duration() / 2e50 - 1.0).abs() < 1e-12);
+    }
+
+    /// The last sample is exactly the requested end.
+    #[test]
+    fn ends_exactly() {
+        let b =
+            BangBang::with_velocities(0.1, 0.3, 0.7, -0.2, 5.0, &Limits::new(1.0, 3.0)).unwrap();
+        let e = end(&b);
+        assert_eq!((e.position, e.velocity), (0.7, -0.2));
     }
 
     #[test]

@@ -68,12 +68,14 @@ impl Cubic {
                 value: f64::INFINITY,
             });
         }
-        let law = Piecewise::from_pieces(t0, vec![(d, coefficients.to_vec())]);
+        let law = Piecewise::from_spans(vec![(t0, tf, coefficients.to_vec())]);
         crate::error::meets_end(
             &law,
             (qf, vf),
             (q0.abs().max(qf.abs()), v0.abs().max(vf.abs())),
         )?;
+        // the last sample is exactly (tf, qf, vf), not the rounded end of the polynomial
+        let law = law.ending_at(tf, qf, vf, None);
         Ok(Cubic {
             t0,
             tf,
@@ -135,6 +137,18 @@ mod tests {
         let s = c.sample(1.0);
         assert_eq!((s.position, s.velocity), (20.0, 0.0));
         assert_eq!(c.extrema().velocity.max, 15.0);
+    }
+
+    /// The end is exactly `(tf, qf, vf)`, even where the polynomial rounds (0.7 would be
+    /// 0.6999999999999997 at tf = 0.3).
+    #[test]
+    fn ends_exactly() {
+        let c = Cubic::new(0.1, 0.0, 0.7, 0.25, 0.1, 0.3).unwrap();
+        assert_eq!(c.end_time(), 0.3);
+        let s = c.sample(0.3);
+        assert_eq!((s.position, s.velocity), (0.7, 0.25));
+        let raw = crate::piecewise::eval(&c.coefficients(), 0.3 - 0.1);
+        assert!((raw[0] - 0.7).abs() < 1e-12 && (raw[2] - s.acceleration).abs() < 1e-9);
     }
 
     #[test]

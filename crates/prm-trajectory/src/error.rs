@@ -1,5 +1,46 @@
 //! The error type of every fallible constructor in this crate.
 
+use std::fmt;
+
+/// A number as it appears in a message: the shortest form that reads back to the same
+/// `f64`, in exponent notation for huge and tiny magnitudes (`1e308`, not 309 digits), and
+/// never `-0`.
+///
+/// # Examples
+/// ```
+/// use prm_trajectory::error::Num;
+/// assert_eq!(Num(1e308).to_string(), "1e308");
+/// assert_eq!(Num(2.5).to_string(), "2.5");
+/// assert_eq!(Num(-0.0).to_string(), "0");
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0 + 0.0; // -0 -> 0
+        if x.is_finite() && x != 0.0 && (x.abs() < 1e-4 || x.abs() >= 1e16) {
+            write!(f, "{x:e}")
+        } else {
+            write!(f, "{x}")
+        }
+    }
+}
+
+/// The text of [`TrajectoryError::IllConditioned`].
+fn ill_conditioned(points: usize, miss: f64) -> String {
+    if miss.is_finite() {
+        format!(
+            "one polynomial through these {points} points is too ill-conditioned: rounding would miss a point or an end condition by {:.1e} of the values involved, more than the 1e-9 allowed; use a piecewise method",
+            miss
+        )
+    } else {
+        format!(
+            "one polynomial through these {points} points is too ill-conditioned: its linear system is numerically singular for these times; use a piecewise method"
+        )
+    }
+}
+
 /// Why a trajectory could not be built from the given input.
 ///
 /// Every variant names the culprit (field, joint, value and the allowed bound) so a caller can
@@ -20,8 +61,25 @@ pub enum TrajectoryError {
         /// With this velocity.
         velocity: f64,
     },
+    /// The values are too far apart in magnitude for `f64`: the computed law would jump in
+    /// position or velocity at this time (e.g. a blend so short that its duration loses its
+    /// precision).
+    #[error(
+        "the values are too far apart in magnitude to compute this motion: it would jump by {} in position and {} in velocity at t = {}",
+        Num(*.position_jump),
+        Num(*.velocity_jump),
+        Num(*.time)
+    )]
+    Discontinuity {
+        /// Where the law jumps.
+        time: f64,
+        /// The position jump.
+        position_jump: f64,
+        /// The velocity jump.
+        velocity_jump: f64,
+    },
     /// A number that must be finite is NaN or infinite.
-    #[error("{field} must be finite, got {value}")]
+    #[error("{field} must be finite, got {}", Num(*.value))]
     NonFinite {
         /// The parameter name (`q0`, `tf`, `vmax`, …).
         field: &'static str,
@@ -29,7 +87,7 @@ pub enum TrajectoryError {
         value: f64,
     },
     /// A limit or other quantity that must be strictly positive is not.
-    #[error("{field} must be positive, got {value}")]
+    #[error("{field} must be positive, got {}", Num(*.value))]
     NotPositive {
         /// The parameter name (`vmax`, `amax`, `acceleration`, …).
         field: &'static str,
@@ -37,7 +95,7 @@ pub enum TrajectoryError {
         value: f64,
     },
     /// A quantity that must not be negative is.
-    #[error("{field} must not be negative, got {value}")]
+    #[error("{field} must not be negative, got {}", Num(*.value))]
     Negative {
         /// The parameter name (`tolerance`, …).
         field: &'static str,
@@ -45,15 +103,29 @@ pub enum TrajectoryError {
         value: f64,
     },
     /// The final time is not after the start time.
-    #[error("final time tf = {tf} must be greater than start time t0 = {t0}")]
+    #[error("final time tf = {} must be greater than start time t0 = {}", Num(*.tf), Num(*.t0))]
     InvalidTimeInterval {
         /// Start time.
         t0: f64,
         /// Final time.
         tf: f64,
     },
+    /// The final time is after the start time, but the duration `tf - t0` is too large for
+    /// `f64`.
+    #[error("the duration tf - t0 = {} - ({}) overflows", Num(*.tf), Num(*.t0))]
+    DurationOverflow {
+        /// Start time.
+        t0: f64,
+        /// Final time.
+        tf: f64,
+    },
     /// The LSPB cruise speed is outside `(|qf - q0| / T, 2 |qf - q0| / T]` (textbook eq. 5.73).
-    #[error("cruise speed {speed} is outside the allowed range ({min}, {max}]")]
+    #[error(
+        "cruise speed {} is outside the allowed range ({}, {}]",
+        Num(*.speed),
+        Num(*.min),
+        Num(*.max)
+    )]
     SpeedOutOfRange {
         /// The requested cruise speed (magnitude).
         speed: f64,
@@ -63,15 +135,29 @@ pub enum TrajectoryError {
         max: f64,
     },
     /// The acceleration is too low to complete the motion in the given time.
-    #[error("acceleration {acceleration} is too low, at least {min} is needed")]
+    #[error(
+        "acceleration {} is too low, at least {} is needed",
+        Num(*.acceleration),
+        Num(*.min)
+    )]
     AccelerationTooLow {
         /// The requested acceleration (magnitude).
         acceleration: f64,
         /// The smallest acceleration that works.
         min: f64,
     },
+    /// No finite acceleration is enough: the via points are too close together in time for
+    /// their positions (the blends would need an acceleration beyond `f64`).
+    #[error(
+        "acceleration {} is too low and no finite acceleration is enough: the times are too close together for the positions",
+        Num(*.acceleration)
+    )]
+    NoFeasibleAcceleration {
+        /// The requested acceleration (magnitude).
+        acceleration: f64,
+    },
     /// A required final velocity is above the velocity limit, so no profile can respect both.
-    #[error("{field} = {value} exceeds the velocity limit {limit}")]
+    #[error("{field} = {} exceeds the velocity limit {}", Num(*.value), Num(*.limit))]
     VelocityAboveLimit {
         /// The parameter name (`vf`).
         field: &'static str,
@@ -81,7 +167,11 @@ pub enum TrajectoryError {
         limit: f64,
     },
     /// Two lists that must have the same length do not.
-    #[error("{field} has {found} values but {expected} were expected")]
+    #[error(
+        "{field} has {found} value{} but {expected} {} expected",
+        if *found == 1 { "" } else { "s" },
+        if *expected == 1 { "was" } else { "were" }
+    )]
     DimensionMismatch {
         /// The list with the wrong length.
         field: &'static str,
@@ -91,7 +181,11 @@ pub enum TrajectoryError {
         found: usize,
     },
     /// Via-point times are not strictly increasing.
-    #[error("time {time} of point {index} must be greater than the previous time {previous}")]
+    #[error(
+        "time {} of point {index} must be greater than the previous time {}",
+        Num(*.time),
+        Num(*.previous)
+    )]
     TimesNotIncreasing {
         /// Index of the offending point.
         index: usize,
@@ -108,24 +202,54 @@ pub enum TrajectoryError {
         /// Number of points needed.
         needed: usize,
     },
-    /// A single polynomial through this many points would be numerically ill-conditioned.
+    /// More points than [`ViaPoints::polynomial`](crate::ViaPoints::polynomial) accepts
+    /// ([`MAX_POLYNOMIAL_POINTS`](crate::MAX_POLYNOMIAL_POINTS)).
     #[error(
-        "one polynomial through {points} points is ill-conditioned, use at most {max} points or a piecewise method"
+        "one polynomial through {points} points is not offered: it takes at most {max} points, use a piecewise method"
     )]
-    IllConditioned {
+    TooManyPoints {
         /// Number of points given.
         points: usize,
         /// The largest number of points accepted.
         max: usize,
     },
+    /// The single polynomial through these points (at most
+    /// [`MAX_POLYNOMIAL_POINTS`](crate::MAX_POLYNOMIAL_POINTS)) cannot be computed accurately:
+    /// its coefficients are so much larger than the values that rounding misses the
+    /// interpolation or end conditions by more than 1e-9 of the values, or its system is
+    /// numerically singular.
+    #[error("{}", ill_conditioned(*.points, *.miss))]
+    IllConditioned {
+        /// Number of points given.
+        points: usize,
+        /// How far rounding misses the worst condition, relative to the values involved
+        /// (infinite when the system is numerically singular).
+        miss: f64,
+    },
     /// A joint cannot reach its goal state in exactly the requested duration.
-    #[error("the goal cannot be reached in exactly {duration} s under the limits")]
+    #[error(
+        "the goal cannot be reached in exactly {} s under the limits",
+        Num(*.duration)
+    )]
     DurationUnreachable {
         /// The requested duration.
         duration: f64,
     },
+    /// Phase synchronisation (a straight line in joint space) needs start and goal
+    /// velocities proportional to the displacement; this list is not.
+    #[error(
+        "phase synchronisation needs the {field} to be proportional to the displacement (for example zero)"
+    )]
+    NotPhaseSynchronizable {
+        /// The list that is not proportional (`start velocity` or `goal velocity`).
+        field: &'static str,
+    },
     /// A guard zone's interval is empty or reversed.
-    #[error("zone {index} from {start} to {end} is not a valid path interval")]
+    #[error(
+        "zone {index} from {} to {} is not a valid path interval",
+        Num(*.start),
+        Num(*.end)
+    )]
     InvalidZone {
         /// Index of the zone.
         index: usize,
@@ -135,19 +259,24 @@ pub enum TrajectoryError {
         end: f64,
     },
     /// A waypoint coordinate is NaN or infinite.
-    #[error("waypoint {waypoint} joint {joint} must be finite, got {value}")]
+    #[error(
+        "waypoint {} joint {} must be finite, got {}",
+        waypoint + 1,
+        joint + 1,
+        Num(*.value)
+    )]
     NonFiniteWaypoint {
-        /// Index of the waypoint.
+        /// Index of the waypoint (0-based; messages number waypoints and joints from 1).
         waypoint: usize,
-        /// Index of the joint.
+        /// Index of the joint (0-based).
         joint: usize,
         /// The offending value.
         value: f64,
     },
     /// An error that concerns one joint of a multi-joint request.
-    #[error("joint {joint}: {source}")]
+    #[error("joint {}: {source}", joint + 1)]
     Joint {
-        /// Index of the joint (0-based).
+        /// Index of the joint (0-based; the message numbers joints from 1).
         joint: usize,
         /// The error of that joint.
         source: Box<TrajectoryError>,
@@ -172,7 +301,62 @@ impl TrajectoryError {
     }
 }
 
-/// Checks that `value` is finite.
+/// Whether `law` is a usable time law ending at `(qf, vf)`: every coefficient finite (else
+/// [`TrajectoryError::Precision`] with the end it would reach), position and velocity
+/// continuous at every break ([`TrajectoryError::Discontinuity`]), and the end met
+/// ([`meets_end`]), both to 1e-9 relative to the positions (`q_scale`) and velocities
+/// (`v_scale`) involved, each at least 1. Laws built from values too far apart in magnitude
+/// (a velocity whose square overflows, a blend duration that underflows) fail it.
+pub(crate) fn sound(
+    law: &crate::Piecewise,
+    end: (f64, f64),
+    (q_scale, v_scale): (f64, f64),
+) -> Result<(), TrajectoryError> {
+    use crate::Profile;
+    use crate::piecewise::eval;
+    if law
+        .pieces()
+        .iter()
+        .any(|p| p.coefficients.iter().any(|c| !c.is_finite()))
+    {
+        let s = law.sample(law.end_time());
+        return Err(TrajectoryError::Precision {
+            position: s.position,
+            velocity: s.velocity,
+        });
+    }
+    let (qtol, vtol) = (1e-9 * q_scale.abs().max(1.0), 1e-9 * v_scale.abs().max(1.0));
+    for p in law.pieces() {
+        // a piece too short for the resolution of its start time is never sampled: the law
+        // would jump from its start state to its end state
+        if p.duration > 0.0 && p.start + p.duration == p.start {
+            let [q0, v0, ..] = eval(&p.coefficients, 0.0);
+            let [q1, v1, ..] = eval(&p.coefficients, p.duration);
+            let (dq, dv) = ((q1 - q0).abs(), (v1 - v0).abs());
+            if !(dq <= qtol && dv <= vtol) {
+                return Err(TrajectoryError::Discontinuity {
+                    time: p.start,
+                    position_jump: dq,
+                    velocity_jump: dv,
+                });
+            }
+        }
+    }
+    for w in law.pieces().windows(2) {
+        let [q0, v0, ..] = eval(&w[0].coefficients, w[0].duration);
+        let [q1, v1, ..] = eval(&w[1].coefficients, 0.0);
+        let (dq, dv) = ((q1 - q0).abs(), (v1 - v0).abs());
+        if !(dq <= qtol && dv <= vtol) {
+            return Err(TrajectoryError::Discontinuity {
+                time: w[1].start,
+                position_jump: dq,
+                velocity_jump: dv,
+            });
+        }
+    }
+    meets_end(law, end, (q_scale, v_scale))
+}
+
 /// Whether `law` meets its end conditions `(qf, vf)` at its end, to 1e-9 relative to the
 /// positions (`q_scale`, at least 1) and to the velocities (`v_scale`, at least 1) involved: values far apart in magnitude (a huge duration whose
 /// coefficients underflow, a start velocity whose square overflows) give a law that misses
@@ -197,6 +381,7 @@ pub(crate) fn meets_end(
     }
 }
 
+/// Checks that `value` is finite.
 pub(crate) fn finite(field: &'static str, value: f64) -> Result<f64, TrajectoryError> {
     if value.is_finite() {
         Ok(value)
@@ -215,15 +400,18 @@ pub(crate) fn positive(field: &'static str, value: f64) -> Result<f64, Trajector
     }
 }
 
-/// Checks `t0 < tf`, both finite, and returns `tf - t0`.
+/// Checks `t0 < tf`, both finite, and returns `tf - t0`
+/// ([`TrajectoryError::DurationOverflow`] when that difference overflows).
 pub(crate) fn interval(t0: f64, tf: f64) -> Result<f64, TrajectoryError> {
     finite("t0", t0)?;
     finite("tf", tf)?;
     let d = tf - t0;
-    if tf > t0 && d > 0.0 && d.is_finite() {
-        Ok(d)
-    } else {
+    if !(tf > t0 && d > 0.0) {
         Err(TrajectoryError::InvalidTimeInterval { t0, tf })
+    } else if !d.is_finite() {
+        Err(TrajectoryError::DurationOverflow { t0, tf })
+    } else {
+        Ok(d)
     }
 }
 
@@ -245,7 +433,7 @@ mod tests {
         let j = e.clone().for_joint(2);
         assert_eq!(
             j.to_string(),
-            "joint 2: cruise speed 30 is outside the allowed range (40, 80]"
+            "joint 3: cruise speed 30 is outside the allowed range (40, 80]"
         );
         assert_eq!(j.root(), &e);
     }
@@ -257,6 +445,38 @@ mod tests {
         assert!(positive("amax", -1.0).is_err());
         assert_eq!(interval(1.0, 3.0), Ok(2.0));
         assert!(interval(1.0, 1.0).is_err());
-        assert!(interval(-f64::MAX, f64::MAX).is_err());
+        assert_eq!(
+            interval(-f64::MAX, f64::MAX),
+            Err(TrajectoryError::DurationOverflow {
+                t0: -f64::MAX,
+                tf: f64::MAX
+            })
+        );
+    }
+
+    /// Extreme values are written compactly, never with hundreds of digits.
+    #[test]
+    fn numbers_in_messages_are_compact() {
+        let e = interval(-1e308, 1e308).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "the duration tf - t0 = 1e308 - (-1e308) overflows"
+        );
+        let e = TrajectoryError::AccelerationTooLow {
+            acceleration: 1e-300,
+            min: 2.5e300,
+        };
+        assert_eq!(
+            e.to_string(),
+            "acceleration 1e-300 is too low, at least 2.5e300 is needed"
+        );
+        assert_eq!(
+            positive("amax", -1e300).unwrap_err().to_string(),
+            "amax must be positive, got -1e300"
+        );
+        assert_eq!(Num(0.1 + 0.2).to_string(), "0.30000000000000004");
+        assert_eq!(Num(f64::INFINITY).to_string(), "inf");
+        assert_eq!(Num(f64::NAN).to_string(), "NaN");
+        assert_eq!(Num(-1.5e-7).to_string(), "-1.5e-7");
     }
 }

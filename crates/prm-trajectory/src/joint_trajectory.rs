@@ -19,7 +19,8 @@ pub enum Synchronization {
     /// motion: the slowest joint's own minimum time whenever its fractions are feasible for
     /// all joints (the usual case), longer only when another joint would otherwise exceed a
     /// limit. Needs start and goal velocities parallel to the motion (e.g. zero); otherwise
-    /// falls back to [`Synchronization::Time`].
+    /// falls back to [`Synchronization::Time`], which
+    /// [`JointTrajectory::minimum_time_synchronized`] reports.
     #[default]
     Phase,
     /// Each joint keeps its own full acceleration in the ramps and lowers its cruise
@@ -48,6 +49,20 @@ pub struct JointTrajectory {
     joints: Vec<Piecewise>,
     t0: f64,
     tf: f64,
+}
+
+/// A synchronised minimum-time motion and how its joints were actually synchronised
+/// (returned by [`JointTrajectory::minimum_time_synchronized`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SynchronizedMotion {
+    /// The motion.
+    pub trajectory: JointTrajectory,
+    /// The synchronisation used: the one requested, or [`Synchronization::Time`] when
+    /// [`Synchronization::Phase`] was requested but is impossible.
+    pub synchronization: Synchronization,
+    /// Why the requested synchronisation was not used (`None` when it was), for example
+    /// [`TrajectoryError::NotPhaseSynchronizable`].
+    pub fallback: Option<TrajectoryError>,
 }
 
 /// `limits` broadcast to `dof` joints (one value for all, or one per joint), validated.
@@ -161,6 +176,49 @@ impl JointTrajectory {
         sync: Synchronization,
         t0: f64,
     ) -> Result<Self, TrajectoryError> {
+        JointTrajectory::minimum_time_synchronized(
+            start,
+            start_velocity,
+            goal,
+            goal_velocity,
+            limits,
+            sync,
+            t0,
+        )
+        .map(|m| m.trajectory)
+    }
+
+    /// As [`JointTrajectory::minimum_time_between`], also saying how the joints were
+    /// synchronised: [`Synchronization::Phase`] falls back to [`Synchronization::Time`] when
+    /// the start or goal velocities are not proportional to the displacement (a straight line
+    /// in joint space is then impossible), and the result says so and why.
+    ///
+    /// # Errors
+    /// As [`JointTrajectory::minimum_time_between`].
+    ///
+    /// # Examples
+    /// ```
+    /// use prm_trajectory::{JointTrajectory, Limits, Synchronization, TrajectoryError};
+    /// let l = [Limits::new(60.0, 160.0), Limits::new(50.0, 100.0)];
+    /// let m = JointTrajectory::minimum_time_synchronized(
+    ///     &[0.0, 10.0], &[10.0, -5.0], &[40.0, -20.0], &[0.0, 0.0], &l, Synchronization::Phase, 0.0,
+    /// )?;
+    /// assert_eq!(m.synchronization, Synchronization::Time);
+    /// assert_eq!(
+    ///     m.fallback,
+    ///     Some(TrajectoryError::NotPhaseSynchronizable { field: "start velocity" })
+    /// );
+    /// # Ok::<(), TrajectoryError>(())
+    /// ```
+    pub fn minimum_time_synchronized(
+        start: &[f64],
+        start_velocity: &[f64],
+        goal: &[f64],
+        goal_velocity: &[f64],
+        limits: &[Limits],
+        sync: Synchronization,
+        t0: f64,
+    ) -> Result<SynchronizedMotion, TrajectoryError> {
         let dof = start.len();
         if dof == 0 {
             return Err(TrajectoryError::TooFewPoints {
@@ -187,36 +245,36 @@ impl JointTrajectory {
             fastest.push(b);
         }
         let duration = fastest.iter().map(|b| b.duration()).fold(0.0, f64::max);
+        let done = |trajectory, synchronization, fallback| SynchronizedMotion {
+            trajectory,
+            synchronization,
+            fallback,
+        };
+        let mut fallback = None;
         match sync {
             Synchronization::None => {
-                JointTrajectory::new(fastest.into_iter().map(Piecewise::from).collect())
+                let t = JointTrajectory::new(fastest.into_iter().map(Piecewise::from).collect())?;
+                return Ok(done(t, sync, None));
             }
             Synchronization::Phase => {
                 match phase_synchronised(start, start_velocity, goal, goal_velocity, &limits, t0) {
-                    Some(t) => Ok(t),
-                    None => time_synchronised(
-                        start,
-                        start_velocity,
-                        goal,
-                        goal_velocity,
-                        &limits,
-                        t0,
-                        fastest,
-                        duration,
-                    ),
+                    Ok(t) => return Ok(done(t, sync, None)),
+                    Err(e) => fallback = Some(e),
                 }
             }
-            Synchronization::Time => time_synchronised(
-                start,
-                start_velocity,
-                goal,
-                goal_velocity,
-                &limits,
-                t0,
-                fastest,
-                duration,
-            ),
+            Synchronization::Time => {}
         }
+        let t = time_synchronised(
+            start,
+            start_velocity,
+            goal,
+            goal_velocity,
+            &limits,
+            t0,
+            fastest,
+            duration,
+        )?;
+        Ok(done(t, Synchronization::Time, fallback))
     }
 
     /// Number of joints.
@@ -324,8 +382,9 @@ impl JointTrajectory {
     }
 }
 
-/// Straight-line (phase) synchronisation; `None` when the boundary velocities are not
-/// parallel to the motion.
+/// Straight-line (phase) synchronisation; [`TrajectoryError::NotPhaseSynchronizable`] when
+/// the boundary velocities are not parallel to the motion, another error when the
+/// normalised profile cannot be computed (values too far apart in magnitude).
 fn phase_synchronised(
     start: &[f64],
     v0: &[f64],
@@ -333,26 +392,33 @@ fn phase_synchronised(
     vf: &[f64],
     limits: &[Limits],
     t0: f64,
-) -> Option<JointTrajectory> {
+) -> Result<JointTrajectory, TrajectoryError> {
     let dof = start.len();
     let h: Vec<f64> = (0..dof).map(|j| goal[j] - start[j]).collect();
-    let r = (0..dof).max_by(|&a, &b| h[a].abs().total_cmp(&h[b].abs()))?;
+    let r = (0..dof)
+        .max_by(|&a, &b| h[a].abs().total_cmp(&h[b].abs()))
+        .ok_or(TrajectoryError::TooFewPoints {
+            found: 0,
+            needed: 1,
+        })?;
+    let not_parallel = |field| TrajectoryError::NotPhaseSynchronizable { field };
     if h[r] == 0.0 {
         // No displacement: only a motion at rest is a straight line (a point).
-        if v0.iter().chain(vf).all(|v| *v == 0.0) {
-            return JointTrajectory::new(
-                start.iter().map(|&q| Piecewise::constant(q, t0)).collect(),
-            )
-            .ok();
+        if v0.iter().any(|v| *v != 0.0) {
+            return Err(not_parallel("start velocity"));
         }
-        return None;
+        if vf.iter().any(|v| *v != 0.0) {
+            return Err(not_parallel("goal velocity"));
+        }
+        return JointTrajectory::new(start.iter().map(|&q| Piecewise::constant(q, t0)).collect());
     }
     let (c0, cf) = (v0[r] / h[r], vf[r] / h[r]);
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (a.abs() + b.abs()) + 1e-300;
-    for j in 0..dof {
-        if !close(v0[j], c0 * h[j]) || !close(vf[j], cf * h[j]) {
-            return None;
-        }
+    if (0..dof).any(|j| !close(v0[j], c0 * h[j])) {
+        return Err(not_parallel("start velocity"));
+    }
+    if (0..dof).any(|j| !close(vf[j], cf * h[j])) {
+        return Err(not_parallel("goal velocity"));
     }
     let mut norm = Limits::new(f64::INFINITY, f64::INFINITY);
     for j in 0..dof {
@@ -362,14 +428,22 @@ fn phase_synchronised(
         }
     }
     if !(norm.amax.is_finite() && norm.amax > 0.0) {
-        return None;
+        // amax / |h| underflows (or overflows): the values are too far apart in magnitude
+        return Err(TrajectoryError::NotPositive {
+            field: "the normalised acceleration limit amax / |qf - q0|",
+            value: norm.amax,
+        });
     }
     // |cf| <= norm.vmax holds since every joint's |vf_j| <= vmax_j was checked.
     let cf = cf.clamp(-norm.vmax, norm.vmax);
-    let s = BangBang::with_velocities(0.0, c0, 1.0, cf, t0, &norm).ok()?;
+    let s = BangBang::with_velocities(0.0, c0, 1.0, cf, t0, &norm)?;
     let s = Piecewise::from(s);
-    let joints = (0..dof).map(|j| s.affine(start[j], h[j])).collect();
-    JointTrajectory::new(joints).ok()
+    let tf = s.end_time();
+    // every joint ends exactly at its goal, not at start + h * 1 rounded
+    let joints = (0..dof)
+        .map(|j| s.affine(start[j], h[j]).ending_at(tf, goal[j], vf[j], None))
+        .collect();
+    JointTrajectory::new(joints)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -441,11 +515,81 @@ mod tests {
         }
     }
 
+    /// Velocities not proportional to the displacement: phase synchronisation is impossible,
+    /// the fallback to time synchronisation is reported (it used to be silent), and the
+    /// motion indeed leaves the straight line.
+    #[test]
+    fn impossible_phase_sync_is_reported() {
+        let l = [Limits::new(60.0, 160.0), Limits::new(50.0, 100.0)];
+        let (a, b) = ([0.0, 10.0], [40.0, -20.0]);
+        let m = JointTrajectory::minimum_time_synchronized(
+            &a,
+            &[10.0, -5.0],
+            &b,
+            &[0.0, 0.0],
+            &l,
+            Synchronization::Phase,
+            0.0,
+        )
+        .unwrap();
+        assert_eq!(m.synchronization, Synchronization::Time);
+        assert_eq!(
+            m.fallback,
+            Some(TrajectoryError::NotPhaseSynchronizable {
+                field: "start velocity"
+            })
+        );
+        let s = m.trajectory.sample(0.3);
+        let f: Vec<f64> = (0..2)
+            .map(|j| (s.position[j] - a[j]) / (b[j] - a[j]))
+            .collect();
+        assert!((f[0] - f[1]).abs() > 1e-3);
+        // proportional velocities: phase synchronisation, a straight line
+        let m = JointTrajectory::minimum_time_synchronized(
+            &a,
+            &[8.0, -6.0],
+            &b,
+            &[0.0, 0.0],
+            &l,
+            Synchronization::Phase,
+            0.0,
+        )
+        .unwrap();
+        assert_eq!(
+            (m.synchronization, m.fallback),
+            (Synchronization::Phase, None)
+        );
+        let z = JointTrajectory::minimum_time_synchronized(
+            &a,
+            &[0.0, 0.0],
+            &a,
+            &[0.0, 1.0],
+            &l,
+            Synchronization::Phase,
+            0.0,
+        )
+        .unwrap();
+        assert_eq!(
+            z.fallback,
+            Some(TrajectoryError::NotPhaseSynchronizable {
+                field: "goal velocity"
+            })
+        );
+    }
+
+    /// Phase-synchronised joints end exactly at their goals.
+    #[test]
+    fn phase_sync_ends_exactly() {
+        let (a, b) = ([0.1, 0.2, -0.3], [0.7, -0.1, 0.3]);
+        let t = JointTrajectory::minimum_time(&a, &b, &lim(), Synchronization::Phase).unwrap();
+        assert_eq!(t.sample(t.end_time()).position, b.to_vec());
+    }
+
     #[test]
     fn mismatched_lengths() {
         let e = JointTrajectory::minimum_time(&[0.0, 1.0], &[1.0], &lim(), Synchronization::Phase)
             .unwrap_err();
-        assert_eq!(e.to_string(), "goal has 1 values but 2 were expected");
+        assert_eq!(e.to_string(), "goal has 1 value but 2 were expected");
     }
 
     #[test]

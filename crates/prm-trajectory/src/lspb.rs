@@ -1,6 +1,6 @@
 //! Linear segments with parabolic blends (textbook §5.6.1.3, eq. 5.57–5.73).
 
-use crate::error::{TrajectoryError, finite, interval, positive};
+use crate::error::{TrajectoryError, finite, interval, positive, sound};
 use crate::piecewise::Piecewise;
 #[cfg(test)]
 use crate::profile::Profile;
@@ -40,9 +40,13 @@ impl Lspb {
     /// and `qf`).
     ///
     /// # Errors
-    /// [`TrajectoryError::NonFinite`], [`TrajectoryError::InvalidTimeInterval`], and
-    /// [`TrajectoryError::SpeedOutOfRange`] unless `|qf - q0| / T < |V| <= 2 |qf - q0| / T`
-    /// with `T = tf - t0` (eq. 5.73, for moves in either direction).
+    /// [`TrajectoryError::NonFinite`], [`TrajectoryError::InvalidTimeInterval`],
+    /// [`TrajectoryError::DurationOverflow`], and [`TrajectoryError::SpeedOutOfRange`] unless
+    /// `|qf - q0| / T < |V| <= 2 |qf - q0| / T` with `T = tf - t0` (eq. 5.73, for moves in
+    /// either direction). Values too far apart in magnitude for `f64` (a blend acceleration
+    /// `V / tb` that overflows, a blend duration that underflows) give
+    /// [`TrajectoryError::NonFinite`] for a `coefficient`, [`TrajectoryError::Discontinuity`]
+    /// or [`TrajectoryError::Precision`] rather than a law with NaN or infinite values.
     pub fn new(q0: f64, qf: f64, t0: f64, tf: f64, speed: f64) -> Result<Self, TrajectoryError> {
         finite("q0", q0)?;
         finite("qf", qf)?;
@@ -61,7 +65,7 @@ impl Lspb {
         if tb <= 0.0 {
             return Err(TrajectoryError::SpeedOutOfRange { speed: v, min, max });
         }
-        Ok(Lspb::build(q0, qf, t0, tf, tb, v))
+        Lspb::build(q0, qf, t0, tf, tb, v, v / tb)
     }
 
     /// LSPB whose blends use the acceleration magnitude `acceleration` (the cruise speed
@@ -70,7 +74,8 @@ impl Lspb {
     /// # Errors
     /// [`TrajectoryError::NotPositive`] for `acceleration <= 0`,
     /// [`TrajectoryError::AccelerationTooLow`] when `a < 4 |qf - q0| / T²` (the move cannot be
-    /// completed in time), plus those of [`Lspb::new`].
+    /// completed in time), [`TrajectoryError::NoFeasibleAcceleration`] when that bound
+    /// overflows, plus those of [`Lspb::new`] (except the speed range).
     pub fn with_acceleration(
         q0: f64,
         qf: f64,
@@ -88,6 +93,9 @@ impl Lspb {
         }
         let a = acceleration;
         let min = 4.0 * h.abs() / (d * d);
+        if !min.is_finite() {
+            return Err(TrajectoryError::NoFeasibleAcceleration { acceleration: a });
+        }
         if a < min {
             return Err(TrajectoryError::AccelerationTooLow {
                 acceleration: a,
@@ -97,7 +105,8 @@ impl Lspb {
         let disc = (d * d - 4.0 * h.abs() / a).max(0.0);
         let tb = (2.0 * h.abs() / a / (d + disc.sqrt())).min(0.5 * d);
         let v = h.abs() / (d - tb);
-        Ok(Lspb::build(q0, qf, t0, tf, tb, v))
+        // the blends never accelerate harder than asked, even by a rounding error
+        Lspb::build(q0, qf, t0, tf, tb, v, (v / tb).min(a))
     }
 
     fn constant(q0: f64, t0: f64, tf: f64) -> Self {
@@ -107,31 +116,45 @@ impl Lspb {
             velocity: 0.0,
             acceleration: 0.0,
             blend_time: 0.0,
-            law: Piecewise::from_pieces(t0, vec![(tf - t0, vec![q0])]),
+            law: Piecewise::from_spans(vec![(t0, tf, vec![q0])]),
         }
     }
 
-    fn build(q0: f64, qf: f64, t0: f64, tf: f64, tb: f64, v: f64) -> Self {
-        let d = tf - t0;
+    /// The law with blends of duration `tb` and acceleration magnitude `a` around a cruise
+    /// at speed `v`, with exact break times `t0 + tb`, `tf - tb` and end `(tf, qf)`, checked to
+    /// be finite, continuous and to arrive (see [`sound`]).
+    fn build(
+        q0: f64,
+        qf: f64,
+        t0: f64,
+        tf: f64,
+        tb: f64,
+        v: f64,
+        a: f64,
+    ) -> Result<Self, TrajectoryError> {
         let s = (qf - q0).signum();
-        let a = v / tb;
-        let cruise = (d - 2.0 * tb).max(0.0);
-        let law = Piecewise::from_pieces(
-            t0,
-            vec![
-                (tb, vec![q0, 0.0, 0.5 * s * a]),
-                (cruise, vec![q0 + 0.5 * s * v * tb, s * v]),
-                (tb, vec![qf - 0.5 * s * v * tb, s * v, -0.5 * s * a]),
-            ],
-        );
-        Lspb {
+        let (b1, b2) = (t0 + tb, tf - tb);
+        let b2 = b2.max(b1);
+        let law = Piecewise::from_spans(vec![
+            (t0, b1, vec![q0, 0.0, 0.5 * s * a]),
+            (b1, b2, vec![q0 + 0.5 * s * v * tb, s * v]),
+            (b2, tf, vec![qf - 0.5 * s * v * tb, s * v, -0.5 * s * a]),
+        ]);
+        if !(tb > 0.0 && a.is_finite() && v.is_finite()) {
+            return Err(TrajectoryError::NonFinite {
+                field: "coefficient",
+                value: if a.is_finite() { v } else { a },
+            });
+        }
+        sound(&law, (qf, 0.0), (q0.abs().max(qf.abs()), v))?;
+        Ok(Lspb {
             t0,
             tf,
             velocity: s * v,
             acceleration: a,
             blend_time: tb,
-            law,
-        }
+            law: law.ending_at(tf, qf, 0.0, None),
+        })
     }
 
     /// Blend duration `tb` (time from `t0` to the end of the first blend).
@@ -179,6 +202,96 @@ mod tests {
         assert_eq!(l.duration(), 2.0);
         assert_eq!(l.sample(1.0).position, 5.0);
         assert_eq!(l.sample(1.0).velocity, 0.0);
+    }
+
+    /// A blend acceleration that overflows (or a huge move in a short time) is an error, not
+    /// a law with NaN and infinite samples.
+    #[test]
+    fn overflow_is_an_error() {
+        for (qf, tf, v) in [(1.0, 1e-300, 1.5e300), (1e308, 1.0, 1.5e308)] {
+            let e = Lspb::new(0.0, qf, 0.0, tf, v).unwrap_err();
+            assert!(
+                matches!(
+                    e,
+                    TrajectoryError::NonFinite {
+                        field: "coefficient",
+                        ..
+                    }
+                ),
+                "{e}"
+            );
+        }
+        // a blend so short that it underflows
+        let e = Lspb::with_acceleration(0.0, 1e-300, 0.0, 1.0, 1e300).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                TrajectoryError::NonFinite { .. }
+                    | TrajectoryError::Discontinuity { .. }
+                    | TrajectoryError::Precision { .. }
+            ),
+            "{e}"
+        );
+        // large but representable: fine and finite everywhere
+        let l = Lspb::new(0.0, 1e300, 0.0, 1.0, 1.5e300).unwrap();
+        for k in 0..=10 {
+            let s = l.sample(0.1 * f64::from(k));
+            assert!(s.position.is_finite() && s.velocity.is_finite());
+        }
+    }
+
+    /// The last sample is at exactly `tf` and exactly `qf` (5 + tb + cruise + tb used to
+    /// round to 5.999999999999999).
+    #[test]
+    fn ends_exactly_at_tf_and_qf() {
+        for l in [
+            Lspb::new(0.0, 1.0, 5.0, 6.0, 1.5).unwrap(),
+            Lspb::new(0.1, 0.7, 0.1, 0.3, 4.0).unwrap(),
+            Lspb::with_acceleration(0.1, 0.7, 0.1, 0.3, 100.0).unwrap(),
+        ] {
+            let tf = l.end_time();
+            assert!(tf == 6.0 || tf == 0.3, "{tf}");
+            let law = Piecewise::from(l.clone());
+            assert_eq!(law.end_time(), tf);
+            let s = l.sample(tf);
+            assert!((s.position == 1.0 || s.position == 0.7) && s.velocity == 0.0);
+        }
+    }
+
+    /// With an acceleration given, the blends never exceed it, not even by the rounding of
+    /// `V / tb` (7.797750641302964 for 7.797750641302963 here, and about one case in five).
+    #[test]
+    fn blends_respect_the_acceleration() {
+        let cases = [
+            (
+                -2.68642299288493,
+                1.2210125883262846,
+                0.3746744533047398,
+                3.0856216279026034,
+                7.797750641302963,
+            ),
+            (
+                2.2308176993470816,
+                -1.0373040870045749,
+                2.3038257586312456,
+                2.7770025611135623,
+                215.37329890535676,
+            ),
+            (
+                2.562263789659762,
+                1.176374006431951,
+                1.749092355044613,
+                3.643542990393223,
+                3.394285941428188,
+            ),
+        ];
+        for (q0, qf, t0, tf, a) in cases {
+            let l = Lspb::with_acceleration(q0, qf, t0, tf, a).unwrap();
+            assert!(l.acceleration() <= a, "{a}");
+            assert!(l.extrema().acceleration.abs_max() <= a, "{a}");
+            let e = l.sample(tf);
+            assert_eq!((e.position, e.velocity), (qf, 0.0));
+        }
     }
 
     #[test]

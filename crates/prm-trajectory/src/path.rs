@@ -5,7 +5,7 @@
 use crate::error::{TrajectoryError, finite};
 use crate::joint_trajectory::{JointTrajectory, per_joint_limits};
 use crate::piecewise::Piecewise;
-use crate::profile::{JointState, Limits};
+use crate::profile::{JointState, Limits, Profile};
 
 /// How a path's waypoints are passed.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -197,10 +197,25 @@ pub fn path_length<W: AsRef<[f64]>>(waypoints: &[W]) -> f64 {
         .fold(0.0, |a, b| a + b)
 }
 
+/// Euclidean distance, scaled by the largest coordinate difference so that the squares
+/// neither overflow (differences of 1e200) nor underflow (1e-200); infinite only when the
+/// distance itself is.
 fn dist(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
+    let plain: f64 = a.iter().zip(b).map(|(x, y)| (y - x) * (y - x)).sum();
+    if plain.is_finite() && plain >= f64::MIN_POSITIVE {
+        return plain.sqrt();
+    }
+    let m = a
+        .iter()
         .zip(b)
-        .map(|(x, y)| (y - x) * (y - x))
+        .fold(0.0f64, |m, (x, y)| m.max((y - x).abs()));
+    if m == 0.0 || !m.is_finite() {
+        return m;
+    }
+    m * a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| ((y - x) / m) * ((y - x) / m))
         .sum::<f64>()
         .sqrt()
 }
@@ -306,6 +321,14 @@ pub fn time_path_with<W: AsRef<[f64]>>(
             });
         }
     }
+    let length = path_length(waypoints);
+    if !length.is_finite() {
+        // waypoints too far apart for f64: the motion would jump straight to the end
+        return Err(TrajectoryError::NonFinite {
+            field: "the path length",
+            value: length,
+        });
+    }
     let base = per_joint_limits(limits, dof)?;
     let zone_limits: Vec<Vec<Limits>> = options
         .zones
@@ -369,7 +392,12 @@ fn segment_phases(r: f64, w0: f64, w1: f64, a: f64, vmax: f64) -> Vec<(f64, f64)
     if r <= 0.0 {
         return Vec::new();
     }
-    let direct = (w1 * w1 - w0 * w0).abs() / (2.0 * a);
+    // (each formula has a scaled form for when its squares or products overflow: a long
+    // path under high limits used to lose its cruise and stop short of the goal)
+    let mut direct = (w1 * w1 - w0 * w0).abs() / (2.0 * a);
+    if !direct.is_finite() {
+        direct = (w1 - w0).abs() / (2.0 * a) * (w1 + w0);
+    }
     if r <= direct {
         // Only reachable through rounding: one ramp, its acceleration a hair above `a`.
         let d = 2.0 * r / (w0 + w1);
@@ -379,10 +407,23 @@ fn segment_phases(r: f64, w0: f64, w1: f64, a: f64, vmax: f64) -> Vec<(f64, f64)
         return vec![(d, (w1 - w0) / d)];
     }
     let mut vp = (0.5 * (2.0 * a * r + w0 * w0 + w1 * w1)).sqrt();
+    if !vp.is_finite() {
+        // sqrt(s² + (w0² + w1²) / 2) with s = sqrt(a r), scaled by the largest term
+        let s = a.sqrt() * r.sqrt();
+        let m = s.max(w0.abs()).max(w1.abs());
+        let (s, x0, x1) = (s / m, w0 / m, w1 / m);
+        vp = m * (s * s + 0.5 * (x0 * x0 + x1 * x1)).sqrt();
+    }
     let mut tc = 0.0;
     if vp > vmax {
         vp = vmax;
-        tc = ((r - (2.0 * vmax * vmax - w0 * w0 - w1 * w1) / (2.0 * a)) / vmax).max(0.0);
+        let need = (2.0 * vmax * vmax - w0 * w0 - w1 * w1) / (2.0 * a);
+        tc = if need.is_finite() {
+            (r - need) / vmax
+        } else {
+            r / vmax - (vmax - 0.5 * w0 * (w0 / vmax) - 0.5 * w1 * (w1 / vmax)) / a
+        }
+        .max(0.0);
     }
     vec![
         (((vp - w0) / a).max(0.0), a),
@@ -639,17 +680,25 @@ impl Planner<'_> {
             }
         }
         let last = &nodes[m].p;
-        let joints: Vec<Piecewise> = pieces
-            .into_iter()
-            .enumerate()
-            .map(|(j, p)| {
-                if p.is_empty() {
-                    Piecewise::constant(last[j], self.t0)
-                } else {
-                    Piecewise::from_pieces(self.t0, p)
-                }
-            })
-            .collect();
+        let mut joints: Vec<Piecewise> = Vec::with_capacity(dof);
+        for (j, p) in pieces.into_iter().enumerate() {
+            if p.is_empty() {
+                joints.push(Piecewise::constant(last[j], self.t0));
+                continue;
+            }
+            let law = Piecewise::from_pieces(self.t0, p);
+            // values too far apart in magnitude (a huge path under tiny limits): refused,
+            // not a motion that jumps or never arrives
+            let q_scale = nodes.iter().fold(0.0f64, |m, n| m.max(n.p[j].abs()));
+            let v_scale = law.pieces().iter().fold(0.0f64, |m, p| {
+                m.max(p.coefficients.get(1).map_or(0.0, |v| v.abs()))
+            });
+            crate::error::sound(&law, (last[j], 0.0), (q_scale, v_scale))
+                .map_err(|e| e.for_joint(j))?;
+            // at rest exactly at the last waypoint, not at the rounded end of a blend
+            let tf = law.end_time();
+            joints.push(law.ending_at(tf, last[j], 0.0, None));
+        }
         // Original waypoint k of the deduplicated list -> node index.
         let original_nodes: Vec<usize> = (0..=m).filter(|&i| nodes[i].original).collect();
         let waypoint_times = map
@@ -714,6 +763,47 @@ mod tests {
         assert_eq!(stop.waypoint_times().len(), 4);
         let p = stop.sample(stop.waypoint_times()[1]);
         assert!((p.position[0] - 1.0).abs() < 1e-12 && p.velocity[0].abs() < 1e-12);
+    }
+
+    /// Waypoints too far apart for f64 are refused (the motion used to jump to the last
+    /// waypoint at t = 0 with "duration 0 s"); large but representable distances work.
+    #[test]
+    fn extreme_paths() {
+        let l = [Limits::new(1.0, 1.0)];
+        let e = time_path(&[[0.0], [1e308], [-1e308]], &l, PathTiming::StopAtWaypoints);
+        assert!(matches!(e, Err(TrajectoryError::NonFinite { .. })), "{e:?}");
+        // a finite length, but its final ramp of 1 s is lost in the rounding of t = 1e308
+        let e = time_path(&[[0.0, 0.0], [1e308, 1.0]], &l, PathTiming::StopAtWaypoints);
+        assert!(
+            matches!(
+                e.as_ref().map_err(|e| e.root()),
+                Err(TrajectoryError::Discontinuity { .. })
+            ),
+            "{e:?}"
+        );
+        // squares overflow (1e200² = inf) but the distance does not
+        assert!((dist(&[0.0, 0.0], &[3e200, 4e200]) / 5e200 - 1.0).abs() < 1e-15);
+        assert!((dist(&[0.0, 0.0], &[3e-200, 4e-200]) / 5e-200 - 1.0).abs() < 1e-15);
+        assert_eq!(dist(&[0.0, 1.0], &[3.0, 5.0]), 5.0);
+        let big = [Limits::new(1e190, 1e185)];
+        let t = time_path(&[[0.0], [1e200]], &big, PathTiming::StopAtWaypoints).unwrap();
+        assert!(t.duration().is_finite() && t.duration() > 0.0);
+        assert_eq!(t.sample(0.0).position, vec![0.0]);
+        assert_eq!(t.sample(t.duration()).position, vec![1e200]);
+    }
+
+    /// The motion ends exactly at the last waypoint.
+    #[test]
+    fn ends_exactly_at_the_last_waypoint() {
+        let path = [[0.1, 0.2], [0.7, -0.1], [0.3, 0.3]];
+        for timing in [
+            PathTiming::StopAtWaypoints,
+            PathTiming::Blended { tolerance: 0.01 },
+        ] {
+            let t = time_path(&path, &[Limits::new(1.0, 3.0)], timing).unwrap();
+            let e = t.sample(t.duration());
+            assert_eq!((e.position, e.velocity), (vec![0.3, 0.3], vec![0.0, 0.0]));
+        }
     }
 
     #[test]

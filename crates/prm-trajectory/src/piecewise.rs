@@ -207,9 +207,44 @@ impl Piecewise {
         &self.pieces
     }
 
-    /// The absolute times where one piece ends and the next begins.
+    /// The absolute times where one piece ends and the next begins (the zero-length piece
+    /// that holds an exact final state is not a break).
     pub fn breaks(&self) -> Vec<f64> {
-        self.pieces.iter().skip(1).map(|p| p.start).collect()
+        self.pieces
+            .iter()
+            .skip(1)
+            .filter(|p| p.duration > 0.0)
+            .map(|p| p.start)
+            .collect()
+    }
+
+    /// The same law ending exactly at time `tf` in position `q` and velocity `v` (and
+    /// acceleration `a`, else the last piece's own): the last piece is cut or stretched to
+    /// end at `tf`, and a zero-length piece at `tf` holds the exact final state, so that
+    /// sampling at or after `tf` returns the requested end rather than the rounded value of a
+    /// polynomial. A law of zero duration is returned unchanged.
+    ///
+    /// Meant for laws already checked to meet `(q, v)` at `tf` to rounding.
+    pub(crate) fn ending_at(mut self, tf: f64, q: f64, v: f64, a: Option<f64>) -> Self {
+        if self.duration() <= 0.0 || tf.is_nan() || tf <= self.start_time() {
+            return self;
+        }
+        while self.pieces.len() > 1 && self.pieces[self.pieces.len() - 1].duration == 0.0 {
+            self.pieces.pop();
+        }
+        while self.pieces.len() > 1 && self.pieces[self.pieces.len() - 1].start >= tf {
+            self.pieces.pop();
+        }
+        let n = self.pieces.len();
+        let last = &mut self.pieces[n - 1];
+        last.duration = (tf - last.start).max(0.0);
+        let [_, _, left_a, left_j] = eval(&last.coefficients, last.duration);
+        self.pieces.push(Piece {
+            start: tf,
+            duration: 0.0,
+            coefficients: vec![q, v, 0.5 * a.unwrap_or(left_a), left_j / 6.0],
+        });
+        self
     }
 
     /// The same law shifted by `dt` in time.
@@ -240,8 +275,15 @@ impl Piecewise {
         if end > tf && end - tf <= 1e-9 * (1.0 + tf.abs()) {
             // A rounding gap: stretch the last piece rather than hold a different state.
             let n = self.pieces.len();
-            let last = &mut self.pieces[n - 1];
-            last.duration = end - last.start;
+            if n > 1 && self.pieces[n - 1].duration == 0.0 {
+                // keep the exact final state at the new end
+                self.pieces[n - 1].start = end;
+                let prev = &mut self.pieces[n - 2];
+                prev.duration = end - prev.start;
+            } else {
+                let last = &mut self.pieces[n - 1];
+                last.duration = end - last.start;
+            }
         } else if end > tf {
             let s = self.sample(tf);
             self.pieces.push(Piece {

@@ -94,10 +94,12 @@ impl Quintic {
                 value: f64::INFINITY,
             });
         }
-        let law = Piecewise::from_pieces(t0, vec![(d, coefficients.to_vec())]);
+        let law = Piecewise::from_spans(vec![(t0, tf, coefficients.to_vec())]);
         let q_scale = start.position.abs().max(end.position.abs());
         let v_scale = start.velocity.abs().max(end.velocity.abs());
         crate::error::meets_end(&law, (end.position, end.velocity), (q_scale, v_scale))?;
+        // the last sample is exactly the requested end, not the rounded polynomial
+        let law = law.ending_at(tf, end.position, end.velocity, Some(end.acceleration));
         Ok(Quintic {
             t0,
             tf,
@@ -127,6 +129,17 @@ mod tests {
         assert!(s.velocity.abs() < 1e-12 && s.acceleration.abs() < 1e-12);
         // peak velocity 15/8 * 40 / 2 = 37.5 at mid time
         assert!((q.extrema().velocity.max - 37.5).abs() < 1e-12);
+    }
+
+    /// The end is exactly `(tf, qf, vf, af)`, even where the polynomial rounds.
+    #[test]
+    fn ends_exactly() {
+        let e = Endpoint::new(0.7, 0.3, -0.1);
+        let q = Quintic::new(Endpoint::new(0.1, 0.2, 0.0), e, 0.1, 0.3).unwrap();
+        assert_eq!(q.end_time(), 0.3);
+        let s = q.sample(0.3);
+        assert_eq!((s.position, s.velocity, s.acceleration), (0.7, 0.3, -0.1));
+        assert_eq!(q.sample(7.0), s);
     }
 
     #[test]

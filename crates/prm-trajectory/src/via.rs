@@ -3,22 +3,29 @@
 //! parabolic blends at the via points.
 
 use crate::cubic::cubic_coefficients;
-use crate::error::{TrajectoryError, finite, positive};
+use crate::error::{TrajectoryError, finite, positive, sound};
 use crate::piecewise::Piecewise;
 use crate::profile::Profile;
 use crate::quintic::{Endpoint, quintic_coefficients};
 
 /// The most points accepted by [`ViaPoints::polynomial`]: beyond that a single polynomial
-/// (degree points + 3) is too ill-conditioned to be useful.
+/// (degree points + 3) is too ill-conditioned to be useful. Fewer points can be
+/// ill-conditioned too, depending on the data ([`TrajectoryError::IllConditioned`]).
 pub const MAX_POLYNOMIAL_POINTS: usize = 10;
 
 /// The piecewise polynomial of `spans` if the given end velocities and accelerations and
-/// every coefficient are finite: times very close together (or huge values) make a
-/// segment's coefficients overflow, which would give NaN positions.
+/// every coefficient are finite, and if it is continuous (position and velocity) and ends
+/// at `end` = `(q, v)` to rounding: times very close together (or huge values) make a
+/// segment's coefficients overflow, which would give NaN positions, or lose the end
+/// conditions. `scales` are the positions and velocities involved. The result ends exactly
+/// at the last span's end in `end` (with acceleration `end_acceleration`, if given).
 fn finite_spans(
     velocities: &[f64],
     accelerations: &[f64],
     spans: Vec<(f64, f64, Vec<f64>)>,
+    end: (f64, f64),
+    end_acceleration: Option<f64>,
+    scales: (f64, f64),
 ) -> Result<Piecewise, TrajectoryError> {
     for &v in velocities {
         finite("velocities", v)?;
@@ -34,7 +41,15 @@ fn finite_spans(
             });
         }
     }
-    Ok(Piecewise::from_spans(spans))
+    let tf = spans.last().map_or(0.0, |s| s.1);
+    let law = Piecewise::from_spans(spans);
+    sound(&law, end, scales)?;
+    Ok(law.ending_at(tf, end.0, end.1, end_acceleration))
+}
+
+/// The largest magnitude of `values`.
+fn abs_max(values: impl IntoIterator<Item = f64>) -> f64 {
+    values.into_iter().fold(0.0, |m, x| m.max(x.abs()))
 }
 
 /// Via points `q_0 … q_n` of one joint, reached at strictly increasing times `t_0 … t_n`.
@@ -250,8 +265,10 @@ impl ViaPoints {
     /// (degree `points + 3`; the textbook's sixth-order example for three points).
     ///
     /// # Errors
-    /// [`TrajectoryError::IllConditioned`] for more than [`MAX_POLYNOMIAL_POINTS`] points (or
-    /// a numerically singular system), [`TrajectoryError::NonFinite`].
+    /// [`TrajectoryError::TooManyPoints`] for more than [`MAX_POLYNOMIAL_POINTS`] points,
+    /// [`TrajectoryError::IllConditioned`] when rounding would miss a point or an end
+    /// condition by more than 1e-9 of the values (or the system is numerically singular),
+    /// [`TrajectoryError::NonFinite`] (also for coefficients that overflow).
     pub fn polynomial(
         &self,
         v0: f64,
@@ -264,7 +281,7 @@ impl ViaPoints {
         }
         let m = self.len();
         if m > MAX_POLYNOMIAL_POINTS {
-            return Err(TrajectoryError::IllConditioned {
+            return Err(TrajectoryError::TooManyPoints {
                 points: m,
                 max: MAX_POLYNOMIAL_POINTS,
             });
@@ -303,9 +320,9 @@ impl ViaPoints {
             rows.push((3..n + 3).map(|i| deriv(1.0, i, k)).collect());
             rhs.push(v - known(1.0, k));
         }
-        let ill = TrajectoryError::IllConditioned {
+        let singular = TrajectoryError::IllConditioned {
             points: m,
-            max: MAX_POLYNOMIAL_POINTS,
+            miss: f64::INFINITY,
         };
         // Gaussian elimination with partial pivoting.
         let scale = rows.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
@@ -315,7 +332,7 @@ impl ViaPoints {
                 .unwrap_or(col);
             let pivot = rows[piv][col].abs();
             if pivot.is_nan() || pivot <= 1e-13 * scale {
-                return Err(ill);
+                return Err(singular);
             }
             rows.swap(col, piv);
             rhs.swap(col, piv);
@@ -342,30 +359,39 @@ impl ViaPoints {
             .enumerate()
             .map(|(k, c)| c / big_t.powi(k as i32))
             .collect();
-        if coeffs.iter().any(|c| !c.is_finite()) {
-            return Err(ill);
+        if let Some(&bad) = coeffs.iter().find(|c| !c.is_finite()) {
+            return Err(TrajectoryError::NonFinite {
+                field: "coefficient",
+                value: bad,
+            });
         }
-        let p = Piecewise::from_pieces(t0, vec![(big_t, coeffs)]);
+        let tf = self.times[m - 1];
+        let p = Piecewise::from_spans(vec![(t0, tf, coeffs)]);
         // Refuse when rounding has visibly spoiled the interpolation conditions.
         let scale = self.positions.iter().fold(0.0f64, |a, q| a.max(q.abs()))
             + (v0.abs() + vf.abs()) * big_t
             + (a0.abs() + af.abs()) * big_t * big_t;
-        let tol = 1e-9 * scale.max(1e-300);
+        let scale = scale.max(1e-300);
         let s0 = p.sample(t0);
-        let sf = p.sample(t0 + big_t);
-        let bad = self
+        let sf = p.sample(tf);
+        let miss = self
             .times
             .iter()
             .zip(&self.positions)
-            .any(|(t, q)| (p.sample(*t).position - q).abs() > tol)
-            || (s0.velocity - v0).abs() * big_t > tol
-            || (sf.velocity - vf).abs() * big_t > tol
-            || (s0.acceleration - a0).abs() * big_t * big_t > tol
-            || (sf.acceleration - af).abs() * big_t * big_t > tol;
-        if bad {
-            return Err(ill);
+            .map(|(t, q)| (p.sample(*t).position - q).abs())
+            .chain([
+                (s0.velocity - v0).abs() * big_t,
+                (sf.velocity - vf).abs() * big_t,
+                (s0.acceleration - a0).abs() * big_t * big_t,
+                (sf.acceleration - af).abs() * big_t * big_t,
+            ])
+            .fold(0.0, f64::max)
+            / scale;
+        if miss.is_nan() || miss > 1e-9 {
+            return Err(TrajectoryError::IllConditioned { points: m, miss });
         }
-        Ok(p)
+        // the last point is met exactly, with the given end velocity and acceleration
+        Ok(p.ending_at(tf, self.positions[m - 1], vf, Some(af)))
     }
 
     /// The C² cubic spline through all points (continuous position, velocity and
@@ -439,7 +465,37 @@ impl ViaPoints {
                 (self.times[i], self.times[i + 1], c.to_vec())
             })
             .collect();
-        finite_spans(velocities, &[], pieces)
+        let n = self.len();
+        finite_spans(
+            velocities,
+            &[],
+            pieces,
+            (self.positions[n - 1], velocities[n - 1]),
+            None,
+            self.scales(velocities, &[]),
+        )
+    }
+
+    /// The positions and the velocities involved in the segments through these points with
+    /// `velocities` and `accelerations` at the points, for the rounding checks: the largest
+    /// position, and the largest velocity, slope or velocity change by an acceleration over a
+    /// segment. (A segment whose own rounding exceeds 1e-9 of these, such as a huge velocity
+    /// over a long segment, is refused rather than returned.)
+    fn scales(&self, velocities: &[f64], accelerations: &[f64]) -> (f64, f64) {
+        let h: Vec<f64> = self.times.windows(2).map(|w| w[1] - w[0]).collect();
+        let slope = abs_max(
+            self.positions
+                .windows(2)
+                .zip(&h)
+                .map(|(w, d)| (w[1] - w[0]) / d),
+        );
+        let a_reach = abs_max(accelerations.iter().zip(&h).map(|(a, d)| a * d)).max(abs_max(
+            accelerations.iter().skip(1).zip(&h).map(|(a, d)| a * d),
+        ));
+        (
+            abs_max(self.positions.iter().copied()),
+            abs_max(velocities.iter().copied()).max(slope).max(a_reach),
+        )
     }
 
     /// Piecewise quintics with the given velocity and acceleration at every point
@@ -473,7 +529,15 @@ impl ViaPoints {
                 )
             })
             .collect();
-        finite_spans(velocities, accelerations, pieces)
+        let n = self.len();
+        finite_spans(
+            velocities,
+            accelerations,
+            pieces,
+            (self.positions[n - 1], velocities[n - 1]),
+            Some(accelerations[n - 1]),
+            self.scales(velocities, accelerations),
+        )
     }
 
     /// LSPB through the via points: linear segments joined by parabolic blends of
@@ -482,8 +546,12 @@ impl ViaPoints {
     /// [`ViaLspb::deviations`]).
     ///
     /// # Errors
-    /// [`TrajectoryError::NotPositive`], and [`TrajectoryError::AccelerationTooLow`] (with the
-    /// smallest acceleration that works) when the blends do not fit in the segments.
+    /// [`TrajectoryError::NotPositive`]; [`TrajectoryError::AccelerationTooLow`] (with the
+    /// smallest acceleration that works, always finite) when the blends do not fit in the
+    /// segments; [`TrajectoryError::NoFeasibleAcceleration`] when not even the largest finite
+    /// acceleration fits them (times too close together for the positions); and
+    /// [`TrajectoryError::Discontinuity`] or [`TrajectoryError::Precision`] when the blends
+    /// are too short for `f64` to represent them at these times.
     pub fn lspb(&self, acceleration: f64) -> Result<ViaLspb, TrajectoryError> {
         positive("acceleration", acceleration)?;
         let n = self.len();
@@ -494,52 +562,69 @@ impl ViaPoints {
                 blend_times: vec![0.0],
             });
         }
-        if let Some(r) = self.lspb_with(acceleration) {
-            return Ok(r);
-        }
-        // Find the smallest acceleration that works (feasibility is monotone in it).
-        let mut hi = acceleration;
-        let mut found = false;
-        for _ in 0..200 {
-            hi *= 2.0;
-            if !hi.is_finite() {
-                break;
-            }
-            if self.lspb_with(hi).is_some() {
-                found = true;
-                break;
-            }
-        }
-        let min = if found {
-            let mut lo = acceleration;
-            for _ in 0..100 {
-                let mid = 0.5 * (lo + hi);
-                if self.lspb_with(mid).is_some() {
-                    hi = mid
-                } else {
-                    lo = mid
-                }
-            }
-            hi
-        } else {
-            f64::INFINITY
-        };
-        Err(TrajectoryError::AccelerationTooLow { acceleration, min })
-    }
-
-    fn lspb_with(&self, a: f64) -> Option<ViaLspb> {
-        let n = self.len() - 1; // segments
-        let (t, q) = (&self.times, &self.positions);
-        let td: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-        if n == 1 {
-            let l = crate::Lspb::with_acceleration(q[0], q[1], t[0], t[1], a).ok()?;
+        if n == 2 {
+            // one segment: the point-to-point LSPB
+            let (t, q) = (&self.times, &self.positions);
+            let l = crate::Lspb::with_acceleration(q[0], q[1], t[0], t[1], acceleration)?;
             let tb = l.blend_time();
-            return Some(ViaLspb {
+            return Ok(ViaLspb {
                 profile: l.into(),
                 deviations: Vec::new(),
                 blend_times: vec![tb, tb],
             });
         }
+        if let Some(r) = self.lspb_with(acceleration) {
+            let q_scale = abs_max(self.positions.iter().copied());
+            let v_scale = abs_max(
+                r.profile
+                    .pieces()
+                    .iter()
+                    .map(|p| p.coefficients.get(1).copied().unwrap_or(0.0)),
+            );
+            sound(&r.profile, (self.positions[n - 1], 0.0), (q_scale, v_scale))?;
+            let tf = self.times[n - 1];
+            return Ok(ViaLspb {
+                profile: r.profile.ending_at(tf, self.positions[n - 1], 0.0, None),
+                ..r
+            });
+        }
+        // The smallest acceleration that works (feasibility is monotone in it): double until
+        // one works (at most ~2100 doublings span all of f64), then bisect.
+        let mut lo = acceleration;
+        let mut hi = acceleration;
+        loop {
+            hi = (hi * 2.0).min(f64::MAX);
+            if self.lspb_with(hi).is_some() {
+                break;
+            }
+            if hi == f64::MAX {
+                return Err(TrajectoryError::NoFeasibleAcceleration { acceleration });
+            }
+            lo = hi;
+        }
+        for _ in 0..200 {
+            let mid = lo + 0.5 * (hi - lo);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if self.lspb_with(mid).is_some() {
+                hi = mid
+            } else {
+                lo = mid
+            }
+        }
+        Err(TrajectoryError::AccelerationTooLow {
+            acceleration,
+            min: hi,
+        })
+    }
+
+    /// The LSPB through three or more points with blends of acceleration `a`, if the blends
+    /// fit in the segments.
+    fn lspb_with(&self, a: f64) -> Option<ViaLspb> {
+        let n = self.len() - 1; // segments, at least 2
+        let (t, q) = (&self.times, &self.positions);
+        let td: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
         let sgn = |x: f64| if x < 0.0 { -1.0 } else { 1.0 };
         let mut v = vec![0.0; n]; // linear segment velocities
         let mut tb = vec![0.0; n + 1];
@@ -548,19 +633,20 @@ impl ViaPoints {
         let d0 = q[1] - q[0];
         acc[0] = sgn(d0) * a;
         let disc0 = td[0] * td[0] - 2.0 * d0.abs() / a;
-        if disc0 < 0.0 {
+        if disc0.is_nan() || disc0 < 0.0 {
             return None;
         }
-        tb[0] = td[0] - disc0.sqrt();
+        // td - sqrt(td² - 2|d|/a), without the cancellation for large accelerations
+        tb[0] = 2.0 * d0.abs() / a / (td[0] + disc0.sqrt());
         v[0] = d0 / (td[0] - 0.5 * tb[0]);
         // Last segment.
         let dn = q[n] - q[n - 1];
         acc[n] = -sgn(dn) * a;
         let discn = td[n - 1] * td[n - 1] - 2.0 * dn.abs() / a;
-        if discn < 0.0 {
+        if discn.is_nan() || discn < 0.0 {
             return None;
         }
-        tb[n] = td[n - 1] - discn.sqrt();
+        tb[n] = 2.0 * dn.abs() / a / (td[n - 1] + discn.sqrt());
         v[n - 1] = dn / (td[n - 1] - 0.5 * tb[n]);
         for i in 1..n - 1 {
             v[i] = (q[i + 1] - q[i]) / td[i];
@@ -574,7 +660,8 @@ impl ViaPoints {
         for i in 0..n {
             let first = if i == 0 { tb[0] } else { 0.5 * tb[i] };
             let last = if i == n - 1 { tb[n] } else { 0.5 * tb[i + 1] };
-            if td[i] - first - last < -1e-12 * td[i] {
+            let linear = td[i] - first - last;
+            if linear.is_nan() || linear < -1e-12 * td[i] {
                 return None;
             }
         }
@@ -586,27 +673,55 @@ impl ViaPoints {
                 q[i] + v[i] * (time - t[i])
             }
         };
-        let mut spans = vec![(t[0], t[0] + tb[0], vec![q[0], 0.0, 0.5 * acc[0]])];
-        for i in 0..n {
-            let start = if i == 0 {
-                t[0] + tb[0]
-            } else {
-                t[i] + 0.5 * tb[i]
-            };
-            let end = if i + 1 < n {
-                t[i + 1] - 0.5 * tb[i + 1]
-            } else {
-                t[n] - tb[n]
-            };
-            spans.push((start, end.max(start), vec![line(i, start), v[i]]));
-            if i + 1 < n {
-                let bs = t[i + 1] - 0.5 * tb[i + 1];
-                let be = t[i + 1] + 0.5 * tb[i + 1];
-                spans.push((bs, be, vec![line(i, bs), v[i], 0.5 * acc[i + 1]]));
-            }
+        // Blend k spans [bs_k, be_k] around t_k (from t_0, up to t_n at the ends), rounded
+        // outwards so that it lasts at least tb_k: its acceleration dv / (be - bs) then
+        // reaches the next velocity exactly at its end without exceeding `a`, even where
+        // tb_k is below the rounding of t_k.
+        let mut win: Vec<(f64, f64)> = (0..=n)
+            .map(|k| {
+                let (mut bs, mut be) = if k == 0 {
+                    (t[0], t[0] + tb[0])
+                } else if k == n {
+                    (t[n] - tb[n], t[n])
+                } else {
+                    (t[k] - 0.5 * tb[k], t[k] + 0.5 * tb[k])
+                };
+                while be - bs < tb[k] {
+                    if k > 0 {
+                        bs = bs.next_down();
+                    }
+                    if k < n {
+                        be = be.next_up();
+                    }
+                }
+                (bs, be)
+            })
+            .collect();
+        for k in 1..=n {
+            win[k].0 = win[k].0.max(win[k - 1].1);
         }
-        let fs = t[n] - tb[n];
-        spans.push((fs, t[n], vec![line(n - 1, fs), v[n - 1], 0.5 * acc[n]]));
+        let blend_acc = |k: usize| {
+            let dv = if k == 0 {
+                v[0]
+            } else if k == n {
+                -v[n - 1]
+            } else {
+                v[k] - v[k - 1]
+            };
+            let d = win[k].1 - win[k].0;
+            if d > 0.0 {
+                (dv / d).clamp(-a, a)
+            } else {
+                acc[k]
+            }
+        };
+        let mut spans = vec![(win[0].0, win[0].1, vec![q[0], 0.0, 0.5 * blend_acc(0)])];
+        for i in 0..n {
+            let (start, end) = (win[i].1, win[i + 1].0);
+            spans.push((start, end.max(start), vec![line(i, start), v[i]]));
+            let (bs, be) = win[i + 1];
+            spans.push((bs, be, vec![line(i, bs), v[i], 0.5 * blend_acc(i + 1)]));
+        }
         let profile = Piecewise::from_spans(spans);
         let deviations = (1..n)
             .map(|k| (profile.sample(t[k]).position - q[k]).abs())
@@ -638,10 +753,70 @@ mod tests {
         let s = p.sample(2.0);
         assert!(s.velocity.abs() < 1e-12 && s.acceleration.abs() < 1e-11);
         let many = ViaPoints::new((0..12).map(f64::from).collect(), vec![0.0; 12]).unwrap();
-        assert!(matches!(
+        assert_eq!(
             many.polynomial(0.0, 0.0, 0.0, 0.0),
-            Err(TrajectoryError::IllConditioned { points: 12, .. })
-        ));
+            Err(TrajectoryError::TooManyPoints {
+                points: 12,
+                max: MAX_POLYNOMIAL_POINTS
+            })
+        );
+    }
+
+    /// Fewer than the most points can be ill-conditioned too: the error says why (the
+    /// rounding miss), not "use at most 10 points" to a user who gave 7.
+    #[test]
+    fn ill_conditioned_says_why() {
+        let v = ViaPoints::new(
+            (0..7).map(f64::from).collect(),
+            vec![0.0, 3.0, -1.0, 4.0, 2.0, 5.0, 0.0],
+        )
+        .unwrap();
+        let e = v.polynomial(0.0, 0.0, 0.0, 0.0).unwrap_err();
+        match e {
+            TrajectoryError::IllConditioned { points: 7, miss } => {
+                assert!(miss > 1e-9 && miss.is_finite(), "{miss}");
+            }
+            ref other => panic!("{other}"),
+        }
+        let text = e.to_string();
+        assert!(text.contains("these 7 points") && text.contains("rounding would miss"));
+        assert!(!text.contains("at most"), "{text}");
+        assert!(
+            TrajectoryError::IllConditioned {
+                points: 3,
+                miss: f64::INFINITY
+            }
+            .to_string()
+            .contains("numerically singular")
+        );
+    }
+
+    /// Every via method ends exactly at the last point and time, with the given end velocity.
+    #[test]
+    fn ends_exactly() {
+        let v = ViaPoints::new(vec![0.1, 0.2, 0.3], vec![0.1, 0.3, 0.7]).unwrap();
+        let vel = v.heuristic_velocities(0.0, 0.25);
+        let acc = [0.0, 0.0, -0.5];
+        for (p, a) in [
+            (v.polynomial(0.0, 0.0, 0.25, -0.5).unwrap(), Some(-0.5)),
+            (
+                v.cubic_spline(SplineEnds::Clamped { v0: 0.0, vf: 0.25 })
+                    .unwrap(),
+                None,
+            ),
+            (v.cubic(&vel).unwrap(), None),
+            (v.quintic(&vel, &acc).unwrap(), Some(-0.5)),
+        ] {
+            assert_eq!(p.end_time(), 0.3);
+            let s = p.sample(0.3);
+            assert_eq!((s.position, s.velocity), (0.7, 0.25));
+            if let Some(a) = a {
+                assert_eq!(s.acceleration, a);
+            }
+        }
+        let l = v.lspb(300.0).unwrap().into_profile();
+        let s = l.sample(0.3);
+        assert_eq!((l.end_time(), s.position, s.velocity), (0.3, 0.7, 0.0));
     }
 
     #[test]
@@ -687,6 +862,63 @@ mod tests {
             }
             other => panic!("{other}"),
         }
+    }
+
+    /// The smallest acceleration reported is finite and works, also far below it; when no
+    /// finite acceleration works the error says so instead of "at least inf".
+    #[test]
+    fn lspb_minimum_acceleration_is_finite() {
+        for a in [1e-300, 1e-10, 10.0] {
+            match via().lspb(a).unwrap_err() {
+                TrajectoryError::AccelerationTooLow { min, .. } => {
+                    assert!(min.is_finite() && min > a);
+                    assert!(via().lspb(min).is_ok());
+                    assert!(via().lspb(min * (1.0 - 1e-9)).is_err());
+                }
+                other => panic!("{other}"),
+            }
+        }
+        let close = ViaPoints::new(vec![0.0, 1e-160, 2.5, 4.0], vec![0.0, 30.0, 10.0, 50.0]);
+        assert_eq!(
+            close.unwrap().lspb(1e308).unwrap_err(),
+            TrajectoryError::NoFeasibleAcceleration {
+                acceleration: 1e308
+            }
+        );
+        let two = ViaPoints::new(vec![0.0, 1.0], vec![0.0, 1e308]).unwrap();
+        assert_eq!(
+            two.lspb(1.0).unwrap_err(),
+            TrajectoryError::NoFeasibleAcceleration { acceleration: 1.0 }
+        );
+    }
+
+    /// Blends shorter than the rounding of their times (`a = 1e308`, or `1e9` at t = 2.5)
+    /// last at least their ideal time, so the law still starts and ends at rest, is
+    /// continuous, and never exceeds `a` (it used to start at 30 and jump in velocity).
+    #[test]
+    fn lspb_blends_shorter_than_rounding() {
+        for a in [1e308, 1e9] {
+            let l = via().lspb(a).unwrap();
+            let p = l.profile();
+            assert_eq!(p.sample(0.0).velocity, 0.0);
+            assert_eq!(
+                (p.sample(4.0).position, p.sample(4.0).velocity),
+                (50.0, 0.0)
+            );
+            assert!(p.extrema().acceleration.abs_max() <= a);
+            sound(p, (50.0, 0.0), (50.0, 30.0)).unwrap();
+        }
+    }
+
+    /// Times and values so far apart that rounding ruins a segment (finite but wrong
+    /// coefficients): an error, never a law that misses the via points.
+    #[test]
+    fn lost_conditions_are_errors() {
+        let v = ViaPoints::new(vec![0.0, 1e-100, 1e100], vec![0.0, 1.0, 2.0]).unwrap();
+        let vel = v.heuristic_velocities(0.0, 0.0);
+        assert!(v.cubic(&vel).is_err());
+        assert!(v.quintic(&vel, &[0.0; 3]).is_err());
+        assert!(v.cubic_spline(SplineEnds::Natural).is_err());
     }
 
     #[test]

@@ -283,13 +283,28 @@ fn closed_form(
             }
         }
     };
+    // with a zero-length link among the first two, one joint is free (the tip stays put when
+    // it turns), which the closed form's two branches do not span: the numeric solver, within
+    // the limits, except for an orientation no configuration has (first link of no length:
+    // the last link points from the base to the tip)
+    if links.len() >= 2 && links[..2].contains(&0.0) {
+        if let ([0.0, l2], [x, y, theta]) = (links, pose)
+            && *l2 > 0.0
+        {
+            let toward = (y - base[1]).atan2(x - base[0]);
+            if wrap(theta - toward).abs() > RESIDUAL {
+                return Ok(Some(Err(Unreachable::Orientation {
+                    theta: *theta,
+                    reachable: vec![toward],
+                })));
+            }
+        }
+        return Ok(None);
+    }
     match (links.len(), pose.len()) {
         (2, 2) => Ok(Some(
             two(arm, [pose[0], pose[1]])?.map(|v| v.into_iter().map(|q| q.to_vec()).collect()),
         )),
-        // with a zero-length link one joint is free (the tip stays put when it turns), which
-        // the two closed-form branches do not span: the numeric solver finds the orientation
-        (2, 3) if links.contains(&0.0) => Ok(None),
         (2, 3) => Ok(Some(two(arm, [pose[0], pose[1]])?.and_then(|v| {
             let all: Vec<Vec<f64>> = v.into_iter().map(|q| q.to_vec()).collect();
             let matching: Vec<Vec<f64>> = all
@@ -672,12 +687,19 @@ mod tests {
         assert!(residual(&none, &s.configs[0], &[0.0, 0.0, 1.0]) < 1e-9);
         // the first link has no length: the tip's direction is the last link's
         let first = arm(vec![0.0, 1.0]);
+        let e = solve_pose(&first, &b, &[0.0, 1.0, 0.3], None, 0)
+            .unwrap()
+            .unwrap_err();
         assert!(
-            solve_pose(&first, &b, &[0.0, 1.0, 0.3], None, 0)
-                .unwrap()
-                .is_err(),
-            "the last link must point at the tip"
+            matches!(e, Unreachable::Orientation { ref reachable, .. } if (reachable[0] - PI / 2.0).abs() < 1e-12),
+            "the last link must point at the tip: {e:?}"
         );
+        // position only, the free joint limited: a solution inside the limits is found
+        let limited = [[-3.1, 3.1], [0.5, 1.0]];
+        let s = solve_pose(&short, &limited, &[1.0, 0.0], None, 0)
+            .unwrap()
+            .unwrap();
+        assert!((0.5..=1.0).contains(&s.configs[0][1]), "{:?}", s.configs);
         let s = solve_pose(&first, &b, &[0.0, 1.0, PI / 2.0], None, 0)
             .unwrap()
             .unwrap();

@@ -72,6 +72,19 @@ pub fn run(args: PlanArgs) -> CliResult {
     if let Some((_, what)) = unused.iter().find(|(u, _)| *u) {
         return Err(CliError::input(*what));
     }
+    // and the drawing flags parsed before the work, so that a bad one does not come after
+    // the planning and the trajectory file
+    for file in [&args.picture.picture, &args.timing.plot]
+        .into_iter()
+        .flatten()
+    {
+        crate::render::Format::from_path(file).map_err(|e| CliError::input(e.to_string()))?;
+    }
+    crate::draw::size_of(args.picture.size.as_deref(), (1, 1))?;
+    let projection = crate::draw::projection_for(
+        args.picture.projection.as_deref(),
+        loaded.scene.robot().workspace_dim(),
+    )?;
     // every output checked before the work, so a bad one does not leave the others written
     crate::output::check_outputs(&[
         ("--trajectory", args.timing.trajectory.as_deref()),
@@ -94,10 +107,6 @@ pub fn run(args: PlanArgs) -> CliResult {
         (Some(t), Some(path)) => Some(t.time_and_write(path, &loaded)?),
         _ => None,
     };
-    let projection = crate::draw::projection_for(
-        args.picture.projection.as_deref(),
-        loaded.scene.robot().workspace_dim(),
-    )?;
     if let Some(file) = &args.picture.picture {
         let what = crate::draw::ScenePicture {
             roadmap: Some(&report.roadmap),
@@ -139,7 +148,7 @@ pub fn run(args: PlanArgs) -> CliResult {
             v["trajectory"] = serde_json::json!({
                 "duration_s": t.duration,
                 "file": t.file,
-                "rows": t.rows,
+                "rows": t.file.as_ref().map(|_| t.rows),
             });
         }
         outln!("{v}");

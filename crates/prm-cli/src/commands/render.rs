@@ -28,7 +28,7 @@ pub struct RenderArgs {
     #[arg(short, long, value_name = "FILE")]
     pub output: PathBuf,
 
-    /// Picture size in pixels, e.g. 1200x900 [default: 800x800; 1400x760 for a planar arm, drawn beside its configuration space].
+    /// Picture size in pixels, e.g. 1200x900 [default: 800x800; 1400x760 for a two-link arm, drawn beside its configuration space].
     #[arg(long, value_name = "WxH")]
     pub size: Option<String>,
 

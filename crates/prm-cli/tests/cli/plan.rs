@@ -372,4 +372,22 @@ fn flags_that_shape_an_output_need_it() {
     assert_eq!(v["trajectory"]["rows"], 5);
     assert!(v["trajectory"]["duration_s"].as_f64().unwrap() > 0.0, "{v}");
     assert_eq!(std::fs::read_to_string(&t).unwrap().lines().count(), 6);
+    // a bad drawing flag is found before the work: no trajectory file is written
+    let t2 = dir.path().join("t2.csv");
+    let p = dir.path().join("p.svg");
+    let o = prm(&[
+        "plan",
+        s,
+        "--trajectory",
+        t2.to_str().unwrap(),
+        "--picture",
+        p.to_str().unwrap(),
+        "--size",
+        "bogus",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        !t2.exists() && !p.exists(),
+        "outputs written before a bad --size"
+    );
 }

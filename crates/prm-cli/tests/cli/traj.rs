@@ -100,18 +100,19 @@ fn lspb_blend_time_and_range_error() {
     let r = rows(&stdout(&o));
     assert_eq!(r.len(), 101);
     assert_eq!(r[100][1], 40.0);
+    // a speed outside the range for the duration is infeasible, exit 1 as for --amax
     fails(
         &[
             "traj", "lspb", "--q0", "0", "--qf", "40", "--tf", "1", "--v", "90",
         ],
-        2,
+        1,
         "--v 90 is outside the allowed range (40, 80]",
     );
     fails(
         &[
             "traj", "lspb", "--q0", "40", "--qf", "0", "--tf", "1", "--v", "30",
         ],
-        2,
+        1,
         "allowed range (40, 80]",
     );
     fails(
@@ -356,7 +357,7 @@ fn via_errors() {
     fails(
         &["traj", "via", "--q", &q, "--t", &t, "--method", "poly"],
         2,
-        "ill-conditioned",
+        "--method poly takes at most 10 points, got 12",
     );
 }
 
@@ -372,7 +373,7 @@ fn bad_input_sentences() {
     fails(
         &["traj", "cubic", "--q0", "10,1", "--qf", "20", "--tf", "1"],
         2,
-        "--qf has 1 values but --q0 has 2",
+        "--qf has 1 value but --q0 has 2",
     );
     fails(
         &["traj", "cubic", "--q0", "nan", "--qf", "20", "--tf", "1"],
@@ -620,7 +621,7 @@ fn path_recorded_waypoints() {
             "-1",
         ],
         2,
-        "--blend -1 must not be negative",
+        "--blend -1 must be positive",
     );
 }
 
@@ -1324,7 +1325,7 @@ fn extreme_and_unhonoured_inputs_are_refused() {
             &[
                 "traj", "lspb", "--q0", "0", "--qf", "40", "--tf", "1", "--v", "40",
             ],
-            2,
+            1,
             "outside the allowed range",
         ),
         (
@@ -1382,4 +1383,495 @@ fn output_format_follows_the_extension() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("--format json"), "{}", stderr(&out));
     assert!(!csv.exists());
+}
+
+/// Stderr of a successful run.
+fn ok_stderr(args: &[&str]) -> (Vec<Vec<f64>>, String) {
+    let o = prm(args);
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+    (rows(&stdout(&o)), stderr(&o))
+}
+
+/// LSPB whose blend acceleration overflows is refused (it printed NaN and inf rows, JSON
+/// nulls, with exit 0), like cubic and quintic.
+#[test]
+fn lspb_overflow_is_refused() {
+    for (qf, tf, v) in [("1", "1e-300", "1.5e300"), ("1e308", "1", "1.5e308")] {
+        for format in ["csv", "json"] {
+            fails(
+                &[
+                    "traj",
+                    "lspb",
+                    "--q0",
+                    "0",
+                    "--qf",
+                    qf,
+                    "--tf",
+                    tf,
+                    "--v",
+                    v,
+                    "--samples",
+                    "5",
+                    "--format",
+                    format,
+                ],
+                2,
+                &format!("at --v {v} needs a blend acceleration that overflows"),
+            );
+        }
+    }
+    fails(
+        &[
+            "traj", "lspb", "--q0", "0", "--qf", "1e-300", "--tf", "1", "--amax", "1e300",
+        ],
+        2,
+        "their duration underflows",
+    );
+    fails(
+        &[
+            "traj", "lspb", "--q0", "0", "--qf", "1e308", "--tf", "1", "--amax", "1",
+        ],
+        2,
+        "--amax 1 is too low for a move of 1e308 in 1 s, and no finite acceleration is enough",
+    );
+    // the other laws: refused too, never a NaN row
+    fails(
+        &[
+            "traj", "min-time", "--q0", "0", "--qf", "1e308", "--amax", "1e-308",
+        ],
+        2,
+        "too far apart",
+    );
+    fails(
+        &[
+            "traj",
+            "via",
+            "--q",
+            "0,1,2",
+            "--t",
+            "0,1e-100,1e100",
+            "--method",
+            "cubic",
+        ],
+        2,
+        "too far apart",
+    );
+}
+
+/// `--sync phase` that is impossible (start velocities not proportional to the
+/// displacement) says it fell back to time synchronisation instead of claiming a straight
+/// line.
+#[test]
+fn impossible_phase_sync_is_not_claimed() {
+    let base = [
+        "traj",
+        "min-time",
+        "--q0",
+        "0,10",
+        "--qf",
+        "40,-20",
+        "--amax",
+        "160,100",
+        "--vmax",
+        "60,50",
+        "--samples",
+        "11",
+    ];
+    let with = |extra: &[&'static str]| {
+        let mut a = base.to_vec();
+        a.extend_from_slice(extra);
+        a
+    };
+    let (phase, e) = ok_stderr(&with(&["--v0", "10,-5", "--sync", "phase"]));
+    assert!(!e.contains("phase synchronisation,"), "{e}");
+    assert!(
+        e.contains("2 joints, time synchronisation, duration"),
+        "{e}"
+    );
+    assert!(
+        e.contains(
+            "note: --sync phase is impossible (--v0 10, -5 is not proportional to the displacement --qf - --q0 = 40, -30), so the joints are time-synchronised instead"
+        ),
+        "{e}"
+    );
+    let (time, _) = ok_stderr(&with(&["--v0", "10,-5", "--sync", "time"]));
+    assert_eq!(phase, time);
+    // JSON on stdout carries the synchronisation used and the note
+    let o = prm(&with(&["--v0", "10,-5", "--format", "json"]));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["sync"], "time");
+    assert!(
+        v["note"]
+            .as_str()
+            .unwrap()
+            .contains("--sync phase is impossible")
+    );
+    // proportional start velocities: a real straight line, and said so
+    let (r, e) = ok_stderr(&with(&["--v0", "8,-6"]));
+    assert!(
+        e.contains("phase synchronisation") && !e.contains("note"),
+        "{e}"
+    );
+    for row in &r {
+        let (f1, f2) = (row[1] / 40.0, (row[4] - 10.0) / -30.0);
+        assert!((f1 - f2).abs() < 1e-9, "{row:?}");
+    }
+}
+
+/// The polynomial's refusal states the real reason: rounding for 7 or 10 points (it said
+/// "use at most 10 points" to both), the limit only beyond 10.
+#[test]
+fn poly_refusal_is_true() {
+    for (q, t) in [
+        ("0,3,-1,4,2,5,0", "0,1,2,3,4,5,6"),
+        ("0,3,-1,4,2,5,0,1,2,3", "0,1,2,3,4,5,6,7,8,9"),
+    ] {
+        let o = prm(&["traj", "via", "--q", q, "--t", t, "--method", "poly"]);
+        assert_eq!(o.status.code(), Some(2));
+        let e = stderr(&o);
+        let n = q.split(',').count();
+        assert!(
+            e.contains(&format!(
+                "--method poly through these {n} points is too ill-conditioned: rounding would miss a point or an end condition by "
+            )),
+            "{e}"
+        );
+        assert!(
+            e.contains("more than the 1e-9 allowed; use --method cubic-spline"),
+            "{e}"
+        );
+        assert!(!e.contains("at most"), "{e}");
+    }
+    // a well-conditioned set of 7 points is fine
+    let (r, _) = ok_stderr(&[
+        "traj",
+        "via",
+        "--q",
+        "0,1,2,3,4,5,6",
+        "--t",
+        "0,1,2,3,4,5,6",
+        "--method",
+        "poly",
+        "--samples",
+        "2",
+    ]);
+    assert_eq!(r[1][..2], [6.0, 6.0]);
+}
+
+/// An overflowing duration is named as such (it said "--tf 1000…(309 digits) must be
+/// greater than --t0 -1000…"), extreme numbers are written compactly, and no limit of
+/// "inf" is ever said to be needed.
+#[test]
+fn extreme_numbers_in_messages() {
+    fails(
+        &[
+            "traj", "cubic", "--q0", "0", "--qf", "1", "--t0", "-1e308", "--tf", "1e308",
+        ],
+        2,
+        "prm: the duration --tf 1e308 minus --t0 -1e308 overflows: it must be a finite number of seconds",
+    );
+    fails(
+        &[
+            "traj", "cubic", "--q0", "0", "--qf", "1", "--t0", "2e300", "--tf", "1e300",
+        ],
+        2,
+        "--tf 1e300 must be greater than --t0 2e300",
+    );
+    fails(
+        &[
+            "traj", "min-time", "--q0", "0", "--qf", "1", "--amax", "-1e300",
+        ],
+        2,
+        "--amax -1e300 must be positive",
+    );
+    fails(
+        &[
+            "traj", "cubic", "--q0", "0", "--qf", "1", "--tf", "1", "--dt", "-1e300",
+        ],
+        2,
+        "--dt -1e300 must be positive",
+    );
+    let via = |t: &'static str, amax: &'static str| {
+        vec![
+            "traj",
+            "via",
+            "--q",
+            "0,30,10,50",
+            "--t",
+            t,
+            "--method",
+            "lspb",
+            "--amax",
+            amax,
+        ]
+    };
+    fails(
+        &via("0,1e-160,2.5,4", "1e308"),
+        2,
+        "--amax 1e308 is too low for these via points, and no finite acceleration is enough: the times are too close together for the positions",
+    );
+    fails(
+        &via("0,1,2.5,4", "1e-300"),
+        1,
+        "--amax 1e-300 is too low for these via points, at least 71.1",
+    );
+    for args in [
+        via("0,1e-160,2.5,4", "1e308"),
+        via("0,1,2.5,4", "1e-300"),
+        vec![
+            "traj", "cubic", "--q0", "0", "--qf", "1", "--t0", "-1e308", "--tf", "1e308",
+        ],
+    ] {
+        let e = stderr(&prm(&args));
+        assert!(e.len() < 200 && !e.contains("inf"), "{e}");
+    }
+    // a huge acceleration at ordinary via points is fine: the blends are as short as f64
+    // allows, and the motion still starts and ends at rest
+    let (r, _) = ok_stderr(&via("0,1,2.5,4", "1e308"));
+    assert_eq!(r[0][2], 0.0);
+    assert_eq!(r.last().unwrap()[..3], [4.0, 50.0, 0.0]);
+}
+
+/// The summary's peak velocity is the largest |qd| of the motion (it said 1 while the
+/// motion starts at 2 and brakes).
+#[test]
+fn min_time_reports_the_true_peak() {
+    let (r, e) = ok_stderr(&[
+        "traj",
+        "min-time",
+        "--v0",
+        "2",
+        "--vmax",
+        "1",
+        "--amax",
+        "2",
+        "--q0",
+        "0",
+        "--qf",
+        "1",
+        "--samples",
+        "5",
+    ]);
+    let peak = r.iter().map(|row| row[2].abs()).fold(0.0, f64::max);
+    assert_eq!(peak, 2.0);
+    assert!(e.contains("peak velocity 2;"), "{e}");
+}
+
+/// Flags a via method does not use are refused, naming the flag and the method (--a0 was
+/// silently ignored by cubic-spline, cubic and lspb, --v0 by a natural spline).
+#[test]
+fn via_refuses_flags_it_does_not_use() {
+    let base = ["traj", "via", "--q", "0,30,10,50", "--t", "0,1,2.5,4"];
+    let with = |extra: &[&'static str]| {
+        let mut a = base.to_vec();
+        a.extend_from_slice(extra);
+        a
+    };
+    for method in ["cubic-spline", "cubic", "lspb"] {
+        for flag in ["--a0", "--af"] {
+            fails(
+                &with(&["--method", method, "--amax", "400", flag, "2"]),
+                2,
+                &format!("{flag} only applies to --method poly or quintic, not {method}"),
+            );
+        }
+    }
+    for flag in ["--v0", "--vf"] {
+        fails(
+            &with(&["--method", "cubic-spline", "--natural", flag, "3"]),
+            2,
+            &format!("{flag} does not apply to --method cubic-spline with --natural"),
+        );
+    }
+    fails(
+        &with(&["--method", "poly", "--vv", "1,2"]),
+        2,
+        "--vv only applies to --method cubic or quintic, not poly",
+    );
+    // where they apply they are honoured
+    for method in ["poly", "quintic"] {
+        let (r, _) = ok_stderr(&with(&["--method", method, "--a0", "2", "--samples", "2"]));
+        assert!((r[0][3] - 2.0).abs() < 1e-9, "{method}: {r:?}");
+    }
+    let (r, _) = ok_stderr(&with(&[
+        "--method",
+        "cubic-spline",
+        "--v0",
+        "3",
+        "--samples",
+        "2",
+    ]));
+    assert_eq!(r[0][2], 3.0);
+    ok_stderr(&with(&["--method", "lspb", "--amax", "400", "--v0", "0"]));
+}
+
+/// A cruise speed outside its range for the duration is the same kind of infeasible request
+/// as an acceleration too low for it: both exit 1; malformed values exit 2.
+#[test]
+fn lspb_infeasible_timing_exits_1() {
+    let lspb = |flag: &'static str, v: &'static str| {
+        vec![
+            "traj", "lspb", "--q0", "0", "--qf", "40", "--tf", "1", flag, v,
+        ]
+    };
+    fails(
+        &lspb("--v", "40"),
+        1,
+        "--v 40 is outside the allowed range (40, 80] for a move of 40 in 1 s",
+    );
+    fails(
+        &lspb("--amax", "159.99"),
+        1,
+        "--amax 159.99 is too low for a move of 40 in 1 s, at least 160 is needed",
+    );
+    fails(&lspb("--v", "-60"), 2, "--v -60 must be positive");
+    fails(&lspb("--v", "nan"), 2, "--v value nan is not finite");
+    fails(&lspb("--amax", "0"), 2, "--amax 0 must be positive");
+}
+
+/// `--samples` must be at least 2, since the rows include both t0 and tf (1 printed only the
+/// t0 row).
+#[test]
+fn samples_at_least_two() {
+    for args in [
+        vec!["traj", "cubic", "--q0", "0", "--qf", "1", "--tf", "1"],
+        vec!["traj", "min-time", "--q0", "0", "--qf", "1", "--amax", "1"],
+        vec![
+            "traj", "via", "--q", "0,1", "--t", "0,1", "--method", "cubic",
+        ],
+    ] {
+        for n in ["0", "1"] {
+            let mut a = args.clone();
+            a.extend(["--samples", n]);
+            fails(
+                &a,
+                2,
+                &format!(
+                    "--samples {n} must be at least 2: the rows are evenly spaced from t0 to tf, both included"
+                ),
+            );
+        }
+        let mut a = args.clone();
+        a.extend(["--samples", "2"]);
+        let (r, _) = ok_stderr(&a);
+        // t0 and tf, at q0 and qf
+        assert_eq!((r.len(), r[0][0], r[0][1], r[1][1]), (2, 0.0, 0.0, 1.0));
+    }
+}
+
+/// The last row is exactly (tf, qf) for every law (LSPB ended at 5.999999999999999; a cubic
+/// from 0.1 to 0.7 at 0.6999999999999997).
+#[test]
+fn last_row_is_exactly_the_end() {
+    let (r, _) = ok_stderr(&[
+        "traj", "lspb", "--q0", "0", "--qf", "1", "--t0", "5", "--tf", "6", "--v", "1.5", "--dt",
+        "0.1",
+    ]);
+    assert_eq!(r.last().unwrap()[..3], [6.0, 1.0, 0.0]);
+    let cases: Vec<Vec<&str>> = vec![
+        vec![
+            "lspb", "--q0", "0.1", "--qf", "0.7", "--t0", "0.1", "--tf", "0.3", "--v", "4",
+        ],
+        vec![
+            "lspb", "--q0", "0.1", "--qf", "0.7", "--t0", "0.1", "--tf", "0.3", "--amax", "100",
+        ],
+        vec![
+            "cubic", "--q0", "0.1", "--qf", "0.7", "--t0", "0.1", "--tf", "0.3",
+        ],
+        vec![
+            "quintic", "--q0", "0.1", "--qf", "0.7", "--t0", "0.1", "--tf", "0.3",
+        ],
+    ];
+    let via = |m: &'static str| {
+        vec![
+            "via",
+            "--q",
+            "0.1,0.3,0.7",
+            "--t",
+            "0.1,0.2,0.3",
+            "--method",
+            m,
+        ]
+    };
+    let mut all = cases;
+    for m in ["poly", "cubic-spline", "cubic", "quintic"] {
+        all.push(via(m));
+    }
+    let mut l = via("lspb");
+    l.extend(["--amax", "300"]);
+    all.push(l);
+    for c in all {
+        for rows_flag in [["--dt", "0.03"], ["--samples", "7"]] {
+            let mut a = vec!["traj"];
+            a.extend(&c);
+            a.extend(rows_flag);
+            let (r, _) = ok_stderr(&a);
+            assert_eq!(r.last().unwrap()[..3], [0.3, 0.7, 0.0], "{a:?}");
+        }
+    }
+    let (r, _) = ok_stderr(&[
+        "traj", "min-time", "--q0", "0.1,0.2", "--qf", "0.7,-0.1", "--amax", "3", "--t0", "5",
+        "--dt", "0.1",
+    ]);
+    let last = r.last().unwrap();
+    assert_eq!((last[1], last[2], last[4], last[5]), (0.7, 0.0, -0.1, 0.0));
+}
+
+/// A recorded path whose squared distances overflow is timed, ending at its last waypoint
+/// (it "took 0 s" and jumped there at t = 0); one whose length itself overflows, or whose
+/// ramps are lost in the rounding of its times, is refused.
+#[test]
+fn path_with_extreme_waypoints() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = |name: &str, text: &str| {
+        let f = dir.path().join(name);
+        std::fs::write(&f, text).unwrap();
+        f.display().to_string()
+    };
+    let long = file("long.csv", "0\n1e200\n");
+    let (r, e) = ok_stderr(&[
+        "traj",
+        "path",
+        "--waypoints",
+        &long,
+        "--vmax",
+        "1e190",
+        "--amax",
+        "1e185",
+        "--samples",
+        "3",
+    ]);
+    assert_eq!(r[0][..3], [0.0, 0.0, 0.0]);
+    assert_eq!(r[2][1..3], [1e200, 0.0]);
+    assert!(e.contains("length 1e200, duration 10000099999.99"), "{e}");
+    let huge = file("huge.csv", "0\n1e308\n-1e308\n");
+    fails(
+        &[
+            "traj",
+            "path",
+            "--waypoints",
+            &huge,
+            "--vmax",
+            "1",
+            "--amax",
+            "1",
+        ],
+        2,
+        "prm: the path length must be finite, got inf",
+    );
+    let lost = file("lost.csv", "0,0\n1e308,1\n");
+    fails(
+        &[
+            "traj",
+            "path",
+            "--waypoints",
+            &lost,
+            "--vmax",
+            "1",
+            "--amax",
+            "1",
+        ],
+        2,
+        "too far apart in magnitude",
+    );
 }

@@ -613,7 +613,7 @@ fn a_query_may_give_one_end() {
     // the one end is still checked for form on loading
     let e = err_of(&start_only, "start = [1.0, 1.0]", "start = [1.0]");
     assert!(
-        e.to_string().contains("query.start has 1 coordinates"),
+        e.to_string().contains("query.start has 1 coordinate,"),
         "{e}"
     );
     let full = load(BASE).unwrap();

@@ -90,14 +90,10 @@ fn rows(traj: &JointTrajectory, out: &OutputArgs) -> CliResult<Vec<(f64, JointSt
 }
 
 /// A number as CSV text: shortest round-trip form, exponent notation for tiny and huge
-/// magnitudes, never `-0`.
+/// magnitudes, never `-0` (the trajectory library's [`Num`](prm_trajectory::error::Num), which
+/// its messages use too).
 pub fn num(x: f64) -> String {
-    let x = x + 0.0; // -0 -> 0
-    if x != 0.0 && (x.abs() < 1e-4 || x.abs() >= 1e16) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
+    prm_trajectory::error::Num(x).to_string()
 }
 
 /// CSV text of `rows` for `dof` joints.

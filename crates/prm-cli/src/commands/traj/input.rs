@@ -49,7 +49,8 @@ pub fn per_joint(flag: &str, v: Vec<f64>, n: usize, reference: &str) -> CliResul
         1 => Ok(vec![v[0]; n]),
         m if m == n => Ok(v),
         m => Err(CliError::input(format!(
-            "{flag} has {m} values but {reference} has {n}"
+            "{flag} has {} but {reference} has {n}",
+            crate::output::count(m as u32, "value")
         ))),
     }
 }
@@ -60,8 +61,8 @@ pub fn exactly(flag: &str, v: Vec<f64>, n: usize, reference: &str) -> CliResult<
         Ok(v)
     } else {
         Err(CliError::input(format!(
-            "{flag} has {} values but {reference} has {n}",
-            v.len()
+            "{flag} has {} but {reference} has {n}",
+            crate::output::count(v.len() as u32, "value")
         )))
     }
 }
@@ -69,7 +70,10 @@ pub fn exactly(flag: &str, v: Vec<f64>, n: usize, reference: &str) -> CliResult<
 /// Every value of `flag` must be strictly positive.
 pub fn positive(flag: &str, v: &[f64]) -> CliResult<()> {
     match v.iter().find(|x| **x <= 0.0) {
-        Some(x) => Err(CliError::input(format!("{flag} {x} must be positive"))),
+        Some(x) => Err(CliError::input(format!(
+            "{flag} {} must be positive",
+            super::emit::num(*x)
+        ))),
         None => Ok(()),
     }
 }
@@ -85,9 +89,9 @@ pub fn interval(t0: f64, tf: f64) -> CliResult<()> {
         )))
     } else if !(tf - t0).is_finite() {
         Err(CliError::input(format!(
-            "--t0 {} to --tf {} is a duration too long to compute with (it overflows)",
-            num(t0),
-            num(tf)
+            "the duration --tf {} minus --t0 {} overflows: it must be a finite number of seconds",
+            num(tf),
+            num(t0)
         )))
     } else {
         Ok(())
@@ -119,7 +123,9 @@ pub fn rows_csv(path: &Path, what: &'static str) -> CliResult<Vec<(usize, Vec<f6
             "the waypoints file"
         },
     );
-    parse_rows(&text, &path.display().to_string(), what)
+    // (a byte-order mark, which some editors write, is not part of the first cell)
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    parse_rows(text, &path.display().to_string(), what)
 }
 
 /// Parses the text of a CSV of numbers named `name`: `(line number, row)` for every data
@@ -167,8 +173,8 @@ pub fn parse_rows(text: &str, name: &str, what: &str) -> CliResult<Vec<(usize, V
             && r0.len() != row.len()
         {
             return Err(CliError::input(format!(
-                "{name} line {line_no} has {} columns but line {first} has {}",
-                row.len(),
+                "{name} line {line_no} has {} but line {first} has {}",
+                crate::output::count(row.len() as u32, "column"),
                 r0.len()
             )));
         }
@@ -213,7 +219,7 @@ mod tests {
         let e = parse_waypoints("q1,q2\n0,0\n1,zz\n", "f.csv").unwrap_err();
         assert_eq!(e.message, "f.csv line 3, column 2: 'zz' is not a number");
         let e = parse_waypoints("0,0\n1\n", "f.csv").unwrap_err();
-        assert_eq!(e.message, "f.csv line 2 has 1 columns but line 1 has 2");
+        assert_eq!(e.message, "f.csv line 2 has 1 column but line 1 has 2");
         assert!(parse_waypoints("a,b\n", "f.csv").is_err());
         let r = parse_rows("# poses\nx,y\n1,2\n\n3,4\n", "p.csv", "poses").unwrap();
         assert_eq!(r, vec![(3, vec![1.0, 2.0]), (5, vec![3.0, 4.0])]);

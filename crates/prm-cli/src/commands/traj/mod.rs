@@ -13,11 +13,11 @@ use std::path::PathBuf;
 use clap::{ArgGroup, Args, Subcommand, ValueEnum};
 use prm_trajectory::{
     BangBang, Cubic, Endpoint, JointTrajectory, Limits, Lspb, PathOptions, PathTiming, Piecewise,
-    Profile, Quintic, SplineEnds, Synchronization, TrajectoryError, ViaPoints, Zone, path_length,
-    time_path_with,
+    Profile, Quintic, SplineEnds, Synchronization, SynchronizedMotion, TrajectoryError, ViaPoints,
+    Zone, path_length, time_path_with,
 };
 
-use self::emit::{OutputArgs, PlotMarks, emit, emit_marked};
+use self::emit::{OutputArgs, PlotMarks, emit, emit_marked, num};
 use self::input::{exactly, groups, interval, list, per_joint, positive, scalar};
 use crate::error::{CliError, CliResult};
 use crate::job::{LoadedScene, load_scene};
@@ -72,12 +72,29 @@ struct TimedMove {
 }
 
 impl TimedMoveArgs {
-    /// Parses the positions (equal lengths) and the times (`tf > t0`).
+    /// Parses the positions (equal lengths) and the times (`tf > t0`, with a finite
+    /// duration).
     fn parse(&self) -> CliResult<TimedMove> {
         let (q0, qf) = positions(&self.q0, &self.qf)?;
         let (t0, tf) = (scalar("--t0", &self.t0)?, scalar("--tf", &self.tf)?);
         interval(t0, tf)?;
         Ok(TimedMove { q0, qf, t0, tf })
+    }
+}
+
+/// The row flags, checked before anything is computed or written: `--samples` must be at
+/// least 2 (the rows include both t0 and tf), `--dt` positive.
+fn check_rows(out: &OutputArgs) -> CliResult<()> {
+    match &out.dt {
+        Some(dt) => {
+            let dt = scalar("--dt", dt)?;
+            positive("--dt", &[dt])
+        }
+        None if out.samples < 2 => Err(CliError::input(format!(
+            "--samples {} must be at least 2: the rows are evenly spaced from t0 to tf, both included",
+            out.samples
+        ))),
+        None => Ok(()),
     }
 }
 
@@ -199,18 +216,19 @@ struct ViaArgs {
     /// Interpolation method.
     #[arg(long, value_enum)]
     method: ViaMethod,
-    /// Start velocity (one value or one per joint).
-    #[arg(long, allow_hyphen_values = true, default_value = "0")]
-    v0: String,
-    /// Final velocity.
-    #[arg(long, allow_hyphen_values = true, default_value = "0")]
-    vf: String,
-    /// Start acceleration (poly, quintic).
-    #[arg(long, allow_hyphen_values = true, default_value = "0")]
-    a0: String,
-    /// Final acceleration (poly, quintic).
-    #[arg(long, allow_hyphen_values = true, default_value = "0")]
-    af: String,
+    /// Start velocity, one value or one per joint (poly, cubic-spline without --natural,
+    /// cubic, quintic; lspb starts at rest) [default: 0].
+    #[arg(long, allow_hyphen_values = true)]
+    v0: Option<String>,
+    /// Final velocity (as --v0) [default: 0].
+    #[arg(long, allow_hyphen_values = true)]
+    vf: Option<String>,
+    /// Start acceleration (poly, quintic) [default: 0].
+    #[arg(long, allow_hyphen_values = true)]
+    a0: Option<String>,
+    /// Final acceleration (poly, quintic) [default: 0].
+    #[arg(long, allow_hyphen_values = true)]
+    af: Option<String>,
     /// Velocities at the interior points (cubic, quintic): a comma list per joint, ';' between joints.
     #[arg(long, allow_hyphen_values = true)]
     vv: Option<String>,
@@ -285,6 +303,14 @@ struct PathArgs {
 
 /// Runs `prm traj`.
 pub fn run(args: TrajArgs) -> CliResult {
+    check_rows(match &args.command {
+        TrajCommand::Cubic(a) => &a.out,
+        TrajCommand::Quintic(a) => &a.out,
+        TrajCommand::Lspb(a) => &a.out,
+        TrajCommand::MinTime(a) => &a.out,
+        TrajCommand::Via(a) => &a.out,
+        TrajCommand::Path(a) => &a.out,
+    })?;
     match args.command {
         TrajCommand::Cubic(a) => cubic(a),
         TrajCommand::Quintic(a) => quintic(a),
@@ -305,10 +331,12 @@ fn lib_error(e: TrajectoryError) -> CliError {
                 message: format!("joint {}: {}", joint + 1, inner.message),
             }
         }
-        // a combination of valid values that no motion meets: infeasible, exit 1 (a cruise
-        // speed outside its range for the move stays bad input: it names one flag's range)
+        // a combination of valid values that no motion meets with these limits or this
+        // duration: infeasible, exit 1 (a cruise speed outside its range for the duration is
+        // the same kind of request as an acceleration too low for it)
         TrajectoryError::DurationUnreachable { .. }
-        | TrajectoryError::AccelerationTooLow { .. } => CliError::no_answer(e.to_string()),
+        | TrajectoryError::AccelerationTooLow { .. }
+        | TrajectoryError::SpeedOutOfRange { .. } => CliError::no_answer(e.to_string()),
         // computed values, not given ones: consecutive times too close for the positions
         TrajectoryError::NonFinite {
             field: "coefficient" | "velocities" | "accelerations",
@@ -397,17 +425,37 @@ fn lspb(a: LspbArgs) -> CliResult {
     let TimedMove { q0, qf, t0, tf } = a.mv.parse()?;
     let n = q0.len();
     let mut profiles = Vec::with_capacity(n);
+    // what a move of joint j is, in messages
+    let mv = |j: usize| format!("a move of {} in {} s", num(qf[j] - q0[j]), num(tf - t0));
+    // values too far apart in magnitude for f64: bad input, exit 2, as for cubic and quintic
+    let overflow = |j: usize, flag: &str, x: f64, what: &str| {
+        CliError::input(format!(
+            "{}{} at {flag} {} needs {what}: the values are too far apart in magnitude",
+            joint_prefix(n, j),
+            mv(j),
+            num(x)
+        ))
+    };
     if let Some(v) = &a.v {
         let v = per_joint("--v", list("--v", v)?, n, "--q0")?;
         positive("--v", &v)?;
         for j in 0..n {
             let p = Lspb::new(q0[j], qf[j], t0, tf, v[j]).map_err(|e| match e {
-                TrajectoryError::SpeedOutOfRange { speed, min, max } => CliError::input(format!(
-                    "{}--v {speed} is outside the allowed range ({min}, {max}] for a move of {} in {} s",
-                    joint_prefix(n, j),
-                    qf[j] - q0[j],
-                    tf - t0
-                )),
+                // (infeasible for this duration, not malformed: exit 1, as for --amax)
+                TrajectoryError::SpeedOutOfRange { speed, min, max } => {
+                    CliError::no_answer(format!(
+                        "{}--v {} is outside the allowed range ({}, {}] for {}",
+                        joint_prefix(n, j),
+                        num(speed),
+                        num(min),
+                        num(max),
+                        mv(j)
+                    ))
+                }
+                TrajectoryError::NonFinite {
+                    field: "coefficient",
+                    ..
+                } => overflow(j, "--v", v[j], "a blend acceleration that overflows"),
                 e => lib_error(e.for_joint(j)),
             })?;
             profiles.push(p);
@@ -418,12 +466,32 @@ fn lspb(a: LspbArgs) -> CliResult {
         for j in 0..n {
             let p = Lspb::with_acceleration(q0[j], qf[j], t0, tf, acc[j]).map_err(|e| match e {
                 // (infeasible with these limits, not malformed: exit 1)
-                TrajectoryError::AccelerationTooLow { acceleration, min } => CliError::no_answer(format!(
-                    "{}--amax {acceleration} is too low to move {} in {} s, at least {min} is needed",
-                    joint_prefix(n, j),
-                    qf[j] - q0[j],
-                    tf - t0
-                )),
+                TrajectoryError::AccelerationTooLow { acceleration, min } => {
+                    CliError::no_answer(format!(
+                        "{}--amax {} is too low for {}, at least {} is needed",
+                        joint_prefix(n, j),
+                        num(acceleration),
+                        mv(j),
+                        num(min)
+                    ))
+                }
+                TrajectoryError::NoFeasibleAcceleration { acceleration } => {
+                    CliError::input(format!(
+                        "{}--amax {} is too low for {}, and no finite acceleration is enough: the values are too far apart in magnitude",
+                        joint_prefix(n, j),
+                        num(acceleration),
+                        mv(j)
+                    ))
+                }
+                TrajectoryError::NonFinite {
+                    field: "coefficient",
+                    ..
+                } => overflow(
+                    j,
+                    "--amax",
+                    acc[j],
+                    "blends too short to represent (their duration underflows)",
+                ),
                 e => lib_error(e.for_joint(j)),
             })?;
             profiles.push(p);
@@ -434,7 +502,7 @@ fn lspb(a: LspbArgs) -> CliResult {
     let summary = format!(
         "lspb: {}, duration {} s, blend time {} s, cruise velocity {}",
         joints_word(n),
-        emit::num(tf - t0),
+        num(tf - t0),
         fmt_list(&blends),
         fmt_list(&speeds)
     );
@@ -472,8 +540,8 @@ fn min_time(a: MinTimeArgs) -> CliResult {
             return Err(CliError::input(format!(
                 "{}--vf {} exceeds --vmax {}",
                 joint_prefix(n, j),
-                vf[j],
-                lim[j].vmax
+                num(vf[j]),
+                num(lim[j].vmax)
             )));
         }
     }
@@ -485,8 +553,8 @@ fn min_time(a: MinTimeArgs) -> CliResult {
             format!(
                 "{}--v0 {} exceeds --vmax {}",
                 joint_prefix(n, j),
-                v0[j],
-                lim[j].vmax
+                num(v0[j]),
+                num(lim[j].vmax)
             )
         })
         .collect();
@@ -502,6 +570,7 @@ fn min_time(a: MinTimeArgs) -> CliResult {
         let b = BangBang::with_velocities(q0[0], v0[0], qf[0], vf[0], t0, &lim[0])
             .map_err(lib_error)?;
         let switches = b.switch_times();
+        // (the largest |qd| of the whole motion: the start when it brakes from above --vmax)
         let summary = format!(
             "min-time: duration {} s, {}, peak velocity {}",
             emit::num(b.duration()),
@@ -532,11 +601,15 @@ fn min_time(a: MinTimeArgs) -> CliResult {
         // unsynchronised joints that arrive early wait at their goal, at rest
         return Err(CliError::input(format!(
             "--vf {} for joint {}: with --sync none a joint that arrives before the others waits at rest, so its final velocity must be 0; use --sync phase or time",
-            vf[j],
+            num(vf[j]),
             j + 1
         )));
     }
-    let traj = JointTrajectory::minimum_time_between(&q0, &v0, &qf, &vf, &lim, sync, t0)
+    let SynchronizedMotion {
+        trajectory: traj,
+        synchronization: used,
+        fallback,
+    } = JointTrajectory::minimum_time_synchronized(&q0, &v0, &qf, &vf, &lim, sync, t0)
         .map_err(lib_error)?;
     let own: Vec<f64> = (0..n)
         .map(|j| {
@@ -545,23 +618,55 @@ fn min_time(a: MinTimeArgs) -> CliResult {
                 .unwrap_or(f64::NAN)
         })
         .collect();
-    let how = match a.sync {
-        SyncArg::Phase => "phase synchronisation",
-        SyncArg::Time => "time synchronisation",
-        SyncArg::None => "no synchronisation",
+    // the synchronisation actually used: phase falls back to time when it is impossible,
+    // and the summary (and the JSON) say so rather than claim a straight line
+    let (how, key) = match used {
+        Synchronization::Phase => ("phase synchronisation", "phase"),
+        Synchronization::Time => ("time synchronisation", "time"),
+        _ => ("no synchronisation", "none"),
     };
-    let summary = format!(
+    let mut summary = format!(
         "min-time: {}, {how}, duration {} s (own minimum times {} s)",
         joints_word(n),
         emit::num(traj.duration()),
         fmt_list(&own)
     ) + &braking;
+    let mut extra = serde_json::Map::new();
+    extra.insert("sync".into(), key.into());
+    if let Some(e) = &fallback {
+        let note = format!(
+            "--sync phase is impossible ({}), so the joints are time-synchronised instead: they finish together but leave the straight line in joint space",
+            phase_reason(e, &q0, &qf, &v0, &vf)
+        );
+        summary.push_str(&format!("\nnote: {note}"));
+        extra.insert("note".into(), note.into());
+    }
     let marks = PlotMarks {
         via_times: Vec::new(),
         vmax: Some(lim.iter().map(|l| l.vmax).collect()),
         amax: Some(lim.iter().map(|l| l.amax).collect()),
     };
-    emit_marked(&traj, &a.out, &summary, &Default::default(), &marks)
+    emit_marked(&traj, &a.out, &summary, &extra, &marks)
+}
+
+/// Why phase synchronisation was impossible, in the flags' terms.
+fn phase_reason(e: &TrajectoryError, q0: &[f64], qf: &[f64], v0: &[f64], vf: &[f64]) -> String {
+    let h: Vec<f64> = q0.iter().zip(qf).map(|(a, b)| b - a).collect();
+    match e.root() {
+        TrajectoryError::NotPhaseSynchronizable { field } => {
+            let (flag, v) = if *field == "goal velocity" {
+                ("--vf", vf)
+            } else {
+                ("--v0", v0)
+            };
+            format!(
+                "{flag} {} is not proportional to the displacement --qf - --q0 = {}",
+                fmt_list(v),
+                fmt_list(&h)
+            )
+        }
+        other => other.to_string(),
+    }
 }
 
 fn via(a: ViaArgs) -> CliResult {
@@ -571,13 +676,13 @@ fn via(a: ViaArgs) -> CliResult {
     for (j, q) in qs.iter().enumerate() {
         if q.len() != t.len() {
             return Err(CliError::input(format!(
-                "--q {}has {} points but --t has {}",
+                "--q {}has {} but --t has {}",
                 if n > 1 {
                     format!("joint {} ", j + 1)
                 } else {
                     String::new()
                 },
-                q.len(),
+                crate::output::count(q.len() as u32, "point"),
                 t.len()
             )));
         }
@@ -586,14 +691,37 @@ fn via(a: ViaArgs) -> CliResult {
         if w[1] <= w[0] {
             return Err(CliError::input(format!(
                 "--t {} is not greater than the previous time {}",
-                w[1], w[0]
+                num(w[1]),
+                num(w[0])
             )));
         }
     }
-    let v0 = per_joint("--v0", list("--v0", &a.v0)?, n, "--q")?;
-    let vf = per_joint("--vf", list("--vf", &a.vf)?, n, "--q")?;
-    let a0 = per_joint("--a0", list("--a0", &a.a0)?, n, "--q")?;
-    let af = per_joint("--af", list("--af", &a.af)?, n, "--q")?;
+    let method = method_name(a.method);
+    // flags the method does not use are refused, not silently ignored
+    for (flag, given) in [("--a0", &a.a0), ("--af", &a.af)] {
+        if given.is_some() && !matches!(a.method, ViaMethod::Poly | ViaMethod::Quintic) {
+            return Err(CliError::input(format!(
+                "{flag} only applies to --method poly or quintic, not {method}, which does not take end accelerations"
+            )));
+        }
+    }
+    if a.natural
+        && a.method == ViaMethod::CubicSpline
+        && let Some(flag) = [("--v0", &a.v0), ("--vf", &a.vf)]
+            .into_iter()
+            .find_map(|(f, v)| v.as_ref().map(|_| f))
+    {
+        return Err(CliError::input(format!(
+            "{flag} does not apply to --method cubic-spline with --natural, whose end velocities follow from its zero end accelerations"
+        )));
+    }
+    let per = |flag: &str, v: &Option<String>| -> CliResult<Vec<f64>> {
+        per_joint(flag, list(flag, v.as_deref().unwrap_or("0"))?, n, "--q")
+    };
+    let v0 = per("--v0", &a.v0)?;
+    let vf = per("--vf", &a.vf)?;
+    let a0 = per("--a0", &a.a0)?;
+    let af = per("--af", &a.af)?;
     let interior = t.len().saturating_sub(2);
     let parse_interior = |flag: &str, s: &Option<String>| -> CliResult<Option<Vec<Vec<f64>>>> {
         let Some(s) = s else { return Ok(None) };
@@ -607,8 +735,10 @@ fn via(a: ViaArgs) -> CliResult {
         for v in &g {
             if v.len() != interior {
                 return Err(CliError::input(format!(
-                    "{flag} has {} values but there are {interior} interior points",
-                    v.len()
+                    "{flag} has {} but there {} {}",
+                    crate::output::count(v.len() as u32, "value"),
+                    if interior == 1 { "is" } else { "are" },
+                    crate::output::count(interior as u32, "interior point")
                 )));
             }
         }
@@ -617,17 +747,19 @@ fn via(a: ViaArgs) -> CliResult {
     let vv = parse_interior("--vv", &a.vv)?;
     let va = parse_interior("--va", &a.va)?;
     if vv.is_some() && !matches!(a.method, ViaMethod::Cubic | ViaMethod::Quintic) {
-        return Err(CliError::input(
-            "--vv only applies to --method cubic or quintic",
-        ));
+        return Err(CliError::input(format!(
+            "--vv only applies to --method cubic or quintic, not {method}"
+        )));
     }
     if va.is_some() && a.method != ViaMethod::Quintic {
-        return Err(CliError::input("--va only applies to --method quintic"));
+        return Err(CliError::input(format!(
+            "--va only applies to --method quintic, not {method}"
+        )));
     }
     if a.natural && a.method != ViaMethod::CubicSpline {
-        return Err(CliError::input(
-            "--natural only applies to --method cubic-spline",
-        ));
+        return Err(CliError::input(format!(
+            "--natural only applies to --method cubic-spline, not {method}"
+        )));
     }
     if a.method == ViaMethod::Lspb
         && let Some((flag, _)) = [("--v0", &v0), ("--vf", &vf)]
@@ -647,7 +779,11 @@ fn via(a: ViaArgs) -> CliResult {
         (None, ViaMethod::Lspb) => {
             return Err(CliError::input("--method lspb needs --amax"));
         }
-        (Some(_), _) => return Err(CliError::input("--amax only applies to --method lspb")),
+        (Some(_), _) => {
+            return Err(CliError::input(format!(
+                "--amax only applies to --method lspb, not {method}"
+            )));
+        }
         (None, _) => Vec::new(),
     };
     let with_ends = |inner: &[f64], s: f64, e: f64| {
@@ -678,8 +814,19 @@ fn via(a: ViaArgs) -> CliResult {
         };
         let p = match a.method {
             ViaMethod::Poly => pts.polynomial(v0[j], a0[j], vf[j], af[j]).map_err(|e| match e {
-                TrajectoryError::IllConditioned { points, max } => CliError::input(format!(
-                    "--method poly through {points} points is ill-conditioned, use at most {max} points or --method cubic-spline"
+                TrajectoryError::TooManyPoints { points, max } => CliError::input(format!(
+                    "--method poly takes at most {max} points, got {points}: use --method cubic-spline"
+                )),
+                TrajectoryError::IllConditioned { points, miss } if miss.is_finite() => {
+                    CliError::input(format!(
+                        "{}--method poly through these {points} points is too ill-conditioned: rounding would miss a point or an end condition by {:.1e} of the values, more than the 1e-9 allowed; use --method cubic-spline",
+                        joint_prefix(n, j),
+                        miss
+                    ))
+                }
+                TrajectoryError::IllConditioned { points, .. } => CliError::input(format!(
+                    "{}--method poly through these {points} points is too ill-conditioned: its linear system is numerically singular for these times; use --method cubic-spline",
+                    joint_prefix(n, j)
                 )),
                 e => wrap(e),
             })?,
@@ -710,8 +857,17 @@ fn via(a: ViaArgs) -> CliResult {
                 let l = pts.lspb(amax[j]).map_err(|e| match e {
                     TrajectoryError::AccelerationTooLow { acceleration, min } => {
                         CliError::no_answer(format!(
-                            "{}--amax {acceleration} is too low for these via points, at least {min} is needed",
-                            joint_prefix(n, j)
+                            "{}--amax {} is too low for these via points, at least {} is needed",
+                            joint_prefix(n, j),
+                            num(acceleration),
+                            num(min)
+                        ))
+                    }
+                    TrajectoryError::NoFeasibleAcceleration { acceleration } => {
+                        CliError::input(format!(
+                            "{}--amax {} is too low for these via points, and no finite acceleration is enough: the times are too close together for the positions",
+                            joint_prefix(n, j),
+                            num(acceleration)
                         ))
                     }
                     e => wrap(e),
@@ -724,16 +880,9 @@ fn via(a: ViaArgs) -> CliResult {
     }
     let traj = JointTrajectory::new(profiles).map_err(lib_error)?;
     let mut summary = format!(
-        "via {}: {}, {} points, duration {} s",
-        match a.method {
-            ViaMethod::Poly => "poly",
-            ViaMethod::CubicSpline => "cubic-spline",
-            ViaMethod::Cubic => "cubic",
-            ViaMethod::Quintic => "quintic",
-            ViaMethod::Lspb => "lspb",
-        },
+        "via {method}: {}, {}, duration {} s",
         joints_word(n),
-        t.len(),
+        crate::output::count(t.len() as u32, "point"),
         emit::num(traj.duration())
     );
     if a.method == ViaMethod::Lspb {
@@ -749,20 +898,31 @@ fn via(a: ViaArgs) -> CliResult {
     emit_marked(&traj, &a.out, &summary, &Default::default(), &marks)
 }
 
+/// The `--method` value as typed.
+fn method_name(m: ViaMethod) -> &'static str {
+    match m {
+        ViaMethod::Poly => "poly",
+        ViaMethod::CubicSpline => "cubic-spline",
+        ViaMethod::Cubic => "cubic",
+        ViaMethod::Quintic => "quintic",
+        ViaMethod::Lspb => "lspb",
+    }
+}
+
 /// Limits for `n` joints from the `--guard-vmax` / `--guard-amax` flags.
 fn guard_limits(a: &PathArgs, n: usize) -> CliResult<Vec<Limits>> {
     let gv = per_joint(
         "--guard-vmax",
         list("--guard-vmax", a.guard_vmax.as_deref().unwrap_or("1"))?,
         n,
-        "the waypoints",
+        "each waypoint",
     )?;
     positive("--guard-vmax", &gv)?;
     let ga = per_joint(
         "--guard-amax",
         list("--guard-amax", a.guard_amax.as_deref().unwrap_or("1"))?,
         n,
-        "the waypoints",
+        "each waypoint",
     )?;
     positive("--guard-amax", &ga)?;
     Ok(gv
@@ -770,6 +930,35 @@ fn guard_limits(a: &PathArgs, n: usize) -> CliResult<Vec<Limits>> {
         .zip(ga)
         .map(|(v, a)| Limits::new(v, a))
         .collect())
+}
+
+/// A note when a guarded-zone limit is above the free limit of its joint, which then holds
+/// in the zone as well (a zone only slows the motion down).
+fn guard_note(guard: &[Limits], free: &[Limits]) -> Option<String> {
+    let (j, flag, g, f) = guard.iter().zip(free).enumerate().find_map(|(j, (g, f))| {
+        if g.vmax > f.vmax {
+            Some((j, "--guard-vmax", g.vmax, f.vmax))
+        } else if g.amax > f.amax {
+            Some((j, "--guard-amax", g.amax, f.amax))
+        } else {
+            None
+        }
+    })?;
+    let free_flag = if flag == "--guard-vmax" {
+        "--vmax"
+    } else {
+        "--amax"
+    };
+    let joint = if guard.len() > 1 {
+        format!(" for joint {}", j + 1)
+    } else {
+        String::new()
+    };
+    Some(format!(
+        "note: {flag} {} is above {free_flag} {}{joint}: the guarded zones keep the lower {free_flag} there",
+        num(g),
+        num(f)
+    ))
 }
 
 /// `[a, b], [c, d]` of at most `max` intervals (then `, …`).
@@ -786,6 +975,11 @@ fn intervals_text(zones: &[(f64, f64)], max: usize) -> String {
 }
 
 fn path(a: PathArgs) -> CliResult {
+    if a.resolution.is_some() && !a.check && a.guard_clearance.is_none() {
+        return Err(CliError::input(
+            "--resolution needs --check or --guard-clearance, whose sampling step it sets",
+        ));
+    }
     let loaded: Option<LoadedScene> = match &a.scene {
         Some(p) => {
             let resolution = a
@@ -806,9 +1000,9 @@ fn path(a: PathArgs) -> CliResult {
                 let dof = l.scene.robot().dof();
                 if rows[0].1.len() != dof {
                     return Err(CliError::input(format!(
-                        "{} has {} columns but the robot of {} has {dof} degrees of freedom",
+                        "{} has {} but the robot of {} has {dof} degrees of freedom",
                         file.display(),
-                        rows[0].1.len(),
+                        crate::output::count(rows[0].1.len() as u32, "column"),
                         l.origin
                     )));
                 }
@@ -847,19 +1041,15 @@ fn path(a: PathArgs) -> CliResult {
         }
     };
     let dof = waypoints[0].len();
-    let reference = "the waypoint file";
-    let lim = limits(Some(&a.vmax), &a.amax, dof, reference).map_err(|e| {
-        CliError::input(
-            e.message
-                .replace("the waypoint file has", "the waypoints have"),
-        )
-    })?;
+    let lim = limits(Some(&a.vmax), &a.amax, dof, "each waypoint")?;
     let timing = match &a.blend {
         Some(b) => {
             let tol = scalar("--blend", b)?;
-            if tol < 0.0 {
+            if tol <= 0.0 {
+                // (as `prm plan --blend`: no blend is no --blend)
                 return Err(CliError::input(format!(
-                    "--blend {tol} must not be negative"
+                    "--blend {} must be positive: it is how far the blends may leave the path (without --blend the motion stops at every waypoint)",
+                    num(tol)
                 )));
             }
             PathTiming::Blended { tolerance: tol }
@@ -884,10 +1074,12 @@ fn path(a: PathArgs) -> CliResult {
         let d = scalar("--guard-distance", d)?;
         if d < 0.0 {
             return Err(CliError::input(format!(
-                "--guard-distance {d} must not be negative"
+                "--guard-distance {} must not be negative",
+                num(d)
             )));
         }
         let gl = guard_limits(&a, dof)?;
+        lines.extend(guard_note(&gl, &lim));
         if 2.0 * d >= length {
             zones.push(Zone::new(0.0, length, gl));
         } else {
@@ -897,10 +1089,12 @@ fn path(a: PathArgs) -> CliResult {
         let c = scalar("--guard-clearance", c)?;
         if c <= 0.0 {
             return Err(CliError::input(format!(
-                "--guard-clearance {c} must be positive"
+                "--guard-clearance {} must be positive",
+                num(c)
             )));
         }
         let gl = guard_limits(&a, dof)?;
+        lines.extend(guard_note(&gl, &lim));
         let step = l.checkers.space().resolution();
         let found = scene_path::clearance_zones(l.checkers.checker(), &waypoints, step, c);
         zones = found
@@ -928,13 +1122,14 @@ fn path(a: PathArgs) -> CliResult {
         "path: {} waypoints, {}, length {}, duration {} s",
         waypoints.len(),
         joints_word(dof),
-        length,
-        emit::num(timed.duration())
+        num(length),
+        num(timed.duration())
     );
     if let PathTiming::Blended { tolerance } = timing {
         summary.push_str(&format!(
-            ", max deviation {} (tolerance {tolerance})",
-            timed.max_deviation()
+            ", max deviation {} (tolerance {})",
+            num(timed.max_deviation()),
+            num(tolerance)
         ));
     }
     match (&clearance_zones, timed.zone_times()) {
@@ -942,23 +1137,28 @@ fn path(a: PathArgs) -> CliResult {
             let guarded: f64 = times.iter().sum();
             if found.is_empty() {
                 summary.push_str(&format!(
-                    ", guarded 0 s (the clearance never falls below {c}), free {} s",
-                    timed.free_time()
+                    ", guarded 0 s (the clearance never falls below {}), free {} s",
+                    num(*c),
+                    num(timed.free_time())
                 ));
             } else {
                 summary.push_str(&format!(
-                    ", guarded {guarded} s in {} zone{} (clearance below {c} at path distance {}), free {} s",
+                    ", guarded {} s in {} zone{} (clearance below {} at path distance {}), free {} s",
+                    num(guarded),
                     found.len(),
                     if found.len() == 1 { "" } else { "s" },
+                    num(*c),
                     intervals_text(found, 6),
-                    timed.free_time()
+                    num(timed.free_time())
                 ));
             }
         }
-        (None, [whole]) => summary.push_str(&format!(", guarded {whole} s (whole path)")),
+        (None, [whole]) => summary.push_str(&format!(", guarded {} s (whole path)", num(*whole))),
         (None, [start, end]) => summary.push_str(&format!(
-            ", guarded start {start} s, free {} s, guarded end {end} s",
-            timed.free_time()
+            ", guarded start {} s, free {} s, guarded end {} s",
+            num(*start),
+            num(timed.free_time()),
+            num(*end)
         )),
         _ => {}
     }

@@ -74,15 +74,15 @@ pub fn poses_to_configs(
         && !(r.len() == 2 || r.len() == 3)
     {
         return Err(CliError::input(format!(
-            "{name} has {} columns, but a pose is x,y or x,y,theta",
-            r.len()
+            "{name} has {}, but a pose is x,y or x,y,theta",
+            crate::output::count(r.len() as u32, "column")
         )));
     }
     let bounds = loaded.scene.bounds();
     let start = loaded
         .scene
-        .query()
-        .map(|q| q.start.clone())
+        .query_start()
+        .map(<[f64]>::to_vec)
         .filter(|q| q.len() == arm.link_count());
     let mut previous: Option<Vec<f64>> = start;
     let mut configs: Vec<Vec<f64>> = Vec::with_capacity(rows.len());
