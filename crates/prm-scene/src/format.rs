@@ -252,6 +252,11 @@ pub(crate) fn parse_json(text: &str, origin: &str) -> Result<RawScene, LoadScene
         let value = serde_json::from_str::<serde_json::Value>(text).ok();
         if let Some((path, _)) = value.as_ref().and_then(|v| mistyped(v, &message)) {
             message = format!("{path}: {message}");
+        } else if (message.contains("invalid type") || message.contains("invalid value"))
+            && let Some(path) = json_key_at(text, e.line(), e.column())
+        {
+            // elsewhere the position is at the value: the keys of the objects around it
+            message = format!("{path}: {message}");
         }
         classify(
             origin,
@@ -351,6 +356,63 @@ fn dotted(text: &str, line_start: usize, key: &str) -> Option<String> {
         Some(t) if !t.is_empty() => format!("{t}.{key}"),
         _ => key.to_string(),
     })
+}
+
+/// The dotted keys (`planner.k`) of the objects around the JSON value at 1-based `line` and
+/// `column` (where serde_json reports a type error: at or just after the value), from a scan
+/// of the text up to there; `None` outside any keyed value.
+fn json_key_at(text: &str, line: usize, column: usize) -> Option<String> {
+    let start = text
+        .split_inclusive('\n')
+        .take(line.saturating_sub(1))
+        .map(str::len)
+        .sum::<usize>();
+    let rest = text.get(start..)?;
+    let end = start
+        + rest
+            .char_indices()
+            .nth(column.saturating_sub(1))
+            .map_or(rest.len(), |(i, _)| i);
+    // per open container: the key of the value being read (objects), `None` in arrays
+    let mut stack: Vec<Option<String>> = Vec::new();
+    let mut expecting_key = false;
+    let mut chars = text.get(..end)?.chars();
+    while let Some(c) = chars.next() {
+        match c {
+            '{' => {
+                stack.push(None);
+                expecting_key = true;
+            }
+            '[' => {
+                stack.push(None);
+                expecting_key = false;
+            }
+            '}' | ']' => {
+                stack.pop();
+                expecting_key = false;
+            }
+            ',' => expecting_key = matches!(stack.last(), Some(Some(_))),
+            '"' => {
+                let mut s = String::new();
+                while let Some(c) = chars.next() {
+                    match c {
+                        '\\' => {
+                            chars.next();
+                        }
+                        '"' => break,
+                        c => s.push(c),
+                    }
+                }
+                if expecting_key && let Some(top) = stack.last_mut() {
+                    *top = Some(s);
+                    expecting_key = false;
+                }
+            }
+            _ => {}
+        }
+    }
+    let keys: Vec<&str> = stack.iter().flatten().map(String::as_str).collect();
+    (!keys.is_empty()).then(|| keys.join("."))
 }
 
 /// The table a TOML line opens (`[planner]`, `[[obstacles]]`: `planner`, `obstacles`), or
@@ -492,6 +554,16 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.ends_with("expected a name in quotes"), "{e}");
+        let planner = r#"{"robot": {"kind": "point", "bounds": [[0, 1], [0, 1]]}, "planner": {"seed": 1, "k": "ten"}}"#;
+        let e = parse_json(planner, "s.json").unwrap_err().to_string();
+        assert!(
+            e.contains(": planner.k: invalid type: string \"ten\""),
+            "{e}"
+        );
+        let query = "{\"robot\": {\"kind\": \"point\", \"bounds\": [[0, 1], [0, 1]]},\n \"query\": {\"start\": [0.5, \"x\"], \"goal\": [1, 1]}}";
+        let e = parse_json(query, "s.json").unwrap_err().to_string();
+        assert!(e.starts_with("s.json:2:"), "{e}");
+        assert!(e.contains("query.start: invalid type"), "{e}");
         let json = "\u{feff}{\"robot\": {\"kind\": \"point\", \"bounds\": [[0, 1], [0, 1]]}}";
         assert!(
             parse_json(json, "s.json").is_ok(),

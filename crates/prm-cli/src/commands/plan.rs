@@ -48,8 +48,7 @@ pub fn run(args: PlanArgs) -> CliResult {
     let loaded = job::load_scene_for(&args.scene, &args.planner)?;
     let options = job::plan_options(&loaded.scene, &args.planner, !args.no_smooth)?;
     let (start, goal) = job::query_of(&loaded, &args.query)?;
-    let timing = crate::commands::timing::TimingRequest::from_flags(&args.timing, start.len())?;
-    // flags that shape an output need that output
+    // flags that shape an output need that output (said before their values are judged)
     let (picture, plot, html) = (
         args.picture.picture.is_some(),
         args.timing.plot.is_some(),
@@ -72,6 +71,7 @@ pub fn run(args: PlanArgs) -> CliResult {
     if let Some((_, what)) = unused.iter().find(|(u, _)| *u) {
         return Err(CliError::input(*what));
     }
+    let timing = crate::commands::timing::TimingRequest::from_flags(&args.timing, start.len())?;
     // and the drawing flags parsed before the work, so that a bad one does not come after
     // the planning and the trajectory file
     for file in [&args.picture.picture, &args.timing.plot]

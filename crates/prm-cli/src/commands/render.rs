@@ -122,6 +122,22 @@ pub fn run(args: RenderArgs) -> CliResult {
         Some(f) => read_path_json(f, dof)?,
         None => None,
     };
+    if let Some(p) = &path {
+        // drawn as given, but a path outside the scene's bounds was not planned in it
+        let bounds = scene.bounds();
+        let outside = p.waypoints().position(|q| {
+            q.iter()
+                .zip(&bounds)
+                .any(|(v, b)| !(b[0]..=b[1]).contains(v))
+        });
+        if let (Some(i), Some(f)) = (outside, &args.path) {
+            errln!(
+                "note: waypoint {} of {} is outside the scene's bounds; the path is drawn as given",
+                i + 1,
+                f.display()
+            );
+        }
+    }
     let start = path
         .as_ref()
         .map(|p| p.start().to_vec())

@@ -549,6 +549,19 @@ fn draw_traj<DB: DrawingBackend>(
     let top = layout.panels.first().map(|p| p[1]).unwrap_or(0.0);
     let (lx, ly) = legend_area.get_base_pixel();
     let row = base * 1.6;
+    // as many rows as the strip holds: the joints beyond them are counted in one row
+    let (_, strip_h) = legend_area.dim_in_pixel();
+    let fit = ((f64::from(strip_h) - (top - ly as f64) - base) / row)
+        .floor()
+        .max(1.0) as usize;
+    let joints = plot.joints.len();
+    if legend.len() > fit && joints > 1 {
+        let extras = legend.split_off(joints);
+        let keep = fit.saturating_sub(extras.len() + 1).clamp(1, joints - 1);
+        legend.truncate(keep);
+        legend.push((format!("+{} more", joints - keep), LegendMark::Text));
+        legend.extend(extras);
+    }
     for (i, (label, mark)) in legend.iter().enumerate() {
         let y = (top - ly as f64 + base * 0.5 + i as f64 * row).round() as i32;
         let x = 8;
@@ -569,6 +582,7 @@ fn draw_traj<DB: DrawingBackend>(
                     style(palette::INK, 1),
                 ))
                 .map_err(e)?,
+            LegendMark::Text => {}
         }
         let ts = TextStyle::from(font(base))
             .color(&ink)
@@ -585,6 +599,8 @@ enum LegendMark {
     Line(Rgba),
     Via,
     Limit,
+    /// A row of text alone.
+    Text,
 }
 
 /// An axis tick's label on an axis spanning `span`: a tick computed as a sum of steps can
@@ -718,6 +734,26 @@ pub(crate) mod tests {
                 render_traj(&p, Format::Png, (w, h)).unwrap();
                 render_traj(&p, Format::Svg, (w, h)).unwrap();
             }
+        }
+    }
+
+    #[test]
+    fn many_joints_fit_the_legend() {
+        let mut p = TrajPlot::new();
+        for i in 0..11 {
+            let t = i as f64 * 0.1;
+            p.push_sample(t, &[t; 40], &[1.0; 40], &[0.0; 40]);
+        }
+        let s = svg(&p);
+        assert!(s.contains("\njoint 1\n"));
+        assert!(s.contains(" more\n"), "the rest counted");
+        assert!(!s.contains("\njoint 40\n"), "40 rows do not fit 700 px");
+        // every legend text inside the picture
+        for y in s.split("<text").skip(1).filter_map(|t| {
+            let a = t.find(" y=\"")? + 4;
+            t[a..].split('"').next()?.parse::<f64>().ok()
+        }) {
+            assert!(y <= f64::from(DEFAULT_TRAJ_SIZE.1), "text at y = {y}");
         }
     }
 

@@ -156,6 +156,25 @@ fn render_draws_a_saved_path() {
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let text = std::fs::read_to_string(&svg).unwrap();
     assert_eq!(text.matches("class=\"smooth-path\"").count(), 1);
+    assert!(!stderr(&out).contains("outside"), "{}", stderr(&out));
+    // a path that leaves the bounds is drawn, with a note
+    let far = dir.path().join("far.json");
+    std::fs::write(&far, r#"{"path": [[1, 1], [50, 50]]}"#).unwrap();
+    let out = prm(&[
+        "render",
+        "scenes/maze.toml",
+        "--path",
+        far.to_str().unwrap(),
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("waypoint 2 of ")
+            && stderr(&out).contains("outside the scene's bounds"),
+        "{}",
+        stderr(&out)
+    );
 }
 
 #[test]
