@@ -48,15 +48,15 @@ pub fn stdout_error() -> Option<&'static str> {
 
 /// The input files read so far, canonical, each with what it is (`the scene`, `the
 /// waypoints file`): no output may replace one.
-static INPUTS: std::sync::Mutex<Vec<(std::path::PathBuf, &'static str)>> =
+static INPUTS: std::sync::Mutex<Vec<(std::path::PathBuf, String)>> =
     std::sync::Mutex::new(Vec::new());
 
 /// Records `path` as an input of the command (`what` it is, for the message), which
 /// [`write_atomic`], roadmap saving and [`check_output`] then refuse to write over. (A
 /// roadmap file is not recorded: `query --save` and `update` write it back on purpose.)
-pub fn note_input(path: &Path, what: &'static str) {
+pub fn note_input(path: &Path, what: impl Into<String>) {
     if let (Ok(p), Ok(mut inputs)) = (std::fs::canonicalize(path), INPUTS.lock()) {
-        inputs.push((p, what));
+        inputs.push((p, what.into()));
     }
 }
 
@@ -73,7 +73,7 @@ pub fn not_an_input(path: &Path) -> CliResult {
         inputs
             .iter()
             .find(|(p, _)| *p == target)
-            .map(|&(_, what)| what)
+            .map(|(_, what)| what.clone())
     });
     if let Some(what) = clash {
         return Err(CliError::input(format!(
@@ -110,10 +110,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult {
 /// A [`CliError`] (exit 2) naming `flag` and the path.
 pub fn check_output(flag: &str, path: &Path) -> CliResult {
     not_an_input(path)?;
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
+    let dir = folder_of(path);
     if !dir.is_dir() {
         return Err(CliError::input(format!(
             "{flag} {}: the folder {} does not exist",
@@ -130,6 +127,14 @@ pub fn check_output(flag: &str, path: &Path) -> CliResult {
     Ok(())
 }
 
+/// The folder `path` is written in (`.` for a bare file name).
+fn folder_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
 /// [`check_output`] for each output a command was given (`(flag, file)`, `None` when not
 /// asked for), and that no two of them name the same file (one would replace the other).
 ///
@@ -141,10 +146,7 @@ pub fn check_outputs(outputs: &[(&str, Option<&Path>)]) -> CliResult {
         let Some(path) = file else { continue };
         check_output(flag, path)?;
         // the same file whether or not it exists yet: the folder canonical, then the name
-        let dir = match path.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p,
-            _ => Path::new("."),
-        };
+        let dir = folder_of(path);
         let key = std::fs::canonicalize(path).unwrap_or_else(|_| {
             let dir = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
             dir.join(path.file_name().unwrap_or_default())

@@ -189,10 +189,14 @@ pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<RawScene, LoadScene
     toml::from_str::<RawScene>(text).map_err(|e| {
         let (mut line, mut column) = e.span().map_or((1, 1), |s| line_column(text, s.start));
         let mut message = e.message().to_string();
+        // a key inside an internally tagged table (`[robot]`, an obstacle), which serde
+        // reports at the table's own line: the message then points at the key's line
+        let mut tagged_key: Option<String> = None;
         let value = toml::from_str::<toml::Table>(text)
             .ok()
             .and_then(|t| serde_json::to_value(t).ok());
         if let Some((path, obstacle)) = value.as_ref().and_then(|v| mistyped(v, &message)) {
+            tagged_key = path.rsplit('.').next().map(str::to_string);
             message = format!("{path}: {message}");
             // the obstacle's own `[[obstacles]]` line (the reported span is its table's)
             if let Some(l) = obstacle.and_then(|i| header_line(text, "[[obstacles]]", i)) {
@@ -217,19 +221,10 @@ pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<RawScene, LoadScene
                 message = format!("duplicate key '{key}': each key once per table");
             }
         }
-        // inside an internally tagged table (`[robot]`, an obstacle) serde reports the
-        // table's own line: point at the key's line when there is one below it
-        let key = quoted(&message)
-            .filter(|_| message.starts_with("unknown field"))
-            .map(|(k, _)| k)
-            .or_else(|| {
-                message
-                    .split_once(": ")
-                    .and_then(|(path, _)| path.rsplit('.').next())
-                    .filter(|k| !k.contains(' '))
-                    .map(str::to_string)
-            });
-        if let Some(at) = key.and_then(|k| key_line(text, line, &k))
+        if message.starts_with("unknown field") {
+            tagged_key = quoted(&message).map(|(k, _)| k);
+        }
+        if let Some(at) = tagged_key.and_then(|k| key_line(text, line, &k))
             && at.0 != line
         {
             (line, column) = at;

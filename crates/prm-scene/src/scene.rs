@@ -143,6 +143,13 @@ pub struct Query {
     pub goal: Vec<f64>,
 }
 
+/// The one end a `[query]` gives when it gives only one.
+#[derive(Clone, Debug, PartialEq)]
+enum QueryEnd {
+    Start(Vec<f64>),
+    Goal(Vec<f64>),
+}
+
 /// A validated scene: robot, configuration bounds, obstacles, optional query, planner
 /// settings.
 ///
@@ -175,7 +182,7 @@ pub struct Scene {
     obstacles: Vec<Obstacle>,
     query: Option<Query>,
     /// A `[query]` with one end only (`query` is `None` then): `start` or `goal`.
-    query_end: Option<(&'static str, Vec<f64>)>,
+    query_end: Option<QueryEnd>,
     planner: PlannerSection,
     space: ConfigSpace,
 }
@@ -393,8 +400,8 @@ impl Scene {
             }
             match (q.start, q.goal) {
                 (Some(start), Some(goal)) => scene.query = Some(Query { start, goal }),
-                (Some(start), None) => scene.query_end = Some(("start", start)),
-                (None, Some(goal)) => scene.query_end = Some(("goal", goal)),
+                (Some(start), None) => scene.query_end = Some(QueryEnd::Start(start)),
+                (None, Some(goal)) => scene.query_end = Some(QueryEnd::Goal(goal)),
                 (None, None) => {}
             }
         }
@@ -426,19 +433,19 @@ impl Scene {
     /// The `[query]` start, whether or not the file gave a goal too (a `[query]` may give
     /// one end, the command line the other); checked like [`query`](Self::query).
     pub fn query_start(&self) -> Option<&[f64]> {
-        self.query_end_of("start")
+        match (&self.query, &self.query_end) {
+            (Some(q), _) => Some(&q.start),
+            (None, Some(QueryEnd::Start(q))) => Some(q),
+            _ => None,
+        }
     }
 
     /// The `[query]` goal, whether or not the file gave a start too; see
     /// [`query_start`](Self::query_start).
     pub fn query_goal(&self) -> Option<&[f64]> {
-        self.query_end_of("goal")
-    }
-
-    fn query_end_of(&self, which: &str) -> Option<&[f64]> {
         match (&self.query, &self.query_end) {
-            (Some(q), _) => Some(if which == "start" { &q.start } else { &q.goal }),
-            (None, Some((w, q))) if *w == which => Some(q),
+            (Some(q), _) => Some(&q.goal),
+            (None, Some(QueryEnd::Goal(q))) => Some(q),
             _ => None,
         }
     }

@@ -94,13 +94,7 @@ pub(crate) fn min_time_phases(h: f64, v0: f64, vf: f64, a: f64, vmax: f64) -> (V
     let mut tc = 0.0;
     if vp > vmax {
         vp = vmax;
-        let need = (2.0 * vmax * vmax - v0s * v0s - vfs * vfs) / (2.0 * a);
-        tc = if need.is_finite() {
-            (hs - need) / vmax
-        } else {
-            hs / vmax - (vmax - 0.5 * v0s * (v0s / vmax) - 0.5 * vfs * (vfs / vmax)) / a
-        }
-        .max(0.0);
+        tc = cruise_time(hs, vmax, v0s, vfs, a);
     }
     let t1 = ((vp - v0s) / a).max(0.0);
     let t3 = ((vp - vfs) / a).max(0.0);
@@ -342,6 +336,20 @@ impl From<BangBang> for Piecewise {
     fn from(b: BangBang) -> Self {
         b.law
     }
+}
+
+/// Time at the speed limit `vmax` of a move over `distance` that starts at speed `v0`, ends
+/// at `v1` and ramps at acceleration `a`: the distance the ramps to and from `vmax` leave, over
+/// `vmax` (0 when the ramps take it all), computed without the squares where they would
+/// overflow.
+pub(crate) fn cruise_time(distance: f64, vmax: f64, v0: f64, v1: f64, a: f64) -> f64 {
+    let need = (2.0 * vmax * vmax - v0 * v0 - v1 * v1) / (2.0 * a);
+    if need.is_finite() {
+        (distance - need) / vmax
+    } else {
+        distance / vmax - (vmax - 0.5 * v0 * (v0 / vmax) - 0.5 * v1 * (v1 / vmax)) / a
+    }
+    .max(0.0)
 }
 
 #[cfg(test)]

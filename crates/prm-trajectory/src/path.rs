@@ -417,13 +417,7 @@ fn segment_phases(r: f64, w0: f64, w1: f64, a: f64, vmax: f64) -> Vec<(f64, f64)
     let mut tc = 0.0;
     if vp > vmax {
         vp = vmax;
-        let need = (2.0 * vmax * vmax - w0 * w0 - w1 * w1) / (2.0 * a);
-        tc = if need.is_finite() {
-            (r - need) / vmax
-        } else {
-            r / vmax - (vmax - 0.5 * w0 * (w0 / vmax) - 0.5 * w1 * (w1 / vmax)) / a
-        }
-        .max(0.0);
+        tc = crate::bang_bang::cruise_time(r, vmax, w0, w1, a);
     }
     vec![
         (((vp - w0) / a).max(0.0), a),

@@ -112,17 +112,10 @@ fn parse_waypoints(text: &str, name: &str) -> CliResult<Vec<Vec<f64>>> {
 /// starting with `#` skipped; each row comes with its line number (from 1).
 /// `what` names the rows in the message for a file without any (`waypoints`, `poses`). The
 /// file is an input of the command: no output may replace it.
-pub fn rows_csv(path: &Path, what: &'static str) -> CliResult<Vec<(usize, Vec<f64>)>> {
+pub fn rows_csv(path: &Path, what: &str) -> CliResult<Vec<(usize, Vec<f64>)>> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::input(format!("cannot read {}: {e}", path.display())))?;
-    crate::output::note_input(
-        path,
-        if what == "poses" {
-            "the poses file"
-        } else {
-            "the waypoints file"
-        },
-    );
+    crate::output::note_input(path, format!("the {what} file"));
     // (a byte-order mark, which some editors write, is not part of the first cell)
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     parse_rows(text, &path.display().to_string(), what)
