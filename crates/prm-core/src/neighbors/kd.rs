@@ -64,6 +64,16 @@ const LEAF: u32 = u32::MAX;
 /// computed plane distance (rounding of squares and square roots), never more than this.
 const SLACK: f64 = 1e-12;
 
+/// How full a bulk build leaves its buckets.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Fill {
+    /// At most 3/4 full (median splits): room for the insertions of a growing roadmap.
+    Spare,
+    /// Full but for one bucket (each split leaves a whole number of buckets below it): the
+    /// least memory, for a tree that is done growing ([`KdNeighbors::pack`]).
+    Full,
+}
+
 /// A tree node: inner (`dim`, `split`, children `a` (keys `< split`) and `b`), or a leaf
 /// (`dim == LEAF`, bucket `a`).
 #[derive(Clone, Copy, Debug)]
@@ -280,6 +290,18 @@ impl KdNeighbors {
     /// Keys that are not finite are kept aside like [`insert`](NearestNeighbors::insert)
     /// does, and a trailing partial key is ignored.
     pub fn from_keys(metric: KeyMetric, key_len: usize, keys: &[f64]) -> Option<Self> {
+        Self::from_keys_with(metric, key_len, keys, Fill::Spare)
+    }
+
+    /// [`from_keys`](Self::from_keys) with full buckets, for keys that are all there is: the
+    /// tree [`pack`](Self::pack) makes, in one build.
+    pub fn packed_from_keys(metric: KeyMetric, key_len: usize, keys: &[f64]) -> Option<Self> {
+        let mut tree = Self::from_keys_with(metric, key_len, keys, Fill::Full)?;
+        tree.shrink();
+        Some(tree)
+    }
+
+    fn from_keys_with(metric: KeyMetric, key_len: usize, keys: &[f64], fill: Fill) -> Option<Self> {
         let mut tree = Self::new(metric, key_len)?;
         let n = keys.len() / key_len;
         let keys = &keys[..n * key_len];
@@ -294,7 +316,7 @@ impl KdNeighbors {
             // the usual case, without listing the ids
             tree.len = n;
             tree.in_tree = n;
-            tree.build_all(None, keys);
+            tree.build_all(None, keys, fill);
             tree.rebuilt_at = tree.in_tree;
             return Some(tree);
         }
@@ -321,7 +343,7 @@ impl KdNeighbors {
             .flat_map(|&i| keys[i as usize * key_len..(i as usize + 1) * key_len].iter())
             .copied()
             .collect();
-        tree.build_all(Some(&finite), &compact);
+        tree.build_all(Some(&finite), &compact, fill);
         tree.rebuilt_at = tree.in_tree;
         Some(tree)
     }
@@ -447,6 +469,39 @@ impl KdNeighbors {
 
     /// Rebuilds the tree balanced: median splits of the widest coordinate, buckets 3/4 full.
     fn rebuild(&mut self, all_keys: &[f64]) {
+        self.rebuild_with(all_keys, Fill::Spare);
+    }
+
+    /// Rebuilds the tree with full buckets and gives back spare capacity, for a tree that is
+    /// done growing: about 10 bytes a 2-D key less than a tree grown by insertions or built
+    /// with room for them (buckets half to three quarters full). `keys` holds every stored
+    /// id's key, as for the queries. Answers are unchanged (every answer is exact); later
+    /// insertions work as usual, splitting the full buckets they reach.
+    ///
+    /// # Complexity
+    /// `O(n log n)`, in parallel with the `rayon` feature; the tree is the same for any
+    /// thread count.
+    pub fn pack(&mut self, keys: &[f64]) {
+        let n = self.len;
+        if self.in_tree <= BUCKET {
+            // one bucket at most: nothing to gain
+        } else if self.in_tree == n && self.duplicates.is_empty() && keys.len() >= n * self.key_len
+        {
+            // every id `0..n` is in a bucket: built from the keys as they are, in parallel
+            self.nodes.clear();
+            self.bucket_len.clear();
+            self.bucket_ids.clear();
+            self.store = KeyStore::new(self.key_len);
+            self.depth = 0;
+            self.build_all(None, &keys[..n * self.key_len], Fill::Full);
+            self.rebuilt_at = self.in_tree;
+        } else {
+            self.rebuild_with(keys, Fill::Full);
+        }
+        self.shrink();
+    }
+
+    fn rebuild_with(&mut self, all_keys: &[f64], fill: Fill) {
         let kl = self.key_len;
         let mut ids = Vec::with_capacity(self.in_tree);
         let mut keys = Vec::with_capacity(self.in_tree * kl);
@@ -461,20 +516,20 @@ impl KdNeighbors {
         self.bucket_ids.clear();
         self.store = KeyStore::new(kl);
         self.depth = 0;
-        self.build_all(Some(&ids), &keys);
+        self.build_all(Some(&ids), &keys, fill);
         self.rebuilt_at = self.in_tree;
     }
 
     /// Builds the tree (which must be empty) from `ids` (`None`: `0..n`) and their finite
     /// keys (`keys`, `key_len` values per id, in the order of `ids`).
-    fn build_all(&mut self, ids: Option<&[u32]>, keys: &[f64]) {
+    fn build_all(&mut self, ids: Option<&[u32]>, keys: &[f64], fill: Fill) {
         if keys.len() < self.key_len {
             return;
         }
         macro_rules! dispatch {
             ($($k:literal)*) => {
                 match self.key_len {
-                    $($k => self.build_records::<$k>(ids, keys),)*
+                    $($k => self.build_records::<$k>(ids, keys, fill),)*
                     _ => {}
                 }
             };
@@ -485,7 +540,7 @@ impl KdNeighbors {
     /// [`build_all`](Self::build_all) for keys of `K` values: records (id and key) are
     /// permuted in place, so every level reads contiguous memory, and big subtrees are built
     /// in parallel ([`Part::build`]).
-    fn build_records<const K: usize>(&mut self, ids: Option<&[u32]>, keys: &[f64]) {
+    fn build_records<const K: usize>(&mut self, ids: Option<&[u32]>, keys: &[f64], fill: Fill) {
         let rec = |(i, k): (usize, &[f64])| {
             let id = ids.map_or(i as u32, |ids| ids.get(i).copied().unwrap_or(i as u32));
             let mut key = [0.0; K];
@@ -505,7 +560,7 @@ impl KdNeighbors {
         };
         #[cfg(not(feature = "rayon"))]
         let mut recs: Vec<(u32, [f64; K])> = keys.chunks_exact(K).enumerate().map(rec).collect();
-        let part = Part::build(&mut recs);
+        let part = Part::build(&mut recs, fill);
         self.nodes = part.nodes;
         self.bucket_len = part.bucket_len;
         self.bucket_ids = part.bucket_ids;
@@ -890,8 +945,8 @@ struct Part {
 
 impl Part {
     /// The subtree of `recs` (ids with keys of `K` values), permuting `recs`.
-    fn build<const K: usize>(recs: &mut [(u32, [f64; K])]) -> Part {
-        let top = Top::build(recs);
+    fn build<const K: usize>(recs: &mut [(u32, [f64; K])], fill: Fill) -> Part {
+        let top = Top::build(recs, fill);
         let (mut nodes, mut buckets) = (0usize, 0usize);
         top.sizes(&mut nodes, &mut buckets);
         let mut part = Part {
@@ -906,7 +961,7 @@ impl Part {
     }
 
     /// The subtree of `recs` built in place (no parallel halves).
-    fn build_small<const K: usize>(recs: &mut [(u32, [f64; K])]) -> Part {
+    fn build_small<const K: usize>(recs: &mut [(u32, [f64; K])], fill: Fill) -> Part {
         let buckets = recs.len().div_ceil(BUCKET / 2) + 1;
         let mut part = Part {
             nodes: Vec::with_capacity(2 * buckets),
@@ -916,7 +971,7 @@ impl Part {
             ..Part::default()
         };
         part.nodes.push(Node::leaf(0));
-        part.build_node(0, recs, 0, &mut Vec::with_capacity(recs.len()));
+        part.build_node(0, recs, 0, fill, &mut Vec::with_capacity(recs.len()));
         part
     }
 
@@ -990,10 +1045,15 @@ impl Part {
         node: usize,
         recs: &mut [(u32, [f64; K])],
         depth: u32,
+        fill: Fill,
         scratch: &mut Vec<f64>,
     ) {
         self.depth = self.depth.max(depth);
-        if recs.len() <= BUCKET * 3 / 4 {
+        let leaf = match fill {
+            Fill::Spare => BUCKET * 3 / 4,
+            Fill::Full => BUCKET,
+        };
+        if recs.len() <= leaf {
             let b = self.new_bucket::<K>();
             self.nodes[node] = Node::leaf(b);
             for (id, key) in recs.iter() {
@@ -1001,7 +1061,7 @@ impl Part {
             }
             return;
         }
-        let Some((d, split)) = split_recs(recs, scratch) else {
+        let Some((d, split, cut)) = cut_recs(recs, fill, scratch) else {
             // all identical: one bucket, the rest hang off its first id
             let b = self.new_bucket::<K>();
             self.nodes[node] = Node::leaf(b);
@@ -1015,7 +1075,6 @@ impl Part {
             }
             return;
         };
-        let cut = partition(recs, d, split);
         let left = self.nodes.len() as u32;
         self.nodes.push(Node::leaf(0));
         self.nodes.push(Node::leaf(0));
@@ -1026,8 +1085,8 @@ impl Part {
             b: left + 1,
         };
         let (lo, hi) = recs.split_at_mut(cut);
-        self.build_node(left as usize, lo, depth + 1, scratch);
-        self.build_node(left as usize + 1, hi, depth + 1, scratch);
+        self.build_node(left as usize, lo, depth + 1, fill, scratch);
+        self.build_node(left as usize + 1, hi, depth + 1, fill, scratch);
     }
 }
 
@@ -1046,16 +1105,15 @@ enum Top {
 }
 
 impl Top {
-    fn build<const K: usize>(recs: &mut [(u32, [f64; K])]) -> Top {
+    fn build<const K: usize>(recs: &mut [(u32, [f64; K])], fill: Fill) -> Top {
         if recs.len() > PAR_BUILD
-            && let Some((dim, split)) = split_recs(recs, &mut Vec::new())
+            && let Some((dim, split, cut)) = cut_recs(recs, fill, &mut Vec::new())
         {
-            let cut = partition(recs, dim, split);
             let (lo, hi) = recs.split_at_mut(cut);
             #[cfg(feature = "rayon")]
-            let (a, b) = rayon::join(|| Top::build(lo), || Top::build(hi));
+            let (a, b) = rayon::join(|| Top::build(lo, fill), || Top::build(hi, fill));
             #[cfg(not(feature = "rayon"))]
-            let (a, b) = (Top::build(lo), Top::build(hi));
+            let (a, b) = (Top::build(lo, fill), Top::build(hi, fill));
             return Top::Inner {
                 split,
                 dim,
@@ -1063,7 +1121,7 @@ impl Top {
                 b: Box::new(b),
             };
         }
-        Top::Part(Part::build_small(recs))
+        Top::Part(Part::build_small(recs, fill))
     }
 
     /// Adds the tree nodes and buckets of the subtree to the counts.
@@ -1082,15 +1140,43 @@ impl Top {
     }
 }
 
-/// The split `(dim, value)` of a bulk-build node over `recs` (more than a leaf's worth of
-/// finite keys): the coordinate of widest spread, at the median, or the smallest value above
-/// the minimum when the lower half is all the minimum; big nodes split at the median of an
-/// evenly spaced sample (any split with both sides non-empty keeps the answers exact).
-/// `None` when all keys are identical. `scratch` is working space.
-fn split_recs<const K: usize>(
-    recs: &[(u32, [f64; K])],
+/// Splits a bulk-build node over `recs` (more than a leaf's worth of finite keys): returns
+/// `(dim, split, cut)` with the records of coordinate `dim` below `split` moved to
+/// `recs[..cut]`, both sides non-empty; `None` when all keys are identical.
+/// - [`Fill::Spare`]: at the median ([`split_recs`]);
+/// - [`Fill::Full`]: so that `cut` is a whole number of buckets, half of them (rounded down)
+///   below, by selecting the record at that rank in the widest coordinate; where ties make
+///   that impossible (the value at the rank is the minimum), at the median. Nodes of more
+///   than `4 * SAMPLE` records split at the sampled median as for `Spare` (a selection over
+///   all their records would be the build's slowest serial step, and it leaves only one
+///   partial bucket per node of at most `4 * SAMPLE` records below it: about 3 % of the
+///   slots).
+fn cut_recs<const K: usize>(
+    recs: &mut [(u32, [f64; K])],
+    fill: Fill,
     scratch: &mut Vec<f64>,
-) -> Option<(usize, f64)> {
+) -> Option<(usize, f64, usize)> {
+    if fill == Fill::Full && recs.len() > BUCKET && recs.len() <= 4 * SAMPLE {
+        let (d, _, spread) = widest(recs);
+        if spread <= 0.0 {
+            return None;
+        }
+        let rank = BUCKET * (recs.len().div_ceil(BUCKET) / 2);
+        recs.select_nth_unstable_by(rank, |x, y| x.1[d].total_cmp(&y.1[d]));
+        let split = recs[rank].1[d];
+        // `recs[..rank]` holds every record below `split`
+        let cut = partition(&mut recs[..rank], d, split);
+        if cut > 0 {
+            return Some((d, split, cut));
+        }
+    }
+    let (d, split) = split_recs(recs, scratch)?;
+    Some((d, split, partition(recs, d, split)))
+}
+
+/// The coordinate of widest spread of `recs` (the first on ties), its smallest value and the
+/// spread.
+fn widest<const K: usize>(recs: &[(u32, [f64; K])]) -> (usize, f64, f64) {
     // (the keys are finite, so plain comparisons are `f64::min` and `f64::max`)
     let mut lo = [f64::INFINITY; K];
     let mut hi = [f64::NEG_INFINITY; K];
@@ -1107,8 +1193,19 @@ fn split_recs<const K: usize>(
             best = (d, hi[d] - lo[d]);
         }
     }
-    let d = best.0;
-    let min = lo[d];
+    (best.0, lo[best.0], best.1)
+}
+
+/// The split `(dim, value)` of a bulk-build node over `recs` (more than a leaf's worth of
+/// finite keys): the coordinate of widest spread, at the median, or the smallest value above
+/// the minimum when the lower half is all the minimum; big nodes split at the median of an
+/// evenly spaced sample (any split with both sides non-empty keeps the answers exact).
+/// `None` when all keys are identical. `scratch` is working space.
+fn split_recs<const K: usize>(
+    recs: &[(u32, [f64; K])],
+    scratch: &mut Vec<f64>,
+) -> Option<(usize, f64)> {
+    let (d, min, spread) = widest(recs);
     let sampled = (recs.len() > 4 * SAMPLE)
         .then(|| {
             let step = recs.len() / SAMPLE;
@@ -1121,7 +1218,7 @@ fn split_recs<const K: usize>(
     if let Some(m) = sampled {
         return Some((d, m));
     }
-    if best.1 <= 0.0 {
+    if spread <= 0.0 {
         return None;
     }
     // the exact median, selected among the values alone (8 bytes each, not whole records)
@@ -1707,6 +1804,46 @@ mod tests {
     }
 
     #[test]
+    fn packed_trees_fill_their_buckets() {
+        let km = KeyMetric::new(Metric::ConfigEuclidean, 1);
+        for (dim, n) in [
+            (2usize, 100usize),
+            (2, 1000),
+            (2, 20_000),
+            (3, 5000),
+            (7, 3000),
+        ] {
+            let keys = keys_of(dim, n as u32, false, 11);
+            let spare = KdNeighbors::from_keys(km, dim, &keys).unwrap();
+            let packed = KdNeighbors::packed_from_keys(km, dim, &keys).unwrap();
+            // one partial bucket below each node split at a sampled median (more than
+            // 4 * SAMPLE records), one in all for smaller trees
+            let whole = n.div_ceil(BUCKET);
+            let allowed = whole + 2 * n.div_ceil(4 * SAMPLE);
+            let buckets = packed.bucket_len.len();
+            assert!(
+                (whole..=allowed).contains(&buckets),
+                "dim {dim}, n {n}: {buckets} buckets for {whole} full ones"
+            );
+            if n <= 4 * SAMPLE {
+                let partial = packed.bucket_len.iter().filter(|&&l| l as usize != BUCKET);
+                assert!(partial.count() <= 1, "dim {dim}, n {n}");
+            }
+            assert!(
+                spare.bucket_len.len() * 5 >= buckets * 7,
+                "dim {dim}, n {n}"
+            );
+            // a grown tree packs to the same bucket count
+            let mut grown = KdNeighbors::new(km, dim).unwrap();
+            for id in 0..n as u32 {
+                grown.insert(&keys, id);
+            }
+            grown.pack(&keys);
+            assert_eq!(grown.bucket_len.len(), buckets, "dim {dim}, n {n}");
+        }
+    }
+
+    #[test]
     fn bulk_build_matches_linear_scan_and_incremental_tree() {
         let bits = |v: &[Neighbor]| {
             v.iter()
@@ -1733,29 +1870,49 @@ mod tests {
                 let km = KeyMetric::new(m, if dim % 2 == 0 { 2 } else { 1 });
                 let n = (keys.len() / dim) as u32;
                 let bulk = KdNeighbors::from_keys(km, dim, keys).unwrap();
+                let packed = KdNeighbors::packed_from_keys(km, dim, keys).unwrap();
                 let mut inc = KdNeighbors::new(km, dim).unwrap();
                 let mut lin = LinearNeighbors::new(km, dim);
                 for id in 0..n {
                     inc.insert(keys, id);
                     lin.insert(keys, id);
                 }
+                // packing a grown tree: from the keys (every id in a bucket) or from its
+                // buckets (identical keys hanging off one id, non-finite keys aside)
+                let mut inc_packed = inc.clone();
+                inc_packed.pack(keys);
                 assert_eq!(bulk.len(), n as usize);
+                assert!(
+                    packed.memory_bytes() <= bulk.memory_bytes(),
+                    "{m} dim {dim}"
+                );
+                assert!(
+                    inc_packed.memory_bytes() <= inc.memory_bytes(),
+                    "{m} dim {dim}"
+                );
                 let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
                 for i in (0..n).step_by((n as usize / 50).max(1)) {
                     let q = &keys[i as usize * dim..(i as usize + 1) * dim];
                     for k in [1, 3, 10, 11, 40] {
                         for ex in [Some(i), None] {
-                            bulk.nearest(keys, q, k, ex, &mut a);
                             lin.nearest(keys, q, k, ex, &mut b);
-                            inc.nearest(keys, q, k, ex, &mut c);
-                            assert_eq!(bits(&a), bits(&b), "{m} dim {dim} k {k}");
-                            assert_eq!(bits(&a), bits(&c), "{m} dim {dim} k {k} (incremental)");
+                            for (tree, what) in [
+                                (&bulk, "bulk"),
+                                (&inc, "incremental"),
+                                (&packed, "packed"),
+                                (&inc_packed, "incremental, packed"),
+                            ] {
+                                tree.nearest(keys, q, k, ex, &mut a);
+                                assert_eq!(bits(&a), bits(&b), "{m} dim {dim} k {k} ({what})");
+                            }
                         }
                     }
                     for r in [0.0, 0.2, 1.0] {
-                        bulk.within(keys, q, r, None, &mut a);
                         lin.within(keys, q, r, None, &mut b);
-                        assert_eq!(bits(&a), bits(&b), "{m} dim {dim} within {r}");
+                        for tree in [&bulk, &packed, &inc_packed] {
+                            tree.within(keys, q, r, None, &mut c);
+                            assert_eq!(bits(&c), bits(&b), "{m} dim {dim} within {r}");
+                        }
                     }
                 }
             }
@@ -1764,10 +1921,12 @@ mod tests {
         let keys = keys_of(2, 2000, false, 8);
         let km = KeyMetric::new(Metric::ConfigEuclidean, 1);
         let mut bulk = KdNeighbors::from_keys(km, 2, &keys[..2000]).unwrap();
+        let mut packed = KdNeighbors::packed_from_keys(km, 2, &keys[..2000]).unwrap();
         let mut lin = LinearNeighbors::new(km, 2);
         for id in 0..2000u32 {
             if id >= 1000 {
                 bulk.insert(&keys, id);
+                packed.insert(&keys, id);
             }
             lin.insert(&keys, id);
         }
@@ -1777,6 +1936,8 @@ mod tests {
             bulk.nearest(&keys, q, 10, Some(i), &mut a);
             lin.nearest(&keys, q, 10, Some(i), &mut b);
             assert_eq!(bits(&a), bits(&b));
+            packed.nearest(&keys, q, 10, Some(i), &mut a);
+            assert_eq!(bits(&a), bits(&b), "packed, then grown");
         }
     }
 
@@ -1814,7 +1975,7 @@ mod tests {
             .enumerate()
             .map(|(i, k)| (i as u32, k.try_into().unwrap()))
             .collect();
-        let part = Part::build_small(&mut recs);
+        let part = Part::build_small(&mut recs, Fill::Spare);
         let mut tree = KdNeighbors::new(km, K).unwrap();
         tree.len = recs.len();
         tree.in_tree = recs.len();

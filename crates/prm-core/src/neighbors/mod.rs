@@ -202,6 +202,19 @@ impl NeighborIndex {
         index
     }
 
+    /// [`from_keys`](Self::from_keys) for keys that are all there is: the k-d tree with full
+    /// buckets ([`KdNeighbors::packed_from_keys`]), the least memory.
+    pub fn packed_from_keys(metric: KeyMetric, key_len: usize, keys: &[f64]) -> Self {
+        match KdNeighbors::packed_from_keys(metric, key_len, keys) {
+            Some(kd) => NeighborIndex::Kd(kd),
+            None => {
+                let mut index = Self::from_keys(metric, key_len, keys);
+                index.shrink();
+                index
+            }
+        }
+    }
+
     /// Every id once in an order where nearby keys tend to be nearby ([`KdNeighbors::spatial_order`]);
     /// `None` for the linear scan.
     pub fn spatial_order(&self) -> Option<Vec<u32>> {
@@ -215,6 +228,15 @@ impl NeighborIndex {
     pub fn shrink(&mut self) {
         match self {
             NeighborIndex::Kd(i) => i.shrink(),
+            NeighborIndex::Linear(i) => i.shrink(),
+        }
+    }
+
+    /// Packs the index for keys that are done growing ([`KdNeighbors::pack`]; the linear
+    /// scan only gives back spare capacity). `keys` holds every stored id's key.
+    pub fn pack(&mut self, keys: &[f64]) {
+        match self {
+            NeighborIndex::Kd(i) => i.pack(keys),
             NeighborIndex::Linear(i) => i.shrink(),
         }
     }

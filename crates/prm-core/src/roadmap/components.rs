@@ -1,50 +1,57 @@
 //! Connected components of the roadmap: a union-find (disjoint sets) over node ids, with union
-//! by size and path halving (OMPL `disjointSets_`).
+//! by size and path halving (OMPL `disjointSets_`), one word per node.
 
-/// Disjoint sets over node ids `0..len`, growable.
+/// Marks a root in [`Components::link`]: the other 31 bits are the size of its set.
+const ROOT: u32 = 1 << 31;
+
+/// Disjoint sets over node ids `0..len`, growable, in one 4-byte word per id: a parent id,
+/// or for a root [`ROOT`] with the size of its set (so ids and sizes stay below 2³¹, which
+/// [`MAX_NODES`](super::MAX_NODES) guarantees). Half the memory of separate parent and size
+/// vectors, 4 bytes a node of the roadmap's budget.
 ///
 /// # Complexity
 /// `find` and `union` in amortised `O(α(n))`.
 #[derive(Clone, Debug, Default)]
 pub struct Components {
-    parent: Vec<u32>,
-    size: Vec<u32>,
+    link: Vec<u32>,
     count: usize,
 }
 
 impl Components {
     /// `n` singleton sets.
     pub fn new(n: usize) -> Self {
-        let mut c = Self::default();
-        for _ in 0..n {
-            c.push();
+        Self {
+            link: vec![ROOT | 1; n],
+            count: n,
         }
-        c
     }
 
     /// Adds a singleton set for the next id and returns that id.
     pub fn push(&mut self) -> u32 {
-        let id = self.parent.len() as u32;
-        self.parent.push(id);
-        self.size.push(1);
+        let id = self.link.len() as u32;
+        self.link.push(ROOT | 1);
         self.count += 1;
         id
     }
 
-    /// Gives back the spare capacity of the sets' vectors.
+    /// Gives back the spare capacity of the sets' vector.
     pub fn shrink(&mut self) {
-        self.parent.shrink_to_fit();
-        self.size.shrink_to_fit();
+        self.link.shrink_to_fit();
+    }
+
+    /// Heap memory held, in bytes.
+    pub fn memory_bytes(&self) -> usize {
+        self.link.capacity() * std::mem::size_of::<u32>()
     }
 
     /// Number of ids.
     pub fn len(&self) -> usize {
-        self.parent.len()
+        self.link.len()
     }
 
     /// Whether there are no ids.
     pub fn is_empty(&self) -> bool {
-        self.parent.is_empty()
+        self.link.is_empty()
     }
 
     /// Number of disjoint sets.
@@ -52,10 +59,11 @@ impl Components {
         self.count
     }
 
-    /// The representative of `x`'s set, without compressing paths (for `&self` callers).
+    /// The representative of `x`'s set, without compressing paths (for `&self` callers); `x`
+    /// itself when it is not an id.
     pub fn find(&self, mut x: u32) -> u32 {
-        while let Some(&p) = self.parent.get(x as usize) {
-            if p == x {
+        while let Some(&p) = self.link.get(x as usize) {
+            if p & ROOT != 0 {
                 return x;
             }
             x = p;
@@ -66,33 +74,39 @@ impl Components {
     /// The representative of `x`'s set, halving the path on the way.
     pub fn find_mut(&mut self, mut x: u32) -> u32 {
         loop {
-            let Some(&p) = self.parent.get(x as usize) else {
+            let Some(&p) = self.link.get(x as usize) else {
                 return x;
             };
-            if p == x {
+            if p & ROOT != 0 {
                 return x;
             }
-            let gp = self.parent[p as usize];
-            self.parent[x as usize] = gp;
+            let gp = self.link[p as usize];
+            if gp & ROOT != 0 {
+                return p;
+            }
+            self.link[x as usize] = gp;
             x = gp;
         }
     }
 
-    /// Merges the sets of `a` and `b`; returns whether they were different.
+    /// Merges the sets of `a` and `b` (the smaller set under the larger one, `a`'s on a
+    /// tie); returns whether they were different.
     pub fn union(&mut self, a: u32, b: u32) -> bool {
         let (ra, rb) = (self.find_mut(a), self.find_mut(b));
         if ra == rb || ra as usize >= self.len() || rb as usize >= self.len() {
             return false;
         }
-        let (big, small) = if self.size[ra as usize] >= self.size[rb as usize] {
-            (ra, rb)
-        } else {
-            (rb, ra)
-        };
-        self.parent[small as usize] = big;
-        self.size[big as usize] += self.size[small as usize];
+        let (sa, sb) = (self.root_size(ra), self.root_size(rb));
+        let (big, small) = if sa >= sb { (ra, rb) } else { (rb, ra) };
+        self.link[small as usize] = big;
+        self.link[big as usize] = ROOT | (sa + sb);
         self.count -= 1;
         true
+    }
+
+    /// The size of the set of root `r`.
+    fn root_size(&self, r: u32) -> u32 {
+        self.link[r as usize] & !ROOT
     }
 
     /// Whether `a` and `b` are in the same set.
@@ -100,10 +114,12 @@ impl Components {
         self.find(a) == self.find(b)
     }
 
-    /// Size of `x`'s set.
+    /// Size of `x`'s set (0 when `x` is not an id).
     pub fn size_of(&self, x: u32) -> usize {
         let r = self.find(x);
-        self.size.get(r as usize).map_or(0, |&s| s as usize)
+        self.link
+            .get(r as usize)
+            .map_or(0, |&s| (s & !ROOT) as usize)
     }
 
     /// Every set as a list of ids in increasing order; sets sorted largest first, ties by
@@ -115,7 +131,7 @@ impl Components {
             let r = self.find(id) as usize;
             if slot[r] == u32::MAX {
                 slot[r] = groups.len() as u32;
-                groups.push(Vec::with_capacity(self.size[r] as usize));
+                groups.push(Vec::with_capacity(self.root_size(r as u32) as usize));
             }
             groups[slot[r] as usize].push(id);
         }
@@ -143,5 +159,51 @@ mod tests {
         assert_eq!(c.groups(), vec![vec![0, 3, 5], vec![1, 4], vec![2]]);
         let id = c.push();
         assert_eq!((id, c.count()), (6, 4));
+    }
+
+    /// Against a plain labelling (every id carries its set's label, relabelled on a merge):
+    /// counts, sizes, `same` and the groups after random unions.
+    #[test]
+    fn matches_a_plain_labelling() {
+        let n = 300u32;
+        let mut c = Components::new(n as usize);
+        let mut label: Vec<u32> = (0..n).collect();
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 33) % u64::from(n)) as u32
+        };
+        for step in 0..400 {
+            let (a, b) = (next(), next());
+            let (la, lb) = (label[a as usize], label[b as usize]);
+            assert_eq!(c.union(a, b), la != lb, "step {step}");
+            for l in label.iter_mut().filter(|l| **l == lb) {
+                *l = la;
+            }
+            if step % 40 == 0 {
+                let sets = {
+                    let mut l = label.clone();
+                    l.sort_unstable();
+                    l.dedup();
+                    l.len()
+                };
+                assert_eq!(c.count(), sets);
+                for x in 0..n {
+                    let size = label.iter().filter(|&&l| l == label[x as usize]).count();
+                    assert_eq!(c.size_of(x), size);
+                    let y = next();
+                    assert_eq!(c.same(x, y), label[x as usize] == label[y as usize]);
+                }
+            }
+        }
+        let groups = c.groups();
+        assert_eq!(groups.iter().map(Vec::len).sum::<usize>(), n as usize);
+        for g in &groups {
+            assert!(g.iter().all(|&x| label[x as usize] == label[g[0] as usize]));
+        }
+        assert_eq!(c.size_of(n), 0);
+        assert_eq!(c.memory_bytes(), c.link.capacity() * 4);
     }
 }

@@ -81,8 +81,10 @@ impl std::fmt::Display for NodeId {
     }
 }
 
-/// The largest number of nodes a roadmap may hold.
-pub const MAX_NODES: u64 = (u32::MAX - 1) as u64;
+/// The largest number of nodes a roadmap may hold: 2³¹ − 1 (node ids are `u32`, and the
+/// union-find of the components keeps an id or a set size in 31 bits; a roadmap this big
+/// would take about 600 GB).
+pub const MAX_NODES: u64 = (1 << 31) - 1;
 
 /// What is known about an edge's motion.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -668,7 +670,7 @@ impl Roadmap {
             + self.weights.as_ref().map_or(0, |w| w.capacity() * f)
             + self.search.get().map_or(0, SearchIndex::memory_bytes)
             + self.pending.memory_bytes();
-        let comps = self.components.len() * 8;
+        let comps = self.components.memory_bytes();
         let states = self.edge_states.capacity() + self.node_states.capacity();
         let tree = self.index.memory_bytes();
         nodes + graph + comps + states + tree
@@ -1009,7 +1011,7 @@ impl Roadmap {
         let (index, lengths_exact, components) = {
             let index_keys: &[f64] = if workspace { &parts.keys } else { &parts.nodes };
             let (edges, states) = (&edges, &edge_states);
-            let build_index = || NeighborIndex::from_keys(key_metric, key_len, index_keys);
+            let build_index = || NeighborIndex::packed_from_keys(key_metric, key_len, index_keys);
             let keys: &[f64] = index_keys;
             let given = &parts.edges;
             let check_lengths = || {
@@ -1060,8 +1062,9 @@ impl Roadmap {
         Ok(roadmap)
     }
 
-    /// Gives back the spare capacity of the growing vectors (after a build or enhancement
-    /// round, so that memory is what the roadmap holds, not what its vectors reserved).
+    /// Gives back the spare capacity of the growing vectors and packs the neighbour index
+    /// (after a build or enhancement round, so that memory is what the roadmap holds, not
+    /// what its vectors reserved).
     pub(crate) fn shrink(&mut self) {
         self.configs.shrink_to_fit();
         self.keys.shrink_to_fit();
@@ -1072,7 +1075,14 @@ impl Roadmap {
         self.edge_states.shrink_to_fit();
         self.node_states.shrink_to_fit();
         self.components.shrink();
-        self.index.shrink();
+        // the neighbour index is rebuilt with full buckets (the build and enhancement rounds
+        // leave them half to three quarters full: about 10 bytes a 2-D node)
+        let keys = if self.key_metric.metric().needs_workspace() {
+            &self.keys
+        } else {
+            &self.configs
+        };
+        self.index.pack(keys);
     }
 
     /// Recomputes the edge counts by state.
