@@ -227,6 +227,8 @@ pub struct KdNeighbors {
     depth: u32,
     /// `in_tree` at the last balanced rebuild.
     rebuilt_at: usize,
+    /// Whether the tree is as [`pack`](Self::pack) leaves it (no insertion since).
+    packed: bool,
 }
 
 impl KdNeighbors {
@@ -249,6 +251,7 @@ impl KdNeighbors {
             unindexed: Vec::new(),
             depth: 0,
             rebuilt_at: 0,
+            packed: false,
         })
     }
 
@@ -298,6 +301,7 @@ impl KdNeighbors {
     pub fn packed_from_keys(metric: KeyMetric, key_len: usize, keys: &[f64]) -> Option<Self> {
         let mut tree = Self::from_keys_with(metric, key_len, keys, Fill::Full)?;
         tree.shrink();
+        tree.packed = true;
         Some(tree)
     }
 
@@ -472,8 +476,8 @@ impl KdNeighbors {
         self.rebuild_with(all_keys, Fill::Spare);
     }
 
-    /// Rebuilds the tree with full buckets and gives back spare capacity, for a tree that is
-    /// done growing: about 10 bytes a 2-D key less than a tree grown by insertions or built
+    /// Rebuilds the tree with full buckets and gives back spare capacity (nothing to do when
+    /// nothing was inserted since the last packing), for a tree that is done growing: about 10 bytes a 2-D key less than a tree grown by insertions or built
     /// with room for them (buckets half to three quarters full). `keys` holds every stored
     /// id's key, as for the queries. Answers are unchanged (every answer is exact); later
     /// insertions work as usual, splitting the full buckets they reach.
@@ -483,6 +487,9 @@ impl KdNeighbors {
     /// thread count.
     pub fn pack(&mut self, keys: &[f64]) {
         let n = self.len;
+        if self.packed {
+            return;
+        }
         if self.in_tree <= BUCKET {
             // one bucket at most: nothing to gain
         } else if self.in_tree == n && self.duplicates.is_empty() && keys.len() >= n * self.key_len
@@ -499,6 +506,7 @@ impl KdNeighbors {
             self.rebuild_with(keys, Fill::Full);
         }
         self.shrink();
+        self.packed = true;
     }
 
     fn rebuild_with(&mut self, all_keys: &[f64], fill: Fill) {
@@ -1575,6 +1583,7 @@ impl NearestNeighbors for KdNeighbors {
 
     fn insert(&mut self, keys: &[f64], id: u32) {
         self.len += 1;
+        self.packed = false;
         let key = key_of(keys, self.key_len, id);
         if key.len() != self.key_len || !key.iter().all(|v| v.is_finite()) {
             self.unindexed.push(id);
@@ -1840,6 +1849,21 @@ mod tests {
             }
             grown.pack(&keys);
             assert_eq!(grown.bucket_len.len(), buckets, "dim {dim}, n {n}");
+            // a packed tree that grew is packed again (and one that did not is left alone)
+            let half = &keys[..n / 2 * dim];
+            let mut regrown = KdNeighbors::packed_from_keys(km, dim, half).unwrap();
+            let before = regrown.bucket_len.len();
+            regrown.pack(half);
+            assert_eq!(regrown.bucket_len.len(), before);
+            for id in (n / 2) as u32..n as u32 {
+                regrown.insert(&keys, id);
+            }
+            if n >= 1000 {
+                // insertions split full buckets into half-full ones
+                assert!(regrown.bucket_len.len() > allowed, "dim {dim}, n {n}");
+            }
+            regrown.pack(&keys);
+            assert_eq!(regrown.bucket_len.len(), buckets, "dim {dim}, n {n}");
         }
     }
 

@@ -352,14 +352,14 @@ impl Roadmap {
                 .zip(configs.chunks(dof))
                 .for_each(one);
         }
-        for _ in 0..m {
-            self.components.push();
-        }
+        self.components.extend(m);
         self.node_states.resize(first + m, NodeState::Valid);
         let total = first + m;
         if m * BULK_SHARE >= total {
             let keys = if workspace { &self.keys } else { &self.configs };
-            self.index = NeighborIndex::from_keys(self.key_metric, self.key_len, keys);
+            // built packed: a build's nodes all come in this round, and packing it again
+            // when the build finishes is then free
+            self.index = NeighborIndex::packed_from_keys(self.key_metric, self.key_len, keys);
         } else {
             let keys = if workspace { &self.keys } else { &self.configs };
             for id in first..total {
@@ -386,7 +386,13 @@ impl Roadmap {
         let mut attempts = 0u64;
         let mut batch_q = Vec::new();
         let mut batch_valid = Vec::new();
-        let cap = (wanted / 50).max(256) as u64;
+        // at most a tenth of the wanted nodes' attempts per batch: each batch is one parallel
+        // region, and on this kind of machine (a virtual one) a worker that slept between
+        // regions takes up to about 0.1 ms to wake; with a fiftieth, the first build of a
+        // process spent 17 ms instead of 11 drawing 10^5 maze nodes on two threads
+        // (docs/benchmarks.md, "Tenth session"). A tenth still reports progress and sees a
+        // stop ten times a phase.
+        let cap = (wanted / 10).max(256) as u64;
         while found.len() < wanted * dof && attempts < max_attempts {
             if reporter.tick((found.len() / dof) as u64, termination) {
                 break;

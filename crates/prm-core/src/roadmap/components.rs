@@ -34,6 +34,12 @@ impl Components {
         id
     }
 
+    /// Adds `n` singleton sets for the next `n` ids.
+    pub fn extend(&mut self, n: usize) {
+        self.link.resize(self.link.len() + n, ROOT | 1);
+        self.count += n;
+    }
+
     /// Gives back the spare capacity of the sets' vector.
     pub fn shrink(&mut self) {
         self.link.shrink_to_fit();
@@ -159,6 +165,9 @@ mod tests {
         assert_eq!(c.groups(), vec![vec![0, 3, 5], vec![1, 4], vec![2]]);
         let id = c.push();
         assert_eq!((id, c.count()), (6, 4));
+        c.extend(3);
+        assert_eq!((c.len(), c.count(), c.size_of(8)), (10, 7, 1));
+        assert!(c.union(8, 6) && c.same(6, 8) && !c.same(7, 8));
     }
 
     /// Against a plain labelling (every id carries its set's label, relabelled on a merge):
