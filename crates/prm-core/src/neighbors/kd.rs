@@ -476,8 +476,9 @@ impl KdNeighbors {
         self.rebuild_with(all_keys, Fill::Spare);
     }
 
-    /// Rebuilds the tree with full buckets and gives back spare capacity (nothing to do when
-    /// nothing was inserted since the last packing), for a tree that is done growing: about 10 bytes a 2-D key less than a tree grown by insertions or built
+    /// Rebuilds the tree with full buckets and gives back spare capacity (no rebuild when
+    /// nothing was inserted since the last packing, or when at least 90 % of the buckets'
+    /// slots are in use), for a tree that is done growing: about 10 bytes a 2-D key less than a tree grown by insertions or built
     /// with room for them (buckets half to three quarters full). `keys` holds every stored
     /// id's key, as for the queries. Answers are unchanged (every answer is exact); later
     /// insertions work as usual, splitting the full buckets they reach.
@@ -490,8 +491,10 @@ impl KdNeighbors {
         if self.packed {
             return;
         }
-        if self.in_tree <= BUCKET {
-            // one bucket at most: nothing to gain
+        let slots = self.bucket_len.len() * BUCKET;
+        if self.in_tree <= BUCKET || self.in_tree * 10 >= slots * 9 {
+            // one bucket at most, or at least 90 % of the slots used (a packed tree that
+            // got a few insertions): too little to gain for a rebuild
         } else if self.in_tree == n && self.duplicates.is_empty() && keys.len() >= n * self.key_len
         {
             // every id `0..n` is in a bucket: built from the keys as they are, in parallel

@@ -40,9 +40,12 @@ const NODE_BLOCK: usize = 64;
 /// one segment are listed and checked while the neighbours of the next are searched.
 const SEGMENT: usize = 128 * NODE_BLOCK;
 
-/// New nodes at least this share of all nodes (1 / `BULK_SHARE`) make [`Roadmap::grow`]
-/// rebuild the neighbour index from all keys at once rather than insert them one by one.
-const BULK_SHARE: usize = 4;
+/// New nodes at least this share of all nodes (1 / `BULK_SHARE`) make [`Roadmap::grow`] and
+/// enhancement rebuild the neighbour index from all keys at once, packed, rather than insert
+/// them one by one (about 0.65 µs each, serial) and pack the tree when they finish: at 10⁵
+/// nodes, the tenth more that enhancement samples took 6.5 ms to insert and 8 ms to pack on
+/// one thread, against about 7 ms for the rebuild (parallel).
+const BULK_SHARE: usize = 16;
 
 /// What one [`Roadmap::grow`] call did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -317,7 +320,7 @@ impl Roadmap {
     /// [`push_node`](Self::push_node) for each in turn: keys are computed in parallel, and
     /// when the new nodes are at least a quarter of all nodes the neighbour index is rebuilt
     /// from all keys at once (in parallel; its answers do not depend on how it was filled).
-    fn push_nodes(&mut self, mut configs: Vec<f64>, distance: &Distance<'_>) {
+    pub(crate) fn push_nodes(&mut self, mut configs: Vec<f64>, distance: &Distance<'_>) {
         let dof = self.dof.max(1);
         let m = configs.len() / dof;
         if m == 0 {

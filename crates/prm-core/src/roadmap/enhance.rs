@@ -296,11 +296,14 @@ impl Roadmap {
     /// Cumulative weights `1 / (1 + degree)` of the nodes, 0 for an invalid node (in
     /// collision, or outside the bounds, after a scene change: nothing to connect).
     fn degree_weights(&self) -> Vec<f64> {
+        // (counted from the edge list: `degree` would lay the graph out for the search,
+        // 10-20 ms at 10^5 nodes, only for the nodes added next to undo it)
+        let degrees = self.degrees();
         let mut acc = 0.0;
         (0..self.node_count() as u32)
             .map(|i| {
                 if !self.node_invalid(i) {
-                    acc += 1.0 / (1.0 + self.degree(NodeId(i)) as f64);
+                    acc += 1.0 / (1.0 + f64::from(degrees[i as usize]));
                 }
                 acc
             })
@@ -414,10 +417,9 @@ impl Roadmap {
                 // nodes are dropped, so that no node is left without its connections
                 return;
             }
-            let mut ids = Vec::with_capacity(fresh.len() / dof);
-            for q in fresh.chunks_exact(dof) {
-                ids.push(self.push_node(q, &run.distance));
-            }
+            let first = self.node_count() as u32;
+            self.push_nodes(fresh, &run.distance);
+            let ids: Vec<u32> = (first..self.node_count() as u32).collect();
             run.report.nodes_added += ids.len();
             if !ids.is_empty() {
                 // neither the sample budget nor the deadline ends the connection of nodes

@@ -538,6 +538,27 @@ impl Roadmap {
         self.adjacency().degree(index.rank(id.0))
     }
 
+    /// Every node's [`degree`](Self::degree) (usable edges, a self-loop once), by node id,
+    /// counted from the edge list without laying the graph out for the search.
+    ///
+    /// # Complexity
+    /// `O(n + m)`.
+    pub(crate) fn degrees(&self) -> Vec<u32> {
+        let mut degrees = vec![0u32; self.node_count()];
+        for (i, e) in self.edges.iter().enumerate() {
+            // (as the search adjacency counts them: an edge without a state is usable)
+            if self.edge_states.get(i) == Some(&EdgeState::Invalid) {
+                continue;
+            }
+            for end in [e.a, e.b].iter().take(if e.a == e.b { 1 } else { 2 }) {
+                if let Some(d) = degrees.get_mut(*end as usize) {
+                    *d += 1;
+                }
+            }
+        }
+        degrees
+    }
+
     /// The index of the first edge between `a` and `b` (either direction, any state);
     /// `None` if there is none.
     ///
@@ -1374,5 +1395,42 @@ pub(crate) mod test_roadmaps {
             wall_free,
             &RoadmapOptions::default().with_samples(samples).with_k(k),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ConfigSpace, StraightLine, Termination, no_progress};
+
+    /// `degrees` (from the edge list) agrees with `degree` (from the search adjacency) on a
+    /// roadmap that keeps its rejected edges as invalid ones, which neither counts.
+    #[test]
+    fn degrees_count_what_the_search_adjacency_holds() {
+        let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.05).unwrap();
+        let free = test_roadmaps::wall_free;
+        let local = StraightLine::new(&space, &free);
+        let ctx = PlanningContext {
+            space: &space,
+            checker: &free,
+            local_planner: &local,
+            workspace: None,
+        };
+        let opts = RoadmapOptions::default().with_samples(400).with_k(8);
+        let r = Roadmap::build_with(
+            &ctx,
+            &opts,
+            RejectedEdges::Keep,
+            &Termination::none(),
+            &mut no_progress,
+        )
+        .unwrap();
+        assert!(r.edge_states().contains(&EdgeState::Invalid));
+        let degrees = r.degrees();
+        assert_eq!(degrees.len(), r.node_count());
+        for (i, &d) in degrees.iter().enumerate() {
+            assert_eq!(d as usize, r.degree(NodeId(i as u32)), "node {i}");
+        }
+        assert!(degrees.iter().any(|&d| d > 0));
     }
 }
