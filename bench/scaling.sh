@@ -32,6 +32,6 @@ speed = f"{float(one) / ms:.2f}" if one else "-"
 print(f"{n:>9} {t:>3} {ms:>12.1f} {ms * 1e6 / (n * math.log2(n)):>16.1f} {speed:>8} {mem / nodes:>11.1f} {edges:>10.0f} {mem / (200 * nodes + 16 * edges):>12.2f} {peak:>10}")
 open("/tmp/prm-scaling.one", "w").write(str(ms))
 PY
-    [ "$t" -eq 1 ] && one="$(cat /tmp/prm-scaling.one)"
+    if [ "$t" -eq 1 ]; then one="$(cat /tmp/prm-scaling.one)"; fi
   done
 done
