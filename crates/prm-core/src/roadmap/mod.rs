@@ -1363,8 +1363,8 @@ pub(crate) fn components_of(n: usize, edges: &[Edge], states: &[EdgeState]) -> C
 #[cfg(test)]
 pub(crate) mod test_roadmaps {
     use crate::{
-        ConfigSpace, PlanningContext, Roadmap, RoadmapOptions, StraightLine, Termination,
-        no_progress,
+        ConfigSpace, PlanningContext, RejectedEdges, Roadmap, RoadmapOptions, StraightLine,
+        Termination, no_progress,
     };
 
     /// Whether `q` is free of a wall at `4.5 < x < 5.5` with a gap at `4 < y < 6`.
@@ -1377,6 +1377,14 @@ pub(crate) mod test_roadmaps {
     where
         F: Fn(&[f64]) -> bool + Send + Sync,
     {
+        square_with(free, opts, RejectedEdges::Discard)
+    }
+
+    /// [`square`], keeping or discarding the rejected candidate edges.
+    pub(crate) fn square_with<F>(free: F, opts: &RoadmapOptions, rejected: RejectedEdges) -> Roadmap
+    where
+        F: Fn(&[f64]) -> bool + Send + Sync,
+    {
         let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.05).unwrap();
         let local = StraightLine::new(&space, &free);
         let ctx = PlanningContext {
@@ -1385,7 +1393,7 @@ pub(crate) mod test_roadmaps {
             local_planner: &local,
             workspace: None,
         };
-        Roadmap::build(&ctx, opts, &Termination::none(), &mut no_progress).unwrap()
+        Roadmap::build_with(&ctx, opts, rejected, &Termination::none(), &mut no_progress).unwrap()
     }
 
     /// `samples` nodes with `k` neighbours in `[0, 10]²` around the wall of [`wall_free`],
@@ -1401,30 +1409,13 @@ pub(crate) mod test_roadmaps {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{ConfigSpace, StraightLine, Termination, no_progress};
 
     /// `degrees` (from the edge list) agrees with `degree` (from the search adjacency) on a
     /// roadmap that keeps its rejected edges as invalid ones, which neither counts.
     #[test]
     fn degrees_count_what_the_search_adjacency_holds() {
-        let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.05).unwrap();
-        let free = test_roadmaps::wall_free;
-        let local = StraightLine::new(&space, &free);
-        let ctx = PlanningContext {
-            space: &space,
-            checker: &free,
-            local_planner: &local,
-            workspace: None,
-        };
         let opts = RoadmapOptions::default().with_samples(400).with_k(8);
-        let r = Roadmap::build_with(
-            &ctx,
-            &opts,
-            RejectedEdges::Keep,
-            &Termination::none(),
-            &mut no_progress,
-        )
-        .unwrap();
+        let r = test_roadmaps::square_with(test_roadmaps::wall_free, &opts, RejectedEdges::Keep);
         assert!(r.edge_states().contains(&EdgeState::Invalid));
         let degrees = r.degrees();
         assert_eq!(degrees.len(), r.node_count());
