@@ -133,6 +133,13 @@ pub fn unquoted(cell: &str) -> &str {
     }
 }
 
+/// Whether a CSV line's cells hold a number (finite or not: `inf` and `nan` count, so that a
+/// first line of them is refused as a row instead of skipped as a header). A first line
+/// without one is a header; the queries and the waypoint files share this rule.
+pub fn has_number(cells: &[&str]) -> bool {
+    cells.iter().any(|c| c.parse::<f64>().is_ok())
+}
+
 /// Parses a comma-separated list of finite numbers, naming `what` in the error.
 pub fn parse_numbers(what: &str, text: &str) -> Result<Vec<f64>, String> {
     let text = text.trim();

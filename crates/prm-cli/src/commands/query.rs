@@ -573,8 +573,7 @@ fn parse_queries(text: &str, origin: &str, scene: &Scene) -> CliResult<Vec<Query
             .iter()
             .map(|c| c.parse::<f64>().ok().filter(|v| v.is_finite()))
             .collect();
-        let number = |c: &&str| c.parse::<f64>().is_ok_and(f64::is_finite);
-        if first && cells.len() == 2 * dof && !cells.iter().any(number) {
+        if first && cells.len() == 2 * dof && !crate::args::has_number(&cells) {
             // a header line: a name per column, no number (a mistyped first query, with a
             // number in it or the wrong count, is an error below, not a skipped header)
             first = false;
@@ -643,9 +642,15 @@ mod tests {
             "{}",
             e.message
         );
-        // names that read as numbers but not finite ones are names
+        // `inf` and `nan` read as numbers (not finite ones), as in the waypoint files: a
+        // first line with them is a row, refused, not a header skipped
+        let e = parse_queries("inf,nan,x,y\n1,1,9,9\n", "q.csv", &scene()).unwrap_err();
         assert_eq!(
-            parse_queries("inf,nan,x,y\n1,1,9,9\n", "q.csv", &scene())
+            e.message,
+            "q.csv line 1, column 1: 'inf' is not a finite number"
+        );
+        assert_eq!(
+            parse_queries("x1,y1,x2,y2\n1,1,9,9\n", "q.csv", &scene())
                 .unwrap()
                 .len(),
             1

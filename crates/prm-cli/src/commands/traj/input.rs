@@ -138,7 +138,7 @@ pub fn parse_rows(text: &str, name: &str, what: &str) -> CliResult<Vec<(usize, V
         let parsed: Vec<Option<f64>> = cells.iter().map(|c| c.parse::<f64>().ok()).collect();
         if !seen_content {
             seen_content = true;
-            if parsed.iter().all(Option::is_none) {
+            if !crate::args::has_number(&cells) {
                 // a header line: names only (a first row with a number in it and a typo
                 // elsewhere is an error below, not a skipped header)
                 continue;
@@ -223,5 +223,8 @@ mod tests {
         assert_eq!(w, vec![vec![1.0, 2.0], vec![3.0, 4.0]]);
         let e = parse_rows("x,y\n", "p.csv", "poses").unwrap_err();
         assert_eq!(e.message, "p.csv has no poses");
+        // `inf` reads as a number, not a name (as in the queries file)
+        let e = parse_waypoints("inf,x\n0,0\n", "f.csv").unwrap_err();
+        assert_eq!(e.message, "f.csv line 1, column 1: 'inf' is not finite");
     }
 }
