@@ -141,7 +141,7 @@ pub enum BuildRoadmapError {
         /// Samples drawn.
         attempts: u64,
     },
-    /// The roadmap would exceed the node index range (`u32`).
+    /// The roadmap would exceed [`MAX_NODES`](crate::roadmap::MAX_NODES).
     #[error("the roadmap would have {nodes} nodes, more than the supported {max}")]
     TooManyNodes {
         /// Nodes requested.

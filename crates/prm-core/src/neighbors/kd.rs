@@ -69,8 +69,9 @@ const SLACK: f64 = 1e-12;
 enum Fill {
     /// At most 3/4 full (median splits): room for the insertions of a growing roadmap.
     Spare,
-    /// Full but for one bucket (each split leaves a whole number of buckets below it): the
-    /// least memory, for a tree that is done growing ([`KdNeighbors::pack`]).
+    /// Full but for one bucket below each node split at a sampled median, and more where
+    /// ties force a median split (each other split leaves a whole number of buckets below
+    /// it): the least memory, for a tree that is done growing ([`KdNeighbors::pack`]).
     Full,
 }
 
@@ -217,7 +218,8 @@ pub struct KdNeighbors {
     /// The buckets' keys, column by column.
     store: KeyStore,
     len: usize,
-    /// Ids stored in buckets.
+    /// Ids with finite keys: stored in buckets, or hanging off a stored id with an identical
+    /// key ([`duplicates`](Self::duplicates)).
     in_tree: usize,
     /// Ids whose key equals the key of a stored id, by that id.
     duplicates: HashMap<u32, Vec<u32>>,
@@ -229,6 +231,10 @@ pub struct KdNeighbors {
     rebuilt_at: usize,
     /// Whether the tree is as [`pack`](Self::pack) leaves it (no insertion since).
     packed: bool,
+    /// Whether the ids are exactly `0..len`, each once, as [`from_keys`](Self::from_keys)
+    /// makes them and a roadmap inserts them (what [`pack`](Self::pack)'s rebuild from the
+    /// keys alone relies on).
+    sequential: bool,
 }
 
 impl KdNeighbors {
@@ -252,6 +258,7 @@ impl KdNeighbors {
             depth: 0,
             rebuilt_at: 0,
             packed: false,
+            sequential: true,
         })
     }
 
@@ -296,8 +303,10 @@ impl KdNeighbors {
         Self::from_keys_with(metric, key_len, keys, Fill::Spare)
     }
 
-    /// [`from_keys`](Self::from_keys) with full buckets, for keys that are all there is: the
-    /// tree [`pack`](Self::pack) makes, in one build.
+    /// [`from_keys`](Self::from_keys) with full buckets, for keys that are all there is: what
+    /// [`pack`](Self::pack) makes of a tree filled with the same keys, in one build (the same
+    /// tree where `pack` rebuilds from the keys; a rebuild from the buckets reads the keys in
+    /// another order and may split differently, with the same answers).
     pub fn packed_from_keys(metric: KeyMetric, key_len: usize, keys: &[f64]) -> Option<Self> {
         let mut tree = Self::from_keys_with(metric, key_len, keys, Fill::Full)?;
         tree.shrink();
@@ -478,9 +487,10 @@ impl KdNeighbors {
 
     /// Rebuilds the tree with full buckets and gives back spare capacity (no rebuild when
     /// nothing was inserted since the last packing, or when at least 90 % of the buckets'
-    /// slots are in use), for a tree that is done growing: about 10 bytes a 2-D key less than a tree grown by insertions or built
-    /// with room for them (buckets half to three quarters full). `keys` holds every stored
-    /// id's key, as for the queries. Answers are unchanged (every answer is exact); later
+    /// slots are in use), for a tree that is done growing: about 10 bytes a 2-D key less than
+    /// a tree grown by insertions or built with room for them (buckets half to three
+    /// quarters full). `keys` holds every stored id's key, as for the queries (where it does
+    /// not, the tree is left as it is). Answers are unchanged (every answer is exact); later
     /// insertions work as usual, splitting the full buckets they reach.
     ///
     /// # Complexity
@@ -495,7 +505,10 @@ impl KdNeighbors {
         if self.in_tree <= BUCKET || self.in_tree * 10 >= slots * 9 {
             // one bucket at most, or at least 90 % of the slots used (a packed tree that
             // got a few insertions): too little to gain for a rebuild
-        } else if self.in_tree == n && self.duplicates.is_empty() && keys.len() >= n * self.key_len
+        } else if self.sequential
+            && self.in_tree == n
+            && self.duplicates.is_empty()
+            && keys.len() >= n * self.key_len
         {
             // every id `0..n` is in a bucket: built from the keys as they are, in parallel
             self.nodes.clear();
@@ -518,8 +531,14 @@ impl KdNeighbors {
         let mut keys = Vec::with_capacity(self.in_tree * kl);
         for b in 0..self.bucket_len.len() {
             for &id in &self.bucket_ids[b * BUCKET..b * BUCKET + self.bucket_len[b] as usize] {
+                let key = key_of(all_keys, kl, id);
+                if key.len() != kl {
+                    // `all_keys` does not hold every stored id's key (a broken contract):
+                    // the tree is kept as it is rather than rebuilt from misaligned keys
+                    return;
+                }
                 ids.push(id);
-                keys.extend_from_slice(key_of(all_keys, kl, id));
+                keys.extend_from_slice(key);
             }
         }
         self.nodes.clear();
@@ -1585,6 +1604,7 @@ impl NearestNeighbors for KdNeighbors {
     }
 
     fn insert(&mut self, keys: &[f64], id: u32) {
+        self.sequential &= id as usize == self.len;
         self.len += 1;
         self.packed = false;
         let key = key_of(keys, self.key_len, id);
@@ -1815,6 +1835,35 @@ mod tests {
         }
     }
 
+    /// The buckets of a packed tree of `n` random keys below `4 * SAMPLE` records a node.
+    fn few_buckets(n: usize) -> usize {
+        n.div_ceil(BUCKET)
+    }
+
+    /// Ids inserted out of order (or with gaps) are packed from their buckets, not taken
+    /// for `0..n`: the answers stay exact.
+    #[test]
+    fn packing_ids_inserted_out_of_order_stays_exact() {
+        let km = KeyMetric::new(Metric::ConfigEuclidean, 1);
+        let keys = keys_of(2, 3000, false, 21);
+        let mut tree = KdNeighbors::new(km, 2).unwrap();
+        let mut lin = LinearNeighbors::new(km, 2);
+        // every other id, backwards: 2998, 2996, ..., 0
+        for id in (0..3000u32).rev().step_by(2).map(|i| i - 1) {
+            tree.insert(&keys, id);
+            lin.insert(&keys, id);
+        }
+        tree.pack(&keys);
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        for i in (0..3000u32).step_by(41) {
+            let q = &keys[i as usize * 2..i as usize * 2 + 2];
+            tree.nearest(&keys, q, 10, None, &mut a);
+            lin.nearest(&keys, q, 10, None, &mut b);
+            assert_eq!(a, b, "query {i}");
+            assert!(a.iter().all(|n| n.id % 2 == 0));
+        }
+    }
+
     #[test]
     fn packed_trees_fill_their_buckets() {
         let km = KeyMetric::new(Metric::ConfigEuclidean, 1);
@@ -1867,6 +1916,20 @@ mod tests {
             }
             regrown.pack(&keys);
             assert_eq!(regrown.bucket_len.len(), buckets, "dim {dim}, n {n}");
+            // a packed tree with a few insertions (90 % of its slots still in use) is left as
+            // it is (each insertion into a full bucket splits it: five are under 10 % of the
+            // slots from about 5,000 keys)
+            if n >= 5000 {
+                let most = &keys[..(n - 5) * dim];
+                let mut few = KdNeighbors::packed_from_keys(km, dim, most).unwrap();
+                for id in (n - 5) as u32..n as u32 {
+                    few.insert(&keys, id);
+                }
+                let grown_to = few.bucket_len.len();
+                assert!(grown_to > few_buckets(n - 5), "dim {dim}, n {n}");
+                few.pack(&keys);
+                assert_eq!(few.bucket_len.len(), grown_to, "dim {dim}, n {n}");
+            }
         }
     }
 
@@ -1996,13 +2059,13 @@ mod tests {
     }
 
     /// The tree of `keys` built by [`Part::build_small`] alone (no upper parts).
-    fn built_in_place<const K: usize>(km: KeyMetric, keys: &[f64]) -> KdNeighbors {
+    fn built_in_place<const K: usize>(km: KeyMetric, keys: &[f64], fill: Fill) -> KdNeighbors {
         let mut recs: Vec<(u32, [f64; K])> = keys
             .chunks_exact(K)
             .enumerate()
             .map(|(i, k)| (i as u32, k.try_into().unwrap()))
             .collect();
-        let part = Part::build_small(&mut recs, Fill::Spare);
+        let part = Part::build_small(&mut recs, fill);
         let mut tree = KdNeighbors::new(km, K).unwrap();
         tree.len = recs.len();
         tree.in_tree = recs.len();
@@ -2027,10 +2090,16 @@ mod tests {
             // f32 offsets in the buckets (F32_FROM)
             (7, keys_of(7, 9_000, false, 34)),
         ];
-        for (dim, keys) in &cases {
+        for ((dim, keys), fill) in cases
+            .iter()
+            .flat_map(|c| [(c, Fill::Spare), (c, Fill::Full)])
+        {
             let dim = *dim;
             let km = KeyMetric::new(Metric::ConfigEuclidean, 1);
-            let build = || KdNeighbors::from_keys(km, dim, keys).unwrap();
+            let build = || match fill {
+                Fill::Spare => KdNeighbors::from_keys(km, dim, keys).unwrap(),
+                Fill::Full => KdNeighbors::packed_from_keys(km, dim, keys).unwrap(),
+            };
             let tree = build();
             assert_eq!(layout(&tree), layout(&build()));
             #[cfg(feature = "rayon")]
@@ -2045,9 +2114,9 @@ mod tests {
             }
             // the same tree as one built in place, without parts
             let small = match dim {
-                2 => built_in_place::<2>(km, keys),
-                3 => built_in_place::<3>(km, keys),
-                _ => built_in_place::<7>(km, keys),
+                2 => built_in_place::<2>(km, keys, fill),
+                3 => built_in_place::<3>(km, keys, fill),
+                _ => built_in_place::<7>(km, keys, fill),
             };
             assert_eq!(small.spatial_order(), tree.spatial_order());
             assert_eq!(small.depth, tree.depth);
@@ -2061,7 +2130,7 @@ mod tests {
                 let q = &keys[i as usize * dim..(i as usize + 1) * dim];
                 tree.nearest(keys, q, 10, Some(i), &mut a);
                 lin.nearest(keys, q, 10, Some(i), &mut b);
-                assert_eq!(a, b, "dim {dim}");
+                assert_eq!(a, b, "dim {dim}, {fill:?}");
             }
         }
     }

@@ -318,8 +318,9 @@ impl Roadmap {
 
     /// Adds the nodes of `configs` (`dof` values each, not connected), like
     /// [`push_node`](Self::push_node) for each in turn: keys are computed in parallel, and
-    /// when the new nodes are at least a quarter of all nodes the neighbour index is rebuilt
-    /// from all keys at once (in parallel; its answers do not depend on how it was filled).
+    /// when the new nodes are at least a sixteenth of all nodes ([`BULK_SHARE`]) the
+    /// neighbour index is rebuilt from all keys at once, packed (in parallel; its answers do
+    /// not depend on how it was filled), else they are inserted one by one.
     pub(crate) fn push_nodes(&mut self, mut configs: Vec<f64>, distance: &Distance<'_>) {
         let dof = self.dof.max(1);
         let m = configs.len() / dof;

@@ -5,8 +5,9 @@
 const ROOT: u32 = 1 << 31;
 
 /// Disjoint sets over node ids `0..len`, growable, in one 4-byte word per id: a parent id,
-/// or for a root [`ROOT`] with the size of its set (so ids and sizes stay below 2³¹, which
-/// [`MAX_NODES`](super::MAX_NODES) guarantees). Half the memory of separate parent and size
+/// or for a root [`ROOT`] with the size of its set, so at most 2³¹ − 1 ids
+/// ([`MAX_NODES`](super::MAX_NODES), which every way of adding nodes to a roadmap checks);
+/// more are a logic error (checked in debug builds). Half the memory of separate parent and size
 /// vectors, 4 bytes a node of the roadmap's budget.
 ///
 /// # Complexity
@@ -20,6 +21,7 @@ pub struct Components {
 impl Components {
     /// `n` singleton sets.
     pub fn new(n: usize) -> Self {
+        debug_assert!(n <= (ROOT - 1) as usize, "more than 2^31 - 1 ids");
         Self {
             link: vec![ROOT | 1; n],
             count: n,
@@ -28,6 +30,7 @@ impl Components {
 
     /// Adds a singleton set for the next id and returns that id.
     pub fn push(&mut self) -> u32 {
+        debug_assert!(self.link.len() < ROOT as usize, "more than 2^31 - 1 ids");
         let id = self.link.len() as u32;
         self.link.push(ROOT | 1);
         self.count += 1;
@@ -36,6 +39,10 @@ impl Components {
 
     /// Adds `n` singleton sets for the next `n` ids.
     pub fn extend(&mut self, n: usize) {
+        debug_assert!(
+            self.link.len() + n <= (ROOT - 1) as usize,
+            "more than 2^31 - 1 ids"
+        );
         self.link.resize(self.link.len() + n, ROOT | 1);
         self.count += n;
     }

@@ -117,6 +117,13 @@ impl Roadmap {
         let n = self.node_count();
         let random_count = (options.random_fraction * n as f64).ceil() as usize;
         let near_count = (options.near_node_fraction * n as f64).ceil() as usize;
+        let most = n as u64 + near_count as u64;
+        if most > super::MAX_NODES {
+            return Err(BuildRoadmapError::TooManyNodes {
+                nodes: most,
+                max: super::MAX_NODES,
+            });
+        }
         let total = (self.component_count() + random_count + near_count) as u64;
         let mut run = Run {
             ctx,
@@ -264,7 +271,10 @@ impl Roadmap {
             run.report.rpp_attempts += 1;
             let from = self.node(NodeId(u)).to_vec();
             let to = self.node(NodeId(v)).to_vec();
-            if let Some(poly) = rpp(run, &from, &to) {
+            if let Some(poly) = rpp(run, &from, &to).filter(|p| {
+                (self.node_count() + p.len() / self.dof.max(1)) as u64 <= super::MAX_NODES
+            }) {
+                // (a polyline whose nodes would pass MAX_NODES is not kept)
                 run.report.rpp_successes += 1;
                 let dof = self.dof;
                 let mut prev = u;

@@ -1096,8 +1096,9 @@ impl Roadmap {
         self.edge_states.shrink_to_fit();
         self.node_states.shrink_to_fit();
         self.components.shrink();
-        // the neighbour index is rebuilt with full buckets (the build and enhancement rounds
-        // leave them half to three quarters full: about 10 bytes a 2-D node)
+        // the neighbour index is packed: rebuilt with full buckets where nodes were inserted
+        // one by one (which leaves them half to three quarters full: about 10 bytes a 2-D
+        // node); a tree built packed, or with a few insertions, is left as it is
         let keys = if self.key_metric.metric().needs_workspace() {
             &self.keys
         } else {
@@ -1423,5 +1424,12 @@ mod tests {
             assert_eq!(d as usize, r.degree(NodeId(i as u32)), "node {i}");
         }
         assert!(degrees.iter().any(|&d| d > 0));
+        // a self-loop counts once, as in the adjacency
+        let mut parts = r.to_parts();
+        parts.edges.push((3, 3, 0.0));
+        parts.edge_states.push(EdgeState::Valid);
+        let looped = Roadmap::from_parts(parts).unwrap();
+        assert_eq!(looped.degrees()[3], degrees[3] + 1);
+        assert_eq!(looped.degree(NodeId(3)), degrees[3] as usize + 1);
     }
 }
