@@ -5,7 +5,7 @@
 const ROOT: u32 = 1 << 31;
 
 /// Disjoint sets over node ids `0..len`, growable, in one 4-byte word per id: a parent id,
-/// or for a root [`ROOT`] with the size of its set, so at most 2³¹ − 1 ids
+/// or for a root a flag bit with the size of its set, so at most 2³¹ − 1 ids
 /// ([`MAX_NODES`](super::MAX_NODES), which every way of adding nodes to a roadmap checks);
 /// more are a logic error (checked in debug builds). Half the memory of separate parent and size
 /// vectors, 4 bytes a node of the roadmap's budget.
