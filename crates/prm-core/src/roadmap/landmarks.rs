@@ -33,10 +33,17 @@
 //! the metric near each other in memory, see `search.rs`); [`distance`](Landmarks::distance)
 //! takes node ids and the file holds the table node-major.
 //!
-//! Landmarks are chosen by farthest-point selection inside each component: the first is the
-//! node farthest (in graph distance) from the component's smallest id, each next one the node
-//! whose nearest landmark is farthest (ties: smallest id). The choice and the table depend
-//! only on the graph, never on the search order or the thread count.
+//! Landmarks are chosen by farthest-point selection inside each component, two at a time so
+//! that their Dijkstra runs go in parallel: the first of a pair is the node whose nearest
+//! landmark so far is farthest in graph distance (at the start: the node farthest from the
+//! component's smallest id), the second the node whose distance to the nearest landmark so
+//! far, or (by the metric, standing in for the graph distance the first's run has not given
+//! yet) to the first, is largest; ties go to the smallest id. One after the other, as before
+//! the tenth session, each landmark waited for the last one's run: a 10⁵-node maze table took
+//! 0.55-0.57 s on two threads, 0.38-0.51 s now, and A* with the new table does the same work
+//! on 200 maze queries and 10 % less on random narrow-passage queries (docs/benchmarks.md,
+//! "Tenth session"). The choice and the table depend only on the graph, never on the search
+//! order or the thread count.
 //!
 //! A table computed by the roadmap has [`DEFAULT_LANDMARKS`] per component up to three
 //! dimensions and [`HIGH_DIMENSION_LANDMARKS`] above ([`landmarks_for`]); a table loaded from
@@ -76,6 +83,17 @@ pub fn landmarks_for(dof: usize) -> usize {
         HIGH_DIMENSION_LANDMARKS
     } else {
         DEFAULT_LANDMARKS
+    }
+}
+
+/// Runs `a` and `b`, in parallel with the `rayon` feature.
+fn join(a: impl FnOnce() + Send, b: impl FnOnce() + Send) {
+    #[cfg(feature = "rayon")]
+    rayon::join(a, b);
+    #[cfg(not(feature = "rayon"))]
+    {
+        a();
+        b();
     }
 }
 
@@ -168,12 +186,16 @@ impl Landmarks {
         drop(of_root);
         let mut dist = vec![0f32; n * count];
         let mut d = vec![f64::INFINITY; n];
+        let mut d2 = vec![f64::INFINITY; n];
         let mut nearest = vec![f64::INFINITY; n];
         let mut heap = BinaryHeap::new();
+        let mut heap2 = BinaryHeap::new();
         graph.dijkstra(&first, &mut d, &mut heap);
         nearest.copy_from_slice(&d);
         let mut sources = first.clone();
-        for j in 0..count {
+        let mut partners = first.clone();
+        let mut j = 0;
+        while j < count {
             // the farthest node of each component from the landmarks chosen so far
             let mut best = vec![f64::NEG_INFINITY; first.len()];
             for v in 0..n as u32 {
@@ -185,14 +207,44 @@ impl Landmarks {
                     sources[c] = s;
                 }
             }
-            graph.dijkstra(&sources, &mut d, &mut heap);
-            for v in 0..n {
-                let x = if d[v].is_finite() { d[v] } else { 0.0 };
-                dist[v * count + j] = x as f32;
-                if j == 0 || x < nearest[v] {
-                    nearest[v] = x;
+            let paired = j + 1 < count;
+            if paired {
+                // and a partner run at the same time: the farthest from the landmarks so far
+                // and, by the metric (a cheap stand-in for the graph distance that the run
+                // from `sources` will give), from the one just chosen
+                let mut far = vec![f64::NEG_INFINITY; first.len()];
+                let metric = index.metric();
+                for v in 0..n as u32 {
+                    let c = label[v as usize] as usize;
+                    let s = index.rank(v);
+                    let x = nearest[s as usize];
+                    if !x.is_finite() {
+                        continue;
+                    }
+                    let y = x.min(metric.distance(index.key(s), index.key(sources[c])));
+                    if y > far[c] {
+                        far[c] = y;
+                        partners[c] = s;
+                    }
+                }
+                join(
+                    || graph.dijkstra(&sources, &mut d, &mut heap),
+                    || graph.dijkstra(&partners, &mut d2, &mut heap2),
+                );
+            } else {
+                graph.dijkstra(&sources, &mut d, &mut heap);
+            }
+            let runs: &[&[f64]] = if paired { &[&d, &d2] } else { &[&d] };
+            for (i, run) in runs.iter().enumerate() {
+                for v in 0..n {
+                    let x = if run[v].is_finite() { run[v] } else { 0.0 };
+                    dist[v * count + j + i] = x as f32;
+                    if j + i == 0 || x < nearest[v] {
+                        nearest[v] = x;
+                    }
                 }
             }
+            j += runs.len();
         }
         let (step, q) = quantise(&dist);
         Self {
