@@ -244,7 +244,7 @@ pub fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Sen
         None => Ok(f()),
         Some(0) => Err(CliError::input("--threads is 0, but it must be at least 1")),
         Some(n) if n > max_threads() => Err(CliError::input(format!(
-            "--threads {n} is more than this machine can use: at most {} ({MAX_THREADS_PER_CORE} per core; the result does not depend on the count)",
+            "--threads {n} is more than prm runs: at most {} ({MAX_THREADS_PER_CORE} per core, and never fewer than 64; the result does not depend on the count)",
             max_threads()
         ))),
         Some(n) => {
@@ -377,7 +377,7 @@ pub fn save_roadmap(
             text.as_bytes(),
             roadmap_meta(resolution, edge_check).as_bytes(),
         )
-        .map_err(|e| CliError::input(format!("cannot write {}: {e}", path.display())))
+        .map_err(|e| CliError::input(format!("{}: {e}", path.display())))
 }
 
 /// What a roadmap's query index is (see `prm query --index`): made or declined, with how

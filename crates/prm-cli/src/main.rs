@@ -86,17 +86,57 @@ fn run(cli: Cli) -> Result<(), CliError> {
     }
 }
 
+/// The command line's grammar: every command and subcommand takes negative numbers as
+/// values (`--threads -1` reaches the value check, which says what is wrong with it, instead
+/// of being taken for an unknown flag).
+fn grammar() -> clap::Command {
+    fn negatives(c: clap::Command) -> clap::Command {
+        c.allow_negative_numbers(true).mut_subcommands(negatives)
+    }
+    negatives(<Cli as clap::CommandFactory>::command())
+}
+
+/// A parse error as one line: clap's first paragraph (the error and, for missing
+/// arguments, their names) without its `error: ` prefix; its usage and tips are left to
+/// `--help`.
+fn one_line(e: &clap::Error) -> String {
+    let text = e.render().to_string();
+    let first: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.is_empty())
+        .collect();
+    let joined = first.join(" ");
+    let message = joined.strip_prefix("error:").unwrap_or(&joined).trim();
+    format!("{message} (see --help)")
+}
+
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let parsed = grammar()
+        .try_get_matches()
+        .and_then(|m| <Cli as clap::FromArgMatches>::from_arg_matches(&m));
+    let cli = match parsed {
         Ok(cli) => cli,
         Err(e) => {
             use clap::error::ErrorKind;
-            let code = match e.kind() {
-                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => EXIT_OK,
-                _ => EXIT_BAD_INPUT,
+            return match e.kind() {
+                ErrorKind::DisplayHelp
+                | ErrorKind::DisplayVersion
+                | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+                    let _ = e.print();
+                    ExitCode::from(
+                        if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                            EXIT_BAD_INPUT
+                        } else {
+                            EXIT_OK
+                        },
+                    )
+                }
+                _ => {
+                    errln!("prm: {}", one_line(&e));
+                    ExitCode::from(EXIT_BAD_INPUT)
+                }
             };
-            let _ = e.print();
-            return ExitCode::from(code);
         }
     };
     let result = run(cli);

@@ -124,7 +124,44 @@ pub fn check_output(flag: &str, path: &Path) -> CliResult {
             path.display()
         )));
     }
+    // a file can be made in the folder (as the atomic write will, next to the output): a
+    // folder without write permission, or one like /proc, is found before the work
+    let probe = dir.join(format!(".prm-check-{}", std::process::id()));
+    match std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+    {
+        Ok(_) => {
+            let _ = std::fs::remove_file(&probe);
+        }
+        // (a left-over probe of a process with the same id: the folder is writable)
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
+        Err(e) => {
+            return Err(CliError::input(format!(
+                "{flag} {}: no file can be made in the folder {} ({})",
+                path.display(),
+                dir.display(),
+                crate::output::io_reason(&e)
+            )));
+        }
+    }
     Ok(())
+}
+
+/// An I/O error's cause in words, without the `(os error N)` suffix.
+pub fn io_reason(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
+        std::io::ErrorKind::ReadOnlyFilesystem => "read-only file system".to_string(),
+        _ => {
+            let text = e.to_string();
+            match text.find(" (os error") {
+                Some(i) => text[..i].to_lowercase(),
+                None => text,
+            }
+        }
+    }
 }
 
 /// The folder `path` is written in (`.` for a bare file name).

@@ -21,13 +21,17 @@ use std::time::{Duration, Instant};
 
 use clap::Args;
 use prm_core::{
-    PlanOptions, QueryIndex, QueryIndexDeclined, QueryOutcome, Roadmap, Termination, no_progress,
+    EdgeChecking, PlanOptions, QueryIndex, QueryIndexDeclined, QueryOutcome, RejectedEdges,
+    Roadmap, Termination, no_progress,
 };
 use serde_json::{Value, json};
 
 use crate::args::{PlannerFlags, QueryFlags};
 use crate::error::{CliError, CliResult};
 use crate::job::{self, LoadedScene};
+
+/// Most runs `--repeat` asks for (each is a whole build: more is a mistake, not a benchmark).
+const MAX_REPEAT: usize = 10_000;
 
 /// Most times one run's query is repeated.
 pub const QUERY_REPEATS: usize = 21;
@@ -111,14 +115,25 @@ struct Stats {
 impl Stats {
     /// `None` for no values.
     fn of(values: impl IntoIterator<Item = f64>) -> Option<Self> {
+        Self::of_with(values, false)
+    }
+
+    /// [`of`](Self::of) for counts (nodes, edges, components, checks, bytes): the median of
+    /// an even number of runs is the lower middle one, a count some run had (not 1.5
+    /// components).
+    fn of_counts(values: impl IntoIterator<Item = f64>) -> Option<Self> {
+        Self::of_with(values, true)
+    }
+
+    fn of_with(values: impl IntoIterator<Item = f64>, counts: bool) -> Option<Self> {
         let mut v: Vec<f64> = values.into_iter().collect();
         if v.is_empty() {
             return None;
         }
         v.sort_by(f64::total_cmp);
         let n = v.len();
-        let median = if n % 2 == 1 {
-            v[n / 2]
+        let median = if n % 2 == 1 || counts {
+            v[(n - 1) / 2]
         } else {
             0.5 * (v[n / 2 - 1] + v[n / 2])
         };
@@ -147,6 +162,12 @@ fn total_checks(loaded: &LoadedScene) -> u64 {
 pub fn run(args: BenchArgs) -> CliResult {
     if args.repeat == 0 {
         return Err(CliError::input("--repeat is 0, but it must be at least 1"));
+    }
+    if args.repeat > MAX_REPEAT {
+        return Err(CliError::input(format!(
+            "--repeat is {}, but it must be at most {MAX_REPEAT}",
+            args.repeat
+        )));
     }
     let loaded = job::load_scene_for(&args.scene, &args.planner)?;
     let options = job::plan_options(&loaded.scene, &args.planner, !args.no_smooth)?;
@@ -232,8 +253,14 @@ fn one_run(
     };
     loaded.checkers.checker().reset_checks();
     let t = Instant::now();
-    let mut roadmap = Roadmap::build(&ctx, &roadmap_options, &termination, &mut no_progress)
-        .map_err(|e| fail(&e))?;
+    let (mut roadmap, grown) = Roadmap::build_reporting(
+        &ctx,
+        &roadmap_options,
+        (RejectedEdges::Discard, EdgeChecking::Eager),
+        &termination,
+        &mut no_progress,
+    )
+    .map_err(|e| fail(&e))?;
     run.build = t.elapsed();
     run.build_checks = total_checks(loaded);
     run.build_nodes = roadmap.node_count();
@@ -246,7 +273,7 @@ fn one_run(
         .map_err(|e| fail(&e))?;
     run.enhance = t.elapsed();
     run.enhance_checks = total_checks(loaded);
-    run.stopped = e.stopped.map(|s| s.to_string());
+    run.stopped = grown.stopped.or(e.stopped).map(|s| s.to_string());
 
     run.nodes = roadmap.node_count();
     run.edges = roadmap.edge_count();
@@ -299,7 +326,12 @@ fn one_run(
             _ => run.found = Some(false),
         }
     }
-    // after the queries: with the search index and landmark table they built
+    // the roadmap ready for queries, whatever this run's query needed (a straight-line
+    // answer lays out nothing): search layout, adjacency, and the query index or the
+    // landmark table
+    if run.index_made.is_none() {
+        let _ = roadmap.landmarks();
+    }
     run.memory_bytes = roadmap.memory_bytes();
     Ok(run)
 }
@@ -341,6 +373,28 @@ fn connection_name(options: &PlanOptions) -> String {
     }
 }
 
+/// `x` to six significant digits for the settings line (the JSON keeps every digit):
+/// `0.0141421` for a resolution of `0.01414213562373095`.
+fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return x.to_string();
+    }
+    let digits = 6 - (x.abs().log10().floor() as i32 + 1);
+    let scale = 10f64.powi(digits.clamp(-300, 300));
+    let r = (x * scale).round() / scale;
+    if r.is_finite() {
+        r.to_string()
+    } else {
+        x.to_string()
+    }
+}
+
+/// How arm motions are checked, for an arm (point robots' motions are always exact).
+fn arm_edge_check(loaded: &LoadedScene) -> Option<prm_scene::ArmEdgeCheck> {
+    matches!(loaded.scene.robot(), prm_scene::Robot::PlanarArm(_))
+        .then(|| loaded.checkers.checker().edge_check())
+}
+
 fn bench_json(
     loaded: &LoadedScene,
     options: &PlanOptions,
@@ -350,7 +404,8 @@ fn bench_json(
     smooth: bool,
 ) -> Value {
     let opt = |s: Option<Stats>| s.map_or(Value::Null, Stats::json);
-    let median_of = |f: &dyn Fn(&Run) -> f64| Stats::of(runs.iter().map(f)).map(|s| s.median);
+    let median_of =
+        |f: &dyn Fn(&Run) -> f64| Stats::of_counts(runs.iter().map(f)).map(|s| s.median);
     let nodes = median_of(&|r| r.nodes as f64).unwrap_or(0.0);
     let edges = median_of(&|r| r.edges as f64).unwrap_or(0.0);
     let memory = median_of(&|r| r.memory_bytes as f64).unwrap_or(0.0);
@@ -389,6 +444,8 @@ fn bench_json(
         "connection": connection_name(options),
         "connect": connect_name(options),
         "metric": options.roadmap.metric.to_string(),
+        "sampler": options.roadmap.sampler.name(),
+        "edge_check": arm_edge_check(loaded).map(|c| c.to_string()),
         "resolution": loaded.checkers.context().space.resolution(),
         "threads": threads,
         "repeat": runs.len(),
@@ -405,21 +462,21 @@ fn bench_json(
         "query_index": {
             "asked": runs.iter().any(|r| r.index.is_some()),
             "made": runs.iter().filter(|r| r.index_made.is_some()).count(),
-            "shortcuts": opt(Stats::of(runs.iter().filter_map(|r| r.index_made.map(|i| i.shortcuts as f64)))),
+            "shortcuts": opt(Stats::of_counts(runs.iter().filter_map(|r| r.index_made.map(|i| i.shortcuts as f64)))),
         },
         "roadmap": {
-            "build_nodes": opt(Stats::of(runs.iter().map(|r| r.build_nodes as f64))),
-            "build_edges": opt(Stats::of(runs.iter().map(|r| r.build_edges as f64))),
-            "nodes": opt(Stats::of(runs.iter().map(|r| r.nodes as f64))),
-            "edges": opt(Stats::of(runs.iter().map(|r| r.edges as f64))),
-            "components": opt(Stats::of(runs.iter().map(|r| r.components as f64))),
+            "build_nodes": opt(Stats::of_counts(runs.iter().map(|r| r.build_nodes as f64))),
+            "build_edges": opt(Stats::of_counts(runs.iter().map(|r| r.build_edges as f64))),
+            "nodes": opt(Stats::of_counts(runs.iter().map(|r| r.nodes as f64))),
+            "edges": opt(Stats::of_counts(runs.iter().map(|r| r.edges as f64))),
+            "components": opt(Stats::of_counts(runs.iter().map(|r| r.components as f64))),
         },
         "path_length": opt(Stats::of(runs.iter().filter_map(|r| r.smooth_length.or(r.raw_length)))),
         "raw_path_length": opt(Stats::of(runs.iter().filter_map(|r| r.raw_length))),
         "found": runs.iter().filter(|r| r.found == Some(true)).count(),
         "collision_checks": {
-            "build": opt(Stats::of(runs.iter().map(|r| r.build_checks as f64))),
-            "enhance": opt(Stats::of(runs.iter().map(|r| r.enhance_checks as f64))),
+            "build": opt(Stats::of_counts(runs.iter().map(|r| r.build_checks as f64))),
+            "enhance": opt(Stats::of_counts(runs.iter().map(|r| r.enhance_checks as f64))),
             "build_per_second": rate(runs, |r| r.build_checks, |r| r.build),
             "enhance_per_second": rate(runs, |r| r.enhance_checks, |r| r.enhance),
         },
@@ -451,12 +508,14 @@ fn print_table(
         loaded.scene.obstacles().len()
     );
     outln!(
-        "settings   {} samples, {}, connect {}, metric {}, resolution {}, {} thread{}, {} run{} (seeds {first}..={last})",
+        "settings   {} samples, {}, connect {}, metric {}, sampler {}, resolution {}{}, {} thread{}, {} run{} (seeds {first}..={last})",
         options.roadmap.samples,
         connection_name(options),
         connect_name(options),
         options.roadmap.metric,
-        space.resolution(),
+        options.roadmap.sampler.name(),
+        short(space.resolution()),
+        arm_edge_check(loaded).map_or_else(String::new, |c| format!(", {c} arm motions")),
         threads,
         if threads == 1 { "" } else { "s" },
         runs.len(),
@@ -486,7 +545,8 @@ fn print_table(
     if runs.iter().any(|r| r.index.is_some()) {
         row("index", stats_ms(runs, |r| r.index));
     }
-    let med = |f: &dyn Fn(&Run) -> f64| Stats::of(runs.iter().map(f)).map_or(0.0, |s| s.median);
+    let med =
+        |f: &dyn Fn(&Run) -> f64| Stats::of_counts(runs.iter().map(f)).map_or(0.0, |s| s.median);
     let nodes = med(&|r| r.nodes as f64);
     let edges = med(&|r| r.edges as f64);
     let memory = med(&|r| r.memory_bytes as f64);
@@ -520,7 +580,7 @@ fn print_table(
     );
     if runs.iter().any(|r| r.index.is_some()) {
         let made: Vec<&QueryIndex> = runs.iter().filter_map(|r| r.index_made.as_ref()).collect();
-        match Stats::of(made.iter().map(|i| i.shortcuts as f64)) {
+        match Stats::of_counts(made.iter().map(|i| i.shortcuts as f64)) {
             Some(s) if made.len() == runs.len() => outln!(
                 "index      contraction hierarchy in every run, {:.0} shortcuts (median); queries search it",
                 s.median
@@ -563,5 +623,18 @@ mod tests {
         let s = Stats::of([4.0, 1.0, 2.0, 3.0]).unwrap();
         assert_eq!(s.median, 2.5);
         assert!(Stats::of([]).is_none());
+        // counts: a value some run had
+        let s = Stats::of_counts([4.0, 1.0, 2.0, 3.0]).unwrap();
+        assert_eq!((s.median, s.min, s.max), (2.0, 1.0, 4.0));
+        assert_eq!(Stats::of_counts([2.0, 1.0]).unwrap().median, 1.0);
+    }
+
+    #[test]
+    fn short_numbers_for_the_settings_line() {
+        assert_eq!(short(0.01414213562373095), "0.0141421");
+        assert_eq!(short(0.01), "0.01");
+        assert_eq!(short(0.5), "0.5");
+        assert_eq!(short(1234567.0), "1234570");
+        assert_eq!(short(0.0), "0");
     }
 }

@@ -119,6 +119,18 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
     // (what the growth and the enhancement said: a deadline passed during a last connection
     // that was not cut stopped nothing)
     bar.finish();
+    if roadmap.node_count() == 0 {
+        // an empty roadmap answers nothing: a file that was there is kept
+        let why = stopped.map_or_else(
+            || "no valid configuration was found".to_string(),
+            |s| format!("the build stopped before its first node ({s})"),
+        );
+        return Err(CliError::no_answer(format!(
+            "{}: {why}, so {} was not written",
+            loaded.origin,
+            output.display()
+        )));
+    }
     let index = args.index.then(|| job::prepare_index(&roadmap));
     let t = Instant::now();
     let size = job::save_roadmap(&output, &roadmap, &loaded.scene, &loaded.checkers)?;
@@ -163,7 +175,11 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
         termination.max_samples = Some(saved.roadmap.samples_drawn().saturating_add(m));
     }
     let ctx = checkers.context();
-    let before = (saved.roadmap.node_count(), saved.roadmap.edge_count());
+    // (edges counted as the report counts them: valid and unchecked, the rejected apart)
+    let before = {
+        let c = saved.roadmap.edge_state_counts();
+        (saved.roadmap.node_count(), (c.valid + c.unchecked) as usize)
+    };
     let mut bar = ProgressReporter::new(extra >= 2000);
     let roadmap = &mut saved.roadmap;
     let t = Instant::now();

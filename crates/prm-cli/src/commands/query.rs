@@ -493,11 +493,15 @@ fn print_single(a: &Answer, ready: &Ready) {
     } else {
         String::new()
     };
+    // (nodes in an obstacle of a changed scene are counted apart, as `prm update` does)
+    let nodes = match r.invalid_node_count() {
+        0 => format!("{} nodes", r.node_count()),
+        k => format!("{} nodes ({k} invalid)", r.node_count()),
+    };
     outln!(
-        "roadmap    {} ({}): {} nodes, {} edges{invalid}, {} component{} (loaded in {:.1} ms)",
+        "roadmap    {} ({}): {nodes}, {} edges{invalid}, {} component{} (loaded in {:.1} ms)",
         ready.file.origin,
         job::human_bytes(ready.file.file_bytes),
-        r.node_count(),
         c.valid + c.unchecked,
         r.component_count(),
         if r.component_count() == 1 { "" } else { "s" },

@@ -225,3 +225,84 @@ fn query_index_is_timed_and_gives_the_same_paths() {
         "{text}"
     );
 }
+
+/// A benchmark record names what it measured (sampler, arm edge checks), a run stopped by
+/// the time limit says so, counts are a run's own (not 1.5 components) and memory is that of
+/// a roadmap ready for queries whether or not the query needed its search structures.
+#[test]
+fn records_name_their_settings_and_stops() {
+    let (v, code) = bench_json(&[
+        "scenes/arm2.toml",
+        "--samples",
+        "300",
+        "--repeat",
+        "2",
+        "--sampler",
+        "bridge",
+        "--edge-check",
+        "sampled",
+        "--no-smooth",
+    ]);
+    assert_eq!(code, 0, "{v}");
+    assert_eq!(v["sampler"], "bridge");
+    assert_eq!(v["edge_check"], "sampled");
+    for key in ["nodes", "edges", "components"] {
+        let m = v["roadmap"][key]["median"].as_f64().unwrap();
+        assert_eq!(m, m.round(), "{key}: {m}");
+    }
+    let (v, _) = bench_json(&["scenes/narrow-passage.toml", "--samples", "300"]);
+    assert!(
+        v["edge_check"].is_null(),
+        "a point robot's motions are exact: {v}"
+    );
+    // the same roadmap, a straight-line query or one across the passage: the same memory
+    let across = bench_json(&["scenes/narrow-passage.toml", "--repeat", "1"]).0;
+    let near = bench_json(&[
+        "scenes/narrow-passage.toml",
+        "--repeat",
+        "1",
+        "--start",
+        "1,1",
+        "--goal",
+        "1.5,1.5",
+    ])
+    .0;
+    assert_eq!(
+        across["memory"]["roadmap_bytes"], near["memory"]["roadmap_bytes"],
+        "{across} {near}"
+    );
+    let (v, code) = bench_json(&[
+        "scenes/narrow-passage.toml",
+        "--timeout",
+        "0.000001",
+        "--repeat",
+        "1",
+    ]);
+    assert_eq!(code, 0, "{v}");
+    assert_eq!(v["runs"][0]["stopped"], "the time limit was reached", "{v}");
+}
+
+#[test]
+fn repeat_and_threads_are_bounded_and_negative_values_are_one_sentence() {
+    for (args, needle) in [
+        (
+            vec!["--repeat", "99999999999"],
+            "--repeat is 99999999999, but it must be at most 10000",
+        ),
+        (
+            vec!["--threads", "-1"],
+            "invalid value '-1' for '--threads <N>'",
+        ),
+        (vec!["--k", "-1"], "invalid value '-1' for '--k <K>'"),
+        (vec!["--bogus"], "unexpected argument '--bogus' found"),
+    ] {
+        let mut all = vec!["bench", "scenes/narrow-passage.toml"];
+        all.extend_from_slice(&args);
+        let o = prm(&all);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let e = stderr(&o);
+        assert!(e.contains(needle), "{args:?}: {e}");
+        assert_eq!(e.trim().lines().count(), 1, "{args:?}: one sentence: {e}");
+        assert!(e.starts_with("prm: "), "{e}");
+    }
+}

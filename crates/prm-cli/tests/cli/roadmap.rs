@@ -884,3 +884,51 @@ fn edited_scene(dir: &tempfile::TempDir, scene: &str, name: &str, from: &str, to
     std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
     path.display().to_string()
 }
+
+/// A build stopped before its first node writes nothing (a good file stays) and exits 1; an
+/// output folder where no file can be made is refused before the work.
+#[test]
+fn an_empty_build_keeps_the_old_file_and_unwritable_folders_are_found_first() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = build(
+        &dir,
+        "scenes/maze.toml",
+        "good.roadmap",
+        &["--samples", "300"],
+    );
+    let before = std::fs::read(&good).unwrap();
+    let g = good.display().to_string();
+    let o = prm(&[
+        "build",
+        "scenes/maze.toml",
+        "--samples",
+        "10000",
+        "--timeout",
+        "0.000001",
+        "-o",
+        &g,
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("the build stopped before its first node (the time limit was reached)"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(std::fs::read(&good).unwrap(), before);
+    if Path::new("/proc").is_dir() {
+        let o = prm(&[
+            "build",
+            "scenes/maze.toml",
+            "--samples",
+            "300",
+            "-o",
+            "/proc/x.roadmap",
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("-o /proc/x.roadmap: no file can be made in the folder /proc"),
+            "{}",
+            stderr(&o)
+        );
+    }
+}
