@@ -42,7 +42,7 @@ pub struct PlannerFlags {
     pub connect: Option<String>,
 
     /// Stop growing the roadmap after drawing this many samples in all [default: the scene's
-    /// max_samples, else for plan 20 x samples, for build none; build --extend: none].
+    /// max_samples, else for plan and bench 20 x samples, for build none; build --extend: none].
     #[arg(long, value_name = "N")]
     pub max_samples: Option<u64>,
 

@@ -77,7 +77,10 @@ pub fn run(args: InfoArgs) -> CliResult {
                 "seed": o.seed,
                 "sampler": o.sampler.name(),
                 "resolution": resolution,
-                "edge_check": edge_check,
+                // (point robots' motions are checked exactly, whatever the file says)
+                "edge_check": edge_check
+                    .as_ref()
+                    .filter(|_| matches!(scene.robot(), prm_scene::Robot::PlanarArm(_))),
                 "checking": info.checking.name(),
                 "nodes": info.nodes,
                 "invalid_nodes": info.invalid_nodes,

@@ -64,6 +64,8 @@ fn build_then_info_then_query() {
     assert_eq!(v["format_version"], 1);
     assert_eq!(v["scene"], "narrow-passage");
     assert_eq!(v["robot"], "point");
+    // a point robot's motions are checked exactly: no arm edge-check mode
+    assert!(v["edge_check"].is_null(), "{v}");
     assert_eq!(v["dof"], 2);
     assert_eq!(v["samples"], 400);
     assert_eq!(v["metric"], "euclidean");
