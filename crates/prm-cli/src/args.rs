@@ -46,8 +46,8 @@ pub struct PlannerFlags {
     #[arg(long, value_name = "N")]
     pub max_samples: Option<u64>,
 
-    /// Stop growing the roadmap after this many seconds [default: the scene's timeout, else for
-    /// plan 10, for build and bench none; build --extend: none].
+    /// Stop growing the roadmap after this many seconds (inf: no limit) [default: the scene's
+    /// timeout, else for plan 10, for build and bench none; build --extend: none].
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub timeout: Option<f64>,
 

@@ -155,7 +155,8 @@ pub fn plan_options(scene: &Scene, flags: &PlannerFlags, smooth: bool) -> CliRes
         opts.max_samples = Some(m);
     }
     if let Some(t) = flags.timeout.or(file.timeout) {
-        if !(t.is_finite() && t > 0.0) {
+        // (`inf`, or a number too large for a float, is no time limit)
+        if t.is_nan() || t <= 0.0 {
             return Err(CliError::input(format!(
                 "--timeout is {t}, but it must be a positive number of seconds"
             )));

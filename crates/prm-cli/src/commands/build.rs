@@ -68,8 +68,9 @@ pub fn run(args: BuildArgs) -> CliResult {
 fn termination(timeout: Option<f64>) -> CliResult<Termination> {
     match timeout {
         None => Ok(Termination::none()),
-        // (a timeout beyond what a `Duration` holds, about 5.8e11 years, is no deadline)
-        Some(t) if t.is_finite() && t > 0.0 => {
+        // (a timeout beyond what a `Duration` holds, about 5.8e11 years, or `inf`, is no
+        // deadline)
+        Some(t) if t > 0.0 => {
             Ok(Duration::try_from_secs_f64(t)
                 .map_or_else(|_| Termination::none(), Termination::after))
         }

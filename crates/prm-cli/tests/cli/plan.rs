@@ -391,3 +391,22 @@ fn flags_that_shape_an_output_need_it() {
         "outputs written before a bad --size"
     );
 }
+
+/// `--timeout inf` (or a number too large for a float, such as 1e400) is no time limit; NaN
+/// and non-positive values are refused.
+#[test]
+fn an_infinite_timeout_is_no_limit() {
+    for t in ["inf", "1e400"] {
+        let o = prm(&["plan", "scenes/narrow-passage.toml", "--timeout", t]);
+        assert_eq!(o.status.code(), Some(0), "{t}: {}", stderr(&o));
+        assert!(stdout(&o).contains("1100 nodes"), "{t}: {}", stdout(&o));
+    }
+    for t in ["nan", "0", "-2"] {
+        let o = prm(&["plan", "scenes/narrow-passage.toml", "--timeout", t]);
+        assert_eq!(o.status.code(), Some(2), "{t}");
+        assert!(
+            stderr(&o).contains("must be a positive number of seconds"),
+            "{t}"
+        );
+    }
+}
