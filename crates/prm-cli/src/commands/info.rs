@@ -38,7 +38,11 @@ pub fn run(args: InfoArgs) -> CliResult {
         _ => json!(null),
     };
     let resolution = job::meta_resolution(&info.meta);
-    let edge_check = job::meta_edge_check(&info.meta).map(|c| c.to_string());
+    // how arm motions were checked (point robots' motions are checked exactly, whatever the
+    // file says)
+    let edge_check = job::meta_edge_check(&info.meta)
+        .filter(|_| matches!(scene.robot(), prm_scene::Robot::PlanarArm(_)))
+        .map(|c| c.to_string());
     let c = info.edge_states;
     let index = match info.query_index {
         Some(SavedIndex::Made {
@@ -77,10 +81,7 @@ pub fn run(args: InfoArgs) -> CliResult {
                 "seed": o.seed,
                 "sampler": o.sampler.name(),
                 "resolution": resolution,
-                // (point robots' motions are checked exactly, whatever the file says)
-                "edge_check": edge_check
-                    .as_ref()
-                    .filter(|_| matches!(scene.robot(), prm_scene::Robot::PlanarArm(_))),
+                "edge_check": edge_check,
                 "checking": info.checking.name(),
                 "nodes": info.nodes,
                 "invalid_nodes": info.invalid_nodes,
@@ -117,7 +118,6 @@ pub fn run(args: InfoArgs) -> CliResult {
         info.checking.name(),
         edge_check
             .as_ref()
-            .filter(|_| matches!(scene.robot(), prm_scene::Robot::PlanarArm(_)))
             .map_or_else(String::new, |c| format!(" ({c} arm motions)"))
     );
     outln!(

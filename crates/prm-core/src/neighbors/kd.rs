@@ -497,29 +497,24 @@ impl KdNeighbors {
     /// `O(n log n)`, in parallel with the `rayon` feature; the tree is the same for any
     /// thread count.
     pub fn pack(&mut self, keys: &[f64]) {
-        let n = self.len;
         if self.packed {
             return;
         }
+        // one bucket at most, or at least 90 % of the slots used (a packed tree that got a
+        // few insertions): too little to gain for a rebuild
         let slots = self.bucket_len.len() * BUCKET;
-        if self.in_tree <= BUCKET || self.in_tree * 10 >= slots * 9 {
-            // one bucket at most, or at least 90 % of the slots used (a packed tree that
-            // got a few insertions): too little to gain for a rebuild
-        } else if self.sequential
-            && self.in_tree == n
-            && self.duplicates.is_empty()
-            && keys.len() >= n * self.key_len
-        {
-            // every id `0..n` is in a bucket: built from the keys as they are, in parallel
-            self.nodes.clear();
-            self.bucket_len.clear();
-            self.bucket_ids.clear();
-            self.store = KeyStore::new(self.key_len);
-            self.depth = 0;
-            self.build_all(None, &keys[..n * self.key_len], Fill::Full);
-            self.rebuilt_at = self.in_tree;
-        } else {
-            self.rebuild_with(keys, Fill::Full);
+        if self.in_tree > BUCKET && self.in_tree * 10 < slots * 9 {
+            let n = self.len;
+            if self.sequential
+                && self.in_tree == n
+                && self.duplicates.is_empty()
+                && keys.len() >= n * self.key_len
+            {
+                // every id `0..n` is in a bucket: built from the keys as they are, in parallel
+                self.rebuild_from(None, &keys[..n * self.key_len], Fill::Full);
+            } else {
+                self.rebuild_with(keys, Fill::Full);
+            }
         }
         self.shrink();
         self.packed = true;
@@ -541,12 +536,18 @@ impl KdNeighbors {
                 keys.extend_from_slice(key);
             }
         }
+        self.rebuild_from(Some(&ids), &keys, fill);
+    }
+
+    /// Empties the tree's buckets and builds it again from `ids` (`None`: `0..n`) and their
+    /// keys, as [`build_all`](Self::build_all) does (duplicates and non-finite ids stay).
+    fn rebuild_from(&mut self, ids: Option<&[u32]>, keys: &[f64], fill: Fill) {
         self.nodes.clear();
         self.bucket_len.clear();
         self.bucket_ids.clear();
-        self.store = KeyStore::new(kl);
+        self.store = KeyStore::new(self.key_len);
         self.depth = 0;
-        self.build_all(Some(&ids), &keys, fill);
+        self.build_all(ids, keys, fill);
         self.rebuilt_at = self.in_tree;
     }
 
