@@ -310,7 +310,8 @@ pub fn write_scene_picture(
     what: &ScenePicture<'_>,
     size: Option<&str>,
 ) -> CliResult {
-    let format = Format::from_path(file).map_err(|e| CliError::input(e.to_string()))?;
+    let format =
+        Format::from_path(file).map_err(|e| CliError::input(format!("{}: {e}", file.display())))?;
     let drawing = scene_drawing(scene, what);
     let size = size_of(size, drawing.default_size())?;
     let bytes = render_scene(&drawing, format, size)
@@ -339,7 +340,8 @@ pub fn traj_plot(
 
 /// Renders and writes a trajectory plot (format by extension).
 pub fn write_traj_plot(file: &FsPath, plot: &TrajPlot, size: Option<&str>) -> CliResult {
-    let format = Format::from_path(file).map_err(|e| CliError::input(e.to_string()))?;
+    let format =
+        Format::from_path(file).map_err(|e| CliError::input(format!("{}: {e}", file.display())))?;
     let size = size_of(size, crate::render::DEFAULT_TRAJ_SIZE)?;
     let bytes = render_traj(plot, format, size)
         .map_err(|e| CliError::input(format!("drawing {}: {e}", file.display())))?;

@@ -112,8 +112,13 @@ pub fn check_output(flag: &str, path: &Path) -> CliResult {
     not_an_input(path)?;
     let dir = folder_of(path);
     if !dir.is_dir() {
+        let what = if dir.exists() {
+            "is not a folder"
+        } else {
+            "does not exist"
+        };
         return Err(CliError::input(format!(
-            "{flag} {}: the folder {} does not exist",
+            "{flag} {}: the folder {} {what}",
             path.display(),
             dir.display()
         )));

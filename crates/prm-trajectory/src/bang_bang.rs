@@ -134,12 +134,7 @@ pub(crate) fn fixed_time_phases(
     {
         return None;
     }
-    let f = |vp: f64| {
-        let t1 = (vp - v0).abs() / a;
-        let t3 = (vf - vp).abs() / a;
-        let tc = (t - t1 - t3).max(0.0);
-        0.5 * (v0 + vp) * t1 + vp * tc + 0.5 * (vp + vf) * t3
-    };
+    let f = |vp: f64| displacement(v0, vf, a, t, vp);
     let (flo, fhi) = (f(lo), f(hi));
     let tol = 1e-12 * (h.abs() + (v0.abs() + vf.abs() + vmax.min(a * t)) * t + 1e-300);
     if h < flo - tol || h > fhi + tol {
@@ -178,6 +173,66 @@ pub(crate) fn fixed_time_phases(
         ],
         vp,
     ))
+}
+
+/// Displacement of the three-phase profile of [`fixed_time_phases`] over `duration` with
+/// cruise velocity `vp` (ramps at full acceleration `a` from `v0` and to `vf`).
+fn displacement(v0: f64, vf: f64, a: f64, duration: f64, vp: f64) -> f64 {
+    let t1 = (vp - v0).abs() / a;
+    let t3 = (vf - vp).abs() / a;
+    let tc = (duration - t1 - t3).max(0.0);
+    0.5 * (v0 + vp) * t1 + vp * tc + 0.5 * (vp + vf) * t3
+}
+
+/// Where the durations at which a displacement `h` from `v0` to `vf` cannot be made in
+/// exactly that time end: a joint that must arrive moving may have durations above its
+/// minimum time with no profile (a move of 0.1 from 1 to 1 at `a = 1` is made in 0.0975 to
+/// 0.1026 s and in 3.897 s or more, not in between: it covers at least `T - T²/4` in `T`).
+///
+/// The least displacement over a duration `T` (cruise at the lowest velocity) first grows
+/// with `T`, then falls without bound, and the greatest first falls, then grows; so the
+/// durations that cover too much end where the least falls back to `h`, and those that
+/// cover too little where the greatest climbs back to it. Returns those durations (at
+/// which `h` is covered; `None` for a side without such a gap), for time synchronisation,
+/// which looks for the least common duration of several joints among them.
+pub(crate) fn gap_ends(h: f64, v0: f64, vf: f64, a: f64, vmax: f64) -> [Option<f64>; 2] {
+    let least = |t: f64| displacement(v0, vf, a, t, (-vmax).max(0.5 * (v0 + vf - a * t)));
+    let most = |t: f64| displacement(v0, vf, a, t, vmax.min(0.5 * (v0 + vf + a * t)));
+    let shortest = (v0 - vf).abs() / a;
+    // the least displacement peaks where its cruise velocity is zero, the greatest dips there
+    let least_peak = shortest.max((v0 + vf) / a);
+    let most_dip = shortest.max(-(v0 + vf) / a);
+    [
+        first_past(least_peak, |t| least(t) <= h),
+        first_past(most_dip, |t| most(t) >= h),
+    ]
+}
+
+/// The least `t >= from` with `ok(t)`, for an `ok` false up to some point and true after it
+/// (bracketed by doubling, then bisected to the side where it holds); `None` when it holds
+/// at `from` already or no finite bracket is found.
+fn first_past(from: f64, ok: impl Fn(f64) -> bool) -> Option<f64> {
+    if !from.is_finite() || ok(from) {
+        return None;
+    }
+    let (mut l, mut step) = (from, from.max(1e-9));
+    let mut r = from + step;
+    while !ok(r) {
+        l = r;
+        step *= 2.0;
+        r = from + step;
+        if !r.is_finite() {
+            return None;
+        }
+    }
+    for _ in 0..200 {
+        let m = 0.5 * (l + r);
+        if m <= l || m >= r {
+            break;
+        }
+        if ok(m) { r = m } else { l = m }
+    }
+    Some(r)
 }
 
 impl BangBang {

@@ -1,6 +1,6 @@
 //! [`JointTrajectory`]: one profile per joint, all starting and finishing together.
 
-use crate::bang_bang::BangBang;
+use crate::bang_bang::{self, BangBang};
 use crate::error::{TrajectoryError, finite, positive};
 use crate::piecewise::Piecewise;
 use crate::profile::{Extrema, JointState, Limits, Profile};
@@ -157,16 +157,18 @@ impl JointTrajectory {
     ///
     /// Each joint's minimum time is computed under its own limits
     /// ([`BangBang::with_velocities`]); the slowest sets the duration and the others are
-    /// re-timed according to `sync`.
+    /// re-timed according to `sync`. With time synchronisation and non-zero end velocities,
+    /// a joint may be unable to make some durations above its minimum time (it would have
+    /// to cover more, or less, than its move while arriving at its velocity): the duration
+    /// is then the least one every joint can make.
     ///
     /// # Errors
     /// As [`JointTrajectory::minimum_time`], plus [`TrajectoryError::VelocityAboveLimit`] (for
     /// a goal velocity above a joint's `vmax`) and [`TrajectoryError::DurationUnreachable`]
-    /// when a joint cannot be stretched to the common duration (time synchronisation with
-    /// non-zero velocities only).
+    /// when no common duration is found (rounding, with values far apart in magnitude).
     ///
     /// # Complexity
-    /// O(dof) closed forms, plus a 200-step bisection per joint for time synchronisation.
+    /// O(dof) closed forms, plus 200-step bisections per joint for time synchronisation.
     pub fn minimum_time_between(
         start: &[f64],
         start_velocity: &[f64],
@@ -457,6 +459,7 @@ fn time_synchronised(
     fastest: Vec<BangBang>,
     duration: f64,
 ) -> Result<JointTrajectory, TrajectoryError> {
+    let duration = common_duration(start, v0, goal, vf, limits, &fastest, duration);
     let mut joints = Vec::with_capacity(start.len());
     for (j, b) in fastest.into_iter().enumerate() {
         if duration <= 0.0 || b.duration() >= duration * (1.0 - 1e-12) {
@@ -471,6 +474,54 @@ fn time_synchronised(
         }
     }
     JointTrajectory::new(joints)
+}
+
+/// The least duration from `longest` (the slowest joint's minimum time) in which every joint
+/// can move in exactly that time: `longest` itself, or the end of a gap of durations some
+/// joint that must arrive moving cannot make (`bang_bang::gap_ends`), the first such end
+/// that every joint can make. `longest` when none is (the caller then reports the joint that
+/// cannot).
+fn common_duration(
+    start: &[f64],
+    v0: &[f64],
+    goal: &[f64],
+    vf: &[f64],
+    limits: &[Limits],
+    fastest: &[BangBang],
+    longest: f64,
+) -> f64 {
+    let makes = |j: usize, t: f64| {
+        fastest[j].duration() >= t * (1.0 - 1e-12)
+            || (start[j] == goal[j] && v0[j] == 0.0 && vf[j] == 0.0)
+            || bang_bang::fixed_time_phases(
+                goal[j] - start[j],
+                v0[j],
+                vf[j],
+                limits[j].amax,
+                limits[j].vmax,
+                t,
+            )
+            .is_some()
+    };
+    let all = |t: f64| (0..start.len()).all(|j| makes(j, t));
+    if longest <= 0.0 || all(longest) {
+        return longest;
+    }
+    let mut ends: Vec<f64> = (0..start.len())
+        .flat_map(|j| {
+            bang_bang::gap_ends(
+                goal[j] - start[j],
+                v0[j],
+                vf[j],
+                limits[j].amax,
+                limits[j].vmax,
+            )
+        })
+        .flatten()
+        .filter(|&t| t > longest)
+        .collect();
+    ends.sort_by(f64::total_cmp);
+    ends.into_iter().find(|&t| all(t)).unwrap_or(longest)
 }
 
 #[cfg(test)]

@@ -28,6 +28,13 @@ use crate::job::load_scene;
 /// Largest FK residual (position, and wrapped orientation) a reported solution may have.
 const RESIDUAL: f64 = 1e-9;
 
+/// Which solutions a caller of [`solve_pose`] takes (collision-free ones, say).
+pub type Accept<'a> = dyn Fn(&[f64]) -> bool + 'a;
+
+/// Restarts of the numeric solver when a solution must also be accepted by the caller
+/// (collision-free): a redundant arm reaches most poses in many postures, some of them free.
+pub const ACCEPTING_RESTARTS: usize = 255;
+
 /// Arguments of `prm ik`.
 #[derive(Debug, Args)]
 pub struct IkArgs {
@@ -78,6 +85,9 @@ pub enum Unreachable {
     TooFar {
         /// Distance from the base (to the wrist for a three-link pose).
         distance: f64,
+        /// Whether `distance` and `reach` are the wrist's (the pose less the last link) and
+        /// the first two links', for a three-link arm given an orientation.
+        wrist: bool,
         /// The largest reachable distance.
         reach: f64,
     },
@@ -85,6 +95,8 @@ pub enum Unreachable {
     TooNear {
         /// Distance from the base (to the wrist for a three-link pose).
         distance: f64,
+        /// As for [`Unreachable::TooFar`].
+        wrist: bool,
         /// The smallest reachable distance.
         inner: f64,
     },
@@ -100,6 +112,12 @@ pub enum Unreachable {
         /// Number of solutions ignoring the limits.
         candidates: usize,
     },
+    /// The closed form's solutions miss the pose by more than [`RESIDUAL`] in floating point
+    /// (none breaks a limit).
+    Imprecise {
+        /// Number of solutions.
+        candidates: usize,
+    },
     /// The numeric solver found no solution within the limits.
     NotFound {
         /// Attempts made.
@@ -112,15 +130,43 @@ pub enum Unreachable {
 impl fmt::Display for Unreachable {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Unreachable::TooFar { distance, reach } => write!(
+            Unreachable::TooFar {
+                distance,
+                reach,
+                wrist: false,
+            } => write!(
                 f,
                 "it is {} from the base, farther than the arm's reach {}",
                 short(*distance),
                 short(*reach)
             ),
-            Unreachable::TooNear { distance, inner } => write!(
+            Unreachable::TooFar {
+                distance,
+                reach,
+                wrist: true,
+            } => write!(
+                f,
+                "with the last link at that angle the wrist (the start of the last link) would be {} from the base, farther than the first two links reach ({})",
+                short(*distance),
+                short(*reach)
+            ),
+            Unreachable::TooNear {
+                distance,
+                inner,
+                wrist: false,
+            } => write!(
                 f,
                 "it is {} from the base, nearer than the folded arm comes ({})",
+                short(*distance),
+                short(*inner)
+            ),
+            Unreachable::TooNear {
+                distance,
+                inner,
+                wrist: true,
+            } => write!(
+                f,
+                "with the last link at that angle the wrist (the start of the last link) would be {} from the base, nearer than the first two links fold ({})",
                 short(*distance),
                 short(*inner)
             ),
@@ -143,6 +189,15 @@ impl fmt::Display for Unreachable {
             Unreachable::JointLimits { candidates } => write!(
                 f,
                 "all {candidates} solutions break the scene's joint limits"
+            ),
+            Unreachable::Imprecise { candidates } => write!(
+                f,
+                "the closed form's {} miss it by more than {RESIDUAL:e} in floating point",
+                if *candidates == 1 {
+                    "solution"
+                } else {
+                    "solutions"
+                }
             ),
             Unreachable::NotFound { attempts, seed } => write!(
                 f,
@@ -263,7 +318,10 @@ fn closed_form(
 ) -> CliResult<Option<Result<Vec<Vec<f64>>, Unreachable>>> {
     let links = arm.links();
     let base = arm.base();
-    let two = |sub: &PlanarArm, p: [f64; 2]| -> CliResult<Result<Vec<[f64; 2]>, Unreachable>> {
+    let two = |sub: &PlanarArm,
+               p: [f64; 2],
+               wrist: bool|
+     -> CliResult<Result<Vec<[f64; 2]>, Unreachable>> {
         match ik::two_link(sub, p).map_err(ik_error)? {
             Some([a, b]) => Ok(Ok(vec![a, b])),
             None => {
@@ -273,11 +331,13 @@ fn closed_form(
                     Unreachable::TooFar {
                         distance,
                         reach: l1 + l2,
+                        wrist,
                     }
                 } else {
                     Unreachable::TooNear {
                         distance,
                         inner: (l1 - l2).abs(),
+                        wrist,
                     }
                 }))
             }
@@ -301,11 +361,20 @@ fn closed_form(
         }
         return Ok(None);
     }
+    // a two-link arm of equal links folds onto its base, where the first joint is free: any
+    // orientation of the last link is reached there (the two branches fix the first joint)
+    if let ([l1, l2], [x, y, theta]) = (links, pose) {
+        let tiny = 1e-12 * (l1 + l2);
+        if (l1 - l2).abs() <= tiny && (x - base[0]).hypot(y - base[1]) <= tiny {
+            return Ok(Some(Ok(vec![vec![wrap(theta - PI), PI]])));
+        }
+    }
     match (links.len(), pose.len()) {
         (2, 2) => Ok(Some(
-            two(arm, [pose[0], pose[1]])?.map(|v| v.into_iter().map(|q| q.to_vec()).collect()),
+            two(arm, [pose[0], pose[1]], false)?
+                .map(|v| v.into_iter().map(|q| q.to_vec()).collect()),
         )),
-        (2, 3) => Ok(Some(two(arm, [pose[0], pose[1]])?.and_then(|v| {
+        (2, 3) => Ok(Some(two(arm, [pose[0], pose[1]], false)?.and_then(|v| {
             let all: Vec<Vec<f64>> = v.into_iter().map(|q| q.to_vec()).collect();
             let matching: Vec<Vec<f64>> = all
                 .iter()
@@ -333,7 +402,7 @@ fn closed_form(
                 .ok_or_else(|| CliError::input("inverse kinematics: the arm is malformed"))?;
             let (s, c) = pose[2].sin_cos();
             let wrist = [pose[0] - links[2] * c, pose[1] - links[2] * s];
-            Ok(Some(two(&sub, wrist)?.map(|v| {
+            Ok(Some(two(&sub, wrist, true)?.map(|v| {
                 v.into_iter()
                     .map(|q| vec![q[0], q[1], wrap(pose[2] - q[0] - q[1])])
                     .collect()
@@ -344,7 +413,10 @@ fn closed_form(
 }
 
 /// Every solution of `pose` (2 or 3 values) within `bounds`: both elbow branches in closed
-/// form where one exists, else one numeric solution from `near` (then seeded restarts).
+/// form where one exists, else one numeric solution from `near` (then seeded restarts). With
+/// `accept` (collision-free, say), the numeric solver looks for a solution it takes over
+/// [`ACCEPTING_RESTARTS`] restarts, and returns one it does not take only when it finds none
+/// (the closed form's solutions are all returned: the caller sorts them).
 /// Joint angles are shifted by multiples of 2π towards `near` where the bounds allow.
 ///
 /// # Returns
@@ -359,6 +431,7 @@ pub fn solve_pose(
     pose: &[f64],
     near: Option<&[f64]>,
     seed: u64,
+    accept: Option<&Accept<'_>>,
 ) -> CliResult<Result<Solutions, Unreachable>> {
     if let Some(n) = near
         && n.len() != arm.link_count()
@@ -380,24 +453,34 @@ pub fn solve_pose(
             Ok(raw) => raw,
             Err(reason) => return Ok(Err(reason)),
         };
-        let candidates = raw.len();
-        let mut configs: Vec<Vec<f64>> = Vec::new();
+        // one posture once: the two branches of a stretched or folded arm are the same
+        // angles modulo 2π (a folded elbow at π and at -π)
+        let mut distinct: Vec<Vec<f64>> = Vec::with_capacity(raw.len());
         for q in raw {
+            let same = |c: &Vec<f64>| c.iter().zip(&q).all(|(a, b)| wrap(a - b).abs() <= RESIDUAL);
+            if !distinct.iter().any(same) {
+                distinct.push(q);
+            }
+        }
+        let candidates = distinct.len();
+        let mut configs: Vec<Vec<f64>> = Vec::new();
+        let mut imprecise = 0;
+        for q in distinct {
             let Some(q) = fit_bounds(&q, bounds, near) else {
                 continue;
             };
             if residual(arm, &q, pose) > RESIDUAL {
+                imprecise += 1;
                 continue;
             }
-            let duplicate = configs
-                .iter()
-                .any(|c| c.iter().zip(&q).all(|(a, b)| (a - b).abs() <= RESIDUAL));
-            if !duplicate {
-                configs.push(q);
-            }
+            configs.push(q);
         }
         if configs.is_empty() {
-            return Ok(Err(Unreachable::JointLimits { candidates }));
+            return Ok(Err(if imprecise > 0 {
+                Unreachable::Imprecise { candidates }
+            } else {
+                Unreachable::JointLimits { candidates }
+            }));
         }
         return Ok(Ok(Solutions {
             configs,
@@ -411,7 +494,25 @@ pub fn solve_pose(
     };
     let options = IkOptions::with_seed(seed);
     let distance = (pose[0] - arm.base()[0]).hypot(pose[1] - arm.base()[1]);
-    match ik::solve(arm, bounds, target, near, &options).map_err(ik_error)? {
+    let acceptable = match accept {
+        Some(ok) => {
+            let more = IkOptions {
+                restarts: ACCEPTING_RESTARTS,
+                ..options
+            };
+            ik::solve_accepting(arm, bounds, target, near, &more, &mut |q| {
+                residual(arm, q, pose) <= RESIDUAL && ok(q)
+            })
+            .map_err(ik_error)?
+        }
+        None => None,
+    };
+    let found = match acceptable {
+        Some(q) => Some(q),
+        // (none accepted: a solution that is not, for the caller to report)
+        None => ik::solve(arm, bounds, target, near, &options).map_err(ik_error)?,
+    };
+    match found {
         Some(q) if residual(arm, &q, pose) <= RESIDUAL => Ok(Ok(Solutions {
             configs: vec![q],
             method: Method::Numeric,
@@ -419,10 +520,12 @@ pub fn solve_pose(
         _ if distance > arm.reach() => Ok(Err(Unreachable::TooFar {
             distance,
             reach: arm.reach(),
+            wrist: false,
         })),
         _ if distance < inner_reach(arm.links()) => Ok(Err(Unreachable::TooNear {
             distance,
             inner: inner_reach(arm.links()),
+            wrist: false,
         })),
         _ => Ok(Err(Unreachable::NotFound {
             attempts: options.restarts + 1,
@@ -483,7 +586,10 @@ pub fn run(args: IkArgs) -> CliResult {
         .scene
         .name()
         .map_or_else(|| loaded.origin.clone(), str::to_string);
-    let solutions = match solve_pose(arm, &bounds, &pose, near.as_deref(), args.seed)? {
+    let checker = args.check.then(|| loaded.checkers.checker());
+    let collision_free = |q: &[f64]| checker.is_none_or(|c| c.first_collision(q).is_none());
+    let accept: Option<&Accept<'_>> = args.check.then_some(&collision_free);
+    let solutions = match solve_pose(arm, &bounds, &pose, near.as_deref(), args.seed, accept)? {
         Ok(s) => s,
         Err(reason) => {
             let message = format!("pose {} is unreachable: {reason}", pose_text(&pose));
@@ -500,7 +606,6 @@ pub fn run(args: IkArgs) -> CliResult {
         }
     };
     // (configuration, what it hits) for every solution
-    let checker = args.check.then(|| loaded.checkers.checker());
     let marked: Vec<(Vec<f64>, Option<String>)> = solutions
         .configs
         .iter()
@@ -549,11 +654,21 @@ pub fn run(args: IkArgs) -> CliResult {
             .enumerate()
             .filter_map(|(i, (_, h))| h.as_ref().map(|h| format!("solution {} hits {h}", i + 1)))
             .collect();
-        return Err(CliError::no_answer(format!(
-            "pose {} has no collision-free solution: {}",
-            pose_text(&pose),
-            hits.join(", ")
-        )));
+        return Err(CliError::no_answer(match solutions.method {
+            Method::ClosedForm => format!(
+                "pose {} has no collision-free solution: {}",
+                pose_text(&pose),
+                hits.join(", ")
+            ),
+            // the numeric solver samples postures: none free among those it found
+            Method::Numeric => format!(
+                "found no collision-free solution of pose {} in {} attempts (seed {}; another --seed may find one): {}",
+                pose_text(&pose),
+                ACCEPTING_RESTARTS + 1,
+                args.seed,
+                hits.join(", ")
+            ),
+        }));
     }
     Ok(())
 }
@@ -620,16 +735,18 @@ mod tests {
     fn two_link_both_elbows_and_limits() {
         let a = arm(vec![1.0, 1.0]);
         let b = [[-PI, PI], [-3.0, 3.0]];
-        let s = solve_pose(&a, &b, &[1.0, 1.0], None, 0).unwrap().unwrap();
+        let s = solve_pose(&a, &b, &[1.0, 1.0], None, 0, None)
+            .unwrap()
+            .unwrap();
         assert_eq!(s.configs.len(), 2);
         assert_eq!(s.method, Method::ClosedForm);
         // elbow limited to one sign: only one branch is left
-        let one = solve_pose(&a, &[[-PI, PI], [0.0, 3.0]], &[1.0, 1.0], None, 0)
+        let one = solve_pose(&a, &[[-PI, PI], [0.0, 3.0]], &[1.0, 1.0], None, 0, None)
             .unwrap()
             .unwrap();
         assert_eq!(one.configs.len(), 1);
         assert!(one.configs[0][1] > 0.0);
-        let far = solve_pose(&a, &b, &[3.0, 0.0], None, 0)
+        let far = solve_pose(&a, &b, &[3.0, 0.0], None, 0, None)
             .unwrap()
             .unwrap_err();
         assert!(matches!(far, Unreachable::TooFar { .. }), "{far:?}");
@@ -640,7 +757,7 @@ mod tests {
     fn shifts_by_two_pi_towards_near() {
         let a = arm(vec![1.0, 1.0]);
         let b = [[-7.0, 7.0], [-3.0, 3.0]];
-        let s = solve_pose(&a, &b, &[-1.0, 0.0], Some(&[6.0, 0.5]), 0)
+        let s = solve_pose(&a, &b, &[-1.0, 0.0], Some(&[6.0, 0.5]), 0, None)
             .unwrap()
             .unwrap();
         let i = nearest(&s.configs, Some(&[6.0, 0.5]));
@@ -652,7 +769,7 @@ mod tests {
     fn three_link_pose_and_orientation() {
         let a = arm(vec![1.0, 1.0, 0.5]);
         let b = [[-PI, PI]; 3];
-        let s = solve_pose(&a, &b, &[1.2, 0.8, 0.3], None, 0)
+        let s = solve_pose(&a, &b, &[1.2, 0.8, 0.3], None, 0, None)
             .unwrap()
             .unwrap();
         assert_eq!(s.configs.len(), 2);
@@ -660,11 +777,11 @@ mod tests {
             assert!(residual(&a, q, &[1.2, 0.8, 0.3]) < 1e-12);
         }
         let two = arm(vec![1.0, 1.0]);
-        let e = solve_pose(&two, &[[-PI, PI]; 2], &[2.0, 0.0, 1.0], None, 0)
+        let e = solve_pose(&two, &[[-PI, PI]; 2], &[2.0, 0.0, 1.0], None, 0, None)
             .unwrap()
             .unwrap_err();
         assert!(matches!(e, Unreachable::Orientation { .. }));
-        let ok = solve_pose(&two, &[[-PI, PI]; 2], &[2.0, 0.0, 0.0], None, 0)
+        let ok = solve_pose(&two, &[[-PI, PI]; 2], &[2.0, 0.0, 0.0], None, 0, None)
             .unwrap()
             .unwrap();
         assert_eq!(ok.configs.len(), 1, "stretched: the branches coincide");
@@ -675,19 +792,19 @@ mod tests {
         let b = [[-3.1, 3.1]; 2];
         // the last link has no length: any elbow keeps the tip, the orientation picks it
         let short = arm(vec![1.0, 0.0]);
-        let s = solve_pose(&short, &b, &[1.0, 0.0, 0.5], None, 0)
+        let s = solve_pose(&short, &b, &[1.0, 0.0, 0.5], None, 0, None)
             .unwrap()
             .unwrap();
         assert!(residual(&short, &s.configs[0], &[1.0, 0.0, 0.5]) < 1e-9);
         // no length at all: the tip is the base, any orientation is reached
         let none = arm(vec![0.0, 0.0]);
-        let s = solve_pose(&none, &b, &[0.0, 0.0, 1.0], None, 0)
+        let s = solve_pose(&none, &b, &[0.0, 0.0, 1.0], None, 0, None)
             .unwrap()
             .unwrap();
         assert!(residual(&none, &s.configs[0], &[0.0, 0.0, 1.0]) < 1e-9);
         // the first link has no length: the tip's direction is the last link's
         let first = arm(vec![0.0, 1.0]);
-        let e = solve_pose(&first, &b, &[0.0, 1.0, 0.3], None, 0)
+        let e = solve_pose(&first, &b, &[0.0, 1.0, 0.3], None, 0, None)
             .unwrap()
             .unwrap_err();
         assert!(
@@ -696,11 +813,11 @@ mod tests {
         );
         // position only, the free joint limited: a solution inside the limits is found
         let limited = [[-3.1, 3.1], [0.5, 1.0]];
-        let s = solve_pose(&short, &limited, &[1.0, 0.0], None, 0)
+        let s = solve_pose(&short, &limited, &[1.0, 0.0], None, 0, None)
             .unwrap()
             .unwrap();
         assert!((0.5..=1.0).contains(&s.configs[0][1]), "{:?}", s.configs);
-        let s = solve_pose(&first, &b, &[0.0, 1.0, PI / 2.0], None, 0)
+        let s = solve_pose(&first, &b, &[0.0, 1.0, PI / 2.0], None, 0, None)
             .unwrap()
             .unwrap();
         assert!(residual(&first, &s.configs[0], &[0.0, 1.0, PI / 2.0]) < 1e-9);
@@ -710,10 +827,12 @@ mod tests {
     fn numeric_for_many_links() {
         let a = arm(vec![1.0; 4]);
         let b = [[-3.0, 3.0]; 4];
-        let s = solve_pose(&a, &b, &[2.0, 1.0], None, 0).unwrap().unwrap();
+        let s = solve_pose(&a, &b, &[2.0, 1.0], None, 0, None)
+            .unwrap()
+            .unwrap();
         assert_eq!(s.method, Method::Numeric);
         assert!(residual(&a, &s.configs[0], &[2.0, 1.0]) < 1e-9);
-        assert!(solve_pose(&a, &b, &[1.0], Some(&[0.0]), 0).is_err());
+        assert!(solve_pose(&a, &b, &[1.0], Some(&[0.0]), 0, None).is_err());
     }
 
     #[test]

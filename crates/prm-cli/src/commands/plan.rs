@@ -78,7 +78,8 @@ pub fn run(args: PlanArgs) -> CliResult {
         .into_iter()
         .flatten()
     {
-        crate::render::Format::from_path(file).map_err(|e| CliError::input(e.to_string()))?;
+        crate::render::Format::from_path(file)
+            .map_err(|e| CliError::input(format!("{}: {e}", file.display())))?;
     }
     crate::draw::size_of(args.picture.size.as_deref(), (1, 1))?;
     let projection = crate::draw::projection_for(
@@ -104,7 +105,19 @@ pub fn run(args: PlanArgs) -> CliResult {
     bar.finish();
 
     let timed = match (&timing, report.path()) {
-        (Some(t), Some(path)) => Some(t.time_and_write(path, &loaded)?),
+        (Some(t), Some(path)) => match t.time_and_write(path, &loaded) {
+            Ok(timed) => Some(timed),
+            Err(e) => {
+                // --json prints its one object whatever happens: the path, and why it was
+                // not timed
+                if args.json {
+                    let mut v = plan_json(&report, options.roadmap.seed, &loaded);
+                    v["trajectory"] = serde_json::json!({ "error": e.message });
+                    outln!("{v}");
+                }
+                return Err(e);
+            }
+        },
         _ => None,
     };
     if let Some(file) = &args.picture.picture {

@@ -62,7 +62,11 @@ pub const DEFAULT_TRAJ_SIZE: (u32, u32) = (900, 700);
 #[non_exhaustive]
 pub enum RenderError {
     /// The output file name has an extension we cannot draw.
-    #[error("unsupported picture extension `{extension}` (expected `.svg` or `.png`)")]
+    #[error("{}", if extension.is_empty() {
+        "a picture's file name must end in `.svg` or `.png`, and this one has no extension".to_string()
+    } else {
+        format!("unsupported picture extension `{extension}` (expected `.svg` or `.png`)")
+    })]
     UnsupportedExtension {
         /// The extension found (empty when there was none).
         extension: String,
@@ -435,7 +439,8 @@ mod tests {
             }
         );
         assert!(err.to_string().contains("`jpg`"));
-        assert!(Format::from_path(Path::new("noext")).is_err());
+        let none = Format::from_path(Path::new("noext")).unwrap_err();
+        assert!(none.to_string().contains("has no extension"), "{none}");
     }
 
     #[test]

@@ -282,3 +282,123 @@ fn bad_input_exits_2() {
     );
     fails(&["ik", "scenes/arm2.toml"], 2, "--pose");
 }
+
+#[test]
+fn check_on_a_redundant_arm_looks_for_a_free_posture() {
+    // the tip pose of a free arm7 configuration (checked free below by `plan`): the
+    // solver's first posture hits the arm itself, another one is free
+    let q = "0.8841762915466949,0.725360967782188,0.8855806966970898,1.327350851331151,0.7196957242197923,1.266974989996251,-1.412984315149156";
+    let q: Vec<f64> = q.split(',').map(|v| v.parse().unwrap()).collect();
+    let links = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0];
+    let scene = std::fs::read_to_string(crate::common::root().join("scenes/arm7.toml")).unwrap();
+    assert!(
+        scene.contains("links = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]"),
+        "{scene}"
+    );
+    assert!(scene.contains("base = [0.0, 0.0]"), "{scene}");
+    let tip = fk([0.0, 0.0], &links, &q);
+    let pose = format!("{},{}", tip[0], tip[1]);
+    let o = prm(&[
+        "ik",
+        "scenes/arm7.toml",
+        "--pose",
+        &pose,
+        "--check",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v = json(&o);
+    let found = solutions(&v);
+    assert_eq!(found.len(), 1);
+    let reached = fk([0.0, 0.0], &links, &found[0]);
+    assert!((reached[0] - tip[0]).hypot(reached[1] - tip[1]) < 1e-9);
+    // the posture is free: a plan may start there
+    let start = found[0]
+        .iter()
+        .map(f64::to_string)
+        .collect::<Vec<_>>()
+        .join(",");
+    let o = prm(&[
+        "plan",
+        "scenes/arm7.toml",
+        "--start",
+        &start,
+        "--samples",
+        "300",
+        "--json",
+    ]);
+    assert_ne!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("collides"), "{}", stderr(&o));
+    // the first posture of the plain solver collides, as `plan` says of a start
+    let o = prm(&["ik", "scenes/arm7.toml", "--pose", &pose, "--json"]);
+    let first = solutions(&json(&o)).remove(0);
+    let first = first
+        .iter()
+        .map(f64::to_string)
+        .collect::<Vec<_>>()
+        .join(",");
+    let o = prm(&["plan", "scenes/arm7.toml", "--start", &first, "--json"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("collides with links"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_folded_two_link_arm_at_its_base() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("two.toml");
+    std::fs::write(
+        &f,
+        "[robot]\nkind = \"planar-arm\"\nbase = [0, 0]\nlinks = [1.0, 1.0]\nbounds = [[-3.2, 3.2], [-3.2, 3.2]]\n",
+    )
+    .unwrap();
+    let f = f.to_str().unwrap();
+    // a hair from the base: the closed form keeps its precision
+    for pose in [[1e-8, 0.0], [1e-9, 1e-9], [0.0, 0.0], [-3e-8, 2e-8]] {
+        let p = format!("{:e},{:e}", pose[0], pose[1]);
+        let o = prm(&["ik", f, "--pose", &p, "--json"]);
+        assert_eq!(o.status.code(), Some(0), "{p}: {}", stderr(&o));
+        for q in solutions(&json(&o)) {
+            let t = fk([0.0, 0.0], &[1.0, 1.0], &q);
+            assert!((t[0] - pose[0]).hypot(t[1] - pose[1]) < 1e-12, "{p}: {q:?}");
+        }
+    }
+    // at the base every orientation of the last link is reached
+    for theta in [1.0, -2.5, 3.0] {
+        let p = format!("0,0,{theta}");
+        let o = prm(&["ik", f, "--pose", &p, "--json"]);
+        assert_eq!(o.status.code(), Some(0), "{p}: {}", stderr(&o));
+        let s = solutions(&json(&o));
+        assert!(!s.is_empty());
+        for q in s {
+            let t = fk([0.0, 0.0], &[1.0, 1.0], &q);
+            assert!(t[0].hypot(t[1]) < 1e-12 && angle_diff(t[2], theta) < 1e-12);
+        }
+    }
+    // folded (links 2 and 1, tip 1 from the base): one posture, not the elbow at π and -π
+    std::fs::write(
+        f,
+        "[robot]\nkind = \"planar-arm\"\nbase = [0, 0]\nlinks = [2.0, 1.0]\nbounds = [[-3.2, 3.2], [-3.2, 3.2]]\n",
+    )
+    .unwrap();
+    let o = prm(&["ik", f, "--pose", "1,0", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(solutions(&json(&o)).len(), 1);
+}
+
+#[test]
+fn a_three_link_pose_out_of_reach_names_the_wrist() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("three.toml");
+    std::fs::write(
+        &f,
+        "[robot]\nkind = \"planar-arm\"\nbase = [0, 0]\nlinks = [1.0, 1.0, 1.0]\nbounds = [[-3.2, 3.2], [-3.2, 3.2], [-3.2, 3.2]]\n",
+    )
+    .unwrap();
+    // the tip 2.9 from the base (within the reach 3), the last link pointing up: the wrist
+    // is about 3 from the base, beyond the first two links' 2
+    fails(
+        &["ik", f.to_str().unwrap(), "--pose", "2.9,0,1.5"],
+        1,
+        "the wrist (the start of the last link) would be 2.999954038036 from the base, farther than the first two links reach (2)",
+    );
+}

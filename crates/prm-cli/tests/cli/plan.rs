@@ -410,3 +410,36 @@ fn an_infinite_timeout_is_no_limit() {
         );
     }
 }
+
+#[test]
+fn plan_json_prints_its_object_when_timing_fails() {
+    // blends that cut into an obstacle: the path is found, the timing refused (exit 1), and
+    // --json still prints one object saying why
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("wall.toml");
+    std::fs::write(
+        &scene,
+        "[robot]\nkind = \"point\"\nbounds = [[0.0, 10.0], [0.0, 10.0]]\n\n[[obstacles]]\nshape = \"box\"\nname = \"wall\"\nmin = [4.0, 0.0]\nmax = [6.0, 8.0]\n\n[query]\nstart = [1.0, 1.0]\ngoal = [9.0, 1.0]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("t.csv");
+    let o = prm(&[
+        "plan",
+        scene.to_str().unwrap(),
+        "--samples",
+        "500",
+        "--trajectory",
+        out.to_str().unwrap(),
+        "--blend",
+        "0.5",
+        "--vmax",
+        "10",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["status"], "found");
+    let why = v["trajectory"]["error"].as_str().unwrap();
+    assert!(why.contains("'wall'") && why.contains("--blend"), "{why}");
+    assert!(!out.exists());
+}

@@ -1875,3 +1875,147 @@ fn path_with_extreme_waypoints() {
         "too far apart in magnitude",
     );
 }
+
+/// From the eleventh-session black-box review of `traj` and `ik`.
+#[test]
+fn review_eleven_traj_inputs() {
+    // time synchronisation past a gap of durations joint 2 cannot make (2 + sqrt 3.6 s)
+    let (r, err) = ok_stderr(&[
+        "traj", "min-time", "--q0", "0,0", "--qf", "1,0.1", "--amax", "1", "--v0", "0,1", "--vf",
+        "0,1", "--sync", "time",
+    ]);
+    assert!(err.contains("duration 3.897366596"), "{err}");
+    let last = r.last().unwrap();
+    assert!((last[0] - (2.0 + 3.6f64.sqrt())).abs() < 1e-9);
+    assert!(
+        (last[4] - 0.1).abs() < 1e-9 && (last[5] - 1.0).abs() < 1e-9,
+        "{last:?}"
+    );
+    // --sync none: the joint that arrives last may end moving, an earlier one may not
+    let (_, err) = ok_stderr(&[
+        "traj", "min-time", "--q0", "0,0", "--qf", "10,0.1", "--amax", "1", "--vf", "1,0",
+        "--sync", "none",
+    ]);
+    assert!(err.contains("no synchronisation"), "{err}");
+    fails(
+        &[
+            "traj", "min-time", "--q0", "0,0", "--qf", "10,0.1", "--amax", "1", "--vf", "0,1",
+            "--sync", "none",
+        ],
+        2,
+        "--vf 1 for joint 2: with --sync none a joint that arrives before the others",
+    );
+    // one via point is held at rest
+    fails(
+        &[
+            "traj", "via", "--q", "5", "--t", "0", "--method", "cubic", "--v0", "1",
+        ],
+        2,
+        "--v0 1: a single via point is a configuration held at rest",
+    );
+    fails(
+        &[
+            "traj", "via", "--q", "5", "--t", "0", "--method", "quintic", "--af", "2",
+        ],
+        2,
+        "--af 2: a single via point",
+    );
+    // a move too large for a float is bad input, named
+    fails(
+        &[
+            "traj", "lspb", "--q0", "-1e308", "--qf", "1e308", "--tf", "1", "--v", "1e308",
+        ],
+        2,
+        "the move from --q0 -1e308 to --qf 1e308 is too large for a float",
+    );
+    fails(
+        &["traj", "cubic", "--q0", "0", "--qf", "1e308", "--tf", "1"],
+        2,
+        "too large for the times between them",
+    );
+    // a header names the columns the rows must have
+    let dir = tempfile::tempdir().unwrap();
+    let wp = dir.path().join("wp.csv");
+    std::fs::write(&wp, "q1,q2,q3\n0,0\n1,1\n").unwrap();
+    fails(
+        &[
+            "traj",
+            "path",
+            "--waypoints",
+            wp.to_str().unwrap(),
+            "--vmax",
+            "1",
+            "--amax",
+            "1",
+        ],
+        2,
+        "line 2 has 2 columns but its header (line 1) names 3",
+    );
+    // an output whose folder is a file, a picture without an extension
+    let file = dir.path().join("keep.csv");
+    std::fs::write(&file, "x").unwrap();
+    let inside = file.join("x.csv");
+    fails(
+        &[
+            "traj",
+            "cubic",
+            "--q0",
+            "0",
+            "--qf",
+            "1",
+            "--tf",
+            "1",
+            "-o",
+            inside.to_str().unwrap(),
+        ],
+        2,
+        "is not a folder",
+    );
+    let plot = dir.path().join("plot");
+    fails(
+        &[
+            "traj",
+            "cubic",
+            "--q0",
+            "0",
+            "--qf",
+            "1",
+            "--tf",
+            "1",
+            "--plot",
+            plot.to_str().unwrap(),
+        ],
+        2,
+        "has no extension",
+    );
+}
+
+#[test]
+fn poses_take_the_free_elbow() {
+    // (1.6, -0.4) on arm2: the elbow nearest the start lies in the wall, the other is free
+    let dir = tempfile::tempdir().unwrap();
+    let poses = dir.path().join("p.csv");
+    std::fs::write(&poses, "x,y\n1.6,-0.4\n1.7,-0.3\n").unwrap();
+    let (r, err) = ok_stderr(&[
+        "traj",
+        "path",
+        "--scene",
+        "scenes/arm2.toml",
+        "--poses",
+        poses.to_str().unwrap(),
+        "--vmax",
+        "1",
+        "--amax",
+        "1",
+        "--check",
+    ]);
+    assert!(err.contains("collision-free"), "{err}");
+    // the elbow bends clockwise (q2 < 0), and the first row reaches the first pose
+    let first = &r[0];
+    assert!(first[4] < 0.0, "{first:?}");
+    let tip = crate::ik::fk([0.0, 0.0], &[1.0, 1.0], &[first[1], first[4]]);
+    assert!(
+        (tip[0] - 1.6).abs() < 1e-9 && (tip[1] + 0.4).abs() < 1e-9,
+        "{tip:?}"
+    );
+}

@@ -94,7 +94,8 @@ impl Roadmap {
     /// Deterministic: the random choices of the `r`-th call on a roadmap come from
     /// `(seed, r)`.
     ///
-    /// `termination` stops the work between steps. The samples of method 3 count against
+    /// `termination` stops the work between steps; a call made after its deadline does
+    /// nothing and is not counted as a round. The samples of method 3 count against
     /// its sample budget. Under a deadline method 3 draws and connects its samples in chunks
     /// of 1024, a chunk started only if it fits the time left (one chunk up to 1024 samples,
     /// as without a deadline); the nodes of a chunk are always connected, and those of a
@@ -113,6 +114,17 @@ impl Roadmap {
     ) -> Result<EnhanceReport, BuildRoadmapError> {
         options.validate()?;
         let distance = self.check_context(ctx)?;
+        if termination.timed_out() {
+            // nothing is done, and no round is counted (the next call draws what this one
+            // would have drawn)
+            let c = self.component_count();
+            return Ok(EnhanceReport {
+                components_before: c,
+                components_after: c,
+                stopped: Some(StopReason::Timeout),
+                ..EnhanceReport::default()
+            });
+        }
         let round = self.next_enhance_round();
         let n = self.node_count();
         let random_count = (options.random_fraction * n as f64).ceil() as usize;

@@ -192,3 +192,39 @@ fn enhancement_with_a_far_deadline_is_the_same() {
     );
     assert_eq!(a.to_parts(), b.to_parts());
 }
+
+#[test]
+fn an_enhancement_called_after_its_deadline_does_nothing_and_counts_no_round() {
+    let scene = narrow();
+    let space = square(0.02);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let opts = RoadmapOptions::default().with_samples(150).with_seed(2);
+    let base = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+    let past = Termination {
+        deadline: Some(std::time::Instant::now()),
+        max_samples: None,
+    };
+    let mut late = base.clone();
+    let e = late
+        .enhance(&c, &EnhanceOptions::default(), &past, &mut no_progress)
+        .unwrap();
+    assert_eq!(e.stopped, Some(StopReason::Timeout));
+    assert_eq!(e.components_before, base.component_count());
+    assert_eq!(e.components_after, base.component_count());
+    assert_eq!((e.nodes_added, e.edges_added, e.motion_checks), (0, 0, 0));
+    assert_eq!(late.to_parts(), base.clone().to_parts());
+    // the next call draws what the first call on the unchanged roadmap draws
+    let mut fresh = base.clone();
+    for r in [&mut late, &mut fresh] {
+        r.enhance(
+            &c,
+            &EnhanceOptions::default(),
+            &Termination::none(),
+            &mut no_progress,
+        )
+        .unwrap();
+    }
+    assert_eq!(late.to_parts(), fresh.to_parts());
+    assert_eq!(late.to_parts().enhance_rounds, 1);
+}

@@ -143,17 +143,25 @@ pub fn two_link(arm: &PlanarArm, target: [f64; 2]) -> Result<Option<[[f64; 2]; 2
         let q0 = if r == 0.0 { 0.0 } else { dy.atan2(dx) };
         return Ok(Some([[q0, 0.0], [q0, 0.0]]));
     }
-    let c = (d2 - l1 * l1 - l2 * l2) / denom;
-    let slack = 1e-12;
-    if !(-1.0 - slack..=1.0 + slack).contains(&c) {
+    // the triangle base-elbow-tip with sides l1, l2 and d, in products of differences that
+    // keep their precision where the arm is nearly stretched or folded (the textbook's
+    // acos of the law of cosines loses half the digits there: a target 1e-8 from the base of
+    // a folded arm came out 1e-8 off)
+    let d = d2.sqrt();
+    let (sum, diff) = (l1 + l2, (l1 - l2).abs());
+    let outer = (sum - d) * (sum + d);
+    let inner = (d - diff) * (d + diff);
+    let slack = 2e-12 * l1 * l2;
+    if outer < -slack || inner < -slack {
         return Ok(None);
     }
-    let q1 = c.clamp(-1.0, 1.0).acos();
-    let solve = |q1: f64| {
-        let q0 = dy.atan2(dx) - (l2 * q1.sin()).atan2(l1 + l2 * q1.cos());
-        [wrap(q0), q1]
-    };
-    Ok(Some([solve(q1), solve(-q1)]))
+    let (outer, inner) = (outer.max(0.0), inner.max(0.0));
+    // elbow angle: tan(q1 / 2) = sqrt(outer / inner)
+    let q1 = 2.0 * outer.sqrt().atan2(inner.sqrt());
+    // angle at the base between the target direction and the first link
+    let beta = (outer * inner).sqrt().atan2(d2 + (l1 - l2) * (l1 + l2));
+    let phi = dy.atan2(dx);
+    Ok(Some([[wrap(phi - beta), q1], [wrap(phi + beta), -q1]]))
 }
 
 /// A small deterministic generator for restart seeds (splitmix64), so this module needs no
@@ -326,6 +334,36 @@ pub fn solve(
     previous: Option<&[f64]>,
     options: &IkOptions,
 ) -> Result<Option<Vec<f64>>, IkError> {
+    solve_accepting(arm, bounds, target, previous, options, &mut |_| true)
+}
+
+/// [`solve`] keeping only the solutions `accept` takes (collision-free ones, say): an
+/// attempt whose solution it refuses counts as failed, and the next restart is tried.
+/// `Ok(None)` then means that no attempt found an accepted solution, not that none exists.
+///
+/// # Errors
+/// [`IkError`] for malformed input.
+///
+/// # Examples
+/// ```
+/// use prm_scene::robot::{PlanarArm, SelfCollision, ik::{self, IkOptions, IkTarget}};
+/// let arm = PlanarArm::new([0.0, 0.0], vec![1.0; 3], 0.0, SelfCollision::Ignore).unwrap();
+/// let bounds = [[-3.0, 3.0]; 3];
+/// // a solution whose first joint turns clockwise
+/// let q = ik::solve_accepting(&arm, &bounds, IkTarget::Position([1.5, 1.0]), None,
+///     &IkOptions::default(), &mut |q| q[0] < 0.0)
+///     .unwrap()
+///     .expect("found");
+/// assert!(q[0] < 0.0);
+/// ```
+pub fn solve_accepting(
+    arm: &PlanarArm,
+    bounds: &[[f64; 2]],
+    target: IkTarget,
+    previous: Option<&[f64]>,
+    options: &IkOptions,
+    accept: &mut dyn FnMut(&[f64]) -> bool,
+) -> Result<Option<Vec<f64>>, IkError> {
     let n = arm.link_count();
     if bounds.len() != n {
         return Err(IkError::BoundsCount {
@@ -375,7 +413,7 @@ pub fn solve(
                 .collect(),
         };
         let err = descend(arm, bounds, &target, &mut q, options);
-        if err <= options.tolerance {
+        if err <= options.tolerance && accept(&q) {
             let Some(prev) = previous else {
                 return Ok(Some(q));
             };
@@ -438,6 +476,71 @@ mod tests {
         assert!(two_link(&arm, [0.6, -0.5]).unwrap().is_none());
         let three = PlanarArm::new([0.0, 0.0], vec![1.0; 3], 0.0, SelfCollision::Ignore).unwrap();
         assert_eq!(two_link(&three, [1.0, 0.0]), Err(IkError::NotTwoLinks(3)));
+    }
+
+    #[test]
+    fn two_link_keeps_its_precision_nearly_stretched_and_folded() {
+        // targets a hair inside the outer and inner circles, and near the base of a folded
+        // arm of equal links, reached to rounding (the law of cosines' acos missed by 1e-8)
+        for links in [[1.0, 1.0], [2.0, 0.5], [0.3, 1.7]] {
+            let arm =
+                PlanarArm::new([0.2, -0.1], links.to_vec(), 0.0, SelfCollision::Ignore).unwrap();
+            let (outer, inner) = (links[0] + links[1], (links[0] - links[1]).abs());
+            for (i, r) in [outer, outer - 1e-9, inner + 1e-9, inner + 1e-7, inner]
+                .into_iter()
+                .enumerate()
+            {
+                let a = 0.7 + i as f64;
+                let target = [0.2 + r * a.cos(), -0.1 + r * a.sin()];
+                let [up, down] = two_link(&arm, target).unwrap().expect("reachable");
+                for q in [up, down] {
+                    let t = arm.tip(&q);
+                    let miss = (t[0] - target[0]).hypot(t[1] - target[1]);
+                    assert!(miss < 1e-14, "{links:?} r {r}: {q:?} misses by {miss}");
+                }
+            }
+            // just outside either circle (beyond rounding): no solution
+            assert!(
+                two_link(&arm, [0.2 + outer + 1e-6, -0.1])
+                    .unwrap()
+                    .is_none()
+            );
+            if inner > 0.0 {
+                assert!(
+                    two_link(&arm, [0.2 + inner - 1e-6, -0.1])
+                        .unwrap()
+                        .is_none()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn solve_accepting_skips_refused_postures() {
+        let arm = PlanarArm::new([0.0, 0.0], vec![1.0; 4], 0.0, SelfCollision::Ignore).unwrap();
+        let bounds = [[-3.0, 3.0]; 4];
+        let target = IkTarget::Position([1.0, 1.5]);
+        let o = IkOptions::default();
+        let plain = solve(&arm, &bounds, target, None, &o).unwrap().unwrap();
+        let mut refused = 0;
+        let other = solve_accepting(&arm, &bounds, target, None, &o, &mut |q| {
+            let ok = (q[0] - plain[0]).abs() > 0.1;
+            refused += usize::from(!ok);
+            ok
+        })
+        .unwrap()
+        .expect("another posture");
+        assert!(refused >= 1 && (other[0] - plain[0]).abs() > 0.1);
+        let t = arm.tip(&other);
+        assert!((t[0] - 1.0).abs() < 1e-9 && (t[1] - 1.5).abs() < 1e-9);
+        // nothing accepted: None, after every attempt
+        let mut calls = 0;
+        let none = solve_accepting(&arm, &bounds, target, None, &o, &mut |_| {
+            calls += 1;
+            false
+        })
+        .unwrap();
+        assert!(none.is_none() && calls >= 1 && calls <= o.restarts + 1);
     }
 
     #[test]

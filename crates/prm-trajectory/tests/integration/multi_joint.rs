@@ -99,6 +99,81 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// Joints that arrive moving may be unable to make some durations above their minimum
+    /// time; time synchronisation still finds a common duration, the least one (no duration
+    /// between the slowest minimum time and it is made by every joint).
+    #[test]
+    fn time_sync_finds_the_least_common_duration(
+        js in prop::collection::vec((-3.0..3.0f64, -1.5..1.5f64, -1.5..1.5f64), 2..=4),
+        vmax in prop::option::of(1.6..4.0f64),
+    ) {
+        let n = js.len();
+        let start = vec![0.0; n];
+        let goal: Vec<f64> = js.iter().map(|j| j.0).collect();
+        let v0: Vec<f64> = js.iter().map(|j| j.1).collect();
+        let vf: Vec<f64> = js.iter().map(|j| j.2).collect();
+        let limits = [Limits::new(vmax.unwrap_or(f64::INFINITY), 1.0)];
+        let t = JointTrajectory::minimum_time_between(
+            &start, &v0, &goal, &vf, &limits, Synchronization::Time, 0.0,
+        );
+        prop_assert!(t.is_ok(), "{:?}", t.err());
+        let t = t.unwrap();
+        let end = t.sample(t.end_time());
+        for j in 0..n {
+            prop_assert!(close(end.position[j], goal[j], 1e-9, 10.0));
+            prop_assert!(close(end.velocity[j], vf[j], 1e-9, 1.0));
+        }
+        for e in t.extrema() {
+            prop_assert!(e.velocity.abs_max() <= limits[0].vmax * (1.0 + SLACK));
+            prop_assert!(e.acceleration.abs_max() <= 1.0 + SLACK);
+        }
+        let own: Vec<f64> = (0..n)
+            .map(|j| BangBang::with_velocities(0.0, v0[j], goal[j], vf[j], 0.0, &limits[0]).unwrap().duration())
+            .collect();
+        let slowest = own.iter().copied().fold(0.0, f64::max);
+        prop_assert!(t.duration() >= slowest * (1.0 - 1e-12));
+        // every duration from the slowest minimum up to the one found (excluded) is one that
+        // some joint cannot make
+        for k in 0..200 {
+            let d = slowest + (t.duration() - slowest) * f64::from(k) / 200.0;
+            if d >= t.duration() * (1.0 - 1e-9) {
+                break;
+            }
+            let every = (0..n).all(|j| {
+                own[j] >= d * (1.0 - 1e-12)
+                    || BangBang::with_duration(0.0, v0[j], goal[j], vf[j], 0.0, d, &limits[0]).is_ok()
+            });
+            prop_assert!(!every, "{d} s is made by every joint, but {} s was chosen", t.duration());
+        }
+    }
+}
+
+#[test]
+fn time_sync_waits_out_a_joint_that_cannot_arrive_moving_sooner() {
+    // joint 2 covers 0.1 from 1 to 1 in 0.0975 to 0.1026 s or from 3.897 s (2 + sqrt 3.6)
+    let limits = [Limits::new(f64::INFINITY, 1.0)];
+    let t = JointTrajectory::minimum_time_between(
+        &[0.0, 0.0],
+        &[0.0, 1.0],
+        &[1.0, 0.1],
+        &[0.0, 1.0],
+        &limits,
+        Synchronization::Time,
+        0.0,
+    )
+    .unwrap();
+    assert!(
+        close(t.duration(), 2.0 + 3.6f64.sqrt(), 1e-9, 1.0),
+        "{}",
+        t.duration()
+    );
+    let end = t.sample(t.end_time());
+    assert!(close(end.position[1], 0.1, 1e-9, 1.0) && close(end.velocity[1], 1.0, 1e-9, 1.0));
+}
+
 #[test]
 fn phase_never_breaks_a_limit_even_when_slowest_fractions_would() {
     // Joint 0 is velocity limited, joint 1 acceleration limited: scaling joint 0's trapezoid

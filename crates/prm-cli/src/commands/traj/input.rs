@@ -128,6 +128,8 @@ pub fn parse_rows(text: &str, name: &str, what: &str) -> CliResult<Vec<(usize, V
     let mut rows: Vec<(usize, Vec<f64>)> = Vec::new();
     let mut first_line: Option<usize> = None;
     let mut seen_content = false;
+    // (line, columns) of the header, whose width the rows must have
+    let mut header: Option<(usize, usize)> = None;
     for (i, line) in text.lines().enumerate() {
         let line_no = i + 1;
         let line = line.trim();
@@ -141,8 +143,17 @@ pub fn parse_rows(text: &str, name: &str, what: &str) -> CliResult<Vec<(usize, V
             if !crate::args::has_number(&cells) {
                 // a header line: names only (a first row with a number in it and a typo
                 // elsewhere is an error below, not a skipped header)
+                header = Some((line_no, cells.len()));
                 continue;
             }
+        }
+        if let Some((h, width)) = header
+            && cells.len() != width
+        {
+            return Err(CliError::input(format!(
+                "{name} line {line_no} has {} but its header (line {h}) names {width}",
+                crate::output::count(cells.len() as u32, "column")
+            )));
         }
         let mut row = Vec::with_capacity(cells.len());
         for (col, (cell, v)) in cells.iter().zip(&parsed).enumerate() {

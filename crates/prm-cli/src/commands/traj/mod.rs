@@ -342,7 +342,7 @@ fn lib_error(e: TrajectoryError) -> CliError {
             field: "coefficient" | "velocities" | "accelerations",
             ..
         } => CliError::input(format!(
-            "the given times are too close together for the given positions: the polynomial between two of them overflows ({e})"
+            "the polynomial overflows ({e}): the given positions, velocities or accelerations are too large for the times between them"
         )),
         e => CliError::input(e.to_string()),
     }
@@ -368,6 +368,14 @@ fn positions(q0: &str, qf: &str) -> CliResult<(Vec<f64>, Vec<f64>)> {
     let q0 = list("--q0", q0)?;
     let n = q0.len();
     let qf = exactly("--qf", list("--qf", qf)?, n, "--q0")?;
+    if let Some(j) = (0..n).find(|&j| !(qf[j] - q0[j]).is_finite()) {
+        return Err(CliError::input(format!(
+            "{}the move from --q0 {} to --qf {} is too large for a float (it overflows)",
+            joint_prefix(n, j),
+            num(q0[j]),
+            num(qf[j])
+        )));
+    }
     Ok((q0, qf))
 }
 
@@ -594,15 +602,25 @@ fn min_time(a: MinTimeArgs) -> CliResult {
         SyncArg::Time => Synchronization::Time,
         SyncArg::None => Synchronization::None,
     };
+    let own: Vec<f64> = (0..n)
+        .map(|j| {
+            BangBang::with_velocities(q0[j], v0[j], qf[j], vf[j], t0, &lim[j])
+                .map(|b| b.duration())
+                .unwrap_or(f64::NAN)
+        })
+        .collect();
+    let last = own.iter().copied().fold(0.0, f64::max);
     if matches!(sync, Synchronization::None)
-        && let Some(j) = (0..n).find(|&j| vf[j] != 0.0)
-        && n > 1
+        && let Some(j) = (0..n).find(|&j| vf[j] != 0.0 && own[j] < last * (1.0 - 1e-12))
     {
-        // unsynchronised joints that arrive early wait at their goal, at rest
+        // unsynchronised joints that arrive early wait at their goal, at rest (the last to
+        // arrive may end moving)
         return Err(CliError::input(format!(
-            "--vf {} for joint {}: with --sync none a joint that arrives before the others waits at rest, so its final velocity must be 0; use --sync phase or time",
+            "--vf {} for joint {}: with --sync none a joint that arrives before the others ({} s, against {} s) waits at rest, so its final velocity must be 0; use --sync phase or time",
             num(vf[j]),
-            j + 1
+            j + 1,
+            emit::num(own[j]),
+            emit::num(last)
         )));
     }
     let SynchronizedMotion {
@@ -611,13 +629,6 @@ fn min_time(a: MinTimeArgs) -> CliResult {
         fallback,
     } = JointTrajectory::minimum_time_synchronized(&q0, &v0, &qf, &vf, &lim, sync, t0)
         .map_err(lib_error)?;
-    let own: Vec<f64> = (0..n)
-        .map(|j| {
-            BangBang::with_velocities(q0[j], v0[j], qf[j], vf[j], t0, &lim[j])
-                .map(|b| b.duration())
-                .unwrap_or(f64::NAN)
-        })
-        .collect();
     // the synchronisation actually used: phase falls back to time when it is impossible,
     // and the summary (and the JSON) say so rather than claim a straight line
     let (how, key) = match used {
@@ -722,6 +733,16 @@ fn via(a: ViaArgs) -> CliResult {
     let vf = per("--vf", &a.vf)?;
     let a0 = per("--a0", &a.a0)?;
     let af = per("--af", &a.af)?;
+    if t.len() == 1
+        && let Some((flag, v)) = [("--v0", &v0), ("--vf", &vf), ("--a0", &a0), ("--af", &af)]
+            .into_iter()
+            .find_map(|(f, v)| v.iter().find(|&&x| x != 0.0).map(|&x| (f, x)))
+    {
+        return Err(CliError::input(format!(
+            "{flag} {}: a single via point is a configuration held at rest, so its end velocities and accelerations are 0",
+            num(v)
+        )));
+    }
     let interior = t.len().saturating_sub(2);
     let parse_interior = |flag: &str, s: &Option<String>| -> CliResult<Option<Vec<Vec<f64>>>> {
         let Some(s) = s else { return Ok(None) };

@@ -57,8 +57,9 @@ pub struct PoseSolution {
 }
 
 /// Converts `rows` (poses `x,y[,theta]` read from the file `name`) into joint configurations:
-/// every pose's solution nearest the previous configuration, the first nearest the scene's
-/// query start when it has one (else the inverse kinematics default).
+/// every pose's collision-free solution nearest the previous configuration (the nearest of
+/// all when none is free), the first nearest the scene's query start when it has one (else
+/// the inverse kinematics default).
 ///
 /// # Errors
 /// Exit 2 when the robot is not a planar arm or a row is not a pose; exit 1 naming the line
@@ -87,20 +88,36 @@ pub fn poses_to_configs(
     let mut previous: Option<Vec<f64>> = start;
     let mut configs: Vec<Vec<f64>> = Vec::with_capacity(rows.len());
     let (mut closed, mut numeric) = (false, false);
+    // collision-free solutions are preferred (another elbow branch or posture may be free
+    // where the nearest is not); a pose with none keeps its nearest, which --check reports
+    let checker = loaded.checkers.checker();
+    let free = |q: &[f64]| checker.first_collision(q).is_none();
     for (i, (line, pose)) in rows.iter().enumerate() {
         let near = previous.as_deref();
-        let solutions = solve_pose(arm, &bounds, pose, near, seed)?.map_err(|reason| {
-            CliError::no_answer(format!(
-                "{name} line {line}: pose {} {} is unreachable: {reason}",
-                i + 1,
-                pose_text(pose)
-            ))
-        })?;
+        let solutions =
+            solve_pose(arm, &bounds, pose, near, seed, Some(&free))?.map_err(|reason| {
+                CliError::no_answer(format!(
+                    "{name} line {line}: pose {} {} is unreachable: {reason}",
+                    i + 1,
+                    pose_text(pose)
+                ))
+            })?;
         match solutions.method {
             Method::ClosedForm => closed = true,
             Method::Numeric => numeric = true,
         }
-        let q = solutions.configs[nearest(&solutions.configs, near)].clone();
+        let free_ones: Vec<Vec<f64>> = solutions
+            .configs
+            .iter()
+            .filter(|q| free(q))
+            .cloned()
+            .collect();
+        let among = if free_ones.is_empty() {
+            &solutions.configs
+        } else {
+            &free_ones
+        };
+        let q = among[nearest(among, near)].clone();
         previous = Some(q.clone());
         configs.push(q);
     }
