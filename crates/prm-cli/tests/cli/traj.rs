@@ -1933,6 +1933,40 @@ fn review_eleven_traj_inputs() {
         2,
         "too large for the times between them",
     );
+    // rows closer in time than the resolution of times that far from 0
+    fails(
+        &[
+            "traj",
+            "cubic",
+            "--q0",
+            "0",
+            "--qf",
+            "1",
+            "--t0",
+            "1e16",
+            "--tf",
+            "1.0000000000000002e16",
+            "--samples",
+            "3",
+        ],
+        2,
+        "the rows would repeat the time 1e16",
+    );
+    let (r, _) = ok_stderr(&[
+        "traj",
+        "cubic",
+        "--q0",
+        "0",
+        "--qf",
+        "1",
+        "--t0",
+        "1.7e9",
+        "--tf",
+        "1.700000001e9",
+        "--dt",
+        "0.001",
+    ]);
+    assert_eq!(r.len(), 1001);
     // a header names the columns the rows must have
     let dir = tempfile::tempdir().unwrap();
     let wp = dir.path().join("wp.csv");

@@ -58,6 +58,20 @@ pub struct PlotMarks {
 const PLOT_SAMPLES: usize = 1000;
 
 fn rows(traj: &JointTrajectory, out: &OutputArgs) -> CliResult<Vec<(f64, JointState)>> {
+    let rows = sampled(traj, out)?;
+    // times far from 0 have a coarse resolution: rows spaced finer than it would repeat a
+    // time (1e16 s, 1e16 s, 1.0000000000000002e16 s)
+    if let Some(w) = rows.windows(2).find(|w| w[1].0 <= w[0].0) {
+        return Err(CliError::input(format!(
+            "the rows would repeat the time {}: the motion starts too far from 0 ({} s) for rows this close in time; give a --t0 nearer 0, or fewer rows",
+            num(w[0].0),
+            num(traj.start_time())
+        )));
+    }
+    Ok(rows)
+}
+
+fn sampled(traj: &JointTrajectory, out: &OutputArgs) -> CliResult<Vec<(f64, JointState)>> {
     match &out.dt {
         Some(dt) => {
             let dt = super::input::scalar("--dt", dt)?;
