@@ -41,8 +41,9 @@ pub struct PlannerFlags {
     #[arg(long, value_name = "C")]
     pub connect: Option<String>,
 
-    /// Stop growing the roadmap after drawing this many samples in all [default: the scene's
-    /// max_samples, else for plan and bench 20 x samples, for build none; build --extend: none].
+    /// Stop growing the roadmap after drawing this many samples in all (with build --extend:
+    /// this many more) [default: the scene's max_samples, else for plan and bench 20 x
+    /// samples, for build none; build --extend: none].
     #[arg(long, value_name = "N")]
     pub max_samples: Option<u64>,
 

@@ -81,8 +81,16 @@ pub fn plan_options(scene: &Scene, flags: &PlannerFlags, smooth: bool) -> CliRes
         .samples
         .or(file.samples)
         .unwrap_or(opts.roadmap.samples);
+    // the source of the count, for messages: the flag, or the scene file's key
+    let samples_source = if flags.samples.is_some() || file.samples.is_none() {
+        "--samples".to_string()
+    } else {
+        "the scene's planner.samples".to_string()
+    };
     if samples == 0 {
-        return Err(CliError::input("--samples is 0, but it must be at least 1"));
+        return Err(CliError::input(format!(
+            "{samples_source} is 0, but it must be at least 1"
+        )));
     }
     opts.roadmap.samples = samples;
     opts.roadmap.connection = if flags.prm_star {
@@ -96,7 +104,12 @@ pub fn plan_options(scene: &Scene, flags: &PlannerFlags, smooth: bool) -> CliRes
             ),
         }
     };
-    fits_in_memory(samples, scene.space().dof(), &opts.roadmap.connection)?;
+    fits_in_memory(
+        &samples_source,
+        samples,
+        scene.space().dof(),
+        &opts.roadmap.connection,
+    )?;
     let seed = flags.seed.or(file.seed).unwrap_or(opts.roadmap.seed);
     opts.roadmap.seed = seed;
     if let Some(m) = &flags.metric {
@@ -174,7 +187,7 @@ pub fn plan_options(scene: &Scene, flags: &PlannerFlags, smooth: bool) -> CliRes
 /// a mistyped `--samples` should be an error at once, not an out-of-memory abort minutes later.
 /// A lower bound: growth beyond `samples` (plan's growing until solved, the nodes of a roadmap
 /// being extended) is not counted.
-fn fits_in_memory(samples: usize, dof: usize, connection: &Connection) -> CliResult {
+fn fits_in_memory(source: &str, samples: usize, dof: usize, connection: &Connection) -> CliResult {
     let Some(total) = total_memory_bytes() else {
         return Ok(());
     };
@@ -185,7 +198,7 @@ fn fits_in_memory(samples: usize, dof: usize, connection: &Connection) -> CliRes
     let need = samples as f64 * (200.0 + 32.0 * dof as f64 + 24.0 * k);
     if need > total as f64 {
         return Err(CliError::input(format!(
-            "--samples {samples} with {k} neighbours a node would need about {:.0} GB for the roadmap, more than this machine's {:.0} GB",
+            "{source} {samples} with {k} neighbours a node would need about {:.0} GB for the roadmap, more than this machine's {:.0} GB",
             need / 1e9,
             total as f64 / 1e9
         )));
@@ -245,7 +258,7 @@ pub fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Sen
         None => Ok(f()),
         Some(0) => Err(CliError::input("--threads is 0, but it must be at least 1")),
         Some(n) if n > max_threads() => Err(CliError::input(format!(
-            "--threads {n} is more than prm runs: at most {} ({MAX_THREADS_PER_CORE} per core, and never fewer than 64; the result does not depend on the count)",
+            "--threads {n} is more than prm runs here: at most {} (the larger of 64 and {MAX_THREADS_PER_CORE} per core; the result does not depend on the count)",
             max_threads()
         ))),
         Some(n) => {

@@ -3,6 +3,22 @@
 
 use thiserror::Error;
 
+/// A number as the messages show it: in scientific notation when very large or small
+/// (`1e-300` rather than its 300 zeros), else as Rust prints it.
+///
+/// ```
+/// use prm_core::error::message_number;
+/// assert_eq!(message_number(1e-300), "1e-300");
+/// assert_eq!(message_number(0.25), "0.25");
+/// ```
+pub fn message_number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && (v.abs() >= 1e16 || v.abs() < 1e-4) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 /// A configuration that cannot be used: wrong dimension, not finite, or outside the limits.
 #[derive(Clone, Debug, PartialEq, Error)]
 #[non_exhaustive]
@@ -70,6 +86,22 @@ pub enum SpaceError {
     /// The resolution is not a positive finite number.
     #[error("resolution is {0}, but it must be a positive finite number")]
     BadResolution(f64),
+    /// The resolution is as large as the space (every motion would be checked at its ends
+    /// only) or so fine that one motion check would take very long.
+    #[error(
+        "resolution is {}, but it must be below the space's diagonal {} (a motion across the space is checked at steps of the resolution) and at least {} (ten million steps across it)",
+        message_number(*resolution),
+        message_number(*max),
+        message_number(*min)
+    )]
+    ResolutionOutOfRange {
+        /// The resolution given.
+        resolution: f64,
+        /// The least accepted.
+        min: f64,
+        /// The accepted resolutions are below this (the diagonal).
+        max: f64,
+    },
 }
 
 /// An option value that cannot be used (returned by the `validate()` methods of the option

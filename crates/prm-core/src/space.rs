@@ -46,6 +46,10 @@ pub struct ConfigSpace {
     resolution: f64,
 }
 
+/// Most resolution steps across a space's diagonal: a finer resolution is refused
+/// ([`SpaceError::ResolutionOutOfRange`]).
+pub const MAX_STEPS: f64 = 1e7;
+
 impl ConfigSpace {
     /// Creates a space from `[min, max]` bounds per coordinate and a checking resolution.
     ///
@@ -74,10 +78,11 @@ impl ConfigSpace {
             }
             limits.push(JointLimits { min, max });
         }
-        if !(resolution.is_finite() && resolution > 0.0) {
-            return Err(SpaceError::BadResolution(resolution));
-        }
-        Ok(Self { limits, resolution })
+        let space = Self {
+            limits,
+            resolution: 1.0,
+        };
+        space.with_resolution(resolution)
     }
 
     /// Number of coordinates (degrees of freedom).
@@ -98,10 +103,23 @@ impl ConfigSpace {
     /// A copy of this space with another resolution.
     ///
     /// # Errors
-    /// [`SpaceError::BadResolution`] when `resolution` is not a positive finite number.
+    /// [`SpaceError::BadResolution`] when `resolution` is not a positive finite number;
+    /// [`SpaceError::ResolutionOutOfRange`] when it is not below the space's diagonal (every
+    /// motion would be checked at its ends only) or below a ten-millionth of it
+    /// ([`MAX_STEPS`] checks across the space: one motion check would take seconds to
+    /// years).
     pub fn with_resolution(&self, resolution: f64) -> Result<Self, SpaceError> {
         if !(resolution.is_finite() && resolution > 0.0) {
             return Err(SpaceError::BadResolution(resolution));
+        }
+        let extent = self.extent();
+        let (min, max) = (extent / MAX_STEPS, extent);
+        if extent.is_finite() && !(min..max).contains(&resolution) {
+            return Err(SpaceError::ResolutionOutOfRange {
+                resolution,
+                min,
+                max,
+            });
         }
         Ok(Self {
             limits: self.limits.clone(),
@@ -219,6 +237,23 @@ mod tests {
             ConfigSpace::new(vec![[0.0, 1.0]], 0.0),
             Err(SpaceError::BadResolution(_))
         ));
+        // a resolution of the whole space or more, or finer than 1e7 steps across it
+        let square = || vec![[0.0, 3.0], [0.0, 4.0]];
+        for r in [5.0, 100.0, 4.9e-7, 1e-300] {
+            assert!(
+                matches!(
+                    ConfigSpace::new(square(), r),
+                    Err(SpaceError::ResolutionOutOfRange { min, max, .. })
+                        if (min - 5e-7).abs() < 1e-18 && max == 5.0
+                ),
+                "{r}"
+            );
+        }
+        for r in [4.99, 0.01, 5e-7] {
+            assert!(ConfigSpace::new(square(), r).is_ok(), "{r}");
+        }
+        let s = ConfigSpace::new(square(), 0.01).unwrap();
+        assert!(s.with_resolution(6.0).is_err() && s.with_resolution(0.5).is_ok());
     }
 
     #[test]

@@ -18,11 +18,7 @@ pub(crate) fn count(n: usize, one: &str, many: &str) -> String {
 /// A number as a message shows it: in scientific notation when very large or small (`1e300`
 /// rather than its 301 digits), else as Rust prints it.
 pub(crate) fn num(v: f64) -> String {
-    if v != 0.0 && v.is_finite() && (v.abs() >= 1e16 || v.abs() < 1e-4) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
+    prm_core::error::message_number(v)
 }
 
 /// Why a polygon obstacle was rejected.
@@ -325,6 +321,30 @@ pub enum LoadSceneError {
         /// The value.
         value: f64,
     },
+    /// A value outside the range its meaning allows (`planner.resolution` against the size
+    /// of the space).
+    #[error("{origin}: {field} is {}, but {allowed}", num(*value))]
+    OutOfRange {
+        /// The origin.
+        origin: String,
+        /// The field.
+        field: String,
+        /// The value.
+        value: f64,
+        /// What is allowed, and why.
+        allowed: String,
+    },
+    /// A name with a control character (a line break, a tab, a terminal escape), which
+    /// would break the one-line messages that quote it.
+    #[error(
+        "{origin}: {field} contains a control character (a line break, tab or escape code), but names appear in one-line messages"
+    )]
+    ControlCharacter {
+        /// The origin.
+        origin: String,
+        /// The field, e.g. `obstacles[2].name`.
+        field: String,
+    },
     /// A polygon obstacle that is not a proper convex polygon.
     #[error("{origin}: {field} {problem}")]
     Polygon {
@@ -382,6 +402,8 @@ impl LoadSceneError {
             | LinkCount { origin, .. }
             | Zero { origin, .. }
             | NotPositive { origin, .. }
+            | OutOfRange { origin, .. }
+            | ControlCharacter { origin, .. }
             | Polygon { origin, .. }
             | Query { origin, .. } => origin,
         }

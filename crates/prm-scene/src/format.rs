@@ -25,7 +25,7 @@
 //! metric = "euclidean"   # "euclidean" | "max" | "workspace-euclidean" | "workspace-max"
 //! sampler = "uniform"    # "uniform" | "gaussian" | "bridge"
 //! max_samples = 100000
-//! timeout = 10.0         # seconds
+//! timeout = 10.0         # seconds (inf: no limit)
 //! connect = "graph"      # "graph" | "forest"
 //! edge_check = "certified" # arms: "certified" (default) | "sampled"
 //! ```

@@ -99,7 +99,9 @@ impl PlannerSection {
         if self.max_samples == Some(0) {
             return Err(zero("max_samples"));
         }
-        for (field, value) in [("resolution", self.resolution), ("timeout", self.timeout)] {
+        // (a timeout of inf is no limit, as --timeout inf is)
+        let timeout = self.timeout.filter(|&t| t != f64::INFINITY);
+        for (field, value) in [("resolution", self.resolution), ("timeout", timeout)] {
             if let Some(value) = value
                 && !(value.is_finite() && value > 0.0)
             {
@@ -371,6 +373,7 @@ impl Scene {
             .resolution
             .unwrap_or_else(|| default_resolution(&robot, &bounds));
         let space = ConfigSpace::new(bounds, resolution).map_err(|e| space_error(origin, e))?;
+        plain_name(origin, "name", raw.name.as_deref())?;
         let mut scene = Scene {
             name: raw.name,
             robot,
@@ -478,7 +481,8 @@ impl Scene {
     /// that is `Some` replaces the scene file's setting (flag > file > default).
     ///
     /// # Errors
-    /// [`SpaceError::BadResolution`] when the resolution is not a positive finite number.
+    /// [`SpaceError::BadResolution`] when the resolution is not a positive finite number,
+    /// [`SpaceError::ResolutionOutOfRange`] when it is out of proportion with the space.
     ///
     /// # Examples
     /// ```
@@ -512,7 +516,8 @@ impl Scene {
     /// As [`checkers`](Self::checkers) with another resolution (a command-line override).
     ///
     /// # Errors
-    /// [`SpaceError::BadResolution`] when `resolution` is not a positive finite number.
+    /// [`SpaceError::BadResolution`] when `resolution` is not a positive finite number,
+    /// [`SpaceError::ResolutionOutOfRange`] when it is out of proportion with the space.
     pub fn checkers_with_resolution(&self, resolution: f64) -> Result<SceneCheckers, SpaceError> {
         self.checkers_with(&CheckerOptions {
             resolution: Some(resolution),
@@ -658,6 +663,20 @@ fn space_error(origin: &str, e: SpaceError) -> LoadSceneError {
             field: "planner.resolution".into(),
             value,
         },
+        SpaceError::ResolutionOutOfRange {
+            resolution,
+            min,
+            max,
+        } => LoadSceneError::OutOfRange {
+            origin,
+            field: "planner.resolution".into(),
+            value: resolution,
+            allowed: format!(
+                "it must be below the diagonal of robot.bounds, {} (a motion across the space is checked at steps of the resolution), and at least {} (ten million steps across it)",
+                crate::error::num(max),
+                crate::error::num(min)
+            ),
+        },
         // NoCoordinates, and anything prm-core adds later
         _ => LoadSceneError::RobotDimension { origin, found: 0 },
     }
@@ -797,7 +816,19 @@ fn obstacle(
             (name, Shape::Polygon { points: pts })
         }
     };
+    plain_name(origin, &format!("{field}.name"), name.as_deref())?;
     Ok(Obstacle { name, shape })
+}
+
+/// Refuses a name with a control character ([`LoadSceneError::ControlCharacter`]).
+fn plain_name(origin: &str, field: &str, name: Option<&str>) -> Result<(), LoadSceneError> {
+    if name.is_some_and(|n| n.chars().any(char::is_control)) {
+        return Err(LoadSceneError::ControlCharacter {
+            origin: origin.to_string(),
+            field: field.to_string(),
+        });
+    }
+    Ok(())
 }
 
 /// Checks that `points` go once around a strictly convex polygon with positive area

@@ -87,8 +87,14 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
         Some(o) => o.clone(),
         None => default_output(scene_path)?,
     };
-    // before the work: an output that cannot be written (or would replace the scene)
-    crate::output::check_output("-o", &output)?;
+    // before the work: an output that cannot be written (or would replace the scene); the
+    // default one is named as such, not as a flag that was not given
+    let flag = if args.output.is_some() {
+        "-o"
+    } else {
+        "the default output (-o)"
+    };
+    crate::output::check_output(flag, &output)?;
     // the scene's [planner] keys are the defaults of the flags, as for plan and bench
     let planner = loaded.scene.planner();
     let mut termination = termination(args.planner.timeout.or(planner.timeout))?;
@@ -152,6 +158,27 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
 
 fn extend(args: &BuildArgs, file: &Path) -> CliResult {
     let mut saved = job::load_roadmap_file(file)?;
+    // the roadmap records one resolution and one arm edge check for all its edges: the new
+    // edges are checked as the old ones were
+    if let Some(r) = args.planner.resolution
+        && r != saved.resolution
+    {
+        return Err(CliError::input(format!(
+            "--resolution {r} differs from the roadmap's {}, at which its edges were checked; --extend keeps it (build a new roadmap for another)",
+            saved.resolution
+        )));
+    }
+    let asked = job::edge_check_of(args.planner.edge_check.as_deref())?;
+    let had = saved.edge_check.unwrap_or_default();
+    if let Some(c) = asked
+        && c != had
+    {
+        return Err(CliError::input(format!(
+            "--edge-check {} differs from the roadmap's {}, with which its arm edges were checked; --extend keeps it (build a new roadmap for another)",
+            c.name(),
+            had.name()
+        )));
+    }
     let resolution = args.planner.resolution.unwrap_or(saved.resolution);
     let checkers = job::checkers_at(
         &saved.scene,
@@ -314,7 +341,8 @@ fn report(
         let mut v = json!({
             "file": output.display().to_string(),
             "nodes": r.node_count(),
-            "edges": r.edge_count(),
+            // as query and plan count them (valid and unchecked); every stored edge by state
+            "edges": c.valid + c.unchecked,
             "edges_by_state": { "valid": c.valid, "invalid": c.invalid, "unchecked": c.unchecked },
             "components": r.component_count(),
             "checking": r.checking().name(),

@@ -85,7 +85,8 @@ pub fn run(args: InfoArgs) -> CliResult {
                 "checking": info.checking.name(),
                 "nodes": info.nodes,
                 "invalid_nodes": info.invalid_nodes,
-                "edges": info.edges,
+                // as query and plan count them (valid and unchecked); every stored edge by state
+                "edges": c.valid + c.unchecked,
                 "edges_by_state": { "valid": c.valid, "invalid": c.invalid, "unchecked": c.unchecked },
                 "components": info.components,
                 "samples_drawn": info.samples_drawn,
@@ -121,10 +122,15 @@ pub fn run(args: InfoArgs) -> CliResult {
             .map_or_else(String::new, |c| format!(" ({c} arm motions)"))
     );
     outln!(
-        "roadmap    {} nodes ({} invalid), {} edges, {} component{}",
+        "roadmap    {} nodes ({} invalid), {} edges{}, {} component{}",
         info.nodes,
         info.invalid_nodes,
-        info.edges,
+        c.valid + c.unchecked,
+        if c.invalid > 0 {
+            format!(" (+ {} invalid)", c.invalid)
+        } else {
+            String::new()
+        },
         info.components,
         if info.components == 1 { "" } else { "s" }
     );

@@ -50,7 +50,8 @@ pub fn run(args: UpdateArgs) -> CliResult {
             "file": output.display().to_string(),
             "scene": ready.scene.origin,
             "nodes": r.node_count(),
-            "edges": r.edge_count(),
+            // as query and plan count them (valid and unchecked); every stored edge by state
+            "edges": c.valid + c.unchecked,
             "edges_by_state": { "valid": c.valid, "invalid": c.invalid, "unchecked": c.unchecked },
             "components": r.component_count(),
             "file_bytes": size,

@@ -70,10 +70,12 @@ fn build_then_info_then_query() {
     assert_eq!(v["samples"], 400);
     assert_eq!(v["metric"], "euclidean");
     assert_eq!(v["file_bytes"], std::fs::metadata(&f).unwrap().len());
-    // rejected candidate edges are kept as invalid, so the states add up to all edges
+    // rejected candidate edges are kept as invalid; "edges" counts the usable ones, as
+    // query and plan do
     let by_state = &v["edges_by_state"];
+    assert!(by_state["invalid"].as_u64().unwrap() > 0, "{v}");
     assert_eq!(
-        by_state["valid"].as_u64().unwrap() + by_state["invalid"].as_u64().unwrap(),
+        by_state["valid"].as_u64().unwrap() + by_state["unchecked"].as_u64().unwrap(),
         v["edges"].as_u64().unwrap()
     );
     let text = stdout(&prm(&["info", &s(&f)]));
@@ -933,4 +935,154 @@ fn an_empty_build_keeps_the_old_file_and_unwritable_folders_are_found_first() {
             stderr(&o)
         );
     }
+}
+
+/// From the eleventh-session black-box review of the planning commands.
+#[test]
+fn review_eleven_planning_inputs() {
+    let dir = tmp();
+    let fails = |args: &[&str], needle: &str| {
+        let o = prm(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(e.contains(needle), "{args:?}: expected '{needle}' in '{e}'");
+        assert_eq!(e.trim_end().lines().count(), 1, "{e}");
+    };
+    // a resolution as large as the space checks nothing between the ends; one too fine
+    // would take years per motion
+    fails(
+        &[
+            "plan",
+            "scenes/arm2.toml",
+            "--resolution",
+            "100",
+            "--edge-check",
+            "sampled",
+        ],
+        "--resolution: resolution is 100, but it must be below the space's diagonal",
+    );
+    fails(
+        &["plan", "scenes/arm2.toml", "--resolution", "1e-300"],
+        "resolution is 1e-300",
+    );
+    let scene = dir.path().join("coarse.toml");
+    std::fs::write(
+        &scene,
+        "[robot]\nkind = \"point\"\nbounds = [[0, 1], [0, 1]]\n[planner]\nresolution = 2\n",
+    )
+    .unwrap();
+    fails(
+        &[
+            "plan",
+            &s(&scene),
+            "--start",
+            "0.1,0.1",
+            "--goal",
+            "0.9,0.9",
+        ],
+        "planner.resolution is 2, but it must be below the diagonal of robot.bounds",
+    );
+    // names are shown in one-line messages
+    std::fs::write(
+        &scene,
+        "[robot]\nkind = \"point\"\nbounds = [[0, 10], [0, 10]]\n[[obstacles]]\nshape = \"circle\"\nname = \"two\\nlines\\u001b[31m\"\ncenter = [5, 5]\nradius = 1\n",
+    )
+    .unwrap();
+    fails(
+        &["plan", &s(&scene), "--start", "5,5", "--goal", "9,9"],
+        "obstacles[0].name contains a control character",
+    );
+    // a scene's timeout of inf is no limit, as --timeout inf is
+    std::fs::write(
+        &scene,
+        "[robot]\nkind = \"point\"\nbounds = [[0, 10], [0, 10]]\n[planner]\nsamples = 200\ntimeout = inf\n",
+    )
+    .unwrap();
+    let o = prm(&["plan", &s(&scene), "--start", "1,1", "--goal", "9,9"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // a scene's sample count is named as the scene's, not as a flag
+    std::fs::write(
+        &scene,
+        "[robot]\nkind = \"point\"\nbounds = [[0, 10], [0, 10]]\n[planner]\nsamples = 1000000000000\n",
+    )
+    .unwrap();
+    fails(
+        &["plan", &s(&scene), "--start", "1,1", "--goal", "9,9"],
+        "the scene's planner.samples 1000000000000 with",
+    );
+    // --extend keeps the resolution and edge check its edges were made with
+    let f = build(&dir, "scenes/arm2.toml", "a.roadmap", &["--samples", "200"]);
+    for (flag, value, needle) in [
+        (
+            "--resolution",
+            "0.3",
+            "--resolution 0.3 differs from the roadmap's 0.01",
+        ),
+        (
+            "--edge-check",
+            "sampled",
+            "--edge-check sampled differs from the roadmap's certified",
+        ),
+    ] {
+        fails(
+            &["build", "--extend", &s(&f), flag, value, "--samples", "100"],
+            needle,
+        );
+    }
+    let same = prm(&[
+        "build",
+        "--extend",
+        &s(&f),
+        "--resolution",
+        "0.01",
+        "--edge-check",
+        "certified",
+        "--samples",
+        "100",
+    ]);
+    assert_eq!(same.status.code(), Some(0), "{}", stderr(&same));
+    // a corrupted length field is corruption, not truncation
+    let mut bytes = std::fs::read(&f).unwrap();
+    bytes[20] = 0x7f;
+    let bad = dir.path().join("bad.roadmap");
+    std::fs::write(&bad, &bytes).unwrap();
+    fails(&["info", &s(&bad)], "the header checksum does not match");
+    // the thread cap, said once
+    let o = prm(&["plan", "scenes/narrow-passage.toml", "--threads", "100000"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("(the larger of 64 and 4 per core;"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn a_changed_scene_counts_the_valid_nodes_and_their_components() {
+    // a block over the start region: nodes under it become invalid, and the no-path reason
+    // counts components as the roadmap line does (not one per invalid node)
+    let dir = tmp();
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "n.roadmap",
+        &["--samples", "600"],
+    );
+    let scene = std::fs::read_to_string(root().join("scenes/narrow-passage.toml")).unwrap();
+    let changed = dir.path().join("changed.toml");
+    let blocked = scene.replacen(
+        "[[obstacles]]",
+        "[[obstacles]]\nshape = \"box\"\nname = \"block\"\nmin = [4.0, 0.0]\nmax = [6.0, 10.0]\n\n[[obstacles]]",
+        1,
+    );
+    std::fs::write(&changed, blocked).unwrap();
+    let o = query(&f, &["--scene", &s(&changed), "--json"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let v = json_of(&stdout(&o));
+    let reason = v["reason"].as_str().unwrap();
+    let components = v["roadmap"]["components"].as_u64().unwrap();
+    assert!(
+        reason.contains(&format!(", {components} components)")),
+        "{reason} against {v}"
+    );
 }

@@ -69,8 +69,8 @@ pub struct GrowReport {
 /// growth of up to this many samples is one round, as without a deadline (the textbook's k
 /// nearest among all nodes; later rounds connect their nodes to the nodes before them, and
 /// the early nodes keep the neighbours they had, so the graph has more edges than one
-/// round's). A first round, whose time cannot be estimated, is connected whatever the
-/// deadline: about 0.1 s for 7 planar links.
+/// round's). A first round, whose time cannot be estimated, is started whatever the
+/// deadline, and the deadline ends its connection like any other's.
 pub(crate) const FIRST_ROUND: usize = 1024;
 
 /// The share of the time left before a deadline that the next round of a
@@ -183,9 +183,12 @@ impl Roadmap {
     /// connected. With a deadline the nodes are drawn and connected in rounds (1024 nodes, then
     /// as many as this call added before; a round is started only if, at the time per node of
     /// the rounds before it, it fits in the time left), so that the deadline leaves the nodes
-    /// connected: a round's connection is not cut by the deadline, and nodes drawn by a round
-    /// that the deadline interrupts while drawing are dropped, except in a roadmap's first
-    /// round. Up to 1024 samples this is one round, as without a deadline; a bigger growth
+    /// connected. Nodes drawn by a round that the deadline interrupts while drawing are
+    /// dropped, except in a roadmap's first round. A deadline that passes while a round's
+    /// motions are checked ends the checks (one motion check at a fine resolution can take
+    /// long): the round's nodes up to the first whose motions were not all checked keep their
+    /// edges, the later ones only the edges those made to them. Up to 1024 samples this is
+    /// one round, as without a deadline; a bigger growth
     /// with a deadline differs from one without (edges of its early nodes to later ones are
     /// found from the later nodes' side), and depends on the clock (and so on the thread
     /// count) only through how many rounds are started before the deadline.
@@ -244,9 +247,9 @@ impl Roadmap {
                     break;
                 }
                 reporter.phase(Phase::Sampling, round as u64);
-                // the first nodes of a roadmap are kept and connected even past the deadline
-                // (at most FIRST_ROUND nodes): a roadmap with nodes and no edge answers
-                // nothing; later rounds that the deadline interrupts while drawing are dropped
+                // the first nodes of a roadmap are kept even past the deadline (at most
+                // FIRST_ROUND nodes, connected as far as the deadline allows); later rounds
+                // that the deadline interrupts while drawing are dropped
                 let keep = self.node_count() == 0;
                 let before = self.node_count();
                 self.grow_round(
@@ -271,12 +274,11 @@ impl Roadmap {
     }
 
     /// One round of [`grow`](Self::grow): draws up to `wanted` valid nodes, adds them and
-    /// connects them, adding to `report`'s edges and checks. Neither the sample budget nor
-    /// the deadline ends a connection once it began (it draws nothing, and a round is sized
-    /// to fit before the deadline; a connection cut short would leave nodes without their
-    /// edges); cancelling does. When the deadline passes or the run is cancelled while
-    /// drawing, the nodes drawn are dropped if `drop_on_stop`, else added and, after a
-    /// deadline, connected.
+    /// connects them, adding to `report`'s edges and checks. The sample budget does not end
+    /// a connection once it began (it draws nothing); the deadline and cancelling do (see
+    /// [`grow`](Self::grow)). When the deadline passes or the run is cancelled while
+    /// drawing, the nodes drawn are dropped if `drop_on_stop`, else added (and, after a
+    /// deadline, connected as far as the checks already made allow: not at all).
     #[allow(clippy::too_many_arguments)]
     fn grow_round(
         &mut self,
@@ -306,9 +308,15 @@ impl Roadmap {
 
         self.push_nodes(configs, distance);
         let new: Vec<u32> = (first..self.node_count() as u32).collect();
-        // the stop of the drawing is reported after the connection, which it did not end
+        // the stop of the drawing is reported after the connection, which it did not end;
+        // the deadline ends the connection (nodes whose motions it left unchecked keep only
+        // the edges that the nodes before them made), the sample budget does not
         let resumed = reporter.resume();
-        let (edges, checks) = self.connect_nodes(ctx, &new, &Termination::none(), reporter);
+        let connecting = Termination {
+            deadline: termination.deadline,
+            max_samples: None,
+        };
+        let (edges, checks) = self.connect_nodes(ctx, &new, &connecting, reporter);
         report.edges_added += edges;
         report.edge_checks += checks;
         if let Some(why) = resumed {
@@ -500,8 +508,16 @@ impl Roadmap {
                 }
                 continue;
             }
-            check_pairs(ctx, &self.configs, self.dof, &todo, &mut ok);
-            checks += todo.len() as u64;
+            check_pairs_until(
+                ctx,
+                &self.configs,
+                self.dof,
+                &todo,
+                &mut ok,
+                termination.deadline,
+            );
+            checks += ok.len() as u64;
+            let cut = ok.len() < todo.len();
             for (&(a, b), &valid) in todo.iter().zip(&ok) {
                 if valid && (!forest || !self.components_ref().same(a, b)) {
                     self.push_edge(a, b);
@@ -511,6 +527,10 @@ impl Roadmap {
                     self.push_edge_with(a, b, EdgeState::Invalid);
                     edges += 1;
                 }
+            }
+            if cut {
+                reporter.stop(StopReason::Timeout);
+                break;
             }
         }
         (edges, checks)
@@ -534,6 +554,13 @@ impl Roadmap {
         reporter: &mut Reporter<'_>,
     ) -> (usize, u64) {
         reporter.phase(Phase::Connecting, new.len() as u64);
+        // the deadline bounds the checks (which then leave pairs unchecked, where the merge
+        // stops); the merge of what was checked is quick and not cut by it
+        let deadline = termination.deadline;
+        let merging = Termination {
+            deadline: None,
+            ..*termination
+        };
         let segments: Vec<&[u32]> = new.chunks(SEGMENT).collect();
         let count = segments.len();
         let before = self.edges.len();
@@ -568,7 +595,8 @@ impl Roadmap {
                             check.map(|s| {
                                 let pairs = roadmap.segment_pairs(lists, new, s);
                                 let mut ok = Vec::new();
-                                check_pairs(ctx, &roadmap.configs, roadmap.dof, &pairs, &mut ok);
+                                let (configs, dof) = (&roadmap.configs, roadmap.dof);
+                                check_pairs_until(ctx, configs, dof, &pairs, &mut ok, deadline);
                                 (pairs, ok)
                             })
                         },
@@ -584,7 +612,7 @@ impl Roadmap {
             let stop = in_scope(aside, || {
                 let (s, pairs) = (merge?, done?);
                 let nodes = segments.get(s)?;
-                merger.merge(nodes, &pairs, s * SEGMENT, keys, reporter, termination)
+                merger.merge(nodes, &pairs, s * SEGMENT, keys, reporter, &merging)
             });
             if stop.is_some() {
                 break;
@@ -875,7 +903,13 @@ impl Merger {
             while pairs.get(i).is_some_and(|p| p.0 == a) {
                 i += 1;
             }
-            let flags = valid.get(start..i).unwrap_or(&[]);
+            if i > valid.len() {
+                // the deadline passed before this node's motions were all checked: the
+                // nodes before it keep their edges
+                reporter.stop(StopReason::Timeout);
+                return Some(at + j);
+            }
+            let flags = &valid[start..i];
             for (&(a, b), &ok) in pairs[start..i].iter().zip(flags) {
                 let state = if ok {
                     EdgeState::Valid
@@ -910,24 +944,65 @@ pub(crate) fn check_pairs(
     pairs: &[(u32, u32)],
     ok: &mut Vec<bool>,
 ) {
+    check_pairs_until(ctx, configs, dof, pairs, ok, None);
+}
+
+/// Pairs checked between two looks at the clock in [`check_pairs_until`] (a look costs about
+/// 25 ns, an exact point-robot motion check about 100 ns).
+const CLOCK_EVERY: usize = 8;
+
+/// [`check_pairs`] that stops checking once `deadline` has passed (looked at every
+/// [`CLOCK_EVERY`] pairs): `ok` then holds the flags of the pairs up to the first one left
+/// unchecked, fewer than `pairs`, so that a motion check at a fine resolution cannot hold
+/// a run long past its time limit. Which pairs are checked depends on the clock, and so on
+/// the thread count; without a deadline every pair is.
+pub(crate) fn check_pairs_until(
+    ctx: &PlanningContext<'_>,
+    configs: &[f64],
+    dof: usize,
+    pairs: &[(u32, u32)],
+    ok: &mut Vec<bool>,
+    deadline: Option<std::time::Instant>,
+) {
     let node = |i: u32| {
         let s = i as usize * dof;
         &configs[s..s + dof]
     };
     let one = |&(a, b): &(u32, u32)| ctx.local_planner.check_motion(node(a), node(b)).is_valid();
     ok.clear();
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering::Relaxed};
+    // once a look at the clock finds the deadline passed, no pair is checked any more; the
+    // flags are kept up to the first pair left unchecked
+    let expired = AtomicBool::new(false);
+    let unchecked = AtomicUsize::new(usize::MAX);
+    let timed = |(i, p): (usize, &(u32, u32))| {
+        if let Some(deadline) = deadline
+            && i % CLOCK_EVERY == 0
+            && !expired.load(Relaxed)
+            && std::time::Instant::now() >= deadline
+        {
+            expired.store(true, Relaxed);
+        }
+        if expired.load(Relaxed) {
+            unchecked.fetch_min(i, Relaxed);
+            return false;
+        }
+        one(p)
+    };
     #[cfg(feature = "rayon")]
     {
         use rayon::prelude::*;
         pairs
             .par_iter()
+            .enumerate()
             .with_min_len(8)
             .with_max_len(64)
-            .map(one)
+            .map(timed)
             .collect_into_vec(ok);
     }
     #[cfg(not(feature = "rayon"))]
     {
-        ok.extend(pairs.iter().map(one));
+        ok.extend(pairs.iter().enumerate().map(timed));
     }
+    ok.truncate(unchecked.into_inner());
 }

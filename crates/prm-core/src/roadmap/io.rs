@@ -1192,13 +1192,20 @@ fn parse_table(header: &[u8], rest: &[u8], actual: u64) -> Result<Table, LoadRoa
     let version = u32_at(header, 8);
     let count = u32_at(header, 12) as usize;
     let file_len = u64_at(header, 16);
+    // the checksum first, when the table is there to sum: a corrupted length field is
+    // corruption, not truncation
+    let table_len = (count as u64).saturating_mul(ENTRY_LEN as u64);
+    if (rest.len() as u64) >= table_len
+        && header_checksum(&header[..48], &rest[..table_len as usize]) != u64_at(header, 48)
+    {
+        return Err(LoadRoadmapError::HeaderChecksum);
+    }
     if actual < file_len {
         return Err(LoadRoadmapError::Truncated {
             expected: file_len,
             found: actual,
         });
     }
-    let table_len = (count as u64).saturating_mul(ENTRY_LEN as u64);
     if table_len > file_len.saturating_sub(HEADER_LEN as u64) || (rest.len() as u64) < table_len {
         return Err(LoadRoadmapError::Corrupt(format!(
             "the header lists {count} sections, more than the file can hold"
@@ -1654,6 +1661,10 @@ mod tests {
         assert!(matches!(err(&b), LoadRoadmapError::SectionChecksum { .. }));
         let mut b = good.clone();
         b[70] ^= 1;
+        assert!(matches!(err(&b), LoadRoadmapError::HeaderChecksum));
+        // a corrupted length field is corruption, not truncation
+        let mut b = good.clone();
+        b[20] = 0x7f;
         assert!(matches!(err(&b), LoadRoadmapError::HeaderChecksum));
     }
 

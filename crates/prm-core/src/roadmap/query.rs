@@ -56,9 +56,10 @@ pub enum NoPathReason {
     },
     /// Start and goal join the roadmap, but only in different components.
     DifferentComponents {
-        /// Nodes in the roadmap.
+        /// Valid nodes in the roadmap (nodes found invalid after a scene change are in no
+        /// component and not counted).
         nodes: usize,
-        /// Components of the roadmap.
+        /// Components of the roadmap (of its valid nodes).
         components: usize,
     },
 }
@@ -464,8 +465,9 @@ impl Roadmap {
                 NoPathReason::GoalUnreachable { tried: g.tried }
             } else {
                 NoPathReason::DifferentComponents {
-                    nodes: self.node_count(),
-                    components: comps.count(),
+                    // (an invalid node has no usable edge: a component of its own)
+                    nodes: self.node_count() - self.invalid_node_count(),
+                    components: comps.count().saturating_sub(self.invalid_node_count()),
                 }
             }));
         };

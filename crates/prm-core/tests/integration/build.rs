@@ -604,9 +604,11 @@ fn deadline_rounds_do_not_depend_on_the_clock() {
     assert_eq!(quick.to_parts(), slowed.to_parts());
 }
 
-/// Growing an existing roadmap under a deadline that passes: whatever the timing, the rounds
-/// it started are connected (a round's connection is not cut, and a round the deadline
-/// interrupts while drawing is dropped), so the new nodes are not left without edges.
+/// Growing an existing roadmap under a deadline that passes: the rounds it started are
+/// connected (a round the deadline interrupts while drawing is dropped, and a round is started
+/// only if it fits in the time left), so the new nodes are not left without edges; only the
+/// last round's checks can be cut by the deadline, and rounds double, so at most half of the
+/// new nodes can lack their own edges.
 #[test]
 fn a_deadline_leaves_no_node_without_its_round() {
     let scene = Scene::wall_with_gap(4.0, 6.0);
@@ -628,8 +630,66 @@ fn a_deadline_leaves_no_node_without_its_round() {
         .filter(|&i| r.degree(NodeId(i as u32)) == 0)
         .count();
     assert!(
-        edgeless * 100 <= (r.node_count() - before).max(1),
+        edgeless * 2 <= (r.node_count() - before).max(1),
         "{edgeless} of {} new nodes have no edge",
         r.node_count() - before
+    );
+    for (a, b, _) in r.edges() {
+        assert!(scene.segment_free(r.node(a), r.node(b)));
+    }
+}
+
+/// A local planner whose every motion check is slow (a fine resolution): the deadline ends
+/// the checks of the first round too, instead of waiting for its thousands of motions.
+struct Slow<'a> {
+    exact: Exact<'a>,
+    calls: std::sync::atomic::AtomicUsize,
+}
+
+impl LocalPlanner for Slow<'_> {
+    fn check_motion(&self, a: &[f64], b: &[f64]) -> MotionCheck {
+        self.calls
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        std::thread::sleep(std::time::Duration::from_millis(1));
+        self.exact.check_motion(a, b)
+    }
+}
+
+#[test]
+fn a_deadline_ends_slow_motion_checks() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let space = square(0.05);
+    let slow = Slow {
+        exact: Exact(&scene),
+        calls: Default::default(),
+    };
+    let c = ctx(&space, &scene, &slow);
+    // one round of 1000 nodes: about 6,000 motions, 3 s or more on two threads
+    let opts = RoadmapOptions::default().with_samples(1000).with_seed(6);
+    let soon = Termination::after(std::time::Duration::from_millis(20));
+    let (r, g) = Roadmap::build_reporting(
+        &c,
+        &opts,
+        (RejectedEdges::Discard, EdgeChecking::Eager),
+        &soon,
+        &mut no_progress,
+    )
+    .unwrap();
+    assert_eq!(g.stopped, Some(StopReason::Timeout));
+    let calls = slow.calls.load(std::sync::atomic::Ordering::Relaxed);
+    assert!(calls < 1000, "{calls} motion checks after the deadline");
+    assert_eq!(r.node_count(), 1000);
+    assert!(r.edge_count() as u64 <= g.edge_checks && g.edge_checks <= calls as u64);
+    for (a, b, _) in r.edges() {
+        assert!(scene.segment_free(r.node(a), r.node(b)));
+    }
+    // the same build without a deadline checks every motion of the nodes
+    let cheap = Exact(&scene);
+    let c = ctx(&space, &scene, &cheap);
+    let full = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+    assert!(
+        full.edge_count() > 4 * calls.max(1),
+        "{} edges",
+        full.edge_count()
     );
 }
