@@ -234,8 +234,12 @@ pub fn query_of(loaded: &LoadedScene, flags: &QueryFlags) -> CliResult<(Vec<f64>
             "start" => flags.start.is_some(),
             _ => flags.goal.is_some(),
         };
-        let key = if given { "" } else { "query." };
-        CliError::input(format!("{}: {key}{e}", loaded.origin))
+        // (one given by a flag is named by the flag, checked against the scene's bounds)
+        if given {
+            CliError::input(format!("--{}: {e} (scene {})", e.which(), loaded.origin))
+        } else {
+            CliError::input(format!("{}: query.{e}", loaded.origin))
+        }
     })?;
     Ok((start, goal))
 }

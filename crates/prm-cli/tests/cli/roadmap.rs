@@ -1047,6 +1047,11 @@ fn review_eleven_planning_inputs() {
     let bad = dir.path().join("bad.roadmap");
     std::fs::write(&bad, &bytes).unwrap();
     fails(&["info", &s(&bad)], "the header checksum does not match");
+    // an end given by a flag is named by the flag
+    fails(
+        &["plan", "scenes/narrow-passage.toml", "--start", "1e13,1"],
+        "--start: start coordinate 1 is 10000000000000, outside its bounds [0, 10] (scene scenes/narrow-passage.toml)",
+    );
     // the thread cap, said once
     let o = prm(&["plan", "scenes/narrow-passage.toml", "--threads", "100000"]);
     assert_eq!(o.status.code(), Some(2));
