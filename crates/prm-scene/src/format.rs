@@ -202,10 +202,14 @@ pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<RawScene, LoadScene
             if let Some(l) = obstacle.and_then(|i| header_line(text, "[[obstacles]]", i)) {
                 (line, column) = (l, 1);
             }
-        } else if (message.contains("invalid type") || message.contains("invalid value"))
+        } else if names_no_key(&message)
             && let Some(key) = e.span().and_then(|s| key_at(text, s.start))
         {
             // elsewhere serde's span is the value itself: the key is on its line
+            if message == "wanted string or table" {
+                // (what toml says of a number given for a named choice, `sampler = 3`)
+                message = "invalid type: not a name, expected a name in quotes".to_string();
+            }
             message = format!("{key}: {message}");
         } else if message.trim_end_matches('.') == "duplicate key"
             && let Some(s) = e.span()
@@ -245,9 +249,21 @@ pub(crate) fn parse_json(text: &str, origin: &str) -> Result<RawScene, LoadScene
             None => full.clone(),
         };
         let value = serde_json::from_str::<serde_json::Value>(text).ok();
-        if let Some((path, _)) = value.as_ref().and_then(|v| mistyped(v, &message)) {
+        let kind = |v: &serde_json::Value| match v {
+            serde_json::Value::Array(_) => "an array",
+            serde_json::Value::String(_) => "a string",
+            serde_json::Value::Number(_) => "a number",
+            serde_json::Value::Bool(_) => "true or false",
+            _ => "null",
+        };
+        if let Some(v) = value.as_ref().filter(|v| !v.is_object()) {
+            message = format!(
+                "a scene is a JSON object (with \"robot\" and its other tables), not {}",
+                kind(v)
+            );
+        } else if let Some((path, _)) = value.as_ref().and_then(|v| mistyped(v, &message)) {
             message = format!("{path}: {message}");
-        } else if (message.contains("invalid type") || message.contains("invalid value"))
+        } else if names_no_key(&message)
             && let Some(path) = json_key_at(text, e.line(), e.column())
         {
             // elsewhere the position is at the value: the keys of the objects around it
@@ -260,6 +276,15 @@ pub(crate) fn parse_json(text: &str, origin: &str) -> Result<RawScene, LoadScene
             &plain_types(&message),
         )
     })
+}
+
+/// Whether a message of the TOML or JSON parser is about a value without naming its key: a
+/// value of the wrong type, or a number beyond what a float holds (`1e400`).
+fn names_no_key(message: &str) -> bool {
+    message.contains("invalid type")
+        || message.contains("invalid value")
+        || message == "wanted string or table"
+        || message.starts_with("number out of range")
 }
 
 /// What a key of `[robot]` or of an obstacle must hold.
@@ -524,6 +549,23 @@ mod tests {
         let inline = format!("query = {{ goal = [1.0, 2.0], start = true }}\n{text}");
         let e = parse_toml(&inline, "s.toml").unwrap_err().to_string();
         assert!(e.contains("start: invalid type: boolean `true`"), "{e}");
+        // a number for a named choice; a number too large for a float; not an object
+        let sampler = format!("{text}\n[planner]\nsampler = 3\n");
+        let e = parse_toml(&sampler, "s.toml").unwrap_err().to_string();
+        assert!(
+            e.contains("planner.sampler: invalid type: not a name, expected a name in quotes"),
+            "{e}"
+        );
+        let huge = r#"{"robot": {"kind": "point", "bounds": [[0, 1e400], [0, 10]]}}"#;
+        let e = parse_json(huge, "s.json").unwrap_err().to_string();
+        assert!(e.contains("robot.bounds: number out of range"), "{e}");
+        let e = parse_json("[]", "s.json").unwrap_err().to_string();
+        assert!(
+            e.ends_with(
+                "a scene is a JSON object (with \"robot\" and its other tables), not an array"
+            ),
+            "{e}"
+        );
     }
 
     #[test]
