@@ -98,9 +98,10 @@ impl Roadmap {
     /// nothing and is not counted as a round. The samples of method 3 count against
     /// its sample budget. Under a deadline method 3 draws and connects its samples in chunks
     /// of 1024, a chunk started only if it fits the time left (one chunk up to 1024 samples,
-    /// as without a deadline); the nodes of a chunk are always connected, and those of a
-    /// chunk the deadline interrupts while drawing are dropped, so no node is left without
-    /// its connections.
+    /// as without a deadline); the nodes of a chunk the deadline interrupts while drawing
+    /// are dropped, and a deadline that passes while a chunk's motions are checked ends the
+    /// checks (its later nodes keep only the edges the earlier ones made to them, as in
+    /// [`grow`](Roadmap::grow)).
     ///
     /// # Errors
     /// [`BuildRoadmapError::Options`] for invalid options; `DimensionMismatch` and
@@ -444,11 +445,16 @@ impl Roadmap {
             let ids: Vec<u32> = (first..self.node_count() as u32).collect();
             run.report.nodes_added += ids.len();
             if !ids.is_empty() {
-                // neither the sample budget nor the deadline ends the connection of nodes
-                // once added (it draws nothing, a chunk was sized to fit, and cut short it
-                // would leave nodes without their edges); cancelling does
+                // the sample budget does not end the connection of nodes once added (it
+                // draws nothing); the deadline ends its motion checks (a chunk was sized to
+                // fit, but the first is started whatever its time, and one check at a fine
+                // resolution can be slow), as in `grow`; cancelling ends it
+                let connecting = Termination {
+                    deadline: run.termination.deadline,
+                    max_samples: None,
+                };
                 let (edges, checks) =
-                    self.connect_nodes(run.ctx, &ids, &Termination::none(), &mut run.reporter);
+                    self.connect_nodes(run.ctx, &ids, &connecting, &mut run.reporter);
                 run.report.edges_added += edges;
                 run.report.motion_checks += checks;
             }
