@@ -263,6 +263,11 @@ impl Roadmap {
             if self.components_ref().same(u, v) {
                 return true;
             }
+            if run.termination.timed_out() {
+                // (one motion check at a fine resolution can be slow; the caller's next
+                // step sees the deadline and stops)
+                return false;
+            }
             run.report.motion_checks += 1;
             if run
                 .ctx
@@ -507,6 +512,10 @@ fn rpp(run: &mut Run<'_, '_>, from: &[f64], to: &[f64]) -> Option<Vec<f64>> {
     };
     while iterations < run.opts.rpp_iterations {
         iterations += 1;
+        if run.termination.timed_out() {
+            // (the caller's next step sees the deadline and stops)
+            return None;
+        }
         let d = euclid(&q, to);
         if (iterations % 4 == 1 || d <= step) && check(&q, to, &mut run.report.motion_checks) {
             poly.extend_from_slice(to);
