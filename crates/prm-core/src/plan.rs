@@ -57,7 +57,10 @@ impl std::fmt::Display for PlanOutcome {
             PlanOutcome::Found => f.write_str("a path was found"),
             PlanOutcome::NoPath { reason, stopped } => {
                 match reason {
-                    NoPathReason::DifferentComponents { .. } => {
+                    // (a deadline may have ended the run before any enhancement: not claimed)
+                    NoPathReason::DifferentComponents { .. }
+                        if *stopped != Some(StopReason::Timeout) =>
+                    {
                         write!(f, "{reason} after enhancement")?
                     }
                     _ => write!(f, "{reason}")?,

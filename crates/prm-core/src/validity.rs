@@ -61,7 +61,28 @@ pub trait LocalPlanner: Send + Sync {
     fn check_motion_prefix(&self, a: &[f64], b: &[f64]) -> MotionCheck {
         self.check_motion(a, b)
     }
+
+    /// [`check_motion`](Self::check_motion) that may give up once `deadline` has passed,
+    /// returning `None` (the motion is then neither known valid nor invalid), so that one
+    /// motion checked at a fine resolution does not hold a run long past its time limit.
+    ///
+    /// The default checks the whole motion; sampling planners look at the clock every
+    /// [`CLOCK_STEPS`] samples.
+    fn check_motion_until(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        deadline: std::time::Instant,
+    ) -> Option<MotionCheck> {
+        let _ = deadline;
+        Some(self.check_motion(a, b))
+    }
 }
+
+/// Samples a sampling local planner checks between two looks at the clock in
+/// [`LocalPlanner::check_motion_until`] (a look costs about as much as checking one sample
+/// of a point robot, a small share of a thousand).
+pub const CLOCK_STEPS: usize = 1024;
 
 /// The straight-line local planner checked by sampling at the space's resolution, in
 /// bisection order so that collisions are found early (OMPL `DiscreteMotionValidator`).
@@ -92,16 +113,24 @@ impl<'a, V: ValidityChecker + ?Sized> StraightLine<'a, V> {
     }
 }
 
-impl<V: ValidityChecker + ?Sized> LocalPlanner for StraightLine<'_, V> {
-    fn check_motion(&self, a: &[f64], b: &[f64]) -> MotionCheck {
+impl<V: ValidityChecker + ?Sized> StraightLine<'_, V> {
+    /// [`LocalPlanner::check_motion`], giving up (`None`) once `deadline` has passed (looked
+    /// at every [`CLOCK_STEPS`] samples).
+    fn motion(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        deadline: Option<std::time::Instant>,
+    ) -> Option<MotionCheck> {
         let invalid = MotionCheck::Invalid { last_valid: 0.0 };
         if !self.checker.is_valid(b) {
-            return invalid;
+            return Some(invalid);
         }
         let n = self.space.steps(a, b);
         if n <= 1 {
-            return MotionCheck::Valid;
+            return Some(MotionCheck::Valid);
         }
+        let mut checked = 0usize;
         let mut q = vec![0.0; a.len()];
         // Bisection order over the interior samples 1..n-1: check the midpoint of every
         // interval in a queue of (lo, hi) index pairs.
@@ -115,12 +144,34 @@ impl<V: ValidityChecker + ?Sized> LocalPlanner for StraightLine<'_, V> {
             self.space
                 .interpolate_into(a, b, mid as f64 / n as f64, &mut q);
             if !self.checker.is_valid(&q) {
-                return invalid;
+                return Some(invalid);
+            }
+            checked += 1;
+            if checked.is_multiple_of(CLOCK_STEPS)
+                && deadline.is_some_and(|d| std::time::Instant::now() >= d)
+            {
+                return None;
             }
             queue.push_back((lo, mid));
             queue.push_back((mid, hi));
         }
-        MotionCheck::Valid
+        Some(MotionCheck::Valid)
+    }
+}
+
+impl<V: ValidityChecker + ?Sized> LocalPlanner for StraightLine<'_, V> {
+    fn check_motion(&self, a: &[f64], b: &[f64]) -> MotionCheck {
+        self.motion(a, b, None)
+            .unwrap_or(MotionCheck::Invalid { last_valid: 0.0 })
+    }
+
+    fn check_motion_until(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        deadline: std::time::Instant,
+    ) -> Option<MotionCheck> {
+        self.motion(a, b, Some(deadline))
     }
 
     fn check_motion_prefix(&self, a: &[f64], b: &[f64]) -> MotionCheck {
@@ -156,6 +207,34 @@ mod tests {
         assert!(local.check_motion(&[0.0], &[1.0]).is_valid());
         // endpoint + 9 interior samples
         assert_eq!(count.load(Ordering::Relaxed), 10);
+    }
+
+    #[test]
+    fn a_passed_deadline_interrupts_a_long_motion() {
+        // 1e6 samples: the clock is looked at after CLOCK_STEPS of them
+        let space = ConfigSpace::new(vec![[0.0, 1.0]], 1e-6).unwrap();
+        let count = AtomicUsize::new(0);
+        let checker = |_: &[f64]| {
+            count.fetch_add(1, Ordering::Relaxed);
+            true
+        };
+        let local = StraightLine::new(&space, &checker);
+        let past = std::time::Instant::now();
+        assert_eq!(local.check_motion_until(&[0.0], &[1.0], past), None);
+        assert_eq!(count.load(Ordering::Relaxed), 1 + CLOCK_STEPS);
+        // a far deadline: the whole motion, as check_motion
+        let far = past + std::time::Duration::from_secs(3600);
+        count.store(0, Ordering::Relaxed);
+        assert_eq!(
+            local.check_motion_until(&[0.0], &[1.0], far),
+            Some(MotionCheck::Valid)
+        );
+        assert_eq!(count.load(Ordering::Relaxed), 1_000_000);
+        // a short motion is checked whole whatever the deadline
+        assert_eq!(
+            local.check_motion_until(&[0.0], &[0.0005], past),
+            Some(MotionCheck::Valid)
+        );
     }
 
     #[test]

@@ -8,6 +8,7 @@ use crate::obstacle::{Collision, Obstacle};
 use crate::planar::{self, World2};
 use crate::robot::{MAX_LINKS, PlanarArm, Robot, SelfCollision};
 use crate::spatial::World3;
+use prm_core::validity::CLOCK_STEPS;
 use prm_core::{ConfigSpace, LocalPlanner, MotionCheck, PlanningContext, ValidityChecker};
 use serde::{Deserialize, Serialize};
 
@@ -360,19 +361,31 @@ impl SceneChecker {
 
     /// Sampled motion check of an arm, bisection order, no allocation.
     fn sampled_motion(&self, a: &[f64], b: &[f64]) -> MotionCheck {
+        self.sampled_motion_until(a, b, None)
+            .unwrap_or(MotionCheck::Invalid { last_valid: 0.0 })
+    }
+
+    /// [`sampled_motion`](Self::sampled_motion) that gives up (`None`) once `deadline` has
+    /// passed, looked at every [`CLOCK_STEPS`] samples.
+    fn sampled_motion_until(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        deadline: Option<std::time::Instant>,
+    ) -> Option<MotionCheck> {
         let invalid = MotionCheck::Invalid { last_valid: 0.0 };
         let dof = a.len();
         if dof != b.len() || dof > MAX_LINKS {
-            return invalid;
+            return Some(invalid);
         }
         let mut evaluated = 1u64;
         let result = (|| {
             if self.collides(b) {
-                return invalid;
+                return Some(invalid);
             }
             let n = self.steps(a, b);
             if n <= 1 {
-                return MotionCheck::Valid;
+                return Some(MotionCheck::Valid);
             }
             let mut buf = [0.0; MAX_LINKS];
             let q = &mut buf[..dof];
@@ -390,7 +403,12 @@ impl SceneChecker {
                     }
                     evaluated += 1;
                     if self.collides(q) {
-                        return invalid;
+                        return Some(invalid);
+                    }
+                    if evaluated.is_multiple_of(CLOCK_STEPS as u64)
+                        && deadline.is_some_and(|d| std::time::Instant::now() >= d)
+                    {
+                        return None;
                     }
                     i = match i.checked_add(2 * s) {
                         Some(i) => i,
@@ -399,7 +417,7 @@ impl SceneChecker {
                 }
                 s /= 2;
             }
-            MotionCheck::Valid
+            Some(MotionCheck::Valid)
         })();
         self.counts.add(Count::Configurations, evaluated);
         result
@@ -502,6 +520,29 @@ impl LocalPlanner for SceneChecker {
                     .certified_motion(a, b, true)
                     .unwrap_or_else(|| self.sampled_motion(a, b)),
                 ArmEdgeCheck::Sampled => self.sampled_motion(a, b),
+            },
+        }
+    }
+
+    /// As [`check_motion`](Self::check_motion); a sampled arm motion gives up (`None`) once
+    /// `deadline` has passed (looked at every [`CLOCK_STEPS`] samples). Exact point-robot
+    /// tests and certified arm motions are not cut.
+    fn check_motion_until(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        deadline: std::time::Instant,
+    ) -> Option<MotionCheck> {
+        self.counts.add(Count::Motions, 1);
+        match self.point_motion_free(a, b) {
+            Some(true) => Some(MotionCheck::Valid),
+            Some(false) => Some(MotionCheck::Invalid { last_valid: 0.0 }),
+            None => match self.edge_check {
+                ArmEdgeCheck::Certified => match self.certified_motion(a, b, true) {
+                    Some(m) => Some(m),
+                    None => self.sampled_motion_until(a, b, Some(deadline)),
+                },
+                ArmEdgeCheck::Sampled => self.sampled_motion_until(a, b, Some(deadline)),
             },
         }
     }
@@ -641,6 +682,30 @@ mod tests {
             })
             .collect();
         SceneChecker::new(Robot::PlanarArm(arm), &obstacles, 0.01)
+    }
+
+    #[test]
+    fn a_sampled_arm_motion_gives_up_past_its_deadline() {
+        let arm = PlanarArm::new([0.0, 0.0], vec![1.0; 3], 0.05, SelfCollision::Ignore).unwrap();
+        let checker = SceneChecker::new(Robot::PlanarArm(arm), &[], 1e-6)
+            .with_edge_check(ArmEdgeCheck::Sampled);
+        let (a, b) = ([0.0, 0.0, 0.0], [1.0, 0.5, -0.5]);
+        let past = std::time::Instant::now();
+        checker.reset_checks();
+        assert_eq!(checker.check_motion_until(&a, &b, past), None);
+        // the endpoint, then CLOCK_STEPS - 1 interior samples before the look at the clock
+        assert_eq!(checker.checks().configurations, CLOCK_STEPS as u64);
+        let far = past + std::time::Duration::from_secs(3600);
+        assert_eq!(
+            checker.check_motion_until(&a, &b, far),
+            Some(checker.check_motion(&a, &b))
+        );
+        // certified motions and point robots are not cut
+        let certified = SceneChecker::new(checker.robot().clone(), &[], 1e-6);
+        assert_eq!(
+            certified.check_motion_until(&a, &b, past),
+            Some(MotionCheck::Valid)
+        );
     }
 
     #[test]

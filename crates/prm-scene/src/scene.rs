@@ -620,14 +620,19 @@ impl Scene {
 }
 
 fn default_resolution(robot: &Robot, bounds: &[[f64; 2]]) -> f64 {
+    let extent = bounds
+        .iter()
+        .map(|b| (b[1] - b[0]) * (b[1] - b[0]))
+        .sum::<f64>()
+        .sqrt();
     match robot {
+        // (within the range a space accepts, for joint ranges far from radians' scale: a
+        // hundredth of the diagonal at most, a millionth at least)
+        Robot::PlanarArm(_) if extent.is_finite() && extent > 0.0 => {
+            DEFAULT_ARM_RESOLUTION.clamp(extent * 1e-6, extent / 100.0)
+        }
         Robot::PlanarArm(_) => DEFAULT_ARM_RESOLUTION,
         _ => {
-            let extent = bounds
-                .iter()
-                .map(|b| (b[1] - b[0]) * (b[1] - b[0]))
-                .sum::<f64>()
-                .sqrt();
             let r = extent * DEFAULT_POINT_RESOLUTION_FRACTION;
             if r.is_finite() && r > 0.0 {
                 r

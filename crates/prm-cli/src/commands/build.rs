@@ -170,8 +170,11 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
     }
     let asked = job::edge_check_of(args.planner.edge_check.as_deref())?;
     let had = saved.edge_check.unwrap_or_default();
+    // (point robots are checked exactly whatever the mode)
+    let arm = matches!(saved.scene.robot(), prm_scene::Robot::PlanarArm(_));
     if let Some(c) = asked
         && c != had
+        && arm
     {
         return Err(CliError::input(format!(
             "--edge-check {} differs from the roadmap's {}, with which its arm edges were checked; --extend keeps it (build a new roadmap for another)",
@@ -374,14 +377,14 @@ fn report(
     } else {
         String::new()
     };
+    let usable = crate::output::count((c.valid + c.unchecked) as f64, "edge");
     let edges = if c.invalid > 0 {
         format!(
-            "{} edges (+ {} rejected, kept as invalid for revalidation)",
-            c.valid + c.unchecked,
+            "{usable} (+ {} rejected, kept as invalid for revalidation)",
             c.invalid
         )
     } else {
-        format!("{} edges", r.edge_count())
+        usable
     };
     outln!(
         "{verb} {}: {} nodes, {edges}, {} component{}{grown}, in {:.2} s (sampling and connecting {:.2} s, enhancement {:.2} s); {} samples drawn; file {}, written in {:.2} s (with its landmark table).{early}{lazy}",

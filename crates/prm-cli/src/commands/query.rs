@@ -162,7 +162,21 @@ pub fn prepare(file: &Path, new_scene: Option<&Path>, threads: Option<usize>) ->
             revalidation: None,
         });
     };
-    let loaded = job::load_scene_with(path, Some(file.resolution), file.edge_check)?;
+    // (the roadmap's resolution and edge check, at which its edges were checked, hold in the
+    // new scene too: its own planner.resolution does not apply)
+    let loaded = job::load_scene_with(path, None, None).and_then(|l| {
+        let options = prm_scene::CheckerOptions {
+            resolution: Some(file.resolution),
+            edge_check: file.edge_check,
+        };
+        let checkers = l.scene.checkers_with(&options).map_err(|e| {
+            CliError::input(format!(
+                "{}: the roadmap's resolution {} does not fit the scene {}: {e}",
+                file.origin, file.resolution, l.origin
+            ))
+        })?;
+        Ok(LoadedScene { checkers, ..l })
+    })?;
     if loaded.scene.robot() != file.scene.robot() {
         let (old, new) = (file.scene.robot(), loaded.scene.robot());
         let same_shape = old.kind_name() == new.kind_name() && old.dof() == new.dof();

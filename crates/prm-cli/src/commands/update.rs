@@ -66,13 +66,12 @@ pub fn run(args: UpdateArgs) -> CliResult {
             outln!("{}", rv.sentence());
         }
         outln!(
-            "saved {} for {}: {} nodes ({} invalid), {} edges ({} valid, {} invalid, {} unchecked), {} component{}; file {}",
+            "saved {} for {}: {} nodes ({} invalid), {} edges (+ {} invalid; {} of them unchecked), {} component{}; file {}",
             output.display(),
             ready.scene.origin,
             r.node_count(),
             r.invalid_node_count(),
-            r.edge_count(),
-            c.valid,
+            c.valid + c.unchecked,
             c.invalid,
             c.unchecked,
             r.component_count(),

@@ -1091,3 +1091,95 @@ fn a_changed_scene_counts_the_valid_nodes_and_their_components() {
         "{reason} against {v}"
     );
 }
+
+/// From the re-review of the eleventh session's fixes.
+#[test]
+fn review_eleven_second_round() {
+    let dir = tmp();
+    // an arm whose joint ranges are far from radians' scale gets a default resolution in range
+    let tiny = dir.path().join("tiny.toml");
+    std::fs::write(
+        &tiny,
+        "[robot]\nkind = \"planar-arm\"\nlinks = [0.001]\nbounds = [[0.0, 0.005]]\n",
+    )
+    .unwrap();
+    let o = prm(&["ik", &s(&tiny), "--pose", "0.001,0"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // a roadmap's resolution that does not fit a new scene is named as the roadmap's
+    let coarse = build(
+        &dir,
+        "scenes/arm2.toml",
+        "coarse.roadmap",
+        &[
+            "--samples",
+            "100",
+            "--resolution",
+            "5",
+            "--edge-check",
+            "sampled",
+        ],
+    );
+    let arm2 = std::fs::read_to_string(root().join("scenes/arm2.toml")).unwrap();
+    let small = dir.path().join("small.toml");
+    let bounds_line = arm2
+        .lines()
+        .find(|l| l.trim_start().starts_with("bounds"))
+        .unwrap()
+        .to_string();
+    std::fs::write(
+        &small,
+        arm2.replace(&bounds_line, "bounds = [[-1.0, 1.0], [-1.0, 1.0]]"),
+    )
+    .unwrap();
+    let o = query(
+        &coarse,
+        &[
+            "--scene",
+            &s(&small),
+            "--start",
+            "0,0.5",
+            "--goal",
+            "0.5,0.5",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("the roadmap's resolution 5 does not fit the scene"),
+        "{}",
+        stderr(&o)
+    );
+    // --extend of a point-robot roadmap: the edge check does not apply to it
+    let np = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "np.roadmap",
+        &["--samples", "100"],
+    );
+    let o = prm(&[
+        "build",
+        "--extend",
+        &s(&np),
+        "--samples",
+        "10",
+        "--edge-check",
+        "sampled",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // update's text counts edges as info does
+    let out = dir.path().join("u.roadmap");
+    let o = prm(&[
+        "update",
+        &s(&coarse),
+        "--scene",
+        "scenes/arm2.toml",
+        "-o",
+        &s(&out),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let info = json_of(&stdout(&prm(&["info", &s(&out), "--json"])));
+    let text = stdout(&o);
+    assert!(
+        text.contains(&format!("{} edges (+ ", info["edges"])),
+        "{text} against {info}"
+    );
+}

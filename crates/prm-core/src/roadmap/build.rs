@@ -968,7 +968,6 @@ pub(crate) fn check_pairs_until(
         let s = i as usize * dof;
         &configs[s..s + dof]
     };
-    let one = |&(a, b): &(u32, u32)| ctx.local_planner.check_motion(node(a), node(b)).is_valid();
     ok.clear();
     use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering::Relaxed};
     // once a look at the clock finds the deadline passed, no pair is checked any more; the
@@ -977,7 +976,7 @@ pub(crate) fn check_pairs_until(
     let unchecked = AtomicUsize::new(usize::MAX);
     let timed = |(i, p): (usize, &(u32, u32))| {
         if let Some(deadline) = deadline
-            && i % CLOCK_EVERY == 0
+            && i.is_multiple_of(CLOCK_EVERY)
             && !expired.load(Relaxed)
             && std::time::Instant::now() >= deadline
         {
@@ -987,7 +986,19 @@ pub(crate) fn check_pairs_until(
             unchecked.fetch_min(i, Relaxed);
             return false;
         }
-        one(p)
+        let (a, b) = (node(p.0), node(p.1));
+        match deadline {
+            None => ctx.local_planner.check_motion(a, b).is_valid(),
+            // a motion check the deadline interrupted is left unchecked
+            Some(d) => match ctx.local_planner.check_motion_until(a, b, d) {
+                Some(m) => m.is_valid(),
+                None => {
+                    expired.store(true, Relaxed);
+                    unchecked.fetch_min(i, Relaxed);
+                    false
+                }
+            },
+        }
     };
     #[cfg(feature = "rayon")]
     {

@@ -263,18 +263,13 @@ impl Roadmap {
             if self.components_ref().same(u, v) {
                 return true;
             }
-            if run.termination.timed_out() {
-                // (one motion check at a fine resolution can be slow; the caller's next
-                // step sees the deadline and stops)
-                return false;
-            }
             run.report.motion_checks += 1;
-            if run
-                .ctx
-                .local_planner
-                .check_motion(self.node(NodeId(u)), self.node(NodeId(v)))
-                .is_valid()
-            {
+            let (a, b) = (self.node(NodeId(u)), self.node(NodeId(v)));
+            let Some(free) = motion_free(run, a, b) else {
+                // the deadline passed (the caller's next step sees it and stops)
+                return false;
+            };
+            if free {
                 self.push_edge(u, v);
                 run.report.edges_added += 1;
                 return true;
@@ -479,6 +474,20 @@ impl Roadmap {
 /// step) it makes a random walk, twice as long at each further minimum. The straight line to
 /// `to` is tried regularly. Returns the collision-free polyline (flat, both ends included),
 /// shortened greedily, or `None` after `rpp_iterations` steps.
+/// Whether the motion from `a` to `b` is free, or `None` when the run's deadline passed
+/// before or while it was checked (a motion at a fine resolution can take long).
+fn motion_free(run: &Run<'_, '_>, a: &[f64], b: &[f64]) -> Option<bool> {
+    match run.termination.deadline {
+        None => Some(run.ctx.local_planner.check_motion(a, b).is_valid()),
+        Some(d) if std::time::Instant::now() >= d => None,
+        Some(d) => run
+            .ctx
+            .local_planner
+            .check_motion_until(a, b, d)
+            .map(|m| m.is_valid()),
+    }
+}
+
 fn rpp(run: &mut Run<'_, '_>, from: &[f64], to: &[f64]) -> Option<Vec<f64>> {
     let ctx = run.ctx;
     let space = ctx.space;
@@ -494,9 +503,18 @@ fn rpp(run: &mut Run<'_, '_>, from: &[f64], to: &[f64]) -> Option<Vec<f64>> {
     let mut poly = from.to_vec();
     let mut iterations = 0usize;
     let mut walk = run.opts.rpp_walk.max(1);
+    let deadline = run.termination.deadline;
+    // (a motion the deadline interrupts counts as blocked; the next iteration stops)
     let check = |a: &[f64], b: &[f64], checks: &mut u64| {
         *checks += 1;
-        space.contains(b) && ctx.local_planner.check_motion(a, b).is_valid()
+        space.contains(b)
+            && match deadline {
+                None => ctx.local_planner.check_motion(a, b).is_valid(),
+                Some(d) => ctx
+                    .local_planner
+                    .check_motion_until(a, b, d)
+                    .is_some_and(|m| m.is_valid()),
+            }
     };
     let random_step = |q: &[f64], out: &mut [f64], rng: &mut ChaCha8Rng| {
         let mut norm = 0.0;

@@ -302,7 +302,7 @@ fn descend(
 ///
 /// The first attempt starts from `previous` (clamped into the limits) when given, else from
 /// the middle of the limits; then [`IkOptions::restarts`] attempts start from pseudo-random
-/// configurations. Among the attempts that reach the target within the tolerance, the one
+/// configurations (with `previous`, the first quarter of them near it, ever farther). Among the attempts that reach the target within the tolerance, the one
 /// nearest to `previous` (configuration-space 2-norm) is returned, which keeps a sequence of
 /// targets continuous; without `previous`, the first found.
 ///
@@ -399,6 +399,14 @@ pub fn solve_accepting(
     }
     let mut rng = SplitMix(options.seed ^ 0x5EED_1C0D_E000_0000);
     let mut best: Option<(f64, Vec<f64>)> = None;
+    // with a previous configuration, the first quarter of the restarts start near it, ever
+    // farther (a redundant arm reaches a pose along a whole family of postures: the one
+    // nearest the previous may be refused, a neighbour of it not), the rest anywhere
+    let near_restarts = if previous.is_some() {
+        options.restarts / 4
+    } else {
+        0
+    };
     for attempt in 0..=options.restarts {
         let mut q: Vec<f64> = match (attempt, previous) {
             (0, Some(p)) => p
@@ -407,6 +415,16 @@ pub fn solve_accepting(
                 .map(|(v, b)| v.clamp(b[0], b[1]))
                 .collect(),
             (0, None) => bounds.iter().map(|b| 0.5 * (b[0] + b[1])).collect(),
+            (k, Some(p)) if k <= near_restarts => {
+                let spread = 0.05 * 1.15f64.powi(k as i32);
+                p.iter()
+                    .zip(bounds)
+                    .map(|(v, b)| {
+                        let r = spread.min(b[1] - b[0]);
+                        (v + r * (2.0 * rng.next_f64() - 1.0)).clamp(b[0], b[1])
+                    })
+                    .collect()
+            }
             _ => bounds
                 .iter()
                 .map(|b| b[0] + rng.next_f64() * (b[1] - b[0]))
