@@ -463,10 +463,25 @@ pub fn merged(mut a: serde_json::Value, b: serde_json::Value) -> serde_json::Val
 
 /// Bytes as `12.3 MB`.
 pub fn human_bytes(n: u64) -> String {
+    // decimal units, as `prm bench` and the index sizes print them (a kB is 1000 bytes)
+    let x = n as f64;
     match n {
-        n if n >= 1 << 30 => format!("{:.2} GB", n as f64 / f64::from(1u32 << 30)),
-        n if n >= 1 << 20 => format!("{:.1} MB", n as f64 / f64::from(1u32 << 20)),
-        n if n >= 1 << 10 => format!("{:.1} kB", n as f64 / 1024.0),
+        n if n >= 1_000_000_000 => format!("{:.2} GB", x / 1e9),
+        n if n >= 1_000_000 => format!("{:.1} MB", x / 1e6),
+        n if n >= 1_000 => format!("{:.1} kB", x / 1e3),
         n => format!("{n} B"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::human_bytes;
+
+    #[test]
+    fn sizes_are_in_decimal_units() {
+        assert_eq!(human_bytes(999), "999 B");
+        assert_eq!(human_bytes(197_187), "197.2 kB");
+        assert_eq!(human_bytes(7_738_333), "7.7 MB");
+        assert_eq!(human_bytes(2_500_000_000), "2.50 GB");
     }
 }
