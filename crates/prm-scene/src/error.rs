@@ -146,7 +146,10 @@ pub enum LoadSceneError {
         expected: String,
     },
     /// An unknown robot kind, obstacle shape, metric, sampler or connection strategy.
-    #[error("{origin}:{line}:{column}: unknown value '{value}'{expected}")]
+    #[error(
+        "{origin}:{line}:{column}: {}unknown value '{value}'{expected}",
+        key.as_ref().map_or_else(String::new, |k| format!("{k}: "))
+    )]
     UnknownVariant {
         /// The origin.
         origin: String,
@@ -154,6 +157,8 @@ pub enum LoadSceneError {
         line: usize,
         /// Column (1-based).
         column: usize,
+        /// The key holding the value (`planner.metric`), when known.
+        key: Option<String>,
         /// The unknown value.
         value: String,
         /// `, expected one of …` or empty.

@@ -157,6 +157,7 @@ pub(crate) fn classify(origin: &str, line: usize, column: usize, message: &str) 
             origin,
             line,
             column,
+            key: None,
             value,
             expected,
         };
@@ -233,7 +234,12 @@ pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<RawScene, LoadScene
         {
             (line, column) = at;
         }
-        classify(origin, line, column, &plain_types(&message))
+        let mut error = classify(origin, line, column, &plain_types(&message));
+        if let LoadSceneError::UnknownVariant { key, .. } = &mut error {
+            // the span is the value: its key is on its line
+            *key = e.span().and_then(|s| key_at(text, s.start));
+        }
+        error
     })
 }
 
@@ -269,12 +275,16 @@ pub(crate) fn parse_json(text: &str, origin: &str) -> Result<RawScene, LoadScene
             // elsewhere the position is at the value: the keys of the objects around it
             message = format!("{path}: {message}");
         }
-        classify(
+        let mut error = classify(
             origin,
             e.line().max(1),
             e.column().max(1),
             &plain_types(&message),
-        )
+        );
+        if let LoadSceneError::UnknownVariant { key, .. } = &mut error {
+            *key = json_key_at(text, e.line(), e.column());
+        }
+        error
     })
 }
 
@@ -371,9 +381,20 @@ fn dotted(text: &str, line_start: usize, key: &str) -> Option<String> {
     if key.is_empty() {
         return None;
     }
-    let table = text[..line_start].lines().rev().find_map(table_header);
-    Some(match table {
-        Some(t) if !t.is_empty() => format!("{t}.{key}"),
+    let above = &text[..line_start];
+    let header = above.lines().rev().find(|l| table_header(l).is_some());
+    let table = header.and_then(table_header);
+    Some(match (table, header) {
+        // an array of tables (`[[obstacles]]`): which one, by the headers up to this one
+        (Some(t), Some(h)) if h.trim_start().starts_with("[[") => {
+            let index = above
+                .lines()
+                .filter(|l| l.trim_start().starts_with("[[") && table_header(l) == Some(t))
+                .count()
+                .saturating_sub(1);
+            format!("{t}[{index}].{key}")
+        }
+        (Some(t), _) if !t.is_empty() => format!("{t}.{key}"),
         _ => key.to_string(),
     })
 }
@@ -559,6 +580,19 @@ mod tests {
         let huge = r#"{"robot": {"kind": "point", "bounds": [[0, 1e400], [0, 10]]}}"#;
         let e = parse_json(huge, "s.json").unwrap_err().to_string();
         assert!(e.contains("robot.bounds: number out of range"), "{e}");
+        // an unknown named value names its key
+        let metric = format!("{text}\n[planner]\nmetric = \"bogus\"\n");
+        let e = parse_toml(&metric, "s.toml").unwrap_err().to_string();
+        assert!(e.contains(": planner.metric: unknown value 'bogus'"), "{e}");
+        let shape = text.replacen("shape = \"circle\"", "shape = \"Box\"", 1);
+        let e = parse_toml(&shape, "s.toml").unwrap_err().to_string();
+        assert!(
+            e.contains(": obstacles[0].shape: unknown value 'Box'"),
+            "{e}"
+        );
+        let kind = r#"{"robot": {"kind": "pointy", "bounds": [[0, 1], [0, 1]]}}"#;
+        let e = parse_json(kind, "s.json").unwrap_err().to_string();
+        assert!(e.contains(": robot.kind: unknown value 'pointy'"), "{e}");
         let e = parse_json("[]", "s.json").unwrap_err().to_string();
         assert!(
             e.ends_with(
@@ -634,7 +668,12 @@ mod tests {
         assert_eq!(key_at(text, 22), Some("planner.k".into()));
         assert_eq!(
             key_at(text, text.find("[\n").unwrap()),
-            Some("obstacles.radius".into())
+            Some("obstacles[0].radius".into())
+        );
+        let second = format!("{text}[[obstacles]]\nshape = 3\n");
+        assert_eq!(
+            key_at(&second, second.rfind('3').unwrap()),
+            Some("obstacles[1].shape".into())
         );
         assert_eq!(key_at(text, text.find(" 1,").unwrap()), None);
         assert_eq!(
