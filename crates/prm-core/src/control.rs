@@ -69,6 +69,15 @@ impl Termination {
         self
     }
 
+    /// The deadline alone, without the sample budget (what ends a connection: it draws
+    /// nothing).
+    pub(crate) fn deadline_only(&self) -> Self {
+        Self {
+            deadline: self.deadline,
+            max_samples: None,
+        }
+    }
+
     /// Whether the deadline has passed.
     pub fn timed_out(&self) -> bool {
         self.deadline.is_some_and(|d| Instant::now() >= d)

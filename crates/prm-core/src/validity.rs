@@ -79,6 +79,20 @@ pub trait LocalPlanner: Send + Sync {
     }
 }
 
+/// `local`'s check of the motion from `a` to `b`: whole without a deadline, else as
+/// [`LocalPlanner::check_motion_until`] (`None` when the deadline interrupted it).
+pub fn check_motion_by(
+    local: &dyn LocalPlanner,
+    a: &[f64],
+    b: &[f64],
+    deadline: Option<std::time::Instant>,
+) -> Option<MotionCheck> {
+    match deadline {
+        None => Some(local.check_motion(a, b)),
+        Some(d) => local.check_motion_until(a, b, d),
+    }
+}
+
 /// Samples a sampling local planner checks between two looks at the clock in
 /// [`LocalPlanner::check_motion_until`] (a look costs about as much as checking one sample
 /// of a point robot, a small share of a thousand).

@@ -23,6 +23,7 @@ use crate::metric::Distance;
 use crate::neighbors::{KeyMetric, NearestNeighbors, Neighbor, NeighborIndex, key_of};
 use crate::options::{ConnectStrategy, Connection, RoadmapOptions};
 use crate::sampling::{Mixed, Sampler, draw_batch, stream};
+use crate::validity::check_motion_by;
 
 use super::components::Components;
 use super::graph::Edge;
@@ -312,11 +313,7 @@ impl Roadmap {
         // the deadline ends the connection (nodes whose motions it left unchecked keep only
         // the edges that the nodes before them made), the sample budget does not
         let resumed = reporter.resume();
-        let connecting = Termination {
-            deadline: termination.deadline,
-            max_samples: None,
-        };
-        let (edges, checks) = self.connect_nodes(ctx, &new, &connecting, reporter);
+        let (edges, checks) = self.connect_nodes(ctx, &new, &termination.deadline_only(), reporter);
         report.edges_added += edges;
         report.edge_checks += checks;
         if let Some(why) = resumed {
@@ -986,18 +983,14 @@ pub(crate) fn check_pairs_until(
             unchecked.fetch_min(i, Relaxed);
             return false;
         }
-        let (a, b) = (node(p.0), node(p.1));
-        match deadline {
-            None => ctx.local_planner.check_motion(a, b).is_valid(),
+        match check_motion_by(ctx.local_planner, node(p.0), node(p.1), deadline) {
+            Some(m) => m.is_valid(),
             // a motion check the deadline interrupted is left unchecked
-            Some(d) => match ctx.local_planner.check_motion_until(a, b, d) {
-                Some(m) => m.is_valid(),
-                None => {
-                    expired.store(true, Relaxed);
-                    unchecked.fetch_min(i, Relaxed);
-                    false
-                }
-            },
+            None => {
+                expired.store(true, Relaxed);
+                unchecked.fetch_min(i, Relaxed);
+                false
+            }
         }
     };
     #[cfg(feature = "rayon")]

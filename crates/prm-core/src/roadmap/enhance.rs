@@ -23,6 +23,7 @@ use crate::neighbors::{NearestNeighbors, Neighbor};
 use crate::options::EnhanceOptions;
 use crate::path::euclid;
 use crate::sampling::{NearNode, Sampler, default_sigma, sample_rng, stream};
+use crate::validity::check_motion_by;
 
 use super::{NodeId, Roadmap};
 
@@ -449,10 +450,7 @@ impl Roadmap {
                 // draws nothing); the deadline ends its motion checks (a chunk was sized to
                 // fit, but the first is started whatever its time, and one check at a fine
                 // resolution can be slow), as in `grow`; cancelling ends it
-                let connecting = Termination {
-                    deadline: run.termination.deadline,
-                    max_samples: None,
-                };
+                let connecting = run.termination.deadline_only();
                 let (edges, checks) =
                     self.connect_nodes(run.ctx, &ids, &connecting, &mut run.reporter);
                 run.report.edges_added += edges;
@@ -467,6 +465,15 @@ impl Roadmap {
     }
 }
 
+/// Whether the motion from `a` to `b` is free, or `None` when the run's deadline passed
+/// before or while it was checked (a motion at a fine resolution can take long).
+fn motion_free(run: &Run<'_, '_>, a: &[f64], b: &[f64]) -> Option<bool> {
+    if run.termination.timed_out() {
+        return None;
+    }
+    check_motion_by(run.ctx.local_planner, a, b, run.termination.deadline).map(|m| m.is_valid())
+}
+
 /// The randomized potential field planner from `from` to `to` (Barraquand and Latombe):
 /// descends the attractive potential `|q - to|` in steps of fixed length, each checked with the
 /// local planner. When the straight step is blocked it slides: of a few random steps, the valid
@@ -474,20 +481,6 @@ impl Roadmap {
 /// step) it makes a random walk, twice as long at each further minimum. The straight line to
 /// `to` is tried regularly. Returns the collision-free polyline (flat, both ends included),
 /// shortened greedily, or `None` after `rpp_iterations` steps.
-/// Whether the motion from `a` to `b` is free, or `None` when the run's deadline passed
-/// before or while it was checked (a motion at a fine resolution can take long).
-fn motion_free(run: &Run<'_, '_>, a: &[f64], b: &[f64]) -> Option<bool> {
-    match run.termination.deadline {
-        None => Some(run.ctx.local_planner.check_motion(a, b).is_valid()),
-        Some(d) if std::time::Instant::now() >= d => None,
-        Some(d) => run
-            .ctx
-            .local_planner
-            .check_motion_until(a, b, d)
-            .map(|m| m.is_valid()),
-    }
-}
-
 fn rpp(run: &mut Run<'_, '_>, from: &[f64], to: &[f64]) -> Option<Vec<f64>> {
     let ctx = run.ctx;
     let space = ctx.space;
@@ -508,13 +501,7 @@ fn rpp(run: &mut Run<'_, '_>, from: &[f64], to: &[f64]) -> Option<Vec<f64>> {
     let check = |a: &[f64], b: &[f64], checks: &mut u64| {
         *checks += 1;
         space.contains(b)
-            && match deadline {
-                None => ctx.local_planner.check_motion(a, b).is_valid(),
-                Some(d) => ctx
-                    .local_planner
-                    .check_motion_until(a, b, d)
-                    .is_some_and(|m| m.is_valid()),
-            }
+            && check_motion_by(ctx.local_planner, a, b, deadline).is_some_and(|m| m.is_valid())
     };
     let random_step = |q: &[f64], out: &mut [f64], rng: &mut ChaCha8Rng| {
         let mut norm = 0.0;
