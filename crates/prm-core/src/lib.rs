@@ -74,7 +74,7 @@ pub use options::{
     RoadmapOptions, SamplerKind, SmoothOptions,
 };
 pub use path::Path;
-pub use plan::{PlanOutcome, PlanReport, PlanTimings, plan};
+pub use plan::{PlanOutcome, PlanReport, PlanTimings, QUERY_SHARE, plan};
 pub use roadmap::{
     DEFAULT_LANDMARKS, EdgeChecking, EdgeState, EnhanceReport, GrowReport,
     HIGH_DIMENSION_LANDMARKS, Heuristic, Landmarks, LoadRoadmapError, LoadedRoadmap, NoPathReason,

@@ -11,6 +11,13 @@ use crate::path::Path;
 use crate::roadmap::{EnhanceReport, GrowReport, NoPathReason, QueryOutcome, Roadmap, Solution};
 use crate::smooth::{SmoothReport, smooth_with};
 
+/// The share of [`PlanOptions::timeout`] kept for the queries and smoothing of [`plan`]:
+/// growth and enhancement stop at `1 - QUERY_SHARE` of it. Joining start and goal checks a few
+/// motions, usually a small share of a round's, but at a fine resolution a motion check of an
+/// arm can take a second; the whole run ends at the timeout (within the granularity of
+/// [`LocalPlanner::check_motion_until`](crate::LocalPlanner::check_motion_until)).
+pub const QUERY_SHARE: f64 = 0.05;
+
 /// Wall-clock time spent in each stage of [`plan`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -63,6 +70,8 @@ impl std::fmt::Display for PlanOutcome {
                     {
                         write!(f, "{reason} after enhancement")?
                     }
+                    // (it says that the time ran out)
+                    NoPathReason::OutOfTime => return write!(f, "{reason}"),
                     _ => write!(f, "{reason}")?,
                 }
                 if let Some(s) = stopped {
@@ -124,6 +133,11 @@ impl PlanReport {
 /// `samples` nodes and enhances again, until they are or the budget (`max_samples` samples
 /// drawn, `timeout`, or a `Break` from `progress`) runs out; then smooths the path.
 ///
+/// The `timeout` bounds the whole run: growth and enhancement stop at `1 -`
+/// [`QUERY_SHARE`] of it, and the queries ([`Roadmap::query_until`]) and smoothing at the
+/// timeout itself; a query the deadline interrupts answers [`NoPathReason::OutOfTime`], and
+/// smoothing keeps the shortcuts made so far ([`SmoothReport::stopped`]).
+///
 /// # Returns
 /// `Ok` with [`PlanOutcome::Found`] or [`PlanOutcome::NoPath`] (a well-posed problem without
 /// answer in the budget) and the roadmap, paths, timings and counters.
@@ -156,9 +170,14 @@ pub fn plan(
     crate::roadmap::validate_ends(ctx, start, goal)?;
     let mut roadmap = Roadmap::empty(ctx, &options.roadmap)?;
     let mut termination = Termination::none().with_max_samples(options.sample_budget());
-    if let Some(t) = options.timeout {
-        termination.deadline = Instant::now().checked_add(t);
-    }
+    let started = Instant::now();
+    // the whole run's deadline bounds the queries and smoothing; growth and enhancement stop
+    // a twentieth of the time earlier, which leaves the last query its share
+    let deadline = options.timeout.and_then(|t| started.checked_add(t));
+    termination.deadline = options
+        .timeout
+        .and_then(|t| Duration::try_from_secs_f64(t.as_secs_f64() * (1.0 - QUERY_SHARE)).ok())
+        .and_then(|t| started.checked_add(t));
     let mut timings = PlanTimings::default();
     let mut growth = Vec::new();
     let mut enhancements = Vec::new();
@@ -189,7 +208,7 @@ pub fn plan(
         }
 
         let t = Instant::now();
-        let answer = roadmap.query(ctx, start, goal, &query)?;
+        let answer = roadmap.query_until(ctx, start, goal, &query, deadline)?;
         timings.query += t.elapsed();
         let reason = match answer {
             QueryOutcome::Found(s) => {
@@ -208,6 +227,9 @@ pub fn plan(
             }
             r => r,
         };
+        if reason == NoPathReason::OutOfTime {
+            stopped = Some(StopReason::Timeout);
+        }
         if stopped.is_none() {
             if termination.timed_out() {
                 stopped = Some(StopReason::Timeout);
@@ -227,7 +249,11 @@ pub fn plan(
     let mut smoothed = None;
     if let (Some(s), Some(opts)) = (&raw, &options.smooth) {
         let t = Instant::now();
-        let r = smooth_with(ctx, &s.path, opts, &Termination::none(), progress);
+        let until = Termination {
+            deadline,
+            max_samples: None,
+        };
+        let r = smooth_with(ctx, &s.path, opts, &until, progress);
         timings.smooth += t.elapsed();
         motion_checks += r.motion_checks;
         smoothed = Some(r);

@@ -10,6 +10,7 @@ use crate::control::{Control, Phase, Progress, Reporter, StopReason, Termination
 use crate::options::SmoothOptions;
 use crate::path::{Path, euclid};
 use crate::sampling::{sample_rng, splitmix64};
+use crate::validity::check_motion_by;
 
 /// What [`smooth`] did.
 #[derive(Clone, Debug, PartialEq)]
@@ -64,7 +65,10 @@ pub fn smooth(ctx: &PlanningContext<'_>, path: &Path, options: &SmoothOptions) -
 }
 
 /// [`smooth`] with a budget and a progress callback (phase [`Phase::Smoothing`]; `total` is
-/// `max_steps`).
+/// `max_steps`). A deadline also ends the motion check under way (within the granularity of
+/// [`LocalPlanner::check_motion_until`](crate::LocalPlanner::check_motion_until)); the path
+/// then keeps the shortcuts made before it, and `stopped` says
+/// [`StopReason::Timeout`].
 pub fn smooth_with(
     ctx: &PlanningContext<'_>,
     path: &Path,
@@ -93,7 +97,11 @@ pub fn smooth_with(
     }
     let mut pts: Vec<f64> = path.as_flat().to_vec();
     pts = dedup_flat(pts, dof);
-    vertex_pass(ctx, &mut pts, dof, &mut report);
+    let deadline = termination.deadline;
+    if !vertex_pass(ctx, &mut pts, dof, deadline, &mut report) {
+        report.stopped = Some(StopReason::Timeout);
+        return report.with_path(pts, dof);
+    }
 
     let mut rng: ChaCha8Rng = sample_rng(options.seed, splitmix64(0x5300_7400), 0);
     let mut reporter = Reporter::new(progress, Phase::Smoothing, options.max_steps as u64);
@@ -132,9 +140,16 @@ pub fn smooth_with(
             continue;
         }
         report.motion_checks += 1;
-        if !ctx.local_planner.check_motion(&p1, &p2).is_valid() {
-            idle += 1;
-            continue;
+        match check_motion_by(ctx.local_planner, &p1, &p2, deadline) {
+            Some(m) if m.is_valid() => {}
+            Some(_) => {
+                idle += 1;
+                continue;
+            }
+            None => {
+                report.stopped = Some(StopReason::Timeout);
+                return report.with_path(pts, dof);
+            }
         }
         // waypoints 0..=i, p1, p2, waypoints j+1..
         scratch.clear();
@@ -159,24 +174,39 @@ pub fn smooth_with(
         }
     }
     report.stopped = reporter.stopped();
-    vertex_pass(ctx, &mut pts, dof, &mut report);
-    if let Some(p) = Path::from_flat(dof, pts) {
-        let len = p.length();
-        if len <= initial_length {
-            report.final_length = len;
-            report.path = p;
-        }
+    // (after a deadline the last pass is not started: the shortcuts so far are kept)
+    if report.stopped != Some(StopReason::Timeout)
+        && !vertex_pass(ctx, &mut pts, dof, deadline, &mut report)
+    {
+        report.stopped = Some(StopReason::Timeout);
     }
-    report
+    report.with_path(pts, dof)
 }
 
-/// Drops waypoint `i + 1` whenever waypoints `i` and `i + 2` see each other.
+impl SmoothReport {
+    /// The report with the smoothed waypoints `pts` (flat, `dof` per waypoint) as its path,
+    /// unless they are not a path or longer than the input.
+    fn with_path(mut self, pts: Vec<f64>, dof: usize) -> Self {
+        if let Some(p) = Path::from_flat(dof, pts) {
+            let len = p.length();
+            if len <= self.initial_length {
+                self.final_length = len;
+                self.path = p;
+            }
+        }
+        self
+    }
+}
+
+/// Drops waypoint `i + 1` whenever waypoints `i` and `i + 2` see each other; `false` when
+/// `deadline` interrupted a motion check (the drops made until then are kept).
 fn vertex_pass(
     ctx: &PlanningContext<'_>,
     pts: &mut Vec<f64>,
     dof: usize,
+    deadline: Option<std::time::Instant>,
     report: &mut SmoothReport,
-) {
+) -> bool {
     let mut i = 0;
     while (i + 2) * dof < pts.len() {
         let a = &pts[i * dof..(i + 1) * dof];
@@ -184,14 +214,19 @@ fn vertex_pass(
         let b = &pts[(i + 1) * dof..(i + 2) * dof];
         if euclid(a, c) < euclid(a, b) + euclid(b, c) {
             report.motion_checks += 1;
-            if ctx.local_planner.check_motion(a, c).is_valid() {
-                pts.drain((i + 1) * dof..(i + 2) * dof);
-                report.shortcuts += 1;
-                continue;
+            match check_motion_by(ctx.local_planner, a, c, deadline) {
+                Some(m) if m.is_valid() => {
+                    pts.drain((i + 1) * dof..(i + 2) * dof);
+                    report.shortcuts += 1;
+                    continue;
+                }
+                Some(_) => {}
+                None => return false,
             }
         }
         i += 1;
     }
+    true
 }
 
 fn dedup_flat(pts: Vec<f64>, dof: usize) -> Vec<f64> {

@@ -205,6 +205,11 @@ pub fn plan_json(report: &PlanReport, seed: u64, loaded: &LoadedScene) -> serde_
         "seed": seed,
         "samples_drawn": report.samples_drawn,
         "stopped": stopped_early(report).map(|s| s.to_string()),
+        "smoothing_stopped": report
+            .smoothed
+            .as_ref()
+            .and_then(|s| s.stopped)
+            .map(|s| s.to_string()),
         "collision_checks": {
             "configurations": counts.configurations,
             "motions": counts.motions,
@@ -252,9 +257,13 @@ fn print_summary(
         report.samples_drawn,
         merged
     );
+    let cut = match report.smoothed.as_ref().and_then(|s| s.stopped) {
+        Some(s) => format!("; smoothing stopped early: {s}"),
+        None => String::new(),
+    };
     match report.path() {
         Some(path) => outln!(
-            "path       {}, length {:.4} (raw {:.4}, {})",
+            "path       {}, length {:.4} (raw {:.4}, {}){cut}",
             crate::output::count(path.len() as u32, "waypoint"),
             path.length(),
             report.raw_path().map_or(0.0, |p| p.length()),

@@ -313,6 +313,7 @@ fn answer_json(a: &Answer, ready: &Ready, index: Option<usize>) -> serde_json::V
         "samples_drawn": r.samples_drawn(),
         // (a saved roadmap does not grow here: it did not stop early)
         "stopped": null,
+        "smoothing_stopped": a.smoothed.as_ref().and_then(|s| s.stopped).map(|s| s.to_string()),
         "collision_checks": {
             "configurations": a.configurations,
             "motions": a.motions,

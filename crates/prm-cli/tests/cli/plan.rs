@@ -97,6 +97,27 @@ fn no_smooth_returns_the_raw_path() {
     let (v, code) = plan_json(&["scenes/narrow-passage.toml", "--no-smooth"]);
     assert_eq!(code, 0);
     assert_eq!(v["path_length"], v["raw_path_length"]);
+    assert!(v["smoothing_stopped"].is_null(), "{v}");
+}
+
+#[test]
+fn a_timeout_bounds_the_query_of_a_fine_resolution_too() {
+    // each arm motion at this resolution is about a million configurations: the query's
+    // joins used to run on for seconds after the deadline; the answer now names the time
+    let (v, code) = plan_json(&[
+        "scenes/arm7.toml",
+        "--edge-check",
+        "sampled",
+        "--resolution",
+        "2e-6",
+        "--timeout",
+        "0.2",
+    ]);
+    assert_eq!(code, 1, "{v}");
+    assert_eq!(v["status"], "no_path");
+    assert_eq!(v["stopped"], "the time limit was reached", "{v}");
+    let reason = v["reason"].as_str().unwrap();
+    assert!(reason.contains("the time limit was reached"), "{reason}");
 }
 
 #[test]

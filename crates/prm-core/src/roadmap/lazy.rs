@@ -59,7 +59,7 @@ impl Roadmap {
         options: &QueryOptions,
     ) -> Result<QueryOutcome, QueryError> {
         let mut learned = Vec::new();
-        let outcome = self.query_learning(ctx, start, goal, options, &mut learned)?;
+        let outcome = self.query_learning(ctx, start, goal, options, None, &mut learned)?;
         let mut blocked = false;
         for &(e, state) in &learned {
             self.set_edge_state(e as usize, state);

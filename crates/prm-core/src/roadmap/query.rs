@@ -62,6 +62,10 @@ pub enum NoPathReason {
         /// Components of the roadmap (of its valid nodes).
         components: usize,
     },
+    /// The deadline of [`Roadmap::query_until`] passed while start and goal were being
+    /// joined to the roadmap (or a lazy path's edges checked): nothing is known about the
+    /// motions it interrupted.
+    OutOfTime,
 }
 
 impl std::fmt::Display for NoPathReason {
@@ -86,6 +90,10 @@ impl std::fmt::Display for NoPathReason {
             NoPathReason::DifferentComponents { nodes, components } => write!(
                 f,
                 "start and goal are in different components ({nodes} nodes, {components} components)"
+            ),
+            NoPathReason::OutOfTime => write!(
+                f,
+                "the time limit was reached while joining start and goal to the roadmap"
             ),
         }
     }
@@ -211,17 +219,60 @@ impl Roadmap {
         goal: &[f64],
         options: &QueryOptions,
     ) -> Result<QueryOutcome, QueryError> {
-        self.query_learning(ctx, start, goal, options, &mut Vec::new())
+        self.query_learning(ctx, start, goal, options, None, &mut Vec::new())
     }
 
-    /// [`query`](Self::query), pushing the edge states it learned (`(edge index, state)`) to
-    /// `learned`.
+    /// [`query`](Self::query) that gives up at `deadline`: its motion checks (the straight
+    /// line, the joins of start and goal, a lazy path's unchecked edges) stop within
+    /// [`LocalPlanner::check_motion_until`](crate::LocalPlanner::check_motion_until)'s
+    /// granularity of it, and the answer is then [`NoPathReason::OutOfTime`]. A motion that
+    /// finishes is never left out, so an answer found before the deadline is the one
+    /// [`query`](Self::query) gives. `None`: no deadline, exactly [`query`](Self::query).
+    ///
+    /// # Errors
+    /// As [`query`](Self::query).
+    ///
+    /// # Examples
+    /// ```
+    /// use prm_core::*;
+    /// use std::time::{Duration, Instant};
+    /// let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.02).unwrap();
+    /// let checker = |q: &[f64]| !(q[0] > 4.5 && q[0] < 5.5 && !(q[1] > 4.0 && q[1] < 6.0));
+    /// let local = StraightLine::new(&space, &checker);
+    /// let ctx = PlanningContext { space: &space, checker: &checker, local_planner: &local, workspace: None };
+    /// let roadmap = Roadmap::build(&ctx, &RoadmapOptions::default().with_samples(300)).unwrap();
+    /// let later = Instant::now() + Duration::from_secs(60);
+    /// let answer = roadmap
+    ///     .query_until(&ctx, &[1.0, 1.0], &[9.0, 9.0], &QueryOptions::default(), Some(later))
+    ///     .unwrap();
+    /// assert!(answer.path().is_some());
+    /// // a deadline already passed: the motion checks are not even started
+    /// let past = Instant::now();
+    /// let answer = roadmap
+    ///     .query_until(&ctx, &[1.0, 1.0], &[9.0, 9.0], &QueryOptions::default(), Some(past))
+    ///     .unwrap();
+    /// assert!(answer.path().is_none());
+    /// ```
+    pub fn query_until(
+        &self,
+        ctx: &PlanningContext<'_>,
+        start: &[f64],
+        goal: &[f64],
+        options: &QueryOptions,
+        deadline: Option<std::time::Instant>,
+    ) -> Result<QueryOutcome, QueryError> {
+        self.query_learning(ctx, start, goal, options, deadline, &mut Vec::new())
+    }
+
+    /// [`query_until`](Self::query_until), pushing the edge states it learned (`(edge index,
+    /// state)`) to `learned`.
     pub(crate) fn query_learning(
         &self,
         ctx: &PlanningContext<'_>,
         start: &[f64],
         goal: &[f64],
         options: &QueryOptions,
+        deadline: Option<std::time::Instant>,
         learned: &mut Vec<(u32, EdgeState)>,
     ) -> Result<QueryOutcome, QueryError> {
         options.validate()?;
@@ -247,7 +298,12 @@ impl Roadmap {
         let mut checks = 0u64;
         if options.direct == DirectLine::Try {
             checks += 1;
-            if ctx.local_planner.check_motion(start, goal).is_valid() {
+            let Some(direct) = motion_until(ctx, start, goal, deadline) else {
+                return Ok(QueryOutcome::NoPath {
+                    reason: NoPathReason::OutOfTime,
+                });
+            };
+            if direct {
                 let mut path =
                     Path::from_configs(&[start, goal]).unwrap_or_else(|| unreachable_path(start));
                 path.dedup();
@@ -296,7 +352,7 @@ impl Roadmap {
                 ends,
                 cp,
                 &blocked,
-                &mut checks,
+                (&mut checks, deadline),
                 options.heuristic,
             ) {
                 Ok(r) => r,
@@ -331,8 +387,17 @@ impl Roadmap {
                         (x.a, x.b)
                     })
                     .collect();
-                super::build::check_pairs(ctx, &self.configs, self.dof, &pairs, &mut ok);
-                checks += pairs.len() as u64;
+                super::build::check_pairs_until(
+                    ctx,
+                    &self.configs,
+                    self.dof,
+                    &pairs,
+                    &mut ok,
+                    deadline,
+                );
+                checks += ok.len() as u64;
+                // (what was checked before the deadline is learned all the same)
+                let out_of_time = ok.len() < pairs.len();
                 let st = states.get_or_insert_with(|| self.edge_states.clone());
                 let mut any_blocked = false;
                 for (&e, &valid) in unchecked.iter().zip(&ok) {
@@ -349,6 +414,11 @@ impl Roadmap {
                             blocked.insert(at, e);
                         }
                     }
+                }
+                if out_of_time {
+                    return Ok(QueryOutcome::NoPath {
+                        reason: NoPathReason::OutOfTime,
+                    });
                 }
                 if any_blocked {
                     comps = Some(super::components_of(
@@ -385,7 +455,7 @@ impl Roadmap {
         ((cs, links_s, complete_s), (cg, links_g, complete_g)): Ends<'_>,
         comps: &Components,
         blocked: &[u32],
-        checks: &mut u64,
+        (checks, deadline): (&mut u64, Option<std::time::Instant>),
         heuristic: Heuristic,
     ) -> Result<Route, JoinStop> {
         let mut s = End {
@@ -434,10 +504,9 @@ impl Roadmap {
                     None => {
                         *checks += 1;
                         let q = self.node(NodeId(c.id));
-                        let ok = if this.is_start {
-                            ctx.local_planner.check_motion(start, q).is_valid()
-                        } else {
-                            ctx.local_planner.check_motion(q, goal).is_valid()
+                        let (a, b) = if this.is_start { (start, q) } else { (q, goal) };
+                        let Some(ok) = motion_until(ctx, a, b, deadline) else {
+                            return Err(JoinStop::NoPath(NoPathReason::OutOfTime));
                         };
                         this.links[slot] = Some(ok);
                         ok
@@ -860,6 +929,20 @@ impl Scratch {
 }
 
 /// A one-point path for `q`; only reached if `q` is empty, which validation excludes.
+/// Whether the local planner accepts the motion from `a` to `b`; `None` when `deadline` had
+/// passed before the check (which is then not started) or interrupted it.
+fn motion_until(
+    ctx: &PlanningContext<'_>,
+    a: &[f64],
+    b: &[f64],
+    deadline: Option<std::time::Instant>,
+) -> Option<bool> {
+    if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+        return None;
+    }
+    crate::validity::check_motion_by(ctx.local_planner, a, b, deadline).map(|m| m.is_valid())
+}
+
 fn unreachable_path(q: &[f64]) -> Path {
     Path::from_flat(q.len().max(1), vec![0.0; q.len().max(1)]).unwrap_or_else(|| {
         // dof >= 1 and one point: from_flat cannot fail

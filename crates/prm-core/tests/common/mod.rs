@@ -133,6 +133,60 @@ impl LocalPlanner for Exact<'_> {
     }
 }
 
+/// The exact local planner of a [`Scene`] whose deadline-aware checks give out after a
+/// budget: the first `budget` calls of `check_motion_until` answer, the later ones act as if
+/// their deadline had interrupted them (`None`), so a test can stop a query or smoothing at a
+/// chosen motion without timing anything.
+pub struct Budgeted<'a> {
+    pub exact: Exact<'a>,
+    pub budget: usize,
+    pub calls: std::sync::atomic::AtomicUsize,
+    /// The motions asked for, in the order asked.
+    pub motions: std::sync::Mutex<Vec<(Vec<f64>, Vec<f64>)>>,
+}
+
+impl<'a> Budgeted<'a> {
+    pub fn new(scene: &'a Scene, budget: usize) -> Self {
+        Self {
+            exact: Exact(scene),
+            budget,
+            calls: Default::default(),
+            motions: Default::default(),
+        }
+    }
+
+    /// Calls of `check_motion_until` so far (answered or not).
+    pub fn calls(&self) -> usize {
+        self.calls.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+impl LocalPlanner for Budgeted<'_> {
+    fn check_motion(&self, a: &[f64], b: &[f64]) -> MotionCheck {
+        self.exact.check_motion(a, b)
+    }
+
+    fn check_motion_until(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        _deadline: std::time::Instant,
+    ) -> Option<MotionCheck> {
+        let n = self
+            .calls
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        if let Ok(mut m) = self.motions.lock() {
+            m.push((a.to_vec(), b.to_vec()));
+        }
+        (n < self.budget).then(|| self.exact.check_motion(a, b))
+    }
+}
+
+/// A deadline that never comes during a test (for [`Budgeted`]).
+pub fn far_deadline() -> std::time::Instant {
+    std::time::Instant::now() + std::time::Duration::from_secs(3600)
+}
+
 /// Reference points of a planar two-link arm with unit links: the elbow and the tip.
 pub struct TwoLink;
 

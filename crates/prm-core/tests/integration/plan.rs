@@ -176,3 +176,55 @@ fn everything_blocked_but_the_ends_is_no_valid_samples() {
         }
     );
 }
+
+#[test]
+fn the_deadline_also_ends_plans_query_and_smoothing() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let space = square(0.05);
+    let (s, g) = ([1.0, 1.0], [9.0, 1.0]);
+    let opts = PlanOptions::default()
+        .with_samples(300)
+        .with_seed(8)
+        .with_timeout(Some(Duration::from_secs(3600)));
+    // with a deadline every check goes through check_motion_until: the growth's and
+    // enhancement's first, then the query's (from the start or to the goal), then smoothing's
+    let (motions, whole) = {
+        let counting = Budgeted::new(&scene, usize::MAX);
+        let c = ctx(&space, &scene, &counting);
+        let r = plan(&c, &s, &g, &opts, &mut no_progress).unwrap();
+        (counting.motions.lock().unwrap().clone(), r)
+    };
+    assert_eq!(whole.outcome, PlanOutcome::Found);
+    let query = motions
+        .iter()
+        .position(|m| m.0 == s || m.1 == g)
+        .expect("a query check");
+    // interrupted at the query's first motion: no path, for want of time
+    let b = Budgeted::new(&scene, query);
+    let c = ctx(&space, &scene, &b);
+    let r = plan(&c, &s, &g, &opts, &mut no_progress).unwrap();
+    let out_of_time = PlanOutcome::NoPath {
+        reason: NoPathReason::OutOfTime,
+        stopped: Some(StopReason::Timeout),
+    };
+    assert_eq!(r.outcome, out_of_time);
+    assert_eq!(
+        r.outcome.to_string(),
+        "the time limit was reached while joining start and goal to the roadmap"
+    );
+    assert_eq!(b.calls(), query + 1);
+    // interrupted in smoothing: the raw path, smoothed as far as it went
+    let smoothing = whole.smoothed.as_ref().expect("smoothed").motion_checks as usize;
+    assert!(smoothing > 2, "{smoothing} smoothing checks");
+    let b = Budgeted::new(&scene, motions.len() - smoothing + 1);
+    let c = ctx(&space, &scene, &b);
+    let r = plan(&c, &s, &g, &opts, &mut no_progress).unwrap();
+    assert_eq!(r.outcome, PlanOutcome::Found);
+    assert_eq!(r.raw_path(), whole.raw_path());
+    let cut = r.smoothed.as_ref().unwrap();
+    assert_eq!(cut.stopped, Some(StopReason::Timeout));
+    assert!(cut.final_length <= r.raw_path().unwrap().length());
+    for w in r.path().unwrap().waypoints().collect::<Vec<_>>().windows(2) {
+        assert!(scene.dense_free(w[0], w[1], 0.002));
+    }
+}

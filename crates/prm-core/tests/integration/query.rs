@@ -268,3 +268,101 @@ fn joins_past_the_first_candidates() {
         }
     ));
 }
+
+#[test]
+fn query_until_stops_at_its_deadline_and_otherwise_answers_as_query() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let r = setup(&scene, 500, 3);
+    let space = square(0.05);
+    let (s, g) = ([1.0, 1.0], [9.0, 1.0]);
+    let exact = Exact(&scene);
+    let c = ctx(&space, &scene, &exact);
+    let plain = r.query(&c, &s, &g, &QueryOptions::default()).unwrap();
+    assert!(plain.path().is_some());
+    // a deadline that does not come: the same answer
+    let until = r
+        .query_until(&c, &s, &g, &QueryOptions::default(), Some(far_deadline()))
+        .unwrap();
+    assert_eq!(until, plain);
+    // a deadline already passed: no motion is checked at all
+    let budgeted = Budgeted::new(&scene, usize::MAX);
+    let c = ctx(&space, &scene, &budgeted);
+    let past = std::time::Instant::now();
+    let out = r
+        .query_until(&c, &s, &g, &QueryOptions::default(), Some(past))
+        .unwrap();
+    assert_eq!(
+        out,
+        QueryOutcome::NoPath {
+            reason: NoPathReason::OutOfTime
+        }
+    );
+    assert_eq!(budgeted.calls(), 0);
+    // interrupted at the straight line, or at any join of start or goal
+    let joins = {
+        let counting = Budgeted::new(&scene, usize::MAX);
+        let c = ctx(&space, &scene, &counting);
+        let again = r
+            .query_until(&c, &s, &g, &QueryOptions::default(), Some(far_deadline()))
+            .unwrap();
+        assert_eq!(again, plain);
+        counting.calls()
+    };
+    assert!(joins >= 3, "{joins} motion checks");
+    for budget in 0..joins {
+        let b = Budgeted::new(&scene, budget);
+        let c = ctx(&space, &scene, &b);
+        let out = r
+            .query_until(&c, &s, &g, &QueryOptions::default(), Some(far_deadline()))
+            .unwrap();
+        assert_eq!(
+            out,
+            QueryOutcome::NoPath {
+                reason: NoPathReason::OutOfTime
+            },
+            "budget {budget}"
+        );
+        assert_eq!(b.calls(), budget + 1, "checks after the interruption");
+    }
+}
+
+#[test]
+fn a_lazy_query_interrupted_while_checking_its_path_is_out_of_time() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let space = square(0.05);
+    let exact = Exact(&scene);
+    let c = ctx(&space, &scene, &exact);
+    let opts = RoadmapOptions::default().with_samples(400).with_seed(2);
+    let lazy = Roadmap::build_lazy(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+    let (s, g) = ([1.0, 1.0], [9.0, 1.0]);
+    let mut q = QueryOptions::default();
+    q.direct = DirectLine::Skip;
+    // the joins come first (a motion from the start or to the goal), then the path's edges
+    let joins = {
+        let counting = Budgeted::new(&scene, usize::MAX);
+        let c = ctx(&space, &scene, &counting);
+        let full = lazy
+            .query_until(&c, &s, &g, &q, Some(far_deadline()))
+            .unwrap();
+        assert_eq!(full, lazy.query(&c, &s, &g, &q).unwrap());
+        assert!(full.path().is_some());
+        let motions = counting.motions.lock().unwrap().clone();
+        let join = |m: &(Vec<f64>, Vec<f64>)| m.0 == s || m.1 == g;
+        let joins = motions.iter().take_while(|m| join(m)).count();
+        assert!(joins < motions.len(), "no edge of the path was checked");
+        joins
+    };
+    let b = Budgeted::new(&scene, joins);
+    let c = ctx(&space, &scene, &b);
+    let out = lazy
+        .query_until(&c, &s, &g, &q, Some(far_deadline()))
+        .unwrap();
+    assert_eq!(
+        out,
+        QueryOutcome::NoPath {
+            reason: NoPathReason::OutOfTime
+        }
+    );
+    let motions = b.motions.lock().unwrap().clone();
+    assert!(motions.len() > joins && !(motions[joins].0 == s || motions[joins].1 == g));
+}

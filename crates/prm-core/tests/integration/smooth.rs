@@ -107,3 +107,46 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn a_deadline_ends_smoothing_at_any_motion_and_keeps_a_valid_shorter_path() {
+    let scene = random_boxes(5, 6);
+    let space = square(0.05);
+    let exact = Exact(&scene);
+    let c = ctx(&space, &scene, &exact);
+    let opts = RoadmapOptions::default().with_samples(600).with_seed(5);
+    let r = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+    let found = r
+        .query(&c, &[0.5, 0.5], &[9.5, 9.5], &QueryOptions::default())
+        .unwrap();
+    let raw = found.path().expect("a path").clone();
+    assert!(raw.len() > 3);
+    let until = Termination {
+        deadline: Some(far_deadline()),
+        max_samples: None,
+    };
+    let so = SmoothOptions::default();
+    let calls = {
+        let counting = Budgeted::new(&scene, usize::MAX);
+        let c = ctx(&space, &scene, &counting);
+        let whole = smooth_with(&c, &raw, &so, &until, &mut no_progress);
+        assert_eq!(whole.stopped, None);
+        assert_eq!(whole, smooth(&c, &raw, &so));
+        counting.calls()
+    };
+    assert!(calls > 10, "{calls} motion checks");
+    for budget in (0..calls).step_by((calls / 40).max(1)) {
+        let b = Budgeted::new(&scene, budget);
+        let c = ctx(&space, &scene, &b);
+        let cut = smooth_with(&c, &raw, &so, &until, &mut no_progress);
+        assert_eq!(cut.stopped, Some(StopReason::Timeout), "budget {budget}");
+        assert_eq!(b.calls(), budget + 1, "checks after the interruption");
+        assert_eq!(cut.path.start(), raw.start());
+        assert_eq!(cut.path.end(), raw.end());
+        assert!(cut.final_length <= raw.length() + 1e-12);
+        assert!((cut.final_length - cut.path.length()).abs() < 1e-9);
+        for w in cut.path.waypoints().collect::<Vec<_>>().windows(2) {
+            assert!(scene.dense_free(w[0], w[1], 0.005), "budget {budget}");
+        }
+    }
+}
