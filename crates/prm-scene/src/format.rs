@@ -197,10 +197,20 @@ pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<RawScene, LoadScene
             .ok()
             .and_then(|t| serde_json::to_value(t).ok());
         if let Some((path, obstacle)) = value.as_ref().and_then(|v| mistyped(v, &message)) {
-            tagged_key = path.rsplit('.').next().map(str::to_string);
+            // (the key without the indices within its value)
+            tagged_key = path
+                .rsplit('.')
+                .next()
+                .and_then(|k| k.split('[').next())
+                .map(str::to_string);
             message = format!("{path}: {message}");
-            // the obstacle's own `[[obstacles]]` line (the reported span is its table's)
-            if let Some(l) = obstacle.and_then(|i| header_line(text, "[[obstacles]]", i)) {
+            // the obstacle's own `[[obstacles]]` line, or `[robot]`'s (the reported span is
+            // a table's, not always the right one), from where the key's line is found below
+            let header = match obstacle {
+                Some(i) => header_line(text, "[[obstacles]]", i),
+                None => header_line(text, "[robot]", 0),
+            };
+            if let Some(l) = header {
                 (line, column) = (l, 1);
             }
         } else if names_no_key(&message)
@@ -332,6 +342,26 @@ impl Kind {
             Kind::Flag => v.is_boolean(),
         }
     }
+
+    /// Where inside a value that does not hold this kind the first wrong element is, as
+    /// indices (`[1]`, `[1][0]`); empty when the value as a whole is of the wrong type.
+    fn wrong_at(self, v: &serde_json::Value) -> String {
+        let first_not_number = |a: &[serde_json::Value]| a.iter().position(|x| !x.is_number());
+        match (self, v.as_array()) {
+            (Kind::Numbers, Some(a)) => {
+                first_not_number(a).map_or_else(String::new, |i| format!("[{i}]"))
+            }
+            (Kind::NumberLists, Some(a)) => a
+                .iter()
+                .enumerate()
+                .find_map(|(i, x)| match x.as_array() {
+                    None => Some(format!("[{i}]")),
+                    Some(inner) => first_not_number(inner).map(|j| format!("[{i}][{j}]")),
+                })
+                .unwrap_or_default(),
+            _ => String::new(),
+        }
+    }
 }
 
 /// For a type error of serde (`invalid type: ...`) inside `[robot]` or an obstacle, which
@@ -346,7 +376,7 @@ fn mistyped(scene: &serde_json::Value, message: &str) -> Option<(String, Option<
         table.as_object()?.iter().find_map(|(key, value)| {
             Kind::of_key(key)
                 .filter(|k| !k.holds(value))
-                .map(|_| key.clone())
+                .map(|k| format!("{key}{}", k.wrong_at(value)))
         })
     };
     if let Some(key) = scene.get("robot").and_then(wrong) {
@@ -549,7 +579,23 @@ mod tests {
         );
         let bad_robot = text.replace("[0.0, 10.0], [0.0, 10.0]", "[0.0, 10.0], [0.0, \"10\"]");
         let e = parse_toml(&bad_robot, "s.toml").unwrap_err().to_string();
-        assert!(e.contains("robot.bounds: invalid type"), "{e}");
+        // the element at fault inside the value, and the key's own line
+        assert!(
+            e.starts_with("s.toml:3:1: robot.bounds[1][1]: invalid type"),
+            "{e}"
+        );
+        let not_a_list = text.replace("[0.0, 10.0], [0.0, 10.0]", "[0.0, 10.0], 3.0");
+        let e = parse_toml(&not_a_list, "s.toml").unwrap_err().to_string();
+        assert!(e.contains("robot.bounds[1]: invalid type"), "{e}");
+        let bad_center = text.replace("center = [5.0, 5.0]", "center = [5.0, true]");
+        let e = parse_toml(&bad_center, "s.toml").unwrap_err().to_string();
+        assert!(
+            e.starts_with("s.toml:12:1: obstacles[1].center[1]: invalid type"),
+            "{e}"
+        );
+        let json = r#"{"robot": {"kind": "point", "bounds": [[0, 1], [0, "1"]]}}"#;
+        let e = parse_json(json, "s.json").unwrap_err().to_string();
+        assert!(e.contains("robot.bounds[1][1]: invalid type"), "{e}");
         let json = r#"{"robot": {"kind": "point", "bounds": [[0, 1], [0, 1]]}, "obstacles": [{"shape": "circle", "center": [0.5, 0.5], "radius": "x"}]}"#;
         let e = parse_json(json, "s.json").unwrap_err().to_string();
         assert!(e.contains("obstacles[0].radius: invalid type"), "{e}");
