@@ -102,6 +102,19 @@ pub enum SpaceError {
         /// The accepted resolutions are below this (the diagonal).
         max: f64,
     },
+    /// The bounds' diagonal is outside [`EXTENT_RANGE`](crate::space::EXTENT_RANGE): the
+    /// squared distances of the planner would overflow to infinity (a motion check would
+    /// never end) or underflow to zero (a motion would be checked at its ends only).
+    #[error(
+        "the bounds' diagonal is {}, but it must be between {} and {} (squared distances in the space must stay finite and above zero)",
+        message_number(*extent),
+        message_number(*crate::space::EXTENT_RANGE.start()),
+        message_number(*crate::space::EXTENT_RANGE.end())
+    )]
+    ExtentOutOfRange {
+        /// The diagonal of the bounds (infinite when it overflows a float).
+        extent: f64,
+    },
 }
 
 /// An option value that cannot be used (returned by the `validate()` methods of the option

@@ -50,12 +50,19 @@ pub struct ConfigSpace {
 /// ([`SpaceError::ResolutionOutOfRange`]).
 pub const MAX_STEPS: f64 = 1e7;
 
+/// The diagonals a space may have ([`SpaceError::ExtentOutOfRange`] outside): the planner
+/// squares distances, and squares of up to `1e200` are finite, and of at least `1e-200`
+/// (with the resolution's [`MAX_STEPS`] below them) well above the smallest float.
+pub const EXTENT_RANGE: std::ops::RangeInclusive<f64> = 1e-100..=1e100;
+
 impl ConfigSpace {
     /// Creates a space from `[min, max]` bounds per coordinate and a checking resolution.
     ///
     /// # Errors
     /// [`SpaceError`] when there are no coordinates, a bound is not finite, a lower bound is not
-    /// below its upper bound, or the resolution is not a positive finite number.
+    /// below its upper bound, the bounds' diagonal is outside [`EXTENT_RANGE`], or the
+    /// resolution is not a positive finite number within the range of
+    /// [`with_resolution`](Self::with_resolution).
     pub fn new(bounds: Vec<[f64; 2]>, resolution: f64) -> Result<Self, SpaceError> {
         if bounds.is_empty() {
             return Err(SpaceError::NoCoordinates);
@@ -82,6 +89,10 @@ impl ConfigSpace {
             limits,
             resolution: 1.0,
         };
+        let extent = space.extent();
+        if !EXTENT_RANGE.contains(&extent) {
+            return Err(SpaceError::ExtentOutOfRange { extent });
+        }
         space.with_resolution(resolution)
     }
 
@@ -114,7 +125,7 @@ impl ConfigSpace {
         }
         let extent = self.extent();
         let (min, max) = (extent / MAX_STEPS, extent);
-        if extent.is_finite() && !(min..max).contains(&resolution) {
+        if !(min..max).contains(&resolution) {
             return Err(SpaceError::ResolutionOutOfRange {
                 resolution,
                 min,
@@ -127,13 +138,25 @@ impl ConfigSpace {
         })
     }
 
-    /// Length of the diagonal of the bounding box (the largest possible 2-norm distance).
+    /// Length of the diagonal of the bounding box (the largest possible 2-norm distance),
+    /// computed without overflow or underflow of the squares (infinite only when a span or
+    /// the diagonal itself overflows).
     pub fn extent(&self) -> f64 {
-        self.limits
+        let largest = self
+            .limits
             .iter()
-            .map(|l| l.span() * l.span())
-            .sum::<f64>()
-            .sqrt()
+            .map(JointLimits::span)
+            .fold(0.0, f64::max);
+        if !(largest.is_finite() && largest > 0.0) {
+            return largest;
+        }
+        largest
+            * self
+                .limits
+                .iter()
+                .map(|l| (l.span() / largest).powi(2))
+                .sum::<f64>()
+                .sqrt()
     }
 
     /// Checks that `q` has the right dimension, finite values and lies within the limits.
@@ -248,6 +271,44 @@ mod tests {
                 ),
                 "{r}"
             );
+        }
+        // diagonals whose squares overflow or underflow: refused, with the true diagonal
+        for (bounds, extent) in [
+            (vec![[0.0, 1e200]], 1e200),
+            (vec![[0.0, 1.7e308], [0.0, 1.0]], 1.7e308),
+            (vec![[-1e308, 1e308]], f64::INFINITY),
+            (
+                vec![[1e308, f64::MAX], [-f64::MAX, f64::MAX]],
+                f64::INFINITY,
+            ),
+            (vec![[0.0, 1e-300]], 1e-300),
+            (vec![[0.0, 3e-101], [0.0, 4e-101]], 5e-101),
+        ] {
+            match ConfigSpace::new(bounds.clone(), 1.0) {
+                Err(SpaceError::ExtentOutOfRange { extent: e }) => {
+                    assert!(
+                        e == extent || (e / extent - 1.0).abs() < 1e-12,
+                        "{bounds:?}: {e}"
+                    );
+                }
+                other => panic!("{bounds:?}: {other:?}"),
+            }
+        }
+        for bounds in [
+            vec![[0.0, 1e100]],
+            vec![[0.0, 1e-100]],
+            vec![[-1e99, 1e99]; 7],
+        ] {
+            let extent = ConfigSpace::new(bounds.clone(), f64::MIN_POSITIVE)
+                .map(|_| ())
+                .unwrap_err();
+            let SpaceError::ResolutionOutOfRange { max, .. } = extent else {
+                panic!("{bounds:?}: {extent:?}");
+            };
+            let space = ConfigSpace::new(bounds.clone(), max / 2.0).unwrap();
+            assert_eq!(space.extent(), max);
+            let (lo, hi): (Vec<f64>, Vec<f64>) = bounds.iter().map(|b| (b[0], b[1])).unzip();
+            assert!(space.steps(&lo, &hi) <= 2, "{bounds:?}");
         }
         for r in [4.99, 0.01, 5e-7] {
             assert!(ConfigSpace::new(square(), r).is_ok(), "{r}");

@@ -676,6 +676,21 @@ impl Planner<'_> {
         let last = &nodes[m].p;
         let mut joints: Vec<Piecewise> = Vec::with_capacity(dof);
         for (j, p) in pieces.into_iter().enumerate() {
+            let q_scale = nodes.iter().fold(0.0f64, |m, n| m.max(n.p[j].abs()));
+            // a segment whose phases all underflowed to no time (an acceleration limit so
+            // small that its products with the lengths vanish) emits nothing: the motion
+            // would start elsewhere than at the first waypoint, a jump refused here
+            let first = nodes[0].p[j];
+            let starts_at = p.first().map_or(last[j], |(_, c)| c[0]);
+            let jump = (starts_at - first).abs();
+            if jump.is_nan() || jump > 1e-9 * q_scale.max(1.0) {
+                return Err(TrajectoryError::Discontinuity {
+                    time: self.t0,
+                    position_jump: jump,
+                    velocity_jump: 0.0,
+                }
+                .for_joint(j));
+            }
             if p.is_empty() {
                 joints.push(Piecewise::constant(last[j], self.t0));
                 continue;
@@ -683,7 +698,6 @@ impl Planner<'_> {
             let law = Piecewise::from_pieces(self.t0, p);
             // values too far apart in magnitude (a huge path under tiny limits): refused,
             // not a motion that jumps or never arrives
-            let q_scale = nodes.iter().fold(0.0f64, |m, n| m.max(n.p[j].abs()));
             let v_scale = law.pieces().iter().fold(0.0f64, |m, p| {
                 m.max(p.coefficients.get(1).map_or(0.0, |v| v.abs()))
             });
@@ -784,6 +798,34 @@ mod tests {
         assert!(t.duration().is_finite() && t.duration() > 0.0);
         assert_eq!(t.sample(0.0).position, vec![0.0]);
         assert_eq!(t.sample(t.duration()).position, vec![1e200]);
+        // an acceleration limit whose products with the lengths underflow: every phase
+        // vanishes, which must not give a motion of no time that starts at the goal
+        let tiny = [Limits::new(1.0, 1.0), Limits::new(1.0, 5e-324)];
+        for timing in [
+            PathTiming::StopAtWaypoints,
+            PathTiming::Blended { tolerance: 0.1 },
+        ] {
+            for w in [
+                vec![vec![0.0, 0.0], vec![1e-6, 1e-6]],
+                vec![vec![0.0, 0.0], vec![1e-6, 1e-6], vec![2e-6, 0.0]],
+            ] {
+                match time_path(&w, &tiny, timing) {
+                    Ok(t) => {
+                        assert_eq!(t.sample(0.0).position, w[0], "{w:?}");
+                        assert_eq!(t.sample(t.duration()).position, *w.last().unwrap());
+                        assert!(t.duration() > 0.0);
+                    }
+                    Err(e) => assert!(
+                        matches!(
+                            e.root(),
+                            TrajectoryError::Discontinuity { .. }
+                                | TrajectoryError::Precision { .. }
+                        ),
+                        "{w:?}: {e}"
+                    ),
+                }
+            }
+        }
     }
 
     /// The motion ends exactly at the last waypoint.

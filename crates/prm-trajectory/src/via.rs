@@ -367,26 +367,26 @@ impl ViaPoints {
         }
         let tf = self.times[m - 1];
         let p = Piecewise::from_spans(vec![(t0, tf, coeffs)]);
-        // Refuse when rounding has visibly spoiled the interpolation conditions.
-        let scale = self.positions.iter().fold(0.0f64, |a, q| a.max(q.abs()))
-            + (v0.abs() + vf.abs()) * big_t
-            + (a0.abs() + af.abs()) * big_t * big_t;
-        let scale = scale.max(1e-300);
+        // Refuse when rounding has visibly spoiled the interpolation conditions: each kind
+        // of value against its own scale (at least 1), as every law of the crate meets its
+        // conditions; a scale mixing them let a huge end acceleration hide missed points
+        let q_scale = self.positions.iter().fold(1.0f64, |a, q| a.max(q.abs()));
+        let v_scale = v0.abs().max(vf.abs()).max(1.0);
+        let a_scale = a0.abs().max(af.abs()).max(1.0);
         let s0 = p.sample(t0);
         let sf = p.sample(tf);
         let miss = self
             .times
             .iter()
             .zip(&self.positions)
-            .map(|(t, q)| (p.sample(*t).position - q).abs())
+            .map(|(t, q)| (p.sample(*t).position - q).abs() / q_scale)
             .chain([
-                (s0.velocity - v0).abs() * big_t,
-                (sf.velocity - vf).abs() * big_t,
-                (s0.acceleration - a0).abs() * big_t * big_t,
-                (sf.acceleration - af).abs() * big_t * big_t,
+                (s0.velocity - v0).abs() / v_scale,
+                (sf.velocity - vf).abs() / v_scale,
+                (s0.acceleration - a0).abs() / a_scale,
+                (sf.acceleration - af).abs() / a_scale,
             ])
-            .fold(0.0, f64::max)
-            / scale;
+            .fold(0.0, f64::max);
         if miss.is_nan() || miss > 1e-9 {
             return Err(TrajectoryError::IllConditioned { points: m, miss });
         }
@@ -789,6 +789,39 @@ mod tests {
             .to_string()
             .contains("numerically singular")
         );
+    }
+
+    /// A huge end acceleration or velocity does not loosen the check of the points: the
+    /// polynomial meets every point to 1e-9, or is refused.
+    #[test]
+    fn large_end_conditions_do_not_hide_missed_points() {
+        let v = ViaPoints::new(vec![0.0, 1.0, 2.0], vec![0.0, 1.0, 0.0]).unwrap();
+        for big in [1e6, 1e10, 1e100, 1e300] {
+            for (v0, a0, vf, af) in [
+                (0.0, big, 0.0, 0.0),
+                (big, 0.0, 0.0, 0.0),
+                (0.0, 0.0, 0.0, -big),
+            ] {
+                match v.polynomial(v0, a0, vf, af) {
+                    Ok(p) => {
+                        for (t, q) in [(0.0, 0.0), (1.0, 1.0), (2.0, 0.0)] {
+                            let at = p.sample(t).position;
+                            assert!((at - q).abs() <= 1e-9, "{big}: q({t}) = {at}");
+                        }
+                    }
+                    Err(e) => assert!(
+                        matches!(
+                            e,
+                            TrajectoryError::IllConditioned { .. }
+                                | TrajectoryError::NonFinite { .. }
+                        ),
+                        "{big}: {e}"
+                    ),
+                }
+            }
+        }
+        // moderate ones are still met
+        assert!(v.polynomial(0.0, 10.0, 0.0, -10.0).is_ok());
     }
 
     /// Every via method ends exactly at the last point and time, with the given end velocity.
