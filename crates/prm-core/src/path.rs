@@ -20,9 +20,32 @@ use crate::space::ConfigSpace;
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawPath"))]
 pub struct Path {
     dof: usize,
     points: Vec<f64>,
+}
+
+/// A [`Path`] as stored, checked by [`Path::from_flat`] when read (serde).
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawPath {
+    dof: usize,
+    points: Vec<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawPath> for Path {
+    type Error = String;
+
+    fn try_from(raw: RawPath) -> Result<Self, String> {
+        let (dof, n) = (raw.dof, raw.points.len());
+        Path::from_flat(dof, raw.points).ok_or_else(|| {
+            format!(
+                "a path needs dof >= 1 and a non-empty list of points, a multiple of dof long (dof {dof}, {n} values)"
+            )
+        })
+    }
 }
 
 impl Path {
@@ -118,11 +141,14 @@ impl Path {
     }
 
     /// Writes the point at arc length `s` (clamped to `[0, length]`) into `out`; returns the
-    /// index of the segment it lies on.
+    /// index of the segment it lies on. Only the first `min(out.len(), dof)` values are
+    /// written (`out` should hold [`dof`](Self::dof)).
     pub fn point_at(&self, s: f64, out: &mut [f64]) -> usize {
         let segments = self.len().saturating_sub(1);
         if segments == 0 {
-            out.copy_from_slice(self.start());
+            for (o, a) in out.iter_mut().zip(self.start()) {
+                *o = *a;
+            }
             return 0;
         }
         let mut left = s.max(0.0);
@@ -167,6 +193,39 @@ pub(crate) fn euclid(a: &[f64], b: &[f64]) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    #[cfg(feature = "serde")]
+    #[test]
+    fn stored_paths_are_checked_when_read() {
+        use super::Path;
+        for bad in [
+            r#"{"dof":0,"points":[]}"#,
+            r#"{"dof":0,"points":[1.0]}"#,
+            r#"{"dof":2,"points":[]}"#,
+            r#"{"dof":2,"points":[1.0,2.0,3.0]}"#,
+        ] {
+            let e = serde_json::from_str::<Path>(bad).unwrap_err().to_string();
+            assert!(e.contains("a path needs dof >= 1"), "{bad}: {e}");
+        }
+        let p = Path::from_configs(&[[1.0, 2.0], [3.0, 4.0]]).unwrap();
+        let back: Path = serde_json::from_str(&serde_json::to_string(&p).unwrap()).unwrap();
+        assert_eq!(back, p);
+    }
+
+    #[test]
+    fn point_at_writes_what_fits() {
+        use super::Path;
+        let one = Path::from_configs(&[[1.0, 2.0]]).unwrap();
+        let two = Path::from_configs(&[[1.0, 2.0], [3.0, 2.0]]).unwrap();
+        for p in [&one, &two] {
+            let mut long = [9.0; 3];
+            p.point_at(0.0, &mut long);
+            assert_eq!(long, [1.0, 2.0, 9.0]);
+            let mut short = [9.0; 1];
+            p.point_at(0.0, &mut short);
+            assert_eq!(short, [1.0]);
+        }
+    }
+
     use super::*;
 
     #[test]

@@ -41,9 +41,30 @@ impl JointLimits {
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawSpace"))]
 pub struct ConfigSpace {
     limits: Vec<JointLimits>,
     resolution: f64,
+}
+
+/// A [`ConfigSpace`] as stored, checked by [`ConfigSpace::new`] when read (serde).
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawSpace {
+    limits: Vec<JointLimits>,
+    resolution: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawSpace> for ConfigSpace {
+    type Error = SpaceError;
+
+    fn try_from(raw: RawSpace) -> Result<Self, SpaceError> {
+        ConfigSpace::new(
+            raw.limits.iter().map(|l| [l.min, l.max]).collect(),
+            raw.resolution,
+        )
+    }
 }
 
 /// Most resolution steps across a space's diagonal: a finer resolution is refused
@@ -241,6 +262,37 @@ impl ConfigSpace {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[cfg(feature = "serde")]
+    #[test]
+    fn stored_spaces_are_checked_when_read() {
+        let space = ConfigSpace::new(vec![[0.0, 10.0], [-1.0, 1.0]], 0.01).unwrap();
+        let text = serde_json::to_string(&space).unwrap();
+        assert_eq!(serde_json::from_str::<ConfigSpace>(&text).unwrap(), space);
+        for (bad, says) in [
+            (
+                r#"{"limits":[],"resolution":0.1}"#,
+                "at least one coordinate",
+            ),
+            (
+                r#"{"limits":[{"min":1.0,"max":0.0}],"resolution":0.1}"#,
+                "the lower bound must be below",
+            ),
+            (
+                r#"{"limits":[{"min":0.0,"max":1e200}],"resolution":1.0}"#,
+                "diagonal",
+            ),
+            (
+                r#"{"limits":[{"min":0.0,"max":1.0}],"resolution":-1.0}"#,
+                "positive",
+            ),
+        ] {
+            let e = serde_json::from_str::<ConfigSpace>(bad)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(says), "{bad}: {e}");
+        }
+    }
 
     #[test]
     fn rejects_bad_bounds() {

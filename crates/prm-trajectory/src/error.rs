@@ -194,6 +194,21 @@ pub enum TrajectoryError {
         /// Time of the offending point.
         time: f64,
     },
+    /// [`JointTrajectory::sample_every`](crate::JointTrajectory::sample_every) would return
+    /// more than [`MAX_SAMPLES`](crate::MAX_SAMPLES) rows.
+    #[error(
+        "sampling every {} s would give {} rows, more than {max}",
+        Num(*.dt),
+        Num(*.rows)
+    )]
+    TooManySamples {
+        /// The time step asked for.
+        dt: f64,
+        /// The rows it would give (duration / dt, rounded up).
+        rows: f64,
+        /// The most rows returned.
+        max: usize,
+    },
     /// Too few points for the requested method.
     #[error("{found} points were given but at least {needed} are needed")]
     TooFewPoints {

@@ -30,6 +30,10 @@ pub enum Synchronization {
     None,
 }
 
+/// The most rows [`JointTrajectory::sample_every`] returns (ten million: about 0.5 GB for a
+/// seven-joint arm).
+pub const MAX_SAMPLES: usize = 10_000_000;
+
 /// One [`Piecewise`] profile per joint over a common time interval.
 ///
 /// # Examples
@@ -45,10 +49,37 @@ pub enum Synchronization {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawJointTrajectory"))]
 pub struct JointTrajectory {
     joints: Vec<Piecewise>,
     t0: f64,
     tf: f64,
+}
+
+/// A [`JointTrajectory`] as stored, checked when read (serde): rebuilt by
+/// [`JointTrajectory::new`] from its joints, whose interval must be the stored one.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawJointTrajectory {
+    joints: Vec<Piecewise>,
+    t0: f64,
+    tf: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawJointTrajectory> for JointTrajectory {
+    type Error = String;
+
+    fn try_from(raw: RawJointTrajectory) -> Result<Self, String> {
+        let t = JointTrajectory::new(raw.joints).map_err(|e| e.to_string())?;
+        if (t.t0, t.tf) != (raw.t0, raw.tf) {
+            return Err(format!(
+                "the joints span [{}, {}], not the stored [{}, {}]",
+                t.t0, t.tf, raw.t0, raw.tf
+            ));
+        }
+        Ok(t)
+    }
 }
 
 /// A synchronised minimum-time motion and how its joints were actually synchronised
@@ -361,9 +392,18 @@ impl JointTrajectory {
     /// `(t, state)` every `dt` seconds from `t0`, with `tf` as the last row.
     ///
     /// # Errors
-    /// [`TrajectoryError::NotPositive`] unless `dt` is positive and finite.
+    /// [`TrajectoryError::NotPositive`] unless `dt` is positive and finite;
+    /// [`TrajectoryError::TooManySamples`] when that would be more than [`MAX_SAMPLES`] rows.
     pub fn sample_every(&self, dt: f64) -> Result<Vec<(f64, JointState)>, TrajectoryError> {
         positive("dt", dt)?;
+        let rows = (self.duration() / dt).ceil() + 1.0;
+        if rows.is_nan() || rows > MAX_SAMPLES as f64 {
+            return Err(TrajectoryError::TooManySamples {
+                dt,
+                rows,
+                max: MAX_SAMPLES,
+            });
+        }
         let mut out = Vec::new();
         let mut k = 0u64;
         loop {
@@ -526,6 +566,28 @@ fn common_duration(
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn sample_every_refuses_more_rows_than_it_returns() {
+        use crate::{JointTrajectory, Limits, MAX_SAMPLES, Synchronization, TrajectoryError};
+        let t = JointTrajectory::minimum_time(
+            &[0.0],
+            &[1.0],
+            &[Limits::new(1.0, 1.0)],
+            Synchronization::Phase,
+        )
+        .unwrap();
+        assert!(matches!(
+            t.sample_every(1e-9),
+            Err(TrajectoryError::TooManySamples {
+                max: MAX_SAMPLES,
+                ..
+            })
+        ));
+        let rows = t.sample_every(t.duration() / 1000.0).unwrap();
+        assert!((1000..=1002).contains(&rows.len()), "{}", rows.len());
+        assert_eq!(rows.last().unwrap().0, t.duration());
+    }
+
     use super::*;
 
     fn lim() -> Vec<Limits> {

@@ -50,7 +50,7 @@ pub mod via;
 pub use bang_bang::{BangBang, Phase};
 pub use cubic::Cubic;
 pub use error::TrajectoryError;
-pub use joint_trajectory::{JointTrajectory, Synchronization, SynchronizedMotion};
+pub use joint_trajectory::{JointTrajectory, MAX_SAMPLES, Synchronization, SynchronizedMotion};
 pub use lspb::Lspb;
 pub use path::{PathOptions, PathTiming, TimedPath, Zone, path_length, time_path, time_path_with};
 pub use piecewise::{Piece, Piecewise};

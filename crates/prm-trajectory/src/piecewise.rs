@@ -29,8 +29,51 @@ pub struct Piece {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawPiecewise"))]
 pub struct Piecewise {
     pieces: Vec<Piece>,
+}
+
+/// A [`Piecewise`] as stored, checked when read (serde): at least one piece, finite
+/// values, durations of 0 or more, each piece starting where the previous one ends (to 1e-9
+/// of the time).
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawPiecewise {
+    pieces: Vec<Piece>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawPiecewise> for Piecewise {
+    type Error = String;
+
+    fn try_from(raw: RawPiecewise) -> Result<Self, String> {
+        let pieces = raw.pieces;
+        if pieces.is_empty() {
+            return Err("a piecewise law needs at least one piece".to_string());
+        }
+        for (i, p) in pieces.iter().enumerate() {
+            let finite = p.start.is_finite()
+                && p.duration.is_finite()
+                && p.coefficients.iter().all(|c| c.is_finite());
+            if !finite || p.duration < 0.0 {
+                return Err(format!(
+                    "piece {i} needs a finite start, a finite duration of 0 or more and finite coefficients"
+                ));
+            }
+            if let Some(next) = pieces.get(i + 1) {
+                let end = p.start + p.duration;
+                if (next.start - end).abs() > 1e-9 * end.abs().max(1.0) {
+                    return Err(format!(
+                        "piece {} starts at {}, not where piece {i} ends ({end})",
+                        i + 1,
+                        next.start
+                    ));
+                }
+            }
+        }
+        Ok(Piecewise { pieces })
+    }
 }
 
 /// Evaluates value and the first three derivatives of `c` at `x` (Horner).
@@ -360,6 +403,60 @@ impl Profile for Piecewise {
 
 #[cfg(test)]
 mod tests {
+    #[cfg(feature = "serde")]
+    #[test]
+    fn stored_laws_are_checked_when_read() {
+        use crate::{JointTrajectory, Limits, Synchronization, ViaPoints};
+        let t = JointTrajectory::minimum_time(
+            &[0.0, 1.0],
+            &[2.0, -1.0],
+            &[Limits::new(1.0, 2.0), Limits::new(2.0, 1.0)],
+            Synchronization::Time,
+        )
+        .unwrap();
+        let text = serde_json::to_string(&t).unwrap();
+        assert_eq!(serde_json::from_str::<JointTrajectory>(&text).unwrap(), t);
+        let law = t.joints()[0].clone();
+        let text = serde_json::to_string(&law).unwrap();
+        assert_eq!(
+            serde_json::from_str::<super::Piecewise>(&text).unwrap(),
+            law
+        );
+        for (bad, says) in [
+            (r#"{"pieces":[]}"#, "at least one piece"),
+            (
+                r#"{"pieces":[{"start":0.0,"duration":-1.0,"coefficients":[1.0]}]}"#,
+                "piece 0 needs",
+            ),
+            (
+                r#"{"pieces":[{"start":0.0,"duration":1.0,"coefficients":[1.0]},{"start":2.0,"duration":1.0,"coefficients":[1.0]}]}"#,
+                "piece 1 starts at 2",
+            ),
+        ] {
+            let e = serde_json::from_str::<super::Piecewise>(bad)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(says), "{bad}: {e}");
+        }
+        let joint = format!(r#"{{"joints":[{text}],"t0":0.0,"tf":99.0}}"#);
+        let e = serde_json::from_str::<JointTrajectory>(&joint)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not the stored [0, 99]"), "{e}");
+        let e = serde_json::from_str::<JointTrajectory>(r#"{"joints":[],"t0":0.0,"tf":0.0}"#);
+        assert!(e.is_err());
+        for bad in [
+            r#"{"times":[],"positions":[]}"#,
+            r#"{"times":[0.0,1.0,2.0],"positions":[0.0]}"#,
+            r#"{"times":[1.0,0.0],"positions":[0.0,1.0]}"#,
+        ] {
+            assert!(serde_json::from_str::<ViaPoints>(bad).is_err(), "{bad}");
+        }
+        let v = ViaPoints::new(vec![0.0, 1.0], vec![2.0, 3.0]).unwrap();
+        let text = serde_json::to_string(&v).unwrap();
+        assert_eq!(serde_json::from_str::<ViaPoints>(&text).unwrap(), v);
+    }
+
     use super::*;
 
     #[test]

@@ -68,9 +68,27 @@ fn abs_max(values: impl IntoIterator<Item = f64>) -> f64 {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawViaPoints"))]
 pub struct ViaPoints {
     times: Vec<f64>,
     positions: Vec<f64>,
+}
+
+/// [`ViaPoints`] as stored, checked by [`ViaPoints::new`] when read (serde).
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawViaPoints {
+    times: Vec<f64>,
+    positions: Vec<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawViaPoints> for ViaPoints {
+    type Error = TrajectoryError;
+
+    fn try_from(raw: RawViaPoints) -> Result<Self, TrajectoryError> {
+        ViaPoints::new(raw.times, raw.positions)
+    }
 }
 
 /// End conditions of a cubic spline.

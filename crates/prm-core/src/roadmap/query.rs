@@ -240,7 +240,8 @@ impl Roadmap {
     /// let checker = |q: &[f64]| !(q[0] > 4.5 && q[0] < 5.5 && !(q[1] > 4.0 && q[1] < 6.0));
     /// let local = StraightLine::new(&space, &checker);
     /// let ctx = PlanningContext { space: &space, checker: &checker, local_planner: &local, workspace: None };
-    /// let roadmap = Roadmap::build(&ctx, &RoadmapOptions::default().with_samples(300)).unwrap();
+    /// let opts = RoadmapOptions::default().with_samples(300);
+    /// let roadmap = Roadmap::build(&ctx, &opts, &Termination::none(), &mut no_progress).unwrap();
     /// let later = Instant::now() + Duration::from_secs(60);
     /// let answer = roadmap
     ///     .query_until(&ctx, &[1.0, 1.0], &[9.0, 9.0], &QueryOptions::default(), Some(later))
