@@ -194,6 +194,23 @@ pub enum TrajectoryError {
         /// Time of the offending point.
         time: f64,
     },
+    /// Without synchronisation ([`Synchronization::None`](crate::Synchronization::None)) a
+    /// joint that arrives before the slowest one holds at its goal, which it cannot do with
+    /// a goal velocity other than 0 (its velocity would jump to 0 on arrival).
+    #[error(
+        "this joint arrives at t = {} with velocity {}, before the motion ends at t = {}, and cannot hold at its goal with a velocity: give it goal velocity 0, or synchronise the joints",
+        Num(*.arrival),
+        Num(*.velocity),
+        Num(*.end)
+    )]
+    ArrivesMoving {
+        /// When the joint arrives.
+        arrival: f64,
+        /// Its goal velocity.
+        velocity: f64,
+        /// When the slowest joint arrives.
+        end: f64,
+    },
     /// [`JointTrajectory::sample_every`](crate::JointTrajectory::sample_every) would return
     /// more than [`MAX_SAMPLES`](crate::MAX_SAMPLES) rows.
     #[error(

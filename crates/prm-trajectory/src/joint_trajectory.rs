@@ -26,7 +26,9 @@ pub enum Synchronization {
     /// Each joint keeps its own full acceleration in the ramps and lowers its cruise
     /// velocity so that all finish together; the path in joint space is generally curved.
     Time,
-    /// No synchronisation: every joint moves in its own minimum time and then holds.
+    /// No synchronisation: every joint moves in its own minimum time and then holds (so a
+    /// joint that arrives before the slowest needs goal velocity 0:
+    /// [`TrajectoryError::ArrivesMoving`] otherwise).
     None,
 }
 
@@ -286,6 +288,17 @@ impl JointTrajectory {
         let mut fallback = None;
         match sync {
             Synchronization::None => {
+                // a joint that arrives early holds at its goal: only at rest
+                for (j, b) in fastest.iter().enumerate() {
+                    if b.duration() < duration && goal_velocity[j] != 0.0 {
+                        return Err(TrajectoryError::ArrivesMoving {
+                            arrival: t0 + b.duration(),
+                            velocity: goal_velocity[j],
+                            end: t0 + duration,
+                        }
+                        .for_joint(j));
+                    }
+                }
                 let t = JointTrajectory::new(fastest.into_iter().map(Piecewise::from).collect())?;
                 return Ok(done(t, sync, None));
             }
@@ -566,6 +579,41 @@ fn common_duration(
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn unsynchronised_joints_that_arrive_early_must_arrive_at_rest() {
+        use crate::{JointTrajectory, Limits, Synchronization, TrajectoryError};
+        let l = [Limits::new(1.0, 1.0)];
+        let e = JointTrajectory::minimum_time_between(
+            &[0.0, 0.0],
+            &[0.0, 0.0],
+            &[1.0, 10.0],
+            &[0.5, 0.5],
+            &l,
+            Synchronization::None,
+            0.0,
+        )
+        .unwrap_err();
+        assert!(
+            matches!(e.root(), TrajectoryError::ArrivesMoving { velocity, .. } if *velocity == 0.5),
+            "{e}"
+        );
+        assert!(e.to_string().contains("joint 1"), "{e}");
+        // the slowest joint may arrive moving, the early one at rest
+        let t = JointTrajectory::minimum_time_between(
+            &[0.0, 0.0],
+            &[0.0, 0.0],
+            &[1.0, 10.0],
+            &[0.0, 0.5],
+            &l,
+            Synchronization::None,
+            0.0,
+        )
+        .unwrap();
+        let end = t.sample(t.end_time());
+        assert_eq!(end.position, vec![1.0, 10.0]);
+        assert!((end.velocity[1] - 0.5).abs() < 1e-9 && end.velocity[0] == 0.0);
+    }
+
     #[test]
     fn sample_every_refuses_more_rows_than_it_returns() {
         use crate::{JointTrajectory, Limits, MAX_SAMPLES, Synchronization, TrajectoryError};
