@@ -276,6 +276,23 @@ pub enum TrajectoryError {
         /// The list that is not proportional (`start velocity` or `goal velocity`).
         field: &'static str,
     },
+    /// Phase synchronisation with a start velocity above a joint's velocity limit: on the
+    /// straight line every joint brakes at the pace of the most constrained one, so this
+    /// joint would stay above its limit longer than braking at its own acceleration.
+    #[error(
+        "phase synchronisation would brake joint {} from its start velocity {} down to its limit {} more slowly than the joint can (the straight line sets the pace)",
+        joint + 1,
+        Num(*.velocity),
+        Num(*.vmax)
+    )]
+    StartAboveLimit {
+        /// The joint (0-based; messages number joints from 1).
+        joint: usize,
+        /// Its start velocity.
+        velocity: f64,
+        /// Its velocity limit.
+        vmax: f64,
+    },
     /// A guard zone's interval is empty or reversed.
     #[error(
         "zone {index} from {} to {} is not a valid path interval",

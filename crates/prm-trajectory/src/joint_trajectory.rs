@@ -18,9 +18,11 @@ pub enum Synchronization {
     /// collision-checked segment. The duration is the minimum time of that straight-line
     /// motion: the slowest joint's own minimum time whenever its fractions are feasible for
     /// all joints (the usual case), longer only when another joint would otherwise exceed a
-    /// limit. Needs start and goal velocities parallel to the motion (e.g. zero); otherwise
-    /// falls back to [`Synchronization::Time`], which
-    /// [`JointTrajectory::minimum_time_synchronized`] reports.
+    /// limit. Needs start and goal velocities parallel to the motion (e.g. zero), and no
+    /// joint starting above its velocity limit unless it is the most constrained one
+    /// ([`TrajectoryError::StartAboveLimit`]); otherwise falls back to
+    /// [`Synchronization::Time`], which [`JointTrajectory::minimum_time_synchronized`]
+    /// reports.
     #[default]
     Phase,
     /// Each joint keeps its own full acceleration in the ramps and lowers its cruise
@@ -438,8 +440,9 @@ impl JointTrajectory {
 }
 
 /// Straight-line (phase) synchronisation; [`TrajectoryError::NotPhaseSynchronizable`] when
-/// the boundary velocities are not parallel to the motion, another error when the
-/// normalised profile cannot be computed (values too far apart in magnitude).
+/// the boundary velocities are not parallel to the motion, [`TrajectoryError::StartAboveLimit`]
+/// when a joint would brake from above its limit more slowly than it can, another error when
+/// the normalised profile cannot be computed (values too far apart in magnitude).
 fn phase_synchronised(
     start: &[f64],
     v0: &[f64],
@@ -480,6 +483,17 @@ fn phase_synchronised(
         if h[j] != 0.0 {
             norm.vmax = norm.vmax.min(limits[j].vmax / h[j].abs());
             norm.amax = norm.amax.min(limits[j].amax / h[j].abs());
+        }
+    }
+    // a joint above its limit at the start brakes at the straight line's pace, slower than
+    // its own unless it is the most constrained: it would stay above its limit for longer
+    for j in 0..dof {
+        if v0[j].abs() > limits[j].vmax && limits[j].amax / h[j].abs() > norm.amax {
+            return Err(TrajectoryError::StartAboveLimit {
+                joint: j,
+                velocity: v0[j],
+                vmax: limits[j].vmax,
+            });
         }
     }
     if !(norm.amax.is_finite() && norm.amax > 0.0) {
@@ -612,6 +626,55 @@ mod tests {
         let end = t.sample(t.end_time());
         assert_eq!(end.position, vec![1.0, 10.0]);
         assert!((end.velocity[1] - 0.5).abs() < 1e-9 && end.velocity[0] == 0.0);
+    }
+
+    #[test]
+    fn a_joint_starting_above_its_limit_brakes_at_its_own_pace() {
+        use crate::{BangBang, JointTrajectory, Limits, Synchronization, TrajectoryError};
+        let start = [7.080117397153181, -8.965718951218204, -7.954426636617544];
+        let v0 = [1.2098921793604354, 5.030157269409718, 6.494848454557033];
+        let goal = [9.23662119225132, 0.0, 3.621948167493816];
+        let vf = [0.646437366677293, 2.687579665924233, 3.470154451408491];
+        let lims = [
+            Limits::new(9.82561268671228, 6.937774226837868),
+            Limits::new(3.54560606498772, 5.630465447142608),
+            Limits::new(f64::INFINITY, 5.784827702713809),
+        ];
+        let m = JointTrajectory::minimum_time_synchronized(
+            &start,
+            &v0,
+            &goal,
+            &vf,
+            &lims,
+            Synchronization::Phase,
+            0.0,
+        )
+        .unwrap();
+        assert_eq!(m.synchronization, Synchronization::Time);
+        assert!(
+            matches!(
+                m.fallback,
+                Some(TrajectoryError::StartAboveLimit { joint: 1, .. })
+            ),
+            "{:?}",
+            m.fallback
+        );
+        let t = &m.trajectory;
+        for j in 0..3 {
+            let own = BangBang::with_velocities(start[j], v0[j], goal[j], vf[j], 0.0, &lims[j])
+                .unwrap()
+                .duration();
+            assert!(t.duration() >= own * (1.0 - 1e-12), "joint {j}: {own}");
+        }
+        let braking = (v0[1] - lims[1].vmax) / lims[1].amax;
+        let over = (0..=20_000)
+            .map(|i| t.duration() * f64::from(i) / 20_000.0)
+            .filter(|&x| t.sample(x).velocity[1].abs() > lims[1].vmax * (1.0 + 1e-12))
+            .fold(0.0, f64::max);
+        assert!(
+            over <= braking + t.duration() / 20_000.0,
+            "{over} against {braking}"
+        );
     }
 
     #[test]

@@ -591,7 +591,8 @@ impl ViaPoints {
                 blend_times: vec![tb, tb],
             });
         }
-        if let Some(r) = self.lspb_with(acceleration) {
+        // the blends fit: the law, unless f64 cannot represent it at these times
+        let finish = |r: ViaLspb| -> Result<ViaLspb, TrajectoryError> {
             let q_scale = abs_max(self.positions.iter().copied());
             let v_scale = abs_max(
                 r.profile
@@ -601,10 +602,13 @@ impl ViaPoints {
             );
             sound(&r.profile, (self.positions[n - 1], 0.0), (q_scale, v_scale))?;
             let tf = self.times[n - 1];
-            return Ok(ViaLspb {
+            Ok(ViaLspb {
                 profile: r.profile.ending_at(tf, self.positions[n - 1], 0.0, None),
                 ..r
-            });
+            })
+        };
+        if let Some(r) = self.lspb_with(acceleration) {
+            return finish(r);
         }
         // The smallest acceleration that works (feasibility is monotone in it): double until
         // one works (at most ~2100 doublings span all of f64), then bisect.
@@ -631,10 +635,16 @@ impl ViaPoints {
                 lo = mid
             }
         }
-        Err(TrajectoryError::AccelerationTooLow {
-            acceleration,
-            min: hi,
-        })
+        // the least acceleration whose blends fit must also give a sound law, or the
+        // answer is why it does not (larger accelerations only shorten the blends, which
+        // f64 represents worse): a `min` that then fails is not offered
+        match self.lspb_with(hi).map(finish) {
+            Some(Err(e)) => Err(e),
+            _ => Err(TrajectoryError::AccelerationTooLow {
+                acceleration,
+                min: hi,
+            }),
+        }
     }
 
     /// The LSPB through three or more points with blends of acceleration `a`, if the blends
@@ -807,6 +817,54 @@ mod tests {
             .to_string()
             .contains("numerically singular")
         );
+    }
+
+    /// The least acceleration offered by `AccelerationTooLow` works; where none can (the
+    /// blends would be too short for f64 at these times) the error says so instead.
+    #[test]
+    fn the_acceleration_offered_works() {
+        let cases = [
+            ViaPoints::new(
+                vec![
+                    -1.0948236238986233,
+                    -0.53868198042151,
+                    -0.5377894051522085,
+                    3.899912440888891,
+                    3.89991244652666,
+                ],
+                vec![
+                    3.702793261099748,
+                    0.6762284412957307,
+                    -2.4602266810946443,
+                    -9.931644460604865,
+                    9349.734016877524,
+                ],
+            )
+            .unwrap(),
+            ViaPoints::new(vec![0.0, 1.0, 1.0 + 1e-9, 2.0], vec![0.0, 1.0, 2.0, 3.0]).unwrap(),
+            ViaPoints::new(vec![0.0, 1.0, 2.0, 3.0], vec![0.0, 5.0, -5.0, 0.0]).unwrap(),
+        ];
+        for v in &cases {
+            match v.lspb(1.0) {
+                Ok(_) => {}
+                Err(TrajectoryError::AccelerationTooLow { min, .. }) => {
+                    assert!(v.lspb(min).is_ok(), "{v:?}: min {min}")
+                }
+                Err(e) => assert!(
+                    matches!(
+                        e,
+                        TrajectoryError::Discontinuity { .. }
+                            | TrajectoryError::Precision { .. }
+                            | TrajectoryError::NoFeasibleAcceleration { .. }
+                    ),
+                    "{v:?}: {e}"
+                ),
+            }
+        }
+        assert!(matches!(
+            cases[2].lspb(1.0),
+            Err(TrajectoryError::AccelerationTooLow { .. })
+        ));
     }
 
     /// A huge end acceleration or velocity does not loosen the check of the points: the
