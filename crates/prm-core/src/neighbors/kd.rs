@@ -1665,7 +1665,7 @@ impl NearestNeighbors for KdNeighbors {
         out: &mut Vec<Neighbor>,
     ) {
         out.clear();
-        if k == 0 || self.len == 0 || query.len() != self.key_len {
+        if k == 0 || self.len == 0 || !super::askable(query, self.key_len) {
             return;
         }
         out.reserve(k + 1);
@@ -1696,7 +1696,8 @@ impl NearestNeighbors for KdNeighbors {
         out: &mut Vec<Neighbor>,
     ) {
         out.clear();
-        if self.len == 0 || query.len() != self.key_len || radius.is_nan() || radius < 0.0 {
+        if self.len == 0 || !super::askable(query, self.key_len) || radius.is_nan() || radius < 0.0
+        {
             return;
         }
         if !self.nodes.is_empty() {

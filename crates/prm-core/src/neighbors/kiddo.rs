@@ -219,7 +219,7 @@ impl NearestNeighbors for KiddoNeighbors {
         out: &mut Vec<Neighbor>,
     ) {
         out.clear();
-        if k == 0 || self.len == 0 || query.len() != self.key_len {
+        if k == 0 || self.len == 0 || !super::askable(query, self.key_len) {
             return;
         }
         // First pass: the Euclidean nearest, one extra to detect ties at the k-th place.
@@ -289,7 +289,8 @@ impl NearestNeighbors for KiddoNeighbors {
         out: &mut Vec<Neighbor>,
     ) {
         out.clear();
-        if self.len == 0 || query.len() != self.key_len || radius.is_nan() || radius < 0.0 {
+        if self.len == 0 || !super::askable(query, self.key_len) || radius.is_nan() || radius < 0.0
+        {
             return;
         }
         let c = self.metric.euclid_lower_factor(self.key_len);
@@ -313,6 +314,56 @@ mod tests {
     use crate::Metric;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
+
+    /// Every back-end answers a query that is not finite, or of the wrong length, with no
+    /// neighbours (a max metric that skipped the NaN coordinate found some by a linear scan,
+    /// none by a tree).
+    #[test]
+    fn queries_that_are_not_finite_have_no_neighbours() {
+        use super::super::{KdNeighbors, NeighborIndex};
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        for metric in [Metric::ConfigEuclidean, Metric::ConfigMax] {
+            let km = KeyMetric::new(metric, 1);
+            let dim = 3;
+            let keys: Vec<f64> = (0..300 * dim).map(|_| rng.random::<f64>()).collect();
+            let mut lin = LinearNeighbors::new(km, dim);
+            let mut kd = KdNeighbors::new(km, dim).unwrap();
+            let mut ki = KiddoNeighbors::new(km, dim).unwrap();
+            for id in 0..300 {
+                lin.insert(&keys, id);
+                kd.insert(&keys, id);
+                ki.insert(&keys, id);
+            }
+            let index = NeighborIndex::from_keys(km, dim, &keys);
+            let all: [&dyn NearestNeighbors; 4] = [&lin, &kd, &ki, &index];
+            for query in [
+                vec![0.5, f64::NAN, 0.5],
+                vec![f64::INFINITY, 0.5, 0.5],
+                vec![0.5, 0.5],
+                vec![0.5; 4],
+            ] {
+                for nn in all {
+                    let mut out = vec![Neighbor {
+                        id: 9,
+                        distance: 0.0,
+                    }];
+                    nn.nearest(&keys, &query, 5, None, &mut out);
+                    assert!(out.is_empty(), "{metric:?} {query:?}: {out:?}");
+                    out.push(Neighbor {
+                        id: 9,
+                        distance: 0.0,
+                    });
+                    nn.within(&keys, &query, 10.0, None, &mut out);
+                    assert!(out.is_empty(), "{metric:?} {query:?}: {out:?}");
+                }
+            }
+            let mut a = Vec::new();
+            let mut b = Vec::new();
+            ki.within(&keys, &[0.5; 3], 0.3, None, &mut a);
+            lin.within(&keys, &[0.5; 3], 0.3, None, &mut b);
+            assert!(!a.is_empty() && a == b);
+        }
+    }
 
     fn compare(metric: Metric, dim: usize, group: usize, grid: bool) {
         let km = KeyMetric::new(metric, group);

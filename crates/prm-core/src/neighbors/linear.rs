@@ -68,11 +68,11 @@ impl NearestNeighbors for LinearNeighbors {
         exclude: Option<u32>,
         out: &mut Vec<Neighbor>,
     ) {
-        self.scan(keys, query, exclude, out);
-        if k == 0 {
+        if k == 0 || !super::askable(query, self.key_len) {
             out.clear();
             return;
         }
+        self.scan(keys, query, exclude, out);
         let cmp =
             |a: &Neighbor, b: &Neighbor| a.distance.total_cmp(&b.distance).then(a.id.cmp(&b.id));
         if out.len() > k {
@@ -89,6 +89,10 @@ impl NearestNeighbors for LinearNeighbors {
         exclude: Option<u32>,
         out: &mut Vec<Neighbor>,
     ) {
+        if !super::askable(query, self.key_len) {
+            out.clear();
+            return;
+        }
         self.scan(keys, query, exclude, out);
         out.retain(|n| n.distance <= radius);
         sort_neighbors(out);

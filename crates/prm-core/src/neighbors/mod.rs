@@ -100,6 +100,12 @@ pub struct Neighbor {
     pub distance: f64,
 }
 
+/// Whether `query` can have neighbours in an index of keys of `key_len` values: the right
+/// length, every value finite.
+pub(crate) fn askable(query: &[f64], key_len: usize) -> bool {
+    query.len() == key_len && query.iter().all(|v| v.is_finite())
+}
+
 /// Sorts by `(distance, id)`, NaN distances last.
 pub(crate) fn sort_neighbors(v: &mut [Neighbor]) {
     v.sort_unstable_by(|a, b| a.distance.total_cmp(&b.distance).then(a.id.cmp(&b.id)));
@@ -139,7 +145,8 @@ pub trait NearestNeighbors: Send + Sync {
     fn insert(&mut self, keys: &[f64], id: u32);
 
     /// Writes into `out` the `k` ids nearest to `query` (fewer if the index is smaller), sorted
-    /// by `(distance, id)`, leaving out `exclude`.
+    /// by `(distance, id)`, leaving out `exclude`. A query of the wrong length or with a value
+    /// that is not finite has no neighbours (`out` is left empty), in every implementation.
     ///
     /// `keys` holds the keys of all inserted ids, id after id.
     ///
@@ -155,7 +162,8 @@ pub trait NearestNeighbors: Send + Sync {
     );
 
     /// Writes into `out` every id within `radius` (inclusive) of `query`, sorted by
-    /// `(distance, id)`, leaving out `exclude`.
+    /// `(distance, id)`, leaving out `exclude`; none for a query as in
+    /// [`nearest`](Self::nearest), or a radius that is negative or NaN.
     fn within(
         &self,
         keys: &[f64],
