@@ -761,6 +761,65 @@ fn first_pose_follows_the_query_start() {
 }
 
 #[test]
+fn poses_keep_the_elbow_branch_that_stays_free() {
+    // A disc blocks the elbow-down branch near the end of the tip's path only: choosing
+    // each pose's nearest free solution started on that branch and jumped to the other
+    // (2.98 rad in one step); the least-squared-steps choice takes the free branch from the
+    // start. Mirrored, the other branch: the same.
+    let dir = tempfile::tempdir().unwrap();
+    for (y, name) in [(-0.98, "down"), (0.98, "up")] {
+        let scene = dir.path().join(format!("{name}.toml"));
+        std::fs::write(
+            &scene,
+            format!(
+                "[robot]\nkind = \"planar-arm\"\nlinks = [1.0, 1.0]\nlink_radius = 0.02\n\
+                 bounds = [[-3.2, 3.2], [-3.0, 3.0]]\n\
+                 [[obstacles]]\nshape = \"circle\"\ncenter = [0.42, {y}]\nradius = 0.1\n"
+            ),
+        )
+        .unwrap();
+        for down in [true, false] {
+            let poses = dir.path().join("p.csv");
+            let mut text = String::from("x,y\n");
+            for k in 0..13 {
+                let t = if down {
+                    0.6 - 0.1 * k as f64
+                } else {
+                    -0.6 + 0.1 * k as f64
+                };
+                text.push_str(&format!("1.4,{t:.2}\n"));
+            }
+            std::fs::write(&poses, text).unwrap();
+            let v = run_json(&[
+                "traj",
+                "path",
+                "--scene",
+                scene.to_str().unwrap(),
+                "--poses",
+                poses.to_str().unwrap(),
+                "--vmax",
+                "1",
+                "--amax",
+                "2",
+                "--check",
+                "--format",
+                "json",
+                "--samples",
+                "2",
+            ]);
+            let w = reached(&v);
+            assert_eq!(w.len(), 13);
+            for pair in w.windows(2) {
+                let step = (0..2)
+                    .map(|j| (pair[1].1[j] - pair[0].1[j]).abs())
+                    .fold(0.0, f64::max);
+                assert!(step < 0.2, "{name} {down}: {pair:?}");
+            }
+        }
+    }
+}
+
+#[test]
 fn poses_with_orientation_on_three_links() {
     let dir = tempfile::tempdir().unwrap();
     let scene = dir.path().join("arm3.toml");

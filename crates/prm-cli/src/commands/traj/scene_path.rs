@@ -5,7 +5,7 @@
 use prm_core::{LocalPlanner, MotionCheck, ValidityChecker};
 use prm_scene::SceneChecker;
 
-use crate::commands::ik::{Method, config_text, nearest, planar_arm, pose_text, solve_pose};
+use crate::commands::ik::{Method, config_text, planar_arm, pose_text, solve_pose};
 use crate::error::{CliError, CliResult};
 use crate::job::LoadedScene;
 
@@ -56,10 +56,27 @@ pub struct PoseSolution {
     pub largest_step: Option<(f64, usize)>,
 }
 
+/// Candidates kept per pose by [`poses_to_configs`] (the lowest-cost ones): more than the
+/// branches of the closed forms (two, at most four with their 2π turns within the bounds).
+const POSTURES_KEPT: usize = 8;
+
+/// The solutions kept for one pose: each configuration, the least cost (sum of squared
+/// joint steps) of a joint path ending at it, and the solution of the previous pose on that
+/// path.
+struct Layer {
+    configs: Vec<Vec<f64>>,
+    cost: Vec<f64>,
+    back: Vec<usize>,
+}
+
 /// Converts `rows` (poses `x,y[,theta]` read from the file `name`) into joint configurations:
-/// every pose's collision-free solution nearest the previous configuration (the nearest of
-/// all when none is free), the first nearest the scene's query start when it has one (else
-/// the inverse kinematics default).
+/// the sequence of solutions, one per pose, with the least sum of squared joint steps
+/// (starting from the scene's query start when it has one), among collision-free solutions
+/// wherever a pose has one (where it has none, its solutions all take part, and `--check`
+/// reports the collision). Each pose's solutions are found near each solution kept for the
+/// previous pose (the closed forms give every elbow branch; the numeric solver for longer
+/// arms the posture nearest its start), and the [`POSTURES_KEPT`] cheapest are kept, so a
+/// branch that collides later is left from the start rather than jumped away from.
 ///
 /// # Errors
 /// Exit 2 when the robot is not a planar arm or a row is not a pose; exit 1 naming the line
@@ -85,42 +102,89 @@ pub fn poses_to_configs(
         .query_start()
         .map(<[f64]>::to_vec)
         .filter(|q| q.len() == arm.link_count());
-    let mut previous: Option<Vec<f64>> = start;
-    let mut configs: Vec<Vec<f64>> = Vec::with_capacity(rows.len());
     let (mut closed, mut numeric) = (false, false);
-    // collision-free solutions are preferred (another elbow branch or posture may be free
-    // where the nearest is not); a pose with none keeps its nearest, which --check reports
     let checker = loaded.checkers.checker();
     let free = |q: &[f64]| checker.first_collision(q).is_none();
+    let squared =
+        |a: &[f64], b: &[f64]| -> f64 { a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum() };
+    let mut layers: Vec<Layer> = Vec::with_capacity(rows.len());
     for (i, (line, pose)) in rows.iter().enumerate() {
-        let near = previous.as_deref();
-        let solutions =
-            solve_pose(arm, &bounds, pose, near, seed, Some(&free))?.map_err(|reason| {
-                CliError::no_answer(format!(
-                    "{name} line {line}: pose {} {} is unreachable: {reason}",
-                    i + 1,
-                    pose_text(pose)
-                ))
-            })?;
-        match solutions.method {
-            Method::ClosedForm => closed = true,
-            Method::Numeric => numeric = true,
-        }
-        let free_ones: Vec<Vec<f64>> = solutions
-            .configs
-            .iter()
-            .filter(|q| free(q))
-            .cloned()
-            .collect();
-        let among = if free_ones.is_empty() {
-            &solutions.configs
-        } else {
-            &free_ones
+        // the solutions near each kept solution of the previous pose (near the start first)
+        let nears: Vec<Option<&[f64]>> = match layers.last() {
+            Some(prev) => prev.configs.iter().map(|q| Some(q.as_slice())).collect(),
+            None => vec![start.as_deref()],
         };
-        let q = among[nearest(among, near)].clone();
-        previous = Some(q.clone());
-        configs.push(q);
+        let mut found: Vec<Vec<f64>> = Vec::new();
+        let mut unreachable = None;
+        for near in &nears {
+            match solve_pose(arm, &bounds, pose, *near, seed, Some(&free))? {
+                Ok(solutions) => {
+                    match solutions.method {
+                        Method::ClosedForm => closed = true,
+                        Method::Numeric => numeric = true,
+                    }
+                    for q in solutions.configs {
+                        if !found.contains(&q) {
+                            found.push(q);
+                        }
+                    }
+                }
+                Err(reason) => {
+                    unreachable.get_or_insert(reason);
+                }
+            }
+        }
+        if found.is_empty() {
+            let reason = unreachable.map_or_else(String::new, |r| r.to_string());
+            return Err(CliError::no_answer(format!(
+                "{name} line {line}: pose {} {} is unreachable: {reason}",
+                i + 1,
+                pose_text(pose)
+            )));
+        }
+        // collision-free solutions are preferred (another elbow branch or posture may be
+        // free where the nearest is not)
+        if found.iter().any(|q| free(q)) {
+            found.retain(|q| free(q));
+        }
+        let mut scored: Vec<(f64, usize, Vec<f64>)> = found
+            .into_iter()
+            .map(|q| match layers.last() {
+                Some(prev) => {
+                    let (cost, back) = prev
+                        .configs
+                        .iter()
+                        .zip(&prev.cost)
+                        .enumerate()
+                        .map(|(k, (p, c))| (c + squared(p, &q), k))
+                        .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+                        .unwrap_or((0.0, 0));
+                    (cost, back, q)
+                }
+                None => (start.as_deref().map_or(0.0, |s| squared(s, &q)), 0, q),
+            })
+            .collect();
+        // the cheapest first, ties in the order found (deterministic)
+        scored.sort_by(|a, b| a.0.total_cmp(&b.0));
+        scored.truncate(POSTURES_KEPT);
+        layers.push(Layer {
+            cost: scored.iter().map(|s| s.0).collect(),
+            back: scored.iter().map(|s| s.1).collect(),
+            configs: scored.into_iter().map(|s| s.2).collect(),
+        });
     }
+    // the cheapest path, back from its last solution
+    let mut configs: Vec<Vec<f64>> = Vec::with_capacity(layers.len());
+    let mut at = layers.last().map_or(0, |l| {
+        (0..l.cost.len())
+            .min_by(|&a, &b| l.cost[a].total_cmp(&l.cost[b]).then(a.cmp(&b)))
+            .unwrap_or(0)
+    });
+    for layer in layers.iter().rev() {
+        configs.push(layer.configs[at].clone());
+        at = layer.back[at];
+    }
+    configs.reverse();
     let methods = match (closed, numeric) {
         (true, true) => "closed form and numeric",
         (false, true) => "numeric",
