@@ -677,28 +677,6 @@ mod tests {
         );
     }
 
-    #[test]
-    fn sample_every_refuses_more_rows_than_it_returns() {
-        use crate::{JointTrajectory, Limits, MAX_SAMPLES, Synchronization, TrajectoryError};
-        let t = JointTrajectory::minimum_time(
-            &[0.0],
-            &[1.0],
-            &[Limits::new(1.0, 1.0)],
-            Synchronization::Phase,
-        )
-        .unwrap();
-        assert!(matches!(
-            t.sample_every(1e-9),
-            Err(TrajectoryError::TooManySamples {
-                max: MAX_SAMPLES,
-                ..
-            })
-        ));
-        let rows = t.sample_every(t.duration() / 1000.0).unwrap();
-        assert!((1000..=1002).contains(&rows.len()), "{}", rows.len());
-        assert_eq!(rows.last().unwrap().0, t.duration());
-    }
-
     use super::*;
 
     fn lim() -> Vec<Limits> {
@@ -831,5 +809,15 @@ mod tests {
         let e = t.sample_every(0.3).unwrap();
         assert_eq!(e.last().unwrap().0, t.duration());
         assert!(t.sample_every(0.0).is_err());
+        // more rows than MAX_SAMPLES are refused, not allocated
+        assert!(matches!(
+            t.sample_every(1e-9),
+            Err(TrajectoryError::TooManySamples {
+                max: MAX_SAMPLES,
+                ..
+            })
+        ));
+        let rows = t.sample_every(t.duration() / 1000.0).unwrap();
+        assert!((1000..=1002).contains(&rows.len()), "{}", rows.len());
     }
 }
