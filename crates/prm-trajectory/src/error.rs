@@ -226,6 +226,15 @@ pub enum TrajectoryError {
         /// The most rows returned.
         max: usize,
     },
+    /// A single via point is held at rest: a velocity or acceleration given for it has no
+    /// motion to belong to.
+    #[error("a single via point is held at rest, so {field} must be 0, not {}", Num(*.value))]
+    SinglePointMoving {
+        /// The end condition given (`v0`, `a0`, `velocities[0]`, ...).
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
     /// Too few points for the requested method.
     #[error("{found} points were given but at least {needed} are needed")]
     TooFewPoints {

@@ -244,6 +244,14 @@ impl ViaPoints {
         Piecewise::constant(self.positions[0], self.times[0])
     }
 
+    /// The law of a single point, held at rest: every end condition given must be 0.
+    fn at_rest(&self, given: &[(&'static str, f64)]) -> Result<Piecewise, TrajectoryError> {
+        match given.iter().find(|(_, v)| *v != 0.0) {
+            Some(&(field, value)) => Err(TrajectoryError::SinglePointMoving { field, value }),
+            None => Ok(self.constant()),
+        }
+    }
+
     fn check_len(&self, field: &'static str, v: &[f64]) -> Result<(), TrajectoryError> {
         if v.len() != self.len() {
             return Err(TrajectoryError::DimensionMismatch {
@@ -286,7 +294,8 @@ impl ViaPoints {
     /// [`TrajectoryError::TooManyPoints`] for more than [`MAX_POLYNOMIAL_POINTS`] points,
     /// [`TrajectoryError::IllConditioned`] when rounding would miss a point or an end
     /// condition by more than 1e-9 of the values (or the system is numerically singular),
-    /// [`TrajectoryError::NonFinite`] (also for coefficients that overflow).
+    /// [`TrajectoryError::NonFinite`] (also for coefficients that overflow),
+    /// [`TrajectoryError::SinglePointMoving`] for one point with an end condition not 0.
     pub fn polynomial(
         &self,
         v0: f64,
@@ -305,7 +314,7 @@ impl ViaPoints {
             });
         }
         if m == 1 {
-            return Ok(self.constant());
+            return self.at_rest(&[("v0", v0), ("a0", a0), ("vf", vf), ("af", af)]);
         }
         let t0 = self.times[0];
         let big_t = self.times[m - 1] - t0;
@@ -416,7 +425,8 @@ impl ViaPoints {
     /// acceleration), clamped or natural at the ends.
     ///
     /// # Errors
-    /// [`TrajectoryError::NonFinite`] for non-finite end velocities.
+    /// [`TrajectoryError::NonFinite`] for non-finite end velocities,
+    /// [`TrajectoryError::SinglePointMoving`] for one point with a clamped velocity not 0.
     ///
     /// # Complexity
     /// O(n) (a tridiagonal solve).
@@ -427,7 +437,10 @@ impl ViaPoints {
         }
         let n = self.len();
         if n == 1 {
-            return Ok(self.constant());
+            return match ends {
+                SplineEnds::Clamped { v0, vf } => self.at_rest(&[("v0", v0), ("vf", vf)]),
+                SplineEnds::Natural => Ok(self.constant()),
+            };
         }
         let h: Vec<f64> = self.times.windows(2).map(|w| w[1] - w[0]).collect();
         let d: Vec<f64> = self.positions.windows(2).map(|w| w[1] - w[0]).collect();
@@ -464,11 +477,12 @@ impl ViaPoints {
     ///
     /// # Errors
     /// [`TrajectoryError::DimensionMismatch`] unless there is one velocity per point,
-    /// [`TrajectoryError::NonFinite`].
+    /// [`TrajectoryError::NonFinite`], [`TrajectoryError::SinglePointMoving`] for one point
+    /// with a velocity not 0.
     pub fn cubic(&self, velocities: &[f64]) -> Result<Piecewise, TrajectoryError> {
         self.check_len("velocities", velocities)?;
         if self.len() == 1 {
-            return Ok(self.constant());
+            return self.at_rest(&[("velocities[0]", velocities[0])]);
         }
         let pieces = (0..self.len() - 1)
             .map(|i| {
@@ -529,7 +543,10 @@ impl ViaPoints {
         self.check_len("velocities", velocities)?;
         self.check_len("accelerations", accelerations)?;
         if self.len() == 1 {
-            return Ok(self.constant());
+            return self.at_rest(&[
+                ("velocities[0]", velocities[0]),
+                ("accelerations[0]", accelerations[0]),
+            ]);
         }
         let pieces = (0..self.len() - 1)
             .map(|i| {
@@ -865,6 +882,36 @@ mod tests {
             cases[2].lspb(1.0),
             Err(TrajectoryError::AccelerationTooLow { .. })
         ));
+    }
+
+    /// A single point is held at rest: end conditions other than 0 are refused by every
+    /// method, not dropped.
+    #[test]
+    fn a_single_point_stays_at_rest() {
+        let v = ViaPoints::new(vec![1.0], vec![2.0]).unwrap();
+        let moving = |r: Result<Piecewise, TrajectoryError>, field: &str| match r {
+            Err(TrajectoryError::SinglePointMoving { field: f, .. }) => assert_eq!(f, field),
+            other => panic!("{field}: {other:?}"),
+        };
+        moving(v.polynomial(1.0, 0.0, 0.0, 0.0), "v0");
+        moving(v.polynomial(0.0, 0.0, 0.0, -2.0), "af");
+        moving(
+            v.cubic_spline(SplineEnds::Clamped { v0: 0.0, vf: 3.0 }),
+            "vf",
+        );
+        moving(v.cubic(&[0.5]), "velocities[0]");
+        moving(v.quintic(&[0.0], &[1.0]), "accelerations[0]");
+        for p in [
+            v.polynomial(0.0, 0.0, 0.0, 0.0).unwrap(),
+            v.cubic_spline(SplineEnds::Clamped { v0: 0.0, vf: 0.0 })
+                .unwrap(),
+            v.cubic_spline(SplineEnds::Natural).unwrap(),
+            v.cubic(&[0.0]).unwrap(),
+            v.quintic(&[0.0], &[0.0]).unwrap(),
+        ] {
+            assert_eq!(p.sample(1.0).position, 2.0);
+            assert_eq!(p.sample(1.0).velocity, 0.0);
+        }
     }
 
     /// A huge end acceleration or velocity does not loosen the check of the points: the
