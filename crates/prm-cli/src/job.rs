@@ -449,7 +449,8 @@ pub fn index_json(decision: Option<&IndexDecision>) -> serde_json::Value {
         "index_ms": ms,
         "index_shortcuts": made.map(|i| i.shortcuts),
         "index_declined": declined,
-        "index_saved": decision.is_some_and(|d| d.1.is_none()),
+        // (read with the roadmap from its file, not made by this run)
+        "index_loaded": decision.is_some_and(|d| d.1.is_none()),
     })
 }
 

@@ -44,7 +44,8 @@ pub struct QueryArgs {
 
     /// Save the roadmap back into FILE afterwards: the edge states a lazy roadmap learned,
     /// the revalidated roadmap with the new scene after --scene, and the query index made by
-    /// --index (if still current).
+    /// --index (if still current). Not when a query cannot be asked (exit 2): the file is
+    /// then left as it was.
     #[arg(long)]
     pub save: bool,
 
@@ -395,6 +396,26 @@ pub fn run(args: QueryArgs) -> CliResult {
             })
             .collect::<Vec<Result<Answer, String>>>()
     })?;
+    // saved only when every query could be asked (a run that exits 2 leaves the file as it
+    // was), before the answers are printed so that they can say so
+    let all_asked = results.iter().all(Result::is_ok);
+    let saved = if args.save && all_asked {
+        let bytes = job::save_roadmap(
+            &args.roadmap,
+            &ready.file.roadmap,
+            &ready.scene.scene,
+            &ready.scene.checkers,
+        )?;
+        Some(bytes)
+    } else {
+        None
+    };
+    let not_saved = if args.save {
+        "; the roadmap was not saved"
+    } else {
+        ""
+    };
+    let saved_path = saved.map(|_| args.roadmap.display().to_string());
     let mut invalid: Vec<(usize, String)> = Vec::new();
     for (i, (r, q)) in results.into_iter().zip(&queries).enumerate() {
         let a = match r {
@@ -411,10 +432,14 @@ pub fn run(args: QueryArgs) -> CliResult {
                 invalid.push((q.0, e));
                 continue;
             }
-            Err(e) => return Err(CliError::input(format!("{origin}: {e}"))),
+            Err(e) => return Err(CliError::input(format!("{origin}: {e}{not_saved}"))),
         };
         if args.json {
-            outln!("{}", answer_json(&a, &ready, batch.then_some(i + 1)));
+            let mut v = answer_json(&a, &ready, batch.then_some(i + 1));
+            if !batch {
+                v["saved"] = json!(saved_path);
+            }
+            outln!("{v}");
         } else if batch {
             print_batch_line(i + 1, q.0, &a);
         } else {
@@ -446,6 +471,7 @@ pub fn run(args: QueryArgs) -> CliResult {
                         "median_query_ms": median,
                         "worst_query_ms": worst,
                         "load_ms": ms(ready.file.load_time),
+                        "saved": saved_path,
                     }),
                     job::index_json(index.as_ref())
                 )
@@ -467,13 +493,12 @@ pub fn run(args: QueryArgs) -> CliResult {
             );
         }
     }
-    if args.save {
-        job::save_roadmap(
-            &args.roadmap,
-            &ready.file.roadmap,
-            &ready.scene.scene,
-            &ready.scene.checkers,
-        )?;
+    if let (Some(bytes), false) = (saved, args.json) {
+        outln!(
+            "saved      {} (file {})",
+            args.roadmap.display(),
+            job::human_bytes(bytes)
+        );
     }
     if let Some((line, why)) = invalid.first() {
         let others = if invalid.len() < queries.len() {
@@ -482,7 +507,7 @@ pub fn run(args: QueryArgs) -> CliResult {
             ""
         };
         return Err(CliError::input(format!(
-            "{origin}: {} of {} queries could not be answered{others}, the first on line {line}: {why}",
+            "{origin}: {} of {} queries could not be answered{others}, the first on line {line}: {why}{not_saved}",
             invalid.len(),
             queries.len()
         )));

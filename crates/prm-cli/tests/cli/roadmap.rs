@@ -648,7 +648,7 @@ fn build_index_is_saved_and_used() {
         assert!((x - y).abs() <= 1e-9 * x, "{x} vs {y}");
     }
     let summary = json_of(&stderr(&b));
-    assert_eq!(summary["index_saved"], true);
+    assert_eq!(summary["index_loaded"], true);
     assert!(summary["index_shortcuts"].as_u64().unwrap() > 0);
     assert!(summary["index_ms"].is_null());
     assert!(json_of(&stderr(&a))["index_shortcuts"].is_null());
@@ -1182,4 +1182,49 @@ fn review_eleven_second_round() {
         text.contains(&format!("{} edges (+ ", info["edges"])),
         "{text} against {info}"
     );
+}
+
+#[test]
+fn query_save_leaves_the_file_alone_when_a_query_cannot_be_asked() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "np.roadmap",
+        &["--samples", "300"],
+    );
+    let before = std::fs::read(&f).unwrap();
+    // line 2's start lies in the wall: exit 2, and --save (with --index, which would
+    // change the file) writes nothing
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, "1,1,9,9\n5,1,9,9\n").unwrap();
+    let o = query(&f, &["--queries", &s(&bad), "--index", "--save"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("; the roadmap was not saved"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(std::fs::read(&f).unwrap(), before);
+    // a single query that cannot be asked: the same
+    let o = query(&f, &["--start", "5,1", "--index", "--save"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_eq!(std::fs::read(&f).unwrap(), before);
+    // every query asked: saved, and said so in text and JSON
+    let good = dir.path().join("good.csv");
+    std::fs::write(&good, "1,1,9,9\n2,2,8,8\n").unwrap();
+    let o = query(&f, &["--queries", &s(&good), "--index", "--save"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains(&format!("saved      {}", f.display())),
+        "{}",
+        stdout(&o)
+    );
+    assert_ne!(std::fs::read(&f).unwrap(), before);
+    let o = query(&f, &["--queries", &s(&good), "--save", "--json"]);
+    let summary = json_of(&stderr(&o));
+    assert_eq!(summary["saved"], s(&f).as_str());
+    assert_eq!(summary["index_loaded"], true);
+    let o = query(&f, &["--json"]);
+    assert!(json_of(&stdout(&o))["saved"].is_null());
 }
