@@ -306,3 +306,24 @@ fn repeat_and_threads_are_bounded_and_negative_values_are_one_sentence() {
         assert!(e.starts_with("prm: "), "{e}");
     }
 }
+
+#[test]
+fn bench_refuses_a_scene_without_free_space_as_build_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("cover.toml");
+    std::fs::write(
+        &scene,
+        "[robot]\nkind = \"point\"\nbounds = [[0.0, 1.0], [0.0, 1.0]]\n\
+         [[obstacles]]\nshape = \"box\"\nmin = [-1.0, -1.0]\nmax = [2.0, 2.0]\n",
+    )
+    .unwrap();
+    let f = scene.to_str().unwrap();
+    let o = prm(&["bench", f, "--repeat", "1", "--samples", "100"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stdout(&o));
+    assert!(
+        stderr(&o).contains("no collision-free configuration found in"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(stdout(&o).is_empty(), "{}", stdout(&o));
+}
