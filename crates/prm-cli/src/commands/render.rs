@@ -104,6 +104,19 @@ pub fn run(args: RenderArgs) -> CliResult {
         )));
     }
     if let (Some(f), Some(path)) = (&file, &args.scene)
+        && f.scene.robot().kind_name() != scene.robot().kind_name()
+    {
+        // (a point's coordinates drawn as an arm's joint angles, or the other way round,
+        // mean nothing; prm query and prm update refuse the pair too)
+        return Err(CliError::input(format!(
+            "{} was built for a {} robot, but {} has a {} robot: its nodes cannot be drawn there",
+            f.origin,
+            f.scene.robot().kind_name(),
+            path.display(),
+            scene.robot().kind_name()
+        )));
+    }
+    if let (Some(f), Some(path)) = (&file, &args.scene)
         && (f.scene.robot() != scene.robot()
             || f.scene.bounds() != scene.bounds()
             || f.scene.obstacles() != scene.obstacles())

@@ -271,3 +271,38 @@ fn render_draws_a_saved_roadmap_from_its_embedded_scene() {
     ]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn render_refuses_a_roadmap_of_another_kind_of_robot() {
+    // a point's two coordinates and a two-link arm's two joint angles have the same count,
+    // not the same meaning
+    let dir = tempfile::tempdir().unwrap();
+    let rm = dir.path().join("np.roadmap");
+    let rms = rm.to_str().unwrap();
+    let b = prm(&[
+        "build",
+        "scenes/narrow-passage.toml",
+        "--samples",
+        "100",
+        "-o",
+        rms,
+    ]);
+    assert_eq!(b.status.code(), Some(0), "{}", stderr(&b));
+    let png = dir.path().join("x.png");
+    let o = prm(&[
+        "render",
+        "scenes/arm2.toml",
+        "--roadmap",
+        rms,
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o)
+            .contains("was built for a point robot, but scenes/arm2.toml has a planar-arm robot"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!png.exists());
+}
