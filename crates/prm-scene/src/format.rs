@@ -244,7 +244,7 @@ pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<RawScene, LoadScene
         {
             (line, column) = at;
         }
-        let mut error = classify(origin, line, column, &plain_types(&message));
+        let mut error = classify(origin, line, column, &counts(&plain_types(&message)));
         if let LoadSceneError::UnknownVariant { key, .. } = &mut error {
             // the span is the value: its key is on its line
             *key = e.span().and_then(|s| key_at(text, s.start));
@@ -289,7 +289,7 @@ pub(crate) fn parse_json(text: &str, origin: &str) -> Result<RawScene, LoadScene
             origin,
             e.line().max(1),
             e.column().max(1),
-            &plain_types(&message),
+            &counts(&plain_types(&message)),
         );
         if let LoadSceneError::UnknownVariant { key, .. } = &mut error {
             *key = json_key_at(text, e.line(), e.column());
@@ -519,6 +519,18 @@ fn key_line(text: &str, from: usize, key: &str) -> Option<(usize, usize)> {
     None
 }
 
+/// A type error of a count that must be at least 1 (`planner.samples`, `planner.k`,
+/// `planner.max_samples`) asks for what the check after it accepts, not for any whole number
+/// of 0 or more.
+fn counts(message: &str) -> String {
+    let at_least_one = ["planner.samples:", "planner.k:", "planner.max_samples:"];
+    if at_least_one.iter().any(|k| message.starts_with(k)) {
+        message.replace("a whole number of 0 or more", "a whole number of 1 or more")
+    } else {
+        message.to_string()
+    }
+}
+
 /// serde's Rust type names in a message said in words (`expected usize` is `expected a
 /// whole number of 0 or more`, `a sequence` is `an array`).
 fn plain_types(message: &str) -> String {
@@ -605,7 +617,7 @@ mod tests {
         let e = parse_toml(&planner, "s.toml").unwrap_err().to_string();
         assert_eq!(
             e,
-            "s.toml:17:5: planner.k: invalid type: string \"ten\", expected a whole number of 0 or more"
+            "s.toml:17:5: planner.k: invalid type: string \"ten\", expected a whole number of 1 or more"
         );
         let query = format!("{text}\n[query]\nstart = \"a\"\ngoal = [1.0, 2.0]\n");
         let e = parse_toml(&query, "s.toml").unwrap_err().to_string();

@@ -602,6 +602,8 @@ fn read_queries(path: &Path, scene: &Scene) -> CliResult<Vec<QueryLine>> {
 }
 
 fn parse_queries(text: &str, origin: &str, scene: &Scene) -> CliResult<Vec<QueryLine>> {
+    // (a byte-order mark, which some editors write, is not part of the first cell)
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let dof = scene.robot().dof();
     let mut out = Vec::new();
     let mut first = true;
@@ -675,6 +677,12 @@ mod tests {
 
     #[test]
     fn a_mistyped_first_query_is_not_a_header() {
+        // a byte-order mark before a data line or a header is not part of the first cell
+        for text in ["\u{feff}1,1,9,9\n", "\u{feff}sx,sy,gx,gy\n1,1,9,9\n"] {
+            let q = parse_queries(text, "q.csv", &scene()).unwrap();
+            assert_eq!(q.len(), 1);
+            assert_eq!(q[0].1, vec![1.0, 1.0]);
+        }
         let e = parse_queries("1,1,9,9x\n2,2,8,8\n", "q.csv", &scene()).unwrap_err();
         assert_eq!(
             e.message,
