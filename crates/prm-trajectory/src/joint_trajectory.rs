@@ -75,14 +75,22 @@ impl TryFrom<RawJointTrajectory> for JointTrajectory {
     type Error = String;
 
     fn try_from(raw: RawJointTrajectory) -> Result<Self, String> {
-        let t = JointTrajectory::new(raw.joints).map_err(|e| e.to_string())?;
-        if (t.t0, t.tf) != (raw.t0, raw.tf) {
+        let t = JointTrajectory::new(raw.joints.clone()).map_err(|e| e.to_string())?;
+        // (the joints' own ends may differ from the interval by rounding: a held joint's
+        // last piece ends at its start plus its duration)
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()));
+        if !(close(t.t0, raw.t0) && close(t.tf, raw.tf)) {
             return Err(format!(
                 "the joints span [{}, {}], not the stored [{}, {}]",
                 t.t0, t.tf, raw.t0, raw.tf
             ));
         }
-        Ok(t)
+        // as stored: a trajectory read back equals the one written
+        Ok(JointTrajectory {
+            joints: raw.joints,
+            t0: raw.t0,
+            tf: raw.tf,
+        })
     }
 }
 
@@ -291,8 +299,11 @@ impl JointTrajectory {
         match sync {
             Synchronization::None => {
                 // a joint that arrives early holds at its goal: only at rest
+                // (arrivals within rounding of the last are ties: the law is stretched to
+                // the end, as `extended_to` does, not held)
+                let tie = 1e-9 * (1.0 + duration.abs());
                 for (j, b) in fastest.iter().enumerate() {
-                    if b.duration() < duration && goal_velocity[j] != 0.0 {
+                    if b.duration() < duration - tie && goal_velocity[j] != 0.0 {
                         return Err(TrajectoryError::ArrivesMoving {
                             arrival: t0 + b.duration(),
                             velocity: goal_velocity[j],
@@ -488,7 +499,8 @@ fn phase_synchronised(
     // a joint above its limit at the start brakes at the straight line's pace, slower than
     // its own unless it is the most constrained: it would stay above its limit for longer
     for j in 0..dof {
-        if v0[j].abs() > limits[j].vmax && limits[j].amax / h[j].abs() > norm.amax {
+        // (within rounding of the most constrained is the most constrained)
+        if v0[j].abs() > limits[j].vmax && limits[j].amax / h[j].abs() > norm.amax * (1.0 + 1e-12) {
             return Err(TrajectoryError::StartAboveLimit {
                 joint: j,
                 velocity: v0[j],
@@ -626,6 +638,23 @@ mod tests {
         let end = t.sample(t.end_time());
         assert_eq!(end.position, vec![1.0, 10.0]);
         assert!((end.velocity[1] - 0.5).abs() < 1e-9 && end.velocity[0] == 0.0);
+        // joints whose arrivals differ by rounding only are ties, not early
+        let tied = JointTrajectory::minimum_time_between(
+            &[0.0, 0.0],
+            &[0.0, 0.0],
+            &[0.10000002845620237, 0.010000002845620238],
+            &[0.08997974457536483, 0.008997974457536483],
+            &[
+                Limits::new(0.5321464998947698, 1.2406499975500644),
+                Limits::new(0.05321464998947698, 0.12406499975500646),
+            ],
+            Synchronization::None,
+            0.0,
+        )
+        .unwrap();
+        let end = tied.sample(tied.end_time());
+        assert!((end.velocity[0] - 0.08997974457536483).abs() < 1e-9);
+        assert!((end.velocity[1] - 0.008997974457536483).abs() < 1e-9);
     }
 
     #[test]
@@ -665,6 +694,29 @@ mod tests {
                 .unwrap()
                 .duration();
             assert!(t.duration() >= own * (1.0 - 1e-12), "joint {j}: {own}");
+        }
+        // a joint above its limit that is the most constrained, up to rounding, keeps the
+        // straight line (its pace is the line's)
+        for k in [3.7546132324233907, 1.1, 2.9, 7.3, 0.37] {
+            let h = [0.1, 0.3, 0.7];
+            let l: Vec<Limits> = h.iter().map(|x| Limits::new(1.0, x * k)).collect();
+            let v0: Vec<f64> = h.iter().map(|x| x * 12.0).collect();
+            let m = JointTrajectory::minimum_time_synchronized(
+                &[0.0; 3],
+                &v0,
+                &h,
+                &[0.0; 3],
+                &l,
+                Synchronization::Phase,
+                0.0,
+            )
+            .unwrap();
+            assert_eq!(
+                m.synchronization,
+                Synchronization::Phase,
+                "{k}: {:?}",
+                m.fallback
+            );
         }
         let braking = (v0[1] - lims[1].vmax) / lims[1].amax;
         let over = (0..=20_000)

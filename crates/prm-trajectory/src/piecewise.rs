@@ -35,8 +35,9 @@ pub struct Piecewise {
 }
 
 /// A [`Piecewise`] as stored, checked when read (serde): at least one piece, finite
-/// values, durations of 0 or more, each piece starting where the previous one ends (to 1e-9
-/// of the time).
+/// values, durations of 0 or more, and pieces in time order (each starting no earlier than
+/// the previous one; a law shifted from a large time keeps the rounding gaps of that time,
+/// so contiguity is not asked).
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct RawPiecewise {
@@ -61,15 +62,15 @@ impl TryFrom<RawPiecewise> for Piecewise {
                     "piece {i} needs a finite start, a finite duration of 0 or more and finite coefficients"
                 ));
             }
-            if let Some(next) = pieces.get(i + 1) {
-                let end = p.start + p.duration;
-                if (next.start - end).abs() > 1e-9 * end.abs().max(1.0) {
-                    return Err(format!(
-                        "piece {} starts at {}, not where piece {i} ends ({end})",
-                        i + 1,
-                        next.start
-                    ));
-                }
+            if let Some(next) = pieces.get(i + 1)
+                && next.start < p.start
+            {
+                return Err(format!(
+                    "piece {} starts at {}, before piece {i} ({})",
+                    i + 1,
+                    next.start,
+                    p.start
+                ));
             }
         }
         Ok(Piecewise { pieces })
@@ -429,8 +430,8 @@ mod tests {
                 "piece 0 needs",
             ),
             (
-                r#"{"pieces":[{"start":0.0,"duration":1.0,"coefficients":[1.0]},{"start":2.0,"duration":1.0,"coefficients":[1.0]}]}"#,
-                "piece 1 starts at 2",
+                r#"{"pieces":[{"start":2.0,"duration":1.0,"coefficients":[1.0]},{"start":0.0,"duration":1.0,"coefficients":[1.0]}]}"#,
+                "piece 1 starts at 0, before piece 0",
             ),
         ] {
             let e = serde_json::from_str::<super::Piecewise>(bad)
@@ -455,6 +456,38 @@ mod tests {
         let v = ViaPoints::new(vec![0.0, 1.0], vec![2.0, 3.0]).unwrap();
         let text = serde_json::to_string(&v).unwrap();
         assert_eq!(serde_json::from_str::<ViaPoints>(&text).unwrap(), v);
+        // laws of the public constructors come back equal: a held joint whose last piece
+        // ends a rounding away from the interval, joints on different spans, a law shifted
+        // from a large time (its pieces keep that time's rounding gaps)
+        let held = JointTrajectory::minimum_time(
+            &[0.0, 0.0],
+            &[2.82, 0.77],
+            &[Limits::new(1.0, 1.0), Limits::new(2.0, 3.0)],
+            Synchronization::None,
+        )
+        .unwrap();
+        let spans = JointTrajectory::new(vec![
+            crate::Cubic::rest_to_rest(0.0, 1.0, -1e6, -1e6 + 1.0)
+                .unwrap()
+                .into(),
+            crate::Cubic::rest_to_rest(0.0, 1.0, 0.0, 1.3)
+                .unwrap()
+                .into(),
+        ])
+        .unwrap();
+        for t in [held, spans] {
+            let text = serde_json::to_string(&t).unwrap();
+            assert_eq!(serde_json::from_str::<JointTrajectory>(&text).unwrap(), t);
+        }
+        let shifted = super::Piecewise::from(
+            crate::BangBang::new(0.0, 1.0, 1e12, &Limits::new(f64::INFINITY, 0.3)).unwrap(),
+        )
+        .shifted(-1e12);
+        let text = serde_json::to_string(&shifted).unwrap();
+        assert_eq!(
+            serde_json::from_str::<super::Piecewise>(&text).unwrap(),
+            shifted
+        );
     }
 
     use super::*;

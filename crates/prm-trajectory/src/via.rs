@@ -398,8 +398,11 @@ impl ViaPoints {
         // of value against its own scale (at least 1), as every law of the crate meets its
         // conditions; a scale mixing them let a huge end acceleration hide missed points
         let q_scale = self.positions.iter().fold(1.0f64, |a, q| a.max(q.abs()));
-        let v_scale = v0.abs().max(vf.abs()).max(1.0);
-        let a_scale = a0.abs().max(af.abs()).max(1.0);
+        // the motion's own velocity and acceleration scales count too (positions over the
+        // duration and its square): millisecond spacing or large positions give large
+        // velocities whose rounding is not a miss
+        let v_scale = v0.abs().max(vf.abs()).max(q_scale / big_t);
+        let a_scale = a0.abs().max(af.abs()).max(q_scale / (big_t * big_t));
         let s0 = p.sample(t0);
         let sf = p.sample(tf);
         let miss = self
@@ -945,6 +948,19 @@ mod tests {
         }
         // moderate ones are still met
         assert!(v.polynomial(0.0, 10.0, 0.0, -10.0).is_ok());
+        // short times and large positions, whose velocities and accelerations are large
+        // themselves, are not refused
+        for (t, q) in [
+            (vec![0.0, 0.01, 0.02, 0.03], vec![0.0, 1.0, 0.5, 0.0]),
+            (vec![0.0, 1.0, 2.0, 3.0], vec![0.0, 1e5, 5e4, 0.0]),
+            (vec![0.0, 1.0, 2.0], vec![0.0, 1e9, 0.0]),
+        ] {
+            let v = ViaPoints::new(t.clone(), q.clone()).unwrap();
+            let p = v.polynomial(0.0, 0.0, 0.0, 0.0).unwrap();
+            for (t, q) in t.iter().zip(&q) {
+                assert!((p.sample(*t).position - q).abs() <= 1e-9 * q.abs().max(1.0));
+            }
+        }
     }
 
     /// Every via method ends exactly at the last point and time, with the given end velocity.
