@@ -819,6 +819,110 @@ fn poses_keep_the_elbow_branch_that_stays_free() {
     }
 }
 
+/// `traj path --scene SCENE --poses POSES --check --format json` in a temporary folder:
+/// the exit code, stderr and the reached waypoints (empty unless it succeeded).
+fn scene_pose_path(
+    scene: &str,
+    poses: &str,
+    seed: &str,
+) -> (Option<i32>, String, Vec<(f64, Vec<f64>)>) {
+    let dir = tempfile::tempdir().unwrap();
+    let (sf, pf) = (dir.path().join("s.toml"), dir.path().join("p.csv"));
+    std::fs::write(&sf, scene).unwrap();
+    std::fs::write(&pf, poses).unwrap();
+    let o = prm(&[
+        "traj",
+        "path",
+        "--scene",
+        sf.to_str().unwrap(),
+        "--poses",
+        pf.to_str().unwrap(),
+        "--vmax",
+        "1",
+        "--amax",
+        "1",
+        "--check",
+        "--seed",
+        seed,
+        "--format",
+        "json",
+        "--samples",
+        "2",
+    ]);
+    let w = if o.status.success() {
+        reached(&serde_json::from_str(&stdout(&o)).unwrap())
+    } else {
+        Vec::new()
+    };
+    (o.status.code(), stderr(&o), w)
+}
+
+#[test]
+fn a_pose_without_a_free_solution_is_refused_by_name() {
+    // both elbow branches of pose 2 put the arm into the post
+    let scene = std::fs::read_to_string(crate::common::root().join("scenes/arm2.toml")).unwrap();
+    let (code, err, _) = scene_pose_path(&scene, "x,y\n-0.6,1.2\n-0.9,1.4\n-0.9,1.5\n", "0");
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("line 3: pose 2 (-0.9, 1.4) has no collision-free solution (2 solutions found collide, the first with obstacle 2 'post'"),
+        "{err}"
+    );
+}
+
+#[test]
+fn scene_pose_paths_take_segments_that_are_free_too() {
+    // the least squared steps would sweep the arm through the disc between poses 2 and 3;
+    // the other elbow at pose 3 does not
+    let scene = "[robot]\nkind = \"planar-arm\"\nbase = [-0.395, 0.86]\nlinks = [1.01, 1.097]\n\
+                 link_radius = 0.03\nbounds = [[-3.109, 2.866], [-3.168, 3.087]]\n\
+                 [[obstacles]]\nshape = \"circle\"\ncenter = [0.48, 1.548]\nradius = 0.391\n";
+    let poses = "-0.6344739077666679,-0.7468560762199584\n1.012979188306337,1.6255257083979755\n\
+                 -1.833833717560466,1.514414712403071\n";
+    let (code, err, w) = scene_pose_path(scene, poses, "0");
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(w.len(), 3);
+}
+
+#[test]
+fn a_redundant_arm_keeps_a_smooth_posture_family() {
+    // poses made by forward kinematics from a joint path of steps of 0.05 rad at most,
+    // collision-free; the numeric solver's first posture used to lead into a 0.73 rad
+    // jump through an obstacle, whatever the seed
+    let mut scene = String::from(
+        "[robot]\nkind = \"planar-arm\"\nlinks = [0.576, 0.585, 0.67, 1.02, 0.648]\n\
+         link_radius = 0.03\nbounds = [[-3.1, 3.1], [-3.1, 3.1], [-3.1, 3.1], [-3.1, 3.1], [-3.1, 3.1]]\n",
+    );
+    for (c, r) in [
+        (
+            [-1.012652766148182, 1.4587591423328354],
+            0.17437139681717095,
+        ),
+        ([-2.033319638753329, 1.6463548986193772], 0.154368206230973),
+        ([0.6576483959722892, 1.0494851960719838], 0.4369902494140955),
+        ([1.2867969975076332, 1.501858583892059], 0.34111284101768224),
+        ([-2.065231966306715, 3.188973667315055], 0.2050047145853665),
+        ([1.8120201287555786, -0.29223764398429], 0.1632080163669766),
+    ] {
+        scene.push_str(&format!(
+            "[[obstacles]]\nshape = \"circle\"\ncenter = [{}, {}]\nradius = {r}\n",
+            c[0], c[1]
+        ));
+    }
+    let poses = "2.9541644481520546,-0.9249549173130073\n2.8671546616113357,-1.1680816025502452\n\
+                 2.757821585371527,-1.4007707907553035\n2.6274703888306083,-1.6208807153645224\n\
+                 2.4776164213987104,-1.8264331672367742\n2.3099647457811145,-2.0156344059831577\n";
+    for seed in ["0", "1", "2", "3"] {
+        let (code, err, w) = scene_pose_path(&scene, poses, seed);
+        assert_eq!(code, Some(0), "seed {seed}: {err}");
+        for pair in w.windows(2) {
+            let step = (0..5)
+                .map(|j| (pair[1].1[j] - pair[0].1[j]).abs())
+                .fold(0.0, f64::max);
+            assert!(step < 0.2, "seed {seed}: {pair:?}");
+        }
+    }
+}
+
 #[test]
 fn poses_with_orientation_on_three_links() {
     let dir = tempfile::tempdir().unwrap();
@@ -951,7 +1055,8 @@ fn check_reports_the_colliding_segment() {
     fails(
         &a.iter().map(String::as_str).collect::<Vec<_>>(),
         1,
-        "prm: pose 1 (line 3) collides with obstacle 1 'blocker' (circle) at configuration (",
+        // (both elbow branches touch it: no collision-free solution, said at the pose)
+        "line 3: pose 1 (1.9, 0.2) has no collision-free solution (2 solutions found collide, the first with obstacle 1 'blocker' (circle))",
     );
 }
 

@@ -253,9 +253,9 @@ struct PathArgs {
     #[arg(long, value_name = "FILE")]
     waypoints: Option<PathBuf>,
     /// CSV file of end-effector poses x,y[,theta] (one per line, optional header line),
-    /// turned into joint configurations by inverse kinematics (of the solutions, the
-    /// collision-free sequence with the least sum of squared joint steps, from the scene's
-    /// query start if it has one); needs --scene.
+    /// turned into joint configurations by inverse kinematics (of the collision-free
+    /// solutions, the sequence whose segments collide least often, then with the least sum
+    /// of squared joint steps, from the scene's query start if it has one); needs --scene.
     #[arg(long, value_name = "FILE", requires = "scene")]
     poses: Option<PathBuf>,
     /// Scene file: its planar arm for --poses, its obstacles for --check and --guard-clearance.

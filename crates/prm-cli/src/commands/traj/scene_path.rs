@@ -56,31 +56,56 @@ pub struct PoseSolution {
     pub largest_step: Option<(f64, usize)>,
 }
 
-/// Candidates kept per pose by [`poses_to_configs`] (the lowest-cost ones): more than the
-/// branches of the closed forms (two, at most four with their 2π turns within the bounds).
+/// Candidates kept per pose by [`poses_to_configs`] (the lowest-cost ones) when the closed
+/// forms solve the poses: more than their branches (two, at most four with their 2π turns
+/// within the bounds).
 const POSTURES_KEPT: usize = 8;
 
-/// The solutions kept for one pose: each configuration, the least cost (sum of squared
-/// joint steps) of a joint path ending at it, and the solution of the previous pose on that
-/// path.
+/// Candidates kept per pose when the numeric solver solves them: each costs a solve per
+/// pose (about 1 ms on a 7-link arm), so fewer families go on; the first pose still tries
+/// [`FIRST_POSTURES`] more starts and keeps the cheapest of them.
+const NUMERIC_KEPT: usize = 3;
+
+/// Joint values closer than this (rad) are one posture for [`poses_to_configs`]: the
+/// numeric solver stops within its tolerance of a solution, so two starts that lead to the
+/// same posture give values this close.
+const SAME_POSTURE: f64 = 1e-6;
+
+/// Postures the first pose's solutions are also sought near (seeded random configurations
+/// within the bounds), so that a numeric solver's first posture is one of several families
+/// rather than whichever the start or the middle of the bounds leads to.
+const FIRST_POSTURES: usize = 7;
+
+/// The cost of a joint path: its segments that collide (fewest first), then the sum of its
+/// squared joint steps. Compared lexicographically, and added term by term, so the least
+/// cost path is found pose by pose.
+type Cost = (u32, f64);
+
+fn cheaper(a: &Cost, b: &Cost) -> std::cmp::Ordering {
+    a.0.cmp(&b.0).then(a.1.total_cmp(&b.1))
+}
+
+/// The solutions kept for one pose: each configuration, the least cost of a joint path
+/// ending at it, and the solution of the previous pose on that path.
 struct Layer {
     configs: Vec<Vec<f64>>,
-    cost: Vec<f64>,
+    cost: Vec<Cost>,
     back: Vec<usize>,
 }
 
 /// Converts `rows` (poses `x,y[,theta]` read from the file `name`) into joint configurations:
-/// the sequence of solutions, one per pose, with the least sum of squared joint steps
-/// (starting from the scene's query start when it has one), among collision-free solutions
-/// wherever a pose has one (where it has none, its solutions all take part, and `--check`
-/// reports the collision). Each pose's solutions are found near each solution kept for the
-/// previous pose (the closed forms give every elbow branch; the numeric solver for longer
-/// arms the posture nearest its start), and the [`POSTURES_KEPT`] cheapest are kept, so a
+/// of the collision-free solutions of every pose, the sequence whose straight joint-space
+/// segments collide the least often (never, when that can be), then with the least sum of
+/// squared joint steps (starting from the scene's query start when it has one). Each pose's
+/// solutions are found near each solution kept for the previous pose (the closed forms give
+/// every elbow branch; the numeric solver for longer arms the posture nearest where it
+/// starts; the first pose also near [`FIRST_POSTURES`] seeded postures), and the
+/// [`POSTURES_KEPT`] cheapest are kept ([`NUMERIC_KEPT`] for the numeric solver), so a
 /// branch that collides later is left from the start rather than jumped away from.
 ///
 /// # Errors
 /// Exit 2 when the robot is not a planar arm or a row is not a pose; exit 1 naming the line
-/// of an unreachable pose.
+/// of an unreachable pose, or of a pose without a collision-free solution.
 pub fn poses_to_configs(
     loaded: &LoadedScene,
     rows: &[(usize, Vec<f64>)],
@@ -107,24 +132,49 @@ pub fn poses_to_configs(
     let free = |q: &[f64]| checker.first_collision(q).is_none();
     let squared =
         |a: &[f64], b: &[f64]| -> f64 { a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum() };
+    // seeded postures for the first pose (the start, if any, first)
+    let mut state = prm_core::sampling::splitmix64(seed ^ 0x705e_5eed);
+    let postures: Vec<Vec<f64>> = (0..FIRST_POSTURES)
+        .map(|_| {
+            bounds
+                .iter()
+                .map(|b| {
+                    state = prm_core::sampling::splitmix64(state);
+                    let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+                    b[0] + u * (b[1] - b[0])
+                })
+                .collect()
+        })
+        .collect();
+    let segment_free = |a: &[f64], b: &[f64]| checker.check_motion(a, b).is_valid();
     let mut layers: Vec<Layer> = Vec::with_capacity(rows.len());
     for (i, (line, pose)) in rows.iter().enumerate() {
         // the solutions near each kept solution of the previous pose (near the start first)
         let nears: Vec<Option<&[f64]>> = match layers.last() {
             Some(prev) => prev.configs.iter().map(|q| Some(q.as_slice())).collect(),
-            None => vec![start.as_deref()],
+            None => std::iter::once(start.as_deref())
+                .chain(postures.iter().map(|q| Some(q.as_slice())))
+                .collect(),
         };
         let mut found: Vec<Vec<f64>> = Vec::new();
         let mut unreachable = None;
+        let mut numeric_here = false;
         for near in &nears {
             match solve_pose(arm, &bounds, pose, *near, seed, Some(&free))? {
                 Ok(solutions) => {
                     match solutions.method {
                         Method::ClosedForm => closed = true,
-                        Method::Numeric => numeric = true,
+                        Method::Numeric => {
+                            numeric = true;
+                            numeric_here = true;
+                        }
                     }
+                    // (one posture once: families that met go on as one)
                     for q in solutions.configs {
-                        if !found.contains(&q) {
+                        let same = |c: &Vec<f64>| {
+                            c.iter().zip(&q).all(|(a, b)| (a - b).abs() <= SAME_POSTURE)
+                        };
+                        if !found.iter().any(same) {
                             found.push(q);
                         }
                     }
@@ -142,12 +192,21 @@ pub fn poses_to_configs(
                 pose_text(pose)
             )));
         }
-        // collision-free solutions are preferred (another elbow branch or posture may be
-        // free where the nearest is not)
-        if found.iter().any(|q| free(q)) {
-            found.retain(|q| free(q));
+        // only collision-free solutions (another elbow branch or posture may be free where
+        // the nearest is not); a pose without one has no collision-free joint path
+        if !found.iter().any(|q| free(q)) {
+            let hit = checker
+                .first_collision(&found[0])
+                .map_or_else(String::new, |c| format!(", the first with {c}"));
+            return Err(CliError::no_answer(format!(
+                "{name} line {line}: pose {} {} has no collision-free solution ({} found collide{hit})",
+                i + 1,
+                pose_text(pose),
+                crate::output::count(found.len() as u32, "solution")
+            )));
         }
-        let mut scored: Vec<(f64, usize, Vec<f64>)> = found
+        found.retain(|q| free(q));
+        let mut scored: Vec<(Cost, usize, Vec<f64>)> = found
             .into_iter()
             .map(|q| match layers.last() {
                 Some(prev) => {
@@ -156,17 +215,24 @@ pub fn poses_to_configs(
                         .iter()
                         .zip(&prev.cost)
                         .enumerate()
-                        .map(|(k, (p, c))| (c + squared(p, &q), k))
-                        .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
-                        .unwrap_or((0.0, 0));
+                        .map(|(k, (p, c))| {
+                            let hit = u32::from(!segment_free(p, &q));
+                            ((c.0 + hit, c.1 + squared(p, &q)), k)
+                        })
+                        .min_by(|a, b| cheaper(&a.0, &b.0).then(a.1.cmp(&b.1)))
+                        .unwrap_or(((0, 0.0), 0));
                     (cost, back, q)
                 }
-                None => (start.as_deref().map_or(0.0, |s| squared(s, &q)), 0, q),
+                None => ((0, start.as_deref().map_or(0.0, |s| squared(s, &q))), 0, q),
             })
             .collect();
         // the cheapest first, ties in the order found (deterministic)
-        scored.sort_by(|a, b| a.0.total_cmp(&b.0));
-        scored.truncate(POSTURES_KEPT);
+        scored.sort_by(|a, b| cheaper(&a.0, &b.0));
+        scored.truncate(if numeric_here {
+            NUMERIC_KEPT
+        } else {
+            POSTURES_KEPT
+        });
         layers.push(Layer {
             cost: scored.iter().map(|s| s.0).collect(),
             back: scored.iter().map(|s| s.1).collect(),
@@ -177,7 +243,7 @@ pub fn poses_to_configs(
     let mut configs: Vec<Vec<f64>> = Vec::with_capacity(layers.len());
     let mut at = layers.last().map_or(0, |l| {
         (0..l.cost.len())
-            .min_by(|&a, &b| l.cost[a].total_cmp(&l.cost[b]).then(a.cmp(&b)))
+            .min_by(|&a, &b| cheaper(&l.cost[a], &l.cost[b]).then(a.cmp(&b)))
             .unwrap_or(0)
     });
     for layer in layers.iter().rev() {
