@@ -819,13 +819,12 @@ fn poses_keep_the_elbow_branch_that_stays_free() {
     }
 }
 
+/// `(t, q)` of the waypoints of a `traj path` answer.
+type Waypoints = Vec<(f64, Vec<f64>)>;
+
 /// `traj path --scene SCENE --poses POSES --check --format json` in a temporary folder:
 /// the exit code, stderr and the reached waypoints (empty unless it succeeded).
-fn scene_pose_path(
-    scene: &str,
-    poses: &str,
-    seed: &str,
-) -> (Option<i32>, String, Vec<(f64, Vec<f64>)>) {
+fn scene_pose_path(scene: &str, poses: &str, seed: &str) -> (Option<i32>, String, Waypoints) {
     let dir = tempfile::tempdir().unwrap();
     let (sf, pf) = (dir.path().join("s.toml"), dir.path().join("p.csv"));
     std::fs::write(&sf, scene).unwrap();
