@@ -356,7 +356,16 @@ pub fn run(args: QueryArgs) -> CliResult {
     let queries: Vec<QueryLine> = match &args.queries {
         Some(file) => read_queries(file, &ready.scene.scene)?,
         None => {
-            let (s, g) = job::query_of(&ready.scene, &args.query)?;
+            let (s, g) = job::query_of(&ready.scene, &args.query).map_err(|e| {
+                if args.save {
+                    CliError {
+                        message: format!("{}; the roadmap was not saved", e.message),
+                        ..e
+                    }
+                } else {
+                    e
+                }
+            })?;
             vec![(0, s, g)]
         }
     };
@@ -416,6 +425,11 @@ pub fn run(args: QueryArgs) -> CliResult {
         ""
     };
     let saved_path = saved.map(|_| args.roadmap.display().to_string());
+    // an index made here that the queries made stale (a lazy roadmap's edges checked) is
+    // not in the file: said, not left to be found out
+    let index_dropped = saved.is_some()
+        && matches!(&index, Some((Ok(_), Some(_))))
+        && ready.file.roadmap.query_index_decision().is_none();
     let mut invalid: Vec<(usize, String)> = Vec::new();
     for (i, (r, q)) in results.into_iter().zip(&queries).enumerate() {
         let a = match r {
@@ -472,6 +486,7 @@ pub fn run(args: QueryArgs) -> CliResult {
                         "worst_query_ms": worst,
                         "load_ms": ms(ready.file.load_time),
                         "saved": saved_path,
+                        "index_dropped": index_dropped,
                     }),
                     job::index_json(index.as_ref())
                 )
@@ -494,8 +509,13 @@ pub fn run(args: QueryArgs) -> CliResult {
         }
     }
     if let (Some(bytes), false) = (saved, args.json) {
+        let dropped = if index_dropped {
+            "; without the query index, which the edges these queries checked made stale"
+        } else {
+            ""
+        };
         outln!(
-            "saved      {} (file {})",
+            "saved      {} (file {}{dropped})",
             args.roadmap.display(),
             job::human_bytes(bytes)
         );

@@ -1227,4 +1227,37 @@ fn query_save_leaves_the_file_alone_when_a_query_cannot_be_asked() {
     assert_eq!(summary["index_loaded"], true);
     let o = query(&f, &["--json"]);
     assert!(json_of(&stdout(&o))["saved"].is_null());
+    let o = query(&f, &["--start", "5,1", "--save"]);
+    assert!(
+        stderr(&o).ends_with("; the roadmap was not saved\n"),
+        "{}",
+        stderr(&o)
+    );
+    // a lazy roadmap whose queries check edges makes the index stale: saved without it,
+    // and said so
+    let lazy = build(
+        &dir,
+        "scenes/maze.toml",
+        "lz.roadmap",
+        &["--samples", "2000", "--lazy"],
+    );
+    let o = query(
+        &lazy,
+        &[
+            "--queries",
+            "scenes/maze-queries.csv",
+            "--index",
+            "--save",
+            "--no-smooth",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stdout(&o)
+            .contains("without the query index, which the edges these queries checked made stale"),
+        "{}",
+        stdout(&o)
+    );
+    let info = stdout(&prm(&["info", &s(&lazy)]));
+    assert!(info.contains("index      none"), "{info}");
 }
