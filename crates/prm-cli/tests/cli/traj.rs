@@ -766,48 +766,24 @@ fn poses_keep_the_elbow_branch_that_stays_free() {
     // each pose's nearest free solution started on that branch and jumped to the other
     // (2.98 rad in one step); the least-squared-steps choice takes the free branch from the
     // start. Mirrored, the other branch: the same.
-    let dir = tempfile::tempdir().unwrap();
     for (y, name) in [(-0.98, "down"), (0.98, "up")] {
-        let scene = dir.path().join(format!("{name}.toml"));
-        std::fs::write(
-            &scene,
-            format!(
-                "[robot]\nkind = \"planar-arm\"\nlinks = [1.0, 1.0]\nlink_radius = 0.02\n\
-                 bounds = [[-3.2, 3.2], [-3.0, 3.0]]\n\
-                 [[obstacles]]\nshape = \"circle\"\ncenter = [0.42, {y}]\nradius = 0.1\n"
-            ),
-        )
-        .unwrap();
+        let scene = format!(
+            "[robot]\nkind = \"planar-arm\"\nlinks = [1.0, 1.0]\nlink_radius = 0.02\n\
+             bounds = [[-3.2, 3.2], [-3.0, 3.0]]\n\
+             [[obstacles]]\nshape = \"circle\"\ncenter = [0.42, {y}]\nradius = 0.1\n"
+        );
         for down in [true, false] {
-            let poses = dir.path().join("p.csv");
-            let mut text = String::from("x,y\n");
+            let mut poses = String::from("x,y\n");
             for k in 0..13 {
                 let t = if down {
                     0.6 - 0.1 * k as f64
                 } else {
                     -0.6 + 0.1 * k as f64
                 };
-                text.push_str(&format!("1.4,{t:.2}\n"));
+                poses.push_str(&format!("1.4,{t:.2}\n"));
             }
-            std::fs::write(&poses, text).unwrap();
-            let v = run_json(&[
-                "traj",
-                "path",
-                "--scene",
-                scene.to_str().unwrap(),
-                "--poses",
-                poses.to_str().unwrap(),
-                "--vmax",
-                "1",
-                "--amax",
-                "2",
-                "--check",
-                "--format",
-                "json",
-                "--samples",
-                "2",
-            ]);
-            let w = reached(&v);
+            let (code, err, w) = scene_pose_path(&scene, &poses, "0");
+            assert_eq!(code, Some(0), "{name} {down}: {err}");
             assert_eq!(w.len(), 13);
             for pair in w.windows(2) {
                 let step = (0..2)
