@@ -1112,8 +1112,41 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SaveRoadmapError> {
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
+    } else {
+        remove_stale_temps(&dir, &name.to_string_lossy());
     }
     Ok(result?)
+}
+
+/// Removes the temporary files `.NAME.PID.tmp` in `dir` that writes of `NAME` by processes
+/// no longer running left behind (a write killed between creating and renaming its file):
+/// only where the system lists its processes in `/proc`, and never a file of a running
+/// process (another write of the same file may be under way). Errors are ignored: the file
+/// written is already in place.
+fn remove_stale_temps(dir: &Path, name: &str) {
+    let proc = Path::new("/proc");
+    if !proc.join("self").exists() {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let prefix = format!(".{name}.");
+    for entry in entries.flatten() {
+        let file = entry.file_name();
+        let Some(pid) = file
+            .to_str()
+            .and_then(|f| f.strip_prefix(&prefix))
+            .and_then(|rest| rest.strip_suffix(".tmp"))
+            .filter(|pid| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()))
+        else {
+            continue;
+        };
+        let alive = proc.join(pid).exists();
+        if !alive && pid.parse::<u32>().is_ok_and(|p| p != std::process::id()) {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1558,6 +1591,29 @@ fn parse_options(b: &[u8]) -> Result<RoadmapOptions, LoadRoadmapError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The temporary file a killed write left is removed by the next write of the same
+    /// file; one of a running process (pid 1), or of another file, is kept.
+    #[test]
+    fn stale_temporary_files_are_cleaned_up() {
+        if !Path::new("/proc/self").exists() {
+            return;
+        }
+        let dir = std::env::temp_dir().join(format!("prm-io-stale-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // pids above the kernel's largest (4194304) belong to no process
+        let dead = dir.join(".x.roadmap.999999999.tmp");
+        let running = dir.join(".x.roadmap.1.tmp");
+        let other = dir.join(".y.roadmap.999999999.tmp");
+        for f in [&dead, &running, &other] {
+            std::fs::write(f, b"half").unwrap();
+        }
+        write_atomic(&dir.join("x.roadmap"), b"whole").unwrap();
+        assert_eq!(std::fs::read(dir.join("x.roadmap")).unwrap(), b"whole");
+        assert!(!dead.exists());
+        assert!(running.exists() && other.exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     /// A file replaced keeps its permissions; a new one gets the defaults.
     #[cfg(unix)]
