@@ -75,14 +75,21 @@ impl TryFrom<RawJointTrajectory> for JointTrajectory {
     type Error = String;
 
     fn try_from(raw: RawJointTrajectory) -> Result<Self, String> {
-        let t = JointTrajectory::new(raw.joints.clone()).map_err(|e| e.to_string())?;
+        if raw.joints.is_empty() {
+            return Err(TrajectoryError::TooFewPoints {
+                found: 0,
+                needed: 1,
+            }
+            .to_string());
+        }
+        let (t0, tf) = span(&raw.joints);
         // (the joints' own ends may differ from the interval by rounding: a held joint's
         // last piece ends at its start plus its duration)
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()));
-        if !(close(t.t0, raw.t0) && close(t.tf, raw.tf)) {
+        if !(close(t0, raw.t0) && close(tf, raw.tf)) {
             return Err(format!(
-                "the joints span [{}, {}], not the stored [{}, {}]",
-                t.t0, t.tf, raw.t0, raw.tf
+                "the joints span [{t0}, {tf}], not the stored [{}, {}]",
+                raw.t0, raw.tf
             ));
         }
         // as stored: a trajectory read back equals the one written
@@ -155,14 +162,7 @@ impl JointTrajectory {
                 needed: 1,
             });
         }
-        let t0 = joints
-            .iter()
-            .map(|p| p.start_time())
-            .fold(f64::INFINITY, f64::min);
-        let tf = joints
-            .iter()
-            .map(|p| p.end_time())
-            .fold(f64::NEG_INFINITY, f64::max);
+        let (t0, tf) = span(&joints);
         let joints = joints.into_iter().map(|p| p.extended_to(tf)).collect();
         Ok(JointTrajectory { joints, t0, tf })
     }
@@ -448,6 +448,15 @@ impl JointTrajectory {
     pub fn extrema(&self) -> Vec<Extrema> {
         self.joints.iter().map(|p| p.extrema()).collect()
     }
+}
+
+/// The interval `[t0, tf]` that `joints` cover: the earliest start, the latest end.
+fn span(joints: &[Piecewise]) -> (f64, f64) {
+    joints
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.start_time()), b.max(p.end_time()))
+        })
 }
 
 /// Straight-line (phase) synchronisation; [`TrajectoryError::NotPhaseSynchronizable`] when

@@ -634,37 +634,35 @@ impl ViaPoints {
         // one works (at most ~2100 doublings span all of f64), then bisect.
         let mut lo = acceleration;
         let mut hi = acceleration;
-        loop {
+        // the law at `hi`, the least acceleration found to fit so far
+        let mut at_hi = loop {
             hi = (hi * 2.0).min(f64::MAX);
-            if self.lspb_with(hi).is_some() {
-                break;
+            if let Some(r) = self.lspb_with(hi) {
+                break r;
             }
             if hi == f64::MAX {
                 return Err(TrajectoryError::NoFeasibleAcceleration { acceleration });
             }
             lo = hi;
-        }
+        };
         for _ in 0..200 {
             let mid = lo + 0.5 * (hi - lo);
             if mid <= lo || mid >= hi {
                 break;
             }
-            if self.lspb_with(mid).is_some() {
-                hi = mid
-            } else {
-                lo = mid
+            match self.lspb_with(mid) {
+                Some(r) => (hi, at_hi) = (mid, r),
+                None => lo = mid,
             }
         }
         // the least acceleration whose blends fit must also give a sound law, or the
         // answer is why it does not (larger accelerations only shorten the blends, which
         // f64 represents worse): a `min` that then fails is not offered
-        match self.lspb_with(hi).map(finish) {
-            Some(Err(e)) => Err(e),
-            _ => Err(TrajectoryError::AccelerationTooLow {
-                acceleration,
-                min: hi,
-            }),
-        }
+        finish(at_hi)?;
+        Err(TrajectoryError::AccelerationTooLow {
+            acceleration,
+            min: hi,
+        })
     }
 
     /// The LSPB through three or more points with blends of acceleration `a`, if the blends

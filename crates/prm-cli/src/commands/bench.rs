@@ -261,14 +261,10 @@ fn one_run(
         &mut no_progress,
     )
     .map_err(|e| fail(&e))?;
-    // as `prm build`: every draw in collision is a scene without free space (exit 2); a
-    // deadline before the first node is reported with the run (`stopped`)
-    if roadmap.node_count() == 0
-        && matches!(
-            grown.stopped,
-            None | Some(prm_core::StopReason::SampleBudget)
-        )
-    {
+    // as `prm build`: every draw in collision is a scene without free space (exit 2; without
+    // a budget `build_reporting` says so itself, here the sample budget ends the drawing
+    // first); a deadline before the first node is reported with the run (`stopped`)
+    if roadmap.node_count() == 0 && grown.stopped == Some(prm_core::StopReason::SampleBudget) {
         return Err(fail(&prm_core::BuildRoadmapError::NoValidSamples {
             attempts: grown.samples_drawn,
         }));

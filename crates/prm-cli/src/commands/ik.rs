@@ -543,7 +543,7 @@ fn inner_reach(links: &[f64]) -> f64 {
 }
 
 /// Index of the configuration nearest `near` (Euclidean); 0 without `near` or for an empty list.
-pub fn nearest(configs: &[Vec<f64>], near: Option<&[f64]>) -> usize {
+fn nearest(configs: &[Vec<f64>], near: Option<&[f64]>) -> usize {
     let Some(n) = near else { return 0 };
     let d = |q: &Vec<f64>| -> f64 { q.iter().zip(n).map(|(a, b)| (a - b) * (a - b)).sum() };
     configs

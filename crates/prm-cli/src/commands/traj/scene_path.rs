@@ -85,12 +85,13 @@ fn cheaper(a: &Cost, b: &Cost) -> std::cmp::Ordering {
     a.0.cmp(&b.0).then(a.1.total_cmp(&b.1))
 }
 
-/// The solutions kept for one pose: each configuration, the least cost of a joint path
-/// ending at it, and the solution of the previous pose on that path.
-struct Layer {
-    configs: Vec<Vec<f64>>,
-    cost: Vec<Cost>,
-    back: Vec<usize>,
+/// A solution kept for one pose: the least cost of a joint path ending at it, the solution
+/// of the previous pose on that path (its index there), and the configuration. A pose's
+/// kept solutions are sorted cheapest first.
+struct Kept {
+    cost: Cost,
+    back: usize,
+    config: Vec<f64>,
 }
 
 /// Converts `rows` (poses `x,y[,theta]` read from the file `name`) into joint configurations:
@@ -147,11 +148,11 @@ pub fn poses_to_configs(
         })
         .collect();
     let segment_free = |a: &[f64], b: &[f64]| checker.check_motion(a, b).is_valid();
-    let mut layers: Vec<Layer> = Vec::with_capacity(rows.len());
+    let mut layers: Vec<Vec<Kept>> = Vec::with_capacity(rows.len());
     for (i, (line, pose)) in rows.iter().enumerate() {
         // the solutions near each kept solution of the previous pose (near the start first)
         let nears: Vec<Option<&[f64]>> = match layers.last() {
-            Some(prev) => prev.configs.iter().map(|q| Some(q.as_slice())).collect(),
+            Some(prev) => prev.iter().map(|k| Some(k.config.as_slice())).collect(),
             None => std::iter::once(start.as_deref())
                 .chain(postures.iter().map(|q| Some(q.as_slice())))
                 .collect(),
@@ -194,61 +195,56 @@ pub fn poses_to_configs(
         }
         // only collision-free solutions (another elbow branch or posture may be free where
         // the nearest is not); a pose without one has no collision-free joint path
-        if !found.iter().any(|q| free(q)) {
+        let (free_ones, colliding): (Vec<Vec<f64>>, Vec<Vec<f64>>) =
+            found.into_iter().partition(|q| free(q));
+        if free_ones.is_empty() {
             let hit = checker
-                .first_collision(&found[0])
+                .first_collision(&colliding[0])
                 .map_or_else(String::new, |c| format!(", the first with {c}"));
             return Err(CliError::no_answer(format!(
                 "{name} line {line}: pose {} {} has no collision-free solution ({} found collide{hit})",
                 i + 1,
                 pose_text(pose),
-                crate::output::count(found.len() as u32, "solution")
+                crate::output::count(colliding.len() as u32, "solution")
             )));
         }
-        found.retain(|q| free(q));
-        let mut scored: Vec<(Cost, usize, Vec<f64>)> = found
+        let mut kept: Vec<Kept> = free_ones
             .into_iter()
-            .map(|q| match layers.last() {
-                Some(prev) => {
-                    let (cost, back) = prev
-                        .configs
+            .map(|config| {
+                let (cost, back) = match layers.last() {
+                    Some(prev) => prev
                         .iter()
-                        .zip(&prev.cost)
                         .enumerate()
-                        .map(|(k, (p, c))| {
-                            let hit = u32::from(!segment_free(p, &q));
-                            ((c.0 + hit, c.1 + squared(p, &q)), k)
+                        .map(|(k, p)| {
+                            let hit = u32::from(!segment_free(&p.config, &config));
+                            ((p.cost.0 + hit, p.cost.1 + squared(&p.config, &config)), k)
                         })
                         .min_by(|a, b| cheaper(&a.0, &b.0).then(a.1.cmp(&b.1)))
-                        .unwrap_or(((0, 0.0), 0));
-                    (cost, back, q)
-                }
-                None => ((0, start.as_deref().map_or(0.0, |s| squared(s, &q))), 0, q),
+                        .unwrap_or(((0, 0.0), 0)),
+                    None => (
+                        (0, start.as_deref().map_or(0.0, |s| squared(s, &config))),
+                        0,
+                    ),
+                };
+                Kept { cost, back, config }
             })
             .collect();
-        // the cheapest first, ties in the order found (deterministic)
-        scored.sort_by(|a, b| cheaper(&a.0, &b.0));
-        scored.truncate(if numeric_here {
+        // the cheapest first, ties in the order found (a stable sort: deterministic)
+        kept.sort_by(|a, b| cheaper(&a.cost, &b.cost));
+        kept.truncate(if numeric_here {
             NUMERIC_KEPT
         } else {
             POSTURES_KEPT
         });
-        layers.push(Layer {
-            cost: scored.iter().map(|s| s.0).collect(),
-            back: scored.iter().map(|s| s.1).collect(),
-            configs: scored.into_iter().map(|s| s.2).collect(),
-        });
+        layers.push(kept);
     }
-    // the cheapest path, back from its last solution
+    // the cheapest path: back from the last pose's first (cheapest) solution
     let mut configs: Vec<Vec<f64>> = Vec::with_capacity(layers.len());
-    let mut at = layers.last().map_or(0, |l| {
-        (0..l.cost.len())
-            .min_by(|&a, &b| cheaper(&l.cost[a], &l.cost[b]).then(a.cmp(&b)))
-            .unwrap_or(0)
-    });
-    for layer in layers.iter().rev() {
-        configs.push(layer.configs[at].clone());
-        at = layer.back[at];
+    let mut at = 0;
+    for mut layer in layers.into_iter().rev() {
+        let k = layer.swap_remove(at);
+        configs.push(k.config);
+        at = k.back;
     }
     configs.reverse();
     let methods = match (closed, numeric) {
