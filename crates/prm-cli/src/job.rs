@@ -291,6 +291,27 @@ pub struct RoadmapFile {
     pub origin: String,
     /// Time spent reading and rebuilding it.
     pub load_time: Duration,
+    /// The caches of the file that loading left out (damaged, or not made for its roadmap).
+    pub ignored: Vec<prm_core::IgnoredCache>,
+}
+
+impl RoadmapFile {
+    /// Tells the user, on stderr, of the caches loading left out (as a JSON object with
+    /// `json`), so that a damaged file does not pass unnoticed: the roadmap is whole, but the
+    /// first query computes them again.
+    pub fn warn_ignored(&self, json: bool) {
+        for cache in &self.ignored {
+            let note = format!(
+                "{}: the saved {cache} is damaged or was not made for this roadmap; it was left out and is made again when needed",
+                self.origin
+            );
+            if json {
+                errln!("{}", serde_json::json!({ "warning": note }));
+            } else {
+                errln!("prm: warning: {note}");
+            }
+        }
+    }
 }
 
 /// The metadata blob of roadmap files written by the CLI: `key=value` lines.
@@ -355,6 +376,7 @@ pub fn load_roadmap_file(path: &Path) -> CliResult<RoadmapFile> {
         edge_check,
         origin,
         load_time,
+        ignored: loaded.ignored,
     })
 }
 

@@ -77,8 +77,8 @@ pub use path::Path;
 pub use plan::{PlanOutcome, PlanReport, PlanTimings, QUERY_SHARE, plan};
 pub use roadmap::{
     DEFAULT_LANDMARKS, EdgeChecking, EdgeState, EnhanceReport, GrowReport,
-    HIGH_DIMENSION_LANDMARKS, Heuristic, Landmarks, LoadRoadmapError, LoadedRoadmap, NoPathReason,
-    NodeId, NodeState, QueryIndex, QueryIndexDeclined, QueryOutcome, RejectedEdges,
+    HIGH_DIMENSION_LANDMARKS, Heuristic, IgnoredCache, Landmarks, LoadRoadmapError, LoadedRoadmap,
+    NoPathReason, NodeId, NodeState, QueryIndex, QueryIndexDeclined, QueryOutcome, RejectedEdges,
     RevalidateReport, Roadmap, RoadmapInfo, RoadmapParts, SaveRoadmapError, SavedIndex, Solution,
     StateCounts, landmarks_for,
 };

@@ -350,6 +350,7 @@ fn reason_of(o: &QueryOutcome) -> Option<NoPathReason> {
 /// Runs `prm query`.
 pub fn run(args: QueryArgs) -> CliResult {
     let mut ready = prepare(&args.roadmap, args.scene.as_deref(), args.threads)?;
+    ready.file.warn_ignored(args.json);
     if let (Some(rv), false) = (&ready.revalidation, args.json) {
         outln!("{}", rv.sentence());
     }

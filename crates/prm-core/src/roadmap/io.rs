@@ -356,6 +356,30 @@ pub struct LoadedRoadmap {
     pub meta: Vec<u8>,
     /// Header and summary.
     pub info: RoadmapInfo,
+    /// The caches the file holds that loading left out: damaged (a wrong checksum, or a
+    /// section that does not parse) or not made for this roadmap. The roadmap is whole
+    /// without them; the landmark table or the query index is made again when needed.
+    pub ignored: Vec<IgnoredCache>,
+}
+
+/// A cache section of a roadmap file (sections 12 and 14, see the [module docs](self)) that
+/// loading left out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum IgnoredCache {
+    /// The landmark table: damaged, or made for another number of nodes or edges.
+    Landmarks,
+    /// The query index: damaged, or not sound for the roadmap's usable edges.
+    QueryIndex,
+}
+
+impl std::fmt::Display for IgnoredCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Landmarks => "landmark table",
+            Self::QueryIndex => "query index",
+        })
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -876,8 +900,10 @@ impl Roadmap {
             ));
         }
         let mut roadmap = Roadmap::from_parts(parts)?;
-        if let Some(table) = landmarks {
-            roadmap.install_landmarks(table);
+        let mut ignored = Vec::new();
+        let landmarks_kept = landmarks.is_some_and(|table| roadmap.install_landmarks(table));
+        if table.entry(Kind::Landmarks).is_ok() && !landmarks_kept {
+            ignored.push(IgnoredCache::Landmarks);
         }
         // the stored components and counts must agree with what the edges say
         let counts = roadmap.edge_state_counts();
@@ -899,6 +925,9 @@ impl Roadmap {
         }
         if let Some(stored) = query_index {
             roadmap.install_query_index(&stored);
+        }
+        if table.entry(Kind::QueryIndex).is_ok() && roadmap.query_index_decision().is_none() {
+            ignored.push(IgnoredCache::QueryIndex);
         }
         // what was kept, not what the file claims
         let saved_index = roadmap.query_index_decision().map(|d| match d {
@@ -932,6 +961,7 @@ impl Roadmap {
             scene,
             meta,
             info,
+            ignored,
         })
     }
 
@@ -1756,7 +1786,9 @@ mod tests {
         assert!(r.hierarchy().is_some());
         let good = r.to_bytes(b"", b"");
         let (off, len) = section_at(&good, Kind::QueryIndex);
-        let loaded = Roadmap::from_bytes(&good).unwrap().roadmap;
+        let whole = Roadmap::from_bytes(&good).unwrap();
+        assert_eq!(whole.ignored, []);
+        let loaded = whole.roadmap;
         assert_eq!(loaded.query_index(), r.query_index());
         type Edit<'a> = Box<dyn Fn(&mut [u8]) + 'a>;
         let edits: [(&str, Edit); 4] = [
@@ -1781,6 +1813,7 @@ mod tests {
             reseal(&mut b);
             let loaded = Roadmap::from_bytes(&b).unwrap_or_else(|e| panic!("{what}: {e}"));
             assert_eq!(loaded.roadmap.query_index(), None, "{what}");
+            assert_eq!(loaded.ignored, [IgnoredCache::QueryIndex], "{what}");
             assert!(loaded.roadmap.search(0, 1).is_some(), "{what}");
         }
         // damaged (checksums left wrong), the caches are ignored too: the landmark table is
@@ -1789,7 +1822,13 @@ mod tests {
             let (off, _) = section_at(&good, kind);
             let mut b = good.clone();
             b[off + 30] ^= 0x10;
-            let loaded = Roadmap::from_bytes(&b).unwrap().roadmap;
+            let loaded = Roadmap::from_bytes(&b).unwrap();
+            let cache = match kind {
+                Kind::QueryIndex => IgnoredCache::QueryIndex,
+                _ => IgnoredCache::Landmarks,
+            };
+            assert_eq!(loaded.ignored, [cache]);
+            let loaded = loaded.roadmap;
             assert_eq!(loaded.query_index().is_some(), kind != Kind::QueryIndex);
             assert_eq!(loaded.search(0, 1), r.search(0, 1));
             assert_eq!(

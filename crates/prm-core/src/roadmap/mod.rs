@@ -42,7 +42,9 @@ pub use build::GrowReport;
 pub use components::Components;
 pub use enhance::EnhanceReport;
 pub use hierarchy::{QueryIndex, QueryIndexDeclined};
-pub use io::{LoadRoadmapError, LoadedRoadmap, RoadmapInfo, SaveRoadmapError, SavedIndex};
+pub use io::{
+    IgnoredCache, LoadRoadmapError, LoadedRoadmap, RoadmapInfo, SaveRoadmapError, SavedIndex,
+};
 pub use landmarks::{
     DEFAULT_LANDMARKS, HIGH_DIMENSION_LANDMARKS, Heuristic, Landmarks, landmarks_for,
 };
@@ -891,11 +893,13 @@ impl Roadmap {
 
     /// Keeps a loaded landmark table until the first query needs it (so that loading does
     /// not pay for the search layout); ignored unless it was made for this many nodes and
-    /// edges.
-    pub(crate) fn install_landmarks(&mut self, table: io::StoredLandmarks) {
-        if table.nodes == self.node_count() && table.edges == self.edge_count() {
+    /// edges. Returns whether it was kept.
+    pub(crate) fn install_landmarks(&mut self, table: io::StoredLandmarks) -> bool {
+        let fits = table.nodes == self.node_count() && table.edges == self.edge_count();
+        if fits {
             self.pending.set(Some(table));
         }
+        fits
     }
 
     /// A pending loaded table fitted to the search index (`None` if there is none or it does
