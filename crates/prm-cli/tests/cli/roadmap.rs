@@ -521,6 +521,55 @@ fn bad_files_exit_2_with_one_sentence_naming_the_file() {
     assert_eq!(missing.status.code(), Some(2));
 }
 
+/// A damaged cache (here the landmark table, section kind 12) is left out with a warning on
+/// stderr, not silently, and the query is still answered as with the whole file.
+#[test]
+fn a_damaged_landmark_table_is_left_out_with_a_warning() {
+    let dir = tmp();
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "np.roadmap",
+        &["--samples", "200"],
+    );
+    let mut b = std::fs::read(&f).unwrap();
+    let u32_at = |b: &[u8], i: usize| u32::from_le_bytes(b[i..i + 4].try_into().unwrap());
+    let count = u32_at(&b, 12) as usize;
+    let entry = (0..count)
+        .map(|i| 64 + 32 * i)
+        .find(|&e| u32_at(&b, e) == 12)
+        .expect("the file holds a landmark table");
+    let offset = u64::from_le_bytes(b[entry + 8..entry + 16].try_into().unwrap()) as usize;
+    b[offset + 40] ^= 0x10;
+    let bad = dir.path().join("bad.roadmap");
+    std::fs::write(&bad, &b).unwrap();
+    let ends = ["--start", "1,1", "--goal", "9,9", "--no-smooth"];
+    let whole = prm(&[&["query", &s(&f)], &ends[..]].concat());
+    assert!(!stderr(&whole).contains("warning"), "{}", stderr(&whole));
+    let out = prm(&[&["query", &s(&bad)], &ends[..]].concat());
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let e = stderr(&out);
+    assert!(
+        e.starts_with("prm: warning: ") && e.contains("bad.roadmap: the saved landmark table"),
+        "{e}"
+    );
+    let path = |o: &std::process::Output| {
+        stdout(o)
+            .lines()
+            .find(|l| l.starts_with("path"))
+            .map(str::to_owned)
+    };
+    assert_eq!(path(&out), path(&whole));
+    let json = prm(&[&["query", &s(&bad), "--json"], &ends[..]].concat());
+    let warning = json_of(stderr(&json).trim());
+    assert!(
+        warning["warning"]
+            .as_str()
+            .unwrap()
+            .contains("landmark table")
+    );
+}
+
 /// Killing `prm build` at any moment leaves the old file or the new one, never a broken one,
 /// and no leftover that looks like a roadmap.
 #[test]
