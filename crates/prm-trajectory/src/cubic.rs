@@ -69,10 +69,13 @@ impl Cubic {
             });
         }
         let law = Piecewise::from_spans(vec![(t0, tf, coefficients.to_vec())]);
+        // the velocities involved include the mean one, |qf - q0| / d (a rest-to-rest move
+        // reaches 1.5 times it), whose rounding is what the end velocity carries
+        let mean = ((qf - q0) / d).abs();
         crate::error::meets_end(
             &law,
             (qf, vf),
-            (q0.abs().max(qf.abs()), v0.abs().max(vf.abs())),
+            (q0.abs().max(qf.abs()), v0.abs().max(vf.abs()).max(mean)),
         )?;
         // the last sample is exactly (tf, qf, vf), not the rounded end of the polynomial
         let law = law.ending_at(tf, qf, vf, None);
@@ -115,6 +118,20 @@ mod tests {
             );
         }
         assert!(Cubic::new(0.0, 100.0, 1.0, -50.0, 0.0, 1e3).is_ok());
+        // fast moves are not values far apart: the end velocity's rounding is judged
+        // against the mean velocity (1e7 here), not against 1
+        for (qf, tf) in [(1e5, 0.01), (1.0, 1e-9), (3e4, 1e-3)] {
+            let c = Cubic::rest_to_rest(0.0, qf, 0.0, tf).unwrap_or_else(|e| panic!("{qf}: {e}"));
+            let end = c.sample(tf);
+            assert_eq!((end.position, end.velocity), (qf, 0.0));
+            let q = crate::Quintic::new(
+                crate::Endpoint::rest(0.0),
+                crate::Endpoint::rest(qf),
+                0.0,
+                tf,
+            );
+            assert!(q.is_ok(), "quintic {qf} in {tf}: {q:?}");
+        }
         assert!(matches!(
             crate::BangBang::with_velocities(
                 0.0,

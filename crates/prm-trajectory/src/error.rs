@@ -386,12 +386,18 @@ pub(crate) fn sound(
     let (qtol, vtol) = (1e-9 * q_scale.abs().max(1.0), 1e-9 * v_scale.abs().max(1.0));
     for p in law.pieces() {
         // a piece too short for the resolution of its start time is never sampled: the law
-        // would jump from its start state to its end state
+        // jumps from its start state to its end state between two representable times. That
+        // is what the piece itself does at a finer time scale (a short ramp at the end of a
+        // long motion, say), within its own velocity and acceleration across one step of
+        // the time (`tick`); refused only beyond that (coefficients that do not describe
+        // the jump)
         if p.duration > 0.0 && p.start + p.duration == p.start {
-            let [q0, v0, ..] = eval(&p.coefficients, 0.0);
-            let [q1, v1, ..] = eval(&p.coefficients, p.duration);
+            let [q0, v0, a0, _] = eval(&p.coefficients, 0.0);
+            let [q1, v1, a1, _] = eval(&p.coefficients, p.duration);
             let (dq, dv) = ((q1 - q0).abs(), (v1 - v0).abs());
-            if !(dq <= qtol && dv <= vtol) {
+            let tick = p.start.next_up() - p.start;
+            let (speed, accel) = (v0.abs().max(v1.abs()), a0.abs().max(a1.abs()));
+            if !(dq <= qtol.max(2.0 * speed * tick) && dv <= vtol.max(2.0 * accel * tick)) {
                 return Err(TrajectoryError::Discontinuity {
                     time: p.start,
                     position_jump: dq,

@@ -780,14 +780,29 @@ mod tests {
         let l = [Limits::new(1.0, 1.0)];
         let e = time_path(&[[0.0], [1e308], [-1e308]], &l, PathTiming::StopAtWaypoints);
         assert!(matches!(e, Err(TrajectoryError::NonFinite { .. })), "{e:?}");
-        // a finite length, but its final ramp of 1 s is lost in the rounding of t = 1e308
-        let e = time_path(&[[0.0, 0.0], [1e308, 1.0]], &l, PathTiming::StopAtWaypoints);
+        // a finite length whose final ramp of 1 s is below the resolution of t = 1e308: the
+        // velocity drops from 1 to 0 between two representable times, 2e292 s apart, which
+        // is far within the acceleration limit; the motion arrives at rest
+        let t = time_path(&[[0.0, 0.0], [1e308, 1.0]], &l, PathTiming::StopAtWaypoints).unwrap();
+        let end = t.sample(t.duration());
+        assert_eq!(
+            (end.position, end.velocity),
+            (vec![1e308, 1.0], vec![0.0, 0.0])
+        );
+        let before = t.sample(t.duration().next_down());
+        assert!(before.velocity[0] <= 1.0);
+        // the same with a ramp of 1e-12 s at the end of a motion of 1e6 s (limits 1e-6, 1e6)
+        let fine = [Limits::new(1e-6, 1e6)];
+        let t = time_path(&[[0.0], [1.0]], &fine, PathTiming::StopAtWaypoints).unwrap();
+        assert!((t.duration() - 1e6).abs() <= 1e-3, "{}", t.duration());
+        let end = t.sample(t.duration());
+        assert_eq!((end.position, end.velocity), (vec![1.0], vec![0.0]));
+        let tick = t.duration() - t.duration().next_down();
+        let before = t.sample(t.duration().next_down());
         assert!(
-            matches!(
-                e.as_ref().map_err(|e| e.root()),
-                Err(TrajectoryError::Discontinuity { .. })
-            ),
-            "{e:?}"
+            before.velocity[0] / tick <= 1e6,
+            "{}",
+            before.velocity[0] / tick
         );
         // squares overflow (1e200² = inf) but the distance does not
         assert!((dist(&[0.0, 0.0], &[3e200, 4e200]) / 5e200 - 1.0).abs() < 1e-15);

@@ -96,7 +96,16 @@ impl Quintic {
         }
         let law = Piecewise::from_spans(vec![(t0, tf, coefficients.to_vec())]);
         let q_scale = start.position.abs().max(end.position.abs());
-        let v_scale = start.velocity.abs().max(end.velocity.abs());
+        // the velocities involved include the mean one, |qf - q0| / d, and those the end
+        // accelerations give over the interval: their rounding is what the end carries
+        let mean = ((end.position - start.position) / d).abs();
+        let from_accelerations = start.acceleration.abs().max(end.acceleration.abs()) * d;
+        let v_scale = start
+            .velocity
+            .abs()
+            .max(end.velocity.abs())
+            .max(mean)
+            .max(from_accelerations);
         crate::error::meets_end(&law, (end.position, end.velocity), (q_scale, v_scale))?;
         // the last sample is exactly the requested end, not the rounded polynomial
         let law = law.ending_at(tf, end.position, end.velocity, Some(end.acceleration));
