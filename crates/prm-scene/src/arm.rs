@@ -101,8 +101,11 @@ pub(crate) struct ArmKernel {
     others: Vec<usize>,
     /// With many obstacles the world's grid answers obstacle queries instead.
     use_grid: bool,
-    /// Non-adjacent link pairs `(i, j)`, `j >= i + 2` (empty without self-collision).
+    /// The link pairs `(i, j)` tested against each other, `j >= i + 2` (empty without
+    /// self-collision; see [`PlanarArm::checks_pair`]).
     pairs: Vec<(u16, u16)>,
+    /// The first link `j` tested against link `i` (those after it are all tested).
+    first_pair: Vec<usize>,
     tolerance: f64,
 }
 
@@ -161,10 +164,14 @@ impl ArmKernel {
         let disc_end = end(&discs.iter().map(|d| d.0).collect::<Vec<_>>());
         let rect_end = end(&rects.iter().map(|d| d.0).collect::<Vec<_>>());
         let self_check = arm.self_collision() == SelfCollision::Check;
+        // the pairs tested with link i are a suffix: the links between grow with j
+        let first_pair: Vec<usize> = (0..n)
+            .map(|i| (i + 2..n).find(|&j| arm.checks_pair(i, j)).unwrap_or(n))
+            .collect();
         let mut pairs = Vec::new();
         if self_check {
-            for i in 0..n {
-                for j in i + 2..n {
+            for (i, &first) in first_pair.iter().enumerate() {
+                for j in first..n {
                     pairs.push((i as u16, j as u16));
                 }
             }
@@ -181,6 +188,7 @@ impl ArmKernel {
             others,
             use_grid: world.has_grid(),
             pairs,
+            first_pair,
             tolerance,
         }
     }
@@ -252,7 +260,7 @@ impl ArmKernel {
             let (a, b) = (&j[i], &j[i + 1]);
             let (ax0, ax1) = (a[0].min(b[0]), a[0].max(b[0]));
             let (ay0, ay1) = (a[1].min(b[1]), a[1].max(b[1]));
-            for k in i + 2..n {
+            for k in self.first_pair[i]..n {
                 let (c, e) = (&j[k], &j[k + 1]);
                 // separated by more than 2r on an axis: the segments are farther than 2r
                 if c[0].min(e[0]) - ax1 > d
@@ -341,7 +349,7 @@ impl ArmKernel {
                 for (j, (d, l)) in delta.iter().zip(&self.lengths).enumerate().skip(i + 1) {
                     acc += d.abs();
                     s += l * acc;
-                    if j >= i + 2 {
+                    if j >= self.first_pair[i] {
                         bound[k] = s;
                         k += 1;
                     }

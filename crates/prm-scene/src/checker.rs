@@ -469,7 +469,7 @@ fn arm_hit(arm: &PlanarArm, w: &World2, q: &[f64]) -> Option<Hit> {
         }
     }
     if arm.self_collision() == SelfCollision::Check
-        && let Some((i, j)) = planar::self_collision(&joints[..=n], r)
+        && let Some((i, j)) = planar::self_collision(&joints[..=n], r, |i, j| arm.checks_pair(i, j))
     {
         return Some(Hit::Links(i, j));
     }

@@ -177,7 +177,7 @@ impl ValidityChecker for DenseMotionChecker {
                         })
                         .collect();
                     for i in 0..segs.len() {
-                        for j in i + 2..segs.len() {
+                        for j in (i + 2..segs.len()).filter(|&j| arm.checks_pair(i, j)) {
                             let d = parry2d::query::distance(
                                 &Pose::IDENTITY,
                                 &segs[i],

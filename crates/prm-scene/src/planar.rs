@@ -275,15 +275,21 @@ pub(crate) fn signed_area(points: &[[f64; 2]]) -> f64 {
         .sum()
 }
 
-/// Whether links `i < j` (non-adjacent) of an arm with joints `joints` and link radius `r`
-/// meet; returns the first such pair.
-pub(crate) fn self_collision(joints: &[[f64; 2]], r: f64) -> Option<(usize, usize)> {
+/// Whether links `i < j` (non-adjacent, and tested: `checks(i, j)`, see
+/// [`PlanarArm::checks_pair`](crate::PlanarArm::checks_pair)) of an arm with joints `joints`
+/// and link radius `r` meet; returns the first such pair.
+pub(crate) fn self_collision(
+    joints: &[[f64; 2]],
+    r: f64,
+    checks: impl Fn(usize, usize) -> bool,
+) -> Option<(usize, usize)> {
     let links = joints.len().saturating_sub(1);
     let d = 2.0 * r;
     for i in 0..links {
         for j in i + 2..links {
-            if segment_segment_dist2_2d(&joints[i], &joints[i + 1], &joints[j], &joints[j + 1])
-                <= d * d
+            if checks(i, j)
+                && segment_segment_dist2_2d(&joints[i], &joints[i + 1], &joints[j], &joints[j + 1])
+                    <= d * d
             {
                 return Some((i, j));
             }
@@ -336,12 +342,12 @@ mod tests {
     fn self_collision_pairs() {
         // a Z folded so that link 2 crosses link 0
         let joints = [[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, -1.0]];
-        assert_eq!(self_collision(&joints, 0.0), Some((0, 2)));
+        assert_eq!(self_collision(&joints, 0.0, |_, _| true), Some((0, 2)));
         let straight = [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 0.0]];
-        assert_eq!(self_collision(&straight, 0.0), None);
+        assert_eq!(self_collision(&straight, 0.0, |_, _| true), None);
         // with thick links, link 0 and link 2 of a tight U meet
         let u = [[0.0, 0.0], [1.0, 0.0], [1.0, 0.3], [0.0, 0.3]];
-        assert_eq!(self_collision(&u, 0.1), None);
-        assert_eq!(self_collision(&u, 0.16), Some((0, 2)));
+        assert_eq!(self_collision(&u, 0.1, |_, _| true), None);
+        assert_eq!(self_collision(&u, 0.16, |_, _| true), Some((0, 2)));
     }
 }

@@ -20,7 +20,9 @@ pub enum SelfCollision {
     /// Links may overlap each other (only obstacles count).
     #[default]
     Ignore,
-    /// Non-adjacent links must not intersect (adjacent links share a joint and always touch).
+    /// Non-adjacent links must not intersect (adjacent links share a joint and always touch;
+    /// so do links joined only by links shorter than the link diameter, which are not tested
+    /// either, see [`PlanarArm::checks_pair`]).
     Check,
 }
 
@@ -105,6 +107,27 @@ impl PlanarArm {
     /// Whether non-adjacent links are checked against each other.
     pub fn self_collision(&self) -> SelfCollision {
         self.self_collision
+    }
+
+    /// Whether links `i < j` (numbered from 0) are tested against each other under
+    /// [`SelfCollision::Check`]: they are not adjacent (`j >= i + 2`), and the links between
+    /// them are together longer than the link diameter `2 r`. Links joined by shorter ones
+    /// (a zero-length link, say) touch in every configuration, as adjacent links do, and
+    /// testing them would leave no free configuration; like an allowed-collision matrix's
+    /// "always in contact" pairs, they are not tested.
+    ///
+    /// ```
+    /// use prm_scene::{PlanarArm, SelfCollision};
+    /// let arm = PlanarArm::new([0.0, 0.0], vec![1.0, 0.0, 1.0, 1.0], 0.05, SelfCollision::Check)
+    ///     .unwrap();
+    /// assert!(!arm.checks_pair(0, 2)); // joined through a link of length 0
+    /// assert!(arm.checks_pair(0, 3)); // and one of length 1
+    /// assert!(!arm.checks_pair(1, 2)); // adjacent
+    /// ```
+    pub fn checks_pair(&self, i: usize, j: usize) -> bool {
+        i + 2 <= j
+            && j < self.links.len()
+            && self.links[i + 1..j].iter().sum::<f64>() > 2.0 * self.link_radius
     }
 
     /// Number of links, also the number of joints and degrees of freedom.

@@ -158,6 +158,46 @@ fn certified_never_accepts_a_colliding_edge_boxes_polygon_self_collision() {
     check("boxes", &tally(&boxes_scene(), 200, 1.5, 4));
 }
 
+/// An arm with a zero-length link (a joint offset) and self-collision: links 0 and 2, joined
+/// only through it, touch in every configuration and are not tested against each other
+/// (before, no configuration was free); the other pairs are, by the checker, the
+/// certification and the oracle alike.
+#[test]
+fn links_joined_by_a_short_link_are_not_tested_against_each_other() {
+    let s = Scene::from_toml_str(
+        r#"
+[robot]
+kind = "planar-arm"
+links = [1.0, 0.0, 1.0, 1.0]
+link_radius = 0.05
+self_collision = true
+bounds = [[-3.1, 3.1], [-3.1, 3.1], [-3.1, 3.1], [-3.1, 3.1]]
+[planner]
+resolution = 0.01
+"#,
+        "offset.toml",
+    )
+    .unwrap();
+    let prm_scene::Robot::PlanarArm(arm) = s.robot() else {
+        panic!("an arm")
+    };
+    assert!(!arm.checks_pair(0, 2));
+    assert!(arm.checks_pair(0, 3) && arm.checks_pair(1, 3));
+    let checker = s.checker();
+    let dense = DenseMotionChecker::new(&s, s.space().resolution() / 100.0);
+    let bent = [0.0, 0.3, 0.4, -0.2];
+    assert!(checker.is_valid(&bent) && dense.is_valid(&bent));
+    // the last link folded back onto the first: pair (0, 3)
+    let folded = [0.0, 0.0, 0.0, std::f64::consts::PI];
+    assert!(!checker.is_valid(&folded) && !dense.is_valid(&folded));
+    let why = s.first_collision(&folded).map(|c| c.to_string());
+    assert!(
+        why.as_ref().is_some_and(|w| w.contains("links 1 and 4")),
+        "{why:?}"
+    );
+    check("offset-link", &tally(&s, 300, 1.5, 7));
+}
+
 #[test]
 fn edge_check_from_scene_file_and_overrides() {
     let text = std::fs::read_to_string(crate::common::scenes_dir().join("arm2.toml")).unwrap();
