@@ -124,6 +124,13 @@ pub struct PictureFlags {
     pub projection: Option<String>,
 }
 
+/// The lines of a CSV file whose lines end in `\n`, `\r\n` or a lone `\r` (as old Mac
+/// editors and some exporters write them): [`str::lines`], with a lone carriage return also
+/// ending a line.
+pub fn csv_lines(text: &str) -> impl Iterator<Item = &str> {
+    text.lines().flat_map(|l| l.split('\r'))
+}
+
 /// A CSV cell without its surrounding spaces and double quotes (a cell in quotes, as
 /// spreadsheets write them, is its content).
 pub fn unquoted(cell: &str) -> &str {

@@ -73,8 +73,14 @@ pub fn load_scene_with(
     })
 }
 
-/// Merges `flags` over the scene's `[planner]` table over the library defaults.
-pub fn plan_options(scene: &Scene, flags: &PlannerFlags, smooth: bool) -> CliResult<PlanOptions> {
+/// Merges `flags` over the scene's `[planner]` table over the library defaults (`origin`
+/// names the scene's file in messages about its keys).
+pub fn plan_options(
+    scene: &Scene,
+    origin: &str,
+    flags: &PlannerFlags,
+    smooth: bool,
+) -> CliResult<PlanOptions> {
     let file = scene.planner();
     let mut opts = PlanOptions::default();
     let samples = flags
@@ -85,7 +91,7 @@ pub fn plan_options(scene: &Scene, flags: &PlannerFlags, smooth: bool) -> CliRes
     let samples_source = if flags.samples.is_some() || file.samples.is_none() {
         "--samples".to_string()
     } else {
-        "the scene's planner.samples".to_string()
+        format!("{origin}: planner.samples")
     };
     if samples == 0 {
         return Err(CliError::input(format!(

@@ -84,10 +84,19 @@ pub fn not_an_input(path: &Path) -> CliResult {
     Ok(())
 }
 
-/// `n` and `word`, plural unless `n` is 1: `1 waypoint`, `3 waypoints`.
+/// `n` and `word`, plural unless `n` is 1: `1 waypoint`, `3 waypoints`, `2 queries`.
 pub fn count(n: impl Into<f64>, word: &str) -> String {
     let n = n.into();
-    format!("{n} {word}{}", if n == 1.0 { "" } else { "s" })
+    if n == 1.0 {
+        return format!("{n} {word}");
+    }
+    // a consonant then y: -ies (query, queries; but key, keys)
+    match word.strip_suffix('y') {
+        Some(stem) if !stem.ends_with(['a', 'e', 'i', 'o', 'u']) && !stem.is_empty() => {
+            format!("{n} {stem}ies")
+        }
+        _ => format!("{n} {word}s"),
+    }
 }
 
 /// Writes `bytes` to `path` atomically (temp file in the same folder, fsync, rename).
@@ -207,6 +216,15 @@ pub fn check_outputs(outputs: &[(&str, Option<&Path>)]) -> CliResult {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn counts_are_plural_unless_one() {
+        assert_eq!(count(1u32, "obstacle"), "1 obstacle");
+        assert_eq!(count(0u32, "obstacle"), "0 obstacles");
+        assert_eq!(count(2u32, "query"), "2 queries");
+        assert_eq!(count(1u32, "query"), "1 query");
+        assert_eq!(count(3u32, "key"), "3 keys");
+    }
 
     #[test]
     fn writes_and_replaces() {

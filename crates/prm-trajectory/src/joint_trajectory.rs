@@ -397,10 +397,14 @@ impl JointTrajectory {
         }
         (0..n)
             .map(|i| {
-                if i + 1 == n {
+                let (i, last) = (i as f64, (n - 1) as f64);
+                if i == last {
                     self.tf
+                } else if (d * i).is_finite() {
+                    self.t0 + d * i / last
                 } else {
-                    self.t0 + d * i as f64 / (n - 1) as f64
+                    // (a duration near f64::MAX: d * i overflows, the fraction first does not)
+                    self.t0 + d * (i / last)
                 }
             })
             .collect()

@@ -170,7 +170,12 @@ pub fn run(args: BenchArgs) -> CliResult {
         )));
     }
     let loaded = job::load_scene_for(&args.scene, &args.planner)?;
-    let options = job::plan_options(&loaded.scene, &args.planner, !args.no_smooth)?;
+    let options = job::plan_options(
+        &loaded.scene,
+        &loaded.origin,
+        &args.planner,
+        !args.no_smooth,
+    )?;
     let has_query = loaded.scene.query_start().is_some()
         || loaded.scene.query_goal().is_some()
         || args.query.start.is_some()
@@ -509,11 +514,11 @@ fn print_table(
     let first = runs.first().map_or(0, |r| r.seed);
     let last = runs.last().map_or(0, |r| r.seed);
     outln!(
-        "scene      {} ({}, {} dof, {} obstacles)",
+        "scene      {} ({}, {} dof, {})",
         loaded.scene.name().unwrap_or(&loaded.origin),
         loaded.scene.robot().kind_name(),
         space.dof(),
-        loaded.scene.obstacles().len()
+        crate::output::count(loaded.scene.obstacles().len() as u32, "obstacle")
     );
     outln!(
         "settings   {} samples, {}, connect {}, metric {}, sampler {}, resolution {}{}, {} thread{}, {} run{} (seeds {first}..={last})",

@@ -82,7 +82,7 @@ fn termination(timeout: Option<f64>) -> CliResult<Termination> {
 
 fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
     let loaded = job::load_scene_for(scene_path, &args.planner)?;
-    let options = job::plan_options(&loaded.scene, &args.planner, false)?;
+    let options = job::plan_options(&loaded.scene, &loaded.origin, &args.planner, false)?;
     let output = match &args.output {
         Some(o) => o.clone(),
         None => default_output(scene_path)?,
@@ -188,7 +188,12 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
         resolution,
         job::edge_check_of(args.planner.edge_check.as_deref())?.or(saved.edge_check),
     )?;
-    let options = job::plan_options(&saved.scene, &args.planner, false)?;
+    let options = job::plan_options(
+        &saved.scene,
+        &format!("the scene embedded in {}", saved.origin),
+        &args.planner,
+        false,
+    )?;
     kept_settings(
         &args.planner,
         &options.roadmap,

@@ -46,7 +46,12 @@ pub struct PlanArgs {
 /// Runs `prm plan`.
 pub fn run(args: PlanArgs) -> CliResult {
     let loaded = job::load_scene_for(&args.scene, &args.planner)?;
-    let options = job::plan_options(&loaded.scene, &args.planner, !args.no_smooth)?;
+    let options = job::plan_options(
+        &loaded.scene,
+        &loaded.origin,
+        &args.planner,
+        !args.no_smooth,
+    )?;
     let (start, goal) = job::query_of(&loaded, &args.query)?;
     // flags that shape an output need that output (said before their values are judged)
     let (picture, plot, html) = (
@@ -238,11 +243,11 @@ fn print_summary(
     let scene = &loaded.scene;
     let r = &report.roadmap;
     outln!(
-        "scene      {} ({}, {} dof, {} obstacles)",
+        "scene      {} ({}, {} dof, {})",
         scene.name().unwrap_or(&loaded.origin),
         scene.robot().kind_name(),
         r.dof(),
-        scene.obstacles().len()
+        crate::output::count(scene.obstacles().len() as u32, "obstacle")
     );
     let merged: usize = report.enhancements.iter().map(|e| e.merges()).sum();
     let early = stopped_early(report).map_or_else(String::new, |s| {
@@ -288,10 +293,10 @@ fn print_summary(
     if let Some(t) = timed {
         match &t.file {
             Some(f) => outln!(
-                "trajectory {:.4} s, written to {} ({} rows)",
+                "trajectory {:.4} s, written to {} ({})",
                 t.duration,
                 f,
-                t.rows
+                crate::output::count(t.rows as u32, "row")
             ),
             None => outln!("trajectory {:.4} s", t.duration),
         }

@@ -499,8 +499,8 @@ pub fn run(args: QueryArgs) -> CliResult {
                 format!(", {} invalid", invalid.len())
             };
             outln!(
-                "summary    {} queries: {} solved, {} unsolved{bad}; query time median {:.3} ms, worst {:.3} ms; roadmap loaded in {:.1} ms",
-                queries.len(),
+                "summary    {}: {} solved, {} unsolved{bad}; query time median {:.3} ms, worst {:.3} ms; roadmap loaded in {:.1} ms",
+                crate::output::count(queries.len() as u32, "query"),
                 answers.len() - unsolved,
                 unsolved,
                 median,
@@ -628,7 +628,7 @@ fn parse_queries(text: &str, origin: &str, scene: &Scene) -> CliResult<Vec<Query
     let dof = scene.robot().dof();
     let mut out = Vec::new();
     let mut first = true;
-    for (i, raw) in text.lines().enumerate() {
+    for (i, raw) in crate::args::csv_lines(text).enumerate() {
         let line = i + 1;
         let l = raw.trim();
         if l.is_empty() || l.starts_with('#') {
@@ -704,6 +704,15 @@ mod tests {
             assert_eq!(q.len(), 1);
             assert_eq!(q[0].1, vec![1.0, 1.0]);
         }
+        // lines ended by a lone carriage return (old Mac files) are lines, numbered as such
+        let q = parse_queries("1,1,9,9\r2,2,8,8\r", "q.csv", &scene()).unwrap();
+        assert_eq!((q.len(), q[1].0, &q[1].1), (2, 2, &vec![2.0, 2.0]));
+        let e = parse_queries("1,1,9,9\r2,2,8\r", "q.csv", &scene()).unwrap_err();
+        assert!(
+            e.message.starts_with("q.csv line 2: has 3 values"),
+            "{}",
+            e.message
+        );
         let e = parse_queries("1,1,9,9x\n2,2,8,8\n", "q.csv", &scene()).unwrap_err();
         assert_eq!(
             e.message,

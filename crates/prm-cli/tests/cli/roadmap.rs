@@ -1049,7 +1049,7 @@ fn review_eleven_planning_inputs() {
     .unwrap();
     let o = prm(&["plan", &s(&scene), "--start", "1,1", "--goal", "9,9"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    // a scene's sample count is named as the scene's, not as a flag
+    // a scene's sample count is named as the scene file's key, not as a flag
     std::fs::write(
         &scene,
         "[robot]\nkind = \"point\"\nbounds = [[0, 10], [0, 10]]\n[planner]\nsamples = 1000000000000\n",
@@ -1057,7 +1057,7 @@ fn review_eleven_planning_inputs() {
     .unwrap();
     fails(
         &["plan", &s(&scene), "--start", "1,1", "--goal", "9,9"],
-        "the scene's planner.samples 1000000000000 with",
+        &format!("{}: planner.samples 1000000000000 with", s(&scene)),
     );
     // --extend keeps the resolution and edge check its edges were made with
     let f = build(&dir, "scenes/arm2.toml", "a.roadmap", &["--samples", "200"]);

@@ -1061,9 +1061,10 @@ fn waypoints_checked_in_a_scene() {
         "segment 2 (waypoint 2 to waypoint 3) collides with obstacle 1 'wall-lower' (box)",
     );
     std::fs::write(&f, "1,1\n11,1\n").unwrap();
+    // bad input, as a start outside the bounds is for plan
     fails(
         &a,
-        1,
+        2,
         "waypoint 2 (line 2) is outside the scene's bounds: coordinate 1 is 11, not in [0, 10]",
     );
     std::fs::write(&f, "1,1,1\n2,2,2\n").unwrap();
@@ -1998,21 +1999,24 @@ fn path_with_extreme_waypoints() {
         2,
         "prm: the path length must be finite, got inf",
     );
+    // its last ramp of 1 s is below the time resolution at 1e308 s: at rest there, within
+    // the limits (the velocity drops by 1 in one step of the time, 2e292 s)
     let lost = file("lost.csv", "0,0\n1e308,1\n");
-    fails(
-        &[
-            "traj",
-            "path",
-            "--waypoints",
-            &lost,
-            "--vmax",
-            "1",
-            "--amax",
-            "1",
-        ],
-        2,
-        "too far apart in magnitude",
-    );
+    let (r, _) = ok_stderr(&[
+        "traj",
+        "path",
+        "--waypoints",
+        &lost,
+        "--vmax",
+        "1",
+        "--amax",
+        "1",
+        "--samples",
+        "5",
+    ]);
+    assert_eq!(r.len(), 5);
+    assert!(r.windows(2).all(|w| w[0][0] < w[1][0]), "{r:?}");
+    assert_eq!(r[4][1..], [1e308, 0.0, 0.0, 1.0, 0.0, 0.0]);
 }
 
 /// From the eleventh-session black-box review of `traj` and `ik`.

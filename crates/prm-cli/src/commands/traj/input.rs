@@ -130,7 +130,7 @@ pub fn parse_rows(text: &str, name: &str, what: &str) -> CliResult<Vec<(usize, V
     let mut seen_content = false;
     // (line, columns) of the header, whose width the rows must have
     let mut header: Option<(usize, usize)> = None;
-    for (i, line) in text.lines().enumerate() {
+    for (i, line) in crate::args::csv_lines(text).enumerate() {
         let line_no = i + 1;
         let line = line.trim();
         if line.is_empty() || line.starts_with('#') {
@@ -220,6 +220,12 @@ mod tests {
     fn csv() {
         let w = parse_waypoints("q1,q2\n0,0\n\n1,2\n", "f.csv").unwrap();
         assert_eq!(w, vec![vec![0.0, 0.0], vec![1.0, 2.0]]);
+        // \r\n and lone \r end lines too
+        for text in ["q1,q2\r\n0,0\r\n1,2\r\n", "q1,q2\r0,0\r1,2\r"] {
+            assert_eq!(parse_waypoints(text, "f.csv").unwrap(), w, "{text:?}");
+        }
+        let e = parse_waypoints("0,0\r1\r", "f.csv").unwrap_err();
+        assert_eq!(e.message, "f.csv line 2 has 1 column but line 1 has 2");
         let e = parse_waypoints("q1,q2\n0,0\n1,zz\n", "f.csv").unwrap_err();
         assert_eq!(e.message, "f.csv line 3, column 2: 'zz' is not a number");
         let e = parse_waypoints("0,0\n1\n", "f.csv").unwrap_err();

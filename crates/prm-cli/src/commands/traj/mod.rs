@@ -1084,9 +1084,9 @@ fn path(a: PathArgs) -> CliResult {
     {
         scene_path::check_path(l, &waypoints, &labels)?;
         lines.push(format!(
-            "check: {} configurations and {} segments are collision-free (resolution {})",
-            waypoints.len(),
-            waypoints.len() - 1,
+            "check: {} and {} are collision-free (resolution {})",
+            crate::output::count(waypoints.len() as u32, "configuration"),
+            crate::output::count((waypoints.len() - 1) as u32, "segment"),
             emit::num(l.checkers.space().resolution())
         ));
     }
@@ -1142,8 +1142,8 @@ fn path(a: PathArgs) -> CliResult {
         lines.push("check: the blended motion is collision-free too".into());
     }
     let mut summary = format!(
-        "path: {} waypoints, {}, length {}, duration {} s",
-        waypoints.len(),
+        "path: {}, {}, length {}, duration {} s",
+        crate::output::count(waypoints.len() as u32, "waypoint"),
         joints_word(dof),
         num(length),
         num(timed.duration())

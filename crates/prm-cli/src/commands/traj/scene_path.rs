@@ -300,8 +300,9 @@ fn steps(d: f64, step: f64) -> usize {
 /// consecutive ones (the scene's local planner), in path order.
 ///
 /// # Errors
-/// Exit 1 naming the first configuration outside the bounds, the first configuration in
-/// collision, or the first colliding segment with the obstacle it hits (found with
+/// Exit 2 (bad input, as a start or goal outside the bounds is for `plan`) naming the first
+/// configuration outside the bounds; exit 1 naming the first configuration in collision, or
+/// the first colliding segment with the obstacle it hits (found with
 /// `first_collision` on points sampled along the segment when the local planner only says
 /// invalid).
 pub fn check_path(loaded: &LoadedScene, configs: &[Vec<f64>], labels: &[Label]) -> CliResult {
@@ -315,7 +316,7 @@ pub fn check_path(loaded: &LoadedScene, configs: &[Vec<f64>], labels: &[Label]) 
     for (q, label) in configs.iter().zip(labels) {
         for (j, (v, b)) in q.iter().zip(&bounds).enumerate() {
             if !(b[0]..=b[1]).contains(v) {
-                return Err(CliError::no_answer(format!(
+                return Err(CliError::input(format!(
                     "{} is outside the scene's bounds: {word} {} is {v}, not in [{}, {}]",
                     label.long(),
                     j + 1,
