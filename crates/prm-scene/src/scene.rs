@@ -67,8 +67,13 @@ pub struct PlannerSection {
     /// Sample budget for building plus enhancement.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_samples: Option<u64>,
-    /// Time budget in seconds.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Time budget in seconds (infinite: no limit; JSON, which has no infinity, writes it
+    /// `"inf"`).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "timeout_value"
+    )]
     pub timeout: Option<f64>,
     /// Connection strategy.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -615,7 +620,33 @@ impl Scene {
     /// # Errors
     /// Never in practice (serde_json's error type is kept for form).
     pub fn to_json_string(&self) -> Result<String, serde_json::Error> {
-        serde_json::to_string_pretty(&self.to_raw())
+        let mut value = serde_json::to_value(self.to_raw())?;
+        // (serde_json writes an infinite timeout as null, which reads back as none)
+        if self.planner.timeout == Some(f64::INFINITY) {
+            value["planner"]["timeout"] = serde_json::Value::from("inf");
+        }
+        serde_json::to_string_pretty(&value)
+    }
+}
+
+/// A `timeout` value: a number, or (for JSON, which has no infinity) the string `"inf"` or
+/// `"infinity"` for no limit.
+fn timeout_value<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Value {
+        Number(f64),
+        Text(String),
+    }
+    match Option::<Value>::deserialize(d)? {
+        None => Ok(None),
+        Some(Value::Number(x)) => Ok(Some(x)),
+        Some(Value::Text(t)) if ["inf", "infinity"].contains(&t.to_ascii_lowercase().as_str()) => {
+            Ok(Some(f64::INFINITY))
+        }
+        Some(Value::Text(t)) => Err(serde::de::Error::custom(format!(
+            "planner.timeout is the string {t:?}: give a number of seconds, or \"inf\" for no limit"
+        ))),
     }
 }
 

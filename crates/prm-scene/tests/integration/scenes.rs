@@ -43,6 +43,37 @@ fn shipped_scenes_round_trip_through_toml_and_json() {
     }
 }
 
+/// JSON has no infinity: a timeout of no limit is written and read as `"inf"` (serde_json
+/// would write null, which reads back as no timeout given); other strings are refused.
+#[test]
+fn an_infinite_timeout_round_trips_through_json() {
+    let toml = "[robot]\nkind = \"point\"\nbounds = [[0, 1], [0, 1]]\n[planner]\ntimeout = inf\n";
+    let scene = Scene::from_toml_str(toml, "t.toml").unwrap();
+    assert_eq!(scene.planner().timeout, Some(f64::INFINITY));
+    let json = scene.to_json_string().unwrap();
+    assert!(json.contains("\"timeout\": \"inf\""), "{json}");
+    assert_eq!(Scene::from_json_str(&json, "t.json").unwrap(), scene);
+    let text = |t: &str| {
+        format!(
+            r#"{{"robot":{{"kind":"point","bounds":[[0,1],[0,1]]}},"planner":{{"timeout":{t}}}}}"#
+        )
+    };
+    for (t, want) in [
+        ("\"Infinity\"", Some(f64::INFINITY)),
+        ("2.5", Some(2.5)),
+        ("null", None),
+    ] {
+        let s = Scene::from_json_str(&text(t), "t.json").unwrap();
+        assert_eq!(s.planner().timeout, want, "{t}");
+    }
+    let e = Scene::from_json_str(&text("\"soon\""), "t.json").unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("planner.timeout is the string \"soon\""),
+        "{e}"
+    );
+}
+
 #[test]
 fn json_files_load_by_extension() {
     let scene = scene("narrow-passage.toml");
