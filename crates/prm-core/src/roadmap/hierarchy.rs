@@ -17,8 +17,8 @@
 //!   contracted` goes next (Geisberger et al.'s edge difference and deleted neighbours), kept
 //!   in a heap with lazy updates (a popped node's priority is recomputed and it is put back
 //!   if it is no longer the smallest); ties by node id. Contraction runs on search ids (a
-//!   node's neighbours lie near it in memory: 5-10 % faster than on node ids), but lists
-//!   arcs and breaks every tie by node id, so the hierarchy depends only on the graph and its
+//!   node's neighbours lie near it in memory: `prm bench --query-index` 2-6 % faster than on
+//!   node ids on the 2-D scenes), but lists arcs and breaks every tie by node id, so the hierarchy depends only on the graph and its
 //!   weights (not on the search numbering).
 //! - Witness searches: a shortcut `u`-`w` is skipped when a bounded Dijkstra search from `u`
 //!   that avoids `v` finds a path no longer than the one through `v`. The search settles at
