@@ -272,6 +272,20 @@ pub enum RoadmapPartsError {
         /// Entries needed (or none).
         expected: usize,
     },
+    /// An edge that is not [`EdgeState::Invalid`](crate::EdgeState::Invalid) joins an invalid
+    /// node (every edge at an invalid node is invalid, as revalidation leaves them, so that
+    /// no query passes through a node in collision).
+    #[error(
+        "edge {edge} is {state} but joins node {node}, which is invalid: every edge at an invalid node must be invalid"
+    )]
+    EdgeAtInvalidNode {
+        /// Index of the edge.
+        edge: usize,
+        /// The invalid node it joins.
+        node: u32,
+        /// The edge's state (`"valid"` or `"unchecked"`).
+        state: &'static str,
+    },
 }
 
 /// Which end of a query is at fault.

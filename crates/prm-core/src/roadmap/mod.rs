@@ -1028,6 +1028,27 @@ impl Roadmap {
         } else {
             parts.node_states
         };
+        let invalid = |v: u32| node_states.get(v as usize) == Some(&NodeState::Invalid);
+        if let Some((edge, node, state)) = parts
+            .edges
+            .iter()
+            .zip(&edge_states)
+            .enumerate()
+            .filter(|(_, (_, s))| **s != EdgeState::Invalid)
+            .find_map(|(i, (&(a, b, _), s))| {
+                let state = if *s == EdgeState::Valid {
+                    "valid"
+                } else {
+                    "unchecked"
+                };
+                [a, b]
+                    .into_iter()
+                    .find(|&v| invalid(v))
+                    .map(|v| (i, v, state))
+            })
+        {
+            return Err(RoadmapPartsError::EdgeAtInvalidNode { edge, node, state });
+        }
         let key_metric = KeyMetric::new(parts.options.metric, parts.key_group);
         // three independent rebuilds (in parallel with rayon): the neighbour index, built at
         // once from all keys; whether the weights are the metric lengths of the keys; the

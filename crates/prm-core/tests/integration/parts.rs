@@ -79,6 +79,30 @@ fn bad_parts_are_errors() {
         Roadmap::from_parts(p),
         Err(RoadmapPartsError::NonFiniteNode { node: 1 })
     ));
+    // an edge that is not invalid at an invalid node (a query would pass through it)
+    let mut p = good.clone();
+    let (a, _, _) = p.edges[0];
+    p.node_states = vec![NodeState::Valid; 10];
+    p.node_states[a as usize] = NodeState::Invalid;
+    let e = Roadmap::from_parts(p.clone()).unwrap_err();
+    assert!(
+        matches!(e, RoadmapPartsError::EdgeAtInvalidNode { node, state: "valid", .. } if node == a),
+        "{e}"
+    );
+    // with every edge there invalid (as revalidation leaves them) it is accepted
+    p.edge_states = p
+        .edges
+        .iter()
+        .map(|&(x, y, _)| {
+            if x == a || y == a {
+                EdgeState::Invalid
+            } else {
+                EdgeState::Valid
+            }
+        })
+        .collect();
+    let r = Roadmap::from_parts(p).unwrap();
+    assert_eq!(r.node_state(NodeId(a)), Some(NodeState::Invalid));
     let mut p = good;
     p.dof = 0;
     assert!(matches!(
