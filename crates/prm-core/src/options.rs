@@ -607,6 +607,43 @@ pub(crate) mod serde_repr {
         Bridge,
     }
 
+    /// A number of seconds that may be infinite: a number, or the string `"inf"` (also read:
+    /// `"infinity"`, any case) for infinity, which JSON cannot hold.
+    pub(crate) mod seconds {
+        use serde::{Deserialize, Deserializer, Serializer};
+
+        pub(crate) fn serialize<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+            match v {
+                Some(x) if *x == f64::INFINITY => s.serialize_str("inf"),
+                Some(x) => s.serialize_f64(*x),
+                None => s.serialize_none(),
+            }
+        }
+
+        pub(crate) fn deserialize<'de, D: Deserializer<'de>>(
+            d: D,
+        ) -> Result<Option<f64>, D::Error> {
+            #[derive(Deserialize)]
+            #[serde(untagged)]
+            enum Value {
+                Number(f64),
+                Text(String),
+            }
+            match Option::<Value>::deserialize(d)? {
+                None => Ok(None),
+                Some(Value::Number(x)) => Ok(Some(x)),
+                Some(Value::Text(t))
+                    if ["inf", "infinity"].contains(&t.to_ascii_lowercase().as_str()) =>
+                {
+                    Ok(Some(f64::INFINITY))
+                }
+                Some(Value::Text(t)) => Err(serde::de::Error::custom(format!(
+                    "timeout is the string {t:?}: give a number of seconds, or \"inf\" for no limit"
+                ))),
+            }
+        }
+    }
+
     macro_rules! roadmap_fields {
         ($(#[$m:meta])* pub struct $name:ident { $($extra:tt)* }) => {
             $(#[$m])*
@@ -650,7 +687,9 @@ pub(crate) mod serde_repr {
         pub struct PlanTable {
             #[serde(skip_serializing_if = "Option::is_none")]
             pub max_samples: Option<u64>,
-            #[serde(skip_serializing_if = "Option::is_none")]
+            /// Seconds; no limit is infinite, written `"inf"` (JSON has no infinity, and
+            /// serde_json would write null, which reads back as the default).
+            #[serde(skip_serializing_if = "Option::is_none", with = "seconds")]
             pub timeout: Option<f64>,
             #[serde(skip_serializing_if = "Option::is_none")]
             pub resolution: Option<f64>,
@@ -926,5 +965,22 @@ mod tests {
             serde_json::from_str(r#"{"connection": "k-star", "sampler": "bridge"}"#).unwrap();
         assert_eq!(r.connection, Connection::KStar);
         assert_eq!(r.sampler, SamplerKind::Bridge { sigma: None });
+    }
+
+    /// No time limit survives JSON, which has no infinity (it came back as the default 10 s);
+    /// a limit written `"inf"` or `"Infinity"` reads as none too.
+    #[test]
+    fn no_timeout_round_trips() {
+        let o = PlanOptions::default().with_timeout(None);
+        let json = serde_json::to_string(&o).unwrap();
+        assert!(json.contains(r#""timeout":"inf""#), "{json}");
+        let back: PlanOptions = serde_json::from_str(&json).unwrap();
+        assert_eq!(back.timeout, None);
+        for text in [r#"{"timeout": "Infinity"}"#, r#"{"timeout": "inf"}"#] {
+            let o: PlanOptions = serde_json::from_str(text).unwrap();
+            assert_eq!(o.timeout, None, "{text}");
+        }
+        let e = serde_json::from_str::<PlanOptions>(r#"{"timeout": "soon"}"#).unwrap_err();
+        assert!(e.to_string().contains("timeout is the string"), "{e}");
     }
 }
