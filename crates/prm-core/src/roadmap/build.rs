@@ -71,7 +71,9 @@ pub struct GrowReport {
 /// nearest among all nodes; later rounds connect their nodes to the nodes before them, and
 /// the early nodes keep the neighbours they had, so the graph has more edges than one
 /// round's). A first round, whose time cannot be estimated, is started whatever the
-/// deadline, and the deadline ends its connection like any other's.
+/// deadline, and the deadline ends its drawing and its connection like any other's (under
+/// a deadline already past, it draws nothing: the roadmap stays empty, stopped by
+/// [`StopReason::Timeout`]).
 pub(crate) const FIRST_ROUND: usize = 1024;
 
 /// The share of the time left before a deadline that the next round of a
