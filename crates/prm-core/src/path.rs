@@ -42,7 +42,7 @@ impl TryFrom<RawPath> for Path {
         let (dof, n) = (raw.dof, raw.points.len());
         Path::from_flat(dof, raw.points).ok_or_else(|| {
             format!(
-                "a path needs dof >= 1 and a non-empty list of points, a multiple of dof long (dof {dof}, {n} values)"
+                "a path needs dof >= 1 and a non-empty list of finite points, a multiple of dof long (dof {dof}, {n} values)"
             )
         })
     }
@@ -50,15 +50,21 @@ impl TryFrom<RawPath> for Path {
 
 impl Path {
     /// A path from flat waypoints (`dof` values each). `None` when `dof` is 0, the list is not
-    /// a multiple of `dof` or it is empty.
+    /// a multiple of `dof`, it is empty, or a value is not finite (a path's length and every
+    /// motion along it must be numbers).
     pub fn from_flat(dof: usize, points: Vec<f64>) -> Option<Self> {
-        if dof == 0 || points.is_empty() || !points.len().is_multiple_of(dof) {
+        if dof == 0
+            || points.is_empty()
+            || !points.len().is_multiple_of(dof)
+            || points.iter().any(|x| !x.is_finite())
+        {
             return None;
         }
         Some(Self { dof, points })
     }
 
-    /// A path through `waypoints`. `None` when there are none, or their lengths differ or are 0.
+    /// A path through `waypoints`. `None` when there are none, their lengths differ or are 0,
+    /// or a value is not finite.
     pub fn from_configs<Q: AsRef<[f64]>>(waypoints: &[Q]) -> Option<Self> {
         let dof = waypoints.first()?.as_ref().len();
         let mut points = Vec::with_capacity(dof * waypoints.len());
@@ -234,6 +240,11 @@ mod tests {
         assert!(Path::from_flat(0, vec![]).is_none());
         assert!(Path::from_configs::<[f64; 2]>(&[]).is_none());
         assert!(Path::from_configs(&[vec![1.0], vec![1.0, 2.0]]).is_none());
+        // (a NaN waypoint went through smoothing with a length of NaN)
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            assert!(Path::from_configs(&[[1.0, 1.0], [bad, 2.0]]).is_none());
+            assert!(Path::from_flat(1, vec![bad]).is_none());
+        }
     }
 
     #[test]

@@ -44,7 +44,9 @@ pub struct SmoothReport {
 ///
 /// The result is never longer than the input (every change is a strict shortcut, re-measured
 /// before it is kept) and has the same endpoints. The random choices come from
-/// `options.seed`. Invalid options are clamped to their nearest valid value.
+/// `options.seed`. Invalid options are clamped to their nearest valid value. A path of fewer
+/// than three waypoints, or of another dimension than the context's space (which no query of
+/// it returns), is returned as it is, with no step made (`steps` and `motion_checks` 0).
 ///
 /// # Complexity
 /// `O(max_steps)` local-planner calls; each step is `O(m)` in the number of waypoints.
