@@ -299,6 +299,8 @@ pub struct RoadmapFile {
     pub load_time: Duration,
     /// The caches of the file that loading left out (damaged, or not made for its roadmap).
     pub ignored: Vec<prm_core::IgnoredCache>,
+    /// Whether the file held a query index that loading kept.
+    pub had_index: bool,
 }
 
 impl RoadmapFile {
@@ -307,8 +309,14 @@ impl RoadmapFile {
     /// first query computes them again.
     pub fn warn_ignored(&self, json: bool) {
         for cache in &self.ignored {
+            let again = match cache {
+                prm_core::IgnoredCache::QueryIndex => {
+                    "queries use A* with landmarks (give --index to make a new one)"
+                }
+                _ => "it is made again when the first query needs it",
+            };
             let note = format!(
-                "{}: the saved {cache} is damaged or was not made for this roadmap; it was left out and is made again when needed",
+                "{}: the saved {cache} is damaged or was not made for this roadmap; it was left out, and {again}",
                 self.origin
             );
             if json {
@@ -382,6 +390,10 @@ pub fn load_roadmap_file(path: &Path) -> CliResult<RoadmapFile> {
         edge_check,
         origin,
         load_time,
+        had_index: matches!(
+            loaded.info.query_index,
+            Some(prm_core::SavedIndex::Made { .. })
+        ),
         ignored: loaded.ignored,
     })
 }

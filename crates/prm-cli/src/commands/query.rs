@@ -384,6 +384,14 @@ pub fn run(args: QueryArgs) -> CliResult {
     if let (Some(decision), false) = (&index, args.json) {
         outln!("{}", job::index_sentence(decision));
     }
+    // a saved index that the revalidation made stale (edges changed): said, not left to be
+    // found out
+    let index_stale = ready.file.had_index && index.is_none();
+    if index_stale && !args.json {
+        outln!(
+            "index      the saved index no longer fits the revalidated edges; queries use A* with landmarks (give --index to make a new one)"
+        );
+    }
     let mut answers = Vec::with_capacity(queries.len());
     let roadmap = &mut ready.file.roadmap;
     let checkers = &ready.scene.checkers;
@@ -426,11 +434,11 @@ pub fn run(args: QueryArgs) -> CliResult {
         ""
     };
     let saved_path = saved.map(|_| args.roadmap.display().to_string());
-    // an index made here that the queries made stale (a lazy roadmap's edges checked) is
-    // not in the file: said, not left to be found out
-    let index_dropped = saved.is_some()
-        && matches!(&index, Some((Ok(_), Some(_))))
-        && ready.file.roadmap.query_index_decision().is_none();
+    // an index (made here or saved) that the queries made stale (a lazy roadmap's edges
+    // checked) is no longer searched, nor saved: said, not left to be found out
+    let index_dropped = index_stale
+        || (matches!(&index, Some((Ok(_), _)))
+            && ready.file.roadmap.query_index_decision().is_none());
     let mut invalid: Vec<(usize, String)> = Vec::new();
     for (i, (r, q)) in results.into_iter().zip(&queries).enumerate() {
         let a = match r {
@@ -453,6 +461,7 @@ pub fn run(args: QueryArgs) -> CliResult {
             let mut v = answer_json(&a, &ready, batch.then_some(i + 1));
             if !batch {
                 v["saved"] = json!(saved_path);
+                v["index_dropped"] = json!(index_dropped);
             }
             outln!("{v}");
         } else if batch {
@@ -509,9 +518,15 @@ pub fn run(args: QueryArgs) -> CliResult {
             );
         }
     }
+    let dropped_by_queries = index_dropped && !index_stale;
+    if dropped_by_queries && !args.json {
+        outln!(
+            "index      dropped: the edges these queries checked (a lazy roadmap) made it stale; the queries after the first check used A* with landmarks"
+        );
+    }
     if let (Some(bytes), false) = (saved, args.json) {
         let dropped = if index_dropped {
-            "; without the query index, which the edges these queries checked made stale"
+            "; without the query index, which no longer fits its edges"
         } else {
             ""
         };

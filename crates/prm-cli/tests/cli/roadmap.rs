@@ -1301,12 +1301,50 @@ fn query_save_leaves_the_file_alone_when_a_query_cannot_be_asked() {
         ],
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
     assert!(
-        stdout(&o)
-            .contains("without the query index, which the edges these queries checked made stale"),
-        "{}",
-        stdout(&o)
+        out.contains("without the query index, which no longer fits its edges")
+            && out.contains("index      dropped: the edges these queries checked"),
+        "{out}"
     );
     let info = stdout(&prm(&["info", &s(&lazy)]));
     assert!(info.contains("index      none"), "{info}");
+    // the same with the index saved by build: loaded, then dropped (it said loaded and not
+    // dropped before)
+    let lazy = build(
+        &dir,
+        "scenes/maze.toml",
+        "lzi.roadmap",
+        &["--samples", "2000", "--lazy", "--index"],
+    );
+    let o = query(
+        &lazy,
+        &[
+            "--queries",
+            "scenes/maze-queries.csv",
+            "--save",
+            "--no-smooth",
+            "--json",
+        ],
+    );
+    let summary = json_of(stderr(&o).trim());
+    assert_eq!(summary["index_loaded"], true, "{summary}");
+    assert_eq!(summary["index_dropped"], true, "{summary}");
+    // a revalidation that changes edges leaves a saved index out, and says so
+    let indexed = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "npi.roadmap",
+        &["--samples", "300", "--index"],
+    );
+    let moved = dir.path().join("moved.toml");
+    let text = std::fs::read_to_string(root().join("scenes/narrow-passage.toml")).unwrap();
+    std::fs::write(&moved, text.replace("min = [4.9, 0.0]", "min = [4.7, 0.0]")).unwrap();
+    assert_ne!(std::fs::read_to_string(&moved).unwrap(), text);
+    let o = query(&indexed, &["--scene", &s(&moved), "--no-smooth"]);
+    assert!(
+        stdout(&o).contains("the saved index no longer fits the revalidated edges"),
+        "{}",
+        stdout(&o)
+    );
 }
