@@ -138,6 +138,15 @@ pub fn check_output(flag: &str, path: &Path) -> CliResult {
             path.display()
         )));
     }
+    // (the atomic write refuses it too, but after the work)
+    if let Err(e) = std::fs::OpenOptions::new().write(true).open(path)
+        && e.kind() == std::io::ErrorKind::PermissionDenied
+    {
+        return Err(CliError::input(format!(
+            "{flag} {}: it is write-protected (this user may not write it), so it is not replaced",
+            path.display()
+        )));
+    }
     // a file can be made in the folder (as the atomic write will, next to the output): a
     // folder without write permission, or one like /proc, is found before the work
     let probe = dir.join(format!(".prm-check-{}", std::process::id()));

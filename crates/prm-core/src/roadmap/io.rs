@@ -281,6 +281,10 @@ pub enum SaveRoadmapError {
     /// replacing it with a file is not what anyone means.
     #[error("it exists and is not a regular file")]
     NotAFile,
+    /// The file exists and this user may not write it (a rename would replace it all the
+    /// same, as its folder is writable, and give it to this user; `cp` refuses too).
+    #[error("it is write-protected (this user may not write it), so it is not replaced")]
+    WriteProtected,
 }
 
 /// What a roadmap file holds, as far as its header, table and small sections tell (see
@@ -1118,11 +1122,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SaveRoadmapError> {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => std::path::PathBuf::from("."),
     };
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
+    // a file this user may not write is not replaced behind its back
+    if let Err(e) = std::fs::OpenOptions::new().write(true).open(path)
+        && e.kind() == std::io::ErrorKind::PermissionDenied
+    {
+        return Err(SaveRoadmapError::WriteProtected);
+    }
+    let name = name.to_string_lossy();
+    let stem = temp_stem(&name);
+    let tmp = dir.join(format!(".{stem}.{}.tmp", std::process::id()));
     // a file replaced keeps its permissions (the new one would otherwise get the defaults)
     let keep = std::fs::metadata(path).ok().map(|m| m.permissions());
     let result = (|| -> std::io::Result<()> {
@@ -1143,12 +1151,31 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SaveRoadmapError> {
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     } else {
-        remove_stale_temps(&dir, &name.to_string_lossy());
+        remove_stale_temps(&dir, stem);
     }
     Ok(result?)
 }
 
-/// Removes the temporary files `.NAME.PID.tmp` in `dir` that writes of `NAME` by processes
+/// The part of a temporary file's name `.STEM.PID.tmp` that comes from the target's name: all
+/// of it, or its first [`TEMP_STEM`] bytes for a long name, so that the temporary name stays
+/// within the 255 bytes file systems allow (a legal 248-byte name failed after the work).
+fn temp_stem(name: &str) -> &str {
+    if name.len() <= TEMP_STEM {
+        return name;
+    }
+    let mut end = TEMP_STEM;
+    while !name.is_char_boundary(end) {
+        end -= 1;
+    }
+    &name[..end]
+}
+
+/// Bytes of a target's name kept in its temporary file's name (with the dot, the process id
+/// of up to 20 digits and `.tmp`: at most 227 bytes).
+const TEMP_STEM: usize = 200;
+
+/// Removes the temporary files `.NAME.PID.tmp` in `dir` (`NAME` a [`temp_stem`]) that writes
+/// of `NAME` by processes
 /// no longer running left behind (a write killed between creating and renaming its file):
 /// only where the system lists its processes in `/proc`, and never a file of a running
 /// process (another write of the same file may be under way). Errors are ignored: the file
@@ -1642,6 +1669,43 @@ mod tests {
         assert_eq!(std::fs::read(dir.join("x.roadmap")).unwrap(), b"whole");
         assert!(!dead.exists());
         assert!(running.exists() && other.exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A name too long for `.NAME.PID.tmp` (248 bytes, legal) is written all the same, and
+    /// its stale temporary files are found by the same shortened name.
+    #[test]
+    fn long_names_are_written() {
+        let dir = std::env::temp_dir().join(format!("prm-io-long-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let name = format!("{}.roadmap", "é".repeat(120));
+        assert!(name.len() > 240 && name.len() <= 255);
+        write_atomic(&dir.join(&name), b"whole").unwrap();
+        assert_eq!(std::fs::read(dir.join(&name)).unwrap(), b"whole");
+        assert!(temp_stem(&name).len() <= TEMP_STEM && name.starts_with(temp_stem(&name)));
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A file this user may not write is not replaced (a rename would have, as the folder
+    /// is writable). Checked only where the user is not privileged (root writes any file).
+    #[cfg(unix)]
+    #[test]
+    fn write_protected_files_are_not_replaced() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = std::env::temp_dir().join(format!("prm-io-ro-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("r.bin");
+        std::fs::write(&f, b"old").unwrap();
+        std::fs::set_permissions(&f, std::fs::Permissions::from_mode(0o444)).unwrap();
+        let privileged = std::fs::OpenOptions::new().write(true).open(&f).is_ok();
+        let r = write_atomic(&f, b"new");
+        if privileged {
+            assert!(r.is_ok());
+        } else {
+            assert!(matches!(r, Err(SaveRoadmapError::WriteProtected)), "{r:?}");
+            assert_eq!(std::fs::read(&f).unwrap(), b"old");
+        }
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
