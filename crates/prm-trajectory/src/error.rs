@@ -363,7 +363,9 @@ impl TrajectoryError {
 /// [`TrajectoryError::Precision`] with the end it would reach), position and velocity
 /// continuous at every break ([`TrajectoryError::Discontinuity`]), and the end met
 /// ([`meets_end`]), both to 1e-9 relative to the positions (`q_scale`) and velocities
-/// (`v_scale`) involved, each at least 1. Laws built from values too far apart in magnitude
+/// (`v_scale`) involved, each at least 1 (a jump at a break may also be as large as what the
+/// law's own velocity and acceleration give over two steps of `f64` at the break's time: a
+/// break rounded to that time, at t = 1.7e9 say, moves by up to one). Laws built from values too far apart in magnitude
 /// (a velocity whose square overflows, a blend duration that underflows) fail it.
 pub(crate) fn sound(
     law: &crate::Piecewise,
@@ -407,10 +409,18 @@ pub(crate) fn sound(
         }
     }
     for w in law.pieces().windows(2) {
-        let [q0, v0, ..] = eval(&w[0].coefficients, w[0].duration);
-        let [q1, v1, ..] = eval(&w[1].coefficients, 0.0);
+        let [q0, v0, a0, _] = eval(&w[0].coefficients, w[0].duration);
+        let [q1, v1, a1, _] = eval(&w[1].coefficients, 0.0);
         let (dq, dv) = ((q1 - q0).abs(), (v1 - v0).abs());
-        if !(dq <= qtol && dv <= vtol) {
+        // a break is an absolute time, rounded to the resolution of `f64` there (`tick`,
+        // 2.4e-7 s at t = 1.7e9): pieces that meet at the exact break time meet at the
+        // rounded one within what the law's velocity and acceleration on either side give
+        // over a step of the time, which no sample can tell apart from continuity; refused
+        // only beyond that (below 1e-9 of the values whenever the times are small)
+        let t = w[1].start;
+        let tick = (t.next_up() - t).max(t - t.next_down());
+        let (speed, accel) = (v0.abs().max(v1.abs()), a0.abs().max(a1.abs()));
+        if !(dq <= qtol.max(2.0 * speed * tick) && dv <= vtol.max(2.0 * accel * tick)) {
             return Err(TrajectoryError::Discontinuity {
                 time: w[1].start,
                 position_jump: dq,
@@ -516,6 +526,39 @@ mod tests {
                 tf: f64::MAX
             })
         );
+    }
+
+    /// A jump at a break is judged against what the law does over the rounding of the
+    /// break's time: a law whose breaks moved by a step of `f64` at t = 1.7e9 is sound, one
+    /// that jumps by more is still refused, and so is the same jump at small times.
+    #[test]
+    fn jumps_at_breaks_are_judged_against_the_time_resolution() {
+        use crate::piecewise::Piecewise;
+        let law = |t0: f64, jump: f64| {
+            // 0 -> 1 at speed 1 over [t0, t0 + 1], then holding; the hold starts `jump` off
+            let (b, tf) = (t0 + 1.0, t0 + 2.0);
+            Piecewise::from_spans(vec![
+                (t0, b, vec![0.0, 1.0]),
+                (b, tf, vec![1.0 + jump, 1.0]),
+            ])
+        };
+        for (t0, jump, ok) in [
+            (1.7e9, 6e-8, true),
+            (1.7e9, 2e-7, true),
+            (1.7e9, 1e-6, false),
+            (1.7e9, 1e-3, false),
+            (0.0, 6e-8, false),
+            (0.0, 5e-10, true),
+        ] {
+            let r = sound(&law(t0, jump), (2.0 + jump, 1.0), (2.0, 1.0));
+            assert_eq!(r.is_ok(), ok, "t0 {t0}, jump {jump}: {r:?}");
+            if !ok {
+                assert!(
+                    matches!(r, Err(TrajectoryError::Discontinuity { .. })),
+                    "{r:?}"
+                );
+            }
+        }
     }
 
     /// Extreme values are written compactly, never with hundreds of digits.

@@ -105,8 +105,9 @@ impl Lspb {
         let disc = (d * d - 4.0 * h.abs() / a).max(0.0);
         let tb = (2.0 * h.abs() / a / (d + disc.sqrt())).min(0.5 * d);
         let v = h.abs() / (d - tb);
-        // the blends never accelerate harder than asked, even by a rounding error
-        Lspb::build(q0, qf, t0, tf, tb, v, (v / tb).min(a))
+        // the blends never accelerate harder than asked (`build` takes the least of `a` and
+        // the cruise speed over each blend), even by a rounding error
+        Lspb::build(q0, qf, t0, tf, tb, v, a)
     }
 
     fn constant(q0: f64, t0: f64, tf: f64) -> Self {
@@ -120,9 +121,16 @@ impl Lspb {
         }
     }
 
-    /// The law with blends of duration `tb` and acceleration magnitude `a` around a cruise
-    /// at speed `v`, with exact break times `t0 + tb`, `tf - tb` and end `(tf, qf)`, checked to
-    /// be finite, continuous and to arrive (see [`sound`]).
+    /// The law with blends of duration `tb` and acceleration magnitude (at most) `a` around a
+    /// cruise at speed `v`, ending exactly at `(tf, qf)`, checked to be finite, continuous and
+    /// to arrive (see [`sound`]).
+    ///
+    /// The break times `t0 + tb` and `tf - tb` are absolute times, rounded to the resolution
+    /// of `f64` there (2.4e-7 s at t = 1.7e9): each blend is the exact parabola of its end at
+    /// rest (from `(t0, q0)`, to `(tf, qf)`) over its rounded duration `d`, with the
+    /// acceleration `min(a, v / d)` (never above `a`, and never faster than `v`), and the
+    /// cruise is the exact line of the ideal law. Where a rounded break moved, the pieces
+    /// meet within what the law's velocity and acceleration give over that rounding.
     fn build(
         q0: f64,
         qf: f64,
@@ -132,20 +140,29 @@ impl Lspb {
         v: f64,
         a: f64,
     ) -> Result<Self, TrajectoryError> {
-        let s = (qf - q0).signum();
-        let (b1, b2) = (t0 + tb, tf - tb);
-        let b2 = b2.max(b1);
-        let law = Piecewise::from_spans(vec![
-            (t0, b1, vec![q0, 0.0, 0.5 * s * a]),
-            (b1, b2, vec![q0 + 0.5 * s * v * tb, s * v]),
-            (b2, tf, vec![qf - 0.5 * s * v * tb, s * v, -0.5 * s * a]),
-        ]);
         if !(tb > 0.0 && a.is_finite() && v.is_finite()) {
             return Err(TrajectoryError::NonFinite {
                 field: "coefficient",
                 value: if a.is_finite() { v } else { a },
             });
         }
+        let s = (qf - q0).signum();
+        // (each blend lasts at least one step of the time, so that the law starts and ends
+        // at rest even where tb is below the resolution of t0)
+        let b1 = (t0 + tb).min(tf.next_down()).max(t0.next_up());
+        let b2 = (tf - tb).min(tf.next_down()).max(b1);
+        let (d1, d3) = (b1 - t0, tf - b2);
+        let (a1, a3) = (a.min(v / d1), a.min(v / d3));
+        let law = Piecewise::from_spans(vec![
+            (t0, b1, vec![q0, 0.0, 0.5 * s * a1]),
+            // the line through (t0 + tb, q0 + v tb / 2), at b1
+            (b1, b2, vec![q0 + s * v * (d1 - 0.5 * tb), s * v]),
+            (
+                b2,
+                tf,
+                vec![qf - 0.5 * s * a3 * d3 * d3, s * a3 * d3, -0.5 * s * a3],
+            ),
+        ]);
         sound(&law, (qf, 0.0), (q0.abs().max(qf.abs()), v))?;
         Ok(Lspb {
             t0,
@@ -167,7 +184,8 @@ impl Lspb {
         self.velocity
     }
 
-    /// Blend acceleration magnitude `α = |V| / tb`.
+    /// Blend acceleration magnitude `α = |V| / tb`: the one asked for by
+    /// [`Lspb::with_acceleration`], which the blends never exceed (and meet to rounding).
     pub fn acceleration(&self) -> f64 {
         self.acceleration
     }
@@ -291,6 +309,62 @@ mod tests {
             assert!(l.extrema().acceleration.abs_max() <= a, "{a}");
             let e = l.sample(tf);
             assert_eq!((e.position, e.velocity), (qf, 0.0));
+        }
+    }
+
+    /// Realistic absolute start times (seconds since 1970, say) round the break times
+    /// `t0 + tb` and `tf - tb` by up to 2.4e-7 s: the law is the same motion, meeting its ends
+    /// to 1e-9 and never faster or harder than asked (it used to be refused, "would jump by
+    /// 5.96e-8").
+    #[test]
+    fn large_start_times() {
+        for t0 in [0.0, 1e6, 1.7e9, 1e12] {
+            let tf = t0 + 2.0;
+            for (l, reference) in [
+                (
+                    Lspb::new(0.0, 1.0, t0, tf, 0.75),
+                    Lspb::new(0.0, 1.0, 0.0, 2.0, 0.75).unwrap(),
+                ),
+                (
+                    Lspb::with_acceleration(0.0, 1.0, t0, tf, 3.0),
+                    Lspb::with_acceleration(0.0, 1.0, 0.0, 2.0, 3.0).unwrap(),
+                ),
+            ] {
+                let l = l.unwrap_or_else(|e| panic!("t0 = {t0}: {e}"));
+                assert_eq!(
+                    (l.blend_time(), l.velocity(), l.acceleration()),
+                    (
+                        reference.blend_time(),
+                        reference.velocity(),
+                        reference.acceleration()
+                    )
+                );
+                assert_eq!((l.start_time(), l.end_time()), (t0, tf));
+                let (s, e) = (l.sample(t0), l.sample(tf));
+                assert!(
+                    s.position.abs() <= 1e-9 && s.velocity.abs() <= 1e-9,
+                    "{s:?}"
+                );
+                assert!((e.position - 1.0).abs() <= 1e-9 && e.velocity.abs() <= 1e-9);
+                let (v, a) = (l.velocity(), l.acceleration());
+                let x = l.extrema();
+                assert!(x.velocity.abs_max() <= v * (1.0 + 1e-12), "{t0}: {x:?}");
+                assert!(x.acceleration.abs_max() <= a, "{t0}: {x:?}");
+                assert!(x.position.min >= -1e-9 && x.position.max <= 1.0 + 1e-9);
+                let tick = tf.next_up() - tf;
+                for k in 0..=2000 {
+                    let t = t0 + 2.0 * f64::from(k) / 2000.0;
+                    let (got, want) = (l.sample(t), reference.sample(t - t0));
+                    assert!(got.velocity.abs() <= v * (1.0 + 1e-12), "{t}: {got:?}");
+                    assert!(got.acceleration.abs() <= a, "{t}: {got:?}");
+                    // the same motion, to what it does over a step of the time
+                    assert!(
+                        (got.position - want.position).abs() <= 1e-9 + 2.0 * v * tick,
+                        "{t}: {got:?} against {want:?}"
+                    );
+                    assert!((got.velocity - want.velocity).abs() <= 1e-9 + 2.0 * a * tick);
+                }
+            }
         }
     }
 

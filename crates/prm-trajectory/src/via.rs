@@ -766,7 +766,17 @@ impl ViaPoints {
             let (start, end) = (win[i].1, win[i + 1].0);
             spans.push((start, end.max(start), vec![line(i, start), v[i]]));
             let (bs, be) = win[i + 1];
-            spans.push((bs, be, vec![line(i, bs), v[i], 0.5 * blend_acc(i + 1)]));
+            let acc = blend_acc(i + 1);
+            if i + 1 == n {
+                // the last blend is the parabola that arrives at rest at (t_n, q_n): where
+                // its start moved by the rounding of t_n - tb_n (a large t_n), it meets the
+                // line within what the velocity gives over that rounding, and the law
+                // still arrives
+                let d = be - bs;
+                spans.push((bs, be, vec![q[n] + 0.5 * acc * d * d, -acc * d, 0.5 * acc]));
+            } else {
+                spans.push((bs, be, vec![line(i, bs), v[i], 0.5 * acc]));
+            }
         }
         let profile = Piecewise::from_spans(spans);
         let deviations = (1..n)
@@ -1077,6 +1087,50 @@ mod tests {
             );
             assert!(p.extrema().acceleration.abs_max() <= a);
             sound(p, (50.0, 0.0), (50.0, 30.0)).unwrap();
+        }
+    }
+
+    /// Realistic absolute times round the blend windows by up to a step of `f64` there: the
+    /// law still starts and ends at rest at the end points, never accelerates harder than
+    /// asked, and is the motion it is at t = 0 (it used to be refused at t0 = 1.7e9).
+    #[test]
+    fn lspb_at_large_start_times() {
+        let at = |t0: f64| {
+            ViaPoints::new(vec![t0, t0 + 1.0, t0 + 3.0], vec![0.0, 1.0, 0.5])
+                .unwrap()
+                .lspb(10.0)
+        };
+        let reference = at(0.0).unwrap();
+        let vmax = reference.profile().extrema().velocity.abs_max();
+        for t0 in [0.0, 1e6, 1.7e9, 1e12] {
+            let l = at(t0).unwrap_or_else(|e| panic!("t0 = {t0}: {e}"));
+            let p = l.profile();
+            assert_eq!((p.start_time(), p.end_time()), (t0, t0 + 3.0));
+            let (s, e) = (p.sample(t0), p.sample(t0 + 3.0));
+            assert!(
+                s.position.abs() <= 1e-9 && s.velocity.abs() <= 1e-9,
+                "{s:?}"
+            );
+            assert!((e.position - 0.5).abs() <= 1e-9 && e.velocity.abs() <= 1e-9);
+            let x = p.extrema();
+            assert!(x.acceleration.abs_max() <= 10.0, "{t0}: {x:?}");
+            let tick = (t0 + 3.0).next_up() - (t0 + 3.0);
+            assert!(
+                x.velocity.abs_max() <= vmax + 2e-9 + 20.0 * tick,
+                "{t0}: {x:?}"
+            );
+            for (d, r) in l.deviations().iter().zip(reference.deviations()) {
+                assert!((d - r).abs() <= 1e-9 + 2.0 * vmax * tick, "{d} against {r}");
+            }
+            for k in 0..=3000 {
+                let t = t0 + 3.0 * f64::from(k) / 3000.0;
+                let (got, want) = (p.sample(t), reference.profile().sample(t - t0));
+                assert!(got.acceleration.abs() <= 10.0, "{t}: {got:?}");
+                assert!(
+                    (got.position - want.position).abs() <= 1e-9 + 2.0 * vmax * tick,
+                    "{t}: {got:?} against {want:?}"
+                );
+            }
         }
     }
 
