@@ -45,11 +45,85 @@ pub struct Phase {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawBangBang"))]
 pub struct BangBang {
     t0: f64,
     phases: Vec<Phase>,
     peak_velocity: f64,
     law: Piecewise,
+}
+
+/// A [`BangBang`] as stored, checked when read (serde). The limits it was computed under
+/// are not stored, so it is rebuilt as the constructors build it from their phases: from its
+/// start and end (those of its law), `t0` and its phases, which must be finite, of
+/// durations of 0 or more and of accelerations of one magnitude (`amax`, or 0 in a
+/// cruise); the law must be exactly the stored one, and the peak velocity that of the law
+/// (to rounding).
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawBangBang {
+    t0: f64,
+    phases: Vec<Phase>,
+    peak_velocity: f64,
+    law: Piecewise,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawBangBang> for BangBang {
+    type Error = String;
+
+    fn try_from(raw: RawBangBang) -> Result<Self, String> {
+        let amax = raw
+            .phases
+            .iter()
+            .map(|p| p.acceleration.abs())
+            .fold(0.0, f64::max);
+        for (i, p) in raw.phases.iter().enumerate() {
+            let a = p.acceleration.abs();
+            if !(p.duration.is_finite() && p.duration >= 0.0 && a.is_finite())
+                || !(a == 0.0 || a == amax)
+            {
+                return Err(format!(
+                    "the stored bang-bang profile is invalid: phase {i} needs a finite duration of 0 or more and an acceleration of 0 or of the largest magnitude {}",
+                    crate::error::Num(amax)
+                ));
+            }
+        }
+        let start = raw.law.sample(raw.law.start_time());
+        let end = raw.law.sample(raw.law.end_time());
+        let peak = raw.peak_velocity;
+        let v = raw.law.extrema().velocity;
+        let law_peak = if peak >= 0.0 { v.max } else { v.min };
+        // (the constructors compute the peak in closed form, the law accumulates it)
+        let tol = 1e-9 * peak.abs();
+        if !(peak.is_finite() && (law_peak - peak).abs() <= tol && v.abs_max() <= peak.abs() + tol)
+        {
+            return Err(format!(
+                "the stored bang-bang profile is invalid: its peak velocity {} is not its law's, {}",
+                crate::error::Num(peak),
+                crate::error::Num(if v.max >= -v.min { v.max } else { v.min })
+            ));
+        }
+        let rebuilt = BangBang::reaching(
+            raw.t0,
+            (start.position, start.velocity),
+            (end.position, end.velocity),
+            raw.phases.clone(),
+            peak,
+        );
+        let stored = BangBang {
+            t0: raw.t0,
+            phases: raw.phases,
+            peak_velocity: peak,
+            law: raw.law,
+        };
+        crate::profile::as_rebuilt(
+            "bang-bang profile",
+            "start and end (its law's), t0 and phases",
+            stored,
+            rebuilt,
+        )
+    }
 }
 
 fn check_limits(limits: &Limits) -> Result<(), TrajectoryError> {
@@ -527,6 +601,78 @@ mod tests {
         let e = end(&b);
         assert!((e.position - 3.0).abs() < 1e-9 && (e.velocity + 0.5).abs() < 1e-12);
         assert!(BangBang::with_duration(0.0, 0.0, 3.0, 0.0, 0.0, 0.1, &l).is_err());
+    }
+
+    /// Serde input is checked as the constructors check their phases: a law, peak or
+    /// phases that disagree are errors naming the problem; a profile written reads back
+    /// equal.
+    #[cfg(feature = "serde")]
+    #[test]
+    fn stored_profiles_are_checked_when_read() {
+        let l = Limits::new(10.0, 2.0);
+        for b in [
+            BangBang::new(0.0, 40.0, 0.0, &Limits::acceleration(160.0)).unwrap(),
+            BangBang::new(0.0, -40.0, 0.0, &Limits::new(60.0, 160.0)).unwrap(),
+            BangBang::with_velocities(0.0, 2.0, 1.0, 0.0, 0.0, &Limits::new(10.0, 1.0)).unwrap(),
+            BangBang::with_velocities(0.0, 3.0, 10.0, 0.0, 0.0, &Limits::new(1.0, 1.0)).unwrap(),
+            BangBang::with_velocities(0.1, 0.3, 0.7, -0.2, 5.0, &Limits::new(1.0, 3.0)).unwrap(),
+            BangBang::with_duration(0.0, 0.5, 3.0, -0.5, 1.0, 7.0, &l).unwrap(),
+            BangBang::new(0.0, 1e200, 0.0, &Limits::new(1e190, 1e185)).unwrap(),
+            BangBang::new(0.0, 1.0, 1e12, &Limits::new(f64::INFINITY, 0.3)).unwrap(),
+            BangBang::new(2.0, 2.0, 0.0, &Limits::new(1.0, 1.0)).unwrap(),
+        ] {
+            let text = serde_json::to_string(&b).unwrap();
+            assert_eq!(
+                serde_json::from_str::<BangBang>(&text).unwrap(),
+                b,
+                "{text}"
+            );
+        }
+        let b = BangBang::new(0.0, 40.0, 0.0, &Limits::new(60.0, 160.0)).unwrap();
+        let text = serde_json::to_string(&b).unwrap();
+        for (from, to, says) in [
+            (r#""t0":0.0"#, r#""t0":1.0"#, "is not the one its start"),
+            (
+                r#""duration":0.375"#,
+                r#""duration":-0.375"#,
+                "phase 0 needs",
+            ),
+            (
+                r#""duration":0.375"#,
+                r#""duration":0.5"#,
+                "would end at q = 6.2",
+            ),
+            (
+                r#""coefficients":[11.25"#,
+                r#""coefficients":[11.5"#,
+                "is not the one",
+            ),
+            (
+                r#""acceleration":0.0"#,
+                r#""acceleration":1.0"#,
+                "phase 1 needs",
+            ),
+            (
+                r#""peak_velocity":60.0"#,
+                r#""peak_velocity":-1e300"#,
+                "peak velocity -1e300",
+            ),
+            (
+                r#""peak_velocity":60.0"#,
+                r#""peak_velocity":61.0"#,
+                "peak velocity 61",
+            ),
+        ] {
+            assert!(text.contains(from), "{text}");
+            let bad = text.replacen(from, to, 1);
+            let e = serde_json::from_str::<BangBang>(&bad)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.contains("the stored bang-bang") && e.contains(says),
+                "{bad}: {e}"
+            );
+        }
     }
 
     #[test]

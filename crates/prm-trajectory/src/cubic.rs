@@ -23,11 +23,48 @@ use crate::profile::Profile;
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawCubic"))]
 pub struct Cubic {
     t0: f64,
     tf: f64,
     coefficients: [f64; 4],
     law: Piecewise,
+}
+
+/// A [`Cubic`] as stored, checked when read (serde): rebuilt by [`Cubic::new`] from its
+/// `q0` and `v0` (its first two coefficients), its `qf` and `vf` (the end of its law), `t0`
+/// and `tf`, it must be exactly the stored one.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawCubic {
+    t0: f64,
+    tf: f64,
+    coefficients: [f64; 4],
+    law: Piecewise,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawCubic> for Cubic {
+    type Error = String;
+
+    fn try_from(raw: RawCubic) -> Result<Self, String> {
+        use crate::profile::Profile;
+        let end = raw.law.sample(raw.law.end_time());
+        let [q0, v0, ..] = raw.coefficients;
+        let rebuilt = Cubic::new(q0, v0, end.position, end.velocity, raw.t0, raw.tf);
+        let stored = Cubic {
+            t0: raw.t0,
+            tf: raw.tf,
+            coefficients: raw.coefficients,
+            law: raw.law,
+        };
+        crate::profile::as_rebuilt(
+            "cubic",
+            "start (first coefficients), end (law's end), t0 and tf",
+            stored,
+            rebuilt,
+        )
+    }
 }
 
 /// Coefficients (in local time) of the cubic Hermite segment `(q0, v0) → (qf, vf)` over `d`.
@@ -174,6 +211,47 @@ mod tests {
         let s = c.sample(1e9 + 2.0);
         assert!((s.position - 2.0).abs() < 1e-12);
         assert!((s.velocity + 0.5).abs() < 1e-12);
+    }
+
+    /// Serde input goes through `Cubic::new`: an interval it refuses, or coefficients and a
+    /// law that are not the cubic's, are errors naming the problem; a cubic written reads
+    /// back equal.
+    #[cfg(feature = "serde")]
+    #[test]
+    fn stored_cubics_are_checked_when_read() {
+        for c in [
+            Cubic::rest_to_rest(10.0, 20.0, 0.0, 1.0).unwrap(),
+            Cubic::new(0.1, 0.0, 0.7, 0.25, 0.1, 0.3).unwrap(),
+            Cubic::new(1.0, 0.5, 2.0, -0.5, 1e9, 1e9 + 2.0).unwrap(),
+            Cubic::new(0.0, 100.0, 1.0, -50.0, 0.0, 1e3).unwrap(),
+            Cubic::rest_to_rest(0.0, 3e4, 0.0, 1e-3).unwrap(),
+        ] {
+            let text = serde_json::to_string(&c).unwrap();
+            assert_eq!(serde_json::from_str::<Cubic>(&text).unwrap(), c, "{text}");
+        }
+        let c = Cubic::rest_to_rest(0.0, 1.0, 0.0, 3.0).unwrap();
+        let text = serde_json::to_string(&c).unwrap();
+        for (from, to, says) in [
+            (
+                r#""tf":3.0"#,
+                r#""tf":-3.0"#,
+                "final time tf = -3 must be greater",
+            ),
+            (r#""t0":0.0"#, r#""t0":1.0"#, "is not the one its start"),
+            (
+                r#""coefficients":[0.0,0.0"#,
+                r#""coefficients":[0.0,1.0"#,
+                "is not the one",
+            ),
+        ] {
+            assert!(text.contains(from), "{text}");
+            let bad = text.replacen(from, to, 1);
+            let e = serde_json::from_str::<Cubic>(&bad).unwrap_err().to_string();
+            assert!(
+                e.contains("the stored cubic") && e.contains(says),
+                "{bad}: {e}"
+            );
+        }
     }
 
     #[test]

@@ -26,6 +26,7 @@ use crate::profile::Profile;
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawLspb"))]
 pub struct Lspb {
     t0: f64,
     tf: f64,
@@ -33,6 +34,54 @@ pub struct Lspb {
     acceleration: f64,
     blend_time: f64,
     law: Piecewise,
+}
+
+/// An [`Lspb`] as stored, checked when read (serde): rebuilt from its `q0` and `qf` (the
+/// start and end of its law), `t0` and `tf`, by [`Lspb::new`] with its cruise speed or else
+/// by [`Lspb::with_acceleration`] with its acceleration, it must be exactly the stored one.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawLspb {
+    t0: f64,
+    tf: f64,
+    velocity: f64,
+    acceleration: f64,
+    blend_time: f64,
+    law: Piecewise,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawLspb> for Lspb {
+    type Error = String;
+
+    fn try_from(raw: RawLspb) -> Result<Self, String> {
+        use crate::profile::Profile;
+        let q0 = raw.law.sample(raw.law.start_time()).position;
+        let qf = raw.law.sample(raw.law.end_time()).position;
+        let (t0, tf) = (raw.t0, raw.tf);
+        let stored = Lspb {
+            t0,
+            tf,
+            velocity: raw.velocity,
+            acceleration: raw.acceleration,
+            blend_time: raw.blend_time,
+            law: raw.law,
+        };
+        let by_speed = Lspb::new(q0, qf, t0, tf, raw.velocity.abs());
+        if by_speed.as_ref() == Ok(&stored) {
+            return Ok(stored);
+        }
+        let by_acceleration = Lspb::with_acceleration(q0, qf, t0, tf, raw.acceleration);
+        let inputs = "start and end (its law's), t0, tf and cruise speed (Lspb::new) or acceleration (Lspb::with_acceleration)";
+        match (by_speed, by_acceleration) {
+            // neither constructor takes these: the cruise speed's reason (the acceleration's
+            // when the speed was fine)
+            (Err(e), Err(_)) | (Ok(_), Err(e)) => {
+                crate::profile::as_rebuilt("LSPB", inputs, stored, Err(e))
+            }
+            (_, Ok(r)) => crate::profile::as_rebuilt("LSPB", inputs, stored, Ok(r)),
+        }
+    }
 }
 
 impl Lspb {
@@ -366,6 +415,76 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Serde input goes through the constructors: values they refuse, or accessors that
+    /// disagree with the law, are errors naming the problem; an LSPB written (by either
+    /// constructor) reads back equal.
+    #[cfg(feature = "serde")]
+    #[test]
+    fn stored_lspbs_are_checked_when_read() {
+        for l in [
+            Lspb::new(0.0, 40.0, 0.0, 1.0, 60.0).unwrap(),
+            Lspb::new(40.0, 0.0, 0.0, 1.0, 80.0).unwrap(),
+            Lspb::new(5.0, 5.0, 0.0, 2.0, 1.0).unwrap(),
+            Lspb::new(0.0, 1.0, 1.7e9, 1.7e9 + 2.0, 0.75).unwrap(),
+            Lspb::with_acceleration(0.0, 40.0, 0.0, 1.0, 160.0).unwrap(),
+            Lspb::with_acceleration(0.1, 0.7, 0.1, 0.3, 100.0).unwrap(),
+            Lspb::with_acceleration(
+                -2.68642299288493,
+                1.2210125883262846,
+                0.3746744533047398,
+                3.0856216279026034,
+                7.797750641302963,
+            )
+            .unwrap(),
+            Lspb::with_acceleration(0.0, 1.0, 1e12, 1e12 + 2.0, 3.0).unwrap(),
+        ] {
+            let text = serde_json::to_string(&l).unwrap();
+            assert_eq!(serde_json::from_str::<Lspb>(&text).unwrap(), l, "{text}");
+        }
+        let l = Lspb::new(0.0, 40.0, 0.0, 1.0, 60.0).unwrap();
+        let text = serde_json::to_string(&l).unwrap();
+        let acc = format!(r#""acceleration":{}"#, serde_json::json!(l.acceleration()));
+        for (from, to, says) in [
+            (
+                r#""tf":1.0"#,
+                r#""tf":-3.0"#,
+                "final time tf = -3 must be greater",
+            ),
+            (
+                r#""velocity":60.0"#,
+                r#""velocity":-1e300"#,
+                "is not the one",
+            ),
+            (r#""velocity":60.0"#, r#""velocity":90.0"#, "is not the one"),
+            (
+                &acc,
+                r#""acceleration":-1.0"#,
+                "acceleration must be positive",
+            ),
+            (&acc, r#""acceleration":170.0"#, "is not the one"),
+            (
+                r#""blend_time":0.33"#,
+                r#""blend_time":0.23"#,
+                "is not the one",
+            ),
+        ] {
+            assert!(text.contains(from), "{text}");
+            let bad = text.replacen(from, to, 1);
+            let e = serde_json::from_str::<Lspb>(&bad).unwrap_err().to_string();
+            assert!(
+                e.contains("the stored LSPB") && e.contains(says),
+                "{bad}: {e}"
+            );
+        }
+        // neither constructor takes a speed out of range and no acceleration: the speed's
+        // reason
+        let bad = text
+            .replacen(r#""velocity":60.0"#, r#""velocity":90.0"#, 1)
+            .replacen(&acc, r#""acceleration":-180.0"#, 1);
+        let e = serde_json::from_str::<Lspb>(&bad).unwrap_err().to_string();
+        assert!(e.contains("cruise speed 90 is outside"), "{e}");
     }
 
     #[test]

@@ -189,6 +189,28 @@ macro_rules! piecewise_profile {
 }
 pub(crate) use piecewise_profile;
 
+/// A law read from storage (serde), checked as its constructor checks it: `rebuilt` is what
+/// the constructor builds from the stored law's defining inputs (start and end states,
+/// times, ...), and the stored law is accepted only if it is exactly that (every derived
+/// field included: the constructors are deterministic, so a law written reads back equal).
+/// The error names the law (`what`), its defining inputs (`inputs`) and, when the
+/// constructor refuses them, why.
+#[cfg(feature = "serde")]
+pub(crate) fn as_rebuilt<T: PartialEq>(
+    what: &str,
+    inputs: &str,
+    stored: T,
+    rebuilt: Result<T, TrajectoryError>,
+) -> Result<T, String> {
+    match rebuilt {
+        Err(e) => Err(format!("the stored {what} is invalid: {e}")),
+        Ok(r) if r == stored => Ok(r),
+        Ok(_) => Err(format!(
+            "the stored {what} is not the one its {inputs} give: its other fields disagree with them"
+        )),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -70,11 +70,53 @@ pub(crate) fn quintic_coefficients(s: &Endpoint, e: &Endpoint, d: f64) -> [f64; 
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawQuintic"))]
 pub struct Quintic {
     t0: f64,
     tf: f64,
     coefficients: [f64; 6],
     law: Piecewise,
+}
+
+/// A [`Quintic`] as stored, checked when read (serde): rebuilt by [`Quintic::new`] from its
+/// start (its first three coefficients), its end (the end of its law), `t0` and `tf`, it
+/// must be exactly the stored one.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RawQuintic {
+    t0: f64,
+    tf: f64,
+    coefficients: [f64; 6],
+    law: Piecewise,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawQuintic> for Quintic {
+    type Error = String;
+
+    fn try_from(raw: RawQuintic) -> Result<Self, String> {
+        use crate::profile::Profile;
+        let e = raw.law.sample(raw.law.end_time());
+        let [q0, v0, half_a0, ..] = raw.coefficients;
+        let rebuilt = Quintic::new(
+            Endpoint::new(q0, v0, 2.0 * half_a0),
+            Endpoint::new(e.position, e.velocity, e.acceleration),
+            raw.t0,
+            raw.tf,
+        );
+        let stored = Quintic {
+            t0: raw.t0,
+            tf: raw.tf,
+            coefficients: raw.coefficients,
+            law: raw.law,
+        };
+        crate::profile::as_rebuilt(
+            "quintic",
+            "start (first coefficients), end (law's end), t0 and tf",
+            stored,
+            rebuilt,
+        )
+    }
 }
 
 impl Quintic {
@@ -149,6 +191,53 @@ mod tests {
         let s = q.sample(0.3);
         assert_eq!((s.position, s.velocity, s.acceleration), (0.7, 0.3, -0.1));
         assert_eq!(q.sample(7.0), s);
+    }
+
+    /// Serde input goes through `Quintic::new`, and a quintic written reads back equal.
+    #[cfg(feature = "serde")]
+    #[test]
+    fn stored_quintics_are_checked_when_read() {
+        for q in [
+            Quintic::new(Endpoint::rest(0.0), Endpoint::rest(40.0), 0.0, 2.0).unwrap(),
+            Quintic::new(
+                Endpoint::new(0.1, 0.2, 0.0),
+                Endpoint::new(0.7, 0.3, -0.1),
+                0.1,
+                0.3,
+            )
+            .unwrap(),
+            Quintic::new(
+                Endpoint::new(1.0, 2.0, -3.0),
+                Endpoint::new(-4.0, 0.5, 6.0),
+                1e9,
+                1e9 + 1e-3,
+            )
+            .unwrap(),
+        ] {
+            let text = serde_json::to_string(&q).unwrap();
+            assert_eq!(serde_json::from_str::<Quintic>(&text).unwrap(), q, "{text}");
+        }
+        let q = Quintic::new(Endpoint::rest(0.0), Endpoint::rest(40.0), 0.0, 2.0).unwrap();
+        let text = serde_json::to_string(&q).unwrap();
+        for (from, to, says) in [
+            (
+                r#""tf":2.0"#,
+                r#""tf":-3.0"#,
+                "final time tf = -3 must be greater",
+            ),
+            (r#""tf":2.0"#, r#""tf":4.0"#, "is not the one its start"),
+            (r#"50.0"#, r#"51.0"#, "is not the one"),
+        ] {
+            assert!(text.contains(from), "{text}");
+            let bad = text.replacen(from, to, 1);
+            let e = serde_json::from_str::<Quintic>(&bad)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.contains("the stored quintic") && e.contains(says),
+                "{bad}: {e}"
+            );
+        }
     }
 
     #[test]
