@@ -226,6 +226,23 @@ pub enum TrajectoryError {
         /// The most rows returned.
         max: usize,
     },
+    /// [`JointTrajectory::sample_every`](crate::JointTrajectory::sample_every) would repeat
+    /// times: the step `dt` is below what `f64` resolves at the trajectory's times (a large
+    /// start time), so the rows would not strictly increase in time.
+    #[error(
+        "sampling every {} s would repeat times: at t = {} the time resolves only steps of {} s",
+        Num(*.dt),
+        Num(*.time),
+        Num(*.resolution)
+    )]
+    StepBelowResolution {
+        /// The time step asked for.
+        dt: f64,
+        /// The first time that would be repeated (or not exceeded).
+        time: f64,
+        /// The spacing of `f64` values at that time.
+        resolution: f64,
+    },
     /// A single via point is held at rest: a velocity or acceleration given for it has no
     /// motion to belong to.
     #[error("a single via point is held at rest, so {field} must be 0, not {}", Num(*.value))]

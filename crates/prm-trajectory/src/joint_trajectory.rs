@@ -419,11 +419,15 @@ impl JointTrajectory {
             .collect()
     }
 
-    /// `(t, state)` every `dt` seconds from `t0`, with `tf` as the last row.
+    /// `(t, state)` every `dt` seconds from `t0`, with `tf` as the last row; the times
+    /// strictly increase.
     ///
     /// # Errors
     /// [`TrajectoryError::NotPositive`] unless `dt` is positive and finite;
-    /// [`TrajectoryError::TooManySamples`] when that would be more than [`MAX_SAMPLES`] rows.
+    /// [`TrajectoryError::TooManySamples`] when that would be more than [`MAX_SAMPLES`] rows;
+    /// [`TrajectoryError::StepBelowResolution`] when `dt` is too small for the resolution
+    /// of `f64` at these times (every 1 s from t0 = 1e16, where times are 2 s apart), so that
+    /// rows would repeat a time.
     pub fn sample_every(&self, dt: f64) -> Result<Vec<(f64, JointState)>, TrajectoryError> {
         positive("dt", dt)?;
         let rows = (self.duration() / dt).ceil() + 1.0;
@@ -434,18 +438,26 @@ impl JointTrajectory {
                 max: MAX_SAMPLES,
             });
         }
-        let mut out = Vec::new();
+        let mut times = Vec::new();
         let mut k = 0u64;
         loop {
             let t = self.t0 + dt * k as f64;
             if t >= self.tf - 1e-9 * dt {
                 break;
             }
-            out.push((t, self.sample(t)));
+            times.push(t);
             k += 1;
         }
-        out.push((self.tf, self.sample(self.tf)));
-        Ok(out)
+        times.push(self.tf);
+        if let Some(w) = times.windows(2).find(|w| w[1] <= w[0]) {
+            let time = w[0];
+            return Err(TrajectoryError::StepBelowResolution {
+                dt,
+                time,
+                resolution: time.next_up() - time,
+            });
+        }
+        Ok(times.into_iter().map(|t| (t, self.sample(t))).collect())
     }
 
     /// The range of position, velocity and acceleration of every joint.
@@ -884,5 +896,37 @@ mod tests {
         ));
         let rows = t.sample_every(t.duration() / 1000.0).unwrap();
         assert!((1000..=1002).contains(&rows.len()), "{}", rows.len());
+    }
+
+    /// At a large start time a step below the resolution of the times would repeat them
+    /// (49 of 100 rows used to): an error saying so; a step the times resolve works, and its
+    /// rows strictly increase.
+    #[test]
+    fn sampling_times_strictly_increase() {
+        let at = |t0: f64| {
+            JointTrajectory::from_profiles([
+                crate::Cubic::rest_to_rest(0.0, 1.0, t0, t0 + 100.0).unwrap()
+            ])
+            .unwrap()
+        };
+        let e = at(1e16).sample_every(1.0).unwrap_err();
+        assert_eq!(
+            e,
+            TrajectoryError::StepBelowResolution {
+                dt: 1.0,
+                time: 1e16,
+                resolution: 2.0
+            }
+        );
+        assert_eq!(
+            e.to_string(),
+            "sampling every 1 s would repeat times: at t = 1e16 the time resolves only steps of 2 s"
+        );
+        for (t0, dt) in [(1e16, 4.0), (1e16, 2.0), (1.7e9, 1e-3), (0.0, 0.3)] {
+            let rows = at(t0).sample_every(dt).unwrap();
+            assert!(rows.windows(2).all(|w| w[1].0 > w[0].0), "{t0}, {dt}");
+            assert_eq!(rows.first().unwrap().0, t0);
+            assert_eq!(rows.last().unwrap().0, t0 + 100.0);
+        }
     }
 }
