@@ -35,7 +35,7 @@ pub struct Piecewise {
 }
 
 /// A [`Piecewise`] as stored, checked when read (serde): at least one piece, finite
-/// values, durations of 0 or more, and pieces in time order (each starting no earlier than
+/// values, durations of 0 or more, finite ends (start plus duration), and pieces in time order (each starting no earlier than
 /// the previous one; a law shifted from a large time keeps the rounding gaps of that time,
 /// so contiguity is not asked).
 #[cfg(feature = "serde")]
@@ -60,6 +60,15 @@ impl TryFrom<RawPiecewise> for Piecewise {
             if !finite || p.duration < 0.0 {
                 return Err(format!(
                     "piece {i} needs a finite start, a finite duration of 0 or more and finite coefficients"
+                ));
+            }
+            let end = p.start + p.duration;
+            if !end.is_finite() {
+                return Err(format!(
+                    "piece {i} ends at {} (its start {} plus its duration {}), which must be finite",
+                    crate::error::Num(end),
+                    crate::error::Num(p.start),
+                    crate::error::Num(p.duration)
                 ));
             }
             if let Some(next) = pieces.get(i + 1)
@@ -432,6 +441,15 @@ mod tests {
             (
                 r#"{"pieces":[{"start":2.0,"duration":1.0,"coefficients":[1.0]},{"start":0.0,"duration":1.0,"coefficients":[1.0]}]}"#,
                 "piece 1 starts at 0, before piece 0",
+            ),
+            // every end is finite, also where start and duration are
+            (
+                r#"{"pieces":[{"start":0.0,"duration":1e308,"coefficients":[1.0]},{"start":1e308,"duration":1e308,"coefficients":[1.0]}]}"#,
+                "piece 1 ends at inf (its start 1e308 plus its duration 1e308), which must be finite",
+            ),
+            (
+                r#"{"pieces":[{"start":1.7e308,"duration":1.7e308,"coefficients":[1.0]}]}"#,
+                "piece 0 ends at inf",
             ),
         ] {
             let e = serde_json::from_str::<super::Piecewise>(bad)
