@@ -70,7 +70,8 @@ pub struct PathOptions {
     pub timing: PathTiming,
     /// Zones of path distance with slower limits (may be empty).
     pub zones: Vec<Zone>,
-    /// Start time of the trajectory.
+    /// Start time of the trajectory: the [`TimedPath`] is sampled in absolute time, from
+    /// `t0` to `t0 + duration()`.
     pub t0: f64,
 }
 
@@ -134,17 +135,33 @@ pub struct TimedPath {
 }
 
 impl TimedPath {
-    /// Total duration.
+    /// Total duration, `end_time() - start_time()` (a length of time, not the time of the
+    /// end: with a start time [`PathOptions::t0`] other than 0 the motion ends at
+    /// [`TimedPath::end_time`]).
     pub fn duration(&self) -> f64 {
         self.trajectory.duration()
     }
 
-    /// The state of all joints at `t`.
+    /// Start time: [`PathOptions::t0`] (0 for [`time_path`]).
+    pub fn start_time(&self) -> f64 {
+        self.trajectory.start_time()
+    }
+
+    /// End time, `start_time() + duration()`.
+    pub fn end_time(&self) -> f64 {
+        self.trajectory.end_time()
+    }
+
+    /// The state of all joints at the absolute time `t` (the time line of
+    /// [`PathOptions::t0`], not time since the start; held outside
+    /// [`start_time`](TimedPath::start_time)..=[`end_time`](TimedPath::end_time)). So the
+    /// final state is `sample(end_time())`: with `t0 != 0`, `sample(duration())` is the
+    /// start state (or a state along the way), not the end.
     pub fn sample(&self, t: f64) -> JointState {
         self.trajectory.sample(t)
     }
 
-    /// `(t, state)` at `n` evenly spaced times from start to end, both included.
+    /// `(t, state)` at `n` evenly spaced absolute times from start to end, both included.
     pub fn sample_evenly(&self, n: usize) -> Vec<(f64, JointState)> {
         self.trajectory.sample_evenly(n)
     }
@@ -159,7 +176,7 @@ impl TimedPath {
         self.trajectory
     }
 
-    /// For every input waypoint, the time it is reached (stop mode) or the time of the middle
+    /// For every input waypoint, the (absolute) time it is reached (stop mode) or the time of the middle
     /// of its blend (blended mode). Repeated waypoints share a time.
     pub fn waypoint_times(&self) -> &[f64] {
         &self.waypoint_times
@@ -234,7 +251,11 @@ fn dist(a: &[f64], b: &[f64]) -> f64 {
 ///
 /// # Returns
 /// A [`TimedPath`] starting at `t = 0`: its [`duration`](TimedPath::duration),
-/// [`sample`](TimedPath::sample) and [`sample_evenly`](TimedPath::sample_evenly). No joint
+/// [`sample`](TimedPath::sample) and [`sample_evenly`](TimedPath::sample_evenly).
+/// [`sample`](TimedPath::sample) takes absolute time: here, with a start at 0, that is
+/// time since the start, but a path timed by [`time_path_with`] from another
+/// [`PathOptions::t0`] is sampled from `t0` to [`end_time`](TimedPath::end_time)
+/// (`t0 + duration()`), and `sample(duration())` is then not its end. No joint
 /// ever exceeds its velocity or acceleration limit (up to floating-point rounding), and the
 /// motion never leaves the tolerance around the polyline.
 ///
@@ -255,7 +276,7 @@ fn dist(a: &[f64], b: &[f64]) -> f64 {
 /// let blend = time_path(&path, &limits, PathTiming::Blended { tolerance: 0.05 })?;
 /// assert!(blend.duration() < stop.duration());
 /// assert!(blend.max_deviation() <= 0.05);
-/// let end = stop.sample(stop.duration());
+/// let end = stop.sample(stop.end_time()); // here also stop.duration(), as it starts at 0
 /// assert!((end.position[1] - 1.0).abs() < 1e-12);
 /// # Ok::<(), prm_trajectory::TrajectoryError>(())
 /// ```
@@ -268,6 +289,11 @@ pub fn time_path<W: AsRef<[f64]>>(
 }
 
 /// [`time_path`] with all options: zones of slower limits (guarded motion) and a start time.
+///
+/// The [`TimedPath`] runs from `options.t0` to `options.t0 + duration()`
+/// ([`TimedPath::start_time`], [`TimedPath::end_time`]), and its
+/// [`sample`](TimedPath::sample), [`sample_evenly`](TimedPath::sample_evenly) and
+/// [`waypoint_times`](TimedPath::waypoint_times) are in that absolute time.
 ///
 /// # Errors
 /// Those of [`time_path`] and [`PathOptions::validate`].
@@ -282,6 +308,12 @@ pub fn time_path<W: AsRef<[f64]>>(
 /// let timed = time_path_with(&path, &[Limits::new(1.0, 1.0)], &opts)?;
 /// assert_eq!(timed.zone_times().len(), 2);
 /// assert!(timed.zone_times()[0] >= 0.2 / 0.1);
+/// // from another start time, sampled in absolute time
+/// let later = PathOptions { t0: 100.0, ..opts };
+/// let timed = time_path_with(&path, &[Limits::new(1.0, 1.0)], &later)?;
+/// assert_eq!(timed.end_time(), 100.0 + timed.duration());
+/// assert_eq!(timed.sample(timed.end_time()).position, vec![2.0]);
+/// assert_eq!(timed.sample(timed.duration()).position, vec![0.0]); // before the start
 /// # Ok::<(), prm_trajectory::TrajectoryError>(())
 /// ```
 pub fn time_path_with<W: AsRef<[f64]>>(
@@ -854,6 +886,32 @@ mod tests {
             let t = time_path(&path, &[Limits::new(1.0, 3.0)], timing).unwrap();
             let e = t.sample(t.duration());
             assert_eq!((e.position, e.velocity), (vec![0.3, 0.3], vec![0.0, 0.0]));
+        }
+    }
+
+    /// A timed path is sampled in absolute time: from a start time other than 0 its end is
+    /// `sample(end_time())`, and `sample(duration())` is the start state.
+    #[test]
+    fn sampled_in_absolute_time() {
+        let path = [[0.0, 0.0], [1.0, 0.5], [2.0, 0.0]];
+        let limits = [Limits::new(1.0, 2.0)];
+        for timing in [
+            PathTiming::StopAtWaypoints,
+            PathTiming::Blended { tolerance: 0.05 },
+        ] {
+            let opts = PathOptions {
+                t0: 50.0,
+                ..PathOptions::with_timing(timing)
+            };
+            let timed = time_path_with(&path, &limits, &opts).unwrap();
+            let from_zero = time_path(&path, &limits, timing).unwrap();
+            assert_eq!(timed.start_time(), 50.0);
+            assert_eq!(timed.end_time(), 50.0 + timed.duration());
+            assert!((timed.duration() - from_zero.duration()).abs() < 1e-12);
+            assert_eq!(timed.sample(timed.end_time()).position, vec![2.0, 0.0]);
+            assert_eq!(timed.sample(timed.duration()).position, vec![0.0, 0.0]);
+            assert_eq!(timed.waypoint_times()[0], 50.0);
+            assert_eq!(from_zero.end_time(), from_zero.duration());
         }
     }
 
