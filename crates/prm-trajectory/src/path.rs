@@ -431,12 +431,16 @@ fn segment_phases(r: f64, w0: f64, w1: f64, a: f64, vmax: f64) -> Vec<(f64, f64)
         direct = (w1 - w0).abs() / (2.0 * a) * (w1 + w0);
     }
     if r <= direct {
-        // Only reachable through rounding: one ramp, its acceleration a hair above `a`.
+        // Only reachable through rounding: one ramp covering `r`. Its acceleration
+        // (w1 - w0) / d is at least `a` here, and far above it where `r` and `w1 - w0` are
+        // rounding noise (a segment the blends at both ends take up, leaving a sliver of
+        // 1e-17 s): held to `a`, so the limit holds, and the ramp then misses w1 by at most
+        // that noise
         let d = 2.0 * r / (w0 + w1);
         if !(d > 0.0 && d.is_finite()) {
             return Vec::new();
         }
-        return vec![(d, (w1 - w0) / d)];
+        return vec![(d, ((w1 - w0) / d).max(-a).min(a))];
     }
     let mut vp = (0.5 * (2.0 * a * r + w0 * w0 + w1 * w1)).sqrt();
     if !vp.is_finite() {
@@ -887,6 +891,36 @@ mod tests {
             let e = t.sample(t.duration());
             assert_eq!((e.position, e.velocity), (vec![0.3, 0.3], vec![0.0, 0.0]));
         }
+    }
+
+    /// A segment that the blends at its ends take up leaves a sliver of rounding (1e-17 s)
+    /// whose ramp used to accelerate at 4.74 under a limit of 4.03 (found by the path
+    /// property test): held to the limit.
+    #[test]
+    fn slivers_between_blends_keep_the_limit() {
+        let path = [
+            [0.0],
+            [-0.48682255298724125],
+            [-0.4432567342883767],
+            [-0.6500030302787426],
+        ];
+        let l = [Limits::new(0.5, 4.027449720843529)];
+        let tp = time_path(
+            &path,
+            &l,
+            PathTiming::Blended {
+                tolerance: 0.10959839762696158,
+            },
+        )
+        .unwrap();
+        let e = &tp.trajectory().extrema()[0];
+        assert!(e.acceleration.abs_max() <= l[0].amax, "{e:?}");
+        assert!(e.velocity.abs_max() <= l[0].vmax, "{e:?}");
+        let end = tp.sample(tp.end_time());
+        assert_eq!(
+            (end.position[0], end.velocity[0]),
+            (-0.6500030302787426, 0.0)
+        );
     }
 
     /// A timed path is sampled in absolute time: from a start time other than 0 its end is
