@@ -124,29 +124,79 @@ fn obstacles(scene: &Scene, proj: Projection) -> Vec<Shape> {
         .collect()
 }
 
-/// The roadmap's nodes (at most [`MAX_DRAWN_NODES`]) and edges among them, mapped by `f`.
+/// The roadmap's nodes (at most [`MAX_DRAWN_NODES`]) and edges among them, mapped by `f`,
+/// coloured by the components of the whole roadmap (not of the drawn part: a roadmap drawn
+/// as its first nodes would otherwise fall apart into false components).
 fn roadmap_drawing(roadmap: &Roadmap, f: impl Fn(&[f64]) -> [f64; 2]) -> RoadmapDrawing {
+    use prm_core::{EdgeState, NodeState};
+    let valid = |i: usize| roadmap.node_states().get(i) != Some(&NodeState::Invalid);
+    // the roadmap's components, ranked as Roadmap::components ranks them (largest first,
+    // ties by smallest node id), without listing their nodes; invalid nodes (kept for
+    // revalidation) are in none, as prm info counts them
+    let mut rank_of_root = vec![u32::MAX; roadmap.node_count()];
+    let mut group = vec![u32::MAX; roadmap.node_count()];
+    let mut sizes: Vec<usize> = Vec::new();
+    for (id, _) in roadmap.nodes() {
+        if !valid(id.index()) {
+            continue;
+        }
+        let root = roadmap.component_of(id).index();
+        let Some(slot) = rank_of_root.get_mut(root) else {
+            continue;
+        };
+        if *slot == u32::MAX {
+            *slot = sizes.len() as u32;
+            sizes.push(0);
+        }
+        sizes[*slot as usize] += 1;
+        group[id.index()] = *slot;
+    }
+    let mut order: Vec<usize> = (0..sizes.len()).collect();
+    // (stable: groups were numbered by their smallest node id)
+    order.sort_by_key(|&g| std::cmp::Reverse(sizes[g]));
+    let mut rank = vec![0; sizes.len()];
+    for (r, &g) in order.iter().enumerate() {
+        rank[g] = r;
+    }
+    let component_sizes: Vec<usize> = order.iter().map(|&g| sizes[g]).collect();
+
     let n = roadmap.node_count().min(MAX_DRAWN_NODES);
     // invalid nodes and edges (kept for revalidation) are not part of the roadmap a query
     // uses: they are not drawn (an invalid node would show as a component of its own)
     let mut drawn = vec![usize::MAX; n];
     let mut nodes = Vec::with_capacity(n);
+    let mut component = Vec::with_capacity(n);
     for (id, q) in roadmap.nodes().take(n) {
-        if roadmap.node_state(id) != Some(prm_core::NodeState::Invalid) {
+        if valid(id.index()) {
             drawn[id.index()] = nodes.len();
             nodes.push(f(q));
+            component.push(rank[group[id.index()] as usize]);
         }
     }
-    let edges = roadmap
-        .edges()
-        .enumerate()
-        .filter(|(e, _)| roadmap.edge_state(*e) != Some(prm_core::EdgeState::Invalid))
-        .filter_map(|(_, (a, b, _))| {
-            let (a, b) = (*drawn.get(a.index())?, *drawn.get(b.index())?);
-            (a != usize::MAX && b != usize::MAX).then_some((a, b))
-        })
-        .collect();
-    RoadmapDrawing::from_edges(nodes, edges)
+    let mut edges = Vec::new();
+    let mut unchecked = Vec::new();
+    for (e, (a, b, _)) in roadmap.edges().enumerate() {
+        let (Some(&a), Some(&b)) = (drawn.get(a.index()), drawn.get(b.index())) else {
+            continue;
+        };
+        if a == usize::MAX || b == usize::MAX {
+            continue;
+        }
+        match roadmap.edge_state(e) {
+            Some(EdgeState::Valid) => edges.push((a, b)),
+            // not checked yet (Lazy PRM): it may cross an obstacle
+            Some(EdgeState::Unchecked) => unchecked.push((a, b)),
+            // in collision, kept for revalidation; or a state this version does not know
+            _ => {}
+        }
+    }
+    RoadmapDrawing {
+        nodes,
+        edges,
+        unchecked,
+        component,
+        component_sizes,
+    }
 }
 
 /// What to draw in a scene picture.
@@ -410,6 +460,93 @@ pub fn write_html(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    use prm_core::{EdgeState, NodeState, RoadmapOptions, RoadmapParts};
+
+    /// A roadmap of nodes on a line from its parts, with the given edges and states.
+    fn roadmap_of(
+        n: usize,
+        edges: &[(u32, u32)],
+        edge_states: Vec<EdgeState>,
+        node_states: Vec<NodeState>,
+    ) -> Roadmap {
+        let nodes: Vec<f64> = (0..n).flat_map(|i| [i as f64, 0.0]).collect();
+        Roadmap::from_parts(RoadmapParts {
+            dof: 2,
+            options: RoadmapOptions::default(),
+            key_group: 1,
+            key_len: 2,
+            nodes,
+            keys: Vec::new(),
+            edges: edges
+                .iter()
+                .map(|&(a, b)| (a, b, (f64::from(a) - f64::from(b)).abs()))
+                .collect(),
+            samples_drawn: n as u64,
+            enhance_rounds: 0,
+            edge_states,
+            node_states,
+            checking: Default::default(),
+            rejected_edges: Default::default(),
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn a_thinned_roadmap_keeps_its_real_components() {
+        // one component: a chain 1 - 2 - ... - (N - 1), and node 0 joined to it only through
+        // node N, which is past the drawn nodes; plus one isolated node N + 1
+        let big = MAX_DRAWN_NODES as u32;
+        let mut edges: Vec<(u32, u32)> = (1..big - 1).map(|i| (i, i + 1)).collect();
+        edges.extend([(0, big), (big, 1)]);
+        let r = roadmap_of(MAX_DRAWN_NODES + 2, &edges, Vec::new(), Vec::new());
+        assert_eq!(r.component_count(), 2);
+        let d = roadmap_drawing(&r, |q| [q[0], q[1]]);
+        assert_eq!(d.nodes.len(), MAX_DRAWN_NODES);
+        // drawn: the chain's edges only (node 0 has none among the drawn nodes) ...
+        assert_eq!(d.edges.len(), MAX_DRAWN_NODES - 2);
+        // ... but node 0 is in the chain's component, the largest
+        assert_eq!(d.component[0], 0);
+        assert!(d.component.iter().all(|&c| c == 0));
+        let ranked = d.ranked_components();
+        assert_eq!(ranked, vec![(0, MAX_DRAWN_NODES + 1), (1, 1)]);
+        assert_eq!(ranked.len(), r.component_count());
+        // the drawn part alone would have shown two components among the drawn nodes
+        let part = RoadmapDrawing::from_edges(d.nodes.clone(), d.edges.clone());
+        assert_eq!(part.ranked_components().len(), 2);
+    }
+
+    #[test]
+    fn components_rank_as_the_roadmaps_do() {
+        // components {0, 3}, {1, 2, 4}, {5}; node 6 invalid (in no component)
+        let r = roadmap_of(
+            7,
+            &[(0, 3), (1, 2), (2, 4), (5, 6)],
+            vec![
+                EdgeState::Valid,
+                EdgeState::Unchecked,
+                EdgeState::Valid,
+                EdgeState::Invalid,
+            ],
+            vec![
+                NodeState::Valid,
+                NodeState::Valid,
+                NodeState::Valid,
+                NodeState::Valid,
+                NodeState::Valid,
+                NodeState::Valid,
+                NodeState::Invalid,
+            ],
+        );
+        assert_eq!(r.component_count(), 3);
+        let d = roadmap_drawing(&r, |q| [q[0], q[1]]);
+        assert_eq!(d.nodes.len(), 6, "the invalid node is not drawn");
+        assert_eq!(d.component, vec![1, 0, 0, 1, 0, 2]);
+        assert_eq!(d.component_sizes, vec![3, 2, 1]);
+        // the unchecked edge apart from the checked ones, the invalid one nowhere
+        assert_eq!(d.edges, vec![(0, 3), (2, 4)]);
+        assert_eq!(d.unchecked, vec![(1, 2)]);
+    }
 
     #[test]
     fn densify_keeps_ends_and_waypoints() {

@@ -105,7 +105,10 @@ impl CSpaceDrawing {
             });
         }
         if let Some(r) = &self.roadmap {
-            r.validate("configuration-space roadmap")?;
+            r.validate(
+                "configuration-space roadmap",
+                "configuration-space roadmap unchecked",
+            )?;
         }
         Ok(())
     }

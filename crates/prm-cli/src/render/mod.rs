@@ -304,6 +304,8 @@ pub mod palette {
     pub const OBSTACLE_EDGE: Rgba = Rgba::hex(0x374151);
     /// The largest roadmap component: a calm light grey-blue.
     pub const LARGEST_COMPONENT: Rgba = Rgba::hex(0x9fb3c8);
+    /// Edges of a lazy roadmap that are not checked yet (drawn thin and dashed).
+    pub const UNCHECKED_EDGE: Rgba = Rgba::hex(0xc9b99a);
     /// Raw (unsmoothed) path.
     pub const RAW_PATH: Rgba = Rgba::hex(0xf28e2b);
     /// Smoothed path.

@@ -4,9 +4,9 @@
 //!
 //! Fill a [`SceneDrawing`] (start from [`SceneDrawing::new`]) and call [`render_scene`]. SVG is
 //! written by a small hand-made writer whose elements carry classes (`bounds`, `obstacle`,
-//! `roadmap`, `component`, `edges`, `nodes`, `raw-path`, `smooth-path`, `start`, `goal`, `arm`,
-//! `arm-pose`, `link`, `joint`, `arm-base`, `legend`, `scale-bar`, `title`, `projection-note`,
-//! `cspace`, `cspace-obstacle`); PNG is rasterised by plotters from the same drawing commands.
+//! `roadmap`, `unchecked-edges`, `component`, `edges`, `nodes`, `raw-path`, `smooth-path`,
+//! `start`, `goal`, `arm`, `arm-pose`, `link`, `joint`, `arm-base`, `legend`, `scale-bar`,
+//! `title`, `projection-note`, `cspace`, `cspace-obstacle`); PNG is rasterised by plotters from the same drawing commands.
 
 use std::collections::BTreeMap;
 
@@ -71,27 +71,44 @@ impl Shape {
 pub struct RoadmapDrawing {
     /// Node positions.
     pub nodes: Vec<[f64; 2]>,
-    /// Edges as pairs of indices into `nodes`.
+    /// Edges as pairs of indices into `nodes`: the roadmap's edges, drawn in the colour of
+    /// their component.
     pub edges: Vec<(usize, usize)>,
+    /// Edges not checked for collision yet (a lazy roadmap's), as pairs of indices into
+    /// `nodes`: drawn light and dashed under the roadmap, with their own legend entry, never as
+    /// its edges (they may cross obstacles).
+    pub unchecked: Vec<(usize, usize)>,
     /// Connected-component label of each node (any numbers; only equality matters). Empty
     /// means "one component".
     pub component: Vec<usize>,
+    /// The node count of each component of the whole roadmap, by label (the labels then index
+    /// this list), for a drawing of part of a roadmap whose components are known: these sizes
+    /// order the colours, and the legend counts every component, drawn or not. Empty: the
+    /// components are those of the drawn nodes.
+    pub component_sizes: Vec<usize>,
 }
 
 impl RoadmapDrawing {
     /// A roadmap whose components are computed from its edges (union-find); out-of-range
-    /// edges are ignored here and reported by [`render_scene`].
+    /// edges are ignored here and reported by [`render_scene`]. (The roadmaps `prm` draws
+    /// carry the components of the whole roadmap instead, see `draw.rs`.)
+    #[cfg(test)]
     pub fn from_edges(nodes: Vec<[f64; 2]>, edges: Vec<(usize, usize)>) -> Self {
         let component = components_of(nodes.len(), &edges);
         RoadmapDrawing {
             nodes,
             edges,
             component,
+            ..Default::default()
         }
     }
 
-    /// Checks edge indices and the component list length.
-    pub(crate) fn validate(&self, what: &'static str) -> Result<(), RenderError> {
+    /// Checks edge indices, the component list length and, with component sizes, the labels.
+    pub(crate) fn validate(
+        &self,
+        what: &'static str,
+        unchecked_what: &'static str,
+    ) -> Result<(), RenderError> {
         let n = self.nodes.len();
         if !self.component.is_empty() && self.component.len() != n {
             return Err(RenderError::LengthMismatch {
@@ -100,15 +117,30 @@ impl RoadmapDrawing {
                 found: self.component.len(),
             });
         }
-        for (i, &(a, b)) in self.edges.iter().enumerate() {
-            for node in [a, b] {
-                if node >= n {
-                    return Err(RenderError::EdgeOutOfRange {
-                        what,
-                        edge: i,
-                        node,
-                        nodes: n,
-                    });
+        if !self.component_sizes.is_empty() {
+            // (labels index the sizes; no labels means label 0 for every node)
+            let bad = (0..n)
+                .map(|i| (i, self.label(i)))
+                .find(|&(_, l)| l >= self.component_sizes.len());
+            if let Some((i, label)) = bad {
+                return Err(RenderError::InvalidValue {
+                    what: format!("{what} component label of node {i}"),
+                    requirement: "less than the number of component sizes",
+                    value: label as f64,
+                });
+            }
+        }
+        for (list, what) in [(&self.edges, what), (&self.unchecked, unchecked_what)] {
+            for (i, &(a, b)) in list.iter().enumerate() {
+                for node in [a, b] {
+                    if node >= n {
+                        return Err(RenderError::EdgeOutOfRange {
+                            what,
+                            edge: i,
+                            node,
+                            nodes: n,
+                        });
+                    }
                 }
             }
         }
@@ -121,13 +153,24 @@ impl RoadmapDrawing {
     }
 
     /// Components ordered by decreasing size (ties: smaller label first):
-    /// `(label, node count)`; index in the list is the colour rank.
+    /// `(label, node count)`; index in the list is the colour rank. With
+    /// [`component_sizes`](Self::component_sizes), every component of the whole roadmap with
+    /// its size there; otherwise the components of the drawn nodes.
     pub fn ranked_components(&self) -> Vec<(usize, usize)> {
-        let mut counts: BTreeMap<usize, usize> = BTreeMap::new();
-        for i in 0..self.nodes.len() {
-            *counts.entry(self.label(i)).or_default() += 1;
-        }
-        let mut ranked: Vec<(usize, usize)> = counts.into_iter().collect();
+        let mut ranked: Vec<(usize, usize)> = if self.component_sizes.is_empty() {
+            let mut counts: BTreeMap<usize, usize> = BTreeMap::new();
+            for i in 0..self.nodes.len() {
+                *counts.entry(self.label(i)).or_default() += 1;
+            }
+            counts.into_iter().collect()
+        } else {
+            self.component_sizes
+                .iter()
+                .copied()
+                .enumerate()
+                .filter(|&(_, size)| size > 0)
+                .collect()
+        };
         ranked.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
         ranked
     }
@@ -135,6 +178,7 @@ impl RoadmapDrawing {
 
 /// Connected components of a graph with `n` nodes: the smallest node index of each node's
 /// component. Out-of-range edges are ignored.
+#[cfg(test)]
 pub fn components_of(n: usize, edges: &[(usize, usize)]) -> Vec<usize> {
     let mut parent: Vec<usize> = (0..n).collect();
     fn find(parent: &mut [usize], mut x: usize) -> usize {
@@ -353,7 +397,7 @@ impl SceneDrawing {
     fn validate(&self) -> Result<(), RenderError> {
         check_rect("scene bounds", self.bounds)?;
         if let Some(r) = &self.roadmap {
-            r.validate("roadmap")?;
+            r.validate("roadmap", "roadmap unchecked")?;
         }
         if let Some(arm) = &self.arm {
             for (i, &l) in arm.link_lengths.iter().enumerate() {
@@ -499,9 +543,24 @@ fn legend_entries(d: &SceneDrawing) -> Vec<(Swatch, String)> {
             .map(|r| r.ranked_components().len())
             .max()
             .unwrap_or(0);
+        // components join nodes by every edge not known to be in collision, unchecked ones
+        // too (as the roadmap's own component count does): say so when there are any
+        let lazy = roadmaps.iter().any(|r| !r.unchecked.is_empty());
+        if lazy {
+            let st = unchecked_edge_style();
+            out.push((
+                Swatch::Line(palette::UNCHECKED_EDGE, st.width, st.dash),
+                "unchecked edges (lazy roadmap)".into(),
+            ));
+        }
         out.push((
             Swatch::Dots(vec![palette::LARGEST_COMPONENT]),
-            "roadmap, largest component".into(),
+            if lazy {
+                "roadmap, largest component (joined by checked or unchecked edges)"
+            } else {
+                "roadmap, largest component"
+            }
+            .into(),
         ));
         if comps > 1 {
             let colours = (1..comps.min(4)).map(palette::component).collect();
@@ -927,6 +986,14 @@ fn draw_roadmap(k: &mut Clipped, view: &View, r: &RoadmapDrawing) -> Result<(), 
             nodes[rank].push(view.to_px(p));
         }
     }
+    let unchecked: Vec<(P, P)> = r
+        .unchecked
+        .iter()
+        .filter_map(|&(a, b)| {
+            let (&pa, &pb) = (r.nodes.get(a)?, r.nodes.get(b)?);
+            (geom::finite(pa) && geom::finite(pb)).then(|| (view.to_px(pa), view.to_px(pb)))
+        })
+        .collect();
     let node_r = if r.nodes.len() > 3000 {
         1.2
     } else if r.nodes.len() > 500 {
@@ -940,9 +1007,19 @@ fn draw_roadmap(k: &mut Clipped, view: &View, r: &RoadmapDrawing) -> Result<(), 
             ("data-nodes", r.nodes.len().to_string()),
             ("data-edges", r.edges.len().to_string()),
             ("data-components", ranked.len().to_string()),
+            ("data-unchecked-edges", r.unchecked.len().to_string()),
         ],
     );
+    if !r.unchecked.is_empty() {
+        // under the components: a lazy roadmap's edges that no query has checked yet
+        k.segments(&unchecked, &unchecked_edge_style().class("unchecked-edges"))?;
+    }
     for (rank, &(label, count)) in ranked.iter().enumerate() {
+        if edges[rank].is_empty() && nodes[rank].is_empty() {
+            // a component of the whole roadmap none of whose nodes is drawn (a roadmap too
+            // big to draw whole): counted in the legend, nothing to draw
+            continue;
+        }
         let col = palette::component(rank);
         k.canvas.begin_group(
             "component",
@@ -974,6 +1051,11 @@ fn draw_roadmap(k: &mut Clipped, view: &View, r: &RoadmapDrawing) -> Result<(), 
     }
     k.canvas.end_group();
     Ok(())
+}
+
+/// The light dashed line of unchecked edges (and of their legend swatch).
+fn unchecked_edge_style() -> Style<'static> {
+    Style::stroke(palette::UNCHECKED_EDGE, 1.0).dashed(3.0, 3.0)
 }
 
 fn draw_arm(k: &mut Clipped, view: &View, arm: &ArmDrawing) -> Result<(), RenderError> {
@@ -1169,6 +1251,95 @@ pub(crate) mod tests {
         // The stroke of each component's edge path is its colour.
         let strokes = attrs_of(&s, "class=\"edges\"", "stroke");
         assert_eq!(strokes, colours[..2].to_vec(), "isolated node has no edges");
+    }
+
+    #[test]
+    fn known_component_sizes_colour_and_count_every_component() {
+        // the drawn part of a bigger roadmap: nodes 0 and 1 are in its largest component
+        // though no drawn edge joins them, and two components have no drawn node
+        let mut d = SceneDrawing::new([[0.0, 0.0], [10.0, 10.0]]);
+        d.roadmap = Some(RoadmapDrawing {
+            nodes: vec![[1.0, 1.0], [2.0, 2.0], [3.0, 3.0], [4.0, 4.0]],
+            edges: vec![(2, 3)],
+            component: vec![0, 0, 1, 1],
+            component_sizes: vec![50, 7, 3, 1],
+            ..Default::default()
+        });
+        let s = svg(&d);
+        assert_well_formed(&s);
+        assert!(s.contains(">other components (3)</text>"), "{s}");
+        assert_eq!(attrs_of(&s, "class=\"roadmap\"", "data-components"), ["4"]);
+        // groups only for the components with something drawn, sized as in the roadmap
+        assert_eq!(
+            attrs_of(&s, "class=\"component\"", "data-size"),
+            ["50", "7"]
+        );
+        let colours = attrs_of(&s, "class=\"component\"", "data-color");
+        assert_eq!(colours[0], palette::LARGEST_COMPONENT.css());
+        assert_eq!(s.matches("class=\"node\"").count(), 4);
+        // a label past the sizes is an error
+        d.roadmap.as_mut().unwrap().component[3] = 4;
+        let err = render_scene(&d, Format::Svg, (800, 800)).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "roadmap component label of node 3 must be less than the number of component sizes, found 4"
+        );
+    }
+
+    #[test]
+    fn unchecked_edges_are_drawn_apart_with_their_own_legend_entry() {
+        let mut d = example();
+        let r = d.roadmap.as_mut().unwrap();
+        // a lazy roadmap's edge, not checked yet: it crosses the box obstacle
+        r.unchecked = vec![(3, 6), (2, 8)];
+        let s = svg(&d);
+        assert_well_formed(&s);
+        let paths = attrs_of(&s, "class=\"unchecked-edges\"", "d");
+        assert_eq!(paths.len(), 1);
+        assert_eq!(paths[0].matches('M').count(), 2);
+        let dash = attrs_of(&s, "class=\"unchecked-edges\"", "stroke-dasharray");
+        assert_eq!(dash.len(), 1, "unchecked edges are dashed");
+        let stroke = attrs_of(&s, "class=\"unchecked-edges\"", "stroke");
+        assert_eq!(stroke, [palette::UNCHECKED_EDGE.css()]);
+        // the component paths hold the checked edges only
+        let moves: usize = attrs_of(&s, "class=\"edges\"", "d")
+            .iter()
+            .map(|d| d.matches('M').count())
+            .sum();
+        assert_eq!(moves, 7);
+        assert!(s.contains(">unchecked edges (lazy roadmap)</text>"), "{s}");
+        assert!(
+            s.contains(">roadmap, largest component (joined by checked or unchecked edges)</text>")
+        );
+        assert!(!s.contains(">roadmap, largest component</text>"));
+        assert_eq!(
+            attrs_of(&s, "class=\"roadmap\"", "data-unchecked-edges"),
+            ["2"]
+        );
+        // without unchecked edges: neither the entry nor the note
+        let s = svg(&example());
+        assert!(!s.contains("class=\"unchecked-edges\"") && !s.contains("unchecked edges"));
+        assert_eq!(
+            attrs_of(&s, "class=\"roadmap\"", "data-unchecked-edges"),
+            ["0"]
+        );
+        assert!(s.contains(">roadmap, largest component</text>"));
+        // unchecked edges are checked like the others
+        d.roadmap.as_mut().unwrap().unchecked.push((0, 99));
+        let err = render_scene(&d, Format::Svg, (800, 800)).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "roadmap unchecked edge 2 refers to node 99, but there are only 9 nodes"
+        );
+        // and the PNG draws them too
+        let png = render_scene(&example_lazy(), Format::Png, (400, 400)).unwrap();
+        assert!(image::load_from_memory(&png).is_ok());
+    }
+
+    fn example_lazy() -> SceneDrawing {
+        let mut d = example();
+        d.roadmap.as_mut().unwrap().unchecked = vec![(3, 6)];
+        d
     }
 
     #[test]

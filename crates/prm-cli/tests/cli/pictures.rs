@@ -306,3 +306,127 @@ fn render_refuses_a_roadmap_of_another_kind_of_robot() {
     );
     assert!(!png.exists());
 }
+
+/// The opening tags of the elements of `class` in an SVG text.
+fn tags_of<'a>(text: &'a str, class: &str) -> Vec<&'a str> {
+    let key = format!("class=\"{class}\"");
+    text.match_indices(&key)
+        .map(|(i, _)| {
+            let open = text[..i].rfind('<').unwrap();
+            &text[open..i + text[i..].find('>').unwrap()]
+        })
+        .collect()
+}
+
+/// The number of segments ("M" moves) in the paths of `class`.
+fn segments_of(text: &str, class: &str) -> usize {
+    tags_of(text, class)
+        .iter()
+        .map(|tag| attr(tag, "d").map_or(0, |d| d.matches('M').count()))
+        .sum()
+}
+
+/// `prm info --json` of a roadmap file.
+fn info_json(file: &std::path::Path) -> serde_json::Value {
+    let out = prm(&["info", file.to_str().unwrap(), "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// Renders a roadmap file into an SVG text.
+fn render_roadmap(dir: &tempfile::TempDir, file: &std::path::Path) -> String {
+    let svg = dir.path().join("roadmap.svg");
+    let out = prm(&[
+        "render",
+        "--roadmap",
+        file.to_str().unwrap(),
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    std::fs::read_to_string(&svg).unwrap()
+}
+
+#[test]
+fn render_counts_and_colours_the_real_components_of_a_roadmap_too_big_to_draw_whole() {
+    // drawn as its first 20 000 nodes, whose edges among them alone fall apart into hundreds
+    // of pieces: the legend and the colours follow the roadmap's own components
+    let dir = tempfile::tempdir().unwrap();
+    let file = crate::common::build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "big.roadmap",
+        &["--samples", "50000", "--threads", "1"],
+    );
+    let info = info_json(&file);
+    assert_eq!(info["components"], 1, "{info}");
+    let text = render_roadmap(&dir, &file);
+    let roadmap = tags_of(&text, "roadmap");
+    assert_eq!(roadmap.len(), 1);
+    assert_eq!(attr(roadmap[0], "data-nodes"), Some("20000"));
+    assert_eq!(attr(roadmap[0], "data-components"), Some("1"));
+    assert!(
+        !text.contains("other components"),
+        "{}",
+        &text[text.len() - 3000..]
+    );
+    assert_eq!(tags_of(&text, "component").len(), 1);
+    assert_eq!(text.matches("class=\"node\"").count(), 20_000);
+}
+
+#[test]
+fn render_draws_a_lazy_roadmaps_unchecked_edges_apart_and_never_its_invalid_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = crate::common::build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "lazy.roadmap",
+        &["--samples", "300", "--lazy"],
+    );
+    let info = info_json(&file);
+    let unchecked = info["edges_by_state"]["unchecked"].as_u64().unwrap() as usize;
+    assert!(
+        unchecked > 0 && info["edges_by_state"]["valid"] == 0,
+        "{info}"
+    );
+    let text = render_roadmap(&dir, &file);
+    // every edge is unchecked: none drawn as a roadmap edge, all dashed apart
+    assert_eq!(segments_of(&text, "edges"), 0);
+    assert_eq!(segments_of(&text, "unchecked-edges"), unchecked);
+    let tag = tags_of(&text, "unchecked-edges");
+    assert_eq!(tag.len(), 1);
+    assert!(attr(tag[0], "stroke-dasharray").is_some(), "{}", tag[0]);
+    assert!(text.contains(">unchecked edges (lazy roadmap)</text>"));
+    assert!(
+        text.contains(">roadmap, largest component (joined by checked or unchecked edges)</text>")
+    );
+
+    // a query checks the edges of its path and saves what it learned: some valid, some
+    // invalid (kept for revalidation), the rest still unchecked
+    let out = prm(&["query", file.to_str().unwrap(), "--save"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let info = info_json(&file);
+    let by_state = &info["edges_by_state"];
+    let count = |s: &str| by_state[s].as_u64().unwrap() as usize;
+    assert!(count("valid") > 0 && count("invalid") > 0, "{info}");
+    let text = render_roadmap(&dir, &file);
+    assert_eq!(segments_of(&text, "edges"), count("valid"));
+    assert_eq!(segments_of(&text, "unchecked-edges"), count("unchecked"));
+    let roadmap = tags_of(&text, "roadmap");
+    assert_eq!(
+        attr(roadmap[0], "data-components").map(str::to_string),
+        Some(info["components"].to_string())
+    );
+
+    // an eager roadmap has no unchecked edges: no entry, the plain legend
+    let eager = crate::common::build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "eager.roadmap",
+        &["--samples", "300"],
+    );
+    let text = render_roadmap(&dir, &eager);
+    assert!(tags_of(&text, "unchecked-edges").is_empty());
+    assert!(!text.contains("unchecked edges"));
+    assert!(text.contains(">roadmap, largest component</text>"));
+}
