@@ -122,10 +122,10 @@ pub fn run(args: InfoArgs) -> CliResult {
             .map_or_else(String::new, |c| format!(" ({c} arm motions)"))
     );
     outln!(
-        "roadmap    {} nodes ({} invalid), {} edges{}, {} component{}",
-        info.nodes,
+        "roadmap    {} ({} invalid), {}{}, {} component{}",
+        crate::output::count(info.nodes as f64, "node"),
         info.invalid_nodes,
-        c.valid + c.unchecked,
+        crate::output::count((c.valid + c.unchecked) as f64, "edge"),
         if c.invalid > 0 {
             format!(" (+ {} invalid)", c.invalid)
         } else {

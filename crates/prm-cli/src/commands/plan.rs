@@ -254,9 +254,9 @@ fn print_summary(
         format!("; the roadmap stopped growing early: {s}")
     });
     outln!(
-        "roadmap    {} nodes, {} edges, {} component{} ({} samples drawn, enhancement merged {}){early}",
-        r.node_count(),
-        r.edge_count(),
+        "roadmap    {}, {}, {} component{} ({} samples drawn, enhancement merged {}){early}",
+        crate::output::count(r.node_count() as f64, "node"),
+        crate::output::count(r.edge_count() as f64, "edge"),
         r.component_count(),
         if r.component_count() == 1 { "" } else { "s" },
         report.samples_drawn,
@@ -286,9 +286,9 @@ fn print_summary(
     );
     let counts = loaded.checkers.checker().checks();
     outln!(
-        "checks     {} configurations, {} motions",
-        counts.configurations,
-        counts.motions
+        "checks     {}, {}",
+        crate::output::count(counts.configurations as f64, "configuration"),
+        crate::output::count(counts.motions as f64, "motion")
     );
     if let Some(t) = timed {
         match &t.file {

@@ -121,7 +121,7 @@ impl Revalidation {
     pub fn sentence(&self) -> String {
         let r = &self.report;
         format!(
-            "revalidated against {} changed obstacle{}{}{}: {} node{} and {} edge{} changed state ({} nodes and {} edges re-checked), {} -> {}, in {:.1} ms",
+            "revalidated against {} changed obstacle{}{}{}: {} node{} and {} edge{} changed state ({} and {} re-checked), {} -> {}, in {:.1} ms",
             self.changed.len(),
             if self.changed.len() == 1 { "" } else { "s" },
             if self.changed.is_empty() {
@@ -138,8 +138,8 @@ impl Revalidation {
             if r.nodes_changed() == 1 { "" } else { "s" },
             r.edges_changed(),
             if r.edges_changed() == 1 { "" } else { "s" },
-            r.nodes_checked,
-            r.edges_checked,
+            crate::output::count(r.nodes_checked as f64, "node"),
+            crate::output::count(r.edges_checked as f64, "edge"),
             r.components_before,
             crate::output::count(r.components_after as u32, "component"),
             ms(self.time)
@@ -571,14 +571,17 @@ fn print_single(a: &Answer, ready: &Ready) {
     };
     // (nodes in an obstacle of a changed scene are counted apart, as `prm update` does)
     let nodes = match r.invalid_node_count() {
-        0 => format!("{} nodes", r.node_count()),
-        k => format!("{} nodes ({k} invalid)", r.node_count()),
+        0 => crate::output::count(r.node_count() as f64, "node"),
+        k => format!(
+            "{} ({k} invalid)",
+            crate::output::count(r.node_count() as f64, "node")
+        ),
     };
     outln!(
-        "roadmap    {} ({}): {nodes}, {} edges{invalid}, {} component{} (loaded in {:.1} ms)",
+        "roadmap    {} ({}): {nodes}, {}{invalid}, {} component{} (loaded in {:.1} ms)",
         ready.file.origin,
         job::human_bytes(ready.file.file_bytes),
-        c.valid + c.unchecked,
+        crate::output::count((c.valid + c.unchecked) as f64, "edge"),
         r.component_count(),
         if r.component_count() == 1 { "" } else { "s" },
         ms(ready.file.load_time)
@@ -602,9 +605,9 @@ fn print_single(a: &Answer, ready: &Ready) {
         ms(a.smooth_time)
     );
     outln!(
-        "checks     {} configurations, {} motions",
-        a.configurations,
-        a.motions
+        "checks     {}, {}",
+        crate::output::count(a.configurations as f64, "configuration"),
+        crate::output::count(a.motions as f64, "motion")
     );
 }
 

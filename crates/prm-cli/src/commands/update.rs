@@ -66,12 +66,12 @@ pub fn run(args: UpdateArgs) -> CliResult {
             outln!("{}", rv.sentence());
         }
         outln!(
-            "saved {} for {}: {} nodes ({} invalid), {} edges (+ {} invalid; {} of them unchecked), {} component{}; file {}",
+            "saved {} for {}: {} ({} invalid), {} (+ {} invalid; {} of them unchecked), {} component{}; file {}",
             output.display(),
             ready.scene.origin,
-            r.node_count(),
+            crate::output::count(r.node_count() as f64, "node"),
             r.invalid_node_count(),
-            c.valid + c.unchecked,
+            crate::output::count((c.valid + c.unchecked) as f64, "edge"),
             c.invalid,
             c.unchecked,
             r.component_count(),

@@ -1348,3 +1348,23 @@ fn query_save_leaves_the_file_alone_when_a_query_cannot_be_asked() {
         stdout(&o)
     );
 }
+
+/// Counts of one are singular in the summaries (`1 edge`, `1 motion`; they said `1 edges`).
+#[test]
+fn counts_of_one_are_singular() {
+    let dir = tmp();
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "two.roadmap",
+        &["--samples", "2", "--k", "1"],
+    );
+    let info = stdout(&prm(&["info", &s(&f)]));
+    assert!(info.contains(", 1 edge (+ 1 invalid)"), "{info}");
+    let o = query(&f, &["--start", "1,1", "--goal", "1.1,1"]);
+    let out = stdout(&o);
+    assert!(
+        out.contains(", 1 edge (+ 1 invalid)") && out.contains(", 1 motion"),
+        "{out}"
+    );
+}
