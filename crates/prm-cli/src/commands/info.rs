@@ -76,6 +76,7 @@ pub fn run(args: InfoArgs) -> CliResult {
                 "dof": info.dof,
                 "metric": o.metric.name(),
                 "connection": connection,
+                "connect": o.strategy.name(),
                 "samples": o.samples,
                 "k": k,
                 "seed": o.seed,
@@ -110,8 +111,9 @@ pub fn run(args: InfoArgs) -> CliResult {
         crate::output::count(scene.obstacles().len() as u32, "obstacle")
     );
     outln!(
-        "planner    {} samples, {connection}, seed {}, metric {}, sampler {}{}, {} edge checking{}",
+        "planner    {} samples, {connection}, connect {}, seed {}, metric {}, sampler {}{}, {} edge checking{}",
         o.samples,
+        o.strategy.name(),
         o.seed,
         o.metric.name(),
         o.sampler.name(),

@@ -1361,6 +1361,16 @@ fn counts_of_one_are_singular() {
     );
     let info = stdout(&prm(&["info", &s(&f)]));
     assert!(info.contains(", 1 edge (+ 1 invalid)"), "{info}");
+    // the connection strategy is shown (a forest could not be told from a graph)
+    assert!(info.contains(", connect graph, "), "{info}");
+    let forest = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "forest.roadmap",
+        &["--samples", "50", "--connect", "forest"],
+    );
+    let j = json_of(&stdout(&prm(&["info", &s(&forest), "--json"])));
+    assert_eq!(j["connect"], "forest");
     let o = query(&f, &["--start", "1,1", "--goal", "1.1,1"]);
     let out = stdout(&o);
     assert!(
