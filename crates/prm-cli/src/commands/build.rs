@@ -20,8 +20,9 @@ pub struct BuildArgs {
     #[arg(required_unless_present = "extend", conflicts_with = "extend")]
     pub scene: Option<PathBuf>,
 
-    /// Grow this saved roadmap by --samples more nodes, enhance it again and save it in place
-    /// (or to -o); every old node and edge is kept.
+    /// Grow this saved roadmap by --samples more nodes, enhance it again (the enhancement adds
+    /// nodes of its own, as in a build: about a tenth of the roadmap) and save it in place (or
+    /// to -o); every old node and edge is kept.
     #[arg(long, value_name = "FILE")]
     pub extend: Option<PathBuf>,
 
