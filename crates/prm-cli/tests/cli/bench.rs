@@ -213,7 +213,7 @@ fn query_index_is_timed_and_gives_the_same_paths() {
         "bench",
         "scenes/maze.toml",
         "--samples",
-        "300",
+        "1000",
         "--repeat",
         "1",
         "--query-index",

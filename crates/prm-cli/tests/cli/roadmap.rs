@@ -749,9 +749,9 @@ fn closed_or_full_standard_output_is_not_a_panic() {
     let dir = tempfile::tempdir().unwrap();
     let r = build(
         &dir,
-        "scenes/narrow-passage.toml",
+        "scenes/maze.toml",
         "np.roadmap",
-        &["--samples", "300"],
+        &["--samples", "2000"],
     );
     let r = r.to_str().unwrap();
     // a pipe whose reader is gone: the output is dropped, the save still happens
@@ -1333,13 +1333,13 @@ fn query_save_leaves_the_file_alone_when_a_query_cannot_be_asked() {
     // a revalidation that changes edges leaves a saved index out, and says so
     let indexed = build(
         &dir,
-        "scenes/narrow-passage.toml",
+        "scenes/maze.toml",
         "npi.roadmap",
-        &["--samples", "300", "--index"],
+        &["--samples", "1000", "--index"],
     );
     let moved = dir.path().join("moved.toml");
-    let text = std::fs::read_to_string(root().join("scenes/narrow-passage.toml")).unwrap();
-    std::fs::write(&moved, text.replace("min = [4.9, 0.0]", "min = [4.7, 0.0]")).unwrap();
+    let text = std::fs::read_to_string(root().join("scenes/maze.toml")).unwrap();
+    std::fs::write(&moved, text.replace("min = [1.4, 3.9]", "min = [1.2, 3.9]")).unwrap();
     assert_ne!(std::fs::read_to_string(&moved).unwrap(), text);
     let o = query(&indexed, &["--scene", &s(&moved), "--no-smooth"]);
     assert!(

@@ -742,9 +742,9 @@ impl Roadmap {
     }
 
     /// [`hierarchy`](Self::hierarchy), but a new one is kept only if it pays: on
-    /// [`hierarchy::TRIAL_QUERIES`] seeded node pairs its searches relax at most twice the
-    /// arcs A* with landmarks relaxes (an arc of the hierarchy costs a half to a third as
-    /// much; counts, not times, so the choice is reproducible). Otherwise the landmark table of the
+    /// [`hierarchy::TRIAL_QUERIES`] seeded node pairs its searches relax no more arcs than A*
+    /// with landmarks does (an arc of the hierarchy costs about as much as an edge of A*;
+    /// counts, not times, so the choice is reproducible). Otherwise the landmark table of the
     /// trial is kept for the queries.
     fn hierarchy_if_it_pays(&self) -> Result<&hierarchy::Hierarchy, QueryIndexDeclined> {
         let index = self.search_index();

@@ -704,7 +704,7 @@ impl Roadmap {
 impl Roadmap {
     /// Whether searches on `h` do less work than A* with the landmarks `table`: the arcs
     /// both relax over [`hierarchy::TRIAL_QUERIES`] seeded pairs of nodes of one component
-    /// (deterministic counts, whatever the machine), the hierarchy's allowed twice as many.
+    /// (deterministic counts, whatever the machine), the hierarchy's no more than A*'s.
     pub(crate) fn hierarchy_pays(&self, h: &hierarchy::Hierarchy, table: &Landmarks) -> bool {
         use rand::{Rng, SeedableRng};
         let index = self.search_index();
@@ -743,13 +743,14 @@ impl Roadmap {
             with_distance(self.key_metric, self.key_len, job);
             alt += s.relaxed;
         }
-        // an arc of the hierarchy costs a half to a third of an edge of A* (a stored weight,
-        // no bound to evaluate): measured on the 2-D scenes, equal query times at about twice
-        // the arcs (k = 20), 1.6 times faster at 1.7 times (wall scene). Since its edges are
-        // read from the adjacency (a level and a distance each, still no bound), a query on
-        // it takes 15-25 % longer; at the limit (narrow passage, k = 15: kept for one seed
-        // of three) both searches take the same time within noise
-        ch <= alt.saturating_mul(2)
+        // kept only if its searches relax no more arcs than A*: since the hierarchy reads its
+        // edges from the adjacency (a level and a distance each), an arc of it costs about as
+        // much as an edge of A*, or more. Measured (thirteenth session, 2,000 random queries
+        // of the narrow passage's 10^4-node roadmap, seed 0): with 1.3-1.6 times A*'s arcs in
+        // the trial, kept by the factor 2 used before, the median query took 62 µs on the
+        // hierarchy against 30 µs with A* (its worst 0.35 against 1.4-2.8 ms); the maze's
+        // trial relaxes 0.15 times A*'s arcs, and its queries are 5-15 times faster on it
+        ch <= alt
     }
 }
 
