@@ -586,6 +586,52 @@ impl PlanOptions {
     }
 }
 
+/// Serde helpers (`#[serde(with = "prm_core::options::seconds")]`) for an `Option<f64>` of
+/// seconds that may be infinite (no limit): a number, or the string `"inf"` (`"infinity"` is
+/// read too, in any case), since JSON has no infinity and serde_json writes it as null, which
+/// would read back as no value.
+#[cfg(feature = "serde")]
+pub mod seconds {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    /// Writes `v`: infinity as `"inf"`, a number as itself, `None` as none.
+    ///
+    /// # Errors
+    /// The serializer's.
+    pub fn serialize<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+        match v {
+            Some(x) if *x == f64::INFINITY => s.serialize_str("inf"),
+            Some(x) => s.serialize_f64(*x),
+            None => s.serialize_none(),
+        }
+    }
+
+    /// Reads a number, `"inf"` or `"infinity"` (any case), or none.
+    ///
+    /// # Errors
+    /// Any other string or type.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Value {
+            Number(f64),
+            Text(String),
+        }
+        match Option::<Value>::deserialize(d)? {
+            None => Ok(None),
+            Some(Value::Number(x)) => Ok(Some(x)),
+            Some(Value::Text(t))
+                if ["inf", "infinity"].contains(&t.to_ascii_lowercase().as_str()) =>
+            {
+                Ok(Some(f64::INFINITY))
+            }
+            Some(Value::Text(t)) => Err(serde::de::Error::custom(format!(
+                "timeout is the string {t:?}: give a number of seconds, or \"inf\" for no limit"
+            ))),
+        }
+    }
+}
+
 #[cfg(feature = "serde")]
 pub(crate) mod serde_repr {
     //! The flat TOML/JSON forms of the option structs.
@@ -605,43 +651,6 @@ pub(crate) mod serde_repr {
         Uniform,
         Gaussian,
         Bridge,
-    }
-
-    /// A number of seconds that may be infinite: a number, or the string `"inf"` (also read:
-    /// `"infinity"`, any case) for infinity, which JSON cannot hold.
-    pub(crate) mod seconds {
-        use serde::{Deserialize, Deserializer, Serializer};
-
-        pub(crate) fn serialize<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
-            match v {
-                Some(x) if *x == f64::INFINITY => s.serialize_str("inf"),
-                Some(x) => s.serialize_f64(*x),
-                None => s.serialize_none(),
-            }
-        }
-
-        pub(crate) fn deserialize<'de, D: Deserializer<'de>>(
-            d: D,
-        ) -> Result<Option<f64>, D::Error> {
-            #[derive(Deserialize)]
-            #[serde(untagged)]
-            enum Value {
-                Number(f64),
-                Text(String),
-            }
-            match Option::<Value>::deserialize(d)? {
-                None => Ok(None),
-                Some(Value::Number(x)) => Ok(Some(x)),
-                Some(Value::Text(t))
-                    if ["inf", "infinity"].contains(&t.to_ascii_lowercase().as_str()) =>
-                {
-                    Ok(Some(f64::INFINITY))
-                }
-                Some(Value::Text(t)) => Err(serde::de::Error::custom(format!(
-                    "timeout is the string {t:?}: give a number of seconds, or \"inf\" for no limit"
-                ))),
-            }
-        }
     }
 
     macro_rules! roadmap_fields {

@@ -72,7 +72,7 @@ pub struct PlannerSection {
     #[serde(
         default,
         skip_serializing_if = "Option::is_none",
-        deserialize_with = "timeout_value"
+        deserialize_with = "prm_core::options::seconds::deserialize"
     )]
     pub timeout: Option<f64>,
     /// Connection strategy.
@@ -626,27 +626,6 @@ impl Scene {
             value["planner"]["timeout"] = serde_json::Value::from("inf");
         }
         serde_json::to_string_pretty(&value)
-    }
-}
-
-/// A `timeout` value: a number, or (for JSON, which has no infinity) the string `"inf"` or
-/// `"infinity"` for no limit.
-fn timeout_value<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
-    #[derive(Deserialize)]
-    #[serde(untagged)]
-    enum Value {
-        Number(f64),
-        Text(String),
-    }
-    match Option::<Value>::deserialize(d)? {
-        None => Ok(None),
-        Some(Value::Number(x)) => Ok(Some(x)),
-        Some(Value::Text(t)) if ["inf", "infinity"].contains(&t.to_ascii_lowercase().as_str()) => {
-            Ok(Some(f64::INFINITY))
-        }
-        Some(Value::Text(t)) => Err(serde::de::Error::custom(format!(
-            "planner.timeout is the string {t:?}: give a number of seconds, or \"inf\" for no limit"
-        ))),
     }
 }
 

@@ -68,8 +68,7 @@ fn an_infinite_timeout_round_trips_through_json() {
     }
     let e = Scene::from_json_str(&text("\"soon\""), "t.json").unwrap_err();
     assert!(
-        e.to_string()
-            .contains("planner.timeout is the string \"soon\""),
+        e.to_string().contains("timeout is the string \"soon\""),
         "{e}"
     );
 }
