@@ -287,7 +287,7 @@ fn answer(
 }
 
 /// The JSON object of one answer: the keys of `prm plan --json`, plus `load_ms`.
-fn answer_json(a: &Answer, ready: &Ready, index: Option<usize>) -> serde_json::Value {
+fn answer_json(a: &Answer, ready: &Ready, index: Option<(usize, usize)>) -> serde_json::Value {
     let r = &ready.file.roadmap;
     let path: Vec<&[f64]> = a
         .path()
@@ -324,8 +324,10 @@ fn answer_json(a: &Answer, ready: &Ready, index: Option<usize>) -> serde_json::V
     if let QueryOutcome::NoPath { reason } = &a.outcome {
         v["reason"] = json!(reason.to_string());
     }
-    if let Some(i) = index {
+    // (in a batch: the query's number and its line, as an invalid line's object has)
+    if let Some((i, line)) = index {
         v["query"] = json!(i);
+        v["line"] = json!(line);
     }
     if let Some(rv) = &ready.revalidation {
         v["revalidation"] = rv.json();
@@ -458,7 +460,7 @@ pub fn run(args: QueryArgs) -> CliResult {
             Err(e) => return Err(CliError::input(format!("{origin}: {e}{not_saved}"))),
         };
         if args.json {
-            let mut v = answer_json(&a, &ready, batch.then_some(i + 1));
+            let mut v = answer_json(&a, &ready, batch.then_some((i + 1, q.0)));
             if !batch {
                 v["saved"] = json!(saved_path);
                 v["index_dropped"] = json!(index_dropped);
@@ -538,7 +540,7 @@ pub fn run(args: QueryArgs) -> CliResult {
     }
     if let Some((line, why)) = invalid.first() {
         let others = if invalid.len() < queries.len() {
-            " (the others were)"
+            " (the others were asked)"
         } else {
             ""
         };
@@ -636,7 +638,7 @@ type QueryLine = (usize, Vec<f64>, Vec<f64>);
 fn read_queries(path: &Path, scene: &Scene) -> CliResult<Vec<QueryLine>> {
     let origin = path.display().to_string();
     let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::input(format!("cannot read {origin}: {e}")))?;
+        .map_err(|e| CliError::input(format!("cannot read the queries file {origin}: {e}")))?;
     parse_queries(&text, &origin, scene)
 }
 

@@ -140,8 +140,10 @@ fn batch_queries_print_json_lines_and_a_summary() {
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let lines: Vec<Value> = stdout(&out).lines().map(json_of).collect();
     assert_eq!(lines.len(), 3);
-    for (i, v) in lines.iter().enumerate() {
+    for ((i, v), line) in lines.iter().enumerate().zip([2, 5, 6]) {
         assert_eq!(v["query"], i + 1);
+        // each answer names its line, as an invalid line's object does
+        assert_eq!(v["line"], line);
         assert_eq!(v["status"], "found");
     }
     let summary = json_of(&stderr(&out));
