@@ -119,6 +119,19 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult {
 /// A [`CliError`] (exit 2) naming `flag` and the path.
 pub fn check_output(flag: &str, path: &Path) -> CliResult {
     not_an_input(path)?;
+    // (`sub/` names a folder: its parent is the folder above, which exists, and the write
+    // failed after the work with "Not a directory")
+    if path
+        .as_os_str()
+        .to_string_lossy()
+        .ends_with(std::path::MAIN_SEPARATOR)
+    {
+        return Err(CliError::input(format!(
+            "{flag} {}: it names a folder (it ends with {}), not a file",
+            path.display(),
+            std::path::MAIN_SEPARATOR
+        )));
+    }
     let dir = folder_of(path);
     if !dir.is_dir() {
         let what = if dir.exists() {
@@ -287,6 +300,15 @@ mod tests {
         assert!(e.message.starts_with("--picture ") && e.message.contains("does not exist"));
         let e = check_output("-o", dir.path()).unwrap_err();
         assert!(e.message.contains("not a regular file"), "{}", e.message);
+        // a name ending with a separator is a folder's (it failed after the work before)
+        let sub = format!(
+            "{}{}sub{}",
+            dir.path().display(),
+            std::path::MAIN_SEPARATOR,
+            std::path::MAIN_SEPARATOR
+        );
+        let e = check_output("-o", Path::new(&sub)).unwrap_err();
+        assert!(e.message.contains("it names a folder"), "{}", e.message);
     }
 
     #[test]

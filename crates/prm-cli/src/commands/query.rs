@@ -477,14 +477,15 @@ pub fn run(args: QueryArgs) -> CliResult {
     if batch {
         let mut times: Vec<f64> = answers.iter().map(|a| ms(a.query_time)).collect();
         times.sort_by(f64::total_cmp);
+        // (none when no query could be answered: no time to report, not a time of 0)
         let median = if times.is_empty() {
-            0.0
+            None
         } else if times.len() % 2 == 1 {
-            times[times.len() / 2]
+            Some(times[times.len() / 2])
         } else {
-            0.5 * (times[times.len() / 2 - 1] + times[times.len() / 2])
+            Some(0.5 * (times[times.len() / 2 - 1] + times[times.len() / 2]))
         };
-        let worst = times.last().copied().unwrap_or(0.0);
+        let worst = times.last().copied();
         if args.json {
             errln!(
                 "{}",
@@ -509,13 +510,15 @@ pub fn run(args: QueryArgs) -> CliResult {
             } else {
                 format!(", {} invalid", invalid.len())
             };
+            let times = match (median, worst) {
+                (Some(m), Some(w)) => format!("query time median {m:.3} ms, worst {w:.3} ms"),
+                _ => "no query time (none answered)".to_string(),
+            };
             outln!(
-                "summary    {}: {} solved, {} unsolved{bad}; query time median {:.3} ms, worst {:.3} ms; roadmap loaded in {:.1} ms",
+                "summary    {}: {} solved, {} unsolved{bad}; {times}; roadmap loaded in {:.1} ms",
                 crate::output::count(queries.len() as u32, "query"),
                 answers.len() - unsolved,
                 unsolved,
-                median,
-                worst,
                 ms(ready.file.load_time)
             );
         }

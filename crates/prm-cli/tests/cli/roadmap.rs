@@ -1380,3 +1380,44 @@ fn counts_of_one_are_singular() {
         "{out}"
     );
 }
+
+/// A batch where no query could be answered reports no query time (it said 0.000 ms), and an
+/// output name ending with a separator is refused before the work (it failed after it).
+#[test]
+fn no_time_without_answers_and_folder_names_refused() {
+    let dir = tmp();
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "np.roadmap",
+        &["--samples", "100"],
+    );
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, "5,1,9,9\n5.05,2,9,9\n").unwrap();
+    let o = query(&f, &["--queries", &s(&bad)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stdout(&o).contains("no query time (none answered)"),
+        "{}",
+        stdout(&o)
+    );
+    let o = query(&f, &["--queries", &s(&bad), "--json"]);
+    let summary = json_of(stderr(&o).lines().next().unwrap());
+    assert!(summary["median_query_ms"].is_null(), "{summary}");
+    assert!(summary["worst_query_ms"].is_null(), "{summary}");
+    let sub = format!(
+        "{}{}",
+        dir.path().join("nosuch").display(),
+        std::path::MAIN_SEPARATOR
+    );
+    let o = prm(&[
+        "build",
+        "scenes/narrow-passage.toml",
+        "--samples",
+        "100",
+        "-o",
+        &sub,
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("it names a folder"), "{}", stderr(&o));
+}
