@@ -130,35 +130,16 @@ fn obstacles(scene: &Scene, proj: Projection) -> Vec<Shape> {
 fn roadmap_drawing(roadmap: &Roadmap, f: impl Fn(&[f64]) -> [f64; 2]) -> RoadmapDrawing {
     use prm_core::{EdgeState, NodeState};
     let valid = |i: usize| roadmap.node_states().get(i) != Some(&NodeState::Invalid);
-    // the roadmap's components, ranked as Roadmap::components ranks them (largest first,
-    // ties by smallest node id), without listing their nodes; invalid nodes (kept for
-    // revalidation) are in none, as prm info counts them
-    let mut rank_of_root = vec![u32::MAX; roadmap.node_count()];
-    let mut group = vec![u32::MAX; roadmap.node_count()];
-    let mut sizes: Vec<usize> = Vec::new();
-    for (id, _) in roadmap.nodes() {
-        if !valid(id.index()) {
-            continue;
+    // the roadmap's components as Roadmap::components ranks them (largest first; invalid
+    // nodes, kept for revalidation, are in none, as prm info counts them)
+    let ranked = roadmap.components();
+    let mut rank = vec![usize::MAX; roadmap.node_count()];
+    for (r, c) in ranked.iter().enumerate() {
+        for id in c {
+            rank[id.index()] = r;
         }
-        let root = roadmap.component_of(id).index();
-        let Some(slot) = rank_of_root.get_mut(root) else {
-            continue;
-        };
-        if *slot == u32::MAX {
-            *slot = sizes.len() as u32;
-            sizes.push(0);
-        }
-        sizes[*slot as usize] += 1;
-        group[id.index()] = *slot;
     }
-    let mut order: Vec<usize> = (0..sizes.len()).collect();
-    // (stable: groups were numbered by their smallest node id)
-    order.sort_by_key(|&g| std::cmp::Reverse(sizes[g]));
-    let mut rank = vec![0; sizes.len()];
-    for (r, &g) in order.iter().enumerate() {
-        rank[g] = r;
-    }
-    let component_sizes: Vec<usize> = order.iter().map(|&g| sizes[g]).collect();
+    let component_sizes: Vec<usize> = ranked.iter().map(Vec::len).collect();
 
     let n = roadmap.node_count().min(MAX_DRAWN_NODES);
     // invalid nodes and edges (kept for revalidation) are not part of the roadmap a query
@@ -170,7 +151,7 @@ fn roadmap_drawing(roadmap: &Roadmap, f: impl Fn(&[f64]) -> [f64; 2]) -> Roadmap
         if valid(id.index()) {
             drawn[id.index()] = nodes.len();
             nodes.push(f(q));
-            component.push(rank[group[id.index()] as usize]);
+            component.push(rank[id.index()]);
         }
     }
     let mut edges = Vec::new();

@@ -411,12 +411,11 @@ pub(crate) fn sound(
         // the time (`tick`); refused only beyond that (coefficients that do not describe
         // the jump)
         if p.duration > 0.0 && p.start + p.duration == p.start {
-            let [q0, v0, a0, _] = eval(&p.coefficients, 0.0);
-            let [q1, v1, a1, _] = eval(&p.coefficients, p.duration);
-            let (dq, dv) = ((q1 - q0).abs(), (v1 - v0).abs());
+            let before = eval(&p.coefficients, 0.0);
+            let after = eval(&p.coefficients, p.duration);
             let tick = p.start.next_up() - p.start;
-            let (speed, accel) = (v0.abs().max(v1.abs()), a0.abs().max(a1.abs()));
-            if !(dq <= qtol.max(2.0 * speed * tick) && dv <= vtol.max(2.0 * accel * tick)) {
+            let (dq, dv) = jump(before, after);
+            if !within_a_tick(before, after, tick, (qtol, vtol)) {
                 return Err(TrajectoryError::Discontinuity {
                     time: p.start,
                     position_jump: dq,
@@ -426,9 +425,9 @@ pub(crate) fn sound(
         }
     }
     for w in law.pieces().windows(2) {
-        let [q0, v0, a0, _] = eval(&w[0].coefficients, w[0].duration);
-        let [q1, v1, a1, _] = eval(&w[1].coefficients, 0.0);
-        let (dq, dv) = ((q1 - q0).abs(), (v1 - v0).abs());
+        let before = eval(&w[0].coefficients, w[0].duration);
+        let after = eval(&w[1].coefficients, 0.0);
+        let (dq, dv) = jump(before, after);
         // a break is an absolute time, rounded to the resolution of `f64` there (`tick`,
         // 2.4e-7 s at t = 1.7e9): pieces that meet at the exact break time meet at the
         // rounded one within what the law's velocity and acceleration on either side give
@@ -436,8 +435,7 @@ pub(crate) fn sound(
         // only beyond that (below 1e-9 of the values whenever the times are small)
         let t = w[1].start;
         let tick = (t.next_up() - t).max(t - t.next_down());
-        let (speed, accel) = (v0.abs().max(v1.abs()), a0.abs().max(a1.abs()));
-        if !(dq <= qtol.max(2.0 * speed * tick) && dv <= vtol.max(2.0 * accel * tick)) {
+        if !within_a_tick(before, after, tick, (qtol, vtol)) {
             return Err(TrajectoryError::Discontinuity {
                 time: w[1].start,
                 position_jump: dq,
@@ -446,6 +444,21 @@ pub(crate) fn sound(
         }
     }
     meets_end(law, end, (q_scale, v_scale))
+}
+
+/// The position and velocity jumps between two states `[q, v, a, j]`.
+fn jump(before: [f64; 4], after: [f64; 4]) -> (f64, f64) {
+    ((after[0] - before[0]).abs(), (after[1] - before[1]).abs())
+}
+
+/// Whether the jump from `before` to `after` (states `[q, v, a, j]`) is within the tolerances
+/// `(qtol, vtol)`, or within what the larger velocity and acceleration of the two give over
+/// two steps `tick` of the time there (see [`sound`]).
+fn within_a_tick(before: [f64; 4], after: [f64; 4], tick: f64, (qtol, vtol): (f64, f64)) -> bool {
+    let (dq, dv) = jump(before, after);
+    let speed = before[1].abs().max(after[1].abs());
+    let accel = before[2].abs().max(after[2].abs());
+    dq <= qtol.max(2.0 * speed * tick) && dv <= vtol.max(2.0 * accel * tick)
 }
 
 /// Whether `law` meets its end conditions `(qf, vf)` at its end, to 1e-9 relative to the
