@@ -1019,7 +1019,7 @@ fn add_arc(arcs: &mut Vec<Arc>, to: u32, w: f64, via: u32) -> bool {
 /// The contraction priority of `v`: shortcuts its contraction may add (pairs of neighbours
 /// without a witness of one or two arcs, counted generously) minus its arcs, plus its
 /// neighbours already contracted.
-fn estimate(graph: &[Vec<Arc>], deleted: &[u32], v: u32, marks: &mut Witness) -> i64 {
+fn estimate(graph: &[Vec<Arc>], deleted: &[u32], v: u32, marks: &mut Witness<'_>) -> i64 {
     let arcs = &graph[v as usize];
     let mut need = 0i64;
     for i in 0..arcs.len().saturating_sub(1) {
@@ -1035,7 +1035,7 @@ fn unwitnessed<'a>(
     graph: &'a [Vec<Arc>],
     v: u32,
     i: usize,
-    marks: &'a mut Witness,
+    marks: &'a mut Witness<'_>,
 ) -> impl Iterator<Item = (u32, f64)> + 'a {
     let arcs = &graph[v as usize];
     let (u, wu, _) = arcs[i];
@@ -1057,7 +1057,7 @@ fn unwitnessed<'a>(
 fn shortcuts_of(
     graph: &[Vec<Arc>],
     v: u32,
-    witness: &mut Witness,
+    witness: &mut Witness<'_>,
     lower: &impl Fn(u32, u32) -> f64,
     pairs: &mut Vec<(u32, f64)>,
     found: &mut Vec<(u32, u32, f64)>,
@@ -1081,20 +1081,20 @@ fn shortcuts_of(
 }
 
 /// Bounded Dijkstra searches that avoid one node, with reusable arrays.
-struct Witness {
+struct Witness<'t> {
     /// The node id of each search id (ties between equal distances go to the lower one).
-    tie: Vec<u32>,
+    tie: &'t [u32],
     stamp: Vec<u32>,
     dist: Vec<f64>,
     generation: u32,
     open: BinaryHeap<Reverse<Entry>>,
 }
 
-impl Witness {
-    fn new(tie: &[u32]) -> Self {
+impl<'t> Witness<'t> {
+    fn new(tie: &'t [u32]) -> Self {
         let n = tie.len();
         Self {
-            tie: tie.to_vec(),
+            tie,
             stamp: vec![0; n],
             dist: vec![0.0; n],
             generation: 0,
