@@ -2196,3 +2196,48 @@ fn poses_take_the_free_elbow() {
         "{tip:?}"
     );
 }
+
+#[test]
+fn json_on_stdout_keeps_the_summary_and_its_warnings() {
+    // the summary is not printed with JSON on stdout: its warnings and figures must be in
+    // the object
+    let v = run_json(&[
+        "traj",
+        "min-time",
+        "--q0",
+        "0",
+        "--qf",
+        "1",
+        "--amax",
+        "1",
+        "--v0",
+        "5",
+        "--vmax",
+        "1",
+        "--samples",
+        "2",
+        "--format",
+        "json",
+    ]);
+    let summary = v["summary"].as_str().unwrap();
+    assert!(summary.contains("--v0 5 exceeds --vmax 1"), "{summary}");
+    assert!(summary.contains("switch times 6, 16.5 s"), "{summary}");
+    let v = run_json(&[
+        "traj",
+        "lspb",
+        "--q0",
+        "0",
+        "--qf",
+        "40",
+        "--tf",
+        "1",
+        "--v",
+        "60",
+        "--samples",
+        "2",
+        "--format",
+        "json",
+    ]);
+    let summary = v["summary"].as_str().unwrap();
+    assert!(summary.contains("blend time"), "{summary}");
+}

@@ -16,7 +16,7 @@ const MAX_ROWS: f64 = 10_000_000.0;
 pub enum Format {
     /// `t,q,qd,qdd` (one joint) or `t,q1,qd1,qdd1,q2,…` (several).
     Csv,
-    /// `{"duration", "t", "joints": [{"q", "qd", "qdd"}]}`.
+    /// `{"duration", "t", "joints": [{"q", "qd", "qdd"}], "summary"}` (and keys of the command).
     Json,
 }
 
@@ -171,7 +171,7 @@ pub fn json_with(
 }
 
 /// Samples `traj`, writes it as asked, and prints `summary` to stderr unless the output is
-/// JSON on stdout.
+/// JSON on stdout; JSON carries it as its `"summary"` key.
 pub fn emit(traj: &JointTrajectory, out: &OutputArgs, summary: &str) -> CliResult {
     emit_with(traj, out, summary, &serde_json::Map::new())
 }
@@ -242,7 +242,13 @@ pub fn emit_marked(
     }
     let text = match format {
         Format::Csv => csv(traj.dof(), &rows),
-        Format::Json => json_with(traj.duration(), traj.dof(), &rows, extra),
+        Format::Json => {
+            // the summary goes into the object too (it is not printed with JSON on stdout):
+            // its warnings and figures (blend and switch times, deviations) are not lost
+            let mut extra = extra.clone();
+            extra.insert("summary".into(), summary.into());
+            json_with(traj.duration(), traj.dof(), &rows, &extra)
+        }
     };
     match &out.output {
         Some(path) => write_atomic(path, text.as_bytes())?,
