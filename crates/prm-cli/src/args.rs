@@ -156,20 +156,21 @@ pub fn parse_numbers(what: &str, text: &str) -> Result<Vec<f64>, String> {
             "{what} is empty, but it needs comma-separated numbers"
         ));
     }
+    let single = !text.contains(',');
     text.split(',')
         .enumerate()
         .map(|(i, cell)| {
             let cell = cell.trim();
+            // "value 1" only where there is a list to count in
+            let which = if single {
+                what.to_string()
+            } else {
+                format!("{what} value {}", i + 1)
+            };
             match cell.parse::<f64>() {
                 Ok(v) if v.is_finite() => Ok(v),
-                Ok(v) => Err(format!(
-                    "{what} value {} is {v}, which is not a finite number",
-                    i + 1
-                )),
-                Err(_) => Err(format!(
-                    "{what} value {} is '{cell}', which is not a number",
-                    i + 1
-                )),
+                Ok(v) => Err(format!("{which} is {v}, which is not a finite number")),
+                Err(_) => Err(format!("{which} is '{cell}', which is not a number")),
             }
         })
         .collect()
@@ -191,6 +192,15 @@ mod tests {
             parse_numbers("--start", "1,inf")
                 .unwrap_err()
                 .contains("finite")
+        );
+        // a list's values are counted; a single value is not
+        assert_eq!(
+            parse_numbers("--start", "1,x").unwrap_err(),
+            "--start value 2 is 'x', which is not a number"
+        );
+        assert_eq!(
+            parse_numbers("--vmax", "x").unwrap_err(),
+            "--vmax is 'x', which is not a number"
         );
     }
 }

@@ -46,9 +46,13 @@ pub fn per_joint(flag: &str, text: Option<&str>, default: f64, dof: usize) -> Cl
     };
     for (i, v) in values.iter().enumerate() {
         if *v <= 0.0 {
+            let which = if values.len() == 1 {
+                flag.to_string()
+            } else {
+                format!("{flag} value {}", i + 1)
+            };
             return Err(CliError::input(format!(
-                "{flag} value {} is {v}, but a limit must be greater than 0",
-                i + 1
+                "{which} is {v}, but a limit must be greater than 0"
             )));
         }
     }

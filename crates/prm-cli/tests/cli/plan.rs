@@ -464,3 +464,27 @@ fn plan_json_prints_its_object_when_timing_fails() {
     assert!(why.contains("'wall'") && why.contains("--blend"), "{why}");
     assert!(!out.exists());
 }
+
+#[test]
+fn zero_limits_are_named_as_given() {
+    // one value is named by its flag; a list's values are counted
+    for (vmax, said) in [
+        ("0", "--vmax is 0, but a limit must be greater than 0"),
+        (
+            "1,0",
+            "--vmax value 2 is 0, but a limit must be greater than 0",
+        ),
+    ] {
+        let out = prm(&[
+            "plan",
+            "scenes/narrow-passage.toml",
+            "--trajectory",
+            "never-written.csv",
+            "--vmax",
+            vmax,
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+        assert!(stderr(&out).contains(said), "{}", stderr(&out));
+        assert!(!std::path::Path::new("never-written.csv").exists());
+    }
+}

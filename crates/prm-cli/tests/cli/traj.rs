@@ -2241,3 +2241,24 @@ fn json_on_stdout_keeps_the_summary_and_its_warnings() {
     let summary = v["summary"].as_str().unwrap();
     assert!(summary.contains("blend time"), "{summary}");
 }
+
+#[test]
+fn rows_too_close_for_the_start_time_name_no_missing_flag() {
+    // `traj via` has no --t0: its times are the --t list
+    let o = prm(&[
+        "traj",
+        "via",
+        "--q",
+        "0,1",
+        "--t",
+        "1e15,1000000000000001",
+        "--method",
+        "cubic",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("start it nearer 0") && !e.contains("--t0"),
+        "{e}"
+    );
+}

@@ -63,7 +63,7 @@ fn rows(traj: &JointTrajectory, out: &OutputArgs) -> CliResult<Vec<(f64, JointSt
     // time (1e16 s, 1e16 s, 1.0000000000000002e16 s)
     if let Some(w) = rows.windows(2).find(|w| w[1].0 <= w[0].0) {
         return Err(CliError::input(format!(
-            "the rows would repeat the time {}: the motion starts too far from 0 ({} s) for rows this close in time; give a --t0 nearer 0, or fewer rows",
+            "the rows would repeat the time {}: the motion starts too far from 0 ({} s) for rows this close in time; start it nearer 0, or ask for fewer rows",
             num(w[0].0),
             num(traj.start_time())
         )));
