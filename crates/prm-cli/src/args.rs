@@ -90,8 +90,9 @@ pub struct TimingFlags {
     #[arg(long, value_name = "A", allow_hyphen_values = true)]
     pub amax: Option<String>,
 
-    /// Blend at waypoints, leaving the path by at most TOL (configuration-space distance);
-    /// without it the robot stops at every waypoint.
+    /// Blend at waypoints, leaving the path by at most TOL (configuration-space distance; 0
+    /// passes the waypoints where the path goes straight on without stopping and stops at
+    /// corners); without it the robot stops at every waypoint.
     #[arg(long, value_name = "TOL", allow_hyphen_values = true)]
     pub blend: Option<f64>,
 

@@ -94,10 +94,10 @@ impl TimingRequest {
             .collect();
         let timing = match flags.blend {
             None => PathTiming::StopAtWaypoints,
-            Some(t) if t.is_finite() && t > 0.0 => PathTiming::Blended { tolerance: t },
+            Some(t) if t.is_finite() && t >= 0.0 => PathTiming::Blended { tolerance: t },
             Some(t) => {
                 return Err(CliError::input(format!(
-                    "--blend is {t}, but the tolerance must be a positive number"
+                    "--blend is {t}, but the tolerance must be a number of 0 or more"
                 )));
             }
         };

@@ -488,3 +488,29 @@ fn zero_limits_are_named_as_given() {
         assert!(!std::path::Path::new("never-written.csv").exists());
     }
 }
+
+#[test]
+fn blend_zero_times_the_path_without_leaving_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("t.csv");
+    let run = |blend: &str| {
+        prm(&[
+            "plan",
+            "scenes/narrow-passage.toml",
+            "--trajectory",
+            csv.to_str().unwrap(),
+            "--blend",
+            blend,
+        ])
+    };
+    let out = run("0");
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(csv.exists());
+    let out = run("-1");
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("--blend is -1, but the tolerance must be a number of 0 or more"),
+        "{}",
+        stderr(&out)
+    );
+}

@@ -621,8 +621,55 @@ fn path_recorded_waypoints() {
             "-1",
         ],
         2,
-        "--blend -1 must be positive",
+        "--blend -1 must be 0 or more",
     );
+    // --blend 0 never leaves the path: it runs through the collinear second waypoint at
+    // full speed and stops at the corner
+    let dir = tempfile::tempdir().unwrap();
+    let w = dir.path().join("w.csv");
+    std::fs::write(&w, "x,y\n0,0\n1,0\n2,0\n2,1\n").unwrap();
+    let stop = run_json(&[
+        "traj",
+        "path",
+        "--waypoints",
+        w.to_str().unwrap(),
+        "--vmax",
+        "1",
+        "--amax",
+        "2",
+        "--format",
+        "json",
+        "--samples",
+        "3",
+    ]);
+    let straight = run_json(&[
+        "traj",
+        "path",
+        "--waypoints",
+        w.to_str().unwrap(),
+        "--vmax",
+        "1",
+        "--amax",
+        "2",
+        "--blend",
+        "0",
+        "--format",
+        "json",
+        "--samples",
+        "3",
+    ]);
+    // stops: 3 unit segments of 1/1 + 1/2 s each; straight on: 2 units (2.5 s) and 1 (1.5 s)
+    assert!(
+        (stop["duration"].as_f64().unwrap() - 4.5).abs() < 1e-9,
+        "{stop}"
+    );
+    assert!(
+        (straight["duration"].as_f64().unwrap() - 4.0).abs() < 1e-9,
+        "{straight}"
+    );
+    let at_middle = &reached(&straight)[1];
+    // 0.5 s to reach vmax over 0.25, then 0.75 at vmax
+    assert!((at_middle.0 - 1.25).abs() < 1e-9, "{at_middle:?}");
 }
 
 // ---- `prm traj path --scene`: poses by inverse kinematics, --check, guarded zones ----

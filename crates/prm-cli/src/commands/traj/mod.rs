@@ -278,7 +278,9 @@ struct PathArgs {
     /// Acceleration limit (one value or one per joint).
     #[arg(long, allow_hyphen_values = true)]
     amax: String,
-    /// Blend at the waypoints, staying within this configuration-space distance of the path.
+    /// Blend at the waypoints, staying within this configuration-space distance of the path
+    /// (0: pass the waypoints where the path goes straight on without stopping, stop at
+    /// corners); without it the motion stops at every waypoint.
     #[arg(long, allow_hyphen_values = true)]
     blend: Option<String>,
     /// Guarded zones: this path distance from the start and from the end.
@@ -1068,10 +1070,9 @@ fn path(a: PathArgs) -> CliResult {
     let timing = match &a.blend {
         Some(b) => {
             let tol = scalar("--blend", b)?;
-            if tol <= 0.0 {
-                // (as `prm plan --blend`: no blend is no --blend)
+            if tol < 0.0 {
                 return Err(CliError::input(format!(
-                    "--blend {} must be positive: it is how far the blends may leave the path (without --blend the motion stops at every waypoint)",
+                    "--blend {} must be 0 or more: it is how far the blends may leave the path (0: never, passing only the waypoints where the path goes straight on without stopping)",
                     num(tol)
                 )));
             }
