@@ -132,6 +132,26 @@ pub fn csv_lines(text: &str) -> impl Iterator<Item = &str> {
     text.lines().flat_map(|l| l.split('\r'))
 }
 
+/// The cells of a CSV line, each [`unquoted`]: split at the commas outside double quotes, so
+/// that a quoted cell with a comma in it (`"1,5"`, as spreadsheets with a decimal comma write
+/// it) stays one cell, refused as one that is not a number.
+pub fn csv_cells(line: &str) -> Vec<&str> {
+    let mut cells = Vec::new();
+    let (mut start, mut quoted) = (0, false);
+    for (i, c) in line.char_indices() {
+        match c {
+            '"' => quoted = !quoted,
+            ',' if !quoted => {
+                cells.push(unquoted(&line[start..i]));
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    cells.push(unquoted(&line[start..]));
+    cells
+}
+
 /// A CSV cell without its surrounding spaces and double quotes (a cell in quotes, as
 /// spreadsheets write them, is its content).
 pub fn unquoted(cell: &str) -> &str {
@@ -188,6 +208,10 @@ mod tests {
             vec![1.0, 2.5, -3.0]
         );
         assert!(parse_numbers("--start", "1,x").unwrap_err().contains("'x'"));
+        // commas in quotes do not split a CSV cell
+        assert_eq!(csv_cells(r#""1,5", 2 ,"x""#), vec!["1,5", "2", "x"]);
+        assert_eq!(csv_cells("1,,2"), vec!["1", "", "2"]);
+        assert_eq!(csv_cells(""), vec![""]);
         assert!(parse_numbers("--start", "").unwrap_err().contains("empty"));
         assert!(
             parse_numbers("--start", "1,inf")

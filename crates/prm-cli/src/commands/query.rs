@@ -658,7 +658,7 @@ fn parse_queries(text: &str, origin: &str, scene: &Scene) -> CliResult<Vec<Query
             continue;
         }
         // (a cell in double quotes, as spreadsheets write them, is its content)
-        let cells: Vec<&str> = l.split(',').map(crate::args::unquoted).collect();
+        let cells: Vec<&str> = crate::args::csv_cells(l);
         let parsed: Vec<Option<f64>> = cells
             .iter()
             .map(|c| c.parse::<f64>().ok().filter(|v| v.is_finite()))

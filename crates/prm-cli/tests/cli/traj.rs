@@ -2309,3 +2309,24 @@ fn rows_too_close_for_the_start_time_name_no_missing_flag() {
         "{e}"
     );
 }
+
+#[test]
+fn a_quoted_decimal_comma_is_one_cell_that_is_not_a_number() {
+    let dir = tempfile::tempdir().unwrap();
+    let w = dir.path().join("w.csv");
+    std::fs::write(&w, "x,y\n0,0\n\"1,5\",2\n").unwrap();
+    fails(
+        &[
+            "traj",
+            "path",
+            "--waypoints",
+            w.to_str().unwrap(),
+            "--vmax",
+            "1",
+            "--amax",
+            "1",
+        ],
+        2,
+        "line 3, column 1: '1,5' is not a number",
+    );
+}

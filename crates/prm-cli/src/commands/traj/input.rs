@@ -136,7 +136,7 @@ pub fn parse_rows(text: &str, name: &str, what: &str) -> CliResult<Vec<(usize, V
         if line.is_empty() || line.starts_with('#') {
             continue;
         }
-        let cells: Vec<&str> = line.split(',').map(crate::args::unquoted).collect();
+        let cells: Vec<&str> = crate::args::csv_cells(line);
         let parsed: Vec<Option<f64>> = cells.iter().map(|c| c.parse::<f64>().ok()).collect();
         if !seen_content {
             seen_content = true;
