@@ -2330,3 +2330,25 @@ fn a_quoted_decimal_comma_is_one_cell_that_is_not_a_number() {
         "line 3, column 1: '1,5' is not a number",
     );
 }
+
+#[test]
+fn a_motion_of_zero_duration_is_one_row() {
+    // as the --samples help says: no move is one row, whatever --samples asks
+    let o = prm(&[
+        "traj",
+        "min-time",
+        "--q0",
+        "0",
+        "--qf",
+        "0",
+        "--vmax",
+        "1",
+        "--amax",
+        "1",
+        "--samples",
+        "3",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(rows(&stdout(&o)), vec![vec![0.0, 0.0, 0.0, 0.0]]);
+    assert!(stderr(&o).contains("duration 0 s"), "{}", stderr(&o));
+}

@@ -23,7 +23,8 @@ pub enum Format {
 /// Sampling and output options shared by every `prm traj` command.
 #[derive(Debug, Args)]
 pub struct OutputArgs {
-    /// Number of rows, evenly spaced from t0 to tf (both included).
+    /// Number of rows, evenly spaced from t0 to tf (both included); a motion of zero
+    /// duration (no move, a one-point path) is one row.
     #[arg(long, default_value_t = 101, conflicts_with = "dt")]
     pub samples: usize,
     /// Time step between rows instead of --samples (the last row is at tf).
