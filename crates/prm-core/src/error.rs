@@ -170,6 +170,28 @@ pub enum BuildRoadmapError {
         /// The metric chosen.
         metric: crate::Metric,
     },
+    /// The workspace map gives no coordinates to measure (no point, or points of dimension
+    /// 0), or too many (more than `u32::MAX` in all).
+    #[error(
+        "the workspace map has {points} reference points of dimension {dim}: a workspace metric needs between 1 and {} coordinates in all",
+        u32::MAX
+    )]
+    UnusableWorkspace {
+        /// `Workspace::point_count`.
+        points: usize,
+        /// `Workspace::point_dim`.
+        dim: usize,
+    },
+    /// The workspace map gives keys of another length than the roadmap's nodes have.
+    #[error(
+        "the roadmap's nodes have {roadmap} workspace coordinates each, but the workspace map gives {map}"
+    )]
+    WorkspaceMismatch {
+        /// Workspace coordinates per roadmap node.
+        roadmap: usize,
+        /// Coordinates the map gives (`usize::MAX` when their count overflows).
+        map: usize,
+    },
     /// The roadmap and the configuration space have different dimensions.
     #[error("the roadmap has {roadmap} coordinates per node but the space has {space}")]
     DimensionMismatch {
@@ -333,6 +355,16 @@ pub enum QueryError {
     WorkspaceRequired {
         /// The metric of the roadmap.
         metric: crate::Metric,
+    },
+    /// The workspace map gives keys of another length than the roadmap's nodes have.
+    #[error(
+        "the roadmap's nodes have {roadmap} workspace coordinates each, but the workspace map gives {map}"
+    )]
+    WorkspaceMismatch {
+        /// Workspace coordinates per roadmap node.
+        roadmap: usize,
+        /// Coordinates the map gives (`usize::MAX` when their count overflows).
+        map: usize,
     },
     /// The roadmap and the configuration space have different dimensions.
     #[error("the roadmap has {roadmap} coordinates per node but the space has {space}")]

@@ -85,7 +85,9 @@ pub trait Workspace: Send + Sync {
     fn point_count(&self) -> usize;
 
     /// Writes the reference points of `q`, `point_count() * point_dim()` values laid out point
-    /// after point, into `out` (which the caller sized).
+    /// after point, into `out` (which the caller sized). The values must be finite for every
+    /// configuration in the space: distances between keys with NaN or infinities mean
+    /// nothing, and the roadmap does not check them.
     fn reference_points(&self, q: &[f64], out: &mut [f64]);
 }
 
@@ -122,11 +124,26 @@ impl<'a> Distance<'a> {
     }
 
     /// Length of the key vector [`key`](Self::key) writes: the configuration dimension, or
-    /// all workspace point coordinates.
+    /// all workspace point coordinates (`usize::MAX` when their count overflows; a roadmap
+    /// refuses such a map, and one without coordinates, when it is made).
     pub fn key_len(&self, space: &ConfigSpace) -> usize {
         match (self.metric.needs_workspace(), self.workspace) {
-            (true, Some(w)) => w.point_count() * w.point_dim(),
+            (true, Some(w)) => w.point_count().saturating_mul(w.point_dim()),
             _ => space.dof(),
+        }
+    }
+
+    /// The workspace map's shape when it cannot make keys: no coordinates (no point, or
+    /// points of dimension 0), or more than `u32::MAX` of them. `None` for a usable map or a
+    /// configuration metric.
+    pub fn unusable_workspace(&self) -> Option<(usize, usize)> {
+        match (self.metric.needs_workspace(), self.workspace) {
+            (true, Some(w)) => {
+                let (count, dim) = (w.point_count(), w.point_dim());
+                let len = count.checked_mul(dim);
+                (!len.is_some_and(|l| l > 0 && u32::try_from(l).is_ok())).then_some((count, dim))
+            }
+            _ => None,
         }
     }
 

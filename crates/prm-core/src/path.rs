@@ -95,8 +95,9 @@ impl Path {
 
     /// Waypoint `i` (empty if out of range).
     pub fn waypoint(&self, i: usize) -> &[f64] {
-        self.points
-            .get(i * self.dof..(i + 1) * self.dof)
+        i.checked_mul(self.dof)
+            .and_then(|from| Some(from..from.checked_add(self.dof)?))
+            .and_then(|range| self.points.get(range))
             .unwrap_or(&[])
     }
 
@@ -125,9 +126,9 @@ impl Path {
         self.waypoints().map(Config::from).collect()
     }
 
-    /// Euclidean length of segment `i` (from waypoint `i` to `i + 1`).
+    /// Euclidean length of segment `i` (from waypoint `i` to `i + 1`; 0 if out of range).
     pub fn segment_length(&self, i: usize) -> f64 {
-        euclid(self.waypoint(i), self.waypoint(i + 1))
+        euclid(self.waypoint(i), self.waypoint(i.saturating_add(1)))
     }
 
     /// Configuration-space Euclidean length (sum of the segment 2-norms).
@@ -215,6 +216,16 @@ mod tests {
         let p = Path::from_configs(&[[1.0, 2.0], [3.0, 4.0]]).unwrap();
         let back: Path = serde_json::from_str(&serde_json::to_string(&p).unwrap()).unwrap();
         assert_eq!(back, p);
+    }
+
+    #[test]
+    fn indices_out_of_range_give_nothing() {
+        let p = super::Path::from_configs(&[[1.0, 2.0], [3.0, 2.0]]).unwrap();
+        for i in [2, usize::MAX / 2, usize::MAX - 1, usize::MAX] {
+            assert!(p.waypoint(i).is_empty(), "{i}");
+            assert_eq!(p.segment_length(i), 0.0, "{i}");
+        }
+        assert_eq!(p.segment_length(0), 2.0);
     }
 
     #[test]

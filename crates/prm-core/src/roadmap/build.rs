@@ -112,7 +112,8 @@ impl Roadmap {
     ///
     /// # Errors
     /// - [`BuildRoadmapError::Options`] for invalid options;
-    /// - [`BuildRoadmapError::WorkspaceRequired`] for a workspace metric without a map;
+    /// - [`BuildRoadmapError::WorkspaceRequired`] for a workspace metric without a map, and
+    ///   [`BuildRoadmapError::UnusableWorkspace`] for a map without coordinates;
     /// - [`BuildRoadmapError::NoValidSamples`] when `samples * attempts_per_sample` draws give
     ///   no collision-free configuration at all.
     ///
@@ -197,8 +198,9 @@ impl Roadmap {
     /// count) only through how many rounds are started before the deadline.
     ///
     /// # Errors
-    /// [`BuildRoadmapError::DimensionMismatch`] or [`BuildRoadmapError::WorkspaceRequired`] when
-    /// the context does not fit the roadmap; [`BuildRoadmapError::TooManyNodes`].
+    /// [`BuildRoadmapError::DimensionMismatch`], [`BuildRoadmapError::WorkspaceRequired`] or
+    /// [`BuildRoadmapError::WorkspaceMismatch`] when the context does not fit the roadmap;
+    /// [`BuildRoadmapError::TooManyNodes`].
     pub fn grow(
         &mut self,
         ctx: &PlanningContext<'_>,
@@ -207,7 +209,7 @@ impl Roadmap {
         progress: &mut dyn FnMut(Progress) -> Control,
     ) -> Result<GrowReport, BuildRoadmapError> {
         let distance = self.check_context(ctx)?;
-        let total = self.node_count() as u64 + extra_samples as u64;
+        let total = (self.node_count() as u64).saturating_add(extra_samples as u64);
         if total > MAX_NODES {
             return Err(BuildRoadmapError::TooManyNodes {
                 nodes: total,

@@ -105,8 +105,8 @@ impl Roadmap {
     /// [`grow`](Roadmap::grow)).
     ///
     /// # Errors
-    /// [`BuildRoadmapError::Options`] for invalid options; `DimensionMismatch` and
-    /// `WorkspaceRequired` when the context does not fit the roadmap.
+    /// [`BuildRoadmapError::Options`] for invalid options; `DimensionMismatch`,
+    /// `WorkspaceRequired` and `WorkspaceMismatch` when the context does not fit the roadmap.
     pub fn enhance(
         &mut self,
         ctx: &PlanningContext<'_>,

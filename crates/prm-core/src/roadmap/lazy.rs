@@ -75,8 +75,8 @@ impl Roadmap {
     /// many turned out invalid; afterwards the roadmap is an ordinary (eager) one.
     ///
     /// # Errors
-    /// [`BuildRoadmapError::DimensionMismatch`] or [`BuildRoadmapError::WorkspaceRequired`]
-    /// when the context does not fit the roadmap.
+    /// [`BuildRoadmapError::DimensionMismatch`], [`BuildRoadmapError::WorkspaceRequired`] or
+    /// [`BuildRoadmapError::WorkspaceMismatch`] when the context does not fit the roadmap.
     pub fn check_unchecked(
         &mut self,
         ctx: &PlanningContext<'_>,

@@ -354,8 +354,9 @@ impl Roadmap {
     /// An empty roadmap for the context's space, ready to [`grow`](Self::grow).
     ///
     /// # Errors
-    /// [`BuildRoadmapError::Options`] for invalid options, and
-    /// [`BuildRoadmapError::WorkspaceRequired`] for a workspace metric without a workspace map.
+    /// [`BuildRoadmapError::Options`] for invalid options,
+    /// [`BuildRoadmapError::WorkspaceRequired`] for a workspace metric without a workspace map,
+    /// and [`BuildRoadmapError::UnusableWorkspace`] for a map without coordinates.
     pub fn empty(
         ctx: &PlanningContext<'_>,
         options: &RoadmapOptions,
@@ -366,6 +367,9 @@ impl Roadmap {
                 metric: options.metric,
             },
         )?;
+        if let Some((points, dim)) = distance.unusable_workspace() {
+            return Err(BuildRoadmapError::UnusableWorkspace { points, dim });
+        }
         let key_len = distance.key_len(ctx.space);
         let key_metric = KeyMetric::new(options.metric, distance.group());
         Ok(Self {
@@ -1282,7 +1286,7 @@ impl Roadmap {
         self.enhance_rounds - 1
     }
 
-    /// Checks that the context fits the roadmap (same dimension; workspace map when needed).
+    /// Checks that the context fits the roadmap (same dimension; a workspace map of the same key length when needed).
     pub(crate) fn check_context<'a>(
         &self,
         ctx: &PlanningContext<'a>,
@@ -1293,10 +1297,19 @@ impl Roadmap {
                 space: ctx.space.dof(),
             });
         }
-        self.distance_fn(ctx)
+        let distance = self
+            .distance_fn(ctx)
             .ok_or(BuildRoadmapError::WorkspaceRequired {
                 metric: self.options.metric,
-            })
+            })?;
+        let map = distance.key_len(ctx.space);
+        if map != self.key_len {
+            return Err(BuildRoadmapError::WorkspaceMismatch {
+                roadmap: self.key_len,
+                map,
+            });
+        }
+        Ok(distance)
     }
 }
 

@@ -290,8 +290,9 @@ impl Roadmap {
         let mut ks = vec![0.0; self.key_len()];
         let mut kg = vec![0.0; self.key_len()];
         if distance.key_len(ctx.space) != self.key_len() {
-            return Err(QueryError::WorkspaceRequired {
-                metric: self.options.metric,
+            return Err(QueryError::WorkspaceMismatch {
+                roadmap: self.key_len(),
+                map: distance.key_len(ctx.space),
             });
         }
         distance.key(start, &mut ks);

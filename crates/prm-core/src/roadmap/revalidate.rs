@@ -75,8 +75,8 @@ impl Roadmap {
     ///   every motion that can touch an added, moved or removed obstacle.
     ///
     /// # Errors
-    /// [`BuildRoadmapError::DimensionMismatch`] or [`BuildRoadmapError::WorkspaceRequired`]
-    /// when the context does not fit the roadmap.
+    /// [`BuildRoadmapError::DimensionMismatch`], [`BuildRoadmapError::WorkspaceRequired`] or
+    /// [`BuildRoadmapError::WorkspaceMismatch`] when the context does not fit the roadmap.
     ///
     /// # Complexity
     /// `n + m` predicate calls, plus one validity check per marked node and one local-planner

@@ -112,6 +112,97 @@ fn samplers_work_and_grow_continues() {
 }
 
 #[test]
+fn a_growth_too_big_to_count_is_refused() {
+    let scene = Scene::default();
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let opts = RoadmapOptions::default().with_samples(10);
+    let mut r = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+    // node count + usize::MAX overflowed (a debug panic; in release it wrapped and passed)
+    let e = r
+        .grow(&c, usize::MAX, &Termination::none(), &mut no_progress)
+        .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            BuildRoadmapError::TooManyNodes {
+                nodes: u64::MAX,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert_eq!(r.node_count(), 10);
+}
+
+/// A workspace map of `count` points of dimension `dim` (at the origin).
+struct Points {
+    count: usize,
+    dim: usize,
+}
+
+impl Workspace for Points {
+    fn point_dim(&self) -> usize {
+        self.dim
+    }
+    fn point_count(&self) -> usize {
+        self.count
+    }
+    fn reference_points(&self, _: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+    }
+}
+
+#[test]
+fn workspace_maps_must_give_coordinates_of_the_roadmaps_length() {
+    let scene = Scene::default();
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let opts = RoadmapOptions::default()
+        .with_samples(50)
+        .with_metric(Metric::WorkspaceEuclidean);
+    // no coordinates (a roadmap without edges, silently) or too many (an overflow)
+    for (count, dim) in [(0, 2), (3, 0), (usize::MAX, 2), (1 << 20, 1 << 20)] {
+        let map = Points { count, dim };
+        let mut c = ctx(&space, &scene, &local);
+        c.workspace = Some(&map);
+        let e = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap_err();
+        assert_eq!(
+            e,
+            BuildRoadmapError::UnusableWorkspace { points: count, dim },
+            "{count} x {dim}"
+        );
+        assert!(
+            e.to_string().contains("reference points of dimension"),
+            "{e}"
+        );
+    }
+    // a roadmap made with one map, grown or queried with another
+    let c = ctx(&space, &scene, &local);
+    let mut r = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+    let other = Points { count: 3, dim: 2 };
+    let mut c = ctx(&space, &scene, &local);
+    c.workspace = Some(&other);
+    let e = r
+        .grow(&c, 10, &Termination::none(), &mut no_progress)
+        .unwrap_err();
+    assert_eq!(
+        e,
+        BuildRoadmapError::WorkspaceMismatch { roadmap: 4, map: 6 }
+    );
+    assert_eq!(r.node_count(), 50);
+    let e = r
+        .query(&c, &[1.0, 1.0], &[9.0, 9.0], &QueryOptions::default())
+        .unwrap_err();
+    assert_eq!(e, QueryError::WorkspaceMismatch { roadmap: 4, map: 6 });
+    assert_eq!(
+        e.to_string(),
+        "the roadmap's nodes have 4 workspace coordinates each, but the workspace map gives 6"
+    );
+}
+
+#[test]
 fn workspace_metrics_need_a_map() {
     let scene = Scene::default();
     let space = square(0.05);
