@@ -103,3 +103,13 @@ pub struct PlanningContext<'a> {
     /// The robot's workspace reference points, needed by the workspace metrics.
     pub workspace: Option<&'a dyn Workspace>,
 }
+
+impl std::fmt::Debug for PlanningContext<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        // (the checkers and the map are the user's and need not be Debug)
+        f.debug_struct("PlanningContext")
+            .field("space", self.space)
+            .field("workspace", &self.workspace.is_some())
+            .finish_non_exhaustive()
+    }
+}

@@ -20,7 +20,7 @@ pub trait ValidityChecker: Send + Sync {
 
 impl<F> ValidityChecker for F
 where
-    F: Fn(&[f64]) -> bool + Send + Sync,
+    F: Fn(&[f64]) -> bool + Send + Sync + ?Sized,
 {
     fn is_valid(&self, q: &[f64]) -> bool {
         self(q)
@@ -120,6 +120,15 @@ pub struct StraightLine<'a, V: ?Sized> {
     checker: &'a V,
 }
 
+impl<V: ?Sized> std::fmt::Debug for StraightLine<'_, V> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        // (the checker is the user's and need not be Debug)
+        f.debug_struct("StraightLine")
+            .field("space", self.space)
+            .finish_non_exhaustive()
+    }
+}
+
 impl<'a, V: ValidityChecker + ?Sized> StraightLine<'a, V> {
     /// A straight-line planner over `space` using `checker`.
     pub fn new(space: &'a ConfigSpace, checker: &'a V) -> Self {
@@ -208,6 +217,32 @@ impl<V: ValidityChecker + ?Sized> LocalPlanner for StraightLine<'_, V> {
 mod tests {
     use super::*;
     use std::sync::atomic::{AtomicUsize, Ordering};
+
+    #[test]
+    fn closures_behind_references_to_dyn_are_checkers() {
+        fn free<C: ValidityChecker + ?Sized>(c: &C, q: &[f64]) -> bool {
+            c.is_valid(q)
+        }
+        let dynamic: &(dyn Fn(&[f64]) -> bool + Send + Sync) = &|q: &[f64]| q[0] < 0.5;
+        assert!(free(dynamic, &[0.2]));
+        assert!(!free(dynamic, &[0.7]));
+        let space = ConfigSpace::new(vec![[0.0, 1.0]], 0.1).unwrap();
+        let local = StraightLine::new(&space, dynamic);
+        assert!(!local.check_motion(&[0.1], &[0.9]).is_valid());
+        let text = format!("{local:?}");
+        assert!(
+            text.starts_with("StraightLine { space: ConfigSpace"),
+            "{text}"
+        );
+        let ctx = crate::PlanningContext {
+            space: &space,
+            checker: &dynamic,
+            local_planner: &local,
+            workspace: None,
+        };
+        let text = format!("{ctx:?}");
+        assert!(text.contains("workspace: false"), "{text}");
+    }
 
     #[test]
     fn bisection_checks_every_sample_once() {

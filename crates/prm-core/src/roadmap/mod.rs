@@ -501,14 +501,22 @@ impl Roadmap {
         })
     }
 
-    /// A representative id of the component of `id` (equal for nodes of one component).
-    pub fn component_of(&self, id: NodeId) -> NodeId {
-        NodeId(self.components.find(id.0))
+    /// A representative id of the component of `id` (equal for nodes of one component);
+    /// `None` for an id that is not a node of the roadmap.
+    pub fn component_of(&self, id: NodeId) -> Option<NodeId> {
+        self.has_node(id)
+            .then(|| NodeId(self.components.find(id.0)))
     }
 
-    /// Whether two nodes are in the same connected component.
+    /// Whether two nodes are in the same connected component (false when either is not a
+    /// node of the roadmap).
     pub fn same_component(&self, a: NodeId, b: NodeId) -> bool {
-        self.components.same(a.0, b.0)
+        self.has_node(a) && self.has_node(b) && self.components.same(a.0, b.0)
+    }
+
+    /// Whether `id` is a node of the roadmap.
+    fn has_node(&self, id: NodeId) -> bool {
+        (id.0 as usize) < self.node_count()
     }
 
     /// Every connected component of the valid nodes as a list of node ids (increasing),
@@ -650,8 +658,12 @@ impl Roadmap {
         self.key_metric
     }
 
-    /// The distance between two nodes under the roadmap's metric.
+    /// The distance between two nodes under the roadmap's metric (NaN when either is not a
+    /// node of the roadmap).
     pub fn distance(&self, a: NodeId, b: NodeId) -> f64 {
+        if !(self.has_node(a) && self.has_node(b)) {
+            return f64::NAN;
+        }
         self.key_metric.distance(self.key(a.0), self.key(b.0))
     }
 

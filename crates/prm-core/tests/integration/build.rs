@@ -112,6 +112,26 @@ fn samplers_work_and_grow_continues() {
 }
 
 #[test]
+fn ids_that_are_not_nodes_are_said_so() {
+    let scene = Scene::default();
+    let r = build(
+        &scene,
+        &Exact(&scene),
+        &RoadmapOptions::default().with_samples(20),
+    );
+    for id in [NodeId(20), NodeId(u32::MAX)] {
+        assert_eq!(r.component_of(id), None);
+        assert!(!r.same_component(id, id));
+        assert!(!r.same_component(NodeId(0), id));
+        assert!(r.distance(NodeId(0), id).is_nan());
+        assert!(r.node(id).is_empty());
+    }
+    assert_eq!(r.component_of(NodeId(0)), r.component_of(NodeId(0)));
+    assert!(r.same_component(NodeId(3), NodeId(3)));
+    assert_eq!(r.distance(NodeId(3), NodeId(3)), 0.0);
+}
+
+#[test]
 fn a_growth_too_big_to_count_is_refused() {
     let scene = Scene::default();
     let space = square(0.05);
@@ -493,7 +513,10 @@ fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
 /// What identifies a roadmap: its parts (nodes, edges with weights and states, counters)
 /// and the representative of every node's component.
 fn fingerprint(r: &Roadmap) -> (RoadmapParts, Vec<NodeId>) {
-    let reps = r.nodes().map(|(id, _)| r.component_of(id)).collect();
+    let reps = r
+        .nodes()
+        .map(|(id, _)| r.component_of(id).unwrap())
+        .collect();
     (r.to_parts(), reps)
 }
 
