@@ -99,6 +99,16 @@ pub fn count(n: impl Into<f64>, word: &str) -> String {
     }
 }
 
+/// A path length for the text summaries: 4 decimals, or 5 significant digits below 0.001,
+/// which 4 decimals would show as 0.0000 (a scene at the micrometre scale).
+pub fn length(x: f64) -> String {
+    if x != 0.0 && x.abs() < 1e-3 {
+        format!("{x:.4e}")
+    } else {
+        format!("{x:.4}")
+    }
+}
+
 /// Writes `bytes` to `path` atomically (temp file in the same folder, fsync, rename).
 ///
 /// # Errors
@@ -238,6 +248,14 @@ pub fn check_outputs(outputs: &[(&str, Option<&Path>)]) -> CliResult {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn lengths_keep_their_digits_when_small() {
+        assert_eq!(length(12.09514), "12.0951");
+        assert_eq!(length(0.0), "0.0000");
+        assert_eq!(length(0.001), "0.0010");
+        assert_eq!(length(2.31234e-6), "2.3123e-6");
+    }
 
     #[test]
     fn counts_are_plural_unless_one() {

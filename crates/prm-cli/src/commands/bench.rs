@@ -576,9 +576,9 @@ fn print_table(
         let raw = Stats::of(runs.iter().filter_map(|r| r.raw_length));
         match (len, raw) {
             (Some(l), Some(r)) => outln!(
-                "path       found in {found} of {asked} runs, length median {:.4} (raw {:.4})",
-                l.median,
-                r.median
+                "path       found in {found} of {asked} runs, length median {} (raw {})",
+                crate::output::length(l.median),
+                crate::output::length(r.median)
             ),
             _ => outln!("path       found in {found} of {asked} runs"),
         }

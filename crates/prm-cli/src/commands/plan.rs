@@ -268,10 +268,10 @@ fn print_summary(
     };
     match report.path() {
         Some(path) => outln!(
-            "path       {}, length {:.4} (raw {:.4}, {}){cut}",
+            "path       {}, length {} (raw {}, {}){cut}",
             crate::output::count(path.len() as u32, "waypoint"),
-            path.length(),
-            report.raw_path().map_or(0.0, |p| p.length()),
+            crate::output::length(path.length()),
+            crate::output::length(report.raw_path().map_or(0.0, |p| p.length())),
             crate::output::count(report.raw_path().map_or(0, |p| p.len()) as u32, "waypoint"),
         ),
         None => outln!("path       none: {}", report.outcome),
@@ -290,6 +290,9 @@ fn print_summary(
         crate::output::count(counts.configurations as f64, "configuration"),
         crate::output::count(counts.motions as f64, "motion")
     );
+    if let Some(note) = sampled_note(loaded) {
+        outln!("note       {note}");
+    }
     if let Some(t) = timed {
         match &t.file {
             Some(f) => outln!(
@@ -301,6 +304,15 @@ fn print_summary(
             None => outln!("trajectory {:.4} s", t.duration),
         }
     }
+}
+
+/// What sampled arm motions cannot promise, for the text summaries of `plan` and `build`
+/// (`None` unless the robot is an arm whose motions are sampled).
+pub fn sampled_note(loaded: &LoadedScene) -> Option<&'static str> {
+    let sampled = loaded.checkers.checker().edge_check() == prm_scene::ArmEdgeCheck::Sampled;
+    (sampled && matches!(loaded.scene.robot(), prm_scene::Robot::PlanarArm(_))).then_some(
+        "arm motions are checked at sampled configurations (--edge-check sampled): an obstacle thinner than the arm moves between two of them can be missed; --edge-check certified proves motions free",
+    )
 }
 
 /// Draws an indicatif bar on stderr from planner progress reports.

@@ -593,10 +593,10 @@ fn print_single(a: &Answer, ready: &Ready) {
     );
     match a.path() {
         Some(p) => outln!(
-            "path       {}, length {:.4} (raw {:.4}, {})",
+            "path       {}, length {} (raw {}, {})",
             crate::output::count(p.len() as u32, "waypoint"),
-            p.length(),
-            a.outcome.path().map_or(0.0, |p| p.length()),
+            crate::output::length(p.length()),
+            crate::output::length(a.outcome.path().map_or(0.0, |p| p.length())),
             crate::output::count(a.outcome.path().map_or(0, |p| p.len()) as u32, "waypoint")
         ),
         None => outln!(
@@ -619,10 +619,10 @@ fn print_single(a: &Answer, ready: &Ready) {
 fn print_batch_line(i: usize, line: usize, a: &Answer) {
     match a.path() {
         Some(p) => outln!(
-            "query {i:<4} line {line}: found, {}, length {:.4} (raw {:.4}), {:.3} ms",
+            "query {i:<4} line {line}: found, {}, length {} (raw {}), {:.3} ms",
             crate::output::count(p.len() as u32, "waypoint"),
-            p.length(),
-            a.outcome.path().map_or(0.0, |p| p.length()),
+            crate::output::length(p.length()),
+            crate::output::length(a.outcome.path().map_or(0.0, |p| p.length())),
             ms(a.query_time)
         ),
         None => outln!(

@@ -514,3 +514,47 @@ fn blend_zero_times_the_path_without_leaving_it() {
         stderr(&out)
     );
 }
+
+#[test]
+fn micrometre_paths_keep_their_digits() {
+    // four decimals printed a path 1.7e-5 long as "length 0.0000"
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("tiny.toml");
+    std::fs::write(
+        &scene,
+        "[robot]\nkind = \"point\"\nbounds = [[0.0, 1e-5], [0.0, 1e-5]]\n\
+         [[obstacles]]\nshape = \"box\"\nmin = [4e-6, 0.0]\nmax = [6e-6, 8e-6]\n\
+         [query]\nstart = [1e-6, 1e-6]\ngoal = [9e-6, 1e-6]\n\
+         [planner]\nsamples = 300\nresolution = 1e-7\n",
+    )
+    .unwrap();
+    let out = prm(&["plan", scene.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stdout(&out);
+    let line = text.lines().find(|l| l.starts_with("path ")).unwrap();
+    assert!(
+        line.contains("e-5 (raw ") && !line.contains("0.0000"),
+        "{line}"
+    );
+}
+
+#[test]
+fn sampled_arm_motions_are_said_to_promise_less() {
+    let note = "an obstacle thinner than the arm moves between two of them can be missed";
+    let sampled = prm(&["plan", "scenes/arm2.toml", "--edge-check", "sampled"]);
+    assert_eq!(sampled.status.code(), Some(0), "{}", stderr(&sampled));
+    assert!(stdout(&sampled).contains(note), "{}", stdout(&sampled));
+    for args in [
+        &["plan", "scenes/arm2.toml"][..],
+        &[
+            "plan",
+            "scenes/narrow-passage.toml",
+            "--edge-check",
+            "sampled",
+        ][..],
+    ] {
+        let out = prm(args);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        assert!(!stdout(&out).contains(note), "{args:?}");
+    }
+}
