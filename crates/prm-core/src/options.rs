@@ -626,7 +626,7 @@ pub mod seconds {
                 Ok(Some(f64::INFINITY))
             }
             Some(Value::Text(t)) => Err(serde::de::Error::custom(format!(
-                "timeout is the string {t:?}: give a number of seconds, or \"inf\" for no limit"
+                "invalid value: the string {t:?} for a timeout, expected a number of seconds, or \"inf\" for no limit"
             ))),
         }
     }
@@ -990,6 +990,10 @@ mod tests {
             assert_eq!(o.timeout, None, "{text}");
         }
         let e = serde_json::from_str::<PlanOptions>(r#"{"timeout": "soon"}"#).unwrap_err();
-        assert!(e.to_string().contains("timeout is the string"), "{e}");
+        assert!(
+            e.to_string()
+                .contains(r#"invalid value: the string "soon" for a timeout"#),
+            "{e}"
+        );
     }
 }

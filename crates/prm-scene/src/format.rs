@@ -245,9 +245,21 @@ pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<RawScene, LoadScene
             (line, column) = at;
         }
         let mut error = classify(origin, line, column, &counts(&plain_types(&message)));
-        if let LoadSceneError::UnknownVariant { key, .. } = &mut error {
-            // the span is the value: its key is on its line
-            *key = e.span().and_then(|s| key_at(text, s.start));
+        match &mut error {
+            LoadSceneError::UnknownVariant { key, .. } => {
+                // the span is the value: its key is on its line
+                *key = e.span().and_then(|s| key_at(text, s.start));
+            }
+            LoadSceneError::MissingKey { key, line, .. } => {
+                // reported at an obstacle's `[[obstacles]]` line: say which obstacle
+                let obstacle = (0..)
+                    .map_while(|i| header_line(text, "[[obstacles]]", i).map(|l| (i, l)))
+                    .find(|&(_, l)| l == *line);
+                if let Some((i, _)) = obstacle {
+                    *key = format!("obstacles[{i}].{key}");
+                }
+            }
+            _ => {}
         }
         error
     })
@@ -284,6 +296,13 @@ pub(crate) fn parse_json(text: &str, origin: &str) -> Result<RawScene, LoadScene
         {
             // elsewhere the position is at the value: the keys of the objects around it
             message = format!("{path}: {message}");
+        } else if (message == "expected value" || message == "invalid number")
+            && json_non_finite_at(text, e.line(), e.column())
+        {
+            message = "JSON has no NaN or infinity: give a finite number (a timeout without a limit is \"inf\")".to_string();
+            if let Some(path) = json_key_at(text, e.line(), e.column()) {
+                message = format!("{path}: {message}");
+            }
         }
         let mut error = classify(
             origin,
@@ -298,6 +317,30 @@ pub(crate) fn parse_json(text: &str, origin: &str) -> Result<RawScene, LoadScene
     })
 }
 
+/// Whether the JSON text at 1-based `line` and `column` (where serde_json stopped: in the
+/// value, or just past it) is a word for NaN or an infinity, which JSON does not have.
+fn json_non_finite_at(text: &str, line: usize, column: usize) -> bool {
+    let Some(l) = text.lines().nth(line.saturating_sub(1)) else {
+        return false;
+    };
+    let chars: Vec<char> = l.chars().collect();
+    let word = |c: char| c.is_ascii_alphanumeric() || c == '-' || c == '+';
+    let mut at = column.saturating_sub(1).min(chars.len());
+    if at == chars.len() || !word(chars[at]) {
+        at = at.saturating_sub(1);
+    }
+    let (mut from, mut to) = (at, at);
+    while from > 0 && chars.get(from - 1).is_some_and(|&c| word(c)) {
+        from -= 1;
+    }
+    while chars.get(to).is_some_and(|&c| word(c)) {
+        to += 1;
+    }
+    let token: String = chars[from..to.max(from)].iter().collect();
+    let bare = token.trim_start_matches(['-', '+']).to_ascii_lowercase();
+    ["nan", "inf", "infinity"].contains(&bare.as_str())
+}
+
 /// Whether a message of the TOML or JSON parser is about a value without naming its key: a
 /// value of the wrong type, or a number beyond what a float holds (`1e400`).
 fn names_no_key(message: &str) -> bool {
@@ -305,6 +348,7 @@ fn names_no_key(message: &str) -> bool {
         || message.contains("invalid value")
         || message == "wanted string or table"
         || message.starts_with("number out of range")
+        || message.starts_with("floating-point number overflowed")
 }
 
 /// What a key of `[robot]` or of an obstacle must hold.
@@ -534,6 +578,8 @@ fn counts(message: &str) -> String {
 /// serde's Rust type names in a message said in words (`expected usize` is `expected a
 /// whole number of 0 or more`, `a sequence` is `an array`).
 fn plain_types(message: &str) -> String {
+    // (toml reads integers beyond 64 bits as i128 and says so: `integer `N` as i128`)
+    let message = &message.replace("` as i128", "`").replace("` as u128", "`");
     let Some(at) = message.rfind(", expected ") else {
         return message.to_string();
     };
@@ -638,6 +684,37 @@ mod tests {
         let huge = r#"{"robot": {"kind": "point", "bounds": [[0, 1e400], [0, 10]]}}"#;
         let e = parse_json(huge, "s.json").unwrap_err().to_string();
         assert!(e.contains("robot.bounds: number out of range"), "{e}");
+        let huge = "[robot]\nkind = \"point\"\nbounds = [[0.0, 1e400], [0.0, 10.0]]\n";
+        let e = parse_toml(huge, "s.toml").unwrap_err().to_string();
+        assert!(
+            e.contains("robot.bounds: floating-point number overflowed"),
+            "{e}"
+        );
+        // JSON has no NaN or infinity (serde_json says only "expected value")
+        for bad in ["NaN", "Infinity", "-Infinity"] {
+            let json =
+                format!(r#"{{"robot": {{"kind": "point", "bounds": [[0, {bad}], [0, 1]]}}}}"#);
+            let e = parse_json(&json, "s.json").unwrap_err().to_string();
+            assert!(
+                e.contains("robot.bounds: JSON has no NaN or infinity: give a finite number"),
+                "{bad}: {e}"
+            );
+        }
+        let e = parse_json(r#"{"robot": nope}"#, "s.json")
+            .unwrap_err()
+            .to_string();
+        assert!(!e.contains("NaN"), "{e}");
+        // beyond 64 bits, toml's own integer type is not named
+        let seed = format!("{text}\n[planner]\nseed = 18446744073709551616\n");
+        let e = parse_toml(&seed, "s.toml").unwrap_err().to_string();
+        assert!(
+            e.contains("planner.seed: invalid type: integer `18446744073709551616`, expected"),
+            "{e}"
+        );
+        // an obstacle without its shape says which
+        let second = format!("{text}\n[[obstacles]]\nmin = [1.0, 1.0]\nmax = [2.0, 2.0]\n");
+        let e = parse_toml(&second, "s.toml").unwrap_err().to_string();
+        assert!(e.contains("missing key 'obstacles[2].shape'"), "{e}");
         // an unknown named value names its key
         let metric = format!("{text}\n[planner]\nmetric = \"bogus\"\n");
         let e = parse_toml(&metric, "s.toml").unwrap_err().to_string();

@@ -68,7 +68,16 @@ fn an_infinite_timeout_round_trips_through_json() {
     }
     let e = Scene::from_json_str(&text("\"soon\""), "t.json").unwrap_err();
     assert!(
-        e.to_string().contains("timeout is the string \"soon\""),
+        e.to_string()
+            .contains(r#"planner.timeout: invalid value: the string "soon" for a timeout"#),
+        "{e}"
+    );
+    // the same in TOML, named by its table too
+    let toml = "[robot]\nkind = \"point\"\nbounds = [[0.0, 1.0], [0.0, 1.0]]\n[planner]\ntimeout = \"nan\"\n";
+    let e = Scene::from_toml_str(toml, "t.toml").unwrap_err();
+    assert!(
+        e.to_string()
+            .contains(r#"planner.timeout: invalid value: the string "nan" for a timeout"#),
         "{e}"
     );
 }
