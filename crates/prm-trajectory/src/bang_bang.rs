@@ -419,15 +419,17 @@ impl BangBang {
     }
 
     /// The absolute times where the acceleration changes (e.g. `[ts]` for a bang-bang
-    /// profile, `[t0 + ta, tf - ta]` for a trapezoid).
+    /// profile, `[t0 + ta, tf - ta]` for a trapezoid): `t0` plus the phases' durations
+    /// summed in time relative to `t0` (rounded once, to the resolution of `f64` at the
+    /// switch).
     pub fn switch_times(&self) -> Vec<f64> {
         let mut out = Vec::new();
-        let mut t = self.t0;
+        let mut t = 0.0;
         let live: Vec<&Phase> = self.phases.iter().filter(|p| p.duration > 0.0).collect();
         for w in live.windows(2) {
             t += w[0].duration;
             if w[0].acceleration != w[1].acceleration {
-                out.push(t);
+                out.push(self.t0 + t);
             }
         }
         out

@@ -410,14 +410,15 @@ pub(crate) fn sound(
         // long motion, say), within its own velocity and acceleration across one step of
         // the time (`tick`); refused only beyond that (coefficients that do not describe
         // the jump)
-        if p.duration > 0.0 && p.start + p.duration == p.start {
+        let start = law.absolute_start(p);
+        if p.duration > 0.0 && start + p.duration == start {
             let before = eval(&p.coefficients, 0.0);
             let after = eval(&p.coefficients, p.duration);
-            let tick = p.start.next_up() - p.start;
+            let tick = start.next_up() - start;
             let (dq, dv) = jump(before, after);
             if !within_a_tick(before, after, tick, (qtol, vtol)) {
                 return Err(TrajectoryError::Discontinuity {
-                    time: p.start,
+                    time: start,
                     position_jump: dq,
                     velocity_jump: dv,
                 });
@@ -428,16 +429,16 @@ pub(crate) fn sound(
         let before = eval(&w[0].coefficients, w[0].duration);
         let after = eval(&w[1].coefficients, 0.0);
         let (dq, dv) = jump(before, after);
-        // a break is an absolute time, rounded to the resolution of `f64` there (`tick`,
-        // 2.4e-7 s at t = 1.7e9): pieces that meet at the exact break time meet at the
+        // a break is sampled at absolute times, resolved by `f64` to `tick` there (2.4e-7 s
+        // at t = 1.7e9; the pieces themselves are placed relative to the start): pieces that meet at the exact break time meet at the
         // rounded one within what the law's velocity and acceleration on either side give
         // over a step of the time, which no sample can tell apart from continuity; refused
         // only beyond that (below 1e-9 of the values whenever the times are small)
-        let t = w[1].start;
+        let t = law.absolute_start(&w[1]);
         let tick = (t.next_up() - t).max(t - t.next_down());
         if !within_a_tick(before, after, tick, (qtol, vtol)) {
             return Err(TrajectoryError::Discontinuity {
-                time: w[1].start,
+                time: t,
                 position_jump: dq,
                 velocity_jump: dv,
             });

@@ -351,9 +351,13 @@ impl JointTrajectory {
         self.tf
     }
 
-    /// Duration `tf - t0`.
+    /// Duration: the longest joint's, in time relative to the start (the same for any
+    /// `t0`, not `tf - t0` with both rounded).
     pub fn duration(&self) -> f64 {
-        self.tf - self.t0
+        self.joints
+            .iter()
+            .map(|p| (p.start_time() - self.t0) + p.duration())
+            .fold(0.0, f64::max)
     }
 
     /// The profile of every joint.

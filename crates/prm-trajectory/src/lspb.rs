@@ -154,8 +154,8 @@ impl Lspb {
         let disc = (d * d - 4.0 * h.abs() / a).max(0.0);
         let tb = (2.0 * h.abs() / a / (d + disc.sqrt())).min(0.5 * d);
         let v = h.abs() / (d - tb);
-        // the blends never accelerate harder than asked (`build` takes the least of `a` and
-        // the cruise speed over each blend), even by a rounding error
+        // both blends accelerate at exactly the `a` asked for (the blend duration follows
+        // from it), however short they are against the move
         Lspb::build(q0, qf, t0, tf, tb, v, a)
     }
 
@@ -170,16 +170,15 @@ impl Lspb {
         }
     }
 
-    /// The law with blends of duration `tb` and acceleration magnitude (at most) `a` around a
-    /// cruise at speed `v`, ending exactly at `(tf, qf)`, checked to be finite, continuous and
-    /// to arrive (see [`sound`]).
+    /// The law with blends of duration `tb` and acceleration magnitude `a` around a cruise
+    /// at speed `v`, ending exactly at `(tf, qf)`, checked to be finite, continuous and to
+    /// arrive (see [`sound`]).
     ///
-    /// The break times `t0 + tb` and `tf - tb` are absolute times, rounded to the resolution
-    /// of `f64` there (2.4e-7 s at t = 1.7e9): each blend is the exact parabola of its end at
-    /// rest (from `(t0, q0)`, to `(tf, qf)`) over its rounded duration `d`, with the
-    /// acceleration `min(a, v / d)` (never above `a`, and never faster than `v`), and the
-    /// cruise is the exact line of the ideal law. Where a rounded break moved, the pieces
-    /// meet within what the law's velocity and acceleration give over that rounding.
+    /// The pieces are placed in time relative to `t0` (blend, cruise, blend of durations
+    /// `tb`, `T - 2 tb`, `tb` with `T = tf - t0`), so the shape is the same for any `t0`:
+    /// no break is an absolute time rounded to the resolution of `f64` there. Both blends
+    /// use exactly the acceleration `a` (the first from `(t0, q0)` at rest, the last to
+    /// `(tf, qf)` at rest), and the cruise continues the first blend at speed `v`.
     fn build(
         q0: f64,
         qf: f64,
@@ -195,23 +194,20 @@ impl Lspb {
                 value: if a.is_finite() { v } else { a },
             });
         }
+        let d = tf - t0;
         let s = (qf - q0).signum();
-        // (each blend lasts at least one step of the time, so that the law starts and ends
-        // at rest even where tb is below the resolution of t0)
-        let b1 = (t0 + tb).min(tf.next_down()).max(t0.next_up());
-        let b2 = (tf - tb).min(tf.next_down()).max(b1);
-        let (d1, d3) = (b1 - t0, tf - b2);
-        let (a1, a3) = (a.min(v / d1), a.min(v / d3));
-        let law = Piecewise::from_spans(vec![
-            (t0, b1, vec![q0, 0.0, 0.5 * s * a1]),
-            // the line through (t0 + tb, q0 + v tb / 2), at b1
-            (b1, b2, vec![q0 + s * v * (d1 - 0.5 * tb), s * v]),
-            (
-                b2,
-                tf,
-                vec![qf - 0.5 * s * a3 * d3 * d3, s * a3 * d3, -0.5 * s * a3],
-            ),
-        ]);
+        let cruise = (d - 2.0 * tb).max(0.0);
+        let law = Piecewise::from_pieces(
+            t0,
+            vec![
+                (tb, vec![q0, 0.0, 0.5 * s * a]),
+                (cruise, vec![q0 + 0.5 * s * a * tb * tb, s * v]),
+                (
+                    tb,
+                    vec![qf - 0.5 * s * a * tb * tb, s * a * tb, -0.5 * s * a],
+                ),
+            ],
+        );
         sound(&law, (qf, 0.0), (q0.abs().max(qf.abs()), v))?;
         Ok(Lspb {
             t0,
@@ -233,8 +229,8 @@ impl Lspb {
         self.velocity
     }
 
-    /// Blend acceleration magnitude `α = |V| / tb`: the one asked for by
-    /// [`Lspb::with_acceleration`], which the blends never exceed (and meet to rounding).
+    /// Blend acceleration magnitude `α = |V| / tb`: exactly the one asked for by
+    /// [`Lspb::with_acceleration`], and exactly that of both blends.
     pub fn acceleration(&self) -> f64 {
         self.acceleration
     }
@@ -361,10 +357,10 @@ mod tests {
         }
     }
 
-    /// Realistic absolute start times (seconds since 1970, say) round the break times
-    /// `t0 + tb` and `tf - tb` by up to 2.4e-7 s: the law is the same motion, meeting its ends
-    /// to 1e-9 and never faster or harder than asked (it used to be refused, "would jump by
-    /// 5.96e-8").
+    /// Realistic absolute start times (seconds since 1970, say), where `f64` resolves time
+    /// to 2.4e-7 s: the law is the same motion, meeting its ends to 1e-9 and never faster
+    /// or harder than asked (it used to be refused, "would jump by 5.96e-8"; its breaks are
+    /// now placed relative to `t0`).
     #[test]
     fn large_start_times() {
         for t0 in [0.0, 1e6, 1.7e9, 1e12] {

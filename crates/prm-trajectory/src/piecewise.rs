@@ -2,20 +2,30 @@
 
 use crate::profile::{Bounds, Extrema, JointState, Profile};
 
-/// One polynomial piece, `q(t) = Σ c_k (t - start)^k` for `t` in `[start, start + duration]`.
+/// One polynomial piece, `q(t) = Σ c_k (τ - start)^k` for `τ = t - t0` in
+/// `[start, start + duration]`, where `t0` is the law's [`start_time`](Profile::start_time).
+///
+/// Piece times are relative to the start of their law, so that the shape of a motion (its
+/// durations, switch times and values as functions of `t - t0`) does not depend on how
+/// finely `f64` resolves the absolute time `t0` (2.4e-7 s at t0 = 1.7e9).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Piece {
-    /// Absolute start time of the piece.
+    /// Start of the piece, relative to the law's start time (`0` for the first piece).
     pub start: f64,
     /// Duration of the piece (`>= 0`).
     pub duration: f64,
-    /// Coefficients in local time `τ = t - start`, lowest degree first.
+    /// Coefficients in local time `τ - start`, lowest degree first.
     pub coefficients: Vec<f64>,
 }
 
 /// A piecewise polynomial in time: contiguous [`Piece`]s, each evaluated in its own local time
 /// so that a large start time does not ruin conditioning.
+///
+/// The pieces are placed in time relative to the law's start `t0` (see [`Piece`]): sampling at
+/// `t` evaluates the law at `t - t0`, and [`Profile::duration`] is the sum of the pieces'
+/// durations, not the difference of two rounded absolute times. The end time is stored as
+/// given (`tf` of the constructors), so the last sample is at exactly that time.
 ///
 /// Every profile of this crate converts into a `Piecewise` (`From`), and a
 /// [`JointTrajectory`](crate::JointTrajectory) holds one per joint.
@@ -31,16 +41,26 @@ pub struct Piece {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "RawPiecewise"))]
 pub struct Piecewise {
+    /// Absolute start time `t0`.
+    origin: f64,
+    /// Absolute end time (`t0` plus the duration, rounded, or the `tf` asked for).
+    end: f64,
     pieces: Vec<Piece>,
 }
 
 /// A [`Piecewise`] as stored, checked when read (serde): at least one piece, finite
-/// values, durations of 0 or more, finite ends (start plus duration), and pieces in time order (each starting no earlier than
-/// the previous one; a law shifted from a large time keeps the rounding gaps of that time,
-/// so contiguity is not asked).
+/// values, durations of 0 or more, finite ends (start plus duration), and pieces in time
+/// order (each starting no earlier than the previous one). `origin` is the absolute start
+/// time and piece starts are relative to it; a law stored without `origin` (piece starts
+/// in absolute time) is read with its first piece's start as the origin. Without `end`, the
+/// end is the origin plus the duration.
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct RawPiecewise {
+    #[serde(default)]
+    origin: Option<f64>,
+    #[serde(default)]
+    end: Option<f64>,
     pieces: Vec<Piece>,
 }
 
@@ -49,7 +69,7 @@ impl TryFrom<RawPiecewise> for Piecewise {
     type Error = String;
 
     fn try_from(raw: RawPiecewise) -> Result<Self, String> {
-        let pieces = raw.pieces;
+        let mut pieces = raw.pieces;
         if pieces.is_empty() {
             return Err("a piecewise law needs at least one piece".to_string());
         }
@@ -82,7 +102,40 @@ impl TryFrom<RawPiecewise> for Piecewise {
                 ));
             }
         }
-        Ok(Piecewise { pieces })
+        let origin = match raw.origin {
+            Some(o) => {
+                if !o.is_finite() || pieces[0].start != 0.0 {
+                    return Err(format!(
+                        "a law's origin must be finite and its first piece start at 0 (relative to it), got origin {} and first start {}",
+                        crate::error::Num(o),
+                        crate::error::Num(pieces[0].start)
+                    ));
+                }
+                o
+            }
+            None => {
+                let o = pieces[0].start;
+                for p in &mut pieces {
+                    p.start -= o;
+                }
+                o
+            }
+        };
+        let last = &pieces[pieces.len() - 1];
+        let duration = last.start + last.duration;
+        let end = raw.end.unwrap_or(origin + duration);
+        if !(end.is_finite() && end >= origin) {
+            return Err(format!(
+                "a law's end {} must be finite and no earlier than its origin {}",
+                crate::error::Num(end),
+                crate::error::Num(origin)
+            ));
+        }
+        Ok(Piecewise {
+            origin,
+            end,
+            pieces,
+        })
     }
 }
 
@@ -174,21 +227,24 @@ impl Piecewise {
     /// A profile that stays at `position` (zero duration, starting at `t0`).
     pub fn constant(position: f64, t0: f64) -> Self {
         Piecewise {
+            origin: t0,
+            end: t0,
             pieces: vec![Piece {
-                start: t0,
+                start: 0.0,
                 duration: 0.0,
                 coefficients: vec![position],
             }],
         }
     }
 
-    /// Builds from `(duration, coefficients)` pairs placed end to end from `t0`.
+    /// Builds from `(duration, coefficients)` pairs placed end to end from `t0` (in time
+    /// relative to `t0`: the durations are kept as given).
     ///
     /// Pieces of zero duration are dropped (unless all are, then the first is kept).
     pub(crate) fn from_pieces(t0: f64, pieces: Vec<(f64, Vec<f64>)>) -> Self {
         let mut out = Vec::with_capacity(pieces.len());
         let mut first = None;
-        let mut t = t0;
+        let mut t = 0.0;
         for (d, c) in pieces {
             if d > 0.0 {
                 out.push(Piece {
@@ -203,25 +259,32 @@ impl Piecewise {
         }
         if out.is_empty() {
             out.push(Piece {
-                start: t0,
+                start: 0.0,
                 duration: 0.0,
                 coefficients: first.unwrap_or_else(|| vec![0.0]),
             });
         }
-        Piecewise { pieces: out }
+        Piecewise {
+            origin: t0,
+            end: t0 + t,
+            pieces: out,
+        }
     }
 
     /// Builds from `(start, end, coefficients)` spans with exact absolute break times
-    /// (consecutive spans should share their boundary). Empty spans are dropped.
+    /// (consecutive spans should share their boundary). Empty spans are dropped. The law
+    /// starts at the first span's start and ends at exactly the last span's end.
     pub(crate) fn from_spans(spans: Vec<(f64, f64, Vec<f64>)>) -> Self {
         let t0 = spans.first().map_or(0.0, |s| s.0);
+        let end = spans.iter().map(|s| s.1).fold(t0, f64::max);
         let mut out = Vec::with_capacity(spans.len());
         let mut first = None;
         for (a, b, c) in spans {
             if b > a {
+                let (ra, rb) = (a - t0, b - t0);
                 out.push(Piece {
-                    start: a,
-                    duration: b - a,
+                    start: ra,
+                    duration: rb - ra,
                     coefficients: c,
                 });
             } else if first.is_none() {
@@ -230,12 +293,16 @@ impl Piecewise {
         }
         if out.is_empty() {
             out.push(Piece {
-                start: t0,
+                start: 0.0,
                 duration: 0.0,
                 coefficients: first.unwrap_or_else(|| vec![0.0]),
             });
         }
-        Piecewise { pieces: out }
+        Piecewise {
+            origin: t0,
+            end,
+            pieces: out,
+        }
     }
 
     /// Builds a piecewise parabola from a start state and `(duration, acceleration)` phases.
@@ -255,9 +322,15 @@ impl Piecewise {
         Piecewise::from_pieces(t0, pieces)
     }
 
-    /// The pieces, in time order.
+    /// The pieces, in time order (their starts relative to [`Profile::start_time`]).
     pub fn pieces(&self) -> &[Piece] {
         &self.pieces
+    }
+
+    /// The absolute start time of `piece` (one of [`Piecewise::pieces`]): the law's start
+    /// time plus the piece's relative start.
+    pub fn absolute_start(&self, piece: &Piece) -> f64 {
+        self.origin + piece.start
     }
 
     /// The absolute times where one piece ends and the next begins (the zero-length piece
@@ -267,7 +340,7 @@ impl Piecewise {
             .iter()
             .skip(1)
             .filter(|p| p.duration > 0.0)
-            .map(|p| p.start)
+            .map(|p| self.origin + p.start)
             .collect()
     }
 
@@ -277,34 +350,42 @@ impl Piecewise {
     /// sampling at or after `tf` returns the requested end rather than the rounded value of a
     /// polynomial. A law of zero duration is returned unchanged.
     ///
+    /// When `tf` is the law's own end time, the law keeps its (relative) duration: nothing
+    /// is stretched by the rounding of the absolute end time.
+    ///
     /// Meant for laws already checked to meet `(q, v)` at `tf` to rounding.
     pub(crate) fn ending_at(mut self, tf: f64, q: f64, v: f64, a: Option<f64>) -> Self {
         if self.duration() <= 0.0 || tf.is_nan() || tf <= self.start_time() {
             return self;
         }
+        let rel = if tf == self.end {
+            self.duration()
+        } else {
+            tf - self.origin
+        };
         while self.pieces.len() > 1 && self.pieces[self.pieces.len() - 1].duration == 0.0 {
             self.pieces.pop();
         }
-        while self.pieces.len() > 1 && self.pieces[self.pieces.len() - 1].start >= tf {
+        while self.pieces.len() > 1 && self.pieces[self.pieces.len() - 1].start >= rel {
             self.pieces.pop();
         }
         let n = self.pieces.len();
         let last = &mut self.pieces[n - 1];
-        last.duration = (tf - last.start).max(0.0);
+        last.duration = (rel - last.start).max(0.0);
         let [_, _, left_a, left_j] = eval(&last.coefficients, last.duration);
         self.pieces.push(Piece {
-            start: tf,
+            start: rel,
             duration: 0.0,
             coefficients: vec![q, v, 0.5 * a.unwrap_or(left_a), left_j / 6.0],
         });
+        self.end = tf;
         self
     }
 
-    /// The same law shifted by `dt` in time.
+    /// The same law shifted by `dt` in time (its shape unchanged).
     pub fn shifted(mut self, dt: f64) -> Self {
-        for p in &mut self.pieces {
-            p.start += dt;
-        }
+        self.origin += dt;
+        self.end += dt;
         self
     }
 
@@ -325,28 +406,38 @@ impl Piecewise {
     /// The same law held constant (at its final state) until `end`, if `end` is later.
     pub(crate) fn extended_to(mut self, end: f64) -> Self {
         let tf = self.end_time();
+        let rel = end - self.origin;
         if end > tf && end - tf <= 1e-9 * (1.0 + tf.abs()) {
             // A rounding gap: stretch the last piece rather than hold a different state.
             let n = self.pieces.len();
             if n > 1 && self.pieces[n - 1].duration == 0.0 {
                 // keep the exact final state at the new end
-                self.pieces[n - 1].start = end;
-                let prev = &mut self.pieces[n - 2];
-                prev.duration = end - prev.start;
+                let prev_start = self.pieces[n - 2].start;
+                let rel = rel.max(self.pieces[n - 1].start);
+                self.pieces[n - 1].start = rel;
+                self.pieces[n - 2].duration = rel - prev_start;
             } else {
                 let last = &mut self.pieces[n - 1];
-                last.duration = end - last.start;
+                last.duration = (rel - last.start).max(last.duration);
             }
+            self.end = end;
         } else if end > tf {
             let s = self.sample(tf);
+            let d = self.duration();
             self.pieces.push(Piece {
-                start: tf,
-                duration: end - tf,
+                start: d,
+                duration: (rel - d).max(0.0),
                 coefficients: vec![s.position],
             });
             if self.pieces[0].duration == 0.0 && self.pieces.len() > 1 {
                 self.pieces.remove(0);
+                let o = self.pieces[0].start;
+                for p in &mut self.pieces {
+                    p.start -= o;
+                }
+                self.origin += o;
             }
+            self.end = end;
         }
         self
     }
@@ -354,31 +445,37 @@ impl Piecewise {
 
 impl Profile for Piecewise {
     fn start_time(&self) -> f64 {
-        self.pieces[0].start
+        self.origin
     }
 
+    /// The sum of the pieces' durations (in time relative to the start, not the difference
+    /// of the rounded absolute end and start times).
     fn duration(&self) -> f64 {
-        self.end_time() - self.start_time()
-    }
-
-    fn end_time(&self) -> f64 {
         let last = &self.pieces[self.pieces.len() - 1];
         last.start + last.duration
     }
 
+    fn end_time(&self) -> f64 {
+        self.end
+    }
+
+    /// The state at `t`: the law at `t - t0`, the start state before `t0`, the final state
+    /// from the end time on.
     fn sample(&self, t: f64) -> JointState<f64> {
-        let (piece, tau) = if t.is_nan() || t <= self.start_time() {
+        let d = self.duration();
+        let (piece, tau) = if t.is_nan() || t <= self.origin {
             (&self.pieces[0], 0.0)
-        } else if t >= self.end_time() {
+        } else if t >= self.end {
             let p = &self.pieces[self.pieces.len() - 1];
             (p, p.duration)
         } else {
+            let r = (t - self.origin).min(d);
             let i = self
                 .pieces
-                .partition_point(|p| p.start <= t)
+                .partition_point(|p| p.start <= r)
                 .saturating_sub(1);
             let p = &self.pieces[i];
-            (p, (t - p.start).clamp(0.0, p.duration))
+            (p, (r - p.start).clamp(0.0, p.duration))
         };
         let [position, velocity, acceleration, jerk] = eval(&piece.coefficients, tau);
         JointState {
@@ -476,7 +573,7 @@ mod tests {
         assert_eq!(serde_json::from_str::<ViaPoints>(&text).unwrap(), v);
         // laws of the public constructors come back equal: a held joint whose last piece
         // ends a rounding away from the interval, joints on different spans, a law shifted
-        // from a large time (its pieces keep that time's rounding gaps)
+        // from a large time (its pieces relative to its start, unchanged by the shift)
         let held = JointTrajectory::minimum_time(
             &[0.0, 0.0],
             &[2.82, 0.77],

@@ -71,10 +71,15 @@ pub struct Extrema {
 /// [`BangBang`](crate::BangBang) and the general [`Piecewise`](crate::Piecewise) polynomial.
 /// Outside `[start_time, end_time]` a profile holds its end state: `sample(t)` for
 /// `t < start_time` returns the start state, for `t > end_time` the final state.
+///
+/// Times inside a profile are relative to its start: the motion at `t` is the law at
+/// `t - start_time`, so its shape does not depend on the magnitude of the start time.
 pub trait Profile {
     /// Start time `t0`.
     fn start_time(&self) -> f64;
-    /// Duration `tf - t0` (zero for a constant profile).
+    /// Duration (zero for a constant profile): computed in time relative to the start, so
+    /// it is the same for any `t0`, and `end_time` is `t0 + duration` rounded (or the `tf`
+    /// the constructor was given).
     fn duration(&self) -> f64;
     /// End time `tf = t0 + duration`.
     fn end_time(&self) -> f64 {
@@ -167,7 +172,7 @@ macro_rules! piecewise_profile {
                 self.t0
             }
             fn duration(&self) -> f64 {
-                self.tf - self.t0
+                $crate::profile::Profile::duration(&self.law)
             }
             fn end_time(&self) -> f64 {
                 self.tf

@@ -6,5 +6,6 @@ mod common;
 mod multi_joint;
 mod path;
 mod point_to_point;
+mod start_time;
 mod textbook;
 mod via;
