@@ -196,7 +196,16 @@ impl Lspb {
         }
         let d = tf - t0;
         let s = (qf - q0).signum();
-        let cruise = (d - 2.0 * tb).max(0.0);
+        // the cruise whose pieces add up to exactly `T` with both blends lasting exactly
+        // `tb` (`T - 2 tb` may be a rounding off, and a blend stretched by a rounding of `T`
+        // would not end at rest when it is short against `T`: 2.2e-4 too fast at a = 1e12)
+        let mut cruise = (d - 2.0 * tb).max(0.0);
+        for c in [cruise, cruise.next_up(), cruise.next_down()] {
+            if c >= 0.0 && (tb + c) + tb == d {
+                cruise = c;
+                break;
+            }
+        }
         let law = Piecewise::from_pieces(
             t0,
             vec![
@@ -481,6 +490,42 @@ mod tests {
             .replacen(&acc, r#""acceleration":-180.0"#, 1);
         let e = serde_json::from_str::<Lspb>(&bad).unwrap_err().to_string();
         assert!(e.contains("cruise speed 90 is outside"), "{e}");
+    }
+
+    /// A blend far shorter than the move (`prm traj lspb --q0 0 --qf 40 --tf 1 --amax 1e12`):
+    /// both blends carry exactly the acceleration given (the last one had
+    /// -999999917299.6359, its duration recovered from rounded break times), and the ends
+    /// still meet the boundary conditions.
+    #[test]
+    fn both_blends_carry_the_given_acceleration() {
+        for (qf, tf, a) in [(40.0, 1.0, 1e12), (-40.0, 1.0, 1e12), (1.0, 3.0, 1e9)] {
+            let l = Lspb::with_acceleration(0.0, qf, 0.0, tf, a).unwrap();
+            let s = qf.signum();
+            assert_eq!(l.acceleration(), a);
+            assert_eq!(l.sample(0.0).acceleration, s * a, "{qf} {a}");
+            assert_eq!(l.sample(tf).acceleration, -s * a, "{qf} {a}");
+            assert_eq!(l.sample(0.5 * l.blend_time()).acceleration, s * a);
+            assert_eq!(l.sample(tf - 0.5 * l.blend_time()).acceleration, -s * a);
+            assert_eq!(l.extrema().acceleration.abs_max(), a);
+            let (b, e) = (l.sample(0.0), l.sample(tf));
+            assert_eq!((b.position, b.velocity), (0.0, 0.0));
+            assert_eq!((e.position, e.velocity), (qf, 0.0));
+            // the polynomial itself (not only the held final state) meets the end
+            let law = Piecewise::from(l.clone());
+            let last = law
+                .pieces()
+                .iter()
+                .rev()
+                .find(|p| p.duration > 0.0)
+                .unwrap();
+            let [q, v, ..] = crate::piecewise::eval(&last.coefficients, last.duration);
+            assert!(
+                (q - qf).abs() <= 1e-9 * qf.abs() && v.abs() <= 1e-9 * l.velocity().abs(),
+                "{qf} {a}: {q} {v} {:?} tb {}",
+                law.pieces(),
+                l.blend_time()
+            );
+        }
     }
 
     #[test]

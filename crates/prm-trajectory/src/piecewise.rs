@@ -371,7 +371,11 @@ impl Piecewise {
         }
         let n = self.pieces.len();
         let last = &mut self.pieces[n - 1];
-        last.duration = (rel - last.start).max(0.0);
+        // (a piece that already ends there keeps its own duration: `rel - start` can differ
+        // from it by the rounding of `start`, which matters for a short, hard piece)
+        if last.start + last.duration != rel {
+            last.duration = (rel - last.start).max(0.0);
+        }
         let [_, _, left_a, left_j] = eval(&last.coefficients, last.duration);
         self.pieces.push(Piece {
             start: rel,
