@@ -370,7 +370,7 @@ impl JointTrajectory {
         self.joints.get(j)
     }
 
-    /// The state of all joints at `t` (held outside `[t0, tf]`).
+    /// The state of all joints at `t` (held outside `[t0, tf]`; NaN for a NaN `t`).
     pub fn sample(&self, t: f64) -> JointState {
         let n = self.joints.len();
         let mut s = JointState {

@@ -156,7 +156,7 @@ impl TimedPath {
     /// [`PathOptions::t0`], not time since the start; held outside
     /// [`start_time`](TimedPath::start_time)..=[`end_time`](TimedPath::end_time)). So the
     /// final state is `sample(end_time())`: with `t0 != 0`, `sample(duration())` is the
-    /// start state (or a state along the way), not the end.
+    /// start state (or a state along the way), not the end. A NaN `t` gives NaN values.
     pub fn sample(&self, t: f64) -> JointState {
         self.trajectory.sample(t)
     }

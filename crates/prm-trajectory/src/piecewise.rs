@@ -464,10 +464,18 @@ impl Profile for Piecewise {
     }
 
     /// The state at `t`: the law at `t - t0`, the start state before `t0`, the final state
-    /// from the end time on.
+    /// from the end time on, and NaN in every field for a NaN time.
     fn sample(&self, t: f64) -> JointState<f64> {
+        if t.is_nan() {
+            return JointState {
+                position: f64::NAN,
+                velocity: f64::NAN,
+                acceleration: f64::NAN,
+                jerk: f64::NAN,
+            };
+        }
         let d = self.duration();
-        let (piece, tau) = if t.is_nan() || t <= self.origin {
+        let (piece, tau) = if t <= self.origin {
             (&self.pieces[0], 0.0)
         } else if t >= self.end {
             let p = &self.pieces[self.pieces.len() - 1];

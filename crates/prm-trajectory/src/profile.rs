@@ -70,7 +70,8 @@ pub struct Extrema {
 /// Implemented by [`Cubic`](crate::Cubic), [`Quintic`](crate::Quintic), [`Lspb`](crate::Lspb),
 /// [`BangBang`](crate::BangBang) and the general [`Piecewise`](crate::Piecewise) polynomial.
 /// Outside `[start_time, end_time]` a profile holds its end state: `sample(t)` for
-/// `t < start_time` returns the start state, for `t > end_time` the final state.
+/// `t < start_time` returns the start state, for `t > end_time` the final state. At a NaN
+/// time every field of the sample is NaN (no state is pretended).
 ///
 /// Times inside a profile are relative to its start: the motion at `t` is the law at
 /// `t - start_time`, so its shape does not depend on the magnitude of the start time.
@@ -85,7 +86,7 @@ pub trait Profile {
     fn end_time(&self) -> f64 {
         self.start_time() + self.duration()
     }
-    /// The state at time `t` (clamped to `[t0, tf]`).
+    /// The state at time `t` (clamped to `[t0, tf]`; every field NaN for a NaN `t`).
     fn sample(&self, t: f64) -> JointState<f64>;
     /// The range of position, velocity and acceleration over `[t0, tf]`.
     fn extrema(&self) -> Extrema;

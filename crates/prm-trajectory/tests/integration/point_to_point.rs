@@ -148,3 +148,58 @@ fn bad_limits_are_errors_not_panics() {
     assert!(Lspb::with_acceleration(0.0, 1.0, 0.0, 1.0, f64::NAN).is_err());
     assert!(Cubic::new(0.0, 0.0, 1.0, 0.0, 2.0, 1.0).is_err());
 }
+
+/// Sampling at a NaN time gives NaN in every field, for every time law and for piecewise,
+/// multi-joint and path trajectories (`Cubic::rest_to_rest(0, 1, 0, 1).sample(NaN)` returned
+/// the start state, q 0 and a 6); outside `[t0, tf]` the end states are still held.
+#[test]
+fn sampling_at_nan_is_nan() {
+    use prm_trajectory::{
+        JointState, JointTrajectory, PathTiming, Piecewise, Synchronization, ViaPoints, time_path,
+    };
+    let nan = |s: JointState<f64>, what: &str| {
+        assert!(
+            s.position.is_nan()
+                && s.velocity.is_nan()
+                && s.acceleration.is_nan()
+                && s.jerk.is_nan(),
+            "{what}: {s:?}"
+        );
+    };
+    let cubic = Cubic::rest_to_rest(0.0, 1.0, 0.0, 1.0).unwrap();
+    nan(cubic.sample(f64::NAN), "cubic");
+    assert_eq!(cubic.sample(-1.0).position, 0.0);
+    assert_eq!(cubic.sample(2.0).position, 1.0);
+    let quintic = Quintic::new(Endpoint::rest(0.0), Endpoint::rest(1.0), 0.0, 1.0).unwrap();
+    nan(quintic.sample(f64::NAN), "quintic");
+    let lspb = Lspb::new(0.0, 40.0, 0.0, 1.0, 60.0).unwrap();
+    nan(lspb.sample(f64::NAN), "lspb");
+    let bang = BangBang::new(0.0, 1.0, 0.0, &Limits::new(1.0, 2.0)).unwrap();
+    nan(bang.sample(f64::NAN), "bang-bang");
+    nan(Piecewise::constant(2.0, 0.0).sample(f64::NAN), "constant");
+    let via = ViaPoints::new(vec![0.0, 1.0, 2.5, 4.0], vec![0.0, 30.0, 10.0, 50.0]).unwrap();
+    let spline = via
+        .cubic_spline(prm_trajectory::SplineEnds::Natural)
+        .unwrap();
+    nan(spline.sample(f64::NAN), "spline");
+    let multi = JointTrajectory::minimum_time(
+        &[0.0, 1.0],
+        &[2.0, -1.0],
+        &[Limits::new(1.0, 2.0)],
+        Synchronization::Phase,
+    )
+    .unwrap();
+    let s = multi.sample(f64::NAN);
+    assert!(
+        s.position.iter().chain(&s.velocity).all(|x| x.is_nan()),
+        "{s:?}"
+    );
+    let path = vec![vec![0.0, 0.0], vec![1.0, 0.5], vec![2.0, 0.0]];
+    let timed = time_path(&path, &[Limits::new(1.0, 2.0)], PathTiming::StopAtWaypoints).unwrap();
+    let s = timed.sample(f64::NAN);
+    assert!(
+        s.position.iter().chain(&s.acceleration).all(|x| x.is_nan()),
+        "{s:?}"
+    );
+    assert_eq!(timed.sample(-1.0).position, vec![0.0, 0.0]);
+}
