@@ -290,10 +290,16 @@ impl ViaPoints {
     /// One polynomial through all points, with velocity and acceleration given at both ends
     /// (degree `points + 3`; the textbook's sixth-order example for three points).
     ///
+    /// Solved as a Hermite interpolation in Newton form (divided differences) for the
+    /// displacement from the first point, so that the result does not depend on a constant
+    /// offset of the positions and is not spoiled by the conditioning of the monomial
+    /// system. The law has one piece per interval between points, each the same polynomial
+    /// expanded at the interval's start.
+    ///
     /// # Errors
     /// [`TrajectoryError::TooManyPoints`] for more than [`MAX_POLYNOMIAL_POINTS`] points,
     /// [`TrajectoryError::IllConditioned`] when rounding would miss a point or an end
-    /// condition by more than 1e-9 of the values (or the system is numerically singular),
+    /// condition by more than 1e-9 of the values,
     /// [`TrajectoryError::NonFinite`] (also for coefficients that overflow),
     /// [`TrajectoryError::SinglePointMoving`] for one point with an end condition not 0.
     pub fn polynomial(
@@ -317,83 +323,77 @@ impl ViaPoints {
             return self.at_rest(&[("v0", v0), ("a0", a0), ("vf", vf), ("af", af)]);
         }
         let t0 = self.times[0];
-        let big_t = self.times[m - 1] - t0;
-        // q(u) = Σ c_k u^k in normalised time u = (t - t0) / T. The start conditions fix
-        // c0, c1, c2 exactly; the other m + 1 coefficients solve the remaining conditions.
-        let fixed = [self.positions[0], v0 * big_t, 0.5 * a0 * big_t * big_t];
-        let n = m + 1; // unknowns c3 ..= c(m+3)
-        let deriv = |u: f64, i: usize, k: usize| -> f64 {
-            if i < k {
-                return 0.0;
+        let tf = self.times[m - 1];
+        let big_t = tf - t0;
+        // Hermite interpolation in Newton form, solved for the displacement from the first
+        // position (so a constant offset changes nothing but the positions' rounding): the
+        // nodes are the times, with the first and the last taken three times (position,
+        // velocity, acceleration). Divided differences need only differences of nearby
+        // times, exact in f64, where the monomial system in normalised time lost 4e-9 of the
+        // velocity and 2e-8 of the acceleration to its conditioning.
+        let q0 = self.positions[0];
+        let mut nodes = vec![t0, t0];
+        nodes.extend(self.times.iter().copied());
+        nodes.extend([tf, tf]);
+        let value = |i: usize| -> f64 {
+            match i {
+                0 | 1 => 0.0,
+                _ if i >= m + 2 => self.positions[m - 1] - q0,
+                _ => self.positions[i - 2] - q0,
             }
-            let f: f64 = (0..k).map(|j| (i - j) as f64).product();
-            f * u.powi((i - k) as i32)
         };
-        let known = |u: f64, k: usize| -> f64 {
-            fixed
-                .iter()
-                .enumerate()
-                .map(|(i, c)| c * deriv(u, i, k))
-                .sum()
-        };
-        let mut rows: Vec<Vec<f64>> = Vec::with_capacity(n);
-        let mut rhs = Vec::with_capacity(n);
-        for (t, q) in self.times.iter().zip(&self.positions).skip(1) {
-            let u = (t - t0) / big_t;
-            rows.push((3..n + 3).map(|i| deriv(u, i, 0)).collect());
-            rhs.push(q - known(u, 0));
-        }
-        for (k, v) in [(1, vf * big_t), (2, af * big_t * big_t)] {
-            rows.push((3..n + 3).map(|i| deriv(1.0, i, k)).collect());
-            rhs.push(v - known(1.0, k));
-        }
-        let singular = TrajectoryError::IllConditioned {
-            points: m,
-            miss: f64::INFINITY,
-        };
-        // Gaussian elimination with partial pivoting.
-        let scale = rows.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
-        for col in 0..n {
-            let piv = (col..n)
-                .max_by(|&a, &b| rows[a][col].abs().total_cmp(&rows[b][col].abs()))
-                .unwrap_or(col);
-            let pivot = rows[piv][col].abs();
-            if pivot.is_nan() || pivot <= 1e-13 * scale {
-                return Err(singular);
-            }
-            rows.swap(col, piv);
-            rhs.swap(col, piv);
-            for r in col + 1..n {
-                let f = rows[r][col] / rows[col][col];
-                if f != 0.0 {
-                    let (top, bottom) = rows.split_at_mut(r);
-                    for (x, p) in bottom[0][col..].iter_mut().zip(&top[col][col..]) {
-                        *x -= f * p;
+        let big_n = nodes.len();
+        let mut dd: Vec<f64> = (0..big_n).map(value).collect();
+        let mut newton = vec![dd[0]];
+        for k in 1..big_n {
+            // dd[i] holds f[z_i, ..., z_{i+k-1}]; replace it by f[z_i, ..., z_{i+k}]
+            for i in 0..big_n - k {
+                let (za, zb) = (nodes[i], nodes[i + k]);
+                dd[i] = if za == zb {
+                    // confluent: the derivative of order k over k! (only at the ends)
+                    match (k, za == t0) {
+                        (1, true) => v0,
+                        (2, true) => 0.5 * a0,
+                        (1, false) => vf,
+                        (2, false) => 0.5 * af,
+                        _ => f64::NAN,
                     }
-                    rhs[r] -= f * rhs[col];
-                }
+                } else {
+                    (dd[i + 1] - dd[i]) / (zb - za)
+                };
             }
+            newton.push(dd[0]);
         }
-        let mut x = vec![0.0; n];
-        for r in (0..n).rev() {
-            let s: f64 = (r + 1..n).map(|c| rows[r][c] * x[c]).sum();
-            x[r] = (rhs[r] - s) / rows[r][r];
-        }
-        let x: Vec<f64> = fixed.iter().copied().chain(x).collect();
-        // Back to local time τ = t - t0.
-        let coeffs: Vec<f64> = x
-            .iter()
-            .enumerate()
-            .map(|(k, c)| c / big_t.powi(k as i32))
+        // One piece per interval, each the Taylor expansion of the polynomial at its start
+        // (the same polynomial, evaluated in a short local time): nested multiplication of
+        // the Newton form, p = c0 + (x - z0)(c1 + (x - z1)(c2 + ...)), in powers of x - s.
+        let taylor = |s: f64| -> Vec<f64> {
+            let mut poly = vec![newton[big_n - 1]];
+            for k in (0..big_n - 1).rev() {
+                let shift = s - nodes[k];
+                let mut next = vec![0.0; poly.len() + 1];
+                for (i, c) in poly.iter().enumerate() {
+                    next[i + 1] += c;
+                    next[i] += shift * c;
+                }
+                next[0] += newton[k];
+                poly = next;
+            }
+            poly[0] += q0;
+            poly
+        };
+        let spans: Vec<(f64, f64, Vec<f64>)> = self
+            .times
+            .windows(2)
+            .map(|w| (w[0], w[1], taylor(w[0])))
             .collect();
-        if let Some(&bad) = coeffs.iter().find(|c| !c.is_finite()) {
+        if let Some(&bad) = spans.iter().flat_map(|s| &s.2).find(|c| !c.is_finite()) {
             return Err(TrajectoryError::NonFinite {
                 field: "coefficient",
                 value: bad,
             });
         }
-        let tf = self.times[m - 1];
-        let p = Piecewise::from_spans(vec![(t0, tf, coeffs)]);
+        let p = Piecewise::from_spans(spans);
         // Refuse when rounding has visibly spoiled the interpolation conditions: each kind
         // of value against its own scale (at least 1), as every law of the crate meets its
         // conditions; a scale mixing them let a huge end acceleration hide missed points
@@ -822,20 +822,21 @@ mod tests {
     /// rounding miss), not "use at most 10 points" to a user who gave 7.
     #[test]
     fn ill_conditioned_says_why() {
+        // (seven points a second apart used to be refused here; the Newton form meets them)
         let v = ViaPoints::new(
-            (0..7).map(f64::from).collect(),
-            vec![0.0, 3.0, -1.0, 4.0, 2.0, 5.0, 0.0],
+            vec![0.0, 1e-3, 2e-3, 3e-3, 1.0],
+            vec![0.0, 1.0, -1.0, 1.0, 0.0],
         )
         .unwrap();
         let e = v.polynomial(0.0, 0.0, 0.0, 0.0).unwrap_err();
         match e {
-            TrajectoryError::IllConditioned { points: 7, miss } => {
+            TrajectoryError::IllConditioned { points: 5, miss } => {
                 assert!(miss > 1e-9 && miss.is_finite(), "{miss}");
             }
             ref other => panic!("{other}"),
         }
         let text = e.to_string();
-        assert!(text.contains("these 7 points") && text.contains("rounding would miss"));
+        assert!(text.contains("these 5 points") && text.contains("rounding would miss"));
         assert!(!text.contains("at most"), "{text}");
         assert!(
             TrajectoryError::IllConditioned {

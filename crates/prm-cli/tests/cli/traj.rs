@@ -1705,13 +1705,18 @@ fn impossible_phase_sync_is_not_claimed() {
     }
 }
 
-/// The polynomial's refusal states the real reason: rounding for 7 or 10 points (it said
-/// "use at most 10 points" to both), the limit only beyond 10.
+/// The polynomial's refusal states the real reason: rounding for 5 or 10 points (it said
+/// "use at most 10 points" to both), the limit only beyond 10. (Seven and ten points a
+/// second apart were refused here until the polynomial was solved in Newton form; they are
+/// met now, and these clustered times are what is still too ill-conditioned.)
 #[test]
 fn poly_refusal_is_true() {
     for (q, t) in [
-        ("0,3,-1,4,2,5,0", "0,1,2,3,4,5,6"),
-        ("0,3,-1,4,2,5,0,1,2,3", "0,1,2,3,4,5,6,7,8,9"),
+        ("0,1,-1,1,0", "0,0.001,0.002,0.003,1"),
+        (
+            "0,3,-1,4,2,5,0,3,-4,1",
+            "0,0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,10",
+        ),
     ] {
         let o = prm(&["traj", "via", "--q", q, "--t", t, "--method", "poly"]);
         assert_eq!(o.status.code(), Some(2));
@@ -1728,6 +1733,22 @@ fn poly_refusal_is_true() {
             "{e}"
         );
         assert!(!e.contains("at most"), "{e}");
+    }
+    // seven points a second apart are met (they were refused)
+    let (r, _) = ok_stderr(&[
+        "traj",
+        "via",
+        "--q",
+        "0,3,-1,4,2,5,0",
+        "--t",
+        "0,1,2,3,4,5,6",
+        "--method",
+        "poly",
+        "--samples",
+        "7",
+    ]);
+    for (row, q) in r.iter().zip([0.0, 3.0, -1.0, 4.0, 2.0, 5.0, 0.0]) {
+        assert!((row[1] - q).abs() <= 1e-9 * 5.0, "{row:?}");
     }
     // a well-conditioned set of 7 points is fine
     let (r, _) = ok_stderr(&[

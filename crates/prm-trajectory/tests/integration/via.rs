@@ -154,3 +154,47 @@ fn degenerate_via_points() {
     assert!(ViaPoints::new(vec![], vec![]).is_err());
     assert!(ViaPoints::new(vec![0.0, f64::NAN], vec![0.0, 1.0]).is_err());
 }
+
+/// One polynomial through all points is solved for the displacement from the first point in
+/// a well-conditioned (Newton) form: `prm traj via --q 1e6,... --t 0,1,2,3,3.1,3.2 --method
+/// poly --v0 1` gave qd -0.4465717458 and qdd 0.386735494 at t = 0.8, and -0.4465717138,
+/// 0.386735635 at offset 0; the exact (rational) values are -0.446571715661 and
+/// 0.386735626951.
+#[test]
+fn polynomial_is_accurate_and_offset_invariant() {
+    let times = vec![0.0, 1.0, 2.0, 3.0, 3.1, 3.2];
+    let (v_exact, a_exact) = (-0.446571715661, 0.386735626951);
+    let at = |off: f64| {
+        ViaPoints::new(times.clone(), vec![off; 6])
+            .unwrap()
+            .polynomial(1.0, 0.0, 0.0, 0.0)
+            .unwrap()
+    };
+    let reference = at(0.0).sample(0.8);
+    for off in [0.0, 1e6, -3e8] {
+        let p = at(off);
+        let s = p.sample(0.8);
+        // (the exact values are given to 12 digits)
+        assert!(
+            (s.velocity - v_exact).abs() <= 1e-9 * v_exact.abs(),
+            "{off}: {}",
+            s.velocity
+        );
+        assert!(
+            (s.acceleration - a_exact).abs() <= 1e-9 * a_exact.abs(),
+            "{off}: {}",
+            s.acceleration
+        );
+        assert!((s.velocity - reference.velocity).abs() <= 1e-12);
+        assert!((s.acceleration - reference.acceleration).abs() <= 1e-12);
+        let tol = 1e-9 * off.abs().max(1.0);
+        assert!((s.position - off - reference.position).abs() <= tol);
+        for (t, want) in [(0.0, 1.0), (3.2, 0.0)] {
+            let e = p.sample(t);
+            assert!((e.velocity - want).abs() <= 1e-9 && e.acceleration.abs() <= 1e-9);
+        }
+        for &t in &times {
+            assert!((p.sample(t).position - off).abs() <= tol, "{off} at {t}");
+        }
+    }
+}
