@@ -2373,3 +2373,71 @@ fn a_motion_of_zero_duration_is_one_row() {
     assert_eq!(rows(&stdout(&o)), vec![vec![0.0, 0.0, 0.0, 0.0]]);
     assert!(stderr(&o).contains("duration 0 s"), "{}", stderr(&o));
 }
+
+/// One `--amax` for several joints of `--method lspb`: the refusal gives the least that is
+/// enough for every joint, so one retry succeeds (it said joint 1 needs 71.1..., and the
+/// retry with that said joint 2 needs 133.3...).
+#[test]
+fn via_lspb_shared_amax_reports_the_largest_minimum() {
+    let via = |amax: &str| {
+        prm(&[
+            "traj",
+            "via",
+            "--q",
+            "0,30,10,50;0,50,-50,0",
+            "--t",
+            "0,1,2.5,4",
+            "--method",
+            "lspb",
+            "--amax",
+            amax,
+            "--samples",
+            "3",
+        ])
+    };
+    let o = via("50");
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("--amax 50 is too low for these via points, at least 133.3")
+            && e.contains("joint 1 needs 71.1")
+            && e.contains("joint 2 needs 133.3"),
+        "{e}"
+    );
+    let least = e
+        .split("at least ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .unwrap();
+    assert!(least.parse::<f64>().unwrap() > 133.0, "{least}");
+    let o = via(least);
+    assert_eq!(o.status.code(), Some(0), "{least}: {}", stderr(&o));
+    // only one joint too slow: its own minimum, named by joint, as before
+    let o = via("100");
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.contains("joint 2: --amax 100 is too low for these via points, at least 133.3"),
+        "{e}"
+    );
+    // one limit per joint: each too-slow joint with its own
+    let o = prm(&[
+        "traj",
+        "via",
+        "--q",
+        "0,30,10,50;0,50,-50,0",
+        "--t",
+        "0,1,2.5,4",
+        "--method",
+        "lspb",
+        "--amax",
+        "50,60",
+    ]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.contains("joint 1: --amax 50 is too low for these via points, at least 71.1")
+            && e.contains("; joint 2: --amax 60 is too low for these via points, at least 133.3"),
+        "{e}"
+    );
+}

@@ -353,6 +353,47 @@ fn lib_error(e: TrajectoryError) -> CliError {
 }
 
 /// `joint N: ` for several joints, nothing for one.
+/// The refusal of `--method lspb` when `--amax` is too low for the joints in `low`
+/// (`(joint, acceleration, least needed)`, at least one): with one limit shared by every
+/// joint (`shared`) and several joints too slow, the least that is enough for all of them.
+fn via_acceleration_too_low(n: usize, low: &[(usize, f64, f64)], shared: bool) -> CliError {
+    if let [(j, acceleration, min)] = low {
+        return CliError::no_answer(format!(
+            "{}--amax {} is too low for these via points, at least {} is needed",
+            joint_prefix(n, *j),
+            num(*acceleration),
+            num(*min)
+        ));
+    }
+    let each = low
+        .iter()
+        .map(|(j, _, min)| format!("joint {} needs {}", j + 1, num(*min)))
+        .collect::<Vec<_>>()
+        .join(", ");
+    if shared {
+        let most = low.iter().map(|l| l.2).fold(0.0, f64::max);
+        CliError::no_answer(format!(
+            "--amax {} is too low for these via points, at least {} is needed ({each})",
+            num(low[0].1),
+            num(most)
+        ))
+    } else {
+        let each = low
+            .iter()
+            .map(|(j, a, min)| {
+                format!(
+                    "joint {}: --amax {} is too low for these via points, at least {} is needed",
+                    j + 1,
+                    num(*a),
+                    num(*min)
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("; ");
+        CliError::no_answer(each)
+    }
+}
+
 fn joint_prefix(n: usize, j: usize) -> String {
     if n > 1 {
         format!("joint {}: ", j + 1)
@@ -881,12 +922,18 @@ fn via(a: ViaArgs) -> CliResult {
             ViaMethod::Lspb => {
                 let l = pts.lspb(amax[j]).map_err(|e| match e {
                     TrajectoryError::AccelerationTooLow { acceleration, min } => {
-                        CliError::no_answer(format!(
-                            "{}--amax {} is too low for these via points, at least {} is needed",
-                            joint_prefix(n, j),
-                            num(acceleration),
-                            num(min)
-                        ))
+                        // the later joints too: one retry with the largest minimum (or each
+                        // joint's own) then fits every joint, not only the first that failed
+                        let mut low = vec![(j, acceleration, min)];
+                        for k in j + 1..n {
+                            if let Err(TrajectoryError::AccelerationTooLow { acceleration, min }) =
+                                ViaPoints::new(t.clone(), qs[k].clone())
+                                    .and_then(|p| p.lspb(amax[k]))
+                            {
+                                low.push((k, acceleration, min));
+                            }
+                        }
+                        via_acceleration_too_low(n, &low, amax.iter().all(|&x| x == amax[0]))
                     }
                     TrajectoryError::NoFeasibleAcceleration { acceleration } => {
                         CliError::input(format!(
