@@ -59,8 +59,9 @@ pub fn read_path_json(file: &std::path::Path, dof: usize) -> CliResult<Option<Pa
     for (i, q) in list.iter().enumerate() {
         let coords = q.as_array().filter(|c| c.len() == dof).ok_or_else(|| {
             CliError::input(format!(
-                "{}: path[{i}] is not a list of {dof} numbers",
-                file.display()
+                "{}: path[{i}] is not a list of {}, one per coordinate of the scene's robot",
+                file.display(),
+                crate::output::count(dof as u32, "number")
             ))
         })?;
         for (j, c) in coords.iter().enumerate() {

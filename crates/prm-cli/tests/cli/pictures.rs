@@ -175,6 +175,27 @@ fn render_draws_a_saved_path() {
         "{}",
         stderr(&out)
     );
+    // a waypoint of the wrong length, counted in words
+    let arm1 = dir.path().join("arm1.toml");
+    std::fs::write(
+        &arm1,
+        "[robot]\nkind = \"planar-arm\"\nlinks = [1.0]\nbounds = [[-3.0, 3.0]]\n",
+    )
+    .unwrap();
+    let out = prm(&[
+        "render",
+        arm1.to_str().unwrap(),
+        "--path",
+        far.to_str().unwrap(),
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("path[0] is not a list of 1 number, one per coordinate"),
+        "{}",
+        stderr(&out)
+    );
 }
 
 #[test]
