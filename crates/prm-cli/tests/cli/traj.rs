@@ -2441,3 +2441,38 @@ fn via_lspb_shared_amax_reports_the_largest_minimum() {
         "{e}"
     );
 }
+
+#[test]
+fn a_thin_obstacle_a_refused_segment_crosses_is_named() {
+    // a wall 1e-4 thick across the tip's sweep: the certified check refuses the segment, and
+    // sampling at a quarter of the resolution (0.5) passed over the wall without naming it
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("thin.toml");
+    std::fs::write(
+        &scene,
+        "[robot]\nkind = \"planar-arm\"\nlinks = [1.0, 1.0]\nlink_radius = 0.0\n\
+         bounds = [[-0.2, 1.8], [-0.3, 0.3]]\n[[obstacles]]\nshape = \"polygon\"\n\
+         points = [[0.348353355, 0.358678045], [1.532754761, 1.578183400], [1.532683025, 1.578253071], [0.348281619, 0.358747716]]\n\
+         [planner]\nresolution = 0.5\n",
+    )
+    .unwrap();
+    let w = dir.path().join("w.csv");
+    std::fs::write(&w, "q1,q2\n0,0\n1.6,0\n").unwrap();
+    fails(
+        &[
+            "traj",
+            "path",
+            "--waypoints",
+            w.to_str().unwrap(),
+            "--scene",
+            scene.to_str().unwrap(),
+            "--check",
+            "--vmax",
+            "1",
+            "--amax",
+            "1",
+        ],
+        1,
+        "segment 1 (waypoint 1 to waypoint 2) collides with obstacle 1 (polygon)",
+    );
+}

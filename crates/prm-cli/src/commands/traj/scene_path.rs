@@ -345,8 +345,10 @@ pub fn check_path(loaded: &LoadedScene, configs: &[Vec<f64>], labels: &[Label]) 
         if let MotionCheck::Valid = checker.check_motion(a, b) {
             continue;
         }
-        // The local planner says invalid: find the first colliding point, 4x finer.
-        let n = steps(dist(a, b), resolution / 4.0);
+        // The local planner says invalid: find the first colliding point, 4x finer than the
+        // resolution and at least 65,536 steps (a certified motion can be refused for an
+        // obstacle far thinner than the resolution; only this error path pays for it)
+        let n = steps(dist(a, b), resolution / 4.0).max(FIND_STEPS);
         let mut found = None;
         for k in 1..=n {
             lerp(a, b, k as f64 / n as f64, &mut buf);
@@ -366,13 +368,19 @@ pub fn check_path(loaded: &LoadedScene, configs: &[Vec<f64>], labels: &[Label]) 
                 .err()
                 .unwrap_or_else(|| CliError::no_answer(format!("{segment} ends in collision"))),
             Some((_, c)) => CliError::no_answer(format!("{segment} collides with {c}")),
+            // (certified arm motions: the certificate failed, so the motion touches or
+            // passes within the check's margin of an obstacle between two of these samples)
             None => CliError::no_answer(format!(
-                "{segment} collides (the scene's local planner rejects it)"
+                "{segment} is refused by the scene's motion check: it collides with, or passes too close to, an obstacle between configurations {} apart, none of which collides",
+                crate::commands::traj::emit::num(dist(a, b) / n as f64)
             )),
         });
     }
     Ok(())
 }
+
+/// Configurations at least a refused segment is sampled at to find where it collides.
+const FIND_STEPS: usize = 1 << 16;
 
 /// The path-distance intervals where the robot's clearance (workspace distance to the nearest
 /// obstacle) is below `clearance`, sampling every segment at most `step` apart and merging
