@@ -4,6 +4,7 @@
 
 use crate::arm::{ArmKernel, Certificate};
 use crate::counters::{Count, Counters};
+use crate::error::CheckerError;
 use crate::obstacle::{Collision, Obstacle};
 use crate::planar::{self, World2};
 use crate::robot::{MAX_LINKS, PlanarArm, Robot, SelfCollision};
@@ -15,6 +16,15 @@ use serde::{Deserialize, Serialize};
 /// Number of bisection steps used to locate the last valid fraction of an exactly checked
 /// motion in [`LocalPlanner::check_motion_prefix`] (the fraction is then known to 2⁻⁴⁸).
 const PREFIX_BISECTIONS: u32 = 48;
+
+/// Most samples (resolution steps) of one sampled arm motion check
+/// ([`ArmEdgeCheck::Sampled`], and the forward scan of `check_motion_prefix`): 10⁸, ten
+/// times the most steps across a whole space ([`prm_core::space::MAX_STEPS`]), so never
+/// reached by a motion inside the bounds of a space at its resolution. A longer motion (a
+/// resolution out of proportion with the motion, or ends so far apart that their distance
+/// overflows) is rejected without sampling (`last_valid` 0) instead of being sampled for
+/// hours or coarser than the resolution.
+pub const MAX_SAMPLED_STEPS: usize = 100_000_000;
 
 #[derive(Clone, Debug)]
 enum World {
@@ -165,11 +175,57 @@ enum Hit {
 impl SceneChecker {
     /// A checker for `robot` among `obstacles`, with arm motions checked by the default
     /// [`ArmEdgeCheck`] (certified; `resolution` is the sampling step of
-    /// [`ArmEdgeCheck::Sampled`]).
+    /// [`ArmEdgeCheck::Sampled`], and the look-ahead of the certified check).
     ///
-    /// The obstacles should have the robot's workspace dimension (a [`Scene`](crate::Scene)
-    /// guarantees it); others are never hit.
-    pub fn new(robot: Robot, obstacles: &[Obstacle], resolution: f64) -> Self {
+    /// [`Scene::checker`](crate::Scene::checker) builds one for a loaded scene.
+    ///
+    /// # Errors
+    /// [`CheckerError::NotPositive`] when `resolution` is not a positive finite number;
+    /// [`CheckerError::Obstacle`] for an obstacle that [`Scene::new`](crate::Scene::new)
+    /// would refuse (the same validation: finite coordinates within
+    /// [`MAX_MAGNITUDE`](crate::MAX_MAGNITUDE), `min < max` boxes and non-negative radii,
+    /// convex polygons, shapes of the robot's workspace dimension, names without control
+    /// characters), the error naming `SceneChecker::new` as its origin and the obstacle as
+    /// `obstacles[i]`.
+    ///
+    /// # Examples
+    /// ```
+    /// use prm_scene::{CheckerError, Obstacle, PointRobot, Robot, SceneChecker, Shape};
+    /// let robot = Robot::Point(PointRobot::new(2, 0.1).unwrap());
+    /// let wall = Obstacle::new(Shape::Box { min: vec![4.0, 0.0], max: vec![6.0, 8.0] });
+    /// assert!(SceneChecker::new(robot.clone(), &[wall], 0.01).is_ok());
+    /// let inverted = Obstacle::new(Shape::Box { min: vec![2.0, 2.0], max: vec![1.0, 1.0] });
+    /// let e = SceneChecker::new(robot.clone(), &[inverted], 0.01).unwrap_err();
+    /// assert!(matches!(e, CheckerError::Obstacle(_)));
+    /// assert_eq!(
+    ///     e.to_string(),
+    ///     "SceneChecker::new: obstacles[0].min[0] is 2, but it must be below max[0] = 1"
+    /// );
+    /// assert!(matches!(
+    ///     SceneChecker::new(robot, &[], 0.0),
+    ///     Err(CheckerError::NotPositive { .. })
+    /// ));
+    /// ```
+    pub fn new(
+        robot: Robot,
+        obstacles: &[Obstacle],
+        resolution: f64,
+    ) -> Result<Self, CheckerError> {
+        if !(resolution.is_finite() && resolution > 0.0) {
+            return Err(CheckerError::NotPositive {
+                what: "resolution",
+                value: resolution,
+            });
+        }
+        crate::scene::validate_obstacles("SceneChecker::new", robot.workspace_dim(), obstacles)
+            .map_err(CheckerError::Obstacle)?;
+        Ok(Self::from_valid(robot, obstacles, resolution))
+    }
+
+    /// [`new`](Self::new) for parts already validated (a [`Scene`](crate::Scene)'s robot and
+    /// obstacles, and a resolution a [`ConfigSpace`] accepted).
+    pub(crate) fn from_valid(robot: Robot, obstacles: &[Obstacle], resolution: f64) -> Self {
+        debug_assert!(resolution.is_finite() && resolution > 0.0);
         let world = match robot.workspace_dim() {
             3 => World::Spatial(World3::new(obstacles)),
             _ => World::Planar(World2::new(obstacles)),
@@ -343,8 +399,9 @@ impl SceneChecker {
         })
     }
 
-    /// Number of equal steps of at most `resolution` along `[a, b]`.
-    fn steps(&self, a: &[f64], b: &[f64]) -> usize {
+    /// Number of equal steps of at most `resolution` along `[a, b]` (at least 1), or `None`
+    /// when there would be more than [`MAX_SAMPLED_STEPS`] (or the distance overflows).
+    fn steps(&self, a: &[f64], b: &[f64]) -> Option<usize> {
         let d = a
             .iter()
             .zip(b)
@@ -352,10 +409,11 @@ impl SceneChecker {
             .sum::<f64>()
             .sqrt();
         let n = (d / self.resolution).ceil();
-        if n.is_finite() && n >= 1.0 {
-            n as usize
+        if n <= MAX_SAMPLED_STEPS as f64 {
+            // (a NaN fails the test above; a zero-length motion has one step)
+            Some((n as usize).max(1))
         } else {
-            1
+            None
         }
     }
 
@@ -383,7 +441,9 @@ impl SceneChecker {
             if self.collides(b) {
                 return Some(invalid);
             }
-            let n = self.steps(a, b);
+            let Some(n) = self.steps(a, b) else {
+                return Some(invalid);
+            };
             if n <= 1 {
                 return Some(MotionCheck::Valid);
             }
@@ -429,7 +489,9 @@ impl SceneChecker {
         if dof != b.len() || dof > MAX_LINKS {
             return MotionCheck::Invalid { last_valid: 0.0 };
         }
-        let n = self.steps(a, b);
+        let Some(n) = self.steps(a, b) else {
+            return MotionCheck::Invalid { last_valid: 0.0 };
+        };
         let mut buf = [0.0; MAX_LINKS];
         let q = &mut buf[..dof];
         let mut evaluated = 0u64;
@@ -634,6 +696,7 @@ mod tests {
     use crate::obstacle::Shape;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
+    use std::f64::consts::PI;
 
     /// Random arms among random discs, boxes and triangles (and, with `many`, enough of them
     /// for the grid broad phase), with and without self-collision and zero-length links.
@@ -681,13 +744,14 @@ mod tests {
                 }
             })
             .collect();
-        SceneChecker::new(Robot::PlanarArm(arm), &obstacles, 0.01)
+        SceneChecker::new(Robot::PlanarArm(arm), &obstacles, 0.01).unwrap()
     }
 
     #[test]
     fn a_sampled_arm_motion_gives_up_past_its_deadline() {
         let arm = PlanarArm::new([0.0, 0.0], vec![1.0; 3], 0.05, SelfCollision::Ignore).unwrap();
         let checker = SceneChecker::new(Robot::PlanarArm(arm), &[], 1e-6)
+            .unwrap()
             .with_edge_check(ArmEdgeCheck::Sampled);
         let (a, b) = ([0.0, 0.0, 0.0], [1.0, 0.5, -0.5]);
         let past = std::time::Instant::now();
@@ -701,7 +765,7 @@ mod tests {
             Some(checker.check_motion(&a, &b))
         );
         // certified motions and point robots are not cut
-        let certified = SceneChecker::new(checker.robot().clone(), &[], 1e-6);
+        let certified = SceneChecker::new(checker.robot().clone(), &[], 1e-6).unwrap();
         assert_eq!(
             certified.check_motion_until(&a, &b, past),
             Some(MotionCheck::Valid)
@@ -762,5 +826,85 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The one-link arm of length 3 at the origin, sweeping from +y to -y through a box on
+    /// the +x axis, whose endpoints are both free.
+    fn sweep_through_box() -> (Robot, Vec<Obstacle>, [f64; 1], [f64; 1]) {
+        use std::f64::consts::FRAC_PI_2;
+        let arm = PlanarArm::new([0.0, 0.0], vec![3.0], 0.05, SelfCollision::Ignore).unwrap();
+        let wall = Obstacle::new(Shape::Box {
+            min: vec![1.0, -0.2],
+            max: vec![2.0, 0.2],
+        });
+        (Robot::PlanarArm(arm), vec![wall], [FRAC_PI_2], [-FRAC_PI_2])
+    }
+
+    #[test]
+    fn a_resolution_that_is_not_positive_and_finite_is_refused() {
+        let (arm, obstacles, a, b) = sweep_through_box();
+        for bad in [0.0, -0.0, -1.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            match SceneChecker::new(arm.clone(), &obstacles, bad) {
+                Err(CheckerError::NotPositive { what, value }) => {
+                    assert_eq!(what, "resolution");
+                    assert!(value.total_cmp(&bad).is_eq(), "{value} {bad}");
+                }
+                other => panic!("resolution {bad}: {other:?}"),
+            }
+        }
+        let e = SceneChecker::new(arm.clone(), &obstacles, 0.0).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "resolution is 0, but it must be a positive finite number"
+        );
+        // a good resolution finds the box between the free ends, sampled and certified
+        for edge_check in [ArmEdgeCheck::Sampled, ArmEdgeCheck::Certified] {
+            let checker = SceneChecker::new(arm.clone(), &obstacles, 0.01)
+                .unwrap()
+                .with_edge_check(edge_check);
+            assert!(checker.is_valid(&a) && checker.is_valid(&b) && !checker.is_valid(&[0.0]));
+            assert!(!checker.check_motion(&a, &b).is_valid(), "{edge_check}");
+            assert!(
+                !checker.check_motion_prefix(&a, &b).is_valid(),
+                "{edge_check}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_sampled_motion_of_absurdly_many_steps_is_refused_not_sampled() {
+        let (arm, obstacles, a, b) = sweep_through_box();
+        // 1e-300: pi / 1e-300 steps would overflow the bisection order (and never end)
+        let tiny = SceneChecker::new(arm.clone(), &obstacles, 1e-300)
+            .unwrap()
+            .with_edge_check(ArmEdgeCheck::Sampled);
+        let refused = MotionCheck::Invalid { last_valid: 0.0 };
+        let free = ([0.5 * PI], [0.6 * PI]);
+        assert_eq!(tiny.check_motion(&free.0, &free.1), refused);
+        assert_eq!(tiny.check_motion_prefix(&free.0, &free.1), refused);
+        let later = std::time::Instant::now() + std::time::Duration::from_secs(3600);
+        assert_eq!(
+            tiny.check_motion_until(&free.0, &free.1, later),
+            Some(refused)
+        );
+        assert_eq!(tiny.check_motion(&a, &b), refused);
+        // ends so far apart that their distance overflows: refused, not checked at the ends
+        let coarse = SceneChecker::new(arm, &obstacles, 0.01)
+            .unwrap()
+            .with_edge_check(ArmEdgeCheck::Sampled);
+        let (far_a, far_b) = ([-1e308], [1e308]);
+        assert!(coarse.is_valid(&far_a) && coarse.is_valid(&far_b));
+        assert_eq!(coarse.check_motion(&far_a, &far_b), refused);
+        assert_eq!(coarse.check_motion_prefix(&far_a, &far_b), refused);
+        // the cap: up to MAX_SAMPLED_STEPS steps are sampled, one more is refused
+        let unit = SceneChecker::new(coarse.robot().clone(), &[], 1.0).unwrap();
+        let cap = MAX_SAMPLED_STEPS as f64;
+        assert_eq!(unit.steps(&[0.0], &[cap]), Some(MAX_SAMPLED_STEPS));
+        assert_eq!(unit.steps(&[0.0], &[cap + 1.0]), None);
+        assert_eq!(unit.steps(&[0.0], &[0.0]), Some(1));
+        assert_eq!(unit.steps(&[0.0], &[0.5]), Some(1));
+        assert_eq!(unit.steps(&[0.0], &[f64::MAX]), None);
+        // ten times the steps a space allows across itself
+        assert_eq!(cap, 10.0 * prm_core::space::MAX_STEPS);
     }
 }

@@ -10,6 +10,7 @@
 //! A body counts as colliding when its distance is within [`CONTACT_TOLERANCE`] of its
 //! radius: parry's GJK distance reports about 1e-16, not 0, for crossing segments.
 
+use crate::error::CheckerError;
 use crate::obstacle::{Obstacle, Shape};
 use crate::robot::{Robot, SelfCollision};
 use crate::scene::Scene;
@@ -50,7 +51,7 @@ impl DenseMotionChecker {
         } else {
             scene.space().resolution() / 10.0
         };
-        Self::from_parts(scene.robot().clone(), scene.obstacles(), step)
+        Self::from_valid(scene.robot().clone(), scene.obstacles(), step)
     }
 
     /// A dense checker for `scene` at a tenth of its resolution.
@@ -58,8 +59,37 @@ impl DenseMotionChecker {
         Self::new(scene, scene.space().resolution() / 10.0)
     }
 
-    /// A dense checker for a robot among obstacles (of its workspace dimension).
-    pub fn from_parts(robot: Robot, obstacles: &[Obstacle], step: f64) -> Self {
+    /// A dense checker for a robot among obstacles, walking motions in steps of at most
+    /// `step`.
+    ///
+    /// # Errors
+    /// [`CheckerError::NotPositive`] when `step` is not a positive finite number (unlike
+    /// [`new`](Self::new), which has a scene's resolution to replace it with);
+    /// [`CheckerError::Obstacle`] for an obstacle that [`Scene::new`] would refuse (the same
+    /// validation, naming `DenseMotionChecker::from_parts` as the origin).
+    pub fn from_parts(
+        robot: Robot,
+        obstacles: &[Obstacle],
+        step: f64,
+    ) -> Result<Self, CheckerError> {
+        if !(step.is_finite() && step > 0.0) {
+            return Err(CheckerError::NotPositive {
+                what: "step",
+                value: step,
+            });
+        }
+        crate::scene::validate_obstacles(
+            "DenseMotionChecker::from_parts",
+            robot.workspace_dim(),
+            obstacles,
+        )
+        .map_err(CheckerError::Obstacle)?;
+        Ok(Self::from_valid(robot, obstacles, step))
+    }
+
+    /// [`from_parts`](Self::from_parts) for a validated robot and obstacles and a positive
+    /// finite step.
+    fn from_valid(robot: Robot, obstacles: &[Obstacle], step: f64) -> Self {
         let naive = if robot.workspace_dim() == 3 {
             use parry3d::math::{Pose, Vector};
             use parry3d::shape::{Ball, Cuboid};
@@ -200,7 +230,8 @@ impl ValidityChecker for DenseMotionChecker {
 }
 
 impl LocalPlanner for DenseMotionChecker {
-    /// Checks `a`, `b` and every point `a + (i / n)(b - a)` with `n = ceil(|b - a| / step)`.
+    /// Checks `a`, `b` and every point `a + (i / n)(b - a)` with `n = ceil(|b - a| / step)`,
+    /// at most 10⁹ (a longer motion is walked in 10⁹ longer steps).
     fn check_motion(&self, a: &[f64], b: &[f64]) -> MotionCheck {
         self.check_motion_prefix(a, b)
     }

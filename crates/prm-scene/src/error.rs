@@ -36,6 +36,29 @@ pub enum PolygonProblem {
     Degenerate,
 }
 
+/// Why a [`SceneChecker`](crate::SceneChecker) or a
+/// [`DenseMotionChecker`](crate::dense::DenseMotionChecker) cannot be built from the parts
+/// given: the checks would answer wrongly (or never) with them.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum CheckerError {
+    /// The sampling resolution or step is not a positive finite number.
+    #[error("{what} is {}, but it must be a positive finite number", num(*value))]
+    NotPositive {
+        /// `resolution` (of a [`SceneChecker`](crate::SceneChecker)) or `step` (of a
+        /// [`DenseMotionChecker`](crate::dense::DenseMotionChecker)).
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// An obstacle that a [`Scene`](crate::Scene) would refuse (not finite, too large, an
+    /// inverted box, a negative radius, a polygon that is not convex, a shape of another
+    /// dimension than the robot's workspace, a name with a control character): the same
+    /// error [`Scene::new`](crate::Scene::new) gives, its origin naming the constructor.
+    #[error(transparent)]
+    Obstacle(LoadSceneError),
+}
+
 /// A start or goal configuration that cannot be used with a scene.
 #[derive(Clone, Debug, PartialEq, Error)]
 #[non_exhaustive]

@@ -67,7 +67,7 @@ mod trig;
 pub const MAX_MAGNITUDE: f64 = 1e12;
 
 pub use checker::{ArmEdgeCheck, CheckCounts, ParseEdgeCheckError, SceneChecker, SceneCheckers};
-pub use error::{InvalidQueryError, LoadSceneError, PolygonProblem};
+pub use error::{CheckerError, InvalidQueryError, LoadSceneError, PolygonProblem};
 pub use obstacle::{Collision, Obstacle, Shape};
 pub use robot::{PlanarArm, PointRobot, Robot, RobotGeometry, SelfCollision};
 pub use scene::{CheckerOptions, ConnectKind, PlannerSection, Query, SamplerKind, Scene};

@@ -478,7 +478,7 @@ impl Scene {
     /// A collision checker for this scene at the space's resolution, checking arm motions
     /// as `[planner] edge_check` says (default [`ArmEdgeCheck::Certified`]).
     pub fn checker(&self) -> SceneChecker {
-        SceneChecker::new(self.robot.clone(), &self.obstacles, self.space.resolution())
+        SceneChecker::from_valid(self.robot.clone(), &self.obstacles, self.space.resolution())
             .with_edge_check(self.planner.edge_check.unwrap_or_default())
     }
 
@@ -508,7 +508,8 @@ impl Scene {
             .edge_check
             .or(self.planner.edge_check)
             .unwrap_or_default();
-        let checker = SceneChecker::new(self.robot.clone(), &self.obstacles, resolution)
+        // (the resolution passed the space's check above)
+        let checker = SceneChecker::from_valid(self.robot.clone(), &self.obstacles, resolution)
             .with_edge_check(edge_check);
         Ok(SceneCheckers::new(space, checker))
     }
@@ -757,6 +758,19 @@ fn point2(origin: &str, field: &str, p: &[f64]) -> Result<[f64; 2], LoadSceneErr
 fn point3(origin: &str, field: &str, p: &[f64]) -> Result<[f64; 3], LoadSceneError> {
     point_n(origin, field, p, 3)?;
     Ok([p[0], p[1], p[2]])
+}
+
+/// Validates `obstacles` for a robot whose workspace is `dim`-d exactly as a scene's are
+/// validated on load (for the checkers built from parts), naming `origin` in the error.
+pub(crate) fn validate_obstacles(
+    origin: &str,
+    dim: usize,
+    obstacles: &[Obstacle],
+) -> Result<(), LoadSceneError> {
+    for (i, o) in obstacles.iter().enumerate() {
+        obstacle(origin, i, dim, raw_obstacle(o))?;
+    }
+    Ok(())
 }
 
 fn obstacle(

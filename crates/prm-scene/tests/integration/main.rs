@@ -11,5 +11,6 @@ mod errors;
 mod exact_vs_dense;
 mod fuzz;
 mod ik;
+mod parts;
 mod planned;
 mod scenes;
