@@ -170,6 +170,8 @@ pub struct SceneChecker {
 enum Hit {
     Obstacle(usize),
     Links(usize, usize),
+    /// No configuration of the robot (wrong dimension, or a coordinate not finite).
+    IllFormed,
 }
 
 impl SceneChecker {
@@ -298,10 +300,17 @@ impl SceneChecker {
     /// broad phase reports the first it finds), or `None` when `q` is collision-free. Not
     /// counted as a check.
     ///
-    /// A configuration of the wrong dimension or with a non-finite coordinate is reported as
-    /// colliding with nothing in particular: check it with the space first.
+    /// A slice of the wrong dimension or with a non-finite coordinate is reported as
+    /// [`Collision::NotAConfiguration`] (it is never valid): check it with the space first.
     pub fn first_collision(&self, q: &[f64]) -> Option<Collision> {
         match self.hit(q)? {
+            Hit::IllFormed => Some(Collision::NotAConfiguration {
+                dof: self.robot.dof(),
+                found: q.len(),
+                non_finite: (q.len() == self.robot.dof())
+                    .then(|| q.iter().position(|v| !v.is_finite()))
+                    .flatten(),
+            }),
             Hit::Obstacle(index) => {
                 let o = self.obstacles.get(index);
                 Some(Collision::Obstacle {
@@ -362,9 +371,9 @@ impl SceneChecker {
         })
     }
 
-    /// The first thing `q` hits. Ill-formed configurations hit obstacle `usize::MAX`.
+    /// The first thing `q` hits ([`Hit::IllFormed`] for no configuration of the robot).
     fn hit(&self, q: &[f64]) -> Option<Hit> {
-        const BAD: Option<Hit> = Some(Hit::Obstacle(usize::MAX));
+        const BAD: Option<Hit> = Some(Hit::IllFormed);
         if !self.well_formed(q) {
             return BAD;
         }
@@ -906,5 +915,63 @@ mod tests {
         assert_eq!(unit.steps(&[0.0], &[f64::MAX]), None);
         // ten times the steps a space allows across itself
         assert_eq!(cap, 10.0 * prm_core::space::MAX_STEPS);
+    }
+
+    #[test]
+    fn no_configuration_is_reported_as_such_not_as_an_obstacle() {
+        let (arm, obstacles, _, _) = sweep_through_box();
+        let checker = SceneChecker::new(arm, &obstacles, 0.01).unwrap();
+        let wrong = checker.first_collision(&[0.0, 0.0]).unwrap();
+        assert_eq!(
+            wrong,
+            Collision::NotAConfiguration {
+                dof: 1,
+                found: 2,
+                non_finite: None
+            }
+        );
+        assert_eq!(
+            wrong.to_string(),
+            "no configuration of the robot: 2 coordinates, but the robot has 1 degree of freedom"
+        );
+        for v in [f64::NAN, f64::INFINITY] {
+            let c = checker.first_collision(&[v]).unwrap();
+            assert_eq!(
+                c,
+                Collision::NotAConfiguration {
+                    dof: 1,
+                    found: 1,
+                    non_finite: Some(0)
+                }
+            );
+            assert_eq!(
+                c.to_string(),
+                "no configuration of the robot: coordinate 1 is not a finite number"
+            );
+        }
+        let none = checker.first_collision(&[]).unwrap();
+        assert!(matches!(
+            none,
+            Collision::NotAConfiguration { found: 0, .. }
+        ));
+        // real collisions still name the obstacle
+        assert_eq!(
+            checker.first_collision(&[0.0]).unwrap().to_string(),
+            "obstacle 1 (box)"
+        );
+        let point = SceneChecker::new(
+            Robot::Point(crate::robot::PointRobot::new(3, 0.1).unwrap()),
+            &[],
+            0.01,
+        )
+        .unwrap();
+        assert!(matches!(
+            point.first_collision(&[0.0; 5]),
+            Some(Collision::NotAConfiguration {
+                dof: 3,
+                found: 5,
+                ..
+            })
+        ));
     }
 }

@@ -81,9 +81,11 @@ impl Obstacle {
 /// What a configuration collides with, as reported by
 /// [`SceneChecker::first_collision`](crate::SceneChecker::first_collision).
 ///
-/// Displays as `obstacle 3 'wall' (box)`, `obstacle 1 (circle)` or
-/// `links 1 and 4 of the arm (self-collision)`: obstacles and links numbered from 1 in file
-/// order (the fields hold 0-based indices, as in `obstacles[0]`).
+/// Displays as `obstacle 3 'wall' (box)`, `obstacle 1 (circle)`,
+/// `links 1 and 4 of the arm (self-collision)` or, for a slice that is no configuration of
+/// the robot, `no configuration of the robot: 5 coordinates, but the robot has 3 degrees of
+/// freedom`: obstacles, links and coordinates numbered from 1 in file order (the fields hold
+/// 0-based indices, as in `obstacles[0]`).
 #[derive(Clone, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Collision {
@@ -103,29 +105,108 @@ pub enum Collision {
         /// The higher link index (0-based).
         link_b: usize,
     },
+    /// The slice checked is no configuration of the robot: it has another number of
+    /// coordinates than the robot has degrees of freedom, or a coordinate that is NaN or
+    /// infinite. Such a slice counts as colliding (it is never valid), but with nothing in
+    /// the scene; check configurations against the space (or
+    /// [`Scene::check_query`](crate::Scene::check_query)) first.
+    NotAConfiguration {
+        /// The robot's degrees of freedom.
+        dof: usize,
+        /// The number of coordinates given.
+        found: usize,
+        /// The first coordinate that is NaN or infinite (0-based), when the number of
+        /// coordinates is right.
+        non_finite: Option<usize>,
+    },
 }
 
 impl fmt::Display for Collision {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // (numbered from 1 in u128, so that no index overflows)
+        let nth = |i: usize| i as u128 + 1;
         match self {
             Collision::Obstacle {
                 index,
                 name: Some(name),
                 shape,
-            } => write!(f, "obstacle {} '{name}' ({shape})", index + 1),
+            } => write!(f, "obstacle {} '{name}' ({shape})", nth(*index)),
             Collision::Obstacle {
                 index,
                 name: None,
                 shape,
-            } => write!(f, "obstacle {} ({shape})", index + 1),
+            } => write!(f, "obstacle {} ({shape})", nth(*index)),
             Collision::SelfCollision { link_a, link_b } => {
                 write!(
                     f,
                     "links {} and {} of the arm (self-collision)",
-                    link_a + 1,
-                    link_b + 1
+                    nth(*link_a),
+                    nth(*link_b)
                 )
             }
+            Collision::NotAConfiguration {
+                dof,
+                found,
+                non_finite,
+            } => {
+                if found != dof {
+                    write!(
+                        f,
+                        "no configuration of the robot: {}, but the robot has {}",
+                        crate::error::count(*found, "coordinate", "coordinates"),
+                        crate::error::count(*dof, "degree of freedom", "degrees of freedom")
+                    )
+                } else if let Some(c) = non_finite {
+                    write!(
+                        f,
+                        "no configuration of the robot: coordinate {} is not a finite number",
+                        nth(*c)
+                    )
+                } else {
+                    write!(f, "no configuration of the robot")
+                }
+            }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_collision_displays_without_overflow() {
+        let far = Collision::Obstacle {
+            index: usize::MAX,
+            name: None,
+            shape: "box",
+        };
+        assert_eq!(
+            far.to_string(),
+            format!("obstacle {} (box)", usize::MAX as u128 + 1)
+        );
+        let links = Collision::SelfCollision {
+            link_a: usize::MAX - 1,
+            link_b: usize::MAX,
+        };
+        assert!(links.to_string().ends_with("of the arm (self-collision)"));
+        let short = Collision::NotAConfiguration {
+            dof: 3,
+            found: 1,
+            non_finite: None,
+        };
+        assert_eq!(
+            short.to_string(),
+            "no configuration of the robot: 1 coordinate, but the robot has 3 degrees of freedom"
+        );
+        let nan = Collision::NotAConfiguration {
+            dof: 1,
+            found: 1,
+            non_finite: Some(0),
+        };
+        assert_eq!(
+            nan.to_string(),
+            "no configuration of the robot: coordinate 1 is not a finite number"
+        );
     }
 }
