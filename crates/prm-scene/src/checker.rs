@@ -17,6 +17,14 @@ use serde::{Deserialize, Serialize};
 /// motion in [`LocalPlanner::check_motion_prefix`] (the fraction is then known to 2⁻⁴⁸).
 const PREFIX_BISECTIONS: u32 = 48;
 
+/// How much farther than its radius a point robot stays from every obstacle along the valid
+/// prefix that [`LocalPlanner::check_motion_prefix`] reports, relative to the magnitude of the
+/// coordinates (the margin is this times `1 +` the largest coordinate of the motion's ends,
+/// the form of the certified arm checks' tolerance): twice the contact tolerance of the
+/// [`DenseMotionChecker`](crate::dense::DenseMotionChecker), so that a prefix ending where it
+/// would touch an obstacle is backed off to one the oracle accepts too.
+pub const PREFIX_MARGIN: f64 = 2.0 * crate::dense::CONTACT_TOLERANCE;
+
 /// Most samples (resolution steps) of one sampled arm motion check
 /// ([`ArmEdgeCheck::Sampled`], and the forward scan of `check_motion_prefix`): 10⁸, ten
 /// times the most steps across a whole space ([`prm_core::space::MAX_STEPS`]), so never
@@ -396,10 +404,17 @@ impl SceneChecker {
         let Robot::Point(p) = &self.robot else {
             return None;
         };
+        self.point_motion_free_with(a, b, p.radius())
+    }
+
+    /// [`point_motion_free`](Self::point_motion_free) for a point robot of radius `r`.
+    fn point_motion_free_with(&self, a: &[f64], b: &[f64], r: f64) -> Option<bool> {
+        let Robot::Point(_) = &self.robot else {
+            return None;
+        };
         if !self.well_formed(a) || !self.well_formed(b) {
             return Some(false);
         }
-        let r = p.radius();
         Some(match &self.world {
             World::Planar(w) => w.capsule_hit(&[a[0], a[1]], &[b[0], b[1]], r).is_none(),
             World::Spatial(w) => w
@@ -619,14 +634,25 @@ impl LocalPlanner for SceneChecker {
     }
 
     /// Point robots: exact test, then bisection on the exact test of the prefix `[a, a + t (b -
-    /// a)]`, so `last_valid` is the largest valid fraction to within 2⁻⁴⁸ (rounded down).
-    /// Arms, certified: proof from `a` only, `last_valid` being the certified prefix; sampled:
-    /// forward scan at the resolution.
+    /// a)]` for the robot grown by a margin ([`PREFIX_MARGIN`] times `1 +` the largest
+    /// coordinate of `a` and `b`), so `last_valid` is the largest fraction, to within 2⁻⁴⁸
+    /// (rounded down), whose prefix passes the exact test and stays that margin clear of
+    /// every obstacle: a prefix never ends touching an obstacle (`last_valid` is 0 when `a`
+    /// itself is within the margin). Arms, certified: proof from `a` only, `last_valid`
+    /// being the certified prefix; sampled: forward scan at the resolution.
     fn check_motion_prefix(&self, a: &[f64], b: &[f64]) -> MotionCheck {
         self.counts.add(Count::Motions, 1);
         match self.point_motion_free(a, b) {
             Some(true) => MotionCheck::Valid,
             Some(false) => {
+                let Robot::Point(p) = &self.robot else {
+                    return MotionCheck::Invalid { last_valid: 0.0 };
+                };
+                if !self.well_formed(a) || !self.well_formed(b) {
+                    return MotionCheck::Invalid { last_valid: 0.0 };
+                }
+                let scale = a.iter().chain(b).fold(0.0f64, |m, v| m.max(v.abs()));
+                let grown = p.radius() + PREFIX_MARGIN * (1.0 + scale);
                 let dof = a.len().min(b.len()).min(3);
                 let mut end = [0.0; 3];
                 let (mut lo, mut hi) = (0.0f64, 1.0f64);
@@ -635,7 +661,13 @@ impl LocalPlanner for SceneChecker {
                     for i in 0..dof {
                         end[i] = a[i] + mid * (b[i] - a[i]);
                     }
-                    if self.point_motion_free(a, &end[..dof]) == Some(true) {
+                    // (the grown robot is tested as well as the robot itself, whose test
+                    // may be the more conservative one: parry's segment-polygon test
+                    // reports contact within about 1e-7)
+                    let prefix_end = &end[..dof];
+                    if self.point_motion_free_with(a, prefix_end, grown) == Some(true)
+                        && self.point_motion_free(a, prefix_end) == Some(true)
+                    {
                         lo = mid;
                     } else {
                         hi = mid;
@@ -973,5 +1005,49 @@ mod tests {
                 ..
             })
         ));
+    }
+
+    #[test]
+    fn a_point_prefix_ends_clear_of_the_obstacle_it_stops_at() {
+        use crate::dense::DenseMotionChecker;
+        // a point of radius 0 straight into a box face and a disc, and along a polygon edge
+        let robot = Robot::Point(crate::robot::PointRobot::new(2, 0.0).unwrap());
+        let obstacles = vec![
+            Obstacle::new(Shape::Box {
+                min: vec![1.0, -1.0],
+                max: vec![2.0, 1.0],
+            }),
+            Obstacle::new(Shape::Circle {
+                center: [0.0, 5.0],
+                radius: 1.0,
+            }),
+            Obstacle::new(Shape::Polygon {
+                points: vec![[5.0, 5.0], [7.0, 5.0], [6.0, 7.0]],
+            }),
+        ];
+        let checker = SceneChecker::new(robot.clone(), &obstacles, 0.01).unwrap();
+        let dense = DenseMotionChecker::from_parts(robot, &obstacles, 1e-3).unwrap();
+        for (a, b) in [
+            ([0.0, 0.0], [3.0, 0.0]),
+            ([0.0, 2.0], [0.0, 5.0]),
+            ([4.0, 3.0], [6.0, 6.0]),
+            ([0.3, 0.1], [1.7, 0.4]),
+        ] {
+            let MotionCheck::Invalid { last_valid } = checker.check_motion_prefix(&a, &b) else {
+                panic!("{a:?} -> {b:?} is free");
+            };
+            assert!(last_valid > 0.0, "{a:?} -> {b:?}");
+            let end: Vec<f64> = (0..2).map(|i| a[i] + last_valid * (b[i] - a[i])).collect();
+            let margin =
+                PREFIX_MARGIN * (1.0 + a.iter().chain(&b).fold(0.0f64, |m, v| m.max(v.abs())));
+            let clearance = checker.clearance(&end).unwrap();
+            assert!(
+                clearance >= margin,
+                "{a:?} -> {b:?}: clearance {clearance:e}"
+            );
+            assert!(clearance < 1e-6, "{a:?} -> {b:?}: backed off {clearance:e}");
+            assert!(dense.is_valid(&end), "{a:?} -> {b:?}: {end:?}");
+            assert!(checker.check_motion(&a, &end).is_valid());
+        }
     }
 }

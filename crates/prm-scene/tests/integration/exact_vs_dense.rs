@@ -3,9 +3,10 @@
 //! rejects, the exact check rejects; and the reported valid prefix is valid.
 
 use crate::common::{random_config, scene};
-use prm_scene::Scene;
 use prm_scene::dense::DenseMotionChecker;
 use prm_scene::prm_core::{LocalPlanner, MotionCheck, ValidityChecker};
+use prm_scene::{Obstacle, PlannerSection, PointRobot, Robot, Scene, Shape};
+use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -67,19 +68,31 @@ fn compare(scene: &Scene, segments: usize, seed: u64) -> (usize, usize) {
                 "dense rejects {a:?} -> {b:?}, exact accepts it"
             );
         }
-        // the valid prefix reported by the exact check is valid, and a little more is not
+        // the valid prefix reported by the exact check is valid (for the dense checker too:
+        // it ends clear of the obstacle by more than the dense contact tolerance), and a
+        // little more than its margin further is not
         if let MotionCheck::Invalid { last_valid } = checker.check_motion_prefix(&a, &b) {
             assert!(!exact.is_valid());
-            // just short of the reported fraction: at the fraction itself the robot touches
-            // the obstacle (to 2^-48), where the two checkers' tolerances differ
-            let t = (last_valid - 1e-6).max(0.0);
-            let mid: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect();
+            let mid: Vec<f64> = a
+                .iter()
+                .zip(&b)
+                .map(|(x, y)| x + last_valid * (y - x))
+                .collect();
             assert!(
                 dense.check_motion(&a, &mid).is_valid(),
                 "prefix {last_valid} of {a:?} -> {b:?}"
             );
-            assert!(checker.check_motion(&a, &mid).is_valid());
-            let t = (last_valid + 1e-6).min(1.0);
+            assert!(
+                checker.check_motion(&a, &mid).is_valid(),
+                "prefix {last_valid} of {a:?} -> {b:?}"
+            );
+            let length = a
+                .iter()
+                .zip(&b)
+                .map(|(x, y)| (x - y) * (x - y))
+                .sum::<f64>()
+                .sqrt();
+            let t = (last_valid + 1e-6 + 1e-6 / length).min(1.0);
             let past: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect();
             assert!(!checker.check_motion(&a, &past).is_valid());
         } else {
@@ -218,5 +231,82 @@ fn grid_broad_phase_agrees_with_dense() {
         }
         let (v, i) = compare(&s, 150, seed + 20);
         assert!(v > 10 && i > 10, "{v} valid, {i} invalid");
+    }
+}
+
+/// A point robot of radius 0 or 0.3, 2-d or 3-d, among six random boxes, discs, triangles
+/// and balls in `[0, 10]^dim` (the scenes the API review drew its prefixes from).
+fn random_point_scene(rng: &mut ChaCha8Rng, dim: usize, radius: f64) -> Scene {
+    let obstacles = (0..6)
+        .map(|_| {
+            let c: Vec<f64> = (0..dim).map(|_| rng.random_range(1.0..9.0)).collect();
+            let h: Vec<f64> = (0..dim).map(|_| rng.random_range(0.2..1.2)).collect();
+            match (dim, rng.random_range(0..3)) {
+                (2, 0) => Obstacle::new(Shape::Circle {
+                    center: [c[0], c[1]],
+                    radius: h[0],
+                }),
+                (2, 1) => Obstacle::new(Shape::Polygon {
+                    points: vec![[c[0], c[1]], [c[0] + h[0], c[1]], [c[0], c[1] + h[1]]],
+                }),
+                (3, 0) => Obstacle::new(Shape::Sphere {
+                    center: [c[0], c[1], c[2]],
+                    radius: h[0],
+                }),
+                _ => Obstacle::new(Shape::Box {
+                    min: c.iter().zip(&h).map(|(c, h)| c - h).collect(),
+                    max: c.iter().zip(&h).map(|(c, h)| c + h).collect(),
+                }),
+            }
+        })
+        .collect();
+    let robot = Robot::Point(PointRobot::new(dim, radius).unwrap());
+    Scene::new(
+        robot,
+        vec![[0.0, 10.0]; dim],
+        obstacles,
+        None,
+        PlannerSection::default(),
+        "random",
+    )
+    .unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    /// Every valid prefix the exact check reports (radius 0 included, where the prefix used
+    /// to end on the obstacle's surface) is accepted by the dense oracle, whose contact
+    /// tolerance is 1e-9: a planner keeping the prefix makes no node touching an obstacle.
+    #[test]
+    fn the_dense_oracle_accepts_every_point_prefix(
+        seed in any::<u64>(),
+        dim in 2usize..=3,
+        thick in any::<bool>(),
+    ) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let scene = random_point_scene(&mut rng, dim, if thick { 0.3 } else { 0.0 });
+        let checker = scene.checker();
+        let dense = DenseMotionChecker::new(&scene, 2e-3);
+        let mut prefixes = 0;
+        for _ in 0..200 {
+            let a = random_config(&scene, &mut rng);
+            let b = random_config(&scene, &mut rng);
+            if !checker.is_valid(&a) {
+                continue;
+            }
+            let MotionCheck::Invalid { last_valid } = checker.check_motion_prefix(&a, &b) else {
+                continue;
+            };
+            prefixes += 1;
+            let end: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + last_valid * (y - x)).collect();
+            prop_assert!(dense.is_valid(&end), "prefix {} of {:?} -> {:?} ends at {:?}", last_valid, a, b, end);
+            prop_assert!(
+                dense.check_motion(&a, &end).is_valid(),
+                "prefix {} of {:?} -> {:?}", last_valid, a, b
+            );
+            prop_assert!(checker.check_motion(&a, &end).is_valid());
+        }
+        prop_assert!(prefixes > 0, "no prefix in 200 motions");
     }
 }
