@@ -238,6 +238,20 @@ pub enum LoadSceneError {
         /// Number of bounds given.
         found: usize,
     },
+    /// A point robot given to [`Scene::new`](crate::Scene::new) whose dimension differs
+    /// from the number of bounds.
+    #[error(
+        "{origin}: robot.bounds has {}, but the point robot is {dim}-d (one bound per coordinate)",
+        count(*bounds, "entry", "entries")
+    )]
+    PointDimension {
+        /// The origin.
+        origin: String,
+        /// Bounds given.
+        bounds: usize,
+        /// The point robot's dimension ([`PointRobot::dim`](crate::PointRobot::dim)).
+        dim: usize,
+    },
     /// A NaN or infinite number.
     #[error("{origin}: {field} is {value}, but it must be a finite number")]
     NonFinite {
@@ -420,6 +434,7 @@ impl LoadSceneError {
             | Dimension { origin, .. }
             | ShapeDimension { origin, .. }
             | RobotDimension { origin, .. }
+            | PointDimension { origin, .. }
             | NonFinite { origin, .. }
             | TooLarge { origin, .. }
             | Negative { origin, .. }

@@ -250,7 +250,9 @@ impl Scene {
     /// scene in errors).
     ///
     /// # Errors
-    /// [`LoadSceneError`] for invalid bounds, obstacles, query or planner settings.
+    /// [`LoadSceneError`] for invalid bounds, obstacles, query or planner settings; a point
+    /// robot needs one bound per coordinate ([`LoadSceneError::PointDimension`]), an arm one
+    /// per link ([`LoadSceneError::LinkCount`]).
     pub fn new(
         robot: Robot,
         bounds: Vec<[f64; 2]>,
@@ -259,6 +261,16 @@ impl Scene {
         planner: PlannerSection,
         origin: &str,
     ) -> Result<Self, LoadSceneError> {
+        // (a file's point robot takes its dimension from the bounds; this one has its own)
+        if let Robot::Point(p) = &robot
+            && p.dim() != bounds.len()
+        {
+            return Err(LoadSceneError::PointDimension {
+                origin: origin.to_string(),
+                bounds: bounds.len(),
+                dim: p.dim(),
+            });
+        }
         let raw = RawScene {
             name: None,
             robot: raw_robot(&robot, &bounds),

@@ -202,3 +202,64 @@ fn a_dense_checker_refuses_a_step_that_is_not_positive_and_finite() {
     assert!(dense.is_valid(&a) && dense.is_valid(&b));
     assert!(!dense.check_motion(&a, &b).is_valid());
 }
+
+#[test]
+fn a_point_robot_keeps_its_dimension_in_a_scene_from_parts() {
+    let planar = Robot::Point(PointRobot::new(2, 0.1).unwrap());
+    let e = Scene::new(
+        planar.clone(),
+        vec![[0.0, 1.0]; 3],
+        vec![],
+        None,
+        PlannerSection::default(),
+        "mine",
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            LoadSceneError::PointDimension {
+                bounds: 3,
+                dim: 2,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert_eq!(
+        e.to_string(),
+        "mine: robot.bounds has 3 entries, but the point robot is 2-d (one bound per coordinate)"
+    );
+    assert_eq!(e.origin(), "mine");
+    let spatial = Robot::Point(PointRobot::new(3, 0.1).unwrap());
+    let e = Scene::new(
+        spatial.clone(),
+        vec![[0.0, 1.0]; 2],
+        vec![],
+        None,
+        PlannerSection::default(),
+        "mine",
+    )
+    .unwrap_err();
+    assert!(matches!(
+        e,
+        LoadSceneError::PointDimension {
+            bounds: 2,
+            dim: 3,
+            ..
+        }
+    ));
+    for robot in [planar, spatial] {
+        let dim = robot.dof();
+        let scene = Scene::new(
+            robot.clone(),
+            vec![[0.0, 1.0]; dim],
+            vec![],
+            None,
+            PlannerSection::default(),
+            "mine",
+        )
+        .unwrap();
+        assert_eq!(scene.robot(), &robot);
+    }
+}
