@@ -545,6 +545,11 @@ impl Scene {
 
     /// What the robot at `q` collides with, if anything (see
     /// [`SceneChecker::first_collision`]).
+    ///
+    /// Each call builds a new [`SceneChecker`] (the broad phase and, for arms, the
+    /// collision kernel), which can cost far more than the check itself: for many
+    /// configurations, build one with [`checker`](Self::checker) and call its
+    /// [`first_collision`](SceneChecker::first_collision).
     pub fn first_collision(&self, q: &[f64]) -> Option<Collision> {
         self.checker().first_collision(q)
     }
@@ -554,6 +559,11 @@ impl Scene {
     /// # Errors
     /// [`InvalidQueryError`] naming `start` or `goal`, the coordinate, and for collisions the
     /// obstacle: `goal (9, 9) collides with obstacle 2 'wall' (box)`.
+    ///
+    /// Each call builds a new [`SceneChecker`] for the collision test, as
+    /// [`first_collision`](Self::first_collision) does: to check many queries, build one
+    /// with [`checker`](Self::checker) and test the ends with it (after checking their
+    /// dimension and bounds against [`space`](Self::space)).
     pub fn check_query(&self, start: &[f64], goal: &[f64]) -> Result<(), InvalidQueryError> {
         self.check_query_form(start, goal)?;
         let checker = self.checker();
