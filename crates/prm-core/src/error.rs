@@ -70,9 +70,9 @@ pub enum SpaceError {
         /// Upper bound given.
         max: f64,
     },
-    /// A lower bound is not below its upper bound.
+    /// A lower bound is above its upper bound (equal bounds fix the coordinate).
     #[error(
-        "bounds of coordinate {} are [{min}, {max}]: the lower bound must be below the upper",
+        "bounds of coordinate {} are [{min}, {max}]: the lower bound must not be above the upper (equal bounds fix the coordinate)",
         coordinate + 1
     )]
     InvertedBound {

@@ -62,11 +62,19 @@ pub fn uniform_into(space: &ConfigSpace, rng: &mut ChaCha8Rng, out: &mut [f64]) 
     }
 }
 
-/// Writes `center + N(0, sigma² I)` into `out`.
-fn gaussian_into(center: &[f64], sigma: f64, rng: &mut ChaCha8Rng, out: &mut [f64]) {
-    for (o, c) in out.iter_mut().zip(center) {
+/// Writes `center + N(0, sigma² I)` into `out`, leaving the space's fixed coordinates
+/// (`min == max`) at `center`'s value (a draw is still made for them, so that spaces without
+/// fixed coordinates see the same random stream).
+fn gaussian_into(
+    space: &ConfigSpace,
+    center: &[f64],
+    sigma: f64,
+    rng: &mut ChaCha8Rng,
+    out: &mut [f64],
+) {
+    for ((o, c), l) in out.iter_mut().zip(center).zip(space.limits()) {
         let z: f64 = rng.sample(StandardNormal);
-        *o = c + sigma * z;
+        *o = if l.is_fixed() { *c } else { c + sigma * z };
     }
 }
 
@@ -111,7 +119,7 @@ impl Sampler for Gaussian {
     ) -> bool {
         scratch.resize(out.len(), 0.0);
         uniform_into(ctx.space, rng, out);
-        gaussian_into(out, self.sigma, rng, scratch);
+        gaussian_into(ctx.space, out, self.sigma, rng, scratch);
         let free1 = ctx.checker.is_valid(out);
         let free2 = ctx.space.contains(scratch) && ctx.checker.is_valid(scratch);
         match (free1, free2) {
@@ -147,7 +155,7 @@ impl Sampler for Bridge {
         if ctx.checker.is_valid(scratch) {
             return false;
         }
-        gaussian_into(scratch, self.sigma, rng, out);
+        gaussian_into(ctx.space, scratch, self.sigma, rng, out);
         if ctx.space.contains(out) && ctx.checker.is_valid(out) {
             return false;
         }
@@ -176,7 +184,7 @@ impl Sampler for NearNode<'_> {
         out: &mut [f64],
         _: &mut Vec<f64>,
     ) -> bool {
-        gaussian_into(self.center, self.sigma, rng, out);
+        gaussian_into(ctx.space, self.center, self.sigma, rng, out);
         ctx.space.contains(out) && ctx.checker.is_valid(out)
     }
 }
@@ -311,6 +319,34 @@ mod tests {
             valid += usize::from(ok);
         }
         assert!((400..600).contains(&valid));
+    }
+
+    #[test]
+    fn offsets_leave_fixed_coordinates_alone() {
+        // y is fixed at 0.5: offsets along it would leave the space (and every Gaussian,
+        // bridge and near-node sample with them)
+        let space = ConfigSpace::new(vec![[0.0, 1.0], [0.5, 0.5]], 0.01).unwrap();
+        let checker = |q: &[f64]| q[0] > 0.45 && q[0] < 0.55;
+        let local = StraightLine::new(&space, &checker);
+        let ctx = ctx_with(&space, &checker, &local);
+        let (mut out, mut scratch) = ([0.0; 2], Vec::new());
+        let near = NearNode {
+            center: &[0.5, 0.5],
+            sigma: 0.02,
+        };
+        let samplers: [&dyn Sampler; 3] =
+            [&Gaussian { sigma: 0.05 }, &Bridge { sigma: 0.2 }, &near];
+        for (k, sampler) in samplers.into_iter().enumerate() {
+            let mut found = 0;
+            for i in 0..2000 {
+                let mut rng = sample_rng(2, stream::BUILD, i);
+                if sampler.sample(&ctx, &mut rng, &mut out, &mut scratch) {
+                    assert_eq!(out[1], 0.5, "sampler {k}");
+                    found += 1;
+                }
+            }
+            assert!(found > 20, "sampler {k}: {found}");
+        }
     }
 
     #[test]

@@ -3,7 +3,8 @@
 
 use crate::error::{ConfigError, SpaceError};
 
-/// The closed interval `[min, max]` a coordinate may take.
+/// The closed interval `[min, max]` a coordinate may take (`min == max` fixes it: the
+/// coordinate keeps that value in every sample and motion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct JointLimits {
@@ -22,6 +23,11 @@ impl JointLimits {
     /// Whether `value` lies in `[min, max]`.
     pub fn contains(&self, value: f64) -> bool {
         value >= self.min && value <= self.max
+    }
+
+    /// Whether the interval is one value (`min == max`): the coordinate is fixed.
+    pub fn is_fixed(&self) -> bool {
+        self.min == self.max
     }
 }
 
@@ -97,7 +103,7 @@ impl ConfigSpace {
                     max,
                 });
             }
-            if min >= max {
+            if min > max {
                 return Err(SpaceError::InvertedBound {
                     coordinate,
                     min,
@@ -276,7 +282,7 @@ mod tests {
             ),
             (
                 r#"{"limits":[{"min":1.0,"max":0.0}],"resolution":0.1}"#,
-                "the lower bound must be below",
+                "the lower bound must not be above",
             ),
             (
                 r#"{"limits":[{"min":0.0,"max":1e200}],"resolution":1.0}"#,
@@ -303,6 +309,14 @@ mod tests {
         assert!(matches!(
             ConfigSpace::new(vec![[1.0, 0.0]], 0.1),
             Err(SpaceError::InvertedBound { coordinate: 0, .. })
+        ));
+        // equal bounds fix a coordinate; all of them fixed leave nothing to plan in
+        let fixed = ConfigSpace::new(vec![[0.0, 1.0], [0.5, 0.5]], 0.1).unwrap();
+        assert!(fixed.limits()[1].is_fixed() && !fixed.limits()[0].is_fixed());
+        assert!(fixed.contains(&[0.3, 0.5]) && !fixed.contains(&[0.3, 0.6]));
+        assert!(matches!(
+            ConfigSpace::new(vec![[0.5, 0.5]], 0.1),
+            Err(SpaceError::ExtentOutOfRange { extent: 0.0 })
         ));
         assert!(matches!(
             ConfigSpace::new(vec![[0.0, 1.0], [0.0, f64::NAN]], 0.1),

@@ -287,8 +287,10 @@ pub enum LoadSceneError {
         /// `radius`, `link length` or `link radius`.
         what: &'static str,
     },
-    /// A bound whose lower value is not below its upper one.
-    #[error("{origin}: {field} is [{min}, {max}], but the lower bound must be below the upper")]
+    /// A bound whose lower value is above its upper one (equal values fix the coordinate).
+    #[error(
+        "{origin}: {field} is [{min}, {max}], but the lower bound must not be above the upper (equal bounds fix the joint or coordinate)"
+    )]
     InvertedBound {
         /// The origin.
         origin: String,

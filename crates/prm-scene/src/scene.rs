@@ -367,7 +367,7 @@ impl Scene {
             for (j, &v) in b.iter().enumerate() {
                 check_finite(origin, &format!("{field}[{j}]"), v)?;
             }
-            if b[0] >= b[1] {
+            if b[0] > b[1] {
                 return Err(LoadSceneError::InvertedBound {
                     origin: o(),
                     field,

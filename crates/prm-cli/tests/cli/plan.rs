@@ -558,3 +558,31 @@ fn sampled_arm_motions_are_said_to_promise_less() {
         assert!(!stdout(&out).contains(note), "{args:?}");
     }
 }
+
+#[test]
+fn a_joint_with_equal_bounds_is_fixed() {
+    // arm2 with its elbow locked at 1 rad: planned in the shoulder alone (it was refused:
+    // "the lower bound must be below the upper")
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("fixed.toml");
+    let arm2 = std::fs::read_to_string(crate::common::root().join("scenes/arm2.toml")).unwrap();
+    let text = arm2.replace("[-3.0, 3.0]]", "[1.0, 1.0]]");
+    assert!(text.contains("[1.0, 1.0]]"));
+    std::fs::write(&scene, text).unwrap();
+    let s = scene.to_str().unwrap();
+    for sampler in ["uniform", "gaussian", "bridge"] {
+        let (v, code) = plan_json(&[s, "--start", "0,1", "--goal", "1.3,1", "--sampler", sampler]);
+        assert_eq!(code, 0, "{sampler}: {v}");
+        let path = path_of(&v);
+        assert!(path.iter().all(|q| q[1] == 1.0), "{sampler}: {path:?}");
+    }
+    // inverted bounds are still refused
+    std::fs::write(&scene, arm2.replace("[-3.0, 3.0]]", "[1.0, 0.0]]")).unwrap();
+    let out = prm(&["plan", s]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("must not be above the upper"),
+        "{}",
+        stderr(&out)
+    );
+}

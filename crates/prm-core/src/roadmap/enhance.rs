@@ -503,12 +503,14 @@ fn rpp(run: &mut Run<'_, '_>, from: &[f64], to: &[f64]) -> Option<Vec<f64>> {
         space.contains(b)
             && check_motion_by(ctx.local_planner, a, b, deadline).is_some_and(|m| m.is_valid())
     };
+    // (fixed coordinates, `min == max`, do not move: their draws are made and dropped, so
+    // that spaces without them see the same random stream)
     let random_step = |q: &[f64], out: &mut [f64], rng: &mut ChaCha8Rng| {
         let mut norm = 0.0;
-        for o in out.iter_mut() {
+        for (o, l) in out.iter_mut().zip(space.limits()) {
             let z: f64 = rng.sample(StandardNormal);
-            *o = z;
-            norm += z * z;
+            *o = if l.is_fixed() { 0.0 } else { z };
+            norm += *o * *o;
         }
         let norm = norm.sqrt().max(f64::MIN_POSITIVE);
         for (o, a) in out.iter_mut().zip(q) {

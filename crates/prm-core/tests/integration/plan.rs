@@ -228,3 +228,46 @@ fn the_deadline_also_ends_plans_query_and_smoothing() {
         assert!(scene.dense_free(w[0], w[1], 0.002));
     }
 }
+
+/// A coordinate with equal bounds is fixed: every sampler, the enhancement (its near-node
+/// samples and its random walks) and the smoothing keep it at its value, and the planner
+/// plans in the other coordinates.
+#[test]
+fn a_fixed_coordinate_keeps_its_value_everywhere() {
+    // a wall with a gap in (x, y); z fixed at 2
+    let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0], [2.0, 2.0]], 0.05).unwrap();
+    let free =
+        |q: &[f64]| q[2] == 2.0 && !((4.0..=6.0).contains(&q[0]) && !(4.8..=5.2).contains(&q[1]));
+    let local = StraightLine::new(&space, &free);
+    let c = plain_ctx(&space, &free, &local);
+    for sampler in [
+        SamplerKind::Uniform,
+        SamplerKind::Gaussian { sigma: None },
+        SamplerKind::Bridge { sigma: None },
+    ] {
+        let mut opts = PlanOptions::default()
+            .with_samples(150)
+            .with_seed(3)
+            .with_timeout(None);
+        opts.roadmap = opts.roadmap.with_sampler(sampler);
+        let r = plan(
+            &c,
+            &[1.0, 1.0, 2.0],
+            &[9.0, 9.0, 2.0],
+            &opts,
+            &mut no_progress,
+        )
+        .unwrap();
+        assert_eq!(r.outcome, PlanOutcome::Found, "{sampler:?}");
+        assert!(r.roadmap.node_count() > 150, "{sampler:?}");
+        assert!(r.roadmap.nodes().all(|(_, q)| q[2] == 2.0), "{sampler:?}");
+        for p in [r.path().unwrap(), r.raw_path().unwrap()] {
+            assert!(p.waypoints().all(|q| q[2] == 2.0), "{sampler:?}");
+        }
+        assert!(
+            r.enhancements.iter().map(|e| e.merges()).sum::<usize>() > 0
+                || r.roadmap.component_count() == 1,
+            "{sampler:?}"
+        );
+    }
+}
