@@ -1421,3 +1421,59 @@ fn no_time_without_answers_and_folder_names_refused() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("it names a folder"), "{}", stderr(&o));
 }
+
+/// A roadmap input that is not a regular file is refused before it is read, in one sentence
+/// naming it: a pipe blocked `query`, `info`, `render --roadmap` and `build --extend`, and
+/// `/dev/zero` was read without end. A large file that is not a roadmap is refused after its
+/// first bytes (a sparse 3 GB file was read whole first, 15 s and 3 GB of memory).
+#[cfg(unix)]
+#[test]
+fn roadmap_inputs_that_are_not_regular_files_are_refused_before_reading() {
+    let dir = tmp();
+    let fifo = dir.path().join("ff");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .is_ok_and(|st| st.success());
+    let svg = s(&dir.path().join("r.svg"));
+    let mut inputs = vec![
+        std::path::PathBuf::from("/dev/zero"),
+        dir.path().to_path_buf(),
+    ];
+    if made {
+        inputs.push(fifo);
+    }
+    for input in &inputs {
+        let f = s(input);
+        let runs: [Vec<&str>; 4] = [
+            vec!["query", &f],
+            vec!["info", &f],
+            vec!["render", "--roadmap", &f, "-o", &svg],
+            vec!["build", "--extend", &f, "--samples", "10"],
+        ];
+        for args in &runs {
+            // (a test that hangs is a failure too: the pipe has no writer)
+            let out = prm(args);
+            assert_eq!(out.status.code(), Some(2), "{args:?}");
+            let e = stderr(&out);
+            assert!(
+                e.contains(&f) && e.contains("it exists and is not a regular file"),
+                "{args:?}: {e}"
+            );
+            assert_eq!(e.trim().lines().count(), 1, "{e}");
+        }
+    }
+    let sparse = dir.path().join("sparse.rm");
+    let file = std::fs::File::create(&sparse).unwrap();
+    if file.set_len(3 << 30).is_ok() {
+        let t = std::time::Instant::now();
+        let out = prm(&["query", &s(&sparse)]);
+        assert_eq!(out.status.code(), Some(2));
+        assert!(
+            stderr(&out).contains("not a prm roadmap"),
+            "{}",
+            stderr(&out)
+        );
+        assert!(t.elapsed().as_secs() < 5, "{:?}", t.elapsed());
+    }
+}

@@ -59,7 +59,10 @@
 //! without sections 12 to 14, written before them, load as before).
 //!
 //! # Trust
-//! Loading never panics and never trusts the file: magic, version, length, checksums, and
+//! Loading never panics and never trusts the file. [`Roadmap::load`] and [`read_info`] open
+//! only a regular file (a pipe or a device is refused before it is read) and check its header
+//! and section table (magic, version, checksum, the length they state against the file's
+//! size) before they read the rest. Magic, version, length, checksums, and
 //! every count against the byte length of its section are checked before anything is
 //! allocated for it; the roadmap is then rebuilt with [`Roadmap::from_parts`], which checks
 //! ranges and values, and its components and state counts are compared with the summary.
@@ -191,6 +194,11 @@ pub enum LoadRoadmapError {
     /// The file cannot be read.
     #[error("cannot read the file: {0}")]
     Io(#[from] std::io::Error),
+    /// Something other than a regular file (a folder, a device, a pipe) is at the path: it
+    /// is refused before anything is read from it (a pipe would block, a device such as
+    /// `/dev/zero` would never end).
+    #[error("it exists and is not a regular file")]
+    NotAFile,
     /// The file is shorter than the header.
     #[error("the file has only {len} bytes, too few for a roadmap header of {HEADER_LEN}")]
     TooShort {
@@ -974,10 +982,96 @@ impl Roadmap {
     /// # Errors
     /// [`LoadRoadmapError`] when the file cannot be read or is not a well-formed roadmap file
     /// of a supported version.
+    ///
+    /// # Complexity
+    /// The header and section table are read and checked first (the magic, the version, the
+    /// checksum, the length they state against the file's size), so that a file that is not
+    /// a roadmap, or not of the size its header states, is refused after reading a few bytes;
+    /// only then is the whole file read, as [`Roadmap::from_bytes`].
     pub fn load(path: &Path) -> Result<LoadedRoadmap, LoadRoadmapError> {
-        let bytes = std::fs::read(path)?;
+        let mut opened = open_checked(path)?;
+        let len = usize::try_from(opened.table.file_len).map_err(|_| {
+            std::io::Error::new(
+                std::io::ErrorKind::OutOfMemory,
+                "the file does not fit in memory",
+            )
+        })?;
+        let mut bytes = Vec::new();
+        bytes.try_reserve_exact(len).map_err(|_| {
+            std::io::Error::new(
+                std::io::ErrorKind::OutOfMemory,
+                "the file does not fit in memory",
+            )
+        })?;
+        bytes.extend_from_slice(&opened.header);
+        bytes.extend_from_slice(&opened.table_bytes);
+        let rest = opened.table.file_len - bytes.len() as u64;
+        (&mut opened.file).take(rest).read_to_end(&mut bytes)?;
+        if (bytes.len() as u64) < opened.table.file_len {
+            // (the file shrank while it was read)
+            return Err(LoadRoadmapError::Truncated {
+                expected: opened.table.file_len,
+                found: bytes.len() as u64,
+            });
+        }
         Self::from_bytes(&bytes)
     }
+}
+
+/// A roadmap file opened for reading, with its header and section table read and checked.
+struct OpenedFile {
+    file: std::fs::File,
+    /// The file's size.
+    actual: u64,
+    /// The 64 header bytes.
+    header: Vec<u8>,
+    /// The section table's bytes.
+    table_bytes: Vec<u8>,
+    table: Table,
+}
+
+/// Opens the roadmap file at `path` and checks what its first bytes say before anything
+/// else is read: only a regular file is opened (a pipe would block, `/dev/zero` never ends),
+/// then the header (magic, version), the section table and its checksum, and the length the
+/// header states against the file's size. Shared by [`Roadmap::load`] and [`read_info`].
+fn open_checked(path: &Path) -> Result<OpenedFile, LoadRoadmapError> {
+    // (metadata follows links; a pipe is refused before it is opened, which would block)
+    if !std::fs::metadata(path)?.is_file() {
+        return Err(LoadRoadmapError::NotAFile);
+    }
+    let mut f = std::fs::File::open(path)?;
+    let meta = f.metadata()?;
+    if !meta.is_file() {
+        return Err(LoadRoadmapError::NotAFile);
+    }
+    let actual = meta.len();
+    let mut header = Vec::with_capacity(HEADER_LEN);
+    (&mut f).take(HEADER_LEN as u64).read_to_end(&mut header)?;
+    if header.len() < HEADER_LEN {
+        return Err(LoadRoadmapError::TooShort { len: actual });
+    }
+    check_magic_and_version(&header)?;
+    let count = u64::from(u32_at(&header, 12));
+    // the table must fit in the file before anything is allocated for it
+    let table_len = count.saturating_mul(ENTRY_LEN as u64);
+    let mut table_bytes = Vec::new();
+    if table_len <= actual - HEADER_LEN as u64 {
+        (&mut f).take(table_len).read_to_end(&mut table_bytes)?;
+    }
+    let table = parse_table(&header, &table_bytes, actual)?;
+    if actual > table.file_len {
+        return Err(LoadRoadmapError::TrailingBytes {
+            expected: table.file_len,
+            found: actual,
+        });
+    }
+    Ok(OpenedFile {
+        file: f,
+        actual,
+        header,
+        table_bytes,
+        table,
+    })
 }
 
 /// Reads what a roadmap file holds from its header, section table and small sections
@@ -990,22 +1084,12 @@ impl Roadmap {
 /// # Complexity
 /// Reads `O(64 + 32 s + scene + meta)` bytes, whatever the roadmap's size.
 pub fn read_info(path: &Path) -> Result<RoadmapInfo, LoadRoadmapError> {
-    let mut f = std::fs::File::open(path)?;
-    let actual = f.metadata()?.len();
-    let mut header = Vec::with_capacity(HEADER_LEN);
-    (&mut f).take(HEADER_LEN as u64).read_to_end(&mut header)?;
-    if header.len() < HEADER_LEN {
-        return Err(LoadRoadmapError::TooShort { len: actual });
-    }
-    let count = u64::from(u32_at(&header, 12));
-    // the table must fit in the file before anything is allocated for it
-    let table_len = count.saturating_mul(ENTRY_LEN as u64);
-    let mut table_bytes = Vec::new();
-    check_magic_and_version(&header)?;
-    if table_len <= actual - HEADER_LEN as u64 {
-        (&mut f).take(table_len).read_to_end(&mut table_bytes)?;
-    }
-    let table = parse_table(&header, &table_bytes, actual)?;
+    let OpenedFile {
+        file: mut f,
+        actual,
+        table,
+        ..
+    } = open_checked(path)?;
     let mut read = |k: Kind| -> Result<Vec<u8>, LoadRoadmapError> {
         let e = table.entry(k)?;
         f.seek(SeekFrom::Start(e.offset))?;
@@ -1037,12 +1121,6 @@ pub fn read_info(path: &Path) -> Result<RoadmapInfo, LoadRoadmapError> {
         }
         Err(_) => None,
     };
-    if actual > table.file_len {
-        return Err(LoadRoadmapError::TrailingBytes {
-            expected: table.file_len,
-            found: actual,
-        });
-    }
     Ok(RoadmapInfo {
         format_version: table.version,
         prm_version: table.writer,
@@ -1934,6 +2012,68 @@ mod tests {
             Roadmap::from_bytes(&b).unwrap_err(),
             LoadRoadmapError::Corrupt(_)
         ));
+    }
+
+    /// What is not a regular file is refused before it is read (a pipe blocked, `/dev/zero`
+    /// allocated without end), and a file that is not a roadmap, or not of the length its
+    /// header states, after its first bytes (a sparse 64 GiB file was read whole first).
+    #[cfg(unix)]
+    #[test]
+    fn only_the_first_bytes_of_a_wrong_file_are_read() {
+        let dir = tempfile_dir("first-bytes");
+        for path in [Path::new("/dev/zero"), dir.as_path()] {
+            assert!(matches!(
+                Roadmap::load(path),
+                Err(LoadRoadmapError::NotAFile)
+            ));
+            assert!(matches!(read_info(path), Err(LoadRoadmapError::NotAFile)));
+        }
+        let fifo = dir.join("ff");
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .is_ok_and(|s| s.success());
+        if made {
+            let (tx, rx) = std::sync::mpsc::channel();
+            let f = fifo.clone();
+            std::thread::spawn(move || {
+                let _ = tx.send((
+                    matches!(Roadmap::load(&f), Err(LoadRoadmapError::NotAFile)),
+                    matches!(read_info(&f), Err(LoadRoadmapError::NotAFile)),
+                ));
+            });
+            let got = rx.recv_timeout(std::time::Duration::from_secs(20));
+            assert_eq!(got, Ok((true, true)), "a pipe is refused without blocking");
+        }
+        // sparse files (where the file system has them): nothing like their size is read
+        let big = 64u64 << 30;
+        let zeros = dir.join("zeros.rm");
+        let f = std::fs::File::create(&zeros).unwrap();
+        if f.set_len(big).is_ok() {
+            let e = Roadmap::load(&zeros).unwrap_err();
+            assert!(matches!(e, LoadRoadmapError::NotARoadmap), "{e}");
+            let grown = dir.join("grown.rm");
+            small().save(&grown, b"", b"").unwrap();
+            let f = std::fs::OpenOptions::new()
+                .write(true)
+                .open(&grown)
+                .unwrap();
+            f.set_len(big).unwrap();
+            let e = Roadmap::load(&grown).unwrap_err();
+            assert!(
+                matches!(e, LoadRoadmapError::TrailingBytes { found, .. } if found == big),
+                "{e}"
+            );
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A fresh folder for one test.
+    fn tempfile_dir(name: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("prm-io-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
     }
 
     #[test]
