@@ -195,6 +195,18 @@ pub fn check_output(flag: &str, path: &Path) -> CliResult {
     Ok(())
 }
 
+/// [`check_output`] for a roadmap output (`prm build -o`, `--extend ... -o`, `prm update
+/// -o`): also refuses to replace an existing file that is not a prm roadmap (a scene given as
+/// the output by mistake), reading only its first bytes, before any work.
+///
+/// # Errors
+/// A [`CliError`] (exit 2) naming `flag` and the path.
+pub fn check_roadmap_output(flag: &str, path: &Path) -> CliResult {
+    check_output(flag, path)?;
+    prm_core::roadmap::io::check_roadmap_target(path)
+        .map_err(|e| CliError::input(format!("{flag} {}: {e}", path.display())))
+}
+
 /// An I/O error's cause in words, without the `(os error N)` suffix.
 pub fn io_reason(e: &std::io::Error) -> String {
     match e.kind() {

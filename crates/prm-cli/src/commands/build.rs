@@ -95,7 +95,7 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
     } else {
         "the default output (-o)"
     };
-    crate::output::check_output(flag, &output)?;
+    crate::output::check_roadmap_output(flag, &output)?;
     // the scene's [planner] keys are the defaults of the flags, as for plan and bench
     let planner = loaded.scene.planner();
     let mut termination = termination(args.planner.timeout.or(planner.timeout))?;
@@ -159,6 +159,11 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
 
 fn extend(args: &BuildArgs, file: &Path) -> CliResult {
     let mut saved = job::load_roadmap_file(file)?;
+    // before the work: an output that cannot be written, or a file there that is not a
+    // roadmap (without -o, the file itself is written back)
+    if let Some(o) = &args.output {
+        crate::output::check_roadmap_output("-o", o)?;
+    }
     // the roadmap records one resolution and one arm edge check for all its edges: the new
     // edges are checked as the old ones were
     if let Some(r) = args.planner.resolution

@@ -35,6 +35,11 @@ pub struct UpdateArgs {
 
 /// Runs `prm update`.
 pub fn run(args: UpdateArgs) -> CliResult {
+    // before the work: an output that cannot be written, or a file there that is not a
+    // roadmap (without -o, FILE itself is written back)
+    if let Some(o) = &args.output {
+        crate::output::check_roadmap_output("-o", o)?;
+    }
     let ready = query::prepare(&args.roadmap, Some(&args.scene), args.threads)?;
     let output = args.output.clone().unwrap_or_else(|| args.roadmap.clone());
     let size = job::save_roadmap(

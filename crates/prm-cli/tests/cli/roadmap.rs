@@ -1477,3 +1477,47 @@ fn roadmap_inputs_that_are_not_regular_files_are_refused_before_reading() {
         assert!(t.elapsed().as_secs() < 5, "{:?}", t.elapsed());
     }
 }
+
+/// A roadmap output never replaces a file that is not a prm roadmap (`prm build s.toml -o
+/// other.toml` overwrote other.toml with binary data): `build -o`, `--extend -o` and `update
+/// -o` refuse it in one sentence, exit 2, before the work; a roadmap or an empty file is
+/// replaced.
+#[test]
+fn roadmap_outputs_replace_only_roadmaps() {
+    let dir = tmp();
+    let scene = "scenes/narrow-passage.toml";
+    let rm = build(&dir, scene, "np.roadmap", &["--samples", "100"]);
+    let other = dir.path().join("other.toml");
+    let text = std::fs::read_to_string(root().join(scene)).unwrap();
+    std::fs::write(&other, &text).unwrap();
+    let o = s(&other);
+    let r = s(&rm);
+    let runs: [Vec<&str>; 3] = [
+        // (a budget that would take long: refused before the work)
+        vec!["build", scene, "--samples", "2000000", "-o", &o],
+        vec!["build", "--extend", &r, "--samples", "2000000", "-o", &o],
+        vec!["update", &r, "--scene", scene, "-o", &o],
+    ];
+    for args in &runs {
+        let t = std::time::Instant::now();
+        let out = prm(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let e = stderr(&out);
+        assert!(
+            e.contains(&o) && e.contains("is not a prm roadmap") && e.contains("not replaced"),
+            "{args:?}: {e}"
+        );
+        assert_eq!(e.trim().lines().count(), 1, "{e}");
+        assert!(t.elapsed().as_secs() < 20, "{args:?}: {:?}", t.elapsed());
+        assert_eq!(std::fs::read_to_string(&other).unwrap(), text);
+    }
+    // a roadmap and an empty file are replaced
+    let empty = dir.path().join("empty.roadmap");
+    std::fs::write(&empty, b"").unwrap();
+    for target in [&rm, &empty] {
+        let out = prm(&["build", scene, "--samples", "50", "-o", &s(target)]);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    }
+    let out = prm(&["update", &s(&rm), "--scene", scene, "-o", &s(&empty)]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+}

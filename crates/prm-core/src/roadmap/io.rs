@@ -293,6 +293,43 @@ pub enum SaveRoadmapError {
     /// same, as its folder is writable, and give it to this user; `cp` refuses too).
     #[error("it is write-protected (this user may not write it), so it is not replaced")]
     WriteProtected,
+    /// A file that is not a prm roadmap (its first bytes are not the [`MAGIC`]) is at the
+    /// path: a roadmap does not replace it (a scene given as the output by mistake, say).
+    #[error(
+        "it exists and is not a prm roadmap (its first bytes are not the roadmap magic), so it is not replaced"
+    )]
+    NotARoadmap,
+}
+
+/// Checks that a roadmap file may be written at `path`: nothing is there, or an empty file,
+/// or a regular file (or a link to one) whose first bytes are the roadmap [`MAGIC`]. Only its
+/// first 8 bytes are read. [`Roadmap::save`] checks it too; a caller checks it before the work
+/// so that a wrong output is refused before the roadmap is built.
+///
+/// # Errors
+/// [`SaveRoadmapError::NotARoadmap`] for a file with other contents,
+/// [`SaveRoadmapError::NotAFile`] for a folder, a device or a pipe, and
+/// [`SaveRoadmapError::Io`] when the file cannot be read.
+pub fn check_roadmap_target(path: &Path) -> Result<(), SaveRoadmapError> {
+    let meta = match std::fs::metadata(path) {
+        Ok(m) => m,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(e.into()),
+    };
+    if !meta.is_file() {
+        return Err(SaveRoadmapError::NotAFile);
+    }
+    if meta.len() == 0 {
+        return Ok(()); // nothing in it to lose (`mktemp`, `touch`)
+    }
+    let mut head = Vec::with_capacity(MAGIC.len());
+    std::fs::File::open(path)?
+        .take(MAGIC.len() as u64)
+        .read_to_end(&mut head)?;
+    if head != MAGIC {
+        return Err(SaveRoadmapError::NotARoadmap);
+    }
+    Ok(())
 }
 
 /// What a roadmap file holds, as far as its header, table and small sections tell (see
@@ -773,9 +810,14 @@ impl Roadmap {
     /// so that a crash at any moment leaves the old file or the new one. Returns the file
     /// size.
     ///
+    /// A file already at `path` is replaced only when it is a roadmap file (or empty), see
+    /// [`check_roadmap_target`].
+    ///
     /// # Errors
-    /// [`SaveRoadmapError`] when the file cannot be written; the temporary file is removed.
+    /// [`SaveRoadmapError`] when the file cannot be written ([`SaveRoadmapError::NotARoadmap`]
+    /// when a file that is not a roadmap is there); the temporary file is removed.
     pub fn save(&self, path: &Path, scene: &[u8], meta: &[u8]) -> Result<u64, SaveRoadmapError> {
+        check_roadmap_target(path)?;
         let bytes = self.to_bytes(scene, meta);
         write_atomic(path, &bytes)?;
         Ok(bytes.len() as u64)
@@ -2065,6 +2107,45 @@ mod tests {
                 "{e}"
             );
         }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A roadmap replaces a roadmap, an empty file or nothing, never another file (a scene
+    /// given as `-o` was overwritten with binary data).
+    #[test]
+    fn only_a_roadmap_is_replaced_by_a_roadmap() {
+        let dir = tempfile_dir("replace");
+        let r = small();
+        let toml = dir.join("other.toml");
+        std::fs::write(&toml, "[robot]\nkind = \"point\"\n").unwrap();
+        let e = r.save(&toml, b"", b"").unwrap_err();
+        assert!(matches!(e, SaveRoadmapError::NotARoadmap), "{e}");
+        assert!(matches!(
+            check_roadmap_target(&toml),
+            Err(SaveRoadmapError::NotARoadmap)
+        ));
+        assert_eq!(
+            std::fs::read_to_string(&toml).unwrap(),
+            "[robot]\nkind = \"point\"\n"
+        );
+        let short = dir.join("short.rm");
+        std::fs::write(&short, &MAGIC[..3]).unwrap();
+        assert!(matches!(
+            r.save(&short, b"", b""),
+            Err(SaveRoadmapError::NotARoadmap)
+        ));
+        let rm = dir.join("a.rm");
+        check_roadmap_target(&rm).unwrap();
+        r.save(&rm, b"", b"").unwrap();
+        r.save(&rm, b"again", b"").unwrap();
+        assert_eq!(Roadmap::load(&rm).unwrap().scene, b"again");
+        let empty = dir.join("empty.rm");
+        std::fs::write(&empty, b"").unwrap();
+        r.save(&empty, b"", b"").unwrap();
+        assert!(matches!(
+            check_roadmap_target(&dir),
+            Err(SaveRoadmapError::NotAFile)
+        ));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
