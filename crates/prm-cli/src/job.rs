@@ -382,6 +382,9 @@ pub fn load_roadmap_file(path: &Path) -> CliResult<RoadmapFile> {
             scene.robot().dof()
         )));
     }
+    // usable nodes lie in the bounds of the scene the roadmap was built for
+    prm_core::roadmap::io::check_bounds(&loaded.roadmap, scene.space())
+        .map_err(|e| CliError::input(format!("cannot load {origin}: {e}")))?;
     Ok(RoadmapFile {
         roadmap: loaded.roadmap,
         scene,

@@ -1521,3 +1521,125 @@ fn roadmap_outputs_replace_only_roadmaps() {
     let out = prm(&["update", &s(&rm), "--scene", scene, "-o", &s(&empty)]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
 }
+
+/// A roadmap file with the sections of the given kinds replaced, its layout and checksums
+/// made right again (a forged file, as the black-box review's scripts make them).
+fn with_sections(bytes: &[u8], replace: &[(u32, Vec<u8>)]) -> Vec<u8> {
+    let u32_at = |i: usize| u32::from_le_bytes(bytes[i..i + 4].try_into().unwrap());
+    let u64_at = |i: usize| u64::from_le_bytes(bytes[i..i + 8].try_into().unwrap());
+    let count = u32_at(12) as usize;
+    let sections: Vec<(u32, Vec<u8>)> = (0..count)
+        .map(|i| {
+            let at = 64 + i * 32;
+            let (kind, off, len) = (
+                u32_at(at),
+                u64_at(at + 8) as usize,
+                u64_at(at + 16) as usize,
+            );
+            let data = replace
+                .iter()
+                .find(|(k, _)| *k == kind)
+                .map_or_else(|| bytes[off..off + len].to_vec(), |(_, d)| d.clone());
+            (kind, data)
+        })
+        .collect();
+    let table_end = 64 + count * 32;
+    let total = table_end + sections.iter().map(|s| s.1.len()).sum::<usize>();
+    let mut out = bytes[..64].to_vec();
+    out[16..24].copy_from_slice(&(total as u64).to_le_bytes());
+    let mut offset = table_end;
+    for (kind, data) in &sections {
+        out.extend_from_slice(&kind.to_le_bytes());
+        out.extend_from_slice(&0u32.to_le_bytes());
+        out.extend_from_slice(&(offset as u64).to_le_bytes());
+        out.extend_from_slice(&(data.len() as u64).to_le_bytes());
+        out.extend_from_slice(&prm_core::roadmap::io::xxh64(data).to_le_bytes());
+        offset += data.len();
+    }
+    for (_, data) in &sections {
+        out.extend_from_slice(data);
+    }
+    let mut head = out[..48].to_vec();
+    head.extend_from_slice(&out[64..table_end]);
+    let sum = prm_core::roadmap::io::xxh64(&head);
+    out[48..56].copy_from_slice(&sum.to_le_bytes());
+    out
+}
+
+/// The bytes of the section of `kind` in a roadmap file.
+fn section_of(bytes: &[u8], kind: u32) -> Vec<u8> {
+    let u32_at = |i: usize| u32::from_le_bytes(bytes[i..i + 4].try_into().unwrap());
+    let u64_at = |i: usize| u64::from_le_bytes(bytes[i..i + 8].try_into().unwrap());
+    let at = (0..u32_at(12) as usize)
+        .map(|i| 64 + i * 32)
+        .find(|&at| u32_at(at) == kind)
+        .unwrap();
+    let (off, len) = (u64_at(at + 8) as usize, u64_at(at + 16) as usize);
+    bytes[off..off + len].to_vec()
+}
+
+/// Forged files with valid checksums that loading can tell are inconsistent: usable nodes
+/// outside the embedded scene's bounds and edge weights that are not the edges' lengths are
+/// refused naming the node or edge (they were used: paths outside the bounds, longer paths);
+/// a landmark table with a scaled step is left out with the warning of a damaged cache (it
+/// gave a path longer than the shortest).
+#[test]
+fn forged_files_that_are_inconsistent_are_caught() {
+    let dir = tmp();
+    let rm = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "np.roadmap",
+        &["--samples", "300"],
+    );
+    let good = std::fs::read(&rm).unwrap();
+    let want = query(&rm, &["--json", "--no-smooth"]);
+    assert_eq!(want.status.code(), Some(0), "{}", stderr(&want));
+    let want = json_of(&stdout(&want));
+    let scene = String::from_utf8(section_of(&good, 3)).unwrap();
+    let shrunk = scene.replacen("10.0]]", "6.0]]", 1);
+    assert_ne!(shrunk, scene);
+    let weights = section_of(&good, 9);
+    let landmarks = {
+        let mut l = section_of(&good, 12);
+        let step = f64::from_le_bytes(l[24..32].try_into().unwrap());
+        l[24..32].copy_from_slice(&(step * 50.0).to_le_bytes());
+        l
+    };
+    let cases = [
+        (
+            "bounds.roadmap",
+            (3, shrunk.into_bytes()),
+            "lies outside the bounds",
+        ),
+        (
+            "zero.roadmap",
+            (9, vec![0; weights.len()]),
+            "edge 0 has weight 0",
+        ),
+    ];
+    for (name, section, words) in cases {
+        let p = dir.path().join(name);
+        std::fs::write(&p, with_sections(&good, &[section])).unwrap();
+        for args in [
+            vec!["query", &s(&p)[..]],
+            vec!["build", "--extend", &s(&p)[..], "--samples", "10"],
+        ] {
+            let out = prm(&args);
+            assert_eq!(out.status.code(), Some(2), "{args:?}");
+            let e = stderr(&out);
+            assert!(e.contains(name) && e.contains(words), "{args:?}: {e}");
+            assert_eq!(e.trim().lines().count(), 1, "{e}");
+        }
+    }
+    let p = dir.path().join("landmarks.roadmap");
+    std::fs::write(&p, with_sections(&good, &[(12, landmarks)])).unwrap();
+    let out = query(&p, &["--json", "--no-smooth"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("landmark table is damaged"),
+        "{}",
+        stderr(&out)
+    );
+    assert_eq!(json_of(&stdout(&out))["path_length"], want["path_length"]);
+}

@@ -66,6 +66,19 @@
 //! every count against the byte length of its section are checked before anything is
 //! allocated for it; the roadmap is then rebuilt with [`Roadmap::from_parts`], which checks
 //! ranges and values, and its components and state counts are compared with the summary.
+//! Edge weights are recomputed from the keys and must be the stored ones (unless the file
+//! says the roadmap has weights of its own), the landmark table must be consistent with the
+//! edges (for every usable edge and landmark, `|d(L, u) - d(L, v)| <= w(u, v)` up to the
+//! rounding of the stored values; a table that is not is left out like a damaged cache), and
+//! [`check_bounds`] (which the CLI calls with the embedded scene's space) refuses usable
+//! nodes outside the bounds.
+//!
+//! What loading detects is accidental damage and inconsistency: a flipped bit, a truncated or
+//! grown file, sections that disagree with each other. It does not detect a file forged on
+//! purpose with its checksums recomputed and its parts kept consistent: edges rewired between
+//! other nodes (with their true lengths as weights), or a changed robot or obstacle in the
+//! embedded scene, can only be found by collision checks. `prm query FILE --scene SCENE`
+//! (revalidation, [`Roadmap::revalidate`]) checks the edges again against a scene.
 //! Writing goes to a temporary file in the same folder that is flushed, synced and renamed
 //! over the target, so a crash leaves the old file or the new one.
 //!
@@ -117,6 +130,9 @@ const LANDMARKS_HEAD: usize = 24;
 const LANDMARKS_F32: u32 = 0;
 const LANDMARKS_QUANTISED: u32 = 1;
 const SETTINGS_LEN: usize = 8;
+/// Settings flag: the edge weights are the roadmap's own, not the metric lengths of the
+/// edges' ends (a roadmap made from parts with other weights).
+const SETTINGS_OWN_WEIGHTS: u32 = 1;
 const INDEX_HEAD: usize = 24;
 const INDEX_SIZES: usize = 24;
 
@@ -270,6 +286,32 @@ pub enum LoadRoadmapError {
     /// Another structural problem, described.
     #[error("the file is corrupt: {0}")]
     Corrupt(String),
+    /// An edge weight is not the metric length of the edge (the distance of its ends' keys),
+    /// and the file does not say that the roadmap has weights of its own.
+    #[error(
+        "the file is corrupt: edge {edge} has weight {weight}, but its ends are {distance} apart under the roadmap's metric"
+    )]
+    EdgeWeight {
+        /// The edge's index.
+        edge: usize,
+        /// Its weight in the file.
+        weight: f64,
+        /// The metric distance of its ends.
+        distance: f64,
+    },
+    /// A node the file holds as usable (not invalid) lies outside the bounds of the
+    /// roadmap's space (see [`check_bounds`]).
+    #[error(
+        "node {node} lies outside the bounds of the roadmap's space (coordinate {coordinate} is {value}), yet the file holds it as usable"
+    )]
+    NodeOutOfBounds {
+        /// The node's id.
+        node: usize,
+        /// The first coordinate out of bounds.
+        coordinate: usize,
+        /// Its value.
+        value: f64,
+    },
     /// The data does not form a roadmap.
     #[error("the roadmap in the file is inconsistent: {0}")]
     Parts(#[from] RoadmapPartsError),
@@ -767,7 +809,14 @@ impl Roadmap {
                 }
                 Kind::Settings => {
                     put_u32(&mut out, self.rejected.to_code());
-                    put_u32(&mut out, 0);
+                    put_u32(
+                        &mut out,
+                        if self.weights.is_some() {
+                            SETTINGS_OWN_WEIGHTS
+                        } else {
+                            0
+                        },
+                    );
                 }
                 Kind::QueryIndex => {
                     if let Some(stored) = &stored_index {
@@ -923,8 +972,8 @@ impl Roadmap {
                 Err(_) => Ok(None),
             }
         };
-        let rejected_edges = match optional(Kind::Settings)? {
-            None => RejectedEdges::Discard,
+        let (rejected_edges, flags) = match optional(Kind::Settings)? {
+            None => (RejectedEdges::Discard, 0),
             Some(b) => parse_settings(b)?,
         };
         // the landmark table and the query index are caches: damaged (a wrong checksum) or
@@ -954,7 +1003,14 @@ impl Roadmap {
             ));
         }
         let mut roadmap = Roadmap::from_parts(parts)?;
+        // weights that are not the metric lengths of their ends are the roadmap's own only
+        // when the file says so (all zero, say, they gave longer paths silently)
+        if flags & SETTINGS_OWN_WEIGHTS == 0 {
+            check_metric_weights(&mut roadmap)?;
+        }
         let mut ignored = Vec::new();
+        // a table that is not consistent with the edges could make A* return a longer path
+        let landmarks = landmarks.filter(|table| landmarks_consistent(&roadmap, table));
         let landmarks_kept = landmarks.is_some_and(|table| roadmap.install_landmarks(table));
         if table.entry(Kind::Landmarks).is_ok() && !landmarks_kept {
             ignored.push(IgnoredCache::Landmarks);
@@ -1058,6 +1114,154 @@ impl Roadmap {
         }
         Self::from_bytes(&bytes)
     }
+}
+
+/// Checks that every edge weight of `roadmap` (just made from a file's parts) is the metric
+/// distance of its ends' keys: [`Roadmap::from_parts`] keeps weights that are not, as weights
+/// of the roadmap's own, which only a file that says so may hold.
+fn check_metric_weights(roadmap: &mut Roadmap) -> Result<(), LoadRoadmapError> {
+    let Some(weights) = roadmap.weights.as_ref() else {
+        return Ok(());
+    };
+    let bad = weights.iter().enumerate().find_map(|(i, &w)| {
+        let e = roadmap.edges[i];
+        let d = roadmap
+            .key_metric
+            .distance(roadmap.key(e.a), roadmap.key(e.b));
+        (d.to_bits() != w.to_bits()).then_some((i, w, d))
+    });
+    if let Some((edge, weight, distance)) = bad {
+        return Err(LoadRoadmapError::EdgeWeight {
+            edge,
+            weight,
+            distance,
+        });
+    }
+    // (every weight is its metric distance, bit for bit: none needs keeping)
+    roadmap.weights = None;
+    Ok(())
+}
+
+/// Whether a stored landmark table fits the edges of `roadmap`: for every usable edge
+/// `(u, v)` and every landmark `L`, `|d(L, u) - d(L, v)| <= w(u, v)` up to the rounding of the
+/// stored values (the [`MARGIN_STEPS`](super::landmarks) the heuristic subtracts). A table
+/// computed from the edges always fits; one that does not (a scaled step, values of another
+/// roadmap) could give an inadmissible A* heuristic, hence a longer path, and is left out as
+/// a damaged cache.
+///
+/// The check is per edge: it bounds the overestimate of the heuristic by the rounding
+/// margin of each edge of a path, and does not prove the table exact (that takes its
+/// Dijkstra runs again).
+///
+/// # Complexity
+/// `O(m count)`, one pass over the edges.
+fn landmarks_consistent(roadmap: &Roadmap, table: &StoredLandmarks) -> bool {
+    let count = table.count;
+    if table.nodes != roadmap.node_count() || table.edges != roadmap.edge_count() || count == 0 {
+        return true; // not installed anyway (install_landmarks says so)
+    }
+    let usable = |e: usize| roadmap.edge_states[e] != EdgeState::Invalid;
+    match &table.values {
+        StoredValues::Quantised { step, q } => {
+            if !(step.is_finite() && *step >= 0.0) {
+                return false;
+            }
+            if *step == 0.0 {
+                return true; // a zero heuristic
+            }
+            let inv = 1.0 / step;
+            let fits = |e: usize| {
+                if !usable(e) {
+                    return true;
+                }
+                let x = roadmap.edges[e];
+                let (a, b) = (x.a as usize * count, x.b as usize * count);
+                let (ra, rb) = (&q[a..a + count], &q[b..b + count]);
+                let h = ra
+                    .iter()
+                    .zip(rb)
+                    .map(|(x, y)| x.abs_diff(*y))
+                    .max()
+                    .unwrap_or(0);
+                // (a relative 1e-9 for the rounding of w / step itself)
+                let allowed = roadmap.edge_weight(e) * inv * (1.0 + 1e-9) + LANDMARK_MARGIN;
+                f64::from(h) <= allowed
+            };
+            all_edges(roadmap.edge_count(), fits)
+        }
+        StoredValues::F32(d) => {
+            let fits = |e: usize| {
+                if !usable(e) {
+                    return true;
+                }
+                let x = roadmap.edges[e];
+                let (a, b) = (x.a as usize * count, x.b as usize * count);
+                let w = roadmap.edge_weight(e);
+                d[a..a + count].iter().zip(&d[b..b + count]).all(|(x, y)| {
+                    let (x, y) = (f64::from(*x), f64::from(*y));
+                    // (f32 rounding of both values, relative 2^-24 each)
+                    (x - y).abs() <= w * (1.0 + 1e-9) + x.abs().max(y.abs()) * 2f64.powi(-22)
+                })
+            };
+            all_edges(roadmap.edge_count(), fits)
+        }
+    }
+}
+
+/// The rounding margin, in quantisation steps, a stored landmark difference may exceed an
+/// edge's weight by: half a step for each value and `f32` rounding (as the heuristic's
+/// margin in `landmarks.rs`).
+const LANDMARK_MARGIN: f64 = 1.01;
+
+/// Whether `fits` holds for every edge index below `m` (in parallel with rayon).
+fn all_edges(m: usize, fits: impl Fn(usize) -> bool + Sync + Send) -> bool {
+    #[cfg(feature = "rayon")]
+    {
+        use rayon::prelude::*;
+        (0..m).into_par_iter().with_min_len(4096).all(fits)
+    }
+    #[cfg(not(feature = "rayon"))]
+    {
+        (0..m).all(fits)
+    }
+}
+
+/// Checks that every node `roadmap` holds as usable (not [`NodeState::Invalid`]) lies inside
+/// the bounds of `space`, the space the roadmap was built in (for the CLI, the space of the
+/// scene embedded in the file). A node outside was moved there: nothing the planner writes
+/// puts one there (a revalidation against smaller bounds marks it invalid).
+///
+/// # Errors
+/// [`LoadRoadmapError::NodeOutOfBounds`] naming the first such node, and
+/// [`LoadRoadmapError::Corrupt`] when `space` has another dimension.
+///
+/// # Complexity
+/// `O(n dof)`.
+pub fn check_bounds(roadmap: &Roadmap, space: &crate::ConfigSpace) -> Result<(), LoadRoadmapError> {
+    let dof = roadmap.dof();
+    if space.dof() != dof {
+        return Err(LoadRoadmapError::Corrupt(format!(
+            "the roadmap has {dof} coordinates per node but its space has {}",
+            space.dof()
+        )));
+    }
+    for (node, q) in roadmap.configs.chunks_exact(dof).enumerate() {
+        if roadmap.node_states[node] == NodeState::Invalid || space.contains(q) {
+            continue;
+        }
+        let (coordinate, value) = match space.check(q) {
+            Err(crate::error::ConfigError::OutOfBounds {
+                coordinate, value, ..
+            }) => (coordinate, value),
+            _ => (0, q[0]),
+        };
+        return Err(LoadRoadmapError::NodeOutOfBounds {
+            node,
+            coordinate,
+            value,
+        });
+    }
+    Ok(())
 }
 
 /// A roadmap file opened for reading, with its header and section table read and checked.
@@ -1460,8 +1664,8 @@ fn parse_table(header: &[u8], rest: &[u8], actual: u64) -> Result<Table, LoadRoa
     })
 }
 
-/// The settings section: the rejected-edge policy.
-fn parse_settings(b: &[u8]) -> Result<RejectedEdges, LoadRoadmapError> {
+/// The settings section: the rejected-edge policy and the flags.
+fn parse_settings(b: &[u8]) -> Result<(RejectedEdges, u32), LoadRoadmapError> {
     if b.len() != SETTINGS_LEN {
         return Err(LoadRoadmapError::SectionSize {
             section: Kind::Settings.name(),
@@ -1470,7 +1674,14 @@ fn parse_settings(b: &[u8]) -> Result<RejectedEdges, LoadRoadmapError> {
         });
     }
     let code = u32_at(b, 0);
+    let flags = u32_at(b, 4);
+    if flags & !SETTINGS_OWN_WEIGHTS != 0 {
+        return Err(LoadRoadmapError::Corrupt(format!(
+            "unknown settings flags {flags:#x}"
+        )));
+    }
     RejectedEdges::from_code(code)
+        .map(|r| (r, flags))
         .ok_or_else(|| LoadRoadmapError::Corrupt(format!("unknown rejected-edge code {code}")))
 }
 
@@ -2147,6 +2358,124 @@ mod tests {
             Err(SaveRoadmapError::NotAFile)
         ));
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Weights that are not the metric lengths of their edges are refused unless the file
+    /// says the roadmap has its own (all set to 0 they were taken as the roadmap's own, and
+    /// gave longer paths silently); a roadmap made from parts with its own weights still
+    /// round-trips.
+    #[test]
+    fn edge_weights_are_the_metric_lengths_unless_the_file_says_otherwise() {
+        let r = small();
+        let good = r.to_bytes(b"", b"");
+        assert!(
+            Roadmap::from_bytes(&good)
+                .unwrap()
+                .roadmap
+                .weights
+                .is_none()
+        );
+        let (off, len) = section_at(&good, Kind::EdgeWeights);
+        let mut b = good.clone();
+        b[off..off + len].fill(0);
+        reseal(&mut b);
+        let e = Roadmap::from_bytes(&b).unwrap_err();
+        assert!(
+            matches!(e, LoadRoadmapError::EdgeWeight { edge: 0, weight, .. } if weight == 0.0),
+            "{e}"
+        );
+        assert!(e.to_string().contains("edge 0 has weight 0"), "{e}");
+        // one weight a little off
+        let mut b = good.clone();
+        let w = f64::from_bits(u64_at(&b, off + 8 * 3));
+        b[off + 24..off + 32].copy_from_slice(&(w * 1.5).to_le_bytes());
+        reseal(&mut b);
+        assert!(matches!(
+            Roadmap::from_bytes(&b),
+            Err(LoadRoadmapError::EdgeWeight { edge: 3, .. })
+        ));
+        // the roadmap's own weights, said so in the settings
+        let mut parts = r.to_parts();
+        for e in &mut parts.edges {
+            e.2 *= 2.0;
+        }
+        let own = Roadmap::from_parts(parts).unwrap();
+        let bytes = own.to_bytes(b"", b"");
+        let back = Roadmap::from_bytes(&bytes).unwrap().roadmap;
+        assert_eq!(back.to_parts(), own.to_parts());
+        // unknown settings flags are refused
+        let (off, _) = section_at(&bytes, Kind::Settings);
+        let mut b = bytes.clone();
+        b[off + 4] = 6;
+        reseal(&mut b);
+        assert!(matches!(
+            Roadmap::from_bytes(&b),
+            Err(LoadRoadmapError::Corrupt(_))
+        ));
+    }
+
+    /// A landmark table that does not fit the edges (its step multiplied by 50 gave an
+    /// inadmissible heuristic and a path longer than the shortest) is left out as a damaged
+    /// cache, and made again.
+    #[test]
+    fn an_inconsistent_landmark_table_is_left_out() {
+        let r = crate::roadmap::test_roadmaps::wall(400, 8);
+        let good = r.to_bytes(b"", b"");
+        assert_eq!(Roadmap::from_bytes(&good).unwrap().ignored, []);
+        let (off, _) = section_at(&good, Kind::Landmarks);
+        let step = f64::from_bits(u64_at(&good, off + LANDMARKS_HEAD));
+        assert!(step > 0.0);
+        for factor in [50.0, 1.5] {
+            let mut b = good.clone();
+            b[off + LANDMARKS_HEAD..off + LANDMARKS_HEAD + 8]
+                .copy_from_slice(&(step * factor).to_le_bytes());
+            reseal(&mut b);
+            let loaded = Roadmap::from_bytes(&b).unwrap();
+            assert_eq!(loaded.ignored, [IgnoredCache::Landmarks], "x{factor}");
+            assert_eq!(
+                loaded.roadmap.landmarks().to_node_major(),
+                r.landmarks().to_node_major()
+            );
+        }
+    }
+
+    /// Usable nodes outside the bounds of the roadmap's space are refused, naming the node;
+    /// invalid ones (a revalidation against smaller bounds) are not.
+    #[test]
+    fn usable_nodes_lie_in_the_bounds() {
+        let r = small();
+        let whole = crate::ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0]], 0.05).unwrap();
+        check_bounds(&r, &whole).unwrap();
+        let half = crate::ConfigSpace::new(vec![[0.0, 10.0], [0.0, 5.0]], 0.05).unwrap();
+        let first = (0..r.node_count())
+            .find(|&i| r.configs[2 * i + 1] > 5.0)
+            .unwrap();
+        let e = check_bounds(&r, &half).unwrap_err();
+        assert!(
+            matches!(e, LoadRoadmapError::NodeOutOfBounds { node, coordinate: 1, .. } if node == first),
+            "{e}"
+        );
+        assert!(
+            e.to_string()
+                .starts_with(&format!("node {first} lies outside")),
+            "{e}"
+        );
+        let mut parts = r.to_parts();
+        for i in 0..r.node_count() {
+            if parts.nodes[2 * i + 1] > 5.0 {
+                parts.node_states[i] = NodeState::Invalid;
+            }
+        }
+        for (k, &(a, b, _)) in parts.edges.iter().enumerate() {
+            if parts.node_states[a as usize] == NodeState::Invalid
+                || parts.node_states[b as usize] == NodeState::Invalid
+            {
+                parts.edge_states[k] = EdgeState::Invalid;
+            }
+        }
+        check_bounds(&Roadmap::from_parts(parts).unwrap(), &half).unwrap();
+        let three = crate::ConfigSpace::new(vec![[0.0, 1.0]; 3], 0.05).unwrap();
+        assert!(check_bounds(&r, &three).is_err());
     }
 
     /// A fresh folder for one test.
