@@ -336,21 +336,56 @@ pub fn roadmap_meta(resolution: f64, edge_check: ArmEdgeCheck) -> String {
     )
 }
 
-/// The `edge_check=` value of a metadata blob.
-pub fn meta_edge_check(meta: &[u8]) -> Option<ArmEdgeCheck> {
-    std::str::from_utf8(meta).ok()?.lines().find_map(|l| {
-        l.strip_prefix("edge_check=")
-            .and_then(|v| v.trim().parse::<ArmEdgeCheck>().ok())
-    })
+/// The value of `key=` in a metadata blob (the first such line), if any.
+fn meta_value<'a>(meta: &'a [u8], key: &str) -> Option<&'a str> {
+    std::str::from_utf8(meta)
+        .ok()?
+        .lines()
+        .find_map(|l| l.strip_prefix(key)?.strip_prefix('=').map(str::trim))
 }
 
-/// The `resolution=` value of a metadata blob.
-pub fn meta_resolution(meta: &[u8]) -> Option<f64> {
-    std::str::from_utf8(meta).ok()?.lines().find_map(|l| {
-        l.strip_prefix("resolution=")
-            .and_then(|v| v.trim().parse::<f64>().ok())
-            .filter(|r| r.is_finite() && *r > 0.0)
-    })
+/// What a roadmap file's metadata blob says, checked: the collision-check resolution (when
+/// given, a positive number the scene's space accepts) and the arm edge check (when given,
+/// `sampled` or `certified`). Both keys are optional (files that lack them use the scene's
+/// resolution and the default check); a value that is there but wrong is refused, naming the
+/// file (`origin`), not ignored.
+///
+/// # Errors
+/// A [`CliError`] (exit 2) naming the file, the key and the value.
+pub fn meta_of(
+    meta: &[u8],
+    scene: &Scene,
+    origin: &str,
+) -> CliResult<(Option<f64>, Option<ArmEdgeCheck>)> {
+    let resolution = match meta_value(meta, "resolution") {
+        None => None,
+        Some(v) => {
+            let r = v.parse::<f64>().ok().filter(|r| r.is_finite() && *r > 0.0);
+            let Some(r) = r else {
+                return Err(CliError::input(format!(
+                    "cannot load {origin}: its metadata says resolution={}, which is not a positive number",
+                    v.chars().take(40).collect::<String>()
+                )));
+            };
+            if let Err(e) = scene.space().with_resolution(r) {
+                return Err(CliError::input(format!(
+                    "cannot load {origin}: its metadata says resolution={}, which its scene does not accept: {e}",
+                    prm_trajectory::error::Num(r)
+                )));
+            }
+            Some(r)
+        }
+    };
+    let edge_check = match meta_value(meta, "edge_check") {
+        None => None,
+        Some(v) => Some(v.parse::<ArmEdgeCheck>().map_err(|e| {
+            CliError::input(format!(
+                "cannot load {origin}: its metadata says edge_check={}: {e}",
+                v.chars().take(40).collect::<String>()
+            ))
+        })?),
+    };
+    Ok((resolution, edge_check))
 }
 
 /// The scene stored in a roadmap file's scene blob (`origin` names the file).
@@ -373,8 +408,8 @@ pub fn load_roadmap_file(path: &Path) -> CliResult<RoadmapFile> {
         .map_err(|e| CliError::input(format!("cannot load {origin}: {e}")))?;
     let load_time = t.elapsed();
     let scene = scene_of_blob(&loaded.scene, &origin)?;
-    let resolution = meta_resolution(&loaded.meta).unwrap_or_else(|| scene.space().resolution());
-    let edge_check = meta_edge_check(&loaded.meta);
+    let (resolution, edge_check) = meta_of(&loaded.meta, &scene, &origin)?;
+    let resolution = resolution.unwrap_or_else(|| scene.space().resolution());
     if loaded.roadmap.dof() != scene.robot().dof() {
         return Err(CliError::input(format!(
             "cannot load {origin}: its roadmap has {} coordinates per node but its scene's robot has {}",
@@ -413,7 +448,12 @@ pub fn checkers_at(
             resolution: Some(resolution),
             edge_check,
         })
-        .map_err(|e| CliError::input(format!("resolution {resolution}: {e}")))
+        .map_err(|e| {
+            CliError::input(format!(
+                "resolution {}: {e}",
+                prm_trajectory::error::Num(resolution)
+            ))
+        })
 }
 
 /// Saves `roadmap` with `scene` embedded at `path`, atomically; returns the file size.

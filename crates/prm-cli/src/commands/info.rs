@@ -37,10 +37,10 @@ pub fn run(args: InfoArgs) -> CliResult {
         Connection::KNearest(k) => json!(k.get()),
         _ => json!(null),
     };
-    let resolution = job::meta_resolution(&info.meta);
+    let (resolution, edge_check) = job::meta_of(&info.meta, &scene, &origin)?;
     // how arm motions were checked (point robots' motions are checked exactly, whatever the
     // file says)
-    let edge_check = job::meta_edge_check(&info.meta)
+    let edge_check = edge_check
         .filter(|_| matches!(scene.robot(), prm_scene::Robot::PlanarArm(_)))
         .map(|c| c.to_string());
     let c = info.edge_states;

@@ -1643,3 +1643,48 @@ fn forged_files_that_are_inconsistent_are_caught() {
     );
     assert_eq!(json_of(&stdout(&out))["path_length"], want["path_length"]);
 }
+
+/// Metadata values that are there but wrong are refused in one sentence naming the file and
+/// the value in its shortest form (`resolution=1e-300` gave a 500-character message with
+/// about 300 zeros, without the file; `resolution=abc` and `edge_check=bogus` were ignored).
+#[test]
+fn wrong_metadata_values_are_refused_naming_the_file() {
+    let dir = tmp();
+    let rm = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "np.roadmap",
+        &["--samples", "100"],
+    );
+    let good = std::fs::read(&rm).unwrap();
+    let cases = [
+        ("tiny.roadmap", "resolution=1e-300\n", "resolution=1e-300"),
+        (
+            "abc.roadmap",
+            "resolution=abc\n",
+            "resolution=abc, which is not a positive number",
+        ),
+        (
+            "bogus.roadmap",
+            "resolution=0.01\nedge_check=bogus\n",
+            "edge_check=bogus",
+        ),
+    ];
+    for (name, meta, words) in cases {
+        let p = dir.path().join(name);
+        std::fs::write(&p, with_sections(&good, &[(4, meta.as_bytes().to_vec())])).unwrap();
+        for cmd in ["query", "info"] {
+            let out = prm(&[cmd, &s(&p)]);
+            assert_eq!(out.status.code(), Some(2), "{cmd} {name}");
+            let e = stderr(&out);
+            assert!(e.contains(&s(&p)) && e.contains(words), "{cmd} {name}: {e}");
+            assert!(e.len() < 400 && !e.contains("00000"), "{e}");
+            assert_eq!(e.trim().lines().count(), 1, "{e}");
+        }
+    }
+    // the keys are optional: a file without them loads
+    let p = dir.path().join("none.roadmap");
+    std::fs::write(&p, with_sections(&good, &[(4, Vec::new())])).unwrap();
+    let out = prm(&["info", &s(&p)]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+}

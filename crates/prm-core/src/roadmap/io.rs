@@ -2478,6 +2478,21 @@ mod tests {
         assert!(check_bounds(&r, &three).is_err());
     }
 
+    /// A count read from a file saturates (an enhancement-round count of `u64::MAX` wrapped
+    /// to 0 after `--extend`).
+    #[test]
+    fn counts_from_a_file_saturate() {
+        let mut parts = small().to_parts();
+        parts.enhance_rounds = u64::MAX;
+        parts.samples_drawn = u64::MAX;
+        let mut r = Roadmap::from_parts(parts).unwrap();
+        r.next_enhance_round();
+        r.add_samples_drawn(5);
+        let back = Roadmap::from_bytes(&r.to_bytes(b"", b"")).unwrap();
+        assert_eq!(back.info.enhance_rounds, u64::MAX);
+        assert_eq!(back.info.samples_drawn, u64::MAX);
+    }
+
     /// A fresh folder for one test.
     fn tempfile_dir(name: &str) -> std::path::PathBuf {
         let dir = std::env::temp_dir().join(format!("prm-io-{name}-{}", std::process::id()));

@@ -1294,7 +1294,8 @@ impl Roadmap {
     }
 
     pub(crate) fn next_enhance_round(&mut self) -> u64 {
-        self.enhance_rounds += 1;
+        // (a count read from a file may be anything: it saturates, never wraps)
+        self.enhance_rounds = self.enhance_rounds.saturating_add(1);
         self.enhance_rounds - 1
     }
 
