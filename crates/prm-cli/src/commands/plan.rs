@@ -198,6 +198,7 @@ pub fn plan_json(report: &PlanReport, seed: u64, loaded: &LoadedScene) -> serde_
         "raw_path_length": report.raw_path().map(|p| p.length()),
         "roadmap": {
             "nodes": report.roadmap.node_count(),
+            "invalid_nodes": report.roadmap.invalid_node_count(),
             "edges": crate::commands::query::usable_edges(&report.roadmap),
             "components": report.roadmap.component_count(),
         },

@@ -299,7 +299,10 @@ fn answer_json(a: &Answer, ready: &Ready, index: Option<(usize, usize)>) -> serd
         "path_length": a.path().map(|p| p.length()),
         "raw_path_length": a.outcome.path().map(|p| p.length()),
         "roadmap": {
+            // every node, and those of them in collision or outside the bounds after a
+            // revalidation (which have no edge and are in no component)
             "nodes": r.node_count(),
+            "invalid_nodes": r.invalid_node_count(),
             // the edges a query can use, as the text says (invalid ones are kept aside)
             "edges": usable_edges(r),
             "components": r.component_count(),

@@ -825,6 +825,9 @@ fn obstacle_on_the_old_start_and_invalid_nodes() {
     let c = r.edge_state_counts();
     assert_eq!(v["roadmap"]["edges"], c.valid + c.unchecked);
     assert_eq!(v["roadmap"]["components"], 1);
+    // every node, and the invalid ones apart (the text says "N nodes (M invalid)")
+    assert_eq!(v["roadmap"]["nodes"], r.node_count());
+    assert_eq!(v["roadmap"]["invalid_nodes"], r.invalid_node_count());
     // in a batch, a query whose start is now in the obstacle does not stop the others
     let q = dir.path().join("q.csv");
     std::fs::write(&q, "1,1,9,9\n\"2\",\"8\",\"9\",\"9\"\n").unwrap();
