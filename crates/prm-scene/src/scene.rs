@@ -208,6 +208,13 @@ impl Scene {
                 source: std::io::Error::other("it is a folder, not a scene file"),
             });
         }
+        // (a pipe or a device would block or never end)
+        if path.exists() && !path.is_file() {
+            return Err(LoadSceneError::Read {
+                origin,
+                source: std::io::Error::other("it is not a regular file"),
+            });
+        }
         let extension = path
             .extension()
             .map(|e| e.to_string_lossy().into_owned())
@@ -217,9 +224,21 @@ impl Scene {
             "json" => true,
             _ => return Err(LoadSceneError::Extension { origin, extension }),
         };
-        let text = std::fs::read_to_string(path).map_err(|source| LoadSceneError::Read {
+        let bytes = std::fs::read(path).map_err(|source| LoadSceneError::Read {
             origin: origin.clone(),
             source,
+        })?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            // where the text stops being UTF-8, as a line and column
+            let good = e.utf8_error().valid_up_to();
+            let before = String::from_utf8_lossy(&e.as_bytes()[..good]);
+            let (line, column) = crate::format::line_column(&before, before.len());
+            LoadSceneError::Read {
+                origin: origin.clone(),
+                source: std::io::Error::other(format!(
+                    "it is not UTF-8 text (line {line}, column {column} holds a byte that is not)"
+                )),
+            }
         })?;
         if json {
             Self::from_json_str(&text, &origin)

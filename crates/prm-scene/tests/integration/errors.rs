@@ -130,6 +130,20 @@ fn missing_and_unreadable_files() {
         e.to_string().ends_with("it is a folder, not a scene file"),
         "{e}"
     );
+    // a device is refused before it is read (a pipe would block)
+    let e = Scene::from_path("/dev/null".as_ref()).unwrap_err();
+    assert!(e.to_string().ends_with("it is not a regular file"), "{e}");
+    // text that is not UTF-8 says where
+    let dir = std::env::temp_dir().join(format!("prm-scene-utf8-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("latin1.toml");
+    std::fs::write(&file, b"name = \"x\"\n# caf\xe9\n").unwrap();
+    let e = Scene::from_path(&file).unwrap_err().to_string();
+    assert!(
+        e.ends_with("it is not UTF-8 text (line 2, column 6 holds a byte that is not)"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
