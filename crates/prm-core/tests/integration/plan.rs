@@ -236,8 +236,9 @@ fn the_deadline_also_ends_plans_query_and_smoothing() {
 fn a_fixed_coordinate_keeps_its_value_everywhere() {
     // a wall with a gap in (x, y); z fixed at 2
     let space = ConfigSpace::new(vec![[0.0, 10.0], [0.0, 10.0], [2.0, 2.0]], 0.05).unwrap();
+    // outside the wall x in [4, 6], or in its gap y in [4.8, 5.2]
     let free =
-        |q: &[f64]| q[2] == 2.0 && !((4.0..=6.0).contains(&q[0]) && !(4.8..=5.2).contains(&q[1]));
+        |q: &[f64]| q[2] == 2.0 && (!(4.0..=6.0).contains(&q[0]) || (4.8..=5.2).contains(&q[1]));
     let local = StraightLine::new(&space, &free);
     let c = plain_ctx(&space, &free, &local);
     for sampler in [
