@@ -221,14 +221,12 @@ impl SceneChecker {
         obstacles: &[Obstacle],
         resolution: f64,
     ) -> Result<Self, CheckerError> {
-        if !(resolution.is_finite() && resolution > 0.0) {
-            return Err(CheckerError::NotPositive {
-                what: "resolution",
-                value: resolution,
-            });
-        }
-        crate::scene::validate_obstacles("SceneChecker::new", robot.workspace_dim(), obstacles)
-            .map_err(CheckerError::Obstacle)?;
+        CheckerError::check_parts(
+            "SceneChecker::new",
+            ("resolution", resolution),
+            &robot,
+            obstacles,
+        )?;
         Ok(Self::from_valid(robot, obstacles, resolution))
     }
 

@@ -72,18 +72,12 @@ impl DenseMotionChecker {
         obstacles: &[Obstacle],
         step: f64,
     ) -> Result<Self, CheckerError> {
-        if !(step.is_finite() && step > 0.0) {
-            return Err(CheckerError::NotPositive {
-                what: "step",
-                value: step,
-            });
-        }
-        crate::scene::validate_obstacles(
+        CheckerError::check_parts(
             "DenseMotionChecker::from_parts",
-            robot.workspace_dim(),
+            ("step", step),
+            &robot,
             obstacles,
-        )
-        .map_err(CheckerError::Obstacle)?;
+        )?;
         Ok(Self::from_valid(robot, obstacles, step))
     }
 

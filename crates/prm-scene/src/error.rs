@@ -59,6 +59,23 @@ pub enum CheckerError {
     Obstacle(LoadSceneError),
 }
 
+impl CheckerError {
+    /// Checks the parts of a checker made by `origin` (its error messages' origin): `value`
+    /// (named `what`) positive and finite, and the obstacles valid for `robot`.
+    pub(crate) fn check_parts(
+        origin: &str,
+        (what, value): (&'static str, f64),
+        robot: &crate::Robot,
+        obstacles: &[crate::Obstacle],
+    ) -> Result<(), Self> {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(Self::NotPositive { what, value });
+        }
+        crate::scene::validate_obstacles(origin, robot.workspace_dim(), obstacles)
+            .map_err(Self::Obstacle)
+    }
+}
+
 /// A start or goal configuration that cannot be used with a scene.
 #[derive(Clone, Debug, PartialEq, Error)]
 #[non_exhaustive]
