@@ -1177,12 +1177,7 @@ fn landmarks_consistent(roadmap: &Roadmap, table: &StoredLandmarks) -> bool {
                 let x = roadmap.edges[e];
                 let (a, b) = (x.a as usize * count, x.b as usize * count);
                 let (ra, rb) = (&q[a..a + count], &q[b..b + count]);
-                let h = ra
-                    .iter()
-                    .zip(rb)
-                    .map(|(x, y)| x.abs_diff(*y))
-                    .max()
-                    .unwrap_or(0);
+                let h = super::landmarks::largest_difference(ra, rb);
                 // (a relative 1e-9 for the rounding of w / step itself)
                 let allowed = roadmap.edge_weight(e) * inv * (1.0 + 1e-9) + LANDMARK_MARGIN;
                 f64::from(h) <= allowed

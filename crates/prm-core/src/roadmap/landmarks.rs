@@ -371,20 +371,27 @@ impl Landmarks {
     /// to a few vector instructions.
     #[inline]
     pub(crate) fn bound(&self, v: &[u16], t: &[u16]) -> f64 {
-        let h = match (v.len(), t.len()) {
-            (64, 64) => (0..4)
-                .map(|c| max_diff::<16>(&v[c * 16..], &t[c * 16..]))
-                .fold(0, u16::max),
-            (32, 32) => max_diff::<16>(v, t).max(max_diff::<16>(&v[16..], &t[16..])),
-            (16, 16) => max_diff::<16>(v, t),
-            _ => v
-                .iter()
-                .zip(t)
-                .map(|(x, y)| x.abs_diff(*y))
-                .max()
-                .unwrap_or(0),
-        };
+        let h = largest_difference(v, t);
         ((f64::from(h) - MARGIN_STEPS) * self.step).max(0.0)
+    }
+}
+
+/// The largest `|v[i] - t[i]|` of two rows, in vector steps for the table's row lengths
+/// (16, 32 and 64 landmarks); also the stored table's check in `io.rs`.
+#[inline]
+pub(crate) fn largest_difference(v: &[u16], t: &[u16]) -> u16 {
+    match (v.len(), t.len()) {
+        (64, 64) => (0..4)
+            .map(|c| max_diff::<16>(&v[c * 16..], &t[c * 16..]))
+            .fold(0, u16::max),
+        (32, 32) => max_diff::<16>(v, t).max(max_diff::<16>(&v[16..], &t[16..])),
+        (16, 16) => max_diff::<16>(v, t),
+        _ => v
+            .iter()
+            .zip(t)
+            .map(|(x, y)| x.abs_diff(*y))
+            .max()
+            .unwrap_or(0),
     }
 }
 
