@@ -1,4 +1,5 @@
-//! `prm info FILE`: what a roadmap file holds, read from its header and small sections only.
+//! `prm info FILE`: what a roadmap file holds, read from its header and small sections only
+//! (`--check` also loads the whole file, as a query does).
 
 use std::path::PathBuf;
 
@@ -18,6 +19,11 @@ pub struct InfoArgs {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
+
+    /// Also load the whole file as `prm query` does (every section, checksum and
+    /// consistency check), and say whether it loads: exit 2 when it does not.
+    #[arg(long)]
+    pub check: bool,
 }
 
 /// Runs `prm info`.
@@ -43,6 +49,24 @@ pub fn run(args: InfoArgs) -> CliResult {
     let edge_check = edge_check
         .filter(|_| matches!(scene.robot(), prm_scene::Robot::PlanarArm(_)))
         .map(|c| c.to_string());
+    // the whole file, as a query loads it: a failure is the command's error (exit 2)
+    let checked = if args.check {
+        let file = job::load_roadmap_file(&args.roadmap)?;
+        let left_out: Vec<String> = file.ignored.iter().map(|c| c.to_string()).collect();
+        Some(left_out)
+    } else {
+        None
+    };
+    let check_line = checked.as_ref().map(|left_out| {
+        if left_out.is_empty() {
+            "the whole file loads (every section, checksum and consistency check)".to_string()
+        } else {
+            format!(
+                "the whole file loads, without its damaged {} (made again when needed)",
+                left_out.join(" and ")
+            )
+        }
+    });
     let c = info.edge_states;
     let index = match info.query_index {
         Some(SavedIndex::Made {
@@ -93,6 +117,8 @@ pub fn run(args: InfoArgs) -> CliResult {
                 "samples_drawn": info.samples_drawn,
                 "enhance_rounds": info.enhance_rounds,
                 "query_index": index.1,
+                // null without --check; else the caches left out (empty when none)
+                "checked": checked.as_ref().map(|left_out| json!({ "loads": true, "left_out": left_out })),
             })
         );
         return Ok(());
@@ -149,5 +175,9 @@ pub fn run(args: InfoArgs) -> CliResult {
         if info.enhance_rounds == 1 { "" } else { "s" }
     );
     outln!("index      {}", index.0);
+    match check_line {
+        Some(line) => outln!("check      {line}"),
+        None => outln!("check      header only (--check loads the whole file)"),
+    }
     Ok(())
 }

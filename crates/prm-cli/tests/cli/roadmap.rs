@@ -1691,3 +1691,48 @@ fn wrong_metadata_values_are_refused_naming_the_file() {
     let out = prm(&["info", &s(&p)]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
 }
+
+#[test]
+fn info_check_loads_the_whole_file() {
+    let dir = tmp();
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "np.roadmap",
+        &["--samples", "300"],
+    );
+    let path = f.to_str().unwrap();
+    let out = prm(&["info", path, "--check"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(
+        stdout(&out).contains("check      the whole file loads"),
+        "{}",
+        stdout(&out)
+    );
+    let out = prm(&["info", path, "--json", "--check"]);
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["checked"]["loads"], true);
+    // a flipped byte in the edges (past the header): info alone reads the header and says
+    // it checked only that; --check refuses the file, as a query does
+    let mut bytes = std::fs::read(&f).unwrap();
+    let at = bytes.len() / 2;
+    bytes[at] ^= 0x55;
+    std::fs::write(&f, &bytes).unwrap();
+    let out = prm(&["info", path]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(
+        stdout(&out).contains("check      header only"),
+        "{}",
+        stdout(&out)
+    );
+    let query = prm(&["query", path]);
+    let out = prm(&["info", path, "--check"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stdout(&out));
+    assert_eq!(query.status.code(), Some(2), "{}", stderr(&query));
+    assert!(
+        stderr(&out).starts_with("prm: cannot load "),
+        "{}",
+        stderr(&out)
+    );
+    assert!(stdout(&out).is_empty());
+}
