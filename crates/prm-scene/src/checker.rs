@@ -703,8 +703,24 @@ pub struct SceneCheckers {
 }
 
 impl SceneCheckers {
-    /// Bundles a space and a checker.
-    pub fn new(space: ConfigSpace, checker: SceneChecker) -> Self {
+    /// Bundles a space and a checker of the same dimension.
+    ///
+    /// # Errors
+    /// [`CheckerError::Dimension`] when the space has another number of coordinates than
+    /// the checker's robot has degrees of freedom (every configuration of the space would
+    /// be refused as no configuration of the robot).
+    pub fn new(space: ConfigSpace, checker: SceneChecker) -> Result<Self, CheckerError> {
+        if space.dof() != checker.robot().dof() {
+            return Err(CheckerError::Dimension {
+                space: space.dof(),
+                robot: checker.robot().dof(),
+            });
+        }
+        Ok(Self::from_valid(space, checker))
+    }
+
+    /// [`new`](Self::new) for a space and checker known to fit (a scene's own).
+    pub(crate) fn from_valid(space: ConfigSpace, checker: SceneChecker) -> Self {
         Self { space, checker }
     }
 
@@ -877,6 +893,21 @@ mod tests {
             max: vec![2.0, 0.2],
         });
         (Robot::PlanarArm(arm), vec![wall], [FRAC_PI_2], [-FRAC_PI_2])
+    }
+
+    #[test]
+    fn checkers_bundle_only_a_space_of_the_robots_dimension() {
+        let (arm, obstacles, _, _) = sweep_through_box();
+        let checker = || SceneChecker::new(arm.clone(), &obstacles, 0.01).unwrap();
+        let plane = ConfigSpace::new(vec![[-3.0, 3.0]; 2], 0.01).unwrap();
+        let e = SceneCheckers::new(plane, checker()).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "the space has 2 coordinates but the robot has 1 degree of freedom"
+        );
+        let line = ConfigSpace::new(vec![[-3.0, 3.0]], 0.01).unwrap();
+        let bundle = SceneCheckers::new(line, checker()).unwrap();
+        assert_eq!(bundle.context().space.dof(), 1);
     }
 
     #[test]

@@ -57,6 +57,18 @@ pub enum CheckerError {
     /// error [`Scene::new`](crate::Scene::new) gives, its origin naming the constructor.
     #[error(transparent)]
     Obstacle(LoadSceneError),
+    /// A space and a checker of different dimensions bundled together.
+    #[error(
+        "the space has {} but the robot has {}",
+        count(*space, "coordinate", "coordinates"),
+        count(*robot, "degree of freedom", "degrees of freedom")
+    )]
+    Dimension {
+        /// Coordinates of the space.
+        space: usize,
+        /// Degrees of freedom of the checker's robot.
+        robot: usize,
+    },
 }
 
 impl CheckerError {

@@ -542,12 +542,12 @@ impl Scene {
         // (the resolution passed the space's check above)
         let checker = SceneChecker::from_valid(self.robot.clone(), &self.obstacles, resolution)
             .with_edge_check(edge_check);
-        Ok(SceneCheckers::new(space, checker))
+        Ok(SceneCheckers::from_valid(space, checker))
     }
 
     /// The space and checker bundled, ready for [`SceneCheckers::context`].
     pub fn checkers(&self) -> SceneCheckers {
-        SceneCheckers::new(self.space.clone(), self.checker())
+        SceneCheckers::from_valid(self.space.clone(), self.checker())
     }
 
     /// As [`checkers`](Self::checkers) with another resolution (a command-line override).
