@@ -62,9 +62,9 @@
 //! Loading never panics and never trusts the file. [`Roadmap::load`] and [`read_info`] open
 //! only a regular file (a pipe or a device is refused before it is read) and check its header
 //! and section table (magic, version, checksum, the length they state against the file's
-//! size) before they read the rest. Magic, version, length, checksums, and
-//! every count against the byte length of its section are checked before anything is
-//! allocated for it; the roadmap is then rebuilt with [`Roadmap::from_parts`], which checks
+//! size) before they read the rest. The section checksums, and every count against the byte
+//! length of its section, are checked before anything is allocated for it; the roadmap is then
+//! rebuilt with [`Roadmap::from_parts`], which checks
 //! ranges and values, and its components and state counts are compared with the summary.
 //! Edge weights are recomputed from the keys and must be the stored ones (unless the file
 //! says the roadmap has weights of its own), the landmark table must be consistent with the
@@ -79,6 +79,7 @@
 //! other nodes (with their true lengths as weights), or a changed robot or obstacle in the
 //! embedded scene, can only be found by collision checks. `prm query FILE --scene SCENE`
 //! (revalidation, [`Roadmap::revalidate`]) checks the edges again against a scene.
+//!
 //! Writing goes to a temporary file in the same folder that is flushed, synced and renamed
 //! over the target, so a crash leaves the old file or the new one.
 //!
