@@ -121,7 +121,7 @@ impl ArmKernel {
             total += l;
             reach.push(total);
         }
-        let tolerance = TOLERANCE * (1.0 + total + base[0].abs().max(base[1].abs()));
+        let tolerance = TOLERANCE * coordinate_scale(&base, total, r, obstacles);
         // an obstacle at surface distance d from the base is reachable by link i when
         // d <= reach_i + r (with slack, so rounding never drops a reachable one)
         let first_link = |d: f64| {
@@ -388,8 +388,9 @@ impl ArmKernel {
     /// [`Certificate::Free`] means: for every `t ∈ [0, 1]` and every link, the segment at
     /// `a + t (b − a)` is farther than `r + tol` from every obstacle, minus what the rounding
     /// of one forward-kinematics and distance evaluation can hide, and every non-adjacent
-    /// pair is farther apart than `2 r + tol`; `tol` is 1e-9 times
-    /// `(1 + reach + |base|∞)`, far above that rounding. So no collision can hide between
+    /// pair is farther apart than `2 r + tol`; `tol` is 1e-9 times the magnitude of the
+    /// coordinates involved (`|base|∞ + reach + r`, or a reachable obstacle's if larger;
+    /// see `coordinate_scale`), far above that rounding. So no collision can hide between
     /// evaluations. A body whose clearance is below `tol`, or whose next step would be
     /// shorter than [`MIN_STEP`] of the edge, stops the proof: the edge is rejected, as
     /// [`Certificate::Collides`] when that configuration collides (exact test) and
@@ -616,6 +617,49 @@ impl ArmKernel {
     }
 }
 
+/// The magnitude of the coordinates whose rounding a certified check must absorb: those of
+/// the arm's points (`|base|∞ + reach + r`) and of the obstacles within its reach (a disc's
+/// centre and radius, a polygon's vertices; a box's distance only involves its nearest face,
+/// whose coordinates are within the arm's). Relative to it, so that an arm of any size (a
+/// reach of 1e-4 or 1e6) is certified to the same relative tolerance; an absolute floor
+/// (a `1 +` before) refused every motion of a small arm passing within about 2e-9 of an
+/// obstacle, 2e-5 of a 1e-4 reach.
+fn coordinate_scale(base: &[f64; 2], reach: f64, r: f64, obstacles: &[Obstacle]) -> f64 {
+    let arm = base[0].abs().max(base[1].abs()) + reach + r;
+    // "within reach" with a slack far above the rounding of the distances below
+    let near = |d: f64, magnitude: f64| d <= reach + r + 1e-6 * (arm + magnitude);
+    let mut scale = arm;
+    for o in obstacles {
+        match &o.shape {
+            Shape::Circle { center, radius } => {
+                let magnitude = center[0].abs().max(center[1].abs()) + radius;
+                if near(dist2(base, center).sqrt() - radius, magnitude) {
+                    scale = scale.max(magnitude);
+                }
+            }
+            Shape::Polygon { points } => {
+                let magnitude = points
+                    .iter()
+                    .fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
+                let (lo, hi) = points.iter().fold(
+                    ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
+                    |(lo, hi), p| {
+                        (
+                            [lo[0].min(p[0]), lo[1].min(p[1])],
+                            [hi[0].max(p[0]), hi[1].max(p[1])],
+                        )
+                    },
+                );
+                if near(point_box_dist2(base, &lo, &hi).sqrt(), magnitude) {
+                    scale = scale.max(magnitude);
+                }
+            }
+            _ => {}
+        }
+    }
+    scale
+}
+
 /// The certified prefix from `a`: the lowest a-frontier of the unfinished bodies, in `[0, 1)`.
 fn last_valid(fa: &[f64], active: &[u16], live: usize) -> f64 {
     let t = (0..live)
@@ -834,5 +878,31 @@ mod tests {
         // a zero-length edge at a free configuration is free
         let (cert, evaluated, _) = kernel.certify(&world, &free, &free, true, 0.01);
         assert_eq!((cert, evaluated), (Certificate::Free, 1));
+    }
+
+    #[test]
+    fn the_tolerance_is_relative_to_the_scene_scale() {
+        // one link sweeping past a disc beyond its tip with a clearance of 1e-5 of its length,
+        // at every scale: certified free (a 1e-9 absolute floor refused it at a 1e-4 reach),
+        // and with the disc 2e-5 of the length nearer the edge is rejected
+        let quarter = std::f64::consts::FRAC_PI_4;
+        for s in [1e-4, 1e-2, 1.0, 1e2, 1e4] {
+            for (clearance, free) in [(1e-5, true), (-1e-5, false)] {
+                let arm =
+                    PlanarArm::new([0.0, 0.0], vec![s], 0.05 * s, SelfCollision::Ignore).unwrap();
+                let at = s * (1.06 + clearance);
+                let obstacles = [Obstacle::new(Shape::Circle {
+                    center: [at * quarter.cos(), at * quarter.sin()],
+                    radius: 0.01 * s,
+                })];
+                let world = World2::new(&obstacles);
+                let kernel = ArmKernel::new(&arm, &obstacles, &world);
+                for two_sided in [true, false] {
+                    let (cert, _, _) =
+                        kernel.certify(&world, &[0.0], &[2.0 * quarter], two_sided, 0.01);
+                    assert_eq!(cert == Certificate::Free, free, "scale {s}: {cert:?}");
+                }
+            }
+        }
     }
 }
