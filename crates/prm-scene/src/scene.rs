@@ -734,6 +734,22 @@ fn space_error(origin: &str, e: SpaceError) -> LoadSceneError {
                 crate::error::num(min)
             ),
         },
+        SpaceError::ExtentOutOfRange { extent } if extent == 0.0 => LoadSceneError::OutOfRange {
+            origin,
+            field: "the diagonal of robot.bounds".into(),
+            value: extent,
+            allowed: "it must be positive: every coordinate is fixed (lo = hi), so there is no motion to plan; give at least one coordinate a range".into(),
+        },
+        SpaceError::ExtentOutOfRange { extent } => LoadSceneError::OutOfRange {
+            origin,
+            field: "the diagonal of robot.bounds".into(),
+            value: extent,
+            allowed: format!(
+                "it must be from {} to {} (the planner squares distances); rescale the scene's units",
+                crate::error::num(*prm_core::space::EXTENT_RANGE.start()),
+                crate::error::num(*prm_core::space::EXTENT_RANGE.end())
+            ),
+        },
         // NoCoordinates, and anything prm-core adds later
         _ => LoadSceneError::RobotDimension { origin, found: 0 },
     }

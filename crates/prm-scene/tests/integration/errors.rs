@@ -307,6 +307,33 @@ fn wrong_dimensions() {
         "{e:?}"
     );
     assert_message(&e, &["query.start has 3 coordinates"]);
+    // every coordinate fixed: said so, not "0 entries" nor "a point robot" for an arm
+    for (base, from, to) in [
+        (
+            BASE,
+            "bounds = [[0.0, 10.0], [0.0, 10.0]]",
+            "bounds = [[5.0, 5.0], [5.0, 5.0]]",
+        ),
+        (
+            ARM,
+            "bounds = [[-3.0, 3.0], [-3.0, 3.0]]",
+            "bounds = [[0.5, 0.5], [0.5, 0.5]]",
+        ),
+    ] {
+        let e = err_of(base, from, to);
+        assert!(matches!(e, LoadSceneError::OutOfRange { .. }), "{e:?}");
+        assert_message(&e, &["robot.bounds", "every coordinate is fixed (lo = hi)"]);
+        assert!(!e.to_string().contains("point robot"), "{e}");
+    }
+    let e = err_of(
+        BASE,
+        "bounds = [[0.0, 10.0], [0.0, 10.0]]",
+        "bounds = [[0.0, 1e-120], [0.0, 1e-120]]",
+    );
+    assert_message(
+        &e,
+        &["the diagonal of robot.bounds is 1.414213562373", "rescale"],
+    );
     let e = err_of(
         BASE,
         "bounds = [[0.0, 10.0], [0.0, 10.0]]",
