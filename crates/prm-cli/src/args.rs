@@ -9,11 +9,13 @@ use clap::Args;
 /// unset flags fall back to the scene file's `[planner]` table, then to the library defaults.
 #[derive(Debug, Clone, Default, Args)]
 pub struct PlannerFlags {
-    /// Number of collision-free samples in the initial roadmap [default: 1000].
+    /// Number of collision-free samples in the initial roadmap (with build --extend: this
+    /// many more) [default: the scene's samples, else 1000; build --extend: the roadmap's].
     #[arg(long, value_name = "N")]
     pub samples: Option<usize>,
 
-    /// Connect each node to its K nearest neighbours [default: 10].
+    /// Connect each node to its K nearest neighbours [default: the scene's k, else 10; build
+    /// --extend: the roadmap's].
     #[arg(long, value_name = "K")]
     pub k: Option<usize>,
 
@@ -21,11 +23,13 @@ pub struct PlannerFlags {
     #[arg(long, conflicts_with = "k")]
     pub prm_star: bool,
 
-    /// Seed of every random choice; the same seed gives the same roadmap and path [default: 0].
+    /// Seed of every random choice; the same seed gives the same roadmap and path [default:
+    /// the scene's seed, else 0; build --extend: the roadmap's].
     #[arg(long, value_name = "S")]
     pub seed: Option<u64>,
 
-    /// Distance function: euclidean, max, workspace-euclidean or workspace-max [default: euclidean].
+    /// Distance function: euclidean, max, workspace-euclidean or workspace-max [default: the
+    /// scene's metric, else euclidean; build --extend: the roadmap's].
     #[arg(long, value_name = "M")]
     pub metric: Option<String>,
 
@@ -33,11 +37,13 @@ pub struct PlannerFlags {
     #[arg(long, value_name = "R", allow_hyphen_values = true)]
     pub resolution: Option<f64>,
 
-    /// Sampling strategy: uniform, gaussian or bridge [default: uniform].
+    /// Sampling strategy: uniform, gaussian or bridge [default: the scene's sampler, else
+    /// uniform; build --extend: the roadmap's].
     #[arg(long, value_name = "S")]
     pub sampler: Option<String>,
 
-    /// Neighbour connection: graph (every k nearest) or forest (skip pairs already connected) [default: graph].
+    /// Neighbour connection: graph (every k nearest) or forest (skip pairs already connected)
+    /// [default: the scene's connect, else graph; build --extend: the roadmap's].
     #[arg(long, value_name = "C")]
     pub connect: Option<String>,
 

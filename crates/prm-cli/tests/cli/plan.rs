@@ -586,3 +586,54 @@ fn a_joint_with_equal_bounds_is_fixed() {
         stderr(&out)
     );
 }
+
+/// The help line of `flag` in `prm CMD --help` (clap prints each flag's help on one line).
+fn help_line(cmd: &str, flag: &str) -> String {
+    let out = prm(&[cmd, "--help"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    stdout(&out)
+        .lines()
+        .find(|l| l.trim_start().starts_with(&format!("{flag} ")))
+        .unwrap_or_else(|| panic!("prm {cmd} --help has no {flag}"))
+        .to_string()
+}
+
+#[test]
+fn help_says_the_scene_planner_table_comes_before_the_library_defaults() {
+    for cmd in ["plan", "build", "bench"] {
+        for (flag, fallback) in [
+            ("--samples", "1000"),
+            ("--k", "10"),
+            ("--seed", "0"),
+            ("--metric", "euclidean"),
+            ("--sampler", "uniform"),
+            ("--connect", "graph"),
+        ] {
+            let line = help_line(cmd, flag);
+            let key = flag.trim_start_matches("--");
+            assert!(
+                line.contains(&format!("[default: the scene's {key}, else {fallback}")),
+                "prm {cmd} {flag}: {line}"
+            );
+        }
+    }
+    // and it does: the scene's [planner] values are used when the flags are not given
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("keys.toml");
+    let text =
+        std::fs::read_to_string(crate::common::root().join("scenes/narrow-passage.toml")).unwrap();
+    // (the shipped scene's own [planner] table replaced)
+    let text = format!(
+        "{}\n[planner]\nsamples = 200\nk = 4\nseed = 5\nmetric = \"max\"\nsampler = \"gaussian\"\nconnect = \"forest\"\n",
+        text.split("[planner]").next().unwrap()
+    );
+    std::fs::write(&scene, text).unwrap();
+    let out = prm(&["bench", scene.to_str().unwrap(), "--repeat", "1", "--json"]);
+    let v: Value = serde_json::from_str(stdout(&out).trim()).unwrap();
+    assert_eq!(v["samples"], 200, "{v}");
+    assert_eq!(v["connection"], "k 4", "{v}");
+    assert_eq!(v["seeds"], serde_json::json!([5]), "{v}");
+    assert_eq!(v["metric"], "max", "{v}");
+    assert_eq!(v["sampler"], "gaussian", "{v}");
+    assert_eq!(v["connect"], "forest", "{v}");
+}
