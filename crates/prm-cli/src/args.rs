@@ -33,7 +33,10 @@ pub struct PlannerFlags {
     #[arg(long, value_name = "M")]
     pub metric: Option<String>,
 
-    /// Largest configuration-space step between collision checks of a sampled motion.
+    /// Largest configuration-space step between collision checks of a sampled motion
+    /// [default: the scene's resolution, else for an arm 0.01 (within a hundredth and a
+    /// millionth of the joint bounds' diagonal), for a point, disc or ball (2-D or 3-D) the
+    /// bounds' diagonal / 1000 (0.0141421 for a 10 x 10 box); build --extend: the roadmap's].
     #[arg(long, value_name = "R", allow_hyphen_values = true)]
     pub resolution: Option<f64>,
 

@@ -21,7 +21,7 @@
 //! samples = 1000
 //! k = 10
 //! seed = 0
-//! resolution = 0.01
+//! resolution = 0.01    # default: arms 0.01, points the bounds' diagonal / 1000
 //! metric = "euclidean"   # "euclidean" | "max" | "workspace-euclidean" | "workspace-max"
 //! sampler = "uniform"    # "uniform" | "gaussian" | "bridge"
 //! max_samples = 100000

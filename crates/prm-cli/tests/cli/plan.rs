@@ -637,3 +637,48 @@ fn help_says_the_scene_planner_table_comes_before_the_library_defaults() {
     assert_eq!(v["sampler"], "gaussian", "{v}");
     assert_eq!(v["connect"], "forest", "{v}");
 }
+
+#[test]
+fn the_default_resolution_is_said_in_the_help_and_is_what_a_scene_without_one_gets() {
+    for cmd in ["plan", "build", "bench"] {
+        let line = help_line(cmd, "--resolution");
+        assert!(
+            line.contains("else for an arm 0.01") && line.contains("the bounds' diagonal / 1000"),
+            "prm {cmd}: {line}"
+        );
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let resolution_of = |name: &str, text: &str| {
+        let scene = dir.path().join(name);
+        std::fs::write(&scene, text).unwrap();
+        let out = prm(&[
+            "bench",
+            scene.to_str().unwrap(),
+            "--samples",
+            "50",
+            "--repeat",
+            "1",
+            "--json",
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        let v: Value = serde_json::from_str(stdout(&out).trim()).unwrap();
+        v["resolution"].as_f64().unwrap()
+    };
+    // points (2-D, 3-D, a disc): a thousandth of the bounds' diagonal
+    let r = resolution_of(
+        "p2.toml",
+        "[robot]\nkind = \"point\"\nbounds = [[0.0, 10.0], [0.0, 10.0]]\n",
+    );
+    assert!((r - 200f64.sqrt() / 1000.0).abs() < 1e-15, "{r}");
+    let r = resolution_of(
+        "p3.toml",
+        "[robot]\nkind = \"point\"\nradius = 0.1\nbounds = [[0.0, 10.0], [0.0, 10.0], [0.0, 20.0]]\n",
+    );
+    assert!((r - 600f64.sqrt() / 1000.0).abs() < 1e-15, "{r}");
+    // arms: 0.01, whatever their joint ranges' diagonal (here 2 pi)
+    let r = resolution_of(
+        "arm.toml",
+        "[robot]\nkind = \"planar-arm\"\nlinks = [1.0, 1.0]\nbounds = [[-3.14159, 3.14159], [-3.14159, 3.14159]]\n",
+    );
+    assert_eq!(r, 0.01);
+}
