@@ -220,6 +220,8 @@ pub fn plan_json(report: &PlanReport, seed: u64, loaded: &LoadedScene) -> serde_
             "configurations": counts.configurations,
             "motions": counts.motions,
         },
+        // the summary's `note` lines (empty when it has none), so that JSON users see them
+        "notes": sampled_note(loaded).into_iter().collect::<Vec<_>>(),
     });
     if let PlanOutcome::NoPath { .. } = &report.outcome {
         v["reason"] = json!(report.outcome.to_string());
@@ -307,8 +309,9 @@ fn print_summary(
     }
 }
 
-/// What sampled arm motions cannot promise, for the text summaries of `plan` and `build`
-/// (`None` unless the robot is an arm whose motions are sampled).
+/// What sampled arm motions cannot promise, for `plan`'s summary (a `note` line) and the
+/// `notes` of `plan --json` and `query --json` (`None` unless the robot is an arm whose
+/// motions are sampled).
 pub fn sampled_note(loaded: &LoadedScene) -> Option<&'static str> {
     let sampled = loaded.checkers.checker().edge_check() == prm_scene::ArmEdgeCheck::Sampled;
     (sampled && matches!(loaded.scene.robot(), prm_scene::Robot::PlanarArm(_))).then_some(

@@ -323,6 +323,8 @@ fn answer_json(a: &Answer, ready: &Ready, index: Option<(usize, usize)>) -> serd
             "motions": a.motions,
         },
         "load_ms": ms(ready.file.load_time),
+        // as in `prm plan --json`: what the answer cannot promise (sampled arm motions)
+        "notes": crate::commands::plan::sampled_note(&ready.scene).into_iter().collect::<Vec<_>>(),
     });
     if let QueryOutcome::NoPath { reason } = &a.outcome {
         v["reason"] = json!(reason.to_string());

@@ -682,3 +682,41 @@ fn the_default_resolution_is_said_in_the_help_and_is_what_a_scene_without_one_ge
     );
     assert_eq!(r, 0.01);
 }
+
+#[test]
+fn json_has_the_notes_of_the_summary() {
+    // sampled arm motions: the summary's note line is in `notes`
+    let (v, code) = plan_json(&["scenes/arm2.toml", "--edge-check", "sampled"]);
+    assert_eq!(code, 0, "{v}");
+    let notes = v["notes"].as_array().expect("notes is an array");
+    assert_eq!(notes.len(), 1, "{v}");
+    let note = notes[0].as_str().unwrap();
+    let text = stdout(&prm(&[
+        "plan",
+        "scenes/arm2.toml",
+        "--edge-check",
+        "sampled",
+    ]));
+    assert!(text.contains(&format!("note       {note}\n")), "{text}");
+    assert!(note.contains("can be missed"), "{note}");
+    // none otherwise: the key is there, empty
+    for args in [
+        &["scenes/arm2.toml", "--edge-check", "certified"][..],
+        &["scenes/narrow-passage.toml", "--edge-check", "sampled"][..],
+    ] {
+        let (v, code) = plan_json(args);
+        assert_eq!(code, 0, "{v}");
+        assert_eq!(v["notes"], serde_json::json!([]), "{args:?}: {v}");
+    }
+    // and a query on a roadmap of sampled arm motions says it too
+    let dir = tempfile::tempdir().unwrap();
+    let f = crate::common::build(
+        &dir,
+        "scenes/arm2.toml",
+        "arm2.roadmap",
+        &["--edge-check", "sampled", "--samples", "300"],
+    );
+    let out = prm(&["query", f.to_str().unwrap(), "--json"]);
+    let q: Value = serde_json::from_str(stdout(&out).trim()).unwrap();
+    assert_eq!(q["notes"], serde_json::json!([note]), "{q}");
+}
