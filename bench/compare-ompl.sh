@@ -40,7 +40,7 @@ for s in "${scenes[@]}"; do
   : > "$tmp/$s.prm"; : > "$tmp/$s.ompl"
   for r in $(seq 1 "$repeat"); do
     "$prm" bench "$file" --samples "$samples" --k "$k" --threads 1 --repeat 1 --seed "$r" \
-      --no-smooth --json >> "$tmp/$s.prm"
+      --no-smooth --json >> "$tmp/$s.prm" || [ $? -eq 1 ]  # 1: no path, the report is whole
     "$ompl" "$tmp/$s.txt" "$samples" "$k" 1 "$r" >> "$tmp/$s.ompl"
   done
 done

@@ -18,7 +18,7 @@ for e in $(seq 3 "$max_exp"); do
   one=""
   for t in 1 2; do
     "$prm" bench "$scene" --samples "$n" --k 10 --threads "$t" --repeat "$r" --no-smooth --json \
-      --max-samples $((n * 40)) > /tmp/prm-scaling.json
+      --max-samples $((n * 40)) > /tmp/prm-scaling.json || [ $? -eq 1 ]  # 1: no run found a path
     python3 - "$n" "$t" "$one" /tmp/prm-scaling.json <<'PY'
 import json, math, sys
 n, t, one, f = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3], sys.argv[4]

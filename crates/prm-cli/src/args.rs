@@ -10,7 +10,8 @@ use clap::Args;
 #[derive(Debug, Clone, Default, Args)]
 pub struct PlannerFlags {
     /// Number of collision-free samples in the initial roadmap (with build --extend: this
-    /// many more) [default: the scene's samples, else 1000; build --extend: the roadmap's].
+    /// many more; bench: each run's roadmap, which does not grow further to find a path as
+    /// plan's does) [default: the scene's samples, else 1000; build --extend: the roadmap's].
     #[arg(long, value_name = "N")]
     pub samples: Option<usize>,
 
@@ -51,7 +52,8 @@ pub struct PlannerFlags {
     pub connect: Option<String>,
 
     /// Stop growing the roadmap after drawing this many samples in all (with build --extend:
-    /// this many more) [default: the scene's max_samples, else for plan and bench 20 x
+    /// this many more; bench: each run's build and enhancement stop drawing there, even
+    /// short of --samples nodes) [default: the scene's max_samples, else for plan and bench 20 x
     /// samples, for build none; build --extend: none].
     #[arg(long, value_name = "N")]
     pub max_samples: Option<u64>,

@@ -8,6 +8,11 @@
 //! estimate ([`Roadmap::memory_bytes`]) and the process's peak resident memory (`VmHWM` of
 //! `/proc/self/status`; "unavailable" on systems without it).
 //!
+//! A run's roadmap is built once from its sample count and enhanced once: unlike `prm plan`,
+//! it does not keep growing until start and goal are connected (`--max-samples` caps the
+//! draws of its build and enhancement). When the scene has a query and no run found a path,
+//! the report is printed and the command exits 1.
+//!
 //! The first query call of a run is reported on its own (`query_first`): it pays for any
 //! structure the roadmap builds lazily for its queries (the landmark table, tens of
 //! milliseconds at 10^4 nodes). The query is then repeated (at least [`QUERY_MIN_REPEATS`]
@@ -231,6 +236,18 @@ pub fn run(args: BenchArgs) -> CliResult {
         );
     } else {
         print_table(&loaded, &options, threads, &runs, peak);
+    }
+    // a query that no run answered is no path (exit 1), as for plan and query, after the
+    // whole report
+    let asked = runs.iter().filter(|r| r.found.is_some()).count();
+    if asked > 0 && !runs.iter().any(|r| r.found == Some(true)) {
+        let which = match asked {
+            1 => "the run found none".to_string(),
+            n => format!("none of the {n} runs found one"),
+        };
+        return Err(CliError::no_answer(format!(
+            "no path: {which} (bench keeps each roadmap at its --samples; prm plan grows it until solved)"
+        )));
     }
     Ok(())
 }

@@ -278,7 +278,9 @@ fn records_name_their_settings_and_stops() {
         "--repeat",
         "1",
     ]);
-    assert_eq!(code, 0, "{v}");
+    // (the report is whole; a run cut short that found no path is no path, exit 1)
+    let expected = if v["found"] == 0 { 1 } else { 0 };
+    assert_eq!(code, expected, "{v}");
     assert_eq!(v["runs"][0]["stopped"], "the time limit was reached", "{v}");
 }
 
@@ -326,4 +328,44 @@ fn bench_refuses_a_scene_without_free_space_as_build_does() {
         stderr(&o)
     );
     assert!(stdout(&o).is_empty(), "{}", stdout(&o));
+}
+
+/// No run finding a path is no path: exit 1, after the whole report (JSON or table); a
+/// path in some run, or a scene without a query, is success.
+#[test]
+fn no_path_in_any_run_exits_1_after_the_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("closed.toml");
+    std::fs::write(&file, crate::common::closed_scene(200, 4000)).unwrap();
+    let f = file.to_str().unwrap();
+    let (v, code) = bench_json(&[f, "--repeat", "2"]);
+    assert_eq!(code, 1, "{v}");
+    assert_eq!(v["found"], 0, "{v}");
+    assert_eq!(v["runs"].as_array().unwrap().len(), 2, "{v}");
+    let out = prm(&["bench", f, "--repeat", "2"]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = stdout(&out);
+    assert!(text.contains("path       found in 0 of 2 runs"), "{text}");
+    assert!(text.contains("memory     roadmap"), "{text}");
+    assert_eq!(
+        stderr(&out).trim(),
+        "prm: no path: none of the 2 runs found one (bench keeps each roadmap at its --samples; prm plan grows it until solved)"
+    );
+    let one = prm(&["bench", f, "--repeat", "1"]);
+    assert_eq!(one.status.code(), Some(1));
+    assert!(
+        stderr(&one).contains("no path: the run found none"),
+        "{}",
+        stderr(&one)
+    );
+    // without the query: nothing asked, nothing missed
+    let open = dir.path().join("open.toml");
+    let text = crate::common::closed_scene(200, 4000);
+    let (head, tail) = text.split_once("[query]").unwrap();
+    let tail = &tail[tail.find("[planner]").unwrap()..];
+    std::fs::write(&open, format!("{head}{tail}")).unwrap();
+    let (v, code) = bench_json(&[open.to_str().unwrap(), "--repeat", "1"]);
+    assert_eq!(code, 0, "{v}");
+    // and the plan of the closed scene agrees: no path, exit 1
+    assert_eq!(prm(&["plan", f]).status.code(), Some(1));
 }
