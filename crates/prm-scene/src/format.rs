@@ -6,8 +6,9 @@
 //! kind = "point"                       # "point" | "planar-arm"
 //! bounds = [[0.0, 10.0], [0.0, 10.0]]  # [lo, hi] per configuration coordinate
 //! radius = 0.0                         # point only, default 0
-//! # planar-arm: base = [0.0, 0.0] (default), links = [1.0, 1.0], link_radius = 0.0,
-//! # self_collision = false; bounds has one entry per link (joint angle limits)
+//! # planar-arm: links = [1.0, 1.0] (required); base = [0.0, 0.0], link_radius = 0.0,
+//! # self_collision = false (optional, these are the defaults); bounds has one entry per
+//! # link (joint angle limits)
 //! [[obstacles]]                        # any number, in order (indices are 0-based)
 //! shape = "box"                        # "box" | "circle" (2-D) | "sphere" (3-D) | "polygon" (2-D)
 //! name = "wall"                        # optional, used in messages
