@@ -78,13 +78,14 @@ pub(crate) const FIRST_ROUND: usize = 1024;
 
 /// The share of the time left before a deadline that the next round of a
 /// [`grow`](Roadmap::grow) may take, at the time per node of the rounds before it; a round
-/// that would take more is not started.
+/// that would take more is halved until it fits ([`fitting_round`]).
 const ROUND_MARGIN: f64 = 0.7;
 
 /// Whether a round of `round` nodes may start under `termination`'s deadline: always without
 /// a deadline or before any round (`done == 0`, nothing to estimate from); else if, at the
 /// time per node of the `done` nodes made since `began`, it fits in [`ROUND_MARGIN`] of the
-/// time left. Used by [`Roadmap::grow`] and enhancement's near-node chunks.
+/// time left. Used through [`fitting_round`] by [`Roadmap::grow`] and enhancement's near-node
+/// chunks.
 pub(crate) fn round_fits(
     termination: &Termination,
     began: std::time::Instant,
@@ -99,6 +100,27 @@ pub(crate) fn round_fits(
         .saturating_duration_since(std::time::Instant::now())
         .as_secs_f64();
     per_node * round as f64 <= ROUND_MARGIN * remaining
+}
+
+/// The round to start under `termination`'s deadline: `round` nodes if they fit
+/// ([`round_fits`]), else `round` halved until it fits (at least one node), or `None` when
+/// not even one node fits. A round too big for the time left is made smaller rather than
+/// ending the growth: where nodes are rare (a free space of a millionth of the bounds, each
+/// node costing hundreds of thousands of draws), a doubled round could not fit while nearly
+/// all the time was left, and the growth stopped "at the time limit" after 0.5 % of it.
+pub(crate) fn fitting_round(
+    termination: &Termination,
+    began: std::time::Instant,
+    done: usize,
+    mut round: usize,
+) -> Option<usize> {
+    while !round_fits(termination, began, done, round) {
+        if round <= 1 {
+            return None;
+        }
+        round /= 2;
+    }
+    Some(round)
 }
 
 impl Roadmap {
@@ -240,17 +262,18 @@ impl Roadmap {
             // rounds, each connected before the next is drawn, so that a deadline leaves the
             // nodes drawn before it connected (one round of all samples could leave
             // hundreds of thousands of nodes and no edge). Round sizes are fixed (FIRST_ROUND,
-            // then doubling what this call added), so the roadmap depends on the clock only
-            // through whether a round is started before the deadline.
+            // then doubling what this call added), halved while they would not fit the time
+            // left (`fitting_round`), so the roadmap depends on the clock only through which
+            // rounds are started before the deadline and how far they are halved.
             let mut left = extra_samples;
             let began = std::time::Instant::now();
             let mut added = 0usize;
             while left > 0 && reporter.stopped().is_none() {
-                let round = left.min(added.max(FIRST_ROUND));
-                if !round_fits(termination, began, added, round) {
+                let wanted = left.min(added.max(FIRST_ROUND));
+                let Some(round) = fitting_round(termination, began, added, wanted) else {
                     reporter.stop(StopReason::Timeout);
                     break;
-                }
+                };
                 reporter.phase(Phase::Sampling, round as u64);
                 // the first nodes of a roadmap are kept even past the deadline (at most
                 // FIRST_ROUND nodes, connected as far as the deadline allows); later rounds
@@ -1013,4 +1036,36 @@ pub(crate) fn check_pairs_until(
         ok.extend(pairs.iter().enumerate().map(timed));
     }
     ok.truncate(unchecked.into_inner());
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::{Duration, Instant};
+
+    #[test]
+    fn a_round_too_big_for_the_time_left_is_halved_not_dropped() {
+        // one node made in the last 100 s, 1,000 s left: at most 7 nodes fit in ROUND_MARGIN
+        // of them, so 1,024 is halved to 4 (whatever the test's own pace, by far)
+        let Some(began) = Instant::now().checked_sub(Duration::from_secs(100)) else {
+            return; // a clock that started less than 100 s ago
+        };
+        let ten = Termination::after(Duration::from_secs(1000));
+        assert!(!round_fits(&ten, began, 1, 1024));
+        assert_eq!(fitting_round(&ten, began, 1, 1024), Some(4));
+        assert_eq!(fitting_round(&ten, began, 1, 3), Some(3));
+        // nothing made yet: nothing to estimate from, the round starts whole
+        assert_eq!(fitting_round(&ten, began, 0, 1024), Some(1024));
+        // no deadline: whole
+        assert_eq!(
+            fitting_round(&Termination::none(), began, 1, 1024),
+            Some(1024)
+        );
+        // a deadline already past: not even one node
+        let past = Termination {
+            deadline: Some(began),
+            max_samples: None,
+        };
+        assert_eq!(fitting_round(&past, began, 1, 1024), None);
+    }
 }

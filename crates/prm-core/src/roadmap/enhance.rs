@@ -389,7 +389,7 @@ impl Roadmap {
         let drawn_before = self.samples_drawn();
         let mut out_of_budget = false;
         // under a deadline, chunks of FIRST_ROUND drawn and connected in turn, a chunk
-        // started only if it fits the time left (as `grow`'s rounds); else one chunk
+        // halved until it fits the time left (as `grow`'s rounds); else one chunk
         let chunk = if run.termination.deadline.is_some() {
             super::build::FIRST_ROUND
         } else {
@@ -398,11 +398,12 @@ impl Roadmap {
         let began = std::time::Instant::now();
         let (mut left, mut done) = (count, 0usize);
         while left > 0 && !out_of_budget {
-            let this = left.min(chunk);
-            if !super::build::round_fits(run.termination, began, done, this) {
+            let Some(this) =
+                super::build::fitting_round(run.termination, began, done, left.min(chunk))
+            else {
                 run.reporter.stop(StopReason::Timeout);
                 return;
-            }
+            };
             let drawn_at = run.report.samples_drawn;
             let mut fresh = Vec::new();
             'nodes: for _ in 0..this {
