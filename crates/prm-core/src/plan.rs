@@ -128,8 +128,10 @@ impl PlanReport {
     }
 }
 
-/// Plans a path from `start` to `goal`: builds a roadmap of `options.roadmap.samples` nodes,
-/// enhances it, queries it; while start and goal are not connected, grows it by another
+/// Plans a path from `start` to `goal`: tries the straight line from start to goal first
+/// (unless `options.query.direct` is [`DirectLine::Skip`](crate::DirectLine::Skip)), which is
+/// the answer when it is free, with an empty roadmap; else builds a roadmap of
+/// `options.roadmap.samples` nodes, enhances it, queries it; while start and goal are not connected, grows it by another
 /// `samples` nodes and enhances again, until they are or the budget (`max_samples` samples
 /// drawn, `timeout`, or a `Break` from `progress`) runs out; then smooths the path.
 ///
@@ -188,9 +190,29 @@ pub fn plan(
     let mut query = options.query.clone();
     query.heuristic = crate::roadmap::Heuristic::Metric;
 
-    let outcome;
     let mut raw = None;
-    loop {
+    let mut direct = false;
+    // the straight line first, before any roadmap: a free one is the answer (a query tries
+    // it first too), and building thousands of nodes for it would only spend the budget (a
+    // build that overran the deadline then left no time to try it: "no path"). The query of
+    // the empty roadmap tries it; the later queries do not try it again.
+    if query.direct == crate::options::DirectLine::Try {
+        let t = Instant::now();
+        let answer = roadmap.query_until(ctx, start, goal, &query, deadline)?;
+        timings.query += t.elapsed();
+        query.direct = crate::options::DirectLine::Skip;
+        if let QueryOutcome::Found(s) = answer {
+            motion_checks += s.motion_checks;
+            raw = Some(s);
+            direct = true;
+        } else {
+            motion_checks += 1;
+        }
+    }
+    let outcome = loop {
+        if direct {
+            break PlanOutcome::Found;
+        }
         let t = Instant::now();
         let g = roadmap.grow(ctx, step, &termination, progress)?;
         timings.build += t.elapsed();
@@ -214,8 +236,7 @@ pub fn plan(
             QueryOutcome::Found(s) => {
                 motion_checks += s.motion_checks;
                 raw = Some(s);
-                outcome = PlanOutcome::Found;
-                break;
+                break PlanOutcome::Found;
             }
             QueryOutcome::NoPath { reason } => reason,
         };
@@ -241,10 +262,9 @@ pub fn plan(
         // is exhausted, growing again would draw from an almost empty free space; keep going
         // only while the sample budget lasts
         if stopped.is_some() {
-            outcome = PlanOutcome::NoPath { reason, stopped };
-            break;
+            break PlanOutcome::NoPath { reason, stopped };
         }
-    }
+    };
 
     let mut smoothed = None;
     if let (Some(s), Some(opts)) = (&raw, &options.smooth) {

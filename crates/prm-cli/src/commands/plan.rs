@@ -253,18 +253,22 @@ fn print_summary(
         crate::output::count(scene.obstacles().len() as u32, "obstacle")
     );
     let merged: usize = report.enhancements.iter().map(|e| e.merges()).sum();
-    let early = stopped_early(report).map_or_else(String::new, |s| {
-        format!("; the roadmap stopped growing early: {s}")
-    });
-    outln!(
-        "roadmap    {}, {}, {} component{} ({} samples drawn, enhancement merged {}){early}",
-        crate::output::count(r.node_count() as f64, "node"),
-        crate::output::count(r.edge_count() as f64, "edge"),
-        r.component_count(),
-        if r.component_count() == 1 { "" } else { "s" },
-        report.samples_drawn,
-        merged
-    );
+    if report.growth.is_empty() && report.is_found() {
+        outln!("roadmap    none needed: the straight line from start to goal is free");
+    } else {
+        let early = stopped_early(report).map_or_else(String::new, |s| {
+            format!("; the roadmap stopped growing early: {s}")
+        });
+        outln!(
+            "roadmap    {}, {}, {} component{} ({} samples drawn, enhancement merged {}){early}",
+            crate::output::count(r.node_count() as f64, "node"),
+            crate::output::count(r.edge_count() as f64, "edge"),
+            r.component_count(),
+            if r.component_count() == 1 { "" } else { "s" },
+            report.samples_drawn,
+            merged
+        );
+    }
     let cut = match report.smoothed.as_ref().and_then(|s| s.stopped) {
         Some(s) => format!("; smoothing stopped early: {s}"),
         None => String::new(),

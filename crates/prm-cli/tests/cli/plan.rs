@@ -720,3 +720,28 @@ fn json_has_the_notes_of_the_summary() {
     let q: Value = serde_json::from_str(stdout(&out).trim()).unwrap();
     assert_eq!(q["notes"], serde_json::json!([note]), "{q}");
 }
+
+#[test]
+fn a_free_straight_line_is_planned_without_a_roadmap() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("open.toml");
+    std::fs::write(
+        &scene,
+        "[robot]\nkind = \"point\"\nbounds = [[0.0, 10.0], [0.0, 10.0]]\n\n[[obstacles]]\nshape = \"circle\"\ncenter = [2.0, 8.0]\nradius = 1.0\n\n[query]\nstart = [1.0, 1.0]\ngoal = [9.0, 9.0]\n",
+    )
+    .unwrap();
+    let scene = scene.to_str().unwrap();
+    let out = prm(&["plan", scene]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(
+        text.contains("roadmap    none needed: the straight line from start to goal is free"),
+        "{text}"
+    );
+    assert!(text.contains("path       2 waypoints, length 11.3137"), "{text}");
+    let (v, code) = plan_json(&[scene]);
+    assert_eq!(code, 0);
+    assert_eq!(v["roadmap"]["nodes"], 0);
+    assert_eq!(v["samples_drawn"], 0);
+    assert_eq!(path_of(&v), vec![vec![1.0, 1.0], vec![9.0, 9.0]]);
+}

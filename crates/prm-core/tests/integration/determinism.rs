@@ -7,7 +7,12 @@ fn run(scene: &Scene, opts: &PlanOptions) -> (RoadmapParts, Option<Path>) {
     let space = square(0.05);
     let local = Exact(scene);
     let c = ctx(&space, scene, &local);
-    let r = plan(&c, &[1.0, 1.0], &[9.0, 9.0], opts, &mut no_progress).unwrap();
+    // through the roadmap: the straight line (1, 1)-(9, 9) passes the gap, and plan would
+    // answer it without building anything
+    let mut opts = opts.clone();
+    opts.query.direct = DirectLine::Skip;
+    let r = plan(&c, &[1.0, 1.0], &[9.0, 9.0], &opts, &mut no_progress).unwrap();
+    assert!(r.roadmap.node_count() > 0);
     (r.roadmap.to_parts(), r.path().cloned())
 }
 

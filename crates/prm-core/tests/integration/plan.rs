@@ -27,6 +27,29 @@ fn plans_through_a_narrow_gap() {
 }
 
 #[test]
+fn a_free_straight_line_is_the_answer_without_a_roadmap() {
+    // the diagonal (1, 1)-(9, 9) crosses the wall within the gap 4.5 < y < 5.5
+    let scene = Scene::wall_with_gap(4.5, 5.5);
+    let space = square(0.02);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let opts = PlanOptions::default().with_samples(200).with_timeout(None);
+    let r = plan(&c, &[1.0, 1.0], &[9.0, 9.0], &opts, &mut no_progress).unwrap();
+    assert_eq!(r.outcome, PlanOutcome::Found);
+    assert_eq!(r.path().unwrap().len(), 2);
+    assert_eq!((r.roadmap.node_count(), r.samples_drawn), (0, 0));
+    assert!(r.growth.is_empty() && r.enhancements.is_empty());
+    assert_eq!(r.motion_checks, 1);
+    // unless the straight line is skipped: a roadmap then
+    let mut skip = opts.clone();
+    skip.query.direct = DirectLine::Skip;
+    let r = plan(&c, &[1.0, 1.0], &[9.0, 9.0], &skip, &mut no_progress).unwrap();
+    assert_eq!(r.outcome, PlanOutcome::Found);
+    assert!(r.roadmap.node_count() >= 200);
+    assert!(!r.raw.as_ref().unwrap().nodes.is_empty());
+}
+
+#[test]
 fn impossible_problem_is_no_path_within_budget() {
     let scene = Scene {
         boxes: vec![Aabb {
@@ -195,10 +218,15 @@ fn the_deadline_also_ends_plans_query_and_smoothing() {
         (counting.motions.lock().unwrap().clone(), r)
     };
     assert_eq!(whole.outcome, PlanOutcome::Found);
+    // (the first motion is plan's straight line from s to g, which collides here; the
+    // query's joins come after the build)
+    assert!(motions[0].0 == s && motions[0].1 == g, "{:?}", motions[0]);
     let query = motions
         .iter()
+        .skip(1)
         .position(|m| m.0 == s || m.1 == g)
-        .expect("a query check");
+        .expect("a query check")
+        + 1;
     // interrupted at the query's first motion: no path, for want of time
     let b = Budgeted::new(&scene, query);
     let c = ctx(&space, &scene, &b);
