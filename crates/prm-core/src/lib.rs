@@ -79,8 +79,8 @@ pub use roadmap::{
     DEFAULT_LANDMARKS, EdgeChecking, EdgeState, EnhanceReport, GrowReport,
     HIGH_DIMENSION_LANDMARKS, Heuristic, IgnoredCache, Landmarks, LoadRoadmapError, LoadedRoadmap,
     NoPathReason, NodeId, NodeState, QueryIndex, QueryIndexDeclined, QueryOutcome, RejectedEdges,
-    RevalidateReport, Roadmap, RoadmapInfo, RoadmapParts, SaveRoadmapError, SavedIndex, Solution,
-    StateCounts, landmarks_for,
+    RevalidateReport, Roadmap, RoadmapInfo, RoadmapParts, SaveLandmarks, SaveRoadmapError,
+    SavedIndex, Solution, StateCounts, landmarks_for,
 };
 pub use sampling::Sampler;
 pub use smooth::{SmoothReport, smooth, smooth_with};

@@ -738,7 +738,10 @@ fn a_free_straight_line_is_planned_without_a_roadmap() {
         text.contains("roadmap    none needed: the straight line from start to goal is free"),
         "{text}"
     );
-    assert!(text.contains("path       2 waypoints, length 11.3137"), "{text}");
+    assert!(
+        text.contains("path       2 waypoints, length 11.3137"),
+        "{text}"
+    );
     let (v, code) = plan_json(&[scene]);
     assert_eq!(code, 0);
     assert_eq!(v["roadmap"]["nodes"], 0);

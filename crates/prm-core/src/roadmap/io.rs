@@ -683,6 +683,19 @@ fn component_labels(r: &Roadmap) -> Vec<u32> {
         .collect()
 }
 
+/// Whether [`Roadmap::to_bytes_with`] and [`Roadmap::save_with`] store the landmark table
+/// of the query search (a cache: a file without it is complete, and the first query after
+/// loading computes it, about 40 ms at 10⁴ nodes and 0.5–6 s at 10⁵–10⁶).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SaveLandmarks {
+    /// Computed first if the roadmap has none yet (what [`Roadmap::save`] does).
+    #[default]
+    Compute,
+    /// Stored only if already computed or loaded; else left out (`prm build` past its
+    /// `--timeout`, which computing it would overrun by seconds on big roadmaps).
+    IfReady,
+}
+
 impl Roadmap {
     /// The roadmap as the bytes of a roadmap file (see the [module docs](self)), with the
     /// opaque `scene` and `meta` blobs.
@@ -694,9 +707,19 @@ impl Roadmap {
     /// One pass over the nodes and edges, `O(n + m)`, into one buffer of the file's size,
     /// plus the landmark table's computation if needed.
     pub fn to_bytes(&self, scene: &[u8], meta: &[u8]) -> Vec<u8> {
+        self.to_bytes_with(scene, meta, SaveLandmarks::Compute)
+    }
+
+    /// [`to_bytes`](Self::to_bytes) with a choice of whether to compute the landmark table
+    /// for the file ([`SaveLandmarks`]); a file without one is complete, and the first
+    /// query after loading it computes the table.
+    pub fn to_bytes_with(&self, scene: &[u8], meta: &[u8], mode: SaveLandmarks) -> Vec<u8> {
         let n = self.node_count();
         let m = self.edge_count();
-        let landmarks = self.landmarks();
+        let landmarks = match mode {
+            SaveLandmarks::Compute => Some(self.landmarks()),
+            SaveLandmarks::IfReady => self.landmarks_if_ready(),
+        };
         let stored_index = self.stored_query_index();
         let stored_keys: &[f64] = if self.key_metric.metric().needs_workspace() {
             &self.keys
@@ -707,6 +730,7 @@ impl Roadmap {
             .iter()
             .copied()
             .filter(|&k| k != Kind::QueryIndex || stored_index.is_some())
+            .filter(|&k| k != Kind::Landmarks || landmarks.is_some())
             .collect();
         let len_of = |k: Kind| match k {
             Kind::Summary => SUMMARY_LEN,
@@ -719,7 +743,9 @@ impl Roadmap {
             Kind::EdgeEnds | Kind::EdgeWeights => m * 8,
             Kind::EdgeStates => m,
             Kind::Components => n * 4,
-            Kind::Landmarks => LANDMARKS_HEAD + 8 + landmarks.node_count() * landmarks.count() * 2,
+            Kind::Landmarks => {
+                landmarks.map_or(0, |l| LANDMARKS_HEAD + 8 + l.node_count() * l.count() * 2)
+            }
             Kind::Settings => SETTINGS_LEN,
             Kind::QueryIndex => stored_index.as_ref().map_or(0, index_section_len),
         };
@@ -798,6 +824,8 @@ impl Roadmap {
                     }
                 }
                 Kind::Landmarks => {
+                    // (listed only with a table)
+                    let Some(landmarks) = landmarks else { continue };
                     put_u32(&mut out, landmarks.count() as u32);
                     put_u32(&mut out, LANDMARKS_QUANTISED);
                     put_u64(&mut out, landmarks.node_count() as u64);
@@ -867,8 +895,23 @@ impl Roadmap {
     /// [`SaveRoadmapError`] when the file cannot be written ([`SaveRoadmapError::NotARoadmap`]
     /// when a file that is not a roadmap is there); the temporary file is removed.
     pub fn save(&self, path: &Path, scene: &[u8], meta: &[u8]) -> Result<u64, SaveRoadmapError> {
+        self.save_with(path, scene, meta, SaveLandmarks::Compute)
+    }
+
+    /// [`save`](Self::save) with a choice of whether to compute the landmark table for the
+    /// file ([`SaveLandmarks`]).
+    ///
+    /// # Errors
+    /// As [`save`](Self::save).
+    pub fn save_with(
+        &self,
+        path: &Path,
+        scene: &[u8],
+        meta: &[u8],
+        landmarks: SaveLandmarks,
+    ) -> Result<u64, SaveRoadmapError> {
         check_roadmap_target(path)?;
-        let bytes = self.to_bytes(scene, meta);
+        let bytes = self.to_bytes_with(scene, meta, landmarks);
         write_atomic(path, &bytes)?;
         Ok(bytes.len() as u64)
     }
@@ -2077,6 +2120,27 @@ mod tests {
             |q: &[f64]| (q[0] - 5.0).hypot(q[1] - 5.0) > 2.0,
             &RoadmapOptions::default().with_samples(60).with_seed(4),
         )
+    }
+
+    #[test]
+    fn a_file_may_leave_the_landmark_table_out() {
+        // a fresh roadmap has no table: IfReady leaves the section out, and the loaded
+        // roadmap computes the same table at its first query
+        let r = small();
+        let without = r.to_bytes_with(b"s", b"m", SaveLandmarks::IfReady);
+        assert!(r.landmarks_if_ready().is_none(), "IfReady computed the table");
+        let loaded = Roadmap::from_bytes(&without).unwrap();
+        assert!(loaded.ignored.is_empty(), "{:?}", loaded.ignored);
+        assert!(loaded.roadmap.landmarks_if_ready().is_none());
+        assert_eq!(loaded.roadmap.search(0, 1), r.search(0, 1));
+        assert_eq!(
+            loaded.roadmap.landmarks().to_node_major(),
+            r.landmarks().to_node_major()
+        );
+        // once computed, IfReady stores it as Compute does, byte for byte
+        let with = r.to_bytes(b"s", b"m");
+        assert!(with.len() > without.len());
+        assert_eq!(r.to_bytes_with(b"s", b"m", SaveLandmarks::IfReady), with);
     }
 
     #[test]

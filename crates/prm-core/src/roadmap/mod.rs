@@ -43,7 +43,8 @@ pub use components::Components;
 pub use enhance::EnhanceReport;
 pub use hierarchy::{QueryIndex, QueryIndexDeclined};
 pub use io::{
-    IgnoredCache, LoadRoadmapError, LoadedRoadmap, RoadmapInfo, SaveRoadmapError, SavedIndex,
+    IgnoredCache, LoadRoadmapError, LoadedRoadmap, RoadmapInfo, SaveLandmarks, SaveRoadmapError,
+    SavedIndex,
 };
 pub use landmarks::{
     DEFAULT_LANDMARKS, HIGH_DIMENSION_LANDMARKS, Heuristic, Landmarks, landmarks_for,
