@@ -109,25 +109,68 @@ pub fn length(x: f64) -> String {
     }
 }
 
-/// Writes `bytes` to `path` atomically (temp file in the same folder, fsync, rename).
+/// Why `path` must not be replaced by a trajectory, a picture or a page: an existing file
+/// that is a prm roadmap (its first bytes are the roadmap magic, as [`check_roadmap_output`]
+/// requires the other way round) or a `.toml` file (a scene), named as given or as a link
+/// resolves. `None` when nothing is there or the file may be replaced.
+fn protected(path: &Path) -> Option<String> {
+    let is_toml = |p: &Path| {
+        p.extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("toml"))
+    };
+    let meta = std::fs::metadata(path).ok().filter(|m| m.is_file())?;
+    let resolved = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    if meta.len() > 0 && prm_core::roadmap::io::is_roadmap_file(path).unwrap_or(false) {
+        return Some(
+            "it is a prm roadmap (its first bytes are the roadmap magic), so it is not replaced; choose another file".to_string(),
+        );
+    }
+    if is_toml(path) || is_toml(&resolved) {
+        return Some(
+            "it is a .toml file (a scene, say), so it is not replaced; choose another file"
+                .to_string(),
+        );
+    }
+    None
+}
+
+/// Writes `bytes` to `path` atomically (temp file in the same folder, fsync, rename). An
+/// existing prm roadmap or `.toml` file is not replaced (see [`check_output`]).
 ///
 /// # Errors
 /// A [`CliError`] (exit 2) naming the file when it cannot be written.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult {
     not_an_input(path)?;
+    if let Some(why) = protected(path) {
+        return Err(CliError::input(format!(
+            "cannot write {}: {why}",
+            path.display()
+        )));
+    }
     // One implementation serves roadmap files and every other output.
     prm_core::roadmap::io::write_atomic(path, bytes)
         .map_err(|e| CliError::input(format!("cannot write {}: {e}", path.display())))
 }
 
 /// Checks, before any work, that `path` can be an output: its folder exists and nothing but
-/// a regular file (or a link to one) is there already. A command with several outputs checks
-/// them all first, so that a bad last one does not leave the first ones written and the run
-/// wasted.
+/// a regular file (or a link to one) is there already, and that file is neither a prm
+/// roadmap nor a `.toml` file (a scene), which a trajectory, a picture or a page never
+/// replaces. A command with several outputs checks them all first, so that a bad last one
+/// does not leave the first ones written and the run wasted.
 ///
 /// # Errors
 /// A [`CliError`] (exit 2) naming `flag` and the path.
 pub fn check_output(flag: &str, path: &Path) -> CliResult {
+    if let Some(why) = protected(path) {
+        return Err(CliError::input(format!("{flag} {}: {why}", path.display())));
+    }
+    check_writable(flag, path)
+}
+
+/// [`check_output`] without refusing a roadmap or a `.toml` file there (a roadmap output
+/// checks what it replaces itself).
+fn check_writable(flag: &str, path: &Path) -> CliResult {
     not_an_input(path)?;
     // (`sub/` names a folder: its parent is the folder above, which exists, and the write
     // failed after the work with "Not a directory")
@@ -202,7 +245,7 @@ pub fn check_output(flag: &str, path: &Path) -> CliResult {
 /// # Errors
 /// A [`CliError`] (exit 2) naming `flag` and the path.
 pub fn check_roadmap_output(flag: &str, path: &Path) -> CliResult {
-    check_output(flag, path)?;
+    check_writable(flag, path)?;
     prm_core::roadmap::io::check_roadmap_target(path)
         .map_err(|e| CliError::input(format!("{flag} {}: {e}", path.display())))
 }

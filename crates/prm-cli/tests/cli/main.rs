@@ -3,6 +3,7 @@
 mod bench;
 mod common;
 mod ik;
+mod outputs;
 mod pictures;
 mod plan;
 mod roadmap;

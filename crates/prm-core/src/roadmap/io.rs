@@ -365,14 +365,31 @@ pub fn check_roadmap_target(path: &Path) -> Result<(), SaveRoadmapError> {
     if meta.len() == 0 {
         return Ok(()); // nothing in it to lose (`mktemp`, `touch`)
     }
-    let mut head = Vec::with_capacity(MAGIC.len());
-    std::fs::File::open(path)?
-        .take(MAGIC.len() as u64)
-        .read_to_end(&mut head)?;
-    if head != MAGIC {
+    if !is_roadmap_file(path)? {
         return Err(SaveRoadmapError::NotARoadmap);
     }
     Ok(())
+}
+
+/// Whether `path` (a link followed) is a file whose first bytes are the roadmap [`MAGIC`]:
+/// what [`check_roadmap_target`] requires of a file a roadmap replaces, and what other
+/// outputs (a trajectory, a picture) refuse to replace. Only the first 8 bytes are read.
+///
+/// # Errors
+/// An I/O error when the file exists but cannot be opened or read (`Ok(false)` when nothing
+/// is there).
+pub fn is_roadmap_file(path: &Path) -> std::io::Result<bool> {
+    let file = match std::fs::File::open(path) {
+        Ok(f) => f,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(false),
+        Err(e) => return Err(e),
+    };
+    if !file.metadata()?.is_file() {
+        return Ok(false);
+    }
+    let mut head = Vec::with_capacity(MAGIC.len());
+    file.take(MAGIC.len() as u64).read_to_end(&mut head)?;
+    Ok(head == MAGIC)
 }
 
 /// What a roadmap file holds, as far as its header, table and small sections tell (see

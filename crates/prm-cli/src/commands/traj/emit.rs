@@ -188,15 +188,38 @@ pub fn emit_with(
 }
 
 /// The format to write: `--format`, else the output file's extension (`.json`), else CSV; a
-/// `--format` that contradicts a `.csv` or `.json` extension is an error.
+/// `--format` that contradicts a `.csv` or `.json` extension is an error. A file `-o` names
+/// must end in `.csv` or `.json` unless `--format` is given, and never in `.toml` or
+/// `.roadmap` (the names of scenes and roadmaps, which a trajectory must not take).
 fn format_of(out: &OutputArgs) -> CliResult<Format> {
-    let by_extension = out.output.as_ref().and_then(|p| {
-        match p.extension()?.to_str()?.to_ascii_lowercase().as_str() {
-            "json" => Some(Format::Json),
-            "csv" => Some(Format::Csv),
-            _ => None,
-        }
+    let extension = out.output.as_ref().map(|p| {
+        p.extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase()
     });
+    let by_extension = match extension.as_deref() {
+        Some("json") => Some(Format::Json),
+        Some("csv") => Some(Format::Csv),
+        _ => None,
+    };
+    if let (Some(p), Some(ext)) = (&out.output, extension.as_deref())
+        && by_extension.is_none()
+    {
+        if matches!(ext, "toml" | "roadmap") {
+            return Err(CliError::input(format!(
+                "-o {}: a .{ext} name is for a {}, not a trajectory; give a file ending in .csv or .json",
+                p.display(),
+                if ext == "toml" { "scene" } else { "roadmap" }
+            )));
+        }
+        if out.format.is_none() {
+            return Err(CliError::input(format!(
+                "-o {}: the file must end in .csv or .json (or give --format csv or --format json)",
+                p.display()
+            )));
+        }
+    }
     match (out.format, by_extension) {
         (Some(f), Some(e)) if f != e => Err(CliError::input(format!(
             "--format {} contradicts the extension of -o {}",
