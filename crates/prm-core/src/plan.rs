@@ -214,7 +214,13 @@ pub fn plan(
             break PlanOutcome::Found;
         }
         let t = Instant::now();
-        let g = roadmap.grow(ctx, step, &termination, progress)?;
+        // a growth after the first counts the roadmap's nodes, from those it has, against the
+        // size this growth aims at (not its own nodes from 0 again)
+        let before = roadmap.node_count() as u64;
+        let aim = before.saturating_add(step as u64);
+        let mut growing =
+            |p: Progress| progress(crate::control::within(p, before, step as u64, aim));
+        let g = roadmap.grow(ctx, step, &termination, &mut growing)?;
         timings.build += t.elapsed();
         motion_checks += g.edge_checks;
         let mut stopped = g.stopped;

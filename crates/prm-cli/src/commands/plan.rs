@@ -323,52 +323,191 @@ pub fn sampled_note(loaded: &LoadedScene) -> Option<&'static str> {
     )
 }
 
-/// Draws an indicatif bar on stderr from planner progress reports.
+/// What the bar shows for one progress report: the phase's label and a count that never
+/// passes its total. Kept apart from the drawing so that it can be tested.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BarView {
+    /// The phase's label (`sampling`, `connecting`, `enhancing`, `smoothing`, `querying`).
+    pub label: &'static str,
+    /// Units done, at most `len`.
+    pub pos: u64,
+    /// Units in the phase (at least 1).
+    pub len: u64,
+}
+
+impl BarView {
+    /// The view of `p`, or `None` for a report of no work (a total of 0: a full bar with
+    /// `0/0` says nothing).
+    pub fn of(p: Progress) -> Option<Self> {
+        if p.total == 0 {
+            return None;
+        }
+        Some(Self {
+            label: phase_label(p.phase),
+            pos: p.done.min(p.total),
+            len: p.total,
+        })
+    }
+}
+
+/// The label of a phase on the bar.
+pub fn phase_label(phase: Phase) -> &'static str {
+    match phase {
+        Phase::Sampling => "sampling",
+        Phase::Connecting => "connecting",
+        Phase::Enhancing => "enhancing",
+        Phase::Smoothing => "smoothing",
+        Phase::Querying => "querying",
+        _ => "working",
+    }
+}
+
+/// Draws an indicatif bar on stderr from planner progress reports: one bar per phase,
+/// made when the phase's first report comes (with its label, count and total at once, so
+/// that no frame shows one phase's count against another's total), and cleared when the
+/// next phase begins.
 pub struct ProgressReporter {
+    show: bool,
     bar: Option<ProgressBar>,
-    phase: Option<Phase>,
+    label: Option<&'static str>,
+    started: std::time::Instant,
 }
 
 impl ProgressReporter {
     /// A reporter that draws only when `show` is true.
     pub fn new(show: bool) -> Self {
         Self {
-            bar: show.then(|| {
-                let bar = ProgressBar::new(0);
-                bar.set_style(
-                    ProgressStyle::with_template("{prefix:>10} [{bar:40}] {pos}/{len} ({elapsed})")
-                        .unwrap_or_else(|_| ProgressStyle::default_bar())
-                        .progress_chars("=> "),
-                );
-                bar
-            }),
-            phase: None,
+            show,
+            bar: None,
+            label: None,
+            started: std::time::Instant::now(),
         }
     }
 
     /// Updates the bar; never asks the planner to stop.
     pub fn update(&mut self, p: Progress) -> Control {
-        if let Some(bar) = &self.bar {
-            if self.phase != Some(p.phase) {
-                self.phase = Some(p.phase);
-                bar.set_prefix(match p.phase {
-                    Phase::Sampling => "sampling",
-                    Phase::Connecting => "connecting",
-                    Phase::Enhancing => "enhancing",
-                    Phase::Smoothing => "smoothing",
-                    _ => "working",
-                });
+        if !self.show {
+            return Control::Continue;
+        }
+        let Some(view) = BarView::of(p) else {
+            return Control::Continue;
+        };
+        match &self.bar {
+            Some(bar) if self.label == Some(view.label) => bar.update(|s| {
+                s.set_len(view.len);
+                s.set_pos(view.pos);
+            }),
+            _ => {
+                if let Some(old) = self.bar.take() {
+                    old.finish_and_clear();
+                }
+                let style =
+                    ProgressStyle::with_template("{prefix:>10} [{bar:40}] {pos}/{len} ({elapsed})")
+                        .unwrap_or_else(|_| ProgressStyle::default_bar())
+                        .progress_chars("=> ");
+                let bar = ProgressBar::new(view.len)
+                    .with_style(style)
+                    .with_prefix(view.label)
+                    .with_position(view.pos)
+                    .with_elapsed(self.started.elapsed());
+                bar.tick();
+                self.bar = Some(bar);
+                self.label = Some(view.label);
             }
-            bar.set_length(p.total);
-            bar.set_position(p.done);
         }
         Control::Continue
     }
 
     /// Removes the bar.
-    pub fn finish(&self) {
-        if let Some(bar) = &self.bar {
+    pub fn finish(&mut self) {
+        if let Some(bar) = self.bar.take() {
             bar.finish_and_clear();
         }
+        self.label = None;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn report(phase: Phase, done: u64, total: u64) -> Progress {
+        Progress { phase, done, total }
+    }
+
+    #[test]
+    fn bar_counts_never_pass_their_totals_and_each_phase_has_its_label() {
+        let labels = [
+            (Phase::Sampling, "sampling"),
+            (Phase::Connecting, "connecting"),
+            (Phase::Enhancing, "enhancing"),
+            (Phase::Smoothing, "smoothing"),
+            (Phase::Querying, "querying"),
+        ];
+        for (phase, label) in labels {
+            let v = BarView::of(report(phase, 3031, 1959)).unwrap();
+            assert_eq!(v.label, label);
+            assert_eq!((v.pos, v.len), (1959, 1959));
+            let v = BarView::of(report(phase, 12, 1959)).unwrap();
+            assert_eq!((v.pos, v.len), (12, 1959));
+        }
+        // no work: nothing drawn (not a full bar at 0/0)
+        assert_eq!(BarView::of(report(Phase::Sampling, 0, 0)), None);
+    }
+
+    #[test]
+    fn a_plan_counts_on_from_round_to_round() {
+        // what prm plan reports, through the bar's view: the counts of a second growth go on
+        // from the first's nodes, against the size it aims at
+        let ctx_reports = plan_reports();
+        let mut last: Option<(&str, u64, u64)> = None;
+        let mut went_on = false;
+        for p in ctx_reports {
+            let Some(v) = BarView::of(p) else { continue };
+            assert!(v.pos <= v.len, "{v:?}");
+            if let Some((label, pos, len)) = last
+                && label == v.label
+                && len == v.len
+            {
+                assert!(v.pos >= pos, "{v:?} after {pos}/{len}");
+            }
+            went_on |= v.label == "sampling" && v.len > 2000 && v.pos >= 2000;
+            last = Some((v.label, v.pos, v.len));
+        }
+        assert!(went_on, "no second growth was counted on");
+    }
+
+    /// The progress reports of a plan in a scene with no path (the goal walled off), which
+    /// grows its roadmap several times.
+    fn plan_reports() -> Vec<Progress> {
+        let text = r#"
+[robot]
+kind = "point"
+bounds = [[0.0, 10.0], [0.0, 10.0]]
+[[obstacles]]
+shape = "box"
+min = [6.0, 6.0]
+max = [10.0, 6.5]
+[[obstacles]]
+shape = "box"
+min = [6.0, 6.0]
+max = [6.5, 10.0]
+"#;
+        let scene = prm_scene::Scene::from_toml_str(text, "closed").unwrap();
+        let checkers = scene.checkers();
+        let ctx = checkers.context();
+        let mut options = prm_core::PlanOptions::default()
+            .with_samples(2000)
+            .with_seed(1);
+        options.max_samples = Some(9000);
+        let mut reports = Vec::new();
+        let report = prm_core::plan(&ctx, &[1.0, 1.0], &[9.0, 9.0], &options, &mut |p| {
+            reports.push(p);
+            Control::Continue
+        })
+        .unwrap();
+        assert!(!report.is_found());
+        assert!(report.growth.len() >= 2, "{} growths", report.growth.len());
+        reports
     }
 }

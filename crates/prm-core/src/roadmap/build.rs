@@ -274,6 +274,13 @@ impl Roadmap {
                     reporter.stop(StopReason::Timeout);
                     break;
                 };
+                // each round reports its share of the nodes asked for, so that the counts
+                // go on from round to round instead of starting again at 0
+                reporter.span(
+                    (extra_samples - left) as u64,
+                    round as u64,
+                    extra_samples as u64,
+                );
                 reporter.phase(Phase::Sampling, round as u64);
                 // the first nodes of a roadmap are kept even past the deadline (at most
                 // FIRST_ROUND nodes, connected as far as the deadline allows); later rounds

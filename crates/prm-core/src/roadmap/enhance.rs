@@ -452,8 +452,12 @@ impl Roadmap {
                 // fit, but the first is started whatever its time, and one check at a fine
                 // resolution can be slow), as in `grow`; cancelling ends it
                 let connecting = run.termination.deadline_only();
+                // (reported as enhancing, at the enhancement's count: the connection's own
+                // phase and total are not the enhancement's)
+                let held = run.reporter.hold(run.done);
                 let (edges, checks) =
                     self.connect_nodes(run.ctx, &ids, &connecting, &mut run.reporter);
+                run.reporter.release(held);
                 run.report.edges_added += edges;
                 run.report.motion_checks += checks;
             }
