@@ -33,7 +33,9 @@
 //! - Declined: in more than two dimensions the graph being contracted densifies everywhere
 //!   (separators of a `d`-dimensional roadmap have about `n^(1 - 1/d)` nodes). The
 //!   contraction gives up when the shortcuts pass [`SHORTCUT_BUDGET`] times the edges or the
-//!   core would be large ([`CORE_SHARE`]), and the query search keeps using landmarks.
+//!   core would be large ([`CORE_SHARE`]), and the query search keeps using landmarks. Above
+//!   [`MAX_DIMENSIONS`] no contraction is tried at all: in 4-D and 7-D it never stayed in the
+//!   budget, and giving up took up to 2.8 s (arm7, 10^4 nodes).
 //!
 //! # Query
 //! Both searches run alternately; one stops when the smallest key in its heap is at least the
@@ -93,6 +95,13 @@ pub(crate) const MIN_CORE: usize = 256;
 /// (3-D scene, 10^4 nodes: 3.6 times the edges and 3.2 s, against 1.0 times and 0.36 s in
 /// 2-D); the query search then uses landmarks.
 pub(crate) const SHORTCUT_BUDGET: usize = 2;
+
+/// Roadmaps of more dimensions than this (coordinates per node) get no hierarchy, and none is
+/// tried: in 4-D and 7-D (arm4-discs, arm7; 10^3 to 10^4 nodes) the contraction always
+/// passed [`SHORTCUT_BUDGET`], after 0.1-2.8 s. A 3-D roadmap is still tried: it can contract
+/// at a few thousand nodes (window3d at 10^3, declined by the trial only), and 2-D ones are
+/// where the hierarchy pays (`docs/benchmarks.md`, "The query index").
+pub(crate) const MAX_DIMENSIONS: usize = 3;
 
 /// Node pairs searched both ways to decide whether a hierarchy pays (see
 /// [`Roadmap::prepare_queries`](super::Roadmap::prepare_queries)).
@@ -235,6 +244,13 @@ pub enum QueryIndexDeclined {
     /// landmarks.
     #[error("A* with landmarks does less work on this roadmap (a trial on fixed node pairs)")]
     NotFaster,
+    /// The roadmap has more than three dimensions (coordinates per node), where its graph does not
+    /// contract (measured in 4-D and 7-D at every size tried): no contraction is tried, which
+    /// would spend about the roadmap's build time ten times over before giving up.
+    #[error(
+        "the roadmap has more than three dimensions, where its graph does not contract (its separators are large), so no contraction was tried"
+    )]
+    TooManyDimensions,
 }
 
 /// A neighbour in the graph being contracted: `(other end, weight, middle node)`.

@@ -141,6 +141,8 @@ const INDEX_SIZES: usize = 24;
 const INDEX_MADE: u32 = 0;
 const INDEX_DOES_NOT_CONTRACT: u32 = 1;
 const INDEX_NOT_FASTER: u32 = 2;
+/// (A reader older than this status ignores the section, and decides again.)
+const INDEX_TOO_MANY_DIMENSIONS: u32 = 3;
 
 /// The section kinds of format version 1.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -1459,6 +1461,9 @@ fn saved_index_of(head: &[u8], len: u64, nodes: u64, edges: u64) -> Option<Saved
         }),
         INDEX_DOES_NOT_CONTRACT => Some(SavedIndex::Declined(QueryIndexDeclined::DoesNotContract)),
         INDEX_NOT_FASTER => Some(SavedIndex::Declined(QueryIndexDeclined::NotFaster)),
+        INDEX_TOO_MANY_DIMENSIONS => {
+            Some(SavedIndex::Declined(QueryIndexDeclined::TooManyDimensions))
+        }
         _ => None,
     }
 }
@@ -1768,6 +1773,7 @@ fn put_index_section(out: &mut Vec<u8>, stored: &StoredIndex) {
             Ok(_) => INDEX_MADE,
             Err(QueryIndexDeclined::DoesNotContract) => INDEX_DOES_NOT_CONTRACT,
             Err(QueryIndexDeclined::NotFaster) => INDEX_NOT_FASTER,
+            Err(QueryIndexDeclined::TooManyDimensions) => INDEX_TOO_MANY_DIMENSIONS,
         },
     );
     put_u32(out, 0);
@@ -1800,6 +1806,7 @@ fn parse_index(b: &[u8]) -> Option<StoredIndex> {
     match u32_at(head, 0) {
         INDEX_DOES_NOT_CONTRACT => return declined(QueryIndexDeclined::DoesNotContract),
         INDEX_NOT_FASTER => return declined(QueryIndexDeclined::NotFaster),
+        INDEX_TOO_MANY_DIMENSIONS => return declined(QueryIndexDeclined::TooManyDimensions),
         INDEX_MADE => {}
         _ => return None,
     }

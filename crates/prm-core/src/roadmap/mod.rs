@@ -751,6 +751,9 @@ impl Roadmap {
         index
             .hierarchy
             .get_or_init(|| {
+                if self.dof > hierarchy::MAX_DIMENSIONS {
+                    return Err(QueryIndexDeclined::TooManyDimensions);
+                }
                 hierarchy::Hierarchy::build(index, adjacency)
                     .ok_or(QueryIndexDeclined::DoesNotContract)
             })
@@ -770,6 +773,9 @@ impl Roadmap {
         index
             .hierarchy
             .get_or_init(|| {
+                if self.dof > hierarchy::MAX_DIMENSIONS {
+                    return Err(QueryIndexDeclined::TooManyDimensions);
+                }
                 let h = hierarchy::Hierarchy::build(index, adjacency)
                     .ok_or(QueryIndexDeclined::DoesNotContract)?;
                 // the current table, or one just for the trial (kept if the hierarchy is not)
@@ -814,9 +820,10 @@ impl Roadmap {
     /// time on roadmaps of 2-D scenes (10^4 nodes: tens of microseconds instead of hundreds on
     /// a maze; figures in `docs/benchmarks.md`), at a one-time cost of about ten times the
     /// roadmap's build. Returns what was made, or why it would not pay (queries then keep
-    /// using A* with landmarks): the graph does not contract well (more than two dimensions,
-    /// or a large `k`: see `hierarchy.rs`), or searches on it do more work than A* on a fixed
-    /// sample of node pairs. The decision stands until the edges change. Changing the edges (growing, enhancing, a lazy query
+    /// using A* with landmarks): the roadmap has more than three dimensions
+    /// ([`QueryIndexDeclined::TooManyDimensions`], decided at once, without contracting), the
+    /// graph does not contract well (3-D, or a large `k`: see `hierarchy.rs`), or searches on it
+    /// do more work than A* on a fixed sample of node pairs. The decision stands until the edges change. Changing the edges (growing, enhancing, a lazy query
     /// that finds an edge in collision) drops it; call this again afterwards.
     ///
     /// # Examples

@@ -356,3 +356,54 @@ fn saved_decisions_stand_until_the_edges_change() {
     assert_eq!(loaded.query_index(), None, "growing drops it");
     check_optimal_with(&loaded, &[0, 1520], Heuristic::Hierarchy).unwrap();
 }
+
+/// The open cube `[0, 10]^dims` (every configuration free), a roadmap of `samples` nodes.
+fn open_roadmap(dims: usize, samples: usize) -> Roadmap {
+    let space = ConfigSpace::new(vec![[0.0, 10.0]; dims], 0.05).unwrap();
+    let free = |_: &[f64]| true;
+    let local = StraightLine::new(&space, &free);
+    let c = plain_ctx(&space, &free, &local);
+    let opts = RoadmapOptions::default().with_samples(samples).with_seed(2);
+    Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap()
+}
+
+/// Above three dimensions the query index is declined at once, saying why, without a
+/// contraction, and the decision is saved; 2-D and 3-D roadmaps are still tried.
+#[test]
+fn roadmaps_of_more_than_three_dimensions_are_declined_without_contracting() {
+    for dims in [4, 7] {
+        let r = open_roadmap(dims, 300);
+        assert_eq!(
+            r.prepare_queries(),
+            Err(QueryIndexDeclined::TooManyDimensions),
+            "{dims}-D"
+        );
+        let why = QueryIndexDeclined::TooManyDimensions.to_string();
+        assert!(why.contains("more than three dimensions"), "{why}");
+        assert!(why.contains("no contraction was tried"), "{why}");
+        // saved with the roadmap, and read back as such
+        let loaded = Roadmap::from_bytes(&r.to_bytes(b"", b"")).unwrap().roadmap;
+        assert_eq!(
+            loaded.query_index_decision(),
+            Some(Err(QueryIndexDeclined::TooManyDimensions))
+        );
+        // a query that asks for the hierarchy still answers
+        let r = open_roadmap(dims, 300);
+        let (a, b) = (r.node(NodeId(0)).to_vec(), r.node(NodeId(1)).to_vec());
+        let space = ConfigSpace::new(vec![[0.0, 10.0]; dims], 0.05).unwrap();
+        let free = |_: &[f64]| true;
+        let local = StraightLine::new(&space, &free);
+        let c = plain_ctx(&space, &free, &local);
+        let mut q = QueryOptions::default();
+        q.heuristic = Heuristic::Hierarchy;
+        assert!(r.query(&c, &a, &b, &q).unwrap().path().is_some());
+    }
+    for dims in [2, 3] {
+        let decision = open_roadmap(dims, 300).prepare_queries();
+        assert_ne!(
+            decision.err(),
+            Some(QueryIndexDeclined::TooManyDimensions),
+            "{dims}-D"
+        );
+    }
+}
