@@ -43,7 +43,9 @@
 //!     [`RejectedEdges`]), then 0 (`u32`); missing means discard;
 //! 14. query index (optional, written when the roadmap has one or has declined one, see
 //!     [`Roadmap::prepare_queries`]): `status: u32` (0 made, 1 declined as it does not
-//!     contract, 2 declined as A* does less work), 0 (`u32`), node count and edge count
+//!     contract, 2 declined as A* does less work, 3 declined without contracting as the
+//!     roadmap has more than three dimensions; a reader that does not know a status ignores
+//!     the section), 0 (`u32`), node count and edge count
 //!     (`u64`); when made, then shortcuts, core nodes and arcs `a` (`u64` each), the
 //!     contraction level of each node (`n` `u32`), the arc ranges (`n + 1` `u32`), the arcs'
 //!     other ends (`a` `u32`), middle nodes (`a` `u32`, `u32::MAX` for an edge) and weights
