@@ -109,6 +109,156 @@ pub fn length(x: f64) -> String {
     }
 }
 
+/// Where an output named on the command line goes.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Target {
+    /// Standard output: `-`, or a name of it (`/dev/stdout`, `/dev/fd/1`,
+    /// `/proc/self/fd/1`), written through the process's own descriptor, so that what the
+    /// shell redirected it to (a file, with what was written before and after) is written at
+    /// its place and not replaced.
+    Stdout,
+    /// Standard error: `/dev/stderr`, `/dev/fd/2`, `/proc/self/fd/2`.
+    Stderr,
+    /// Something that is not a regular file, or is reached through a link in `/dev` or
+    /// `/proc` (a terminal, `/dev/null`, a pipe, another open descriptor): opened for writing
+    /// and written in place, without a temporary file (appending to a regular file).
+    Direct,
+    /// A regular file, or none yet: written atomically (temporary file and rename).
+    File,
+}
+
+/// The descriptor a name of one of this process's open files means: `/dev/stdout` (1),
+/// `/dev/stderr` (2), `/dev/stdin` (0), `/dev/fd/N`, `/proc/self/fd/N`, `/proc/thread-self/fd/N`
+/// and `/proc/PID/fd/N` of this process.
+fn descriptor_of(path: &Path) -> Option<u32> {
+    let text = path.to_str()?;
+    match text {
+        "/dev/stdin" => return Some(0),
+        "/dev/stdout" => return Some(1),
+        "/dev/stderr" => return Some(2),
+        _ => {}
+    }
+    let pid = format!("/proc/{}/fd/", std::process::id());
+    [
+        "/dev/fd/",
+        "/proc/self/fd/",
+        "/proc/thread-self/fd/",
+        pid.as_str(),
+    ]
+    .iter()
+    .find_map(|prefix| text.strip_prefix(prefix))
+    .filter(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+    .and_then(|n| n.parse().ok())
+}
+
+/// Whether `dir` (canonical) is in `/dev` or `/proc`, where a link names an open file or a
+/// device rather than a file to replace (`/dev/shm`, a folder for ordinary files, is not).
+fn in_system_folder(dir: &Path) -> bool {
+    (dir.starts_with("/dev") && !dir.starts_with("/dev/shm")) || dir.starts_with("/proc")
+}
+
+/// Where `path` goes (see [`Target`]): `-` and the names of standard output and error are
+/// those descriptors; a chain of links is followed, and one that is itself in `/dev` or
+/// `/proc` makes the output [`Target::Direct`], as does a character device or a pipe at the
+/// end; a regular file (or nothing) elsewhere is a [`Target::File`].
+///
+/// # Errors
+/// Why it cannot be an output, for a message that names the path: something else is there (a
+/// folder, a block device, a socket), or a new file would be made in `/dev` (a mistyped
+/// device name, or `/dev/null.csv`).
+pub fn target_of(path: &Path) -> Result<Target, String> {
+    if path.as_os_str() == "-" {
+        return Ok(Target::Stdout);
+    }
+    let mut current = path.to_path_buf();
+    let mut through_system = false;
+    for _ in 0..40 {
+        match descriptor_of(&current) {
+            Some(1) => return Ok(Target::Stdout),
+            Some(2) => return Ok(Target::Stderr),
+            Some(_) => {
+                through_system = true;
+                break;
+            }
+            None => {}
+        }
+        let Ok(meta) = std::fs::symlink_metadata(&current) else {
+            break;
+        };
+        if !meta.file_type().is_symlink() {
+            break;
+        }
+        let folder = folder_of(&current).to_path_buf();
+        let folder = std::fs::canonicalize(&folder).unwrap_or(folder);
+        through_system |= in_system_folder(&folder);
+        let Ok(next) = std::fs::read_link(&current) else {
+            break;
+        };
+        current = if next.is_relative() {
+            folder.join(next)
+        } else {
+            next
+        };
+    }
+    match std::fs::metadata(path) {
+        Ok(m) => {
+            let t = m.file_type();
+            if is_device_or_pipe(&t) || (t.is_file() && through_system) {
+                Ok(Target::Direct)
+            } else if t.is_file() {
+                Ok(Target::File)
+            } else {
+                Err("it exists and is not a regular file (nor a terminal, a pipe or a character device such as /dev/null)".to_string())
+            }
+        }
+        Err(_) => {
+            // nothing there: a new file, but not one in /dev (a device's name mistyped, or
+            // `/dev/null.csv`, which would otherwise be made there)
+            let folder = folder_of(path).to_path_buf();
+            let folder = std::fs::canonicalize(&folder).unwrap_or(folder);
+            if in_system_folder(&folder) {
+                return Err(format!(
+                    "nothing is there, and a new file is not made in {}, a folder of devices; name a device (/dev/null, /dev/stdout), - for standard output, or a file elsewhere",
+                    folder.display()
+                ));
+            }
+            Ok(Target::File)
+        }
+    }
+}
+
+/// Whether `t` is a character device (a terminal, `/dev/null`) or a pipe, written in place.
+#[cfg(unix)]
+fn is_device_or_pipe(t: &std::fs::FileType) -> bool {
+    use std::os::unix::fs::FileTypeExt;
+    t.is_char_device() || t.is_fifo()
+}
+
+/// Whether `t` is a character device or a pipe (never, where they cannot be told apart).
+#[cfg(not(unix))]
+fn is_device_or_pipe(_: &std::fs::FileType) -> bool {
+    false
+}
+
+/// Writes `bytes` to a [`Target::Direct`] output: opened for writing (appending to a regular
+/// file reached through `/dev` or `/proc`, which is not truncated), not created.
+fn write_direct(path: &Path, bytes: &[u8]) -> CliResult {
+    use std::io::Write;
+    let regular = std::fs::metadata(path).is_ok_and(|m| m.is_file());
+    std::fs::OpenOptions::new()
+        .write(!regular)
+        .append(regular)
+        .open(path)
+        .and_then(|mut f| f.write_all(bytes).and_then(|()| f.flush()))
+        .map_err(|e| {
+            CliError::input(format!(
+                "cannot write {}: {}",
+                path.display(),
+                io_reason(&e)
+            ))
+        })
+}
+
 /// Why `path` must not be replaced by a trajectory, a picture or a page: an existing file
 /// that is a prm roadmap (its first bytes are the roadmap magic, as [`check_roadmap_output`]
 /// requires the other way round) or a `.toml` file (a scene), named as given or as a link
@@ -136,11 +286,28 @@ fn protected(path: &Path) -> Option<String> {
 }
 
 /// Writes `bytes` to `path` atomically (temp file in the same folder, fsync, rename). An
-/// existing prm roadmap or `.toml` file is not replaced (see [`check_output`]).
+/// existing prm roadmap or `.toml` file is not replaced (see [`check_output`]). `-` and the
+/// names of standard output and error write there, and a terminal, a device such as
+/// `/dev/null`, a pipe or an open file named through `/dev` or `/proc` is written in place
+/// (see [`target_of`]).
 ///
 /// # Errors
 /// A [`CliError`] (exit 2) naming the file when it cannot be written.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult {
+    let target = target_of(path)
+        .map_err(|why| CliError::input(format!("cannot write {}: {why}", path.display())))?;
+    match target {
+        Target::Stdout => {
+            write_stdout(bytes);
+            return Ok(());
+        }
+        Target::Stderr => {
+            write_stderr(bytes);
+            return Ok(());
+        }
+        Target::Direct => return write_direct(path, bytes),
+        Target::File => {}
+    }
     not_an_input(path)?;
     if let Some(why) = protected(path) {
         return Err(CliError::input(format!(
@@ -162,6 +329,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult {
 /// # Errors
 /// A [`CliError`] (exit 2) naming `flag` and the path.
 pub fn check_output(flag: &str, path: &Path) -> CliResult {
+    match target_of(path) {
+        Ok(Target::File) => {}
+        // standard output or error, a device, a pipe: nothing to replace, and no folder to
+        // make a file in (a pipe is not opened here: that would wait for its reader)
+        Ok(_) => return Ok(()),
+        Err(why) => {
+            return Err(CliError::input(format!("{flag} {}: {why}", path.display())));
+        }
+    }
     if let Some(why) = protected(path) {
         return Err(CliError::input(format!("{flag} {}: {why}", path.display())));
     }
@@ -283,11 +459,19 @@ pub fn check_outputs(outputs: &[(&str, Option<&Path>)]) -> CliResult {
     for &(flag, file) in outputs {
         let Some(path) = file else { continue };
         check_output(flag, path)?;
-        // the same file whether or not it exists yet: the folder canonical, then the name
+        // the same file whether or not it exists yet: the folder canonical, then the name;
+        // standard output (or error) under any of its names
         let dir = folder_of(path);
-        let key = std::fs::canonicalize(path).unwrap_or_else(|_| {
-            let dir = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
-            dir.join(path.file_name().unwrap_or_default())
+        let stream = match target_of(path) {
+            Ok(Target::Stdout) => Some("/dev/stdout"),
+            Ok(Target::Stderr) => Some("/dev/stderr"),
+            _ => None,
+        };
+        let key = stream.map(std::path::PathBuf::from).unwrap_or_else(|| {
+            std::fs::canonicalize(path).unwrap_or_else(|_| {
+                let dir = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
+                dir.join(path.file_name().unwrap_or_default())
+            })
         });
         if let Some((other, _)) = seen.iter().find(|(_, k)| *k == key) {
             return Err(CliError::input(format!(
@@ -333,8 +517,7 @@ mod tests {
 
     #[cfg(unix)]
     #[test]
-    fn links_are_written_through_and_devices_refused() {
-        use std::os::unix::fs::FileTypeExt;
+    fn links_are_written_through_and_devices_written_in_place() {
         let dir = tempfile::tempdir().unwrap();
         let real = dir.path().join("real.txt");
         std::fs::write(&real, b"old").unwrap();
@@ -348,21 +531,74 @@ mod tests {
                 .is_symlink()
         );
         assert_eq!(std::fs::read(&real).unwrap(), b"new");
-        let e = write_atomic(Path::new("/dev/null"), b"x").unwrap_err();
-        assert_eq!(e.code, crate::error::EXIT_BAD_INPUT);
+        // a device is written in place (it was refused as not a regular file), also
+        // through a link
+        write_atomic(Path::new("/dev/null"), b"x").unwrap();
+        let null = dir.path().join("null.csv");
+        std::os::unix::fs::symlink("/dev/null", &null).unwrap();
+        assert_eq!(target_of(&null), Ok(Target::Direct));
+        write_atomic(&null, b"x").unwrap();
+        assert!(check_output("-o", &null).is_ok());
+        let e = write_atomic(dir.path(), b"x").unwrap_err();
+        assert!(e.message.contains("not a regular file"), "{}", e.message);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn standard_streams_devices_and_files_are_told_apart() {
+        let dir = tempfile::tempdir().unwrap();
+        for (name, target) in [
+            ("-", Target::Stdout),
+            ("/dev/stdout", Target::Stdout),
+            ("/dev/fd/1", Target::Stdout),
+            ("/proc/self/fd/1", Target::Stdout),
+            ("/dev/stderr", Target::Stderr),
+            ("/dev/fd/2", Target::Stderr),
+            ("/dev/null", Target::Direct),
+        ] {
+            assert_eq!(target_of(Path::new(name)), Ok(target), "{name}");
+        }
+        let mine = format!("/proc/{}/fd/2", std::process::id());
+        assert_eq!(target_of(Path::new(&mine)), Ok(Target::Stderr));
+        // a link to standard output is standard output, wherever it is
+        let out = dir.path().join("out.csv");
+        std::os::unix::fs::symlink("/dev/stdout", &out).unwrap();
+        assert_eq!(target_of(&out), Ok(Target::Stdout));
+        // another open descriptor (a link in /proc), here of a regular file: written in
+        // place, appended to, not replaced
+        let file = dir.path().join("f.csv");
+        std::fs::write(&file, b"before\n").unwrap();
+        assert_eq!(target_of(&file), Ok(Target::File));
+        assert_eq!(target_of(&dir.path().join("new.csv")), Ok(Target::File));
+        let held = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&file)
+            .unwrap();
+        let fd = format!("/proc/self/fd/{}", std::os::fd::AsRawFd::as_raw_fd(&held));
+        assert_eq!(target_of(Path::new(&fd)), Ok(Target::Direct));
+        write_atomic(Path::new(&fd), b"after\n").unwrap();
+        drop(held);
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), "before\nafter\n");
+        // nothing there in /dev: no file is made (a mistyped device, /dev/null.csv)
+        for name in ["/dev/null.csv", "/dev/prm-no-such-device"] {
+            let e = target_of(Path::new(name)).unwrap_err();
+            assert!(e.contains("a new file is not made in /dev"), "{e}");
+            let e = check_output("--trajectory", Path::new(name)).unwrap_err();
+            assert!(
+                e.message.starts_with(&format!("--trajectory {name}: ")),
+                "{}",
+                e.message
+            );
+            assert!(write_atomic(Path::new(name), b"x").is_err());
+            assert!(!Path::new(name).exists());
+        }
+        // two names of standard output are one output
+        let e = check_outputs(&[("-o", Some(Path::new("-"))), ("--plot", Some(&out))]).unwrap_err();
         assert!(
-            e.message.contains("/dev/null") && e.message.contains("not a regular file"),
+            e.message.starts_with("-o and --plot both name"),
             "{}",
             e.message
         );
-        assert!(
-            std::fs::metadata("/dev/null")
-                .unwrap()
-                .file_type()
-                .is_char_device()
-        );
-        let e = write_atomic(dir.path(), b"x").unwrap_err();
-        assert!(e.message.contains("not a regular file"), "{}", e.message);
     }
 
     #[test]

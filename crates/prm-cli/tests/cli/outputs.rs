@@ -110,3 +110,90 @@ fn traj_output_names_end_in_csv_or_json_unless_a_format_is_given() {
         assert!(!p.exists(), "{name}");
     }
 }
+
+/// Runs `script` with `sh` in the workspace root, `$PRM` the binary.
+#[cfg(unix)]
+fn sh(script: &str) -> std::process::Output {
+    std::process::Command::new("sh")
+        .arg("-c")
+        .arg(script)
+        .env("PRM", env!("CARGO_BIN_EXE_prm"))
+        .current_dir(crate::common::root())
+        .output()
+        .expect("sh runs")
+}
+
+/// `-o -`, `-o /dev/stdout` and `-o /dev/fd/1` write to standard output where the shell sent
+/// it: a file redirected to keeps what was written before and after (the atomic rename
+/// replaced it); `-o /dev/stderr` writes to standard error, `-o /dev/null` is written (it was
+/// refused), and no new file is made in /dev.
+#[cfg(unix)]
+#[test]
+fn standard_output_and_devices_are_written_in_place() {
+    let dir = tempfile::tempdir().unwrap();
+    let cubic = "\"$PRM\" traj cubic --q0 0 --qf 1 --tf 1 --samples 3";
+    let alone = prm(&[
+        "traj",
+        "cubic",
+        "--q0",
+        "0",
+        "--qf",
+        "1",
+        "--tf",
+        "1",
+        "--samples",
+        "3",
+    ]);
+    let csv = String::from_utf8(alone.stdout).unwrap();
+    assert!(csv.starts_with("t,q,qd,qdd\n"), "{csv}");
+    for name in ["-", "/dev/stdout", "/dev/fd/1", "/proc/self/fd/1"] {
+        let f = dir.path().join("log.txt");
+        let o = sh(&format!(
+            "{{ echo before; {cubic} -o {name}; echo after; }} > '{}'",
+            f.display()
+        ));
+        assert_eq!(o.status.code(), Some(0), "{name}: {}", stderr(&o));
+        assert_eq!(
+            std::fs::read_to_string(&f).unwrap(),
+            format!("before\n{csv}after\n"),
+            "{name}"
+        );
+        // (the summary still goes to stderr)
+        assert!(stderr(&o).contains("cubic"), "{name}: {}", stderr(&o));
+    }
+    // appended to with >>, as the shell does
+    let f = dir.path().join("append.txt");
+    std::fs::write(&f, "old\n").unwrap();
+    let o = sh(&format!("{cubic} -o /dev/stdout >> '{}'", f.display()));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&f).unwrap(), format!("old\n{csv}"));
+    // JSON to standard output keeps its summary inside, as without -o
+    let o = sh(&format!("{cubic} -o - --format json"));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["summary"].is_string());
+    assert!(!stderr(&o).contains("cubic"), "{}", stderr(&o));
+    // standard error, /dev/null
+    let o = sh(&format!("{cubic} -o /dev/stderr 2>&1 >/dev/null"));
+    assert_eq!(o.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&o.stdout).starts_with(&csv));
+    let o = sh(&format!("{cubic} -o /dev/null"));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(o.stdout.is_empty());
+    // a new file in /dev is refused before the work
+    for name in ["/dev/prm-no-such-file.csv", "/dev/null.csv"] {
+        let o = prm(&["plan", "scenes/maze.toml", "--trajectory", name]);
+        assert_eq!(o.status.code(), Some(2), "{name}");
+        assert!(
+            stderr(&o).contains(&format!(
+                "--trajectory {name}: nothing is there, and a new file is not made in /dev"
+            )),
+            "{}",
+            stderr(&o)
+        );
+        assert!(!std::path::Path::new(name).exists(), "{name}");
+    }
+    let o = sh(&format!("{cubic} --plot /dev/null.svg"));
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!std::path::Path::new("/dev/null.svg").exists());
+}

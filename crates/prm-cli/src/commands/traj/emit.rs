@@ -33,7 +33,8 @@ pub struct OutputArgs {
     /// Output format [default: from the output file's extension (.json), else csv].
     #[arg(long, value_enum)]
     pub format: Option<Format>,
-    /// Output file (default: stdout), written atomically.
+    /// Output file (default: stdout, as with `-`), written atomically; it must end in .csv or
+    /// .json unless --format is given (a device or pipe, such as /dev/null, is written in place).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Also plot position, velocity and acceleration against time (.svg or .png).
@@ -190,7 +191,8 @@ pub fn emit_with(
 /// The format to write: `--format`, else the output file's extension (`.json`), else CSV; a
 /// `--format` that contradicts a `.csv` or `.json` extension is an error. A file `-o` names
 /// must end in `.csv` or `.json` unless `--format` is given, and never in `.toml` or
-/// `.roadmap` (the names of scenes and roadmaps, which a trajectory must not take).
+/// `.roadmap` (the names of scenes and roadmaps, which a trajectory must not take); `-`
+/// (standard output) and a device or pipe need neither.
 fn format_of(out: &OutputArgs) -> CliResult<Format> {
     let extension = out.output.as_ref().map(|p| {
         p.extension()
@@ -203,7 +205,16 @@ fn format_of(out: &OutputArgs) -> CliResult<Format> {
         Some("csv") => Some(Format::Csv),
         _ => None,
     };
-    if let (Some(p), Some(ext)) = (&out.output, extension.as_deref())
+    // (`-`, a terminal, /dev/null, a pipe: no name to keep, CSV unless --format says)
+    let named_file = out.output.as_deref().is_some_and(|p| {
+        !matches!(
+            crate::output::target_of(p),
+            Ok(crate::output::Target::Stdout
+                | crate::output::Target::Stderr
+                | crate::output::Target::Direct)
+        )
+    });
+    if let (Some(p), Some(ext), true) = (&out.output, extension.as_deref(), named_file)
         && by_extension.is_none()
     {
         if matches!(ext, "toml" | "roadmap") {
@@ -274,11 +285,16 @@ pub fn emit_marked(
             json_with(traj.duration(), traj.dof(), &rows, &extra)
         }
     };
+    // `-o -` (or /dev/stdout) is standard output, as without -o
+    let to_stdout = out
+        .output
+        .as_deref()
+        .is_none_or(|p| crate::output::target_of(p) == Ok(crate::output::Target::Stdout));
     match &out.output {
-        Some(path) => write_atomic(path, text.as_bytes())?,
-        None => crate::output::write_stdout(text.as_bytes()),
+        Some(path) if !to_stdout => write_atomic(path, text.as_bytes())?,
+        _ => crate::output::write_stdout(text.as_bytes()),
     }
-    if !(format == Format::Json && out.output.is_none()) {
+    if !(format == Format::Json && to_stdout) {
         errln!("{summary}");
     }
     Ok(())
