@@ -334,6 +334,36 @@ fn default_output(scene: &Path) -> CliResult<PathBuf> {
     Ok(PathBuf::from(stem).with_extension("roadmap"))
 }
 
+/// The warning of a build (or `--extend`, `extended`) that a limit stopped before it made any
+/// edge for its `nodes` new nodes (`edges` new usable edges): the file is written, but the
+/// nodes are not connected, which the summary's counts alone do not make plain. `None`
+/// otherwise.
+fn unconnected_warning(
+    file: &Path,
+    stopped: Option<StopReason>,
+    nodes: usize,
+    edges: usize,
+    extended: bool,
+) -> Option<String> {
+    let stopped = stopped?;
+    // (one node of a new roadmap has nothing to connect to)
+    if edges > 0 || nodes < if extended { 1 } else { 2 } {
+        return None;
+    }
+    let f = file.display();
+    Some(format!(
+        "warning: {f}: the build stopped ({stopped}) before it made any edge: its {} {} not connected{}, so {} no query; the file is written all the same: build again with a larger --timeout (or none), or grow it with prm build --extend {f}, whose new nodes connect to these",
+        crate::output::count(nodes as f64, if extended { "new node" } else { "node" }),
+        if nodes == 1 { "is" } else { "are" },
+        if extended { " to the roadmap" } else { "" },
+        if nodes == 1 {
+            "it answers"
+        } else {
+            "they answer"
+        },
+    ))
+}
+
 /// Prints what `prm build` made: the roadmap, the times of building and enhancing it, the
 /// file's size and the time to write it (with the landmark table it stores, computed then),
 /// the sizes before growing (`--extend`), the query index (`--index`) and why
@@ -351,6 +381,17 @@ fn report(
     stopped: Option<StopReason>,
 ) {
     let c = r.edge_state_counts();
+    let (nodes_before, edges_before) = before.unwrap_or((0, 0));
+    let warning = unconnected_warning(
+        output,
+        stopped,
+        r.node_count().saturating_sub(nodes_before),
+        ((c.valid + c.unchecked) as usize).saturating_sub(edges_before),
+        before.is_some(),
+    );
+    if let Some(w) = &warning {
+        errln!("prm: {w}");
+    }
     if json {
         let mut v = json!({
             "file": output.display().to_string(),
@@ -364,6 +405,8 @@ fn report(
             "timings_ms": { "build": ms(build), "enhance": ms(enhance), "save": ms(saved) },
             "file_bytes": size,
             "stopped": stopped.map(|s| s.to_string()),
+            // a limit stopped it before it made any edge (the warning on stderr)
+            "stopped_before_connecting": warning.is_some(),
         });
         if let Some((n, m)) = before {
             v["nodes_before"] = json!(n);
@@ -417,6 +460,41 @@ fn report(
 
 #[cfg(test)]
 mod tests {
+    use super::unconnected_warning;
+    use prm_core::StopReason;
+    use std::path::Path;
+
+    /// A build stopped before any edge warns, naming the file, the reason and how to go on;
+    /// one that made edges, or was not stopped, does not.
+    #[test]
+    fn a_build_stopped_before_any_edge_warns() {
+        let f = Path::new("to.roadmap");
+        let w = unconnected_warning(f, Some(StopReason::Timeout), 1000, 0, false).unwrap();
+        assert!(
+            w.starts_with("warning: to.roadmap: the build stopped (the time limit was reached) before it made any edge: its 1000 nodes are not connected, so they answer no query"),
+            "{w}"
+        );
+        assert!(w.contains("a larger --timeout") && w.contains("prm build --extend to.roadmap"));
+        let w = unconnected_warning(f, Some(StopReason::Timeout), 1, 0, true).unwrap();
+        assert!(
+            w.contains("its 1 new node is not connected to the roadmap, so it answers no query"),
+            "{w}"
+        );
+        assert_eq!(
+            unconnected_warning(f, Some(StopReason::Timeout), 1000, 5, false),
+            None
+        );
+        assert_eq!(unconnected_warning(f, None, 1000, 0, false), None);
+        assert_eq!(
+            unconnected_warning(f, Some(StopReason::Timeout), 1, 0, false),
+            None
+        );
+        assert_eq!(
+            unconnected_warning(f, Some(StopReason::Timeout), 0, 0, true),
+            None
+        );
+    }
+
     use prm_core::{
         EnhanceOptions, QueryOptions, Roadmap, RoadmapOptions, Termination, no_progress,
     };

@@ -321,6 +321,9 @@ fn build_says_when_its_budget_stopped_it() {
     let v = json_of(&stdout(&out));
     assert_eq!(v["samples_drawn"], 500);
     assert_eq!(v["stopped"], "the sample budget was used up");
+    // (the nodes drawn are connected: no warning that the build stopped before any edge)
+    assert_eq!(v["stopped_before_connecting"], false);
+    assert!(!stderr(&out).contains("warning"), "{}", stderr(&out));
     let (_, out) = build_output(&dir, "scenes/maze.toml", "n.roadmap", &["--samples", "300"]);
     assert!(!stdout(&out).contains("Stopped early"), "{}", stdout(&out));
     // the scene's [planner] max_samples is the default of the flag
