@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use clap::builder::TypedValueParser;
 
 /// Planner flags shared by `prm plan`, `prm build` and `prm bench`. Every flag is optional:
 /// unset flags fall back to the scene file's `[planner]` table, then to the library defaults.
@@ -12,12 +13,12 @@ pub struct PlannerFlags {
     /// Number of collision-free samples in the initial roadmap (with build --extend: this
     /// many more; bench: each run's roadmap, which does not grow further to find a path as
     /// plan's does) [default: the scene's samples, else 1000; build --extend: the roadmap's].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = whole::<usize>(1))]
     pub samples: Option<usize>,
 
     /// Connect each node to its K nearest neighbours [default: the scene's k, else 10; build
     /// --extend: the roadmap's].
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", value_parser = whole::<usize>(1))]
     pub k: Option<usize>,
 
     /// Use PRM*: k grows as (e + e/d) ln n instead of a fixed K.
@@ -26,7 +27,7 @@ pub struct PlannerFlags {
 
     /// Seed of every random choice; the same seed gives the same roadmap and path [default:
     /// the scene's seed, else 0; build --extend: the roadmap's].
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = whole::<u64>(0))]
     pub seed: Option<u64>,
 
     /// Distance function: euclidean, max, workspace-euclidean or workspace-max [default: the
@@ -55,7 +56,7 @@ pub struct PlannerFlags {
     /// this many more; bench: each run's build and enhancement stop drawing there, even
     /// short of --samples nodes) [default: the scene's max_samples, else for plan and bench 20 x
     /// samples, for build none; build --extend: none].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = whole::<u64>(1))]
     pub max_samples: Option<u64>,
 
     /// Stop growing the roadmap after this many seconds (inf: no limit) [default: the scene's
@@ -70,7 +71,7 @@ pub struct PlannerFlags {
 
     /// Worker threads [default: all cores; at most 64, or 4 per core on bigger machines]. The result does not depend on it (unless a time
     /// limit is reached: how much is built before it does).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = whole::<usize>(1))]
     pub threads: Option<usize>,
 }
 
@@ -108,7 +109,7 @@ pub struct TimingFlags {
     pub blend: Option<f64>,
 
     /// Rows in the trajectory file, evenly spaced over the duration [default: 101].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = whole::<usize>(2))]
     pub traj_samples: Option<usize>,
 
     /// Plot position, velocity and acceleration of the timed path (.svg or .png).
@@ -134,6 +135,103 @@ pub struct PictureFlags {
     /// Plane a 3-D scene is drawn in: xy (top view), xz or yz [default: xy].
     #[arg(long, value_name = "P")]
     pub projection: Option<String>,
+}
+
+/// The value parser of a flag that takes a whole number of at least `min` (a count, a seed):
+/// what clap would refuse as "invalid digit found in string" (a negative number, a
+/// fraction, a word) is refused in one sentence naming the flag and its range, e.g.
+/// `--samples is -1, but it must be a whole number of at least 1`. Values from 0 up are
+/// parsed as `T` (those below `min` are left to the command's own check, which can name where
+/// a value came from); one too large for `T` is refused with `T`'s largest value.
+pub fn whole<T>(min: u64) -> WholeNumber<T> {
+    WholeNumber {
+        min,
+        kind: std::marker::PhantomData,
+    }
+}
+
+/// A whole-number flag's value parser, made by [`whole`].
+#[derive(Debug)]
+pub struct WholeNumber<T> {
+    /// The flag's least value, for the message.
+    min: u64,
+    kind: std::marker::PhantomData<fn() -> T>,
+}
+
+impl<T> Clone for WholeNumber<T> {
+    fn clone(&self) -> Self {
+        whole(self.min)
+    }
+}
+
+/// The range a whole-number flag takes, in words: `of at least 1`, or `from 0 to MAX`.
+fn whole_range(min: u64, max: u64) -> String {
+    if min == 0 {
+        format!("from 0 to {max}")
+    } else {
+        format!("of at least {min}")
+    }
+}
+
+/// The sentence refusing `text` as the value of `flag`, a whole number from `min` to `max`.
+fn whole_error(flag: &str, text: &str, min: u64, max: u64) -> String {
+    let digits = text.strip_prefix('+').unwrap_or(text);
+    if !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()) {
+        // a whole number above the type's largest (a negative one has its sign)
+        return format!("{flag} is {text}, but it must be at most {max}");
+    }
+    // a number is shown as typed, anything else in quotes (as the other flags' messages do)
+    let shown = if text.parse::<f64>().is_ok() {
+        text.to_string()
+    } else {
+        format!("'{text}'")
+    };
+    format!(
+        "{flag} is {shown}, but it must be a whole number {}",
+        whole_range(min, max)
+    )
+}
+
+/// The types of whole-number flags, with their largest value.
+pub trait WholeType: TryFrom<u64> + Clone + Send + Sync + 'static {
+    /// The largest value, as a `u64`.
+    const MAX: u64;
+}
+
+impl WholeType for u64 {
+    const MAX: u64 = u64::MAX;
+}
+
+impl WholeType for usize {
+    // (usize is at most 64 bits wide on every platform Rust supports)
+    const MAX: u64 = usize::MAX as u64;
+}
+
+impl<T: WholeType> TypedValueParser for WholeNumber<T> {
+    type Value = T;
+
+    fn parse_ref(
+        &self,
+        _cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<T, clap::Error> {
+        let flag = arg
+            .and_then(|a| a.get_long())
+            .map_or_else(|| "the value".to_string(), |l| format!("--{l}"));
+        let text = value.to_string_lossy();
+        let text = text.trim();
+        let max = T::MAX;
+        text.parse::<u64>()
+            .ok()
+            .and_then(|v| T::try_from(v).ok())
+            .ok_or_else(|| {
+                clap::Error::raw(
+                    clap::error::ErrorKind::ValueValidation,
+                    whole_error(&flag, text, self.min, max),
+                )
+            })
+    }
 }
 
 /// The lines of a CSV file whose lines end in `\n`, `\r\n` or a lone `\r` (as old Mac
@@ -211,6 +309,31 @@ pub fn parse_numbers(what: &str, text: &str) -> Result<Vec<f64>, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn whole_numbers_name_the_flag_and_its_range() {
+        let max = u64::MAX;
+        assert_eq!(
+            whole_error("--samples", "-1", 1, max),
+            "--samples is -1, but it must be a whole number of at least 1"
+        );
+        assert_eq!(
+            whole_error("--seed", "-1", 0, max),
+            format!("--seed is -1, but it must be a whole number from 0 to {max}")
+        );
+        assert_eq!(
+            whole_error("--k", "two", 1, max),
+            "--k is 'two', but it must be a whole number of at least 1"
+        );
+        assert_eq!(
+            whole_error("--k", "1e3", 1, max),
+            "--k is 1e3, but it must be a whole number of at least 1"
+        );
+        assert_eq!(
+            whole_error("--seed", "99999999999999999999", 0, max),
+            format!("--seed is 99999999999999999999, but it must be at most {max}")
+        );
+    }
 
     #[test]
     fn parses_lists() {

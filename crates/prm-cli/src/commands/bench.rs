@@ -58,7 +58,7 @@ pub struct BenchArgs {
     pub query: QueryFlags,
 
     /// Number of seeded runs (seeds seed .. seed + R - 1).
-    #[arg(long, value_name = "R", default_value_t = 5)]
+    #[arg(long, value_name = "R", default_value_t = 5, value_parser = crate::args::whole::<usize>(1))]
     pub repeat: usize,
 
     /// Skip path smoothing.

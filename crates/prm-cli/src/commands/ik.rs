@@ -45,7 +45,7 @@ pub struct IkArgs {
     #[arg(long, value_name = "X,Y[,THETA]", allow_hyphen_values = true)]
     pose: String,
     /// Seed of the numeric solver's restarts (arms without a closed form).
-    #[arg(long, value_name = "S", default_value_t = 0)]
+    #[arg(long, value_name = "S", default_value_t = 0, value_parser = crate::args::whole::<u64>(0))]
     seed: u64,
     /// Keep only the solution nearest this configuration (one angle per joint, comma-separated).
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]

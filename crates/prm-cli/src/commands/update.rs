@@ -29,7 +29,7 @@ pub struct UpdateArgs {
     pub json: bool,
 
     /// Worker threads [default: all cores; at most 64, or 4 per core on bigger machines].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = crate::args::whole::<usize>(1))]
     pub threads: Option<usize>,
 }
 

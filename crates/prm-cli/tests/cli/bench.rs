@@ -293,9 +293,16 @@ fn repeat_and_threads_are_bounded_and_negative_values_are_one_sentence() {
         ),
         (
             vec!["--threads", "-1"],
-            "invalid value '-1' for '--threads <N>'",
+            "--threads is -1, but it must be a whole number of at least 1",
         ),
-        (vec!["--k", "-1"], "invalid value '-1' for '--k <K>'"),
+        (
+            vec!["--k", "-1"],
+            "--k is -1, but it must be a whole number of at least 1",
+        ),
+        (
+            vec!["--repeat", "2.5"],
+            "--repeat is 2.5, but it must be a whole number of at least 1",
+        ),
         (vec!["--bogus"], "unexpected argument '--bogus' found"),
     ] {
         let mut all = vec!["bench", "scenes/narrow-passage.toml"];

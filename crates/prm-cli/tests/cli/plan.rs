@@ -143,6 +143,89 @@ fn no_path_exits_1_with_a_reason() {
     assert!(stderr(&out).contains("no path"), "{}", stderr(&out));
 }
 
+/// A count or a seed that is not a whole number in its range (negative, a fraction, a word)
+/// is refused naming the flag and the range, not with clap's "invalid digit found in string".
+#[test]
+fn whole_number_flags_say_their_range() {
+    for (flag, value, says) in [
+        (
+            "--samples",
+            "-1",
+            "--samples is -1, but it must be a whole number of at least 1",
+        ),
+        (
+            "--k",
+            "-3",
+            "--k is -3, but it must be a whole number of at least 1",
+        ),
+        (
+            "--seed",
+            "-1",
+            "--seed is -1, but it must be a whole number from 0 to 18446744073709551615",
+        ),
+        (
+            "--max-samples",
+            "1.5",
+            "--max-samples is 1.5, but it must be a whole number of at least 1",
+        ),
+        (
+            "--threads",
+            "many",
+            "--threads is 'many', but it must be a whole number of at least 1",
+        ),
+    ] {
+        let out = prm(&["plan", "scenes/narrow-passage.toml", flag, value]);
+        assert_eq!(out.status.code(), Some(2), "{flag} {value}");
+        let e = stderr(&out);
+        assert!(
+            e.starts_with(&format!("prm: {says}")),
+            "{flag} {value}: {e}"
+        );
+        assert!(!e.contains("invalid digit"), "{e}");
+        assert_eq!(e.lines().count(), 1, "{e}");
+    }
+    // 0, a whole number below the range, keeps the command's own sentence
+    let out = prm(&["plan", "scenes/narrow-passage.toml", "--k", "0"]);
+    assert_eq!(stderr(&out), "prm: --k is 0, but it must be at least 1\n");
+    // and the other commands' counts and seeds too
+    for (args, says) in [
+        (
+            &[
+                "traj",
+                "cubic",
+                "--q0",
+                "0",
+                "--qf",
+                "1",
+                "--tf",
+                "1",
+                "--samples",
+                "-5",
+            ][..],
+            "--samples is -5, but it must be a whole number of at least 2",
+        ),
+        (
+            &["ik", "scenes/arm2.toml", "--pose", "1,1", "--seed", "-1"][..],
+            "--seed is -1, but it must be a whole number from 0",
+        ),
+        (
+            &[
+                "plan",
+                "scenes/narrow-passage.toml",
+                "--trajectory",
+                "t.csv",
+                "--traj-samples",
+                "-1",
+            ][..],
+            "--traj-samples is -1, but it must be a whole number of at least 2",
+        ),
+    ] {
+        let out = prm(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&out).contains(says), "{args:?}: {}", stderr(&out));
+    }
+}
+
 #[test]
 fn bad_input_exits_2_with_one_sentence() {
     let cases: &[(&[&str], &str)] = &[

@@ -25,7 +25,7 @@ pub enum Format {
 pub struct OutputArgs {
     /// Number of rows, evenly spaced from t0 to tf (both included); a motion of zero
     /// duration (no move, a one-point path) is one row.
-    #[arg(long, default_value_t = 101, conflicts_with = "dt")]
+    #[arg(long, default_value_t = 101, conflicts_with = "dt", value_parser = crate::args::whole::<usize>(2))]
     pub samples: usize,
     /// Time step between rows instead of --samples (the last row is at tf).
     #[arg(long, allow_hyphen_values = true)]

@@ -266,7 +266,7 @@ struct PathArgs {
     #[arg(long, requires = "scene")]
     check: bool,
     /// Seed of the numeric inverse kinematics restarts (arms without a closed form) [default: 0].
-    #[arg(long, value_name = "S", requires = "poses")]
+    #[arg(long, value_name = "S", requires = "poses", value_parser = crate::args::whole::<u64>(0))]
     seed: Option<u64>,
     /// Configuration-space step for --check and --guard-clearance sampling [default: the
     /// scene's resolution].
