@@ -25,6 +25,8 @@
 //! - [`Obstacle`] / [`Shape`]: the obstacles as given in the file, for drawing.
 //! - [`dense::DenseMotionChecker`]: an independent, slow test oracle.
 //! - [`format`](mod@format): the file schema.
+//! - [`input`]: reading input files as text with the scene loader's checks (a folder, not a
+//!   regular file, not UTF-8), for other input files too.
 //!
 //! # Loading a scene and planning context
 //! ```
@@ -53,6 +55,7 @@ pub mod dense;
 pub mod error;
 pub mod format;
 mod geometry;
+pub mod input;
 pub mod obstacle;
 mod planar;
 pub mod robot;

@@ -202,19 +202,12 @@ impl Scene {
     /// or describes an invalid scene; the error names the path.
     pub fn from_path(path: &Path) -> Result<Self, LoadSceneError> {
         let origin = path.display().to_string();
-        if path.is_dir() {
-            return Err(LoadSceneError::Read {
-                origin,
-                source: std::io::Error::other("it is a folder, not a scene file"),
-            });
-        }
-        // (a pipe or a device would block or never end)
-        if path.exists() && !path.is_file() {
-            return Err(LoadSceneError::Read {
-                origin,
-                source: std::io::Error::other("it is not a regular file"),
-            });
-        }
+        let read_error = |source: std::io::Error| LoadSceneError::Read {
+            origin: origin.clone(),
+            source,
+        };
+        // (a folder or a pipe is refused before its extension is judged)
+        crate::input::check_input_file(path, "a scene file").map_err(read_error)?;
         let extension = path
             .extension()
             .map(|e| e.to_string_lossy().into_owned())
@@ -222,24 +215,14 @@ impl Scene {
         let json = match extension.to_ascii_lowercase().as_str() {
             "toml" => false,
             "json" => true,
-            _ => return Err(LoadSceneError::Extension { origin, extension }),
-        };
-        let bytes = std::fs::read(path).map_err(|source| LoadSceneError::Read {
-            origin: origin.clone(),
-            source,
-        })?;
-        let text = String::from_utf8(bytes).map_err(|e| {
-            // where the text stops being UTF-8, as a line and column
-            let good = e.utf8_error().valid_up_to();
-            let before = String::from_utf8_lossy(&e.as_bytes()[..good]);
-            let (line, column) = crate::format::line_column(&before, before.len());
-            LoadSceneError::Read {
-                origin: origin.clone(),
-                source: std::io::Error::other(format!(
-                    "it is not UTF-8 text (line {line}, column {column} holds a byte that is not)"
-                )),
+            _ => {
+                return Err(LoadSceneError::Extension {
+                    origin: origin.clone(),
+                    extension,
+                });
             }
-        })?;
+        };
+        let text = crate::input::read_text_file(path, "a scene file").map_err(read_error)?;
         if json {
             Self::from_json_str(&text, &origin)
         } else {

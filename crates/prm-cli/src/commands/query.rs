@@ -645,7 +645,7 @@ type QueryLine = (usize, Vec<f64>, Vec<f64>);
 /// `(line number, start, goal)`. Errors name the line and column.
 fn read_queries(path: &Path, scene: &Scene) -> CliResult<Vec<QueryLine>> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path)
+    let text = prm_scene::input::read_text_file(path, "a queries file")
         .map_err(|e| CliError::input(format!("cannot read the queries file {origin}: {e}")))?;
     parse_queries(&text, &origin, scene)
 }

@@ -39,7 +39,7 @@ pub struct RenderArgs {
 
 /// Reads the "path" array of a `prm plan --json` result.
 pub fn read_path_json(file: &std::path::Path, dof: usize) -> CliResult<Option<Path>> {
-    let text = std::fs::read_to_string(file)
+    let text = prm_scene::input::read_text_file(file, "a path file (JSON)")
         .map_err(|e| CliError::input(format!("cannot read {}: {e}", file.display())))?;
     let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
         CliError::input(format!(

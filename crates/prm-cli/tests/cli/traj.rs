@@ -2476,3 +2476,86 @@ fn a_thin_obstacle_a_refused_segment_crosses_is_named() {
         "segment 1 (waypoint 1 to waypoint 2) collides with obstacle 1 (polygon)",
     );
 }
+
+/// Every text input (waypoints, poses, queries, a path to draw) is refused as the scene
+/// loader refuses a scene: a folder is "a folder", a binary file "not UTF-8 text" with where
+/// (not "Is a directory (os error 21)" or "stream did not contain valid UTF-8").
+#[test]
+fn text_inputs_share_the_scene_loaders_checks() {
+    let dir = tempfile::tempdir().unwrap();
+    let bin = dir.path().join("arm.roadmap");
+    let b = bin.to_str().unwrap();
+    let made = prm(&["build", "scenes/arm2.toml", "--samples", "50", "-o", b]);
+    assert_eq!(made.status.code(), Some(0), "{}", stderr(&made));
+    let not_text = "it is not UTF-8 text (line 1, column 1 holds a byte that is not)";
+    let svg = dir.path().join("x.svg");
+    let svg = svg.to_str().unwrap();
+    for (args, says) in [
+        (
+            vec![
+                "traj",
+                "path",
+                "--waypoints",
+                b,
+                "--vmax",
+                "1",
+                "--amax",
+                "1",
+            ],
+            format!("prm: cannot read {b}: {not_text}"),
+        ),
+        (
+            vec![
+                "traj",
+                "path",
+                "--waypoints",
+                "scenes/",
+                "--vmax",
+                "1",
+                "--amax",
+                "1",
+            ],
+            "prm: cannot read scenes/: it is a folder, not a waypoints file".to_string(),
+        ),
+        (
+            vec![
+                "traj",
+                "path",
+                "--scene",
+                "scenes/arm2.toml",
+                "--poses",
+                b,
+                "--vmax",
+                "1",
+                "--amax",
+                "1",
+            ],
+            format!("prm: cannot read {b}: {not_text}"),
+        ),
+        (
+            vec!["query", b, "--queries", b],
+            format!("prm: cannot read the queries file {b}: {not_text}"),
+        ),
+        (
+            vec!["query", b, "--queries", "scenes"],
+            "prm: cannot read the queries file scenes: it is a folder, not a queries file"
+                .to_string(),
+        ),
+        (
+            vec!["render", "scenes/arm2.toml", "--path", b, "-o", svg],
+            format!("prm: cannot read {b}: {not_text}"),
+        ),
+        (
+            vec!["render", "scenes/arm2.toml", "--path", "scenes", "-o", svg],
+            "prm: cannot read scenes: it is a folder, not a path file (JSON)".to_string(),
+        ),
+        (
+            vec!["plan", "scenes/"],
+            "prm: cannot read scenes/: it is a folder, not a scene file".to_string(),
+        ),
+    ] {
+        let o = prm(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert_eq!(stderr(&o), format!("{says}\n"), "{args:?}");
+    }
+}

@@ -113,7 +113,7 @@ fn parse_waypoints(text: &str, name: &str) -> CliResult<Vec<Vec<f64>>> {
 /// `what` names the rows in the message for a file without any (`waypoints`, `poses`). The
 /// file is an input of the command: no output may replace it.
 pub fn rows_csv(path: &Path, what: &str) -> CliResult<Vec<(usize, Vec<f64>)>> {
-    let text = std::fs::read_to_string(path)
+    let text = prm_scene::input::read_text_file(path, &format!("a {what} file"))
         .map_err(|e| CliError::input(format!("cannot read {}: {e}", path.display())))?;
     crate::output::note_input(path, format!("the {what} file"));
     // (a byte-order mark, which some editors write, is not part of the first cell)
