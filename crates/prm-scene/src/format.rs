@@ -173,16 +173,30 @@ pub(crate) fn classify(origin: &str, line: usize, column: usize, message: &str) 
             key,
         };
     }
-    let mut message = message.to_string();
-    if let Some(first) = message.get(..1) {
-        let lower = first.to_lowercase();
-        message.replace_range(..1, &lower);
-    }
     LoadSceneError::Syntax {
         origin,
         line,
         column,
-        message,
+        message: lowercase_start(message),
+    }
+}
+
+/// `message` with its first word in lower case, as prm's sentences start (`Expected value`
+/// becomes `expected value`), unless that word is an acronym or a name written in capitals,
+/// which keeps its case (`EOF while parsing` stays so, not `eOF`; `TOML`, `JSON`, `I/O`).
+pub(crate) fn lowercase_start(message: &str) -> String {
+    let word = message
+        .split(|c: char| c.is_whitespace())
+        .next()
+        .unwrap_or("");
+    // (a capital after the first letter: an acronym, or a name such as `McLaren`)
+    let capitals_inside = word.chars().skip(1).any(char::is_uppercase);
+    let mut chars = message.chars();
+    match chars.next() {
+        Some(first) if first.is_uppercase() && !capitals_inside => {
+            first.to_lowercase().chain(chars).collect()
+        }
+        _ => message.to_string(),
     }
 }
 
@@ -626,6 +640,27 @@ mod tests {
         assert_eq!(line_column(text, 9), (2, 3)); // after the two-byte é
         assert_eq!(line_column(text, 8), (2, 2)); // inside é: moved back to its start
         assert_eq!(line_column(text, 1000), (3, 1));
+    }
+
+    #[test]
+    fn sentences_start_in_lower_case_but_acronyms_keep_theirs() {
+        assert_eq!(lowercase_start("Expected value"), "expected value");
+        assert_eq!(
+            lowercase_start("EOF while parsing an object"),
+            "EOF while parsing an object"
+        );
+        assert_eq!(lowercase_start("TOML parse error"), "TOML parse error");
+        assert_eq!(lowercase_start("I/O error"), "I/O error");
+        assert_eq!(lowercase_start("A value"), "a value");
+        assert_eq!(lowercase_start("invalid type"), "invalid type");
+        assert_eq!(lowercase_start("Écrit"), "écrit");
+        assert_eq!(lowercase_start(""), "");
+        // a truncated JSON scene: serde_json's "EOF while parsing an object" as it is
+        let e = parse_json(r#"{"robot": {"kind": "point""#, "j.json").unwrap_err();
+        assert!(
+            e.to_string().contains(": EOF while parsing an object"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -830,4 +830,20 @@ fn a_free_straight_line_is_planned_without_a_roadmap() {
     assert_eq!(v["roadmap"]["nodes"], 0);
     assert_eq!(v["samples_drawn"], 0);
     assert_eq!(path_of(&v), vec![vec![1.0, 1.0], vec![9.0, 9.0]]);
+/// A truncated JSON scene is refused with serde_json's words, its acronym kept: "EOF while
+/// parsing an object", not "eOF while parsing an object".
+#[test]
+fn truncated_json_scene_keeps_eof_in_capitals() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("j2.json");
+    std::fs::write(
+        &scene,
+        r#"{"robot": {"kind": "point", "bounds": [[0, 1], [0, 1]]}, "obstacles": [{"shape""#,
+    )
+    .unwrap();
+    let out = prm(&["plan", scene.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let e = stderr(&out);
+    assert!(e.ends_with(": EOF while parsing an object\n"), "{e}");
+    assert!(e.starts_with("prm: ") && e.contains("j2.json:1:"), "{e}");
 }
