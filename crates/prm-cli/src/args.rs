@@ -278,6 +278,32 @@ pub fn has_number(cells: &[&str]) -> bool {
     cells.iter().any(|c| c.parse::<f64>().is_ok())
 }
 
+/// `1st`, `2nd`, `3rd`, `4th`, … `11th`, `12th`, `13th`, `21st`, …
+pub fn ordinal(n: usize) -> String {
+    let suffix = match (n % 10, n % 100) {
+        (_, 11..=13) => "th",
+        (1, _) => "st",
+        (2, _) => "nd",
+        (3, _) => "rd",
+        _ => "th",
+    };
+    format!("{n}{suffix}")
+}
+
+/// The sentence for an empty cell of a comma list given to `what`, at `index` (from 0): the
+/// values before it are numbers (`--start has an empty value after its 2nd number`, for
+/// `1,1,`).
+pub fn empty_value(what: &str, index: usize) -> String {
+    if index == 0 {
+        format!("{what} has an empty value before its first number")
+    } else {
+        format!(
+            "{what} has an empty value after its {} number",
+            ordinal(index)
+        )
+    }
+}
+
 /// Parses a comma-separated list of finite numbers, naming `what` in the error.
 pub fn parse_numbers(what: &str, text: &str) -> Result<Vec<f64>, String> {
     let text = text.trim();
@@ -291,6 +317,10 @@ pub fn parse_numbers(what: &str, text: &str) -> Result<Vec<f64>, String> {
         .enumerate()
         .map(|(i, cell)| {
             let cell = cell.trim();
+            if cell.is_empty() {
+                // (`1,1,`: a trailing comma, or two in a row, not a value that is '')
+                return Err(empty_value(what, i));
+            }
             // "value 1" only where there is a list to count in
             let which = if single {
                 what.to_string()
@@ -360,6 +390,30 @@ mod tests {
         assert_eq!(
             parse_numbers("--vmax", "x").unwrap_err(),
             "--vmax is 'x', which is not a number"
+        );
+        // an empty value (a trailing comma, two in a row) is said as such
+        assert_eq!(
+            parse_numbers("--start", "1,1,").unwrap_err(),
+            "--start has an empty value after its 2nd number"
+        );
+        assert_eq!(
+            parse_numbers("--start", "1,,2").unwrap_err(),
+            "--start has an empty value after its 1st number"
+        );
+        assert_eq!(
+            parse_numbers("--goal", ",1").unwrap_err(),
+            "--goal has an empty value before its first number"
+        );
+        let th: Vec<String> = [1, 2, 3, 4, 11, 12, 13, 21, 22, 101, 111]
+            .into_iter()
+            .map(ordinal)
+            .collect();
+        assert_eq!(
+            th,
+            [
+                "1st", "2nd", "3rd", "4th", "11th", "12th", "13th", "21st", "22nd", "101st",
+                "111th"
+            ]
         );
     }
 }

@@ -847,3 +847,23 @@ fn truncated_json_scene_keeps_eof_in_capitals() {
     assert!(e.ends_with(": EOF while parsing an object\n"), "{e}");
     assert!(e.starts_with("prm: ") && e.contains("j2.json:1:"), "{e}");
 }
+
+/// A trailing comma in `--start` is an empty value after the last number, not a third value
+/// that is ''.
+#[test]
+fn an_empty_start_value_is_said_as_such() {
+    for (value, says) in [
+        (
+            "1,1,",
+            "prm: --start has an empty value after its 2nd number\n",
+        ),
+        (
+            "1,,1",
+            "prm: --start has an empty value after its 1st number\n",
+        ),
+    ] {
+        let out = prm(&["plan", "scenes/narrow-passage.toml", "--start", value]);
+        assert_eq!(out.status.code(), Some(2));
+        assert_eq!(stderr(&out), says);
+    }
+}
