@@ -2559,3 +2559,28 @@ fn text_inputs_share_the_scene_loaders_checks() {
         assert_eq!(stderr(&o), format!("{says}\n"), "{args:?}");
     }
 }
+
+/// An empty joint of `--q` (`0,30;`) is named with where it is, and an empty value of a list
+/// (`0,`) as such, not as "needs at least one number" or "'' is not a number".
+#[test]
+fn empty_joints_and_values_are_named() {
+    fails(
+        &[
+            "traj", "via", "--q", "0,30;", "--t", "0,1", "--method", "cubic",
+        ],
+        2,
+        "prm: --q has no numbers for joint 2 (after the last ';'): every joint needs its comma list",
+    );
+    fails(
+        &[
+            "traj", "via", "--q", "0,30;0,x", "--t", "0,1", "--method", "cubic",
+        ],
+        2,
+        "prm: --q joint 2: 'x' is not a number",
+    );
+    fails(
+        &["traj", "cubic", "--q0", "0,1,", "--qf", "1", "--tf", "1"],
+        2,
+        "prm: --q0 has an empty value after its 2nd number",
+    );
+}

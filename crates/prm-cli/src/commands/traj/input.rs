@@ -23,7 +23,16 @@ pub fn list(flag: &str, s: &str) -> CliResult<Vec<f64>> {
     if s.trim().is_empty() {
         return Err(CliError::input(format!("{flag} needs at least one number")));
     }
-    s.split(',').map(|c| number(flag, c)).collect()
+    s.split(',')
+        .enumerate()
+        .map(|(i, c)| {
+            if c.trim().is_empty() {
+                // (`0,,1` or `0,1,`: a comma too many, not a value that is '')
+                return Err(CliError::input(crate::args::empty_value(flag, i)));
+            }
+            number(flag, c)
+        })
+        .collect()
 }
 
 /// Parses exactly one number given to `flag`.
@@ -38,9 +47,37 @@ pub fn scalar(flag: &str, s: &str) -> CliResult<f64> {
     Ok(v[0])
 }
 
-/// Parses a `;`-separated group of comma lists (one per joint).
+/// Parses a `;`-separated group of comma lists (one per joint); with several, an error names
+/// the joint (`--q joint 2: ...`), and an empty one where it is (`0,30;`: joint 2, after the
+/// last `;`).
 pub fn groups(flag: &str, s: &str) -> CliResult<Vec<Vec<f64>>> {
-    s.split(';').map(|g| list(flag, g)).collect()
+    let parts: Vec<&str> = s.split(';').collect();
+    if parts.len() == 1 {
+        return Ok(vec![list(flag, s)?]);
+    }
+    let last = parts.len() - 1;
+    parts
+        .iter()
+        .enumerate()
+        .map(|(j, g)| {
+            if g.trim().is_empty() {
+                let place = match j {
+                    0 => "before the first ';'".to_string(),
+                    j if j == last => "after the last ';'".to_string(),
+                    j => format!(
+                        "between the {} and the {} ';'",
+                        crate::args::ordinal(j),
+                        crate::args::ordinal(j + 1)
+                    ),
+                };
+                return Err(CliError::input(format!(
+                    "{flag} has no numbers for joint {} ({place}): every joint needs its comma list",
+                    j + 1
+                )));
+            }
+            list(&format!("{flag} joint {}", j + 1), g)
+        })
+        .collect()
 }
 
 /// `v` broadcast to `n` joints: one value for all, or exactly `n`.
@@ -214,6 +251,35 @@ mod tests {
         );
         assert!(per_joint("--v0", vec![0.0, 1.0], 3, "--q0").is_err());
         assert_eq!(groups("--q", "0,1;2,3").unwrap().len(), 2);
+        // the joint that is empty, or at fault, is named
+        assert_eq!(
+            groups("--q", "0,30;").unwrap_err().message,
+            "--q has no numbers for joint 2 (after the last ';'): every joint needs its comma list"
+        );
+        assert_eq!(
+            groups("--q", ";0,30").unwrap_err().message,
+            "--q has no numbers for joint 1 (before the first ';'): every joint needs its comma list"
+        );
+        assert_eq!(
+            groups("--q", "0;;1;2").unwrap_err().message,
+            "--q has no numbers for joint 2 (between the 1st and the 2nd ';'): every joint needs its comma list"
+        );
+        assert_eq!(
+            groups("--q", "0,1;0,x").unwrap_err().message,
+            "--q joint 2: 'x' is not a number"
+        );
+        assert_eq!(
+            groups("--q", "0,1;0,,2").unwrap_err().message,
+            "--q joint 2 has an empty value after its 1st number"
+        );
+        assert_eq!(
+            list("--q0", "1,2,").unwrap_err().message,
+            "--q0 has an empty value after its 2nd number"
+        );
+        assert_eq!(
+            groups("--q", "").unwrap_err().message,
+            "--q needs at least one number"
+        );
     }
 
     #[test]
