@@ -84,7 +84,8 @@ impl Cubic {
     ///
     /// # Errors
     /// [`TrajectoryError::NonFinite`] for a non-finite argument,
-    /// [`TrajectoryError::InvalidTimeInterval`] unless `tf > t0`.
+    /// [`TrajectoryError::InvalidTimeInterval`] unless `tf > t0`,
+    /// [`TrajectoryError::DurationTooLong`] when the cube of `tf - t0` overflows.
     pub fn new(
         q0: f64,
         v0: f64,
@@ -98,6 +99,7 @@ impl Cubic {
         finite("qf", qf)?;
         finite("vf", vf)?;
         let d = interval(t0, tf)?;
+        crate::error::polynomial_duration(d, 3)?;
         let coefficients = cubic_coefficients(q0, v0, qf, vf, d);
         if coefficients.iter().any(|c| !c.is_finite()) {
             return Err(TrajectoryError::NonFinite {
@@ -145,15 +147,47 @@ mod tests {
     /// Values too far apart in magnitude: an error, not a law that misses its end.
     #[test]
     fn lost_end_conditions_are_errors() {
-        for (v0, tf) in [(0.0, 1e300), (1e300, 1.0)] {
+        // a start velocity of 1e300 for a move of 1: the end is lost in the rounding
+        assert!(matches!(
+            Cubic::new(0.0, 1e300, 1.0, 0.0, 0.0, 1.0),
+            Err(TrajectoryError::Precision { .. })
+        ));
+        // a duration whose cube overflows is said to be too long, not a law that would end
+        // at q = 0 (its coefficients, divided by the cube, would all be 0)
+        for tf in [1e103, 1e300] {
+            let e = Cubic::new(0.0, 0.0, 1.0, 0.0, 0.0, tf).unwrap_err();
+            let TrajectoryError::DurationTooLong {
+                duration,
+                power: 3,
+                max,
+            } = e
+            else {
+                panic!("{e:?}");
+            };
+            assert_eq!(duration, tf);
+            // the longest duration whose cube is finite
+            assert!(max.powi(3).is_finite() && !max.next_up().powi(3).is_finite());
+            assert_eq!(
+                e.to_string(),
+                format!(
+                    "the duration {} s is too long to compute this polynomial: its cube, which the coefficients divide by, overflows above {} s",
+                    crate::error::Num(tf),
+                    crate::error::Num(max)
+                )
+            );
+            assert!(Cubic::rest_to_rest(0.0, 1.0, 0.0, max).is_ok());
+            let q = crate::Quintic::new(
+                crate::Endpoint::rest(0.0),
+                crate::Endpoint::rest(1.0),
+                0.0,
+                tf,
+            );
             assert!(
-                matches!(
-                    Cubic::new(0.0, v0, 1.0, 0.0, 0.0, tf),
-                    Err(TrajectoryError::Precision { .. })
-                ),
-                "v0 {v0}, tf {tf}"
+                matches!(q, Err(TrajectoryError::DurationTooLong { power: 5, .. })),
+                "{q:?}"
             );
         }
+        assert!(Cubic::rest_to_rest(0.0, 1.0, 0.0, 1e102).is_ok());
         assert!(Cubic::new(0.0, 100.0, 1.0, -50.0, 0.0, 1e3).is_ok());
         // fast moves are not values far apart: the end velocity's rounding is judged
         // against the mean velocity (1e7 here), not against 1

@@ -119,6 +119,24 @@ pub enum TrajectoryError {
         /// Final time.
         tf: f64,
     },
+    /// A polynomial's duration too long for `f64`: its coefficients divide by the duration's
+    /// `power`-th power (the cube for a cubic, the fifth power for a quintic), which
+    /// overflows above `max` seconds, so the law would not move (its coefficients would be 0)
+    /// or would not be finite, whatever the positions and velocities are.
+    #[error(
+        "the duration {} s is too long to compute this polynomial: its {}, which the coefficients divide by, overflows above {} s",
+        Num(*.duration),
+        power_name(*.power),
+        Num(*.max)
+    )]
+    DurationTooLong {
+        /// The duration (of the motion, or of one segment between via points).
+        duration: f64,
+        /// The power of the duration the coefficients divide by (3 or 5).
+        power: i32,
+        /// The longest duration whose power is finite.
+        max: f64,
+    },
     /// The LSPB cruise speed is outside `(|qf - q0| / T, 2 |qf - q0| / T]` (textbook eq. 5.73).
     #[error(
         "cruise speed {} is outside the allowed range ({}, {}]",
@@ -502,6 +520,39 @@ pub(crate) fn positive(field: &'static str, value: f64) -> Result<f64, Trajector
         Ok(value)
     } else {
         Err(TrajectoryError::NotPositive { field, value })
+    }
+}
+
+/// `cube` for 3, `fifth power` for 5 (`N-th power` otherwise), for messages.
+fn power_name(power: i32) -> String {
+    match power {
+        2 => "square".into(),
+        3 => "cube".into(),
+        5 => "fifth power".into(),
+        n => format!("{n}-th power"),
+    }
+}
+
+/// Checks that `duration`'s `power`-th power, which a polynomial law's coefficients divide
+/// by, is finite ([`TrajectoryError::DurationTooLong`] when it overflows).
+pub(crate) fn polynomial_duration(duration: f64, power: i32) -> Result<(), TrajectoryError> {
+    if duration.powi(power).is_finite() {
+        Ok(())
+    } else {
+        // the longest duration whose power is finite (the root, moved to the last float
+        // whose power does not overflow)
+        let mut max = f64::MAX.powf(1.0 / f64::from(power));
+        while !max.powi(power).is_finite() {
+            max = max.next_down();
+        }
+        while max.next_up().powi(power).is_finite() {
+            max = max.next_up();
+        }
+        Err(TrajectoryError::DurationTooLong {
+            duration,
+            power,
+            max,
+        })
     }
 }
 

@@ -124,11 +124,13 @@ impl Quintic {
     ///
     /// # Errors
     /// [`TrajectoryError::NonFinite`] for a non-finite value,
-    /// [`TrajectoryError::InvalidTimeInterval`] unless `tf > t0`.
+    /// [`TrajectoryError::InvalidTimeInterval`] unless `tf > t0`,
+    /// [`TrajectoryError::DurationTooLong`] when the fifth power of `tf - t0` overflows.
     pub fn new(start: Endpoint, end: Endpoint, t0: f64, tf: f64) -> Result<Self, TrajectoryError> {
         start.check(["q0", "v0", "a0"])?;
         end.check(["qf", "vf", "af"])?;
         let d = interval(t0, tf)?;
+        crate::error::polynomial_duration(d, 5)?;
         let coefficients = quintic_coefficients(&start, &end, d);
         if coefficients.iter().any(|c| !c.is_finite()) {
             return Err(TrajectoryError::NonFinite {

@@ -429,7 +429,8 @@ impl ViaPoints {
     ///
     /// # Errors
     /// [`TrajectoryError::NonFinite`] for non-finite end velocities,
-    /// [`TrajectoryError::SinglePointMoving`] for one point with a clamped velocity not 0.
+    /// [`TrajectoryError::SinglePointMoving`] for one point with a clamped velocity not 0,
+    /// [`TrajectoryError::DurationTooLong`] for a segment whose cube overflows.
     ///
     /// # Complexity
     /// O(n) (a tridiagonal solve).
@@ -445,6 +446,7 @@ impl ViaPoints {
                 SplineEnds::Natural => Ok(self.constant()),
             };
         }
+        self.polynomial_spans(3)?;
         let h: Vec<f64> = self.times.windows(2).map(|w| w[1] - w[0]).collect();
         let d: Vec<f64> = self.positions.windows(2).map(|w| w[1] - w[0]).collect();
         let (mut lo, mut di, mut up, mut rhs) =
@@ -481,12 +483,14 @@ impl ViaPoints {
     /// # Errors
     /// [`TrajectoryError::DimensionMismatch`] unless there is one velocity per point,
     /// [`TrajectoryError::NonFinite`], [`TrajectoryError::SinglePointMoving`] for one point
-    /// with a velocity not 0.
+    /// with a velocity not 0, [`TrajectoryError::DurationTooLong`] for a segment whose cube
+    /// overflows.
     pub fn cubic(&self, velocities: &[f64]) -> Result<Piecewise, TrajectoryError> {
         self.check_len("velocities", velocities)?;
         if self.len() == 1 {
             return self.at_rest(&[("velocities[0]", velocities[0])]);
         }
+        self.polynomial_spans(3)?;
         let pieces = (0..self.len() - 1)
             .map(|i| {
                 let h = self.times[i + 1] - self.times[i];
@@ -509,6 +513,14 @@ impl ViaPoints {
             None,
             self.scales(velocities, &[]),
         )
+    }
+
+    /// Checks that every segment between consecutive points is short enough for a
+    /// polynomial whose coefficients divide by the `power`-th power of its duration.
+    fn polynomial_spans(&self, power: i32) -> Result<(), TrajectoryError> {
+        self.times
+            .windows(2)
+            .try_for_each(|w| crate::error::polynomial_duration(w[1] - w[0], power))
     }
 
     /// The positions and the velocities involved in the segments through these points with
@@ -537,7 +549,8 @@ impl ViaPoints {
     /// (C²: continuous position, velocity and acceleration).
     ///
     /// # Errors
-    /// As [`ViaPoints::cubic`], for both lists.
+    /// As [`ViaPoints::cubic`], for both lists (the fifth power of a segment's duration for
+    /// [`TrajectoryError::DurationTooLong`]).
     pub fn quintic(
         &self,
         velocities: &[f64],
@@ -551,6 +564,7 @@ impl ViaPoints {
                 ("accelerations[0]", accelerations[0]),
             ]);
         }
+        self.polynomial_spans(5)?;
         let pieces = (0..self.len() - 1)
             .map(|i| {
                 let h = self.times[i + 1] - self.times[i];

@@ -1478,9 +1478,16 @@ fn extreme_and_unhonoured_inputs_are_refused() {
             "too far apart",
         ),
         (
-            &["traj", "cubic", "--q0", "0", "--qf", "1", "--tf", "1e300"],
+            &[
+                "traj", "cubic", "--q0", "0", "--qf", "1", "--tf", "1", "--v0", "1e300",
+            ],
             2,
             "too far apart",
+        ),
+        (
+            &["traj", "cubic", "--q0", "0", "--qf", "1", "--tf", "1e300"],
+            2,
+            "the duration 1e300 s is too long",
         ),
         (
             &[
@@ -2583,4 +2590,53 @@ fn empty_joints_and_values_are_named() {
         2,
         "prm: --q0 has an empty value after its 2nd number",
     );
+}
+
+/// A duration whose cube (fifth power for a quintic) overflows is said to be too long, with
+/// the longest one that works, not as a motion that "would end at q = 0e0, qd = 0e0".
+#[test]
+fn a_duration_too_long_for_a_polynomial_is_said_so() {
+    for (args, says) in [
+        (
+            &["traj", "cubic", "--q0", "0", "--qf", "1", "--tf", "1e300"][..],
+            "prm: the duration 1e300 s is too long to compute this polynomial: its cube, which the coefficients divide by, overflows above 5.643803094122361e102 s\n",
+        ),
+        (
+            &[
+                "traj", "quintic", "--q0", "0,1", "--qf", "1,2", "--tf", "1e62",
+            ][..],
+            "prm: the duration 1e62 s is too long to compute this polynomial: its fifth power, which the coefficients divide by, overflows above 4.476546622757235e61 s\n",
+        ),
+        (
+            &[
+                "traj",
+                "via",
+                "--q",
+                "0,1,2",
+                "--t",
+                "0,1,1e300",
+                "--method",
+                "cubic-spline",
+            ][..],
+            "prm: the duration 1e300 s is too long to compute this polynomial: its cube, which the coefficients divide by, overflows above 5.643803094122361e102 s\n",
+        ),
+    ] {
+        let o = prm(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert_eq!(stderr(&o), says, "{args:?}");
+    }
+    // the longest duration works
+    let o = prm(&[
+        "traj",
+        "cubic",
+        "--q0",
+        "0",
+        "--qf",
+        "1",
+        "--tf",
+        "5.643803094122361e102",
+        "--samples",
+        "2",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }

@@ -328,6 +328,12 @@ pub fn run(args: TrajArgs) -> CliResult {
 /// A library error as a CLI error (exit 2), joints counted from 1 as in the CSV header.
 fn lib_error(e: TrajectoryError) -> CliError {
     match e {
+        // (a duration too long is every joint's, not the first one's)
+        TrajectoryError::Joint { source, .. }
+            if matches!(*source, TrajectoryError::DurationTooLong { .. }) =>
+        {
+            lib_error(*source)
+        }
         TrajectoryError::Joint { joint, source } => {
             let inner = lib_error(*source);
             CliError {
