@@ -2640,3 +2640,20 @@ fn a_duration_too_long_for_a_polynomial_is_said_so() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
+
+/// `prm traj lspb` without `--v` or `--amax` names both, not only `--v`.
+#[test]
+fn lspb_needs_v_or_amax() {
+    fails(
+        &["traj", "lspb", "--q0", "0", "--qf", "1", "--tf", "1"],
+        2,
+        "prm: prm traj lspb needs --v (a cruise speed) or --amax (a blend acceleration)\n",
+    );
+    fails(
+        &[
+            "traj", "lspb", "--q0", "0", "--qf", "1", "--tf", "1", "--v", "1.5", "--amax", "8",
+        ],
+        2,
+        "cannot be used with",
+    );
+}

@@ -136,13 +136,9 @@ struct QuinticArgs {
 struct LspbArgs {
     #[command(flatten)]
     mv: TimedMoveArgs,
-    /// Cruise speed (positive; the direction comes from q0 and qf).
-    #[arg(
-        long,
-        allow_hyphen_values = true,
-        required_unless_present = "amax",
-        conflicts_with = "amax"
-    )]
+    /// Cruise speed (positive; the direction comes from q0 and qf); this or --amax is
+    /// required.
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "amax")]
     v: Option<String>,
     /// Blend acceleration instead of a cruise speed.
     #[arg(long, allow_hyphen_values = true)]
@@ -481,6 +477,12 @@ fn quintic(a: QuinticArgs) -> CliResult {
 }
 
 fn lspb(a: LspbArgs) -> CliResult {
+    if a.v.is_none() && a.amax.is_none() {
+        // (either defines the blends: one of them is required, not --v alone)
+        return Err(CliError::input(
+            "prm traj lspb needs --v (a cruise speed) or --amax (a blend acceleration)",
+        ));
+    }
     let TimedMove { q0, qf, t0, tf } = a.mv.parse()?;
     let n = q0.len();
     let mut profiles = Vec::with_capacity(n);
