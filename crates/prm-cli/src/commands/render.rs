@@ -37,46 +37,93 @@ pub struct RenderArgs {
     pub projection: Option<String>,
 }
 
-/// Reads the "path" array of a `prm plan --json` result.
-pub fn read_path_json(file: &std::path::Path, dof: usize) -> CliResult<Option<Path>> {
-    let text = prm_scene::input::read_text_file(file, "a path file (JSON)")
-        .map_err(|e| CliError::input(format!("cannot read {}: {e}", file.display())))?;
-    let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| {
-        CliError::input(format!(
-            "{}:{}:{}: not JSON: {e}",
-            file.display(),
-            e.line(),
-            e.column()
-        ))
-    })?;
+/// The waypoints of the "path" array of a `prm plan --json` or `prm query --json` answer, its
+/// text `text` read from the file `name` (for messages): each a list of finite numbers, all of
+/// one length; and the answer's "reason", if it has one. An answer of no path has an empty
+/// "path", and its "reason" says why.
+///
+/// # Errors
+/// Exit 2 naming the file: text that is not JSON, several JSON objects (the lines of a
+/// `prm query --queries --json` batch), an object without a "path" array, a waypoint that is
+/// not a list of finite numbers, or waypoints of different lengths.
+pub fn parse_path_json(text: &str, name: &str) -> CliResult<(Vec<Vec<f64>>, Option<String>)> {
+    // (a byte-order mark, which some editors write, is not part of the JSON)
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let not_json = |e: serde_json::Error| {
+        CliError::input(format!("{name}:{}:{}: not JSON: {e}", e.line(), e.column()))
+    };
+    let mut objects = serde_json::Deserializer::from_str(text).into_iter::<serde_json::Value>();
+    let value = match objects.next() {
+        Some(v) => v.map_err(not_json)?,
+        None => return Err(CliError::input(format!("{name} is empty, not JSON"))),
+    };
+    // the lines of a batch: one object per query, of which one path is wanted
+    let mut count = 1;
+    for v in objects {
+        v.map_err(not_json)?;
+        count += 1;
+    }
+    if count > 1 {
+        return Err(CliError::input(format!(
+            "{name} holds {count} JSON objects (prm query --queries --json writes one per query), but a path is one: keep the line of the query whose path to use"
+        )));
+    }
     let Some(list) = value.get("path").and_then(|p| p.as_array()) else {
         return Err(CliError::input(format!(
-            "{} has no \"path\" array (write it with prm plan --json)",
-            file.display()
+            "{name} has no \"path\" array (write it with prm plan --json or prm query --json)"
         )));
     };
-    let mut flat = Vec::with_capacity(list.len() * dof);
+    let mut path = Vec::with_capacity(list.len());
     for (i, q) in list.iter().enumerate() {
-        let coords = q.as_array().filter(|c| c.len() == dof).ok_or_else(|| {
-            CliError::input(format!(
-                "{}: path[{i}] is not a list of {}, one per coordinate of the scene's robot",
-                file.display(),
-                crate::output::count(dof as u32, "number")
-            ))
-        })?;
+        let Some(coords) = q.as_array() else {
+            return Err(CliError::input(format!(
+                "{name}: path[{i}] is not a list of numbers"
+            )));
+        };
+        let mut row = Vec::with_capacity(coords.len());
         for (j, c) in coords.iter().enumerate() {
             match c.as_f64() {
-                Some(v) if v.is_finite() => flat.push(v),
+                Some(v) if v.is_finite() => row.push(v),
                 _ => {
                     return Err(CliError::input(format!(
-                        "{}: path[{i}][{j}] is not a finite number",
-                        file.display()
+                        "{name}: path[{i}][{j}] is not a finite number"
                     )));
                 }
             }
         }
+        if let Some(first) = path.first().map(Vec::len)
+            && first != row.len()
+        {
+            return Err(CliError::input(format!(
+                "{name}: path[{i}] has {} but path[0] has {first}",
+                crate::output::count(row.len() as u32, "number")
+            )));
+        }
+        path.push(row);
     }
-    Ok(Path::from_flat(dof, flat))
+    let reason = value
+        .get("reason")
+        .and_then(|r| r.as_str())
+        .map(str::to_string);
+    Ok((path, reason))
+}
+
+/// Reads the "path" array of a `prm plan --json` result (see [`parse_path_json`]) for a robot
+/// with `dof` coordinates; `None` for an empty path (an answer of no path).
+pub fn read_path_json(file: &std::path::Path, dof: usize) -> CliResult<Option<Path>> {
+    let text = prm_scene::input::read_text_file(file, "a path file (JSON)")
+        .map_err(|e| CliError::input(format!("cannot read {}: {e}", file.display())))?;
+    let name = file.display().to_string();
+    let (rows, _) = parse_path_json(&text, &name)?;
+    if let Some(first) = rows.first()
+        && first.len() != dof
+    {
+        return Err(CliError::input(format!(
+            "{name}: path[0] is not a list of {}, one per coordinate of the scene's robot",
+            crate::output::count(dof as u32, "number")
+        )));
+    }
+    Ok(Path::from_flat(dof, rows.concat()))
 }
 
 /// Runs `prm render`.
@@ -172,4 +219,52 @@ pub fn run(args: RenderArgs) -> CliResult {
         )?),
     };
     write_scene_picture(&args.output, &scene, &what, args.size.as_deref())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn path_json_is_one_answer_with_a_path_of_numbers() {
+        let (rows, reason) = parse_path_json(r#" {"path": [[0, 1], [2.5, 3]]}"#, "p.json").unwrap();
+        assert_eq!(rows, vec![vec![0.0, 1.0], vec![2.5, 3.0]]);
+        assert_eq!(reason, None);
+        let (rows, reason) =
+            parse_path_json(r#"{"path": [], "reason": "no luck"}"#, "p.json").unwrap();
+        assert!(rows.is_empty());
+        assert_eq!(reason.as_deref(), Some("no luck"));
+        for (text, says) in [
+            (
+                r#"{"path": [[0, 1], [2]]}"#,
+                "p.json: path[1] has 1 number but path[0] has 2",
+            ),
+            (
+                r#"{"path": [[0, "x"]]}"#,
+                "p.json: path[0][1] is not a finite number",
+            ),
+            (
+                r#"{"path": [3]}"#,
+                "p.json: path[0] is not a list of numbers",
+            ),
+            (
+                r#"{"waypoints": []}"#,
+                "p.json has no \"path\" array (write it with prm plan --json or prm query --json)",
+            ),
+            (
+                "{\"path\": []}\n{\"path\": []}\n",
+                "p.json holds 2 JSON objects (prm query --queries --json writes one per query), but a path is one: keep the line of the query whose path to use",
+            ),
+            ("", "p.json is empty, not JSON"),
+        ] {
+            assert_eq!(parse_path_json(text, "p.json").unwrap_err().message, says);
+        }
+        // text after the object is not a second answer
+        let e = parse_path_json(r#"{"path": []} x"#, "p.json").unwrap_err();
+        assert!(
+            e.message.starts_with("p.json:1:14: not JSON"),
+            "{}",
+            e.message
+        );
+    }
 }

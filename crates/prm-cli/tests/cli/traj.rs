@@ -2657,3 +2657,131 @@ fn lspb_needs_v_or_amax() {
         "cannot be used with",
     );
 }
+
+/// `--waypoints` takes prm's own answers too: the JSON of `prm plan --json` or `prm query
+/// --json`, whose "path" is timed (a batch's lines, or an answer of no path, are refused).
+#[test]
+fn path_times_a_plan_json_answer() {
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("plan.json");
+    let o = prm(&["plan", "scenes/narrow-passage.toml", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    std::fs::write(&plan, &o.stdout).unwrap();
+    let answer: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let path = answer["path"].as_array().unwrap();
+    let p = plan.to_str().unwrap();
+    let o = prm(&[
+        "traj",
+        "path",
+        "--waypoints",
+        p,
+        "--vmax",
+        "1",
+        "--amax",
+        "2",
+        "--scene",
+        "scenes/narrow-passage.toml",
+        "--check",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let timed: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let summary = timed["summary"].as_str().unwrap();
+    assert!(
+        summary.contains(&format!("path: {} waypoints, 2 joints", path.len())),
+        "{summary}"
+    );
+    assert!(summary.contains("are collision-free"), "{summary}");
+    // the waypoints are reached as planned
+    let reached = timed["waypoints"].as_array().unwrap();
+    assert_eq!(reached.len(), path.len());
+    for (r, q) in reached.iter().zip(path) {
+        for (a, b) in r["q"].as_array().unwrap().iter().zip(q.as_array().unwrap()) {
+            assert!((a.as_f64().unwrap() - b.as_f64().unwrap()).abs() < 1e-9);
+        }
+    }
+    // a robot of another dimension is refused naming the coordinates
+    fails(
+        &[
+            "traj",
+            "path",
+            "--waypoints",
+            p,
+            "--vmax",
+            "1",
+            "--amax",
+            "2",
+            "--scene",
+            "scenes/window3d.toml",
+        ],
+        2,
+        "plan.json has waypoints of 2 coordinates but the robot of scenes/window3d.toml has 3 degrees of freedom",
+    );
+    // a query's answer too, but not a batch of them, nor an answer of no path
+    let roadmap = dir.path().join("np.roadmap");
+    let r = roadmap.to_str().unwrap();
+    let o = prm(&[
+        "build",
+        "scenes/narrow-passage.toml",
+        "--samples",
+        "300",
+        "-o",
+        r,
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let one = dir.path().join("one.json");
+    let o = prm(&["query", r, "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    std::fs::write(&one, &o.stdout).unwrap();
+    let o = prm(&[
+        "traj",
+        "path",
+        "--waypoints",
+        one.to_str().unwrap(),
+        "--vmax",
+        "1",
+        "--amax",
+        "2",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let queries = dir.path().join("q.csv");
+    std::fs::write(&queries, "1,1,9,9\n1,1,2,2\n").unwrap();
+    let batch = dir.path().join("batch.json");
+    let o = prm(&["query", r, "--queries", queries.to_str().unwrap(), "--json"]);
+    std::fs::write(&batch, &o.stdout).unwrap();
+    fails(
+        &[
+            "traj",
+            "path",
+            "--waypoints",
+            batch.to_str().unwrap(),
+            "--vmax",
+            "1",
+            "--amax",
+            "2",
+        ],
+        2,
+        "batch.json holds 2 JSON objects (prm query --queries --json writes one per query), but a path is one",
+    );
+    let none = dir.path().join("none.json");
+    std::fs::write(
+        &none,
+        r#"{"status":"no_path","path":[],"reason":"start and goal are in different components"}"#,
+    )
+    .unwrap();
+    fails(
+        &[
+            "traj",
+            "path",
+            "--waypoints",
+            none.to_str().unwrap(),
+            "--vmax",
+            "1",
+            "--amax",
+            "2",
+        ],
+        2,
+        "none.json holds no path (no path: start and goal are in different components): there are no waypoints to time",
+    );
+}

@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use super::scene_path::{Label, json_labels, labels};
 use crate::error::{CliError, CliResult};
 
 /// Parses one number of `flag`.
@@ -150,12 +151,54 @@ fn parse_waypoints(text: &str, name: &str) -> CliResult<Vec<Vec<f64>>> {
 /// `what` names the rows in the message for a file without any (`waypoints`, `poses`). The
 /// file is an input of the command: no output may replace it.
 pub fn rows_csv(path: &Path, what: &str) -> CliResult<Vec<(usize, Vec<f64>)>> {
+    let text = read_input(path, what)?;
+    parse_rows(&text, &path.display().to_string(), what)
+}
+
+/// The text of the input file `path` of `what` (`waypoints`, `poses`), without a byte-order
+/// mark (which some editors write): read with the scene loader's checks, and noted as an
+/// input that no output may replace.
+fn read_input(path: &Path, what: &str) -> CliResult<String> {
     let text = prm_scene::input::read_text_file(path, &format!("a {what} file"))
         .map_err(|e| CliError::input(format!("cannot read {}: {e}", path.display())))?;
     crate::output::note_input(path, format!("the {what} file"));
-    // (a byte-order mark, which some editors write, is not part of the first cell)
-    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
-    parse_rows(text, &path.display().to_string(), what)
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(t) => t.to_string(),
+        None => text,
+    })
+}
+
+/// Whether `text` is JSON rather than CSV: its first character other than white space is
+/// `{` (a CSV row cannot start so).
+pub fn is_json_object(text: &str) -> bool {
+    text.trim_start().starts_with('{')
+}
+
+/// Reads a waypoints file: a CSV of configurations (see [`rows_csv`]), or the JSON answer of
+/// `prm plan --json` or `prm query --json` (a file whose first character other than white
+/// space is `{`), whose "path" array holds them. Each waypoint comes with its label for
+/// messages (its CSV line, or its index in the "path" array).
+///
+/// # Errors
+/// Exit 2 naming the file and the line, column or element at fault; a JSON answer of no path
+/// (its "path" empty) is refused with its reason.
+pub fn waypoints(path: &Path) -> CliResult<(Vec<Vec<f64>>, Vec<Label>)> {
+    let text = read_input(path, "waypoints")?;
+    let name = path.display().to_string();
+    if is_json_object(&text) {
+        let (rows, reason) = crate::commands::render::parse_path_json(&text, &name)?;
+        if rows.is_empty() {
+            return Err(CliError::input(format!(
+                "{name} holds no path{}: there are no waypoints to time",
+                reason.map_or_else(String::new, |r| format!(" (no path: {r})"))
+            )));
+        }
+        let labels = json_labels("waypoint", rows.len());
+        return Ok((rows, labels));
+    }
+    let rows = parse_rows(&text, &name, "waypoints")?;
+    let labels = labels("waypoint", &rows);
+    Ok((rows.into_iter().map(|r| r.1).collect(), labels))
 }
 
 /// Parses the text of a CSV of numbers named `name`: `(line number, row)` for every data

@@ -245,7 +245,8 @@ struct ViaArgs {
 #[command(group(ArgGroup::new("source").required(true).args(["waypoints", "poses"])))]
 #[command(group(ArgGroup::new("guard").args(["guard_distance", "guard_clearance"])))]
 struct PathArgs {
-    /// CSV file: one configuration per line, optional header line.
+    /// CSV file: one configuration per line, optional header line; or the JSON answer of
+    /// `prm plan --json` or `prm query --json`, whose "path" is timed.
     #[arg(long, value_name = "FILE")]
     waypoints: Option<PathBuf>,
     /// CSV file of end-effector poses x,y[,theta] (one per line, optional header line),
@@ -1075,20 +1076,24 @@ fn path(a: PathArgs) -> CliResult {
     let mut extra = serde_json::Map::new();
     let (waypoints, labels) = match (&a.waypoints, &a.poses, &loaded) {
         (Some(file), _, _) => {
-            let rows = input::rows_csv(file, "waypoints")?;
+            let (rows, labels) = input::waypoints(file)?;
             if let Some(l) = &loaded {
                 let dof = l.scene.robot().dof();
-                if rows[0].1.len() != dof {
+                if rows[0].len() != dof {
+                    let n = rows[0].len() as u32;
+                    // (a CSV's columns, a JSON path's coordinates)
+                    let has = match labels[0].line {
+                        Some(_) => crate::output::count(n, "column"),
+                        None => format!("waypoints of {}", crate::output::count(n, "coordinate")),
+                    };
                     return Err(CliError::input(format!(
-                        "{} has {} but the robot of {} has {dof} degrees of freedom",
+                        "{} has {has} but the robot of {} has {dof} degrees of freedom",
                         file.display(),
-                        crate::output::count(rows[0].1.len() as u32, "column"),
                         l.origin
                     )));
                 }
             }
-            let labels = scene_path::labels("waypoint", &rows);
-            (rows.into_iter().map(|r| r.1).collect::<Vec<_>>(), labels)
+            (rows, labels)
         }
         (None, Some(file), Some(l)) => {
             let rows = input::rows_csv(file, "poses")?;

@@ -16,8 +16,9 @@ pub struct Label {
     pub kind: &'static str,
     /// Position in the path, from 1.
     pub index: usize,
-    /// Line of the CSV file it was read from.
-    pub line: usize,
+    /// Line of the CSV file it was read from (`None` for a waypoint of a JSON path, which is
+    /// named by its index in the "path" array).
+    pub line: Option<usize>,
 }
 
 impl Label {
@@ -26,9 +27,12 @@ impl Label {
         format!("{} {}", self.kind, self.index)
     }
 
-    /// `pose 3 (line 4)`.
+    /// `pose 3 (line 4)`, or `waypoint 3 (path[2])` for a JSON path.
     pub fn long(&self) -> String {
-        format!("{} {} (line {})", self.kind, self.index, self.line)
+        match self.line {
+            Some(line) => format!("{} {} (line {line})", self.kind, self.index),
+            None => format!("{} {} (path[{}])", self.kind, self.index, self.index - 1),
+        }
     }
 }
 
@@ -39,7 +43,18 @@ pub fn labels(kind: &'static str, rows: &[(usize, Vec<f64>)]) -> Vec<Label> {
         .map(|(i, (line, _))| Label {
             kind,
             index: i + 1,
-            line: *line,
+            line: Some(*line),
+        })
+        .collect()
+}
+
+/// Labels for the `n` waypoints of a JSON path (named by their index in its "path" array).
+pub fn json_labels(kind: &'static str, n: usize) -> Vec<Label> {
+    (0..n)
+        .map(|i| Label {
+            kind,
+            index: i + 1,
+            line: None,
         })
         .collect()
 }
