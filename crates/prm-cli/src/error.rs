@@ -17,6 +17,9 @@ pub struct CliError {
     pub code: u8,
     /// The sentence printed after `prm: ` (lowercase start, no trailing period).
     pub message: String,
+    /// Whether the command's output already says it (the JSON of an answer of no path, with
+    /// its `"reason"`), so that it is not said again on stderr: only the exit code tells.
+    pub reported: bool,
 }
 
 impl CliError {
@@ -25,6 +28,7 @@ impl CliError {
         Self {
             code: EXIT_BAD_INPUT,
             message: message.into(),
+            reported: false,
         }
     }
 
@@ -33,7 +37,23 @@ impl CliError {
         Self {
             code: EXIT_NO_ANSWER,
             message: message.into(),
+            reported: false,
         }
+    }
+
+    /// This error, marked as said by the command's output (see [`CliError::reported`]):
+    /// `main` exits with its code without printing it.
+    pub fn already_reported(self) -> Self {
+        Self {
+            reported: true,
+            ..self
+        }
+    }
+
+    /// This error, [`already_reported`](Self::already_reported) when `json` (the rule of
+    /// `--json` outputs: what the JSON on stdout says is not said again on stderr).
+    pub fn reported_if(self, json: bool) -> Self {
+        if json { self.already_reported() } else { self }
     }
 
     /// The process exit code.

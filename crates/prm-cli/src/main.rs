@@ -152,7 +152,11 @@ fn main() -> ExitCode {
             }
         },
         Err(e) => {
-            errln!("prm: {e}");
+            // (an error the output already says, such as the JSON of an answer of no path,
+            // only sets the exit code)
+            if !e.reported {
+                errln!("prm: {e}");
+            }
             if let Some(l) = lost {
                 errln!("prm: and its output was lost: cannot write to standard output: {l}");
             }

@@ -115,12 +115,13 @@ pub fn run(args: PlanArgs) -> CliResult {
             Err(e) => {
                 // --json prints its one object whatever happens: the path, and why it was
                 // not timed
+                // (and, that object saying why, stderr does not say it again)
                 if args.json {
                     let mut v = plan_json(&report, options.roadmap.seed, &loaded);
                     v["trajectory"] = serde_json::json!({ "error": e.message });
                     outln!("{v}");
                 }
-                return Err(e);
+                return Err(e.reported_if(args.json));
             }
         },
         _ => None,
@@ -173,9 +174,11 @@ pub fn run(args: PlanArgs) -> CliResult {
     } else {
         print_summary(&report, &loaded, timed.as_ref());
     }
+    // the reason of no path is said once: on stderr after the human summary (whose path
+    // line says "none"), in the JSON's "reason" with --json (stderr then says nothing)
     match &report.outcome {
         PlanOutcome::Found => Ok(()),
-        other => Err(CliError::no_answer(format!("no path: {other}"))),
+        other => Err(CliError::no_answer(format!("no path: {other}")).reported_if(args.json)),
     }
 }
 
@@ -281,7 +284,8 @@ fn print_summary(
             crate::output::length(report.raw_path().map_or(0.0, |p| p.length())),
             crate::output::count(report.raw_path().map_or(0, |p| p.len()) as u32, "waypoint"),
         ),
-        None => outln!("path       none: {}", report.outcome),
+        // (the reason follows on stderr, as the sentence of exit 1)
+        None => outln!("path       none"),
     }
     let t = &report.timings;
     outln!(

@@ -546,28 +546,35 @@ pub fn run(args: QueryArgs) -> CliResult {
             job::human_bytes(bytes)
         );
     }
-    if let Some((line, why)) = invalid.first() {
+    // Each answer's reason is said once: a batch's on its line (stdout), a single query's on
+    // stderr after its summary; with --json in the JSON only (its "reason", the batch's
+    // summary object's counts), stderr saying nothing more
+    if let Some((line, _)) = invalid.first() {
         let others = if invalid.len() < queries.len() {
             " (the others were asked)"
         } else {
             ""
         };
         return Err(CliError::input(format!(
-            "{origin}: {} of {} queries could not be answered{others}, the first on line {line}: {why}{not_saved}",
+            "{origin}: {} of {} queries could not be answered{others}, the first on line {line}{not_saved}",
             invalid.len(),
             queries.len()
-        )));
+        ))
+        .reported_if(args.json));
     }
     match (
         unsolved,
         answers.first().and_then(|a| reason_of(&a.outcome)),
     ) {
         (0, _) => Ok(()),
-        (_, Some(reason)) if !batch => Err(CliError::no_answer(format!("no path: {reason}"))),
+        (_, Some(reason)) if !batch => {
+            Err(CliError::no_answer(format!("no path: {reason}")).reported_if(args.json))
+        }
         (n, _) => Err(CliError::no_answer(format!(
             "{n} of {} queries have no path",
             answers.len()
-        ))),
+        ))
+        .reported_if(args.json)),
     }
 }
 
@@ -604,10 +611,8 @@ fn print_single(a: &Answer, ready: &Ready) {
             crate::output::length(a.outcome.path().map_or(0.0, |p| p.length())),
             crate::output::count(a.outcome.path().map_or(0, |p| p.len()) as u32, "waypoint")
         ),
-        None => outln!(
-            "path       none: {}",
-            reason_of(&a.outcome).map_or_else(String::new, |r| r.to_string())
-        ),
+        // (the reason follows on stderr, as the sentence of exit 1)
+        None => outln!("path       none"),
     }
     outln!(
         "time       query {:.3} ms, smooth {:.1} ms",

@@ -140,7 +140,17 @@ fn no_path_exits_1_with_a_reason() {
     let v: Value = serde_json::from_str(stdout(&out).trim()).unwrap();
     assert_eq!(v["status"], "no_path");
     assert_eq!(v["path"].as_array().unwrap().len(), 0);
-    assert!(stderr(&out).contains("no path"), "{}", stderr(&out));
+    // with --json the reason is the JSON's, and stderr says nothing more
+    let reason = v["reason"].as_str().unwrap();
+    assert!(reason.contains("different components"), "{reason}");
+    assert_eq!(stderr(&out), "", "JSON only");
+    // without it, once: on stderr, the summary's path line saying none
+    let out = prm(&["plan", scene.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(stderr(&out), format!("prm: no path: {reason}\n"));
+    let text = stdout(&out);
+    assert!(text.contains("\npath       none\n"), "{text}");
+    assert!(!text.contains(reason), "the reason once: {text}");
 }
 
 /// A count or a seed that is not a whole number in its range (negative, a fraction, a word)
@@ -545,6 +555,8 @@ fn plan_json_prints_its_object_when_timing_fails() {
     assert_eq!(v["status"], "found");
     let why = v["trajectory"]["error"].as_str().unwrap();
     assert!(why.contains("'wall'") && why.contains("--blend"), "{why}");
+    // (which stderr does not say again)
+    assert_eq!(stderr(&o), "");
     assert!(!out.exists());
 }
 

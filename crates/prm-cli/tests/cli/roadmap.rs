@@ -222,11 +222,34 @@ fn unsolved_query_exits_1() {
     std::fs::write(&csv, "1,1,1.5,1.5\n1,1,9,9\n").unwrap();
     let out = query(&f, &["--queries", &s(&csv), "--json", "--no-smooth"]);
     let err = stderr(&out);
-    let summary = json_of(err.lines().find(|l| l.starts_with('{')).unwrap_or_default());
+    // with --json, stderr is the summary object alone (no plain line after it)
+    assert_eq!(err.lines().count(), 1, "{err}");
+    let summary = json_of(&err);
     assert_eq!(summary["solved"], 1, "{err}");
     assert_eq!(summary["unsolved"], 1, "{err}");
     assert_eq!(out.status.code(), Some(1));
-    assert!(err.contains("1 of 2 queries have no path"), "{err}");
+    let lines: Vec<Value> = stdout(&out).lines().map(json_of).collect();
+    assert_eq!(lines[1]["status"], "no_path");
+    let reason = lines[1]["reason"].as_str().unwrap().to_string();
+    // without it, the reason once: on the query's line; stderr says how many
+    let out = query(&f, &["--queries", &s(&csv), "--no-smooth"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(stdout(&out).matches(&reason).count(), 1, "{}", stdout(&out));
+    assert_eq!(stderr(&out), "prm: 1 of 2 queries have no path\n");
+    // a single query: the reason on stderr, or in the JSON only
+    let out = query(&f, &["--start", "1,1", "--goal", "9,9", "--no-smooth"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        stdout(&out).contains("\npath       none\n"),
+        "{}",
+        stdout(&out)
+    );
+    assert!(!stdout(&out).contains(&reason), "{}", stdout(&out));
+    assert_eq!(stderr(&out), format!("prm: no path: {reason}\n"));
+    let out = query(&f, &["--start", "1,1", "--goal", "9,9", "--json"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(json_of(&stdout(&out))["reason"], reason.as_str());
+    assert_eq!(stderr(&out), "");
 }
 
 #[test]
@@ -853,10 +876,32 @@ fn obstacle_on_the_old_start_and_invalid_nodes() {
         out.contains("2 queries: 1 solved, 0 unsolved, 1 invalid"),
         "{out}"
     );
+    // the reason once, on its line: stderr names the line
+    assert_eq!(
+        stderr(&o),
+        format!(
+            "prm: {}: 1 of 2 queries could not be answered (the others were asked), the first on line 1\n",
+            q.display()
+        )
+    );
+    // with --json, the lines' objects and the summary's counts say it all
+    let o = prm(&[
+        "query",
+        f,
+        "--scene",
+        moved,
+        "--queries",
+        q.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert_eq!(json_of(&err)["invalid"], 1, "{err}");
     assert!(
-        stderr(&o).contains("1 of 2 queries could not be answered"),
+        stdout(&o).contains("\"status\":\"invalid\""),
         "{}",
-        stderr(&o)
+        stdout(&o)
     );
 }
 

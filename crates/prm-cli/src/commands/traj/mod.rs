@@ -334,8 +334,8 @@ fn lib_error(e: TrajectoryError) -> CliError {
         TrajectoryError::Joint { joint, source } => {
             let inner = lib_error(*source);
             CliError {
-                code: inner.code,
                 message: format!("joint {}: {}", joint + 1, inner.message),
+                ..inner
             }
         }
         // a combination of valid values that no motion meets with these limits or this
