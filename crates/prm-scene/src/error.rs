@@ -52,7 +52,7 @@ pub enum CheckerError {
         value: f64,
     },
     /// An obstacle that a [`Scene`](crate::Scene) would refuse (not finite, too large, an
-    /// inverted box, a negative radius, a polygon that is not convex, a shape of another
+    /// inverted box, a radius that is not positive, a polygon that is not convex, a shape of another
     /// dimension than the robot's workspace, a name with a control character): the same
     /// error [`Scene::new`](crate::Scene::new) gives, its origin naming the constructor.
     #[error(transparent)]
@@ -309,7 +309,7 @@ pub enum LoadSceneError {
     Negative {
         /// The origin.
         origin: String,
-        /// The field, e.g. `obstacles[2].radius`.
+        /// The field, e.g. `robot.radius`.
         field: String,
         /// The value.
         value: f64,
@@ -384,7 +384,8 @@ pub enum LoadSceneError {
         /// The field.
         field: String,
     },
-    /// A value that must be positive is not (`planner.resolution`, `planner.timeout`).
+    /// A value that must be positive is not (`planner.resolution`, `planner.timeout`, an
+    /// obstacle's `radius`).
     #[error("{origin}: {field} is {value}, but it must be a positive number")]
     NotPositive {
         /// The origin.

@@ -14,7 +14,7 @@
 //! name = "wall"                        # optional, used in messages
 //! min = [4.9, 0.0]
 //! max = [5.1, 4.85]
-//! # circle/sphere: center = [..], radius = ..; polygon: points = [[x, y], ...] (convex)
+//! # circle/sphere: center = [..], radius = .. (> 0); polygon: points = [[x, y], ...] (convex)
 //! [query]                              # optional; either end may be left to the command line
 //! start = [1.0, 1.0]
 //! goal = [9.0, 9.0]

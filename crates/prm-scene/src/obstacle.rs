@@ -18,14 +18,14 @@ pub enum Shape {
     Circle {
         /// Centre.
         center: [f64; 2],
-        /// Radius (`>= 0`).
+        /// Radius (`> 0`).
         radius: f64,
     },
     /// A 3-D ball.
     Sphere {
         /// Centre.
         center: [f64; 3],
-        /// Radius (`>= 0`).
+        /// Radius (`> 0`).
         radius: f64,
     },
     /// A convex 2-D polygon, vertices in order (either orientation), as given in the file.

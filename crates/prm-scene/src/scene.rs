@@ -775,6 +775,21 @@ fn check_nonneg(
     Ok(())
 }
 
+/// An obstacle's radius (a circle's, a sphere's): finite and positive, as a box must have a
+/// positive size and a polygon an area ([`LoadSceneError::NotPositive`] for 0 or less; a
+/// disc of radius 0 is a point that blocks paths through it while drawn as nothing).
+fn obstacle_radius(origin: &str, field: &str, value: f64) -> Result<(), LoadSceneError> {
+    check_finite(origin, field, value)?;
+    if value <= 0.0 {
+        return Err(LoadSceneError::NotPositive {
+            origin: origin.to_string(),
+            field: field.to_string(),
+            value,
+        });
+    }
+    Ok(())
+}
+
 fn point_n(origin: &str, field: &str, p: &[f64], n: usize) -> Result<(), LoadSceneError> {
     if p.len() != n {
         return Err(LoadSceneError::Dimension {
@@ -853,7 +868,7 @@ fn obstacle(
                 return Err(wrong_dim("circle", 2));
             }
             let center = point2(origin, &format!("{field}.center"), &center)?;
-            check_nonneg(origin, &format!("{field}.radius"), radius, "radius")?;
+            obstacle_radius(origin, &format!("{field}.radius"), radius)?;
             (name, Shape::Circle { center, radius })
         }
         RawObstacle::Sphere {
@@ -865,7 +880,7 @@ fn obstacle(
                 return Err(wrong_dim("sphere", 3));
             }
             let center = point3(origin, &format!("{field}.center"), &center)?;
-            check_nonneg(origin, &format!("{field}.radius"), radius, "radius")?;
+            obstacle_radius(origin, &format!("{field}.radius"), radius)?;
             (name, Shape::Sphere { center, radius })
         }
         RawObstacle::Polygon { name, points } => {

@@ -879,3 +879,50 @@ fn an_empty_start_value_is_said_as_such() {
         assert_eq!(stderr(&out), says);
     }
 }
+
+/// An obstacle of no size is refused as a degenerate polygon is: a circle or sphere of radius
+/// 0 (which blocked paths through its centre and was drawn as nothing), or a box flat in a
+/// coordinate, naming the field.
+#[test]
+fn obstacles_of_no_size_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("s.toml");
+    for (obstacle, dim, says) in [
+        (
+            "shape = \"circle\"\ncenter = [5.0, 5.0]\nradius = 0.0",
+            2,
+            "obstacles[0].radius is 0, but it must be a positive number",
+        ),
+        (
+            "shape = \"sphere\"\ncenter = [5.0, 5.0, 5.0]\nradius = 0",
+            3,
+            "obstacles[0].radius is 0, but it must be a positive number",
+        ),
+        (
+            "shape = \"box\"\nmin = [1.0, 1.0, 1.0]\nmax = [2.0, 1.0, 2.0]",
+            3,
+            "obstacles[0].min[1] is 1, but it must be below max[1] = 1",
+        ),
+    ] {
+        let bounds = vec!["[0.0, 10.0]"; dim].join(", ");
+        std::fs::write(
+            &scene,
+            format!("[robot]\nkind = \"point\"\nbounds = [{bounds}]\n[[obstacles]]\n{obstacle}\n"),
+        )
+        .unwrap();
+        let out = prm(&[
+            "plan",
+            scene.to_str().unwrap(),
+            "--start",
+            "1,1",
+            "--goal",
+            "9,9",
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{obstacle}");
+        assert_eq!(
+            stderr(&out),
+            format!("prm: {}: {says}\n", scene.display()),
+            "{obstacle}"
+        );
+    }
+}

@@ -480,15 +480,39 @@ fn bad_bounds() {
 
 #[test]
 fn negative_radii_and_lengths() {
-    let e = err_of(BASE, "radius = 1.0", "radius = -1.0");
+    // an obstacle's radius must be positive: negative and 0 alike (a disc of radius 0
+    // blocked the paths through its centre, and was drawn as nothing)
+    for (radius, value) in [("-1.0", -1.0), ("0.0", 0.0)] {
+        let e = err_of(BASE, "radius = 1.0", &format!("radius = {radius}"));
+        assert!(
+            matches!(e, LoadSceneError::NotPositive { ref field, value: v, .. } if field == "obstacles[1].radius" && v == value),
+            "{e:?}"
+        );
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "scenes/x.toml: obstacles[1].radius is {value}, but it must be a positive number"
+            )
+        );
+    }
+    for radius in ["0.0", "-1.0"] {
+        let e = err_of(SPATIAL, "radius = 1.0", &format!("radius = {radius}"));
+        assert!(
+            matches!(e, LoadSceneError::NotPositive { ref field, .. } if field == "obstacles[0].radius"),
+            "{e:?}"
+        );
+    }
+    // a box of no size in some coordinate, in 2-D and 3-D, and a polygon of no area, too
+    let e = err_of(BASE, "max = [6.0, 8.0]", "max = [4.0, 8.0]");
+    assert!(matches!(e, LoadSceneError::InvertedBox { .. }), "{e:?}");
+    let e = err_of(SPATIAL, "max = [1.0, 1.0, 1.0]", "max = [1.0, 1.0, 0.0]");
     assert!(
-        matches!(e, LoadSceneError::Negative { ref field, value: -1.0, .. } if field == "obstacles[1].radius"),
+        matches!(e, LoadSceneError::InvertedBox { coordinate: 2, .. }),
         "{e:?}"
     );
-    assert_eq!(
-        e.to_string(),
-        "scenes/x.toml: obstacles[1].radius is -1, but a radius must be >= 0"
-    );
+    // a robot of radius 0 is a point, and links of radius 0 are segments: both allowed
+    assert!(load(&BASE.replace("radius = 0.1", "radius = 0.0")).is_ok());
+    assert!(load(&ARM.replace("link_radius = 0.1", "link_radius = 0.0")).is_ok());
     let e = err_of(BASE, "radius = 0.1", "radius = -0.1");
     assert!(
         matches!(e, LoadSceneError::Negative { ref field, .. } if field == "robot.radius"),
@@ -504,8 +528,6 @@ fn negative_radii_and_lengths() {
         matches!(e, LoadSceneError::Negative { ref field, .. } if field == "robot.link_radius"),
         "{e:?}"
     );
-    let e = err_of(SPATIAL, "radius = 1.0", "radius = -1.0");
-    assert!(matches!(e, LoadSceneError::Negative { .. }), "{e:?}");
     let e = err_of(BASE, "max = [6.0, 8.0]", "max = [3.0, 8.0]");
     assert!(
         matches!(e, LoadSceneError::InvertedBox { coordinate: 0, .. }),

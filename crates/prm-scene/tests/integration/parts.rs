@@ -139,7 +139,7 @@ fn checkers_accept_what_a_scene_accepts() {
         bx(&[7.0, 4.0], &[8.0, 6.0]).with_name("wall"),
         Obstacle::new(Shape::Circle {
             center: [2.0, 2.0],
-            radius: 0.0,
+            radius: 0.25,
         }),
         Obstacle::new(Shape::Polygon {
             points: vec![[0.0, 8.0], [1.0, 8.0], [0.5, 9.0]],
