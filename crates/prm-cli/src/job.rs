@@ -171,6 +171,25 @@ pub fn plan_options(
                 "--max-samples is 0, but it must be at least 1",
             ));
         }
+        // the budget counts every sample drawn, those in collision too: one below the
+        // samples asked for cannot give them (it was capped silently, ending in no path)
+        if m < samples as u64 {
+            let from_file = flags.max_samples.is_none();
+            let budget = if from_file {
+                format!("{origin}: planner.max_samples = {m}")
+            } else {
+                format!("--max-samples {m}")
+            };
+            let asked = match (flags.samples.is_some(), file.samples.is_some(), from_file) {
+                (true, _, _) => format!("--samples {samples}"),
+                (false, true, true) => format!("planner.samples = {samples}"),
+                (false, true, false) => format!("planner.samples = {samples} of {origin}"),
+                (false, false, _) => format!("the default --samples {samples}"),
+            };
+            return Err(CliError::input(format!(
+                "{budget} is below {asked}: the budget counts every sample drawn, those in collision too, so the roadmap could not reach its {samples} collision-free samples"
+            )));
+        }
         opts.max_samples = Some(m);
     }
     if let Some(t) = flags.timeout.or(file.timeout) {

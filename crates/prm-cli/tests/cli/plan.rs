@@ -926,3 +926,76 @@ fn obstacles_of_no_size_are_refused() {
         );
     }
 }
+
+/// A sample budget below the samples asked for could not give them (it counts every sample
+/// drawn): refused naming both and where each came from, not capped into "no path".
+#[test]
+fn a_budget_below_the_samples_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("closed.toml");
+    std::fs::write(&scene, crate::common::closed_scene(100, 200)).unwrap();
+    let sc = scene.to_str().unwrap();
+    let tail = "the budget counts every sample drawn, those in collision too, so the roadmap could not reach its";
+    for (args, says) in [
+        (
+            vec![
+                "plan",
+                "scenes/narrow-passage.toml",
+                "--samples",
+                "1000",
+                "--max-samples",
+                "10",
+            ],
+            format!("--max-samples 10 is below --samples 1000: {tail} 1000 collision-free samples"),
+        ),
+        (
+            vec!["plan", "scenes/narrow-passage.toml", "--max-samples", "10"],
+            format!(
+                "--max-samples 10 is below planner.samples = 1000 of scenes/narrow-passage.toml: {tail} 1000 collision-free samples"
+            ),
+        ),
+        (
+            vec!["plan", sc, "--samples", "300"],
+            format!(
+                "{sc}: planner.max_samples = 200 is below --samples 300: {tail} 300 collision-free samples"
+            ),
+        ),
+        (
+            vec!["build", sc, "--samples", "300", "-o", "never.roadmap"],
+            format!(
+                "{sc}: planner.max_samples = 200 is below --samples 300: {tail} 300 collision-free samples"
+            ),
+        ),
+        (
+            vec![
+                "bench",
+                "scenes/maze.toml",
+                "--samples",
+                "100",
+                "--max-samples",
+                "99",
+            ],
+            format!("--max-samples 99 is below --samples 100: {tail} 100 collision-free samples"),
+        ),
+    ] {
+        let out = prm(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert_eq!(stderr(&out), format!("prm: {says}\n"), "{args:?}");
+    }
+    std::fs::write(&scene, crate::common::closed_scene(100, 50)).unwrap();
+    let out = prm(&["plan", sc]);
+    assert_eq!(
+        stderr(&out),
+        format!(
+            "prm: {sc}: planner.max_samples = 50 is below planner.samples = 100: {tail} 100 collision-free samples\n"
+        )
+    );
+    // a budget of the samples themselves is allowed
+    let out = prm(&[
+        "plan",
+        "scenes/narrow-passage.toml",
+        "--max-samples",
+        "1000",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+}

@@ -322,13 +322,29 @@ fn extend_refuses_settings_it_cannot_change() {
         "--k",
         "10",
         "--samples",
-        "500",
+        "40",
         "--max-samples",
         "40",
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let r = Roadmap::load(&f).unwrap().roadmap;
     assert!(r.samples_drawn() > drawn && r.samples_drawn() <= drawn + 40);
+    // a budget below the samples asked for could not give them: refused, naming both
+    let out = prm(&[
+        "build",
+        "--extend",
+        &s(&f),
+        "--samples",
+        "500",
+        "--max-samples",
+        "40",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).starts_with("prm: --max-samples 40 is below --samples 500: "),
+        "{}",
+        stderr(&out)
+    );
 }
 
 /// `prm build --max-samples` bounds the samples drawn, and the summary says it stopped early.
@@ -339,10 +355,11 @@ fn build_says_when_its_budget_stopped_it() {
         &dir,
         "scenes/maze.toml",
         "m.roadmap",
-        &["--samples", "3000", "--max-samples", "500", "--json"],
+        &["--samples", "3000", "--max-samples", "3000", "--json"],
     );
     let v = json_of(&stdout(&out));
-    assert_eq!(v["samples_drawn"], 500);
+    // (the maze's walls reject some of the 3000 draws)
+    assert_eq!(v["samples_drawn"], 3000);
     assert_eq!(v["stopped"], "the sample budget was used up");
     // (the nodes drawn are connected: no warning that the build stopped before any edge)
     assert_eq!(v["stopped_before_connecting"], false);
@@ -355,11 +372,11 @@ fn build_says_when_its_budget_stopped_it() {
         "scenes/maze.toml",
         "budget.toml",
         "[planner]\n",
-        "[planner]\nmax_samples = 500\n",
+        "[planner]\nmax_samples = 1500\n",
     );
     let (_, out) = build_output(&dir, &budget, "b.roadmap", &["--json"]);
     let v = json_of(&stdout(&out));
-    assert_eq!(v["samples_drawn"], 500);
+    assert_eq!(v["samples_drawn"], 1500);
     assert_eq!(v["stopped"], "the sample budget was used up");
     // a deadline that the next round would not fit in (10^6 samples cannot be built in
     // 10 ms) is said too, though the deadline itself may not have passed when it stopped
