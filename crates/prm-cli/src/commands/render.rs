@@ -20,7 +20,9 @@ pub struct RenderArgs {
     #[arg(long, value_name = "FILE")]
     pub roadmap: Option<PathBuf>,
 
-    /// A path to draw: the JSON written by `prm plan --json` (its "path" field).
+    /// A path to draw: the JSON written by `prm plan --json` (its "path" field). It is
+    /// checked against the scene as `prm traj path --check` checks a path: a waypoint or a
+    /// segment outside the bounds or in collision is named in a warning on stderr.
     #[arg(long, value_name = "FILE")]
     pub path: Option<PathBuf>,
 
@@ -132,15 +134,20 @@ pub fn run(args: RenderArgs) -> CliResult {
         Some(f) => Some(job::load_roadmap_file(f)?),
         None => None,
     };
-    let scene = match (&args.scene, &file) {
-        (Some(path), _) => job::load_scene(path, None)?.scene,
-        (None, Some(f)) => f.scene.clone(),
+    let loaded = match (&args.scene, &file) {
+        (Some(path), _) => job::load_scene(path, None)?,
+        (None, Some(f)) => job::LoadedScene {
+            scene: f.scene.clone(),
+            checkers: job::checkers_at(&f.scene, f.resolution, f.edge_check)?,
+            origin: f.origin.clone(),
+        },
         (None, None) => {
             return Err(CliError::input(
                 "prm render needs a scene file or --roadmap FILE",
             ));
         }
     };
+    let scene = &loaded.scene;
     if let Some(f) = &file
         && f.roadmap.dof() != scene.robot().dof()
     {
@@ -183,19 +190,17 @@ pub fn run(args: RenderArgs) -> CliResult {
         Some(f) => read_path_json(f, dof)?,
         None => None,
     };
-    if let Some(p) = &path {
-        // drawn as given, but a path outside the scene's bounds was not planned in it
-        let bounds = scene.bounds();
-        let outside = p.waypoints().position(|q| {
-            q.iter()
-                .zip(&bounds)
-                .any(|(v, b)| !(b[0]..=b[1]).contains(v))
-        });
-        if let (Some(i), Some(f)) = (outside, &args.path) {
+    if let (Some(p), Some(f)) = (&path, &args.path) {
+        // drawn as given, but a path that leaves the bounds or collides (planned in another
+        // scene, say) is said to: its waypoints and segments checked as `prm traj path
+        // --check` checks them, the first at fault named
+        let configs: Vec<Vec<f64>> = p.waypoints().map(<[f64]>::to_vec).collect();
+        let labels = crate::commands::traj::scene_path::json_labels("waypoint", configs.len());
+        if let Err(e) = crate::commands::traj::scene_path::check_path(&loaded, &configs, &labels) {
             errln!(
-                "note: waypoint {} of {} is outside the scene's bounds; the path is drawn as given",
-                i + 1,
-                f.display()
+                "prm: warning: {}: {}; the path is drawn as given",
+                f.display(),
+                e.message
             );
         }
     }
@@ -218,7 +223,7 @@ pub fn run(args: RenderArgs) -> CliResult {
             scene.robot().workspace_dim(),
         )?),
     };
-    write_scene_picture(&args.output, &scene, &what, args.size.as_deref())
+    write_scene_picture(&args.output, scene, &what, args.size.as_deref())
 }
 
 #[cfg(test)]

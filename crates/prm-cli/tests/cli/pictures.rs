@@ -169,11 +169,12 @@ fn render_draws_a_saved_path() {
         svg.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    assert!(
-        stderr(&out).contains("waypoint 2 of ")
-            && stderr(&out).contains("outside the scene's bounds"),
-        "{}",
-        stderr(&out)
+    assert_eq!(
+        stderr(&out),
+        format!(
+            "prm: warning: {}: waypoint 2 (path[1]) is outside the scene's bounds: coordinate 1 is 50, not in [0, 10]; the path is drawn as given\n",
+            far.display()
+        )
     );
     // a waypoint of the wrong length, counted in words
     let arm1 = dir.path().join("arm1.toml");
@@ -193,6 +194,51 @@ fn render_draws_a_saved_path() {
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(
         stderr(&out).contains("path[0] is not a list of 1 number, one per coordinate"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+/// A path planned in another scene is drawn, with a warning naming the first segment (or
+/// waypoint) in collision, from the scene file or from the one a roadmap embeds.
+#[test]
+fn render_warns_of_a_path_that_collides_in_its_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let result = dir.path().join("np.json");
+    let out = prm(&["plan", "scenes/narrow-passage.toml", "--json"]);
+    assert_eq!(out.status.code(), Some(0));
+    std::fs::write(&result, &out.stdout).unwrap();
+    let svg = dir.path().join("maze.svg");
+    let (r, o) = (result.to_str().unwrap(), svg.to_str().unwrap());
+    let warning = format!(
+        "prm: warning: {r}: segment 1 (waypoint 1 to waypoint 2) collides with obstacle 1 'wall-1' (box); the path is drawn as given\n"
+    );
+    let out = prm(&["render", "scenes/maze.toml", "--path", r, "-o", o]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(stderr(&out), warning);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert_eq!(text.matches("class=\"smooth-path\"").count(), 1);
+    let roadmap = dir.path().join("maze.roadmap");
+    let m = roadmap.to_str().unwrap();
+    let built = prm(&["build", "scenes/maze.toml", "--samples", "200", "-o", m]);
+    assert_eq!(built.status.code(), Some(0), "{}", stderr(&built));
+    let out = prm(&["render", "--roadmap", m, "--path", r, "-o", o]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(stderr(&out), warning);
+    // in its own scene, nothing is said
+    let out = prm(&["render", "scenes/narrow-passage.toml", "--path", r, "-o", o]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(stderr(&out), "");
+    // a waypoint in an obstacle is named as such
+    let inside = dir.path().join("inside.json");
+    std::fs::write(&inside, r#"{"path": [[5, 1], [9, 9]]}"#).unwrap();
+    let i = inside.to_str().unwrap();
+    let out = prm(&["render", "scenes/narrow-passage.toml", "--path", i, "-o", o]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(
+        stderr(&out).starts_with(&format!(
+            "prm: warning: {i}: waypoint 1 (path[0]) collides with obstacle 1 'wall-lower' (box)"
+        )),
         "{}",
         stderr(&out)
     );
