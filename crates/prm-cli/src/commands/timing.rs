@@ -143,11 +143,14 @@ impl TimingRequest {
         }
         let samples = timed.sample_evenly(self.rows);
         if let Some(file) = &self.file {
+            use crate::commands::traj::emit;
             let is_json = file.extension().is_some_and(|e| e == "json");
             let text = if is_json {
-                crate::commands::traj::emit::json(timed.duration(), path.dof(), &samples)
+                // the shape of `prm traj path`'s JSON: its "waypoints" and "summary" too
+                let summary = emit::path_summary(&timed, waypoints.len(), self.timing);
+                emit::path_json(&timed, &samples, &summary, &serde_json::Map::new())
             } else {
-                crate::commands::traj::emit::csv(path.dof(), &samples)
+                emit::csv(path.dof(), &samples)
             };
             write_atomic(file, text.as_bytes())?;
         }

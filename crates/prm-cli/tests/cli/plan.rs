@@ -999,3 +999,66 @@ fn a_budget_below_the_samples_is_refused() {
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
 }
+
+/// `plan --trajectory FILE.json` writes the JSON `traj path -o FILE.json` writes for the same
+/// path and limits: the same keys (its "waypoints" and "summary" too) and the same values.
+#[test]
+fn trajectory_json_has_the_shape_of_traj_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let planned = dir.path().join("t.json");
+    let answer = dir.path().join("plan.json");
+    let timed = dir.path().join("x.json");
+    for blend in [None, Some("0.05")] {
+        let mut args = vec![
+            "plan",
+            "scenes/narrow-passage.toml",
+            "--json",
+            "--trajectory",
+            planned.to_str().unwrap(),
+            "--vmax",
+            "1",
+            "--amax",
+            "2",
+            "--traj-samples",
+            "11",
+        ];
+        args.extend(blend.iter().flat_map(|b| ["--blend", *b]));
+        let out = prm(&args);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        std::fs::write(&answer, &out.stdout).unwrap();
+        let mut args = vec![
+            "traj",
+            "path",
+            "--waypoints",
+            answer.to_str().unwrap(),
+            "--vmax",
+            "1",
+            "--amax",
+            "2",
+            "--samples",
+            "11",
+            "-o",
+            timed.to_str().unwrap(),
+        ];
+        args.extend(blend.iter().flat_map(|b| ["--blend", *b]));
+        let out = prm(&args);
+        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+        let read = |p: &std::path::Path| -> Value {
+            serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+        };
+        let (a, b) = (read(&planned), read(&timed));
+        let keys = |v: &Value| v.as_object().unwrap().keys().cloned().collect::<Vec<_>>();
+        assert_eq!(
+            keys(&a),
+            ["duration", "joints", "summary", "t", "waypoints"]
+        );
+        assert_eq!(a, b, "{blend:?}");
+        let summary = a["summary"].as_str().unwrap();
+        assert!(summary.starts_with("path: "), "{summary}");
+        assert_eq!(
+            blend.is_some(),
+            summary.contains("max deviation"),
+            "{summary}"
+        );
+    }
+}

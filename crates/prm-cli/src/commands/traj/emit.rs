@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use prm_trajectory::{JointState, JointTrajectory};
+use prm_trajectory::{JointState, JointTrajectory, PathTiming, TimedPath};
 
 use crate::error::{CliError, CliResult};
 use crate::output::write_atomic;
@@ -136,11 +136,6 @@ pub fn csv(dof: usize, rows: &[(f64, JointState)]) -> String {
     s
 }
 
-/// JSON text of `rows`.
-pub fn json(duration: f64, dof: usize, rows: &[(f64, JointState)]) -> String {
-    json_with(duration, dof, rows, &serde_json::Map::new())
-}
-
 /// JSON text of `rows`, with the `extra` keys added to the top-level object.
 pub fn json_with(
     duration: f64,
@@ -170,6 +165,57 @@ pub fn json_with(
     let mut s = v.to_string();
     s.push('\n');
     s
+}
+
+/// The first line of the summary of a timed path of `waypoints` waypoints, timed `timing`:
+/// `path: 3 waypoints, 2 joints, length 3, duration 6.62 s` (and, with blends, the largest
+/// deviation from the path and its tolerance). `prm traj path` and `prm plan --trajectory`
+/// share it, so their JSON `"summary"` starts alike.
+pub fn path_summary(timed: &TimedPath, waypoints: usize, timing: PathTiming) -> String {
+    let mut line = format!(
+        "path: {}, {}, length {}, duration {} s",
+        crate::output::count(waypoints as u32, "waypoint"),
+        crate::output::count(timed.trajectory().dof() as u32, "joint"),
+        num(timed.length()),
+        num(timed.duration())
+    );
+    if let PathTiming::Blended { tolerance } = timing {
+        line.push_str(&format!(
+            ", max deviation {} (tolerance {})",
+            num(timed.max_deviation()),
+            num(tolerance)
+        ));
+    }
+    line
+}
+
+/// The keys a timed path adds to the trajectory JSON (besides `"summary"`): `"waypoints"`,
+/// where and when the motion reaches each waypoint (`[{"t", "q"}]`). Shared by `prm traj
+/// path` and `prm plan --trajectory`.
+pub fn path_keys(timed: &TimedPath) -> serde_json::Map<String, serde_json::Value> {
+    let reached: Vec<serde_json::Value> = timed
+        .waypoint_times()
+        .iter()
+        .map(|&t| serde_json::json!({"t": t, "q": timed.sample(t).position}))
+        .collect();
+    let mut keys = serde_json::Map::new();
+    keys.insert("waypoints".into(), reached.into());
+    keys
+}
+
+/// The JSON text of a timed path's `rows` for `dof` joints: the keys of every trajectory
+/// (`"duration"`, `"t"`, `"joints"`), those of [`path_keys`] and `extra`, and `"summary"`,
+/// the lines other outputs print on stderr.
+pub fn path_json(
+    timed: &TimedPath,
+    rows: &[(f64, JointState)],
+    summary: &str,
+    extra: &serde_json::Map<String, serde_json::Value>,
+) -> String {
+    let mut keys = path_keys(timed);
+    keys.extend(extra.clone());
+    keys.insert("summary".into(), summary.into());
+    json_with(timed.duration(), timed.trajectory().dof(), rows, &keys)
 }
 
 /// Samples `traj`, writes it as asked, and prints `summary` to stderr unless the output is

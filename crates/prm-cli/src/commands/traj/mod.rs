@@ -1202,20 +1202,7 @@ fn path(a: PathArgs) -> CliResult {
         scene_path::check_timed(l, &timed, &vmax, &amax)?;
         lines.push("check: the blended motion is collision-free too".into());
     }
-    let mut summary = format!(
-        "path: {}, {}, length {}, duration {} s",
-        crate::output::count(waypoints.len() as u32, "waypoint"),
-        joints_word(dof),
-        num(length),
-        num(timed.duration())
-    );
-    if let PathTiming::Blended { tolerance } = timing {
-        summary.push_str(&format!(
-            ", max deviation {} (tolerance {})",
-            num(timed.max_deviation()),
-            num(tolerance)
-        ));
-    }
+    let mut summary = emit::path_summary(&timed, waypoints.len(), timing);
     match (&clearance_zones, timed.zone_times()) {
         (Some((c, found)), times) => {
             let guarded: f64 = times.iter().sum();
@@ -1247,12 +1234,7 @@ fn path(a: PathArgs) -> CliResult {
         _ => {}
     }
     lines.push(summary);
-    let reached: Vec<serde_json::Value> = timed
-        .waypoint_times()
-        .iter()
-        .map(|&t| serde_json::json!({"t": t, "q": timed.sample(t).position}))
-        .collect();
-    extra.insert("waypoints".into(), reached.into());
+    extra.extend(emit::path_keys(&timed));
     if let Some((_, found)) = &clearance_zones {
         extra.insert(
             "zones".into(),
