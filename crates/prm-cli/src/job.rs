@@ -475,12 +475,32 @@ pub fn checkers_at(
         })
 }
 
-/// Saves `roadmap` with `scene` embedded at `path`, atomically; returns the file size.
+/// Saves `roadmap` with `scene` embedded at `path`, atomically, with its landmark table
+/// (computed now if it is not there yet); returns the file size.
 pub fn save_roadmap(
     path: &Path,
     roadmap: &prm_core::Roadmap,
     scene: &Scene,
     checkers: &SceneCheckers,
+) -> CliResult<u64> {
+    save_roadmap_with(
+        path,
+        roadmap,
+        scene,
+        checkers,
+        prm_core::SaveLandmarks::Compute,
+    )
+}
+
+/// [`save_roadmap`] with a choice of whether to compute the landmark table for the file
+/// (`prm build` leaves it to the first query when its time limit has passed: at 10⁶ nodes
+/// the table took 5.7 s after a 2 s `--timeout`).
+pub fn save_roadmap_with(
+    path: &Path,
+    roadmap: &prm_core::Roadmap,
+    scene: &Scene,
+    checkers: &SceneCheckers,
+    landmarks: prm_core::SaveLandmarks,
 ) -> CliResult<u64> {
     crate::output::not_an_input(path)?;
     let resolution = checkers.space().resolution();
@@ -492,10 +512,11 @@ pub fn save_roadmap(
         ))
     })?;
     roadmap
-        .save(
+        .save_with(
             path,
             text.as_bytes(),
             roadmap_meta(resolution, edge_check).as_bytes(),
+            landmarks,
         )
         .map_err(|e| CliError::input(format!("{}: {e}", path.display())))
 }

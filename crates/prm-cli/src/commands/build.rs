@@ -64,6 +64,17 @@ pub fn run(args: BuildArgs) -> CliResult {
     }
 }
 
+/// Whether the file gets its landmark table: computed for it unless the build's time limit
+/// has passed (it is a cache, and at 10⁶ nodes it took 5.7 s after a 2 s `--timeout`); the
+/// first query after loading computes it then.
+fn landmarks_within(termination: &Termination) -> prm_core::SaveLandmarks {
+    if termination.timed_out() {
+        prm_core::SaveLandmarks::IfReady
+    } else {
+        prm_core::SaveLandmarks::Compute
+    }
+}
+
 /// The deadline of a build: `timeout` seconds (`--timeout`, or the scene's `timeout`), or
 /// none.
 fn termination(timeout: Option<f64>) -> CliResult<Termination> {
@@ -141,7 +152,13 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
     }
     let index = args.index.then(|| job::prepare_index(&roadmap));
     let t = Instant::now();
-    let size = job::save_roadmap(&output, &roadmap, &loaded.scene, &loaded.checkers)?;
+    let size = job::save_roadmap_with(
+        &output,
+        &roadmap,
+        &loaded.scene,
+        &loaded.checkers,
+        landmarks_within(&termination),
+    )?;
     let size = (size, t.elapsed());
     report(
         args.json,
@@ -240,7 +257,13 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
     let output = args.output.clone().unwrap_or_else(|| file.to_path_buf());
     let index = args.index.then(|| job::prepare_index(&saved.roadmap));
     let t = Instant::now();
-    let size = job::save_roadmap(&output, &saved.roadmap, &saved.scene, &checkers)?;
+    let size = job::save_roadmap_with(
+        &output,
+        &saved.roadmap,
+        &saved.scene,
+        &checkers,
+        landmarks_within(&termination),
+    )?;
     let size = (size, t.elapsed());
     report(
         args.json,
@@ -404,6 +427,8 @@ fn report(
             "samples_drawn": r.samples_drawn(),
             "timings_ms": { "build": ms(build), "enhance": ms(enhance), "save": ms(saved) },
             "file_bytes": size,
+            // left out past the time limit (the first query computes it)
+            "landmark_table": r.landmarks_if_ready().is_some(),
             "stopped": stopped.map(|s| s.to_string()),
             // a limit stopped it before it made any edge (the warning on stderr)
             "stopped_before_connecting": warning.is_some(),
@@ -431,6 +456,11 @@ fn report(
     } else {
         String::new()
     };
+    let table = if r.landmarks_if_ready().is_some() {
+        "with its landmark table"
+    } else {
+        "without its landmark table, past the time limit: the first query computes it"
+    };
     let usable = crate::output::count((c.valid + c.unchecked) as f64, "edge");
     let edges = if c.invalid > 0 {
         format!(
@@ -441,7 +471,7 @@ fn report(
         usable
     };
     outln!(
-        "{verb} {}: {} nodes, {edges}, {} component{}{grown}, in {:.2} s (sampling and connecting {:.2} s, enhancement {:.2} s); {} samples drawn; file {}, written in {:.2} s (with its landmark table).{early}{lazy}",
+        "{verb} {}: {} nodes, {edges}, {} component{}{grown}, in {:.2} s (sampling and connecting {:.2} s, enhancement {:.2} s); {} samples drawn; file {}, written in {:.2} s ({table}).{early}{lazy}",
         output.display(),
         r.node_count(),
         r.component_count(),
@@ -460,9 +490,29 @@ fn report(
 
 #[cfg(test)]
 mod tests {
-    use super::unconnected_warning;
-    use prm_core::StopReason;
+    use super::{landmarks_within, unconnected_warning};
+    use prm_core::{SaveLandmarks, StopReason};
     use std::path::Path;
+    use std::time::{Duration, Instant};
+
+    /// Past its time limit a build leaves the landmark table to the first query; before it,
+    /// or without one, the file gets it.
+    #[test]
+    fn the_landmark_table_is_left_out_past_the_time_limit() {
+        let past = Termination {
+            deadline: Instant::now().checked_sub(Duration::from_millis(1)),
+            max_samples: None,
+        };
+        if past.deadline.is_some() {
+            assert_eq!(landmarks_within(&past), SaveLandmarks::IfReady);
+        }
+        let later = Termination::after(Duration::from_secs(3600));
+        assert_eq!(landmarks_within(&later), SaveLandmarks::Compute);
+        assert_eq!(
+            landmarks_within(&Termination::none()),
+            SaveLandmarks::Compute
+        );
+    }
 
     /// A build stopped before any edge warns, naming the file, the reason and how to go on;
     /// one that made edges, or was not stopped, does not.

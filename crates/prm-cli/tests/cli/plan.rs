@@ -842,6 +842,8 @@ fn a_free_straight_line_is_planned_without_a_roadmap() {
     assert_eq!(v["roadmap"]["nodes"], 0);
     assert_eq!(v["samples_drawn"], 0);
     assert_eq!(path_of(&v), vec![vec![1.0, 1.0], vec![9.0, 9.0]]);
+}
+
 /// A truncated JSON scene is refused with serde_json's words, its acronym kept: "EOF while
 /// parsing an object", not "eOF while parsing an object".
 #[test]

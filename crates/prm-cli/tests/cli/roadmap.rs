@@ -388,6 +388,8 @@ fn build_says_when_its_budget_stopped_it() {
     );
     let v = json_of(&stdout(&out));
     assert_eq!(v["stopped"], "the time limit was reached");
+    // (the landmark table is left out when the limit has passed by the time of saving)
+    assert!(v["landmark_table"].is_boolean(), "{v}");
     let o = prm(&[
         "plan",
         "scenes/narrow-passage.toml",

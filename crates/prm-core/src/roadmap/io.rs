@@ -2154,7 +2154,10 @@ mod tests {
         // roadmap computes the same table at its first query
         let r = small();
         let without = r.to_bytes_with(b"s", b"m", SaveLandmarks::IfReady);
-        assert!(r.landmarks_if_ready().is_none(), "IfReady computed the table");
+        assert!(
+            r.landmarks_if_ready().is_none(),
+            "IfReady computed the table"
+        );
         let loaded = Roadmap::from_bytes(&without).unwrap();
         assert!(loaded.ignored.is_empty(), "{:?}", loaded.ignored);
         assert!(loaded.roadmap.landmarks_if_ready().is_none());
