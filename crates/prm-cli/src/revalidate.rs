@@ -14,9 +14,16 @@
 //!   link's sweep lies in the box of its two joints at both ends inflated by `D_j / 2` plus
 //!   the link radius.
 //!
+//! The changed obstacles' boxes are kept in a bounding-volume tree ([`BoxTree`]), so a motion
+//! is tested against the few boxes near it, not against every changed obstacle: with
+//! thousands of changed obstacles the predicate would otherwise cost more than the checks it
+//! saves.
+//!
 //! Both tests are conservative (they never rule out a motion that can touch a changed
 //! obstacle), so revalidating only what they mark gives the same states as re-checking
 //! everything; the tests in this module check exactly that.
+
+use std::collections::{HashMap, HashSet};
 
 use prm_scene::{Obstacle, Robot, Scene, Shape};
 
@@ -92,6 +99,163 @@ impl Aabb {
     }
 }
 
+/// A static bounding-volume tree over boxes, answering "does any box overlap this one?" in
+/// about `O(log n)` for small query boxes (instead of a scan of all `n`).
+#[derive(Clone, Debug, Default)]
+pub struct BoxTree {
+    /// The boxes, reordered so that every node's boxes are contiguous.
+    boxes: Vec<Aabb>,
+    /// Node 0 is the root; a node covers `boxes[start..end]`; an inner node's children are
+    /// `left` and `left + 1`.
+    nodes: Vec<TreeNode>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct TreeNode {
+    bounds: Aabb,
+    start: u32,
+    end: u32,
+    /// First child, or `u32::MAX` for a leaf.
+    left: u32,
+}
+
+/// Boxes per leaf, at most.
+const LEAF: usize = 4;
+
+impl BoxTree {
+    /// The tree over `boxes` (split at the median of the longest axis).
+    pub fn new(mut boxes: Vec<Aabb>) -> Self {
+        let n = boxes.len().min(u32::MAX as usize);
+        boxes.truncate(n);
+        let mut tree = Self {
+            boxes,
+            nodes: Vec::with_capacity(2 * n / LEAF + 1),
+        };
+        if n > 0 {
+            tree.nodes.push(tree.leaf(0, n));
+            tree.split(0);
+        }
+        tree
+    }
+
+    fn leaf(&self, start: usize, end: usize) -> TreeNode {
+        let mut bounds = Aabb::empty();
+        for b in &self.boxes[start..end] {
+            for k in 0..3 {
+                bounds.min[k] = bounds.min[k].min(b.min[k]);
+                bounds.max[k] = bounds.max[k].max(b.max[k]);
+            }
+        }
+        TreeNode {
+            bounds,
+            start: start as u32,
+            end: end as u32,
+            left: u32::MAX,
+        }
+    }
+
+    /// Splits node `i` and its descendants (iteratively: the depth is about `log2 n`, but a
+    /// stack avoids relying on that).
+    fn split(&mut self, root: usize) {
+        let mut todo = vec![root];
+        while let Some(i) = todo.pop() {
+            let TreeNode { start, end, .. } = self.nodes[i];
+            let (start, end) = (start as usize, end as usize);
+            if end - start <= LEAF {
+                continue;
+            }
+            // the longest axis of the centres' extent (infinite boxes have NaN or infinite
+            // centres; `total_cmp` orders them anyway)
+            let centre = |b: &Aabb, k: usize| 0.5 * (b.min[k] + b.max[k]);
+            let mut lo = [f64::INFINITY; 3];
+            let mut hi = [f64::NEG_INFINITY; 3];
+            for b in &self.boxes[start..end] {
+                for k in 0..3 {
+                    let c = centre(b, k);
+                    if c.is_finite() {
+                        lo[k] = lo[k].min(c);
+                        hi[k] = hi[k].max(c);
+                    }
+                }
+            }
+            let axis = (0..3)
+                .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
+                .unwrap_or(0);
+            let mid = start + (end - start) / 2;
+            self.boxes[start..end].select_nth_unstable_by(mid - start, |a, b| {
+                centre(a, axis).total_cmp(&centre(b, axis))
+            });
+            let left = self.nodes.len();
+            let (l, r) = (self.leaf(start, mid), self.leaf(mid, end));
+            self.nodes.push(l);
+            self.nodes.push(r);
+            self.nodes[i].left = left as u32;
+            todo.push(left);
+            todo.push(left + 1);
+        }
+    }
+
+    /// How many boxes are stored.
+    pub fn box_count(&self) -> usize {
+        self.boxes.len()
+    }
+
+    /// Whether some box overlaps `q` (shares a point with it, as [`Aabb::overlaps`]).
+    pub fn any_overlaps(&self, q: &Aabb) -> bool {
+        if self.nodes.is_empty() {
+            return false;
+        }
+        let mut stack = [0u32; 64];
+        let mut spilled = Vec::new();
+        let mut len = 1;
+        loop {
+            let i = if len > 0 {
+                len -= 1;
+                stack[len]
+            } else if let Some(i) = spilled.pop() {
+                i
+            } else {
+                return false;
+            };
+            let node = &self.nodes[i as usize];
+            if !node.bounds.overlaps(q) {
+                continue;
+            }
+            if node.left == u32::MAX {
+                if self.boxes[node.start as usize..node.end as usize]
+                    .iter()
+                    .any(|b| b.overlaps(q))
+                {
+                    return true;
+                }
+                continue;
+            }
+            for child in [node.left, node.left + 1] {
+                if len < stack.len() {
+                    stack[len] = child;
+                    len += 1;
+                } else {
+                    spilled.push(child);
+                }
+            }
+        }
+    }
+}
+
+/// A key equal for equal shapes: their bounding boxes' bits (`-0` counted as `+0`).
+fn shape_key(shape: &Shape) -> [u64; 6] {
+    let b = Aabb::of_shape(shape);
+    let bits = |v: f64| (v + 0.0).to_bits();
+    [
+        bits(b.min[0]),
+        bits(b.min[1]),
+        bits(b.min[2]),
+        bits(b.max[0]),
+        bits(b.max[1]),
+        bits(b.max[2]),
+    ]
+}
+
 /// The difference between two scenes' obstacles, as boxes.
 #[derive(Clone, Debug, Default)]
 pub struct SceneChange {
@@ -105,36 +269,52 @@ pub struct SceneChange {
     /// re-checked (outside the new ones they are invalid; outside the old ones they were, and
     /// may be valid again); a straight motion between nodes inside a box stays inside.
     pub bounds: Option<[Vec<[f64; 2]>; 2]>,
+    /// `removed` and `added` in one tree, for [`affected`](Self::affected).
+    tree: BoxTree,
 }
 
 impl SceneChange {
     /// The obstacles of `old` not in `new` and those of `new` not in `old` (compared by
     /// shape, as multisets; a renamed obstacle has not changed).
     pub fn between(old: &Scene, new: &Scene) -> Self {
-        let mut unmatched: Vec<Option<&Obstacle>> = new.obstacles().iter().map(Some).collect();
+        // the new obstacles not matched yet, by shape key, in index order (a linear scan for
+        // each old obstacle would make this quadratic in the obstacles)
+        let mut unmatched: HashMap<[u64; 6], Vec<usize>> = HashMap::new();
+        for (i, o) in new.obstacles().iter().enumerate().rev() {
+            unmatched.entry(shape_key(&o.shape)).or_default().push(i);
+        }
+        let mut matched = vec![false; new.obstacles().len()];
         let mut change = SceneChange::default();
+        let mut named = HashSet::new();
         let label = |o: &Obstacle, i: usize| {
             o.name
                 .clone()
                 .unwrap_or_else(|| format!("obstacle {}", i + 1))
         };
         for (i, o) in old.obstacles().iter().enumerate() {
-            match unmatched
-                .iter_mut()
-                .find(|slot| slot.is_some_and(|n| n.shape == o.shape))
-            {
-                Some(slot) => *slot = None,
+            // the first unmatched new obstacle of the same shape (each list is in reverse
+            // index order, so its last equal entry)
+            let slot = unmatched.get_mut(&shape_key(&o.shape)).and_then(|list| {
+                let at = list
+                    .iter()
+                    .rposition(|&j| new.obstacles()[j].shape == o.shape)?;
+                Some(list.remove(at))
+            });
+            match slot {
+                Some(j) => matched[j] = true,
                 None => {
                     change.removed.push(Aabb::of_shape(&o.shape));
-                    change.names.push(label(o, i));
+                    let name = label(o, i);
+                    named.insert(name.clone());
+                    change.names.push(name);
                 }
             }
         }
-        for (i, o) in unmatched.iter().enumerate() {
-            if let Some(o) = o {
+        for (i, o) in new.obstacles().iter().enumerate() {
+            if !matched[i] {
                 change.added.push(Aabb::of_shape(&o.shape));
                 let name = label(o, i);
-                if !change.names.contains(&name) {
+                if named.insert(name.clone()) {
                     change.names.push(name);
                 }
             }
@@ -142,6 +322,14 @@ impl SceneChange {
         if old.bounds() != new.bounds() {
             change.bounds = Some([old.bounds(), new.bounds()]);
         }
+        change.tree = BoxTree::new(
+            change
+                .removed
+                .iter()
+                .chain(&change.added)
+                .copied()
+                .collect(),
+        );
         change
     }
 
@@ -161,10 +349,15 @@ impl SceneChange {
     }
 
     fn hits(&self, b: &Aabb) -> bool {
-        self.removed
-            .iter()
-            .chain(&self.added)
-            .any(|o| o.overlaps(b))
+        if self.tree.box_count() == self.removed.len() + self.added.len() {
+            self.tree.any_overlaps(b)
+        } else {
+            // boxes pushed by hand, not by `between`: no tree for them
+            self.removed
+                .iter()
+                .chain(&self.added)
+                .any(|o| o.overlaps(b))
+        }
     }
 
     /// Whether the robot's straight joint-space motion from `a` to `b` may touch a changed
@@ -354,6 +547,141 @@ mod tests {
             }
             assert!(outside > 0, "{file}: the test shrinks nothing");
         }
+    }
+
+    /// A small deterministic generator (xorshift64*), uniform in `[0, 1)`.
+    fn uniform(state: &mut u64) -> f64 {
+        *state ^= *state >> 12;
+        *state ^= *state << 25;
+        *state ^= *state >> 27;
+        (state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// `scene` with `n` small discs added (radius 0.005 to 0.02 times `scale`) at uniform
+    /// places in `[lo, hi]`², a few of them named, and every fifth one a square instead.
+    fn with_clutter(scene: &Scene, n: usize, lo: [f64; 2], hi: [f64; 2], scale: f64) -> Scene {
+        let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+        let mut obstacles = scene.obstacles().to_vec();
+        for i in 0..n {
+            let x = lo[0] + (hi[0] - lo[0]) * uniform(&mut rng);
+            let y = lo[1] + (hi[1] - lo[1]) * uniform(&mut rng);
+            let r = scale * (0.005 + 0.015 * uniform(&mut rng));
+            let shape = if i % 5 == 4 {
+                Shape::Box {
+                    min: vec![x - r, y - r],
+                    max: vec![x + r, y + r],
+                }
+            } else {
+                Shape::Circle {
+                    center: [x, y],
+                    radius: r,
+                }
+            };
+            let o = Obstacle::new(shape);
+            obstacles.push(if i % 97 == 0 {
+                o.with_name(format!("clutter-{i}"))
+            } else {
+                o
+            });
+        }
+        Scene::new(
+            scene.robot().clone(),
+            scene.bounds(),
+            obstacles,
+            None,
+            scene.planner().clone(),
+            "cluttered",
+        )
+        .unwrap()
+    }
+
+    /// Hundreds of changed obstacles (enough for a deep tree of boxes): revalidating what
+    /// the boxes mark still gives every node and edge the state a check of everything from
+    /// scratch gives, adding them and removing them again.
+    #[test]
+    fn many_changed_obstacles_equal_from_scratch() {
+        let old = scene("narrow-passage.toml");
+        let new = with_clutter(&old, 800, [0.0, 0.0], [10.0, 10.0], 1.0);
+        let change = SceneChange::between(&old, &new);
+        assert_eq!(change.added.len(), 800);
+        assert_eq!(change.tree.box_count(), 800);
+        same_as_from_scratch(&old, &new, 1500);
+        // and from one cluttered scene to another (most obstacles moved)
+        let other = with_clutter(&old, 300, [2.0, 2.0], [8.0, 8.0], 2.0);
+        same_as_from_scratch(&new, &other, 1500);
+        // an arm among many small discs
+        let arm = scene("arm7.toml");
+        let cluttered = with_clutter(&arm, 300, [4.0, -3.0], [7.0, 3.0], 3.0);
+        same_as_from_scratch(&arm, &cluttered, 250);
+    }
+
+    /// The tree finds an overlap exactly when a scan of every box does, for boxes of all
+    /// sizes (unbounded ones too) and query boxes of all sizes.
+    #[test]
+    fn box_tree_agrees_with_a_scan() {
+        let mut rng = 7u64;
+        for n in [0, 1, 3, 4, 5, 17, 200, 1000] {
+            let mut boxes = Vec::new();
+            for i in 0..n {
+                let mut b = Aabb::empty();
+                let size = if i % 50 == 7 { 5.0 } else { 0.05 };
+                let dim = if i % 3 == 0 { 3 } else { 2 };
+                let p: Vec<f64> = (0..dim).map(|_| 10.0 * uniform(&mut rng)).collect();
+                b.add(&p);
+                boxes.push(b.inflate(size * uniform(&mut rng), dim));
+            }
+            if n == 200 {
+                // a shape of unknown extent
+                boxes.push(Aabb {
+                    min: [f64::NEG_INFINITY; 3],
+                    max: [f64::INFINITY; 3],
+                });
+            }
+            let tree = BoxTree::new(boxes.clone());
+            assert_eq!(tree.box_count(), boxes.len());
+            for i in 0..2000 {
+                let mut q = Aabb::empty();
+                let dim = if i % 2 == 0 { 3 } else { 2 };
+                let p: Vec<f64> = (0..dim).map(|_| 11.0 * uniform(&mut rng) - 0.5).collect();
+                q.add(&p);
+                let q = q.inflate([0.0, 0.02, 0.3, 3.0][i % 4] * uniform(&mut rng), dim);
+                let scan = boxes.iter().any(|b| b.overlaps(&q));
+                assert_eq!(tree.any_overlaps(&q), scan, "n {n}, query {q:?}");
+            }
+        }
+    }
+
+    /// Obstacles are matched as multisets of shapes: a duplicate removed is one change, a
+    /// reordered scene is none, and `-0` equals `0`.
+    #[test]
+    fn obstacles_are_matched_as_a_multiset() {
+        let old = scene("narrow-passage.toml");
+        let disc = |x: f64| {
+            Obstacle::new(Shape::Circle {
+                center: [x, 1.0],
+                radius: 0.1,
+            })
+        };
+        let make = |obstacles: Vec<Obstacle>| {
+            Scene::new(
+                old.robot().clone(),
+                old.bounds(),
+                obstacles,
+                None,
+                old.planner().clone(),
+                "discs",
+            )
+            .unwrap()
+        };
+        let a = make(vec![disc(1.0), disc(1.0), disc(2.0), disc(0.0)]);
+        let b = make(vec![disc(-0.0), disc(2.0), disc(1.0)]);
+        let change = SceneChange::between(&a, &b);
+        assert_eq!((change.removed.len(), change.added.len()), (1, 0));
+        assert_eq!(change.names, ["obstacle 2"]);
+        let change = SceneChange::between(&b, &a);
+        assert_eq!((change.removed.len(), change.added.len()), (0, 1));
+        assert_eq!(change.names, ["obstacle 2"]);
+        assert!(SceneChange::between(&a, &a).is_empty());
     }
 
     #[test]
