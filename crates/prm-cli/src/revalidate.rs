@@ -14,10 +14,10 @@
 //!   link's sweep lies in the box of its two joints at both ends inflated by `D_j / 2` plus
 //!   the link radius.
 //!
-//! The changed obstacles' boxes are kept in a bounding-volume tree ([`BoxTree`]), so a motion
-//! is tested against the few boxes near it, not against every changed obstacle: with
-//! thousands of changed obstacles the predicate would otherwise cost more than the checks it
-//! saves.
+//! The changed obstacles' boxes are indexed ([`ChangedBoxes`]: a uniform grid for small boxes
+//! and small motions, a bounding-volume tree for the rest), so a motion is tested against the
+//! few boxes near it, not against every changed obstacle: with thousands of changed obstacles
+//! the predicate would otherwise cost more than the checks it saves.
 //!
 //! Both tests are conservative (they never rule out a motion that can touch a changed
 //! obstacle), so revalidating only what they mark gives the same states as re-checking
@@ -242,6 +242,198 @@ impl BoxTree {
     }
 }
 
+/// The changed obstacles' boxes, indexed for [`SceneChange::affected`]: a uniform grid for
+/// the small boxes and small query boxes (a few cells to look at, the common case of short
+/// roadmap edges among many small obstacles), and a [`BoxTree`] of all of them for the rest.
+#[derive(Clone, Debug, Default)]
+pub struct ChangedBoxes {
+    tree: BoxTree,
+    grid: Option<BoxGrid>,
+}
+
+impl ChangedBoxes {
+    /// The index of `boxes`.
+    pub fn new(boxes: Vec<Aabb>) -> Self {
+        let grid = BoxGrid::new(&boxes);
+        Self {
+            tree: BoxTree::new(boxes),
+            grid,
+        }
+    }
+
+    /// How many boxes are stored.
+    pub fn box_count(&self) -> usize {
+        self.tree.box_count()
+    }
+
+    /// Whether some box overlaps `q` (as [`Aabb::overlaps`]).
+    pub fn any_overlaps(&self, q: &Aabb) -> bool {
+        match self.grid.as_ref().and_then(|g| g.any_overlaps(q)) {
+            Some(hit) => hit,
+            None => self.tree.any_overlaps(q),
+        }
+    }
+}
+
+/// Boxes from which the grid is made (below, the tree alone is as fast).
+const GRID_FROM: usize = 64;
+/// A box over more cells than this goes into the grid's tree of big boxes instead.
+const MAX_BOX_CELLS: usize = 16;
+/// A query box over more cells than this asks the tree instead.
+const MAX_QUERY_CELLS: usize = 64;
+
+/// A uniform grid of about four cells per box over the boxes' extent (the axes along which
+/// they extend; the others have one cell). Each cell lists (a copy of) every box that
+/// overlaps it, in a compressed sparse row layout. Cell indices are clamped to the grid, so a
+/// box or a query outside the extent maps to the border cells: since the map from a
+/// coordinate to its cell is monotone, a box that overlaps a query shares a cell with it.
+#[derive(Clone, Debug)]
+struct BoxGrid {
+    origin: [f64; 3],
+    inv_cell: [f64; 3],
+    dims: [usize; 3],
+    /// `starts[c]..starts[c + 1]` indexes `items` for cell `c` (`x` fastest).
+    starts: Vec<u32>,
+    items: Vec<Aabb>,
+    /// Boxes over more than [`MAX_BOX_CELLS`] cells, or unbounded.
+    big: BoxTree,
+}
+
+impl BoxGrid {
+    fn new(boxes: &[Aabb]) -> Option<Self> {
+        if boxes.len() < GRID_FROM || boxes.len() > (u32::MAX as usize) / MAX_BOX_CELLS {
+            return None;
+        }
+        let finite = |b: &Aabb| b.min.iter().chain(&b.max).all(|v| v.is_finite());
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for b in boxes.iter().filter(|b| finite(b)) {
+            for k in 0..3 {
+                lo[k] = lo[k].min(b.min[k]);
+                hi[k] = hi[k].max(b.max[k]);
+            }
+        }
+        let axes: Vec<usize> = (0..3).filter(|&k| hi[k] > lo[k]).collect();
+        if axes.is_empty() {
+            return None;
+        }
+        let per_axis = ((4 * boxes.len()) as f64)
+            .powf(1.0 / axes.len() as f64)
+            .ceil()
+            .clamp(1.0, 1024.0) as usize;
+        let mut grid = Self {
+            origin: [0.0; 3],
+            inv_cell: [0.0; 3],
+            dims: [1; 3],
+            starts: Vec::new(),
+            items: Vec::new(),
+            big: BoxTree::default(),
+        };
+        for &k in &axes {
+            grid.origin[k] = lo[k];
+            grid.dims[k] = per_axis;
+            grid.inv_cell[k] = per_axis as f64 / (hi[k] - lo[k]);
+        }
+        let total: usize = grid.dims.iter().product();
+        let mut counts = vec![0u32; total + 1];
+        let mut big = Vec::new();
+        let mut small = Vec::new();
+        for b in boxes {
+            let (a, z) = grid.range(b);
+            if !finite(b) || Self::cells(a, z) > MAX_BOX_CELLS {
+                big.push(*b);
+            } else {
+                Self::cells_in(grid.dims, a, z, |c| counts[c] += 1);
+                small.push(*b);
+            }
+        }
+        let mut acc = 0u32;
+        for c in counts.iter_mut() {
+            let n = *c;
+            *c = acc;
+            acc += n;
+        }
+        grid.items = vec![
+            Aabb {
+                min: [0.0; 3],
+                max: [0.0; 3]
+            };
+            acc as usize
+        ];
+        let mut next = counts.clone();
+        for b in &small {
+            let (a, z) = grid.range(b);
+            let items = &mut grid.items;
+            Self::cells_in(grid.dims, a, z, |c| {
+                items[next[c] as usize] = *b;
+                next[c] += 1;
+            });
+        }
+        grid.starts = counts;
+        grid.big = BoxTree::new(big);
+        Some(grid)
+    }
+
+    /// The cell of coordinate `v` along axis `k`, clamped to the grid (`NaN` to cell 0).
+    fn cell(&self, k: usize, v: f64) -> usize {
+        let c = (v - self.origin[k]) * self.inv_cell[k];
+        let last = self.dims[k] - 1;
+        if c >= last as f64 {
+            last
+        } else if c > 0.0 {
+            // (truncation is the floor of a positive number)
+            c as usize
+        } else {
+            0
+        }
+    }
+
+    /// The lowest and the highest cell (per axis) that `b` overlaps.
+    fn range(&self, b: &Aabb) -> ([usize; 3], [usize; 3]) {
+        let a = [0, 1, 2].map(|k| self.cell(k, b.min[k]));
+        let z = [0, 1, 2].map(|k| self.cell(k, b.max[k]).max(a[k]));
+        (a, z)
+    }
+
+    fn cells(a: [usize; 3], z: [usize; 3]) -> usize {
+        (0..3).map(|k| z[k] - a[k] + 1).product()
+    }
+
+    fn cells_in(dims: [usize; 3], a: [usize; 3], z: [usize; 3], mut f: impl FnMut(usize)) {
+        for w in a[2]..=z[2] {
+            for y in a[1]..=z[1] {
+                let row = dims[0] * (y + dims[1] * w);
+                for x in a[0]..=z[0] {
+                    f(row + x);
+                }
+            }
+        }
+    }
+
+    /// Whether some box overlaps `q`; `None` when `q` spans too many cells.
+    fn any_overlaps(&self, q: &Aabb) -> Option<bool> {
+        let (a, z) = self.range(q);
+        if Self::cells(a, z) > MAX_QUERY_CELLS {
+            return None;
+        }
+        if self.big.any_overlaps(q) {
+            return Some(true);
+        }
+        for w in a[2]..=z[2] {
+            for y in a[1]..=z[1] {
+                let row = self.dims[0] * (y + self.dims[1] * w);
+                for c in row + a[0]..=row + z[0] {
+                    let cell = &self.items[self.starts[c] as usize..self.starts[c + 1] as usize];
+                    if cell.iter().any(|b| b.overlaps(q)) {
+                        return Some(true);
+                    }
+                }
+            }
+        }
+        Some(false)
+    }
+}
+
 /// A key equal for equal shapes: their bounding boxes' bits (`-0` counted as `+0`).
 fn shape_key(shape: &Shape) -> [u64; 6] {
     let b = Aabb::of_shape(shape);
@@ -269,8 +461,8 @@ pub struct SceneChange {
     /// re-checked (outside the new ones they are invalid; outside the old ones they were, and
     /// may be valid again); a straight motion between nodes inside a box stays inside.
     pub bounds: Option<[Vec<[f64; 2]>; 2]>,
-    /// `removed` and `added` in one tree, for [`affected`](Self::affected).
-    tree: BoxTree,
+    /// `removed` and `added`, indexed for [`affected`](Self::affected).
+    index: ChangedBoxes,
 }
 
 impl SceneChange {
@@ -322,7 +514,7 @@ impl SceneChange {
         if old.bounds() != new.bounds() {
             change.bounds = Some([old.bounds(), new.bounds()]);
         }
-        change.tree = BoxTree::new(
+        change.index = ChangedBoxes::new(
             change
                 .removed
                 .iter()
@@ -349,10 +541,10 @@ impl SceneChange {
     }
 
     fn hits(&self, b: &Aabb) -> bool {
-        if self.tree.box_count() == self.removed.len() + self.added.len() {
-            self.tree.any_overlaps(b)
+        if self.index.box_count() == self.removed.len() + self.added.len() {
+            self.index.any_overlaps(b)
         } else {
-            // boxes pushed by hand, not by `between`: no tree for them
+            // boxes pushed by hand, not by `between`: no index for them
             self.removed
                 .iter()
                 .chain(&self.added)
@@ -604,7 +796,8 @@ mod tests {
         let new = with_clutter(&old, 800, [0.0, 0.0], [10.0, 10.0], 1.0);
         let change = SceneChange::between(&old, &new);
         assert_eq!(change.added.len(), 800);
-        assert_eq!(change.tree.box_count(), 800);
+        assert_eq!(change.index.box_count(), 800);
+        assert!(change.index.grid.is_some());
         same_as_from_scratch(&old, &new, 1500);
         // and from one cluttered scene to another (most obstacles moved)
         let other = with_clutter(&old, 300, [2.0, 2.0], [8.0, 8.0], 2.0);
@@ -615,8 +808,9 @@ mod tests {
         same_as_from_scratch(&arm, &cluttered, 250);
     }
 
-    /// The tree finds an overlap exactly when a scan of every box does, for boxes of all
-    /// sizes (unbounded ones too) and query boxes of all sizes.
+    /// The tree and the grid find an overlap exactly when a scan of every box does, for
+    /// boxes of all sizes (unbounded ones too) and query boxes of all sizes, inside and
+    /// outside the boxes' extent.
     #[test]
     fn box_tree_agrees_with_a_scan() {
         let mut rng = 7u64;
@@ -639,6 +833,8 @@ mod tests {
             }
             let tree = BoxTree::new(boxes.clone());
             assert_eq!(tree.box_count(), boxes.len());
+            let index = ChangedBoxes::new(boxes.clone());
+            assert_eq!(index.grid.is_some(), n >= GRID_FROM, "n {n}");
             for i in 0..2000 {
                 let mut q = Aabb::empty();
                 let dim = if i % 2 == 0 { 3 } else { 2 };
@@ -647,6 +843,7 @@ mod tests {
                 let q = q.inflate([0.0, 0.02, 0.3, 3.0][i % 4] * uniform(&mut rng), dim);
                 let scan = boxes.iter().any(|b| b.overlaps(&q));
                 assert_eq!(tree.any_overlaps(&q), scan, "n {n}, query {q:?}");
+                assert_eq!(index.any_overlaps(&q), scan, "n {n}, query {q:?}");
             }
         }
     }
