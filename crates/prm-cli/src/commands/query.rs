@@ -124,11 +124,7 @@ impl Revalidation {
             "revalidated against {} changed obstacle{}{}{}: {} node{} and {} edge{} changed state ({} and {} re-checked), {} -> {}, in {:.1} ms",
             self.changed.len(),
             if self.changed.len() == 1 { "" } else { "s" },
-            if self.changed.is_empty() {
-                String::new()
-            } else {
-                format!(" ({})", self.changed.join(", "))
-            },
+            named_list(&self.changed),
             if self.bounds_changed {
                 " and changed bounds"
             } else {
@@ -144,6 +140,18 @@ impl Revalidation {
             crate::output::count(r.components_after as u32, "component"),
             ms(self.time)
         )
+    }
+}
+
+/// Changed obstacles the sentence names; the others are counted (`--json` lists them all).
+const NAMED: usize = 5;
+
+/// ` (a, b, c)`, or ` (a, b, c, d, e and 9994 more)` past [`NAMED`] names; empty for none.
+fn named_list(names: &[String]) -> String {
+    match names.len() {
+        0 => String::new(),
+        n if n <= NAMED => format!(" ({})", names.join(", ")),
+        n => format!(" ({} and {} more)", names[..NAMED].join(", "), n - NAMED),
     }
 }
 
@@ -718,6 +726,19 @@ mod tests {
     fn scene() -> Scene {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
         Scene::from_path(&root.join("narrow-passage.toml")).unwrap()
+    }
+
+    #[test]
+    fn changed_obstacles_are_named_up_to_five() {
+        let names = |n: usize| (1..=n).map(|i| format!("o{i}")).collect::<Vec<_>>();
+        assert_eq!(named_list(&names(0)), "");
+        assert_eq!(named_list(&names(1)), " (o1)");
+        assert_eq!(named_list(&names(5)), " (o1, o2, o3, o4, o5)");
+        assert_eq!(named_list(&names(6)), " (o1, o2, o3, o4, o5 and 1 more)");
+        assert_eq!(
+            named_list(&names(9999)),
+            " (o1, o2, o3, o4, o5 and 9994 more)"
+        );
     }
 
     #[test]

@@ -1803,3 +1803,56 @@ fn info_check_loads_the_whole_file() {
     );
     assert!(stdout(&out).is_empty());
 }
+
+/// Many changed obstacles: the sentence of `prm update` and `prm query --scene` names the
+/// first five and counts the others; `--json` lists every name.
+#[test]
+fn many_changed_obstacles_are_named_five_and_counted() {
+    let dir = tmp();
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "np.roadmap",
+        &["--samples", "300"],
+    );
+    let mut text = std::fs::read_to_string(root().join("scenes/narrow-passage.toml")).unwrap();
+    for i in 0..40 {
+        let (x, y) = (0.5 + 0.2 * f64::from(i), 1.0 + 0.1 * f64::from(i % 7));
+        text += &format!(
+            "\n[[obstacles]]\nshape = \"circle\"\nname = \"dot-{i}\"\ncenter = [{x}, {y}]\nradius = 0.01\n"
+        );
+    }
+    let cluttered = dir.path().join("cluttered.toml");
+    std::fs::write(&cluttered, text).unwrap();
+    let named = "(dot-0, dot-1, dot-2, dot-3, dot-4 and 35 more)";
+    let human = query(&f, &["--scene", &s(&cluttered), "--no-smooth"]);
+    let line = stdout(&human);
+    assert!(
+        line.contains(&format!(
+            "revalidated against 40 changed obstacles {named}: "
+        )),
+        "{line}"
+    );
+    assert!(!line.contains("dot-5"), "{line}");
+    let v = json_of(&stdout(&query(
+        &f,
+        &["--scene", &s(&cluttered), "--json", "--no-smooth"],
+    )));
+    let names = v["revalidation"]["changed_obstacles"].as_array().unwrap();
+    assert_eq!(names.len(), 40, "{v}");
+    assert_eq!(names[39], "dot-39");
+    let out = dir.path().join("u.roadmap");
+    let up = prm(&["update", &s(&f), "--scene", &s(&cluttered), "-o", &s(&out)]);
+    assert_eq!(up.status.code(), Some(0), "{}", stderr(&up));
+    assert!(stdout(&up).contains(named), "{}", stdout(&up));
+    // removing them again names the same five
+    let back = prm(&[
+        "update",
+        &s(&out),
+        "--scene",
+        "scenes/narrow-passage.toml",
+        "-o",
+        &s(&out),
+    ]);
+    assert!(stdout(&back).contains(named), "{}", stdout(&back));
+}
