@@ -302,7 +302,7 @@ impl SceneChecker {
     }
 
     /// What the robot at `q` collides with (obstacles before self-collision; the
-    /// lowest-index obstacle hit, except in scenes of 32 obstacles or more, where the grid
+    /// lowest-index obstacle hit, except in scenes of 32 obstacles or more, where the
     /// broad phase reports the first it finds), or `None` when `q` is collision-free. Not
     /// counted as a check.
     ///

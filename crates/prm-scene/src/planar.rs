@@ -3,9 +3,10 @@
 //! Boxes and circles use the analytic tests of [`crate::geometry`]; convex polygons go to
 //! parry2d (`intersection_test`, `distance`). Every obstacle has an AABB that is tested
 //! first (the broad phase: a flat array scanned linearly, which beats a tree at the obstacle
-//! counts of the shipped scenes; see the crate's collision bench).
+//! counts of the shipped scenes; see the crate's collision bench; from 32 obstacles on, the
+//! grid and tree of `crate::broad`).
 
-use crate::broad::{Grid, GridAnswer};
+use crate::broad::Grid;
 use crate::geometry::{
     Aabb, capsule_hits_box2, dist2, point_box_dist2, point_segment_dist2, segment_segment_dist2_2d,
 };
@@ -100,16 +101,14 @@ impl World2 {
 
     /// Index of an obstacle met by the capsule of radius `r` around segment `[a, b]` (a disc
     /// when `a == b`): the lowest such index, except with the grid (many obstacles), where it
-    /// is the first found in grid order.
+    /// is the first found by the broad phase.
     #[inline]
     pub fn capsule_hit(&self, a: &[f64; 2], b: &[f64; 2], r: f64) -> Option<usize> {
-        let bb = Aabb::of_capsule(a, b, r);
-        if let Some(grid) = &self.grid
-            && let GridAnswer::Answered(hit) = grid.query(&bb, |i| {
+        if let Some(grid) = &self.grid {
+            let bb = Aabb::of_capsule(a, b, r);
+            return grid.query(&bb, |i| {
                 self.aabbs[i].overlaps(&bb) && self.body_hit(i, a, b, r)
-            })
-        {
-            return hit;
+            });
         }
         self.capsule_hit_linear(a, b, r)
     }

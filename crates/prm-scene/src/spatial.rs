@@ -5,7 +5,7 @@
 //! positive radius against a box goes to parry3d's `intersection_test` (a zero-radius one is
 //! an analytic slab test).
 
-use crate::broad::{Grid, GridAnswer};
+use crate::broad::Grid;
 use crate::geometry::{Aabb, dist2, point_box_dist2, point_segment_dist2, segment_hits_box};
 use crate::obstacle::{Obstacle, Shape};
 use parry3d::math::{Pose, Vector};
@@ -90,16 +90,14 @@ impl World3 {
 
     /// Index of an obstacle met by the capsule of radius `r` around `[a, b]` (a ball when
     /// `a == b`): the lowest such index, except with the grid (many obstacles), where it is
-    /// the first found in grid order.
+    /// the first found by the broad phase.
     #[inline]
     pub fn capsule_hit(&self, a: &[f64; 3], b: &[f64; 3], r: f64) -> Option<usize> {
-        let bb = Aabb::of_capsule(a, b, r);
-        if let Some(grid) = &self.grid
-            && let GridAnswer::Answered(hit) = grid.query(&bb, |i| {
+        if let Some(grid) = &self.grid {
+            let bb = Aabb::of_capsule(a, b, r);
+            return grid.query(&bb, |i| {
                 self.aabbs[i].overlaps(&bb) && self.body_hit(i, a, b, r)
-            })
-        {
-            return hit;
+            });
         }
         self.capsule_hit_linear(a, b, r)
     }

@@ -234,6 +234,74 @@ fn grid_broad_phase_agrees_with_dense() {
     }
 }
 
+/// Big obstacles overlapping in the middle of the scene (too big for the grid's cell lists:
+/// most go to the broad phase's tree), with small ones all over it.
+fn overlapping(dim: usize, n: usize, big: [f64; 2], radius: f64, seed: u64) -> Scene {
+    use prm_scene::{Obstacle, PlannerSection, PointRobot, Robot, Shape};
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let obstacles = (0..2 * n)
+        .map(|i| {
+            let (lo, hi, s) = if i < n {
+                (6.0, 14.0, rng.random_range(big[0]..big[1]))
+            } else {
+                (0.0, 20.0, rng.random_range(0.05..0.3))
+            };
+            let c: Vec<f64> = (0..dim).map(|_| rng.random_range(lo..hi)).collect();
+            match (i % 2, dim) {
+                (0, _) => Obstacle::new(Shape::Box {
+                    min: c.clone(),
+                    max: c.iter().map(|v| v + s).collect(),
+                }),
+                (_, 2) => Obstacle::new(Shape::Circle {
+                    center: [c[0], c[1]],
+                    radius: s / 2.0,
+                }),
+                _ => Obstacle::new(Shape::Sphere {
+                    center: [c[0], c[1], c[2]],
+                    radius: s / 2.0,
+                }),
+            }
+        })
+        .collect();
+    let robot = Robot::Point(PointRobot::new(dim, radius).unwrap());
+    Scene::new(
+        robot,
+        vec![[0.0, 20.0]; dim],
+        obstacles,
+        None,
+        PlannerSection::default(),
+        "overlapping",
+    )
+    .unwrap()
+}
+
+#[test]
+fn tree_broad_phase_agrees_with_dense() {
+    // sizes for which the cell lists' budget leaves about 100 big ones
+    // to the tree
+    let cases = [
+        (2, 300, [4.0, 10.0], 0.0, 31),
+        (2, 300, [4.0, 10.0], 0.2, 32),
+        (3, 400, [5.0, 10.0], 0.3, 33),
+    ];
+    for (dim, n, big, radius, seed) in cases {
+        let s = overlapping(dim, n, big, radius, seed);
+        let checker = s.checker();
+        let dense = DenseMotionChecker::new(&s, 0.01);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed + 10);
+        let mut hits = 0;
+        for _ in 0..1000 {
+            let q = random_config(&s, &mut rng);
+            let valid = checker.is_valid(&q);
+            assert_eq!(valid, dense.is_valid(&q), "{dim}-d: {q:?}");
+            hits += !valid as usize;
+        }
+        assert!(hits > 100, "{hits}");
+        let (v, i) = compare(&s, 150, seed + 20);
+        assert!(v > 10 && i > 10, "{v} valid, {i} invalid");
+    }
+}
+
 /// A point robot of radius 0 or 0.3, 2-d or 3-d, among six random boxes, discs, triangles
 /// and balls in `[0, 10]^dim` (the scenes the API review drew its prefixes from).
 fn random_point_scene(rng: &mut ChaCha8Rng, dim: usize, radius: f64) -> Scene {
