@@ -9,7 +9,11 @@
 //! - **reach**: every point of link `i` is within `l₀ + … + lᵢ` of the base in every
 //!   configuration, so an obstacle farther than that (plus the link radius) from the base is
 //!   never tested against link `i`. Obstacles are sorted by the first link that can reach
-//!   them, so link `i` scans a prefix of the array and unreachable ones are never scanned;
+//!   them, so link `i` scans a prefix of the array and unreachable ones are never scanned.
+//!   A link that can reach more than `LIST_MAX` (32) obstacles queries the world's broad
+//!   phase instead, and its clearance only measures the reachable obstacles near the link:
+//!   those within what could end its certification in one step (below that the value is
+//!   the lists' one, bit for bit, so both give the same certificates);
 //! - **link AABBs** for self-collision: a non-adjacent pair is only measured when the link
 //!   boxes are within `2 r` of each other on both axes.
 //!
@@ -55,6 +59,11 @@ const PRE_PROBES: usize = 7;
 /// Bodies handled on the stack during certification (links plus pairs; 16 links give 121).
 const STACK_BODIES: usize = 128;
 
+/// Reachable obstacles a link scans in a list; a link reaching more queries the world's
+/// broad phase (when it has one: from `GRID_THRESHOLD` obstacles), which measures only the
+/// obstacles near the link. The world's threshold, for the same reason.
+const LIST_MAX: usize = crate::broad::GRID_THRESHOLD;
+
 #[derive(Clone, Copy, Debug)]
 struct Disc {
     center: [f64; 2],
@@ -97,10 +106,15 @@ pub(crate) struct ArmKernel {
     disc_end: Vec<usize>,
     rects: Vec<Rect>,
     rect_end: Vec<usize>,
-    /// Obstacles (scene indices) answered by [`World2`] (polygons).
-    others: Vec<usize>,
-    /// With many obstacles the world's grid answers obstacle queries instead.
-    use_grid: bool,
+    /// Obstacles (scene indices) answered by [`World2`] (polygons), sorted the same way.
+    polygons: Vec<usize>,
+    polygon_end: Vec<usize>,
+    /// The first link that can reach each obstacle (by scene index; the link count when
+    /// none can).
+    first_link: Vec<u16>,
+    /// Links from this one on (those that can reach more than [`LIST_MAX`] obstacles, in a
+    /// scene with the world's broad phase) query the broad phase instead of their lists.
+    grid_from: usize,
     /// The link pairs `(i, j)` tested against each other, `j >= i + 2` (empty without
     /// self-collision; see [`PlanarArm::checks_pair`]).
     pairs: Vec<(u16, u16)>,
@@ -112,6 +126,17 @@ pub(crate) struct ArmKernel {
 impl ArmKernel {
     /// Compiles `arm` among `obstacles` (2-D ones; others are skipped).
     pub fn new(arm: &PlanarArm, obstacles: &[Obstacle], world: &World2) -> Self {
+        Self::with_list_max(arm, obstacles, world, LIST_MAX)
+    }
+
+    /// [`new`](Self::new) with links reaching more than `list_max` obstacles answered by
+    /// the world's broad phase (the tests compare both ways).
+    fn with_list_max(
+        arm: &PlanarArm,
+        obstacles: &[Obstacle],
+        world: &World2,
+        list_max: usize,
+    ) -> Self {
         let n = arm.link_count();
         let r = arm.link_radius();
         let base = arm.base();
@@ -132,37 +157,68 @@ impl ArmKernel {
         };
         let mut discs: Vec<(usize, Disc)> = Vec::new();
         let mut rects: Vec<(usize, Rect)> = Vec::new();
-        let mut others = Vec::new();
+        let mut polygons: Vec<(usize, usize)> = Vec::new();
+        let mut firsts = vec![n as u16; obstacles.len()];
         for (index, o) in obstacles.iter().enumerate() {
-            match &o.shape {
+            let first = match &o.shape {
                 Shape::Circle { center, radius } => {
                     let d = dist2(&base, center).sqrt() - radius;
+                    let first = first_link(d);
                     discs.push((
-                        first_link(d),
+                        first,
                         Disc {
                             center: *center,
                             radius: *radius,
                         },
                     ));
+                    first
                 }
                 Shape::Box { min, max } if min.len() == 2 && max.len() == 2 => {
                     let (min, max) = ([min[0], min[1]], [max[0], max[1]]);
                     let d = point_box_dist2(&base, &min, &max).sqrt();
-                    rects.push((first_link(d), Rect { min, max }));
+                    let first = first_link(d);
+                    rects.push((first, Rect { min, max }));
+                    first
                 }
-                Shape::Polygon { .. } => others.push(index),
-                _ => {}
-            }
+                Shape::Polygon { points } if !points.is_empty() => {
+                    // the polygon is within its vertices' box: no nearer than the box
+                    let (lo, hi) = points.iter().fold(
+                        ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
+                        |(lo, hi), p| {
+                            (
+                                [lo[0].min(p[0]), lo[1].min(p[1])],
+                                [hi[0].max(p[0]), hi[1].max(p[1])],
+                            )
+                        },
+                    );
+                    let first = first_link(point_box_dist2(&base, &lo, &hi).sqrt());
+                    polygons.push((first, index));
+                    first
+                }
+                _ => continue,
+            };
+            firsts[index] = first as u16;
         }
-        let end = |firsts: &[usize]| -> Vec<usize> {
-            (0..n)
-                .map(|i| firsts.iter().filter(|&&f| f <= i).count())
-                .collect()
-        };
+        // sorted by first link (stably: scene order within a link), link i scans a prefix
         discs.sort_by_key(|d| d.0);
         rects.sort_by_key(|d| d.0);
+        polygons.sort_by_key(|d| d.0);
+        let end = |firsts: &[usize]| -> Vec<usize> {
+            (0..n)
+                .map(|i| firsts.partition_point(|&f| f <= i))
+                .collect()
+        };
         let disc_end = end(&discs.iter().map(|d| d.0).collect::<Vec<_>>());
         let rect_end = end(&rects.iter().map(|d| d.0).collect::<Vec<_>>());
+        let polygon_end = end(&polygons.iter().map(|d| d.0).collect::<Vec<_>>());
+        // the reachable counts grow with the link: the links using the grid are a suffix
+        let grid_from = if world.has_grid() {
+            (0..n)
+                .find(|&i| disc_end[i] + rect_end[i] + polygon_end[i] > list_max)
+                .unwrap_or(n)
+        } else {
+            n
+        };
         let self_check = arm.self_collision() == SelfCollision::Check;
         // the pairs tested with link i are a suffix: the links between grow with j
         let first_pair: Vec<usize> = (0..n)
@@ -185,8 +241,10 @@ impl ArmKernel {
             disc_end,
             rects: rects.into_iter().map(|d| d.1).collect(),
             rect_end,
-            others,
-            use_grid: world.has_grid(),
+            polygons: polygons.into_iter().map(|d| d.1).collect(),
+            polygon_end,
+            first_link: firsts,
+            grid_from,
             pairs,
             first_pair,
             tolerance,
@@ -218,7 +276,7 @@ impl ArmKernel {
     #[inline]
     fn link_hits(&self, world: &World2, i: usize, a: &[f64; 2], b: &[f64; 2]) -> bool {
         let r = self.radius;
-        if self.use_grid {
+        if i >= self.grid_from {
             return world.capsule_hit(a, b, r).is_some();
         }
         let point = a == b;
@@ -247,7 +305,11 @@ impl ArmKernel {
                 }
             }
         }
-        self.others.iter().any(|&o| world.obstacle_hit(o, a, b, r))
+        // (most arms meet no polygon: one test of the list, as before it was sorted)
+        !self.polygons.is_empty()
+            && self.polygons[..self.polygon_end[i]]
+                .iter()
+                .any(|&o| world.obstacle_hit(o, a, b, r))
     }
 
     /// Whether some non-adjacent pair of links meets (joints `j[..=n]`).
@@ -296,12 +358,38 @@ impl ArmKernel {
     }
 
     /// Distance from link `i`'s segment to the obstacles it can reach, minus the link
-    /// radius (infinity when none can reach it).
+    /// radius (infinity when none can reach it); or any value of at least `enough` when
+    /// that distance is at least `enough` (a link using the broad phase only measures the
+    /// obstacles nearer than that).
     #[inline]
-    fn link_clearance(&self, world: &World2, i: usize, a: &[f64; 2], b: &[f64; 2]) -> f64 {
+    fn link_clearance<const GRID: bool>(
+        &self,
+        world: &World2,
+        i: usize,
+        a: &[f64; 2],
+        b: &[f64; 2],
+        enough: f64,
+    ) -> f64 {
         let r = self.radius;
-        if self.use_grid {
-            return world.capsule_distance(a, b, r);
+        if GRID && i >= self.grid_from {
+            // the obstacles the lists would hold (the same distances, so the same value
+            // below `enough`), nearest first: within a sixteenth of `enough`, a quarter,
+            // then all of it, each time up to `c` plus the tolerance (which covers the
+            // rounding of the query box and of the distances), so that a value up to `c`
+            // is the smallest distance of all
+            let first = &self.first_link;
+            let keep = |o: usize| first[o] as usize <= i;
+            let full = enough + r;
+            let mut c = full / 16.0;
+            loop {
+                let last = c >= full || c.is_nan();
+                let c_now = if last { full } else { c };
+                let v = world.distance_within(a, b, c_now + self.tolerance, keep);
+                if v <= c_now || last {
+                    return v - r;
+                }
+                c *= 4.0;
+            }
         }
         let mut best = f64::INFINITY;
         for d in &self.discs[..self.disc_end[i]] {
@@ -310,8 +398,10 @@ impl ArmKernel {
         for rect in &self.rects[..self.rect_end[i]] {
             best = best.min(segment_box_distance2(a, b, &rect.min, &rect.max));
         }
-        for &o in &self.others {
-            best = best.min(world.obstacle_distance(o, a, b));
+        if !self.polygons.is_empty() {
+            for &o in &self.polygons[..self.polygon_end[i]] {
+                best = best.min(world.obstacle_distance(o, a, b));
+            }
         }
         best - r
     }
@@ -364,12 +454,19 @@ impl ArmKernel {
         self.links() + self.pairs.len()
     }
 
-    /// The clearance of body `k` at joints `j`.
+    /// The clearance of body `k` at joints `j` (a link's: or any value of at least
+    /// `enough` when it is at least that).
     #[inline]
-    fn body_clearance(&self, world: &World2, k: usize, j: &[[f64; 2]]) -> f64 {
+    fn body_clearance<const GRID: bool>(
+        &self,
+        world: &World2,
+        k: usize,
+        j: &[[f64; 2]],
+        enough: f64,
+    ) -> f64 {
         let n = self.links();
         if k < n {
-            self.link_clearance(world, k, &j[k], &j[k + 1])
+            self.link_clearance::<GRID>(world, k, &j[k], &j[k + 1], enough)
         } else {
             let (a, b) = self.pairs[k - n];
             let (a, b) = (a as usize, b as usize);
@@ -410,7 +507,7 @@ impl ArmKernel {
             let mut fa = [0.0; STACK_BODIES];
             let mut fb = [0.0; STACK_BODIES];
             let mut active = [0u16; STACK_BODIES];
-            self.certify_with(
+            self.certify_in(
                 world,
                 a,
                 b,
@@ -428,7 +525,7 @@ impl ArmKernel {
             let mut fa = vec![0.0; bodies];
             let mut fb = vec![0.0; bodies];
             let mut active = vec![0u16; bodies];
-            self.certify_with(
+            self.certify_in(
                 world,
                 a,
                 b,
@@ -444,7 +541,26 @@ impl ArmKernel {
         }
     }
 
-    fn certify_with(
+    fn certify_in(
+        &self,
+        world: &World2,
+        a: &[f64],
+        b: &[f64],
+        two_sided: bool,
+        probe: f64,
+        s: Scratch<'_>,
+    ) -> (Certificate, u64, u64) {
+        if self.grid_from < self.links() {
+            self.certify_with::<true>(world, a, b, two_sided, probe, s)
+        } else {
+            self.certify_with::<false>(world, a, b, two_sided, probe, s)
+        }
+    }
+
+    /// With `GRID`, the links from `grid_from` on query the broad phase (without, there are
+    /// none: the loop is the one of the lists alone).
+    #[inline(never)] // one instance per case, as before there were two (measured faster)
+    fn certify_with<const GRID: bool>(
         &self,
         world: &World2,
         a: &[f64],
@@ -535,8 +651,25 @@ impl ArmKernel {
                 let at_frontier = if from_a { s.fa[k] <= t } else { s.fb[k] >= t };
                 // bodies ahead of the frontier are evaluated too: the forward kinematics is
                 // shared, and extending every frontier at once measured fastest
-                let c = self.body_clearance(world, k, &joints[..=n]) - tol;
                 let bound = s.bound[k];
+                // a clearance of `enough` or more ends the body here, whatever its exact
+                // value: its step reaches the other frontier (or the end), and is neither
+                // below `probe` (so `smallest` below decides the same) nor below MIN_STEP
+                // (only links using the broad phase need it)
+                let enough = if GRID && k >= self.grid_from && k < n {
+                    let remaining = if !from_a {
+                        t - s.fa[k]
+                    } else if two_sided {
+                        s.fb[k] - t
+                    } else {
+                        1.0 - t
+                    };
+                    let full_step = (remaining + 1e-9).max(probe).max(MIN_STEP) * (1.0 + 1e-9);
+                    2.0 * tol + bound * full_step
+                } else {
+                    f64::INFINITY
+                };
+                let c = self.body_clearance::<GRID>(world, k, &joints[..=n], enough) - tol;
                 let step = if bound > 0.0 {
                     c / bound
                 } else {
@@ -680,6 +813,7 @@ struct Scratch<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::broad::GRID_THRESHOLD;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -854,6 +988,111 @@ mod tests {
         );
         assert!(uncertified <= free / 50, "{uncertified}");
         assert!(found > 50, "{found}");
+    }
+
+    /// Many obstacles around the arm, some out of its reach: links reaching more than a
+    /// few query the broad phase; the answers are those of the per-link lists, bit for bit
+    /// (certificates, evaluation and probe counts included).
+    #[test]
+    fn broad_phase_links_answer_as_the_lists_do() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut compared = [0usize; 3];
+        for case in 0..120 {
+            let mut arm = random_arm(&mut rng);
+            if case % 3 == 0 {
+                arm = PlanarArm::new(arm.base(), arm.links().to_vec(), 0.0, SelfCollision::Ignore)
+                    .unwrap();
+            }
+            let count = rng.random_range(GRID_THRESHOLD..300);
+            let mut obstacles = random_world(&mut rng, &arm, false);
+            while obstacles.len() < count {
+                obstacles.extend(random_world(&mut rng, &arm, true));
+            }
+            // small ones, so that the tips reach many and the base few
+            for o in &mut obstacles {
+                match &mut o.shape {
+                    Shape::Circle { radius, .. } => *radius *= 0.2,
+                    Shape::Box { min, max } => {
+                        max[0] = min[0] + 0.2 * (max[0] - min[0]);
+                        max[1] = min[1] + 0.2 * (max[1] - min[1]);
+                    }
+                    _ => {}
+                }
+            }
+            let world = World2::new(&obstacles);
+            assert!(world.has_grid());
+            let lists = ArmKernel::with_list_max(&arm, &obstacles, &world, usize::MAX);
+            let some = ArmKernel::with_list_max(&arm, &obstacles, &world, 8);
+            let grid = ArmKernel::with_list_max(&arm, &obstacles, &world, 0);
+            let n = arm.link_count();
+            assert_eq!(lists.grid_from, n);
+            // the links that reach an obstacle at all
+            assert!(grid.grid_from < n, "case {case}");
+            for _ in 0..40 {
+                let q: Vec<f64> = (0..n).map(|_| rng.random_range(-3.0..3.0)).collect();
+                let want = lists.collides(&world, &q);
+                assert_eq!(grid.collides(&world, &q), want, "case {case}");
+                assert_eq!(some.collides(&world, &q), want, "case {case}");
+                let len = rng.random_range(0.01..2.5);
+                let b: Vec<f64> = q
+                    .iter()
+                    .map(|x| x + len * rng.random_range(-1.0..1.0))
+                    .collect();
+                for two_sided in [true, false] {
+                    for probe in [0.01, 0.5, 3.0] {
+                        let want = lists.certify(&world, &q, &b, two_sided, probe);
+                        assert_eq!(grid.certify(&world, &q, &b, two_sided, probe), want);
+                        assert_eq!(some.certify(&world, &q, &b, two_sided, probe), want);
+                        compared[match want.0 {
+                            Certificate::Free => 0,
+                            Certificate::Collides { .. } => 1,
+                            Certificate::Uncertified { .. } => 2,
+                        }] += 1;
+                    }
+                }
+            }
+        }
+        eprintln!("free, colliding, uncertified: {compared:?}");
+        assert!(compared[0] > 500 && compared[1] > 500, "{compared:?}");
+    }
+
+    #[test]
+    fn obstacles_out_of_reach_are_never_scanned() {
+        // 16 links of 0.5 (reach 8) and 600 discs on a ring of radius 9: in no list, and no
+        // link queries the broad phase
+        let arm = PlanarArm::new([0.0, 0.0], vec![0.5; 16], 0.02, SelfCollision::Ignore).unwrap();
+        let mut obstacles: Vec<Obstacle> = (0..600)
+            .map(|i| {
+                let a = i as f64 * std::f64::consts::TAU / 600.0;
+                Obstacle::new(Shape::Circle {
+                    center: [9.0 * a.cos(), 9.0 * a.sin()],
+                    radius: 0.05,
+                })
+            })
+            .collect();
+        obstacles.push(Obstacle::new(Shape::Polygon {
+            points: vec![[20.0, 0.0], [21.0, 0.0], [20.0, 1.0]],
+        }));
+        let world = World2::new(&obstacles);
+        let kernel = ArmKernel::new(&arm, &obstacles, &world);
+        assert_eq!(kernel.grid_from, 16);
+        assert!(kernel.disc_end.iter().all(|&e| e == 0));
+        assert!(kernel.polygon_end.iter().all(|&e| e == 0));
+        let (cert, evaluated, _) = kernel.certify(&world, &[0.0; 16], &[0.5; 16], true, 0.01);
+        assert!(
+            cert == Certificate::Free && evaluated < 50,
+            "{cert:?} {evaluated}"
+        );
+        // a disc within reach of the last link only
+        obstacles.push(Obstacle::new(Shape::Circle {
+            center: [7.9, 0.0],
+            radius: 0.05,
+        }));
+        let world = World2::new(&obstacles);
+        let kernel = ArmKernel::new(&arm, &obstacles, &world);
+        assert_eq!(kernel.disc_end[14], 0);
+        assert_eq!(kernel.disc_end[15], 1);
+        assert!(kernel.collides(&world, &[0.0; 16]));
     }
 
     #[test]

@@ -166,6 +166,37 @@ impl World2 {
         best
     }
 
+    /// `min(cap, d)`, `d` being the smallest [`obstacle_distance`](Self::obstacle_distance)
+    /// from the segment `[a, b]` to an obstacle `i` with `keep(i)`: only the obstacles near
+    /// the segment are measured, through the broad phase when it is built. (An obstacle
+    /// within rounding of `cap` may be left out, giving `cap`: callers keep a margin.)
+    pub fn distance_within(
+        &self,
+        a: &[f64; 2],
+        b: &[f64; 2],
+        cap: f64,
+        keep: impl Fn(usize) -> bool,
+    ) -> f64 {
+        let bb = Aabb::of_capsule(a, b, cap);
+        let mut best = cap;
+        let grid = self.grid.as_ref().filter(|_| cap.is_finite());
+        let mut measure = |i: usize| {
+            if keep(i) && self.aabbs[i].overlaps(&bb) {
+                best = best.min(self.obstacle_distance(i, a, b));
+            }
+            false
+        };
+        match grid {
+            Some(grid) => {
+                grid.query(&bb, measure);
+            }
+            None => (0..self.bodies.len()).for_each(|i| {
+                measure(i);
+            }),
+        }
+        best
+    }
+
     /// Whether the grid broad phase is built (many obstacles).
     pub fn has_grid(&self) -> bool {
         self.grid.is_some()
