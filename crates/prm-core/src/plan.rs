@@ -194,20 +194,16 @@ pub fn plan(
     let mut direct = false;
     // the straight line first, before any roadmap: a free one is the answer (a query tries
     // it first too), and building thousands of nodes for it would only spend the budget (a
-    // build that overran the deadline then left no time to try it: "no path"). The query of
-    // the empty roadmap tries it; the later queries do not try it again.
+    // build that overran the deadline then left no time to try it: "no path"). The later
+    // queries do not try it again.
     if query.direct == crate::options::DirectLine::Try {
         let t = Instant::now();
-        let answer = roadmap.query_until(ctx, start, goal, &query, deadline)?;
+        let answer = roadmap.straight_if_free(ctx, start, goal, deadline)?;
         timings.query += t.elapsed();
         query.direct = crate::options::DirectLine::Skip;
-        if let QueryOutcome::Found(s) = answer {
-            motion_checks += s.motion_checks;
-            raw = Some(s);
-            direct = true;
-        } else {
-            motion_checks += 1;
-        }
+        motion_checks += 1;
+        direct = answer.is_some();
+        raw = answer;
     }
     let outcome = loop {
         if direct {

@@ -265,6 +265,49 @@ impl Roadmap {
         self.query_learning(ctx, start, goal, options, deadline, &mut Vec::new())
     }
 
+    /// The straight line from `start` to `goal` (keys `ks`, `kg`) as a solution of one
+    /// motion check.
+    fn straight(&self, start: &[f64], goal: &[f64], ks: &[f64], kg: &[f64]) -> Solution {
+        let mut path =
+            Path::from_configs(&[start, goal]).unwrap_or_else(|| unreachable_path(start));
+        path.dedup();
+        Solution {
+            path,
+            nodes: Vec::new(),
+            cost: self.key_metric.distance(ks, kg),
+            motion_checks: 1,
+        }
+    }
+
+    /// The straight line from `start` to `goal` if it is free (checked until `deadline`;
+    /// `None` when it collides or the deadline cut its check), for ends already validated
+    /// ([`plan`](crate::plan) tries it before building: no query, no second check of the ends).
+    pub(crate) fn straight_if_free(
+        &self,
+        ctx: &PlanningContext<'_>,
+        start: &[f64],
+        goal: &[f64],
+        deadline: Option<std::time::Instant>,
+    ) -> Result<Option<Solution>, QueryError> {
+        let distance = self.distance_fn(ctx).ok_or(QueryError::WorkspaceRequired {
+            metric: self.options.metric,
+        })?;
+        if distance.key_len(ctx.space) != self.key_len() {
+            return Err(QueryError::WorkspaceMismatch {
+                roadmap: self.key_len(),
+                map: distance.key_len(ctx.space),
+            });
+        }
+        if motion_until(ctx, start, goal, deadline) != Some(true) {
+            return Ok(None);
+        }
+        let mut ks = vec![0.0; self.key_len()];
+        let mut kg = vec![0.0; self.key_len()];
+        distance.key(start, &mut ks);
+        distance.key(goal, &mut kg);
+        Ok(Some(self.straight(start, goal, &ks, &kg)))
+    }
+
     /// [`query_until`](Self::query_until), pushing the edge states it learned (`(edge index,
     /// state)`) to `learned`.
     pub(crate) fn query_learning(
@@ -306,15 +349,7 @@ impl Roadmap {
                 });
             };
             if direct {
-                let mut path =
-                    Path::from_configs(&[start, goal]).unwrap_or_else(|| unreachable_path(start));
-                path.dedup();
-                return Ok(QueryOutcome::Found(Solution {
-                    path,
-                    nodes: Vec::new(),
-                    cost: self.key_metric.distance(&ks, &kg),
-                    motion_checks: checks,
-                }));
+                return Ok(QueryOutcome::Found(self.straight(start, goal, &ks, &kg)));
             }
         }
         if self.node_count() == 0 {
