@@ -33,8 +33,12 @@
 //! `S_ij = Σ_{k=i+1..j} |Δq_k| L_{k,j}` (tighter than twice the absolute bound).
 //!
 //! Each body (a link against the obstacles, or a link pair) keeps its own certified frontier
-//! from each end; the edge is certified once the two frontiers of every body meet. See
-//! [`ArmKernel::certify`] for the exact guarantee and its tolerance.
+//! from each end; the edge is certified once the two frontiers of every body meet. Each
+//! evaluation is at the lowest frontier (or the highest, from the other end), and measures
+//! the bodies whose frontier is within half their last step of it: a body far ahead would
+//! gain little, and measuring every pair at every evaluation cost `n³` in the link count
+//! (the evaluations grow with `n`, the pairs with `n²`). See [`ArmKernel::certify`] for the
+//! exact guarantee and its tolerance.
 
 use crate::geometry::{Aabb, capsule_hits_box2, point_box_dist2, point_segment_dist2};
 use crate::geometry::{dist2, segment_segment_dist2_2d};
@@ -58,6 +62,13 @@ const PRE_PROBES: usize = 7;
 
 /// Bodies handled on the stack during certification (links plus pairs; 16 links give 121).
 const STACK_BODIES: usize = 128;
+
+/// Bodies of the smaller stack scratch (7 links with self-collision give 22).
+const SMALL_BODIES: usize = 32;
+
+/// A body ahead of the evaluation point by more than this fraction of its last step is not
+/// evaluated there (see [`ArmKernel::certify`]).
+const LAZY: f64 = 0.5;
 
 /// Reachable obstacles a link scans in a list; a link reaching more queries the world's
 /// broad phase (when it has one: from `GRID_THRESHOLD` obstacles), which measures only the
@@ -502,28 +513,17 @@ impl ArmKernel {
         probe: f64,
     ) -> (Certificate, u64, u64) {
         let bodies = self.body_count();
-        if bodies <= STACK_BODIES {
-            let mut bound = [0.0; STACK_BODIES];
-            let mut fa = [0.0; STACK_BODIES];
-            let mut fb = [0.0; STACK_BODIES];
-            let mut active = [0u16; STACK_BODIES];
-            self.certify_in(
-                world,
-                a,
-                b,
-                two_sided,
-                probe,
-                Scratch {
-                    bound: &mut bound[..bodies],
-                    fa: &mut fa[..bodies],
-                    fb: &mut fb[..bodies],
-                    active: &mut active[..bodies],
-                },
-            )
+        // scratch on the stack, no larger than needed (it is zeroed for every edge)
+        if bodies <= SMALL_BODIES {
+            self.certify_on_stack::<SMALL_BODIES>(world, a, b, two_sided, probe)
+        } else if bodies <= STACK_BODIES {
+            self.certify_on_stack::<STACK_BODIES>(world, a, b, two_sided, probe)
         } else {
             let mut bound = vec![0.0; bodies];
             let mut fa = vec![0.0; bodies];
             let mut fb = vec![0.0; bodies];
+            let mut da = vec![0.0; bodies];
+            let mut db = vec![0.0; bodies];
             let mut active = vec![0u16; bodies];
             self.certify_in(
                 world,
@@ -535,10 +535,45 @@ impl ArmKernel {
                     bound: &mut bound,
                     fa: &mut fa,
                     fb: &mut fb,
+                    da: &mut da,
+                    db: &mut db,
                     active: &mut active,
                 },
             )
         }
+    }
+
+    /// [`certify`](Self::certify) with its scratch in arrays of `N >= body_count()`.
+    fn certify_on_stack<const N: usize>(
+        &self,
+        world: &World2,
+        a: &[f64],
+        b: &[f64],
+        two_sided: bool,
+        probe: f64,
+    ) -> (Certificate, u64, u64) {
+        let bodies = self.body_count();
+        let mut bound = [0.0; N];
+        let mut fa = [0.0; N];
+        let mut fb = [0.0; N];
+        let mut da = [0.0; N];
+        let mut db = [0.0; N];
+        let mut active = [0u16; N];
+        self.certify_in(
+            world,
+            a,
+            b,
+            two_sided,
+            probe,
+            Scratch {
+                bound: &mut bound[..bodies],
+                fa: &mut fa[..bodies],
+                fb: &mut fb[..bodies],
+                da: &mut da[..bodies],
+                db: &mut db[..bodies],
+                active: &mut active[..bodies],
+            },
+        )
     }
 
     fn certify_in(
@@ -579,6 +614,8 @@ impl ArmKernel {
         for k in 0..bodies {
             s.fa[k] = 0.0;
             s.fb[k] = if two_sided { 1.0 } else { f64::INFINITY };
+            s.da[k] = f64::NEG_INFINITY;
+            s.db[k] = f64::NEG_INFINITY;
             s.active[k] = k as u16;
         }
         let mut live = bodies;
@@ -645,12 +682,22 @@ impl ArmKernel {
             self.joints(&q[..n], &mut joints[..=n]);
             evaluated += 1;
             let mut smallest = f64::INFINITY;
+            // from when each body is due, in the direction of travel
+            let (due, ts) = if from_a {
+                (&mut *s.da, t)
+            } else {
+                (&mut *s.db, -t)
+            };
             let mut x = 0;
             while x < live {
                 let k = s.active[x] as usize;
+                // a body far ahead of `t` waits until `t` nears its frontier (it is never
+                // due beyond it: `da <= fa`, `db >= fb`)
+                if ts < due[k] {
+                    x += 1;
+                    continue;
+                }
                 let at_frontier = if from_a { s.fa[k] <= t } else { s.fb[k] >= t };
-                // bodies ahead of the frontier are evaluated too: the forward kinematics is
-                // shared, and extending every frontier at once measured fastest
                 let bound = s.bound[k];
                 // a clearance of `enough` or more ends the body here, whatever its exact
                 // value: its step reaches the other frontier (or the end), and is neither
@@ -691,8 +738,10 @@ impl ArmKernel {
                 }
                 if from_a {
                     s.fa[k] = s.fa[k].max(t + step);
+                    due[k] = s.fa[k] - LAZY * step;
                 } else {
                     s.fb[k] = s.fb[k].min(t - step);
+                    due[k] = -s.fb[k] - LAZY * step;
                 }
                 if s.fa[k] >= s.fb[k] || (!two_sided && s.fa[k] >= 1.0) {
                     live -= 1;
@@ -807,6 +856,9 @@ struct Scratch<'a> {
     bound: &'a mut [f64],
     fa: &'a mut [f64],
     fb: &'a mut [f64],
+    /// From when (`t >= da`, `-t >= db`) each body is evaluated again from each end.
+    da: &'a mut [f64],
+    db: &'a mut [f64],
     active: &'a mut [u16],
 }
 
