@@ -289,6 +289,21 @@ impl Roadmap {
         goal: &[f64],
         deadline: Option<std::time::Instant>,
     ) -> Result<Option<Solution>, QueryError> {
+        let (ks, kg) = self.end_keys(ctx, start, goal)?;
+        if motion_until(ctx, start, goal, deadline) != Some(true) {
+            return Ok(None);
+        }
+        Ok(Some(self.straight(start, goal, &ks, &kg)))
+    }
+
+    /// The search keys of `start` and `goal` under the roadmap's metric (their workspace
+    /// points for a workspace metric).
+    fn end_keys(
+        &self,
+        ctx: &PlanningContext<'_>,
+        start: &[f64],
+        goal: &[f64],
+    ) -> Result<(Vec<f64>, Vec<f64>), QueryError> {
         let distance = self.distance_fn(ctx).ok_or(QueryError::WorkspaceRequired {
             metric: self.options.metric,
         })?;
@@ -298,14 +313,11 @@ impl Roadmap {
                 map: distance.key_len(ctx.space),
             });
         }
-        if motion_until(ctx, start, goal, deadline) != Some(true) {
-            return Ok(None);
-        }
         let mut ks = vec![0.0; self.key_len()];
         let mut kg = vec![0.0; self.key_len()];
         distance.key(start, &mut ks);
         distance.key(goal, &mut kg);
-        Ok(Some(self.straight(start, goal, &ks, &kg)))
+        Ok((ks, kg))
     }
 
     /// [`query_until`](Self::query_until), pushing the edge states it learned (`(edge index,
@@ -327,19 +339,7 @@ impl Roadmap {
                 space: ctx.space.dof(),
             });
         }
-        let distance = self.distance_fn(ctx).ok_or(QueryError::WorkspaceRequired {
-            metric: self.options.metric,
-        })?;
-        let mut ks = vec![0.0; self.key_len()];
-        let mut kg = vec![0.0; self.key_len()];
-        if distance.key_len(ctx.space) != self.key_len() {
-            return Err(QueryError::WorkspaceMismatch {
-                roadmap: self.key_len(),
-                map: distance.key_len(ctx.space),
-            });
-        }
-        distance.key(start, &mut ks);
-        distance.key(goal, &mut kg);
+        let (ks, kg) = self.end_keys(ctx, start, goal)?;
         let mut checks = 0u64;
         if options.direct == DirectLine::Try {
             checks += 1;
