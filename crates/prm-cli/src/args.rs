@@ -39,7 +39,7 @@ pub struct PlannerFlags {
     /// [default: the scene's resolution, else for an arm 0.01 (within a hundredth and a
     /// millionth of the joint bounds' diagonal), for a point, disc or ball (2-D or 3-D) the
     /// bounds' diagonal / 1000 (0.0141421 for a 10 x 10 box); build --extend: the roadmap's].
-    #[arg(long, value_name = "R", allow_hyphen_values = true)]
+    #[arg(long, value_name = "R", allow_hyphen_values = true, value_parser = Number)]
     pub resolution: Option<f64>,
 
     /// Sampling strategy: uniform, gaussian or bridge [default: the scene's sampler, else
@@ -61,7 +61,7 @@ pub struct PlannerFlags {
 
     /// Stop growing the roadmap after this many seconds (inf: no limit) [default: the scene's
     /// timeout, else for plan 10, for build and bench none; build --extend: none].
-    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true, value_parser = Number)]
     pub timeout: Option<f64>,
 
     /// How arm motions are checked: certified (proved free from clearance bounds) or sampled
@@ -105,7 +105,7 @@ pub struct TimingFlags {
     /// Blend at waypoints, leaving the path by at most TOL (configuration-space distance; 0
     /// passes the waypoints where the path goes straight on without stopping and stops at
     /// corners); without it the robot stops at every waypoint.
-    #[arg(long, value_name = "TOL", allow_hyphen_values = true)]
+    #[arg(long, value_name = "TOL", allow_hyphen_values = true, value_parser = Number)]
     pub blend: Option<f64>,
 
     /// Rows in the trajectory file, evenly spaced over the duration [default: 101].
@@ -234,6 +234,46 @@ impl<T: WholeType> TypedValueParser for WholeNumber<T> {
     }
 }
 
+/// The value parser of a flag that takes a number (a resolution, a time limit, a
+/// tolerance): what clap would refuse as "invalid float literal" is refused in one sentence
+/// naming the flag, e.g. `--timeout is 'ten', but it must be a number (such as 2.5 or 1e-3)`.
+/// Any value `f64` parses is taken (`inf` and `nan` included), leaving its range to the
+/// command's own check, which can name where a value came from.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Number;
+
+/// The sentence refusing `text` as the value of `flag`, which must be a number.
+fn number_error(flag: &str, text: &str) -> String {
+    if text.is_empty() {
+        format!("{flag} is empty, but it must be a number (such as 2.5 or 1e-3)")
+    } else {
+        format!("{flag} is '{text}', but it must be a number (such as 2.5 or 1e-3)")
+    }
+}
+
+impl TypedValueParser for Number {
+    type Value = f64;
+
+    fn parse_ref(
+        &self,
+        _cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<f64, clap::Error> {
+        let flag = arg
+            .and_then(|a| a.get_long())
+            .map_or_else(|| "the value".to_string(), |l| format!("--{l}"));
+        let text = value.to_string_lossy();
+        let text = text.trim();
+        text.parse::<f64>().map_err(|_| {
+            clap::Error::raw(
+                clap::error::ErrorKind::ValueValidation,
+                number_error(&flag, text),
+            )
+        })
+    }
+}
+
 /// The lines of a CSV file whose lines end in `\n`, `\r\n` or a lone `\r` (as old Mac
 /// editors and some exporters write them): [`str::lines`], with a lone carriage return also
 /// ending a line.
@@ -339,6 +379,18 @@ pub fn parse_numbers(what: &str, text: &str) -> Result<Vec<f64>, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_name_the_flag() {
+        assert_eq!(
+            number_error("--timeout", "ten"),
+            "--timeout is 'ten', but it must be a number (such as 2.5 or 1e-3)"
+        );
+        assert_eq!(
+            number_error("--blend", ""),
+            "--blend is empty, but it must be a number (such as 2.5 or 1e-3)"
+        );
+    }
 
     #[test]
     fn whole_numbers_name_the_flag_and_its_range() {

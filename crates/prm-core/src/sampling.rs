@@ -62,9 +62,16 @@ pub fn uniform_into(space: &ConfigSpace, rng: &mut ChaCha8Rng, out: &mut [f64]) 
     }
 }
 
-/// Writes `center + N(0, sigma² I)` into `out`, leaving the space's fixed coordinates
-/// (`min == max`) at `center`'s value (a draw is still made for them, so that spaces without
-/// fixed coordinates see the same random stream).
+/// Writes `center + N(0, sigma_i²)` per coordinate into `out`, with `sigma_i` the smaller of
+/// `sigma` and the coordinate's span, leaving the space's fixed coordinates (`min == max`) at
+/// `center`'s value (a draw is still made for them, so that spaces without fixed coordinates
+/// see the same random stream).
+///
+/// The cap keeps a thin dimension sampled where the others are wide: with bounds of
+/// `1e6 x 1e-3`, a `sigma` of 5% of the diagonal (5e4) put every draw outside the thin
+/// span, so near-node enhancement added no node. It changes nothing while `sigma` is at most
+/// every span (the default, 5% of the diagonal, is below the spans of any box whose sides
+/// differ by less than a factor of about 20, in two dimensions).
 fn gaussian_into(
     space: &ConfigSpace,
     center: &[f64],
@@ -74,7 +81,11 @@ fn gaussian_into(
 ) {
     for ((o, c), l) in out.iter_mut().zip(center).zip(space.limits()) {
         let z: f64 = rng.sample(StandardNormal);
-        *o = if l.is_fixed() { *c } else { c + sigma * z };
+        *o = if l.is_fixed() {
+            *c
+        } else {
+            c + sigma.min(l.span()) * z
+        };
     }
 }
 

@@ -153,6 +153,33 @@ fn no_path_exits_1_with_a_reason() {
     assert!(!text.contains(reason), "the reason once: {text}");
 }
 
+/// A resolution, time limit or blend tolerance that is not a number is refused naming the
+/// flag, not with clap's "invalid float literal"; a number out of range keeps the command's
+/// own sentence.
+#[test]
+fn number_flags_name_themselves() {
+    for (flag, value) in [
+        ("--timeout", "ten"),
+        ("--resolution", "1e"),
+        ("--blend", "0,1"),
+    ] {
+        let out = prm(&["plan", "scenes/narrow-passage.toml", flag, value]);
+        assert_eq!(out.status.code(), Some(2), "{flag} {value}");
+        let e = stderr(&out);
+        assert!(
+            e.starts_with(&format!(
+                "prm: {flag} is '{value}', but it must be a number (such as 2.5 or 1e-3)"
+            )),
+            "{flag} {value}: {e}"
+        );
+        assert!(!e.contains("invalid float literal"), "{e}");
+        assert_eq!(e.lines().count(), 1, "{e}");
+    }
+    let out = prm(&["plan", "scenes/narrow-passage.toml", "--resolution", "-1"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("--resolution"), "{}", stderr(&out));
+}
+
 /// A count or a seed that is not a whole number in its range (negative, a fraction, a word)
 /// is refused naming the flag and the range, not with clap's "invalid digit found in string".
 #[test]

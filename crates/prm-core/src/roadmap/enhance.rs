@@ -509,7 +509,8 @@ fn rpp(run: &mut Run<'_, '_>, from: &[f64], to: &[f64]) -> Option<Vec<f64>> {
             && check_motion_by(ctx.local_planner, a, b, deadline).is_some_and(|m| m.is_valid())
     };
     // (fixed coordinates, `min == max`, do not move: their draws are made and dropped, so
-    // that spaces without them see the same random stream)
+    // that spaces without them see the same random stream; a coordinate moves at most its
+    // span, so that a thin dimension of elongated bounds is not left at every step)
     let random_step = |q: &[f64], out: &mut [f64], rng: &mut ChaCha8Rng| {
         let mut norm = 0.0;
         for (o, l) in out.iter_mut().zip(space.limits()) {
@@ -518,8 +519,8 @@ fn rpp(run: &mut Run<'_, '_>, from: &[f64], to: &[f64]) -> Option<Vec<f64>> {
             norm += *o * *o;
         }
         let norm = norm.sqrt().max(f64::MIN_POSITIVE);
-        for (o, a) in out.iter_mut().zip(q) {
-            *o = a + *o / norm * step;
+        for ((o, a), l) in out.iter_mut().zip(q).zip(space.limits()) {
+            *o = a + *o / norm * step.min(l.span());
         }
     };
     while iterations < run.opts.rpp_iterations {

@@ -228,3 +228,33 @@ fn an_enhancement_called_after_its_deadline_does_nothing_and_counts_no_round() {
     assert_eq!(late.to_parts(), fresh.to_parts());
     assert_eq!(late.to_parts().enhance_rounds, 1);
 }
+
+/// Near-node samples on elongated bounds (1e6 by 1e-3): the offset in each coordinate is at
+/// most its span, so samples land inside the thin dimension (with 5 % of the diagonal in
+/// every coordinate, all of them fell outside and no node was added).
+#[test]
+fn near_node_samples_fit_a_thin_dimension() {
+    let space = ConfigSpace::new(vec![[0.0, 1e6], [0.0, 1e-3]], 1e3).unwrap();
+    let checker = |q: &[f64]| !(q[0] > 4e5 && q[0] < 6e5 && q[1] < 9.7e-4);
+    let local = StraightLine::new(&space, &checker);
+    let c = PlanningContext {
+        space: &space,
+        checker: &checker,
+        local_planner: &local,
+        workspace: None,
+    };
+    let opts = RoadmapOptions::default().with_samples(100).with_seed(1);
+    let base = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+    let mut only_near = EnhanceOptions::none();
+    only_near.near_node_fraction = 0.5;
+    let mut r = base.clone();
+    let e = r
+        .enhance(&c, &only_near, &Termination::none(), &mut no_progress)
+        .unwrap();
+    // most draws land inside: the thin offset has the span as its deviation at most
+    assert!(e.nodes_added as u64 * 4 >= e.samples_drawn, "{e:#?}");
+    assert!(e.nodes_added >= 25, "{e:#?}");
+    for (_, q) in r.nodes() {
+        assert!(space.contains(q) && checker(q), "{q:?}");
+    }
+}
