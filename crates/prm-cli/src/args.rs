@@ -108,8 +108,9 @@ pub struct TimingFlags {
     #[arg(long, value_name = "TOL", allow_hyphen_values = true, value_parser = Number)]
     pub blend: Option<f64>,
 
-    /// Rows in the trajectory file, evenly spaced over the duration [default: 101].
-    #[arg(long, value_name = "N", value_parser = whole::<usize>(2))]
+    /// Rows in the trajectory file, evenly spaced over the duration [default: 101; at most
+    /// 10000000].
+    #[arg(long, value_name = "N", value_parser = whole::<usize>(2).at_most(crate::commands::traj::emit::MAX_ROWS as u64))]
     pub traj_samples: Option<usize>,
 
     /// Plot position, velocity and acceleration of the timed path (.svg or .png).
@@ -146,7 +147,19 @@ pub struct PictureFlags {
 pub fn whole<T>(min: u64) -> WholeNumber<T> {
     WholeNumber {
         min,
+        most: None,
         kind: std::marker::PhantomData,
+    }
+}
+
+impl<T> WholeNumber<T> {
+    /// The same parser refusing values above `most` (a flag whose command has a limit below
+    /// `T`'s largest value, which the message then names instead).
+    pub fn at_most(self, most: u64) -> Self {
+        Self {
+            most: Some(most),
+            ..self
+        }
     }
 }
 
@@ -155,12 +168,18 @@ pub fn whole<T>(min: u64) -> WholeNumber<T> {
 pub struct WholeNumber<T> {
     /// The flag's least value, for the message.
     min: u64,
+    /// The flag's largest value, when below the type's.
+    most: Option<u64>,
     kind: std::marker::PhantomData<fn() -> T>,
 }
 
 impl<T> Clone for WholeNumber<T> {
     fn clone(&self) -> Self {
-        whole(self.min)
+        Self {
+            min: self.min,
+            most: self.most,
+            kind: std::marker::PhantomData,
+        }
     }
 }
 
@@ -221,9 +240,10 @@ impl<T: WholeType> TypedValueParser for WholeNumber<T> {
             .map_or_else(|| "the value".to_string(), |l| format!("--{l}"));
         let text = value.to_string_lossy();
         let text = text.trim();
-        let max = T::MAX;
+        let max = self.most.map_or(T::MAX, |m| m.min(T::MAX));
         text.parse::<u64>()
             .ok()
+            .filter(|&v| v <= max)
             .and_then(|v| T::try_from(v).ok())
             .ok_or_else(|| {
                 clap::Error::raw(

@@ -84,6 +84,15 @@ impl TryFrom<RawLspb> for Lspb {
     }
 }
 
+/// Relative tolerance of the cruise-speed range of [`Lspb::new`]: a few roundings of
+/// `|qf - q0| / T`.
+const RANGE_TOLERANCE: f64 = 8.0 * f64::EPSILON;
+
+/// `x` rounded to 12 significant digits (for the range an error reports).
+fn significant(x: f64) -> f64 {
+    format!("{x:.11e}").parse().unwrap_or(x)
+}
+
 impl Lspb {
     /// LSPB with cruise speed `speed` (its magnitude is used; the direction comes from `q0`
     /// and `qf`).
@@ -92,7 +101,9 @@ impl Lspb {
     /// [`TrajectoryError::NonFinite`], [`TrajectoryError::InvalidTimeInterval`],
     /// [`TrajectoryError::DurationOverflow`], and [`TrajectoryError::SpeedOutOfRange`] unless
     /// `|qf - q0| / T < |V| <= 2 |qf - q0| / T` with `T = tf - t0` (eq. 5.73, for moves in
-    /// either direction). Values too far apart in magnitude for `f64` (a blend acceleration
+    /// either direction; both bounds to a relative `8 f64::EPSILON`, so that a speed at a
+    /// bound in decimal is at it: `V = 6` for a move of 0.3 in 0.1 s is the triangle profile,
+    /// `V = 3` is refused; the error's bounds are rounded to 12 significant digits). Values too far apart in magnitude for `f64` (a blend acceleration
     /// `V / tb` that overflows, a blend duration that underflows) give
     /// [`TrajectoryError::NonFinite`] for a `coefficient`, [`TrajectoryError::Discontinuity`]
     /// or [`TrajectoryError::Precision`] rather than a law with NaN or infinite values.
@@ -107,12 +118,21 @@ impl Lspb {
         }
         let v = speed.abs();
         let (min, max) = (h.abs() / d, 2.0 * h.abs() / d);
-        if !(v > min && v <= max) {
-            return Err(TrajectoryError::SpeedOutOfRange { speed: v, min, max });
+        // the bounds within RANGE_TOLERANCE (relative): a speed equal to a bound in decimal
+        // (6 for a move of 0.3 in 0.1 s, whose 2 |h| / T rounds to 5.999999999999999) is at
+        // the bound, so the upper one is accepted (a triangle) and the lower one refused (an
+        // infinite acceleration); the range is reported rounded to 12 digits
+        let out = || TrajectoryError::SpeedOutOfRange {
+            speed: v,
+            min: significant(min),
+            max: significant(max),
+        };
+        if !(v > min * (1.0 + RANGE_TOLERANCE) && v <= max * (1.0 + RANGE_TOLERANCE)) {
+            return Err(out());
         }
         let tb = (d - h.abs() / v).clamp(0.0, 0.5 * d);
         if tb <= 0.0 {
-            return Err(TrajectoryError::SpeedOutOfRange { speed: v, min, max });
+            return Err(out());
         }
         Lspb::build(q0, qf, t0, tf, tb, v, v / tb)
     }
@@ -266,6 +286,34 @@ mod tests {
         assert!((l.sample(1.0).position).abs() < 1e-12);
         assert!(Lspb::new(40.0, 0.0, 0.0, 1.0, 40.0).is_err());
         assert!(Lspb::new(40.0, 0.0, 0.0, 1.0, 80.0).is_ok());
+    }
+
+    /// A speed at a bound of the range in decimal is at it, whatever the rounding of
+    /// `|qf - q0| / T`: the upper bound is the triangle profile, the lower one refused
+    /// (it would need an infinite acceleration); the error says the bounds in 12 digits.
+    #[test]
+    fn bounds_in_decimal_are_the_bounds() {
+        for (h, d, lo, hi) in [
+            (0.3, 0.1, 3.0, 6.0),
+            (0.7, 0.1, 7.0, 14.0),
+            (2.3, 0.1, 23.0, 46.0),
+            (0.3, 3.0, 0.1, 0.2),
+            (0.6, 3.0, 0.2, 0.4),
+        ] {
+            let l = Lspb::new(0.0, h, 0.0, d, hi).unwrap();
+            assert!((l.blend_time() - 0.5 * d).abs() <= 1e-15 * d, "{h} {d}");
+            assert!((l.sample(d).position - h).abs() <= 1e-12, "{h} {d}");
+            assert!(l.extrema().velocity.abs_max() <= hi * (1.0 + 1e-12));
+            match Lspb::new(0.0, h, 0.0, d, lo) {
+                Err(TrajectoryError::SpeedOutOfRange { min, max, .. }) => {
+                    assert_eq!((min, max), (lo, hi), "{h} {d}");
+                }
+                other => panic!("{h} {d}: {other:?}"),
+            }
+            // just inside the bounds in decimal: accepted
+            assert!(Lspb::new(0.0, h, 0.0, d, lo * (1.0 + 1e-9)).is_ok());
+            assert!(Lspb::new(0.0, h, 0.0, d, hi * (1.0 + 1e-9)).is_err());
+        }
     }
 
     #[test]

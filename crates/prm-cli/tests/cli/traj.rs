@@ -2072,7 +2072,7 @@ fn path_with_extreme_waypoints() {
             "1",
         ],
         2,
-        "prm: the path length must be finite, got inf",
+        "huge.csv: the path is too long to time: its length passes the largest number (about 1.8e308) at waypoint 3 (line 3)",
     );
     // its last ramp of 1 s is below the time resolution at 1e308 s: at rest there, within
     // the limits (the velocity drops by 1 in one step of the time, 2e292 s)
@@ -2784,4 +2784,61 @@ fn path_times_a_plan_json_answer() {
         2,
         "none.json holds no path (no path: start and goal are in different components): there are no waypoints to time",
     );
+}
+
+/// A cruise speed at a bound of the LSPB range in decimal is at it although `|qf - q0| / T`
+/// rounds (2 x 0.3 / 0.1 = 5.999999999999999): the upper bound is the triangle profile, the
+/// lower one is refused (exit 1), and the message says the bounds as typed.
+#[test]
+fn lspb_speed_at_a_decimal_bound() {
+    let o = prm(&[
+        "traj", "lspb", "--q0", "0", "--qf", "0.3", "--tf", "0.1", "--v", "6",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).contains("blend time 0.05 s"), "{}", stderr(&o));
+    fails(
+        &[
+            "traj", "lspb", "--q0", "0", "--qf", "0.3", "--tf", "0.1", "--v", "3",
+        ],
+        1,
+        "--v 3 is outside the allowed range (3, 6] for a move of 0.3 in 0.1 s",
+    );
+}
+
+/// Row counts name the commands' own limit, and a huge one is refused before anything is
+/// planned or allocated (`plan --traj-samples 99999999999` aborted on allocation).
+#[test]
+fn row_counts_say_the_row_limit() {
+    fails(
+        &[
+            "traj",
+            "cubic",
+            "--q0",
+            "0",
+            "--qf",
+            "1",
+            "--tf",
+            "1",
+            "--samples",
+            "99999999999999999999999",
+        ],
+        2,
+        "--samples is 99999999999999999999999, but it must be at most 10000000",
+    );
+    let out = prm(&[
+        "plan",
+        "scenes/narrow-passage.toml",
+        "--trajectory",
+        "never-written.csv",
+        "--traj-samples",
+        "99999999999",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out)
+            .starts_with("prm: --traj-samples is 99999999999, but it must be at most 10000000"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(!std::path::Path::new("never-written.csv").exists());
 }

@@ -8,8 +8,8 @@ use prm_trajectory::{JointState, JointTrajectory, PathTiming, TimedPath};
 use crate::error::{CliError, CliResult};
 use crate::output::write_atomic;
 
-/// The largest number of rows any `prm traj` command writes.
-const MAX_ROWS: f64 = 10_000_000.0;
+/// The largest number of rows any `prm traj` command (or `prm plan --trajectory`) writes.
+pub const MAX_ROWS: f64 = 10_000_000.0;
 
 /// Output format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -23,9 +23,9 @@ pub enum Format {
 /// Sampling and output options shared by every `prm traj` command.
 #[derive(Debug, Args)]
 pub struct OutputArgs {
-    /// Number of rows, evenly spaced from t0 to tf (both included); a motion of zero
-    /// duration (no move, a one-point path) is one row.
-    #[arg(long, default_value_t = 101, conflicts_with = "dt", value_parser = crate::args::whole::<usize>(2))]
+    /// Number of rows, evenly spaced from t0 to tf (both included; at most 10000000); a
+    /// motion of zero duration (no move, a one-point path) is one row.
+    #[arg(long, default_value_t = 101, conflicts_with = "dt", value_parser = crate::args::whole::<usize>(2).at_most(MAX_ROWS as u64))]
     pub samples: usize,
     /// Time step between rows instead of --samples (the last row is at tf).
     #[arg(long, allow_hyphen_values = true)]

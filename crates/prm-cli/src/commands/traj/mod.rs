@@ -1152,6 +1152,25 @@ fn path(a: PathArgs) -> CliResult {
         ));
     }
     let length = path_length(&waypoints);
+    if !length.is_finite() {
+        // (each coordinate is finite: the sum of the segments' lengths overflows)
+        let source = a.waypoints.as_ref().or(a.poses.as_ref());
+        let mut run = 0.0f64;
+        let at = waypoints
+            .windows(2)
+            .position(|w| {
+                run += path_length(w);
+                !run.is_finite()
+            })
+            .map_or(waypoints.len() - 1, |i| i + 1);
+        return Err(CliError::input(format!(
+            "{}: the path is too long to time: its length passes the largest number (about 1.8e308) at {}",
+            source.map_or_else(|| "the path".to_string(), |f| f.display().to_string()),
+            labels
+                .get(at)
+                .map_or_else(|| format!("point {}", at + 1), |l| l.long())
+        )));
+    }
     let mut zones = Vec::new();
     let mut clearance_zones: Option<(f64, Vec<(f64, f64)>)> = None;
     if let Some(d) = &a.guard_distance {
