@@ -265,13 +265,26 @@ pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<RawScene, LoadScene
                 // the span is the value: its key is on its line
                 *key = e.span().and_then(|s| key_at(text, s.start));
             }
-            LoadSceneError::MissingKey { key, line, .. } => {
-                // reported at an obstacle's `[[obstacles]]` line: say which obstacle
-                let obstacle = (0..)
-                    .map_while(|i| header_line(text, "[[obstacles]]", i).map(|l| (i, l)))
-                    .find(|&(_, l)| l == *line);
-                if let Some((i, _)) = obstacle {
+            LoadSceneError::MissingKey {
+                key, line, column, ..
+            } => {
+                // reported at an `[[obstacles]]` line, not always the obstacle's own (toml
+                // gave the first one's for a key missing from the second): the obstacle is
+                // the first that does not parse for want of this key
+                let obstacle = missing_from_obstacle(value.as_ref(), key)
+                    .map(|i| (i, header_line(text, "[[obstacles]]", i)))
+                    .or_else(|| {
+                        (0..)
+                            .map_while(|i| {
+                                header_line(text, "[[obstacles]]", i).map(|l| (i, Some(l)))
+                            })
+                            .find(|&(_, l)| l == Some(*line))
+                    });
+                if let Some((i, at)) = obstacle {
                     *key = format!("obstacles[{i}].{key}");
+                    if let Some(l) = at {
+                        (*line, *column) = (l, 1);
+                    }
                 }
             }
             _ => {}
@@ -325,10 +338,28 @@ pub(crate) fn parse_json(text: &str, origin: &str) -> Result<RawScene, LoadScene
             e.column().max(1),
             &counts(&plain_types(&message)),
         );
-        if let LoadSceneError::UnknownVariant { key, .. } = &mut error {
-            *key = json_key_at(text, e.line(), e.column());
+        match &mut error {
+            LoadSceneError::UnknownVariant { key, .. } => {
+                *key = json_key_at(text, e.line(), e.column());
+            }
+            LoadSceneError::MissingKey { key, .. } => {
+                if let Some(i) = missing_from_obstacle(value.as_ref(), key) {
+                    *key = format!("obstacles[{i}].{key}");
+                }
+            }
+            _ => {}
         }
         error
+    })
+}
+
+/// The index of the first obstacle of the scene `value` that does not parse for want of
+/// `key` (the one serde's "missing field" is about).
+fn missing_from_obstacle(value: Option<&serde_json::Value>, key: &str) -> Option<usize> {
+    let missing = format!("missing field `{key}`");
+    value?.get("obstacles")?.as_array()?.iter().position(|o| {
+        serde_json::from_value::<RawObstacle>(o.clone())
+            .is_err_and(|e| e.to_string().starts_with(&missing))
     })
 }
 
@@ -751,6 +782,18 @@ mod tests {
         let second = format!("{text}\n[[obstacles]]\nmin = [1.0, 1.0]\nmax = [2.0, 2.0]\n");
         let e = parse_toml(&second, "s.toml").unwrap_err().to_string();
         assert!(e.contains("missing key 'obstacles[2].shape'"), "{e}");
+        // a key missing from a later obstacle names that one, at its own line (toml reports
+        // the first obstacle's line)
+        let later = "[robot]\nkind = \"point\"\nbounds = [[0.0, 10.0], [0.0, 10.0]]\n\n\
+                     [[obstacles]]\nshape = \"box\"\nmin = [1.0, 1.0]\nmax = [2.0, 2.0]\n\n\
+                     [[obstacles]]\nshape = \"circle\"\nradius = 1.0\n";
+        let e = parse_toml(later, "s.toml").unwrap_err().to_string();
+        assert_eq!(e, "s.toml:10:1: missing key 'obstacles[1].center'");
+        let later = r#"{"robot": {"kind": "point", "bounds": [[0, 10], [0, 10]]},
+            "obstacles": [{"shape": "box", "min": [1, 1], "max": [2, 2]},
+                          {"shape": "circle", "radius": 1}]}"#;
+        let e = parse_json(later, "s.json").unwrap_err().to_string();
+        assert!(e.ends_with(": missing key 'obstacles[1].center'"), "{e}");
         // an unknown named value names its key
         let metric = format!("{text}\n[planner]\nmetric = \"bogus\"\n");
         let e = parse_toml(&metric, "s.toml").unwrap_err().to_string();
