@@ -71,6 +71,16 @@ pub fn parse_path_json(text: &str, name: &str) -> CliResult<(Vec<Vec<f64>>, Opti
         )));
     }
     let Some(list) = value.get("path").and_then(|p| p.as_array()) else {
+        // (the line of a query refused as invalid, from prm query --queries --json, has a
+        // status and a reason but no path)
+        if let (Some(status), Some(reason)) = (
+            value.get("status").and_then(|s| s.as_str()),
+            value.get("reason").and_then(|s| s.as_str()),
+        ) {
+            return Err(CliError::input(format!(
+                "{name} is an answer of status '{status}', with no path: {reason}"
+            )));
+        }
         return Err(CliError::input(format!(
             "{name} has no \"path\" array (write it with prm plan --json or prm query --json)"
         )));
@@ -111,12 +121,19 @@ pub fn parse_path_json(text: &str, name: &str) -> CliResult<(Vec<Vec<f64>>, Opti
 }
 
 /// Reads the "path" array of a `prm plan --json` result (see [`parse_path_json`]) for a robot
-/// with `dof` coordinates; `None` for an empty path (an answer of no path).
+/// with `dof` coordinates; `None` for an empty path (an answer of no path, which is warned of:
+/// the scene is drawn without it).
 pub fn read_path_json(file: &std::path::Path, dof: usize) -> CliResult<Option<Path>> {
     let text = prm_scene::input::read_text_file(file, "a path file (JSON)")
         .map_err(|e| CliError::input(format!("cannot read {}: {e}", file.display())))?;
     let name = file.display().to_string();
-    let (rows, _) = parse_path_json(&text, &name)?;
+    let (rows, reason) = parse_path_json(&text, &name)?;
+    if rows.is_empty() {
+        errln!(
+            "prm: warning: {name} holds no path{}; the scene is drawn without one",
+            reason.map_or_else(String::new, |r| format!(" ({r})"))
+        );
+    }
     if let Some(first) = rows.first()
         && first.len() != dof
     {
@@ -186,6 +203,11 @@ pub fn run(args: RenderArgs) -> CliResult {
         );
     }
     let dof = scene.robot().dof();
+    if let Some(f) = &args.path {
+        crate::output::note_input(f, "the path file");
+    }
+    // (before the path is read: an output that would replace it is refused before any work)
+    crate::output::not_an_input(&args.output)?;
     let path = match &args.path {
         Some(f) => read_path_json(f, dof)?,
         None => None,

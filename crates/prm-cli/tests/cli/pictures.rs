@@ -1,6 +1,6 @@
 //! Tests of the pictures: `prm plan --picture/--plot/--html` and `prm render`.
 
-use crate::common::{prm, stderr};
+use crate::common::{closed_scene, prm, stderr};
 
 fn attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
     let key = format!("{name}=\"");
@@ -496,4 +496,68 @@ fn render_draws_a_lazy_roadmaps_unchecked_edges_apart_and_never_its_invalid_ones
     assert!(tags_of(&text, "unchecked-edges").is_empty());
     assert!(!text.contains("unchecked edges"));
     assert!(text.contains(">roadmap, largest component</text>"));
+}
+
+/// `render --path`: an answer of no path is warned of (the scene is drawn without it), the
+/// line of an invalid query is refused saying so, and an output that would replace the path
+/// file (by name or through a link) is refused before anything is written.
+#[test]
+fn render_path_of_no_answer_and_over_its_own_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("closed.toml");
+    std::fs::write(&scene, closed_scene(200, 400)).unwrap();
+    let s = scene.to_str().unwrap();
+    let none = dir.path().join("none.json");
+    let out = prm(&["plan", s, "--json"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    std::fs::write(&none, &out.stdout).unwrap();
+    let png = dir.path().join("none.png");
+    let (n, p) = (none.to_str().unwrap(), png.to_str().unwrap());
+    let out = prm(&["render", s, "--path", n, "-o", p]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let e = stderr(&out);
+    assert!(
+        e.starts_with(&format!(
+            "prm: warning: {n} holds no path (start and goal are in different components"
+        )) && e.ends_with("; the scene is drawn without one\n"),
+        "{e}"
+    );
+    assert!(png.exists());
+    let invalid = dir.path().join("invalid.json");
+    std::fs::write(
+        &invalid,
+        r#"{"status": "invalid", "query": 1, "line": 3, "reason": "start is in collision"}"#,
+    )
+    .unwrap();
+    let i = invalid.to_str().unwrap();
+    let out = prm(&["render", s, "--path", i, "-o", p]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        stderr(&out),
+        format!("prm: {i} is an answer of status 'invalid', with no path: start is in collision\n")
+    );
+    // the path file as the output, by name or through a link
+    let answer = dir.path().join("answer.json");
+    let planned = prm(&["plan", "scenes/narrow-passage.toml", "--json"]);
+    std::fs::write(&answer, &planned.stdout).unwrap();
+    let link = dir.path().join("answer.svg");
+    std::os::unix::fs::symlink(&answer, &link).unwrap();
+    let a = answer.to_str().unwrap();
+    for target in [a, link.to_str().unwrap()] {
+        let out = prm(&[
+            "render",
+            "scenes/narrow-passage.toml",
+            "--path",
+            a,
+            "-o",
+            target,
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{target}");
+        assert!(
+            stderr(&out).contains("it is an input of this command (the path file)"),
+            "{}",
+            stderr(&out)
+        );
+    }
+    assert_eq!(std::fs::read(&answer).unwrap(), planned.stdout);
 }
