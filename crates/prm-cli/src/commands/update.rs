@@ -70,15 +70,21 @@ pub fn run(args: UpdateArgs) -> CliResult {
         if let Some(rv) = &ready.revalidation {
             outln!("{}", rv.sentence());
         }
+        // (the unchecked edges of a lazy roadmap are usable ones: said with them, not after
+        // the invalid ones, where they read as a part of those)
+        let usable = crate::output::count((c.valid + c.unchecked) as f64, "edge");
+        let usable = if c.unchecked > 0 {
+            format!("{usable} ({} of them unchecked)", c.unchecked)
+        } else {
+            usable
+        };
         outln!(
-            "saved {} for {}: {} ({} invalid), {} (+ {} invalid; {} of them unchecked), {} component{}; file {}",
+            "saved {} for {}: {} ({} invalid), {usable} (+ {} invalid), {} component{}; file {}",
             output.display(),
             ready.scene.origin,
             crate::output::count(r.node_count() as f64, "node"),
             r.invalid_node_count(),
-            crate::output::count((c.valid + c.unchecked) as f64, "edge"),
             c.invalid,
-            c.unchecked,
             r.component_count(),
             if r.component_count() == 1 { "" } else { "s" },
             job::human_bytes(size)

@@ -1856,3 +1856,38 @@ fn many_changed_obstacles_are_named_five_and_counted() {
     ]);
     assert!(stdout(&back).contains(named), "{}", stdout(&back));
 }
+
+/// `prm update` of a lazy roadmap says its unchecked edges with the usable ones they are a
+/// part of, not after the invalid ones.
+#[test]
+fn update_summary_counts_unchecked_edges_among_the_usable() {
+    let dir = tmp();
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "lazy.roadmap",
+        &["--samples", "300", "--lazy"],
+    );
+    let f = f.to_str().unwrap();
+    let u = dir.path().join("u.roadmap");
+    let o = prm(&[
+        "update",
+        f,
+        "--scene",
+        "scenes/narrow-passage.toml",
+        "-o",
+        u.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let c = Roadmap::load(&u).unwrap().roadmap.edge_state_counts();
+    assert!(c.unchecked > 0);
+    let usable = c.valid + c.unchecked;
+    let text = stdout(&o);
+    assert!(
+        text.contains(&format!(
+            "{usable} edges ({} of them unchecked) (+ {} invalid), ",
+            c.unchecked, c.invalid
+        )),
+        "{text}"
+    );
+}
