@@ -49,13 +49,24 @@ pub fn run(args: InfoArgs) -> CliResult {
     let edge_check = edge_check
         .filter(|_| matches!(scene.robot(), prm_scene::Robot::PlanarArm(_)))
         .map(|c| c.to_string());
-    // the whole file, as a query loads it: a failure is the command's error (exit 2)
-    let checked = if args.check {
-        let file = job::load_roadmap_file(&args.roadmap)?;
-        let left_out: Vec<String> = file.ignored.iter().map(|c| c.to_string()).collect();
-        Some(left_out)
+    // the whole file, as a query loads it: a failure is the command's error (exit 2), said
+    // after the JSON object (`"loads": false` and the sentence) with --json, else at once
+    let (checked, load_error) = if args.check {
+        match job::load_roadmap_file(&args.roadmap) {
+            Ok(file) => {
+                let left_out: Vec<String> = file.ignored.iter().map(|c| c.to_string()).collect();
+                (Some(left_out), None)
+            }
+            Err(e) if args.json => (None, Some(e)),
+            Err(e) => return Err(e),
+        }
     } else {
-        None
+        (None, None)
+    };
+    let checked_json = match (&checked, &load_error) {
+        (Some(left_out), _) => json!({ "loads": true, "left_out": left_out }),
+        (None, Some(e)) => json!({ "loads": false, "error": e.message }),
+        (None, None) => json!(null),
     };
     let check_line = checked.as_ref().map(|left_out| {
         if left_out.is_empty() {
@@ -117,11 +128,12 @@ pub fn run(args: InfoArgs) -> CliResult {
                 "samples_drawn": info.samples_drawn,
                 "enhance_rounds": info.enhance_rounds,
                 "query_index": index.1,
-                // null without --check; else the caches left out (empty when none)
-                "checked": checked.as_ref().map(|left_out| json!({ "loads": true, "left_out": left_out })),
+                // null without --check; else the caches left out (empty when none), or the
+                // reason the file does not load
+                "checked": checked_json,
             })
         );
-        return Ok(());
+        return load_error.map_or(Ok(()), Err);
     }
     outln!("file       {origin} ({})", job::human_bytes(info.file_len));
     outln!(

@@ -1802,6 +1802,14 @@ fn info_check_loads_the_whole_file() {
         stderr(&out)
     );
     assert!(stdout(&out).is_empty());
+    // with --json: the object says it does not load and why, the sentence is said too
+    let out = prm(&["info", path, "--json", "--check"]);
+    assert_eq!(out.status.code(), Some(2));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["checked"]["loads"], false);
+    let why = v["checked"]["error"].as_str().unwrap();
+    assert!(why.starts_with("cannot load "), "{why}");
+    assert_eq!(stderr(&out), format!("prm: {why}\n"));
 }
 
 /// Many changed obstacles: the sentence of `prm update` and `prm query --scene` names the
