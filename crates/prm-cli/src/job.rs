@@ -261,7 +261,7 @@ pub fn query_of(loaded: &LoadedScene, flags: &QueryFlags) -> CliResult<(Vec<f64>
         };
         // (one given by a flag is named by the flag, checked against the scene's bounds)
         if given {
-            CliError::input(format!("--{}: {e} (scene {})", e.which(), loaded.origin))
+            CliError::input(format!("--{}: {e} (scene of {})", e.which(), loaded.origin))
         } else {
             CliError::input(format!("{}: query.{e}", loaded.origin))
         }

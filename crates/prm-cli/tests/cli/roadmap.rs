@@ -1171,7 +1171,7 @@ fn review_eleven_planning_inputs() {
     // an end given by a flag is named by the flag
     fails(
         &["plan", "scenes/narrow-passage.toml", "--start", "1e13,1"],
-        "--start: start coordinate 1 is 10000000000000, outside its bounds [0, 10] (scene scenes/narrow-passage.toml)",
+        "--start: start coordinate 1 is 10000000000000, outside its bounds [0, 10] (scene of scenes/narrow-passage.toml)",
     );
     // the thread cap, said once
     let o = prm(&["plan", "scenes/narrow-passage.toml", "--threads", "100000"]);
