@@ -3,7 +3,7 @@
 //! planner, the scene and the trajectory crates.
 
 use std::num::NonZeroUsize;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use prm_core::{
@@ -320,6 +320,9 @@ pub struct RoadmapFile {
     pub ignored: Vec<prm_core::IgnoredCache>,
     /// Whether the file held a query index that loading kept.
     pub had_index: bool,
+    /// The scene file the roadmap was made for, when its metadata says (see
+    /// [`roadmap_meta`]).
+    pub scene_file: Option<PathBuf>,
 }
 
 impl RoadmapFile {
@@ -347,12 +350,53 @@ impl RoadmapFile {
     }
 }
 
-/// The metadata blob of roadmap files written by the CLI: `key=value` lines.
-pub fn roadmap_meta(resolution: f64, edge_check: ArmEdgeCheck) -> String {
-    format!(
+/// The metadata blob of roadmap files written by the CLI: `key=value` lines; `scene_file`,
+/// the absolute path of the scene file the roadmap was built or revalidated for, when known
+/// (and on one line), so that a later query can tell when that file has changed.
+pub fn roadmap_meta(
+    resolution: f64,
+    edge_check: ArmEdgeCheck,
+    scene_file: Option<&Path>,
+) -> String {
+    let mut meta = format!(
         "resolution={resolution}\nedge_check={edge_check}\nwriter=prm {}\n",
         env!("CARGO_PKG_VERSION")
-    )
+    );
+    if let Some(f) = scene_file
+        .and_then(|f| std::fs::canonicalize(f).ok())
+        .and_then(|f| f.to_str().map(str::to_string))
+        .filter(|f| !f.contains(['\n', '\r']))
+    {
+        meta.push_str(&format!("scene_file={f}\n"));
+    }
+    meta
+}
+
+/// The scene file a roadmap's metadata names (see [`roadmap_meta`]), if any.
+fn scene_file_of(meta: &[u8]) -> Option<PathBuf> {
+    meta_value(meta, "scene_file")
+        .filter(|f| !f.is_empty())
+        .map(PathBuf::from)
+}
+
+/// A warning when the scene file `file` was built for has changed since (its robot, bounds
+/// or obstacles differ from the roadmap's own copy): a query without `--scene` then answers
+/// in the saved scene, which should not happen unnoticed. Nothing is said when the file is
+/// not known, gone or unreadable (a roadmap moved to another machine).
+pub fn scene_file_changed(file: &RoadmapFile) -> Option<String> {
+    let path = file.scene_file.as_ref()?;
+    let now = Scene::from_path(path).ok()?;
+    let origin = path.display().to_string();
+    let saved = &file.scene;
+    (now.robot() != saved.robot()
+        || now.bounds() != saved.bounds()
+        || now.obstacles() != saved.obstacles())
+    .then(|| {
+        format!(
+            "{origin} has changed since {} was made for it (its robot, bounds or obstacles differ); the roadmap's own copy of the scene is used: give --scene {origin} to revalidate the roadmap against the file",
+            file.origin
+        )
+    })
 }
 
 /// The value of `key=` in a metadata blob (the first such line), if any.
@@ -451,6 +495,7 @@ pub fn load_roadmap_file(path: &Path) -> CliResult<RoadmapFile> {
             loaded.info.query_index,
             Some(prm_core::SavedIndex::Made { .. })
         ),
+        scene_file: scene_file_of(&loaded.meta),
         ignored: loaded.ignored,
     })
 }
@@ -476,11 +521,12 @@ pub fn checkers_at(
 }
 
 /// Saves `roadmap` with `scene` embedded at `path`, atomically, with its landmark table
-/// (computed now if it is not there yet); returns the file size.
+/// (computed now if it is not there yet), and the scene file it is for, when known, in its
+/// metadata (see [`roadmap_meta`]); returns the file size.
 pub fn save_roadmap(
     path: &Path,
     roadmap: &prm_core::Roadmap,
-    scene: &Scene,
+    scene: (&Scene, Option<&Path>),
     checkers: &SceneCheckers,
 ) -> CliResult<u64> {
     save_roadmap_with(
@@ -498,7 +544,7 @@ pub fn save_roadmap(
 pub fn save_roadmap_with(
     path: &Path,
     roadmap: &prm_core::Roadmap,
-    scene: &Scene,
+    (scene, scene_file): (&Scene, Option<&Path>),
     checkers: &SceneCheckers,
     landmarks: prm_core::SaveLandmarks,
 ) -> CliResult<u64> {
@@ -515,7 +561,7 @@ pub fn save_roadmap_with(
         .save_with(
             path,
             text.as_bytes(),
-            roadmap_meta(resolution, edge_check).as_bytes(),
+            roadmap_meta(resolution, edge_check, scene_file).as_bytes(),
             landmarks,
         )
         .map_err(|e| CliError::input(format!("{}: {e}", path.display())))

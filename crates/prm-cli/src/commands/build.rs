@@ -155,7 +155,7 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
     let size = job::save_roadmap_with(
         &output,
         &roadmap,
-        &loaded.scene,
+        (&loaded.scene, Some(scene_path)),
         &loaded.checkers,
         landmarks_within(&termination),
     )?;
@@ -260,7 +260,7 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
     let size = job::save_roadmap_with(
         &output,
         &saved.roadmap,
-        &saved.scene,
+        (&saved.scene, saved.scene_file.as_deref()),
         &checkers,
         landmarks_within(&termination),
     )?;

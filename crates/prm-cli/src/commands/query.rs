@@ -366,6 +366,15 @@ fn reason_of(o: &QueryOutcome) -> Option<NoPathReason> {
 pub fn run(args: QueryArgs) -> CliResult {
     let mut ready = prepare(&args.roadmap, args.scene.as_deref(), args.threads)?;
     ready.file.warn_ignored(args.json);
+    if args.scene.is_none()
+        && let Some(note) = job::scene_file_changed(&ready.file)
+    {
+        if args.json {
+            errln!("{}", serde_json::json!({ "warning": note }));
+        } else {
+            errln!("prm: warning: {note}");
+        }
+    }
     if let (Some(rv), false) = (&ready.revalidation, args.json) {
         outln!("{}", rv.sentence());
     }
@@ -436,7 +445,10 @@ pub fn run(args: QueryArgs) -> CliResult {
         let bytes = job::save_roadmap(
             &args.roadmap,
             &ready.file.roadmap,
-            &ready.scene.scene,
+            (
+                &ready.scene.scene,
+                args.scene.as_deref().or(ready.file.scene_file.as_deref()),
+            ),
             &ready.scene.checkers,
         )?;
         Some(bytes)

@@ -45,7 +45,7 @@ pub fn run(args: UpdateArgs) -> CliResult {
     let size = job::save_roadmap(
         &output,
         &ready.file.roadmap,
-        &ready.scene.scene,
+        (&ready.scene.scene, Some(&args.scene)),
         &ready.scene.checkers,
     )?;
     let r = &ready.file.roadmap;

@@ -1899,3 +1899,50 @@ fn update_summary_counts_unchecked_edges_among_the_usable() {
         "{text}"
     );
 }
+
+/// A query without `--scene` warns when the scene file the roadmap was made for has
+/// changed since (it answers in the roadmap's own copy); not after `prm update` against the
+/// changed file, nor with `--scene`.
+#[test]
+fn query_warns_when_the_scene_file_changed() {
+    let dir = tmp();
+    let scene = dir.path().join("np.toml");
+    let text = std::fs::read_to_string(root().join("scenes/narrow-passage.toml")).unwrap();
+    std::fs::write(&scene, &text).unwrap();
+    let f = build(&dir, &s(&scene), "np.roadmap", &["--samples", "300"]);
+    let ask = |extra: &[&str]| {
+        let mut a = vec!["query", f.to_str().unwrap(), "--no-smooth"];
+        a.extend_from_slice(extra);
+        prm(&a)
+    };
+    let out = ask(&[]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(stderr(&out), "");
+    // a comment or the query changed: the robot, bounds and obstacles are the same
+    std::fs::write(&scene, format!("# edited\n{text}")).unwrap();
+    assert_eq!(stderr(&ask(&[])), "");
+    let moved = text.replacen("center = [3.0, 3.0]", "center = [3.5, 3.0]", 1);
+    assert_ne!(moved, text);
+    std::fs::write(&scene, &moved).unwrap();
+    let canonical = std::fs::canonicalize(&scene).unwrap();
+    let c = canonical.display();
+    let says = format!(
+        "{c} has changed since {} was made for it (its robot, bounds or obstacles differ); the roadmap's own copy of the scene is used: give --scene {c} to revalidate the roadmap against the file",
+        f.display()
+    );
+    let out = ask(&[]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(stderr(&out), format!("prm: warning: {says}\n"));
+    let out = ask(&["--json"]);
+    let warning: Value = serde_json::from_str(stderr(&out).trim()).unwrap();
+    assert_eq!(warning["warning"], says.as_str());
+    assert_eq!(stderr(&ask(&["--scene", &s(&scene)])), "");
+    let up = prm(&["update", f.to_str().unwrap(), "--scene", &s(&scene)]);
+    assert_eq!(up.status.code(), Some(0), "{}", stderr(&up));
+    assert_eq!(stderr(&ask(&[])), "");
+    // a scene file gone says nothing (a roadmap moved to another machine)
+    std::fs::write(&scene, &text).unwrap();
+    assert!(!stderr(&ask(&[])).is_empty());
+    std::fs::remove_file(&scene).unwrap();
+    assert_eq!(stderr(&ask(&[])), "");
+}
