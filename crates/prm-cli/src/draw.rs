@@ -418,7 +418,10 @@ pub fn write_html(
     if is_3d {
         anim.note = Some(proj.note());
     }
-    for (t, s) in timed.sample_evenly(frames.max(2)) {
+    let samples = timed
+        .sample_evenly(frames.max(2))
+        .map_err(|e| CliError::input(format!("{}: {e}", file.display())))?;
+    for (t, s) in samples {
         let q = if is_3d {
             plane(scene, proj, &s.position).to_vec()
         } else {

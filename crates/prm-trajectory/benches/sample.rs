@@ -16,7 +16,7 @@ fn bench(c: &mut Criterion) {
     .expect("valid path");
     let traj = tp.into_trajectory();
     let n = 1000;
-    let times = traj.times_evenly(n);
+    let times = traj.times_evenly(n).expect("1000 rows are allowed");
     let mut g = c.benchmark_group("sample");
     g.throughput(Throughput::Elements(n as u64));
     g.bench_function("7_joints_1000_samples", |b| {

@@ -244,6 +244,17 @@ pub enum TrajectoryError {
         /// The most rows returned.
         max: usize,
     },
+    /// [`JointTrajectory::times_evenly`](crate::JointTrajectory::times_evenly) or
+    /// [`JointTrajectory::sample_evenly`](crate::JointTrajectory::sample_evenly) (or
+    /// [`TimedPath::sample_evenly`](crate::TimedPath::sample_evenly)) was asked for more
+    /// than [`MAX_SAMPLES`](crate::MAX_SAMPLES) rows.
+    #[error("sampling at {rows} evenly spaced times would give more than {max} rows")]
+    TooManyRows {
+        /// The rows asked for.
+        rows: usize,
+        /// The most rows returned.
+        max: usize,
+    },
     /// [`JointTrajectory::sample_every`](crate::JointTrajectory::sample_every) would repeat
     /// times: the step `dt` is below what `f64` resolves at the trajectory's times (a large
     /// start time), so the rows would not strictly increase in time.

@@ -34,7 +34,8 @@ pub enum Synchronization {
     None,
 }
 
-/// The most rows [`JointTrajectory::sample_every`] returns (ten million: about 0.5 GB for a
+/// The most rows [`JointTrajectory::sample_every`], [`JointTrajectory::sample_evenly`] and
+/// [`JointTrajectory::times_evenly`] return (ten million: about 0.5 GB of samples for a
 /// seven-joint arm).
 pub const MAX_SAMPLES: usize = 10_000_000;
 
@@ -48,7 +49,7 @@ pub const MAX_SAMPLES: usize = 10_000_000;
 /// let traj = JointTrajectory::minimum_time(&[0.0, 0.0], &[1.0, 0.25], &limits, Synchronization::Phase)?;
 /// let s = traj.sample(0.5 * traj.duration());
 /// assert!((s.position[0] - 0.5).abs() < 1e-12 && (s.position[1] - 0.125).abs() < 1e-12);
-/// assert_eq!(traj.sample_evenly(11).len(), 11);
+/// assert_eq!(traj.sample_evenly(11)?.len(), 11);
 /// # Ok::<(), prm_trajectory::TrajectoryError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
@@ -391,15 +392,25 @@ impl JointTrajectory {
 
     /// The `n` times evenly spaced from `t0` to `tf`, both included (one time when the
     /// duration is zero or `n == 1`, none when `n == 0`).
-    pub fn times_evenly(&self, n: usize) -> Vec<f64> {
+    ///
+    /// # Errors
+    /// [`TrajectoryError::TooManyRows`] when `n` is more than [`MAX_SAMPLES`] (as
+    /// [`JointTrajectory::sample_every`] refuses more rows than that).
+    pub fn times_evenly(&self, n: usize) -> Result<Vec<f64>, TrajectoryError> {
+        if n > MAX_SAMPLES {
+            return Err(TrajectoryError::TooManyRows {
+                rows: n,
+                max: MAX_SAMPLES,
+            });
+        }
         if n == 0 {
-            return Vec::new();
+            return Ok(Vec::new());
         }
         let d = self.duration();
         if n == 1 || d <= 0.0 {
-            return vec![self.t0];
+            return Ok(vec![self.t0]);
         }
-        (0..n)
+        Ok((0..n)
             .map(|i| {
                 let (i, last) = (i as f64, (n - 1) as f64);
                 if i == last {
@@ -411,16 +422,20 @@ impl JointTrajectory {
                     self.t0 + d * (i / last)
                 }
             })
-            .collect()
+            .collect())
     }
 
     /// `(t, state)` at `n` times evenly spaced from `t0` to `tf`, both included
     /// (see [`JointTrajectory::times_evenly`]).
-    pub fn sample_evenly(&self, n: usize) -> Vec<(f64, JointState)> {
-        self.times_evenly(n)
+    ///
+    /// # Errors
+    /// [`TrajectoryError::TooManyRows`] when `n` is more than [`MAX_SAMPLES`].
+    pub fn sample_evenly(&self, n: usize) -> Result<Vec<(f64, JointState)>, TrajectoryError> {
+        Ok(self
+            .times_evenly(n)?
             .into_iter()
             .map(|t| (t, self.sample(t)))
-            .collect()
+            .collect())
     }
 
     /// `(t, state)` every `dt` seconds from `t0`, with `tf` as the last row; the times
@@ -884,7 +899,7 @@ mod tests {
             Synchronization::Phase,
         )
         .unwrap();
-        let s = t.sample_evenly(5);
+        let s = t.sample_evenly(5).unwrap();
         assert_eq!(s.first().unwrap().0, 0.0);
         assert_eq!(s.last().unwrap().0, t.duration());
         let e = t.sample_every(0.3).unwrap();
@@ -900,6 +915,21 @@ mod tests {
         ));
         let rows = t.sample_every(t.duration() / 1000.0).unwrap();
         assert!((1000..=1002).contains(&rows.len()), "{}", rows.len());
+        // so are more evenly spaced rows (usize::MAX used to abort on "capacity overflow")
+        for n in [usize::MAX, MAX_SAMPLES + 1] {
+            let e = TrajectoryError::TooManyRows {
+                rows: n,
+                max: MAX_SAMPLES,
+            };
+            assert_eq!(t.times_evenly(n), Err(e.clone()));
+            assert_eq!(t.sample_evenly(n), Err(e));
+        }
+        assert_eq!(
+            t.sample_evenly(usize::MAX).unwrap_err().to_string(),
+            "sampling at 18446744073709551615 evenly spaced times would give more than 10000000 rows"
+        );
+        assert_eq!(t.times_evenly(MAX_SAMPLES).unwrap().len(), MAX_SAMPLES);
+        assert!(t.times_evenly(0).unwrap().is_empty());
     }
 
     /// At a large start time a step below the resolution of the times would repeat them

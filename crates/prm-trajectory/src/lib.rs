@@ -29,7 +29,7 @@
 //!
 //! let path = vec![vec![0.0, 0.0], vec![1.0, 0.5], vec![2.0, 0.0]];
 //! let timed = time_path(&path, &[Limits::new(1.0, 2.0)], PathTiming::Blended { tolerance: 0.05 })?;
-//! for (t, s) in timed.sample_evenly(5) {
+//! for (t, s) in timed.sample_evenly(5)? {
 //!     assert!(t >= 0.0 && s.position.len() == 2);
 //! }
 //! # Ok::<(), prm_trajectory::TrajectoryError>(())

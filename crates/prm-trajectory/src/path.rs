@@ -162,7 +162,10 @@ impl TimedPath {
     }
 
     /// `(t, state)` at `n` evenly spaced absolute times from start to end, both included.
-    pub fn sample_evenly(&self, n: usize) -> Vec<(f64, JointState)> {
+    ///
+    /// # Errors
+    /// [`TrajectoryError::TooManyRows`] when `n` is more than [`MAX_SAMPLES`](crate::MAX_SAMPLES).
+    pub fn sample_evenly(&self, n: usize) -> Result<Vec<(f64, JointState)>, TrajectoryError> {
         self.trajectory.sample_evenly(n)
     }
 

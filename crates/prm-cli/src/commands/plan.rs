@@ -140,7 +140,9 @@ pub fn run(args: PlanArgs) -> CliResult {
     if let (Some(t), Some(request)) = (&timed, &timing) {
         let unit = crate::draw::unit_of(&loaded.scene);
         let plot = crate::draw::traj_plot(
-            &t.timed.sample_evenly(PLOT_SAMPLES),
+            &t.timed
+                .sample_evenly(PLOT_SAMPLES)
+                .map_err(|e| CliError::input(format!("sampling the timed path: {e}")))?,
             t.timed.waypoint_times(),
             Some(request.vmax()),
             Some(request.amax()),

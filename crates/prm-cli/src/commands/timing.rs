@@ -141,7 +141,9 @@ impl TimingRequest {
                 &self.amax(),
             )?;
         }
-        let samples = timed.sample_evenly(self.rows);
+        let samples = timed
+            .sample_evenly(self.rows)
+            .map_err(|e| CliError::input(format!("sampling the timed path: {e}")))?;
         if let Some(file) = &self.file {
             use crate::commands::traj::emit;
             let is_json = file.extension().is_some_and(|e| e == "json");

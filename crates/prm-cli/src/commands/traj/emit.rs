@@ -100,7 +100,7 @@ fn sampled(traj: &JointTrajectory, out: &OutputArgs) -> CliResult<Vec<(f64, Join
                     out.samples
                 )));
             }
-            Ok(traj.sample_evenly(out.samples))
+            traj.sample_evenly(out.samples).map_err(super::lib_error)
         }
     }
 }
@@ -306,7 +306,7 @@ pub fn emit_marked(
         ("-o", out.output.as_deref()),
     ])?;
     if let Some(file) = &out.plot {
-        let samples = traj.sample_evenly(PLOT_SAMPLES);
+        let samples = traj.sample_evenly(PLOT_SAMPLES).map_err(super::lib_error)?;
         let finite = |v: &Option<Vec<f64>>| {
             v.as_ref()
                 .filter(|l| l.iter().all(|x| x.is_finite()))
