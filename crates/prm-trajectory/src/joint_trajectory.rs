@@ -76,14 +76,7 @@ impl TryFrom<RawJointTrajectory> for JointTrajectory {
     type Error = String;
 
     fn try_from(raw: RawJointTrajectory) -> Result<Self, String> {
-        if raw.joints.is_empty() {
-            return Err(TrajectoryError::TooFewPoints {
-                found: 0,
-                needed: 1,
-            }
-            .to_string());
-        }
-        let (t0, tf) = span(&raw.joints);
+        let (t0, tf) = span(&raw.joints).map_err(|e| e.to_string())?;
         // (the joints' own ends may differ from the interval by rounding: a held joint's
         // last piece ends at its start plus its duration)
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()));
@@ -155,15 +148,13 @@ impl JointTrajectory {
     /// the latest end; joints that finish earlier hold their final state.
     ///
     /// # Errors
-    /// [`TrajectoryError::TooFewPoints`] when `joints` is empty.
+    /// [`TrajectoryError::TooFewPoints`] when `joints` is empty,
+    /// [`TrajectoryError::NonFinite`] (wrapped in [`TrajectoryError::Joint`]) for a law whose
+    /// start or end time, piece times or coefficients are not finite, and
+    /// [`TrajectoryError::DurationOverflow`] when the span from the earliest start to the
+    /// latest end overflows.
     pub fn new(joints: Vec<Piecewise>) -> Result<Self, TrajectoryError> {
-        if joints.is_empty() {
-            return Err(TrajectoryError::TooFewPoints {
-                found: 0,
-                needed: 1,
-            });
-        }
-        let (t0, tf) = span(&joints);
+        let (t0, tf) = span(&joints)?;
         let joints = joints.into_iter().map(|p| p.extended_to(tf)).collect();
         Ok(JointTrajectory { joints, t0, tf })
     }
@@ -486,12 +477,49 @@ impl JointTrajectory {
 }
 
 /// The interval `[t0, tf]` that `joints` cover: the earliest start, the latest end.
-fn span(joints: &[Piecewise]) -> (f64, f64) {
-    joints
+///
+/// Checks the caller's laws: at least one ([`TrajectoryError::TooFewPoints`]), each finite
+/// in its times and coefficients ([`TrajectoryError::NonFinite`] for the joint), and a span
+/// whose duration `tf - t0` is finite ([`TrajectoryError::DurationOverflow`]).
+fn span(joints: &[Piecewise]) -> Result<(f64, f64), TrajectoryError> {
+    if joints.is_empty() {
+        return Err(TrajectoryError::TooFewPoints {
+            found: 0,
+            needed: 1,
+        });
+    }
+    for (j, p) in joints.iter().enumerate() {
+        finite_law(p).map_err(|e| e.for_joint(j))?;
+    }
+    let (t0, tf) = joints
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
             (a.min(p.start_time()), b.max(p.end_time()))
-        })
+        });
+    // (a joint's own duration is relative to its start, which is at least t0)
+    let longest = joints
+        .iter()
+        .map(|p| (p.start_time() - t0) + p.duration())
+        .fold(0.0, f64::max);
+    if !((tf - t0).is_finite() && longest.is_finite()) {
+        return Err(TrajectoryError::DurationOverflow { t0, tf });
+    }
+    Ok((t0, tf))
+}
+
+/// Checks that `law`'s start and end times, its pieces' starts and durations and its
+/// coefficients are finite.
+fn finite_law(law: &Piecewise) -> Result<(), TrajectoryError> {
+    finite("start time", law.start_time())?;
+    finite("end time", law.end_time())?;
+    for p in law.pieces() {
+        finite("piece start", p.start)?;
+        finite("piece duration", p.duration)?;
+        for &c in &p.coefficients {
+            finite("coefficient", c)?;
+        }
+    }
+    Ok(())
 }
 
 /// Straight-line (phase) synchronisation; [`TrajectoryError::NotPhaseSynchronizable`] when
@@ -523,7 +551,7 @@ fn phase_synchronised(
         if vf.iter().any(|v| *v != 0.0) {
             return Err(not_parallel("goal velocity"));
         }
-        return JointTrajectory::new(start.iter().map(|&q| Piecewise::constant(q, t0)).collect());
+        return JointTrajectory::new(start.iter().map(|&q| Piecewise::held(q, t0)).collect());
     }
     let (c0, cf) = (v0[r] / h[r], vf[r] / h[r]);
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (a.abs() + b.abs()) + 1e-300;
@@ -881,6 +909,72 @@ mod tests {
         let (a, b) = ([0.1, 0.2, -0.3], [0.7, -0.1, 0.3]);
         let t = JointTrajectory::minimum_time(&a, &b, &lim(), Synchronization::Phase).unwrap();
         assert_eq!(t.sample(t.end_time()).position, b.to_vec());
+    }
+
+    /// Laws with non-finite values are refused where they are made (a NaN constant, a NaN
+    /// shift, a shift past `f64::MAX`) and where a caller's laws are bundled (a NaN law used
+    /// to give t0 = inf, tf = -inf; constants at -MAX and MAX an infinite duration), also
+    /// when read (serde).
+    #[test]
+    fn non_finite_laws_are_refused() {
+        let non_finite = |r: Result<Piecewise, TrajectoryError>, name: &str| {
+            assert!(
+                matches!(r, Err(TrajectoryError::NonFinite { field, .. }) if field == name),
+                "{name}: {r:?}"
+            );
+        };
+        non_finite(Piecewise::constant(f64::NAN, 0.0), "position");
+        non_finite(Piecewise::constant(0.0, f64::NAN), "t0");
+        non_finite(Piecewise::constant(1.0, f64::INFINITY), "t0");
+        let law = Piecewise::from(crate::Cubic::rest_to_rest(0.0, 1.0, 0.0, 1.0).unwrap());
+        non_finite(law.clone().shifted(f64::NAN), "dt");
+        non_finite(law.clone().shifted(f64::NEG_INFINITY), "dt");
+        let far = law.clone().shifted(f64::MAX).unwrap();
+        non_finite(far.clone().shifted(f64::MAX), "the shifted start time");
+        assert_eq!(far.shifted(-f64::MAX).unwrap().start_time(), 0.0);
+        // bundling checks the laws themselves (a crate-made law skips the constructor)
+        let e = JointTrajectory::new(vec![law.clone(), Piecewise::held(f64::NAN, f64::NAN)])
+            .unwrap_err();
+        assert_eq!(e.to_string(), "joint 2: start time must be finite, got NaN");
+        let e = JointTrajectory::new(vec![Piecewise::held(f64::NAN, 0.0)]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "joint 1: coefficient must be finite, got NaN"
+        );
+        let ends = || {
+            vec![
+                Piecewise::constant(0.0, -f64::MAX).unwrap(),
+                Piecewise::constant(1.0, f64::MAX).unwrap(),
+            ]
+        };
+        assert_eq!(
+            JointTrajectory::new(ends()),
+            Err(TrajectoryError::DurationOverflow {
+                t0: -f64::MAX,
+                tf: f64::MAX
+            })
+        );
+        assert!(JointTrajectory::from_profiles(ends()).is_err());
+        #[cfg(feature = "serde")]
+        {
+            let held = |q: f64, t: f64| {
+                format!(
+                    r#"{{"origin":{t:e},"end":{t:e},"pieces":[{{"start":0.0,"duration":0.0,"coefficients":[{q:e}]}}]}}"#
+                )
+            };
+            let text = format!(
+                r#"{{"joints":[{},{}],"t0":-1.7e308,"tf":1.7e308}}"#,
+                held(0.0, -1.7e308),
+                held(1.0, 1.7e308)
+            );
+            let e = serde_json::from_str::<JointTrajectory>(&text)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.contains("the duration tf - t0 = 1.7e308 - (-1.7e308) overflows"),
+                "{e}"
+            );
+        }
     }
 
     #[test]

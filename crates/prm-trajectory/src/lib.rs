@@ -19,7 +19,9 @@
 //! - [`TrajectoryError`]: the one error type.
 //!
 //! Every constructor is fallible and validates its input (finite numbers, `tf > t0`,
-//! positive limits); nothing here panics on user input.
+//! positive limits), and so do [`Piecewise::shifted`] and [`JointTrajectory::new`], which
+//! takes a caller's laws (finite times and values, a span whose duration is finite);
+//! nothing here panics on user input.
 //!
 //! # Examples
 //! ```

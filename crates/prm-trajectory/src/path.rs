@@ -491,7 +491,7 @@ impl Planner<'_> {
             let joints = nodes[0]
                 .p
                 .iter()
-                .map(|&q| Piecewise::constant(q, self.t0))
+                .map(|&q| Piecewise::held(q, self.t0))
                 .collect();
             return Ok(TimedPath {
                 trajectory: JointTrajectory::new(joints)?,
@@ -731,7 +731,7 @@ impl Planner<'_> {
                 .for_joint(j));
             }
             if p.is_empty() {
-                joints.push(Piecewise::constant(last[j], self.t0));
+                joints.push(Piecewise::held(last[j], self.t0));
                 continue;
             }
             let law = Piecewise::from_pieces(self.t0, p);

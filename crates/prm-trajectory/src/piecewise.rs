@@ -1,5 +1,6 @@
 //! [`Piecewise`]: a piecewise polynomial time law, the common representation of every profile.
 
+use crate::error::{TrajectoryError, finite};
 use crate::profile::{Bounds, Extrema, JointState, Profile};
 
 /// One polynomial piece, `q(t) = Σ c_k (τ - start)^k` for `τ = t - t0` in
@@ -33,9 +34,10 @@ pub struct Piece {
 /// # Examples
 /// ```
 /// use prm_trajectory::{Piecewise, Profile};
-/// let p = Piecewise::constant(2.0, 5.0);
+/// let p = Piecewise::constant(2.0, 5.0)?;
 /// assert_eq!(p.duration(), 0.0);
 /// assert_eq!(p.sample(7.0).position, 2.0);
+/// # Ok::<(), prm_trajectory::TrajectoryError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -225,7 +227,17 @@ pub(crate) fn roots_in(c: &[f64], lo: f64, hi: f64) -> Vec<f64> {
 
 impl Piecewise {
     /// A profile that stays at `position` (zero duration, starting at `t0`).
-    pub fn constant(position: f64, t0: f64) -> Self {
+    ///
+    /// # Errors
+    /// [`TrajectoryError::NonFinite`] when `position` or `t0` is not finite.
+    pub fn constant(position: f64, t0: f64) -> Result<Self, TrajectoryError> {
+        finite("position", position)?;
+        finite("t0", t0)?;
+        Ok(Piecewise::held(position, t0))
+    }
+
+    /// [`Piecewise::constant`] for values already checked to be finite.
+    pub(crate) fn held(position: f64, t0: f64) -> Self {
         Piecewise {
             origin: t0,
             end: t0,
@@ -387,10 +399,24 @@ impl Piecewise {
     }
 
     /// The same law shifted by `dt` in time (its shape unchanged).
-    pub fn shifted(mut self, dt: f64) -> Self {
-        self.origin += dt;
-        self.end += dt;
-        self
+    ///
+    /// # Errors
+    /// [`TrajectoryError::NonFinite`] when `dt` is not finite, or when the shifted start or
+    /// end time is not (a shift beyond the range of `f64`).
+    ///
+    /// # Examples
+    /// ```
+    /// use prm_trajectory::{Cubic, Piecewise, Profile};
+    /// let p = Piecewise::from(Cubic::rest_to_rest(0.0, 1.0, 0.0, 2.0)?).shifted(3.0)?;
+    /// assert_eq!((p.start_time(), p.end_time()), (3.0, 5.0));
+    /// assert!(p.shifted(f64::NAN).is_err());
+    /// # Ok::<(), prm_trajectory::TrajectoryError>(())
+    /// ```
+    pub fn shifted(mut self, dt: f64) -> Result<Self, TrajectoryError> {
+        finite("dt", dt)?;
+        self.origin = finite("the shifted start time", self.origin + dt)?;
+        self.end = finite("the shifted end time", self.end + dt)?;
+        Ok(self)
     }
 
     /// `offset + scale * self` (positions scaled and offset, derivatives scaled).
@@ -609,7 +635,8 @@ mod tests {
         let shifted = super::Piecewise::from(
             crate::BangBang::new(0.0, 1.0, 1e12, &Limits::new(f64::INFINITY, 0.3)).unwrap(),
         )
-        .shifted(-1e12);
+        .shifted(-1e12)
+        .unwrap();
         let text = serde_json::to_string(&shifted).unwrap();
         assert_eq!(
             serde_json::from_str::<super::Piecewise>(&text).unwrap(),

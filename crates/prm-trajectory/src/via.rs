@@ -241,7 +241,7 @@ impl ViaPoints {
     }
 
     fn constant(&self) -> Piecewise {
-        Piecewise::constant(self.positions[0], self.times[0])
+        Piecewise::held(self.positions[0], self.times[0])
     }
 
     /// The law of a single point, held at rest: every end condition given must be 0.

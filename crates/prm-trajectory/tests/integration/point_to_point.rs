@@ -176,7 +176,10 @@ fn sampling_at_nan_is_nan() {
     nan(lspb.sample(f64::NAN), "lspb");
     let bang = BangBang::new(0.0, 1.0, 0.0, &Limits::new(1.0, 2.0)).unwrap();
     nan(bang.sample(f64::NAN), "bang-bang");
-    nan(Piecewise::constant(2.0, 0.0).sample(f64::NAN), "constant");
+    nan(
+        Piecewise::constant(2.0, 0.0).unwrap().sample(f64::NAN),
+        "constant",
+    );
     let via = ViaPoints::new(vec![0.0, 1.0, 2.5, 4.0], vec![0.0, 30.0, 10.0, 50.0]).unwrap();
     let spline = via
         .cubic_spline(prm_trajectory::SplineEnds::Natural)
