@@ -79,8 +79,8 @@ impl TryFrom<RawJointTrajectory> for JointTrajectory {
         let (t0, tf) = span(&raw.joints).map_err(|e| e.to_string())?;
         // (the joints' own ends may differ from the interval by rounding: a held joint's
         // last piece ends at its start plus its duration)
-        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()));
-        if !(close(t0, raw.t0) && close(tf, raw.tf)) {
+        use crate::piecewise::same_time;
+        if !(same_time(t0, raw.t0) && same_time(tf, raw.tf)) {
             return Err(format!(
                 "the joints span [{t0}, {tf}], not the stored [{}, {}]",
                 raw.t0, raw.tf

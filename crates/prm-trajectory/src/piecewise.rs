@@ -55,7 +55,8 @@ pub struct Piecewise {
 /// order (each starting no earlier than the previous one). `origin` is the absolute start
 /// time and piece starts are relative to it; a law stored without `origin` (piece starts
 /// in absolute time) is read with its first piece's start as the origin. Without `end`, the
-/// end is the origin plus the duration.
+/// end is the origin plus the duration; with it, the end must be there, to rounding
+/// (`same_time`).
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct RawPiecewise {
@@ -133,12 +134,28 @@ impl TryFrom<RawPiecewise> for Piecewise {
                 crate::error::Num(origin)
             ));
         }
+        if !same_time(end, origin + duration) {
+            return Err(format!(
+                "a law's end {} must be where its pieces end, at {} (its origin {} plus their duration {})",
+                crate::error::Num(end),
+                crate::error::Num(origin + duration),
+                crate::error::Num(origin),
+                crate::error::Num(duration)
+            ));
+        }
         Ok(Piecewise {
             origin,
             end,
             pieces,
         })
     }
+}
+
+/// Whether the absolute times `a` and `b` are the same up to rounding: within 1e-9 of the
+/// larger magnitude, plus 1e-9 s (a law's stored end against its origin plus its duration,
+/// a trajectory's stored interval against its joints').
+pub(crate) fn same_time(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()))
 }
 
 /// Evaluates value and the first three derivatives of `c` at `x` (Horner).
@@ -398,7 +415,9 @@ impl Piecewise {
         self
     }
 
-    /// The same law shifted by `dt` in time (its shape unchanged).
+    /// The same law shifted by `dt` in time (its shape unchanged). It ends at its end time
+    /// shifted, or where its pieces end when that carries the rounding of a larger time (a
+    /// law from t = 1e12 shifted to 0 would otherwise end 5e-6 s after its pieces).
     ///
     /// # Errors
     /// [`TrajectoryError::NonFinite`] when `dt` is not finite, or when the shifted start or
@@ -414,8 +433,15 @@ impl Piecewise {
     /// ```
     pub fn shifted(mut self, dt: f64) -> Result<Self, TrajectoryError> {
         finite("dt", dt)?;
+        let d = self.duration();
         self.origin = finite("the shifted start time", self.origin + dt)?;
-        self.end = finite("the shifted end time", self.end + dt)?;
+        let end = self.end + dt;
+        let end = if same_time(end, self.origin + d) {
+            end
+        } else {
+            self.origin + d
+        };
+        self.end = finite("the shifted end time", end)?;
         Ok(self)
     }
 
@@ -642,6 +668,76 @@ mod tests {
             serde_json::from_str::<super::Piecewise>(&text).unwrap(),
             shifted
         );
+    }
+
+    /// A stored end must be where the pieces end: a cubic on [0, 1] stored with end 2 was
+    /// read as ending at 2 (its pieces covering only [0, 1]); the ends of laws made by the
+    /// constructors, a rounding away from their pieces' ends, are still read back.
+    #[cfg(feature = "serde")]
+    #[test]
+    fn a_stored_end_is_where_the_pieces_end() {
+        use crate::{BangBang, Cubic, JointTrajectory, Limits, Lspb, PathTiming, ViaPoints};
+        let law = Piecewise::from(Cubic::rest_to_rest(0.0, 1.0, 0.0, 1.0).unwrap());
+        let text = serde_json::to_string(&law).unwrap();
+        assert!(text.contains(r#""end":1.0"#), "{text}");
+        for (end, ok) in [
+            ("2.0", false),
+            ("1.000001", false),
+            ("0.5", false),
+            ("1.0", true),
+        ] {
+            let edited = text.replace(r#""end":1.0"#, &format!(r#""end":{end}"#));
+            let read = serde_json::from_str::<Piecewise>(&edited);
+            assert_eq!(read.is_ok(), ok, "{edited}: {read:?}");
+            if !ok {
+                let e = read.unwrap_err().to_string();
+                assert!(
+                    e.contains(
+                        "must be where its pieces end, at 1 (its origin 0 plus their duration 1)"
+                    ),
+                    "{e}"
+                );
+            }
+        }
+        // inside a trajectory too
+        let joint = format!(
+            r#"{{"joints":[{}],"t0":0.0,"tf":2.0}}"#,
+            text.replace(r#""end":1.0"#, r#""end":2.0"#)
+        );
+        assert!(serde_json::from_str::<JointTrajectory>(&joint).is_err());
+        // laws of the constructors at large times, whose ends are rounded absolute times
+        let via =
+            ViaPoints::new(vec![1.7e9, 1.7e9 + 0.3, 1.7e9 + 1.1], vec![0.0, 1.0, -2.0]).unwrap();
+        let timed = crate::time_path(
+            &[vec![0.0, 0.0], vec![1.0, 0.5], vec![2.0, 0.0]],
+            &[Limits::new(1.0, 2.0)],
+            PathTiming::Blended { tolerance: 0.05 },
+        )
+        .unwrap();
+        let mut laws = vec![
+            Piecewise::from(BangBang::new(0.0, 1.0, 1.7e9, &Limits::new(0.7, 0.3)).unwrap()),
+            Piecewise::from(Lspb::new(0.0, 40.0, 1e12, 1e12 + 1.0, 60.0).unwrap()),
+            via.cubic_spline(crate::SplineEnds::Natural).unwrap(),
+            law.clone().shifted(1e15 + 0.1).unwrap(),
+        ];
+        laws.extend(timed.trajectory().joints().iter().cloned());
+        // a law shifted from a large time to a small one ends where its pieces end, not a
+        // rounding of the large time away (5e-6 s here)
+        let back = Piecewise::from(
+            BangBang::new(0.0, 1.0, 1e12, &Limits::new(f64::INFINITY, 0.3)).unwrap(),
+        )
+        .shifted(-1e12)
+        .unwrap();
+        assert_eq!((back.start_time(), back.end_time()), (0.0, back.duration()));
+        laws.push(back);
+        for law in laws {
+            let text = serde_json::to_string(&law).unwrap();
+            assert_eq!(
+                serde_json::from_str::<Piecewise>(&text).unwrap(),
+                law,
+                "{text}"
+            );
+        }
     }
 
     use super::*;
