@@ -60,7 +60,9 @@ pub struct PlannerFlags {
     pub max_samples: Option<u64>,
 
     /// Stop growing the roadmap after this many seconds (inf: no limit) [default: the scene's
-    /// timeout, else for plan 10, for build and bench none; build --extend: none].
+    /// timeout, else for plan 10, for build and bench none; build --extend: none]. Any limit,
+    /// even one not reached, grows more than 1024 samples in rounds: for the same seed, another
+    /// roadmap than without a limit (the same for any limit not reached).
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true, value_parser = Number)]
     pub timeout: Option<f64>,
 

@@ -1946,3 +1946,37 @@ fn query_warns_when_the_scene_file_changed() {
     std::fs::remove_file(&scene).unwrap();
     assert_eq!(stderr(&ask(&[])), "");
 }
+
+/// A time limit that is not reached grows in rounds: any two such limits give the same
+/// file, and no limit another roadmap (as the README's "Reproducible" says).
+#[test]
+fn limits_not_reached_give_one_roadmap() {
+    let dir = tmp();
+    let flags = |t: &'static str| -> Vec<&'static str> {
+        if t.is_empty() {
+            vec!["--samples", "3000"]
+        } else {
+            vec!["--samples", "3000", "--timeout", t]
+        }
+    };
+    let a = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "a.roadmap",
+        &flags("1000"),
+    );
+    let b = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "b.roadmap",
+        &flags("600"),
+    );
+    let c = build(&dir, "scenes/narrow-passage.toml", "c.roadmap", &flags(""));
+    let (a, b, c) = (
+        std::fs::read(a).unwrap(),
+        std::fs::read(b).unwrap(),
+        std::fs::read(c).unwrap(),
+    );
+    assert!(a == b, "two limits not reached");
+    assert!(a != c, "a limit against none");
+}
