@@ -102,7 +102,8 @@ pub const CLOCK_STEPS: usize = 1024;
 /// bisection order so that collisions are found early (OMPL `DiscreteMotionValidator`).
 ///
 /// The endpoint `b` is checked first, then the midpoints of ever finer halvings, until every
-/// sample `a + (i / n)(b - a)`, `n = ceil(|b - a| / resolution)`, has been checked.
+/// sample `a + (i / n)(b - a)`, `n = ceil(|b - a| / resolution)`, has been checked (in
+/// `O(log n)` memory, whatever `n`).
 ///
 /// # Examples
 /// ```
@@ -155,30 +156,70 @@ impl<V: ValidityChecker + ?Sized> StraightLine<'_, V> {
         }
         let mut checked = 0usize;
         let mut q = vec![0.0; a.len()];
-        // Bisection order over the interior samples 1..n-1: check the midpoint of every
-        // interval in a queue of (lo, hi) index pairs.
-        let mut queue = std::collections::VecDeque::with_capacity(64);
-        queue.push_back((0usize, n));
-        while let Some((lo, hi)) = queue.pop_front() {
-            if hi - lo < 2 {
-                continue;
-            }
-            let mid = lo + (hi - lo) / 2;
+        let mut stopped = None;
+        bisection(n, |mid| {
             self.space
                 .interpolate_into(a, b, mid as f64 / n as f64, &mut q);
             if !self.checker.is_valid(&q) {
-                return Some(invalid);
+                stopped = Some(Some(invalid));
+                return false;
             }
             checked += 1;
             if checked.is_multiple_of(CLOCK_STEPS)
                 && deadline.is_some_and(|d| std::time::Instant::now() >= d)
             {
-                return None;
+                stopped = Some(None);
+                return false;
             }
-            queue.push_back((lo, mid));
-            queue.push_back((mid, hi));
+            true
+        });
+        stopped.unwrap_or(Some(MotionCheck::Valid))
+    }
+}
+
+/// Calls `visit` with the interior samples `1..n` of a motion split into `n` steps, in
+/// bisection order, until it returns `false` (then returns `false`; `true` when every sample
+/// was visited).
+///
+/// The order is breadth first over the halvings of `[0, n]`: the midpoint `lo + (hi - lo) / 2`
+/// of every interval `[lo, hi]` of one depth (at least 2 steps long), left to right, then the
+/// same for the halves at the next depth. A queue of intervals gives that order but holds up
+/// to `n / 2` of them (131 MB for the 9.4 M steps of the finest resolution a space accepts, and
+/// no end for the `usize::MAX` steps of an infinite distance); here each depth is reached by a
+/// depth-first walk from `[0, n]` instead, whose stack holds at most one interval per depth
+/// (at most 65), for about twice the interval halvings of the queue (integer work, beside one
+/// validity check per sample).
+fn bisection(n: usize, mut visit: impl FnMut(usize) -> bool) -> bool {
+    if n < 2 {
+        return true;
+    }
+    let mut stack: Vec<(usize, usize, u32)> = Vec::with_capacity(usize::BITS as usize + 1);
+    let mut depth = 0u32;
+    loop {
+        // whether an interval of this depth has a half of at least 2 steps (3 or more long)
+        let mut deeper = false;
+        stack.clear();
+        stack.push((0, n, 0));
+        while let Some((lo, hi, d)) = stack.pop() {
+            let mid = lo + (hi - lo) / 2;
+            if d == depth {
+                if !visit(mid) {
+                    return false;
+                }
+                deeper |= hi - lo >= 3;
+                continue;
+            }
+            // right half below the left, so that the left is walked first
+            for (l, h) in [(mid, hi), (lo, mid)] {
+                if h - l >= 2 {
+                    stack.push((l, h, d + 1));
+                }
+            }
         }
-        Some(MotionCheck::Valid)
+        if !deeper {
+            return true;
+        }
+        depth += 1;
     }
 }
 
@@ -256,6 +297,61 @@ mod tests {
         assert!(local.check_motion(&[0.0], &[1.0]).is_valid());
         // endpoint + 9 interior samples
         assert_eq!(count.load(Ordering::Relaxed), 10);
+    }
+
+    /// The bisection order is the one a queue of intervals gives (the order before the
+    /// queue was dropped), every interior sample once.
+    #[test]
+    fn bisection_is_the_queue_order() {
+        let queued = |n: usize| {
+            let mut out = Vec::new();
+            let mut queue = std::collections::VecDeque::from([(0usize, n)]);
+            while let Some((lo, hi)) = queue.pop_front() {
+                if hi - lo >= 2 {
+                    let mid = lo + (hi - lo) / 2;
+                    out.push(mid);
+                    queue.push_back((lo, mid));
+                    queue.push_back((mid, hi));
+                }
+            }
+            out
+        };
+        let walked = |n: usize| {
+            let mut out = Vec::new();
+            assert!(bisection(n, |i| {
+                out.push(i);
+                true
+            }));
+            out
+        };
+        for n in (0..1200).chain([4095, 4096, 4097, 65_537, 1_000_003]) {
+            let order = walked(n);
+            assert_eq!(order, queued(n), "{n}");
+            let mut sorted = order.clone();
+            sorted.sort_unstable();
+            assert!(sorted.iter().copied().eq(1..n.max(1)), "{n}");
+        }
+        // a visit that says stop ends the walk there
+        let mut seen = 0;
+        assert!(!bisection(100, |_| {
+            seen += 1;
+            seen < 7
+        }));
+        assert_eq!(seen, 7);
+        // the first samples of a count that a queue could never hold
+        let mut first = Vec::new();
+        bisection(usize::MAX, |i| {
+            first.push(i);
+            first.len() < 3
+        });
+        assert_eq!(
+            first,
+            [
+                usize::MAX / 2,
+                usize::MAX / 4,
+                usize::MAX / 2 + usize::MAX / 4 + 1
+            ]
+        );
     }
 
     #[test]

@@ -10,6 +10,7 @@ mod enhance;
 mod hierarchy;
 mod io;
 mod landmarks;
+mod motion;
 mod neighbors;
 mod parts;
 mod plan;
