@@ -259,6 +259,10 @@ impl ConfigSpace {
 
     /// Number of equal steps, each at most [`resolution`](Self::resolution) long, that the
     /// straight line from `a` to `b` is split into for sampled checking (at least 1).
+    ///
+    /// Meaningless for an end that is not finite (1 for a NaN distance, `usize::MAX` for an
+    /// infinite one): [`StraightLine`](crate::StraightLine) finds such a motion invalid
+    /// without sampling it.
     pub fn steps(&self, a: &[f64], b: &[f64]) -> usize {
         let d = self.distance(a, b);
         ((d / self.resolution).ceil() as usize).max(1)

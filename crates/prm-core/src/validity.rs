@@ -103,7 +103,8 @@ pub const CLOCK_STEPS: usize = 1024;
 ///
 /// The endpoint `b` is checked first, then the midpoints of ever finer halvings, until every
 /// sample `a + (i / n)(b - a)`, `n = ceil(|b - a| / resolution)`, has been checked (in
-/// `O(log n)` memory, whatever `n`).
+/// `O(log n)` memory, whatever `n`). A motion with a NaN or infinite coordinate at either end
+/// is invalid, and nothing is checked.
 ///
 /// # Examples
 /// ```
@@ -147,7 +148,7 @@ impl<V: ValidityChecker + ?Sized> StraightLine<'_, V> {
         deadline: Option<std::time::Instant>,
     ) -> Option<MotionCheck> {
         let invalid = MotionCheck::Invalid { last_valid: 0.0 };
-        if !self.checker.is_valid(b) {
+        if !finite(a, b) || !self.checker.is_valid(b) {
             return Some(invalid);
         }
         let n = self.space.steps(a, b);
@@ -175,6 +176,14 @@ impl<V: ValidityChecker + ?Sized> StraightLine<'_, V> {
         });
         stopped.unwrap_or(Some(MotionCheck::Valid))
     }
+}
+
+/// Whether every coordinate of `a` and `b` is finite: a motion with a NaN or infinite
+/// coordinate is invalid without a check, since its step count means nothing (a NaN distance
+/// gave one step, so that only `b` was checked and the motion passed; an infinite one gave
+/// `usize::MAX` steps, a check without end).
+fn finite(a: &[f64], b: &[f64]) -> bool {
+    a.iter().chain(b).all(|v| v.is_finite())
 }
 
 /// Calls `visit` with the interior samples `1..n` of a motion split into `n` steps, in
@@ -239,6 +248,9 @@ impl<V: ValidityChecker + ?Sized> LocalPlanner for StraightLine<'_, V> {
     }
 
     fn check_motion_prefix(&self, a: &[f64], b: &[f64]) -> MotionCheck {
+        if !finite(a, b) {
+            return MotionCheck::Invalid { last_valid: 0.0 };
+        }
         let n = self.space.steps(a, b);
         let mut q = vec![0.0; a.len()];
         for i in 1..=n {

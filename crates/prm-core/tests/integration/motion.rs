@@ -70,3 +70,34 @@ fn a_long_motion_is_checked_in_little_memory() {
         .unwrap();
     assert!(grew < 8 * 1024, "{grew} kB");
 }
+
+/// A motion with a NaN or infinite coordinate at either end is invalid, and the checker is
+/// not asked about it: a NaN made one step, so only the free far end was checked and the
+/// motion through the wall passed; an infinity made `usize::MAX` steps and a check without end.
+#[test]
+fn a_motion_with_an_end_that_is_not_finite_is_invalid() {
+    let space = space();
+    let asked = std::sync::atomic::AtomicUsize::new(0);
+    let checker = |q: &[f64]| {
+        asked.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        wall(q)
+    };
+    let local = StraightLine::new(&space, &checker);
+    let invalid = MotionCheck::Invalid { last_valid: 0.0 };
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for (a, b) in [
+            ([bad, 1.0], [9.0, 1.0]),
+            ([1.0, 1.0], [9.0, bad]),
+            ([1.0, bad], [1.0, 2.0]),
+        ] {
+            assert_eq!(local.check_motion(&a, &b), invalid, "{a:?} {b:?}");
+            assert_eq!(local.check_motion_prefix(&a, &b), invalid, "{a:?} {b:?}");
+            let far = std::time::Instant::now() + std::time::Duration::from_secs(3600);
+            assert_eq!(local.check_motion_until(&a, &b, far), Some(invalid));
+        }
+    }
+    assert_eq!(asked.load(std::sync::atomic::Ordering::Relaxed), 0);
+    // finite ends are checked as before
+    assert!(!local.check_motion(&[1.0, 1.0], &[9.0, 1.0]).is_valid());
+    assert!(local.check_motion(&[1.0, 1.0], &[1.0, 2.0]).is_valid());
+}
