@@ -194,7 +194,10 @@ impl Roadmap {
     /// 2. Tries the straight line from start to goal ([`DirectLine::Try`]).
     /// 3. Joins start and goal to their nearest valid nodes under the metric (up to
     ///    `max_candidates` each, nearest first, alternating ends), skipping nodes of a
-    ///    component that end already reaches, until both reach a common component.
+    ///    component that end already reaches, until both reach a common component. Nodes
+    ///    outside the bounds of `ctx.space` (which a roadmap from
+    ///    [`from_parts`](Self::from_parts) or a file may have) are left out of the
+    ///    candidates: the motion to one can be too long to check.
     /// 4. Searches that component with A*: edge weights are metric lengths, the heuristic is the
     ///    metric distance to the goal link, which is consistent (so the search is optimal)
     ///    because every metric of Table 5.1 obeys the triangle inequality. Invalid edges are
@@ -361,7 +364,9 @@ impl Roadmap {
         let fetch = |key: &[f64], k: usize, out: &mut Vec<Neighbor>| -> bool {
             self.index().nearest(self.keys(), key, k, None, out);
             let complete = k >= options.max_candidates || out.len() < k;
-            out.retain(|c| !self.node_invalid(c.id));
+            // (a node outside the space's bounds, which a roadmap from parts or a file can
+            // have, is never joined: the motion to a node at 1e15 is 10^16 samples long)
+            out.retain(|c| !self.node_invalid(c.id) && ctx.space.contains(self.node(NodeId(c.id))));
             complete
         };
         let first = options.max_candidates.min(FIRST_CANDIDATES);

@@ -366,3 +366,39 @@ fn a_lazy_query_interrupted_while_checking_its_path_is_out_of_time() {
     let motions = b.motions.lock().unwrap().clone();
     assert!(motions.len() > joins && !(motions[joins].0 == s || motions[joins].1 == g));
 }
+
+/// A node outside the space's bounds (a roadmap from parts or a file may have one) is not
+/// joined to a query's ends: the join of `[1, 1]` to a node at `[1e15, 1e15]` is 2.8e16
+/// samples at resolution 0.05, a check without end (the checker below gives up after 10^5
+/// calls so that the old behaviour failed instead of hanging).
+#[test]
+fn nodes_outside_the_bounds_are_not_joined() {
+    let space = square(0.05);
+    let calls = std::sync::atomic::AtomicUsize::new(0);
+    let checker = |q: &[f64]| {
+        let n = calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        n < 100_000 && !(q[0] > 4.0 && q[0] < 6.0)
+    };
+    let local = StraightLine::new(&space, &checker);
+    let c = PlanningContext {
+        space: &space,
+        checker: &checker,
+        local_planner: &local,
+        workspace: None,
+    };
+    let opts = RoadmapOptions::default();
+    let mut parts = Roadmap::empty(&c, &opts).unwrap().to_parts();
+    parts.nodes = vec![9.0, 1.0, 1e15, 1e15, 9.2, 1.3e102];
+    let r = Roadmap::from_parts(parts).unwrap();
+    let out = r
+        .query(&c, &[1.0, 1.0], &[9.0, 2.0], &QueryOptions::default())
+        .unwrap();
+    // [9, 1] is behind the wall; the two far nodes are not tried
+    assert_eq!(
+        out,
+        QueryOutcome::NoPath {
+            reason: NoPathReason::StartUnreachable { tried: 1 }
+        }
+    );
+    assert!(calls.load(std::sync::atomic::Ordering::Relaxed) < 1000);
+}
