@@ -485,7 +485,9 @@ fn motion_free(run: &Run<'_, '_>, a: &[f64], b: &[f64]) -> Option<bool> {
 /// one with the lowest potential is taken if it descends. At a local minimum (no descending
 /// step) it makes a random walk, twice as long at each further minimum. The straight line to
 /// `to` is tried regularly. Returns the collision-free polyline (flat, both ends included),
-/// shortened greedily, or `None` after `rpp_iterations` steps.
+/// shortened greedily, or `None` after `rpp_iterations` steps (the steps of the walks
+/// included, so that the polyline holds at most `rpp_iterations + 2` points) or at the
+/// deadline.
 fn rpp(run: &mut Run<'_, '_>, from: &[f64], to: &[f64]) -> Option<Vec<f64>> {
     let ctx = run.ctx;
     let space = ctx.space;
@@ -559,8 +561,16 @@ fn rpp(run: &mut Run<'_, '_>, from: &[f64], to: &[f64]) -> Option<Vec<f64>> {
             poly.extend_from_slice(&q);
             continue;
         }
-        // local minimum: random walk, longer each time
+        // local minimum: random walk, longer each time. Its steps are iterations: it ends at
+        // the cap (the loop then gives up), and at the deadline; a walk of `rpp_walk = 10^9`
+        // ran on past both, more than 20 s after a 2 s deadline, its polyline growing
         for _ in 0..walk {
+            if iterations >= run.opts.rpp_iterations {
+                break;
+            }
+            if run.termination.timed_out() {
+                return None;
+            }
             iterations += 1;
             random_step(&q, &mut next, &mut run.rng);
             if check(&q, &next, &mut run.report.motion_checks) {
@@ -568,7 +578,7 @@ fn rpp(run: &mut Run<'_, '_>, from: &[f64], to: &[f64]) -> Option<Vec<f64>> {
                 poly.extend_from_slice(&q);
             }
         }
-        walk = (walk * 2).min(run.opts.rpp_iterations.max(1));
+        walk = walk.saturating_mul(2).min(run.opts.rpp_iterations.max(1));
     }
     None
 }

@@ -258,3 +258,97 @@ fn near_node_samples_fit_a_thin_dimension() {
         assert!(space.contains(q) && checker(q), "{q:?}");
     }
 }
+
+/// The reviewer's scene for the potential-field walks: a disc of radius 2 at the centre of
+/// `[0, 10]²`, resolution 0.05, a 40-sample roadmap with `k = 1` (components on both sides
+/// of the disc, whose straight joins fail, so that the potential field planner gets stuck
+/// at the disc and walks). The checker counts its calls, panics past `limit` (the walks
+/// that did not end ran 10^9 steps), and at call `trap` waits until `deadline` has passed.
+struct Walks {
+    space: ConfigSpace,
+    calls: std::sync::atomic::AtomicUsize,
+    limit: usize,
+    trap: Option<(usize, std::time::Instant)>,
+}
+
+impl Walks {
+    fn new(limit: usize, trap: Option<(usize, std::time::Instant)>) -> Self {
+        Walks {
+            space: square(0.05),
+            calls: std::sync::atomic::AtomicUsize::new(0),
+            limit,
+            trap,
+        }
+    }
+
+    fn calls(&self) -> usize {
+        self.calls.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// A roadmap of the scene, then the enhancement with `options` and `termination`.
+    fn enhance(&self, options: &EnhanceOptions, termination: &Termination) -> EnhanceReport {
+        let local = StraightLine::new(&self.space, self);
+        let c = PlanningContext {
+            space: &self.space,
+            checker: self,
+            local_planner: &local,
+            workspace: None,
+        };
+        let opts = RoadmapOptions::default().with_samples(40).with_k(1);
+        let mut r = Roadmap::build(&c, &opts, &Termination::none(), &mut no_progress).unwrap();
+        r.enhance(&c, options, termination, &mut no_progress)
+            .unwrap()
+    }
+}
+
+impl ValidityChecker for Walks {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        let n = self
+            .calls
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+            + 1;
+        assert!(n <= self.limit, "{n} checks: a walk did not end");
+        if let Some((at, deadline)) = self.trap
+            && n == at
+        {
+            while std::time::Instant::now() < deadline {
+                std::hint::spin_loop();
+            }
+        }
+        (q[0] - 5.0).hypot(q[1] - 5.0) > 2.0
+    }
+}
+
+/// A walk ends at `rpp_iterations`, whatever `rpp_walk` (the first walk ran all of its
+/// 10^9 steps, and `walk * 2` could overflow).
+#[test]
+fn a_long_walk_ends_at_the_iteration_cap() {
+    let walks = Walks::new(2_000_000, None);
+    let mut options = EnhanceOptions::default();
+    options.rpp_walk = 1_000_000_000;
+    let e = walks.enhance(&options, &Termination::none());
+    assert!(e.motion_checks > 0, "{e:?}");
+    // (7330 checker calls, against 1347 with the default walk of 20 steps)
+    assert!(walks.calls() < 100_000, "{}", walks.calls());
+}
+
+/// A walk ends at the deadline: with caps of 10^9 iterations and walk steps, once the
+/// deadline has passed (the checker waits for it at its 20 000th call) the enhancement stops
+/// within a few checks (a walk looked at the clock only when it ended).
+#[test]
+fn a_long_walk_ends_at_the_deadline() {
+    let termination = Termination::after(std::time::Duration::from_millis(300));
+    let Some(deadline) = termination.deadline else {
+        return;
+    };
+    let trap = 20_000;
+    let walks = Walks::new(2_000_000, Some((trap, deadline)));
+    let mut options = EnhanceOptions::default();
+    options.rpp_walk = 1_000_000_000;
+    options.rpp_iterations = 1_000_000_000;
+    walks.enhance(&options, &termination);
+    // (a machine so slow that the deadline passed before the trap leaves nothing to see)
+    if walks.calls() >= trap {
+        assert!(walks.calls() < trap + 10_000, "{}", walks.calls());
+    }
+}
