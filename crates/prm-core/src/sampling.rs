@@ -261,7 +261,9 @@ impl Sampler for Mixed {
 
 /// Draws attempts `first .. first + count` of `stream` into `out` (`count * dof` values) and
 /// `valid` (`count` flags), in parallel with the `rayon` feature. The result depends only on
-/// `(seed, stream, first, count)`, never on the thread count.
+/// `(seed, stream, first, count)`, never on the thread count. Attempt indices wrap past
+/// `u64::MAX` (a count read from a file saturates there, and growing such a roadmap
+/// overflowed `first + i` in debug builds).
 pub(crate) fn draw_batch(
     ctx: &PlanningContext<'_>,
     sampler: &dyn Sampler,
@@ -273,7 +275,7 @@ pub(crate) fn draw_batch(
 ) {
     let dof = ctx.space.dof();
     let one = |i: usize, o: &mut [f64], v: &mut bool, scratch: &mut Vec<f64>| {
-        let mut rng = sample_rng(seed, stream, first + i as u64);
+        let mut rng = sample_rng(seed, stream, first.wrapping_add(i as u64));
         *v = sampler.sample(ctx, &mut rng, o, scratch);
     };
     #[cfg(feature = "rayon")]

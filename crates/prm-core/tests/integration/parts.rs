@@ -110,3 +110,30 @@ fn bad_parts_are_errors() {
         Err(RoadmapPartsError::ZeroDimension)
     ));
 }
+
+/// A roadmap whose sample count saturated at `u64::MAX` (counts read from a file saturate)
+/// grows: the attempt indices wrap (`first + i` overflowed in debug builds, a panic).
+#[test]
+fn a_saturated_sample_count_grows() {
+    let scene = Scene::wall_with_gap(4.0, 6.0);
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let mut p = Roadmap::build(
+        &c,
+        &RoadmapOptions::default().with_samples(10),
+        &Termination::none(),
+        &mut no_progress,
+    )
+    .unwrap()
+    .to_parts();
+    p.samples_drawn = u64::MAX;
+    let mut r = Roadmap::from_parts(p).unwrap();
+    r.grow(&c, 20, &Termination::none(), &mut no_progress)
+        .unwrap();
+    assert_eq!(r.node_count(), 30);
+    assert_eq!(r.samples_drawn(), u64::MAX);
+    for (_, q) in r.nodes() {
+        assert!(scene.free(q));
+    }
+}
