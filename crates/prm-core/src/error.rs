@@ -228,6 +228,18 @@ pub enum RoadmapPartsError {
     /// The dimension is zero.
     #[error("the roadmap dimension must be at least 1")]
     ZeroDimension,
+    /// The dimension, or for a workspace metric the key length or key group, is above
+    /// `u32::MAX`, the largest a roadmap file stores (a dimension of `2^32 + 2` was saved cut
+    /// to 32 bits, and read back as 2).
+    #[error("the {what} is {value}, more than the {max} a roadmap file can store")]
+    SizeTooLarge {
+        /// `"dimension"`, `"key length"` or `"key group"`.
+        what: &'static str,
+        /// The size given.
+        value: usize,
+        /// The largest size supported (`u32::MAX`).
+        max: usize,
+    },
     /// The flat node list is not a multiple of the dimension.
     #[error("the node list has {len} values, which is not a multiple of the dimension {dof}")]
     RaggedNodes {

@@ -968,7 +968,8 @@ impl Roadmap {
     ///
     /// # Errors
     /// [`RoadmapPartsError`] when the parts do not fit together (ragged lists, edges out of
-    /// range, non-finite values, invalid options, state lists of the wrong length).
+    /// range, non-finite values, invalid options, state lists of the wrong length, sizes a
+    /// roadmap file cannot store).
     ///
     /// # Complexity
     /// `O(n log n + m)` for `n` nodes and `m` edges (the k-d tree is rebuilt).
@@ -977,6 +978,23 @@ impl Roadmap {
         let dof = parts.dof;
         if dof == 0 {
             return Err(RoadmapPartsError::ZeroDimension);
+        }
+        let workspace = parts.options.metric.needs_workspace();
+        // (the key length and group of a configuration metric are not stored: `dof` and 1)
+        let sizes = [
+            ("dimension", dof, true),
+            ("key length", parts.key_len, workspace),
+            ("key group", parts.key_group, workspace),
+        ];
+        if let Some(&(what, value, _)) = sizes
+            .iter()
+            .find(|&&(_, value, stored)| stored && u32::try_from(value).is_err())
+        {
+            return Err(RoadmapPartsError::SizeTooLarge {
+                what,
+                value,
+                max: u32::MAX as usize,
+            });
         }
         if !parts.nodes.len().is_multiple_of(dof) {
             return Err(RoadmapPartsError::RaggedNodes {
@@ -991,7 +1009,6 @@ impl Roadmap {
                 max: MAX_NODES,
             });
         }
-        let workspace = parts.options.metric.needs_workspace();
         let key_len = if workspace { parts.key_len } else { dof };
         let expected = if workspace { n * key_len } else { 0 };
         if parts.keys.len() != expected || (workspace && key_len == 0) {

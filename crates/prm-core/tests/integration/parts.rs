@@ -137,3 +137,55 @@ fn a_saturated_sample_count_grows() {
         assert!(scene.free(q));
     }
 }
+
+/// Sizes a roadmap file cannot store are refused: `to_bytes` wrote the dimension, key length
+/// and key group as `u32`, so a dimension of `2^32 + 2` came back as 2.
+#[cfg(target_pointer_width = "64")]
+#[test]
+fn sizes_above_u32_are_refused() {
+    let scene = Scene::default();
+    let space = square(0.05);
+    let local = Exact(&scene);
+    let c = ctx(&space, &scene, &local);
+    let mut empty = Roadmap::empty(&c, &RoadmapOptions::default())
+        .unwrap()
+        .to_parts();
+    let big = (1usize << 32) + 2;
+    let mut p = empty.clone();
+    p.dof = big;
+    let e = Roadmap::from_parts(p).unwrap_err();
+    assert_eq!(
+        e,
+        RoadmapPartsError::SizeTooLarge {
+            what: "dimension",
+            value: big,
+            max: u32::MAX as usize
+        }
+    );
+    assert_eq!(
+        e.to_string(),
+        "the dimension is 4294967298, more than the 4294967295 a roadmap file can store"
+    );
+    // the largest stored size is accepted
+    p = empty.clone();
+    p.dof = u32::MAX as usize;
+    assert!(Roadmap::from_parts(p).is_ok());
+    // a configuration metric's key length and group are not stored: ignored as before
+    p = empty.clone();
+    (p.key_len, p.key_group) = (big, big);
+    assert!(Roadmap::from_parts(p).is_ok());
+    // a workspace metric's are
+    empty.options.metric = Metric::WorkspaceEuclidean;
+    for (what, key_len, key_group) in [("key length", big, 2), ("key group", 4, big)] {
+        p = empty.clone();
+        (p.key_len, p.key_group) = (key_len, key_group);
+        assert!(
+            matches!(
+                Roadmap::from_parts(p),
+                Err(RoadmapPartsError::SizeTooLarge { what: w, value, .. })
+                    if w == what && value == big
+            ),
+            "{what}"
+        );
+    }
+}
