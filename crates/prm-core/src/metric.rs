@@ -157,11 +157,29 @@ impl<'a> Distance<'a> {
     }
 
     /// Writes the vector in which this metric is evaluated: `q` itself, or its reference
-    /// points. `out` must be [`key_len`](Self::key_len) long.
+    /// points. `out` should be [`key_len`](Self::key_len) long (`q.len()` for a
+    /// configuration metric); when it is not, the first values of the key that fit are
+    /// written and the rest of `out` is left as it was (the workspace map then writes into a
+    /// key of its own length, copied; nothing is written for a map that
+    /// [`unusable_workspace`](Self::unusable_workspace) refuses).
     pub fn key(&self, q: &[f64], out: &mut [f64]) {
         match (self.metric.needs_workspace(), self.workspace) {
-            (true, Some(w)) => w.reference_points(q, out),
-            _ => out.copy_from_slice(q),
+            (true, Some(w)) => {
+                let len = w.point_count().saturating_mul(w.point_dim());
+                if len == out.len() {
+                    w.reference_points(q, out);
+                } else if self.unusable_workspace().is_none() {
+                    let mut key = vec![0.0; len];
+                    w.reference_points(q, &mut key);
+                    let n = len.min(out.len());
+                    out[..n].copy_from_slice(&key[..n]);
+                }
+            }
+            _ => {
+                // (a slice of the wrong length panicked in copy_from_slice)
+                let n = q.len().min(out.len());
+                out[..n].copy_from_slice(&q[..n]);
+            }
         }
     }
 
@@ -242,6 +260,44 @@ mod tests {
         // points move by 5 and 10: sqrt(25 + 100) and max(5, 10)
         assert!((d(Metric::WorkspaceEuclidean) - 125f64.sqrt()).abs() < 1e-12);
         assert_eq!(d(Metric::WorkspaceMax), 10.0);
+    }
+
+    /// A key written into a slice of the wrong length: what fits, the rest left as it was
+    /// (a configuration key panicked in `copy_from_slice`).
+    #[test]
+    fn keys_of_the_wrong_length_write_what_fits() {
+        let config = Distance::new(Metric::ConfigEuclidean, None).unwrap();
+        let mut short = [0.0; 1];
+        config.key(&[1.0, 2.0], &mut short);
+        assert_eq!(short, [1.0]);
+        let mut long = [9.0; 3];
+        config.key(&[1.0, 2.0], &mut long);
+        assert_eq!(long, [1.0, 2.0, 9.0]);
+        let work = Distance::new(Metric::WorkspaceMax, Some(&Doubler)).unwrap();
+        let mut short = [0.0; 3];
+        work.key(&[1.0, 2.0], &mut short);
+        assert_eq!(short, [1.0, 2.0, 2.0]);
+        let mut long = [9.0; 5];
+        work.key(&[1.0, 2.0], &mut long);
+        assert_eq!(long, [1.0, 2.0, 2.0, 4.0, 9.0]);
+        let mut exact = [0.0; 4];
+        work.key(&[1.0, 2.0], &mut exact);
+        assert_eq!(exact, [1.0, 2.0, 2.0, 4.0]);
+        // a map without coordinates writes nothing
+        struct Empty;
+        impl Workspace for Empty {
+            fn point_dim(&self) -> usize {
+                2
+            }
+            fn point_count(&self) -> usize {
+                0
+            }
+            fn reference_points(&self, _: &[f64], _: &mut [f64]) {}
+        }
+        let empty = Distance::new(Metric::WorkspaceEuclidean, Some(&Empty)).unwrap();
+        let mut out = [9.0; 2];
+        empty.key(&[1.0, 2.0], &mut out);
+        assert_eq!(out, [9.0; 2]);
     }
 
     #[test]
