@@ -125,7 +125,8 @@ pub enum OptionsError {
     /// An option has a value outside its allowed range.
     #[error("option `{field}` is {value}, but {reason}")]
     InvalidOption {
-        /// The option's name, as written in a `[planner]` table.
+        /// The option's name, as written in the TOML/JSON form of the options (the key of a
+        /// scene's `[planner]` table, where it has one).
         field: &'static str,
         /// The value given, formatted.
         value: String,

@@ -1,8 +1,15 @@
 //! Option structs of the planner: plain data with `Default`, `validate()` and (with the `serde`
-//! feature) a TOML/JSON form, so that a scene file's `[planner]` table deserializes straight into
-//! [`PlanOptions`] and defaults exist once.
+//! feature) a TOML/JSON form, so that options can be stored and read in one flat form and
+//! defaults exist once.
+//!
+//! A scene file's `[planner]` table is not this form: prm-scene parses it into its own,
+//! stricter `PlannerSection` (`samples`, `k`, `seed`, `resolution`, `metric`, `sampler`,
+//! `max_samples`, `timeout`, `connect`, `edge_check`; unknown keys refused, among them
+//! `radius`, `connection`, `sigma`, `[planner.smooth]` and `[planner.enhance]`); the CLI
+//! merges its flags over that table over [`PlanOptions::default`].
 //!
 //! # TOML form
+//! The form of [`PlanOptions`] (as a table named, say, `planner` of a file of one's own):
 //! ```toml
 //! [planner]
 //! samples = 1000          # milestones wanted (RoadmapOptions::samples)
@@ -484,10 +491,11 @@ impl SmoothOptions {
 /// Options of [`plan`](crate::plan()): build, enhance, query and smooth until solved or out of
 /// budget.
 ///
-/// With the `serde` feature this is the `[planner]` table of a scene file (see the module
-/// docs): the roadmap keys sit at the top level next to `max_samples`, `timeout` and
-/// `resolution`; `enhance`, `query` and `smooth` are sub-tables (`smooth = false` disables
-/// smoothing).
+/// With the `serde` feature it has a flat TOML/JSON form (see the module docs): the roadmap
+/// keys sit at the top level next to `max_samples`, `timeout` and `resolution`; `enhance`,
+/// `query` and `smooth` are sub-tables (`smooth = false` disables smoothing). A scene
+/// file's `[planner]` table is not read into it directly: prm-scene reads a stricter subset
+/// of its keys (see the module docs).
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(
@@ -508,9 +516,9 @@ pub struct PlanOptions {
     pub max_samples: Option<u64>,
     /// Wall-clock budget; `None` = no deadline (default 10 s).
     pub timeout: Option<Duration>,
-    /// The collision-checking resolution of a `[planner]` table. The planner itself uses the
+    /// The collision-checking resolution given with the options. The planner itself uses the
     /// context's [`ConfigSpace::resolution`](crate::ConfigSpace::resolution); this field only
-    /// carries the value to the scene loader, which owns the space.
+    /// carries the value to whoever makes the space.
     pub resolution: Option<f64>,
 }
 
