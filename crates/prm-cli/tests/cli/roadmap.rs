@@ -7,7 +7,7 @@ use std::time::Duration;
 use prm_core::{LocalPlanner, Roadmap};
 use serde_json::Value;
 
-use crate::common::{build, build_output, prm, root, stderr, stdout};
+use crate::common::{build, build_output, closed_scene, prm, root, stderr, stdout};
 
 fn tmp() -> tempfile::TempDir {
     tempfile::tempdir().expect("a temp dir")
@@ -211,13 +211,12 @@ fn batch_queries_print_json_lines_and_a_summary() {
 #[test]
 fn unsolved_query_exits_1() {
     let dir = tmp();
-    // 5 nodes, no enhancement help: the passage is not crossed
-    let f = build(
-        &dir,
-        "scenes/narrow-passage.toml",
-        "np.roadmap",
-        &["--samples", "5", "--k", "1"],
-    );
+    // the goal's corner is closed off by two walls: no roadmap crosses them (a 5-node roadmap
+    // of the narrow passage, relied on before, crossed it once the enhancement's random
+    // stream changed)
+    let scene = dir.path().join("closed.toml");
+    std::fs::write(&scene, closed_scene(50, 100)).unwrap();
+    let f = build(&dir, &s(&scene), "closed.roadmap", &["--k", "1"]);
     let csv = dir.path().join("q.csv");
     std::fs::write(&csv, "1,1,1.5,1.5\n1,1,9,9\n").unwrap();
     let out = query(&f, &["--queries", &s(&csv), "--json", "--no-smooth"]);
