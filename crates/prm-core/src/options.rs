@@ -313,7 +313,8 @@ pub struct EnhanceOptions {
     /// Step length of the potential field planner; `None` = 2 x the space's resolution.
     pub rpp_step: Option<f64>,
     /// Steps of the first random walk out of a local minimum, each further walk twice as long
-    /// (default 20). Walk steps count as iterations: a walk ends at `rpp_iterations`.
+    /// (default 20). Walk steps count as iterations, and a walk is at most `rpp_iterations`
+    /// long.
     pub rpp_walk: usize,
     /// At most this many potential-field attempts per call (default 50).
     pub rpp_max_attempts: usize,

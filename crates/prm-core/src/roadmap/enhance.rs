@@ -486,8 +486,8 @@ fn motion_free(run: &Run<'_, '_>, a: &[f64], b: &[f64]) -> Option<bool> {
 /// step) it makes a random walk, twice as long at each further minimum. The straight line to
 /// `to` is tried regularly. Returns the collision-free polyline (flat, both ends included),
 /// shortened greedily, or `None` after `rpp_iterations` steps (the steps of the walks
-/// included, so that the polyline holds at most `rpp_iterations + 2` points) or at the
-/// deadline.
+/// included; a walk is at most `rpp_iterations` long and is not cut at the cap, so that the
+/// polyline holds at most `2 rpp_iterations + 2` points) or at the deadline.
 fn rpp(run: &mut Run<'_, '_>, from: &[f64], to: &[f64]) -> Option<Vec<f64>> {
     let ctx = run.ctx;
     let space = ctx.space;
@@ -502,7 +502,9 @@ fn rpp(run: &mut Run<'_, '_>, from: &[f64], to: &[f64]) -> Option<Vec<f64>> {
     let mut best = vec![0.0; dof];
     let mut poly = from.to_vec();
     let mut iterations = 0usize;
-    let mut walk = run.opts.rpp_walk.max(1);
+    // (a walk longer than the cap could only be cut by it: at most the cap, as the doubled
+    // walks are)
+    let mut walk = run.opts.rpp_walk.clamp(1, run.opts.rpp_iterations.max(1));
     let deadline = run.termination.deadline;
     // (a motion the deadline interrupts counts as blocked; the next iteration stops)
     let check = |a: &[f64], b: &[f64], checks: &mut u64| {
@@ -561,13 +563,12 @@ fn rpp(run: &mut Run<'_, '_>, from: &[f64], to: &[f64]) -> Option<Vec<f64>> {
             poly.extend_from_slice(&q);
             continue;
         }
-        // local minimum: random walk, longer each time. Its steps are iterations: it ends at
-        // the cap (the loop then gives up), and at the deadline; a walk of `rpp_walk = 10^9`
-        // ran on past both, more than 20 s after a 2 s deadline, its polyline growing
+        // local minimum: random walk, longer each time, ended by the deadline (one of
+        // `rpp_walk = 10^9` steps ran on more than 20 s past a 2 s deadline). A walk that
+        // passes the cap is finished before the loop gives up, as it always was: cutting it
+        // would change the round's later random draws, and so every enhancement with
+        // `rpp_walk <= rpp_iterations` (the defaults among them) is unchanged
         for _ in 0..walk {
-            if iterations >= run.opts.rpp_iterations {
-                break;
-            }
             if run.termination.timed_out() {
                 return None;
             }

@@ -319,8 +319,8 @@ impl ValidityChecker for Walks {
     }
 }
 
-/// A walk ends at `rpp_iterations`, whatever `rpp_walk` (the first walk ran all of its
-/// 10^9 steps, and `walk * 2` could overflow).
+/// A walk is at most `rpp_iterations` long, whatever `rpp_walk` (the first walk ran all of
+/// its 10^9 steps, and `walk * 2` could overflow).
 #[test]
 fn a_long_walk_ends_at_the_iteration_cap() {
     let walks = Walks::new(2_000_000, None);
@@ -328,7 +328,7 @@ fn a_long_walk_ends_at_the_iteration_cap() {
     options.rpp_walk = 1_000_000_000;
     let e = walks.enhance(&options, &Termination::none());
     assert!(e.motion_checks > 0, "{e:?}");
-    // (7330 checker calls, against 1347 with the default walk of 20 steps)
+    // (1797 checker calls, against 1347 with the default walk of 20 steps)
     assert!(walks.calls() < 100_000, "{}", walks.calls());
 }
 
