@@ -237,23 +237,28 @@ impl<T: WholeType> TypedValueParser for WholeNumber<T> {
         arg: Option<&clap::Arg>,
         value: &std::ffi::OsStr,
     ) -> Result<T, clap::Error> {
-        let flag = arg
-            .and_then(|a| a.get_long())
-            .map_or_else(|| "the value".to_string(), |l| format!("--{l}"));
-        let text = value.to_string_lossy();
-        let text = text.trim();
+        let (flag, text) = flag_and_text(arg, value);
         let max = self.most.map_or(T::MAX, |m| m.min(T::MAX));
         text.parse::<u64>()
             .ok()
             .filter(|&v| v <= max)
             .and_then(|v| T::try_from(v).ok())
-            .ok_or_else(|| {
-                clap::Error::raw(
-                    clap::error::ErrorKind::ValueValidation,
-                    whole_error(&flag, text, self.min, max),
-                )
-            })
+            .ok_or_else(|| refused(whole_error(&flag, &text, self.min, max)))
     }
+}
+
+/// The long name of a flag being parsed (`--samples`; `the value` without one) and its value,
+/// trimmed.
+fn flag_and_text(arg: Option<&clap::Arg>, value: &std::ffi::OsStr) -> (String, String) {
+    let flag = arg
+        .and_then(|a| a.get_long())
+        .map_or_else(|| "the value".to_string(), |l| format!("--{l}"));
+    (flag, value.to_string_lossy().trim().to_string())
+}
+
+/// The error of a flag's value refused with `sentence`.
+fn refused(sentence: String) -> clap::Error {
+    clap::Error::raw(clap::error::ErrorKind::ValueValidation, sentence)
 }
 
 /// The value parser of a flag that takes a number (a resolution, a time limit, a
@@ -282,17 +287,9 @@ impl TypedValueParser for Number {
         arg: Option<&clap::Arg>,
         value: &std::ffi::OsStr,
     ) -> Result<f64, clap::Error> {
-        let flag = arg
-            .and_then(|a| a.get_long())
-            .map_or_else(|| "the value".to_string(), |l| format!("--{l}"));
-        let text = value.to_string_lossy();
-        let text = text.trim();
-        text.parse::<f64>().map_err(|_| {
-            clap::Error::raw(
-                clap::error::ErrorKind::ValueValidation,
-                number_error(&flag, text),
-            )
-        })
+        let (flag, text) = flag_and_text(arg, value);
+        text.parse::<f64>()
+            .map_err(|_| refused(number_error(&flag, &text)))
     }
 }
 
