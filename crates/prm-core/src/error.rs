@@ -217,6 +217,21 @@ pub enum BuildRoadmapError {
         /// Largest supported count.
         max: u64,
     },
+    /// A usable node lies outside the space's bounds (a roadmap made from parts, or for
+    /// other bounds): growing, enhancing or checking its edges would make motions out of the
+    /// space. [`Roadmap::revalidate`](crate::Roadmap::revalidate) against the space makes
+    /// such nodes invalid.
+    #[error(
+        "node {node} lies outside the space: its coordinate {coordinate} is {value}, out of the bounds; revalidate the roadmap against this space first"
+    )]
+    NodeOutOfBounds {
+        /// The node's id.
+        node: usize,
+        /// The first coordinate out of its bounds.
+        coordinate: usize,
+        /// Its value.
+        value: f64,
+    },
 }
 
 /// Parts of a roadmap that do not fit together (see `Roadmap::from_parts`).

@@ -222,6 +222,7 @@ impl Roadmap {
     /// # Errors
     /// [`BuildRoadmapError::DimensionMismatch`], [`BuildRoadmapError::WorkspaceRequired`] or
     /// [`BuildRoadmapError::WorkspaceMismatch`] when the context does not fit the roadmap;
+    /// [`BuildRoadmapError::NodeOutOfBounds`] when a usable node lies outside the space;
     /// [`BuildRoadmapError::TooManyNodes`].
     pub fn grow(
         &mut self,
@@ -230,7 +231,7 @@ impl Roadmap {
         termination: &Termination,
         progress: &mut dyn FnMut(Progress) -> Control,
     ) -> Result<GrowReport, BuildRoadmapError> {
-        let distance = self.check_context(ctx)?;
+        let distance = self.check_context_and_nodes(ctx)?;
         let total = (self.node_count() as u64).saturating_add(extra_samples as u64);
         if total > MAX_NODES {
             return Err(BuildRoadmapError::TooManyNodes {

@@ -106,7 +106,8 @@ impl Roadmap {
     ///
     /// # Errors
     /// [`BuildRoadmapError::Options`] for invalid options; `DimensionMismatch`,
-    /// `WorkspaceRequired` and `WorkspaceMismatch` when the context does not fit the roadmap.
+    /// `WorkspaceRequired` and `WorkspaceMismatch` when the context does not fit the roadmap;
+    /// `NodeOutOfBounds` when a usable node lies outside the space.
     pub fn enhance(
         &mut self,
         ctx: &PlanningContext<'_>,
@@ -115,7 +116,7 @@ impl Roadmap {
         progress: &mut dyn FnMut(Progress) -> Control,
     ) -> Result<EnhanceReport, BuildRoadmapError> {
         options.validate()?;
-        let distance = self.check_context(ctx)?;
+        let distance = self.check_context_and_nodes(ctx)?;
         if termination.timed_out() {
             // nothing is done, and no round is counted (the next call draws what this one
             // would have drawn)

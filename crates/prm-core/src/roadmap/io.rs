@@ -1305,23 +1305,14 @@ pub fn check_bounds(roadmap: &Roadmap, space: &crate::ConfigSpace) -> Result<(),
             space.dof()
         )));
     }
-    for (node, q) in roadmap.configs.chunks_exact(dof).enumerate() {
-        if roadmap.node_states[node] == NodeState::Invalid || space.contains(q) {
-            continue;
-        }
-        let (coordinate, value) = match space.check(q) {
-            Err(crate::error::ConfigError::OutOfBounds {
-                coordinate, value, ..
-            }) => (coordinate, value),
-            _ => (0, q[0]),
-        };
-        return Err(LoadRoadmapError::NodeOutOfBounds {
+    match roadmap.node_out_of(space) {
+        Some((node, coordinate, value)) => Err(LoadRoadmapError::NodeOutOfBounds {
             node,
             coordinate,
             value,
-        });
+        }),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// A roadmap file opened for reading, with its header and section table read and checked.

@@ -76,12 +76,13 @@ impl Roadmap {
     ///
     /// # Errors
     /// [`BuildRoadmapError::DimensionMismatch`], [`BuildRoadmapError::WorkspaceRequired`] or
-    /// [`BuildRoadmapError::WorkspaceMismatch`] when the context does not fit the roadmap.
+    /// [`BuildRoadmapError::WorkspaceMismatch`] when the context does not fit the roadmap;
+    /// [`BuildRoadmapError::NodeOutOfBounds`] when a usable node lies outside the space.
     pub fn check_unchecked(
         &mut self,
         ctx: &PlanningContext<'_>,
     ) -> Result<usize, BuildRoadmapError> {
-        self.check_context(ctx)?;
+        self.check_context_and_nodes(ctx)?;
         let todo: Vec<usize> = (0..self.edge_count())
             .filter(|&e| self.edge_states[e] == EdgeState::Unchecked)
             .collect();

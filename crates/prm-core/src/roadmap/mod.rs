@@ -1324,6 +1324,41 @@ impl Roadmap {
         self.enhance_rounds - 1
     }
 
+    /// The first usable node outside `space`'s bounds, if any: `(node, coordinate, value)`
+    /// (a roadmap made from parts, or loaded without [`io::check_bounds`]). `O(n dof)`.
+    pub(crate) fn node_out_of(&self, space: &crate::ConfigSpace) -> Option<(usize, usize, f64)> {
+        let dof = self.dof.max(1);
+        self.configs
+            .chunks_exact(dof)
+            .enumerate()
+            .find(|&(node, q)| self.node_states[node] != NodeState::Invalid && !space.contains(q))
+            .map(|(node, q)| match space.check(q) {
+                Err(crate::error::ConfigError::OutOfBounds {
+                    coordinate, value, ..
+                }) => (node, coordinate, value),
+                _ => (node, 0, q[0]),
+            })
+    }
+
+    /// [`check_context`](Self::check_context) for work that joins nodes by new motions
+    /// (growing, enhancing, checking unchecked edges): also no usable node outside the
+    /// space's bounds, where a motion to it would leave the space (a node at `1e15` made one
+    /// check of `10^16` samples).
+    pub(crate) fn check_context_and_nodes<'a>(
+        &self,
+        ctx: &PlanningContext<'a>,
+    ) -> Result<Distance<'a>, BuildRoadmapError> {
+        let distance = self.check_context(ctx)?;
+        if let Some((node, coordinate, value)) = self.node_out_of(ctx.space) {
+            return Err(BuildRoadmapError::NodeOutOfBounds {
+                node,
+                coordinate,
+                value,
+            });
+        }
+        Ok(distance)
+    }
+
     /// Checks that the context fits the roadmap (same dimension; a workspace map of the same key length when needed).
     pub(crate) fn check_context<'a>(
         &self,

@@ -402,3 +402,49 @@ fn nodes_outside_the_bounds_are_not_joined() {
     );
     assert!(calls.load(std::sync::atomic::Ordering::Relaxed) < 1000);
 }
+
+/// Growing, enhancing or checking the unchecked edges of a roadmap with a usable node
+/// outside the space is refused, naming the node (a motion to it would leave the space: one
+/// to a node at 1e15 is a check of 10^16 samples); revalidating makes the node invalid, and
+/// the roadmap grows again.
+#[test]
+fn work_that_joins_nodes_refuses_nodes_outside_the_space() {
+    let space = square(0.05);
+    let checker = |q: &[f64]| !(q[0] > 4.0 && q[0] < 6.0);
+    let local = StraightLine::new(&space, &checker);
+    let c = PlanningContext {
+        space: &space,
+        checker: &checker,
+        local_planner: &local,
+        workspace: None,
+    };
+    let opts = RoadmapOptions::default();
+    let mut parts = Roadmap::empty(&c, &opts).unwrap().to_parts();
+    parts.nodes = vec![9.0, 1.0, 1e15, 2.0];
+    let mut r = Roadmap::from_parts(parts).unwrap();
+    let out = BuildRoadmapError::NodeOutOfBounds {
+        node: 1,
+        coordinate: 0,
+        value: 1e15,
+    };
+    let grown = r.grow(&c, 10, &Termination::none(), &mut no_progress);
+    assert_eq!(grown.unwrap_err(), out);
+    let enhanced = r.enhance(
+        &c,
+        &EnhanceOptions::default(),
+        &Termination::none(),
+        &mut no_progress,
+    );
+    assert_eq!(enhanced.unwrap_err(), out);
+    assert_eq!(r.check_unchecked(&c).unwrap_err(), out);
+    assert_eq!(
+        out.to_string(),
+        "node 1 lies outside the space: its coordinate 0 is 1000000000000000, out of the bounds; revalidate the roadmap against this space first"
+    );
+    assert_eq!(r.node_count(), 2, "nothing was added");
+    r.revalidate_all(&c).unwrap();
+    assert_eq!(r.invalid_node_count(), 1);
+    r.grow(&c, 10, &Termination::none(), &mut no_progress)
+        .unwrap();
+    assert!(r.node_count() > 2);
+}
