@@ -193,7 +193,7 @@ impl SceneChecker {
     /// [`CheckerError::NotPositive`] when `resolution` is not a positive finite number;
     /// [`CheckerError::Obstacle`] for an obstacle that [`Scene::new`](crate::Scene::new)
     /// would refuse (the same validation: finite coordinates within
-    /// [`MAX_MAGNITUDE`](crate::MAX_MAGNITUDE), `min < max` boxes and non-negative radii,
+    /// [`MAX_MAGNITUDE`](crate::MAX_MAGNITUDE), `min < max` boxes and positive radii,
     /// convex polygons, shapes of the robot's workspace dimension, names without control
     /// characters), the error naming `SceneChecker::new` as its origin and the obstacle as
     /// `obstacles[i]`.

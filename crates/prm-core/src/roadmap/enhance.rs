@@ -349,7 +349,9 @@ impl Roadmap {
                 return; // every node is invalid
             }
             let key = self.key(c).to_vec();
-            let k = (8 * want).max(32);
+            // (at most every node: a huge `random_targets` asked for more than exist, and
+            // `8 * want` overflowed)
+            let k = want.saturating_mul(8).max(32).min(self.node_count());
             self.index()
                 .nearest(self.keys(), &key, k, Some(c), &mut hits);
             let mut targets: Vec<(u32, u32)> = Vec::new();
@@ -419,7 +421,7 @@ impl Roadmap {
                 for _ in 0..4 {
                     if run
                         .termination
-                        .samples_exhausted(drawn_before + run.report.samples_drawn)
+                        .samples_exhausted(drawn_before.saturating_add(run.report.samples_drawn))
                     {
                         out_of_budget = true;
                         break 'nodes;

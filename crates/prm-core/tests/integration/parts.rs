@@ -136,6 +136,14 @@ fn a_saturated_sample_count_grows() {
     for (_, q) in r.nodes() {
         assert!(scene.free(q));
     }
+    // and enhances (the near-node budget test added to the saturated count overflowed), with
+    // a huge random_targets too (8 times it overflowed)
+    let mut options = EnhanceOptions::default();
+    options.random_targets = usize::MAX;
+    options.closest_pairs = 0;
+    r.enhance(&c, &options, &Termination::none(), &mut no_progress)
+        .unwrap();
+    assert_eq!(r.samples_drawn(), u64::MAX);
 }
 
 /// Sizes a roadmap file cannot store are refused: `to_bytes` wrote the dimension, key length
