@@ -114,7 +114,7 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
     let ctx = loaded.checkers.context();
     let mut bar = ProgressReporter::new(options.roadmap.samples >= 2000);
     let t = Instant::now();
-    let (roadmap, build_time, enhance_time, stopped) =
+    let (roadmap, build_time, enhance_time, enhanced) =
         job::with_threads(args.planner.threads, || {
             let how = if args.lazy {
                 (RejectedEdges::Discard, EdgeChecking::Lazy)
@@ -129,12 +129,14 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
                 })?;
             let build_time = t.elapsed();
             let t = Instant::now();
-            let enhanced =
+            let mut enhanced =
                 roadmap.enhance(&ctx, &options.enhance, &termination, &mut |p| bar.update(p))?;
-            let stopped = grown.stopped.or(enhanced.stopped);
-            Ok::<_, prm_core::BuildRoadmapError>((roadmap, build_time, t.elapsed(), stopped))
+            // (the growth's stop, else the enhancement's)
+            enhanced.stopped = grown.stopped.or(enhanced.stopped);
+            Ok::<_, prm_core::BuildRoadmapError>((roadmap, build_time, t.elapsed(), enhanced))
         })?
         .map_err(|e| CliError::input(format!("{}: {e}", loaded.origin)))?;
+    let stopped = enhanced.stopped;
     // (what the growth and the enhancement said: a deadline passed during a last connection
     // that was not cut stopped nothing)
     bar.finish();
@@ -169,7 +171,7 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
         size,
         None,
         index.as_ref(),
-        stopped,
+        &enhanced,
     );
     Ok(())
 }
@@ -242,14 +244,14 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
     let mut bar = ProgressReporter::new(extra >= 2000);
     let roadmap = &mut saved.roadmap;
     let t = Instant::now();
-    let (build_time, enhance_time, stopped) = job::with_threads(args.planner.threads, || {
+    let (build_time, enhance_time, enhanced) = job::with_threads(args.planner.threads, || {
         let grown = roadmap.grow(&ctx, extra, &termination, &mut |p| bar.update(p))?;
         let build_time = t.elapsed();
         let t = Instant::now();
-        let enhanced =
+        let mut enhanced =
             roadmap.enhance(&ctx, &options.enhance, &termination, &mut |p| bar.update(p))?;
-        let stopped = grown.stopped.or(enhanced.stopped);
-        Ok::<_, prm_core::BuildRoadmapError>((build_time, t.elapsed(), stopped))
+        enhanced.stopped = grown.stopped.or(enhanced.stopped);
+        Ok::<_, prm_core::BuildRoadmapError>((build_time, t.elapsed(), enhanced))
     })?
     .map_err(|e| CliError::input(format!("{}: {e}", saved.origin)))?;
     // (as in `build`: what the growth and the enhancement said)
@@ -274,7 +276,7 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
         size,
         Some(before),
         index.as_ref(),
-        stopped,
+        &enhanced,
     );
     Ok(())
 }
@@ -401,8 +403,9 @@ fn report(
     (size, saved): (u64, Duration),
     before: Option<(usize, usize)>,
     index: Option<&job::IndexDecision>,
-    stopped: Option<StopReason>,
+    enhanced: &prm_core::EnhanceReport,
 ) {
+    let stopped = enhanced.stopped;
     let c = r.edge_state_counts();
     let (nodes_before, edges_before) = before.unwrap_or((0, 0));
     let warning = unconnected_warning(
@@ -432,6 +435,15 @@ fn report(
             "stopped": stopped.map(|s| s.to_string()),
             // a limit stopped it before it made any edge (the warning on stderr)
             "stopped_before_connecting": warning.is_some(),
+            // what the enhancement did (its draws are in samples_drawn too)
+            "enhancement": {
+                "nodes_added": enhanced.nodes_added,
+                "edges_added": enhanced.edges_added,
+                "samples_drawn": enhanced.samples_drawn,
+                "components_before": enhanced.components_before,
+                "components_after": enhanced.components_after,
+                "merges": enhanced.merges(),
+            },
         });
         if let Some((n, m)) = before {
             v["nodes_before"] = json!(n);

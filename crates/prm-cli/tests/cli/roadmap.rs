@@ -1979,3 +1979,37 @@ fn limits_not_reached_give_one_roadmap() {
     assert!(a == b, "two limits not reached");
     assert!(a != c, "a limit against none");
 }
+
+/// `prm build --json` says what the enhancement did: its own nodes, edges and draws (among
+/// the totals), and the components before and after it.
+#[test]
+fn build_json_reports_the_enhancement() {
+    let dir = tmp();
+    let (f, out) = build_output(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "e.roadmap",
+        &["--samples", "300", "--json"],
+    );
+    let v = json_of(&stdout(&out));
+    let e = &v["enhancement"];
+    let added = e["nodes_added"].as_u64().unwrap();
+    assert!(added > 0, "{v}");
+    assert_eq!(v["nodes"].as_u64().unwrap(), 300 + added, "{v}");
+    let drawn = e["samples_drawn"].as_u64().unwrap();
+    assert!(
+        drawn >= added && drawn < v["samples_drawn"].as_u64().unwrap(),
+        "{v}"
+    );
+    assert!(e["edges_added"].as_u64().unwrap() > 0, "{v}");
+    assert_eq!(e["components_after"], v["components"], "{v}");
+    assert!(
+        e["merges"].is_u64() && e["components_before"].is_u64(),
+        "{v}"
+    );
+    // and so does --extend
+    let out = prm(&["build", "--extend", &s(&f), "--samples", "100", "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v = json_of(&stdout(&out));
+    assert!(v["enhancement"]["nodes_added"].is_u64(), "{v}");
+}
