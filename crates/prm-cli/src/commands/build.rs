@@ -114,7 +114,7 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
     let ctx = loaded.checkers.context();
     let mut bar = ProgressReporter::new(options.roadmap.samples >= 2000);
     let t = Instant::now();
-    let (roadmap, build_time, enhance_time, enhanced) =
+    let (roadmap, build_time, enhance_time, (enhanced, stopped)) =
         job::with_threads(args.planner.threads, || {
             let how = if args.lazy {
                 (RejectedEdges::Discard, EdgeChecking::Lazy)
@@ -129,14 +129,17 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
                 })?;
             let build_time = t.elapsed();
             let t = Instant::now();
-            let mut enhanced =
+            let enhanced =
                 roadmap.enhance(&ctx, &options.enhance, &termination, &mut |p| bar.update(p))?;
-            // (the growth's stop, else the enhancement's)
-            enhanced.stopped = grown.stopped.or(enhanced.stopped);
-            Ok::<_, prm_core::BuildRoadmapError>((roadmap, build_time, t.elapsed(), enhanced))
+            let stopped = grown.stopped.or(enhanced.stopped);
+            Ok::<_, prm_core::BuildRoadmapError>((
+                roadmap,
+                build_time,
+                t.elapsed(),
+                (enhanced, stopped),
+            ))
         })?
         .map_err(|e| CliError::input(format!("{}: {e}", loaded.origin)))?;
-    let stopped = enhanced.stopped;
     // (what the growth and the enhancement said: a deadline passed during a last connection
     // that was not cut stopped nothing)
     bar.finish();
@@ -171,7 +174,7 @@ fn build(args: &BuildArgs, scene_path: &Path) -> CliResult {
         size,
         None,
         index.as_ref(),
-        &enhanced,
+        (&enhanced, stopped),
     );
     Ok(())
 }
@@ -244,16 +247,17 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
     let mut bar = ProgressReporter::new(extra >= 2000);
     let roadmap = &mut saved.roadmap;
     let t = Instant::now();
-    let (build_time, enhance_time, enhanced) = job::with_threads(args.planner.threads, || {
-        let grown = roadmap.grow(&ctx, extra, &termination, &mut |p| bar.update(p))?;
-        let build_time = t.elapsed();
-        let t = Instant::now();
-        let mut enhanced =
-            roadmap.enhance(&ctx, &options.enhance, &termination, &mut |p| bar.update(p))?;
-        enhanced.stopped = grown.stopped.or(enhanced.stopped);
-        Ok::<_, prm_core::BuildRoadmapError>((build_time, t.elapsed(), enhanced))
-    })?
-    .map_err(|e| CliError::input(format!("{}: {e}", saved.origin)))?;
+    let (build_time, enhance_time, (enhanced, stopped)) =
+        job::with_threads(args.planner.threads, || {
+            let grown = roadmap.grow(&ctx, extra, &termination, &mut |p| bar.update(p))?;
+            let build_time = t.elapsed();
+            let t = Instant::now();
+            let enhanced =
+                roadmap.enhance(&ctx, &options.enhance, &termination, &mut |p| bar.update(p))?;
+            let stopped = grown.stopped.or(enhanced.stopped);
+            Ok::<_, prm_core::BuildRoadmapError>((build_time, t.elapsed(), (enhanced, stopped)))
+        })?
+        .map_err(|e| CliError::input(format!("{}: {e}", saved.origin)))?;
     // (as in `build`: what the growth and the enhancement said)
     bar.finish();
     let output = args.output.clone().unwrap_or_else(|| file.to_path_buf());
@@ -276,7 +280,7 @@ fn extend(args: &BuildArgs, file: &Path) -> CliResult {
         size,
         Some(before),
         index.as_ref(),
-        &enhanced,
+        (&enhanced, stopped),
     );
     Ok(())
 }
@@ -391,8 +395,9 @@ fn unconnected_warning(
 
 /// Prints what `prm build` made: the roadmap, the times of building and enhancing it, the
 /// file's size and the time to write it (with the landmark table it stores, computed then),
-/// the sizes before growing (`--extend`), the query index (`--index`) and why
-/// it stopped early, if it did.
+/// the sizes before growing (`--extend`), the query index (`--index`), what the enhancement
+/// did and why the build stopped early, if it did (the growth's reason, else the
+/// enhancement's).
 #[allow(clippy::too_many_arguments)]
 fn report(
     json: bool,
@@ -403,9 +408,8 @@ fn report(
     (size, saved): (u64, Duration),
     before: Option<(usize, usize)>,
     index: Option<&job::IndexDecision>,
-    enhanced: &prm_core::EnhanceReport,
+    (enhanced, stopped): (&prm_core::EnhanceReport, Option<StopReason>),
 ) {
-    let stopped = enhanced.stopped;
     let c = r.edge_state_counts();
     let (nodes_before, edges_before) = before.unwrap_or((0, 0));
     let warning = unconnected_warning(
