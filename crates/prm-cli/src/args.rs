@@ -89,7 +89,7 @@ pub struct QueryFlags {
     pub goal: Option<String>,
 }
 
-/// Flags that time the planned path (`prm plan --trajectory`).
+/// Flags that time the planned path (`prm plan --trajectory`, `prm query --trajectory`).
 #[derive(Debug, Clone, Default, Args)]
 pub struct TimingFlags {
     /// Write the timed path as CSV (or JSON with a .json extension) to this file.
@@ -115,6 +115,12 @@ pub struct TimingFlags {
     #[arg(long, value_name = "N", value_parser = whole::<usize>(2).at_most(crate::commands::traj::emit::MAX_ROWS as u64))]
     pub traj_samples: Option<usize>,
 
+    /// Time step in seconds between the rows of the trajectory file, instead of
+    /// --traj-samples: rows at 0, dt, 2 dt, ... and the last at the end of the motion (a
+    /// controller's period, such as 0.001; at most 10000000 rows).
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true, value_parser = Number, conflicts_with = "traj_samples")]
+    pub traj_dt: Option<f64>,
+
     /// Plot position, velocity and acceleration of the timed path (.svg or .png).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
@@ -122,6 +128,20 @@ pub struct TimingFlags {
     /// Write a self-contained HTML page animating the robot along the timed path.
     #[arg(long, value_name = "FILE")]
     pub html: Option<PathBuf>,
+}
+
+impl TimingFlags {
+    /// Whether any of the flags is given.
+    pub fn any(&self) -> bool {
+        self.trajectory.is_some()
+            || self.vmax.is_some()
+            || self.amax.is_some()
+            || self.blend.is_some()
+            || self.traj_samples.is_some()
+            || self.traj_dt.is_some()
+            || self.plot.is_some()
+            || self.html.is_some()
+    }
 }
 
 /// Picture flags shared by commands that draw a scene.

@@ -13,9 +13,6 @@ use crate::args::{PictureFlags, PlannerFlags, QueryFlags, TimingFlags};
 use crate::error::{CliError, CliResult};
 use crate::job::{self, LoadedScene};
 
-/// Samples per trajectory plot and HTML animation (independent of the CSV's rows).
-const PLOT_SAMPLES: usize = 1000;
-
 /// Arguments of `prm plan`.
 #[derive(Debug, Args)]
 pub struct PlanArgs {
@@ -67,10 +64,6 @@ pub fn run(args: PlanArgs) -> CliResult {
         (
             args.picture.projection.is_some() && !picture && !html,
             "--projection needs --picture or --html, whose drawing plane it sets",
-        ),
-        (
-            args.timing.traj_samples.is_some() && args.timing.trajectory.is_none(),
-            "--traj-samples needs --trajectory, whose rows it sets",
         ),
     ];
     if let Some((_, what)) = unused.iter().find(|(u, _)| *u) {
@@ -138,39 +131,19 @@ pub fn run(args: PlanArgs) -> CliResult {
         crate::draw::write_scene_picture(file, &loaded.scene, &what, args.picture.size.as_deref())?;
     }
     if let (Some(t), Some(request)) = (&timed, &timing) {
-        let unit = crate::draw::unit_of(&loaded.scene);
-        let plot = crate::draw::traj_plot(
-            &t.timed
-                .sample_evenly(PLOT_SAMPLES)
-                .map_err(|e| CliError::input(format!("sampling the timed path: {e}")))?,
-            t.timed.waypoint_times(),
-            Some(request.vmax()),
-            Some(request.amax()),
-            unit,
-        );
-        if let Some(file) = &args.timing.plot {
-            crate::draw::write_traj_plot(file, &plot, args.picture.size.as_deref())?;
-        }
-        if let Some(file) = &args.timing.html {
-            crate::draw::write_html(
-                file,
-                &loaded.scene,
-                &t.timed,
-                Some(plot),
-                PLOT_SAMPLES / 2,
-                projection,
-            )?;
-        }
+        let drawings = crate::commands::timing::Drawings {
+            plot: args.timing.plot.as_deref(),
+            html: args.timing.html.as_deref(),
+            size: args.picture.size.as_deref(),
+            projection,
+        };
+        drawings.write(t, request, &loaded)?;
     }
 
     if args.json {
         let mut v = plan_json(&report, options.roadmap.seed, &loaded);
         if let Some(t) = &timed {
-            v["trajectory"] = serde_json::json!({
-                "duration_s": t.duration,
-                "file": t.file,
-                "rows": t.file.as_ref().map(|_| t.rows),
-            });
+            v["trajectory"] = crate::commands::timing::summary_json(t);
         }
         outln!("{v}");
     } else {
@@ -307,15 +280,7 @@ fn print_summary(
         outln!("note       {note}");
     }
     if let Some(t) = timed {
-        match &t.file {
-            Some(f) => outln!(
-                "trajectory {:.4} s, written to {} ({})",
-                t.duration,
-                f,
-                crate::output::count(t.rows as u32, "row")
-            ),
-            None => outln!("trajectory {:.4} s", t.duration),
-        }
+        outln!("{}", crate::commands::timing::summary_line(t));
     }
 }
 

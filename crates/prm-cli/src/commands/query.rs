@@ -16,7 +16,7 @@ use prm_core::{
 use prm_scene::{Scene, SceneCheckers};
 use serde_json::json;
 
-use crate::args::QueryFlags;
+use crate::args::{QueryFlags, TimingFlags};
 use crate::commands::plan::ms;
 use crate::error::{CliError, CliResult};
 use crate::job::{self, LoadedScene, RoadmapFile};
@@ -72,6 +72,18 @@ pub struct QueryArgs {
     /// Worker threads [default: all cores; at most 64, or 4 per core on bigger machines].
     #[arg(long, value_name = "N", value_parser = crate::args::whole::<usize>(1))]
     pub threads: Option<usize>,
+
+    /// Timing of the answer's path, as `prm plan` has it (one query: not with --queries).
+    #[command(flatten)]
+    pub timing: TimingFlags,
+
+    /// Size of the --plot in pixels, e.g. 1200x900 [default: 900x700].
+    #[arg(long, value_name = "WxH")]
+    pub size: Option<String>,
+
+    /// Plane a 3-D scene is drawn in by --html: xy (top view), xz or yz [default: xy].
+    #[arg(long, value_name = "P")]
+    pub projection: Option<String>,
 }
 
 /// A roadmap file made ready for queries in its (possibly new) scene.
@@ -364,7 +376,37 @@ fn reason_of(o: &QueryOutcome) -> Option<NoPathReason> {
 
 /// Runs `prm query`.
 pub fn run(args: QueryArgs) -> CliResult {
+    if args.queries.is_some() && args.timing.any() {
+        return Err(CliError::input(
+            "--trajectory, --plot and --html (and their --vmax, --amax, --blend, --traj-samples and --traj-dt) time the path of one query, not of a --queries batch; time an answer with `prm traj path --waypoints`, which reads a line of `prm query --json`",
+        ));
+    }
+    if args.size.is_some() && args.timing.plot.is_none() {
+        return Err(CliError::input("--size needs --plot, whose size it sets"));
+    }
+    if args.projection.is_some() && args.timing.html.is_none() {
+        return Err(CliError::input(
+            "--projection needs --html, whose drawing plane it sets",
+        ));
+    }
     let mut ready = prepare(&args.roadmap, args.scene.as_deref(), args.threads)?;
+    // the timing flags and outputs judged before any query is answered
+    let timing =
+        crate::commands::timing::TimingRequest::from_flags(&args.timing, ready.file.roadmap.dof())?;
+    if let Some(file) = &args.timing.plot {
+        crate::render::Format::from_path(file)
+            .map_err(|e| CliError::input(format!("{}: {e}", file.display())))?;
+    }
+    crate::draw::size_of(args.size.as_deref(), (1, 1))?;
+    let projection = crate::draw::projection_for(
+        args.projection.as_deref(),
+        ready.scene.scene.robot().workspace_dim(),
+    )?;
+    crate::output::check_outputs(&[
+        ("--trajectory", args.timing.trajectory.as_deref()),
+        ("--plot", args.timing.plot.as_deref()),
+        ("--html", args.timing.html.as_deref()),
+    ])?;
     ready.file.warn_ignored(args.json);
     if args.scene.is_none()
         && let Some(note) = job::scene_file_changed(&ready.file)
@@ -484,17 +526,51 @@ pub fn run(args: QueryArgs) -> CliResult {
             }
             Err(e) => return Err(CliError::input(format!("{origin}: {e}{not_saved}"))),
         };
+        // (a single query's path timed, as `prm plan --trajectory` times it)
+        let timed = match (&timing, a.path()) {
+            (Some(request), Some(path)) => match request.time_and_write(path, &ready.scene) {
+                Ok(t) => Some((t, request)),
+                Err(e) => {
+                    // --json prints the answer's object whatever happens, saying why the
+                    // path was not timed
+                    if args.json {
+                        let mut v = answer_json(&a, &ready, None);
+                        v["saved"] = json!(saved_path);
+                        v["index_dropped"] = json!(index_dropped);
+                        v["trajectory"] = json!({ "error": e.message });
+                        outln!("{v}");
+                    }
+                    return Err(e.reported_if(args.json));
+                }
+            },
+            _ => None,
+        };
+        if let Some((t, request)) = &timed {
+            let drawings = crate::commands::timing::Drawings {
+                plot: args.timing.plot.as_deref(),
+                html: args.timing.html.as_deref(),
+                size: args.size.as_deref(),
+                projection,
+            };
+            drawings.write(t, request, &ready.scene)?;
+        }
         if args.json {
             let mut v = answer_json(&a, &ready, batch.then_some((i + 1, q.0)));
             if !batch {
                 v["saved"] = json!(saved_path);
                 v["index_dropped"] = json!(index_dropped);
             }
+            if let Some((t, _)) = &timed {
+                v["trajectory"] = crate::commands::timing::summary_json(t);
+            }
             outln!("{v}");
         } else if batch {
             print_batch_line(i + 1, q.0, &a);
         } else {
             print_single(&a, &ready);
+            if let Some((t, _)) = &timed {
+                outln!("{}", crate::commands::timing::summary_line(t));
+            }
         }
         answers.push(a);
     }

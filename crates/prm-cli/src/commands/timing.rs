@@ -1,7 +1,7 @@
 //! Glue from a planned path to a timed trajectory (`prm plan --trajectory`): parses the limit
 //! flags, times the path with `prm-trajectory`, and writes CSV or JSON atomically.
 
-use std::path::PathBuf;
+use std::path::{Path as FsPath, PathBuf};
 
 use prm_core::Path;
 use prm_trajectory::{Limits, PathTiming, time_path};
@@ -16,13 +16,22 @@ pub const DEFAULT_VMAX: f64 = 1.0;
 /// Default acceleration limit per joint when `--amax` is not given.
 pub const DEFAULT_AMAX: f64 = 2.0;
 
+/// The rows of a trajectory file.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Rows {
+    /// This many, evenly spaced from the start to the end (`--traj-samples`).
+    Evenly(usize),
+    /// Every this many seconds, the last at the end (`--traj-dt`).
+    Every(f64),
+}
+
 /// A validated request to time the planned path.
 #[derive(Debug, Clone)]
 pub struct TimingRequest {
     file: Option<PathBuf>,
     limits: Vec<Limits>,
     timing: PathTiming,
-    rows: usize,
+    rows: Rows,
 }
 
 /// What was timed and written.
@@ -66,8 +75,24 @@ pub fn per_joint(flag: &str, text: Option<&str>, default: f64, dof: usize) -> Cl
 }
 
 impl TimingRequest {
-    /// The request the flags describe, or `None` without `--trajectory`.
+    /// The request the flags describe, or `None` without `--trajectory`, `--plot` or
+    /// `--html`.
+    ///
+    /// # Errors
+    /// A [`CliError`] (exit 2) for a limit that is not positive, a limit list of the wrong
+    /// length, a bad blend tolerance, row count or time step, a trajectory file that does not
+    /// end in `.csv` or `.json`, and for flags that need an output not asked for.
     pub fn from_flags(flags: &TimingFlags, dof: usize) -> CliResult<Option<Self>> {
+        for (given, flag) in [
+            (flags.traj_samples.is_some(), "--traj-samples"),
+            (flags.traj_dt.is_some(), "--traj-dt"),
+        ] {
+            if given && flags.trajectory.is_none() {
+                return Err(CliError::input(format!(
+                    "{flag} needs --trajectory, whose rows it sets"
+                )));
+            }
+        }
         if flags.trajectory.is_none() && flags.plot.is_none() && flags.html.is_none() {
             if flags.vmax.is_some() || flags.amax.is_some() || flags.blend.is_some() {
                 return Err(CliError::input(
@@ -101,12 +126,20 @@ impl TimingRequest {
                 )));
             }
         };
-        let rows = flags.traj_samples.unwrap_or(101);
-        if rows < 2 {
-            return Err(CliError::input(format!(
-                "--traj-samples is {rows}, but it must be at least 2"
-            )));
-        }
+        let rows = match (flags.traj_dt, flags.traj_samples.unwrap_or(101)) {
+            (Some(dt), _) if dt.is_finite() && dt > 0.0 => Rows::Every(dt),
+            (Some(dt), _) => {
+                return Err(CliError::input(format!(
+                    "--traj-dt is {dt}, but it must be a positive number of seconds"
+                )));
+            }
+            (None, n) if n < 2 => {
+                return Err(CliError::input(format!(
+                    "--traj-samples is {n}, but it must be at least 2"
+                )));
+            }
+            (None, n) => Rows::Evenly(n),
+        };
         Ok(Some(Self {
             file: flags.trajectory.clone(),
             limits,
@@ -141,9 +174,23 @@ impl TimingRequest {
                 &self.amax(),
             )?;
         }
-        let samples = timed
-            .sample_evenly(self.rows)
-            .map_err(|e| CliError::input(format!("sampling the timed path: {e}")))?;
+        let samples = match self.rows {
+            Rows::Evenly(n) => timed.sample_evenly(n),
+            Rows::Every(dt) => {
+                // (said with the flag: the library's error would name its `dt`)
+                let rows = (timed.duration() / dt).ceil() + 1.0;
+                if rows > crate::commands::traj::emit::MAX_ROWS {
+                    return Err(CliError::input(format!(
+                        "--traj-dt {dt} would write {} rows for the {} s motion, more than {}; give a longer step",
+                        crate::commands::traj::emit::num(rows),
+                        crate::commands::traj::emit::num(timed.duration()),
+                        crate::commands::traj::emit::num(crate::commands::traj::emit::MAX_ROWS)
+                    )));
+                }
+                timed.trajectory().sample_every(dt)
+            }
+        }
+        .map_err(|e| CliError::input(format!("sampling the timed path: {e}")))?;
         if let Some(file) = &self.file {
             use crate::commands::traj::emit;
             let is_json = file.extension().is_some_and(|e| e == "json");
@@ -162,5 +209,88 @@ impl TimingRequest {
             rows: samples.len(),
             timed,
         })
+    }
+}
+
+/// Samples per trajectory plot and HTML animation (independent of the trajectory file's
+/// rows).
+const PLOT_SAMPLES: usize = 1000;
+
+/// The drawings of a timed path: `--plot` (position, velocity and acceleration against
+/// time, at `size`) and `--html` (the robot moving in its scene, drawn in `projection`), as
+/// `prm plan` and `prm query` write them.
+pub struct Drawings<'a> {
+    /// The `--plot` file.
+    pub plot: Option<&'a FsPath>,
+    /// The `--html` file.
+    pub html: Option<&'a FsPath>,
+    /// The plot's `--size` (`WxH`).
+    pub size: Option<&'a str>,
+    /// The plane a 3-D scene is drawn in.
+    pub projection: crate::render::scene::Projection,
+}
+
+impl Drawings<'_> {
+    /// Writes the drawings asked for of `timed` (timed by `request`) in `loaded`'s scene.
+    ///
+    /// # Errors
+    /// A [`CliError`] when a drawing cannot be made or written.
+    pub fn write(
+        &self,
+        timed: &TimedSummary,
+        request: &TimingRequest,
+        loaded: &LoadedScene,
+    ) -> CliResult {
+        if self.plot.is_none() && self.html.is_none() {
+            return Ok(());
+        }
+        let unit = crate::draw::unit_of(&loaded.scene);
+        let plot = crate::draw::traj_plot(
+            &timed
+                .timed
+                .sample_evenly(PLOT_SAMPLES)
+                .map_err(|e| CliError::input(format!("sampling the timed path: {e}")))?,
+            timed.timed.waypoint_times(),
+            Some(request.vmax()),
+            Some(request.amax()),
+            unit,
+        );
+        if let Some(file) = self.plot {
+            crate::draw::write_traj_plot(file, &plot, self.size)?;
+        }
+        if let Some(file) = self.html {
+            crate::draw::write_html(
+                file,
+                &loaded.scene,
+                &timed.timed,
+                Some(plot),
+                PLOT_SAMPLES / 2,
+                self.projection,
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// The `trajectory` object of `prm plan --json` and `prm query --json`: the duration, and
+/// the file and its rows when one was written.
+pub fn summary_json(t: &TimedSummary) -> serde_json::Value {
+    serde_json::json!({
+        "duration_s": t.duration,
+        "file": t.file,
+        "rows": t.file.as_ref().map(|_| t.rows),
+    })
+}
+
+/// The `trajectory` line of `prm plan`'s and `prm query`'s summaries.
+pub fn summary_line(t: &TimedSummary) -> String {
+    match &t.file {
+        Some(f) => format!(
+            "trajectory {:.4} s, written to {} ({})",
+            t.duration,
+            f,
+            crate::output::count(t.rows as u32, "row")
+        ),
+        None => format!("trajectory {:.4} s", t.duration),
     }
 }

@@ -411,6 +411,70 @@ fn trajectory_of_the_planned_path_respects_limits() {
     assert!((last[1] - 9.0).abs() < 1e-9 && (last[4] - 9.0).abs() < 1e-9);
 }
 
+/// `--traj-dt` writes a row every step from 0 and the last at the end of the motion (the
+/// limits held), and is refused without `--trajectory`, with `--traj-samples`, when not
+/// positive and when it would write more than 10^7 rows.
+#[test]
+fn trajectory_rows_every_time_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("traj.csv");
+    let out = prm(&[
+        "plan",
+        "scenes/narrow-passage.toml",
+        "--trajectory",
+        csv.to_str().unwrap(),
+        "--traj-dt",
+        "0.125",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_str(stdout(&out).trim()).unwrap();
+    let duration = v["trajectory"]["duration_s"].as_f64().unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len() as u64, v["trajectory"]["rows"].as_u64().unwrap());
+    assert_eq!(rows.len(), (duration / 0.125).ceil() as usize + 1);
+    for (i, r) in rows[..rows.len() - 1].iter().enumerate() {
+        assert_eq!(r[0], 0.125 * i as f64);
+        assert!(
+            r[2].abs() <= 1.0 + 1e-9 && r[3].abs() <= 2.0 + 1e-9,
+            "{r:?}"
+        );
+    }
+    let last = rows.last().unwrap();
+    assert_eq!(last[0], duration);
+    assert!((last[1] - 9.0).abs() < 1e-9 && (last[4] - 9.0).abs() < 1e-9);
+
+    let t = csv.to_str().unwrap();
+    for (flags, needle) in [
+        (&["--traj-dt", "0.1"][..], "--traj-dt needs --trajectory"),
+        (
+            &["--trajectory", t, "--traj-dt", "0.1", "--traj-samples", "5"][..],
+            "cannot be used with",
+        ),
+        (
+            &["--trajectory", t, "--traj-dt", "0"][..],
+            "--traj-dt is 0, but it must be a positive number of seconds",
+        ),
+        (
+            &["--trajectory", t, "--traj-dt", "-1"][..],
+            "--traj-dt is -1, but it must be a positive number of seconds",
+        ),
+        (
+            &["--trajectory", t, "--traj-dt", "1e-9"][..],
+            "more than 10000000; give a longer step",
+        ),
+    ] {
+        let out = prm(&[&["plan", "scenes/narrow-passage.toml"], flags].concat());
+        assert_eq!(out.status.code(), Some(2), "{flags:?}");
+        assert!(stderr(&out).contains(needle), "{flags:?}: {}", stderr(&out));
+    }
+}
+
 /// Values far outside what a run can use: a sample count that cannot fit in memory is an
 /// error at once (exit 2, naming the flag), a timeout beyond what a `Duration` holds is no
 /// deadline, and a `k` above the node count connects every pair.

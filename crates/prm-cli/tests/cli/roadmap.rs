@@ -2013,3 +2013,116 @@ fn build_json_reports_the_enhancement() {
     let v = json_of(&stdout(&out));
     assert!(v["enhancement"]["nodes_added"].is_u64(), "{v}");
 }
+
+/// `prm query --trajectory` times the answer's path as `prm traj path` times the same path
+/// (the same file, byte for byte), and writes its plot and page; with `--queries` the
+/// timing flags are refused before any work.
+#[test]
+fn query_times_its_answer_like_traj_path() {
+    let dir = tmp();
+    let f = build(
+        &dir,
+        "scenes/narrow-passage.toml",
+        "np.roadmap",
+        &["--samples", "400"],
+    );
+    let (csv, plot, page) = (
+        dir.path().join("q.csv"),
+        dir.path().join("q.svg"),
+        dir.path().join("q.html"),
+    );
+    let out = query(
+        &f,
+        &[
+            "--trajectory",
+            &s(&csv),
+            "--vmax",
+            "0.5",
+            "--amax",
+            "1,2",
+            "--plot",
+            &s(&plot),
+            "--html",
+            &s(&page),
+            "--json",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let v = json_of(&stdout(&out));
+    assert_eq!(v["status"], "found");
+    assert_eq!(v["trajectory"]["rows"], 101);
+    assert_eq!(v["trajectory"]["file"], s(&csv));
+    assert!(v["trajectory"]["duration_s"].as_f64().unwrap() > 0.0);
+    assert!(std::fs::read_to_string(&plot).unwrap().starts_with("<svg"));
+    assert!(std::fs::read_to_string(&page).unwrap().contains("<html"));
+    // the same path timed by `prm traj path`, from the answer's JSON
+    let answer = dir.path().join("answer.json");
+    std::fs::write(&answer, stdout(&out)).unwrap();
+    let again = dir.path().join("again.csv");
+    let t = prm(&[
+        "traj",
+        "path",
+        "--waypoints",
+        &s(&answer),
+        "--vmax",
+        "0.5",
+        "--amax",
+        "1,2",
+        "-o",
+        &s(&again),
+    ]);
+    assert_eq!(t.status.code(), Some(0), "{}", stderr(&t));
+    let ours = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(ours, std::fs::read_to_string(&again).unwrap());
+    // limits held; from the scene's start to its goal
+    let rows: Vec<Vec<f64>> = ours
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    for r in &rows {
+        assert!(
+            r[2].abs() <= 0.5 + 1e-9 && r[5].abs() <= 0.5 + 1e-9,
+            "{r:?}"
+        );
+        assert!(
+            r[3].abs() <= 1.0 + 1e-9 && r[6].abs() <= 2.0 + 1e-9,
+            "{r:?}"
+        );
+    }
+    assert_eq!((rows[0][1], rows[0][4]), (1.0, 1.0));
+    let last = rows.last().unwrap();
+    assert!((last[1] - 9.0).abs() < 1e-9 && (last[4] - 9.0).abs() < 1e-9);
+
+    // the human summary says it too
+    let human = query(&f, &["--trajectory", &s(&csv), "--traj-dt", "0.25"]);
+    assert_eq!(human.status.code(), Some(0), "{}", stderr(&human));
+    let text = stdout(&human);
+    let line = text.lines().find(|l| l.starts_with("trajectory ")).unwrap();
+    assert!(line.contains(&format!("written to {}", s(&csv))), "{text}");
+
+    // a batch: refused at once, naming the flags and the way to time an answer
+    let batch = dir.path().join("q.csv.in");
+    std::fs::write(&batch, "1,1,9,9\n").unwrap();
+    let refused = query(&f, &["--queries", &s(&batch), "--vmax", "2"]);
+    assert_eq!(refused.status.code(), Some(2));
+    let err = stderr(&refused);
+    assert!(
+        err.contains("--queries batch") && err.contains("prm traj path --waypoints"),
+        "{err}"
+    );
+    for (flags, needle) in [
+        (&["--size", "600x400"][..], "--size needs --plot"),
+        (&["--projection", "xy"][..], "--projection needs --html"),
+    ] {
+        let out = query(&f, flags);
+        assert_eq!(out.status.code(), Some(2), "{flags:?}");
+        assert!(stderr(&out).contains(needle), "{flags:?}: {}", stderr(&out));
+    }
+    // and a bad value before any query: no file written
+    let none = dir.path().join("none.csv");
+    let bad = query(&f, &["--trajectory", &s(&none), "--vmax", "0"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("--vmax is 0"), "{}", stderr(&bad));
+    assert!(!none.exists());
+}
