@@ -106,7 +106,8 @@ pub struct TimingFlags {
 
     /// Blend at waypoints, leaving the path by at most TOL (configuration-space distance; 0
     /// passes the waypoints where the path goes straight on without stopping and stops at
-    /// corners); without it the robot stops at every waypoint.
+    /// corners); a blend that would collide is shrunk, at its waypoint only, until the motion
+    /// is free. Without it the robot stops at every waypoint.
     #[arg(long, value_name = "TOL", allow_hyphen_values = true, value_parser = Number)]
     pub blend: Option<f64>,
 

@@ -73,6 +73,12 @@ pub struct PathOptions {
     /// Start time of the trajectory: the [`TimedPath`] is sampled in absolute time, from
     /// `t0` to `t0 + duration()`.
     pub t0: f64,
+    /// With [`PathTiming::Blended`], a tolerance per input waypoint (empty: none), each
+    /// capping the blend at its waypoint below the shared tolerance (the smaller of the two
+    /// holds; 0 keeps the motion on the path there: through a collinear waypoint without
+    /// stopping, stopped at a corner). A caller that finds one blend in collision shrinks
+    /// that blend alone this way. Ignored by [`PathTiming::StopAtWaypoints`].
+    pub waypoint_tolerances: Vec<f64>,
 }
 
 impl PathOptions {
@@ -84,20 +90,25 @@ impl PathOptions {
         }
     }
 
-    /// Checks the tolerance, the start time and the zones.
+    /// Checks the tolerances, the start time and the zones.
     ///
     /// # Errors
     /// [`TrajectoryError::NonFinite`], [`TrajectoryError::Negative`],
     /// [`TrajectoryError::InvalidZone`], and limit errors.
     pub fn validate(&self) -> Result<(), TrajectoryError> {
         finite("t0", self.t0)?;
-        if let PathTiming::Blended { tolerance } = self.timing {
-            finite("tolerance", tolerance)?;
-            if tolerance < 0.0 {
-                return Err(TrajectoryError::Negative {
-                    field: "tolerance",
-                    value: tolerance,
-                });
+        let shared = match self.timing {
+            PathTiming::Blended { tolerance } => Some(("tolerance", tolerance)),
+            PathTiming::StopAtWaypoints => None,
+        };
+        let each = self
+            .waypoint_tolerances
+            .iter()
+            .map(|&t| ("waypoint tolerance", t));
+        for (field, value) in shared.into_iter().chain(each) {
+            finite(field, value)?;
+            if value < 0.0 {
+                return Err(TrajectoryError::Negative { field, value });
             }
         }
         for (index, z) in self.zones.iter().enumerate() {
@@ -307,7 +318,7 @@ pub fn time_path<W: AsRef<[f64]>>(
 /// use prm_trajectory::{Limits, PathOptions, PathTiming, Zone, path_length, time_path_with};
 /// let path = [[0.0], [2.0]];
 /// let zones = Zone::guarded_ends(path_length(&path), 0.2, vec![Limits::new(0.1, 1.0)]);
-/// let opts = PathOptions { timing: PathTiming::StopAtWaypoints, zones, t0: 0.0 };
+/// let opts = PathOptions { timing: PathTiming::StopAtWaypoints, zones, ..Default::default() };
 /// let timed = time_path_with(&path, &[Limits::new(1.0, 1.0)], &opts)?;
 /// assert_eq!(timed.zone_times().len(), 2);
 /// assert!(timed.zone_times()[0] >= 0.2 / 0.1);
@@ -374,12 +385,21 @@ pub fn time_path_with<W: AsRef<[f64]>>(
         PathTiming::StopAtWaypoints => None,
         PathTiming::Blended { tolerance } => Some(tolerance),
     };
+    let each = &options.waypoint_tolerances;
+    if !each.is_empty() && each.len() != waypoints.len() {
+        return Err(TrajectoryError::DimensionMismatch {
+            field: "waypoint tolerances",
+            expected: waypoints.len(),
+            found: each.len(),
+        });
+    }
     Planner {
         dof,
         base,
         zones: &options.zones,
         zone_limits,
         tolerance,
+        waypoint_tolerances: each,
         t0: options.t0,
     }
     .run(waypoints)
@@ -389,6 +409,8 @@ struct Node {
     p: Vec<f64>,
     s: f64,
     original: bool,
+    /// The blend tolerance at this node (the smallest of its waypoints').
+    tol: f64,
 }
 
 struct Segment {
@@ -406,6 +428,8 @@ struct Planner<'a> {
     zones: &'a [Zone],
     zone_limits: Vec<Vec<Limits>>,
     tolerance: Option<f64>,
+    /// Per input waypoint (empty: the shared tolerance everywhere).
+    waypoint_tolerances: &'a [f64],
     t0: f64,
 }
 
@@ -471,16 +495,22 @@ impl Planner<'_> {
         // Skip repeated consecutive waypoints; remember which node each input maps to.
         let mut nodes: Vec<Node> = Vec::new();
         let mut map = Vec::with_capacity(waypoints.len());
-        for w in waypoints {
+        let shared = self.tolerance.unwrap_or(0.0);
+        for (i, w) in waypoints.iter().enumerate() {
             let w = w.as_ref();
-            match nodes.last() {
-                Some(last) if dist(&last.p, w) == 0.0 => {}
+            let tol = self
+                .waypoint_tolerances
+                .get(i)
+                .map_or(shared, |&t| t.min(shared));
+            match nodes.last_mut() {
+                Some(last) if dist(&last.p, w) == 0.0 => last.tol = last.tol.min(tol),
                 _ => {
                     let s = nodes.last().map_or(0.0, |l| l.s + dist(&l.p, w));
                     nodes.push(Node {
                         p: w.to_vec(),
                         s,
                         original: true,
+                        tol,
                     });
                 }
             }
@@ -533,6 +563,7 @@ impl Planner<'_> {
                         p,
                         s: c,
                         original: false,
+                        tol: 0.0,
                     });
                 }
                 while ci < cuts.len() && cuts[ci] <= n.s + eps {
@@ -543,6 +574,7 @@ impl Planner<'_> {
                 p: n.p.clone(),
                 s: n.s,
                 original: true,
+                tol: n.tol,
             });
         }
         let nodes = with_cuts;
@@ -603,7 +635,7 @@ impl Planner<'_> {
             if stop_here {
                 cap = 0.0;
             } else if bk > 0.0 {
-                let tol = self.tolerance.unwrap_or(0.0);
+                let tol = nodes[k].tol;
                 cap = cap.min(8.0 * tol / (du_norm * bk));
                 cap = cap.min(a.len.min(b.len) / bk);
             }
@@ -990,6 +1022,7 @@ mod tests {
             timing: PathTiming::StopAtWaypoints,
             zones,
             t0: 0.0,
+            waypoint_tolerances: Vec::new(),
         };
         let tp = time_path_with(&path, &[Limits::new(2.0, 1.0)], &opts).unwrap();
         assert!(tp.zone_times()[0] > 0.0 && tp.zone_times()[1] > 0.0 && tp.free_time() > 0.0);
@@ -1004,5 +1037,86 @@ mod tests {
             }
             t += 1e-3;
         }
+    }
+
+    /// A tolerance per waypoint caps its blend alone: equal to the shared one it changes
+    /// nothing; 0 at a corner stops there, on the waypoint; above the shared one the shared one
+    /// holds; a list of the wrong length or a bad value is refused.
+    #[test]
+    fn waypoint_tolerances_cap_their_blends() {
+        let path = vec![
+            vec![0.0, 0.0],
+            vec![1.0, 0.0],
+            vec![1.0, 1.0],
+            vec![2.0, 1.0],
+            vec![2.0, 2.0],
+        ];
+        let limits = [Limits::new(1.0, 2.0)];
+        let shared = PathTiming::Blended { tolerance: 0.1 };
+        let plain = time_path(&path, &limits, shared).unwrap();
+        let with = |each: Vec<f64>| {
+            time_path_with(
+                &path,
+                &limits,
+                &PathOptions {
+                    waypoint_tolerances: each,
+                    ..PathOptions::with_timing(shared)
+                },
+            )
+        };
+        assert_eq!(with(vec![0.1; 5]).unwrap(), plain);
+        assert_eq!(with(vec![5.0; 5]).unwrap(), plain);
+        // the corner at waypoint 2 with no blend: stopped on it, the others still blended
+        let one = with(vec![0.1, 0.1, 0.0, 0.1, 0.1]).unwrap();
+        let at = one.waypoint_times()[2];
+        let state = one.sample(at);
+        for (j, q) in path[2].iter().enumerate() {
+            assert!((state.position[j] - q).abs() < 1e-12, "{state:?}");
+            assert!(state.velocity[j].abs() < 1e-12, "{state:?}");
+        }
+        let other = plain.sample(plain.waypoint_times()[1]);
+        assert!(other.velocity.iter().any(|v| v.abs() > 1e-3));
+        let kept = one.sample(one.waypoint_times()[3]);
+        assert!(kept.velocity.iter().any(|v| v.abs() > 1e-3), "{kept:?}");
+        assert!(one.duration() > plain.duration());
+        assert!(one.max_deviation() <= 0.1 * (1.0 + 1e-9));
+        // a smaller cap gives a blend that stays nearer the corner
+        let half = with(vec![0.1, 0.05, 0.1, 0.1, 0.1]).unwrap();
+        let corner = |t: &TimedPath| {
+            let q = t.sample(t.waypoint_times()[1]).position;
+            ((q[0] - 1.0).powi(2) + q[1].powi(2)).sqrt()
+        };
+        assert!(corner(&half) < corner(&plain) && corner(&half) <= 0.05 * (1.0 + 1e-9));
+        assert!(matches!(
+            with(vec![0.1; 4]),
+            Err(TrajectoryError::DimensionMismatch {
+                field: "waypoint tolerances",
+                expected: 5,
+                found: 4
+            })
+        ));
+        assert!(matches!(
+            with(vec![0.1, -1.0, 0.1, 0.1, 0.1]),
+            Err(TrajectoryError::Negative {
+                field: "waypoint tolerance",
+                ..
+            })
+        ));
+        assert!(matches!(
+            with(vec![0.1, f64::NAN, 0.1, 0.1, 0.1]),
+            Err(TrajectoryError::NonFinite {
+                field: "waypoint tolerance",
+                ..
+            })
+        ));
+        // stopping at waypoints ignores them
+        let stop = PathOptions {
+            waypoint_tolerances: vec![0.3; 5],
+            ..PathOptions::with_timing(PathTiming::StopAtWaypoints)
+        };
+        assert_eq!(
+            time_path_with(&path, &limits, &stop).unwrap(),
+            time_path(&path, &limits, PathTiming::StopAtWaypoints).unwrap()
+        );
     }
 }

@@ -4,7 +4,7 @@
 use std::path::{Path as FsPath, PathBuf};
 
 use prm_core::Path;
-use prm_trajectory::{Limits, PathTiming, time_path};
+use prm_trajectory::{Limits, PathOptions, PathTiming, time_path_with};
 
 use crate::args::{TimingFlags, parse_numbers};
 use crate::error::{CliError, CliResult};
@@ -45,6 +45,8 @@ pub struct TimedSummary {
     pub rows: usize,
     /// The timed path.
     pub timed: prm_trajectory::TimedPath,
+    /// The blends shrunk to keep the motion collision-free, if any.
+    pub shrunk: Option<Shrunk>,
 }
 
 /// Parses a per-joint limit flag: one value for all joints or one per joint, each > 0.
@@ -159,21 +161,13 @@ impl TimingRequest {
     }
 
     /// Times `path` and writes the trajectory file (when one was asked for). With blends,
-    /// which leave the path's straight segments, the timed motion is first checked in `scene`
-    /// (see [`check_timed`](crate::commands::traj::scene_path::check_timed)): a motion
-    /// that collides is an error, and no file is written.
+    /// which leave the path's straight segments, the timed motion is checked in `scene` (as
+    /// [`check_timed`](crate::commands::traj::scene_path::check_timed) checks it), and
+    /// the blend nearest each collision is shrunk until the motion is free (see
+    /// [`time_free`](Self::time_free)).
     pub fn time_and_write(&self, path: &Path, scene: &LoadedScene) -> CliResult<TimedSummary> {
         let waypoints: Vec<&[f64]> = path.waypoints().collect();
-        let timed = time_path(&waypoints, &self.limits, self.timing)
-            .map_err(|e| CliError::input(format!("timing the path: {e}")))?;
-        if let PathTiming::Blended { .. } = self.timing {
-            crate::commands::traj::scene_path::check_timed(
-                scene,
-                &timed,
-                &self.vmax(),
-                &self.amax(),
-            )?;
-        }
+        let (timed, shrunk) = self.time_free(&waypoints, scene)?;
         let samples = match self.rows {
             Rows::Evenly(n) => timed.sample_evenly(n),
             Rows::Every(dt) => {
@@ -208,8 +202,88 @@ impl TimingRequest {
             file: self.file.as_ref().map(|f| f.display().to_string()),
             rows: samples.len(),
             timed,
+            shrunk,
         })
     }
+
+    /// Times `waypoints`. With blends, a motion that collides gets the blend nearest the
+    /// collision (in time) halved, and is timed and checked again, until it is free: a
+    /// blend is shrunk only where it needs to be, and the motion still leaves the path by at
+    /// most the tolerance asked for. A blend below 1/1024 of the tolerance is dropped (the
+    /// motion then stays on the path at that waypoint, whose segments were checked); after
+    /// [`MAX_SHRINKS`] rounds every blend is. The blends shrunk are reported beside the
+    /// motion.
+    ///
+    /// # Errors
+    /// The timing's errors, and the collision when no blend is left to shrink (a motion on
+    /// the path that collides: a path whose segments were not checked in this scene).
+    fn time_free(
+        &self,
+        waypoints: &[&[f64]],
+        scene: &LoadedScene,
+    ) -> CliResult<(prm_trajectory::TimedPath, Option<Shrunk>)> {
+        let time = |each: &[f64]| {
+            let options = PathOptions {
+                waypoint_tolerances: each.to_vec(),
+                ..PathOptions::with_timing(self.timing)
+            };
+            time_path_with(waypoints, &self.limits, &options)
+                .map_err(|e| CliError::input(format!("timing the path: {e}")))
+        };
+        let PathTiming::Blended { tolerance } = self.timing else {
+            return Ok((time(&[])?, None));
+        };
+        let (vmax, amax) = (self.vmax(), self.amax());
+        let mut each = vec![tolerance; waypoints.len()];
+        let mut rounds = 0;
+        loop {
+            let timed = time(&each)?;
+            let Some(hit) = crate::commands::traj::scene_path::first_timed_collision(
+                scene, &timed, &vmax, &amax,
+            ) else {
+                let corners = waypoints.len().saturating_sub(2);
+                let small: Vec<f64> = each.iter().copied().filter(|&t| t < tolerance).collect();
+                let shrunk = (!small.is_empty()).then(|| Shrunk {
+                    blends: small.len(),
+                    corners,
+                    smallest: small.iter().copied().fold(f64::INFINITY, f64::min),
+                });
+                return Ok((timed, shrunk));
+            };
+            rounds += 1;
+            if rounds > MAX_SHRINKS && each.iter().any(|&t| t > 0.0) {
+                each.fill(0.0);
+                continue;
+            }
+            // the blend whose middle is nearest the collision (blends do not overlap, and
+            // between them the motion is on the path), of those that can still shrink
+            let times = timed.waypoint_times();
+            let inner = 1..waypoints.len().saturating_sub(1);
+            let Some(k) = inner.filter(|&i| each[i] > 0.0).min_by(|&a, &b| {
+                (times[a] - hit.t)
+                    .abs()
+                    .total_cmp(&(times[b] - hit.t).abs())
+            }) else {
+                return Err(hit.error());
+            };
+            let half = each[k] / 2.0;
+            each[k] = if half < tolerance / 1024.0 { 0.0 } else { half };
+        }
+    }
+}
+
+/// Rounds of [`TimingRequest::time_free`] before every blend is dropped.
+const MAX_SHRINKS: usize = 256;
+
+/// Blends [`TimingRequest::time_free`] shrank so that the timed motion is collision-free.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shrunk {
+    /// Waypoints whose blend is smaller than the tolerance asked for (0 for none).
+    pub blends: usize,
+    /// Waypoints that can have a blend (all but the ends).
+    pub corners: usize,
+    /// The smallest blend tolerance left (0 when one was dropped).
+    pub smallest: f64,
 }
 
 /// Samples per trajectory plot and HTML animation (independent of the trajectory file's
@@ -279,18 +353,28 @@ pub fn summary_json(t: &TimedSummary) -> serde_json::Value {
         "duration_s": t.duration,
         "file": t.file,
         "rows": t.file.as_ref().map(|_| t.rows),
+        "blends_shrunk": t.shrunk.map_or(0, |s| s.blends),
+        "smallest_blend": t.shrunk.map(|s| s.smallest),
     })
 }
 
 /// The `trajectory` line of `prm plan`'s and `prm query`'s summaries.
 pub fn summary_line(t: &TimedSummary) -> String {
+    let shrunk = t.shrunk.map_or_else(String::new, |s| {
+        format!(
+            "; blends shrunk at {} of {} waypoints to keep the motion collision-free (the smallest {})",
+            s.blends,
+            s.corners,
+            crate::commands::traj::emit::num(s.smallest)
+        )
+    });
     match &t.file {
         Some(f) => format!(
-            "trajectory {:.4} s, written to {} ({})",
+            "trajectory {:.4} s, written to {} ({}){shrunk}",
             t.duration,
             f,
             crate::output::count(t.rows as u32, "row")
         ),
-        None => format!("trajectory {:.4} s", t.duration),
+        None => format!("trajectory {:.4} s{shrunk}", t.duration),
     }
 }

@@ -616,17 +616,55 @@ fn an_infinite_timeout_is_no_limit() {
     }
 }
 
-#[test]
-fn plan_json_prints_its_object_when_timing_fails() {
-    // blends that cut into an obstacle: the path is found, the timing refused (exit 1), and
-    // --json still prints one object saying why
-    let dir = tempfile::tempdir().unwrap();
+/// The wall scene of the blend tests: a box between start and goal, which blends of 0.5
+/// around its corners cut into.
+fn wall_scene(dir: &tempfile::TempDir) -> std::path::PathBuf {
     let scene = dir.path().join("wall.toml");
     std::fs::write(
         &scene,
         "[robot]\nkind = \"point\"\nbounds = [[0.0, 10.0], [0.0, 10.0]]\n\n[[obstacles]]\nshape = \"box\"\nname = \"wall\"\nmin = [4.0, 0.0]\nmax = [6.0, 8.0]\n\n[query]\nstart = [1.0, 1.0]\ngoal = [9.0, 1.0]\n",
     )
     .unwrap();
+    scene
+}
+
+#[test]
+fn plan_json_prints_its_object_when_timing_fails() {
+    // a time step that would write too many rows: the path is found, the timing refused
+    // (exit 2), and --json still prints one object saying why
+    let dir = tempfile::tempdir().unwrap();
+    let scene = wall_scene(&dir);
+    let out = dir.path().join("t.csv");
+    let o = prm(&[
+        "plan",
+        scene.to_str().unwrap(),
+        "--samples",
+        "500",
+        "--trajectory",
+        out.to_str().unwrap(),
+        "--traj-dt",
+        "1e-9",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["status"], "found");
+    let why = v["trajectory"]["error"].as_str().unwrap();
+    assert!(why.contains("--traj-dt"), "{why}");
+    // (which stderr does not say again)
+    assert_eq!(stderr(&o), "");
+    assert!(!out.exists());
+}
+
+/// Blends that would cut into an obstacle are shrunk where they do, and only there: the
+/// motion written is collision-free (checked again by `prm traj path --check` on its
+/// positions every millisecond, whose segments are checked at the scene's resolution), keeps
+/// the limits, and leaves the path by at most the tolerance asked for; the summary and the
+/// JSON say how many blends were shrunk.
+#[test]
+fn blends_that_collide_are_shrunk_where_they_do() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = wall_scene(&dir);
     let out = dir.path().join("t.csv");
     let o = prm(&[
         "plan",
@@ -639,16 +677,101 @@ fn plan_json_prints_its_object_when_timing_fails() {
         "0.5",
         "--vmax",
         "10",
+        "--traj-dt",
+        "0.001",
         "--json",
     ]);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
-    assert_eq!(v["status"], "found");
-    let why = v["trajectory"]["error"].as_str().unwrap();
-    assert!(why.contains("'wall'") && why.contains("--blend"), "{why}");
-    // (which stderr does not say again)
-    assert_eq!(stderr(&o), "");
-    assert!(!out.exists());
+    let t = &v["trajectory"];
+    let shrunk = t["blends_shrunk"].as_u64().unwrap();
+    let corners = v["path"].as_array().unwrap().len() as u64 - 2;
+    assert!(shrunk >= 1 && shrunk <= corners, "{t}");
+    let smallest = t["smallest_blend"].as_f64().unwrap();
+    assert!(smallest < 0.5, "{t}");
+    // the positions, checked again as a dense path
+    let text = std::fs::read_to_string(&out).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    let positions: String = rows
+        .iter()
+        .map(|r| format!("{},{}\n", r[1], r[4]))
+        .collect();
+    let dense = dir.path().join("dense.csv");
+    std::fs::write(&dense, positions).unwrap();
+    let check = prm(&[
+        "traj",
+        "path",
+        "--waypoints",
+        dense.to_str().unwrap(),
+        "--scene",
+        scene.to_str().unwrap(),
+        "--check",
+        "--vmax",
+        "10",
+        "--amax",
+        "2",
+        "-o",
+        dir.path().join("again.csv").to_str().unwrap(),
+    ]);
+    assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
+    for r in &rows {
+        assert!(
+            r[2].abs() <= 10.0 + 1e-9 && r[5].abs() <= 10.0 + 1e-9,
+            "{r:?}"
+        );
+        assert!(
+            r[3].abs() <= 2.0 + 1e-9 && r[6].abs() <= 2.0 + 1e-9,
+            "{r:?}"
+        );
+    }
+    // within 0.5 of the path (distance to the nearest of its segments)
+    let path: Vec<[f64; 2]> = v["path"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()])
+        .collect();
+    let off = |q: [f64; 2]| {
+        path.windows(2)
+            .map(|w| {
+                let (a, b) = (w[0], w[1]);
+                let d = [b[0] - a[0], b[1] - a[1]];
+                let len2 = d[0] * d[0] + d[1] * d[1];
+                let f = if len2 == 0.0 {
+                    0.0
+                } else {
+                    (((q[0] - a[0]) * d[0] + (q[1] - a[1]) * d[1]) / len2).clamp(0.0, 1.0)
+                };
+                ((q[0] - a[0] - f * d[0]).powi(2) + (q[1] - a[1] - f * d[1]).powi(2)).sqrt()
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    assert!(rows.iter().all(|r| off([r[1], r[4]]) <= 0.5 + 1e-9));
+    // the same run without --json says it in the summary
+    let human = prm(&[
+        "plan",
+        scene.to_str().unwrap(),
+        "--samples",
+        "500",
+        "--trajectory",
+        out.to_str().unwrap(),
+        "--blend",
+        "0.5",
+        "--vmax",
+        "10",
+    ]);
+    assert_eq!(human.status.code(), Some(0), "{}", stderr(&human));
+    assert!(
+        stdout(&human).contains(&format!(
+            "blends shrunk at {shrunk} of {corners} waypoints to keep the motion collision-free"
+        )),
+        "{}",
+        stdout(&human)
+    );
 }
 
 #[test]

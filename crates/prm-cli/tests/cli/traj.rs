@@ -1398,11 +1398,11 @@ fn plot_writes_svg_and_png_of_the_profiles() {
     assert!(crate::common::stderr(&out).contains("bmp"));
 }
 
-/// Parabolic blends cut the path's corners: a blended motion that leaves the free space is
-/// refused (exit 1, naming the obstacle and the flag), by `plan --trajectory` and by
-/// `traj path --check`, and no trajectory file is written.
+/// Parabolic blends cut the path's corners: `traj path --check` refuses a blended motion
+/// that leaves the free space (exit 1, naming the obstacle and the flag) and writes no
+/// trajectory file (`plan --trajectory` shrinks such blends instead: see the plan tests).
 #[test]
-fn blends_that_collide_are_refused() {
+fn traj_path_check_refuses_blends_that_collide() {
     let dir = tempfile::tempdir().unwrap();
     let scene = dir.path().join("wall.toml");
     std::fs::write(
@@ -1413,22 +1413,6 @@ fn blends_that_collide_are_refused() {
     let out_csv = dir.path().join("t.csv");
     let s = scene.to_str().unwrap();
     let o = out_csv.to_str().unwrap();
-    let plan = prm(&[
-        "plan",
-        s,
-        "--samples",
-        "500",
-        "--trajectory",
-        o,
-        "--blend",
-        "0.5",
-        "--vmax",
-        "10",
-    ]);
-    let err = stderr(&plan);
-    assert_eq!(plan.status.code(), Some(1), "{err}");
-    assert!(err.contains("'wall'") && err.contains("--blend"), "{err}");
-    assert!(!out_csv.exists());
     let wp = dir.path().join("wp.csv");
     std::fs::write(&wp, "x,y\n1,1\n3.99,8.01\n6.01,8.01\n9,1\n").unwrap();
     let args = [

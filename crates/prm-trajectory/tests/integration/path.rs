@@ -80,7 +80,7 @@ proptest! {
         prop_assume!(length > 1e-3);
         let guard: Vec<Limits> = limits.iter().map(|l| Limits::new(l.vmax * slow, l.amax * slow)).collect();
         let zones = Zone::guarded_ends(length, frac * length, guard.clone());
-        let opts = PathOptions { timing: PathTiming::StopAtWaypoints, zones, t0: 0.0 };
+        let opts = PathOptions { timing: PathTiming::StopAtWaypoints, zones, ..Default::default() };
         let tp = time_path_with(&path, &limits, &opts).unwrap();
         assert_limits_1khz(tp.trajectory(), &limits);
         let total = tp.zone_times().iter().sum::<f64>() + tp.free_time();
@@ -127,7 +127,7 @@ fn blended_guard_zones_and_hundred_waypoints() {
     let opts = PathOptions {
         timing: PathTiming::Blended { tolerance: 0.02 },
         zones,
-        t0: 0.0,
+        ..Default::default()
     };
     let tp = time_path_with(&path, &limits, &opts).unwrap();
     assert_limits_1khz(tp.trajectory(), &limits);

@@ -1209,7 +1209,7 @@ fn path(a: PathArgs) -> CliResult {
     let opts = PathOptions {
         timing,
         zones,
-        t0: 0.0,
+        ..PathOptions::default()
     };
     let timed = time_path_with(&waypoints, &lim, &opts).map_err(lib_error)?;
     if a.check

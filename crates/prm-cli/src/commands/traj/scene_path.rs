@@ -444,6 +444,34 @@ pub fn clearance_zones(
 /// step is still checked as a straight motion at the scene's resolution).
 const MAX_TIMED_SAMPLES: usize = 2_000_000;
 
+/// Where a timed motion first collides (see [`first_timed_collision`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimedCollision {
+    /// The time of the first sampled position found in collision, or the end of the first
+    /// step whose straight motion collides.
+    pub t: f64,
+    /// The configuration at that time.
+    pub q: Vec<f64>,
+    /// The obstacle (or link pair) hit there, when the configuration itself collides.
+    pub with: Option<String>,
+}
+
+impl TimedCollision {
+    /// The error of a motion that collides (no answer, exit 1), naming the time, the
+    /// configuration and the obstacle.
+    pub fn error(&self) -> CliError {
+        CliError::no_answer(format!(
+            "the timed motion collides{} at t = {:.4} s, configuration {}: its parabolic blends leave the path's straight segments there; use a smaller --blend",
+            self.with
+                .as_ref()
+                .map(|c| format!(" with {c}"))
+                .unwrap_or_default(),
+            self.t,
+            config_text(&self.q)
+        ))
+    }
+}
+
 /// Checks a timed motion itself, which its parabolic blends make leave the straight
 /// segments of its path (they cut the corners): positions sampled in time so that consecutive
 /// ones are at most the scene's resolution apart, and each step checked as a straight
@@ -452,13 +480,26 @@ const MAX_TIMED_SAMPLES: usize = 2_000_000;
 /// larger of `0.8 r / (|v(t)| + sqrt(2 |a| r))` (the motion covers at most
 /// `|v| dt + |a| dt^2 / 2 <= 0.96 r`) and `0.96 r / |vmax|`, both bounds on the same
 /// motion. Fails (no answer, exit 1) naming the time, the configuration and the obstacle of
-/// the first collision.
+/// the first collision ([`TimedCollision::error`]).
 pub fn check_timed(
     loaded: &LoadedScene,
     timed: &prm_trajectory::TimedPath,
     vmax: &[f64],
     amax: &[f64],
 ) -> CliResult {
+    match first_timed_collision(loaded, timed, vmax, amax) {
+        None => Ok(()),
+        Some(hit) => Err(hit.error()),
+    }
+}
+
+/// The first collision [`check_timed`] finds on `timed`, or `None` when the motion is free.
+pub fn first_timed_collision(
+    loaded: &LoadedScene,
+    timed: &prm_trajectory::TimedPath,
+    vmax: &[f64],
+    amax: &[f64],
+) -> Option<TimedCollision> {
     let checker: &SceneChecker = loaded.checkers.checker();
     let r = loaded.checkers.space().resolution();
     // (scaled by the largest entry, so that tiny or huge limits neither underflow nor overflow)
@@ -474,16 +515,13 @@ pub fn check_timed(
     let duration = timed.duration();
     // (at least this step, so that MAX_TIMED_SAMPLES bounds the work)
     let min_step = duration / MAX_TIMED_SAMPLES as f64;
-    let collides = |t: f64, q: &[f64], with: Option<String>| {
-        CliError::no_answer(format!(
-            "the timed motion collides{} at t = {t:.4} s, configuration {}: its parabolic blends leave the path's straight segments there; use a smaller --blend",
-            with.map(|c| format!(" with {c}")).unwrap_or_default(),
-            config_text(q)
-        ))
-    };
     let first = timed.sample(0.0);
     if let Some(c) = checker.first_collision(&first.position) {
-        return Err(collides(0.0, &first.position, Some(c.to_string())));
+        return Some(TimedCollision {
+            t: 0.0,
+            q: first.position,
+            with: Some(c.to_string()),
+        });
     }
     let (mut t, mut prev, mut speed) = (0.0, first.position, norm(&first.velocity));
     while t < duration {
@@ -503,12 +541,16 @@ pub fn check_timed(
             let with = checker
                 .first_collision(&now.position)
                 .map(|c| c.to_string());
-            return Err(collides(t, &now.position, with));
+            return Some(TimedCollision {
+                t,
+                q: now.position,
+                with,
+            });
         }
         speed = norm(&now.velocity);
         prev = now.position;
     }
-    Ok(())
+    None
 }
 
 #[cfg(test)]
