@@ -70,8 +70,8 @@ pub use error::{
 pub use metric::{Distance, Metric, Workspace};
 pub use neighbors::{KdNeighbors, KeyMetric, LinearNeighbors, NearestNeighbors, Neighbor};
 pub use options::{
-    ConnectStrategy, Connection, DirectLine, EnhanceOptions, PlanOptions, QueryOptions,
-    RoadmapOptions, SamplerKind, SmoothOptions,
+    ConnectStrategy, Connection, DirectLine, EnhanceOptions, MAX_SAMPLES, PlanOptions,
+    QueryOptions, RoadmapOptions, SamplerKind, SmoothOptions,
 };
 pub use path::Path;
 pub use plan::{PlanOutcome, PlanReport, PlanTimings, QUERY_SHARE, plan};

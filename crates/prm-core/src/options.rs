@@ -45,6 +45,11 @@ pub enum Connection {
     KStar,
 }
 
+/// The most collision-free samples a roadmap is built or grown with
+/// ([`RoadmapOptions::samples`]), 2^31 - 1: node ids are 32-bit, with one bit kept by the
+/// union-find of the components ([`RoadmapOptions::validate`] refuses more).
+pub const MAX_SAMPLES: usize = u32::MAX as usize / 2;
+
 /// The default number of neighbours, 10.
 pub const DEFAULT_K: NonZeroUsize = NonZeroUsize::new(10).expect("10 is not zero");
 
@@ -176,7 +181,7 @@ fn fraction(field: &'static str, v: f64) -> Result<(), OptionsError> {
 )]
 #[non_exhaustive]
 pub struct RoadmapOptions {
-    /// Collision-free nodes wanted by `build` (default 1000).
+    /// Collision-free nodes wanted by `build` (default 1000; at most [`MAX_SAMPLES`]).
     pub samples: usize,
     /// Neighbour selection (default `KNearest(10)`).
     pub connection: Connection,
@@ -258,7 +263,7 @@ impl RoadmapOptions {
     /// # Errors
     /// [`OptionsError::InvalidOption`] naming the first bad field.
     pub fn validate(&self) -> Result<(), OptionsError> {
-        if self.samples > u32::MAX as usize / 2 {
+        if self.samples > MAX_SAMPLES {
             return Err(OptionsError::invalid(
                 "samples",
                 self.samples,
@@ -942,6 +947,17 @@ mod tests {
         assert_eq!(
             e.to_string(),
             "option `radius` is -1, but it must be a positive finite number"
+        );
+    }
+
+    #[test]
+    fn samples_up_to_the_maximum() {
+        let at = RoadmapOptions::default().with_samples(MAX_SAMPLES);
+        assert!(at.validate().is_ok());
+        let e = at.with_samples(MAX_SAMPLES + 1).validate().unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "option `samples` is 2147483648, but it must be below 2^31"
         );
     }
 

@@ -19,7 +19,7 @@
 //! start = [1.0, 1.0]
 //! goal = [9.0, 9.0]
 //! [planner]                            # every key optional; command-line flags override
-//! samples = 1000
+//! samples = 1000       # at most prm_core::MAX_SAMPLES (2^31 - 1)
 //! k = 10
 //! seed = 0
 //! resolution = 0.01    # default: arms 0.01, points the bounds' diagonal / 1000
@@ -111,6 +111,39 @@ pub(crate) struct RawQuery {
     pub start: Option<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub goal: Option<Vec<f64>>,
+}
+
+/// The whole numbers `[planner].samples` takes, in words: from 1 to prm-core's
+/// [`MAX_SAMPLES`](prm_core::MAX_SAMPLES).
+struct SampleCount;
+
+impl std::fmt::Display for SampleCount {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "a whole number from 1 to {}", prm_core::MAX_SAMPLES)
+    }
+}
+
+impl serde::de::Expected for SampleCount {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Display::fmt(self, f)
+    }
+}
+
+/// Reads `[planner].samples`, refusing a count above what the roadmap options accept
+/// ([`MAX_SAMPLES`](prm_core::MAX_SAMPLES)) as an invalid value, so that the error points at
+/// it in the file as a type error does (0 is left to the check after parsing).
+pub(crate) fn roadmap_samples<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> Result<Option<usize>, D::Error> {
+    let samples = Option::<u64>::deserialize(d)?;
+    match samples.map(|n| (n, usize::try_from(n))) {
+        None => Ok(None),
+        Some((_, Ok(n))) if n <= prm_core::MAX_SAMPLES => Ok(Some(n)),
+        Some((n, _)) => Err(serde::de::Error::invalid_value(
+            serde::de::Unexpected::Unsigned(n),
+            &SampleCount,
+        )),
+    }
 }
 
 /// 1-based line and column (in characters) of byte offset `at` in `text`.
@@ -611,9 +644,13 @@ fn key_line(text: &str, from: usize, key: &str) -> Option<(usize, usize)> {
 
 /// A type error of a count that must be at least 1 (`planner.samples`, `planner.k`,
 /// `planner.max_samples`) asks for what the check after it accepts, not for any whole number
-/// of 0 or more.
+/// of 0 or more (the sample count, from 1 to its largest).
 fn counts(message: &str) -> String {
-    let at_least_one = ["planner.samples:", "planner.k:", "planner.max_samples:"];
+    if message.starts_with("planner.samples:") {
+        // (the sample count has an upper limit too, which a too large value is told)
+        return message.replace("a whole number of 0 or more", &SampleCount.to_string());
+    }
+    let at_least_one = ["planner.k:", "planner.max_samples:"];
     if at_least_one.iter().any(|k| message.starts_with(k)) {
         message.replace("a whole number of 0 or more", "a whole number of 1 or more")
     } else {
@@ -854,6 +891,50 @@ mod tests {
             parse_json(json, "s.json").is_ok(),
             "a byte-order mark is skipped"
         );
+    }
+
+    #[test]
+    fn a_sample_count_above_the_roadmap_limit_is_refused_at_its_line() {
+        let robot = "[robot]\nkind = \"point\"\nbounds = [[0.0, 10.0], [0.0, 10.0]]\n";
+        let max = prm_core::MAX_SAMPLES;
+        let at_max = format!("{robot}[planner]\nk = 3\nsamples = {max}\n");
+        assert_eq!(
+            parse_toml(&at_max, "s.toml").unwrap().planner.samples,
+            Some(max)
+        );
+        let words = format!("expected a whole number from 1 to {max}");
+        let above = format!("{robot}[planner]\nk = 3\nsamples = {}\n", max + 1);
+        let e = parse_toml(&above, "s.toml").unwrap_err().to_string();
+        assert_eq!(
+            e,
+            format!(
+                "s.toml:6:11: planner.samples: invalid value: integer `{}`, {words}",
+                max + 1
+            )
+        );
+        // the largest TOML integer, an inline table, and JSON
+        let huge = format!("{robot}[planner]\nsamples = 9223372036854775807\n");
+        let e = parse_toml(&huge, "s.toml").unwrap_err().to_string();
+        assert!(
+            e.starts_with("s.toml:5:11: planner.samples: invalid value"),
+            "{e}"
+        );
+        let inline = format!("planner = {{ samples = 3000000000 }}\n{robot}");
+        let e = parse_toml(&inline, "s.toml").unwrap_err().to_string();
+        // (in an inline table the key is named without its table, as for other keys)
+        assert!(e.starts_with("s.toml:1:23: samples: invalid value"), "{e}");
+        assert!(e.ends_with(&words), "{e}");
+        let json = "{\"robot\": {\"kind\": \"point\", \"bounds\": [[0, 1], [0, 1]]},\n \"planner\": {\"samples\": 18446744073709551615}}";
+        let e = parse_json(json, "s.json").unwrap_err().to_string();
+        assert!(e.starts_with("s.json:2:"), "{e}");
+        assert!(
+            e.contains(": planner.samples: invalid value: integer `18446744073709551615`"),
+            "{e}"
+        );
+        // a negative count is told the same range
+        let negative = format!("{robot}[planner]\nsamples = -1\n");
+        let e = parse_toml(&negative, "s.toml").unwrap_err().to_string();
+        assert!(e.ends_with(&words), "{e}");
     }
 
     #[test]

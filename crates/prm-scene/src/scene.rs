@@ -41,13 +41,18 @@ pub enum ConnectKind {
 }
 
 /// The `[planner]` section: every setting optional, so the CLI can merge command-line flags
-/// over these over its defaults. Validated on load (counts >= 1, positive durations and
-/// resolution).
+/// over these over its defaults. Validated on load (counts >= 1, samples at most
+/// [`prm_core::MAX_SAMPLES`], positive durations and resolution).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlannerSection {
-    /// Number of roadmap samples.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Number of roadmap samples (at most [`prm_core::MAX_SAMPLES`], which the roadmap
+    /// options accept: a larger count is refused on load, at its line in the file).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "format::roadmap_samples"
+    )]
     pub samples: Option<usize>,
     /// Neighbours tried per node.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -97,6 +102,21 @@ impl PlannerSection {
         };
         if self.samples == Some(0) {
             return Err(zero("samples"));
+        }
+        // (a file's count is refused by its parser, at its line; this is for a section made
+        // in code, given to `Scene::new`): prm-core's own check, in its words
+        if let Some(samples) = self.samples
+            && let Err(prm_core::OptionsError::InvalidOption { reason, .. }) =
+                prm_core::RoadmapOptions::default()
+                    .with_samples(samples)
+                    .validate()
+        {
+            return Err(LoadSceneError::OutOfRange {
+                origin: origin.to_string(),
+                field: "planner.samples".to_string(),
+                value: samples as f64,
+                allowed: reason.to_string(),
+            });
         }
         if self.k == Some(0) {
             return Err(zero("k"));

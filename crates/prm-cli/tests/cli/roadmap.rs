@@ -1120,16 +1120,37 @@ fn review_eleven_planning_inputs() {
     .unwrap();
     let o = prm(&["plan", &s(&scene), "--start", "1,1", "--goal", "9,9"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    // a scene's sample count is named as the scene file's key, not as a flag
+    // a scene's sample count is named as the scene file's key, not as a flag (the most a
+    // roadmap takes, 2^31 - 1, fits no machine's memory)
+    std::fs::write(
+        &scene,
+        "[robot]\nkind = \"point\"\nbounds = [[0, 10], [0, 10]]\n[planner]\nsamples = 2147483647\n",
+    )
+    .unwrap();
+    if std::fs::read_to_string("/proc/meminfo").is_ok() {
+        fails(
+            &["plan", &s(&scene), "--start", "1,1", "--goal", "9,9"],
+            &format!("{}: planner.samples 2147483647 with", s(&scene)),
+        );
+    }
+    // and one above that is refused when the scene is loaded, by any command, at its line
     std::fs::write(
         &scene,
         "[robot]\nkind = \"point\"\nbounds = [[0, 10], [0, 10]]\n[planner]\nsamples = 1000000000000\n",
     )
     .unwrap();
-    fails(
-        &["plan", &s(&scene), "--start", "1,1", "--goal", "9,9"],
-        &format!("{}: planner.samples 1000000000000 with", s(&scene)),
+    let too_many = format!(
+        "{}:5:11: planner.samples: invalid value: integer `1000000000000`, expected a whole number from 1 to 2147483647",
+        s(&scene)
     );
+    let picture = dir.path().join("scene.svg");
+    for args in [
+        vec!["plan", &s(&scene), "--start", "1,1", "--goal", "9,9"],
+        vec!["render", &s(&scene), "-o", &s(&picture)],
+    ] {
+        fails(&args, &too_many);
+    }
+    assert!(!picture.exists());
     // --extend keeps the resolution and edge check its edges were made with
     let f = build(&dir, "scenes/arm2.toml", "a.roadmap", &["--samples", "200"]);
     for (flag, value, needle) in [

@@ -595,6 +595,47 @@ fn planner_settings() {
     assert!(matches!(e, LoadSceneError::Syntax { .. }), "{e:?}");
 }
 
+/// A sample count above what prm-core's roadmap options take is refused on load (at its
+/// line in a file), not only when a command builds with it; the largest is accepted.
+#[test]
+fn planner_samples_within_the_roadmap_limit() {
+    let max = prm_core::MAX_SAMPLES;
+    let at_max = BASE.replacen("samples = 100", &format!("samples = {max}"), 1);
+    assert_eq!(load(&at_max).unwrap().planner().samples, Some(max));
+    let e = err_of(BASE, "samples = 100", &format!("samples = {}", max + 1));
+    assert!(matches!(e, LoadSceneError::Syntax { .. }), "{e:?}");
+    assert_message(
+        &e,
+        &[&format!(
+            ":27:11: planner.samples: invalid value: integer `{}`, expected a whole number from 1 to {max}",
+            max + 1
+        )],
+    );
+    // a section made in code gets prm-core's own words
+    let section = prm_scene::PlannerSection {
+        samples: Some(max + 1),
+        ..Default::default()
+    };
+    let scene = load(BASE).unwrap();
+    let e = Scene::new(
+        scene.robot().clone(),
+        scene.bounds().to_vec(),
+        Vec::new(),
+        None,
+        section,
+        "mine",
+    )
+    .unwrap_err();
+    assert!(matches!(e, LoadSceneError::OutOfRange { .. }), "{e:?}");
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "mine: planner.samples is {}, but it must be below 2^31",
+            max + 1
+        )
+    );
+}
+
 #[test]
 fn polygons() {
     let e = err_of(
