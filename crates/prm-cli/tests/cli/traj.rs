@@ -177,7 +177,15 @@ fn min_time_bang_bang_and_sync() {
             "traj", "min-time", "--q0", "0", "--qf", "1", "--amax", "1", "--vmax", "1", "--vf", "2",
         ],
         2,
-        "--vf 2 exceeds --vmax 1",
+        "--vf 2 exceeds --vmax 1: a motion that keeps within --vmax cannot end faster than it (a --v0 above --vmax is taken, since the motion starts at that speed and brakes, but an end speed above it is never reached)",
+    );
+    fails(
+        &[
+            "traj", "min-time", "--q0", "0,0", "--qf", "1,1", "--amax", "1", "--vmax", "1", "--vf",
+            "0,-3",
+        ],
+        2,
+        "joint 2: --vf -3 exceeds --vmax 1: a motion that keeps within --vmax cannot end faster",
     );
     // a start above --vmax is slowed down at once, and the summary says so
     let o = prm(&[

@@ -116,10 +116,12 @@ struct CubicArgs {
 struct QuinticArgs {
     #[command(flatten)]
     mv: TimedMoveArgs,
-    /// Start velocity.
+    /// Start velocity; one above --vmax is taken (the motion starts at it and brakes at
+    /// --amax at once, as the summary says).
     #[arg(long, allow_hyphen_values = true, default_value = "0")]
     v0: String,
-    /// Final velocity.
+    /// Final velocity, at most --vmax in magnitude (a motion within the limit cannot end
+    /// faster than it).
     #[arg(long, allow_hyphen_values = true, default_value = "0")]
     vf: String,
     /// Start acceleration.
@@ -171,10 +173,12 @@ struct MinTimeArgs {
     /// Velocity limit (one value or one per joint; default: none).
     #[arg(long, allow_hyphen_values = true)]
     vmax: Option<String>,
-    /// Start velocity.
+    /// Start velocity; one above --vmax is taken (the motion starts at it and brakes at
+    /// --amax at once, as the summary says).
     #[arg(long, allow_hyphen_values = true, default_value = "0")]
     v0: String,
-    /// Final velocity.
+    /// Final velocity, at most --vmax in magnitude (a motion within the limit cannot end
+    /// faster than it).
     #[arg(long, allow_hyphen_values = true, default_value = "0")]
     vf: String,
     /// Start time.
@@ -597,10 +601,13 @@ fn min_time(a: MinTimeArgs) -> CliResult {
     let lim = limits(a.vmax.as_deref(), &a.amax, n, "--q0")?;
     let v0 = per_joint("--v0", list("--v0", &a.v0)?, n, "--q0")?;
     let vf = per_joint("--vf", list("--vf", &a.vf)?, n, "--q0")?;
+    // the limits bound the motion, not the state it starts from: a start faster than the
+    // limit is braked (below), but an end faster than it could only be reached by breaking
+    // the limit, so it is refused, saying why the two differ
     for j in 0..n {
         if vf[j].abs() > lim[j].vmax {
             return Err(CliError::input(format!(
-                "{}--vf {} exceeds --vmax {}",
+                "{}--vf {} exceeds --vmax {}: a motion that keeps within --vmax cannot end faster than it (a --v0 above --vmax is taken, since the motion starts at that speed and brakes, but an end speed above it is never reached)",
                 joint_prefix(n, j),
                 num(vf[j]),
                 num(lim[j].vmax)
