@@ -161,6 +161,60 @@ pub struct PictureFlags {
     pub projection: Option<String>,
 }
 
+/// The picture flag's name and its alias (`PictureFlags::picture`).
+const PICTURE_NAMES: (&str, &[&str]) = ("--picture", &["--svg"]);
+
+impl PictureFlags {
+    /// The picture flag as the command line gave it, `--svg` (its alias) or `--picture`,
+    /// for messages about its file.
+    pub fn picture_flag(&self) -> &'static str {
+        typed_flag(PICTURE_NAMES.0, PICTURE_NAMES.1)
+    }
+}
+
+/// The name among `canonical` and its `aliases` that this process's command line gave last
+/// (before a `--` that ends the flags), `canonical` when none: clap keeps the value of a flag
+/// but not which of its names was typed, and a message should name the one the user wrote.
+pub fn typed_flag(canonical: &'static str, aliases: &[&'static str]) -> &'static str {
+    let args: Vec<String> = std::env::args_os()
+        .skip(1)
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
+    typed_flag_in(&args, canonical, aliases)
+}
+
+/// [`typed_flag`] in the arguments `args` (without the program's name).
+fn typed_flag_in(
+    args: &[String],
+    canonical: &'static str,
+    aliases: &[&'static str],
+) -> &'static str {
+    let names = std::iter::once(canonical).chain(aliases.iter().copied());
+    let is = |arg: &str, name: &str| {
+        arg.strip_prefix(name)
+            .is_some_and(|rest| rest.is_empty() || rest.starts_with('='))
+    };
+    args.iter()
+        .take_while(|a| *a != "--")
+        .filter_map(|a| names.clone().find(|n| is(a, n)))
+        .last()
+        .unwrap_or(canonical)
+}
+
+/// A message of clap's naming a flag that has an alias (`'--picture <FILE>'`) with the name
+/// the command line gave it instead (`'--svg <FILE>'`).
+pub fn as_typed(message: &str) -> String {
+    let (canonical, aliases) = PICTURE_NAMES;
+    let typed = typed_flag(canonical, aliases);
+    if typed == canonical {
+        return message.to_string();
+    }
+    message.replace(
+        &format!("'{canonical} <FILE>'"),
+        &format!("'{typed} <FILE>'"),
+    )
+}
+
 /// The value parser of a flag that takes a whole number of at least `min` (a count, a seed):
 /// what clap would refuse as "invalid digit found in string" (a negative number, a
 /// fraction, a word) is refused in one sentence naming the flag and its range, e.g.
@@ -419,6 +473,24 @@ pub fn parse_numbers(what: &str, text: &str) -> Result<Vec<f64>, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn flags_are_named_as_typed() {
+        let args = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        let svg = ["--svg"];
+        let typed = |a: &[&str]| typed_flag_in(&args(a), "--picture", &svg);
+        assert_eq!(typed(&["plan", "s.toml", "--svg", "x.svg"]), "--svg");
+        assert_eq!(typed(&["plan", "s.toml", "--svg=x.svg"]), "--svg");
+        assert_eq!(
+            typed(&["plan", "s.toml", "--picture", "x.svg"]),
+            "--picture"
+        );
+        assert_eq!(typed(&["plan", "s.toml"]), "--picture");
+        // the last one given; not a longer flag, nor a value after `--`
+        assert_eq!(typed(&["--svg", "a", "--picture", "b"]), "--picture");
+        assert_eq!(typed(&["--svgs", "a"]), "--picture");
+        assert_eq!(typed(&["--picture", "a", "--", "--svg"]), "--picture");
+    }
 
     #[test]
     fn numbers_name_the_flag() {

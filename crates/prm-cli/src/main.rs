@@ -108,7 +108,8 @@ fn one_line(e: &clap::Error) -> String {
         .collect();
     let joined = first.join(" ");
     let message = joined.strip_prefix("error:").unwrap_or(&joined).trim();
-    format!("{message} (see --help)")
+    // (clap names a flag by its canonical name, whichever of its names was typed)
+    format!("{} (see --help)", args::as_typed(message))
 }
 
 fn main() -> ExitCode {

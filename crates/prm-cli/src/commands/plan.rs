@@ -89,7 +89,7 @@ pub fn run(args: PlanArgs) -> CliResult {
         ("--trajectory", args.timing.trajectory.as_deref()),
         ("--plot", args.timing.plot.as_deref()),
         ("--html", args.timing.html.as_deref()),
-        ("--picture", args.picture.picture.as_deref()),
+        (args.picture.picture_flag(), args.picture.picture.as_deref()),
     ])?;
 
     let show_bar =

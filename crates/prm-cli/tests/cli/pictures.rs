@@ -300,6 +300,55 @@ fn bad_picture_requests_exit_2() {
     }
 }
 
+/// The picture flag is named in messages as it was typed, `--svg` or `--picture` (clap
+/// keeps only its canonical name), in prm's own refusals and in clap's.
+#[test]
+fn the_picture_flag_is_named_as_typed() {
+    let dir = tempfile::tempdir().unwrap();
+    let x = dir.path().join("x.svg");
+    let x = x.to_str().unwrap();
+    let missing = dir.path().join("nodir/y.svg");
+    let missing = missing.to_str().unwrap();
+    let np = "scenes/narrow-passage.toml";
+    let svg_is = format!("--svg={x}");
+    let cases: Vec<(Vec<&str>, String)> = vec![
+        (
+            vec!["plan", np, "--plot", x, "--svg", x],
+            format!("prm: --plot and --svg both name {x}: one would replace the other"),
+        ),
+        (
+            vec!["plan", np, "--plot", x, "--picture", x],
+            format!("prm: --plot and --picture both name {x}: one would replace the other"),
+        ),
+        (
+            vec!["plan", np, &svg_is, "--plot", x],
+            format!("prm: --plot and --svg both name {x}: one would replace the other"),
+        ),
+        (
+            vec!["plan", np, "--svg", missing],
+            format!("prm: --svg {missing}: the folder"),
+        ),
+        (
+            vec!["plan", np, "--svg", x, "--svg", x],
+            "prm: the argument '--svg <FILE>' cannot be used multiple times".to_string(),
+        ),
+        (
+            vec!["plan", np, "--picture", x, "--picture", x],
+            "prm: the argument '--picture <FILE>' cannot be used multiple times".to_string(),
+        ),
+    ];
+    for (args, needle) in cases {
+        let out = prm(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(
+            stderr(&out).starts_with(&needle),
+            "{args:?}: {}",
+            stderr(&out)
+        );
+        assert!(!std::path::Path::new(x).exists(), "{args:?}");
+    }
+}
+
 #[test]
 fn render_draws_a_saved_roadmap_from_its_embedded_scene() {
     let dir = tempfile::tempdir().unwrap();
