@@ -372,8 +372,19 @@ pub fn roadmap_meta(
     meta
 }
 
+/// How a scene is named in summaries and messages: its `name`, else the file it was loaded
+/// from (as `prm plan` names it by the path it was given; for a roadmap, the scene file its
+/// metadata records), else `unnamed`.
+pub fn scene_label(scene: &Scene, file: Option<&Path>) -> String {
+    match (scene.name(), file) {
+        (Some(name), _) => name.to_string(),
+        (None, Some(file)) => file.display().to_string(),
+        (None, None) => "unnamed".to_string(),
+    }
+}
+
 /// The scene file a roadmap's metadata names (see [`roadmap_meta`]), if any.
-fn scene_file_of(meta: &[u8]) -> Option<PathBuf> {
+pub fn scene_file_of(meta: &[u8]) -> Option<PathBuf> {
     meta_value(meta, "scene_file")
         .filter(|f| !f.is_empty())
         .map(PathBuf::from)

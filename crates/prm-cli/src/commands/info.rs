@@ -143,7 +143,7 @@ pub fn run(args: InfoArgs) -> CliResult {
     );
     outln!(
         "scene      {} ({}, {} dof, {})",
-        scene.name().unwrap_or("unnamed"),
+        job::scene_label(&scene, job::scene_file_of(&info.meta).as_deref()),
         scene.robot().kind_name(),
         info.dof,
         crate::output::count(scene.obstacles().len() as u32, "obstacle")

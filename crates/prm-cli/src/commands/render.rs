@@ -198,7 +198,7 @@ pub fn run(args: RenderArgs) -> CliResult {
         errln!(
             "note: {} was built for scene '{}', whose robot, bounds or obstacles differ from {}'s; its nodes and edges are drawn as saved, not revalidated",
             f.origin,
-            f.scene.name().unwrap_or("unnamed"),
+            job::scene_label(&f.scene, f.scene_file.as_deref()),
             path.display()
         );
     }

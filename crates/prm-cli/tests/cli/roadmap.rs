@@ -2147,3 +2147,44 @@ fn query_times_its_answer_like_traj_path() {
     assert!(stderr(&bad).contains("--vmax is 0"), "{}", stderr(&bad));
     assert!(!none.exists());
 }
+
+/// A scene without a name is called by its file, as `prm plan` calls it: in `prm info`'s
+/// table (the scene file the roadmap records) and in `prm render`'s note of a changed scene.
+#[test]
+fn an_unnamed_scene_is_called_by_its_file() {
+    let dir = tmp();
+    let unnamed = dir.path().join("unnamed.toml");
+    let text = std::fs::read_to_string(root().join("scenes/narrow-passage.toml")).unwrap();
+    let text = text.replace("name = \"narrow-passage\"", "");
+    assert!(!text.contains("name = \"narrow-passage\""));
+    std::fs::write(&unnamed, &text).unwrap();
+    let plan = prm(&["plan", &s(&unnamed), "--samples", "100"]);
+    assert!(
+        stdout(&plan).starts_with(&format!("scene      {} (point", s(&unnamed))),
+        "{}",
+        stdout(&plan)
+    );
+    let f = build(&dir, &s(&unnamed), "u.roadmap", &["--samples", "100"]);
+    let recorded = std::fs::canonicalize(&unnamed).unwrap();
+    let info = stdout(&prm(&["info", &s(&f)]));
+    assert!(
+        info.contains(&format!("\nscene      {} (point, 2 dof, ", s(&recorded))),
+        "{info}"
+    );
+    // (--json keeps null: the scene has no name)
+    assert!(json_of(&stdout(&prm(&["info", &s(&f), "--json"])))["scene"].is_null());
+    let picture = dir.path().join("u.svg");
+    let o = prm(&[
+        "render",
+        "scenes/maze.toml",
+        "--roadmap",
+        &s(&f),
+        "-o",
+        &s(&picture),
+    ]);
+    assert!(
+        stderr(&o).contains(&format!("was built for scene '{}', whose", s(&recorded))),
+        "{}",
+        stderr(&o)
+    );
+}
