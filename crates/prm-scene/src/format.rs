@@ -241,16 +241,16 @@ pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<RawScene, LoadScene
         // a key inside an internally tagged table (`[robot]`, an obstacle), which serde
         // reports at the table's own line: the message then points at the key's line
         let mut tagged_key: Option<String> = None;
+        // the indices of the wrong element within that key's value (`[1][0]`), if any
+        let mut element: Vec<usize> = Vec::new();
         let value = toml::from_str::<toml::Table>(text)
             .ok()
             .and_then(|t| serde_json::to_value(t).ok());
         if let Some((path, obstacle)) = value.as_ref().and_then(|v| mistyped(v, &message)) {
             // (the key without the indices within its value)
-            tagged_key = path
-                .rsplit('.')
-                .next()
-                .and_then(|k| k.split('[').next())
-                .map(str::to_string);
+            let last = path.rsplit('.').next().unwrap_or("");
+            tagged_key = last.split('[').next().map(str::to_string);
+            element = indices(last);
             message = format!("{path}: {message}");
             // the obstacle's own `[[obstacles]]` line, or `[robot]`'s (the reported span is
             // a table's, not always the right one), from where the key's line is found below
@@ -262,7 +262,7 @@ pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<RawScene, LoadScene
                 (line, column) = (l, 1);
             }
         } else if names_no_key(&message)
-            && let Some(key) = e.span().and_then(|s| key_at(text, s.start))
+            && let Some(key) = e.span().and_then(|s| key_of_value(text, s.start))
         {
             // elsewhere serde's span is the value itself: the key is on its line
             if message == "wanted string or table" {
@@ -287,16 +287,24 @@ pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<RawScene, LoadScene
         if message.starts_with("unknown field") {
             tagged_key = quoted(&message).map(|(k, _)| k);
         }
-        if let Some(at) = tagged_key.and_then(|k| key_line(text, line, &k))
-            && at.0 != line
-        {
-            (line, column) = at;
+        if let Some(at) = tagged_key.and_then(|k| key_line(text, line, &k)) {
+            if at.0 != line {
+                (line, column) = at;
+            }
+            // and within its value, the element at fault, on whichever line of a
+            // multi-line array it is
+            if !element.is_empty()
+                && let Some(found) =
+                    value_after_key(text, at).and_then(|v| element_at(text, v, &element))
+            {
+                (line, column) = line_column(text, found);
+            }
         }
         let mut error = classify(origin, line, column, &counts(&plain_types(&message)));
         match &mut error {
             LoadSceneError::UnknownVariant { key, .. } => {
                 // the span is the value: its key is on its line
-                *key = e.span().and_then(|s| key_at(text, s.start));
+                *key = e.span().and_then(|s| key_of_value(text, s.start));
             }
             LoadSceneError::MissingKey {
                 key, line, column, ..
@@ -527,6 +535,152 @@ fn key_at(text: &str, at: usize) -> Option<String> {
     dotted(text, line_start, &before[key_from..eq])
 }
 
+/// [`key_at`], also for a value on a later line of a multi-line array (`start = [\n 1.0,\n
+/// "a"]`): the key of the array around it.
+fn key_of_value(text: &str, at: usize) -> Option<String> {
+    key_at(text, at).or_else(|| key_at(text, array_around(text, at)?))
+}
+
+/// The byte offset of the `[` that opens the outermost array holding byte `at` of the TOML
+/// `text`, from a scan of the text before it (strings and comments skipped; a table
+/// header's brackets close on its line); `None` outside any array.
+fn array_around(text: &str, at: usize) -> Option<usize> {
+    let bytes = text.as_bytes();
+    let at = at.min(bytes.len());
+    let mut open: Vec<usize> = Vec::new();
+    let mut i = 0;
+    while i < at {
+        match bytes[i] {
+            b'#' => i = text[i..].find('\n').map_or(bytes.len(), |n| i + n),
+            b'"' | b'\'' => i = past_string(text, i),
+            b'[' => {
+                open.push(i);
+                i += 1;
+            }
+            b']' => {
+                open.pop();
+                i += 1;
+            }
+            _ => i += 1,
+        }
+    }
+    open.first().copied()
+}
+
+/// The byte offset just past the TOML string that starts at byte `at` of `text` (at its
+/// first quote: basic, literal, or either multi-line form), or the end of the text.
+fn past_string(text: &str, at: usize) -> usize {
+    let bytes = text.as_bytes();
+    let quote = bytes[at];
+    let triple = bytes.get(at..at + 3) == Some(&[quote; 3][..]);
+    let mut i = at + if triple { 3 } else { 1 };
+    while i < bytes.len() {
+        match bytes[i] {
+            b'\\' if quote == b'"' => i += 2,
+            b'\n' if !triple => return i,
+            q if q == quote => {
+                if !triple {
+                    return i + 1;
+                }
+                if bytes.get(i..i + 3) == Some(&[quote; 3][..]) {
+                    // (a closing triple quote may be followed by up to two more quotes,
+                    // which belong to the string)
+                    let mut end = i + 3;
+                    while end < bytes.len() && end < i + 5 && bytes[end] == quote {
+                        end += 1;
+                    }
+                    return end;
+                }
+                i += 1;
+            }
+            _ => i += 1,
+        }
+    }
+    bytes.len()
+}
+
+/// The indices at the end of a key of a message's path (`bounds[1][0]`: 1 and 0).
+fn indices(key: &str) -> Vec<usize> {
+    key.split('[')
+        .skip(1)
+        .map_while(|i| i.strip_suffix(']')?.parse().ok())
+        .collect()
+}
+
+/// The byte offset of the value of the key at 1-based `line` and `column` (in characters)
+/// of the TOML `text`: the first character after its `=` other than a space.
+fn value_after_key(text: &str, (line, column): (usize, usize)) -> Option<usize> {
+    let line_start = if line <= 1 {
+        0
+    } else {
+        text.match_indices('\n').nth(line - 2)?.0 + 1
+    };
+    let key_start = line_start
+        + text[line_start..]
+            .char_indices()
+            .nth(column.saturating_sub(1))?
+            .0;
+    let eq = key_start + text[key_start..].find('=')?;
+    let rest = &text[eq + 1..];
+    Some(eq + 1 + (rest.len() - rest.trim_start_matches([' ', '\t']).len()))
+}
+
+/// The byte offset of the element `indices` (`[1, 0]`: the first of the second) of the TOML
+/// array value that starts at byte `open` of `text`, across lines, comments and nested
+/// arrays; `None` when it has no such element.
+fn element_at(text: &str, open: usize, indices: &[usize]) -> Option<usize> {
+    let Some((&wanted, inner)) = indices.split_first() else {
+        return Some(open);
+    };
+    let bytes = text.as_bytes();
+    if bytes.get(open) != Some(&b'[') {
+        return None;
+    }
+    // (the element being read, the nesting within it, and whether the next character other
+    // than a space or a comment starts an element)
+    let (mut index, mut depth, mut starts) = (0, 0usize, true);
+    let mut i = open + 1;
+    while i < bytes.len() {
+        let c = bytes[i];
+        if c.is_ascii_whitespace() {
+            i += 1;
+            continue;
+        }
+        if c == b'#' {
+            i = text[i..].find('\n').map_or(bytes.len(), |n| i + n);
+            continue;
+        }
+        if depth == 0 && starts {
+            if c == b']' || c == b',' {
+                return None;
+            }
+            if index == wanted {
+                return element_at(text, i, inner);
+            }
+            starts = false;
+        }
+        match c {
+            b'"' | b'\'' => i = past_string(text, i),
+            b'[' | b'{' => {
+                depth += 1;
+                i += 1;
+            }
+            b']' | b'}' if depth == 0 => return None,
+            b']' | b'}' => {
+                depth -= 1;
+                i += 1;
+            }
+            b',' if depth == 0 => {
+                index += 1;
+                starts = true;
+                i += 1;
+            }
+            _ => i += 1,
+        }
+    }
+    None
+}
+
 /// `key` (spaces and quotes trimmed) under the last table header above byte `line_start`
 /// of `text`, dotted (`planner.k`); `None` for an empty key.
 fn dotted(text: &str, line_start: usize, key: &str) -> Option<String> {
@@ -741,9 +895,9 @@ mod tests {
         );
         let bad_robot = text.replace("[0.0, 10.0], [0.0, 10.0]", "[0.0, 10.0], [0.0, \"10\"]");
         let e = parse_toml(&bad_robot, "s.toml").unwrap_err().to_string();
-        // the element at fault inside the value, and the key's own line
+        // the element at fault inside the value, where it is in the file
         assert!(
-            e.starts_with("s.toml:3:1: robot.bounds[1][1]: invalid type"),
+            e.starts_with("s.toml:3:30: robot.bounds[1][1]: invalid type"),
             "{e}"
         );
         let not_a_list = text.replace("[0.0, 10.0], [0.0, 10.0]", "[0.0, 10.0], 3.0");
@@ -752,7 +906,7 @@ mod tests {
         let bad_center = text.replace("center = [5.0, 5.0]", "center = [5.0, true]");
         let e = parse_toml(&bad_center, "s.toml").unwrap_err().to_string();
         assert!(
-            e.starts_with("s.toml:12:1: obstacles[1].center[1]: invalid type"),
+            e.starts_with("s.toml:12:16: obstacles[1].center[1]: invalid type"),
             "{e}"
         );
         let json = r#"{"robot": {"kind": "point", "bounds": [[0, 1], [0, "1"]]}}"#;
@@ -954,6 +1108,62 @@ mod tests {
         assert_eq!(table_header("  [-3.0, 3.0],"), None);
         assert_eq!(table_header("[[obstacles]]"), Some("obstacles"));
         assert_eq!(table_header("\u{feff}[planner] # comment"), Some("planner"));
+    }
+
+    #[test]
+    fn errors_in_multi_line_arrays_point_at_the_value() {
+        // in [robot] and the obstacles (which serde reports at their table): the element's
+        // own line and column, past comments, strings and nested arrays
+        let robot = "[robot]\nkind = \"point\"\nbounds = [\n  [0.0, 10.0], # a [comment], too\n  [0.0, \"x\"],\n]\n";
+        let e = parse_toml(robot, "s.toml").unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "s.toml:5:9: robot.bounds[1][1]: invalid type: string \"x\", expected a number"
+        );
+        let obstacle = "[robot]\nkind = \"point\"\nbounds = [[0.0, 10.0], [0.0, 10.0]]\n\
+                        [[obstacles]]\nshape = \"box\"\nmin = [0, 0]\nmax = [1, 1]\n\
+                        [[obstacles]]\nshape = \"circle\"\nradius = 1.0\ncenter = [\n 1,\n\n  'q,]',\n]\n";
+        let e = parse_toml(obstacle, "s.toml").unwrap_err().to_string();
+        assert!(
+            e.starts_with("s.toml:14:3: obstacles[1].center[1]: invalid type: string \"q,]\""),
+            "{e}"
+        );
+        let row = robot.replace("  [0.0, \"x\"],", "  3.0,");
+        let e = parse_toml(&row, "s.toml").unwrap_err().to_string();
+        assert!(
+            e.starts_with("s.toml:5:3: robot.bounds[1]: invalid type"),
+            "{e}"
+        );
+        // elsewhere (serde's span is the value) the key of the array around it is named
+        let query = "[robot]\nkind = \"point\"\nbounds = [[0.0, 10.0], [0.0, 10.0]]\n[query]\nstart = [\n  1.0,\n  \"a\",\n]\ngoal = [1, 1]\n";
+        let e = parse_toml(query, "s.toml").unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "s.toml:7:3: query.start: invalid type: string \"a\", expected a number"
+        );
+        let overflow = "[robot]\nkind = \"point\"\nbounds = [[0.0, 10.0],\n [0.0, 1e400]]\n";
+        let e = parse_toml(overflow, "s.toml").unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "s.toml:4:8: robot.bounds: floating-point number overflowed"
+        );
+        // the scanners, on their own
+        let text = "a = [\n 1, # x, [\n [2, \"]\\\"\"],\n '''b\n,'''\n]\n";
+        let open = text.find('[').unwrap();
+        assert_eq!(element_at(text, open, &[0]), text.find('1'));
+        assert_eq!(
+            element_at(text, open, &[1]),
+            text.find(" [2").map(|i| i + 1)
+        );
+        assert_eq!(element_at(text, open, &[1, 1]), text.find("\"]"));
+        assert_eq!(element_at(text, open, &[2]), text.find("'''"));
+        assert_eq!(element_at(text, open, &[3]), None);
+        assert_eq!(element_at(text, open, &[0, 0]), None);
+        assert_eq!(array_around(text, text.find("'''b").unwrap()), Some(open));
+        assert_eq!(array_around(text, text.find('2').unwrap()), Some(open));
+        assert_eq!(array_around("[t]\nk = 1\n", 8), None);
+        assert_eq!(indices("bounds[1][0]"), vec![1, 0]);
+        assert_eq!(indices("radius"), Vec::<usize>::new());
     }
 
     #[test]
