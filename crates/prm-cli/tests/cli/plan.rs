@@ -628,24 +628,31 @@ fn wall_scene(dir: &tempfile::TempDir) -> std::path::PathBuf {
     scene
 }
 
+/// `prm plan` of the wall scene in `dir` (500 samples) writing its trajectory to `out`, with
+/// more `flags`.
+fn plan_wall(
+    dir: &tempfile::TempDir,
+    out: &std::path::Path,
+    flags: &[&str],
+) -> std::process::Output {
+    let scene = dir.path().join("wall.toml");
+    let (scene, out) = (scene.to_str().unwrap(), out.to_str().unwrap());
+    let args = [
+        &["plan", scene, "--samples", "500", "--trajectory", out][..],
+        flags,
+    ]
+    .concat();
+    prm(&args)
+}
+
 #[test]
 fn plan_json_prints_its_object_when_timing_fails() {
     // a time step that would write too many rows: the path is found, the timing refused
     // (exit 2), and --json still prints one object saying why
     let dir = tempfile::tempdir().unwrap();
-    let scene = wall_scene(&dir);
+    wall_scene(&dir);
     let out = dir.path().join("t.csv");
-    let o = prm(&[
-        "plan",
-        scene.to_str().unwrap(),
-        "--samples",
-        "500",
-        "--trajectory",
-        out.to_str().unwrap(),
-        "--traj-dt",
-        "1e-9",
-        "--json",
-    ]);
+    let o = plan_wall(&dir, &out, &["--traj-dt", "1e-9", "--json"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert_eq!(v["status"], "found");
@@ -666,21 +673,12 @@ fn blends_that_collide_are_shrunk_where_they_do() {
     let dir = tempfile::tempdir().unwrap();
     let scene = wall_scene(&dir);
     let out = dir.path().join("t.csv");
-    let o = prm(&[
-        "plan",
-        scene.to_str().unwrap(),
-        "--samples",
-        "500",
-        "--trajectory",
-        out.to_str().unwrap(),
-        "--blend",
-        "0.5",
-        "--vmax",
-        "10",
-        "--traj-dt",
-        "0.001",
-        "--json",
-    ]);
+    let blend = ["--blend", "0.5", "--vmax", "10"];
+    let o = plan_wall(
+        &dir,
+        &out,
+        &[&blend[..], &["--traj-dt", "0.001", "--json"]].concat(),
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     let t = &v["trajectory"];
@@ -752,18 +750,7 @@ fn blends_that_collide_are_shrunk_where_they_do() {
     };
     assert!(rows.iter().all(|r| off([r[1], r[4]]) <= 0.5 + 1e-9));
     // the same run without --json says it in the summary
-    let human = prm(&[
-        "plan",
-        scene.to_str().unwrap(),
-        "--samples",
-        "500",
-        "--trajectory",
-        out.to_str().unwrap(),
-        "--blend",
-        "0.5",
-        "--vmax",
-        "10",
-    ]);
+    let human = plan_wall(&dir, &out, &blend);
     assert_eq!(human.status.code(), Some(0), "{}", stderr(&human));
     assert!(
         stdout(&human).contains(&format!(
