@@ -448,8 +448,10 @@ impl JointTrajectory {
                 max: MAX_SAMPLES,
             });
         }
-        let mut times = Vec::new();
-        let mut k = 0u64;
+        // t0 always (a step longer than the motion writes its start and its end); a row
+        // within 1e-9 of a step of the end is left to the end's own row
+        let mut times = vec![self.t0];
+        let mut k = 1u64;
         loop {
             let t = self.t0 + dt * k as f64;
             if t >= self.tf - 1e-9 * dt {
@@ -458,7 +460,9 @@ impl JointTrajectory {
             times.push(t);
             k += 1;
         }
-        times.push(self.tf);
+        if self.tf > self.t0 {
+            times.push(self.tf);
+        }
         if let Some(w) = times.windows(2).find(|w| w[1] <= w[0]) {
             let time = w[0];
             return Err(TrajectoryError::StepBelowResolution {
@@ -999,6 +1003,11 @@ mod tests {
         let e = t.sample_every(0.3).unwrap();
         assert_eq!(e.last().unwrap().0, t.duration());
         assert!(t.sample_every(0.0).is_err());
+        // a step longer than the motion (by any factor) writes its start and its end
+        for dt in [3.0, 1e10, 1e300] {
+            let rows: Vec<f64> = t.sample_every(dt).unwrap().iter().map(|r| r.0).collect();
+            assert_eq!(rows, vec![0.0, t.duration()], "{dt}");
+        }
         // more rows than MAX_SAMPLES are refused, not allocated
         assert!(matches!(
             t.sample_every(1e-9),

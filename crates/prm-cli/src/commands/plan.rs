@@ -101,6 +101,8 @@ pub fn run(args: PlanArgs) -> CliResult {
     })?
     .map_err(|e| CliError::input(format!("{}: {e}", loaded.origin)))?;
     bar.finish();
+    // the planning's checks (timing a blended motion checks it too, which they do not count)
+    let checks = loaded.checkers.checker().checks();
 
     let timed = match (&timing, report.path()) {
         (Some(t), Some(path)) => match t.time_and_write(path, &loaded) {
@@ -110,7 +112,7 @@ pub fn run(args: PlanArgs) -> CliResult {
                 // not timed
                 // (and, that object saying why, stderr does not say it again)
                 if args.json {
-                    let mut v = plan_json(&report, options.roadmap.seed, &loaded);
+                    let mut v = plan_json(&report, options.roadmap.seed, &loaded, checks);
                     v["trajectory"] = serde_json::json!({ "error": e.message });
                     outln!("{v}");
                 }
@@ -141,13 +143,13 @@ pub fn run(args: PlanArgs) -> CliResult {
     }
 
     if args.json {
-        let mut v = plan_json(&report, options.roadmap.seed, &loaded);
+        let mut v = plan_json(&report, options.roadmap.seed, &loaded, checks);
         if let Some(t) = &timed {
             v["trajectory"] = crate::commands::timing::summary_json(t);
         }
         outln!("{v}");
     } else {
-        print_summary(&report, &loaded, timed.as_ref());
+        print_summary(&report, &loaded, checks, timed.as_ref());
     }
     // the reason of no path is said once: on stderr after the human summary (whose path
     // line says "none"), in the JSON's "reason" with --json (stderr then says nothing)
@@ -162,13 +164,18 @@ pub fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
 }
 
-/// The JSON object of `prm plan --json` (and of `prm query --json`).
-pub fn plan_json(report: &PlanReport, seed: u64, loaded: &LoadedScene) -> serde_json::Value {
+/// The JSON object of `prm plan --json` (whose keys `prm query --json` shares), with the
+/// collision checks `counts` of the planning.
+pub fn plan_json(
+    report: &PlanReport,
+    seed: u64,
+    loaded: &LoadedScene,
+    counts: prm_scene::CheckCounts,
+) -> serde_json::Value {
     let path: Vec<&[f64]> = report
         .path()
         .map(|p| p.waypoints().collect())
         .unwrap_or_default();
-    let counts = loaded.checkers.checker().checks();
     let mut v = json!({
         "status": if report.is_found() { "found" } else { "no_path" },
         "path": path,
@@ -219,6 +226,7 @@ fn stopped_early(report: &PlanReport) -> Option<prm_core::StopReason> {
 fn print_summary(
     report: &PlanReport,
     loaded: &LoadedScene,
+    counts: prm_scene::CheckCounts,
     timed: Option<&crate::commands::timing::TimedSummary>,
 ) {
     let scene = &loaded.scene;
@@ -270,7 +278,6 @@ fn print_summary(
         ms(t.query),
         ms(t.smooth)
     );
-    let counts = loaded.checkers.checker().checks();
     outln!(
         "checks     {}, {}",
         crate::output::count(counts.configurations as f64, "configuration"),

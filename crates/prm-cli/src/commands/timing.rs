@@ -96,21 +96,32 @@ impl TimingRequest {
             }
         }
         if flags.trajectory.is_none() && flags.plot.is_none() && flags.html.is_none() {
-            if flags.vmax.is_some() || flags.amax.is_some() || flags.blend.is_some() {
-                return Err(CliError::input(
-                    "--vmax, --amax and --blend time the path and need --trajectory, --plot or --html",
-                ));
+            let given: Vec<&str> = [
+                (flags.vmax.is_some(), "--vmax"),
+                (flags.amax.is_some(), "--amax"),
+                (flags.blend.is_some(), "--blend"),
+            ]
+            .into_iter()
+            .filter_map(|(g, f)| g.then_some(f))
+            .collect();
+            if let Some((last, rest)) = given.split_last() {
+                let named = if rest.is_empty() {
+                    format!("{last} times")
+                } else {
+                    format!("{} and {last} time", rest.join(", "))
+                };
+                return Err(CliError::input(format!(
+                    "{named} the path and need{} --trajectory, --plot or --html",
+                    if rest.is_empty() { "s" } else { "" }
+                )));
             }
             return Ok(None);
         }
         if let Some(file) = &flags.trajectory {
-            let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("");
-            if !matches!(ext, "csv" | "json") {
-                return Err(CliError::input(format!(
-                    "--trajectory {}: the file must end in .csv or .json",
-                    file.display()
-                )));
-            }
+            check_trajectory_file(file)?;
+        }
+        if let Some(file) = &flags.html {
+            check_page_file(file)?;
         }
         let vmax = per_joint("--vmax", flags.vmax.as_deref(), DEFAULT_VMAX, dof)?;
         let amax = per_joint("--amax", flags.amax.as_deref(), DEFAULT_AMAX, dof)?;
@@ -175,7 +186,8 @@ impl TimingRequest {
                 let rows = (timed.duration() / dt).ceil() + 1.0;
                 if rows > crate::commands::traj::emit::MAX_ROWS {
                     return Err(CliError::input(format!(
-                        "--traj-dt {dt} would write {} rows for the {} s motion, more than {}; give a longer step",
+                        "--traj-dt {} would write {} rows for the {} s motion, more than {}; give a longer step",
+                        crate::commands::traj::emit::num(dt),
                         crate::commands::traj::emit::num(rows),
                         crate::commands::traj::emit::num(timed.duration()),
                         crate::commands::traj::emit::num(crate::commands::traj::emit::MAX_ROWS)
@@ -187,11 +199,16 @@ impl TimingRequest {
         .map_err(|e| CliError::input(format!("sampling the timed path: {e}")))?;
         if let Some(file) = &self.file {
             use crate::commands::traj::emit;
-            let is_json = file.extension().is_some_and(|e| e == "json");
-            let text = if is_json {
-                // the shape of `prm traj path`'s JSON: its "waypoints" and "summary" too
-                let summary = emit::path_summary(&timed, waypoints.len(), self.timing);
-                emit::path_json(&timed, &samples, &summary, &serde_json::Map::new())
+            let text = if is_json(file) {
+                // the shape of `prm traj path`'s JSON: its "waypoints" and "summary" too, and
+                // the blends shrunk
+                let mut summary = emit::path_summary(&timed, waypoints.len(), self.timing);
+                let mut extra = serde_json::Map::new();
+                if let Some(s) = &shrunk {
+                    summary.push_str(&format!("; {}", s.sentence()));
+                    extra.insert("shrunk_waypoints".into(), s.waypoints.clone().into());
+                }
+                emit::path_json(&timed, &samples, &summary, &extra)
             } else {
                 emit::csv(path.dof(), &samples)
             };
@@ -206,17 +223,17 @@ impl TimingRequest {
         })
     }
 
-    /// Times `waypoints`. With blends, a motion that collides gets the blend nearest the
-    /// collision (in time) halved, and is timed and checked again, until it is free: a
-    /// blend is shrunk only where it needs to be, and the motion still leaves the path by at
-    /// most the tolerance asked for. A blend below 1/1024 of the tolerance is dropped (the
-    /// motion then stays on the path at that waypoint, whose segments were checked); after
-    /// [`MAX_SHRINKS`] rounds every blend is. The blends shrunk are reported beside the
-    /// motion.
+    /// Times `waypoints`. With blends, every stretch of the motion that collides gets the
+    /// blend whose middle is nearest it (in time) shrunk to half of how near it passes its
+    /// waypoint, and the motion is timed and checked again, until it is free: a blend is
+    /// shrunk only where it needs to be, and the motion still leaves the path by at most the
+    /// tolerance asked for. A blend halved [`MAX_HALVINGS`] times is dropped (the motion then
+    /// stays on the path at that waypoint, whose segments were checked). The blends shrunk
+    /// are reported beside the motion.
     ///
     /// # Errors
-    /// The timing's errors, and the collision when no blend is left to shrink (a motion on
-    /// the path that collides: a path whose segments were not checked in this scene).
+    /// The timing's errors, and a collision where no blend is left to shrink (on the path
+    /// itself, which the path's own checks missed).
     fn time_free(
         &self,
         waypoints: &[&[f64]],
@@ -227,62 +244,94 @@ impl TimingRequest {
                 waypoint_tolerances: each.to_vec(),
                 ..PathOptions::with_timing(self.timing)
             };
-            time_path_with(waypoints, &self.limits, &options)
-                .map_err(|e| CliError::input(format!("timing the path: {e}")))
+            time_path_with(waypoints, &self.limits, &options).map_err(|e| {
+                CliError::input(format!("timing the path under --vmax and --amax: {e}"))
+            })
         };
         let PathTiming::Blended { tolerance } = self.timing else {
             return Ok((time(&[])?, None));
         };
         let (vmax, amax) = (self.vmax(), self.amax());
-        let mut each = vec![tolerance; waypoints.len()];
-        let mut rounds = 0;
+        let n = waypoints.len();
+        let mut each = vec![tolerance; n];
+        let mut halved = vec![0u32; n];
         loop {
             let timed = time(&each)?;
-            let Some(hit) = crate::commands::traj::scene_path::first_timed_collision(
-                scene, &timed, &vmax, &amax,
-            ) else {
-                let corners = waypoints.len().saturating_sub(2);
-                let small: Vec<f64> = each.iter().copied().filter(|&t| t < tolerance).collect();
-                let shrunk = (!small.is_empty()).then(|| Shrunk {
-                    blends: small.len(),
-                    corners,
-                    smallest: small.iter().copied().fold(f64::INFINITY, f64::min),
+            let hits = crate::commands::traj::scene_path::timed_collisions(
+                scene,
+                &timed,
+                (&vmax, &amax),
+                true,
+            );
+            let Some(first) = hits.first() else {
+                let shrunk: Vec<usize> = (1..n.saturating_sub(1))
+                    .filter(|&i| each[i] < tolerance)
+                    .collect();
+                let report = (!shrunk.is_empty()).then(|| Shrunk {
+                    smallest: shrunk
+                        .iter()
+                        .map(|&i| each[i])
+                        .fold(f64::INFINITY, f64::min),
+                    waypoints: shrunk,
+                    inner: n.saturating_sub(2),
                 });
-                return Ok((timed, shrunk));
+                return Ok((timed, report));
             };
-            rounds += 1;
-            if rounds > MAX_SHRINKS && each.iter().any(|&t| t > 0.0) {
-                each.fill(0.0);
-                continue;
-            }
-            // the blend whose middle is nearest the collision (blends do not overlap, and
-            // between them the motion is on the path), of those that can still shrink
+            // each stretch's blend: the one whose middle is nearest it, of those that can
+            // still shrink (blends do not overlap, and between them the motion is on the path)
             let times = timed.waypoint_times();
-            let inner = 1..waypoints.len().saturating_sub(1);
-            let Some(k) = inner.filter(|&i| each[i] > 0.0).min_by(|&a, &b| {
-                (times[a] - hit.t)
-                    .abs()
-                    .total_cmp(&(times[b] - hit.t).abs())
-            }) else {
-                return Err(hit.error());
-            };
-            let half = each[k] / 2.0;
-            each[k] = if half < tolerance / 1024.0 { 0.0 } else { half };
+            let mut picked: Vec<usize> = hits
+                .iter()
+                .filter_map(|hit| {
+                    (1..n.saturating_sub(1))
+                        .filter(|&i| each[i] > 0.0)
+                        .min_by(|&a, &b| {
+                            (times[a] - hit.t)
+                                .abs()
+                                .total_cmp(&(times[b] - hit.t).abs())
+                        })
+                })
+                .collect();
+            picked.sort_unstable();
+            picked.dedup();
+            if picked.is_empty() {
+                return Err(first.on_path_error());
+            }
+            for k in picked {
+                // half of how near the motion passes the waypoint (a blend its segments
+                // keep below the tolerance shrinks at once), or of the tolerance
+                let q = timed.sample(times[k]).position;
+                let near = q
+                    .iter()
+                    .zip(waypoints[k])
+                    .map(|(a, b)| (a - b) * (a - b))
+                    .sum::<f64>()
+                    .sqrt();
+                halved[k] += 1;
+                each[k] = if halved[k] > MAX_HALVINGS {
+                    0.0
+                } else {
+                    0.5 * each[k].min(near)
+                };
+            }
         }
     }
 }
 
-/// Rounds of [`TimingRequest::time_free`] before every blend is dropped.
-const MAX_SHRINKS: usize = 256;
+/// Halvings of one blend before [`TimingRequest::time_free`] drops it (1/4096 of how near
+/// the blend passed its waypoint at first).
+const MAX_HALVINGS: u32 = 12;
 
 /// Blends [`TimingRequest::time_free`] shrank so that the timed motion is collision-free.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Shrunk {
-    /// Waypoints whose blend is smaller than the tolerance asked for (0 for none).
-    pub blends: usize,
-    /// Waypoints that can have a blend (all but the ends).
-    pub corners: usize,
-    /// The smallest blend tolerance left (0 when one was dropped).
+    /// The waypoints (indices into the path) whose blend is smaller than the tolerance asked
+    /// for.
+    pub waypoints: Vec<usize>,
+    /// Waypoints that can have a blend (all but the two ends).
+    pub inner: usize,
+    /// The smallest blend tolerance left (0 when one was dropped: the motion is on the path
+    /// there).
     pub smallest: f64,
 }
 
@@ -346,35 +395,145 @@ impl Drawings<'_> {
     }
 }
 
-/// The `trajectory` object of `prm plan --json` and `prm query --json`: the duration, and
-/// the file and its rows when one was written.
+/// The `trajectory` object of `prm plan --json` and `prm query --json`: the duration, the
+/// file and its rows when one was written, and the blends shrunk (`shrunk_waypoints`:
+/// indices into `path`).
 pub fn summary_json(t: &TimedSummary) -> serde_json::Value {
     serde_json::json!({
         "duration_s": t.duration,
         "file": t.file,
         "rows": t.file.as_ref().map(|_| t.rows),
-        "blends_shrunk": t.shrunk.map_or(0, |s| s.blends),
-        "smallest_blend": t.shrunk.map(|s| s.smallest),
+        "blends_shrunk": t.shrunk.as_ref().map_or(0, |s| s.waypoints.len()),
+        "shrunk_waypoints": t.shrunk.as_ref().map_or(&[][..], |s| &s.waypoints[..]),
+        "smallest_blend": t.shrunk.as_ref().map(|s| s.smallest),
     })
+}
+
+/// Waypoints a sentence names before it counts the rest.
+const NAMED_WAYPOINTS: usize = 5;
+
+impl Shrunk {
+    /// `blends shrunk at 2 of 24 inner waypoints (waypoints 4 and 17, the smallest to 0.0125)
+    /// to keep the motion collision-free`, waypoints counted from 1 as in other messages.
+    pub fn sentence(&self) -> String {
+        let names: Vec<String> = self
+            .waypoints
+            .iter()
+            .take(NAMED_WAYPOINTS)
+            .map(|i| (i + 1).to_string())
+            .collect();
+        let more = self.waypoints.len().saturating_sub(NAMED_WAYPOINTS);
+        let listed = match (names.len(), more) {
+            (1, _) => format!("waypoint {}", names[0]),
+            (_, 0) => format!(
+                "waypoints {} and {}",
+                names[..names.len() - 1].join(", "),
+                names[names.len() - 1]
+            ),
+            _ => format!("waypoints {} and {more} more", names.join(", ")),
+        };
+        let smallest = if self.smallest == 0.0 {
+            "one dropped: the motion keeps to the path there".to_string()
+        } else {
+            format!("the smallest to {}", short(self.smallest))
+        };
+        format!(
+            "blends shrunk at {} of {} inner waypoints ({listed}; {smallest}) to keep the motion collision-free",
+            self.waypoints.len(),
+            self.inner
+        )
+    }
+}
+
+/// A duration in seconds for a summary line: 4 decimals, or its shortest exact form where
+/// those would say too little or too much (`1e-7`, `3.2e12`).
+fn seconds(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e9).contains(&x.abs()) {
+        format!("{x:.4}")
+    } else {
+        crate::commands::traj::emit::num(x)
+    }
 }
 
 /// The `trajectory` line of `prm plan`'s and `prm query`'s summaries.
 pub fn summary_line(t: &TimedSummary) -> String {
-    let shrunk = t.shrunk.map_or_else(String::new, |s| {
-        format!(
-            "; blends shrunk at {} of {} waypoints to keep the motion collision-free (the smallest {})",
-            s.blends,
-            s.corners,
-            crate::commands::traj::emit::num(s.smallest)
-        )
-    });
+    let shrunk = t
+        .shrunk
+        .as_ref()
+        .map_or_else(String::new, |s| format!("; {}", s.sentence()));
     match &t.file {
         Some(f) => format!(
-            "trajectory {:.4} s, written to {} ({}){shrunk}",
-            t.duration,
+            "trajectory {} s, written to {} ({}){shrunk}",
+            seconds(t.duration),
             f,
             crate::output::count(t.rows as u32, "row")
         ),
-        None => format!("trajectory {:.4} s{shrunk}", t.duration),
+        None => format!("trajectory {} s{shrunk}", seconds(t.duration)),
+    }
+}
+
+/// Whether a trajectory file is written as JSON: its name ends in `.json` (in any case).
+fn is_json(file: &FsPath) -> bool {
+    file.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+}
+
+/// A `--trajectory` file must end in `.csv` or `.json` (in any case), which sets its format;
+/// a device or pipe (`/dev/null`) takes CSV. Standard output is refused: the summary or
+/// the JSON answer is written there.
+fn check_trajectory_file(file: &FsPath) -> CliResult {
+    use crate::output::{Target, target_of};
+    match target_of(file) {
+        Ok(Target::Stdout) => Err(CliError::input(format!(
+            "--trajectory {}: standard output takes the summary (or the JSON answer); write the trajectory to a file, or time the answer with `prm traj path --waypoints ANSWER.json -o -`",
+            file.display()
+        ))),
+        Ok(Target::Direct | Target::Stderr) => Ok(()),
+        _ => {
+            let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("");
+            if ext.eq_ignore_ascii_case("csv") || ext.eq_ignore_ascii_case("json") {
+                Ok(())
+            } else {
+                Err(CliError::input(format!(
+                    "--trajectory {}: the file must end in .csv or .json (its format), or be a device such as /dev/null",
+                    file.display()
+                )))
+            }
+        }
+    }
+}
+
+/// An `--html` file must end in `.html` or `.htm` (in any case), or be a device or pipe
+/// other than standard output.
+fn check_page_file(file: &FsPath) -> CliResult {
+    use crate::output::{Target, target_of};
+    match target_of(file) {
+        Ok(Target::Stdout) => Err(CliError::input(format!(
+            "--html {}: standard output takes the summary (or the JSON answer); write the page to a file",
+            file.display()
+        ))),
+        Ok(Target::Direct | Target::Stderr) => Ok(()),
+        _ => {
+            let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("");
+            if ext.eq_ignore_ascii_case("html") || ext.eq_ignore_ascii_case("htm") {
+                Ok(())
+            } else {
+                Err(CliError::input(format!(
+                    "--html {}: the page must end in .html or .htm",
+                    file.display()
+                )))
+            }
+        }
+    }
+}
+
+/// A tolerance for a sentence: four decimals without trailing zeros (`0.0125`, `0.5`), or
+/// four significant digits in exponent form outside `[0.001, 10^6)` (`1.693e-4`).
+fn short(x: f64) -> String {
+    if (1e-3..1e6).contains(&x) {
+        let s = format!("{x:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        format!("{x:.3e}")
     }
 }

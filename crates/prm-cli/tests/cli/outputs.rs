@@ -25,9 +25,11 @@ fn outputs_never_replace_a_roadmap_or_a_toml_file() {
     // and a link to a scene, under a trajectory's name, leads to a scene
     let link = dir.path().join("link.json");
     std::os::unix::fs::symlink(&scene, &link).unwrap();
-    let (r, s, d, l, p) = (
+    let page = dir.path().join("link.html");
+    std::os::unix::fs::symlink(&scene, &page).unwrap();
+    let page = page.to_str().unwrap();
+    let (r, d, l, p) = (
         roadmap.to_str().unwrap(),
-        scene.to_str().unwrap(),
         disguised.to_str().unwrap(),
         link.to_str().unwrap(),
         picture.to_str().unwrap(),
@@ -49,8 +51,8 @@ fn outputs_never_replace_a_roadmap_or_a_toml_file() {
             "prm roadmap",
         ),
         (
-            vec!["plan", "scenes/maze.toml", "--html", s],
-            s,
+            vec!["plan", "scenes/maze.toml", "--html", page],
+            page,
             ".toml file",
         ),
         (

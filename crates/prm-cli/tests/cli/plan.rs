@@ -475,6 +475,67 @@ fn trajectory_rows_every_time_step() {
     }
 }
 
+/// The timing's outputs and flags, judged before the planning: a flag that needs an
+/// output names itself (not flags that were not given); a trajectory file's extension is
+/// read in any case, a device takes CSV, standard output is refused (the summary is written
+/// there); an HTML page must end in .html or .htm; numbers are said in their short form.
+#[test]
+fn timing_outputs_and_flags_are_checked() {
+    let dir = tempfile::tempdir().unwrap();
+    let (upper, page) = (dir.path().join("t.CSV"), dir.path().join("p.HTML"));
+    let (upper, page) = (upper.to_str().unwrap(), page.to_str().unwrap());
+    let ok = prm(&[
+        "plan",
+        "scenes/narrow-passage.toml",
+        "--trajectory",
+        upper,
+        "--html",
+        page,
+    ]);
+    assert_eq!(ok.status.code(), Some(0), "{}", stderr(&ok));
+    assert!(std::fs::read_to_string(upper).unwrap().starts_with("t,q1,"));
+    assert!(std::fs::read_to_string(page).unwrap().contains("<html"));
+    let null = prm(&[
+        "plan",
+        "scenes/narrow-passage.toml",
+        "--trajectory",
+        "/dev/null",
+    ]);
+    assert_eq!(null.status.code(), Some(0), "{}", stderr(&null));
+    let txt = dir.path().join("p.txt");
+    for (flags, said) in [
+        (
+            &["--vmax", "1"][..],
+            "--vmax times the path and needs --trajectory, --plot or --html",
+        ),
+        (
+            &["--vmax", "1", "--blend", "0.1"][..],
+            "--vmax and --blend time the path and need --trajectory, --plot or --html",
+        ),
+        (
+            &["--trajectory", "-"][..],
+            "--trajectory -: standard output takes the summary",
+        ),
+        (
+            &["--trajectory", "t.txt"][..],
+            "--trajectory t.txt: the file must end in .csv or .json",
+        ),
+        (
+            &["--html", txt.to_str().unwrap()][..],
+            "the page must end in .html or .htm",
+        ),
+        (
+            &["--trajectory", upper, "--traj-dt", "1e-300"][..],
+            "--traj-dt 1e-300 would write",
+        ),
+    ] {
+        let out = prm(&[&["plan", "scenes/narrow-passage.toml"], flags].concat());
+        assert_eq!(out.status.code(), Some(2), "{flags:?}");
+        assert!(stderr(&out).contains(said), "{flags:?}: {}", stderr(&out));
+    }
+    assert!(!txt.exists());
+}
+
 /// Values far outside what a run can use: a sample count that cannot fit in memory is an
 /// error at once (exit 2, naming the flag), a timeout beyond what a `Duration` holds is no
 /// deadline, and a `k` above the node count connects every pair.
@@ -754,11 +815,108 @@ fn blends_that_collide_are_shrunk_where_they_do() {
     assert_eq!(human.status.code(), Some(0), "{}", stderr(&human));
     assert!(
         stdout(&human).contains(&format!(
-            "blends shrunk at {shrunk} of {corners} waypoints to keep the motion collision-free"
-        )),
+            "blends shrunk at {shrunk} of {corners} inner waypoints ("
+        )) && stdout(&human).contains(") to keep the motion collision-free"),
         "{}",
         stdout(&human)
     );
+    // the waypoints shrunk, by index into the path: inner ones only
+    let listed: Vec<u64> = t["shrunk_waypoints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|i| i.as_u64().unwrap())
+        .collect();
+    assert_eq!(listed.len() as u64, shrunk);
+    assert!(listed.iter().all(|&i| i >= 1 && i <= corners), "{listed:?}");
+    // and the trajectory JSON file says it too
+    let json = dir.path().join("t.json");
+    let o = plan_wall(&dir, &json, &blend);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let file: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(file["shrunk_waypoints"], t["shrunk_waypoints"]);
+    assert!(
+        file["summary"]
+            .as_str()
+            .unwrap()
+            .contains("blends shrunk at"),
+        "{}",
+        file["summary"]
+    );
+}
+
+/// A comb of 40 thin teeth, alternately from the bottom and the top of a 20.5 x 2 box, that
+/// a path winds through, planned at `resolution`.
+fn comb_scene(dir: &tempfile::TempDir, resolution: f64) -> std::path::PathBuf {
+    let mut text =
+        String::from("[robot]\nkind = \"point\"\nbounds = [[0.0, 20.5], [0.0, 2.0]]\nradius = 0\n");
+    for i in 0..40 {
+        let x = 0.5 * (i + 1) as f64;
+        let (y0, y1) = if i % 2 == 0 { (0.0, 1.5) } else { (0.5, 2.0) };
+        text.push_str(&format!(
+            "[[obstacles]]\nshape = \"box\"\nmin = [{}, {y0}]\nmax = [{}, {y1}]\n",
+            x - 0.01,
+            x + 0.01
+        ));
+    }
+    text.push_str(&format!(
+        "[query]\nstart = [0.25, 0.25]\ngoal = [20.25, 1.0]\n[planner]\nsamples = 4000\nseed = 0\nresolution = {resolution}\n"
+    ));
+    let scene = dir.path().join("comb.toml");
+    std::fs::write(&scene, text).unwrap();
+    scene
+}
+
+/// On a path that winds through many corners: a motion that stops at its corners is
+/// checked along the path's own segments there (at a coarse resolution a step across a
+/// corner cut a tooth, and `--blend 0` failed with exit 1); a larger tolerance is no slower,
+/// since each blend shrinks from how near it passes its waypoint; and the JSON's collision
+/// checks are the planning's, whatever the timing checked.
+#[test]
+fn blends_on_a_winding_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = comb_scene(&dir, 1.0);
+    let out = dir.path().join("t.csv");
+    let run = |flags: &[&str]| {
+        let o = prm(&[&["plan", scene.to_str().unwrap(), "--json"], flags].concat());
+        assert_eq!(o.status.code(), Some(0), "{flags:?}: {}", stderr(&o));
+        let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+        v
+    };
+    let t = out.to_str().unwrap();
+    let stop = run(&["--trajectory", t, "--blend", "0"]);
+    assert_eq!(
+        stop["trajectory"]["blends_shrunk"], 0,
+        "{}",
+        stop["trajectory"]
+    );
+    let plain = run(&[]);
+    assert_eq!(stop["collision_checks"], plain["collision_checks"]);
+    let scene = comb_scene(&dir, 0.01);
+    let duration = |blend: &str| {
+        let o = prm(&[
+            "plan",
+            scene.to_str().unwrap(),
+            "--json",
+            "--trajectory",
+            t,
+            "--blend",
+            blend,
+            "--vmax",
+            "2",
+            "--amax",
+            "1",
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{blend}: {}", stderr(&o));
+        let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+        assert!(
+            v["trajectory"]["blends_shrunk"].as_u64().unwrap() > 0,
+            "{v}"
+        );
+        v["trajectory"]["duration_s"].as_f64().unwrap()
+    };
+    let (small, huge) = (duration("0.3"), duration("1000"));
+    assert!(huge <= small * 1.01, "{huge} against {small}");
 }
 
 #[test]

@@ -460,8 +460,22 @@ impl TimedCollision {
     /// The error of a motion that collides (no answer, exit 1), naming the time, the
     /// configuration and the obstacle.
     pub fn error(&self) -> CliError {
+        self.error_because(
+            "its parabolic blends leave the path's straight segments there; use a smaller --blend",
+        )
+    }
+
+    /// The error of a motion that collides where it has no blend left: on the path itself,
+    /// whose own checks (at the resolution, for a sampled arm) did not see it.
+    pub fn on_path_error(&self) -> CliError {
+        self.error_because(
+            "it is on the path there (no blend is left to shrink), whose own checks missed it; check the path with `prm traj path --check`, or plan at a finer resolution",
+        )
+    }
+
+    fn error_because(&self, why: &str) -> CliError {
         CliError::no_answer(format!(
-            "the timed motion collides{} at t = {:.4} s, configuration {}: its parabolic blends leave the path's straight segments there; use a smaller --blend",
+            "the timed motion collides{} at t = {:.4} s, configuration {}: {why}",
             self.with
                 .as_ref()
                 .map(|c| format!(" with {c}"))
@@ -500,6 +514,21 @@ pub fn first_timed_collision(
     vmax: &[f64],
     amax: &[f64],
 ) -> Option<TimedCollision> {
+    timed_collisions(loaded, timed, (vmax, amax), false)
+        .into_iter()
+        .next()
+}
+
+/// The collisions of `timed` (the motion sampled as [`check_timed`] samples it): the first
+/// of each stretch of steps in collision, in time order; only the first one unless `all`.
+/// The samples include the time of every waypoint, so that a motion that stops at a corner
+/// is checked along the path's own segments there (a step across the corner would cut it).
+pub fn timed_collisions(
+    loaded: &LoadedScene,
+    timed: &prm_trajectory::TimedPath,
+    (vmax, amax): (&[f64], &[f64]),
+    all: bool,
+) -> Vec<TimedCollision> {
     let checker: &SceneChecker = loaded.checkers.checker();
     let r = loaded.checkers.space().resolution();
     // (scaled by the largest entry, so that tiny or huge limits neither underflow nor overflow)
@@ -512,19 +541,30 @@ pub fn first_timed_collision(
     };
     let slack = (2.0 * norm(amax) * r).sqrt();
     let by_vmax = 0.96 * r / norm(vmax);
-    let duration = timed.duration();
+    let (start, end) = (timed.start_time(), timed.end_time());
     // (at least this step, so that MAX_TIMED_SAMPLES bounds the work)
-    let min_step = duration / MAX_TIMED_SAMPLES as f64;
-    let first = timed.sample(0.0);
+    let min_step = timed.duration() / MAX_TIMED_SAMPLES as f64;
+    let mut stops = timed
+        .waypoint_times()
+        .iter()
+        .copied()
+        .filter(|&w| w > start && w < end)
+        .peekable();
+    let mut found = Vec::new();
+    let first = timed.sample(start);
     if let Some(c) = checker.first_collision(&first.position) {
-        return Some(TimedCollision {
-            t: 0.0,
-            q: first.position,
+        found.push(TimedCollision {
+            t: start,
+            q: first.position.clone(),
             with: Some(c.to_string()),
         });
+        if !all {
+            return found;
+        }
     }
-    let (mut t, mut prev, mut speed) = (0.0, first.position, norm(&first.velocity));
-    while t < duration {
+    let (mut t, mut prev, mut speed) = (start, first.position, norm(&first.velocity));
+    let mut colliding = !found.is_empty();
+    while t < end {
         let step = (0.8 * r / (speed + slack)).max(by_vmax);
         // (never an infinite or a zero step: MAX_TIMED_SAMPLES bounds the work)
         let step = if step.is_finite() {
@@ -532,25 +572,32 @@ pub fn first_timed_collision(
         } else {
             min_step
         };
-        t = (t + step).min(duration);
+        while stops.next_if(|&w| w <= t).is_some() {}
+        let next = stops.peek().map_or(end, |&w| w.min(end));
+        t = (t + step).min(next);
         let now = timed.sample(t);
-        if !matches!(
+        let free = matches!(
             checker.check_motion(&prev, &now.position),
             MotionCheck::Valid
-        ) {
+        );
+        if !free && !colliding {
             let with = checker
                 .first_collision(&now.position)
                 .map(|c| c.to_string());
-            return Some(TimedCollision {
+            found.push(TimedCollision {
                 t,
-                q: now.position,
+                q: now.position.clone(),
                 with,
             });
+            if !all {
+                return found;
+            }
         }
+        colliding = !free;
         speed = norm(&now.velocity);
         prev = now.position;
     }
-    None
+    found
 }
 
 #[cfg(test)]
