@@ -430,7 +430,21 @@ impl JointTrajectory {
     }
 
     /// `(t, state)` every `dt` seconds from `t0`, with `tf` as the last row; the times
-    /// strictly increase.
+    /// strictly increase (see [`JointTrajectory::times_every`]).
+    ///
+    /// # Errors
+    /// As [`JointTrajectory::times_every`].
+    pub fn sample_every(&self, dt: f64) -> Result<Vec<(f64, JointState)>, TrajectoryError> {
+        Ok(self
+            .times_every(dt)?
+            .into_iter()
+            .map(|t| (t, self.sample(t)))
+            .collect())
+    }
+
+    /// The times every `dt` seconds from `t0`, with `tf` as the last one (a time within
+    /// `1e-9 dt` of `tf` is left to `tf`'s own); they strictly increase, and a step longer
+    /// than the motion gives `t0` and `tf`.
     ///
     /// # Errors
     /// [`TrajectoryError::NotPositive`] unless `dt` is positive and finite;
@@ -438,7 +452,7 @@ impl JointTrajectory {
     /// [`TrajectoryError::StepBelowResolution`] when `dt` is too small for the resolution
     /// of `f64` at these times (every 1 s from t0 = 1e16, where times are 2 s apart), so that
     /// rows would repeat a time.
-    pub fn sample_every(&self, dt: f64) -> Result<Vec<(f64, JointState)>, TrajectoryError> {
+    pub fn times_every(&self, dt: f64) -> Result<Vec<f64>, TrajectoryError> {
         positive("dt", dt)?;
         let rows = (self.duration() / dt).ceil() + 1.0;
         if rows.is_nan() || rows > MAX_SAMPLES as f64 {
@@ -471,7 +485,7 @@ impl JointTrajectory {
                 resolution: time.next_up() - time,
             });
         }
-        Ok(times.into_iter().map(|t| (t, self.sample(t))).collect())
+        Ok(times)
     }
 
     /// The range of position, velocity and acceleration of every joint.

@@ -179,8 +179,8 @@ impl TimingRequest {
     pub fn time_and_write(&self, path: &Path, scene: &LoadedScene) -> CliResult<TimedSummary> {
         let waypoints: Vec<&[f64]> = path.waypoints().collect();
         let (timed, shrunk) = self.time_free(&waypoints, scene)?;
-        let samples = match self.rows {
-            Rows::Evenly(n) => timed.sample_evenly(n),
+        let times = match self.rows {
+            Rows::Evenly(n) => timed.trajectory().times_evenly(n),
             Rows::Every(dt) => {
                 // (said with the flag: the library's error would name its `dt`)
                 let rows = (timed.duration() / dt).ceil() + 1.0;
@@ -193,10 +193,12 @@ impl TimingRequest {
                         crate::commands::traj::emit::num(crate::commands::traj::emit::MAX_ROWS)
                     )));
                 }
-                timed.trajectory().sample_every(dt)
+                timed.trajectory().times_every(dt)
             }
         }
         .map_err(|e| CliError::input(format!("sampling the timed path: {e}")))?;
+        let samples = crate::commands::traj::emit::Rows::sample(timed.trajectory(), &times);
+        drop(times);
         if let Some(file) = &self.file {
             use crate::commands::traj::emit;
             let text = if is_json(file) {
@@ -210,7 +212,7 @@ impl TimingRequest {
                 }
                 emit::path_json(&timed, &samples, &summary, &extra)
             } else {
-                emit::csv(path.dof(), &samples)
+                emit::csv(&samples)
             };
             write_atomic(file, text.as_bytes())?;
         }

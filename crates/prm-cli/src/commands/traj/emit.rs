@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
-use prm_trajectory::{JointState, JointTrajectory, PathTiming, TimedPath};
+use prm_trajectory::{JointTrajectory, PathTiming, TimedPath};
 
 use crate::error::{CliError, CliResult};
 use crate::output::write_atomic;
@@ -59,21 +59,22 @@ pub struct PlotMarks {
 /// Samples drawn in a `--plot`, independent of the rows written.
 const PLOT_SAMPLES: usize = 1000;
 
-fn rows(traj: &JointTrajectory, out: &OutputArgs) -> CliResult<Vec<(f64, JointState)>> {
-    let rows = sampled(traj, out)?;
+fn rows(traj: &JointTrajectory, out: &OutputArgs) -> CliResult<Rows> {
+    let times = sampled(traj, out)?;
     // times far from 0 have a coarse resolution: rows spaced finer than it would repeat a
     // time (1e16 s, 1e16 s, 1.0000000000000002e16 s)
-    if let Some(w) = rows.windows(2).find(|w| w[1].0 <= w[0].0) {
+    if let Some(w) = times.windows(2).find(|w| w[1] <= w[0]) {
         return Err(CliError::input(format!(
             "the rows would repeat the time {}: the motion starts too far from 0 ({} s) for rows this close in time; start it nearer 0, or ask for fewer rows",
-            num(w[0].0),
+            num(w[0]),
             num(traj.start_time())
         )));
     }
-    Ok(rows)
+    Ok(Rows::sample(traj, &times))
 }
 
-fn sampled(traj: &JointTrajectory, out: &OutputArgs) -> CliResult<Vec<(f64, JointState)>> {
+/// The times of the rows `out` asks for.
+fn sampled(traj: &JointTrajectory, out: &OutputArgs) -> CliResult<Vec<f64>> {
     match &out.dt {
         Some(dt) => {
             let dt = super::input::scalar("--dt", dt)?;
@@ -88,7 +89,7 @@ fn sampled(traj: &JointTrajectory, out: &OutputArgs) -> CliResult<Vec<(f64, Join
                     num(n.ceil())
                 )));
             }
-            traj.sample_every(dt).map_err(super::lib_error)
+            traj.times_every(dt).map_err(super::lib_error)
         }
         None => {
             if out.samples == 0 {
@@ -100,8 +101,54 @@ fn sampled(traj: &JointTrajectory, out: &OutputArgs) -> CliResult<Vec<(f64, Join
                     out.samples
                 )));
             }
-            traj.sample_evenly(out.samples).map_err(super::lib_error)
+            traj.times_evenly(out.samples).map_err(super::lib_error)
         }
+    }
+}
+
+/// The rows of a sampled trajectory, flat: each row is `t`, then `q, qd, qdd` of every joint
+/// (the CSV's columns). Ten million rows of two joints take 560 MB so, against about 1.7 GB as
+/// `(t, JointState)` pairs (three vectors a row).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rows {
+    dof: usize,
+    data: Vec<f64>,
+}
+
+impl Rows {
+    /// `traj` sampled at `times`.
+    pub fn sample(traj: &JointTrajectory, times: &[f64]) -> Self {
+        let dof = traj.dof();
+        let mut data = Vec::with_capacity(times.len() * (1 + 3 * dof));
+        for &t in times {
+            let st = traj.sample(t);
+            data.push(t);
+            for j in 0..dof {
+                data.extend([st.position[j], st.velocity[j], st.acceleration[j]]);
+            }
+        }
+        Rows { dof, data }
+    }
+
+    /// The joints.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+
+    /// The rows.
+    pub fn len(&self) -> usize {
+        self.data.len() / (1 + 3 * self.dof)
+    }
+
+    /// Each row: `[t, q1, qd1, qdd1, q2, ...]`.
+    pub fn iter(&self) -> impl Iterator<Item = &[f64]> + '_ {
+        self.data.chunks_exact(1 + 3 * self.dof)
+    }
+
+    /// Column `c` of every row (0: the times; `1 + 3 j + k`: joint `j`'s position, velocity
+    /// (`k` 1) or acceleration (`k` 2)).
+    fn column(&self, c: usize) -> impl Iterator<Item = f64> + '_ {
+        self.iter().map(move |r| r[c])
     }
 }
 
@@ -112,8 +159,9 @@ pub fn num(x: f64) -> String {
     prm_trajectory::error::Num(x).to_string()
 }
 
-/// CSV text of `rows` for `dof` joints.
-pub fn csv(dof: usize, rows: &[(f64, JointState)]) -> String {
+/// CSV text of `rows`.
+pub fn csv(rows: &Rows) -> String {
+    let dof = rows.dof();
     let mut s = String::from("t");
     if dof == 1 {
         s.push_str(",q,qd,qdd");
@@ -123,48 +171,77 @@ pub fn csv(dof: usize, rows: &[(f64, JointState)]) -> String {
         }
     }
     s.push('\n');
-    for (t, st) in rows {
-        s.push_str(&num(*t));
-        for j in 0..dof {
-            for v in [st.position[j], st.velocity[j], st.acceleration[j]] {
+    for row in rows.iter() {
+        for (i, v) in row.iter().enumerate() {
+            if i > 0 {
                 s.push(',');
-                s.push_str(&num(v));
             }
+            s.push_str(&num(*v));
         }
         s.push('\n');
     }
     s
 }
 
-/// JSON text of `rows`, with the `extra` keys added to the top-level object.
+/// JSON text of `rows`, with the `extra` keys added to the top-level object:
+/// `{"duration", "joints": [{"q", "qd", "qdd"}], "t"}` and `extra`'s keys, in key order and
+/// without spaces as `serde_json` writes an object, its arrays written here number by number
+/// (built as `serde_json` values, ten million rows took 6 GB).
 pub fn json_with(
     duration: f64,
-    dof: usize,
-    rows: &[(f64, JointState)],
+    rows: &Rows,
     extra: &serde_json::Map<String, serde_json::Value>,
 ) -> String {
-    let joints: Vec<serde_json::Value> = (0..dof)
-        .map(|j| {
-            serde_json::json!({
-                "q": rows.iter().map(|r| r.1.position[j] + 0.0).collect::<Vec<_>>(),
-                "qd": rows.iter().map(|r| r.1.velocity[j] + 0.0).collect::<Vec<_>>(),
-                "qdd": rows.iter().map(|r| r.1.acceleration[j] + 0.0).collect::<Vec<_>>(),
-            })
-        })
-        .collect();
-    let mut v = serde_json::json!({
-        "duration": duration,
-        "t": rows.iter().map(|r| r.0 + 0.0).collect::<Vec<_>>(),
-        "joints": joints,
-    });
-    if let Some(obj) = v.as_object_mut() {
-        for (k, x) in extra {
-            obj.insert(k.clone(), x.clone());
+    // (`+ 0.0`: never `-0`)
+    let array = |out: &mut Vec<u8>, values: &mut dyn Iterator<Item = f64>| {
+        out.push(b'[');
+        for (i, v) in values.enumerate() {
+            if i > 0 {
+                out.push(b',');
+            }
+            // (writing a number to a vector cannot fail)
+            let _ = serde_json::to_writer(&mut *out, &(v + 0.0));
         }
+        out.push(b']');
+    };
+    let mut joints = vec![b'['];
+    for j in 0..rows.dof() {
+        if j > 0 {
+            joints.push(b',');
+        }
+        for (k, key) in ["q", "qd", "qdd"].iter().enumerate() {
+            joints.extend_from_slice(if k == 0 { b"{\"" } else { b",\"" });
+            joints.extend_from_slice(key.as_bytes());
+            joints.extend_from_slice(b"\":");
+            array(&mut joints, &mut rows.column(1 + 3 * j + k));
+        }
+        joints.push(b'}');
     }
-    let mut s = v.to_string();
-    s.push('\n');
-    s
+    joints.push(b']');
+    let mut times = Vec::new();
+    array(&mut times, &mut rows.column(0));
+    let mut keys: std::collections::BTreeMap<&str, Vec<u8>> = std::collections::BTreeMap::new();
+    keys.insert(
+        "duration",
+        serde_json::to_vec(&duration).unwrap_or_default(),
+    );
+    keys.insert("joints", joints);
+    keys.insert("t", times);
+    for (k, x) in extra {
+        keys.insert(k, serde_json::to_vec(x).unwrap_or_default());
+    }
+    let mut out = vec![b'{'];
+    for (i, (k, v)) in keys.iter().enumerate() {
+        if i > 0 {
+            out.push(b',');
+        }
+        let _ = serde_json::to_writer(&mut out, k);
+        out.push(b':');
+        out.extend_from_slice(v);
+    }
+    out.extend_from_slice(b"}\n");
+    // (serde_json writes UTF-8)
+    String::from_utf8(out).unwrap_or_default()
 }
 
 /// The first line of the summary of a timed path of `waypoints` waypoints, timed `timing`:
@@ -208,14 +285,14 @@ pub fn path_keys(timed: &TimedPath) -> serde_json::Map<String, serde_json::Value
 /// the lines other outputs print on stderr.
 pub fn path_json(
     timed: &TimedPath,
-    rows: &[(f64, JointState)],
+    rows: &Rows,
     summary: &str,
     extra: &serde_json::Map<String, serde_json::Value>,
 ) -> String {
     let mut keys = path_keys(timed);
     keys.extend(extra.clone());
     keys.insert("summary".into(), summary.into());
-    json_with(timed.duration(), timed.trajectory().dof(), rows, &keys)
+    json_with(timed.duration(), rows, &keys)
 }
 
 /// Samples `traj`, writes it as asked, and prints `summary` to stderr unless the output is
@@ -322,13 +399,13 @@ pub fn emit_marked(
         crate::draw::write_traj_plot(file, &plot, out.size.as_deref())?;
     }
     let text = match format {
-        Format::Csv => csv(traj.dof(), &rows),
+        Format::Csv => csv(&rows),
         Format::Json => {
             // the summary goes into the object too (it is not printed with JSON on stdout):
             // its warnings and figures (blend and switch times, deviations) are not lost
             let mut extra = extra.clone();
             extra.insert("summary".into(), summary.into());
-            json_with(traj.duration(), traj.dof(), &rows, &extra)
+            json_with(traj.duration(), &rows, &extra)
         }
     };
     // `-o -` (or /dev/stdout) is standard output, as without -o
