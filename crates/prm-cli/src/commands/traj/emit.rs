@@ -422,3 +422,66 @@ pub fn emit_marked(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use prm_trajectory::{Limits, Synchronization};
+
+    /// The JSON written number by number is the text `serde_json` writes for the same object
+    /// built as values (keys in order, no spaces, `-0` written as `0`, extra keys merged
+    /// in order), and the CSV has one line a row.
+    #[test]
+    fn json_and_csv_of_rows() {
+        let traj = JointTrajectory::minimum_time(
+            &[0.0, 1.0],
+            &[1.0, -2.0],
+            &[Limits::new(1.0, 2.0)],
+            Synchronization::Phase,
+        )
+        .unwrap();
+        let times = traj.times_every(0.25).unwrap();
+        let rows = Rows::sample(&traj, &times);
+        assert_eq!(rows.len(), times.len());
+        let states: Vec<_> = times.iter().map(|&t| traj.sample(t)).collect();
+        let mut extra = serde_json::Map::new();
+        extra.insert("summary".into(), "a \"quoted\" line".into());
+        extra.insert("alpha".into(), serde_json::json!([1, -0.0, 2.5]));
+        extra.insert("zeta".into(), serde_json::json!({"b": 1, "a": null}));
+        let joints: Vec<serde_json::Value> = (0..2)
+            .map(|j| {
+                serde_json::json!({
+                    "q": states.iter().map(|s| s.position[j] + 0.0).collect::<Vec<_>>(),
+                    "qd": states.iter().map(|s| s.velocity[j] + 0.0).collect::<Vec<_>>(),
+                    "qdd": states.iter().map(|s| s.acceleration[j] + 0.0).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        let mut expected = serde_json::json!({
+            "duration": traj.duration(),
+            "t": times.iter().map(|t| t + 0.0).collect::<Vec<_>>(),
+            "joints": joints,
+        });
+        for (k, v) in &extra {
+            expected[k] = v.clone();
+        }
+        assert_eq!(
+            json_with(traj.duration(), &rows, &extra),
+            format!("{expected}\n")
+        );
+        // a -0 in a row is written as 0
+        let zero = Rows {
+            dof: 1,
+            data: vec![-0.0, -0.0, 0.0, -0.0],
+        };
+        assert_eq!(
+            json_with(0.0, &zero, &serde_json::Map::new()),
+            "{\"duration\":0.0,\"joints\":[{\"q\":[0.0],\"qd\":[0.0],\"qdd\":[0.0]}],\"t\":[0.0]}\n"
+        );
+        let text = csv(&rows);
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some("t,q1,qd1,qdd1,q2,qd2,qdd2"));
+        assert_eq!(lines.count(), times.len());
+        assert!(text.lines().nth(1).unwrap().starts_with("0,0,0,"));
+    }
+}
