@@ -481,50 +481,43 @@ fn is_json(file: &FsPath) -> bool {
 }
 
 /// A `--trajectory` file must end in `.csv` or `.json` (in any case), which sets its format;
-/// a device or pipe (`/dev/null`) takes CSV. Standard output is refused: the summary or
-/// the JSON answer is written there.
+/// a device or pipe (`/dev/null`) takes CSV.
 fn check_trajectory_file(file: &FsPath) -> CliResult {
-    use crate::output::{Target, target_of};
-    match target_of(file) {
-        Ok(Target::Stdout) => Err(CliError::input(format!(
-            "--trajectory {}: standard output takes the summary (or the JSON answer); write the trajectory to a file, or time the answer with `prm traj path --waypoints ANSWER.json -o -`",
-            file.display()
-        ))),
-        Ok(Target::Direct | Target::Stderr) => Ok(()),
-        _ => {
-            let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("");
-            if ext.eq_ignore_ascii_case("csv") || ext.eq_ignore_ascii_case("json") {
-                Ok(())
-            } else {
-                Err(CliError::input(format!(
-                    "--trajectory {}: the file must end in .csv or .json (its format), or be a device such as /dev/null",
-                    file.display()
-                )))
-            }
-        }
-    }
+    check_named_output("--trajectory", file, "the file", &["csv", "json"])
 }
 
-/// An `--html` file must end in `.html` or `.htm` (in any case), or be a device or pipe
-/// other than standard output.
+/// An `--html` file must end in `.html` or `.htm` (in any case), or be a device or pipe.
 fn check_page_file(file: &FsPath) -> CliResult {
+    check_named_output("--html", file, "the page", &["html", "htm"])
+}
+
+/// An output of `flag` must end in one of `extensions` (in any case) or be a device or pipe
+/// (written in place); standard output is refused, since the summary or the JSON answer is
+/// written there.
+fn check_named_output(flag: &str, file: &FsPath, what: &str, extensions: &[&str]) -> CliResult {
     use crate::output::{Target, target_of};
     match target_of(file) {
         Ok(Target::Stdout) => Err(CliError::input(format!(
-            "--html {}: standard output takes the summary (or the JSON answer); write the page to a file",
-            file.display()
+            "{flag} {}: standard output takes the summary (or the JSON answer); write {what} to a file{}",
+            file.display(),
+            if flag == "--trajectory" {
+                ", or time the answer with `prm traj path --waypoints ANSWER.json -o -`"
+            } else {
+                ""
+            }
         ))),
         Ok(Target::Direct | Target::Stderr) => Ok(()),
         _ => {
             let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("");
-            if ext.eq_ignore_ascii_case("html") || ext.eq_ignore_ascii_case("htm") {
-                Ok(())
-            } else {
-                Err(CliError::input(format!(
-                    "--html {}: the page must end in .html or .htm",
-                    file.display()
-                )))
+            if extensions.iter().any(|e| ext.eq_ignore_ascii_case(e)) {
+                return Ok(());
             }
+            let names: Vec<String> = extensions.iter().map(|e| format!(".{e}")).collect();
+            Err(CliError::input(format!(
+                "{flag} {}: {what} must end in {}, or be a device such as /dev/null",
+                file.display(),
+                names.join(" or ")
+            )))
         }
     }
 }

@@ -411,6 +411,13 @@ fn trajectory_of_the_planned_path_respects_limits() {
     assert!((last[1] - 9.0).abs() < 1e-9 && (last[4] - 9.0).abs() < 1e-9);
 }
 
+/// `prm plan` of the narrow passage with `flags` exits 2 saying `said`.
+fn refused_by_plan(flags: &[&str], said: &str) {
+    let out = prm(&[&["plan", "scenes/narrow-passage.toml"], flags].concat());
+    assert_eq!(out.status.code(), Some(2), "{flags:?}");
+    assert!(stderr(&out).contains(said), "{flags:?}: {}", stderr(&out));
+}
+
 /// `--traj-dt` writes a row every step from 0 and the last at the end of the motion (the
 /// limits held), and is refused without `--trajectory`, with `--traj-samples`, when not
 /// positive and when it would write more than 10^7 rows.
@@ -469,9 +476,7 @@ fn trajectory_rows_every_time_step() {
             "more than 10000000; give a longer step",
         ),
     ] {
-        let out = prm(&[&["plan", "scenes/narrow-passage.toml"], flags].concat());
-        assert_eq!(out.status.code(), Some(2), "{flags:?}");
-        assert!(stderr(&out).contains(needle), "{flags:?}: {}", stderr(&out));
+        refused_by_plan(flags, needle);
     }
 }
 
@@ -529,9 +534,7 @@ fn timing_outputs_and_flags_are_checked() {
             "--traj-dt 1e-300 would write",
         ),
     ] {
-        let out = prm(&[&["plan", "scenes/narrow-passage.toml"], flags].concat());
-        assert_eq!(out.status.code(), Some(2), "{flags:?}");
-        assert!(stderr(&out).contains(said), "{flags:?}: {}", stderr(&out));
+        refused_by_plan(flags, said);
     }
     assert!(!txt.exists());
 }
