@@ -205,10 +205,12 @@ impl TimingRequest {
                 // the shape of `prm traj path`'s JSON: its "waypoints" and "summary" too, and
                 // the blends shrunk
                 let mut summary = emit::path_summary(&timed, waypoints.len(), self.timing);
+                // (only when a blend was shrunk: else the file is `prm traj path`'s, key for key)
                 let mut extra = serde_json::Map::new();
                 if let Some(s) = &shrunk {
                     summary.push_str(&format!("; {}", s.sentence()));
                     extra.insert("shrunk_waypoints".into(), s.waypoints.clone().into());
+                    extra.insert("dropped_waypoints".into(), s.dropped.clone().into());
                 }
                 emit::path_json(&timed, &samples, &summary, &extra)
             } else {
@@ -274,6 +276,7 @@ impl TimingRequest {
                         .iter()
                         .map(|&i| each[i])
                         .fold(f64::INFINITY, f64::min),
+                    dropped: shrunk.iter().copied().filter(|&i| each[i] == 0.0).collect(),
                     waypoints: shrunk,
                     inner: n.saturating_sub(2),
                 });
@@ -335,6 +338,8 @@ pub struct Shrunk {
     /// The smallest blend tolerance left (0 when one was dropped: the motion is on the path
     /// there).
     pub smallest: f64,
+    /// The waypoints (of `waypoints`) whose blend was dropped.
+    pub dropped: Vec<usize>,
 }
 
 /// Samples per trajectory plot and HTML animation (independent of the trajectory file's
@@ -407,6 +412,7 @@ pub fn summary_json(t: &TimedSummary) -> serde_json::Value {
         "rows": t.file.as_ref().map(|_| t.rows),
         "blends_shrunk": t.shrunk.as_ref().map_or(0, |s| s.waypoints.len()),
         "shrunk_waypoints": t.shrunk.as_ref().map_or(&[][..], |s| &s.waypoints[..]),
+        "dropped_waypoints": t.shrunk.as_ref().map_or(&[][..], |s| &s.dropped[..]),
         "smallest_blend": t.shrunk.as_ref().map(|s| s.smallest),
     })
 }
@@ -434,10 +440,11 @@ impl Shrunk {
             ),
             _ => format!("waypoints {} and {more} more", names.join(", ")),
         };
-        let smallest = if self.smallest == 0.0 {
-            "one dropped: the motion keeps to the path there".to_string()
-        } else {
-            format!("the smallest to {}", short(self.smallest))
+        let dropped = self.dropped.len();
+        let smallest = match dropped {
+            0 => format!("the smallest to {}", short(self.smallest)),
+            1 => "one dropped: the motion keeps to the path there".to_string(),
+            k => format!("{k} dropped: the motion keeps to the path there"),
         };
         format!(
             "blends shrunk at {} of {} inner waypoints ({listed}; {smallest}) to keep the motion collision-free",

@@ -895,6 +895,35 @@ fn blends_on_a_winding_path() {
     );
     let plain = run(&[]);
     assert_eq!(stop["collision_checks"], plain["collision_checks"]);
+    // blends dropped are listed among those shrunk and counted in the sentence
+    let blended = run(&["--trajectory", t, "--blend", "0.3"]);
+    let list = |key: &str| -> Vec<u64> {
+        blended["trajectory"][key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|i| i.as_u64().unwrap())
+            .collect()
+    };
+    let (shrunk, dropped) = (list("shrunk_waypoints"), list("dropped_waypoints"));
+    assert!(dropped.len() > 1, "{}", blended["trajectory"]);
+    assert!(dropped.iter().all(|i| shrunk.contains(i)));
+    let human = prm(&[
+        "plan",
+        scene.to_str().unwrap(),
+        "--trajectory",
+        t,
+        "--blend",
+        "0.3",
+    ]);
+    assert!(
+        stdout(&human).contains(&format!(
+            "; {} dropped: the motion keeps to the path there)",
+            dropped.len()
+        )),
+        "{}",
+        stdout(&human)
+    );
     let scene = comb_scene(&dir, 0.01);
     let duration = |blend: &str| {
         let o = prm(&[
