@@ -81,3 +81,12 @@ pub fn build_output(
     assert_eq!(r.status.code(), Some(0), "{}", stderr(&r));
     (out, r)
 }
+
+/// The numbers of a CSV text's rows, after its header line (a trajectory file).
+#[allow(dead_code)]
+pub fn csv_rows(text: &str) -> Vec<Vec<f64>> {
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect()
+}

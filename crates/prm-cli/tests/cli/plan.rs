@@ -438,11 +438,7 @@ fn trajectory_rows_every_time_step() {
     let v: serde_json::Value = serde_json::from_str(stdout(&out).trim()).unwrap();
     let duration = v["trajectory"]["duration_s"].as_f64().unwrap();
     let text = std::fs::read_to_string(&csv).unwrap();
-    let rows: Vec<Vec<f64>> = text
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
-        .collect();
+    let rows = crate::common::csv_rows(&text);
     assert_eq!(rows.len() as u64, v["trajectory"]["rows"].as_u64().unwrap());
     assert_eq!(rows.len(), (duration / 0.125).ceil() as usize + 1);
     for (i, r) in rows[..rows.len() - 1].iter().enumerate() {
@@ -753,11 +749,7 @@ fn blends_that_collide_are_shrunk_where_they_do() {
     assert!(smallest < 0.5, "{t}");
     // the positions, checked again as a dense path
     let text = std::fs::read_to_string(&out).unwrap();
-    let rows: Vec<Vec<f64>> = text
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
-        .collect();
+    let rows = crate::common::csv_rows(&text);
     let positions: String = rows
         .iter()
         .map(|r| format!("{},{}\n", r[1], r[4]))

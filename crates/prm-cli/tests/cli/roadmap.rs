@@ -2096,11 +2096,7 @@ fn query_times_its_answer_like_traj_path() {
     let ours = std::fs::read_to_string(&csv).unwrap();
     assert_eq!(ours, std::fs::read_to_string(&again).unwrap());
     // limits held; from the scene's start to its goal
-    let rows: Vec<Vec<f64>> = ours
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
-        .collect();
+    let rows = crate::common::csv_rows(&ours);
     for r in &rows {
         assert!(
             r[2].abs() <= 0.5 + 1e-9 && r[5].abs() <= 0.5 + 1e-9,

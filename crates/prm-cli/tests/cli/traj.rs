@@ -1,13 +1,6 @@
 //! Tests of `prm traj`: stdout format, exit codes and error sentences.
 
-use crate::common::{prm, stderr, stdout};
-
-fn rows(out: &str) -> Vec<Vec<f64>> {
-    out.lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
-        .collect()
-}
+use crate::common::{csv_rows as rows, prm, stderr, stdout};
 
 fn fails(args: &[&str], code: i32, needle: &str) {
     let o = prm(args);
