@@ -329,6 +329,35 @@ impl SceneChecker {
         }
     }
 
+    /// Exact test of a point robot grown by `margin` moving straight from `a` to `b`: whether
+    /// the capsule its disc (or ball) of radius `radius + margin` sweeps stays clear of every
+    /// obstacle. `None` for robots without an exact motion test (arms); `Some(false)` when
+    /// `a` or `b` is no configuration of the robot. A negative or NaN `margin` counts as 0.
+    /// Counted as one motion check.
+    ///
+    /// This is how a curved motion is checked exactly: a capsule that contains the curve,
+    /// grown by how far the curve can leave its axis, either is free (so is the curve) or
+    /// is split.
+    ///
+    /// # Examples
+    /// ```
+    /// use prm_scene::{Obstacle, PointRobot, Robot, SceneChecker, Shape};
+    /// let robot = Robot::Point(PointRobot::new(2, 0.0).unwrap());
+    /// let wall = Obstacle::new(Shape::Box { min: vec![4.0, 0.0], max: vec![6.0, 5.0] });
+    /// let checker = SceneChecker::new(robot, &[wall], 0.01).unwrap();
+    /// // the straight line passes 0.5 above the wall
+    /// assert_eq!(checker.grown_motion_free(&[0.0, 5.5], &[10.0, 5.5], 0.4), Some(true));
+    /// assert_eq!(checker.grown_motion_free(&[0.0, 5.5], &[10.0, 5.5], 0.6), Some(false));
+    /// assert_eq!(checker.grown_motion_free(&[0.0, 5.5], &[10.0], 0.0), Some(false));
+    /// ```
+    pub fn grown_motion_free(&self, a: &[f64], b: &[f64], margin: f64) -> Option<bool> {
+        let Robot::Point(p) = &self.robot else {
+            return None;
+        };
+        self.counts.add(Count::Motions, 1);
+        self.point_motion_free_with(a, b, p.radius() + margin.max(0.0))
+    }
+
     /// Whether `q` has the robot's dimension and only finite coordinates.
     fn well_formed(&self, q: &[f64]) -> bool {
         q.len() == self.robot.dof() && q.iter().all(|v| v.is_finite())

@@ -539,3 +539,73 @@ fn short(x: f64) -> String {
         format!("{x:.3e}")
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A zigzag (0, 0) → (1, 0) → (1, 1) → (2, 1) → (2, 2) with a box inside each of its
+    /// three turns, 1e-6 from both segments: a blend of any size cuts into the box, and is
+    /// dropped.
+    #[test]
+    fn blends_that_collide_at_any_size_are_dropped_and_counted() {
+        let dir = tempfile::tempdir().unwrap();
+        let scene = dir.path().join("s.toml");
+        let d = 1e-6;
+        let boxes = [
+            ([0.0, d], [1.0 - d, 0.9]),
+            ([1.0 + d, 0.1], [1.9, 1.0 - d]),
+            ([1.1, 1.0 + d], [2.0 - d, 1.9]),
+        ];
+        let mut text = String::from(
+            "[robot]\nkind = \"point\"\nbounds = [[-1.0, 3.0], [-1.0, 3.0]]\n[planner]\nresolution = 0.5\n",
+        );
+        for (min, max) in boxes {
+            text.push_str(&format!(
+                "[[obstacles]]\nshape = \"box\"\nmin = {min:?}\nmax = {max:?}\n"
+            ));
+        }
+        std::fs::write(&scene, text).unwrap();
+        let loaded = crate::job::load_scene(&scene, None).unwrap();
+        let flags = TimingFlags {
+            trajectory: Some(dir.path().join("t.csv")),
+            blend: Some(0.3),
+            ..Default::default()
+        };
+        let request = TimingRequest::from_flags(&flags, 2).unwrap().unwrap();
+        let zigzag = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [2.0, 1.0], [2.0, 2.0]];
+        let path = Path::from_configs(&zigzag).unwrap();
+        let timed = request.time_and_write(&path, &loaded).unwrap();
+        let shrunk = timed.shrunk.clone().unwrap();
+        assert_eq!(shrunk.waypoints, [1, 2, 3]);
+        assert_eq!(shrunk.dropped, [1, 2, 3]);
+        assert_eq!(shrunk.smallest, 0.0);
+        assert_eq!(
+            shrunk.sentence(),
+            "blends shrunk at 3 of 3 inner waypoints (waypoints 2, 3 and 4; 3 dropped: the motion keeps to the path there) to keep the motion collision-free"
+        );
+        // the motion stops at the corners: on the path, free
+        let (vmax, amax) = (request.vmax(), request.amax());
+        let hits = crate::commands::traj::scene_path::timed_collisions(
+            &loaded,
+            &timed.timed,
+            (&vmax, &amax),
+            true,
+        );
+        assert!(hits.is_empty(), "{hits:?}");
+        // without the boxes nothing is shrunk
+        std::fs::write(
+            &scene,
+            "[robot]\nkind = \"point\"\nbounds = [[-1.0, 3.0], [-1.0, 3.0]]\n",
+        )
+        .unwrap();
+        let open = crate::job::load_scene(&scene, None).unwrap();
+        assert!(
+            request
+                .time_and_write(&path, &open)
+                .unwrap()
+                .shrunk
+                .is_none()
+        );
+    }
+}

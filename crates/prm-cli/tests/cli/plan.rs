@@ -864,7 +864,8 @@ fn comb_scene(dir: &tempfile::TempDir, resolution: f64) -> std::path::PathBuf {
 
 /// On a path that winds through many corners: a motion that stops at its corners is
 /// checked along the path's own segments there (at a coarse resolution a step across a
-/// corner cut a tooth, and `--blend 0` failed with exit 1); a larger tolerance is no slower,
+/// corner cut a tooth, and `--blend 0` failed with exit 1); the blends shrunk are reported
+/// (dropped ones: `timing::tests`); a larger tolerance is no slower,
 /// since each blend shrinks from how near it passes its waypoint; and the JSON's collision
 /// checks are the planning's, whatever the timing checked.
 #[test]
@@ -887,7 +888,8 @@ fn blends_on_a_winding_path() {
     );
     let plain = run(&[]);
     assert_eq!(stop["collision_checks"], plain["collision_checks"]);
-    // blends dropped are listed among those shrunk and counted in the sentence
+    // the blends shrunk are listed and counted in the sentence (the motion is checked
+    // exactly: at this coarse resolution no chord cuts a tooth, and none is dropped)
     let blended = run(&["--trajectory", t, "--blend", "0.3"]);
     let list = |key: &str| -> Vec<u64> {
         blended["trajectory"][key]
@@ -898,7 +900,7 @@ fn blends_on_a_winding_path() {
             .collect()
     };
     let (shrunk, dropped) = (list("shrunk_waypoints"), list("dropped_waypoints"));
-    assert!(dropped.len() > 1, "{}", blended["trajectory"]);
+    assert!(!shrunk.is_empty(), "{}", blended["trajectory"]);
     assert!(dropped.iter().all(|i| shrunk.contains(i)));
     let human = prm(&[
         "plan",
@@ -909,10 +911,7 @@ fn blends_on_a_winding_path() {
         "0.3",
     ]);
     assert!(
-        stdout(&human).contains(&format!(
-            "; {} dropped: the motion keeps to the path there)",
-            dropped.len()
-        )),
+        stdout(&human).contains(&format!("blends shrunk at {} of ", shrunk.len())),
         "{}",
         stdout(&human)
     );

@@ -7,6 +7,7 @@
 pub(crate) mod emit;
 mod input;
 pub(crate) mod scene_path;
+mod swept;
 
 use std::path::PathBuf;
 

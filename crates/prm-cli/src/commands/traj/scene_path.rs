@@ -440,15 +440,18 @@ pub fn clearance_zones(
     zones
 }
 
-/// Most positions [`check_timed`] samples (a longer motion is sampled more coarsely; each
-/// step is still checked as a straight motion at the scene's resolution).
+/// Most positions [`check_timed`] samples on an arm's motion (a longer motion is sampled
+/// more coarsely; each step is still checked as a straight motion at the scene's
+/// resolution).
 const MAX_TIMED_SAMPLES: usize = 2_000_000;
 
 /// Where a timed motion first collides (see [`first_timed_collision`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimedCollision {
-    /// The time of the first sampled position found in collision, or the end of the first
-    /// step whose straight motion collides.
+    /// When the stretch of collision starts, as found: the time of a configuration in
+    /// collision (or, for a point robot, the middle of the shortest interval of the motion
+    /// found to touch an obstacle), or, for an arm, the end of the first step whose straight
+    /// motion collides.
     pub t: f64,
     /// The configuration at that time.
     pub q: Vec<f64>,
@@ -487,14 +490,19 @@ impl TimedCollision {
 }
 
 /// Checks a timed motion itself, which its parabolic blends make leave the straight
-/// segments of its path (they cut the corners): positions sampled in time so that consecutive
-/// ones are at most the scene's resolution apart, and each step checked as a straight
-/// motion, as the roadmap's edges are. For resolution `r`, the joints' limits `vmax` and
-/// `amax` (norms `|vmax|`, `|a|`) and the speed `|v(t)|` at a step's start, the step is the
-/// larger of `0.8 r / (|v(t)| + sqrt(2 |a| r))` (the motion covers at most
-/// `|v| dt + |a| dt^2 / 2 <= 0.96 r`) and `0.96 r / |vmax|`, both bounds on the same
-/// motion. Fails (no answer, exit 1) naming the time, the configuration and the obstacle of
-/// the first collision ([`TimedCollision::error`]).
+/// segments of its path (they cut the corners).
+///
+/// - A point robot's motion is checked exactly, the curve itself (see the `swept` module):
+///   capsules that contain it, split until free or until a configuration collides.
+/// - An arm's is sampled: positions sampled in time so that consecutive ones are at most
+///   the scene's resolution apart, and each step checked as a straight motion, as the
+///   roadmap's edges are. For resolution `r`, the joints' limits `vmax` and `amax` (norms
+///   `|vmax|`, `|a|`) and the speed `|v(t)|` at a step's start, the step is the larger of
+///   `0.8 r / (|v(t)| + sqrt(2 |a| r))` (the motion covers at most `|v| dt + |a| dt^2 / 2
+///   <= 0.96 r`) and `0.96 r / |vmax|`, both bounds on the same motion.
+///
+/// Fails (no answer, exit 1) naming the time, the configuration and the obstacle of the
+/// first collision ([`TimedCollision::error`]).
 pub fn check_timed(
     loaded: &LoadedScene,
     timed: &prm_trajectory::TimedPath,
@@ -519,11 +527,26 @@ pub fn first_timed_collision(
         .next()
 }
 
-/// The collisions of `timed` (the motion sampled as [`check_timed`] samples it): the first
-/// of each stretch of steps in collision, in time order; only the first one unless `all`.
-/// The samples include the time of every waypoint, so that a motion that stops at a corner
-/// is checked along the path's own segments there (a step across the corner would cut it).
+/// The collisions of `timed` (the motion checked as [`check_timed`] checks it): the first
+/// of each stretch of the motion in collision, in time order; only the first one unless
+/// `all`. The checks split the motion at the time of every waypoint, so that a motion that
+/// stops at a corner is checked along the path's own segments there (a step across the
+/// corner would cut it).
 pub fn timed_collisions(
+    loaded: &LoadedScene,
+    timed: &prm_trajectory::TimedPath,
+    limits: (&[f64], &[f64]),
+    all: bool,
+) -> Vec<TimedCollision> {
+    let checker: &SceneChecker = loaded.checkers.checker();
+    if let Some(found) = super::swept::point_timed_collisions(checker, timed, all) {
+        return found;
+    }
+    sampled_timed_collisions(loaded, timed, limits, all)
+}
+
+/// [`timed_collisions`] by samples, for robots without an exact motion test (arms).
+fn sampled_timed_collisions(
     loaded: &LoadedScene,
     timed: &prm_trajectory::TimedPath,
     (vmax, amax): (&[f64], &[f64]),
