@@ -512,14 +512,35 @@ impl ArmKernel {
         two_sided: bool,
         probe: f64,
     ) -> (Certificate, u64, u64) {
+        self.certify_near(world, a, b, None, two_sided, probe)
+    }
+
+    /// [`certify`](Self::certify) of every motion near the straight edge `a → b`: with
+    /// `deviation`, one value per link, each body is proven farther from every obstacle
+    /// (or pair partner) than it would need to be for the edge alone by its motion bound
+    /// for that deviation (the `B_i` and `S_ij` of the module docs with `|Δq_j|` replaced
+    /// by `deviation[j]`). So [`Certificate::Free`] also proves free every motion `q(t)`
+    /// with `|q_j(t) - (a_j + t (b_j - a_j))| <= deviation[j]` for all `t` and joints
+    /// `j` (a curve that leaves the edge by at most that much), and
+    /// [`Certificate::Collides`] only says that a configuration of the edge collides.
+    pub fn certify_near(
+        &self,
+        world: &World2,
+        a: &[f64],
+        b: &[f64],
+        deviation: Option<&[f64]>,
+        two_sided: bool,
+        probe: f64,
+    ) -> (Certificate, u64, u64) {
         let bodies = self.body_count();
         // scratch on the stack, no larger than needed (it is zeroed for every edge)
         if bodies <= SMALL_BODIES {
-            self.certify_on_stack::<SMALL_BODIES>(world, a, b, two_sided, probe)
+            self.certify_on_stack::<SMALL_BODIES>(world, (a, b, deviation), two_sided, probe)
         } else if bodies <= STACK_BODIES {
-            self.certify_on_stack::<STACK_BODIES>(world, a, b, two_sided, probe)
+            self.certify_on_stack::<STACK_BODIES>(world, (a, b, deviation), two_sided, probe)
         } else {
             let mut bound = vec![0.0; bodies];
+            let mut margin = vec![0.0; bodies];
             let mut fa = vec![0.0; bodies];
             let mut fb = vec![0.0; bodies];
             let mut da = vec![0.0; bodies];
@@ -527,12 +548,12 @@ impl ArmKernel {
             let mut active = vec![0u16; bodies];
             self.certify_in(
                 world,
-                a,
-                b,
+                (a, b, deviation),
                 two_sided,
                 probe,
                 Scratch {
                     bound: &mut bound,
+                    margin: &mut margin,
                     fa: &mut fa,
                     fb: &mut fb,
                     da: &mut da,
@@ -543,17 +564,18 @@ impl ArmKernel {
         }
     }
 
-    /// [`certify`](Self::certify) with its scratch in arrays of `N >= body_count()`.
+    /// [`certify_near`](Self::certify_near) with its scratch in arrays of `N >=
+    /// body_count()`.
     fn certify_on_stack<const N: usize>(
         &self,
         world: &World2,
-        a: &[f64],
-        b: &[f64],
+        edge: (&[f64], &[f64], Option<&[f64]>),
         two_sided: bool,
         probe: f64,
     ) -> (Certificate, u64, u64) {
         let bodies = self.body_count();
         let mut bound = [0.0; N];
+        let mut margin = [0.0; N];
         let mut fa = [0.0; N];
         let mut fb = [0.0; N];
         let mut da = [0.0; N];
@@ -561,12 +583,12 @@ impl ArmKernel {
         let mut active = [0u16; N];
         self.certify_in(
             world,
-            a,
-            b,
+            edge,
             two_sided,
             probe,
             Scratch {
                 bound: &mut bound[..bodies],
+                margin: &mut margin[..bodies],
                 fa: &mut fa[..bodies],
                 fb: &mut fb[..bodies],
                 da: &mut da[..bodies],
@@ -579,23 +601,36 @@ impl ArmKernel {
     fn certify_in(
         &self,
         world: &World2,
-        a: &[f64],
-        b: &[f64],
+        (a, b, deviation): (&[f64], &[f64], Option<&[f64]>),
         two_sided: bool,
         probe: f64,
         s: Scratch<'_>,
     ) -> (Certificate, u64, u64) {
-        if self.grid_from < self.links() {
-            self.certify_with::<true>(world, a, b, two_sided, probe, s)
-        } else {
-            self.certify_with::<false>(world, a, b, two_sided, probe, s)
+        if let Some(d) = deviation {
+            // (a missing or NaN value is an unbounded deviation: nothing is certified)
+            let mut dev = [f64::INFINITY; MAX_LINKS];
+            for (o, x) in dev.iter_mut().zip(d) {
+                *o = if x.is_nan() { f64::INFINITY } else { x.abs() };
+            }
+            self.bounds(&dev[..self.links()], s.margin);
+            for m in s.margin.iter_mut().filter(|m| m.is_nan()) {
+                *m = f64::INFINITY;
+            }
+        }
+        match (self.grid_from < self.links(), deviation.is_some()) {
+            (true, false) => self.certify_with::<true, false>(world, a, b, two_sided, probe, s),
+            (false, false) => self.certify_with::<false, false>(world, a, b, two_sided, probe, s),
+            (true, true) => self.certify_with::<true, true>(world, a, b, two_sided, probe, s),
+            (false, true) => self.certify_with::<false, true>(world, a, b, two_sided, probe, s),
         }
     }
 
     /// With `GRID`, the links from `grid_from` on query the broad phase (without, there are
-    /// none: the loop is the one of the lists alone).
+    /// none: the loop is the one of the lists alone). With `NEAR`, each body keeps its
+    /// `margin` too (see [`certify_near`](Self::certify_near); without, the edge's own
+    /// loop, untouched).
     #[inline(never)] // one instance per case, as before there were two (measured faster)
-    fn certify_with<const GRID: bool>(
+    fn certify_with<const GRID: bool, const NEAR: bool>(
         &self,
         world: &World2,
         a: &[f64],
@@ -712,11 +747,15 @@ impl ArmKernel {
                         1.0 - t
                     };
                     let full_step = (remaining + 1e-9).max(probe).max(MIN_STEP) * (1.0 + 1e-9);
-                    2.0 * tol + bound * full_step
+                    let margin = if NEAR { s.margin[k] } else { 0.0 };
+                    2.0 * tol + margin + bound * full_step
                 } else {
                     f64::INFINITY
                 };
-                let c = self.body_clearance::<GRID>(world, k, &joints[..=n], enough) - tol;
+                let mut c = self.body_clearance::<GRID>(world, k, &joints[..=n], enough) - tol;
+                if NEAR {
+                    c -= s.margin[k];
+                }
                 let step = if bound > 0.0 {
                     c / bound
                 } else {
@@ -854,6 +893,9 @@ fn last_valid(fa: &[f64], active: &[u16], live: usize) -> f64 {
 /// Per-edge bookkeeping of [`ArmKernel::certify`], on the stack for small arms.
 struct Scratch<'a> {
     bound: &'a mut [f64],
+    /// How much farther than the tolerance each body must stay clear (0 for an edge alone;
+    /// see [`ArmKernel::certify_near`]).
+    margin: &'a mut [f64],
     fa: &'a mut [f64],
     fb: &'a mut [f64],
     /// From when (`t >= da`, `-t >= db`) each body is evaluated again from each end.

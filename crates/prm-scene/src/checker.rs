@@ -358,6 +358,66 @@ impl SceneChecker {
         self.point_motion_free_with(a, b, p.radius() + margin.max(0.0))
     }
 
+    /// Proves an arm's motions near a straight motion free: `Some(true)` when every motion
+    /// `q(t)` that stays within `deviation[j]` of the straight motion from `a` to `b` in each
+    /// joint `j` (at the same fraction `t` of it) is collision-free, certified as
+    /// [`ArmEdgeCheck::Certified`] certifies edges, with each link kept farther from the
+    /// obstacles (and from the other links) by how far that deviation can move it.
+    /// `Some(false)` when that cannot be proven (a configuration of the straight motion
+    /// collides, or the margin is too small to prove: not a collision of the motion
+    /// itself); `None` for robots other than arms ([`grown_motion_free`](Self::grown_motion_free)
+    /// is the point robots' test). A missing or NaN deviation counts as unbounded, a negative
+    /// one by its size. Counted as one motion check, with its clearance evaluations.
+    ///
+    /// This is how a curved motion of an arm is checked: its straight chords, grown by how
+    /// far the curve can leave them, are proven free, or split.
+    ///
+    /// # Examples
+    /// ```
+    /// use prm_scene::Scene;
+    /// let scene = Scene::from_path("../../scenes/arm4-discs.toml".as_ref()).unwrap();
+    /// let checker = scene.checker();
+    /// // the 7-link arm pointing east, its last link turning by 0.1
+    /// let (a, mut b) = ([0.0; 7], [0.0; 7]);
+    /// b[6] = 0.1;
+    /// assert_eq!(checker.near_motion_free(&a, &b, &[0.01; 7]), Some(true));
+    /// // the first joint 1.5 off the line swings the arm into the northern disc
+    /// let mut wide = [0.0; 7];
+    /// wide[0] = 1.5;
+    /// assert_eq!(checker.near_motion_free(&a, &b, &wide), Some(false));
+    /// assert_eq!(checker.near_motion_free(&a, &b, &[f64::NAN; 7]), Some(false));
+    /// ```
+    pub fn near_motion_free(&self, a: &[f64], b: &[f64], deviation: &[f64]) -> Option<bool> {
+        let (Some(arm), World::Planar(w)) = (&self.arm, &self.world) else {
+            return None;
+        };
+        self.counts.add(Count::Motions, 1);
+        if !self.well_formed(a) || !self.well_formed(b) {
+            return Some(false);
+        }
+        let (certificate, evaluated, probes) =
+            arm.certify_near(w, a, b, Some(deviation), true, self.probe(a, b));
+        self.counts.add(Count::Clearances, evaluated);
+        self.counts.add(Count::Configurations, probes);
+        Some(certificate == Certificate::Free)
+    }
+
+    /// The certified checks' look-ahead along `a → b`, as a fraction of it: when a step
+    /// falls below two sampling steps, they probe that far ahead for a collision.
+    fn probe(&self, a: &[f64], b: &[f64]) -> f64 {
+        let length = a
+            .iter()
+            .zip(b)
+            .map(|(x, y)| (x - y) * (x - y))
+            .sum::<f64>()
+            .sqrt();
+        if length > 0.0 {
+            2.0 * self.resolution / length
+        } else {
+            1.0
+        }
+    }
+
     /// Whether `q` has the robot's dimension and only finite coordinates.
     fn well_formed(&self, q: &[f64]) -> bool {
         q.len() == self.robot.dof() && q.iter().all(|v| v.is_finite())
@@ -381,19 +441,7 @@ impl SceneChecker {
         if !self.well_formed(a) || !self.well_formed(b) {
             return Some(MotionCheck::Invalid { last_valid: 0.0 });
         }
-        // when a step falls below two sampling steps, probe that far ahead for a collision
-        let length = a
-            .iter()
-            .zip(b)
-            .map(|(x, y)| (x - y) * (x - y))
-            .sum::<f64>()
-            .sqrt();
-        let probe = if length > 0.0 {
-            2.0 * self.resolution / length
-        } else {
-            1.0
-        };
-        let (certificate, evaluated, probes) = arm.certify(w, a, b, two_sided, probe);
+        let (certificate, evaluated, probes) = arm.certify(w, a, b, two_sided, self.probe(a, b));
         self.counts.add(Count::Clearances, evaluated);
         self.counts.add(Count::Configurations, probes);
         Some(match certificate {
@@ -878,6 +926,49 @@ mod tests {
         assert!(
             hits > total / 10 && hits < total * 9 / 10,
             "{hits} of {total}"
+        );
+    }
+
+    /// A motion near a straight one certified free by `near_motion_free`: every
+    /// configuration within the deviation of a point of the straight motion is free, and a
+    /// deviation that reaches a colliding configuration is never certified.
+    #[test]
+    fn near_motions_certified_free_are_free() {
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        let (mut certified, mut refused_at_collision) = (0, 0);
+        for case in 0..200 {
+            let checker = random_case(&mut rng, case % 10 == 0);
+            let n = checker.robot().dof();
+            let a: Vec<f64> = (0..n).map(|_| rng.random_range(-3.2..3.2)).collect();
+            let b: Vec<f64> = a.iter().map(|x| x + rng.random_range(-0.3..0.3)).collect();
+            let deviation: Vec<f64> = (0..n).map(|_| rng.random_range(0.0..0.2)).collect();
+            let free = checker.near_motion_free(&a, &b, &deviation).unwrap();
+            // configurations in the tube: corners of the deviation box at points of the edge
+            let mut tube_hit = false;
+            for _ in 0..400 {
+                let t: f64 = rng.random_range(0.0..=1.0);
+                let q: Vec<f64> = (0..n)
+                    .map(|j| {
+                        let corner = if rng.random_bool(0.5) { 1.0 } else { -1.0 };
+                        let along = a[j] + t * (b[j] - a[j]);
+                        along + corner * deviation[j] * rng.random_range(0.0..=1.0f64).sqrt()
+                    })
+                    .collect();
+                tube_hit |= checker.collides(&q);
+            }
+            if free {
+                certified += 1;
+                assert!(!tube_hit, "case {case}: certified, but the tube collides");
+                // and the edge itself is certified too
+                assert!(checker.check_motion(&a, &b).is_valid(), "case {case}");
+            } else if tube_hit {
+                refused_at_collision += 1;
+            }
+        }
+        // both answers are well represented
+        assert!(
+            certified > 20 && refused_at_collision > 20,
+            "{certified} {refused_at_collision}"
         );
     }
 

@@ -440,7 +440,7 @@ pub fn clearance_zones(
     zones
 }
 
-/// Most positions [`check_timed`] samples on an arm's motion (a longer motion is sampled
+/// Most positions [`check_timed`] samples on a motion it samples (a longer motion is sampled
 /// more coarsely; each step is still checked as a straight motion at the scene's
 /// resolution).
 const MAX_TIMED_SAMPLES: usize = 2_000_000;
@@ -449,9 +449,9 @@ const MAX_TIMED_SAMPLES: usize = 2_000_000;
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimedCollision {
     /// When the stretch of collision starts, as found: the time of a configuration in
-    /// collision (or, for a point robot, the middle of the shortest interval of the motion
-    /// found to touch an obstacle), or, for an arm, the end of the first step whose straight
-    /// motion collides.
+    /// collision, or the middle of the shortest interval of the motion found to touch an
+    /// obstacle (or, for a sampled motion, the end of the first step whose straight motion
+    /// collides).
     pub t: f64,
     /// The configuration at that time.
     pub q: Vec<f64>,
@@ -492,14 +492,16 @@ impl TimedCollision {
 /// Checks a timed motion itself, which its parabolic blends make leave the straight
 /// segments of its path (they cut the corners).
 ///
-/// - A point robot's motion is checked exactly, the curve itself (see the `swept` module):
-///   capsules that contain it, split until free or until a configuration collides.
-/// - An arm's is sampled: positions sampled in time so that consecutive ones are at most
-///   the scene's resolution apart, and each step checked as a straight motion, as the
-///   roadmap's edges are. For resolution `r`, the joints' limits `vmax` and `amax` (norms
-///   `|vmax|`, `|a|`) and the speed `|v(t)|` at a step's start, the step is the larger of
-///   `0.8 r / (|v(t)| + sqrt(2 |a| r))` (the motion covers at most `|v| dt + |a| dt^2 / 2
-///   <= 0.96 r`) and `0.96 r / |vmax|`, both bounds on the same motion.
+/// - The curve itself (see the `swept` module): a point robot's by capsules that contain
+///   it, an arm's by its chords certified with the links grown by how far the curve leaves
+///   them, split until free or until a configuration collides.
+/// - Only for a robot with neither test (none of the scene crate's today), sampled:
+///   positions sampled in time so that consecutive ones are at most the scene's resolution
+///   apart, and each step checked as a straight motion, as the roadmap's edges are. For
+///   resolution `r`, the joints' limits `vmax` and `amax` (norms `|vmax|`, `|a|`) and the
+///   speed `|v(t)|` at a step's start, the step is the larger of `0.8 r / (|v(t)| + sqrt(2
+///   |a| r))` (the motion covers at most `|v| dt + |a| dt^2 / 2 <= 0.96 r`) and `0.96 r /
+///   |vmax|`, both bounds on the same motion.
 ///
 /// Fails (no answer, exit 1) naming the time, the configuration and the obstacle of the
 /// first collision ([`TimedCollision::error`]).
@@ -539,13 +541,14 @@ pub fn timed_collisions(
     all: bool,
 ) -> Vec<TimedCollision> {
     let checker: &SceneChecker = loaded.checkers.checker();
-    if let Some(found) = super::swept::point_timed_collisions(checker, timed, all) {
+    if let Some(found) = super::swept::timed_collisions(checker, timed, all) {
         return found;
     }
     sampled_timed_collisions(loaded, timed, limits, all)
 }
 
-/// [`timed_collisions`] by samples, for robots without an exact motion test (arms).
+/// [`timed_collisions`] by samples, for robots with neither an exact nor a certified motion
+/// test.
 fn sampled_timed_collisions(
     loaded: &LoadedScene,
     timed: &prm_trajectory::TimedPath,

@@ -11,14 +11,22 @@
 //! half. For pieces of higher degree the capsule is the chord grown by `A (tb - ta)² / 8`,
 //! where `A` bounds the curve's second derivative (the error bound of linear interpolation).
 //!
-//! The robot's disc or ball, grown by that margin and swept along the axis
-//! ([`SceneChecker::grown_motion_free`], exact), either is free, and then so is the motion,
-//! or the interval is split at its middle, until the middle's configuration collides (a
-//! collision) or the margin is within the contact tolerance (the chords through the middle
-//! decide). A straight stretch of the motion has no margin: one exact test. So a collision
-//! is never missed, however coarse the scene's resolution, and a blend that clears an
-//! obstacle is not said to hit it because a chord cuts the corner.
+//! - A point robot's disc or ball, grown by that margin and swept along the axis
+//!   ([`SceneChecker::grown_motion_free`], exact), either is free, and then so is the
+//!   motion, or the interval is split at its middle.
+//! - An arm's chord is certified with every link kept farther from the obstacles (and the
+//!   other links) by how far each joint's deviation from the chord (`|w_j|`, or the bound)
+//!   can move it ([`SceneChecker::near_motion_free`]), or the interval is split.
+//!
+//! Splitting goes on until the middle's configuration collides (a collision) or the margin
+//! is within the contact tolerance; then the chords through the middle decide, checked as
+//! the roadmap's edges are (exactly for a point robot; for an arm by its edge check,
+//! certified or sampled). A straight stretch of the motion has no margin: one test. So a
+//! collision is never missed, however coarse the scene's resolution (for an arm, nor one
+//! that its certified edge check would see), and a blend that clears an obstacle is not
+//! said to hit it because a chord cuts the corner.
 
+use prm_core::LocalPlanner;
 use prm_scene::SceneChecker;
 use prm_trajectory::{Piecewise, TimedPath};
 
@@ -52,20 +60,35 @@ enum Bend {
     Bounded { acc: f64 },
 }
 
-/// The collisions of `timed` for a point robot: the first configuration found colliding in
-/// each stretch of the motion that collides, in time order (only the first unless `all`).
-/// `None` when the checker's robot is not a point robot (no exact motion test).
-pub(super) fn point_timed_collisions(
+/// The robot's test of a chord grown by the curve's deviation from it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum ChordTest {
+    /// A point robot's exact capsule: [`SceneChecker::grown_motion_free`].
+    Capsule,
+    /// An arm's certificate: [`SceneChecker::near_motion_free`].
+    Certified,
+}
+
+/// The collisions of `timed`: the first configuration found colliding in each stretch of
+/// the motion that collides, in time order (only the first unless `all`). `None` when the
+/// checker's robot has neither an exact nor a certified motion test.
+pub(super) fn timed_collisions(
     checker: &SceneChecker,
     timed: &TimedPath,
     all: bool,
 ) -> Option<Vec<TimedCollision>> {
     let (start, end) = (timed.start_time(), timed.end_time());
     let first = timed.sample(start).position;
-    // (probes whether the robot has an exact motion test at all)
-    checker.grown_motion_free(&first, &first, 0.0)?;
+    // (probes which test the robot has)
+    let test = if checker.grown_motion_free(&first, &first, 0.0).is_some() {
+        ChordTest::Capsule
+    } else {
+        checker.near_motion_free(&first, &first, &vec![0.0; first.len()])?;
+        ChordTest::Certified
+    };
     let mut walk = Walk {
         checker,
+        test,
         timed,
         all,
         colliding: false,
@@ -142,6 +165,7 @@ fn bend(joints: &[Piecewise], next: &mut [usize], ta: f64, tb: f64) -> Bend {
 /// The walk over the motion's intervals, leaf by leaf in time order.
 struct Walk<'a> {
     checker: &'a SceneChecker,
+    test: ChordTest,
     timed: &'a TimedPath,
     all: bool,
     /// Whether the last leaf collided (a stretch of collisions is reported once).
@@ -184,13 +208,34 @@ impl Walk<'_> {
                 .chain(pb)
                 .chain(&pm)
                 .fold(0.0f64, |m, v| m.max(v.abs()));
-        let (axis_a, axis_b, margin) = match bend {
-            Bend::Quadratic => quadratic_capsule(pa, &pm, pb),
-            Bend::Bounded { acc } => (pa.to_vec(), pb.to_vec(), acc * (tb - ta).powi(2) / 8.0),
+        let rounding = ROUNDING * scale;
+        let (free, margin) = match self.test {
+            ChordTest::Capsule => {
+                let (axis_a, axis_b, margin) = match bend {
+                    Bend::Quadratic => quadratic_capsule(pa, &pm, pb),
+                    Bend::Bounded { acc } => (pa.to_vec(), pb.to_vec(), bounded(acc, ta, tb)),
+                };
+                let free = self
+                    .checker
+                    .grown_motion_free(&axis_a, &axis_b, margin + rounding);
+                (free, margin)
+            }
+            ChordTest::Certified => {
+                // each joint's deviation from the chord: |w_j| (the curve is the chord
+                // plus s(t) w, s in [0, 1]) or the interpolation bound
+                let deviation: Vec<f64> = match bend {
+                    Bend::Quadratic => pm
+                        .iter()
+                        .zip(pa.iter().zip(pb))
+                        .map(|(m, (a, b))| (m - 0.5 * (a + b)).abs())
+                        .collect(),
+                    Bend::Bounded { acc } => vec![bounded(acc, ta, tb); pa.len()],
+                };
+                let margin = deviation.iter().fold(0.0f64, |m, d| m.max(*d));
+                let grown: Vec<f64> = deviation.iter().map(|d| d + rounding).collect();
+                (self.checker.near_motion_free(pa, pb, &grown), margin)
+            }
         };
-        let free = self
-            .checker
-            .grown_motion_free(&axis_a, &axis_b, margin + ROUNDING * scale);
         if free == Some(true) {
             self.leaf(tb, pb, false);
             return;
@@ -200,14 +245,22 @@ impl Walk<'_> {
             return;
         }
         if margin <= CONTACT * scale || depth >= MAX_DEPTH || tm <= ta || tm >= tb {
-            let chords = |a: &[f64], b: &[f64]| self.checker.grown_motion_free(a, b, 0.0);
-            let free = chords(pa, &pm) == Some(true) && chords(&pm, pb) == Some(true);
+            let chord = |a: &[f64], b: &[f64]| match self.test {
+                ChordTest::Capsule => self.checker.grown_motion_free(a, b, 0.0) == Some(true),
+                ChordTest::Certified => self.checker.check_motion(a, b).is_valid(),
+            };
+            let free = chord(pa, &pm) && chord(&pm, pb);
             self.leaf(tm, &pm, !free);
             return;
         }
         self.interval((ta, pa), (tm, &pm), bend, depth + 1);
         self.interval((tm, &pm), (tb, pb), bend, depth + 1);
     }
+}
+
+/// How far a curve with `|f''| <= acc` leaves its chord over `[ta, tb]`: `acc (tb - ta)² / 8`.
+fn bounded(acc: f64, ta: f64, tb: f64) -> f64 {
+    acc * (tb - ta).powi(2) / 8.0
 }
 
 /// The capsule axis and radius that contain a quadratic curve through `pa`, `pm` (its
@@ -287,8 +340,7 @@ mod tests {
         let middle = timed.sample(timed.waypoint_times()[1]).position;
         assert!((middle[0] - 4.875).abs() < 1e-9 && (middle[1] - 0.125).abs() < 1e-9);
         let hits =
-            point_timed_collisions(&checker(&[disc([4.875, 0.125], 0.005)], 0.0), &timed, true)
-                .unwrap();
+            timed_collisions(&checker(&[disc([4.875, 0.125], 0.005)], 0.0), &timed, true).unwrap();
         assert_eq!(hits.len(), 1, "{hits:?}");
         assert_eq!(hits[0].with.as_deref(), Some("obstacle 1 (circle)"));
         let q = &hits[0].q;
@@ -297,8 +349,7 @@ mod tests {
         let off = 0.01 / 2f64.sqrt();
         let beside = disc([4.875 + off, 0.125 - off], 1e-6);
         let c = |r| {
-            point_timed_collisions(&checker(std::slice::from_ref(&beside), r), &timed, false)
-                .unwrap()
+            timed_collisions(&checker(std::slice::from_ref(&beside), r), &timed, false).unwrap()
         };
         assert!(c(0.0099).is_empty());
         assert_eq!(c(0.0101).len(), 1);
@@ -309,18 +360,93 @@ mod tests {
         // between the blend and its chord (4, 0) → (5, 1), 0.035 from the curve: a chord
         // across the blend passes through it
         let timed = corner();
-        let hits = point_timed_collisions(&checker(&[disc([4.85, 0.15], 0.01)], 0.0), &timed, true)
-            .unwrap();
+        let hits =
+            timed_collisions(&checker(&[disc([4.85, 0.15], 0.01)], 0.0), &timed, true).unwrap();
         assert!(hits.is_empty(), "{hits:?}");
         // 0.025 from the curve: a robot of radius 0.02 clears it, one of 0.04 hits it
-        let c = |r| {
-            point_timed_collisions(&checker(&[disc([4.85, 0.15], 0.01)], r), &timed, true).unwrap()
-        };
+        let c =
+            |r| timed_collisions(&checker(&[disc([4.85, 0.15], 0.01)], r), &timed, true).unwrap();
         assert!(c(0.02).is_empty());
         assert_eq!(c(0.04).len(), 1);
-        // an arm has no exact test
-        let arm = prm_scene::Scene::from_path("../../scenes/arm4-discs.toml".as_ref()).unwrap();
-        assert!(point_timed_collisions(&arm.checker(), &timed, true).is_none());
+    }
+
+    /// A 3-link arm (links of 1, radius 0.05, no self-collision) among `obstacles`, at a
+    /// resolution of 2.
+    fn arm(obstacles: &[Obstacle]) -> SceneChecker {
+        let arm = prm_scene::PlanarArm::new(
+            [0.0, 0.0],
+            vec![1.0; 3],
+            0.05,
+            prm_scene::SelfCollision::Ignore,
+        )
+        .unwrap();
+        SceneChecker::new(Robot::PlanarArm(arm), obstacles, 2.0).unwrap()
+    }
+
+    /// The tip of the 3-link arm at `q` (relative joint angles).
+    fn tip(q: &[f64]) -> [f64; 2] {
+        let (mut angle, mut p) = (0.0, [0.0, 0.0]);
+        for a in q {
+            angle += a;
+            p = [p[0] + angle.cos(), p[1] + angle.sin()];
+        }
+        p
+    }
+
+    /// The piece of the first joint's law around time `t` (a blend at a waypoint's time).
+    fn blend_of(timed: &TimedPath, t: f64) -> (f64, f64) {
+        let law = &timed.trajectory().joints()[0];
+        let piece = law
+            .pieces()
+            .iter()
+            .filter(|p| p.duration > 0.0)
+            .find(|p| law.absolute_start(p) <= t && t <= law.absolute_start(p) + p.duration)
+            .unwrap();
+        let start = law.absolute_start(piece);
+        (start, start + piece.duration)
+    }
+
+    #[test]
+    fn an_arm_blend_is_certified_with_its_deviation() {
+        // the arm stretched east swings its first joint to 1 and back to 0 while the others
+        // go to 0.5: the blend at the middle waypoint cuts the corner in joint space
+        let path = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.5, 0.5]];
+        let timed = time_path(
+            &path,
+            &[Limits::new(1.0, 1.0)],
+            PathTiming::Blended { tolerance: 0.5 },
+        )
+        .unwrap();
+        let middle = timed.sample(timed.waypoint_times()[1]).position;
+        // a pebble at the tip in the blend's middle is hit
+        let at_middle = disc(tip(&middle), 0.01);
+        let hits = timed_collisions(&arm(&[at_middle]), &timed, true).unwrap();
+        assert_eq!(hits.len(), 1, "{hits:?}");
+        assert_eq!(hits[0].with.as_deref(), Some("obstacle 1 (circle)"));
+        // the pebble is hit in the blend, where the motion leaves the chord of the blend
+        // (the blend from ta to tb: one piece of each joint's law), and only there
+        let t = timed.waypoint_times()[1];
+        let law = &timed.trajectory().joints()[0];
+        let piece = law
+            .pieces()
+            .iter()
+            .find(|p| law.absolute_start(p) <= t && t < law.absolute_start(p) + p.duration)
+            .unwrap();
+        let (ta, tb) = (
+            law.absolute_start(piece),
+            law.absolute_start(piece) + piece.duration,
+        );
+        assert!(ta < hits[0].t && hits[0].t < tb, "{ta} {tb} {hits:?}");
+        // a pebble just outside the swept arm: the blend's middle tip moved outwards by
+        // 0.05 (the link radius) and 0.02 more, radius 0.01, is cleared
+        let outwards = tip(&middle);
+        let r = outwards[0].hypot(outwards[1]);
+        let out = disc(
+            [outwards[0] * (r + 0.08) / r, outwards[1] * (r + 0.08) / r],
+            0.01,
+        );
+        let free = timed_collisions(&arm(&[out]), &timed, true).unwrap();
+        assert!(free.is_empty(), "{free:?}");
     }
 
     #[test]
@@ -340,7 +466,7 @@ mod tests {
             disc([b1[0], b1[1]], 0.01),
             disc([5.0, 2.5], 0.01),
         ];
-        let hits = point_timed_collisions(&checker(&obstacles, 0.0), &timed, true).unwrap();
+        let hits = timed_collisions(&checker(&obstacles, 0.0), &timed, true).unwrap();
         let names: Vec<_> = hits.iter().map(|h| h.with.clone().unwrap()).collect();
         assert_eq!(
             names,
@@ -351,7 +477,7 @@ mod tests {
             ]
         );
         assert!(hits.windows(2).all(|w| w[0].t < w[1].t));
-        let first = point_timed_collisions(&checker(&obstacles, 0.0), &timed, false).unwrap();
+        let first = timed_collisions(&checker(&obstacles, 0.0), &timed, false).unwrap();
         assert_eq!(first, hits[..1]);
     }
 
@@ -391,6 +517,7 @@ mod tests {
             let checker = checker(&[obstacle], 0.0);
             let mut walk = Walk {
                 checker: &checker,
+                test: ChordTest::Capsule,
                 timed: &timed,
                 all: true,
                 colliding: false,
@@ -411,6 +538,62 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// An arm's certified walk against the dense oracle: a collision the oracle sees
+        /// is never missed, and a motion said to collide comes within the oracle's step of
+        /// an obstacle (by the arm's clearance at the samples).
+        #[test]
+        fn an_arm_agrees_with_a_dense_oracle(
+            moves in prop::collection::vec(prop::array::uniform3(-1.5f64..1.5), 1..4),
+            // pebbles beyond the tip in a blend: which waypoint's, where in it (a fraction
+            // of its time), a gap between the pebble and the tip's link (negative:
+            // overlapping), a radius; placed on the side away from the blend's chord
+            discs in prop::collection::vec((0usize..8, 0.05f64..0.95, -0.003f64..0.02, 0.005f64..0.2), 1..3),
+            blend in 0.05f64..1.0,
+        ) {
+            let mut path = vec![[0.3, -0.4, 0.5]];
+            for m in moves {
+                let last = *path.last().unwrap();
+                path.push([last[0] + m[0], last[1] + m[1], last[2] + m[2]]);
+            }
+            let timed = time_path(&path, &[Limits::new(1.0, 2.0)], PathTiming::Blended { tolerance: blend }).unwrap();
+            let obstacles: Vec<Obstacle> = discs
+                .iter()
+                .map(|&(k, u, gap, r)| {
+                    let times = timed.waypoint_times();
+                    let (ta, tb) = blend_of(&timed, times[k % times.len()]);
+                    let q = timed.sample(ta + u * (tb - ta)).position;
+                    let (pa, pb) = (timed.sample(ta).position, timed.sample(tb).position);
+                    let chord: Vec<f64> = pa.iter().zip(&pb).map(|(a, b)| a + u * (b - a)).collect();
+                    let (p, c) = (tip(&q), tip(&chord));
+                    let (mut dx, mut dy) = (p[0] - c[0], p[1] - c[1]);
+                    if dx.hypot(dy) < 1e-9 {
+                        (dx, dy) = (p[0], p[1]);
+                    }
+                    let (len, d) = (dx.hypot(dy), r + 0.05 + gap);
+                    disc([p[0] + d * dx / len, p[1] + d * dy / len], r)
+                })
+                .collect();
+            let checker = arm(&obstacles);
+            let found = timed_collisions(&checker, &timed, false).unwrap();
+            let robot = checker.robot().clone();
+            let oracle = DenseMotionChecker::from_parts(robot, &obstacles, 1.0).unwrap();
+            let n = 10_000;
+            let (mut dense_hit, mut closest) = (false, f64::INFINITY);
+            for i in 0..=n {
+                let q = timed.sample(timed.start_time() + timed.duration() * i as f64 / n as f64).position;
+                dense_hit |= !oracle.is_valid(&q);
+                closest = closest.min(checker.clearance(&q).unwrap());
+            }
+            if dense_hit {
+                prop_assert!(!found.is_empty(), "the oracle sees a collision the walk missed");
+            }
+            if !found.is_empty() {
+                // (a point of the arm moves at most 3 + 2 + 1 times the largest joint speed, 1)
+                let step = 6.0 * timed.duration() / n as f64;
+                prop_assert!(closest <= step + 1e-6, "said to collide, but {closest} clear");
+            }
+        }
 
         /// Against a dense oracle (the scene crate's naive checker, every 10⁻⁴ of the
         /// motion's duration): a motion the oracle sees collide is never said free, and one
@@ -447,7 +630,7 @@ mod tests {
                     disc([q[0] + d * across[0], q[1] + d * across[1]], r)
                 })
                 .collect();
-            let exact = point_timed_collisions(&checker(&obstacles, radius), &timed, false).unwrap();
+            let exact = timed_collisions(&checker(&obstacles, radius), &timed, false).unwrap();
             let robot = Robot::Point(PointRobot::new(2, radius).unwrap());
             let oracle = DenseMotionChecker::from_parts(robot, &obstacles, 1.0).unwrap();
             let n = 10_000;
