@@ -70,8 +70,8 @@ enum ChordTest {
 }
 
 /// The collisions of `timed`: the first configuration found colliding in each stretch of
-/// the motion that collides, in time order (only the first unless `all`). `None` when the
-/// checker's robot has neither an exact nor a certified motion test.
+/// the motion that collides, in time order (only the first unless `all`). `None` for a
+/// robot with neither an exact nor a certified motion test (a kind the scene crate may add).
 pub(super) fn timed_collisions(
     checker: &SceneChecker,
     timed: &TimedPath,
@@ -79,12 +79,10 @@ pub(super) fn timed_collisions(
 ) -> Option<Vec<TimedCollision>> {
     let (start, end) = (timed.start_time(), timed.end_time());
     let first = timed.sample(start).position;
-    // (probes which test the robot has)
-    let test = if checker.grown_motion_free(&first, &first, 0.0).is_some() {
-        ChordTest::Capsule
-    } else {
-        checker.near_motion_free(&first, &first, &vec![0.0; first.len()])?;
-        ChordTest::Certified
+    let test = match checker.robot() {
+        prm_scene::Robot::Point(_) => ChordTest::Capsule,
+        prm_scene::Robot::PlanarArm(_) => ChordTest::Certified,
+        _ => return None,
     };
     let mut walk = Walk {
         checker,
