@@ -232,8 +232,15 @@ impl TimingRequest {
     /// waypoint, and the motion is timed and checked again, until it is free: a blend is
     /// shrunk only where it needs to be, and the motion still leaves the path by at most the
     /// tolerance asked for. A blend halved [`MAX_HALVINGS`] times is dropped (the motion then
-    /// stays on the path at that waypoint, whose segments were checked). The blends shrunk
-    /// are reported beside the motion.
+    /// stays on the path at that waypoint, whose segments were checked).
+    ///
+    /// Halving overshoots (a blend that collided at 0.3 may have been free at 0.29, not only
+    /// at 0.15), so the blends shrunk, not those dropped, then grow back by bisection between
+    /// the last size found free and the last found to collide, [`GROWTH_ROUNDS`] rounds of
+    /// all of them at once: each is set to its midpoint and the motion timed and checked; a
+    /// blend whose stretch then collides goes back to its free size (the midpoint is its new
+    /// colliding size), the others keep the midpoint. The motion returned is always one that
+    /// was checked and found free: the last such. The blends shrunk are reported beside it.
     ///
     /// # Errors
     /// The timing's errors, and a collision where no blend is left to shrink (on the path
@@ -256,52 +263,27 @@ impl TimingRequest {
             return Ok((time(&[])?, None));
         };
         let (vmax, amax) = (self.vmax(), self.amax());
+        let collisions = |timed: &prm_trajectory::TimedPath| {
+            crate::commands::traj::scene_path::timed_collisions(scene, timed, (&vmax, &amax), true)
+        };
         let n = waypoints.len();
         let mut each = vec![tolerance; n];
         let mut halved = vec![0u32; n];
-        loop {
+        // per blend, the last size at which its stretch collided
+        let mut colliding = vec![tolerance; n];
+        let mut timed = loop {
             let timed = time(&each)?;
-            let hits = crate::commands::traj::scene_path::timed_collisions(
-                scene,
-                &timed,
-                (&vmax, &amax),
-                true,
-            );
+            let hits = collisions(&timed);
             let Some(first) = hits.first() else {
-                let shrunk: Vec<usize> = (1..n.saturating_sub(1))
-                    .filter(|&i| each[i] < tolerance)
-                    .collect();
-                let report = (!shrunk.is_empty()).then(|| Shrunk {
-                    smallest: shrunk
-                        .iter()
-                        .map(|&i| each[i])
-                        .fold(f64::INFINITY, f64::min),
-                    dropped: shrunk.iter().copied().filter(|&i| each[i] == 0.0).collect(),
-                    waypoints: shrunk,
-                    inner: n.saturating_sub(2),
-                });
-                return Ok((timed, report));
+                break timed;
             };
-            // each stretch's blend: the one whose middle is nearest it, of those that can
-            // still shrink (blends do not overlap, and between them the motion is on the path)
-            let times = timed.waypoint_times();
-            let mut picked: Vec<usize> = hits
-                .iter()
-                .filter_map(|hit| {
-                    (1..n.saturating_sub(1))
-                        .filter(|&i| each[i] > 0.0)
-                        .min_by(|&a, &b| {
-                            (times[a] - hit.t)
-                                .abs()
-                                .total_cmp(&(times[b] - hit.t).abs())
-                        })
-                })
-                .collect();
-            picked.sort_unstable();
-            picked.dedup();
+            // each stretch's blend, of those that can still shrink (blends do not overlap,
+            // and between them the motion is on the path)
+            let picked = nearest_blends(&hits, timed.waypoint_times(), |i| each[i] > 0.0);
             if picked.is_empty() {
                 return Err(first.on_path_error());
             }
+            let times = timed.waypoint_times();
             for k in picked {
                 // half of how near the motion passes the waypoint (a blend its segments
                 // keep below the tolerance shrinks at once), or of the tolerance
@@ -312,16 +294,99 @@ impl TimingRequest {
                     .map(|(a, b)| (a - b) * (a - b))
                     .sum::<f64>()
                     .sqrt();
+                colliding[k] = each[k].min(near);
                 halved[k] += 1;
                 each[k] = if halved[k] > MAX_HALVINGS {
                     0.0
                 } else {
-                    0.5 * each[k].min(near)
+                    0.5 * colliding[k]
                 };
             }
+        };
+        // the blends shrunk (not dropped) grow back towards the sizes that collided
+        let growing: Vec<usize> = (1..n.saturating_sub(1))
+            .filter(|&i| each[i] > 0.0 && each[i] < tolerance)
+            .collect();
+        if !growing.is_empty() {
+            let mut free = each.clone();
+            for _ in 0..GROWTH_ROUNDS {
+                let mut trial = free.clone();
+                for &k in &growing {
+                    trial[k] = 0.5 * (free[k] + colliding[k]);
+                }
+                let t = time(&trial)?;
+                let hits = collisions(&t);
+                if hits.is_empty() {
+                    (timed, each) = (t, trial.clone());
+                    free = trial;
+                    continue;
+                }
+                let back = nearest_blends(&hits, t.waypoint_times(), |i| {
+                    growing.binary_search(&i).is_ok()
+                });
+                for &k in &growing {
+                    if back.binary_search(&k).is_ok() {
+                        colliding[k] = trial[k];
+                    } else {
+                        free[k] = trial[k];
+                    }
+                }
+            }
+            // the sizes the last round left, unless they are those of the motion kept
+            if free != each {
+                let t = time(&free)?;
+                if collisions(&t).is_empty() {
+                    (timed, each) = (t, free);
+                }
+            }
         }
+        let shrunk: Vec<usize> = (1..n.saturating_sub(1))
+            .filter(|&i| each[i] < tolerance)
+            .collect();
+        let report = (!shrunk.is_empty()).then(|| Shrunk {
+            smallest: shrunk
+                .iter()
+                .map(|&i| each[i])
+                .fold(f64::INFINITY, f64::min),
+            dropped: shrunk.iter().copied().filter(|&i| each[i] == 0.0).collect(),
+            waypoints: shrunk,
+            inner: n.saturating_sub(2),
+        });
+        Ok((timed, report))
     }
 }
+
+/// For each collision of `hits`, the blend whose middle is nearest it in time: the inner
+/// waypoint (of the path timed at `times`) nearest it of those that `open` says can change.
+/// Each blend once, in increasing order.
+fn nearest_blends(
+    hits: &[crate::commands::traj::scene_path::TimedCollision],
+    times: &[f64],
+    open: impl Fn(usize) -> bool,
+) -> Vec<usize> {
+    let mut picked: Vec<usize> = hits
+        .iter()
+        .filter_map(|hit| {
+            (1..times.len().saturating_sub(1))
+                .filter(|&i| open(i))
+                .min_by(|&a, &b| {
+                    (times[a] - hit.t)
+                        .abs()
+                        .total_cmp(&(times[b] - hit.t).abs())
+                })
+        })
+        .collect();
+    picked.sort_unstable();
+    picked.dedup();
+    picked
+}
+
+/// Rounds of bisection in which [`TimingRequest::time_free`] grows the blends it shrank
+/// back towards the sizes that collided: each round halves the interval between the size
+/// found free and the one found to collide of every such blend, from half of the latter, so
+/// that a blend ends less than 1/64 of the size that last collided below the boundary between
+/// them.
+const GROWTH_ROUNDS: u32 = 5;
 
 /// Halvings of one blend before [`TimingRequest::time_free`] drops it (1/4096 of how near
 /// the blend passed its waypoint at first).
@@ -543,6 +608,54 @@ fn short(x: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A corner (0, 0) → (2, 0) → (2, 2) with a disc of radius 0.1 inside it, its centre 0.2
+    /// from the corner on the bisector (0.04 clear of both segments): a blend larger than 0.1
+    /// collides. Halving from 0.25 left 0.0625 (0.25 and 0.125 collide); growing it back ends
+    /// less than 0.125 / 64 below 0.1, in a motion checked free.
+    #[test]
+    fn shrunk_blends_grow_back_to_near_what_collides() {
+        let dir = tempfile::tempdir().unwrap();
+        let scene = dir.path().join("s.toml");
+        let c = 0.2 / 2f64.sqrt();
+        std::fs::write(
+            &scene,
+            format!(
+                "[robot]\nkind = \"point\"\nradius = 0\nbounds = [[-1.0, 3.0], [-1.0, 3.0]]\n[[obstacles]]\nshape = \"circle\"\ncenter = [{}, {c}]\nradius = 0.1\n",
+                2.0 - c
+            ),
+        )
+        .unwrap();
+        let loaded = crate::job::load_scene(&scene, None).unwrap();
+        let flags = TimingFlags {
+            trajectory: Some(dir.path().join("t.csv")),
+            blend: Some(0.25),
+            vmax: Some("10".into()),
+            ..Default::default()
+        };
+        let request = TimingRequest::from_flags(&flags, 2).unwrap().unwrap();
+        let path = Path::from_configs(&[[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]]).unwrap();
+        let timed = request.time_and_write(&path, &loaded).unwrap();
+        let shrunk = timed.shrunk.clone().unwrap();
+        assert_eq!((shrunk.waypoints, shrunk.dropped), (vec![1], vec![]));
+        assert!(
+            shrunk.smallest > 0.1 - 0.125 / 64.0 && shrunk.smallest <= 0.1,
+            "{}",
+            shrunk.smallest
+        );
+        // the motion kept is free, and passes the corner as near as that blend allows
+        let (vmax, amax) = (request.vmax(), request.amax());
+        let hits = crate::commands::traj::scene_path::timed_collisions(
+            &loaded,
+            &timed.timed,
+            (&vmax, &amax),
+            true,
+        );
+        assert!(hits.is_empty(), "{hits:?}");
+        let middle = timed.timed.sample(timed.timed.waypoint_times()[1]).position;
+        let near = ((middle[0] - 2.0).powi(2) + middle[1].powi(2)).sqrt();
+        assert!((near - shrunk.smallest).abs() < 1e-9, "{near}");
+    }
 
     /// A zigzag (0, 0) → (1, 0) → (1, 1) → (2, 1) → (2, 2) with a box inside each of its
     /// three turns, 1e-6 from both segments: a blend of any size cuts into the box, and is

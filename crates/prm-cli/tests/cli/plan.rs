@@ -865,9 +865,9 @@ fn comb_scene(dir: &tempfile::TempDir, resolution: f64) -> std::path::PathBuf {
 /// On a path that winds through many corners: a motion that stops at its corners is
 /// checked along the path's own segments there (at a coarse resolution a step across a
 /// corner cut a tooth, and `--blend 0` failed with exit 1); the blends shrunk are reported
-/// (dropped ones: `timing::tests`); a larger tolerance is no slower,
-/// since each blend shrinks from how near it passes its waypoint; and the JSON's collision
-/// checks are the planning's, whatever the timing checked.
+/// (dropped ones: `timing::tests`); a larger tolerance is no slower (beyond 0.03 %), since
+/// each blend shrinks from how near it passes its waypoint and grows back to near what
+/// collides; and the JSON's collision checks are the planning's, whatever the timing checked.
 #[test]
 fn blends_on_a_winding_path() {
     let dir = tempfile::tempdir().unwrap();
@@ -938,8 +938,12 @@ fn blends_on_a_winding_path() {
         );
         v["trajectory"]["duration_s"].as_f64().unwrap()
     };
-    let (small, huge) = (duration("0.3"), duration("1000"));
-    assert!(huge <= small * 1.01, "{huge} against {small}");
+    // (halving alone left blends far below what was free: 0.2 gave 86.62 s, 0.1 86.56 s)
+    let blends = ["0.1", "0.2", "0.3", "1000"];
+    let durations: Vec<f64> = blends.iter().map(|b| duration(b)).collect();
+    for (b, d) in blends.windows(2).zip(durations.windows(2)) {
+        assert!(d[1] <= d[0] * 1.0003, "{d:?} s at --blend {b:?}");
+    }
 }
 
 #[test]
