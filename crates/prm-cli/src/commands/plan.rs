@@ -96,6 +96,11 @@ pub fn run(args: PlanArgs) -> CliResult {
         options.roadmap.samples >= 2000 && (!args.json || std::io::stderr().is_terminal());
     let mut bar = ProgressReporter::new(show_bar);
     let ctx = loaded.checkers.context();
+    // the run's deadline, as the planner takes it from `--timeout` to bound its queries and
+    // smoothing: it bounds the shrinking of blends too
+    let until = options
+        .timeout
+        .map_or_else(prm_core::Termination::none, prm_core::Termination::after);
     let report = job::with_threads(args.planner.threads, || {
         prm_core::plan(&ctx, &start, &goal, &options, &mut |p| bar.update(p))
     })?
@@ -105,7 +110,7 @@ pub fn run(args: PlanArgs) -> CliResult {
     let checks = loaded.checkers.checker().checks();
 
     let timed = match (&timing, report.path()) {
-        (Some(t), Some(path)) => match t.time_and_write(path, &loaded) {
+        (Some(t), Some(path)) => match t.time_and_write(path, &loaded, &until) {
             Ok(timed) => Some(timed),
             Err(e) => {
                 // --json prints its one object whatever happens: the path, and why it was

@@ -528,21 +528,23 @@ pub fn run(args: QueryArgs) -> CliResult {
         };
         // (a single query's path timed, as `prm plan --trajectory` times it)
         let timed = match (&timing, a.path()) {
-            (Some(request), Some(path)) => match request.time_and_write(path, &ready.scene) {
-                Ok(t) => Some((t, request)),
-                Err(e) => {
-                    // --json prints the answer's object whatever happens, saying why the
-                    // path was not timed
-                    if args.json {
-                        let mut v = answer_json(&a, &ready, None);
-                        v["saved"] = json!(saved_path);
-                        v["index_dropped"] = json!(index_dropped);
-                        v["trajectory"] = json!({ "error": e.message });
-                        outln!("{v}");
+            (Some(request), Some(path)) => {
+                match request.time_and_write(path, &ready.scene, &Termination::none()) {
+                    Ok(t) => Some((t, request)),
+                    Err(e) => {
+                        // --json prints the answer's object whatever happens, saying why the
+                        // path was not timed
+                        if args.json {
+                            let mut v = answer_json(&a, &ready, None);
+                            v["saved"] = json!(saved_path);
+                            v["index_dropped"] = json!(index_dropped);
+                            v["trajectory"] = json!({ "error": e.message });
+                            outln!("{v}");
+                        }
+                        return Err(e.reported_if(args.json));
                     }
-                    return Err(e.reported_if(args.json));
                 }
-            },
+            }
             _ => None,
         };
         if let Some((t, request)) = &timed {

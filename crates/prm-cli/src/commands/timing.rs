@@ -3,7 +3,7 @@
 
 use std::path::{Path as FsPath, PathBuf};
 
-use prm_core::Path;
+use prm_core::{Path, Termination};
 use prm_trajectory::{Limits, PathOptions, PathTiming, time_path_with};
 
 use crate::args::{TimingFlags, parse_numbers};
@@ -174,11 +174,16 @@ impl TimingRequest {
     /// Times `path` and writes the trajectory file (when one was asked for). With blends,
     /// which leave the path's straight segments, the timed motion is checked in `scene` (as
     /// [`check_timed`](crate::commands::traj::scene_path::check_timed) checks it), and
-    /// the blend nearest each collision is shrunk until the motion is free (see
-    /// [`time_free`](Self::time_free)).
-    pub fn time_and_write(&self, path: &Path, scene: &LoadedScene) -> CliResult<TimedSummary> {
+    /// the blend nearest each collision is shrunk until the motion is free, or until the
+    /// deadline of `until` has passed (see [`time_free`](Self::time_free)).
+    pub fn time_and_write(
+        &self,
+        path: &Path,
+        scene: &LoadedScene,
+        until: &Termination,
+    ) -> CliResult<TimedSummary> {
         let waypoints: Vec<&[f64]> = path.waypoints().collect();
-        let (timed, shrunk) = self.time_free(&waypoints, scene)?;
+        let (timed, shrunk) = self.time_free(&waypoints, scene, until)?;
         let times = match self.rows {
             Rows::Evenly(n) => timed.trajectory().times_evenly(n),
             Rows::Every(dt) => {
@@ -211,6 +216,10 @@ impl TimingRequest {
                     summary.push_str(&format!("; {}", s.sentence()));
                     extra.insert("shrunk_waypoints".into(), s.waypoints.clone().into());
                     extra.insert("dropped_waypoints".into(), s.dropped.clone().into());
+                    extra.insert(
+                        "shrinking_stopped_by_timeout".into(),
+                        s.stopped_by_timeout.is_some().into(),
+                    );
                 }
                 emit::path_json(&timed, &samples, &summary, &extra)
             } else {
@@ -242,6 +251,15 @@ impl TimingRequest {
     /// colliding size), the others keep the midpoint. The motion returned is always one that
     /// was checked and found free: the last such. The blends shrunk are reported beside it.
     ///
+    /// The deadline of `until` (`prm plan --timeout`) bounds the shrinking, checked before
+    /// each round (a check under way is not interrupted): when it has passed while a motion
+    /// still collides, the blends colliding are dropped at once, and the motion is timed and
+    /// checked once more; should it collide still (a blend dropped can make its neighbours
+    /// smaller, and a smaller blend cut into what a larger one passed), every blend is dropped,
+    /// and the motion is the path itself, which the planning checked. When it passes while
+    /// the blends grow back, they keep the sizes of the last motion found free. Either is said
+    /// in the report ([`Shrunk::stopped_by_timeout`]).
+    ///
     /// # Errors
     /// The timing's errors, and a collision where no blend is left to shrink (on the path
     /// itself, which the path's own checks missed).
@@ -249,6 +267,7 @@ impl TimingRequest {
         &self,
         waypoints: &[&[f64]],
         scene: &LoadedScene,
+        until: &Termination,
     ) -> CliResult<(prm_trajectory::TimedPath, Option<Shrunk>)> {
         let time = |each: &[f64]| {
             let options = PathOptions {
@@ -271,6 +290,7 @@ impl TimingRequest {
         let mut halved = vec![0u32; n];
         // per blend, the last size at which its stretch collided
         let mut colliding = vec![tolerance; n];
+        let mut stopped = None;
         let mut timed = loop {
             let timed = time(&each)?;
             let hits = collisions(&timed);
@@ -282,6 +302,20 @@ impl TimingRequest {
             let picked = nearest_blends(&hits, timed.waypoint_times(), |i| each[i] > 0.0);
             if picked.is_empty() {
                 return Err(first.on_path_error());
+            }
+            if until.timed_out() {
+                // no more rounds: the blends colliding dropped (their waypoints then on the
+                // path), the motion checked once more, else the path itself
+                stopped = Some(StoppedAt::Shrinking);
+                for k in picked {
+                    each[k] = 0.0;
+                }
+                let t = time(&each)?;
+                if collisions(&t).is_empty() {
+                    break t;
+                }
+                each.fill(0.0);
+                break time(&each)?;
             }
             let times = timed.waypoint_times();
             for k in picked {
@@ -307,9 +341,13 @@ impl TimingRequest {
         let growing: Vec<usize> = (1..n.saturating_sub(1))
             .filter(|&i| each[i] > 0.0 && each[i] < tolerance)
             .collect();
-        if !growing.is_empty() {
+        if !growing.is_empty() && stopped.is_none() {
             let mut free = each.clone();
             for _ in 0..GROWTH_ROUNDS {
+                if until.timed_out() {
+                    stopped = Some(StoppedAt::Growing);
+                    break;
+                }
                 let mut trial = free.clone();
                 for &k in &growing {
                     trial[k] = 0.5 * (free[k] + colliding[k]);
@@ -333,10 +371,14 @@ impl TimingRequest {
                 }
             }
             // the sizes the last round left, unless they are those of the motion kept
-            if free != each {
-                let t = time(&free)?;
-                if collisions(&t).is_empty() {
-                    (timed, each) = (t, free);
+            if free != each && stopped.is_none() {
+                if until.timed_out() {
+                    stopped = Some(StoppedAt::Growing);
+                } else {
+                    let t = time(&free)?;
+                    if collisions(&t).is_empty() {
+                        (timed, each) = (t, free);
+                    }
                 }
             }
         }
@@ -351,6 +393,7 @@ impl TimingRequest {
             dropped: shrunk.iter().copied().filter(|&i| each[i] == 0.0).collect(),
             waypoints: shrunk,
             inner: n.saturating_sub(2),
+            stopped_by_timeout: stopped,
         });
         Ok((timed, report))
     }
@@ -405,6 +448,17 @@ pub struct Shrunk {
     pub smallest: f64,
     /// The waypoints (of `waypoints`) whose blend was dropped.
     pub dropped: Vec<usize>,
+    /// Where the deadline (`prm plan --timeout`) stopped the shrinking, if it did.
+    pub stopped_by_timeout: Option<StoppedAt>,
+}
+
+/// Where the deadline stopped [`TimingRequest::time_free`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StoppedAt {
+    /// While the motion still collided: the blends colliding were dropped.
+    Shrinking,
+    /// While the blends shrunk grew back: they are smaller than they could be.
+    Growing,
 }
 
 /// Samples per trajectory plot and HTML animation (independent of the trajectory file's
@@ -479,6 +533,7 @@ pub fn summary_json(t: &TimedSummary) -> serde_json::Value {
         "shrunk_waypoints": t.shrunk.as_ref().map_or(&[][..], |s| &s.waypoints[..]),
         "dropped_waypoints": t.shrunk.as_ref().map_or(&[][..], |s| &s.dropped[..]),
         "smallest_blend": t.shrunk.as_ref().map(|s| s.smallest),
+        "shrinking_stopped_by_timeout": t.shrunk.as_ref().is_some_and(|s| s.stopped_by_timeout.is_some()),
     })
 }
 
@@ -511,8 +566,17 @@ impl Shrunk {
             1 => "one dropped: the motion keeps to the path there".to_string(),
             k => format!("{k} dropped: the motion keeps to the path there"),
         };
+        let stopped = match self.stopped_by_timeout {
+            None => "",
+            Some(StoppedAt::Shrinking) => {
+                "; the time limit stopped the shrinking: the blends still colliding were dropped"
+            }
+            Some(StoppedAt::Growing) => {
+                "; the time limit stopped them growing back to near the sizes that collide"
+            }
+        };
         format!(
-            "blends shrunk at {} of {} inner waypoints ({listed}; {smallest}) to keep the motion collision-free",
+            "blends shrunk at {} of {} inner waypoints ({listed}; {smallest}) to keep the motion collision-free{stopped}",
             self.waypoints.len(),
             self.inner
         )
@@ -635,7 +699,9 @@ mod tests {
         };
         let request = TimingRequest::from_flags(&flags, 2).unwrap().unwrap();
         let path = Path::from_configs(&[[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]]).unwrap();
-        let timed = request.time_and_write(&path, &loaded).unwrap();
+        let timed = request
+            .time_and_write(&path, &loaded, &Termination::none())
+            .unwrap();
         let shrunk = timed.shrunk.clone().unwrap();
         assert_eq!((shrunk.waypoints, shrunk.dropped), (vec![1], vec![]));
         assert!(
@@ -655,6 +721,83 @@ mod tests {
         let middle = timed.timed.sample(timed.timed.waypoint_times()[1]).position;
         let near = ((middle[0] - 2.0).powi(2) + middle[1].powi(2)).sqrt();
         assert!((near - shrunk.smallest).abs() < 1e-9, "{near}");
+    }
+
+    /// The zigzag (0, 0) → (1, 0) → (1, 1) → (2, 1) → (2, 2) with a box inside its first two
+    /// turns, 0.05 from both segments: their blends collide and are shrunk (not dropped);
+    /// with a deadline already past they are dropped at once, the third keeps its blend, the
+    /// motion is free, and the sentence and the JSON say that the time limit stopped it.
+    #[test]
+    fn a_deadline_passed_while_shrinking_drops_the_blends_colliding() {
+        let dir = tempfile::tempdir().unwrap();
+        let scene = dir.path().join("s.toml");
+        let d = 0.05;
+        std::fs::write(
+            &scene,
+            format!(
+                "[robot]\nkind = \"point\"\nbounds = [[-1.0, 3.0], [-1.0, 3.0]]\n[[obstacles]]\nshape = \"box\"\nmin = [0.0, {d}]\nmax = [{}, 0.9]\n[[obstacles]]\nshape = \"box\"\nmin = [{}, 0.1]\nmax = [1.9, {}]\n",
+                1.0 - d,
+                1.0 + d,
+                1.0 - d
+            ),
+        )
+        .unwrap();
+        let loaded = crate::job::load_scene(&scene, None).unwrap();
+        let flags = TimingFlags {
+            trajectory: Some(dir.path().join("t.csv")),
+            blend: Some(0.3),
+            ..Default::default()
+        };
+        let request = TimingRequest::from_flags(&flags, 2).unwrap().unwrap();
+        let zigzag = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [2.0, 1.0], [2.0, 2.0]];
+        let path = Path::from_configs(&zigzag).unwrap();
+        let unbounded = request
+            .time_and_write(&path, &loaded, &Termination::none())
+            .unwrap();
+        let shrunk = unbounded.shrunk.clone().unwrap();
+        assert_eq!(shrunk.waypoints, [1, 2]);
+        assert!(
+            shrunk.dropped.is_empty() && shrunk.smallest > 0.0,
+            "{shrunk:?}"
+        );
+        assert_eq!(shrunk.stopped_by_timeout, None);
+        assert_eq!(
+            summary_json(&unbounded)["shrinking_stopped_by_timeout"],
+            false
+        );
+
+        let past = Termination::after(std::time::Duration::ZERO);
+        let timed = request.time_and_write(&path, &loaded, &past).unwrap();
+        let shrunk = timed.shrunk.clone().unwrap();
+        assert_eq!(
+            (&shrunk.waypoints[..], &shrunk.dropped[..]),
+            (&[1, 2][..], &[1, 2][..])
+        );
+        assert_eq!(shrunk.stopped_by_timeout, Some(StoppedAt::Shrinking));
+        assert!(
+            shrunk.sentence().ends_with(
+                "to keep the motion collision-free; the time limit stopped the shrinking: the blends still colliding were dropped"
+            ),
+            "{}",
+            shrunk.sentence()
+        );
+        assert_eq!(summary_json(&timed)["shrinking_stopped_by_timeout"], true);
+        let (vmax, amax) = (request.vmax(), request.amax());
+        let hits = crate::commands::traj::scene_path::timed_collisions(
+            &loaded,
+            &timed.timed,
+            (&vmax, &amax),
+            true,
+        );
+        assert!(hits.is_empty(), "{hits:?}");
+        // stopped at the first two turns, blended at the third
+        let at = |k: usize| timed.timed.sample(timed.timed.waypoint_times()[k]).position;
+        let off = |k: usize| {
+            let q = at(k);
+            ((q[0] - zigzag[k][0]).powi(2) + (q[1] - zigzag[k][1]).powi(2)).sqrt()
+        };
+        assert!(off(1) < 1e-12 && off(2) < 1e-12, "{} {}", off(1), off(2));
+        assert!(off(3) > 0.05, "{}", off(3));
     }
 
     /// A zigzag (0, 0) → (1, 0) → (1, 1) → (2, 1) → (2, 2) with a box inside each of its
@@ -688,7 +831,9 @@ mod tests {
         let request = TimingRequest::from_flags(&flags, 2).unwrap().unwrap();
         let zigzag = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [2.0, 1.0], [2.0, 2.0]];
         let path = Path::from_configs(&zigzag).unwrap();
-        let timed = request.time_and_write(&path, &loaded).unwrap();
+        let timed = request
+            .time_and_write(&path, &loaded, &Termination::none())
+            .unwrap();
         let shrunk = timed.shrunk.clone().unwrap();
         assert_eq!(shrunk.waypoints, [1, 2, 3]);
         assert_eq!(shrunk.dropped, [1, 2, 3]);
@@ -715,7 +860,7 @@ mod tests {
         let open = crate::job::load_scene(&scene, None).unwrap();
         assert!(
             request
-                .time_and_write(&path, &open)
+                .time_and_write(&path, &open, &Termination::none())
                 .unwrap()
                 .shrunk
                 .is_none()

@@ -747,6 +747,8 @@ fn blends_that_collide_are_shrunk_where_they_do() {
     assert!(shrunk >= 1 && shrunk <= corners, "{t}");
     let smallest = t["smallest_blend"].as_f64().unwrap();
     assert!(smallest < 0.5, "{t}");
+    // (no deadline passed: the default --timeout of 10 s; `timing::tests` has one passed)
+    assert_eq!(t["shrinking_stopped_by_timeout"], false, "{t}");
     // the positions, checked again as a dense path
     let text = std::fs::read_to_string(&out).unwrap();
     let rows = crate::common::csv_rows(&text);
@@ -830,6 +832,7 @@ fn blends_that_collide_are_shrunk_where_they_do() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let file: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(file["shrunk_waypoints"], t["shrunk_waypoints"]);
+    assert_eq!(file["shrinking_stopped_by_timeout"], false);
     assert!(
         file["summary"]
             .as_str()
