@@ -109,24 +109,21 @@ pub fn run(args: PlanArgs) -> CliResult {
     // the planning's checks (timing a blended motion checks it too, which they do not count)
     let checks = loaded.checkers.checker().checks();
 
+    // what fails once the path is found (its timing, the drawings of the timed motion, the
+    // picture) does not hide the path: the summary is printed, or the JSON object, whose
+    // "trajectory" says why the timing or its drawings failed, and then the reason (exit 2;
+    // 1 for a timed motion that collides on the path itself); the outputs after it are not
+    // written
+    let mut failed: Option<CliError> = None;
     let timed = match (&timing, report.path()) {
-        (Some(t), Some(path)) => match t.time_and_write(path, &loaded, &until) {
-            Ok(timed) => Some(timed),
-            Err(e) => {
-                // --json prints its one object whatever happens: the path, and why it was
-                // not timed
-                // (and, that object saying why, stderr does not say it again)
-                if args.json {
-                    let mut v = plan_json(&report, options.roadmap.seed, &loaded, checks);
-                    v["trajectory"] = serde_json::json!({ "error": e.message });
-                    outln!("{v}");
-                }
-                return Err(e.reported_if(args.json));
-            }
-        },
+        (Some(t), Some(path)) => t
+            .time_and_write(path, &loaded, &until)
+            .map_err(|e| failed = Some(e))
+            .ok(),
         _ => None,
     };
-    if let Some(file) = &args.picture.picture {
+    let mut picture_failed: Option<CliError> = None;
+    if let (Some(file), None) = (&args.picture.picture, &failed) {
         let what = crate::draw::ScenePicture {
             roadmap: Some(&report.roadmap),
             raw: report.raw_path(),
@@ -135,26 +132,41 @@ pub fn run(args: PlanArgs) -> CliResult {
             goal: Some(&goal),
             projection: Some(projection),
         };
-        crate::draw::write_scene_picture(file, &loaded.scene, &what, args.picture.size.as_deref())?;
+        picture_failed = crate::draw::write_scene_picture(
+            file,
+            &loaded.scene,
+            &what,
+            args.picture.size.as_deref(),
+        )
+        .err();
     }
-    if let (Some(t), Some(request)) = (&timed, &timing) {
+    if let (Some(t), Some(request), None) = (&timed, &timing, &picture_failed) {
         let drawings = crate::commands::timing::Drawings {
             plot: args.timing.plot.as_deref(),
             html: args.timing.html.as_deref(),
             size: args.picture.size.as_deref(),
             projection,
         };
-        drawings.write(t, request, &loaded)?;
+        failed = drawings.write(t, request, &loaded).err();
     }
 
     if args.json {
         let mut v = plan_json(&report, options.roadmap.seed, &loaded, checks);
-        if let Some(t) = &timed {
-            v["trajectory"] = crate::commands::timing::summary_json(t);
+        match (&failed, &timed) {
+            (Some(e), _) => v["trajectory"] = json!({ "error": e.message }),
+            (None, Some(t)) => v["trajectory"] = crate::commands::timing::summary_json(t),
+            (None, None) => {}
         }
         outln!("{v}");
     } else {
         print_summary(&report, &loaded, checks, timed.as_ref());
+    }
+    // (the JSON object saying why, stderr does not say it again)
+    if let Some(e) = failed {
+        return Err(e.reported_if(args.json));
+    }
+    if let Some(e) = picture_failed {
+        return Err(e);
     }
     // the reason of no path is said once: on stderr after the human summary (whose path
     // line says "none"), in the JSON's "reason" with --json (stderr then says nothing)

@@ -509,6 +509,8 @@ pub fn run(args: QueryArgs) -> CliResult {
         || (matches!(&index, Some((Ok(_), _)))
             && ready.file.roadmap.query_index_decision().is_none());
     let mut invalid: Vec<(usize, String)> = Vec::new();
+    // why the single query's path could not be timed, or its drawings made
+    let mut failed: Option<CliError> = None;
     for (i, (r, q)) in results.into_iter().zip(&queries).enumerate() {
         let a = match r {
             Ok(a) => a,
@@ -526,25 +528,15 @@ pub fn run(args: QueryArgs) -> CliResult {
             }
             Err(e) => return Err(CliError::input(format!("{origin}: {e}{not_saved}"))),
         };
-        // (a single query's path timed, as `prm plan --trajectory` times it)
+        // (a single query's path timed, as `prm plan --trajectory` times it; should that or
+        // its drawings fail, the answer is said all the same, the summary or the JSON object,
+        // whose "trajectory" says why, and then the reason)
         let timed = match (&timing, a.path()) {
-            (Some(request), Some(path)) => {
-                match request.time_and_write(path, &ready.scene, &Termination::none()) {
-                    Ok(t) => Some((t, request)),
-                    Err(e) => {
-                        // --json prints the answer's object whatever happens, saying why the
-                        // path was not timed
-                        if args.json {
-                            let mut v = answer_json(&a, &ready, None);
-                            v["saved"] = json!(saved_path);
-                            v["index_dropped"] = json!(index_dropped);
-                            v["trajectory"] = json!({ "error": e.message });
-                            outln!("{v}");
-                        }
-                        return Err(e.reported_if(args.json));
-                    }
-                }
-            }
+            (Some(request), Some(path)) => request
+                .time_and_write(path, &ready.scene, &Termination::none())
+                .map_err(|e| failed = Some(e))
+                .ok()
+                .map(|t| (t, request)),
             _ => None,
         };
         if let Some((t, request)) = &timed {
@@ -554,7 +546,7 @@ pub fn run(args: QueryArgs) -> CliResult {
                 size: args.size.as_deref(),
                 projection,
             };
-            drawings.write(t, request, &ready.scene)?;
+            failed = drawings.write(t, request, &ready.scene).err();
         }
         if args.json {
             let mut v = answer_json(&a, &ready, batch.then_some((i + 1, q.0)));
@@ -562,8 +554,10 @@ pub fn run(args: QueryArgs) -> CliResult {
                 v["saved"] = json!(saved_path);
                 v["index_dropped"] = json!(index_dropped);
             }
-            if let Some((t, _)) = &timed {
-                v["trajectory"] = crate::commands::timing::summary_json(t);
+            match (&failed, &timed) {
+                (Some(e), _) => v["trajectory"] = json!({ "error": e.message }),
+                (None, Some((t, _))) => v["trajectory"] = crate::commands::timing::summary_json(t),
+                (None, None) => {}
             }
             outln!("{v}");
         } else if batch {
@@ -643,6 +637,11 @@ pub fn run(args: QueryArgs) -> CliResult {
             args.roadmap.display(),
             job::human_bytes(bytes)
         );
+    }
+    // (after the summary, which says the path: the JSON object saying why, stderr does not
+    // say it again)
+    if let Some(e) = failed {
+        return Err(e.reported_if(args.json));
     }
     // Each answer's reason is said once: a batch's on its line (stdout), a single query's on
     // stderr after its summary; with --json in the JSON only (its "reason", the batch's

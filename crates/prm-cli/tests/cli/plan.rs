@@ -705,6 +705,8 @@ fn plan_wall(
     prm(&args)
 }
 
+/// A path found whose timing fails (exit 2) is said all the same: in the JSON object, or in
+/// the summary before the reason.
 #[test]
 fn plan_json_prints_its_object_when_timing_fails() {
     // a time step that would write too many rows: the path is found, the timing refused
@@ -721,6 +723,29 @@ fn plan_json_prints_its_object_when_timing_fails() {
     // (which stderr does not say again)
     assert_eq!(stderr(&o), "");
     assert!(!out.exists());
+    // without --json the summary says the path found, and stderr why it was not timed: too
+    // many rows, or limits the timing cannot compute with (both known only once the path is)
+    for (flags, why) in [
+        (
+            &["--traj-dt", "1e-9"][..],
+            "prm: --traj-dt 1e-9 would write ",
+        ),
+        (
+            &["--amax", "1e-320"][..],
+            "prm: timing the path under --vmax and --amax: ",
+        ),
+    ] {
+        let o = plan_wall(&dir, &out, flags);
+        assert_eq!(o.status.code(), Some(2), "{flags:?}: {}", stderr(&o));
+        let text = stdout(&o);
+        assert!(text.starts_with("scene      "), "{text}");
+        let path = text.lines().find(|l| l.starts_with("path       ")).unwrap();
+        assert!(path.contains(" waypoints, length "), "{text}");
+        assert!(!text.contains("trajectory"), "{text}");
+        assert!(stderr(&o).starts_with(why), "{flags:?}: {}", stderr(&o));
+        assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+        assert!(!out.exists());
+    }
 }
 
 /// Blends that would cut into an obstacle are shrunk where they do, and only there: the

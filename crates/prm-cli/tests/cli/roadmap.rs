@@ -2117,6 +2117,39 @@ fn query_times_its_answer_like_traj_path() {
     let text = stdout(&human);
     let line = text.lines().find(|l| l.starts_with("trajectory ")).unwrap();
     assert!(line.contains(&format!("written to {}", s(&csv))), "{text}");
+    // and the answer found, when its timing fails (too many rows: known once it is timed),
+    // before the reason; with --json in the object
+    let none = dir.path().join("none.csv");
+    let failed = query(&f, &["--trajectory", &s(&none), "--traj-dt", "1e-9"]);
+    assert_eq!(failed.status.code(), Some(2), "{}", stderr(&failed));
+    let text = stdout(&failed);
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with("path       ") && l.contains(" waypoints, length ")),
+        "{text}"
+    );
+    assert!(!text.contains("trajectory"), "{text}");
+    assert!(
+        stderr(&failed).starts_with("prm: --traj-dt 1e-9 would write "),
+        "{}",
+        stderr(&failed)
+    );
+    let failed = query(
+        &f,
+        &["--trajectory", &s(&none), "--traj-dt", "1e-9", "--json"],
+    );
+    assert_eq!(failed.status.code(), Some(2));
+    let v = json_of(&stdout(&failed));
+    assert_eq!(v["status"], "found");
+    assert!(
+        v["trajectory"]["error"]
+            .as_str()
+            .unwrap()
+            .starts_with("--traj-dt 1e-9 would write "),
+        "{v}"
+    );
+    assert_eq!(stderr(&failed), "");
+    assert!(!none.exists());
 
     // a batch: refused at once, naming the flags and the way to time an answer
     let batch = dir.path().join("q.csv.in");
