@@ -334,15 +334,37 @@ pub fn size_of(size: Option<&str>, default: (u32, u32)) -> CliResult<(u32, u32)>
     }
 }
 
-/// Renders and writes a scene picture (format by extension).
+/// The format of the picture that `flag` (`--plot`, `--picture`, `-o`) writes to `file`: its
+/// name's extension's (`.svg` or `.png`, in any case), or SVG for a device or a pipe, written
+/// in place (`/dev/null`, where a `--trajectory` is CSV).
+///
+/// # Errors
+/// A [`CliError`] (exit 2) naming `flag` and `file`: another extension or none, standard
+/// output (which takes the command's own output), or a name that cannot be an output (a
+/// folder, a new file in `/dev`).
+pub fn picture_format(flag: &str, file: &FsPath) -> CliResult<Format> {
+    use crate::output::{Target, target_of};
+    let refused = |why: String| CliError::input(format!("{flag} {}: {why}", file.display()));
+    match target_of(file) {
+        Ok(Target::File) => Format::from_path(file).map_err(|e| refused(e.to_string())),
+        Ok(Target::Direct | Target::Stderr) => Ok(Format::Svg),
+        Ok(Target::Stdout) => Err(refused(
+            "a picture is not written to standard output; name a file ending in .svg or .png, or a device such as /dev/null".to_string(),
+        )),
+        Err(why) => Err(refused(why)),
+    }
+}
+
+/// Renders and writes a scene picture (format by [`picture_format`]; `flag` names the file
+/// in its errors).
 pub fn write_scene_picture(
+    flag: &str,
     file: &FsPath,
     scene: &Scene,
     what: &ScenePicture<'_>,
     size: Option<&str>,
 ) -> CliResult {
-    let format =
-        Format::from_path(file).map_err(|e| CliError::input(format!("{}: {e}", file.display())))?;
+    let format = picture_format(flag, file)?;
     let drawing = scene_drawing(scene, what);
     let size = size_of(size, drawing.default_size())?;
     let bytes = render_scene(&drawing, format, size)
@@ -369,10 +391,9 @@ pub fn traj_plot(
     plot
 }
 
-/// Renders and writes a trajectory plot (format by extension).
+/// Renders and writes a trajectory plot, the file of `--plot` (format by [`picture_format`]).
 pub fn write_traj_plot(file: &FsPath, plot: &TrajPlot, size: Option<&str>) -> CliResult {
-    let format =
-        Format::from_path(file).map_err(|e| CliError::input(format!("{}: {e}", file.display())))?;
+    let format = picture_format("--plot", file)?;
     let size = size_of(size, crate::render::DEFAULT_TRAJ_SIZE)?;
     let bytes = render_traj(plot, format, size)
         .map_err(|e| CliError::input(format!("drawing {}: {e}", file.display())))?;

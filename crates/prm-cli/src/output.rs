@@ -207,6 +207,8 @@ pub fn target_of(path: &Path) -> Result<Target, String> {
                 Ok(Target::Direct)
             } else if t.is_file() {
                 Ok(Target::File)
+            } else if t.is_dir() {
+                Err("it is a folder, not a file".to_string())
             } else {
                 Err("it exists and is not a regular file (nor a terminal, a pipe or a character device such as /dev/null)".to_string())
             }
@@ -540,7 +542,11 @@ mod tests {
         write_atomic(&null, b"x").unwrap();
         assert!(check_output("-o", &null).is_ok());
         let e = write_atomic(dir.path(), b"x").unwrap_err();
-        assert!(e.message.contains("not a regular file"), "{}", e.message);
+        assert!(
+            e.message.ends_with(": it is a folder, not a file"),
+            "{}",
+            e.message
+        );
     }
 
     #[cfg(unix)]
@@ -608,7 +614,10 @@ mod tests {
         let e = check_output("--picture", &dir.path().join("nodir/x.png")).unwrap_err();
         assert!(e.message.starts_with("--picture ") && e.message.contains("does not exist"));
         let e = check_output("-o", dir.path()).unwrap_err();
-        assert!(e.message.contains("not a regular file"), "{}", e.message);
+        assert_eq!(
+            e.message,
+            format!("-o {}: it is a folder, not a file", dir.path().display())
+        );
         // a name ending with a separator is a folder's (it failed after the work before)
         let sub = format!(
             "{}{}sub{}",

@@ -72,12 +72,13 @@ pub fn run(args: PlanArgs) -> CliResult {
     let timing = crate::commands::timing::TimingRequest::from_flags(&args.timing, start.len())?;
     // and the drawing flags parsed before the work, so that a bad one does not come after
     // the planning and the trajectory file
-    for file in [&args.picture.picture, &args.timing.plot]
-        .into_iter()
-        .flatten()
-    {
-        crate::render::Format::from_path(file)
-            .map_err(|e| CliError::input(format!("{}: {e}", file.display())))?;
+    for (flag, file) in [
+        (args.picture.picture_flag(), &args.picture.picture),
+        ("--plot", &args.timing.plot),
+    ] {
+        if let Some(file) = file {
+            crate::draw::picture_format(flag, file)?;
+        }
     }
     crate::draw::size_of(args.picture.size.as_deref(), (1, 1))?;
     let projection = crate::draw::projection_for(
@@ -133,6 +134,7 @@ pub fn run(args: PlanArgs) -> CliResult {
             projection: Some(projection),
         };
         picture_failed = crate::draw::write_scene_picture(
+            args.picture.picture_flag(),
             file,
             &loaded.scene,
             &what,

@@ -394,8 +394,7 @@ pub fn run(args: QueryArgs) -> CliResult {
     let timing =
         crate::commands::timing::TimingRequest::from_flags(&args.timing, ready.file.roadmap.dof())?;
     if let Some(file) = &args.timing.plot {
-        crate::render::Format::from_path(file)
-            .map_err(|e| CliError::input(format!("{}: {e}", file.display())))?;
+        crate::draw::picture_format("--plot", file)?;
     }
     crate::draw::size_of(args.size.as_deref(), (1, 1))?;
     let projection = crate::draw::projection_for(

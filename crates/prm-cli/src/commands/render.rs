@@ -245,7 +245,7 @@ pub fn run(args: RenderArgs) -> CliResult {
             scene.robot().workspace_dim(),
         )?),
     };
-    write_scene_picture(&args.output, scene, &what, args.size.as_deref())
+    write_scene_picture("-o", &args.output, scene, &what, args.size.as_deref())
 }
 
 #[cfg(test)]

@@ -541,8 +541,10 @@ pub fn summary_json(t: &TimedSummary) -> serde_json::Value {
 const NAMED_WAYPOINTS: usize = 5;
 
 impl Shrunk {
-    /// `blends shrunk at 2 of 24 inner waypoints (waypoints 4 and 17, the smallest to 0.0125)
-    /// to keep the motion collision-free`, waypoints counted from 1 as in other messages.
+    /// `blends shrunk at 2 of 24 inner waypoints (waypoints 4 and 17; the smallest to 0.0125)
+    /// to keep the motion collision-free`, waypoints counted from 1 as in other messages; one
+    /// blend is `blend shrunk at 1 of 24 inner waypoints (waypoint 4, to 0.0125)`, and all of
+    /// them `at the one inner waypoint`, `at both inner waypoints`, `at all 5 inner waypoints`.
     pub fn sentence(&self) -> String {
         let names: Vec<String> = self
             .waypoints
@@ -561,10 +563,20 @@ impl Shrunk {
             _ => format!("waypoints {} and {more} more", names.join(", ")),
         };
         let dropped = self.dropped.len();
-        let smallest = match dropped {
-            0 => format!("the smallest to {}", short(self.smallest)),
-            1 => "one dropped: the motion keeps to the path there".to_string(),
-            k => format!("{k} dropped: the motion keeps to the path there"),
+        let smallest = match (self.waypoints.len(), dropped) {
+            (1, 0) => format!(", to {}", short(self.smallest)),
+            (1, _) => ", dropped: the motion keeps to the path there".to_string(),
+            (_, 0) => format!("; the smallest to {}", short(self.smallest)),
+            (_, 1) => "; one dropped: the motion keeps to the path there".to_string(),
+            (_, k) => format!("; {k} dropped: the motion keeps to the path there"),
+        };
+        let (k, n) = (self.waypoints.len(), self.inner);
+        let (blends, at) = match (k, n) {
+            (_, 1) => ("blend", "at the one inner waypoint".to_string()),
+            (2, 2) => ("blends", "at both inner waypoints".to_string()),
+            (1, n) => ("blend", format!("at 1 of {n} inner waypoints")),
+            (k, n) if k == n => ("blends", format!("at all {n} inner waypoints")),
+            (k, n) => ("blends", format!("at {k} of {n} inner waypoints")),
         };
         let stopped = match self.stopped_by_timeout {
             None => "",
@@ -572,13 +584,11 @@ impl Shrunk {
                 "; the time limit stopped the shrinking: the blends still colliding were dropped"
             }
             Some(StoppedAt::Growing) => {
-                "; the time limit stopped them growing back to near the sizes that collide"
+                "; the time limit stopped the growth back towards the sizes that collide"
             }
         };
         format!(
-            "blends shrunk at {} of {} inner waypoints ({listed}; {smallest}) to keep the motion collision-free{stopped}",
-            self.waypoints.len(),
-            self.inner
+            "{blends} shrunk {at} ({listed}{smallest}) to keep the motion collision-free{stopped}"
         )
     }
 }
@@ -629,7 +639,7 @@ fn check_page_file(file: &FsPath) -> CliResult {
 
 /// An output of `flag` must end in one of `extensions` (in any case) or be a device or pipe
 /// (written in place); standard output is refused, since the summary or the JSON answer is
-/// written there.
+/// written there, and so is a name that cannot be an output, saying why (a folder).
 fn check_named_output(flag: &str, file: &FsPath, what: &str, extensions: &[&str]) -> CliResult {
     use crate::output::{Target, target_of};
     match target_of(file) {
@@ -643,7 +653,9 @@ fn check_named_output(flag: &str, file: &FsPath, what: &str, extensions: &[&str]
             }
         ))),
         Ok(Target::Direct | Target::Stderr) => Ok(()),
-        _ => {
+        // (a folder, a new file in /dev: why, not what its name should end in)
+        Err(why) => Err(CliError::input(format!("{flag} {}: {why}", file.display()))),
+        Ok(Target::File) => {
             let ext = file.extension().and_then(|e| e.to_str()).unwrap_or("");
             if extensions.iter().any(|e| ext.eq_ignore_ascii_case(e)) {
                 return Ok(());
@@ -800,6 +812,51 @@ mod tests {
         assert!(off(3) > 0.05, "{}", off(3));
     }
 
+    /// The sentence counts in words what a count would say badly: one blend, the one inner
+    /// waypoint, both, all.
+    #[test]
+    fn the_sentence_says_one_both_and_all() {
+        let shrunk = |waypoints: &[usize], inner: usize, smallest: f64, dropped: &[usize]| {
+            Shrunk {
+                waypoints: waypoints.to_vec(),
+                inner,
+                smallest,
+                dropped: dropped.to_vec(),
+                stopped_by_timeout: None,
+            }
+            .sentence()
+        };
+        let end = "to keep the motion collision-free";
+        for (said, expected) in [
+            (
+                shrunk(&[1], 1, 0.0059, &[]),
+                "blend shrunk at the one inner waypoint (waypoint 2, to 0.0059)",
+            ),
+            (
+                shrunk(&[22], 26, 0.0435, &[]),
+                "blend shrunk at 1 of 26 inner waypoints (waypoint 23, to 0.0435)",
+            ),
+            (
+                shrunk(&[1], 3, 0.0, &[1]),
+                "blend shrunk at 1 of 3 inner waypoints (waypoint 2, dropped: the motion keeps to the path there)",
+            ),
+            (
+                shrunk(&[1, 2], 2, 0.12, &[]),
+                "blends shrunk at both inner waypoints (waypoints 2 and 3; the smallest to 0.12)",
+            ),
+            (
+                shrunk(&[3, 16], 24, 0.0, &[16]),
+                "blends shrunk at 2 of 24 inner waypoints (waypoints 4 and 17; one dropped: the motion keeps to the path there)",
+            ),
+            (
+                shrunk(&[1, 2, 3, 4, 5, 6, 7], 7, 1.693e-4, &[]),
+                "blends shrunk at all 7 inner waypoints (waypoints 2, 3, 4, 5, 6 and 2 more; the smallest to 1.693e-4)",
+            ),
+        ] {
+            assert_eq!(said, format!("{expected} {end}"));
+        }
+    }
+
     /// A zigzag (0, 0) → (1, 0) → (1, 1) → (2, 1) → (2, 2) with a box inside each of its
     /// three turns, 1e-6 from both segments: a blend of any size cuts into the box, and is
     /// dropped.
@@ -840,7 +897,7 @@ mod tests {
         assert_eq!(shrunk.smallest, 0.0);
         assert_eq!(
             shrunk.sentence(),
-            "blends shrunk at 3 of 3 inner waypoints (waypoints 2, 3 and 4; 3 dropped: the motion keeps to the path there) to keep the motion collision-free"
+            "blends shrunk at all 3 inner waypoints (waypoints 2, 3 and 4; 3 dropped: the motion keeps to the path there) to keep the motion collision-free"
         );
         // the motion stops at the corners: on the path, free
         let (vmax, amax) = (request.vmax(), request.amax());

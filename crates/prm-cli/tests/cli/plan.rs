@@ -478,8 +478,9 @@ fn trajectory_rows_every_time_step() {
 
 /// The timing's outputs and flags, judged before the planning: a flag that needs an
 /// output names itself (not flags that were not given); a trajectory file's extension is
-/// read in any case, a device takes CSV, standard output is refused (the summary is written
-/// there); an HTML page must end in .html or .htm; numbers are said in their short form.
+/// read in any case, a device takes CSV (and a plot SVG), standard output is refused (the
+/// summary is written there); an HTML page must end in .html or .htm; a folder is said to be
+/// one; a picture's errors name their flag; numbers are said in their short form.
 #[test]
 fn timing_outputs_and_flags_are_checked() {
     let dir = tempfile::tempdir().unwrap();
@@ -496,13 +497,11 @@ fn timing_outputs_and_flags_are_checked() {
     assert_eq!(ok.status.code(), Some(0), "{}", stderr(&ok));
     assert!(std::fs::read_to_string(upper).unwrap().starts_with("t,q1,"));
     assert!(std::fs::read_to_string(page).unwrap().contains("<html"));
-    let null = prm(&[
-        "plan",
-        "scenes/narrow-passage.toml",
-        "--trajectory",
-        "/dev/null",
-    ]);
-    assert_eq!(null.status.code(), Some(0), "{}", stderr(&null));
+    // a device takes CSV, and a plot of the motion SVG
+    for flag in ["--trajectory", "--plot"] {
+        let null = prm(&["plan", "scenes/narrow-passage.toml", flag, "/dev/null"]);
+        assert_eq!(null.status.code(), Some(0), "{flag}: {}", stderr(&null));
+    }
     let txt = dir.path().join("p.txt");
     for (flags, said) in [
         (
@@ -528,6 +527,30 @@ fn timing_outputs_and_flags_are_checked() {
         (
             &["--trajectory", upper, "--traj-dt", "1e-300"][..],
             "--traj-dt 1e-300 would write",
+        ),
+        // a folder is said to be one, not to lack an extension
+        (
+            &["--trajectory", "scenes"][..],
+            "--trajectory scenes: it is a folder, not a file",
+        ),
+        (&["--html", "scenes"][..], "--html scenes: it is a folder"),
+        (&["--plot", "scenes"][..], "--plot scenes: it is a folder"),
+        // a picture's errors name their flag
+        (
+            &["--plot", "p.txt"][..],
+            "--plot p.txt: unsupported picture extension `txt` (expected `.svg` or `.png`)",
+        ),
+        (
+            &["--plot", "-"][..],
+            "--plot -: a picture is not written to standard output",
+        ),
+        (
+            &["--picture", "p.jpg"][..],
+            "--picture p.jpg: unsupported picture extension `jpg`",
+        ),
+        (
+            &["--svg", "p"][..],
+            "--svg p: a picture's file name must end in",
         ),
     ] {
         refused_by_plan(flags, said);
@@ -835,12 +858,18 @@ fn blends_that_collide_are_shrunk_where_they_do() {
     // the same run without --json says it in the summary
     let human = plan_wall(&dir, &out, &blend);
     assert_eq!(human.status.code(), Some(0), "{}", stderr(&human));
+    // (in words for one blend and all of them: `timing::tests`)
+    let said = stdout(&human);
+    let counted = match (shrunk, corners) {
+        (1, 1) => "blend shrunk at the one inner waypoint (".to_string(),
+        (2, 2) => "blends shrunk at both inner waypoints (".to_string(),
+        (1, n) => format!("blend shrunk at 1 of {n} inner waypoints ("),
+        (k, n) if k == n => format!("blends shrunk at all {n} inner waypoints ("),
+        (k, n) => format!("blends shrunk at {k} of {n} inner waypoints ("),
+    };
     assert!(
-        stdout(&human).contains(&format!(
-            "blends shrunk at {shrunk} of {corners} inner waypoints ("
-        )) && stdout(&human).contains(") to keep the motion collision-free"),
-        "{}",
-        stdout(&human)
+        said.contains(&counted) && said.contains(") to keep the motion collision-free"),
+        "{said}"
     );
     // the waypoints shrunk, by index into the path: inner ones only
     let listed: Vec<u64> = t["shrunk_waypoints"]
@@ -859,10 +888,7 @@ fn blends_that_collide_are_shrunk_where_they_do() {
     assert_eq!(file["shrunk_waypoints"], t["shrunk_waypoints"]);
     assert_eq!(file["shrinking_stopped_by_timeout"], false);
     assert!(
-        file["summary"]
-            .as_str()
-            .unwrap()
-            .contains("blends shrunk at"),
+        file["summary"].as_str().unwrap().contains(&counted),
         "{}",
         file["summary"]
     );

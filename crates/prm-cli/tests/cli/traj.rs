@@ -2223,8 +2223,25 @@ fn review_eleven_traj_inputs() {
             plot.to_str().unwrap(),
         ],
         2,
-        "has no extension",
+        &format!(
+            "--plot {}: a picture's file name must end in `.svg` or `.png`, and this one has no extension",
+            plot.display()
+        ),
     );
+    // (a device takes SVG)
+    let o = prm(&[
+        "traj",
+        "cubic",
+        "--q0",
+        "0",
+        "--qf",
+        "1",
+        "--tf",
+        "1",
+        "--plot",
+        "/dev/null",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
 
 #[test]
