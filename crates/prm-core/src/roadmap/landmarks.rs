@@ -123,7 +123,10 @@ pub enum Heuristic {
     Metric,
     /// The larger of the metric distance and the landmark bound (ALT); the landmark bound
     /// alone with a table of [`HIGH_DIMENSION_LANDMARKS`] or more (roadmaps of more than three
-    /// dimensions), where it measured faster.
+    /// dimensions), where it measured faster. Searched from both ends at once (bidirectional
+    /// A*, with the average of the bounds towards either end as its potential) when a fixed
+    /// trial of a few node pairs, made with the table, finds that it does less work, as on a
+    /// maze; otherwise from the start. Exact either way.
     Landmarks,
     /// No heuristic (Dijkstra's algorithm), the reference.
     Zero,
@@ -143,6 +146,9 @@ pub struct Landmarks {
     q: Vec<u16>,
     /// Row of each node id (shared with the search index).
     rank: Arc<[u32]>,
+    /// Whether the query search with this table is bidirectional: decided by a trial on
+    /// first use (see `Roadmap::bidirectional_pays`), dropped with the table.
+    pub(crate) bidirectional: std::sync::OnceLock<bool>,
 }
 
 impl Landmarks {
@@ -254,6 +260,7 @@ impl Landmarks {
             step,
             q,
             rank: index.shared_ranks(),
+            bidirectional: std::sync::OnceLock::new(),
         }
     }
 
@@ -287,6 +294,7 @@ impl Landmarks {
             step,
             q: rows,
             rank: index.shared_ranks(),
+            bidirectional: std::sync::OnceLock::new(),
         })
     }
 
@@ -549,6 +557,7 @@ mod tests {
                 step: 0.5,
                 q: Vec::new(),
                 rank: Arc::from(Vec::new()),
+                bidirectional: std::sync::OnceLock::new(),
             };
             let h = v.iter().zip(&t).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0);
             let want = ((f64::from(h) - MARGIN_STEPS) * 0.5).max(0.0);

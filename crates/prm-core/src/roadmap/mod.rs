@@ -26,6 +26,7 @@
 //!
 //! A roadmap built eagerly has only valid nodes and edges, and behaves exactly as before.
 
+mod bidir;
 mod build;
 mod components;
 mod enhance;

@@ -11,6 +11,7 @@ use crate::neighbors::{NearestNeighbors, Neighbor};
 use crate::options::{DirectLine, QueryOptions};
 use crate::path::Path;
 
+use super::bidir::{self, Bidirectional};
 use super::hierarchy;
 use super::landmarks::{Entry, HIGH_DIMENSION_LANDMARKS, Heuristic, Landmarks};
 use super::search::{Adjacency, SearchIndex, WithDistance, with_distance};
@@ -603,7 +604,8 @@ impl Roadmap {
     /// used as if valid), with the default [`Heuristic::Auto`]: a bidirectional search on the
     /// roadmap's contraction hierarchy if [`prepare_queries`](Self::prepare_queries) made one
     /// (its cost summed along the route's edges from `a`, as A* sums it), else A* with
-    /// landmarks.
+    /// landmarks, from one end or from both (see [`Heuristic::Landmarks`]; the cost summed
+    /// the same way).
     ///
     /// With [`search_with_heuristic`](Self::search_with_heuristic) and the A* heuristics:
     /// edge costs are the stored metric lengths. The heuristic is the larger of the metric
@@ -642,7 +644,7 @@ impl Roadmap {
     /// passed when the roadmap has unchecked edges (an empty list otherwise).
     ///
     /// Blocking edges only lengthens distances, so the landmark table stays a lower bound.
-    fn search_with(
+    pub(crate) fn search_with(
         &self,
         a: u32,
         b: u32,
@@ -678,6 +680,30 @@ impl Roadmap {
             Heuristic::Landmarks => Some(self.landmarks()),
             _ => None,
         };
+        if let (Heuristic::Landmarks, Some(table)) = (heuristic, table)
+            && *table
+                .bidirectional
+                .get_or_init(|| self.bidirectional_pays(table))
+        {
+            let run = |s: &mut bidir::Scratch| {
+                let job = Bidirectional {
+                    index,
+                    adjacency,
+                    a: index.rank(a),
+                    b: index.rank(b),
+                    blocked,
+                    table,
+                    scratch: s,
+                };
+                with_distance(self.key_metric, self.key_len, job)
+            };
+            return BIDIR_SCRATCH
+                .try_with(|cell| match cell.try_borrow_mut() {
+                    Ok(mut s) => run(&mut s),
+                    Err(_) => run(&mut bidir::Scratch::default()),
+                })
+                .unwrap_or_else(|_| run(&mut bidir::Scratch::default()));
+        }
         let run = |s: &mut Scratch| {
             let job = Astar {
                 index,
@@ -794,6 +820,75 @@ impl Roadmap {
         ch <= alt
     }
 }
+
+impl Roadmap {
+    /// Whether the bidirectional search (`bidir.rs`) does less work than A* with the
+    /// landmarks `table`, over [`BIDIRECTIONAL_TRIAL_QUERIES`] seeded pairs of nodes of one
+    /// component (deterministic counts, whatever the machine): the arcs it relaxes, weighed
+    /// by [`BIDIRECTIONAL_ARC_COST`], fewer than A*'s. Made once per landmark table, by the
+    /// first search that uses it.
+    pub(crate) fn bidirectional_pays(&self, table: &Landmarks) -> bool {
+        use rand::{Rng, SeedableRng};
+        let index = self.search_index();
+        let adjacency = self.adjacency();
+        let n = index.len() as u32;
+        if n < 2 {
+            return false;
+        }
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x0b1d_1e57);
+        let (mut both, mut one) = (0u64, 0u64);
+        let mut bs = bidir::Scratch::default();
+        let mut s = Scratch::default();
+        let mut tried = 0;
+        for _ in 0..BIDIRECTIONAL_TRIAL_QUERIES * 8 {
+            if tried == BIDIRECTIONAL_TRIAL_QUERIES {
+                break;
+            }
+            let (a, b) = (rng.random_range(0..n), rng.random_range(0..n));
+            if a == b || !self.components.same(a, b) {
+                continue;
+            }
+            tried += 1;
+            let (a, b) = (index.rank(a), index.rank(b));
+            let job = Bidirectional {
+                index,
+                adjacency,
+                a,
+                b,
+                blocked: &[],
+                table,
+                scratch: &mut bs,
+            };
+            with_distance(self.key_metric, self.key_len, job);
+            both += bs.relaxed;
+            let job = Astar {
+                index,
+                adjacency,
+                a,
+                b,
+                blocked: &[],
+                heuristic: Heuristic::Landmarks,
+                table: Some(table),
+                scratch: &mut s,
+            };
+            with_distance(self.key_metric, self.key_len, job);
+            one += s.relaxed;
+        }
+        (both as f64) * BIDIRECTIONAL_ARC_COST < one as f64
+    }
+}
+
+/// What an arc relaxed by the bidirectional search costs against one relaxed by A*: it
+/// computes two bounds for each node it reaches, and keeps two heaps. Measured on the scene
+/// query of the 10⁴-sample maze roadmap (20 against 15.6 ns an arc; `docs/benchmarks.md`,
+/// "Eighteenth session"); on the shipped scenes the trial then picks the faster search.
+const BIDIRECTIONAL_ARC_COST: f64 = 1.3;
+
+/// Node pairs of [`Roadmap::bidirectional_pays`]: few, since the first search with a new
+/// landmark table pays for them (about 2.5 ms on the 10⁴-sample maze roadmap); the searches'
+/// work differs by far more than these pairs vary where it matters (half the arcs on the
+/// maze, more than 1.15 times on the other shipped scenes).
+const BIDIRECTIONAL_TRIAL_QUERIES: usize = 8;
 
 /// One A* search of [`Roadmap::search_with`] on the search index (`a` and `b` are search
 /// ids) with reusable scratch arrays.
@@ -913,6 +1008,11 @@ thread_local! {
 thread_local! {
     /// Search arrays reused by the queries of one thread (results never depend on them).
     static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
+}
+
+thread_local! {
+    /// Arrays of the bidirectional searches of one thread (results never depend on them).
+    static BIDIR_SCRATCH: RefCell<bidir::Scratch> = RefCell::new(Default::default());
 }
 
 /// The search state of one node, valid when `stamp` equals the search's generation. One
