@@ -171,11 +171,12 @@ impl TimingRequest {
         self.limits.iter().map(|l| l.amax).collect()
     }
 
-    /// Times `path` and writes the trajectory file (when one was asked for). With blends,
-    /// which leave the path's straight segments, the timed motion is checked in `scene` (as
-    /// [`check_timed`](crate::commands::traj::scene_path::check_timed) checks it), and
-    /// the blend nearest each collision is shrunk until the motion is free, or until the
-    /// deadline of `until` has passed (see [`time_free`](Self::time_free)).
+    /// Times `path` and writes the trajectory file (when one was asked for). The timed motion
+    /// is checked in `scene` (see
+    /// [`timed_collisions`](crate::commands::traj::scene_path::timed_collisions)); with
+    /// blends, which leave the path's straight segments, the blend nearest each collision is
+    /// shrunk until the motion is free, or until the deadline of `until` has passed (see
+    /// [`time_free`](Self::time_free)).
     pub fn time_and_write(
         &self,
         path: &Path,
@@ -236,9 +237,11 @@ impl TimingRequest {
         })
     }
 
-    /// Times `waypoints`. With blends, every stretch of the motion that collides gets the
-    /// blend whose middle is nearest it (in time) shrunk to half of how near it passes its
-    /// waypoint, and the motion is timed and checked again, until it is free: a blend is
+    /// Times `waypoints`. Without blends, the motion (on the path, stopping at every waypoint)
+    /// is checked and refused should it collide. With blends, every stretch of the motion that
+    /// collides on the path's own segments refuses it at once (no blend can help), and every
+    /// other gets the blend whose middle is nearest it (in time) shrunk to half of how near it
+    /// passes its waypoint, and the motion is timed and checked again, until it is free: a blend is
     /// shrunk only where it needs to be, and the motion still leaves the path by at most the
     /// tolerance asked for. A blend halved [`MAX_HALVINGS`] times is dropped (the motion then
     /// stays on the path at that waypoint, whose segments were checked).
@@ -261,8 +264,8 @@ impl TimingRequest {
     /// in the report ([`Shrunk::stopped_by_timeout`]).
     ///
     /// # Errors
-    /// The timing's errors, and a collision where no blend is left to shrink (on the path
-    /// itself, which the path's own checks missed).
+    /// The timing's errors, and a collision on the path itself (which the planning's own
+    /// checks missed), with or without blends.
     fn time_free(
         &self,
         waypoints: &[&[f64]],
@@ -278,12 +281,17 @@ impl TimingRequest {
                 CliError::input(format!("timing the path under --vmax and --amax: {e}"))
             })
         };
-        let PathTiming::Blended { tolerance } = self.timing else {
-            return Ok((time(&[])?, None));
-        };
-        let (vmax, amax) = (self.vmax(), self.amax());
         let collisions = |timed: &prm_trajectory::TimedPath| {
-            crate::commands::traj::scene_path::timed_collisions(scene, timed, (&vmax, &amax), true)
+            crate::commands::traj::scene_path::timed_collisions(scene, timed, true)
+        };
+        let PathTiming::Blended { tolerance } = self.timing else {
+            // on the path, stopping at every waypoint: checked all the same (a path planned
+            // with sampled arm edges, or at a coarse resolution, can collide between samples)
+            let timed = time(&[])?;
+            return match collisions(&timed).first() {
+                Some(hit) => Err(hit.on_path_error()),
+                None => Ok((timed, None)),
+            };
         };
         let n = waypoints.len();
         let mut each = vec![tolerance; n];
@@ -297,6 +305,11 @@ impl TimingRequest {
             let Some(first) = hits.first() else {
                 break timed;
             };
+            // a stretch that starts on the path's own segments collides whatever the blends
+            // (shrinking them only lengthens the straight stretches): no rounds for it
+            if let Some(on_path) = hits.iter().find(|h| on_polyline(&h.q, waypoints)) {
+                return Err(on_path.on_path_error());
+            }
             // each stretch's blend, of those that can still shrink (blends do not overlap,
             // and between them the motion is on the path)
             let picked = nearest_blends(&hits, timed.waypoint_times(), |i| each[i] > 0.0);
@@ -396,6 +409,39 @@ impl TimingRequest {
             stopped_by_timeout: stopped,
         });
         Ok((timed, report))
+    }
+}
+
+/// Whether `q` lies on the polyline through `waypoints` (to a relative 1e-9 of the
+/// coordinates' size, far above the rounding of the timed motion's straight stretches, far
+/// below any blend that could be shrunk).
+pub(crate) fn on_polyline(q: &[f64], waypoints: &[&[f64]]) -> bool {
+    let scale = 1.0 + q.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let near = 1e-9 * scale;
+    let dist2 = |a: &[f64], b: &[f64]| -> f64 {
+        // the distance from q to the segment a-b, squared
+        let ab: f64 = a.iter().zip(b).map(|(x, y)| (y - x) * (y - x)).sum();
+        let t = if ab > 0.0 {
+            let along: f64 = q
+                .iter()
+                .zip(a.iter().zip(b))
+                .map(|(p, (x, y))| (p - x) * (y - x))
+                .sum();
+            (along / ab).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        q.iter()
+            .zip(a.iter().zip(b))
+            .map(|(p, (x, y))| (p - (x + t * (y - x))).powi(2))
+            .sum()
+    };
+    match waypoints {
+        [] => false,
+        [only] => dist2(only, only) <= near * near,
+        _ => waypoints
+            .windows(2)
+            .any(|w| dist2(w[0], w[1]) <= near * near),
     }
 }
 
@@ -595,7 +641,7 @@ impl Shrunk {
 
 /// A duration in seconds for a summary line: 4 decimals, or its shortest exact form where
 /// those would say too little or too much (`1e-7`, `3.2e12`).
-fn seconds(x: f64) -> String {
+pub(crate) fn seconds(x: f64) -> String {
     if x == 0.0 || (1e-3..1e9).contains(&x.abs()) {
         format!("{x:.4}")
     } else {
@@ -722,13 +768,7 @@ mod tests {
             shrunk.smallest
         );
         // the motion kept is free, and passes the corner as near as that blend allows
-        let (vmax, amax) = (request.vmax(), request.amax());
-        let hits = crate::commands::traj::scene_path::timed_collisions(
-            &loaded,
-            &timed.timed,
-            (&vmax, &amax),
-            true,
-        );
+        let hits = crate::commands::traj::scene_path::timed_collisions(&loaded, &timed.timed, true);
         assert!(hits.is_empty(), "{hits:?}");
         let middle = timed.timed.sample(timed.timed.waypoint_times()[1]).position;
         let near = ((middle[0] - 2.0).powi(2) + middle[1].powi(2)).sqrt();
@@ -794,13 +834,7 @@ mod tests {
             shrunk.sentence()
         );
         assert_eq!(summary_json(&timed)["shrinking_stopped_by_timeout"], true);
-        let (vmax, amax) = (request.vmax(), request.amax());
-        let hits = crate::commands::traj::scene_path::timed_collisions(
-            &loaded,
-            &timed.timed,
-            (&vmax, &amax),
-            true,
-        );
+        let hits = crate::commands::traj::scene_path::timed_collisions(&loaded, &timed.timed, true);
         assert!(hits.is_empty(), "{hits:?}");
         // stopped at the first two turns, blended at the third
         let at = |k: usize| timed.timed.sample(timed.timed.waypoint_times()[k]).position;
@@ -857,6 +891,52 @@ mod tests {
         }
     }
 
+    /// A path whose straight segment crosses a pebble far from its corners collides
+    /// whatever its blends: refused at once as on the path (no rounds of shrinking), with or
+    /// without blends.
+    #[test]
+    fn a_collision_on_the_path_itself_is_refused_at_once() {
+        let dir = tempfile::tempdir().unwrap();
+        let scene = dir.path().join("s.toml");
+        std::fs::write(
+            &scene,
+            "[robot]\nkind = \"point\"\nbounds = [[-1.0, 11.0], [-1.0, 11.0]]\n[[obstacles]]\nshape = \"circle\"\ncenter = [5.0, 0.0]\nradius = 0.01\n[planner]\nresolution = 2.0\n",
+        )
+        .unwrap();
+        let loaded = crate::job::load_scene(&scene, None).unwrap();
+        let path = Path::from_configs(&[[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]).unwrap();
+        for blend in [Some(0.3), None] {
+            let flags = TimingFlags {
+                trajectory: Some(dir.path().join("t.csv")),
+                blend,
+                ..Default::default()
+            };
+            let request = TimingRequest::from_flags(&flags, 2).unwrap().unwrap();
+            let e = request
+                .time_and_write(&path, &loaded, &Termination::none())
+                .unwrap_err();
+            assert_eq!(e.code, crate::error::EXIT_NO_ANSWER, "{blend:?}");
+            assert!(
+                e.message
+                    .starts_with("the timed motion collides with obstacle 1 (circle) at t = 5.")
+                    && e.message.contains("it is on the path itself there"),
+                "{blend:?}: {}",
+                e.message
+            );
+        }
+        // only the configuration counts: within the contact tolerance of an obstacle, the
+        // message says it touches, and where
+        let touch = crate::commands::traj::scene_path::TimedCollision {
+            t: 3.2e150,
+            q: vec![1.0, 2.0],
+            with: None,
+        };
+        assert_eq!(
+            touch.error().message,
+            "the timed motion touches an obstacle near t = 3.2e150 s, configuration (1, 2) (within the contact tolerance, or too near to be proven clear): its parabolic blends leave the path's straight segments there; use a smaller --blend"
+        );
+    }
+
     /// A zigzag (0, 0) → (1, 0) → (1, 1) → (2, 1) → (2, 2) with a box inside each of its
     /// three turns, 1e-6 from both segments: a blend of any size cuts into the box, and is
     /// dropped.
@@ -900,13 +980,7 @@ mod tests {
             "blends shrunk at all 3 inner waypoints (waypoints 2, 3 and 4; 3 dropped: the motion keeps to the path there) to keep the motion collision-free"
         );
         // the motion stops at the corners: on the path, free
-        let (vmax, amax) = (request.vmax(), request.amax());
-        let hits = crate::commands::traj::scene_path::timed_collisions(
-            &loaded,
-            &timed.timed,
-            (&vmax, &amax),
-            true,
-        );
+        let hits = crate::commands::traj::scene_path::timed_collisions(&loaded, &timed.timed, true);
         assert!(hits.is_empty(), "{hits:?}");
         // without the boxes nothing is shrunk
         std::fs::write(

@@ -2844,3 +2844,54 @@ fn row_counts_say_the_row_limit() {
     );
     assert!(!std::path::Path::new("never-written.csv").exists());
 }
+
+/// A 3-link arm checked by samples at a coarse resolution (0.5) sweeps through a pebble of
+/// radius 0.004 that its samples miss: the path's own check lets it through, but the timed
+/// motion is certified whatever the edge check, and refused, naming the contact (a review's
+/// case).
+#[test]
+fn a_sampled_arm_motion_is_certified_all_the_same() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("s.toml");
+    let text = "[robot]\nkind = \"planar-arm\"\nlinks = [1.0, 1.0, 1.0]\nlink_radius = 0.01\nbounds = [[-3.14159, 3.14159], [-3.14159, 3.14159], [-3.14159, 3.14159]]\n[[obstacles]]\nshape = \"circle\"\ncenter = [0.0, 2.5]\nradius = 0.004\n[planner]\nresolution = 0.5\nedge_check = \"EDGE\"\n";
+    let waypoints = dir.path().join("w.csv");
+    std::fs::write(&waypoints, "q1,q2,q3\n0,0,0\n1.5,0.001,0\n3,0,0\n").unwrap();
+    let out = dir.path().join("t.csv");
+    let run = |edge: &str, blend: &str| {
+        std::fs::write(&scene, text.replace("EDGE", edge)).unwrap();
+        prm(&[
+            "traj",
+            "path",
+            "--waypoints",
+            waypoints.to_str().unwrap(),
+            "--vmax",
+            "1",
+            "--amax",
+            "2",
+            "--blend",
+            blend,
+            "--scene",
+            scene.to_str().unwrap(),
+            "--check",
+            "-o",
+            out.to_str().unwrap(),
+        ])
+    };
+    // certified edges: the path itself is refused
+    let o = run("certified", "0.3");
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("segment 2 (waypoint 2 to waypoint 3) collides"),
+        "{}",
+        stderr(&o)
+    );
+    // sampled edges: the path passes its sampled check, the motion does not
+    let o = run("sampled", "0.3");
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("the timed motion collides with obstacle 1 (circle) at t = "),
+        "{e}"
+    );
+    assert!(!out.exists(), "nothing written");
+}

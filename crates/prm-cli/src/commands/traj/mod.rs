@@ -1221,13 +1221,21 @@ fn path(a: PathArgs) -> CliResult {
     };
     let timed = time_path_with(&waypoints, &lim, &opts).map_err(lib_error)?;
     if a.check
-        && let (Some(l), PathTiming::Blended { .. }) = (&loaded, timing)
+        && let Some(l) = &loaded
     {
-        // the blends leave the checked segments: the motion itself is checked
-        let vmax: Vec<f64> = lim.iter().map(|x| x.vmax).collect();
-        let amax: Vec<f64> = lim.iter().map(|x| x.amax).collect();
-        scene_path::check_timed(l, &timed, &vmax, &amax)?;
-        lines.push("check: the blended motion is collision-free too".into());
+        // the motion itself: blends leave the checked segments, and the segments' own check
+        // samples an arm with sampled edges at the resolution
+        if let Some(hit) = scene_path::first_timed_collision(l, &timed) {
+            let path: Vec<&[f64]> = waypoints.iter().map(|w| w.as_slice()).collect();
+            return Err(if crate::commands::timing::on_polyline(&hit.q, &path) {
+                hit.segment_error()
+            } else {
+                hit.error()
+            });
+        }
+        if let PathTiming::Blended { .. } = timing {
+            lines.push("check: the blended motion is collision-free too".into());
+        }
     }
     let mut summary = emit::path_summary(&timed, waypoints.len(), timing);
     match (&clearance_zones, timed.zone_times()) {

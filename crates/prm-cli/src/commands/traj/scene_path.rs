@@ -440,22 +440,17 @@ pub fn clearance_zones(
     zones
 }
 
-/// Most positions [`check_timed`] samples on a motion it samples (a longer motion is sampled
-/// more coarsely; each step is still checked as a straight motion at the scene's
-/// resolution).
-const MAX_TIMED_SAMPLES: usize = 2_000_000;
-
-/// Where a timed motion first collides (see [`first_timed_collision`]).
+/// Where a timed motion collides (see [`timed_collisions`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimedCollision {
     /// When the stretch of collision starts, as found: the time of a configuration in
     /// collision, or the middle of the shortest interval of the motion found to touch an
-    /// obstacle (or, for a sampled motion, the end of the first step whose straight motion
-    /// collides).
+    /// obstacle (within the contact tolerance, or too near to be proven clear).
     pub t: f64,
     /// The configuration at that time.
     pub q: Vec<f64>,
-    /// The obstacle (or link pair) hit there, when the configuration itself collides.
+    /// The obstacle (or link pair) hit there, when the configuration itself collides
+    /// (`None`: the motion touches an obstacle near it).
     pub with: Option<String>,
 }
 
@@ -468,162 +463,62 @@ impl TimedCollision {
         )
     }
 
-    /// The error of a motion that collides where it has no blend left: on the path itself,
-    /// whose own checks (at the resolution, for a sampled arm) did not see it.
+    /// The error of a motion that collides on the path itself (no blend would help): the
+    /// planning's own checks missed it, as a sampled arm check can.
     pub fn on_path_error(&self) -> CliError {
         self.error_because(
-            "it is on the path there (no blend is left to shrink), whose own checks missed it; check the path with `prm traj path --check`, or plan at a finer resolution",
+            "it is on the path itself there, which the planning's checks let through (a sampled arm check can miss a thin obstacle between its samples; --edge-check certified proves motions free)",
+        )
+    }
+
+    /// The error of a motion that collides on the path's own straight segments, which the
+    /// path's check let through (`prm traj path --check`: a sampled arm edge check at the
+    /// resolution can miss a thin obstacle; the motion's check does not).
+    pub fn segment_error(&self) -> CliError {
+        self.error_because(
+            "it is on the path's own segments there, which the check at the resolution let through (a sampled arm check can miss a thin obstacle between its samples)",
         )
     }
 
     fn error_because(&self, why: &str) -> CliError {
-        CliError::no_answer(format!(
-            "the timed motion collides{} at t = {:.4} s, configuration {}: {why}",
-            self.with
-                .as_ref()
-                .map(|c| format!(" with {c}"))
-                .unwrap_or_default(),
-            self.t,
-            config_text(&self.q)
-        ))
+        let t = crate::commands::timing::seconds(self.t);
+        CliError::no_answer(match &self.with {
+            Some(c) => format!(
+                "the timed motion collides with {c} at t = {t} s, configuration {}: {why}",
+                config_text(&self.q)
+            ),
+            // (no configuration there collides: the motion passes within the contact
+            // tolerance of an obstacle, or cannot be proven clear of it)
+            None => format!(
+                "the timed motion touches an obstacle near t = {t} s, configuration {} (within the contact tolerance, or too near to be proven clear): {why}",
+                config_text(&self.q)
+            ),
+        })
     }
 }
 
-/// Checks a timed motion itself, which its parabolic blends make leave the straight
-/// segments of its path (they cut the corners).
-///
-/// - The curve itself (see the `swept` module): a point robot's by capsules that contain
-///   it, an arm's by its chords certified with the links grown by how far the curve leaves
-///   them, split until free or until a configuration collides.
-/// - Only for a robot with neither test (none of the scene crate's today), sampled:
-///   positions sampled in time so that consecutive ones are at most the scene's resolution
-///   apart, and each step checked as a straight motion, as the roadmap's edges are. For
-///   resolution `r`, the joints' limits `vmax` and `amax` (norms `|vmax|`, `|a|`) and the
-///   speed `|v(t)|` at a step's start, the step is the larger of `0.8 r / (|v(t)| + sqrt(2
-///   |a| r))` (the motion covers at most `|v| dt + |a| dt^2 / 2 <= 0.96 r`) and `0.96 r /
-///   |vmax|`, both bounds on the same motion.
-///
-/// Fails (no answer, exit 1) naming the time, the configuration and the obstacle of the
-/// first collision ([`TimedCollision::error`]).
-pub fn check_timed(
-    loaded: &LoadedScene,
-    timed: &prm_trajectory::TimedPath,
-    vmax: &[f64],
-    amax: &[f64],
-) -> CliResult {
-    match first_timed_collision(loaded, timed, vmax, amax) {
-        None => Ok(()),
-        Some(hit) => Err(hit.error()),
-    }
-}
-
-/// The first collision [`check_timed`] finds on `timed`, or `None` when the motion is free.
+/// The first collision of the timed motion `timed` (see [`timed_collisions`]), or `None`
+/// when the motion is free.
 pub fn first_timed_collision(
     loaded: &LoadedScene,
     timed: &prm_trajectory::TimedPath,
-    vmax: &[f64],
-    amax: &[f64],
 ) -> Option<TimedCollision> {
-    timed_collisions(loaded, timed, (vmax, amax), false)
-        .into_iter()
-        .next()
+    timed_collisions(loaded, timed, false).into_iter().next()
 }
 
-/// The collisions of `timed` (the motion checked as [`check_timed`] checks it): the first
-/// of each stretch of the motion in collision, in time order; only the first one unless
-/// `all`. The checks split the motion at the time of every waypoint, so that a motion that
-/// stops at a corner is checked along the path's own segments there (a step across the
-/// corner would cut it).
+/// The collisions of the timed motion `timed`, which its parabolic blends make leave the
+/// straight segments of its path (they cut the corners): the first of each stretch of the
+/// motion in collision, in time order; only the first one unless `all`. The curve itself is
+/// checked (see the `swept` module): a point robot's by capsules that contain it, an arm's by
+/// its chords certified with the links grown by how far the curve leaves them, split until
+/// free or until a configuration collides, and at the time of every waypoint, so that a
+/// motion that stops at a corner is checked along the path's own segments there.
 pub fn timed_collisions(
     loaded: &LoadedScene,
     timed: &prm_trajectory::TimedPath,
-    limits: (&[f64], &[f64]),
     all: bool,
 ) -> Vec<TimedCollision> {
-    let checker: &SceneChecker = loaded.checkers.checker();
-    if let Some(found) = super::swept::timed_collisions(checker, timed, all) {
-        return found;
-    }
-    sampled_timed_collisions(loaded, timed, limits, all)
-}
-
-/// [`timed_collisions`] by samples, for robots with neither an exact nor a certified motion
-/// test.
-fn sampled_timed_collisions(
-    loaded: &LoadedScene,
-    timed: &prm_trajectory::TimedPath,
-    (vmax, amax): (&[f64], &[f64]),
-    all: bool,
-) -> Vec<TimedCollision> {
-    let checker: &SceneChecker = loaded.checkers.checker();
-    let r = loaded.checkers.space().resolution();
-    // (scaled by the largest entry, so that tiny or huge limits neither underflow nor overflow)
-    let norm = |v: &[f64]| {
-        let m = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        if m == 0.0 || !m.is_finite() {
-            return m;
-        }
-        m * v.iter().map(|x| (x / m) * (x / m)).sum::<f64>().sqrt()
-    };
-    let slack = (2.0 * norm(amax) * r).sqrt();
-    let by_vmax = 0.96 * r / norm(vmax);
-    let (start, end) = (timed.start_time(), timed.end_time());
-    // (at least this step, so that MAX_TIMED_SAMPLES bounds the work)
-    let min_step = timed.duration() / MAX_TIMED_SAMPLES as f64;
-    let mut stops = timed
-        .waypoint_times()
-        .iter()
-        .copied()
-        .filter(|&w| w > start && w < end)
-        .peekable();
-    let mut found = Vec::new();
-    let first = timed.sample(start);
-    if let Some(c) = checker.first_collision(&first.position) {
-        found.push(TimedCollision {
-            t: start,
-            q: first.position.clone(),
-            with: Some(c.to_string()),
-        });
-        if !all {
-            return found;
-        }
-    }
-    let (mut t, mut prev, mut speed) = (start, first.position, norm(&first.velocity));
-    let mut colliding = !found.is_empty();
-    while t < end {
-        let step = (0.8 * r / (speed + slack)).max(by_vmax);
-        // (never an infinite or a zero step: MAX_TIMED_SAMPLES bounds the work)
-        let step = if step.is_finite() {
-            step.max(min_step)
-        } else {
-            min_step
-        };
-        while stops.next_if(|&w| w <= t).is_some() {}
-        let next = stops.peek().map_or(end, |&w| w.min(end));
-        t = (t + step).min(next);
-        let now = timed.sample(t);
-        let free = matches!(
-            checker.check_motion(&prev, &now.position),
-            MotionCheck::Valid
-        );
-        if !free && !colliding {
-            let with = checker
-                .first_collision(&now.position)
-                .map(|c| c.to_string());
-            found.push(TimedCollision {
-                t,
-                q: now.position.clone(),
-                with,
-            });
-            if !all {
-                return found;
-            }
-        }
-        colliding = !free;
-        speed = norm(&now.velocity);
-        prev = now.position;
-    }
-    found
+    super::swept::timed_collisions(loaded.checkers.checker(), timed, all)
 }
 
 #[cfg(test)]

@@ -19,14 +19,12 @@
 //!   can move it ([`SceneChecker::near_motion_free`]), or the interval is split.
 //!
 //! Splitting goes on until the middle's configuration collides (a collision) or the margin
-//! is within the contact tolerance; then the chords through the middle decide, checked as
-//! the roadmap's edges are (exactly for a point robot; for an arm by its edge check,
-//! certified or sampled). A straight stretch of the motion has no margin: one test. So a
-//! collision is never missed, however coarse the scene's resolution (for an arm, nor one
-//! that its certified edge check would see), and a blend that clears an obstacle is not
-//! said to hit it because a chord cuts the corner.
+//! is within the contact tolerance; then the chords through the middle decide: exactly for
+//! a point robot, certified for an arm (whatever the arm's edge check: a sampled edge check
+//! can miss a thin obstacle). A straight stretch of the motion has no margin: one test. So
+//! a collision is never missed, however coarse the scene's resolution, and a blend that
+//! clears an obstacle is not said to hit it because a chord cuts the corner.
 
-use prm_core::LocalPlanner;
 use prm_scene::SceneChecker;
 use prm_trajectory::{Piecewise, TimedPath};
 
@@ -70,19 +68,19 @@ enum ChordTest {
 }
 
 /// The collisions of `timed`: the first configuration found colliding in each stretch of
-/// the motion that collides, in time order (only the first unless `all`). `None` for a
-/// robot with neither an exact nor a certified motion test (a kind the scene crate may add).
+/// the motion that collides, in time order (only the first unless `all`). A robot kind with
+/// neither an exact nor a certified motion test (one the scene crate may add) is never
+/// proven free: its whole motion is one stretch of collision.
 pub(super) fn timed_collisions(
     checker: &SceneChecker,
     timed: &TimedPath,
     all: bool,
-) -> Option<Vec<TimedCollision>> {
+) -> Vec<TimedCollision> {
     let (start, end) = (timed.start_time(), timed.end_time());
     let first = timed.sample(start).position;
     let test = match checker.robot() {
         prm_scene::Robot::Point(_) => ChordTest::Capsule,
-        prm_scene::Robot::PlanarArm(_) => ChordTest::Certified,
-        _ => return None,
+        _ => ChordTest::Certified,
     };
     let mut walk = Walk {
         checker,
@@ -117,7 +115,7 @@ pub(super) fn timed_collisions(
         walk.interval((ta, &pa), (tb, &pb), bend, 0);
         (ta, pa) = (tb, pb);
     }
-    Some(walk.found)
+    walk.found
 }
 
 /// How the joints' laws bend within `[ta, tb]`. `next[j]` is the first piece of joint `j`
@@ -234,21 +232,30 @@ impl Walk<'_> {
                 (self.checker.near_motion_free(pa, pb, &grown), margin)
             }
         };
-        if free == Some(true) {
-            self.leaf(tb, pb, false);
-            return;
+        match free {
+            Some(true) => {
+                self.leaf(tb, pb, false);
+                return;
+            }
+            // (no test for this robot: never proven free)
+            None => {
+                self.leaf(tm, &pm, true);
+                return;
+            }
+            Some(false) => {}
         }
         if self.checker.first_collision(&pm).is_some() {
             self.leaf(tm, &pm, true);
             return;
         }
         if margin <= CONTACT * scale || depth >= MAX_DEPTH || tm <= ta || tm >= tb {
-            let chord = |a: &[f64], b: &[f64]| match self.test {
-                ChordTest::Capsule => self.checker.grown_motion_free(a, b, 0.0) == Some(true),
-                ChordTest::Certified => self.checker.check_motion(a, b).is_valid(),
-            };
-            let free = chord(pa, &pm) && chord(&pm, pb);
-            self.leaf(tm, &pm, !free);
+            // the curve is its chords here, to the contact tolerance
+            if self.chord_free(pa, &pm) && self.chord_free(&pm, pb) {
+                self.leaf(tb, pb, false);
+            } else {
+                let (t, q) = self.locate((ta, pa), tb);
+                self.leaf(t, &q, true);
+            }
             return;
         }
         self.interval((ta, pa), (tm, &pm), bend, depth + 1);
@@ -259,6 +266,48 @@ impl Walk<'_> {
 /// How far a curve with `|f''| <= acc` leaves its chord over `[ta, tb]`: `acc (tb - ta)² / 8`.
 fn bounded(acc: f64, ta: f64, tb: f64) -> f64 {
     acc * (tb - ta).powi(2) / 8.0
+}
+
+impl Walk<'_> {
+    /// Whether the straight motion from `a` to `b` is free: exactly for a point robot,
+    /// certified for an arm whatever its edge check (a sampled one can miss a thin obstacle
+    /// on the way).
+    fn chord_free(&self, a: &[f64], b: &[f64]) -> bool {
+        match self.test {
+            ChordTest::Capsule => self.checker.grown_motion_free(a, b, 0.0) == Some(true),
+            ChordTest::Certified => {
+                self.checker.near_motion_free(a, b, &vec![0.0; a.len()]) == Some(true)
+            }
+        }
+    }
+
+    /// Where in `[ta, tb]`, whose motion is its chords and collides, the collision starts
+    /// (from `pa` at `ta`): the first half whose chord collides, halved again (at most
+    /// [`MAX_DEPTH`] times), until a configuration collides or the part is as short as time
+    /// allows; the time and the configuration there (one that collides, or the last free one
+    /// before the contact).
+    fn locate(&self, (ta, pa): (f64, &[f64]), tb: f64) -> (f64, Vec<f64>) {
+        let (mut a, mut qa, mut b) = (ta, pa.to_vec(), tb);
+        if self.checker.first_collision(pa).is_some() {
+            return (ta, qa);
+        }
+        for _ in 0..MAX_DEPTH {
+            let m = 0.5 * (a + b);
+            if m <= a || m >= b {
+                break;
+            }
+            let qm = self.timed.sample(m).position;
+            if self.checker.first_collision(&qm).is_some() {
+                return (m, qm);
+            }
+            if self.chord_free(&qa, &qm) {
+                (a, qa) = (m, qm);
+            } else {
+                b = m;
+            }
+        }
+        (a, qa)
+    }
 }
 
 /// The capsule axis and radius that contain a quadratic curve through `pa`, `pm` (its
@@ -337,8 +386,7 @@ mod tests {
         let timed = corner();
         let middle = timed.sample(timed.waypoint_times()[1]).position;
         assert!((middle[0] - 4.875).abs() < 1e-9 && (middle[1] - 0.125).abs() < 1e-9);
-        let hits =
-            timed_collisions(&checker(&[disc([4.875, 0.125], 0.005)], 0.0), &timed, true).unwrap();
+        let hits = timed_collisions(&checker(&[disc([4.875, 0.125], 0.005)], 0.0), &timed, true);
         assert_eq!(hits.len(), 1, "{hits:?}");
         assert_eq!(hits[0].with.as_deref(), Some("obstacle 1 (circle)"));
         let q = &hits[0].q;
@@ -346,9 +394,7 @@ mod tests {
         // the robot's own radius counts: 0.01 beside the curve, a robot of radius 0.011 hits
         let off = 0.01 / 2f64.sqrt();
         let beside = disc([4.875 + off, 0.125 - off], 1e-6);
-        let c = |r| {
-            timed_collisions(&checker(std::slice::from_ref(&beside), r), &timed, false).unwrap()
-        };
+        let c = |r| timed_collisions(&checker(std::slice::from_ref(&beside), r), &timed, false);
         assert!(c(0.0099).is_empty());
         assert_eq!(c(0.0101).len(), 1);
     }
@@ -358,12 +404,10 @@ mod tests {
         // between the blend and its chord (4, 0) → (5, 1), 0.035 from the curve: a chord
         // across the blend passes through it
         let timed = corner();
-        let hits =
-            timed_collisions(&checker(&[disc([4.85, 0.15], 0.01)], 0.0), &timed, true).unwrap();
+        let hits = timed_collisions(&checker(&[disc([4.85, 0.15], 0.01)], 0.0), &timed, true);
         assert!(hits.is_empty(), "{hits:?}");
         // 0.025 from the curve: a robot of radius 0.02 clears it, one of 0.04 hits it
-        let c =
-            |r| timed_collisions(&checker(&[disc([4.85, 0.15], 0.01)], r), &timed, true).unwrap();
+        let c = |r| timed_collisions(&checker(&[disc([4.85, 0.15], 0.01)], r), &timed, true);
         assert!(c(0.02).is_empty());
         assert_eq!(c(0.04).len(), 1);
     }
@@ -418,7 +462,7 @@ mod tests {
         let middle = timed.sample(timed.waypoint_times()[1]).position;
         // a pebble at the tip in the blend's middle is hit
         let at_middle = disc(tip(&middle), 0.01);
-        let hits = timed_collisions(&arm(&[at_middle]), &timed, true).unwrap();
+        let hits = timed_collisions(&arm(&[at_middle]), &timed, true);
         assert_eq!(hits.len(), 1, "{hits:?}");
         assert_eq!(hits[0].with.as_deref(), Some("obstacle 1 (circle)"));
         // the pebble is hit in the blend, where the motion leaves the chord of the blend
@@ -443,7 +487,7 @@ mod tests {
             [outwards[0] * (r + 0.08) / r, outwards[1] * (r + 0.08) / r],
             0.01,
         );
-        let free = timed_collisions(&arm(&[out]), &timed, true).unwrap();
+        let free = timed_collisions(&arm(&[out]), &timed, true);
         assert!(free.is_empty(), "{free:?}");
     }
 
@@ -464,7 +508,7 @@ mod tests {
             disc([b1[0], b1[1]], 0.01),
             disc([5.0, 2.5], 0.01),
         ];
-        let hits = timed_collisions(&checker(&obstacles, 0.0), &timed, true).unwrap();
+        let hits = timed_collisions(&checker(&obstacles, 0.0), &timed, true);
         let names: Vec<_> = hits.iter().map(|h| h.with.clone().unwrap()).collect();
         assert_eq!(
             names,
@@ -475,7 +519,7 @@ mod tests {
             ]
         );
         assert!(hits.windows(2).all(|w| w[0].t < w[1].t));
-        let first = timed_collisions(&checker(&obstacles, 0.0), &timed, false).unwrap();
+        let first = timed_collisions(&checker(&obstacles, 0.0), &timed, false);
         assert_eq!(first, hits[..1]);
     }
 
@@ -573,7 +617,7 @@ mod tests {
                 })
                 .collect();
             let checker = arm(&obstacles);
-            let found = timed_collisions(&checker, &timed, false).unwrap();
+            let found = timed_collisions(&checker, &timed, false);
             let robot = checker.robot().clone();
             let oracle = DenseMotionChecker::from_parts(robot, &obstacles, 1.0).unwrap();
             let n = 10_000;
@@ -628,7 +672,7 @@ mod tests {
                     disc([q[0] + d * across[0], q[1] + d * across[1]], r)
                 })
                 .collect();
-            let exact = timed_collisions(&checker(&obstacles, radius), &timed, false).unwrap();
+            let exact = timed_collisions(&checker(&obstacles, radius), &timed, false);
             let robot = Robot::Point(PointRobot::new(2, radius).unwrap());
             let oracle = DenseMotionChecker::from_parts(robot, &obstacles, 1.0).unwrap();
             let n = 10_000;
