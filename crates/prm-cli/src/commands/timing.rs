@@ -731,6 +731,32 @@ fn short(x: f64) -> String {
 mod tests {
     use super::*;
 
+    /// The scene of `text` written in `dir`, and a request timing into `dir/t.csv` with
+    /// `blend` (and a `vmax`, else the default).
+    fn setup(
+        dir: &tempfile::TempDir,
+        text: &str,
+        blend: Option<f64>,
+        vmax: Option<&str>,
+    ) -> (LoadedScene, TimingRequest) {
+        let scene = dir.path().join("s.toml");
+        std::fs::write(&scene, text).unwrap();
+        let loaded = crate::job::load_scene(&scene, None).unwrap();
+        let flags = TimingFlags {
+            trajectory: Some(dir.path().join("t.csv")),
+            blend,
+            vmax: vmax.map(str::to_string),
+            ..Default::default()
+        };
+        (
+            loaded,
+            TimingRequest::from_flags(&flags, 2).unwrap().unwrap(),
+        )
+    }
+
+    /// (0, 0) → (1, 0) → (1, 1) → (2, 1) → (2, 2).
+    const ZIGZAG: [[f64; 2]; 5] = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [2.0, 1.0], [2.0, 2.0]];
+
     /// A corner (0, 0) → (2, 0) → (2, 2) with a disc of radius 0.1 inside it, its centre 0.2
     /// from the corner on the bisector (0.04 clear of both segments): a blend larger than 0.1
     /// collides. Halving from 0.25 left 0.0625 (0.25 and 0.125 collide); growing it back ends
@@ -738,24 +764,12 @@ mod tests {
     #[test]
     fn shrunk_blends_grow_back_to_near_what_collides() {
         let dir = tempfile::tempdir().unwrap();
-        let scene = dir.path().join("s.toml");
         let c = 0.2 / 2f64.sqrt();
-        std::fs::write(
-            &scene,
-            format!(
-                "[robot]\nkind = \"point\"\nradius = 0\nbounds = [[-1.0, 3.0], [-1.0, 3.0]]\n[[obstacles]]\nshape = \"circle\"\ncenter = [{}, {c}]\nradius = 0.1\n",
-                2.0 - c
-            ),
-        )
-        .unwrap();
-        let loaded = crate::job::load_scene(&scene, None).unwrap();
-        let flags = TimingFlags {
-            trajectory: Some(dir.path().join("t.csv")),
-            blend: Some(0.25),
-            vmax: Some("10".into()),
-            ..Default::default()
-        };
-        let request = TimingRequest::from_flags(&flags, 2).unwrap().unwrap();
+        let text = format!(
+            "[robot]\nkind = \"point\"\nradius = 0\nbounds = [[-1.0, 3.0], [-1.0, 3.0]]\n[[obstacles]]\nshape = \"circle\"\ncenter = [{}, {c}]\nradius = 0.1\n",
+            2.0 - c
+        );
+        let (loaded, request) = setup(&dir, &text, Some(0.25), Some("10"));
         let path = Path::from_configs(&[[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]]).unwrap();
         let timed = request
             .time_and_write(&path, &loaded, &Termination::none())
@@ -782,27 +796,15 @@ mod tests {
     #[test]
     fn a_deadline_passed_while_shrinking_drops_the_blends_colliding() {
         let dir = tempfile::tempdir().unwrap();
-        let scene = dir.path().join("s.toml");
         let d = 0.05;
-        std::fs::write(
-            &scene,
-            format!(
-                "[robot]\nkind = \"point\"\nbounds = [[-1.0, 3.0], [-1.0, 3.0]]\n[[obstacles]]\nshape = \"box\"\nmin = [0.0, {d}]\nmax = [{}, 0.9]\n[[obstacles]]\nshape = \"box\"\nmin = [{}, 0.1]\nmax = [1.9, {}]\n",
-                1.0 - d,
-                1.0 + d,
-                1.0 - d
-            ),
-        )
-        .unwrap();
-        let loaded = crate::job::load_scene(&scene, None).unwrap();
-        let flags = TimingFlags {
-            trajectory: Some(dir.path().join("t.csv")),
-            blend: Some(0.3),
-            ..Default::default()
-        };
-        let request = TimingRequest::from_flags(&flags, 2).unwrap().unwrap();
-        let zigzag = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [2.0, 1.0], [2.0, 2.0]];
-        let path = Path::from_configs(&zigzag).unwrap();
+        let text = format!(
+            "[robot]\nkind = \"point\"\nbounds = [[-1.0, 3.0], [-1.0, 3.0]]\n[[obstacles]]\nshape = \"box\"\nmin = [0.0, {d}]\nmax = [{}, 0.9]\n[[obstacles]]\nshape = \"box\"\nmin = [{}, 0.1]\nmax = [1.9, {}]\n",
+            1.0 - d,
+            1.0 + d,
+            1.0 - d
+        );
+        let (loaded, request) = setup(&dir, &text, Some(0.3), None);
+        let path = Path::from_configs(&ZIGZAG).unwrap();
         let unbounded = request
             .time_and_write(&path, &loaded, &Termination::none())
             .unwrap();
@@ -840,7 +842,7 @@ mod tests {
         let at = |k: usize| timed.timed.sample(timed.timed.waypoint_times()[k]).position;
         let off = |k: usize| {
             let q = at(k);
-            ((q[0] - zigzag[k][0]).powi(2) + (q[1] - zigzag[k][1]).powi(2)).sqrt()
+            ((q[0] - ZIGZAG[k][0]).powi(2) + (q[1] - ZIGZAG[k][1]).powi(2)).sqrt()
         };
         assert!(off(1) < 1e-12 && off(2) < 1e-12, "{} {}", off(1), off(2));
         assert!(off(3) > 0.05, "{}", off(3));
@@ -897,21 +899,10 @@ mod tests {
     #[test]
     fn a_collision_on_the_path_itself_is_refused_at_once() {
         let dir = tempfile::tempdir().unwrap();
-        let scene = dir.path().join("s.toml");
-        std::fs::write(
-            &scene,
-            "[robot]\nkind = \"point\"\nbounds = [[-1.0, 11.0], [-1.0, 11.0]]\n[[obstacles]]\nshape = \"circle\"\ncenter = [5.0, 0.0]\nradius = 0.01\n[planner]\nresolution = 2.0\n",
-        )
-        .unwrap();
-        let loaded = crate::job::load_scene(&scene, None).unwrap();
+        let text = "[robot]\nkind = \"point\"\nbounds = [[-1.0, 11.0], [-1.0, 11.0]]\n[[obstacles]]\nshape = \"circle\"\ncenter = [5.0, 0.0]\nradius = 0.01\n[planner]\nresolution = 2.0\n";
         let path = Path::from_configs(&[[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]).unwrap();
         for blend in [Some(0.3), None] {
-            let flags = TimingFlags {
-                trajectory: Some(dir.path().join("t.csv")),
-                blend,
-                ..Default::default()
-            };
-            let request = TimingRequest::from_flags(&flags, 2).unwrap().unwrap();
+            let (loaded, request) = setup(&dir, text, blend, None);
             let e = request
                 .time_and_write(&path, &loaded, &Termination::none())
                 .unwrap_err();
@@ -943,7 +934,6 @@ mod tests {
     #[test]
     fn blends_that_collide_at_any_size_are_dropped_and_counted() {
         let dir = tempfile::tempdir().unwrap();
-        let scene = dir.path().join("s.toml");
         let d = 1e-6;
         let boxes = [
             ([0.0, d], [1.0 - d, 0.9]),
@@ -958,16 +948,8 @@ mod tests {
                 "[[obstacles]]\nshape = \"box\"\nmin = {min:?}\nmax = {max:?}\n"
             ));
         }
-        std::fs::write(&scene, text).unwrap();
-        let loaded = crate::job::load_scene(&scene, None).unwrap();
-        let flags = TimingFlags {
-            trajectory: Some(dir.path().join("t.csv")),
-            blend: Some(0.3),
-            ..Default::default()
-        };
-        let request = TimingRequest::from_flags(&flags, 2).unwrap().unwrap();
-        let zigzag = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [2.0, 1.0], [2.0, 2.0]];
-        let path = Path::from_configs(&zigzag).unwrap();
+        let (loaded, request) = setup(&dir, &text, Some(0.3), None);
+        let path = Path::from_configs(&ZIGZAG).unwrap();
         let timed = request
             .time_and_write(&path, &loaded, &Termination::none())
             .unwrap();
@@ -983,12 +965,8 @@ mod tests {
         let hits = crate::commands::traj::scene_path::timed_collisions(&loaded, &timed.timed, true);
         assert!(hits.is_empty(), "{hits:?}");
         // without the boxes nothing is shrunk
-        std::fs::write(
-            &scene,
-            "[robot]\nkind = \"point\"\nbounds = [[-1.0, 3.0], [-1.0, 3.0]]\n",
-        )
-        .unwrap();
-        let open = crate::job::load_scene(&scene, None).unwrap();
+        let open = "[robot]\nkind = \"point\"\nbounds = [[-1.0, 3.0], [-1.0, 3.0]]\n";
+        let (open, _) = setup(&dir, open, Some(0.3), None);
         assert!(
             request
                 .time_and_write(&path, &open, &Termination::none())

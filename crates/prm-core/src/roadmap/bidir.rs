@@ -241,25 +241,21 @@ impl WithDistance for Bidirectional<'_> {
             return None;
         }
         // the route: back from the meeting node to the start, then on to the goal
-        let mut route = vec![meet];
-        let mut slots = Vec::new();
-        let mut x = meet;
-        while x != a {
-            let at = &s.at[x as usize];
-            slots.push(at.slot[0]);
-            x = at.parent[0];
-            route.push(x);
-        }
+        let (mut route, mut slots) = (vec![meet], Vec::new());
+        let follow = |side: usize, end: u32, route: &mut Vec<u32>, slots: &mut Vec<u32>| {
+            let mut x = meet;
+            while x != end {
+                let at = &s.at[x as usize];
+                slots.push(at.slot[side]);
+                x = at.parent[side];
+                route.push(x);
+            }
+        };
+        follow(0, a, &mut route, &mut slots);
         route.reverse();
         slots.reverse();
         let ahead = slots.len();
-        let mut x = meet;
-        while x != b {
-            let at = &s.at[x as usize];
-            slots.push(at.slot[1]);
-            x = at.parent[1];
-            route.push(x);
-        }
+        follow(1, b, &mut route, &mut slots);
         // the cost summed from the start, edge by edge, as A* sums it (a forward slot is a
         // half-edge of the node before it on the route, a backward one of the node after)
         let mut cost = 0.0;
