@@ -10,8 +10,8 @@
 //!
 //! `p(v) = (π_t(v) - π_s(v)) / 2`,
 //!
-//! where `π_x(v)` is the A* bound of the unidirectional search towards `x` (the larger of the
-//! metric distance and the landmark bound). The forward search orders its nodes by `g_f(v) +
+//! where `π_x(v)` is the landmark bound towards `x` (without the metric distance that the
+//! unidirectional search also takes: measured faster). The forward search orders its nodes by `g_f(v) +
 //! p(v)`, the backward one by `g_r(v) - p(v)`; each step advances the side whose smallest key
 //! is smaller, and every edge that joins a node reached from both sides offers a route of
 //! cost `μ = g_f(u) + w + g_r(v)`. The search stops once the two smallest keys add up to `μ`
@@ -51,7 +51,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use super::NodeId;
-use super::landmarks::{Entry, HIGH_DIMENSION_LANDMARKS, Landmarks};
+use super::landmarks::{Entry, Landmarks};
 use super::search::{Adjacency, SearchIndex, WithDistance};
 
 /// Quantisation steps of slack in the stopping rule (see the module docs: 1.008 steps, and
@@ -128,19 +128,10 @@ impl WithDistance for Bidirectional<'_> {
         } = self;
         s.reset(index.len());
         let ends = [a, b];
-        let keys = [index.key(a), index.key(b)];
         let rows = [table.row(a), table.row(b)];
-        // as the unidirectional search: the metric bound only where the stored weights are
-        // metric lengths, and not with a high-dimensional table
-        let metric = adjacency.metric_bounds() && table.count() < HIGH_DIMENSION_LANDMARKS;
-        let bound = |v: u32, side: usize| -> f64 {
-            let l = table.bound(table.row(v), rows[side]);
-            if metric {
-                l.max(distance(index.key(v), keys[side]))
-            } else {
-                l
-            }
-        };
+        // the landmark bound alone: with the metric distance as well, as A* takes it, the
+        // maze's scene query was 4 % slower (`docs/benchmarks.md`, "Eighteenth session")
+        let bound = |v: u32, side: usize| table.bound(table.row(v), rows[side]);
         // p(v) = (π_t(v) - π_s(v)) / 2: forward keys g + p, backward keys g - p
         let potential = |v: u32| 0.5 * (bound(v, 1) - bound(v, 0));
         let slack = MARGIN * table.step();
