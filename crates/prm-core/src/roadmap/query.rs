@@ -885,9 +885,11 @@ impl Roadmap {
 const BIDIRECTIONAL_ARC_COST: f64 = 1.3;
 
 /// Node pairs of [`Roadmap::bidirectional_pays`]: few, since the first search with a new
-/// landmark table pays for them (about 2.5 ms on the 10⁴-sample maze roadmap); the searches'
-/// work differs by far more than these pairs vary where it matters (half the arcs on the
-/// maze, more than 1.15 times on the other shipped scenes).
+/// landmark table pays for them (about 2.5 ms on the 10⁴-sample maze roadmap, up to 80 ms on
+/// 5·10⁴-node serpentine mazes, whose random pairs are long), but not fewer: with 4, the
+/// maze's pairs happened to favour A* (short pairs do) and the maze lost its faster search.
+/// Where it matters the two searches' work differs by far more than 8 pairs vary (half the
+/// arcs on the maze, more than 1.15 times on the other shipped scenes).
 const BIDIRECTIONAL_TRIAL_QUERIES: usize = 8;
 
 /// One A* search of [`Roadmap::search_with`] on the search index (`a` and `b` are search
