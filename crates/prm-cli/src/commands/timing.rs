@@ -259,7 +259,7 @@ impl TimingRequest {
     /// still collides, the blends colliding are dropped at once, and the motion is timed and
     /// checked once more; should it collide still (a blend dropped can make its neighbours
     /// smaller, and a smaller blend cut into what a larger one passed), every blend is dropped,
-    /// and the motion is the path itself, which the planning checked. When it passes while
+    /// and the motion is the path itself, checked too. When it passes while
     /// the blends grow back, they keep the sizes of the last motion found free. Either is said
     /// in the report ([`Shrunk::stopped_by_timeout`]).
     ///
@@ -328,7 +328,11 @@ impl TimingRequest {
                     break t;
                 }
                 each.fill(0.0);
-                break time(&each)?;
+                let path = time(&each)?;
+                if let Some(hit) = collisions(&path).first() {
+                    return Err(hit.on_path_error());
+                }
+                break path;
             }
             let times = timed.waypoint_times();
             for k in picked {
