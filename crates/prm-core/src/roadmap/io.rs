@@ -36,7 +36,9 @@
 //! 12. landmarks (optional): `count: u32`, encoding `u32`, node count `u64`, edge count
 //!     `u64`, then the landmark distances of the query search
 //!     ([`Landmarks`](super::Landmarks)), node-major: for encoding 1 (written since 0.1.1)
-//!     the step `f64` and `n * count` quantised `u16`, for encoding 0 (read only)
+//!     the step `f64` and `n * count` quantised `u16` (encodings 2 and 3, the same with the
+//!     query search the table's trial chose: 2 A* from the start, 3 from both ends), for
+//!     encoding 0 (read only)
 //!     `n * count` `f32`; a loaded roadmap uses them without
 //!     recomputing, and recomputes them when they are missing or do not fit;
 //! 13. settings (optional, 8 bytes): rejected-edge policy (`u32`, 0 discard, 1 keep,
@@ -129,9 +131,14 @@ const SUMMARY_LEN: usize = 88;
 const OPTIONS_LEN: usize = 49;
 const LANDMARKS_HEAD: usize = 24;
 
-/// Landmark section encodings: `f32` values (read only) and `u16` steps with an `f64` step.
+/// Landmark section encodings: `f32` values (read only) and `u16` steps with an `f64` step;
+/// the same `u16` steps with the query search the table's trial chose (A* from the start,
+/// or from both ends; see `Roadmap::bidirectional_pays`), so that a loaded table needs no
+/// trial.
 const LANDMARKS_F32: u32 = 0;
 const LANDMARKS_QUANTISED: u32 = 1;
+const LANDMARKS_QUANTISED_FORWARD: u32 = 2;
+const LANDMARKS_QUANTISED_BIDIRECTIONAL: u32 = 3;
 const SETTINGS_LEN: usize = 8;
 /// Settings flag: the edge weights are the roadmap's own, not the metric lengths of the
 /// edges' ends (a roadmap made from parts with other weights).
@@ -709,7 +716,9 @@ fn component_labels(r: &Roadmap) -> Vec<u32> {
 /// loading computes it, about 40 ms at 10⁴ nodes and 0.5–6 s at 10⁵–10⁶).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum SaveLandmarks {
-    /// Computed first if the roadmap has none yet (what [`Roadmap::save`] does).
+    /// Computed first if the roadmap has none yet (what [`Roadmap::save`] does), with the
+    /// query search its trial chooses (a few searches; see
+    /// [`Heuristic::Landmarks`](super::Heuristic::Landmarks)).
     #[default]
     Compute,
     /// Stored only if already computed or loaded; else left out (`prm build` past its
@@ -722,7 +731,7 @@ impl Roadmap {
     /// opaque `scene` and `meta` blobs.
     ///
     /// The landmark table of the query search is stored too, computed first if it is not
-    /// there yet ([`Roadmap::landmarks`]).
+    /// there yet ([`Roadmap::landmarks`]), with the query search its trial chooses.
     ///
     /// # Complexity
     /// One pass over the nodes and edges, `O(n + m)`, into one buffer of the file's size,
@@ -738,7 +747,14 @@ impl Roadmap {
         let n = self.node_count();
         let m = self.edge_count();
         let landmarks = match mode {
-            SaveLandmarks::Compute => Some(self.landmarks()),
+            SaveLandmarks::Compute => {
+                // with the search its trial chooses, so that a loaded table needs no trial
+                let table = self.landmarks();
+                table
+                    .bidirectional
+                    .get_or_init(|| self.bidirectional_pays(table));
+                Some(table)
+            }
             SaveLandmarks::IfReady => self.landmarks_if_ready(),
         };
         let stored_index = self.stored_query_index();
@@ -848,7 +864,14 @@ impl Roadmap {
                     // (listed only with a table)
                     let Some(landmarks) = landmarks else { continue };
                     put_u32(&mut out, landmarks.count() as u32);
-                    put_u32(&mut out, LANDMARKS_QUANTISED);
+                    put_u32(
+                        &mut out,
+                        match landmarks.bidirectional.get() {
+                            None => LANDMARKS_QUANTISED,
+                            Some(false) => LANDMARKS_QUANTISED_FORWARD,
+                            Some(true) => LANDMARKS_QUANTISED_BIDIRECTIONAL,
+                        },
+                    );
                     put_u64(&mut out, landmarks.node_count() as u64);
                     put_u64(&mut out, landmarks.edge_count() as u64);
                     let (step, q) = landmarks.to_node_major();
@@ -1849,6 +1872,8 @@ pub(crate) struct StoredLandmarks {
     pub(crate) nodes: usize,
     pub(crate) edges: usize,
     pub(crate) values: StoredValues,
+    /// The query search the table's trial chose, when the file says (encodings 2 and 3).
+    pub(crate) bidirectional: Option<bool>,
 }
 
 /// The values of a stored landmark table, by encoding.
@@ -1891,7 +1916,9 @@ fn parse_landmarks(b: &[u8]) -> Option<StoredLandmarks> {
                 .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
                 .collect(),
         ),
-        LANDMARKS_QUANTISED if values.checked_mul(2)?.checked_add(8)? == body.len() => {
+        LANDMARKS_QUANTISED..=LANDMARKS_QUANTISED_BIDIRECTIONAL
+            if values.checked_mul(2)?.checked_add(8)? == body.len() =>
+        {
             StoredValues::Quantised {
                 step: f64::from_le_bytes(body[..8].try_into().ok()?),
                 q: body[8..]
@@ -1907,6 +1934,11 @@ fn parse_landmarks(b: &[u8]) -> Option<StoredLandmarks> {
         nodes,
         edges,
         values,
+        bidirectional: match encoding {
+            LANDMARKS_QUANTISED_FORWARD => Some(false),
+            LANDMARKS_QUANTISED_BIDIRECTIONAL => Some(true),
+            _ => None,
+        },
     })
 }
 
@@ -2161,6 +2193,45 @@ mod tests {
         let with = r.to_bytes(b"s", b"m");
         assert!(with.len() > without.len());
         assert_eq!(r.to_bytes_with(b"s", b"m", SaveLandmarks::IfReady), with);
+    }
+
+    #[test]
+    fn the_search_choice_is_saved_with_the_landmark_table() {
+        // saving decides it (the trial), and the loaded table has it before any search
+        let r = small();
+        let bytes = r.to_bytes(b"s", b"m");
+        let choice = *r
+            .landmarks()
+            .bidirectional
+            .get()
+            .expect("decided when saved");
+        let loaded = Roadmap::from_bytes(&bytes).unwrap();
+        assert!(loaded.ignored.is_empty(), "{:?}", loaded.ignored);
+        assert_eq!(
+            loaded.roadmap.landmarks().bidirectional.get(),
+            Some(&choice)
+        );
+        assert_eq!(loaded.roadmap.search(0, 5), r.search(0, 5));
+        // either choice round-trips (encodings 2 and 3), whatever the trial would say
+        for forced in [false, true] {
+            let r = small();
+            r.landmarks().bidirectional.set(forced).unwrap();
+            let loaded = Roadmap::from_bytes(&r.to_bytes(b"s", b"m")).unwrap();
+            assert!(loaded.ignored.is_empty(), "{:?}", loaded.ignored);
+            assert_eq!(
+                loaded.roadmap.landmarks().bidirectional.get(),
+                Some(&forced)
+            );
+            assert_eq!(loaded.roadmap.search(0, 5), r.search(0, 5));
+        }
+        // a table saved before its trial (IfReady, encoding 1) leaves it to the first search
+        let r = small();
+        let _ = r.landmarks();
+        let loaded =
+            Roadmap::from_bytes(&r.to_bytes_with(b"s", b"m", SaveLandmarks::IfReady)).unwrap();
+        assert!(loaded.ignored.is_empty(), "{:?}", loaded.ignored);
+        assert_eq!(loaded.roadmap.landmarks().bidirectional.get(), None);
+        assert_eq!(loaded.roadmap.search(0, 5), r.search(0, 5));
     }
 
     #[test]

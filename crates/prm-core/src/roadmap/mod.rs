@@ -935,14 +935,19 @@ impl Roadmap {
             return None;
         }
         let sizes = (table.nodes, table.edges);
-        match &table.values {
+        let fitted = match &table.values {
             io::StoredValues::Quantised { step, q } => {
                 Landmarks::from_node_major(table.count, sizes, *step, q, index)
             }
             io::StoredValues::F32(d) => {
                 Landmarks::from_node_major_f32(table.count, sizes, d, index)
             }
+        }?;
+        // (the search the file's trial chose: only the speed of the answers depends on it)
+        if let Some(choice) = table.bidirectional {
+            let _ = fitted.bidirectional.set(choice);
         }
+        Some(fitted)
     }
 
     /// The plain data of the roadmap (nodes, keys, edges with exact weights, options).
