@@ -773,42 +773,18 @@ impl Roadmap {
     /// both relax over [`hierarchy::TRIAL_QUERIES`] seeded pairs of nodes of one component
     /// (deterministic counts, whatever the machine), the hierarchy's no more than A*'s.
     pub(crate) fn hierarchy_pays(&self, h: &hierarchy::Hierarchy, table: &Landmarks) -> bool {
-        use rand::{Rng, SeedableRng};
         let index = self.search_index();
         let adjacency = self.adjacency();
-        let n = index.len() as u32;
-        if n < 2 {
+        if index.len() < 2 {
             return true;
         }
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x0c0a_11ed);
         let (mut ch, mut alt) = (0u64, 0u64);
         let mut hs = hierarchy::Scratch::default();
         let mut s = Scratch::default();
-        let mut tried = 0;
-        for _ in 0..hierarchy::TRIAL_QUERIES * 8 {
-            if tried == hierarchy::TRIAL_QUERIES {
-                break;
-            }
-            let (a, b) = (rng.random_range(0..n), rng.random_range(0..n));
-            if a == b || !self.components.same(a, b) {
-                continue;
-            }
-            tried += 1;
-            let (ra, rb) = (index.rank(a), index.rank(b));
+        for (ra, rb) in self.trial_pairs(0x0c0a_11ed, hierarchy::TRIAL_QUERIES) {
             h.route(index, adjacency, (ra, rb), &mut hs);
             ch += hs.relaxed;
-            let job = Astar {
-                index,
-                adjacency,
-                a: ra,
-                b: rb,
-                blocked: &[],
-                heuristic: Heuristic::Landmarks,
-                table: Some(table),
-                scratch: &mut s,
-            };
-            with_distance(self.key_metric, self.key_len, job);
-            alt += s.relaxed;
+            alt += self.trial_astar(table, (ra, rb), &mut s);
         }
         // kept only if its searches relax no more arcs than A*: since the hierarchy reads its
         // edges from the adjacency (a level and a distance each), an arc of it costs about as
@@ -828,28 +804,15 @@ impl Roadmap {
     /// by [`BIDIRECTIONAL_ARC_COST`], fewer than A*'s. Made once per landmark table, by the
     /// first search that uses it.
     pub(crate) fn bidirectional_pays(&self, table: &Landmarks) -> bool {
-        use rand::{Rng, SeedableRng};
         let index = self.search_index();
         let adjacency = self.adjacency();
-        let n = index.len() as u32;
-        if n < 2 {
+        if index.len() < 2 {
             return false;
         }
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x0b1d_1e57);
         let (mut both, mut one) = (0u64, 0u64);
         let mut bs = bidir::Scratch::default();
         let mut s = Scratch::default();
-        let mut tried = 0;
-        for _ in 0..BIDIRECTIONAL_TRIAL_QUERIES * 8 {
-            if tried == BIDIRECTIONAL_TRIAL_QUERIES {
-                break;
-            }
-            let (a, b) = (rng.random_range(0..n), rng.random_range(0..n));
-            if a == b || !self.components.same(a, b) {
-                continue;
-            }
-            tried += 1;
-            let (a, b) = (index.rank(a), index.rank(b));
+        for (a, b) in self.trial_pairs(0x0b1d_1e57, BIDIRECTIONAL_TRIAL_QUERIES) {
             let job = Bidirectional {
                 index,
                 adjacency,
@@ -861,20 +824,45 @@ impl Roadmap {
             };
             with_distance(self.key_metric, self.key_len, job);
             both += bs.relaxed;
-            let job = Astar {
-                index,
-                adjacency,
-                a,
-                b,
-                blocked: &[],
-                heuristic: Heuristic::Landmarks,
-                table: Some(table),
-                scratch: &mut s,
-            };
-            with_distance(self.key_metric, self.key_len, job);
-            one += s.relaxed;
+            one += self.trial_astar(table, (a, b), &mut s);
         }
         (both as f64) * BIDIRECTIONAL_ARC_COST < one as f64
+    }
+
+    /// Up to `count` pairs of distinct nodes of one component (search ids), drawn with the
+    /// given `seed` (at most `8 count` draws), for the trials of the query searches.
+    fn trial_pairs(&self, seed: u64, count: usize) -> Vec<(u32, u32)> {
+        use rand::{Rng, SeedableRng};
+        let index = self.search_index();
+        let n = index.len() as u32;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut pairs = Vec::with_capacity(count);
+        for _ in 0..count * 8 {
+            if pairs.len() == count || n < 2 {
+                break;
+            }
+            let (a, b) = (rng.random_range(0..n), rng.random_range(0..n));
+            if a != b && self.components.same(a, b) {
+                pairs.push((index.rank(a), index.rank(b)));
+            }
+        }
+        pairs
+    }
+
+    /// The arcs A* with the landmarks `table` relaxes from search id `a` to `b`.
+    fn trial_astar(&self, table: &Landmarks, (a, b): (u32, u32), s: &mut Scratch) -> u64 {
+        let job = Astar {
+            index: self.search_index(),
+            adjacency: self.adjacency(),
+            a,
+            b,
+            blocked: &[],
+            heuristic: Heuristic::Landmarks,
+            table: Some(table),
+            scratch: s,
+        };
+        with_distance(self.key_metric, self.key_len, job);
+        s.relaxed
     }
 }
 
