@@ -264,7 +264,9 @@ struct PathArgs {
     #[arg(long, value_name = "SCENE")]
     scene: Option<PathBuf>,
     /// Verify every configuration and every straight segment between consecutive ones
-    /// against the scene (bounds, obstacles); exit 1 naming the first that collides.
+    /// against the scene (bounds, obstacles), then the timed motion itself (exactly for a
+    /// point robot, certified for an arm; blends cut the corners); exit 1 naming the first
+    /// that collides.
     #[arg(long, requires = "scene")]
     check: bool,
     /// Seed of the numeric inverse kinematics restarts (arms without a closed form) [default: 0].
