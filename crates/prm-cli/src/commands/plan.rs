@@ -154,10 +154,10 @@ pub fn run(args: PlanArgs) -> CliResult {
 
     if args.json {
         let mut v = plan_json(&report, options.roadmap.seed, &loaded, checks);
-        match (&failed, &timed) {
-            (Some(e), _) => v["trajectory"] = json!({ "error": e.message }),
-            (None, Some(t)) => v["trajectory"] = crate::commands::timing::summary_json(t),
-            (None, None) => {}
+        if let Some(entry) =
+            crate::commands::timing::trajectory_entry(failed.as_ref(), timed.as_ref())
+        {
+            v["trajectory"] = entry;
         }
         outln!("{v}");
     } else {

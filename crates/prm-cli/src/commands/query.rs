@@ -553,10 +553,11 @@ pub fn run(args: QueryArgs) -> CliResult {
                 v["saved"] = json!(saved_path);
                 v["index_dropped"] = json!(index_dropped);
             }
-            match (&failed, &timed) {
-                (Some(e), _) => v["trajectory"] = json!({ "error": e.message }),
-                (None, Some((t, _))) => v["trajectory"] = crate::commands::timing::summary_json(t),
-                (None, None) => {}
+            let timed_summary = timed.as_ref().map(|(t, _)| t);
+            if let Some(entry) =
+                crate::commands::timing::trajectory_entry(failed.as_ref(), timed_summary)
+            {
+                v["trajectory"] = entry;
             }
             outln!("{v}");
         } else if batch {

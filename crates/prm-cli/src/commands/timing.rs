@@ -587,6 +587,20 @@ pub fn summary_json(t: &TimedSummary) -> serde_json::Value {
     })
 }
 
+/// The `trajectory` entry of `prm plan --json` and `prm query --json` for a path that was to
+/// be timed: why the timing or its drawings `failed`, else the [`summary_json`] of `timed`
+/// (`None` when there is neither: nothing was timed).
+pub fn trajectory_entry(
+    failed: Option<&CliError>,
+    timed: Option<&TimedSummary>,
+) -> Option<serde_json::Value> {
+    match (failed, timed) {
+        (Some(e), _) => Some(serde_json::json!({ "error": e.message })),
+        (None, Some(t)) => Some(summary_json(t)),
+        (None, None) => None,
+    }
+}
+
 /// Waypoints a sentence names before it counts the rest.
 const NAMED_WAYPOINTS: usize = 5;
 
