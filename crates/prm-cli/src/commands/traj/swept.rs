@@ -85,6 +85,7 @@ pub(super) fn timed_collisions(
     let mut walk = Walk {
         checker,
         test,
+        zero: vec![0.0; first.len()],
         timed,
         all,
         colliding: false,
@@ -162,6 +163,8 @@ fn bend(joints: &[Piecewise], next: &mut [usize], ta: f64, tb: f64) -> Bend {
 struct Walk<'a> {
     checker: &'a SceneChecker,
     test: ChordTest,
+    /// No deviation from the chord, for each joint (the certified chords' test).
+    zero: Vec<f64>,
     timed: &'a TimedPath,
     all: bool,
     /// Whether the last leaf collided (a stretch of collisions is reported once).
@@ -275,9 +278,7 @@ impl Walk<'_> {
     fn chord_free(&self, a: &[f64], b: &[f64]) -> bool {
         match self.test {
             ChordTest::Capsule => self.checker.grown_motion_free(a, b, 0.0) == Some(true),
-            ChordTest::Certified => {
-                self.checker.near_motion_free(a, b, &vec![0.0; a.len()]) == Some(true)
-            }
+            ChordTest::Certified => self.checker.near_motion_free(a, b, &self.zero) == Some(true),
         }
     }
 
@@ -560,6 +561,7 @@ mod tests {
             let mut walk = Walk {
                 checker: &checker,
                 test: ChordTest::Capsule,
+                zero: vec![0.0; 2],
                 timed: &timed,
                 all: true,
                 colliding: false,
